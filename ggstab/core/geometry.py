@@ -1,0 +1,125 @@
+"""Exact geometry of the two stable regions in the (k_Y, k_R) plane.
+
+Coordinates are ``(x, y) = (k_Y, k_R)``: k_Y horizontal, k_R vertical, as on the
+lecture's slide. Vertices are the exact algebraic values of ``PHYSICS.md``.
+
+Lagrange: ``0 < k_R < k_Y < 1``, the triangle (0, 0), (1, 0), (1, 1) of area 1/2.
+
+DeBra–Delp: bounded by the diagonal ``k_R = k_Y``, the axis ``k_Y = 0``, the edge
+``k_R = -1`` and the discriminant curve ``k_R = (2 - sqrt(3 (1 - k_Y)))**2 / k_Y``;
+vertices (0, 0), ((3 sqrt 5 - 7)/2, (3 sqrt 5 - 7)/2), (sqrt 6 - 5/2, -1), (0, -1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ggstab.core.conditions import discriminant_curve_k_R
+from ggstab.core.ratios import FloatArray
+
+#: The diagonal meets the discriminant curve at k_Y = k_R = (3 sqrt 5 - 7) / 2:
+#: on the diagonal ``b1 = 1 + 3k + k**2`` and ``b1 = 4|k|`` give ``k**2 + 7k + 1 = 0``.
+DEBRA_DELP_DIAGONAL_VERTEX = (3.0 * math.sqrt(5.0) - 7.0) / 2.0
+#: The curve meets the edge ``k_R = -1`` at k_Y = sqrt 6 - 5/2: with ``k_R = -1``,
+#: ``b1 = 1 + 2 k_Y`` and ``b1**2 = -16 k_Y`` give ``4 k_Y**2 + 20 k_Y + 1 = 0``.
+DEBRA_DELP_EDGE_VERTEX = math.sqrt(6.0) - 2.5
+
+LAGRANGE_VERTICES = ((0.0, 0.0), (1.0, 0.0), (1.0, 1.0))
+DEBRA_DELP_VERTICES = (
+    (0.0, 0.0),
+    (DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_DIAGONAL_VERTEX),
+    (DEBRA_DELP_EDGE_VERTEX, -1.0),
+    (0.0, -1.0),
+)
+#: Exact area of the Lagrange triangle.
+LAGRANGE_AREA = 0.5
+
+Segment = tuple[tuple[float, float], tuple[float, float]]
+
+# Boundary pieces, as (stability boundary?, segment). Physical edges (|k| = 1)
+# bound a region but cannot be crossed by any real body.
+LAGRANGE_SEGMENTS: tuple[tuple[bool, Segment], ...] = (
+    (True, ((0.0, 0.0), (1.0, 1.0))),  # pitch: k_R = k_Y
+    (True, ((0.0, 0.0), (1.0, 0.0))),  # roll-yaw: k_R = 0
+    (False, ((1.0, 0.0), (1.0, 1.0))),  # edge k_Y = 1
+)
+DEBRA_DELP_SEGMENTS: tuple[tuple[bool, Segment], ...] = (
+    (True, ((0.0, 0.0), DEBRA_DELP_VERTICES[1])),  # pitch: k_R = k_Y
+    (True, ((0.0, -1.0), (0.0, 0.0))),  # roll-yaw: k_Y = 0
+    (False, (DEBRA_DELP_VERTICES[2], (0.0, -1.0))),  # edge k_R = -1
+)
+#: k_Y interval of the discriminant curve's arc on the DeBra–Delp boundary.
+CURVE_K_Y = (DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX)
+
+
+def distance_to_segment(x: ArrayLike, y: ArrayLike, segment: Segment) -> FloatArray:
+    """Return the Euclidean distance from points to a line segment.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Point coordinates (k_Y, k_R).
+    segment : ((x0, y0), (x1, y1))
+        End points.
+
+    Returns
+    -------
+    ndarray
+    """
+    (x0, y0), (x1, y1) = segment
+    dx, dy = x1 - x0, y1 - y0
+    px = np.asarray(x, dtype=np.float64) - x0
+    py = np.asarray(y, dtype=np.float64) - y0
+    t = np.clip((px * dx + py * dy) / (dx * dx + dy * dy), 0.0, 1.0)
+    return np.hypot(px - t * dx, py - t * dy)
+
+
+def _curve_derivatives(t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    # f = u**2 / t with u = 2 - s, s = sqrt(3 (1 - t)); u' = 3 / (2 s), u'' = 9 / (4 s**3).
+    s = np.sqrt(3.0 * (1.0 - t))
+    u, du, d2u = 2.0 - s, 1.5 / s, 2.25 / s**3
+    f = u * u / t
+    df = 2.0 * u * du / t - u * u / t**2
+    d2f = 2.0 * (du * du + u * d2u) / t - 4.0 * u * du / t**2 + 2.0 * u * u / t**3
+    return f, df, d2f
+
+
+_CURVE_SAMPLES = np.linspace(CURVE_K_Y[0], CURVE_K_Y[1], 33)
+
+
+def distance_to_curve(x: ArrayLike, y: ArrayLike) -> FloatArray:
+    """Return the distance from points to the DeBra–Delp discriminant arc.
+
+    The arc is ``k_R = (2 - sqrt(3 (1 - k_Y)))**2 / k_Y`` for k_Y in
+    :data:`CURVE_K_Y`. The nearest point is found from the nearest of 33 samples,
+    refined by Newton's method on the stationarity condition
+    ``(t - x) + (f(t) - y) f'(t) = 0`` with analytic derivatives, clipped to the arc.
+
+    Parameters
+    ----------
+    x, y : array_like
+        Point coordinates (k_Y, k_R).
+
+    Returns
+    -------
+    ndarray
+    """
+    px = np.asarray(x, dtype=np.float64)
+    py = np.asarray(y, dtype=np.float64)
+    px, py = np.broadcast_arrays(px, py)
+    samples_y = discriminant_curve_k_R(_CURVE_SAMPLES)
+    d2 = (px[..., None] - _CURVE_SAMPLES) ** 2 + (py[..., None] - samples_y) ** 2
+    t = _CURVE_SAMPLES[np.argmin(d2, axis=-1)]
+    lo, hi = CURVE_K_Y
+    for _ in range(8):
+        f, df, d2f = _curve_derivatives(t)
+        h = (t - px) + (f - py) * df
+        dh = 1.0 + df * df + (f - py) * d2f
+        # Fall back to a Gauss–Newton step where the distance is not locally convex.
+        dh = np.where(dh > 0.0, dh, 1.0 + df * df)
+        t = np.clip(t - h / dh, lo, hi)
+    f, _, _ = _curve_derivatives(t)
+    return np.asarray(np.hypot(px - t, py - f), dtype=np.float64)
