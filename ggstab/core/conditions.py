@@ -1,13 +1,13 @@
-"""The closed-form linear stability conditions of the gravity-gradient equilibrium.
+r"""The closed-form linear stability conditions of the gravity-gradient equilibrium.
 
 Linearized about the orbit frame (``PHYSICS.md``), pitch decouples,
 
-.. math:: \\ddot\\theta + 3\\Omega^2 k_P\\,\\theta = 0,
+.. math:: \ddot\theta + 3\Omega^2 k_P\,\theta = 0,
 
 and roll–yaw obey the biquadratic characteristic equation
 
-.. math:: \\lambda^4 + b_1 \\Omega^2 \\lambda^2 + b_0 \\Omega^4 = 0,\\qquad
-          b_1 = 1 + 3 k_Y + k_R k_Y,\\qquad b_0 = 4 k_R k_Y.
+.. math:: \lambda^4 + b_1 \Omega^2 \lambda^2 + b_0 \Omega^4 = 0,\qquad
+          b_1 = 1 + 3 k_Y + k_R k_Y,\qquad b_0 = 4 k_R k_Y.
 
 The equilibrium is linearly stable (all six roots distinct and on the imaginary
 axis) iff, all strictly,
@@ -76,17 +76,18 @@ def conditions(k_R: ArrayLike, k_Y: ArrayLike) -> Conditions:
     >>> [round(float(v), 4) for v in c]
     [0.15, 4.375, 2.7, 8.3406]
     """
-    kr, ky = np.broadcast_arrays(np.asarray(k_R, dtype=np.float64),
-                                 np.asarray(k_Y, dtype=np.float64))
+    kr, ky = np.broadcast_arrays(
+        np.asarray(k_R, dtype=np.float64), np.asarray(k_Y, dtype=np.float64)
+    )
     b1 = 1.0 + 3.0 * ky + kr * ky
     b0 = 4.0 * kr * ky
     return Conditions(pitch=ky - kr, b1=b1, b0=b0, discriminant=b1 * b1 - 4.0 * b0)
 
 
 def discriminant_curve_k_R(k_Y: ArrayLike) -> FloatArray:
-    """Return k_R on the third-quadrant branch of the curve ``b1**2 = 4 b0``.
+    r"""Return k_R on the third-quadrant branch of the curve ``b1**2 = 4 b0``.
 
-    .. math:: k_R = \\left(2 - \\sqrt{3 (1 - k_Y)}\\right)^2 / k_Y
+    .. math:: k_R = \left(2 - \sqrt{3 (1 - k_Y)}\right)^2 / k_Y
 
     Solving ``1 + 3 k_Y + k_R k_Y = 4 sqrt(k_R k_Y)`` (the branch with ``b1 > 0``)
     for k_R. For ``k_Y`` in ``[(3 sqrt 5 - 7)/2, sqrt 6 - 5/2]`` it bounds the

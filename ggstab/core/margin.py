@@ -48,17 +48,17 @@ def _with_curve(x: FloatArray, y: FloatArray, d: FloatArray) -> FloatArray:
     # The arc lies in its bounding box, so the box distance is a lower bound:
     # refine only points whose bound could beat the current distance.
     x0, x1, y0, y1 = _CURVE_BOX
-    box = np.hypot(np.maximum(0.0, np.maximum(x0 - x, x - x1)),
-                   np.maximum(0.0, np.maximum(y0 - y, y - y1)))
+    box = np.hypot(
+        np.maximum(0.0, np.maximum(x0 - x, x - x1)), np.maximum(0.0, np.maximum(y0 - y, y - y1))
+    )
     need = np.flatnonzero(box < d)
     for start in range(0, need.size, _CHUNK):
-        idx = need[start:start + _CHUNK]
+        idx = need[start : start + _CHUNK]
         d[idx] = np.minimum(d[idx], distance_to_curve(x[idx], y[idx]))
     return d
 
 
-def stability_margin(k_R: ArrayLike, k_Y: ArrayLike, *,
-                     atol: float = CRITICAL_ATOL) -> FloatArray:
+def stability_margin(k_R: ArrayLike, k_Y: ArrayLike, *, atol: float = CRITICAL_ATOL) -> FloatArray:
     """Return the signed stability margin of points in the k-plane.
 
     Parameters
@@ -82,8 +82,9 @@ def stability_margin(k_R: ArrayLike, k_Y: ArrayLike, *,
     >>> round(float(stability_margin(k_R=0.5, k_Y=0.3)), 6)  # pitch-unstable
     -0.141421
     """
-    kr, ky = np.broadcast_arrays(np.asarray(k_R, dtype=np.float64),
-                                 np.asarray(k_Y, dtype=np.float64))
+    kr, ky = np.broadcast_arrays(
+        np.asarray(k_R, dtype=np.float64), np.asarray(k_Y, dtype=np.float64)
+    )
     shape = kr.shape
     x, y = ky.reshape(-1), kr.reshape(-1)
     codes = classify(y, x, atol=atol)
@@ -100,7 +101,9 @@ def stability_margin(k_R: ArrayLike, k_Y: ArrayLike, *,
 
     bad = np.flatnonzero(codes >= Region.UNSTABLE_PITCH)
     xb, yb = x[bad], y[bad]
-    d = np.minimum(_min_segment_distance(xb, yb, LAGRANGE_SEGMENTS, False),
-                   _min_segment_distance(xb, yb, DEBRA_DELP_SEGMENTS, False))
+    d = np.minimum(
+        _min_segment_distance(xb, yb, LAGRANGE_SEGMENTS, False),
+        _min_segment_distance(xb, yb, DEBRA_DELP_SEGMENTS, False),
+    )
     margin[bad] = -_with_curve(xb, yb, d)
     return margin.reshape(shape)

@@ -1,8 +1,8 @@
-"""Circular-orbit rate from altitude, radius, period or mean motion.
+r"""Circular-orbit rate from altitude, radius, period or mean motion.
 
 SI inside: metres, seconds, radians. The orbit rate is
 
-.. math:: \\Omega = \\sqrt{\\mu / R^3}
+.. math:: \Omega = \sqrt{\mu / R^3}
 
 (Kepler's third law for a circular orbit of radius R about a body of
 gravitational parameter mu). Constants are those of ``PHYSICS.md``.
@@ -58,8 +58,9 @@ def orbit_rate(mu_m3_s2: ArrayLike, radius_m: ArrayLike) -> FloatArray:
     >>> round(float(orbit_rate(398600.4418e9, 6378.1363e3 + 500e3)), 9)
     0.001107781
     """
-    return np.sqrt(np.asarray(mu_m3_s2, dtype=np.float64)
-                   / np.asarray(radius_m, dtype=np.float64) ** 3)
+    return np.sqrt(
+        np.asarray(mu_m3_s2, dtype=np.float64) / np.asarray(radius_m, dtype=np.float64) ** 3
+    )
 
 
 def radius_for_rate(mu_m3_s2: ArrayLike, omega_rad_s: ArrayLike) -> FloatArray:
@@ -77,8 +78,9 @@ def radius_for_rate(mu_m3_s2: ArrayLike, omega_rad_s: ArrayLike) -> FloatArray:
     ndarray
         Orbit radius (m).
     """
-    return np.cbrt(np.asarray(mu_m3_s2, dtype=np.float64)
-                   / np.asarray(omega_rad_s, dtype=np.float64) ** 2)
+    return np.cbrt(
+        np.asarray(mu_m3_s2, dtype=np.float64) / np.asarray(omega_rad_s, dtype=np.float64) ** 2
+    )
 
 
 def rate_from_period(period_s: ArrayLike) -> FloatArray:

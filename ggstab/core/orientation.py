@@ -22,8 +22,9 @@ from ggstab.core.regions import Region, classify
 PERMUTATIONS: tuple[tuple[int, int, int], ...] = tuple(permutations(range(3)))  # type: ignore[arg-type]
 
 
-def orientation_table(moments: ArrayLike) -> tuple[FloatArray, FloatArray, NDArray[np.int8],
-                                                   FloatArray]:
+def orientation_table(
+    moments: ArrayLike,
+) -> tuple[FloatArray, FloatArray, NDArray[np.int8], FloatArray]:
     """Classify all six axis assignments of principal moments.
 
     Parameters

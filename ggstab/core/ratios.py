@@ -1,4 +1,4 @@
-"""Inertia ratios k_R, k_Y, k_P and the bodies they describe.
+r"""Inertia ratios k_R, k_Y, k_P and the bodies they describe.
 
 Convention (Schaub's naming, the seed lecture's, ``PHYSICS.md``): I1, I2, I3 are
 the principal moments about the body axes that point along-track (roll axis, o1),
@@ -6,7 +6,7 @@ along the orbit normal (pitch axis, o2) and along the local vertical (yaw axis, 
 
 .. math::
 
-    k_R = (I_2 - I_1) / I_3, \\qquad k_Y = (I_2 - I_3) / I_1, \\qquad
+    k_R = (I_2 - I_1) / I_3, \qquad k_Y = (I_2 - I_3) / I_1, \qquad
     k_P = (I_1 - I_3) / I_2
 
 Beware the mnemonic: k_Y has the *roll* moment in its denominator and sets the roll
@@ -114,10 +114,11 @@ def moments_from_ratios(k_R: ArrayLike, k_Y: ArrayLike) -> FloatArray:
     ndarray, shape ``(..., 3)``
         ``(I1, I2, I3)`` along the last axis.
     """
-    kr, ky = np.broadcast_arrays(np.asarray(k_R, dtype=np.float64),
-                                 np.asarray(k_Y, dtype=np.float64))
+    kr, ky = np.broadcast_arrays(
+        np.asarray(k_R, dtype=np.float64), np.asarray(k_Y, dtype=np.float64)
+    )
     moments = np.stack([1.0 - kr, 1.0 - kr * ky, 1.0 - ky], axis=-1)
-    return moments / moments.sum(axis=-1, keepdims=True)
+    return np.asarray(moments / moments.sum(axis=-1, keepdims=True), dtype=np.float64)
 
 
 def is_physical(k_R: ArrayLike, k_Y: ArrayLike) -> NDArray[np.bool_]:

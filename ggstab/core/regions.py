@@ -68,6 +68,8 @@ class RegionInfo:
         Hex colour (Okabe–Ito colour-blind-safe palette, grey for no body).
     failure_modes : tuple of str
         Which instabilities are present (empty unless unstable).
+    short : str
+        Compact label for narrow tables (RY = roll–yaw).
     """
 
     code: Region
@@ -76,6 +78,7 @@ class RegionInfo:
     label: str
     colour: str
     failure_modes: tuple[str, ...]
+    short: str
 
     @property
     def stable(self) -> bool:
@@ -86,30 +89,81 @@ class RegionInfo:
 REGIONS: dict[Region, RegionInfo] = {
     info.code: info
     for info in (
-        RegionInfo(Region.NONPHYSICAL, "nonphysical", "nonphysical",
-                   "no real body (|k| > 1)", "#E0E0E0", ()),
-        RegionInfo(Region.LAGRANGE, "lagrange", "lagrange",
-                   "Lagrange (stable)", "#009E73", ()),
-        RegionInfo(Region.DEBRA_DELP, "debra-delp", "debra-delp",
-                   "DeBra–Delp (gyroscopically stable)", "#0072B2", ()),
-        RegionInfo(Region.CRITICAL, "critical", "critical",
-                   "critical (on a boundary)", "#000000", ()),
-        RegionInfo(Region.UNSTABLE_PITCH, "unstable-pitch", "unstable",
-                   "unstable: pitch", "#F0E442", (PITCH,)),
-        RegionInfo(Region.UNSTABLE_ROLL_YAW_DIVERGENT, "unstable-roll-yaw-divergent",
-                   "unstable", "unstable: roll–yaw divergent", "#E69F00",
-                   (ROLL_YAW_DIVERGENT,)),
-        RegionInfo(Region.UNSTABLE_PITCH_ROLL_YAW_DIVERGENT,
-                   "unstable-pitch-roll-yaw-divergent", "unstable",
-                   "unstable: pitch + roll–yaw divergent", "#D55E00",
-                   (PITCH, ROLL_YAW_DIVERGENT)),
-        RegionInfo(Region.UNSTABLE_ROLL_YAW_OSCILLATORY, "unstable-roll-yaw-oscillatory",
-                   "unstable", "unstable: roll–yaw oscillatory", "#56B4E9",
-                   (ROLL_YAW_OSCILLATORY,)),
-        RegionInfo(Region.UNSTABLE_PITCH_ROLL_YAW_OSCILLATORY,
-                   "unstable-pitch-roll-yaw-oscillatory", "unstable",
-                   "unstable: pitch + roll–yaw oscillatory", "#CC79A7",
-                   (PITCH, ROLL_YAW_OSCILLATORY)),
+        RegionInfo(
+            Region.NONPHYSICAL,
+            "nonphysical",
+            "nonphysical",
+            "no real body (|k| > 1)",
+            "#E0E0E0",
+            (),
+            "no body",
+        ),
+        RegionInfo(
+            Region.LAGRANGE, "lagrange", "lagrange", "Lagrange (stable)", "#009E73", (), "Lagrange"
+        ),
+        RegionInfo(
+            Region.DEBRA_DELP,
+            "debra-delp",
+            "debra-delp",
+            "DeBra–Delp (gyroscopically stable)",
+            "#0072B2",
+            (),
+            "DeBra–Delp",
+        ),
+        RegionInfo(
+            Region.CRITICAL,
+            "critical",
+            "critical",
+            "critical (on a boundary)",
+            "#000000",
+            (),
+            "critical",
+        ),
+        RegionInfo(
+            Region.UNSTABLE_PITCH,
+            "unstable-pitch",
+            "unstable",
+            "unstable: pitch",
+            "#F0E442",
+            (PITCH,),
+            "pitch",
+        ),
+        RegionInfo(
+            Region.UNSTABLE_ROLL_YAW_DIVERGENT,
+            "unstable-roll-yaw-divergent",
+            "unstable",
+            "unstable: roll–yaw divergent",
+            "#E69F00",
+            (ROLL_YAW_DIVERGENT,),
+            "RY div.",
+        ),
+        RegionInfo(
+            Region.UNSTABLE_PITCH_ROLL_YAW_DIVERGENT,
+            "unstable-pitch-roll-yaw-divergent",
+            "unstable",
+            "unstable: pitch + roll–yaw divergent",
+            "#D55E00",
+            (PITCH, ROLL_YAW_DIVERGENT),
+            "pitch + RY div.",
+        ),
+        RegionInfo(
+            Region.UNSTABLE_ROLL_YAW_OSCILLATORY,
+            "unstable-roll-yaw-oscillatory",
+            "unstable",
+            "unstable: roll–yaw oscillatory",
+            "#56B4E9",
+            (ROLL_YAW_OSCILLATORY,),
+            "RY osc.",
+        ),
+        RegionInfo(
+            Region.UNSTABLE_PITCH_ROLL_YAW_OSCILLATORY,
+            "unstable-pitch-roll-yaw-oscillatory",
+            "unstable",
+            "unstable: pitch + roll–yaw oscillatory",
+            "#CC79A7",
+            (PITCH, ROLL_YAW_OSCILLATORY),
+            "pitch + RY osc.",
+        ),
     )
 }
 
@@ -172,8 +226,9 @@ def classify(k_R: ArrayLike, k_Y: ArrayLike, *, atol: float = CRITICAL_ATOL) -> 
     >>> classify(k_R=[-0.5, 0.0], k_Y=[-0.02, 0.0]).tolist()
     [2, 3]
     """
-    kr, ky = np.broadcast_arrays(np.asarray(k_R, dtype=np.float64),
-                                 np.asarray(k_Y, dtype=np.float64))
+    kr, ky = np.broadcast_arrays(
+        np.asarray(k_R, dtype=np.float64), np.asarray(k_Y, dtype=np.float64)
+    )
     out = np.empty(kr.shape, dtype=np.int8)
     flat_r, flat_y, flat_out = kr.reshape(-1), ky.reshape(-1), out.reshape(-1)
     for start in range(0, flat_out.size, _CHUNK):
@@ -239,4 +294,4 @@ def is_stable(codes: ArrayLike) -> NDArray[np.bool_]:
     ndarray of bool
     """
     c = np.asarray(codes)
-    return (c == Region.LAGRANGE) | (c == Region.DEBRA_DELP)
+    return np.asarray((c == Region.LAGRANGE) | (c == Region.DEBRA_DELP), dtype=np.bool_)

@@ -111,8 +111,7 @@ def characteristic_roots(k_R: ArrayLike, k_Y: ArrayLike) -> ComplexArray:
     [1.430193884, 0.864158931, 1.950861584]
     """
     m = mode_roots(k_R, k_Y)
-    return np.stack([m[..., 0], -m[..., 0], m[..., 1], -m[..., 1], m[..., 2], -m[..., 2]],
-                    axis=-1)
+    return np.stack([m[..., 0], -m[..., 0], m[..., 1], -m[..., 1], m[..., 2], -m[..., 2]], axis=-1)
 
 
 class ModeSummary(NamedTuple):

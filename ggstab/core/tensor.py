@@ -103,7 +103,7 @@ def _align_repeated(moments: FloatArray, axes: FloatArray) -> None:
                 v = span @ span.T[:, j]
                 for b in basis:
                     v = v - (b @ v) * b
-                norm = np.linalg.norm(v)
+                norm = float(np.linalg.norm(v))
                 if norm < 1e-12:  # body axis orthogonal to the eigenspace
                     v = _complete(span, basis)
                     norm = 1.0

@@ -1,0 +1,5 @@
+"""``python -m ggstab``."""
+
+from ggstab.cli import main
+
+main()

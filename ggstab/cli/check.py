@@ -1,0 +1,131 @@
+"""``ggstab check FILE...``: the stability verdict of each spacecraft config."""
+
+from __future__ import annotations
+
+import io
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+
+from ggstab.analysis import Analysis, analyze
+from ggstab.config import load_case
+from ggstab.errors import ConfigError
+from ggstab.exitcodes import ExitStatus
+from ggstab.output.atomic import write_text
+from ggstab.output.formats import to_csv, to_json, to_junit, to_markdown
+from ggstab.output.records import Record, analysis_record, error_record
+
+
+class CheckFormat(StrEnum):
+    """Output formats of ``check``."""
+
+    table = "table"
+    json = "json"
+    csv = "csv"
+    markdown = "markdown"
+
+
+def check(
+    files: Annotated[
+        list[Path],
+        typer.Argument(
+            help="Spacecraft config files (TOML). Each is reported even if another fails.",
+            show_default=False,
+        ),
+    ],
+    fmt: Annotated[
+        CheckFormat,
+        typer.Option(
+            "--format",
+            "-f",
+            help="table: rich report; json: one document; csv: one row per "
+            "file; markdown: a table for CI job summaries.",
+        ),
+    ] = CheckFormat.table,
+    output: Annotated[
+        Path | None,
+        typer.Option(
+            "--output",
+            "-o",
+            help="Write the report to this file (atomically) instead of stdout.",
+            dir_okay=False,
+        ),
+    ] = None,
+    junit: Annotated[
+        Path | None,
+        typer.Option(
+            "--junit",
+            help="Also write JUnit XML: one test case per file, failing when unstable.",
+            dir_okay=False,
+        ),
+    ] = None,
+    exit_zero: Annotated[
+        bool,
+        typer.Option(
+            "--exit-zero", help="Exit 0 even when a spacecraft is unstable (errors still exit 2)."
+        ),
+    ] = False,
+) -> None:
+    """Check the gravity-gradient stability of spacecraft configs.
+
+    Exit 0 if all are stable, 1 if any is unstable or critical, 2 if any file
+    could not be read or validated (the others are still reported).
+    """
+    err = Console(stderr=True, highlight=False)
+    records: list[Record] = []
+    analyses: list[Analysis] = []
+    failed = False
+    for path in files:
+        try:
+            analysis = analyze(load_case(path))
+        except ConfigError as exc:
+            failed = True
+            err.print(f"error: {exc}", style="red", markup=False)
+            records.append(
+                error_record(
+                    str(path), str(exc), [{"key": i.key, "message": i.message} for i in exc.issues]
+                )
+            )
+            continue
+        analyses.append(analysis)
+        records.append(analysis_record(analysis))
+
+    text = _format(fmt, records, analyses, to_file=output is not None)
+    if output is not None:
+        write_text(output, text)
+    elif text:
+        typer.echo(text, nl=False)
+    if junit is not None:
+        write_text(junit, to_junit(records))
+
+    if failed:
+        raise typer.Exit(ExitStatus.USAGE)
+    if not exit_zero and any(not a.stable for a in analyses):
+        raise typer.Exit(ExitStatus.UNSTABLE)
+    raise typer.Exit(ExitStatus.OK)
+
+
+def _format(
+    fmt: CheckFormat, records: list[Record], analyses: list[Analysis], to_file: bool
+) -> str:
+    if fmt is CheckFormat.json:
+        return to_json(records)
+    if fmt is CheckFormat.csv:
+        return to_csv(records)
+    if fmt is CheckFormat.markdown:
+        return to_markdown(records)
+    from ggstab.output.report import render
+
+    if not to_file:
+        console = Console()
+        for a in analyses:
+            render(a, console)
+        return ""
+    buffer = io.StringIO()
+    console = Console(file=buffer, width=120, no_color=True, force_terminal=False)
+    for a in analyses:
+        render(a, console)
+    return buffer.getvalue()

@@ -1,0 +1,467 @@
+"""Load a spacecraft config from TOML, reporting every problem at once.
+
+Each problem names the dotted key, the value found and what was expected; a file
+with any problem raises one :class:`~ggstab.errors.ConfigError` carrying them all.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import difflib
+import math
+import tomllib
+import typing
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from ggstab.config.schema import ORBIT_SIZE_KEYS, ConfigModel, OrbitModel, SpacecraftModel
+from ggstab.core.orbit import (
+    BODIES,
+    orbit_rate,
+    radius_for_rate,
+    rate_from_mean_motion,
+    rate_from_period,
+)
+from ggstab.errors import ConfigError, ConfigIssue
+from ggstab.model import BODY_AXES, ORBIT_AXES, Case, Orbit, Spacecraft
+
+#: Config files larger than this are refused before parsing (TOML parsing of
+#: hostile input can take much memory and time; real configs are a few kB).
+MAX_CONFIG_BYTES = 1 << 20
+#: Relative slack on the triangle inequality, so flat plates given in floating
+#: point (I1 = I2 + I3 up to round-off) are accepted.
+TRIANGLE_RTOL = 1e-9
+#: Relative asymmetry of a tensor (to its largest entry) tolerated as round-off.
+SYMMETRY_RTOL = 1e-6
+
+
+def load_case(path: str | Path) -> Case:
+    """Read, validate and convert one config file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file.
+
+    Returns
+    -------
+    Case
+
+    Raises
+    ------
+    ConfigError
+        With every problem found: unreadable file, bad TOML, unknown or missing
+        keys, wrong types, impossible bodies or orbits.
+    """
+    source = str(path)
+    data = _read_toml(source)
+    return case_from_dict(data, source, default_name=Path(source).stem)
+
+
+def case_from_dict(data: dict[str, Any], source: str, default_name: str = "spacecraft") -> Case:
+    """Validate an already-parsed config mapping and convert it to a :class:`Case`.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed TOML document.
+    source : str
+        Where it came from, for messages.
+    default_name : str, optional
+        Spacecraft name when the config gives none.
+
+    Returns
+    -------
+    Case
+
+    Raises
+    ------
+    ConfigError
+    """
+    issues: list[ConfigIssue] = []
+    try:
+        model = ConfigModel.model_validate(data)
+    except ValidationError as exc:
+        issues = [_issue_from_pydantic(err) for err in exc.errors(include_url=False)]
+        # Still run the physics checks of the tables that did validate.
+        model = None
+    if model is None:
+        issues += _partial_physics_issues(data)
+        raise ConfigError(source, _dedupe(issues))
+    spacecraft, sc_issues = _spacecraft(model, default_name)
+    orbit, orbit_issues = _orbit(model.orbit)
+    issues = sc_issues + orbit_issues
+    if issues or spacecraft is None:
+        raise ConfigError(source, issues)
+    return Case(source=source, spacecraft=spacecraft, orbit=orbit)
+
+
+def _read_toml(source: str) -> dict[str, Any]:
+    path = Path(source)
+    try:
+        size = path.stat().st_size
+        if path.is_dir():
+            raise ConfigError(source, [ConfigIssue("", "is a directory, expected a TOML file")])
+        if size > MAX_CONFIG_BYTES:
+            raise ConfigError(
+                source,
+                [
+                    ConfigIssue(
+                        "",
+                        f"file is {size} bytes; config files are limited to "
+                        f"{MAX_CONFIG_BYTES} bytes",
+                    )
+                ],
+            )
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise ConfigError(source, [ConfigIssue("", "no such file")]) from None
+    except OSError as exc:
+        raise ConfigError(source, [ConfigIssue("", f"cannot read: {exc.strerror}")]) from None
+    try:
+        return tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            source,
+            [ConfigIssue("", f"not UTF-8 text (byte {exc.start}); TOML files must be UTF-8")],
+        ) from None
+    except tomllib.TOMLDecodeError as exc:
+        # The message carries "(at line L, column C)" on Python 3.11+.
+        raise ConfigError(source, [ConfigIssue("", f"invalid TOML: {exc}")]) from None
+
+
+# --- pydantic errors to user messages -------------------------------------------------
+
+
+def _dotted(loc: Sequence[int | str]) -> str:
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
+def _show(value: Any) -> str:
+    """Render a value as the user wrote it in TOML, with its kind when that helps."""
+    if isinstance(value, bool):
+        return f"{str(value).lower()} (a boolean)"
+    if isinstance(value, str):
+        return f'"{value}" (a string)'
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list):
+        return f"an array of {len(value)}"
+    return repr(value)
+
+
+def _model_at(loc: Sequence[int | str]) -> type[BaseModel] | None:
+    model: type[BaseModel] | None = ConfigModel
+    for part in loc:
+        if model is None or not isinstance(part, str) or part not in model.model_fields:
+            return None
+        model = _find_model(model.model_fields[part].annotation)
+    return model
+
+
+def _find_model(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _find_model(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _issue_from_pydantic(err: Any) -> ConfigIssue:
+    loc = tuple(err["loc"])
+    key = _dotted(loc)
+    kind = err["type"]
+    value = err.get("input")
+    ctx = err.get("ctx", {})
+    unit = _unit_of(loc)
+    if kind == "extra_forbidden":
+        parent = _model_at(loc[:-1])
+        allowed = list(parent.model_fields) if parent else []
+        hint = difflib.get_close_matches(str(loc[-1]), allowed, n=1, cutoff=0.6)
+        msg = "unknown key"
+        msg += f"; did you mean '{hint[0]}'?" if hint else ""
+        if allowed:
+            msg += f" (allowed here: {', '.join(allowed)})"
+        return ConfigIssue(key, msg)
+    if kind == "missing":
+        return ConfigIssue(key, "required key is missing")
+    if kind in ("float_type", "float_parsing", "int_type"):
+        return ConfigIssue(key, f"expected a number{unit}, got {_show(value)}")
+    if kind == "finite_number":
+        return ConfigIssue(key, f"expected a finite number{unit}, got {value!r}")
+    if kind == "greater_than":
+        return ConfigIssue(
+            key, f"expected a number > {ctx.get('gt', 0):g}{unit}, got {_show(value)}"
+        )
+    if kind in ("too_short", "too_long"):
+        return ConfigIssue(
+            key,
+            f"expected an array of {ctx.get('min_length', 3)} values, "
+            f"got {ctx.get('actual_length', '?')}",
+        )
+    if kind == "list_type":
+        return ConfigIssue(key, f"expected an array{unit}, got {_show(value)}")
+    if kind == "string_type":
+        return ConfigIssue(key, f"expected a string, got {_show(value)}")
+    if kind in ("model_type", "dict_type", "model_attributes_type"):
+        return ConfigIssue(key, f"expected a table, got {_show(value)}")
+    if kind == "literal_error":
+        return ConfigIssue(key, f"expected one of {ctx.get('expected', '?')}, got {_show(value)}")
+    return ConfigIssue(key, f"{err['msg']}, got {_show(value)}")
+
+
+def _unit_of(loc: Sequence[int | str]) -> str:
+    for part in reversed(loc):
+        if isinstance(part, str):
+            for suffix, unit in (
+                ("_kg_m2", "kg m^2"),
+                ("_km3_s2", "km^3/s^2"),
+                ("_km", "km"),
+                ("_min", "min"),
+                ("_rev_per_day", "rev/day"),
+            ):
+                if part.endswith(suffix):
+                    return f" ({unit})"
+            return ""
+    return ""
+
+
+def _dedupe(issues: list[ConfigIssue]) -> list[ConfigIssue]:
+    seen: dict[tuple[str, str], ConfigIssue] = {}
+    for issue in issues:
+        seen.setdefault((issue.key, issue.message), issue)
+    return list(seen.values())
+
+
+def _partial_physics_issues(data: dict[str, Any]) -> list[ConfigIssue]:
+    """Physics checks on the tables that validated although another did not."""
+    issues: list[ConfigIssue] = []
+    try:
+        sc = SpacecraftModel.model_validate(data.get("spacecraft"))
+    except ValidationError:
+        sc = None
+    if sc is not None:
+        issues += _inertia_issues(sc)
+    orbit_data = data.get("orbit")
+    if isinstance(orbit_data, dict):
+        with contextlib.suppress(ValidationError):
+            issues += _orbit(OrbitModel.model_validate(orbit_data))[1]
+    return issues
+
+
+# --- physics checks and conversion to SI ---------------------------------------------
+
+
+def _triangle_issue(key: str, moments: Sequence[float], what: str) -> ConfigIssue | None:
+    for i in range(3):
+        j, k = (i + 1) % 3, (i + 2) % 3
+        if moments[i] > (moments[j] + moments[k]) * (1.0 + TRIANGLE_RTOL):
+            return ConfigIssue(
+                key,
+                (
+                    f"{what} {_fmt_list(moments)} violate the triangle inequality: "
+                    f"I{i + 1} = {moments[i]:g} > I{j + 1} + I{k + 1} = "
+                    f"{moments[j] + moments[k]:g}; no rigid body has these moments "
+                    "(each must be at most the sum of the other two)"
+                ),
+            )
+    return None
+
+
+def _fmt_list(values: Sequence[float]) -> str:
+    return "[" + ", ".join(f"{v:g}" for v in values) + "]"
+
+
+def _inertia_issues(sc: SpacecraftModel) -> list[ConfigIssue]:
+    moments, tensor = sc.inertia_kg_m2, sc.inertia_tensor_kg_m2
+    if moments is None and tensor is None:
+        return [
+            ConfigIssue(
+                "spacecraft",
+                "missing mass properties: give inertia_kg_m2 "
+                "(principal moments about b1, b2, b3) or "
+                "inertia_tensor_kg_m2 (full 3x3 tensor)",
+            )
+        ]
+    if moments is not None and tensor is not None:
+        return [
+            ConfigIssue(
+                "spacecraft", "give either inertia_kg_m2 or inertia_tensor_kg_m2, not both"
+            )
+        ]
+    if moments is not None:
+        issue = _triangle_issue("spacecraft.inertia_kg_m2", moments, "moments")
+        return [issue] if issue else []
+    assert tensor is not None
+    key = "spacecraft.inertia_tensor_kg_m2"
+    t = np.array(tensor, dtype=np.float64)
+    scale = float(np.abs(t).max())
+    issues = []
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        if abs(t[i, j] - t[j, i]) > SYMMETRY_RTOL * scale:
+            issues.append(
+                ConfigIssue(
+                    key, f"not symmetric: [{i}][{j}] = {t[i, j]:g} but [{j}][{i}] = {t[j, i]:g}"
+                )
+            )
+    if issues:
+        return issues
+    if scale == 0.0:
+        return [ConfigIssue(key, "all entries are zero; expected a positive-definite tensor")]
+    eig = np.linalg.eigvalsh((t + t.T) / 2.0)
+    if eig.min() <= 0.0:
+        return [
+            ConfigIssue(
+                key,
+                f"not positive definite: principal moments {_fmt_list(eig.tolist())}; "
+                "every principal moment of a real body is > 0",
+            )
+        ]
+    issue = _triangle_issue(key, eig.tolist(), "principal moments")
+    return [issue] if issue else []
+
+
+def _spacecraft(
+    model: ConfigModel, default_name: str
+) -> tuple[Spacecraft | None, list[ConfigIssue]]:
+    sc = model.spacecraft
+    issues = _inertia_issues(sc)
+    att = model.attitude
+    chosen = {axis: getattr(att, axis) for axis in ORBIT_AXES}
+    for body_axis in BODY_AXES:
+        used = [axis for axis, b in chosen.items() if b == body_axis]
+        if len(used) > 1:
+            issues.append(
+                ConfigIssue(
+                    "attitude",
+                    (
+                        f"{body_axis} is given for both {' and '.join(used)}; each body axis goes "
+                        "on exactly one orbit axis"
+                    ),
+                )
+            )
+    if issues:
+        return None, issues
+    if sc.inertia_kg_m2 is not None:
+        tensor = np.diag(np.array(sc.inertia_kg_m2, dtype=np.float64))
+    else:
+        t = np.array(sc.inertia_tensor_kg_m2, dtype=np.float64)
+        tensor = (t + t.T) / 2.0
+    attitude = tuple(BODY_AXES.index(chosen[axis]) for axis in ORBIT_AXES)
+    return Spacecraft(
+        name=sc.name if sc.name is not None else default_name,
+        inertia_tensor_kg_m2=tensor,
+        attitude=attitude,  # type: ignore[arg-type]
+        full_tensor=sc.inertia_tensor_kg_m2 is not None,
+    ), []
+
+
+def _orbit(model: OrbitModel | None) -> tuple[Orbit | None, list[ConfigIssue]]:
+    if model is None:
+        return None, []
+    issues: list[ConfigIssue] = []
+    given = [k for k in ORBIT_SIZE_KEYS if getattr(model, k) is not None]
+    if len(given) != 1:
+        found = f"got {', '.join(given)}" if given else "got none"
+        issues.append(
+            ConfigIssue("orbit", f"expected exactly one of {', '.join(ORBIT_SIZE_KEYS)}; {found}")
+        )
+
+    name: str | None
+    if model.mu_km3_s2 is not None:
+        if model.body is not None:
+            issues.append(
+                ConfigIssue(
+                    "orbit.mu_km3_s2",
+                    "give either body or mu_km3_s2 (with body_radius_km), not both",
+                )
+            )
+        name, mu = None, model.mu_km3_s2 * 1e9
+        radius_body = model.body_radius_km * 1e3 if model.body_radius_km is not None else None
+    else:
+        key = (model.body or "earth").lower()
+        if key not in BODIES:
+            hint = difflib.get_close_matches(key, list(BODIES), n=1, cutoff=0.5)
+            issues.append(
+                ConfigIssue(
+                    "orbit.body",
+                    (
+                        f'unknown central body "{model.body}"; expected one of {", ".join(BODIES)}'
+                        + (f" (did you mean '{hint[0]}'?)" if hint else "")
+                        + ", or give mu_km3_s2 and body_radius_km"
+                    ),
+                )
+            )
+            return None, issues
+        if model.body_radius_km is not None:
+            issues.append(
+                ConfigIssue(
+                    "orbit.body_radius_km",
+                    (
+                        f"body_radius_km goes with mu_km3_s2; {BODIES[key].name}'s radius "
+                        "is built in"
+                    ),
+                )
+            )
+        body = BODIES[key]
+        name, mu, radius_body = body.name, body.mu_m3_s2, body.radius_m
+    if issues:
+        return None, issues
+
+    label = name or "the central body"
+    if model.altitude_km is not None:
+        if radius_body is None:
+            return None, [
+                ConfigIssue(
+                    "orbit.altitude_km",
+                    "altitude needs the body's radius: add body_radius_km, or give radius_km",
+                )
+            ]
+        if model.altitude_km <= 0.0:
+            return None, [
+                ConfigIssue(
+                    "orbit.altitude_km",
+                    (
+                        f"expected a number > 0 (km, above the surface of {label}), "
+                        f"got {model.altitude_km:g}"
+                    ),
+                )
+            ]
+        radius = radius_body + model.altitude_km * 1e3
+        omega = float(orbit_rate(mu, radius))
+    elif model.radius_km is not None:
+        radius = model.radius_km * 1e3
+        omega = float(orbit_rate(mu, radius))
+    elif model.period_min is not None:
+        omega = float(rate_from_period(model.period_min * 60.0))
+        radius = float(radius_for_rate(mu, omega))
+    else:
+        assert model.mean_motion_rev_per_day is not None  # exactly one size key was given
+        omega = float(rate_from_mean_motion(model.mean_motion_rev_per_day))
+        radius = float(radius_for_rate(mu, omega))
+    if radius_body is not None and radius <= radius_body:
+        key = f"orbit.{given[0]}"
+        return None, [
+            ConfigIssue(
+                key,
+                (
+                    f"orbit radius {radius / 1e3:.1f} km is below the surface of {label} "
+                    f"(radius {radius_body / 1e3:.1f} km)"
+                ),
+            )
+        ]
+    altitude = radius - radius_body if radius_body is not None else None
+    if not math.isfinite(omega) or omega <= 0.0:  # pragma: no cover - guarded by schema
+        return None, [ConfigIssue("orbit", f"orbit rate {omega!r} rad/s is not usable")]
+    return Orbit(
+        omega_rad_s=omega, body=name, mu_m3_s2=mu, radius_m=radius, altitude_m=altitude
+    ), []

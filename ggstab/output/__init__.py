@@ -1,0 +1,1 @@
+"""Output edge: machine-readable records, file formats and the terminal report."""

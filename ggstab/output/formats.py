@@ -1,0 +1,206 @@
+"""Writers for check records: JSON, CSV, Markdown (CI job summaries) and JUnit XML."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from typing import Any
+
+from ggstab.model import ORBIT_AXES
+from ggstab.output.records import CHECK_SCHEMA, Record
+
+
+def to_json(records: Sequence[Record]) -> str:
+    """Return one JSON document ``{"schema": "ggstab.check/1", "results": [...]}``.
+
+    NaN and infinity are never written (records hold None instead); a stray one
+    raises rather than producing invalid JSON.
+    """
+    return (
+        json.dumps(
+            {"schema": CHECK_SCHEMA, "results": list(records)},
+            indent=2,
+            allow_nan=False,
+            ensure_ascii=False,
+        )
+        + "\n"
+    )
+
+
+#: CSV columns, one row per config file.
+CSV_COLUMNS = (
+    "source",
+    "name",
+    "error",
+    "I1_kg_m2",
+    "I2_kg_m2",
+    "I3_kg_m2",
+    "k_R",
+    "k_Y",
+    "k_P",
+    "stable",
+    "region",
+    "region_detail",
+    "failure_modes",
+    "margin",
+    "omega_rad_s",
+    "pitch_frequency_over_omega",
+    "roll_yaw_1_frequency_over_omega",
+    "roll_yaw_2_frequency_over_omega",
+    "pitch_period_s",
+    "roll_yaw_1_period_s",
+    "roll_yaw_2_period_s",
+    "max_growth_rate_over_omega",
+    "recommended_along_track",
+    "recommended_orbit_normal",
+    "recommended_radial",
+    "recommended_region",
+)
+
+
+def _csv_row(r: Record) -> dict[str, Any]:
+    row: dict[str, Any] = {
+        key: r.get(key)
+        for key in (
+            "source",
+            "name",
+            "error",
+            "k_R",
+            "k_Y",
+            "k_P",
+            "stable",
+            "region",
+            "region_detail",
+            "margin",
+            "omega_rad_s",
+        )
+    }
+    if r.get("error") is not None:
+        return row
+    for n, value in enumerate(r["principal_inertia_kg_m2"], start=1):
+        row[f"I{n}_kg_m2"] = value
+    row["failure_modes"] = ";".join(r["failure_modes"])
+    for mode in r["modes"]:
+        stem = mode["name"].replace("-", "_")
+        row[f"{stem}_frequency_over_omega"] = mode["frequency_over_omega"]
+        row[f"{stem}_period_s"] = mode["period_s"]
+    row["max_growth_rate_over_omega"] = max(m["growth_rate_over_omega"] for m in r["modes"])
+    best = r["recommended_orientation"]
+    if best is not None:
+        for axis in ORBIT_AXES:
+            row[f"recommended_{axis}"] = best[axis]
+        row["recommended_region"] = best["region"]
+    return row
+
+
+def to_csv(records: Sequence[Record]) -> str:
+    """Return CSV text with header :data:`CSV_COLUMNS`; empty cells for missing values."""
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for r in records:
+        row = _csv_row(r)
+        writer.writerow(
+            {
+                k: ("" if v is None else str(v).lower() if isinstance(v, bool) else v)
+                for k, v in row.items()
+            }
+        )
+    return buffer.getvalue()
+
+
+def _md(text: object) -> str:
+    return str(text).replace("|", "\\|").replace("\n", " ")
+
+
+def _status(r: Record) -> str:
+    if r["error"] is not None:
+        return "ERROR"
+    if r["stable"]:
+        return "stable"
+    return str(r["region"]).upper()
+
+
+def to_markdown(records: Sequence[Record]) -> str:
+    """Return a Markdown table, one row per file, for CI job summaries."""
+    lines = [
+        "| File | Spacecraft | Verdict | Region | k_R | k_Y | Margin | Recommended attitude |",
+        "|---|---|---|---|---:|---:|---:|---|",
+    ]
+    for r in records:
+        if r["error"] is not None:
+            lines.append(f"| {_md(r['source'])} | | ERROR | {_md(r['error'])} | | | | |")
+            continue
+        best = r["recommended_orientation"]
+        fly = (
+            "none stable"
+            if best is None
+            else f"{best['along_track']} along-track, {best['orbit_normal']} orbit normal, "
+            f"{best['radial']} radial"
+        )
+        margin = "" if r["margin"] is None else f"{r['margin']:.4f}"
+        lines.append(
+            f"| {_md(r['source'])} | {_md(r['name'])} | {_status(r)} | {r['region_detail']} "
+            f"| {r['k_R']:.4f} | {r['k_Y']:.4f} | {margin} | {fly} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def to_junit(records: Sequence[Record], suite: str = "ggstab.check") -> str:
+    """Return JUnit XML: one test case per file; unstable or critical is a failure.
+
+    Parameters
+    ----------
+    records : sequence of dict
+        Check records.
+    suite : str, optional
+        Test-suite (and class) name.
+
+    Returns
+    -------
+    str
+        XML document (UTF-8 declaration).
+    """
+    failures = sum(1 for r in records if r["error"] is None and not r["stable"])
+    errors = sum(1 for r in records if r["error"] is not None)
+    root = ET.Element(
+        "testsuites",
+        name="ggstab",
+        tests=str(len(records)),
+        failures=str(failures),
+        errors=str(errors),
+    )
+    ts = ET.SubElement(
+        root,
+        "testsuite",
+        name=suite,
+        tests=str(len(records)),
+        failures=str(failures),
+        errors=str(errors),
+    )
+    for r in records:
+        name = r["source"] if r["name"] is None else f"{r['source']} ({r['name']})"
+        case = ET.SubElement(ts, "testcase", classname=suite, name=name)
+        if r["error"] is not None:
+            ET.SubElement(
+                case, "error", message=r["error"].splitlines()[0], type="config-error"
+            ).text = r["error"]
+        elif not r["stable"]:
+            ET.SubElement(
+                case,
+                "failure",
+                message=f"{r['region_detail']}: {r['explanation']}",
+                type=r["region"],
+            ).text = "\n".join([r["explanation"], *r["cautions"]])
+        if r["error"] is None:
+            ET.SubElement(case, "system-out").text = (
+                f"k_R={r['k_R']!r} k_Y={r['k_Y']!r} k_P={r['k_P']!r} region={r['region_detail']}"
+                f" margin={r['margin']!r}"
+            )
+    ET.indent(root)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    )

@@ -1,0 +1,157 @@
+"""JSON-safe records of check results: one dict per config file.
+
+The record is the single machine representation; the JSON, CSV, Markdown and
+JUnit writers all read it. Keys carry units (``omega_rad_s``, ``period_s``);
+complex roots are ``[re, im]`` pairs; non-finite numbers become ``null``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ggstab.analysis import Analysis, Orientation
+from ggstab.model import BODY_AXES, ORBIT_AXES
+
+#: Identifier of the ``check`` JSON document format; bump on breaking changes.
+CHECK_SCHEMA = "ggstab.check/1"
+
+Record = dict[str, Any]
+
+
+def num(x: float | None) -> float | None:
+    """Return ``x`` as a float, or None when it is None or not finite."""
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def _orientation(o: Orientation) -> Record:
+    return {
+        **{axis: BODY_AXES[i] for axis, i in zip(ORBIT_AXES, o.axes, strict=True)},
+        "k_R": num(o.k_R),
+        "k_Y": num(o.k_Y),
+        "stable": o.region.stable,
+        "region": o.region.verdict,
+        "region_detail": o.region.identifier,
+        "margin": num(o.margin),
+        "configured": o.configured,
+        "recommended": o.recommended,
+    }
+
+
+def analysis_record(a: Analysis) -> Record:
+    """Return the JSON-safe record of one analysis.
+
+    Parameters
+    ----------
+    a : Analysis
+
+    Returns
+    -------
+    dict
+        Fixed keys ``source``, ``name``, ``error`` (None), ``principal_inertia_kg_m2``,
+        ``k_R``, ``k_Y``, ``k_P``, ``stable``, ``region``, ``failure_modes``,
+        ``roots_over_omega``, ``omega_rad_s``; and more (see the README).
+    """
+    omega = a.omega_rad_s
+    orbit = a.case.orbit
+    sc = a.case.spacecraft
+    best = a.recommended
+    return {
+        "source": a.case.source,
+        "name": sc.name,
+        "error": None,
+        "principal_inertia_kg_m2": [num(v) for v in a.moments_kg_m2],
+        "k_R": num(a.k_R),
+        "k_Y": num(a.k_Y),
+        "k_P": num(a.k_P),
+        "stable": a.stable,
+        "region": a.region.verdict,
+        "region_detail": a.region.identifier,
+        "region_code": int(a.region.code),
+        "failure_modes": list(a.region.failure_modes),
+        "margin": num(a.margin),
+        "explanation": a.explanation,
+        "cautions": list(a.cautions),
+        "conditions": {
+            c.name: {
+                "expression": c.expression,
+                "value": num(c.value),
+                "passed": c.passed,
+                "on_boundary": c.on_boundary,
+            }
+            for c in a.conditions
+        },
+        "roots_over_omega": [[num(r.real), num(r.imag)] for r in a.roots_over_omega],
+        "omega_rad_s": num(omega),
+        "roots_rad_s": (
+            None
+            if omega is None
+            else [[num(r.real * omega), num(r.imag * omega)] for r in a.roots_over_omega]
+        ),
+        "modes": [
+            {
+                "name": m.name,
+                "frequency_over_omega": num(m.frequency_over_omega),
+                "growth_rate_over_omega": num(m.growth_rate_over_omega),
+                "frequency_rad_s": None if omega is None else num(m.frequency_over_omega * omega),
+                "period_s": None if omega is None else num(m.period_s(omega)),
+                "growth_rate_per_s": (
+                    None if omega is None else num(m.growth_rate_over_omega * omega)
+                ),
+                "e_folding_time_s": None if omega is None else num(m.e_folding_time_s(omega)),
+            }
+            for m in a.modes
+        ],
+        "attitude": {axis: BODY_AXES[i] for axis, i in zip(ORBIT_AXES, sc.attitude, strict=True)},
+        "inertia_tensor_kg_m2": [[num(v) for v in row] for row in sc.inertia_tensor_kg_m2],
+        "principal_axis_misalignment_deg": [num(v) for v in a.misalignment_deg],
+        "orbit": None
+        if orbit is None
+        else {
+            "body": orbit.body,
+            "mu_m3_s2": num(orbit.mu_m3_s2),
+            "radius_m": num(orbit.radius_m),
+            "altitude_m": num(orbit.altitude_m),
+            "period_s": num(orbit.period_s),
+            "omega_rad_s": num(orbit.omega_rad_s),
+        },
+        "orientations": [_orientation(o) for o in a.orientations],
+        "recommended_orientation": None if best is None else _orientation(best),
+    }
+
+
+def error_record(source: str, message: str, details: list[Record] | None = None) -> Record:
+    """Return the record of a file that could not be analysed.
+
+    Parameters
+    ----------
+    source : str
+        The file as given.
+    message : str
+        The full error text.
+    details : list of dict, optional
+        One ``{"key", "message"}`` per config issue.
+
+    Returns
+    -------
+    dict
+        ``error`` set; the analysis keys present and None.
+    """
+    return {
+        "source": source,
+        "name": None,
+        "error": message,
+        "error_details": details or [],
+        "principal_inertia_kg_m2": None,
+        "k_R": None,
+        "k_Y": None,
+        "k_P": None,
+        "stable": None,
+        "region": None,
+        "failure_modes": None,
+        "roots_over_omega": None,
+        "omega_rad_s": None,
+    }

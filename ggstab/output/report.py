@@ -1,0 +1,188 @@
+"""The human report of ``ggstab check``: rich tables on a console."""
+
+from __future__ import annotations
+
+from rich.console import Console, Group
+from rich.panel import Panel
+from rich.table import Table
+from rich.text import Text
+
+from ggstab.analysis import Analysis
+from ggstab.core.regions import Region
+from ggstab.model import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
+
+_STYLE = {
+    "lagrange": "bold green",
+    "debra-delp": "bold blue",
+    "critical": "bold yellow",
+    "unstable": "bold red",
+    "nonphysical": "bold magenta",
+}
+
+
+def _g(x: float | None, digits: int = 6) -> str:
+    return "—" if x is None else f"{x:.{digits}g}"
+
+
+def _verdict(a: Analysis) -> Text:
+    style = _STYLE[a.region.verdict]
+    head = "STABLE" if a.stable else a.region.verdict.upper()
+    text = Text(f"{head}", style=style)
+    text.append(f"  {a.region.label}", style=style.replace("bold ", ""))
+    text.append(f"\n{a.explanation}")
+    if a.region.code != Region.CRITICAL:
+        text.append(
+            f"\nStability margin: {a.margin:+.4f} (distance in the k-plane to the "
+            f"{'nearest boundary' if a.stable else 'nearest stable region'})"
+        )
+    return text
+
+
+def _inputs(a: Analysis) -> Table:
+    t = Table(title="Inputs", title_justify="left", show_header=False, box=None, pad_edge=False)
+    t.add_column(style="dim")
+    t.add_column()
+    sc = a.case.spacecraft
+    for n, axis in enumerate(ORBIT_AXES):
+        body = BODY_AXES[sc.attitude[n]]
+        extra = f"  ({a.misalignment_deg[n]:.2f}° from principal axis)" if sc.full_tensor else ""
+        t.add_row(
+            f"I{n + 1} ({ORBIT_AXIS_ROLE[axis]}, {axis.replace('_', ' ')})",
+            f"{a.moments_kg_m2[n]:.6g} kg m²  on {body}{extra}",
+        )
+    orbit = a.case.orbit
+    if orbit is None:
+        t.add_row("orbit", "not given: frequencies are in units of the orbit rate Ω")
+    else:
+        where = orbit.body or "custom body"
+        if orbit.altitude_m is not None:
+            where += f", altitude {orbit.altitude_m / 1e3:.1f} km"
+        elif orbit.radius_m is not None:
+            where += f", radius {orbit.radius_m / 1e3:.1f} km"
+        t.add_row(
+            "orbit",
+            f"{where}; Ω = {orbit.omega_rad_s:.6g} rad/s, period {orbit.period_s / 60:.2f} min",
+        )
+    return t
+
+
+def _conditions(a: Analysis) -> Table:
+    t = Table(title="Ratios and conditions", title_justify="left")
+    t.add_column("quantity")
+    t.add_column("value", justify="right")
+    t.add_column("condition")
+    t.add_column("result")
+    t.add_row("k_R = (I2 − I1)/I3", f"{a.k_R:+.6f}", "yaw stiffness ratio", "")
+    t.add_row("k_Y = (I2 − I3)/I1", f"{a.k_Y:+.6f}", "roll stiffness ratio", "")
+    t.add_row("k_P = (I1 − I3)/I2", f"{a.k_P:+.6f}", "pitch stiffness ratio", "")
+    for c in a.conditions:
+        result = (
+            "[green]pass[/]"
+            if c.passed
+            else "[yellow]zero (critical)[/]"
+            if c.on_boundary
+            else "[red]FAIL[/]"
+        )
+        t.add_row(c.name, f"{c.value:+.6f}", c.expression, result)
+    return t
+
+
+def _modes(a: Analysis) -> Table:
+    omega = a.omega_rad_s
+    t = Table(title="Characteristic roots and modes", title_justify="left")
+    t.add_column("mode")
+    t.add_column("λ/Ω (and −λ/Ω)", justify="right")
+    t.add_column("ω/Ω", justify="right")
+    t.add_column("growth/Ω", justify="right")
+    if omega is not None:
+        t.add_column("ω (rad/s)", justify="right")
+        t.add_column("period", justify="right")
+        t.add_column("e-folding", justify="right")
+    for m in a.modes:
+        r = m.root_over_omega
+        row = [
+            m.name,
+            f"{r.real:+.6f} {r.imag:+.6f}i",
+            f"{m.frequency_over_omega:.6f}",
+            f"{m.growth_rate_over_omega:.6f}",
+        ]
+        if omega is not None:
+            period = m.period_s(omega)
+            fold = m.e_folding_time_s(omega)
+            row += [
+                f"{m.frequency_over_omega * omega:.4e}",
+                "—" if period is None else f"{period / 60:.2f} min",
+                "—" if fold is None else f"{fold / 60:.2f} min",
+            ]
+        t.add_row(*row)
+    return t
+
+
+def _orientations(a: Analysis) -> Table:
+    t = Table(
+        title="All six axis assignments (sign flips do not matter; RY = roll–yaw)",
+        title_justify="left",
+    )
+    for col in ("along-track", "orbit normal", "radial"):
+        t.add_column(col, justify="center")
+    t.add_column("k_R", justify="right", no_wrap=True)
+    t.add_column("k_Y", justify="right", no_wrap=True)
+    t.add_column("region / failure", no_wrap=True)
+    t.add_column("margin", justify="right", no_wrap=True)
+    t.add_column("", no_wrap=True)
+    for o in a.orientations:
+        note = " ".join(
+            m for m, on in (("◀ fly", o.recommended), ("(configured)", o.configured)) if on
+        )
+        style = _STYLE[o.region.verdict].replace("bold ", "")
+        t.add_row(
+            *(BODY_AXES[i] for i in o.axes),
+            f"{o.k_R:+.4f}",
+            f"{o.k_Y:+.4f}",
+            f"[{style}]{o.region.short}[/]",
+            f"{o.margin:+.4f}",
+            note,
+            style="bold" if o.recommended else None,
+        )
+    return t
+
+
+def render(a: Analysis, console: Console) -> None:
+    """Print the full report of one analysis.
+
+    Parameters
+    ----------
+    a : Analysis
+    console : rich.console.Console
+        Where to print (stdout in the CLI).
+    """
+    title = f"{a.case.spacecraft.name} — {a.case.source}"
+    parts: list[Text | Table] = [
+        _verdict(a),
+        _inputs(a),
+        _conditions(a),
+        _modes(a),
+        _orientations(a),
+    ]
+    best = a.recommended
+    if best is not None:
+        if best.configured:
+            parts.append(Text(f"Fly as configured: {best.describe()}.", style="bold green"))
+        else:
+            parts.append(
+                Text(
+                    f"Fly instead: {best.describe()} ({best.region.short}, margin "
+                    f"{best.margin:.3g}).",
+                    style="bold",
+                )
+            )
+    for caution in a.cautions:
+        parts.append(Text(f"⚠ {caution}", style="yellow"))
+    console.print(
+        Panel(
+            Group(*parts),
+            title=title,
+            title_align="left",
+            border_style=_STYLE[a.region.verdict].replace("bold ", ""),
+        )
+    )
