@@ -18,7 +18,6 @@ from ggstab.exitcodes import ExitStatus
 
 app = typer.Typer(
     name="ggstab",
-    help="Gravity-gradient attitude stability of rigid spacecraft in circular orbits.",
     no_args_is_help=True,
     pretty_exceptions_enable=False,
     rich_markup_mode="rich",
@@ -105,7 +104,7 @@ def run(argv: Sequence[str] | None = None) -> int:
 def _error(message: str) -> None:
     from rich.console import Console
 
-    Console(stderr=True, highlight=False).print(message, style="red", markup=False)
+    Console(stderr=True, highlight=False).print(message, style="red", markup=False, soft_wrap=True)
 
 
 def main() -> None:

@@ -83,7 +83,7 @@ def check(
             analysis = analyze(load_case(path))
         except ConfigError as exc:
             failed = True
-            err.print(f"error: {exc}", style="red", markup=False)
+            err.print(f"error: {exc}", style="red", markup=False, soft_wrap=True)
             records.append(
                 error_record(
                     str(path), str(exc), [{"key": i.key, "message": i.message} for i in exc.issues]

@@ -193,7 +193,10 @@ def _issue_from_pydantic(err: Any) -> ConfigIssue:
             msg += f" (allowed here: {', '.join(allowed)})"
         return ConfigIssue(key, msg)
     if kind == "missing":
-        return ConfigIssue(key, "required key is missing")
+        parent = _model_at(loc[:-1])
+        field = parent.model_fields.get(str(loc[-1])) if parent else None
+        is_table = field is not None and _find_model(field.annotation) is not None
+        return ConfigIssue(key, f"required {'table' if is_table else 'key'} is missing")
     if kind in ("float_type", "float_parsing", "int_type"):
         return ConfigIssue(key, f"expected a number{unit}, got {_show(value)}")
     if kind == "finite_number":
@@ -245,17 +248,21 @@ def _dedupe(issues: list[ConfigIssue]) -> list[ConfigIssue]:
 def _partial_physics_issues(data: dict[str, Any]) -> list[ConfigIssue]:
     """Physics checks on the tables that validated although another did not."""
     issues: list[ConfigIssue] = []
-    try:
-        sc = SpacecraftModel.model_validate(data.get("spacecraft"))
-    except ValidationError:
-        sc = None
-    if sc is not None:
-        issues += _inertia_issues(sc)
-    orbit_data = data.get("orbit")
+    sc_data, orbit_data = data.get("spacecraft"), data.get("orbit")
+    if isinstance(sc_data, dict):
+        with contextlib.suppress(ValidationError):
+            issues += _inertia_issues(
+                SpacecraftModel.model_validate(_known(sc_data, SpacecraftModel))
+            )
     if isinstance(orbit_data, dict):
         with contextlib.suppress(ValidationError):
-            issues += _orbit(OrbitModel.model_validate(orbit_data))[1]
+            issues += _orbit(OrbitModel.model_validate(_known(orbit_data, OrbitModel)))[1]
     return issues
+
+
+def _known(table: dict[str, Any], model: type[BaseModel]) -> dict[str, Any]:
+    """Drop unknown keys (already reported) so the physics checks can still run."""
+    return {k: v for k, v in table.items() if k in model.model_fields}
 
 
 # --- physics checks and conversion to SI ---------------------------------------------
@@ -454,8 +461,13 @@ def _orbit(model: OrbitModel | None) -> tuple[Orbit | None, list[ConfigIssue]]:
             ConfigIssue(
                 key,
                 (
-                    f"orbit radius {radius / 1e3:.1f} km is below the surface of {label} "
-                    f"(radius {radius_body / 1e3:.1f} km)"
+                    f"orbit radius {radius / 1e3:.1f} km"
+                    + (
+                        ""
+                        if given[0] == "radius_km"
+                        else f" (from {given[0]} = {getattr(model, given[0]):g})"
+                    )
+                    + f" is below the surface of {label} (radius {radius_body / 1e3:.1f} km)"
                 ),
             )
         ]

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from rich.console import Console, Group
-from rich.panel import Panel
+from rich import box
+from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
@@ -67,7 +67,9 @@ def _inputs(a: Analysis) -> Table:
 
 
 def _conditions(a: Analysis) -> Table:
-    t = Table(title="Ratios and conditions", title_justify="left")
+    t = Table(
+        title="Ratios and conditions", title_justify="left", box=box.SIMPLE_HEAD, pad_edge=False
+    )
     t.add_column("quantity")
     t.add_column("value", justify="right")
     t.add_column("condition")
@@ -87,22 +89,33 @@ def _conditions(a: Analysis) -> Table:
     return t
 
 
+def _root(r: complex) -> str:
+    if abs(r.real) < 1e-12:
+        return f"±{r.imag:.6f}i"
+    if abs(r.imag) < 1e-12:
+        return f"±{r.real:.6f}"
+    return f"±({r.real:.4f}{r.imag:+.4f}i)"
+
+
 def _modes(a: Analysis) -> Table:
     omega = a.omega_rad_s
-    t = Table(title="Characteristic roots and modes", title_justify="left")
-    t.add_column("mode")
-    t.add_column("λ/Ω (and −λ/Ω)", justify="right")
-    t.add_column("ω/Ω", justify="right")
-    t.add_column("growth/Ω", justify="right")
+    t = Table(
+        title="Characteristic roots λ and modes",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("mode", no_wrap=True)
+    t.add_column("λ/Ω", justify="right", no_wrap=True)
+    t.add_column("ω/Ω", justify="right", no_wrap=True)
+    t.add_column("growth/Ω", justify="right", no_wrap=True)
     if omega is not None:
-        t.add_column("ω (rad/s)", justify="right")
-        t.add_column("period", justify="right")
-        t.add_column("e-folding", justify="right")
+        t.add_column("period", justify="right", no_wrap=True)
+        t.add_column("e-folding", justify="right", no_wrap=True)
     for m in a.modes:
-        r = m.root_over_omega
         row = [
             m.name,
-            f"{r.real:+.6f} {r.imag:+.6f}i",
+            _root(m.root_over_omega),
             f"{m.frequency_over_omega:.6f}",
             f"{m.growth_rate_over_omega:.6f}",
         ]
@@ -110,7 +123,6 @@ def _modes(a: Analysis) -> Table:
             period = m.period_s(omega)
             fold = m.e_folding_time_s(omega)
             row += [
-                f"{m.frequency_over_omega * omega:.4e}",
                 "—" if period is None else f"{period / 60:.2f} min",
                 "—" if fold is None else f"{fold / 60:.2f} min",
             ]
@@ -120,23 +132,26 @@ def _modes(a: Analysis) -> Table:
 
 def _orientations(a: Analysis) -> Table:
     t = Table(
-        title="All six axis assignments (sign flips do not matter; RY = roll–yaw)",
+        title="All six axis assignments (o1 along-track, o2 orbit normal, o3 radial)",
+        caption="Sign flips of an axis do not change stability. RY = roll–yaw.",
+        caption_justify="left",
         title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
     )
-    for col in ("along-track", "orbit normal", "radial"):
-        t.add_column(col, justify="center")
+    t.add_column("o1 o2 o3", no_wrap=True)
     t.add_column("k_R", justify="right", no_wrap=True)
     t.add_column("k_Y", justify="right", no_wrap=True)
-    t.add_column("region / failure", no_wrap=True)
+    t.add_column("region", no_wrap=True)
     t.add_column("margin", justify="right", no_wrap=True)
     t.add_column("", no_wrap=True)
     for o in a.orientations:
-        note = " ".join(
-            m for m, on in (("◀ fly", o.recommended), ("(configured)", o.configured)) if on
+        note = ", ".join(
+            m for m, on in (("◀ fly", o.recommended), ("configured", o.configured)) if on
         )
         style = _STYLE[o.region.verdict].replace("bold ", "")
         t.add_row(
-            *(BODY_AXES[i] for i in o.axes),
+            " ".join(BODY_AXES[i] for i in o.axes),
             f"{o.k_R:+.4f}",
             f"{o.k_Y:+.4f}",
             f"[{style}]{o.region.short}[/]",
@@ -156,33 +171,21 @@ def render(a: Analysis, console: Console) -> None:
     console : rich.console.Console
         Where to print (stdout in the CLI).
     """
-    title = f"{a.case.spacecraft.name} — {a.case.source}"
-    parts: list[Text | Table] = [
-        _verdict(a),
-        _inputs(a),
-        _conditions(a),
-        _modes(a),
-        _orientations(a),
-    ]
+    style = _STYLE[a.region.verdict].replace("bold ", "")
+    console.rule(f"[bold]{a.case.spacecraft.name}[/] — {a.case.source}", align="left", style=style)
+    console.print(_verdict(a))
+    for table in (_inputs(a), _conditions(a), _modes(a), _orientations(a)):
+        console.print()
+        console.print(table)
     best = a.recommended
     if best is not None:
         if best.configured:
-            parts.append(Text(f"Fly as configured: {best.describe()}.", style="bold green"))
+            console.print(f"Fly as configured: {best.describe()}.", style="bold green")
         else:
-            parts.append(
-                Text(
-                    f"Fly instead: {best.describe()} ({best.region.short}, margin "
-                    f"{best.margin:.3g}).",
-                    style="bold",
-                )
+            console.print(
+                f"Fly instead: {best.describe()} ({best.region.short}, margin {best.margin:.3g}).",
+                style="bold",
             )
     for caution in a.cautions:
-        parts.append(Text(f"⚠ {caution}", style="yellow"))
-    console.print(
-        Panel(
-            Group(*parts),
-            title=title,
-            title_align="left",
-            border_style=_STYLE[a.region.verdict].replace("bold ", ""),
-        )
-    )
+        console.print(f"⚠ {caution}", style="yellow")
+    console.print()
