@@ -56,7 +56,7 @@ def orbit_rate(mu_m3_s2: ArrayLike, radius_m: ArrayLike) -> FloatArray:
     Examples
     --------
     >>> round(float(orbit_rate(398600.4418e9, 6378.1363e3 + 500e3)), 9)
-    0.001107781
+    0.001106784
     """
     return np.sqrt(
         np.asarray(mu_m3_s2, dtype=np.float64) / np.asarray(radius_m, dtype=np.float64) ** 3
