@@ -57,8 +57,10 @@ def _main(
 
 def _register() -> None:
     from ggstab.cli.check import check
+    from ggstab.cli.map import map_command
 
     app.command("check", no_args_is_help=True)(check)
+    app.command("map", no_args_is_help=True)(map_command)
 
 
 _register()

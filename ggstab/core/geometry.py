@@ -123,3 +123,53 @@ def distance_to_curve(x: ArrayLike, y: ArrayLike) -> FloatArray:
         t = np.clip(t - h / dh, lo, hi)
     f, _, _ = _curve_derivatives(t)
     return np.asarray(np.hypot(px - t, py - f), dtype=np.float64)
+
+
+#: k_Y where the discriminant curve leaves the physical square through k_R = -1 on
+#: its right (sqrt 6 - 5/2) and through k_Y = -1 on its left (at k_R = -(2 - sqrt 6)**2).
+DISCRIMINANT_K_Y = (-1.0, DEBRA_DELP_EDGE_VERTEX)
+
+
+def boundary_curves(
+    k_y_range: tuple[float, float], k_r_range: tuple[float, float], samples: int = 4001
+) -> list[tuple[str, FloatArray, FloatArray]]:
+    """Return the exact boundary curves of the regions, sampled within a view.
+
+    Drawn from their closed forms, not traced from a raster, so they are crisp at
+    any zoom: the pitch diagonal ``k_R = k_Y``, the axes ``k_R = 0`` and ``k_Y = 0``
+    (``b0 = 0``) and the discriminant zero set ``k_R = (2 - sqrt(3 (1 - k_Y)))**2 / k_Y``
+    for k_Y in :data:`DISCRIMINANT_K_Y` (its only other point in the square is the
+    tangency (k_Y, k_R) = (1/4, 1) on the top edge).
+
+    Parameters
+    ----------
+    k_y_range, k_r_range : (float, float)
+        The view.
+    samples : int, optional
+        Points per curve within the view.
+
+    Returns
+    -------
+    list of (name, k_y, k_r)
+        Polylines (``nan`` where a curve leaves the view, so plots break the line).
+    """
+    (x0, x1), (y0, y1) = k_y_range, k_r_range
+    lo, hi = max(x0, -1.0), min(x1, 1.0)
+    curves: list[tuple[str, FloatArray, FloatArray]] = []
+    if lo < hi:
+        x = np.linspace(lo, hi, samples)
+        curves.append(("pitch: k_R = k_Y", x, x.copy()))
+        curves.append(("b0 = 0: k_R = 0", x, np.zeros_like(x)))
+    if max(y0, -1.0) < min(y1, 1.0) and x0 <= 0.0 <= x1:
+        y = np.linspace(max(y0, -1.0), min(y1, 1.0), samples)
+        curves.append(("b0 = 0: k_Y = 0", np.zeros_like(y), y))
+    dlo, dhi = max(x0, DISCRIMINANT_K_Y[0]), min(x1, DISCRIMINANT_K_Y[1])
+    if dlo < dhi:
+        x = np.linspace(dlo, dhi, samples)
+        curves.append(("b1² = 4 b0", x, discriminant_curve_k_R(x)))
+    out = []
+    for name, xs, ys in curves:
+        inside = (xs >= x0) & (xs <= x1) & (ys >= y0) & (ys <= y1)
+        if inside.any():
+            out.append((name, np.where(inside, xs, np.nan), np.where(inside, ys, np.nan)))
+    return out

@@ -230,14 +230,66 @@ def classify(k_R: ArrayLike, k_Y: ArrayLike, *, atol: float = CRITICAL_ATOL) -> 
         np.asarray(k_R, dtype=np.float64), np.asarray(k_Y, dtype=np.float64)
     )
     out = np.empty(kr.shape, dtype=np.int8)
-    flat_r, flat_y, flat_out = kr.reshape(-1), ky.reshape(-1), out.reshape(-1)
-    for start in range(0, flat_out.size, _CHUNK):
-        window = slice(start, start + _CHUNK)
-        flat_out[window] = _classify_flat(flat_r[window], flat_y[window], atol)
+    with np.errstate(invalid="ignore", over="ignore"):  # inf/nan inputs are NONPHYSICAL
+        _fill(out, kr, ky, atol)
     return out
 
 
+def _fill(out: NDArray[np.int8], kr: FloatArray, ky: FloatArray, atol: float) -> None:
+    # Work in blocks of about _CHUNK cells, slicing the leading axis so that
+    # broadcast inputs (a grid's row and column vectors) are never materialized.
+    if out.size <= _CHUNK or out.ndim == 0:
+        out[...] = _classify_flat(kr, ky, atol)
+        return
+    per_index = out.size // out.shape[0]
+    if per_index > _CHUNK:
+        for i in range(out.shape[0]):
+            _fill(out[i], kr[i], ky[i], atol)
+        return
+    step = _CHUNK // per_index
+    for start in range(0, out.shape[0], step):
+        block = slice(start, start + step)
+        out[block] = _classify_flat(kr[block], ky[block], atol)
+
+
 def _classify_flat(kr: FloatArray, ky: FloatArray, atol: float) -> NDArray[np.int8]:
+    # Fast path: away from every boundary (|k_R|, |k_Y|, |k_Y - k_R| and |disc| all
+    # > atol) the tolerant signs equal the plain signs, disc < 0 implies b0 > 0, and
+    # b1's sign matters only where b0 > 0 and disc >= 0 (so |b1| > 0 there). Cells
+    # near a boundary are redone by _classify_tolerant; tests check the two agree.
+    pitch = ky - kr
+    prod = kr * ky
+    b1 = 3.0 * ky
+    b1 += 1.0
+    b1 += prod
+    disc = b1 * b1
+    disc -= 16.0 * prod
+    disc_negative = disc < 0.0
+    ry_divergent = b1 < 0.0
+    ry_divergent &= ~disc_negative
+    ry_divergent |= prod < 0.0
+    # Unstable codes are 3 + pitch + 2 * (roll-yaw state: 1 divergent, 2 oscillatory).
+    flags = (pitch < 0.0).view(np.int8) + 2 * ry_divergent.view(np.int8)
+    flags += 4 * disc_negative.view(np.int8)
+    code = np.where(flags > 0, flags + 3, np.where(kr > 0.0, np.int8(1), np.int8(2)))
+    code = code.astype(np.int8, copy=False)
+
+    abs_r, abs_y = np.abs(kr), np.abs(ky)
+    near = np.minimum(abs_r, abs_y) <= atol
+    near |= np.abs(pitch) <= atol
+    near |= np.abs(disc) <= atol
+    if near.any():
+        code[near] = _classify_tolerant(
+            np.broadcast_to(kr, near.shape)[near], np.broadcast_to(ky, near.shape)[near], atol
+        )
+    limit = 1.0 + atol
+    code[np.maximum(abs_r, abs_y) > limit] = Region.NONPHYSICAL
+    code[np.isnan(pitch)] = Region.NONPHYSICAL
+    return code
+
+
+def _classify_tolerant(kr: FloatArray, ky: FloatArray, atol: float) -> NDArray[np.int8]:
+    """Classify term by term as :func:`classify` defines it (the reference path)."""
     pitch = ky - kr
     b1 = 1.0 + 3.0 * ky + kr * ky
     disc = b1 * b1 - 16.0 * kr * ky
@@ -254,7 +306,6 @@ def _classify_flat(kr: FloatArray, ky: FloatArray, atol: float) -> NDArray[np.in
         (np.abs(pitch) <= atol) | b0_zero | (np.abs(disc) <= atol) | (np.abs(b1) <= atol)
     )
 
-    # Unstable codes are 3 + pitch + 2 * (roll-yaw state: 1 divergent, 2 oscillatory).
     code = np.where(kr > 0.0, np.int8(Region.LAGRANGE), np.int8(Region.DEBRA_DELP))
     unstable_code = (3 + pitch_divergent + 2 * ry_divergent + 4 * ry_oscillatory).astype(np.int8)
     code = np.where(unstable, unstable_code, code)

@@ -1,0 +1,206 @@
+"""``ggstab map --out FILE``: rasterize the stability regions of the k-plane."""
+
+from __future__ import annotations
+
+import sys
+from enum import StrEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+from rich.console import Console
+
+from ggstab.core.raster import FULL_RANGE, Grid
+from ggstab.errors import UsageError
+
+if TYPE_CHECKING:
+    from ggstab.plot import Marker
+
+#: Largest --resolution accepted (cells per axis); beyond it a PNG gains nothing.
+MAX_RESOLUTION = 20000
+#: Peak memory per cell when drawing an image (codes plus matplotlib's resampling
+#: buffers), measured with a margin; used to refuse grids that cannot fit.
+IMAGE_BYTES_PER_CELL = 24
+
+
+class MapFormat(StrEnum):
+    """Output formats of ``map``."""
+
+    png = "png"
+    svg = "svg"
+    pdf = "pdf"
+    csv = "csv"
+
+
+def map_command(
+    out: Annotated[
+        str,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Output file; the format follows the extension (.png, .svg, .pdf, "
+            ".csv). '-' writes CSV to stdout.",
+            show_default=False,
+        ),
+    ],
+    fmt: Annotated[
+        MapFormat | None,
+        typer.Option("--format", "-f", help="Override the format implied by the extension."),
+    ] = None,
+    resolution: Annotated[
+        int, typer.Option("--resolution", "-n", help="Cells per axis.", min=2, max=MAX_RESOLUTION)
+    ] = 1001,
+    k_y_range: Annotated[
+        tuple[float, float],
+        typer.Option(
+            "--k-y-range",
+            help="Horizontal range LOW HIGH (zoom), e.g. --k-y-range -0.2 0.02.",
+            metavar="LOW HIGH",
+        ),
+    ] = FULL_RANGE,
+    k_r_range: Annotated[
+        tuple[float, float],
+        typer.Option("--k-r-range", help="Vertical range LOW HIGH (zoom).", metavar="LOW HIGH"),
+    ] = FULL_RANGE,
+    title: Annotated[str | None, typer.Option("--title", help="Figure title.")] = None,
+    dpi: Annotated[
+        int, typer.Option("--dpi", help="Raster resolution of the figure.", min=20, max=1200)
+    ] = 200,
+    spacecraft: Annotated[
+        list[Path] | None,
+        typer.Option(
+            "--spacecraft",
+            "-s",
+            help="Overlay a spacecraft config (TOML, as for check); repeatable.",
+            dir_okay=False,
+        ),
+    ] = None,
+    orientations: Annotated[
+        bool,
+        typer.Option(
+            "--orientations",
+            help="With --spacecraft, also mark the other five axis "
+            "assignments of each spacecraft.",
+        ),
+    ] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress or summary.")] = False,
+) -> None:
+    """Draw the stability regions of the (k_Y, k_R) plane to PNG, SVG, PDF or CSV.
+
+    Every cell is classified at its centre by the closed-form conditions; boundaries
+    are drawn from their exact closed forms. Files are written atomically.
+    """
+    err = Console(stderr=True, highlight=False)
+    kind = _format(out, fmt)
+    try:
+        grid = Grid.square(resolution, (k_y_range[0], k_y_range[1]), (k_r_range[0], k_r_range[1]))
+    except ValueError as exc:
+        bad = "--k-y-range" if "k_Y" in str(exc) else "--k-r-range"
+        raise UsageError(f"{bad}: {exc}") from None
+    markers = _markers(spacecraft or [], orientations)
+
+    if kind is MapFormat.csv:
+        _write_csv(out, grid, err, quiet)
+    else:
+        _check_memory(grid, kind)
+        _write_figure(out, kind, grid, title, dpi, markers)
+    if not quiet and out != "-":
+        err.print(f"wrote {out} ({kind.value}, {grid.n_y} × {grid.n_r} cells)")
+
+
+def _format(out: str, fmt: MapFormat | None) -> MapFormat:
+    if out == "-":
+        if fmt not in (None, MapFormat.csv):
+            raise UsageError(f"--out -: standard output takes CSV only, not {fmt}")
+        return MapFormat.csv
+    if fmt is not None:
+        return fmt
+    suffix = Path(out).suffix.lower().lstrip(".")
+    try:
+        return MapFormat(suffix)
+    except ValueError:
+        raise UsageError(
+            f"--out {out}: cannot tell the format from the extension "
+            f"'{Path(out).suffix}'; use .png, .svg, .pdf or .csv, or --format"
+        ) from None
+
+
+def _available_bytes() -> int | None:
+    try:
+        with open("/proc/meminfo", encoding="ascii") as meminfo:
+            for line in meminfo:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
+
+
+def _check_memory(grid: Grid, kind: MapFormat) -> None:
+    need = grid.n_y * grid.n_r * IMAGE_BYTES_PER_CELL
+    have = _available_bytes()
+    if have is not None and need > 0.8 * have:
+        raise UsageError(
+            f"--resolution {grid.n_y}: a {kind.value} of {grid.n_y} × {grid.n_r} "
+            f"cells needs about {need / 1e9:.1f} GB of memory, and "
+            f"{have / 1e9:.1f} GB is available; lower --resolution"
+        )
+
+
+def _markers(files: list[Path], orientations: bool) -> list[Marker]:
+    if not files:
+        return []
+    from ggstab.analysis import analyze
+    from ggstab.config import load_case
+    from ggstab.plot import Marker
+
+    markers: list[Marker] = []
+    for path in files:  # every file is loaded (a ConfigError exits 2) before anything is written
+        a = analyze(load_case(path))
+        markers.append(Marker(a.k_Y, a.k_R, a.case.spacecraft.name, a.stable))
+        if orientations:
+            markers += [
+                Marker(
+                    o.k_Y,
+                    o.k_R,
+                    f"{a.case.spacecraft.name}: " + " ".join(f"b{i + 1}" for i in o.axes),
+                    o.region.stable,
+                    primary=False,
+                )
+                for o in a.orientations
+                if not o.configured
+            ]
+    return markers
+
+
+def _write_figure(
+    out: str, kind: MapFormat, grid: Grid, title: str | None, dpi: int, markers: list[Marker]
+) -> None:
+    from ggstab.core.raster import rasterize
+    from ggstab.output.atomic import atomic_open
+    from ggstab.plot import region_map, save
+
+    fig = region_map(grid, rasterize(grid), title=title, markers=markers)
+    with atomic_open(out, binary=True) as handle:
+        save(fig, handle, kind.value, dpi)
+
+
+def _write_csv(out: str, grid: Grid, err: Console, quiet: bool) -> None:
+    from rich.progress import Progress
+
+    from ggstab import __version__
+    from ggstab.output.atomic import atomic_open, write_text
+    from ggstab.output.raster_csv import sidecar_text, write_csv
+
+    with Progress(console=err, transient=True, disable=quiet or not err.is_terminal) as bar:
+        task = bar.add_task("classifying and writing cells", total=grid.n_r)
+
+        def advance(rows: int) -> None:
+            bar.advance(task, rows)
+
+        if out == "-":
+            write_csv(sys.stdout, grid, advance)
+            return
+        with atomic_open(out) as handle:
+            write_csv(handle, grid, advance)
+    write_text(f"{out}.json", sidecar_text(grid, __version__))

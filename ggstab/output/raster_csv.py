@@ -1,0 +1,138 @@
+"""The map's tidy CSV (one row per cell) and its JSON sidecar.
+
+Columns: ``k_Y, k_R`` (cell centre, full precision), ``region_code, region``, then
+``b1, b0, discriminant`` (the roll–yaw condition values) and
+``max_real_root_over_omega`` (largest real part of the six roots over Omega: 0 when
+stable, the growth rate when not; empty where no real body exists), to 10
+significant digits. Rows run with k_Y fastest, k_R from low to high.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from typing import IO, Any
+
+from ggstab.core.raster import Grid, raster_rows
+from ggstab.core.regions import CRITICAL_ATOL, REGIONS
+
+MAP_SCHEMA = "ggstab.map/1"
+CSV_COLUMNS = (
+    "k_Y",
+    "k_R",
+    "region_code",
+    "region",
+    "b1",
+    "b0",
+    "discriminant",
+    "max_real_root_over_omega",
+)
+#: Rows of the grid formatted per chunk: bounds memory to a few MB per 1000 columns.
+CHUNK_ROWS = 64
+
+
+def write_csv(handle: IO[str], grid: Grid, progress: Callable[[int], None] | None = None) -> None:
+    """Write the long-format CSV of a grid in row chunks.
+
+    Parameters
+    ----------
+    handle : text file
+        Destination (opened with ``newline=""``).
+    grid : Grid
+    progress : callable, optional
+        Called with the number of grid rows done after each chunk.
+    """
+    handle.write(",".join(CSV_COLUMNS) + "\n")
+    tags = [f"{int(code)},{info.identifier}," for code, info in REGIONS.items()]
+    k_y = [repr(v) for v in grid.k_y.tolist()]
+    fmt = "%s%s%.10g,%.10g,%.10g,%s\n"
+    for start in range(0, grid.n_r, CHUNK_ROWS):
+        rows = slice(start, min(start + CHUNK_ROWS, grid.n_r))
+        _, _, codes, conds, max_real = raster_rows(grid, rows)
+        coords = [f"{y},{r}," for r in map(repr, grid.k_r[rows].tolist()) for y in k_y]
+        growth = ["" if math.isnan(v) else f"{v:.10g}" for v in max_real.tolist()]
+        handle.write(
+            "".join(
+                map(
+                    fmt.__mod__,
+                    zip(
+                        coords,
+                        [tags[c] for c in codes.tolist()],
+                        conds.b1.tolist(),
+                        conds.b0.tolist(),
+                        conds.discriminant.tolist(),
+                        growth,
+                        strict=True,
+                    ),
+                )
+            )
+        )
+        if progress is not None:
+            progress(rows.stop - rows.start)
+
+
+def sidecar(grid: Grid, version: str) -> dict[str, Any]:
+    """Return the JSON sidecar describing a map CSV: grid, convention, columns, regions.
+
+    Parameters
+    ----------
+    grid : Grid
+    version : str
+        ggstab version that wrote the file.
+
+    Returns
+    -------
+    dict
+    """
+    return {
+        "schema": MAP_SCHEMA,
+        "ggstab_version": version,
+        "grid": {
+            "k_y_range": list(grid.k_y_range),
+            "k_r_range": list(grid.k_r_range),
+            "n_y": grid.n_y,
+            "n_r": grid.n_r,
+            "cells": grid.n_y * grid.n_r,
+            "sampling": "cell centres; rows ordered k_R ascending, k_Y fastest",
+        },
+        "convention": {
+            "k_R": "(I2 - I1) / I3",
+            "k_Y": "(I2 - I3) / I1",
+            "I1, I2, I3": "principal moments about the along-track (roll), orbit-normal "
+            "(pitch) and radial (yaw) axes",
+            "b1": "1 + 3 k_Y + k_R k_Y",
+            "b0": "4 k_R k_Y",
+            "discriminant": "b1^2 - 4 b0",
+            "stable": "k_Y > k_R and b0 > 0 and b1 > 0 and discriminant > 0 (all strict)",
+            "critical_atol": CRITICAL_ATOL,
+            "source": "Schaub's naming; see PHYSICS.md",
+        },
+        "columns": {
+            "k_Y": "cell-centre k_Y",
+            "k_R": "cell-centre k_R",
+            "region_code": "integer region code (see regions)",
+            "region": "region identifier",
+            "b1": "b1 (10 significant digits)",
+            "b0": "b0 (10 significant digits)",
+            "discriminant": "b1^2 - 4 b0 (10 significant digits)",
+            "max_real_root_over_omega": "largest real part of the six characteristic roots "
+            "over the orbit rate; empty where no real body exists",
+        },
+        "regions": [
+            {
+                "code": int(code),
+                "identifier": info.identifier,
+                "label": info.label,
+                "verdict": info.verdict,
+                "stable": info.stable,
+                "colour": info.colour,
+            }
+            for code, info in REGIONS.items()
+        ],
+    }
+
+
+def sidecar_text(grid: Grid, version: str) -> str:
+    """Return the sidecar as JSON text."""
+    return json.dumps(sidecar(grid, version), indent=2, ensure_ascii=False) + "\n"

@@ -1,0 +1,247 @@
+"""Stability-region maps of the k-plane with matplotlib's Figure API (no pyplot).
+
+Categorical cells are drawn with ``imshow(interpolation="nearest")`` and a
+``BoundaryNorm``, so one code is always one colour and colours never blend;
+boundaries are drawn on top from their closed forms (:mod:`ggstab.core.geometry`).
+matplotlib is imported here only, and this module is imported only by ``map``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import IO, Any
+
+import numpy as np
+from matplotlib.colors import BoundaryNorm, ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+from numpy.typing import NDArray
+
+from ggstab.core.geometry import DEBRA_DELP_VERTICES, boundary_curves
+from ggstab.core.raster import Grid
+from ggstab.core.regions import REGIONS, Region
+
+DEFAULT_TITLE = "Gravity-gradient stability regions (linear, circular orbit)"
+CONVENTION = (
+    "Schaub's naming: k_R = (I2 − I1)/I3, k_Y = (I2 − I3)/I1, with I1, I2, I3 the principal "
+    "moments about the\nalong-track (roll), orbit-normal (pitch) and radial (yaw) axes. "
+    "Stable iff k_Y > k_R, k_R k_Y > 0, 1 + 3k_Y + k_R k_Y > 4√(k_R k_Y)."
+)
+
+
+@dataclass(frozen=True)
+class Marker:
+    """A point to overlay on the map.
+
+    Attributes
+    ----------
+    k_y, k_r : float
+        Position.
+    label : str
+        Text beside the point.
+    stable : bool
+        Filled marker if stable, a cross otherwise.
+    primary : bool
+        A spacecraft as configured (large) or one of its other orientations (small).
+    """
+
+    k_y: float
+    k_r: float
+    label: str
+    stable: bool
+    primary: bool = True
+
+
+def _cmap() -> tuple[ListedColormap, BoundaryNorm]:
+    colours = [REGIONS[Region(code)].colour for code in range(len(Region))]
+    return ListedColormap(colours), BoundaryNorm(np.arange(-0.5, len(Region) + 0.5), len(Region))
+
+
+def region_map(
+    grid: Grid,
+    codes: NDArray[np.int8],
+    *,
+    title: str | None = None,
+    markers: Sequence[Marker] = (),
+    figsize: tuple[float, float] = (10.0, 6.6),
+) -> Figure:
+    """Draw a raster of region codes with exact boundaries, legend and convention.
+
+    Parameters
+    ----------
+    grid : Grid
+        The grid the codes were computed on.
+    codes : ndarray of int8, shape ``grid.shape``
+        Region codes (rows k_R, columns k_Y).
+    title : str, optional
+        Figure title (default :data:`DEFAULT_TITLE`).
+    markers : sequence of Marker, optional
+        Spacecraft to overlay.
+    figsize : (float, float), optional
+        Size in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    (x0, x1), (y0, y1) = grid.k_y_range, grid.k_r_range
+    # A fixed layout (not "constrained"): the legend and caption have reserved room and
+    # the axes keep the same place in every map, zoomed or not.
+    fig = Figure(figsize=figsize)
+    fig.subplots_adjust(left=0.085, right=0.64, bottom=0.12, top=0.93)
+    ax = fig.add_subplot()
+    cmap, norm = _cmap()
+    span_ratio = (y1 - y0) / (x1 - x0)
+    ax.imshow(
+        codes,
+        origin="lower",
+        extent=(x0, x1, y0, y1),
+        cmap=cmap,
+        norm=norm,
+        interpolation="nearest",
+        aspect="equal" if 0.5 <= span_ratio <= 2 else "auto",
+    )
+    for _, xs, ys in boundary_curves(grid.k_y_range, grid.k_r_range):
+        ax.plot(xs, ys, color="black", linewidth=0.9, solid_capstyle="butt")
+    _label_regions(ax, grid)
+    _draw_markers(ax, markers)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_xlabel(r"$k_Y = (I_2 - I_3)\,/\,I_1$  (roll stiffness ratio)")
+    ax.set_ylabel(r"$k_R = (I_2 - I_1)\,/\,I_3$  (yaw stiffness ratio)")
+    ax.set_title(title if title is not None else DEFAULT_TITLE, fontsize=11)
+    ax.grid(True, color="white", linewidth=0.3, alpha=0.6)
+
+    present = set(np.unique(codes).tolist())
+    handles: list[Any] = [
+        Patch(facecolor=info.colour, edgecolor="0.3", linewidth=0.5, label=info.label)
+        for code, info in REGIONS.items()
+        if int(code) in present
+    ]
+    handles.append(Line2D([], [], color="black", linewidth=0.9, label="exact boundaries"))
+    if markers:
+        handles.append(
+            Line2D(
+                [],
+                [],
+                marker="o",
+                linestyle="none",
+                markerfacecolor="white",
+                markeredgecolor="black",
+                label="spacecraft: stable",
+            )
+        )
+        handles.append(
+            Line2D(
+                [],
+                [],
+                marker="X",
+                linestyle="none",
+                color="black",
+                markeredgecolor="white",
+                label="spacecraft: not stable",
+            )
+        )
+    fig.legend(
+        handles=handles, loc="upper left", bbox_to_anchor=(0.655, 0.93), fontsize=8, frameon=False
+    )
+    fig.text(0.085, 0.012, CONVENTION, fontsize=7.5, color="0.25", ha="left", va="bottom")
+    return fig
+
+
+def _label_regions(ax: Any, grid: Grid) -> None:
+    (x0, x1), (y0, y1) = grid.k_y_range, grid.k_r_range
+
+    def visible(x: float, y: float) -> bool:
+        return x0 < x < x1 and y0 < y < y1
+
+    box = {"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.75, "linewidth": 0}
+    if visible(2 / 3, 1 / 3):  # centroid of the Lagrange triangle
+        ax.text(2 / 3, 1 / 3, "Lagrange", ha="center", va="center", fontsize=10, bbox=box)
+    # The DeBra–Delp sliver is ~0.05-0.15 wide: label it with an arrow unless it fills
+    # enough of the view to hold the text.
+    xs = [v[0] for v in DEBRA_DELP_VERTICES]
+    target = (float(np.mean(xs)) * 0.6, -0.55)
+    if not visible(*target):
+        return
+    if (x1 - x0) < 0.6:
+        ax.text(*target, "DeBra–Delp", ha="center", va="center", fontsize=9, rotation=90, bbox=box)
+    else:
+        ax.annotate(
+            "DeBra–Delp",
+            xy=target,
+            xytext=(0.35, -0.62),
+            fontsize=9,
+            bbox=box,
+            arrowprops={"arrowstyle": "->", "color": "black", "linewidth": 0.8},
+        )
+
+
+def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
+    for m in markers:
+        size = 9 if m.primary else 6
+        if m.stable:
+            ax.plot(
+                m.k_y,
+                m.k_r,
+                marker="o",
+                markersize=size,
+                markerfacecolor="white",
+                markeredgecolor="black",
+                markeredgewidth=1.2,
+                linestyle="none",
+                zorder=5,
+            )
+        else:
+            ax.plot(
+                m.k_y,
+                m.k_r,
+                marker="X",
+                markersize=size,
+                color="black",
+                markeredgecolor="white",
+                markeredgewidth=0.8,
+                linestyle="none",
+                zorder=5,
+            )
+        ax.annotate(
+            m.label,
+            (m.k_y, m.k_r),
+            xytext=(5, 4),
+            textcoords="offset points",
+            fontsize=8 if m.primary else 6.5,
+            zorder=6,
+            bbox={
+                "boxstyle": "round,pad=0.15",
+                "facecolor": "white",
+                "alpha": 0.7,
+                "linewidth": 0,
+            },
+        )
+
+
+# No dates or library versions in the files: the same map gives the same bytes.
+_METADATA: dict[str, dict[str, Any]] = {
+    "png": {"Software": None},
+    "svg": {"Date": None, "Creator": "ggstab"},
+    "pdf": {"CreationDate": None, "ModDate": None, "Creator": "ggstab", "Producer": None},
+}
+
+
+def save(fig: Figure, handle: IO[bytes], fmt: str, dpi: int) -> None:
+    """Save a figure reproducibly: no software/date metadata, fixed SVG ids.
+
+    Parameters
+    ----------
+    fig : Figure
+    handle : binary file
+    fmt : {"png", "svg", "pdf"}
+    dpi : int
+        Resolution of raster output (and of the embedded raster in vector files).
+    """
+    import matplotlib
+
+    with matplotlib.rc_context({"svg.hashsalt": "ggstab", "svg.fonttype": "none"}):
+        fig.savefig(handle, format=fmt, dpi=dpi, metadata=_METADATA[fmt])
