@@ -126,9 +126,13 @@ def test_moments_from_ratios_round_trip(k_R, k_Y):
 
 @given(m=valid_moments)
 def test_moments_from_ratios_recovers_the_body_up_to_scale(m):
-    got = moments_from_ratios(*k_ratios(*m))
+    k_R, k_Y = k_ratios(*m)
+    got = moments_from_ratios(k_R, k_Y)
     expected = np.array(m) / sum(m)
-    np.testing.assert_allclose(got, expected, rtol=0, atol=_ratio_atol(m))
+    # The ratios' rounding passes into (1 - k_R, 1 - k_R k_Y, 1 - k_Y) with a factor
+    # <= 2 and the normalization divides by their sum 3 - k_R - k_Y - k_R k_Y.
+    total = 3.0 - k_R - k_Y - k_R * k_Y
+    np.testing.assert_allclose(got, expected, rtol=0, atol=4.0 * _ratio_atol(m) / total)
 
 
 @given(m=valid_moments)

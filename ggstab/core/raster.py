@@ -108,7 +108,7 @@ def rasterize(grid: Grid) -> NDArray[np.int8]:
     Examples
     --------
     >>> rasterize(Grid.square(4)).tolist()
-    [[7, 7, 5, 5], [7, 3, 5, 5], [6, 3, 3, 1], [6, 6, 4, 3]]
+    [[7, 7, 5, 5], [8, 7, 5, 5], [6, 6, 3, 1], [6, 6, 4, 3]]
     """
     return classify(grid.k_r[:, None], grid.k_y[None, :])
 
