@@ -1,0 +1,69 @@
+"""The classifier's fast path must agree with its term-by-term definition everywhere."""
+
+from __future__ import annotations
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from ggstab.core.conditions import discriminant_curve_k_R
+from ggstab.core.geometry import DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX
+from ggstab.core.regions import CRITICAL_ATOL, Region, _classify_tolerant, classify
+
+
+def reference(k_r: np.ndarray, k_y: np.ndarray, atol: float = CRITICAL_ATOL) -> np.ndarray:
+    kr, ky = np.broadcast_arrays(np.asarray(k_r, float), np.asarray(k_y, float))
+    with np.errstate(invalid="ignore", over="ignore"):
+        return _classify_tolerant(kr.reshape(-1), ky.reshape(-1), atol).reshape(kr.shape)
+
+
+def boundary_points() -> tuple[np.ndarray, np.ndarray]:
+    """Points on, and a hair (below, at and above atol) off, every boundary."""
+    t = np.linspace(-1.0, 1.0, 401)
+    ky_curve = np.linspace(-1.0, DEBRA_DELP_EDGE_VERTEX, 401)
+    on = [
+        (t, t),  # diagonal
+        (np.zeros_like(t), t), (t, np.zeros_like(t)),  # axes
+        (discriminant_curve_k_R(ky_curve), ky_curve),  # discriminant
+        (np.array([DEBRA_DELP_DIAGONAL_VERTEX, -1.0, 0.0, 0.0, 1.0, -1 / 3]),
+         np.array([DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX, 0.0, -1.0, 0.25, -1 / 3])),
+    ]
+    kr = np.concatenate([p[0] for p in on])
+    ky = np.concatenate([p[1] for p in on])
+    offsets = np.array([0.0, 0.5, 1.0, 1.5, -0.5, -1.0, -1.5])[:, None] * CRITICAL_ATOL
+    return (kr + offsets).reshape(-1), np.broadcast_to(ky, offsets.shape[:1] + ky.shape).reshape(-1)
+
+
+def test_fast_path_matches_definition_on_and_near_boundaries() -> None:
+    kr, ky = boundary_points()
+    for dk_r, dk_y in ((0.0, 0.0), (0.0, 0.7e-9), (0.0, -2e-9), (3e-9, 0.0)):
+        np.testing.assert_array_equal(classify(kr + dk_r, ky + dk_y),
+                                      reference(kr + dk_r, ky + dk_y))
+
+
+def test_fast_path_matches_definition_on_random_and_special_values() -> None:
+    rng = np.random.default_rng(7)
+    kr = rng.uniform(-1.3, 1.3, 200_000)
+    ky = rng.uniform(-1.3, 1.3, 200_000)
+    np.testing.assert_array_equal(classify(kr, ky), reference(kr, ky))
+    special = np.array([np.nan, np.inf, -np.inf, 1.0, -1.0, 1 + 2e-9, 0.0])
+    sr, sy = np.meshgrid(special, special)
+    codes = classify(sr, sy)
+    np.testing.assert_array_equal(codes, reference(sr, sy))
+    assert np.all(codes[~(np.isfinite(sr) & np.isfinite(sy))] == Region.NONPHYSICAL)
+
+
+@given(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0), st.sampled_from([0.0, 1e-12, 1e-9, 1e-6]))
+def test_fast_path_matches_definition_for_any_atol(k_r: float, k_y: float, atol: float) -> None:
+    assert classify(k_r, k_y, atol=atol) == reference(np.array(k_r), np.array(k_y), atol)
+
+
+def test_broadcast_grid_equals_materialized_grid() -> None:
+    k_r = np.linspace(-1, 1, 301)
+    k_y = np.linspace(-1, 1, 257)
+    full_r, full_y = np.meshgrid(k_r, k_y, indexing="ij")
+    np.testing.assert_array_equal(classify(k_r[:, None], k_y[None, :]), classify(full_r, full_y))
+    # Rows longer than a chunk, and a leading axis of one.
+    long_y = np.linspace(-1, 1, 40_000)
+    np.testing.assert_array_equal(classify(np.array([[0.3], [-0.5]]), long_y[None, :]),
+                                  reference(np.array([[0.3], [-0.5]]), long_y[None, :]))

@@ -1,0 +1,302 @@
+"""`ggstab map` and the raster behind it: areas, vertices, goldens, files, overlays, bad input."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
+
+from ggstab import REGIONS, Region, classify
+from ggstab.core.conditions import conditions, discriminant_curve_k_R
+from ggstab.core.geometry import (
+    DEBRA_DELP_DIAGONAL_VERTEX,
+    DEBRA_DELP_EDGE_VERTEX,
+    boundary_curves,
+)
+from ggstab.core.raster import Grid, rasterize
+from ggstab.exitcodes import ExitStatus
+
+GOLDEN = Path(__file__).parent / "golden"
+# PHYSICS.md: DeBra–Delp area ≈ 0.079465 (6 significant digits).
+DEBRA_DELP_AREA = 0.079465
+
+
+def region_area(grid: Grid, codes: np.ndarray, region: Region) -> float:
+    dy, dr = grid.cell_width
+    return float(np.count_nonzero(codes == region) * dy * dr)
+
+
+def test_region_areas_match_exact_values() -> None:
+    grid = Grid.square(2000)
+    codes = rasterize(grid)
+    # Counting cells errs by at most (perimeter x cell width): 3.5 * 1e-3 for the triangle.
+    assert region_area(grid, codes, Region.LAGRANGE) == pytest.approx(0.5, abs=3.5e-3)
+    assert region_area(grid, codes, Region.DEBRA_DELP) == pytest.approx(DEBRA_DELP_AREA,
+                                                                        abs=2.5e-3)
+    # A zoom on the sliver gives the area to the 6 digits PHYSICS.md quotes: cells of
+    # 5e-5 x 3e-4 along a 2.3-long boundary err by < 1e-4 (and cancel on average).
+    zoom = Grid((-0.15, 0.0), (-1.0, 0.0), 3000, 3000)
+    assert region_area(zoom, rasterize(zoom), Region.DEBRA_DELP) == pytest.approx(
+        DEBRA_DELP_AREA, abs=2e-5)
+    # Nothing outside the physical square is ever counted as stable.
+    wide = Grid.square(300, (-1.5, 1.5), (-1.5, 1.5))
+    wide_codes = rasterize(wide)
+    outside = (np.abs(wide.k_y)[None, :] > 1) | (np.abs(wide.k_r)[:, None] > 1)
+    assert np.all(wide_codes[outside] == Region.NONPHYSICAL)
+    assert not np.any(wide_codes[~outside] == Region.NONPHYSICAL)
+
+
+def test_debra_delp_vertices_are_where_the_boundaries_meet() -> None:
+    v = DEBRA_DELP_DIAGONAL_VERTEX
+    w = DEBRA_DELP_EDGE_VERTEX
+    assert v == pytest.approx(-0.1458980337503155, abs=1e-15)  # (3√5 − 7)/2
+    assert w == pytest.approx(-0.0505102572168219, abs=1e-15)  # √6 − 5/2
+    # Diagonal vertex: pitch and discriminant conditions both vanish there.
+    c = conditions(v, v)
+    assert abs(float(c.pitch)) == 0.0 and abs(float(c.discriminant)) < 1e-14
+    # Edge vertex: on k_R = -1 the discriminant vanishes.
+    assert abs(float(conditions(-1.0, w).discriminant)) < 1e-14
+    assert float(discriminant_curve_k_R(w)) == pytest.approx(-1.0, abs=1e-14)
+    # Just inside each corner of the sliver is DeBra–Delp; just across each side is not.
+    eps = 1e-4
+    inside = [(v + 3 * eps, v - eps), (w + eps, -1 + eps), (-eps, -1 + eps), (-eps, -2 * eps)]
+    for k_y, k_r in inside:
+        assert classify(k_R=k_r, k_Y=k_y) == Region.DEBRA_DELP, (k_y, k_r)
+    assert classify(k_R=v + eps, k_Y=v) != Region.DEBRA_DELP  # across the diagonal
+    assert classify(k_R=-0.5, k_Y=eps) != Region.DEBRA_DELP  # across k_Y = 0
+    assert classify(k_R=-1 + eps, k_Y=w - eps) != Region.DEBRA_DELP  # across the curve
+
+
+def test_boundary_curves_are_exact_closed_forms() -> None:
+    curves = {name: (x, y) for name, x, y in boundary_curves((-1, 1), (-1, 1))}
+    assert set(curves) == {"pitch: k_R = k_Y", "b0 = 0: k_R = 0", "b0 = 0: k_Y = 0",
+                           "b1² = 4 b0"}
+    x, y = curves["b1² = 4 b0"]
+    ok = ~np.isnan(x)
+    disc = conditions(y[ok], x[ok]).discriminant
+    np.testing.assert_allclose(disc, 0.0, atol=1e-12)
+    # The curve runs from the left edge to the bottom edge, touching k_R = 0 at k_Y = -1/3.
+    assert x[ok][0] == -1.0 and y[ok][-1] == pytest.approx(-1.0, abs=1e-12)
+    assert float(np.nanmax(y)) == pytest.approx(0.0, abs=1e-7)
+    assert float(x[ok][np.argmax(y[ok])]) == pytest.approx(-1 / 3, abs=1e-3)
+    # A zoom samples the curve inside the view only.
+    zoom = {name: (x, y) for name, x, y in boundary_curves((-0.2, 0.02), (-1.0, 0.02))}
+    zx, zy = zoom["b1² = 4 b0"]
+    assert np.nanmin(zx) >= -0.2 and np.nanmax(zy) <= 0.02
+
+
+@pytest.mark.parametrize(("name", "grid"), [
+    ("raster_full_32.txt", Grid.square(32)),
+    ("raster_debra_delp_22x34.txt", Grid((-0.2, 0.02), (-1.0, 0.02), 22, 34)),
+])
+def test_golden_rasters(name: str, grid: Grid) -> None:
+    golden = np.loadtxt(GOLDEN / name, dtype=np.int8, comments="#")
+    np.testing.assert_array_equal(rasterize(grid), golden)
+
+
+def test_classify_accepts_any_shape_by_keyword() -> None:
+    k_r = np.linspace(-0.9, 0.9, 24).reshape(2, 3, 4)
+    codes = classify(k_R=k_r, k_Y=0.5)
+    assert codes.shape == (2, 3, 4) and codes.dtype == np.int8
+    np.testing.assert_array_equal(codes.reshape(-1), classify(k_r.reshape(-1), 0.5))
+
+
+def test_default_png(capsys: pytest.CaptureFixture[str], tmp_path: Path,
+                     monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    r = cli(capsys, "map", "--out", "regions.png")
+    assert r.code == ExitStatus.OK
+    data = (tmp_path / "regions.png").read_bytes()
+    assert data.startswith(b"\x89PNG\r\n\x1a\n")
+    from matplotlib.image import imread
+
+    image = imread(tmp_path / "regions.png")
+    assert image.shape[0] > 1000 and image.shape[1] > 1500  # 10 x 6.6 in at 200 dpi
+    assert "wrote regions.png (png, 1001 × 1001 cells)" in r.err
+    # Reproducible bytes: no dates or versions in the file.
+    assert cli(capsys, "map", "--out", "again.png").code == 0
+    assert (tmp_path / "again.png").read_bytes() == data
+
+
+@pytest.mark.parametrize("suffix", ["svg", "pdf"])
+def test_vector_formats(capsys: pytest.CaptureFixture[str], tmp_path: Path, suffix: str) -> None:
+    out = tmp_path / f"m.{suffix}"
+    assert cli(capsys, "map", "-o", out, "-n", "101", "--title", "Test map").code == 0
+    data = out.read_bytes()
+    if suffix == "svg":
+        root = ET.fromstring(data)
+        assert root.tag.endswith("svg")
+        assert b"Test map" in data  # text kept as text (svg.fonttype none)
+    else:
+        assert data.startswith(b"%PDF-") and data.rstrip().endswith(b"%%EOF")
+
+
+def test_format_option_overrides_extension(capsys: pytest.CaptureFixture[str],
+                                           tmp_path: Path) -> None:
+    out = tmp_path / "map.dat"
+    assert cli(capsys, "map", "-o", out, "--format", "svg", "-n", "20").code == 0
+    assert ET.fromstring(out.read_bytes()).tag.endswith("svg")
+
+
+def test_csv_round_trip_and_sidecar(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out = tmp_path / "r.csv"
+    ranges = ("--k-y-range", "-1.2", "1", "--k-r-range", "-1", "0.5")
+    assert cli(capsys, "map", "-o", out, "-n", "37", *ranges).code == 0
+    grid = Grid.square(37, (-1.2, 1.0), (-1.0, 0.5))
+    with out.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert list(rows[0]) == ["k_Y", "k_R", "region_code", "region", "b1", "b0",
+                             "discriminant", "max_real_root_over_omega"]
+    assert len(rows) == 37 * 37
+    codes = np.array([int(r["region_code"]) for r in rows]).reshape(grid.shape)
+    np.testing.assert_array_equal(codes, rasterize(grid))
+    k_y = np.array([float(r["k_Y"]) for r in rows]).reshape(grid.shape)
+    k_r = np.array([float(r["k_R"]) for r in rows]).reshape(grid.shape)
+    np.testing.assert_array_equal(k_y[0], grid.k_y)  # exact: written with repr
+    np.testing.assert_array_equal(k_r[:, 0], grid.k_r)
+    assert all(r["region"] == REGIONS[Region(int(r["region_code"]))].identifier for r in rows)
+    c = conditions(k_r, k_y)
+    b1 = np.array([float(r["b1"]) for r in rows]).reshape(grid.shape)
+    np.testing.assert_allclose(b1, c.b1, rtol=1e-9, atol=1e-12)  # 10 significant digits
+    growth = [r["max_real_root_over_omega"] for r in rows]
+    nonphysical = [r for r, g in zip(rows, growth, strict=True) if g == ""]
+    assert nonphysical and all(r["region"] == "nonphysical" for r in nonphysical)
+    assert all(float(r["max_real_root_over_omega"]) == 0.0
+               for r in rows if r["region"] in ("lagrange", "debra-delp"))
+    side = json.loads((tmp_path / "r.csv.json").read_text())
+    assert side["schema"] == "ggstab.map/1"
+    assert side["grid"]["n_y"] == 37 and side["grid"]["k_y_range"] == [-1.2, 1.0]
+    assert side["convention"]["k_R"] == "(I2 - I1) / I3"
+    assert [reg["identifier"] for reg in side["regions"]][:3] == ["nonphysical", "lagrange",
+                                                                 "debra-delp"]
+
+
+def test_csv_to_stdout(capsys: pytest.CaptureFixture[str]) -> None:
+    r = cli(capsys, "map", "--out", "-", "-n", "4")
+    assert r.code == 0
+    rows = list(csv.DictReader(io.StringIO(r.out)))
+    assert [int(x["region_code"]) for x in rows] == rasterize(Grid.square(4)).reshape(-1).tolist()
+    assert r.err == ""
+
+
+def test_overlays_land_on_their_cells(tmp_path: Path) -> None:
+    from ggstab.analysis import analyze
+    from ggstab.cli.map import _markers
+    from ggstab.config import load_case
+    from ggstab.plot import region_map
+
+    files = [write(tmp_path, "a.toml", PSIAKI), write(tmp_path, "p.toml", PITCH_UNSTABLE)]
+    markers = _markers(files, orientations=True)
+    assert len(markers) == 2 * 6
+    grid = Grid.square(401)
+    codes = rasterize(grid)
+    for path in files:
+        a = analyze(load_case(path))
+        cell = grid.cell_of(a.k_Y, a.k_R)
+        assert cell is not None
+        assert codes[cell] == a.region.code  # the marker sits on a cell of its own region
+    fig = region_map(grid, codes, markers=markers)
+    plotted = {(float(line.get_xdata()[0]), float(line.get_ydata()[0]))
+               for line in fig.axes[0].lines if len(line.get_xdata()) == 1}
+    assert (0.9473684210526315, 0.75) in plotted  # Psiaki: (k_Y, k_R) = (90/95, 15/20)
+    assert {(m.k_y, m.k_r) for m in markers} == plotted
+    stable = {m.label: m.stable for m in markers}
+    assert stable["Psiaki"] is True and stable["pitchy"] is False
+    # Lagrange: largest (b2 = 82) on the normal, middle (b3 = 70) along-track, b1 radial.
+    assert stable["pitchy: b3 b2 b1"] is True
+
+
+def test_overlay_from_the_command_line(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    out = tmp_path / "o.png"
+    r = cli(capsys, "map", "-o", out, "-n", "51", "-s", write(tmp_path, "a.toml", PSIAKI),
+            "--orientations")
+    assert r.code == 0 and out.exists()
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (("--k-y-range", "0.5", "0.5"), "--k-y-range: k_Y range must be finite with low < high"),
+    (("--k-r-range", "1", "-1"), "--k-r-range: k_R range must be finite with low < high"),
+    (("--k-y-range", "nan", "1"), "--k-y-range: k_Y range must be finite"),
+    (("-n", "1"), "Invalid value for '--resolution'"),
+    (("-n", "100000"), "Invalid value for '--resolution'"),
+    (("--format", "jpg"), "Invalid value for '--format'"),
+])
+def test_bad_options_exit_2_and_write_nothing(capsys: pytest.CaptureFixture[str],
+                                              tmp_path: Path, args: tuple[str, ...],
+                                              message: str) -> None:
+    out = tmp_path / "m.png"
+    r = cli(capsys, "map", "-o", out, *args)
+    assert r.code == ExitStatus.USAGE
+    assert message in " ".join(r.err.split()), r.err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_unknown_extension_and_stdout_formats(capsys: pytest.CaptureFixture[str],
+                                             tmp_path: Path) -> None:
+    r = cli(capsys, "map", "-o", tmp_path / "m.jpeg")
+    assert r.code == ExitStatus.USAGE
+    assert "cannot tell the format from the extension '.jpeg'" in r.err
+    r = cli(capsys, "map", "-o", "-", "--format", "png")
+    assert r.code == ExitStatus.USAGE and "standard output takes CSV only" in r.err
+
+
+def test_grid_too_large_for_memory(capsys: pytest.CaptureFixture[str], tmp_path: Path,
+                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    import ggstab.cli.map as map_module
+
+    monkeypatch.setattr(map_module, "_available_bytes", lambda: 100_000_000)
+    r = cli(capsys, "map", "-o", tmp_path / "m.png", "-n", "5000")
+    assert r.code == ExitStatus.USAGE
+    assert "needs about 0.6 GB of memory, and 0.1 GB is available" in r.err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_unwritable_destination(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    r = cli(capsys, "map", "-o", tmp_path / "missing" / "m.png", "-n", "10")
+    assert r.code == ExitStatus.USAGE and "does not exist" in r.err
+    r = cli(capsys, "map", "-o", tmp_path, "--format", "png", "-n", "10")
+    assert r.code == ExitStatus.USAGE and "is a directory" in r.err
+
+
+def test_bad_overlay_config_writes_nothing(capsys: pytest.CaptureFixture[str],
+                                          tmp_path: Path) -> None:
+    bad = write(tmp_path, "bad.toml", "[spacecraft]\ninertia_kg_m2 = [1.0, 2.0]\n")
+    out = tmp_path / "m.png"
+    r = cli(capsys, "map", "-o", out, "-s", bad)
+    assert r.code == ExitStatus.USAGE
+    assert "spacecraft.inertia_kg_m2: expected an array of 3 values, got 2" in r.err
+    assert not out.exists()
+
+
+def test_failed_write_leaves_previous_file_intact(capsys: pytest.CaptureFixture[str],
+                                                 tmp_path: Path,
+                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    import ggstab.plot
+
+    out = tmp_path / "m.png"
+    out.write_bytes(b"previous")
+
+    def broken_save(fig: object, handle: io.BufferedWriter, fmt: str, dpi: int) -> None:
+        handle.write(b"half a PNG")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(ggstab.plot, "save", broken_save)
+    r = cli(capsys, "map", "-o", out, "-n", "10")
+    assert r.code == 130
+    assert out.read_bytes() == b"previous"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.png"]  # no temporary left
+
+
+def test_raster_cell_lookup() -> None:
+    grid = Grid((-1.0, 1.0), (0.0, 1.0), 4, 2)
+    assert grid.cell_of(-1.0, 0.0) == (0, 0)
+    assert grid.cell_of(0.99, 0.99) == (1, 3)
+    assert grid.cell_of(1.0, 0.5) is None  # the upper edge belongs to no cell
+    assert math.isclose(grid.cell_width[0], 0.5) and math.isclose(grid.cell_width[1], 0.5)
