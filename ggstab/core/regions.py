@@ -275,7 +275,8 @@ def _classify_flat(kr: FloatArray, ky: FloatArray, atol: float) -> NDArray[np.in
     code = code.astype(np.int8, copy=False)
 
     abs_r, abs_y = np.abs(kr), np.abs(ky)
-    near = np.minimum(abs_r, abs_y) <= atol
+    # The floor keeps k_R k_Y from underflowing to a signless 0 outside `near`.
+    near = np.minimum(abs_r, abs_y) <= max(atol, 1e-150)
     near |= np.abs(pitch) <= atol
     near |= np.abs(disc) <= atol
     if near.any():
