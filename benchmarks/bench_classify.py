@@ -64,8 +64,8 @@ def main() -> None:
     def eig_classify(kr: np.ndarray, ky: np.ndarray) -> np.ndarray:
         out = np.empty(kr.size, dtype=bool)
         for s in range(0, kr.size, 250_000):  # bound memory: 6x6 complex per point
-            lam = np.linalg.eigvals(state_matrices(kr[s:s + 250_000], ky[s:s + 250_000]))
-            out[s:s + 250_000] = lam.real.max(axis=-1) < 1e-9
+            lam = np.linalg.eigvals(state_matrices(kr[s : s + 250_000], ky[s : s + 250_000]))
+            out[s : s + 250_000] = lam.real.max(axis=-1) < 1e-9
         return out
 
     t_eig_sub, eig_stable = best_of(1, eig_classify, sub_R, sub_Y)
@@ -77,10 +77,14 @@ def main() -> None:
 
     n = args.points
     print(f"classify {n:.0e} points (2-core machine, best of 3 for the core)")
-    print(f"  closed form  ggstab.classify      {t_core:8.3f} s   {t_core / n * 1e9:8.1f} ns/point")
+    print(
+        f"  closed form  ggstab.classify      {t_core:8.3f} s   {t_core / n * 1e9:8.1f} ns/point"
+    )
     label = "measured" if m == n else f"scaled from {m:.0e}"
-    print(f"  eigenvalues  numpy.linalg.eigvals {t_eig:8.3f} s   {t_eig / n * 1e9:8.1f} ns/point"
-          f"   ({label})")
+    print(
+        f"  eigenvalues  numpy.linalg.eigvals {t_eig:8.3f} s   {t_eig / n * 1e9:8.1f} ns/point"
+        f"   ({label})"
+    )
     print(f"  speed-up     {t_eig / t_core:8.0f}x")
     print(f"  agreement off boundaries: {agree:.6%} of {clear.sum()} points")
 

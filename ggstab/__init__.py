@@ -10,10 +10,11 @@ Importing ``ggstab`` loads numpy only; plotting and the CLI load on demand.
 
 from importlib.metadata import PackageNotFoundError, version
 
+from ggstab.core.classifier import classify
 from ggstab.core.conditions import conditions
 from ggstab.core.margin import stability_margin
 from ggstab.core.ratios import k_pitch, k_ratios, moments_from_ratios
-from ggstab.core.regions import REGIONS, Region, classify
+from ggstab.core.regions import REGIONS, Region
 from ggstab.core.roots import characteristic_roots, mode_summary
 
 try:

@@ -12,18 +12,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ggstab.core.classifier import CRITICAL_ATOL, classify
 from ggstab.core.conditions import conditions
 from ggstab.core.margin import stability_margin
 from ggstab.core.orientation import PERMUTATIONS, orientation_table, recommend
 from ggstab.core.ratios import FloatArray, k_pitch, k_ratios
 from ggstab.core.regions import (
-    CRITICAL_ATOL,
     PITCH,
     ROLL_YAW_DIVERGENT,
     ROLL_YAW_OSCILLATORY,
     Region,
     RegionInfo,
-    classify,
     region_info,
 )
 from ggstab.core.roots import MODES, characteristic_roots
@@ -164,9 +163,10 @@ def analyze(case: Case) -> Analysis:
     i1, i2, i3 = (float(body_moments[i]) for i in idx)
     kr, ky = (float(v) for v in k_ratios(i1, i2, i3))
     kp = float(k_pitch(i1, i2, i3))
-    code = int(classify(kr, ky))
+    # k_P from the moments decides pitch: (k_R, k_Y) alone cannot at the corner (1, 1).
+    code = int(classify(kr, ky, k_P=kp))
     info = region_info(code)
-    margin = float(stability_margin(kr, ky))
+    margin = float(stability_margin(kr, ky, k_P=kp))
 
     o_kr, o_ky, o_codes, o_margins = orientation_table(body_moments)
     best = int(recommend(o_codes, o_margins))
@@ -182,9 +182,9 @@ def analyze(case: Case) -> Analysis:
         )
         for n, perm in enumerate(PERMUTATIONS)
     )
-    roots = characteristic_roots(kr, ky)
+    roots = characteristic_roots(kr, ky, k_P=kp)
     modes = tuple(Mode(name, complex(roots[2 * n])) for n, name in enumerate(MODES))
-    conds = _conditions(kr, ky)
+    conds = _conditions(kr, ky, kp)
     analysis = Analysis(
         case=case,
         moments_kg_m2=np.array([i1, i2, i3]),
@@ -204,7 +204,7 @@ def analyze(case: Case) -> Analysis:
     return _with_cautions(analysis)
 
 
-def _conditions(kr: float, ky: float) -> tuple[Condition, ...]:
+def _conditions(kr: float, ky: float, kp: float) -> tuple[Condition, ...]:
     c = conditions(kr, ky)
     atol = CRITICAL_ATOL
     b0_zero = abs(kr) <= atol or abs(ky) <= atol
@@ -214,7 +214,7 @@ def _conditions(kr: float, ky: float) -> tuple[Condition, ...]:
         return Condition(name, expression, value, value > atol, abs(value) <= atol)
 
     return (
-        cond("pitch", "k_Y - k_R > 0  (I1 > I3)", float(c.pitch)),
+        cond("pitch", "k_P = (I1 - I3)/I2 > 0", kp),
         Condition("b0", "b0 = 4 k_R k_Y > 0", float(c.b0), b0_pass, b0_zero),
         cond("b1", "b1 = 1 + 3 k_Y + k_R k_Y > 0", float(c.b1)),
         cond("discriminant", "b1^2 - 4 b0 > 0", float(c.discriminant)),

@@ -77,7 +77,9 @@ def equilibrium_state(omega: float) -> NDArray[np.float64]:
     return np.array([0.0, 0.0, 0.0, 0.0, omega, 0.0])
 
 
-def jacobian(inertia: ArrayLike, omega: float, method: str = "complex-step") -> NDArray[np.float64]:
+def jacobian(
+    inertia: ArrayLike, omega: float, method: str = "complex-step"
+) -> NDArray[np.float64]:
     """Return the 6x6 Jacobian of :func:`rhs` at the equilibrium.
 
     ``method`` is ``"complex-step"`` (default) or ``"central"`` (central differences
@@ -96,21 +98,24 @@ def jacobian(inertia: ArrayLike, omega: float, method: str = "complex-step") -> 
             h = 1e-5 * (1.0 if j < 3 else omega)
             dx = np.zeros(6)
             dx[j] = h
-            jac[:, j] = (rhs_real(x0 + dx, inertia, omega)
-                         - rhs_real(x0 - dx, inertia, omega)) / (2.0 * h)
+            jac[:, j] = (rhs_real(x0 + dx, inertia, omega) - rhs_real(x0 - dx, inertia, omega)) / (
+                2.0 * h
+            )
         else:
             raise ValueError(method)
     return jac
 
 
-def linearized_eigenvalues(inertia: ArrayLike, omega: float,
-                           method: str = "complex-step") -> NDArray[np.complex128]:
+def linearized_eigenvalues(
+    inertia: ArrayLike, omega: float, method: str = "complex-step"
+) -> NDArray[np.complex128]:
     """Return the 6 eigenvalues (rad/s) of the numerically linearized nonlinear model."""
     return np.asarray(np.linalg.eigvals(jacobian(inertia, omega, method)), dtype=np.complex128)
 
 
-def linearized_modes(inertia: ArrayLike, omega: float) -> tuple[NDArray[np.complex128],
-                                                                 NDArray[np.bool_]]:
+def linearized_modes(
+    inertia: ArrayLike, omega: float
+) -> tuple[NDArray[np.complex128], NDArray[np.bool_]]:
     """Return eigenvalues and whether each eigenvector is a pitch motion.
 
     Pitch motion lives in (θ, ω2) (state indices 1 and 4); roll–yaw in the rest.
@@ -138,8 +143,11 @@ def jacobi_integral(x: ArrayLike, inertia: ArrayLike, omega: float) -> float:
     c_bo = dcm_body_from_orbit(x[0], x[1], x[2]).real
     o2, r_hat = c_bo[:, 1], c_bo[:, 2]
     w_rel = x[3:6] - omega * o2
-    return float(0.5 * w_rel @ (moments * w_rel) - 0.5 * omega**2 * o2 @ (moments * o2)
-                 + 1.5 * omega**2 * r_hat @ (moments * r_hat))
+    return float(
+        0.5 * w_rel @ (moments * w_rel)
+        - 0.5 * omega**2 * o2 @ (moments * o2)
+        + 1.5 * omega**2 * r_hat @ (moments * r_hat)
+    )
 
 
 def matched(reference: ArrayLike, values: ArrayLike) -> NDArray[np.complex128]:

@@ -22,9 +22,10 @@ from oracle import (
 )
 from scipy.integrate import solve_ivp
 
+from ggstab.core.classifier import classify
 from ggstab.core.margin import stability_margin
-from ggstab.core.ratios import k_ratios
-from ggstab.core.regions import REGIONS, Region, classify
+from ggstab.core.ratios import k_pitch, k_ratios
+from ggstab.core.regions import REGIONS, Region
 from ggstab.core.roots import characteristic_roots
 
 # Complex-step Jacobians are exact to rounding and the test roots are distinct and
@@ -78,7 +79,7 @@ CASE_IDS = [c[0] for c in CASES]
 
 
 def _core_roots(moments: tuple[float, float, float], omega: float) -> np.ndarray:
-    return characteristic_roots(*k_ratios(*moments)) * omega
+    return characteristic_roots(*k_ratios(*moments), k_P=k_pitch(*moments)) * omega
 
 
 @pytest.mark.parametrize("omega", OMEGAS)
@@ -99,15 +100,25 @@ def test_complex_step_agrees_with_central_differences(label, moments, region):
     np.testing.assert_allclose(cd, cs, rtol=CENTRAL_RTOL, atol=CENTRAL_RTOL * scale)
 
 
-@pytest.mark.parametrize(("label", "moments", "region"), [CASES[0], CASES[2], CASES[5]],
-                         ids=[CASES[0][0], CASES[2][0], CASES[5][0]])
+@pytest.mark.parametrize(
+    ("label", "moments", "region"),
+    [CASES[0], CASES[2], CASES[5]],
+    ids=[CASES[0][0], CASES[2][0], CASES[5][0]],
+)
 def test_oracle_conserves_the_jacobi_integral(label, moments, region):
     # Self-check of the oracle: torque and kinematics must agree with the energy-like
     # integral of the rotating frame. Start 0.1 rad / 0.1 Omega off equilibrium.
     omega = 1.0
     x0 = equilibrium_state(omega) + np.array([0.1, -0.08, 0.05, 0.02, -0.03, 0.04])
-    sol = solve_ivp(lambda t, x: rhs_real(x, moments, omega), (0.0, 4.0 * np.pi), x0,
-                    method="DOP853", rtol=1e-11, atol=1e-12, dense_output=False)
+    sol = solve_ivp(
+        lambda t, x: rhs_real(x, moments, omega),
+        (0.0, 4.0 * np.pi),
+        x0,
+        method="DOP853",
+        rtol=1e-11,
+        atol=1e-12,
+        dense_output=False,
+    )
     assert sol.success
     e = np.array([jacobi_integral(x, moments, omega) for x in sol.y.T])
     # DOP853 at rtol 1e-11 over two orbits keeps E to ~1e-11 of the moment scale; a
@@ -120,8 +131,7 @@ def test_oracle_conserves_the_jacobi_integral(label, moments, region):
 def test_roots_match_oracle(label, moments, region, omega):
     expected = linearized_eigenvalues(moments, omega)
     got = matched(expected, _core_roots(moments, omega))
-    np.testing.assert_allclose(got, expected, rtol=EIG_RTOL,
-                               atol=EIG_ATOL_OVER_OMEGA * omega)
+    np.testing.assert_allclose(got, expected, rtol=EIG_RTOL, atol=EIG_ATOL_OVER_OMEGA * omega)
 
 
 def _oracle_failure_modes(moments: tuple[float, float, float]) -> set[str]:
@@ -198,3 +208,26 @@ def test_roots_match_oracle_everywhere(moments):
     # whose absolute error is set by the O(1) entries of the Jacobian.
     scale = np.abs(expected).max()
     np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9 * scale)
+
+
+# Flat plates with the normal on the orbit normal: I2 = I1 + I3 exactly. Every such
+# plate has (k_R, k_Y) = (1, 1), whatever I1 and I3 are, because
+# k_Y - k_R = (I1 - I3)(I1 + I3 - I2) / (I1 I3) vanishes on the plate; pitch
+# stiffness 3 Omega^2 (I1 - I3) does not. Their stability follows I1 vs I3.
+FLAT_PLATES = [
+    # I2 > I1 > I3: Lagrange. Oracle: +-sqrt(1.5) i (pitch), +-i, +-2i, distinct.
+    ((3.0, 4.0, 1.0), Region.LAGRANGE),
+    # I1 < I3: pitch divergent, +-sqrt(1.5) real; roll-yaw still +-i, +-2i.
+    ((1.0, 4.0, 3.0), Region.UNSTABLE_PITCH),
+]
+
+
+@pytest.mark.parametrize(("moments", "region"), FLAT_PLATES, ids=["lagrange", "pitch"])
+def test_flat_plate_normal_to_orbit_matches_oracle(moments, region):
+    expected = linearized_eigenvalues(moments, 1.0)
+    # The ratios alone land on the corner (1, 1) and cannot decide pitch: critical.
+    assert classify(*k_ratios(*moments)) == Region.CRITICAL
+    assert classify(*k_ratios(*moments), k_P=k_pitch(*moments)) == region
+    assert set(REGIONS[region].failure_modes) == _oracle_failure_modes(moments)
+    got = matched(expected, _core_roots(moments, 1.0))
+    np.testing.assert_allclose(got, expected, rtol=EIG_RTOL, atol=EIG_ATOL_OVER_OMEGA)

@@ -27,17 +27,27 @@ def imported_modules(path: Path) -> set[str]:
 @pytest.mark.parametrize("path", sorted((PACKAGE / "core").glob("*.py")), ids=lambda p: p.name)
 def test_core_imports_only_numpy_and_stdlib(path: Path) -> None:
     """Mirrors the import-linter contract in pyproject.toml, so plain pytest enforces it too."""
-    bad = {m for m in imported_modules(path)
-           if any(m == f or m.startswith(f + ".") for f in FORBIDDEN_IN_CORE)}
+    bad = {
+        m
+        for m in imported_modules(path)
+        if any(m == f or m.startswith(f + ".") for f in FORBIDDEN_IN_CORE)
+    }
     assert not bad, f"{path.name} imports {sorted(bad)}"
 
 
 def loaded_after(code: str) -> set[str]:
-    probe = (f"import sys\n{code}\n"
-             "print('LOADED', *sorted(m for m in ('matplotlib', 'scipy') if m in sys.modules),\n"
-             "      file=sys.stderr)")
-    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
-                          check=False, cwd=PACKAGE.parent)
+    probe = (
+        f"import sys\n{code}\n"
+        "print('LOADED', *sorted(m for m in ('matplotlib', 'scipy') if m in sys.modules),\n"
+        "      file=sys.stderr)"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", probe],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=PACKAGE.parent,
+    )
     last = done.stderr.splitlines()[-1].split()
     assert last[0] == "LOADED", done.stderr
     return set(last[1:])

@@ -6,9 +6,10 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
+from ggstab.core.classifier import CRITICAL_ATOL, _classify_tolerant, classify
 from ggstab.core.conditions import discriminant_curve_k_R
 from ggstab.core.geometry import DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX
-from ggstab.core.regions import CRITICAL_ATOL, Region, _classify_tolerant, classify
+from ggstab.core.regions import Region
 
 
 def reference(k_r: np.ndarray, k_y: np.ndarray, atol: float = CRITICAL_ATOL) -> np.ndarray:
@@ -23,22 +24,30 @@ def boundary_points() -> tuple[np.ndarray, np.ndarray]:
     ky_curve = np.linspace(-1.0, DEBRA_DELP_EDGE_VERTEX, 401)
     on = [
         (t, t),  # diagonal
-        (np.zeros_like(t), t), (t, np.zeros_like(t)),  # axes
+        (np.zeros_like(t), t),
+        (t, np.zeros_like(t)),  # axes
         (discriminant_curve_k_R(ky_curve), ky_curve),  # discriminant
-        (np.array([DEBRA_DELP_DIAGONAL_VERTEX, -1.0, 0.0, 0.0, 1.0, -1 / 3]),
-         np.array([DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX, 0.0, -1.0, 0.25, -1 / 3])),
+        (
+            np.array([DEBRA_DELP_DIAGONAL_VERTEX, -1.0, 0.0, 0.0, 1.0, -1 / 3]),
+            np.array(
+                [DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX, 0.0, -1.0, 0.25, -1 / 3]
+            ),
+        ),
     ]
     kr = np.concatenate([p[0] for p in on])
     ky = np.concatenate([p[1] for p in on])
     offsets = np.array([0.0, 0.5, 1.0, 1.5, -0.5, -1.0, -1.5])[:, None] * CRITICAL_ATOL
-    return (kr + offsets).reshape(-1), np.broadcast_to(ky, offsets.shape[:1] + ky.shape).reshape(-1)
+    return (kr + offsets).reshape(-1), np.broadcast_to(ky, offsets.shape[:1] + ky.shape).reshape(
+        -1
+    )
 
 
 def test_fast_path_matches_definition_on_and_near_boundaries() -> None:
     kr, ky = boundary_points()
     for dk_r, dk_y in ((0.0, 0.0), (0.0, 0.7e-9), (0.0, -2e-9), (3e-9, 0.0)):
-        np.testing.assert_array_equal(classify(kr + dk_r, ky + dk_y),
-                                      reference(kr + dk_r, ky + dk_y))
+        np.testing.assert_array_equal(
+            classify(kr + dk_r, ky + dk_y), reference(kr + dk_r, ky + dk_y)
+        )
 
 
 def test_fast_path_matches_definition_on_random_and_special_values() -> None:
@@ -65,5 +74,7 @@ def test_broadcast_grid_equals_materialized_grid() -> None:
     np.testing.assert_array_equal(classify(k_r[:, None], k_y[None, :]), classify(full_r, full_y))
     # Rows longer than a chunk, and a leading axis of one.
     long_y = np.linspace(-1, 1, 40_000)
-    np.testing.assert_array_equal(classify(np.array([[0.3], [-0.5]]), long_y[None, :]),
-                                  reference(np.array([[0.3], [-0.5]]), long_y[None, :]))
+    np.testing.assert_array_equal(
+        classify(np.array([[0.3], [-0.5]]), long_y[None, :]),
+        reference(np.array([[0.3], [-0.5]]), long_y[None, :]),
+    )

@@ -19,8 +19,20 @@ from ggstab.exitcodes import ExitStatus
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "configs"
-FIXED_KEYS = {"source", "name", "error", "principal_inertia_kg_m2", "k_R", "k_Y", "k_P",
-              "stable", "region", "failure_modes", "roots_over_omega", "omega_rad_s"}
+FIXED_KEYS = {
+    "source",
+    "name",
+    "error",
+    "principal_inertia_kg_m2",
+    "k_R",
+    "k_Y",
+    "k_P",
+    "stable",
+    "region",
+    "failure_modes",
+    "roots_over_omega",
+    "omega_rad_s",
+}
 
 
 def test_version_and_help(capsys: pytest.CaptureFixture[str]) -> None:
@@ -43,9 +55,19 @@ def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str], tmp_path: Path)
 def test_stable_table_report(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     r = cli(capsys, "check", write(tmp_path, "a.toml", PSIAKI))
     assert r.code == ExitStatus.OK
-    for text in ("STABLE", "Lagrange", "Psiaki", "k_R", "+0.750000", "pitch", "roll-yaw-1",
-                 "All six axis assignments", "Fly as configured: b1 along-track, b2 orbit "
-                 "normal, b3 radial.", "1.430194", "104.72 min"):
+    for text in (
+        "STABLE",
+        "Lagrange",
+        "Psiaki",
+        "k_R",
+        "+0.750000",
+        "pitch",
+        "roll-yaw-1",
+        "All six axis assignments",
+        "Fly as configured: b1 along-track, b2 orbit normal, b3 radial.",
+        "1.430194",
+        "104.72 min",
+    ):
         assert text in r.out, text
     assert r.err == ""
 
@@ -70,7 +92,7 @@ def test_json_is_one_valid_document(capsys: pytest.CaptureFixture[str], tmp_path
     doc = json.loads(r.out, parse_constant=lambda c: pytest.fail(f"invalid JSON constant {c}"))
     assert doc["schema"] == "ggstab.check/1"
     first, second = doc["results"]
-    assert FIXED_KEYS <= set(first) and FIXED_KEYS <= set(second)
+    assert set(first) >= FIXED_KEYS and set(second) >= FIXED_KEYS
     assert first["error"] is None and first["stable"] is True and first["region"] == "lagrange"
     assert first["failure_modes"] == []
     assert len(first["roots_over_omega"]) == 6
@@ -82,14 +104,19 @@ def test_json_is_one_valid_document(capsys: pytest.CaptureFixture[str], tmp_path
     assert first["recommended_orientation"]["orbit_normal"] == "b2"
     assert second["source"] == str(bad)
     assert second["error"].endswith("expected a number > 0 (kg m^2), got -2.0")
-    assert second["error_details"] == [{"key": "spacecraft.inertia_kg_m2[1]",
-                                        "message": "expected a number > 0 (kg m^2), got -2.0"}]
+    assert second["error_details"] == [
+        {
+            "key": "spacecraft.inertia_kg_m2[1]",
+            "message": "expected a number > 0 (kg m^2), got -2.0",
+        }
+    ]
     assert second["k_R"] is None and second["stable"] is None
     assert "error:" in r.err  # the human also sees it
 
 
 def test_json_without_orbit_has_null_dimensional_values(
-        capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     r = cli(capsys, "check", write(tmp_path, "p.toml", PITCH_UNSTABLE), "-f", "json")
     rec = json.loads(r.out)["results"][0]
     assert rec["omega_rad_s"] is None and rec["roots_rad_s"] is None and rec["orbit"] is None
@@ -106,10 +133,14 @@ def test_every_shipped_config(capsys: pytest.CaptureFixture[str]) -> None:
     assert r.code == ExitStatus.UNSTABLE
     by_name = {Path(rec["source"]).stem: rec for rec in json.loads(r.out)["results"]}
     expected = {
-        "psiaki": "lagrange", "full-tensor": "lagrange", "debra-delp": "debra-delp",
-        "pitch-unstable": "unstable-pitch", "roll-yaw-divergent": "unstable-roll-yaw-divergent",
+        "psiaki": "lagrange",
+        "full-tensor": "lagrange",
+        "debra-delp": "debra-delp",
+        "pitch-unstable": "unstable-pitch",
+        "roll-yaw-divergent": "unstable-roll-yaw-divergent",
         "roll-yaw-oscillatory": "unstable-roll-yaw-oscillatory",
-        "axisymmetric-critical": "critical", "shuttle": "unstable-pitch-roll-yaw-divergent",
+        "axisymmetric-critical": "critical",
+        "shuttle": "unstable-pitch-roll-yaw-divergent",
     }
     assert {k: by_name[k]["region_detail"] for k in expected} == expected
     # The lecture's Shuttle answer: cargo bay (b3) on the orbit normal, wings (b2)
@@ -136,8 +167,14 @@ def test_csv_one_row_per_file(capsys: pytest.CaptureFixture[str], tmp_path: Path
 
 
 def test_markdown_table(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    r = cli(capsys, "check", write(tmp_path, "a.toml", PSIAKI),
-            write(tmp_path, "p.toml", PITCH_UNSTABLE), "-f", "markdown")
+    r = cli(
+        capsys,
+        "check",
+        write(tmp_path, "a.toml", PSIAKI),
+        write(tmp_path, "p.toml", PITCH_UNSTABLE),
+        "-f",
+        "markdown",
+    )
     assert r.code == ExitStatus.UNSTABLE
     lines = r.out.splitlines()
     assert lines[0].startswith("| File | Spacecraft | Verdict |")
@@ -148,9 +185,17 @@ def test_markdown_table(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
 
 def test_junit(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     out = tmp_path / "junit.xml"
-    r = cli(capsys, "check", write(tmp_path, "a.toml", PSIAKI),
-            write(tmp_path, "p.toml", PITCH_UNSTABLE), tmp_path / "missing.toml",
-            "--junit", out, "-f", "json")
+    r = cli(
+        capsys,
+        "check",
+        write(tmp_path, "a.toml", PSIAKI),
+        write(tmp_path, "p.toml", PITCH_UNSTABLE),
+        tmp_path / "missing.toml",
+        "--junit",
+        out,
+        "-f",
+        "json",
+    )
     assert r.code == ExitStatus.USAGE
     root = ET.parse(out).getroot()
     suite = root.find("testsuite")
@@ -163,8 +208,9 @@ def test_junit(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     assert cases[2].find("error") is not None
 
 
-def test_output_file_is_written_atomically(capsys: pytest.CaptureFixture[str],
-                                           tmp_path: Path) -> None:
+def test_output_file_is_written_atomically(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     out = tmp_path / "report.json"
     r = cli(capsys, "check", write(tmp_path, "a.toml", PSIAKI), "-f", "json", "-o", out)
     assert r.code == 0 and r.out == ""
@@ -175,17 +221,25 @@ def test_output_file_is_written_atomically(capsys: pytest.CaptureFixture[str],
     assert "STABLE" in table.read_text() and "\x1b[" not in table.read_text()
 
 
-def test_unwritable_output_is_exit_2_without_traceback(capsys: pytest.CaptureFixture[str],
-                                                       tmp_path: Path) -> None:
-    r = cli(capsys, "check", write(tmp_path, "a.toml", PSIAKI), "-f", "json",
-            "-o", tmp_path / "no" / "such" / "dir" / "x.json")
+def test_unwritable_output_is_exit_2_without_traceback(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    r = cli(
+        capsys,
+        "check",
+        write(tmp_path, "a.toml", PSIAKI),
+        "-f",
+        "json",
+        "-o",
+        tmp_path / "no" / "such" / "dir" / "x.json",
+    )
     assert r.code == ExitStatus.USAGE
     assert "does not exist" in r.err and "Traceback" not in r.err
 
 
 def test_internal_error_is_70_and_traceback_is_opt_in(
-        capsys: pytest.CaptureFixture[str], tmp_path: Path,
-        monkeypatch: pytest.MonkeyPatch) -> None:
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     import ggstab.cli.check as check_module
 
     def boom(case: object) -> None:
@@ -200,8 +254,9 @@ def test_internal_error_is_70_and_traceback_is_opt_in(
     assert r.code == ExitStatus.INTERNAL and "Traceback" in r.err
 
 
-def test_bad_config_never_prints_a_traceback(capsys: pytest.CaptureFixture[str],
-                                             tmp_path: Path) -> None:
+def test_bad_config_never_prints_a_traceback(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     f = write(tmp_path, "bad.toml", "[spacecraft\n")
     r = cli(capsys, "check", f)
     assert r.code == ExitStatus.USAGE
@@ -211,7 +266,8 @@ def test_bad_config_never_prints_a_traceback(capsys: pytest.CaptureFixture[str],
 def test_console_script_and_module_entry_points(tmp_path: Path) -> None:
     f = write(tmp_path, "a.toml", PSIAKI)
     for cmd in ([sys.executable, "-m", "ggstab"], [str(Path(sys.executable).parent / "ggstab")]):
-        done = subprocess.run([*cmd, "check", str(f), "-f", "json"], capture_output=True,
-                              text=True, check=False)
+        done = subprocess.run(
+            [*cmd, "check", str(f), "-f", "json"], capture_output=True, text=True, check=False
+        )
         assert done.returncode == 0, done.stderr
         assert json.loads(done.stdout)["results"][0]["region"] == "lagrange"

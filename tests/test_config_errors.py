@@ -25,12 +25,18 @@ def issues_of(tmp_path: Path, text: str) -> list[str]:
 
 
 def test_valid_minimal_config_converts_to_si(tmp_path: Path) -> None:
-    case = load_case(write(tmp_path, "demo.toml", """
+    case = load_case(
+        write(
+            tmp_path,
+            "demo.toml",
+            """
 [spacecraft]
 inertia_kg_m2 = [95, 110.0, 20.0]   # an integer moment is fine
 [orbit]
 altitude_km = 500
-"""))
+""",
+        )
+    )
     assert case.spacecraft.name == "demo"  # defaults to the file stem
     np.testing.assert_array_equal(np.diag(case.spacecraft.inertia_tensor_kg_m2), [95, 110, 20])
     assert case.spacecraft.attitude == (0, 1, 2)
@@ -57,8 +63,13 @@ def test_orbit_forms_agree(tmp_path: Path) -> None:
     ]
     rates = []
     for n, form in enumerate(forms):
-        case = load_case(write(tmp_path, f"o{n}.toml",
-                               f"[spacecraft]\ninertia_kg_m2 = [95.0, 110.0, 20.0]\n[orbit]\n{form}\n"))
+        case = load_case(
+            write(
+                tmp_path,
+                f"o{n}.toml",
+                f"[spacecraft]\ninertia_kg_m2 = [95.0, 110.0, 20.0]\n[orbit]\n{form}\n",
+            )
+        )
         assert case.orbit is not None
         assert case.orbit.radius_m == pytest.approx(7000e3, rel=1e-12)
         rates.append(case.orbit.omega_rad_s)
@@ -66,7 +77,11 @@ def test_orbit_forms_agree(tmp_path: Path) -> None:
 
 
 def test_other_bodies_and_attitude(tmp_path: Path) -> None:
-    case = load_case(write(tmp_path, "m.toml", """
+    case = load_case(
+        write(
+            tmp_path,
+            "m.toml",
+            """
 [spacecraft]
 inertia_kg_m2 = [95.0, 110.0, 20.0]
 [attitude]
@@ -76,7 +91,9 @@ radial = "b2"
 [orbit]
 body = "Mars"
 altitude_km = 400
-"""))
+""",
+        )
+    )
     assert case.spacecraft.attitude == (2, 0, 1)
     np.testing.assert_array_equal(np.diag(case.spacecraft.flight_tensor()), [20, 95, 110])
     assert case.orbit is not None and case.orbit.body == "Mars"
@@ -84,12 +101,15 @@ altitude_km = 400
 
 
 def test_unknown_keys_suggest_the_right_one(tmp_path: Path) -> None:
-    assert issues_of(tmp_path, """
+    assert issues_of(
+        tmp_path,
+        """
 [spacecraft]
 inertia_kgm2 = [1.0, 2.0, 2.5]
 [orbit]
 altitude_kn = 500
-""") == [
+""",
+    ) == [
         "spacecraft.inertia_kgm2: unknown key; did you mean 'inertia_kg_m2'? "
         "(allowed here: name, inertia_kg_m2, inertia_tensor_kg_m2)",
         "orbit.altitude_kn: unknown key; did you mean 'altitude_km'? (allowed here: body, "
@@ -103,19 +123,24 @@ altitude_kn = 500
 
 def test_unknown_top_level_table(tmp_path: Path) -> None:
     issues = issues_of(tmp_path, "[spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n[orbitt]\n")
-    assert issues == ["orbitt: unknown key; did you mean 'orbit'? "
-                      "(allowed here: schema_version, spacecraft, attitude, orbit)"]
+    assert issues == [
+        "orbitt: unknown key; did you mean 'orbit'? "
+        "(allowed here: schema_version, spacecraft, attitude, orbit)"
+    ]
 
 
 def test_wrong_types_and_values_all_at_once(tmp_path: Path) -> None:
-    assert issues_of(tmp_path, """
+    assert issues_of(
+        tmp_path,
+        """
 [spacecraft]
 name = 7
 inertia_kg_m2 = [95.0, "110", -20.0]
 [orbit]
 body = "earht"
 altitude_km = true
-""") == [
+""",
+    ) == [
         "spacecraft.name: expected a string, got 7",
         'spacecraft.inertia_kg_m2[1]: expected a number (kg m^2), got "110" (a string)',
         "spacecraft.inertia_kg_m2[2]: expected a number > 0 (kg m^2), got -20.0",
@@ -133,16 +158,19 @@ def test_non_finite_and_zero_moments(tmp_path: Path) -> None:
 
 def test_wrong_array_length(tmp_path: Path) -> None:
     assert issues_of(tmp_path, "[spacecraft]\ninertia_kg_m2 = [1.0, 2.0]\n") == [
-        "spacecraft.inertia_kg_m2: expected an array of 3 values, got 2"]
+        "spacecraft.inertia_kg_m2: expected an array of 3 values, got 2"
+    ]
     assert issues_of(tmp_path, "[spacecraft]\ninertia_kg_m2 = 5.0\n") == [
-        "spacecraft.inertia_kg_m2: expected an array (kg m^2), got 5.0"]
+        "spacecraft.inertia_kg_m2: expected an array (kg m^2), got 5.0"
+    ]
 
 
 def test_triangle_inequality(tmp_path: Path) -> None:
     assert issues_of(tmp_path, "[spacecraft]\ninertia_kg_m2 = [100.0, 300.0, 150.0]\n") == [
         "spacecraft.inertia_kg_m2: moments [100, 300, 150] violate the triangle inequality: "
         "I2 = 300 > I3 + I1 = 250; no rigid body has these moments (each must be at most "
-        "the sum of the other two)"]
+        "the sum of the other two)"
+    ]
 
 
 def test_flat_plate_is_accepted(tmp_path: Path) -> None:
@@ -152,18 +180,26 @@ def test_flat_plate_is_accepted(tmp_path: Path) -> None:
 
 
 def test_tensor_not_symmetric(tmp_path: Path) -> None:
-    assert issues_of(tmp_path, """
+    assert issues_of(
+        tmp_path,
+        """
 [spacecraft]
 inertia_tensor_kg_m2 = [[100.0, 1.0, 0.0], [2.0, 100.0, 0.0], [0.0, 0.0, 50.0]]
-""") == ["spacecraft.inertia_tensor_kg_m2: not symmetric: [0][1] = 1 but [1][0] = 2"]
+""",
+    ) == ["spacecraft.inertia_tensor_kg_m2: not symmetric: [0][1] = 1 but [1][0] = 2"]
 
 
 def test_tensor_not_positive_definite(tmp_path: Path) -> None:
-    assert issues_of(tmp_path, """
+    assert issues_of(
+        tmp_path,
+        """
 [spacecraft]
 inertia_tensor_kg_m2 = [[100.0, 200.0, 0.0], [200.0, 100.0, 0.0], [0.0, 0.0, 50.0]]
-""") == ["spacecraft.inertia_tensor_kg_m2: not positive definite: principal moments "
-         "[-100, 50, 300]; every principal moment of a real body is > 0"]
+""",
+    ) == [
+        "spacecraft.inertia_tensor_kg_m2: not positive definite: principal moments "
+        "[-100, 50, 300]; every principal moment of a real body is > 0"
+    ]
 
 
 def test_tensor_violating_triangle_inequality(tmp_path: Path) -> None:
@@ -174,15 +210,20 @@ def test_tensor_violating_triangle_inequality(tmp_path: Path) -> None:
     rows = ", ".join("[" + ", ".join(repr(float(v)) for v in row) + "]" for row in t)
     issues = issues_of(tmp_path, f"[spacecraft]\ninertia_tensor_kg_m2 = [{rows}]\n")
     assert len(issues) == 1
-    assert issues[0].startswith("spacecraft.inertia_tensor_kg_m2: principal moments [10, 20, 100] "
-                                "violate the triangle inequality: I3 = 100 > I1 + I2 = 30")
+    assert issues[0].startswith(
+        "spacecraft.inertia_tensor_kg_m2: principal moments [10, 20, 100] "
+        "violate the triangle inequality: I3 = 100 > I1 + I2 = 30"
+    )
 
 
 def test_tensor_shape(tmp_path: Path) -> None:
-    assert issues_of(tmp_path, """
+    assert issues_of(
+        tmp_path,
+        """
 [spacecraft]
 inertia_tensor_kg_m2 = [[100.0, 0.0], [0.0, 100.0, 0.0], [0.0, 0.0, 50.0]]
-""") == ["spacecraft.inertia_tensor_kg_m2[0]: expected an array of 3 values, got 2"]
+""",
+    ) == ["spacecraft.inertia_tensor_kg_m2[0]: expected an array of 3 values, got 2"]
 
 
 def test_both_or_neither_inertia(tmp_path: Path) -> None:
@@ -192,10 +233,12 @@ inertia_kg_m2 = [95.0, 110.0, 20.0]
 inertia_tensor_kg_m2 = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]
 """
     assert issues_of(tmp_path, both) == [
-        "spacecraft: give either inertia_kg_m2 or inertia_tensor_kg_m2, not both"]
+        "spacecraft: give either inertia_kg_m2 or inertia_tensor_kg_m2, not both"
+    ]
     assert issues_of(tmp_path, "[spacecraft]\nname = 'x'\n") == [
         "spacecraft: missing mass properties: give inertia_kg_m2 (principal moments about b1, "
-        "b2, b3) or inertia_tensor_kg_m2 (full 3x3 tensor)"]
+        "b2, b3) or inertia_tensor_kg_m2 (full 3x3 tensor)"
+    ]
 
 
 def test_missing_spacecraft_table(tmp_path: Path) -> None:
@@ -203,49 +246,64 @@ def test_missing_spacecraft_table(tmp_path: Path) -> None:
 
 
 def test_attitude_must_be_a_permutation(tmp_path: Path) -> None:
-    assert issues_of(tmp_path, """
+    assert issues_of(
+        tmp_path,
+        """
 [spacecraft]
 inertia_kg_m2 = [95.0, 110.0, 20.0]
 [attitude]
 along_track = "b1"
 radial = "b1"
-""") == ["attitude: b1 is given for both along_track and radial; each body axis goes on "
-         "exactly one orbit axis"]
-    assert issues_of(tmp_path, """
+""",
+    ) == [
+        "attitude: b1 is given for both along_track and radial; each body axis goes on "
+        "exactly one orbit axis"
+    ]
+    assert issues_of(
+        tmp_path,
+        """
 [spacecraft]
 inertia_kg_m2 = [95.0, 110.0, 20.0]
 [attitude]
 radial = "z"
-""") == ["attitude.radial: expected one of 'b1', 'b2' or 'b3', got \"z\" (a string)"]
+""",
+    ) == ["attitude.radial: expected one of 'b1', 'b2' or 'b3', got \"z\" (a string)"]
 
 
 def test_orbit_errors(tmp_path: Path) -> None:
     base = "[spacecraft]\ninertia_kg_m2 = [95.0, 110.0, 20.0]\n[orbit]\n"
     assert issues_of(tmp_path, base + 'body = "earht"\naltitude_km = 500\n') == [
-        "orbit.body: unknown central body \"earht\"; expected one of earth, moon, mars "
-        "(did you mean 'earth'?), or give mu_km3_s2 and body_radius_km"]
+        'orbit.body: unknown central body "earht"; expected one of earth, moon, mars '
+        "(did you mean 'earth'?), or give mu_km3_s2 and body_radius_km"
+    ]
     assert issues_of(tmp_path, base + "altitude_km = -5\n") == [
-        "orbit.altitude_km: expected a number > 0 (km, above the surface of Earth), got -5"]
+        "orbit.altitude_km: expected a number > 0 (km, above the surface of Earth), got -5"
+    ]
     assert issues_of(tmp_path, base + 'body = "moon"\nradius_km = 1000\n') == [
-        "orbit.radius_km: orbit radius 1000.0 km is below the surface of Moon "
-        "(radius 1737.4 km)"]
+        "orbit.radius_km: orbit radius 1000.0 km is below the surface of Moon (radius 1737.4 km)"
+    ]
     assert issues_of(tmp_path, base + "period_min = 60\n") == [
         # r = (mu T^2 / 4 pi^2)^(1/3) = (398600.4418 * 3600^2 / 39.478)^(1/3) = 5076.9 km
-        "orbit.period_min: orbit radius 5076.9 km (from period_min = 60) is below the surface of Earth "
-        "(radius 6378.1 km)"]
+        "orbit.period_min: orbit radius 5076.9 km (from period_min = 60) is below the "
+        "surface of Earth (radius 6378.1 km)"
+    ]
     assert issues_of(tmp_path, base + "altitude_km = 500\nperiod_min = 90\n") == [
         "orbit: expected exactly one of altitude_km, radius_km, period_min, "
-        "mean_motion_rev_per_day; got altitude_km, period_min"]
+        "mean_motion_rev_per_day; got altitude_km, period_min"
+    ]
     assert issues_of(tmp_path, base + "mu_km3_s2 = 1000.0\naltitude_km = 50\n") == [
         "orbit.altitude_km: altitude needs the body's radius: add body_radius_km, "
-        "or give radius_km"]
+        "or give radius_km"
+    ]
     assert issues_of(tmp_path, base + 'body = "mars"\nmu_km3_s2 = 1.0\nradius_km = 9e3\n') == [
-        "orbit.mu_km3_s2: give either body or mu_km3_s2 (with body_radius_km), not both"]
+        "orbit.mu_km3_s2: give either body or mu_km3_s2 (with body_radius_km), not both"
+    ]
 
 
 def test_schema_version(tmp_path: Path) -> None:
-    assert issues_of(tmp_path, "schema_version = 2\n[spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n"
-                     ) == ["schema_version: expected one of 1, got 2"]
+    assert issues_of(
+        tmp_path, "schema_version = 2\n[spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n"
+    ) == ["schema_version: expected one of 1, got 2"]
 
 
 def test_malformed_toml_reports_line_and_column(tmp_path: Path) -> None:

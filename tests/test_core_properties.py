@@ -10,6 +10,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from oracle import matched
 
+from ggstab.core.classifier import classify
 from ggstab.core.conditions import conditions
 from ggstab.core.margin import stability_margin
 from ggstab.core.ratios import (
@@ -19,7 +20,7 @@ from ggstab.core.ratios import (
     k_ratios,
     moments_from_ratios,
 )
-from ggstab.core.regions import REGIONS, Region, classify
+from ggstab.core.regions import REGIONS, Region
 from ggstab.core.roots import characteristic_roots, mode_roots
 
 EPS = np.finfo(np.float64).eps
@@ -36,13 +37,15 @@ moment = st.floats(min_value=1.0, max_value=1000.0, allow_nan=False, allow_infin
 valid_moments = st.tuples(moment, moment, moment).filter(_triangle)
 # Bodies that do not exist: one moment exceeds the sum of the other two by 1%.
 impossible_moments = st.tuples(moment, moment, moment).filter(
-    lambda m: max(m) > 1.01 * (sum(m) - max(m)))
+    lambda m: max(m) > 1.01 * (sum(m) - max(m))
+)
 unit = st.floats(min_value=-1.0, max_value=1.0, allow_nan=False)
 wide = st.floats(min_value=-1.5, max_value=1.5, allow_nan=False)
 # (k_Y, k_R) points concentrated on the DeBra-Delp sliver and its surroundings, so
 # the discriminant arc is exercised often.
-near_dd = st.tuples(st.floats(min_value=-0.25, max_value=0.05),
-                    st.floats(min_value=-1.0, max_value=0.05))
+near_dd = st.tuples(
+    st.floats(min_value=-0.25, max_value=0.05), st.floats(min_value=-1.0, max_value=0.05)
+)
 plane = st.tuples(unit, unit)
 k_point = st.one_of(plane, near_dd)
 # The corners (1, 1) and (-1, -1) have I2 = 0: k_P = 0/0 is nan by design
@@ -74,8 +77,7 @@ def test_ratios_are_scale_invariant(m, scale):
     atol = _ratio_atol(m) * 2.0  # rounding of the scaled moments adds one more eps each
     np.testing.assert_allclose(s_R, k_R, rtol=0, atol=atol)
     np.testing.assert_allclose(s_Y, k_Y, rtol=0, atol=atol)
-    np.testing.assert_allclose(k_pitch(*(scale * x for x in m)), k_pitch(*m), rtol=0,
-                               atol=atol)
+    np.testing.assert_allclose(k_pitch(*(scale * x for x in m)), k_pitch(*m), rtol=0, atol=atol)
 
 
 @given(m=valid_moments, power=st.integers(min_value=-20, max_value=20))
@@ -89,7 +91,8 @@ def test_ratios_are_exactly_invariant_under_power_of_two_scaling(m, power):
 @given(m=valid_moments)
 def test_real_bodies_have_ratios_in_the_unit_square(m):
     k_R, k_Y = k_ratios(*m)
-    assert abs(k_R) <= 1.0 and abs(k_Y) <= 1.0
+    assert abs(k_R) <= 1.0
+    assert abs(k_Y) <= 1.0
     assert abs(k_pitch(*m)) <= 1.0
     assert is_physical(k_R, k_Y)
     assert classify(k_R, k_Y) != Region.NONPHYSICAL
@@ -108,8 +111,10 @@ def test_impossible_bodies_are_nonphysical(m):
     assert math.isnan(stability_margin(k_R, k_Y))
 
 
-@given(k_R=st.floats(min_value=-0.999, max_value=0.999),
-       k_Y=st.floats(min_value=-0.999, max_value=0.999))
+@given(
+    k_R=st.floats(min_value=-0.999, max_value=0.999),
+    k_Y=st.floats(min_value=-0.999, max_value=0.999),
+)
 def test_moments_from_ratios_round_trip(k_R, k_Y):
     m = moments_from_ratios(k_R, k_Y)
     assert m.shape == (3,)
@@ -244,33 +249,39 @@ def test_exact_boundary_is_critical_with_atol_zero(k_R, k_Y):
     assert stability_margin(k_R, k_Y, atol=0.0) == 0.0
 
 
-@pytest.mark.parametrize(("k_R", "k_Y", "inside", "outside"), [
-    # A 1e-12 step off a boundary: stable / unstable with atol = 0, critical with
-    # the default band (CRITICAL_ATOL = 1e-9).
-    (1e-12, 0.5, Region.LAGRANGE, None),
-    (-1e-12, 0.5, None, Region.UNSTABLE_ROLL_YAW_DIVERGENT),
-    (0.5 - 1e-12, 0.5, Region.LAGRANGE, None),
-    (0.5 + 1e-12, 0.5, None, Region.UNSTABLE_PITCH),
-    (-0.5, -1e-12, Region.DEBRA_DELP, None),
-    (-0.5, 1e-12, None, Region.UNSTABLE_ROLL_YAW_DIVERGENT),
-    (-0.1 - 1e-12, -0.1, Region.DEBRA_DELP, None),
-    (-0.1 + 1e-12, -0.1, None, Region.UNSTABLE_PITCH),
-])
+@pytest.mark.parametrize(
+    ("k_R", "k_Y", "inside", "outside"),
+    [
+        # A 1e-12 step off a boundary: stable / unstable with atol = 0, critical with
+        # the default band (CRITICAL_ATOL = 1e-9).
+        (1e-12, 0.5, Region.LAGRANGE, None),
+        (-1e-12, 0.5, None, Region.UNSTABLE_ROLL_YAW_DIVERGENT),
+        (0.5 - 1e-12, 0.5, Region.LAGRANGE, None),
+        (0.5 + 1e-12, 0.5, None, Region.UNSTABLE_PITCH),
+        (-0.5, -1e-12, Region.DEBRA_DELP, None),
+        (-0.5, 1e-12, None, Region.UNSTABLE_ROLL_YAW_DIVERGENT),
+        (-0.1 - 1e-12, -0.1, Region.DEBRA_DELP, None),
+        (-0.1 + 1e-12, -0.1, None, Region.UNSTABLE_PITCH),
+    ],
+)
 def test_near_boundary_atol_zero_versus_default(k_R, k_Y, inside, outside):
     expected = inside if inside is not None else outside
     assert classify(k_R, k_Y, atol=0.0) == expected
     assert classify(k_R, k_Y) == Region.CRITICAL
 
 
-@pytest.mark.parametrize(("k_R", "k_Y", "expected"), [
-    # On an axis or the diagonal but another condition fails: unstable wins.
-    (0.0, -0.2, Region.UNSTABLE_PITCH),  # b0 = 0 but k_Y < k_R
-    # b0 = 0 and b1 = -0.5 < 0: lambda^2 = 0.5 > 0 as well as pitch.
-    (0.0, -0.5, Region.UNSTABLE_PITCH_ROLL_YAW_DIVERGENT),
-    (0.5, 0.0, Region.UNSTABLE_PITCH),  # b0 = 0 but k_Y < k_R
-    (-0.5, -0.5, Region.UNSTABLE_ROLL_YAW_OSCILLATORY),  # pitch 0, b1^2 < 4 b0
-    (-0.9, -0.9, Region.UNSTABLE_ROLL_YAW_OSCILLATORY),
-])
+@pytest.mark.parametrize(
+    ("k_R", "k_Y", "expected"),
+    [
+        # On an axis or the diagonal but another condition fails: unstable wins.
+        (0.0, -0.2, Region.UNSTABLE_PITCH),  # b0 = 0 but k_Y < k_R
+        # b0 = 0 and b1 = -0.5 < 0: lambda^2 = 0.5 > 0 as well as pitch.
+        (0.0, -0.5, Region.UNSTABLE_PITCH_ROLL_YAW_DIVERGENT),
+        (0.5, 0.0, Region.UNSTABLE_PITCH),  # b0 = 0 but k_Y < k_R
+        (-0.5, -0.5, Region.UNSTABLE_ROLL_YAW_OSCILLATORY),  # pitch 0, b1^2 < 4 b0
+        (-0.9, -0.9, Region.UNSTABLE_ROLL_YAW_OSCILLATORY),
+    ],
+)
 def test_zero_condition_with_a_violated_one_is_unstable(k_R, k_Y, expected):
     assert classify(k_R, k_Y, atol=0.0) == expected
     assert classify(k_R, k_Y) == expected
@@ -286,6 +297,7 @@ def test_nonphysical_points():
 
 
 # ------------------------------------------------------------------ margin
+
 
 @given(p=st.tuples(wide, wide))
 def test_margin_sign_follows_the_region(p):
@@ -396,15 +408,17 @@ def brute_margin(k_R: float, k_Y: float) -> float:
 @given(p=k_point)
 def test_margin_equals_brute_force_distance(p):
     k_Y, k_R = p
-    np.testing.assert_allclose(stability_margin(k_R, k_Y), brute_margin(k_R, k_Y),
-                               rtol=0, atol=BRUTE_ATOL)
+    np.testing.assert_allclose(
+        stability_margin(k_R, k_Y), brute_margin(k_R, k_Y), rtol=0, atol=BRUTE_ATOL
+    )
 
 
 @given(m=valid_moments)
 def test_margin_equals_brute_force_distance_for_bodies(m):
     k_R, k_Y = (float(v) for v in k_ratios(*m))
-    np.testing.assert_allclose(stability_margin(k_R, k_Y), brute_margin(k_R, k_Y),
-                               rtol=0, atol=BRUTE_ATOL)
+    np.testing.assert_allclose(
+        stability_margin(k_R, k_Y), brute_margin(k_R, k_Y), rtol=0, atol=BRUTE_ATOL
+    )
 
 
 STABILITY_PIECES = [p for p in PIECES if p[1]]
@@ -419,8 +433,9 @@ def test_stability_boundary_points_are_critical(piece, frac):
     assert stability_margin(k_R, k_Y) == 0.0
 
 
-@given(piece=st.sampled_from(PIECES), frac=st.floats(min_value=0.0, max_value=1.0),
-       dx=tiny, dy=tiny)
+@given(
+    piece=st.sampled_from(PIECES), frac=st.floats(min_value=0.0, max_value=1.0), dx=tiny, dy=tiny
+)
 def test_critical_points_lie_on_a_boundary(piece, frac, dx, dy):
     _, _, param, (lo, hi) = piece
     x, y = param(np.float64(lo + frac * (hi - lo)))
@@ -430,6 +445,19 @@ def test_critical_points_lie_on_a_boundary(piece, frac, dx, dy):
         assert min(_piece_distance(k_Y, k_R, q[2], q[3]) for q in PIECES) <= 1e-8
     else:
         assert stability_margin(k_R, k_Y) != 0.0
+
+
+def test_margin_where_the_arc_distance_has_two_local_minima():
+    # Pitch + roll-yaw oscillatory point far from DeBra-Delp. Seen from here the
+    # distance along the discriminant arc has two nearly equal local minima: the
+    # diagonal-vertex end (0.7707616402647507) and an interior point near
+    # k_Y = -0.115 (0.7707582298325032, found by brute force; any point of the
+    # closure is an upper bound on the true distance). The margin must be the
+    # smaller one.
+    k_Y, k_R = -0.87, -0.41
+    expected = brute_margin(k_R, k_Y)
+    np.testing.assert_allclose(expected, -0.7707582298325032, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(stability_margin(k_R, k_Y), expected, rtol=0, atol=BRUTE_ATOL)
 
 
 def test_margin_brute_force_on_a_dense_grid():

@@ -38,13 +38,15 @@ def test_region_areas_match_exact_values() -> None:
     codes = rasterize(grid)
     # Counting cells errs by at most (perimeter x cell width): 3.5 * 1e-3 for the triangle.
     assert region_area(grid, codes, Region.LAGRANGE) == pytest.approx(0.5, abs=3.5e-3)
-    assert region_area(grid, codes, Region.DEBRA_DELP) == pytest.approx(DEBRA_DELP_AREA,
-                                                                        abs=2.5e-3)
+    assert region_area(grid, codes, Region.DEBRA_DELP) == pytest.approx(
+        DEBRA_DELP_AREA, abs=2.5e-3
+    )
     # A zoom on the sliver gives the area to the 6 digits PHYSICS.md quotes: cells of
     # 5e-5 x 3e-4 along a 2.3-long boundary err by < 1e-4 (and cancel on average).
     zoom = Grid((-0.15, 0.0), (-1.0, 0.0), 3000, 3000)
     assert region_area(zoom, rasterize(zoom), Region.DEBRA_DELP) == pytest.approx(
-        DEBRA_DELP_AREA, abs=2e-5)
+        DEBRA_DELP_AREA, abs=2e-5
+    )
     # Nothing outside the physical square is ever counted as stable.
     wide = Grid.square(300, (-1.5, 1.5), (-1.5, 1.5))
     wide_codes = rasterize(wide)
@@ -76,8 +78,7 @@ def test_debra_delp_vertices_are_where_the_boundaries_meet() -> None:
 
 def test_boundary_curves_are_exact_closed_forms() -> None:
     curves = {name: (x, y) for name, x, y in boundary_curves((-1, 1), (-1, 1))}
-    assert set(curves) == {"pitch: k_R = k_Y", "b0 = 0: k_R = 0", "b0 = 0: k_Y = 0",
-                           "b1² = 4 b0"}
+    assert set(curves) == {"pitch: k_R = k_Y", "b0 = 0: k_R = 0", "b0 = 0: k_Y = 0", "b1² = 4 b0"}
     x, y = curves["b1² = 4 b0"]
     ok = ~np.isnan(x)
     disc = conditions(y[ok], x[ok]).discriminant
@@ -92,10 +93,13 @@ def test_boundary_curves_are_exact_closed_forms() -> None:
     assert np.nanmin(zx) >= -0.2 and np.nanmax(zy) <= 0.02
 
 
-@pytest.mark.parametrize(("name", "grid"), [
-    ("raster_full_32.txt", Grid.square(32)),
-    ("raster_debra_delp_22x34.txt", Grid((-0.2, 0.02), (-1.0, 0.02), 22, 34)),
-])
+@pytest.mark.parametrize(
+    ("name", "grid"),
+    [
+        ("raster_full_32.txt", Grid.square(32)),
+        ("raster_debra_delp_22x34.txt", Grid((-0.2, 0.02), (-1.0, 0.02), 22, 34)),
+    ],
+)
 def test_golden_rasters(name: str, grid: Grid) -> None:
     golden = np.loadtxt(GOLDEN / name, dtype=np.int8, comments="#")
     np.testing.assert_array_equal(rasterize(grid), golden)
@@ -108,8 +112,9 @@ def test_classify_accepts_any_shape_by_keyword() -> None:
     np.testing.assert_array_equal(codes.reshape(-1), classify(k_r.reshape(-1), 0.5))
 
 
-def test_default_png(capsys: pytest.CaptureFixture[str], tmp_path: Path,
-                     monkeypatch: pytest.MonkeyPatch) -> None:
+def test_default_png(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     monkeypatch.chdir(tmp_path)
     r = cli(capsys, "map", "--out", "regions.png")
     assert r.code == ExitStatus.OK
@@ -138,8 +143,9 @@ def test_vector_formats(capsys: pytest.CaptureFixture[str], tmp_path: Path, suff
         assert data.startswith(b"%PDF-") and data.rstrip().endswith(b"%%EOF")
 
 
-def test_format_option_overrides_extension(capsys: pytest.CaptureFixture[str],
-                                           tmp_path: Path) -> None:
+def test_format_option_overrides_extension(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     out = tmp_path / "map.dat"
     assert cli(capsys, "map", "-o", out, "--format", "svg", "-n", "20").code == 0
     assert ET.fromstring(out.read_bytes()).tag.endswith("svg")
@@ -152,8 +158,16 @@ def test_csv_round_trip_and_sidecar(capsys: pytest.CaptureFixture[str], tmp_path
     grid = Grid.square(37, (-1.2, 1.0), (-1.0, 0.5))
     with out.open(newline="") as f:
         rows = list(csv.DictReader(f))
-    assert list(rows[0]) == ["k_Y", "k_R", "region_code", "region", "b1", "b0",
-                             "discriminant", "max_real_root_over_omega"]
+    assert list(rows[0]) == [
+        "k_Y",
+        "k_R",
+        "region_code",
+        "region",
+        "b1",
+        "b0",
+        "discriminant",
+        "max_real_root_over_omega",
+    ]
     assert len(rows) == 37 * 37
     codes = np.array([int(r["region_code"]) for r in rows]).reshape(grid.shape)
     np.testing.assert_array_equal(codes, rasterize(grid))
@@ -168,14 +182,20 @@ def test_csv_round_trip_and_sidecar(capsys: pytest.CaptureFixture[str], tmp_path
     growth = [r["max_real_root_over_omega"] for r in rows]
     nonphysical = [r for r, g in zip(rows, growth, strict=True) if g == ""]
     assert nonphysical and all(r["region"] == "nonphysical" for r in nonphysical)
-    assert all(float(r["max_real_root_over_omega"]) == 0.0
-               for r in rows if r["region"] in ("lagrange", "debra-delp"))
+    assert all(
+        float(r["max_real_root_over_omega"]) == 0.0
+        for r in rows
+        if r["region"] in ("lagrange", "debra-delp")
+    )
     side = json.loads((tmp_path / "r.csv.json").read_text())
     assert side["schema"] == "ggstab.map/1"
     assert side["grid"]["n_y"] == 37 and side["grid"]["k_y_range"] == [-1.2, 1.0]
     assert side["convention"]["k_R"] == "(I2 - I1) / I3"
-    assert [reg["identifier"] for reg in side["regions"]][:3] == ["nonphysical", "lagrange",
-                                                                 "debra-delp"]
+    assert [reg["identifier"] for reg in side["regions"]][:3] == [
+        "nonphysical",
+        "lagrange",
+        "debra-delp",
+    ]
 
 
 def test_csv_to_stdout(capsys: pytest.CaptureFixture[str]) -> None:
@@ -203,8 +223,11 @@ def test_overlays_land_on_their_cells(tmp_path: Path) -> None:
         assert cell is not None
         assert codes[cell] == a.region.code  # the marker sits on a cell of its own region
     fig = region_map(grid, codes, markers=markers)
-    plotted = {(float(line.get_xdata()[0]), float(line.get_ydata()[0]))
-               for line in fig.axes[0].lines if len(line.get_xdata()) == 1}
+    plotted = {
+        (float(line.get_xdata()[0]), float(line.get_ydata()[0]))
+        for line in fig.axes[0].lines
+        if len(line.get_xdata()) == 1
+    }
     assert (0.9473684210526315, 0.75) in plotted  # Psiaki: (k_Y, k_R) = (90/95, 15/20)
     assert {(m.k_y, m.k_r) for m in markers} == plotted
     stable = {m.label: m.stable for m in markers}
@@ -215,22 +238,34 @@ def test_overlays_land_on_their_cells(tmp_path: Path) -> None:
 
 def test_overlay_from_the_command_line(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     out = tmp_path / "o.png"
-    r = cli(capsys, "map", "-o", out, "-n", "51", "-s", write(tmp_path, "a.toml", PSIAKI),
-            "--orientations")
+    r = cli(
+        capsys,
+        "map",
+        "-o",
+        out,
+        "-n",
+        "51",
+        "-s",
+        write(tmp_path, "a.toml", PSIAKI),
+        "--orientations",
+    )
     assert r.code == 0 and out.exists()
 
 
-@pytest.mark.parametrize(("args", "message"), [
-    (("--k-y-range", "0.5", "0.5"), "--k-y-range: k_Y range must be finite with low < high"),
-    (("--k-r-range", "1", "-1"), "--k-r-range: k_R range must be finite with low < high"),
-    (("--k-y-range", "nan", "1"), "--k-y-range: k_Y range must be finite"),
-    (("-n", "1"), "Invalid value for '--resolution'"),
-    (("-n", "100000"), "Invalid value for '--resolution'"),
-    (("--format", "jpg"), "Invalid value for '--format'"),
-])
-def test_bad_options_exit_2_and_write_nothing(capsys: pytest.CaptureFixture[str],
-                                              tmp_path: Path, args: tuple[str, ...],
-                                              message: str) -> None:
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("--k-y-range", "0.5", "0.5"), "--k-y-range: k_Y range must be finite with low < high"),
+        (("--k-r-range", "1", "-1"), "--k-r-range: k_R range must be finite with low < high"),
+        (("--k-y-range", "nan", "1"), "--k-y-range: k_Y range must be finite"),
+        (("-n", "1"), "Invalid value for '--resolution'"),
+        (("-n", "100000"), "Invalid value for '--resolution'"),
+        (("--format", "jpg"), "Invalid value for '--format'"),
+    ],
+)
+def test_bad_options_exit_2_and_write_nothing(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: tuple[str, ...], message: str
+) -> None:
     out = tmp_path / "m.png"
     r = cli(capsys, "map", "-o", out, *args)
     assert r.code == ExitStatus.USAGE
@@ -238,8 +273,9 @@ def test_bad_options_exit_2_and_write_nothing(capsys: pytest.CaptureFixture[str]
     assert list(tmp_path.iterdir()) == []
 
 
-def test_unknown_extension_and_stdout_formats(capsys: pytest.CaptureFixture[str],
-                                             tmp_path: Path) -> None:
+def test_unknown_extension_and_stdout_formats(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     r = cli(capsys, "map", "-o", tmp_path / "m.jpeg")
     assert r.code == ExitStatus.USAGE
     assert "cannot tell the format from the extension '.jpeg'" in r.err
@@ -247,8 +283,9 @@ def test_unknown_extension_and_stdout_formats(capsys: pytest.CaptureFixture[str]
     assert r.code == ExitStatus.USAGE and "standard output takes CSV only" in r.err
 
 
-def test_grid_too_large_for_memory(capsys: pytest.CaptureFixture[str], tmp_path: Path,
-                                   monkeypatch: pytest.MonkeyPatch) -> None:
+def test_grid_too_large_for_memory(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     import ggstab.cli.map as map_module
 
     monkeypatch.setattr(map_module, "_available_bytes", lambda: 100_000_000)
@@ -265,8 +302,9 @@ def test_unwritable_destination(capsys: pytest.CaptureFixture[str], tmp_path: Pa
     assert r.code == ExitStatus.USAGE and "is a directory" in r.err
 
 
-def test_bad_overlay_config_writes_nothing(capsys: pytest.CaptureFixture[str],
-                                          tmp_path: Path) -> None:
+def test_bad_overlay_config_writes_nothing(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
     bad = write(tmp_path, "bad.toml", "[spacecraft]\ninertia_kg_m2 = [1.0, 2.0]\n")
     out = tmp_path / "m.png"
     r = cli(capsys, "map", "-o", out, "-s", bad)
@@ -275,9 +313,9 @@ def test_bad_overlay_config_writes_nothing(capsys: pytest.CaptureFixture[str],
     assert not out.exists()
 
 
-def test_failed_write_leaves_previous_file_intact(capsys: pytest.CaptureFixture[str],
-                                                 tmp_path: Path,
-                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+def test_failed_write_leaves_previous_file_intact(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     import ggstab.plot
 
     out = tmp_path / "m.png"

@@ -10,6 +10,7 @@ from oracle import linearized_eigenvalues, matched
 from scipy.integrate import quad
 from scipy.optimize import brentq
 
+from ggstab.core.classifier import classify
 from ggstab.core.conditions import conditions, discriminant_curve_k_R
 from ggstab.core.geometry import (
     DEBRA_DELP_DIAGONAL_VERTEX,
@@ -24,7 +25,7 @@ from ggstab.core.orbit import (
     rate_from_period,
 )
 from ggstab.core.ratios import k_ratios
-from ggstab.core.regions import Region, classify
+from ggstab.core.regions import Region
 from ggstab.core.roots import characteristic_roots, mode_roots, mode_summary
 
 EPS = np.finfo(np.float64).eps
@@ -56,15 +57,17 @@ def test_psiaki_mode_frequencies():
 
 def test_psiaki_all_six_roots_and_oracle():
     published = np.array([1j, -1j]) * np.array(
-        [[PSIAKI_PITCH], [PSIAKI_ROLL_YAW[0]], [PSIAKI_ROLL_YAW[1]]])
+        [[PSIAKI_PITCH], [PSIAKI_ROLL_YAW[0]], [PSIAKI_ROLL_YAW[1]]]
+    )
     published = published.ravel()
     got = characteristic_roots(*k_ratios(*PSIAKI_MOMENTS)) * PSIAKI_OMEGA
     np.testing.assert_allclose(matched(published, got), published, rtol=PSIAKI_RTOL, atol=0)
     # The nonlinear oracle reproduces the published numbers too (real parts are
     # eigvals round-off ~1e-19 rad/s, hence the tiny atol).
     oracle = linearized_eigenvalues(PSIAKI_MOMENTS, PSIAKI_OMEGA)
-    np.testing.assert_allclose(matched(published, oracle), published, rtol=PSIAKI_RTOL,
-                               atol=1e-15 * PSIAKI_OMEGA)
+    np.testing.assert_allclose(
+        matched(published, oracle), published, rtol=PSIAKI_RTOL, atol=1e-15 * PSIAKI_OMEGA
+    )
 
 
 # ------------------------------------------------------------- DeBra-Delp vertices
@@ -95,11 +98,13 @@ def test_diagonal_vertex_is_a_zero_of_the_discriminant():
     c = conditions(DIAGONAL_VERTEX, DIAGONAL_VERTEX)
     np.testing.assert_allclose(c.discriminant, 0.0, rtol=0, atol=ZERO_ATOL)
     assert c.pitch == 0.0  # on the diagonal by construction
-    assert c.b1 > 0.0 and c.b0 > 0.0  # the stable branch
+    assert c.b1 > 0.0  # the stable branch
+    assert c.b0 > 0.0
     # A genuine sign change (a simple root), found by bracketing on the core's
     # condition function: stable side towards the origin.
-    assert _disc_on_diagonal(DIAGONAL_VERTEX + 1e-6) > 0.0 > _disc_on_diagonal(
-        DIAGONAL_VERTEX - 1e-6)
+    assert (
+        _disc_on_diagonal(DIAGONAL_VERTEX + 1e-6) > 0.0 > _disc_on_diagonal(DIAGONAL_VERTEX - 1e-6)
+    )
     root = brentq(_disc_on_diagonal, -0.5, -0.01, xtol=ROOT_XTOL)
     np.testing.assert_allclose(root, DIAGONAL_VERTEX, rtol=0, atol=1e-14)
     np.testing.assert_allclose(DEBRA_DELP_DIAGONAL_VERTEX, root, rtol=0, atol=1e-14)
@@ -108,7 +113,9 @@ def test_diagonal_vertex_is_a_zero_of_the_discriminant():
 def test_edge_vertex_is_a_zero_of_the_discriminant():
     c = conditions(-1.0, EDGE_VERTEX)
     np.testing.assert_allclose(c.discriminant, 0.0, rtol=0, atol=ZERO_ATOL)
-    assert c.b1 > 0.0 and c.b0 > 0.0 and c.pitch > 0.0
+    assert c.b1 > 0.0
+    assert c.b0 > 0.0
+    assert c.pitch > 0.0
     assert _disc_on_edge(EDGE_VERTEX + 1e-6) > 0.0 > _disc_on_edge(EDGE_VERTEX - 1e-6)
     root = brentq(_disc_on_edge, -0.3, -0.001, xtol=ROOT_XTOL)
     np.testing.assert_allclose(root, EDGE_VERTEX, rtol=0, atol=1e-14)
@@ -117,7 +124,9 @@ def test_edge_vertex_is_a_zero_of_the_discriminant():
 
 def test_origin_vertex_is_where_pitch_and_b0_vanish():
     c = conditions(0.0, 0.0)
-    assert c.pitch == 0.0 and c.b0 == 0.0 and c.b1 == 1.0
+    assert c.pitch == 0.0
+    assert c.b0 == 0.0
+    assert c.b1 == 1.0
 
 
 # ------------------------------------------------------------ discriminant curve
@@ -127,8 +136,9 @@ def test_origin_vertex_is_where_pitch_and_b0_vanish():
 # k_R = 0, where b1 = b0 = 0). Near -1/3 the formula's 2 - sqrt(...) cancels
 # (relative error ~ eps / (2 - sqrt(...))), so the check stops at -0.3, where that
 # factor is 0.025; the DeBra-Delp arc itself is at -0.146 .. -0.051 (factor >= 0.15).
-CURVE_K_Y = np.concatenate([np.linspace(DIAGONAL_VERTEX, EDGE_VERTEX, 201),
-                            np.linspace(-0.3, -0.01, 101)])
+CURVE_K_Y = np.concatenate(
+    [np.linspace(DIAGONAL_VERTEX, EDGE_VERTEX, 201), np.linspace(-0.3, -0.01, 101)]
+)
 
 
 def test_discriminant_curve_zeros_the_discriminant():
@@ -143,15 +153,15 @@ def test_discriminant_curve_zeros_the_discriminant():
     tol = ZERO_ATOL + 8.0 * EPS / u
     assert np.all(np.abs(c.discriminant / scale) <= tol)
     # On the arc proper the factor is >= 0.15: the plain bound holds there.
-    np.testing.assert_allclose(c.discriminant[:201] / scale[:201], 0.0, rtol=0,
-                               atol=ZERO_ATOL)
+    np.testing.assert_allclose(c.discriminant[:201] / scale[:201], 0.0, rtol=0, atol=ZERO_ATOL)
     assert np.all(c.b1 > 0.0)
     assert np.all(k_r < 0.0)
 
 
 def test_discriminant_curve_passes_through_the_vertices():
-    np.testing.assert_allclose(discriminant_curve_k_R(DIAGONAL_VERTEX), DIAGONAL_VERTEX,
-                               rtol=0, atol=1e-14)
+    np.testing.assert_allclose(
+        discriminant_curve_k_R(DIAGONAL_VERTEX), DIAGONAL_VERTEX, rtol=0, atol=1e-14
+    )
     np.testing.assert_allclose(discriminant_curve_k_R(EDGE_VERTEX), -1.0, rtol=0, atol=1e-14)
 
 
@@ -177,8 +187,9 @@ def test_debra_delp_area_by_quadrature():
     # Strip integral over k_Y: from the arc (then the edge k_R = -1) up to the diagonal.
     upper_arc, _ = quad(lambda x: x - _curve(x), DIAGONAL_VERTEX, EDGE_VERTEX, epsabs=1e-13)
     upper_edge, _ = quad(lambda x: x + 1.0, EDGE_VERTEX, 0.0, epsabs=1e-13)
-    np.testing.assert_allclose(upper_arc + upper_edge, DEBRA_DELP_AREA_PUBLISHED, rtol=0,
-                               atol=5e-7)
+    np.testing.assert_allclose(
+        upper_arc + upper_edge, DEBRA_DELP_AREA_PUBLISHED, rtol=0, atol=5e-7
+    )
 
 
 def _area_bounds(region: Region, x_range, y_range, n: int) -> tuple[float, float]:
@@ -257,8 +268,9 @@ def test_dumbbell_body_is_critical_with_sqrt3_and_2():
     np.testing.assert_allclose(f[1], 0.0, rtol=0, atol=1e-15)  # yaw neutral
     # The nonlinear oracle sees the same: +-sqrt(3) i, +-2 i, and a double zero.
     ev = np.sort(np.abs(linearized_eigenvalues(moments, 1.0).imag))
-    np.testing.assert_allclose(ev[2:], [math.sqrt(3.0)] * 2 + [2.0] * 2,
-                               rtol=DUMBBELL_RTOL, atol=0)
+    np.testing.assert_allclose(
+        ev[2:], [math.sqrt(3.0)] * 2 + [2.0] * 2, rtol=DUMBBELL_RTOL, atol=0
+    )
     np.testing.assert_allclose(ev[:2], 0.0, rtol=0, atol=1e-6)
 
 
@@ -304,11 +316,13 @@ def test_rate_from_period():
 
 def test_rate_from_mean_motion():
     # TLE mean motion in rev/day: one rev/day is 2 pi / 86400 rad/s.
-    np.testing.assert_allclose(rate_from_mean_motion(1.0), 7.27220521664304e-5,
-                               rtol=ORBIT_RTOL, atol=0)
+    np.testing.assert_allclose(
+        rate_from_mean_motion(1.0), 7.27220521664304e-5, rtol=ORBIT_RTOL, atol=0
+    )
     n = np.array([1.0, 15.5, 16.0])
-    np.testing.assert_allclose(rate_from_mean_motion(n), rate_from_period(86400.0 / n),
-                               rtol=ORBIT_RTOL, atol=0)
+    np.testing.assert_allclose(
+        rate_from_mean_motion(n), rate_from_period(86400.0 / n), rtol=ORBIT_RTOL, atol=0
+    )
 
 
 @pytest.mark.parametrize("body", sorted(BODIES))
@@ -317,7 +331,8 @@ def test_radius_rate_round_trip(body):
     radii = BODIES[body].radius_m + np.array([100e3, 500e3, 2000e3, 36000e3])
     rates = orbit_rate(mu, radii)
     np.testing.assert_allclose(radius_for_rate(mu, rates), radii, rtol=ORBIT_RTOL, atol=0)
-    np.testing.assert_allclose(orbit_rate(mu, radius_for_rate(mu, rates)), rates,
-                               rtol=ORBIT_RTOL, atol=0)
+    np.testing.assert_allclose(
+        orbit_rate(mu, radius_for_rate(mu, rates)), rates, rtol=ORBIT_RTOL, atol=0
+    )
     # Kepler's third law, the dimensionless way: Omega^2 R^3 / mu = 1.
     np.testing.assert_allclose(rates**2 * radii**3 / mu, 1.0, rtol=ORBIT_RTOL, atol=0)

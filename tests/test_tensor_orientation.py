@@ -10,9 +10,10 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
+from ggstab.core.classifier import classify
 from ggstab.core.orientation import PERMUTATIONS, orientation_table, recommend
 from ggstab.core.ratios import k_ratios
-from ggstab.core.regions import Region, classify
+from ggstab.core.regions import Region
 from ggstab.core.tensor import principal_axes
 
 # eigh is backward stable: eigenvalues to a few eps * |T|, eigenvectors to
@@ -46,8 +47,7 @@ def _check_decomposition(tensor: np.ndarray, p) -> None:
     np.testing.assert_allclose(axes.T @ axes, np.eye(3), rtol=0, atol=AXES_ATOL)
     np.testing.assert_allclose(np.linalg.det(axes), 1.0, rtol=0, atol=AXES_ATOL)
     scale = np.abs(tensor).max()
-    np.testing.assert_allclose(tensor @ axes, axes * p.moments, rtol=0,
-                               atol=1e-12 * scale)
+    np.testing.assert_allclose(tensor @ axes, axes * p.moments, rtol=0, atol=1e-12 * scale)
     assert np.all(np.diagonal(axes) >= 0.0)
     assert np.all((p.misalignment_deg >= 0.0) & (p.misalignment_deg <= 90.0))
 
@@ -76,8 +76,7 @@ def test_single_axis_rotation(axis, deg):
     # The two axes in the rotation plane are off by |deg|, the rotation axis by 0.
     expected = np.full(3, abs(deg))
     expected[axis] = 0.0
-    np.testing.assert_allclose(p.misalignment_deg, expected, rtol=0,
-                               atol=ANGLE_ATOL_AT_ZERO_DEG)
+    np.testing.assert_allclose(p.misalignment_deg, expected, rtol=0, atol=ANGLE_ATOL_AT_ZERO_DEG)
 
 
 def test_general_rotation():
@@ -89,8 +88,9 @@ def test_general_rotation():
     np.testing.assert_allclose(p.moments, MOMENTS, rtol=MOMENT_RTOL, atol=0)
     np.testing.assert_allclose(p.axes, r, rtol=0, atol=AXES_ATOL)
     # Misalignment of b_i is the angle between e_i and column i of r: arccos r_ii.
-    np.testing.assert_allclose(p.misalignment_deg, np.degrees(np.arccos(np.diagonal(r))),
-                               rtol=0, atol=ANGLE_ATOL_DEG)
+    np.testing.assert_allclose(
+        p.misalignment_deg, np.degrees(np.arccos(np.diagonal(r))), rtol=0, atol=ANGLE_ATOL_DEG
+    )
 
 
 def test_moments_follow_their_axes_to_the_nearest_body_axis():
@@ -102,8 +102,9 @@ def test_moments_follow_their_axes_to_the_nearest_body_axis():
     p = principal_axes(t)
     _check_decomposition(t, p)
     np.testing.assert_allclose(p.moments, [95.0, 120.0, 60.0], rtol=MOMENT_RTOL, atol=0)
-    np.testing.assert_allclose(p.misalignment_deg, [5.0, 5.0, 0.0], rtol=0,
-                               atol=ANGLE_ATOL_AT_ZERO_DEG)
+    np.testing.assert_allclose(
+        p.misalignment_deg, [5.0, 5.0, 0.0], rtol=0, atol=ANGLE_ATOL_AT_ZERO_DEG
+    )
     # Columns: b1's principal axis is -(column 1 of r) (sign made positive along b1).
     np.testing.assert_allclose(p.axes[:, 0], -r[:, 1], rtol=0, atol=AXES_ATOL)
     np.testing.assert_allclose(p.axes[:, 1], r[:, 0], rtol=0, atol=AXES_ATOL)
@@ -137,14 +138,14 @@ def test_axisymmetric_tensor_with_products():
     _check_decomposition(t, p)
     np.testing.assert_allclose(sorted(p.moments[:2]), [90.0, 110.0], rtol=MOMENT_RTOL, atol=0)
     np.testing.assert_allclose(p.moments[2], 110.0, rtol=MOMENT_RTOL, atol=0)
-    np.testing.assert_allclose(p.misalignment_deg, [45.0, 45.0, 0.0], rtol=0,
-                               atol=ANGLE_ATOL_AT_ZERO_DEG)
+    np.testing.assert_allclose(
+        p.misalignment_deg, [45.0, 45.0, 0.0], rtol=0, atol=ANGLE_ATOL_AT_ZERO_DEG
+    )
     np.testing.assert_allclose(p.axes[:, 2], [0.0, 0.0, 1.0], rtol=0, atol=AXES_ATOL)
     s = 1.0 / math.sqrt(2.0)
     ninety = int(np.argmin(p.moments[:2]))
     np.testing.assert_allclose(np.abs(p.axes[:, ninety]), [s, s, 0.0], rtol=0, atol=AXES_ATOL)
-    np.testing.assert_allclose(p.axes[0, ninety] * p.axes[1, ninety], -0.5, rtol=0,
-                               atol=AXES_ATOL)
+    np.testing.assert_allclose(p.axes[0, ninety] * p.axes[1, ninety], -0.5, rtol=0, atol=AXES_ATOL)
 
 
 def test_rotation_about_the_symmetry_axis_changes_nothing():
@@ -170,8 +171,9 @@ def test_tilted_symmetry_axis():
     _check_decomposition(t, p)
     np.testing.assert_allclose(p.moments, [100.0, 100.0, 110.0], rtol=MOMENT_RTOL, atol=0)
     np.testing.assert_allclose(p.axes, r, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(p.misalignment_deg, [0.0, 10.0, 10.0], rtol=0,
-                               atol=ANGLE_ATOL_AT_ZERO_DEG)
+    np.testing.assert_allclose(
+        p.misalignment_deg, [0.0, 10.0, 10.0], rtol=0, atol=ANGLE_ATOL_AT_ZERO_DEG
+    )
 
 
 def test_sphere_tensor():
@@ -197,19 +199,23 @@ def test_batched_input():
         one = principal_axes(tensors[n])
         np.testing.assert_allclose(p.moments[n], one.moments, rtol=MOMENT_RTOL, atol=0)
         np.testing.assert_allclose(p.axes[n], one.axes, rtol=0, atol=AXES_ATOL)
-        np.testing.assert_allclose(p.misalignment_deg[n], one.misalignment_deg, rtol=0,
-                                   atol=ANGLE_ATOL_AT_ZERO_DEG)
+        np.testing.assert_allclose(
+            p.misalignment_deg[n], one.misalignment_deg, rtol=0, atol=ANGLE_ATOL_AT_ZERO_DEG
+        )
         _check_decomposition(tensors[n], one)
-        np.testing.assert_allclose(np.sort(one.moments), np.sort(moments[n]),
-                                   rtol=MOMENT_RTOL, atol=0)
+        np.testing.assert_allclose(
+            np.sort(one.moments), np.sort(moments[n]), rtol=MOMENT_RTOL, atol=0
+        )
     # Nested batch dimensions too.
     assert principal_axes(tensors.reshape(2, 4, 3, 3)).axes.shape == (2, 4, 3, 3)
 
 
 quaternion = st.tuples(*[st.floats(min_value=-1.0, max_value=1.0)] * 4).filter(
-    lambda q: 0.1 < math.sqrt(sum(x * x for x in q)))
+    lambda q: math.sqrt(sum(x * x for x in q)) > 0.1
+)
 spread_moments = st.tuples(*[st.floats(min_value=10.0, max_value=1000.0)] * 3).filter(
-    lambda m: min(abs(m[0] - m[1]), abs(m[1] - m[2]), abs(m[0] - m[2])) > 0.1 * max(m))
+    lambda m: min(abs(m[0] - m[1]), abs(m[1] - m[2]), abs(m[0] - m[2])) > 0.1 * max(m)
+)
 
 
 @given(q=quaternion, m=spread_moments)
@@ -233,8 +239,12 @@ def test_small_rotations_are_recovered_exactly(angles, m):
     p = principal_axes(t)
     np.testing.assert_allclose(p.moments, m, rtol=MOMENT_RTOL, atol=0)
     np.testing.assert_allclose(p.axes, r, rtol=0, atol=1e-11)
-    np.testing.assert_allclose(p.misalignment_deg, np.degrees(np.arccos(np.diagonal(r))),
-                               rtol=0, atol=ANGLE_ATOL_AT_ZERO_DEG)
+    np.testing.assert_allclose(
+        p.misalignment_deg,
+        np.degrees(np.arccos(np.diagonal(r))),
+        rtol=0,
+        atol=ANGLE_ATOL_AT_ZERO_DEG,
+    )
 
 
 # --------------------------------------------------------------- orientation
@@ -262,7 +272,7 @@ def test_psiaki_identity_is_lagrange_and_recommended():
 
 
 def test_shuttle_like_body_flies_largest_on_pitch():
-    k_R, k_Y, codes, margins = orientation_table(SHUTTLE)
+    _, _, codes, margins = orientation_table(SHUTTLE)
     best = int(recommend(codes, margins))
     # b3 (9.4e6) on pitch, b2 (9.0e6) on roll, b1 (1.3e6, the long axis) on yaw:
     # the long axis points along the local vertical.
@@ -275,15 +285,16 @@ def test_shuttle_like_body_flies_largest_on_pitch():
 
 def test_lagrange_beats_a_debra_delp_assignment():
     body = (150.0, 99.0, 102.0)  # as given: (k_Y, k_R) = (-0.02, -0.5), DeBra-Delp
-    k_R, k_Y, codes, margins = orientation_table(body)
+    _, _, codes, margins = orientation_table(body)
     assert codes[0] == Region.DEBRA_DELP
     best = int(recommend(codes, margins))
     assert PERMUTATIONS[best] == _lagrange_assignment(body) == (2, 0, 1)
     assert codes[best] == Region.LAGRANGE
 
 
-@pytest.mark.parametrize("body", [(5.0, 5.0, 5.0), (100.0, 100.0, 50.0),
-                                  (100.0, 100.0, 150.0), (100.0, 50.0, 100.0)])
+@pytest.mark.parametrize(
+    "body", [(5.0, 5.0, 5.0), (100.0, 100.0, 50.0), (100.0, 100.0, 150.0), (100.0, 50.0, 100.0)]
+)
 def test_degenerate_bodies_have_no_stable_assignment(body):
     # Lagrange needs I2 > I1 > I3 and DeBra-Delp I1 > I3 > I2, both strict: with two
     # equal moments every otherwise-stable assignment sits on a boundary (a zero
@@ -295,8 +306,12 @@ def test_degenerate_bodies_have_no_stable_assignment(body):
 
 
 def test_recommend_on_synthetic_tables():
-    L, D, C, U = (int(Region.LAGRANGE), int(Region.DEBRA_DELP), int(Region.CRITICAL),
-                  int(Region.UNSTABLE_PITCH))
+    L, D, C, U = (
+        int(Region.LAGRANGE),
+        int(Region.DEBRA_DELP),
+        int(Region.CRITICAL),
+        int(Region.UNSTABLE_PITCH),
+    )
     # Lagrange wins over a DeBra-Delp with a larger margin.
     assert recommend([D, U, L, U, U, U], [0.9, -0.1, 0.01, -0.1, -0.2, -0.3]) == 2
     # Among DeBra-Delp assignments, the largest margin.
@@ -320,9 +335,18 @@ def test_orientation_table_batched():
 
 
 moment = st.floats(min_value=1.0, max_value=1000.0)
+# Distinct moments, and not a near-flat plate: k_Y - k_R = (I1 - I3)(I1 + I3 - I2) /
+# (I1 I3), so the classifier's 1e-9 critical band around the pitch diagonal is a
+# band of relative width ~1e-9 / (relative plate defect) in I1 - I3. Gaps and
+# triangle slack of 1e-4 keep every condition >= ~1e-8, outside the band (see the
+# flat-plate tests for what happens inside it).
+REL_GAP = 1e-4
 distinct_bodies = st.tuples(moment, moment, moment).filter(
-    lambda m: max(m) < sum(m) - max(m)
-    and min(abs(m[0] - m[1]), abs(m[1] - m[2]), abs(m[0] - m[2])) > 1e-6 * max(m))
+    lambda m: (
+        sum(m) - 2.0 * max(m) > REL_GAP * max(m)
+        and min(abs(m[0] - m[1]), abs(m[1] - m[2]), abs(m[0] - m[2])) > REL_GAP * max(m)
+    )
+)
 
 
 @given(m=distinct_bodies)
@@ -332,3 +356,16 @@ def test_every_distinct_body_has_exactly_one_lagrange_assignment(m):
     best = int(recommend(codes, margins))
     assert codes[best] == Region.LAGRANGE
     assert PERMUTATIONS[best] == _lagrange_assignment(m)
+
+
+def test_flat_plate_flies_normal_on_the_orbit_normal():
+    # A flat plate (I2 = I1 + I3, a real body on the closed square) with its normal
+    # on the orbit normal and the larger in-plane moment along-track satisfies
+    # I2 > I1 > I3 strictly: Lagrange by PHYSICS.md, and the nonlinear oracle's
+    # linearization has distinct imaginary roots +-1.2247i, +-i, +-2i
+    # (test_against_linearization). Its identity assignment should be recommended.
+    body = (3.0, 4.0, 1.0)
+    _, _, codes, margins = orientation_table(body)
+    assert _lagrange_assignment(body) == (0, 1, 2)
+    assert codes[0] == Region.LAGRANGE
+    assert recommend(codes, margins) == 0

@@ -94,9 +94,11 @@ def distance_to_curve(x: ArrayLike, y: ArrayLike) -> FloatArray:
     """Return the distance from points to the DeBra–Delp discriminant arc.
 
     The arc is ``k_R = (2 - sqrt(3 (1 - k_Y)))**2 / k_Y`` for k_Y in
-    :data:`CURVE_K_Y`. The nearest point is found from the nearest of 33 samples,
+    :data:`CURVE_K_Y`. The squared distance along the arc can have two local minima
+    (one at an end), so both of the two best local minima among 33 samples are
     refined by Newton's method on the stationarity condition
-    ``(t - x) + (f(t) - y) f'(t) = 0`` with analytic derivatives, clipped to the arc.
+    ``(t - x) + (f(t) - y) f'(t) = 0`` with analytic derivatives, clipped to the
+    arc, and the nearer result is kept.
 
     Parameters
     ----------
@@ -112,7 +114,17 @@ def distance_to_curve(x: ArrayLike, y: ArrayLike) -> FloatArray:
     px, py = np.broadcast_arrays(px, py)
     samples_y = discriminant_curve_k_R(_CURVE_SAMPLES)
     d2 = (px[..., None] - _CURVE_SAMPLES) ** 2 + (py[..., None] - samples_y) ** 2
-    t = _CURVE_SAMPLES[np.argmin(d2, axis=-1)]
+    # Local minima of the sampled distance (ends compared with their one neighbour).
+    padded = np.concatenate([d2[..., :1] + 1.0, d2, d2[..., -1:] + 1.0], axis=-1)
+    local = (d2 <= padded[..., :-2]) & (d2 <= padded[..., 2:])
+    ranked = np.argsort(np.where(local, d2, np.inf), axis=-1)[..., :2]
+    best = np.full(px.shape, np.inf)
+    for start in (ranked[..., 0], ranked[..., 1]):
+        best = np.minimum(best, _newton_distance(px, py, _CURVE_SAMPLES[start]))
+    return np.asarray(best, dtype=np.float64)
+
+
+def _newton_distance(px: FloatArray, py: FloatArray, t: FloatArray) -> FloatArray:
     lo, hi = CURVE_K_Y
     for _ in range(8):
         f, df, d2f = _curve_derivatives(t)

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ggstab.core.classifier import CRITICAL_ATOL, classify
 from ggstab.core.geometry import (
     CURVE_K_Y,
     DEBRA_DELP_SEGMENTS,
@@ -28,7 +29,7 @@ from ggstab.core.geometry import (
     distance_to_segment,
 )
 from ggstab.core.ratios import FloatArray
-from ggstab.core.regions import CRITICAL_ATOL, Region, classify
+from ggstab.core.regions import Region
 
 _CURVE_BOX = (CURVE_K_Y[0], CURVE_K_Y[1], -1.0, CURVE_K_Y[0])  # x0, x1, y0, y1
 _CHUNK = 1 << 14
@@ -58,15 +59,21 @@ def _with_curve(x: FloatArray, y: FloatArray, d: FloatArray) -> FloatArray:
     return d
 
 
-def stability_margin(k_R: ArrayLike, k_Y: ArrayLike, *, atol: float = CRITICAL_ATOL) -> FloatArray:
+def stability_margin(
+    k_R: ArrayLike, k_Y: ArrayLike, *, k_P: ArrayLike | None = None, atol: float = CRITICAL_ATOL
+) -> FloatArray:
     """Return the signed stability margin of points in the k-plane.
 
     Parameters
     ----------
     k_R, k_Y : array_like
         Roll–yaw inertia ratios (dimensionless), broadcast together.
+    k_P : array_like, optional
+        Pitch ratio, passed to the classifier (it decides the region at the corner
+        ``k_R = k_Y = 1``). The distance itself is measured in the (k_Y, k_R) plane,
+        so a flat plate at that corner has margin 0 even when it is stable.
     atol : float, optional
-        Critical band passed to :func:`~ggstab.core.regions.classify`.
+        Critical band passed to :func:`~ggstab.core.classifier.classify`.
 
     Returns
     -------
@@ -82,12 +89,14 @@ def stability_margin(k_R: ArrayLike, k_Y: ArrayLike, *, atol: float = CRITICAL_A
     >>> round(float(stability_margin(k_R=0.5, k_Y=0.3)), 6)  # pitch-unstable
     -0.141421
     """
-    kr, ky = np.broadcast_arrays(
-        np.asarray(k_R, dtype=np.float64), np.asarray(k_Y, dtype=np.float64)
+    kr, ky, kp = np.broadcast_arrays(
+        np.asarray(k_R, dtype=np.float64),
+        np.asarray(k_Y, dtype=np.float64),
+        np.asarray(np.nan if k_P is None else k_P, dtype=np.float64),
     )
     shape = kr.shape
     x, y = ky.reshape(-1), kr.reshape(-1)
-    codes = classify(y, x, atol=atol)
+    codes = classify(y, x, k_P=None if k_P is None else kp.reshape(-1), atol=atol)
     margin = np.full(x.shape, np.nan)
 
     lag = np.flatnonzero(codes == Region.LAGRANGE)

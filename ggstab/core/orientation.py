@@ -13,9 +13,10 @@ from itertools import permutations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ggstab.core.classifier import classify
 from ggstab.core.margin import stability_margin
-from ggstab.core.ratios import FloatArray, k_ratios
-from ggstab.core.regions import Region, classify
+from ggstab.core.ratios import FloatArray, k_pitch, k_ratios
+from ggstab.core.regions import Region
 
 #: The six assignments as ``(roll, pitch, yaw)`` body-axis indices (0-based); the
 #: first is the identity, the body flown as configured.
@@ -42,7 +43,8 @@ def orientation_table(
     p = np.array(PERMUTATIONS)
     i1, i2, i3 = m[..., p[:, 0]], m[..., p[:, 1]], m[..., p[:, 2]]
     k_R, k_Y = k_ratios(i1, i2, i3)
-    return k_R, k_Y, classify(k_R, k_Y), stability_margin(k_R, k_Y)
+    k_P = k_pitch(i1, i2, i3)
+    return k_R, k_Y, classify(k_R, k_Y, k_P=k_P), stability_margin(k_R, k_Y, k_P=k_P)
 
 
 def recommend(codes: ArrayLike, margins: ArrayLike) -> NDArray[np.intp]:

@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ggstab.core.classifier import classify
 from ggstab.core.conditions import Conditions, conditions
 from ggstab.core.ratios import FloatArray
-from ggstab.core.regions import classify
 from ggstab.core.roots import mode_roots
 
 #: The physical square: every real body has |k_R|, |k_Y| <= 1.

@@ -67,13 +67,16 @@ def roll_yaw_lambda_squared(k_R: ArrayLike, k_Y: ArrayLike) -> tuple[ComplexArra
     return plus.astype(np.complex128), minus.astype(np.complex128)
 
 
-def mode_roots(k_R: ArrayLike, k_Y: ArrayLike) -> ComplexArray:
+def mode_roots(k_R: ArrayLike, k_Y: ArrayLike, *, k_P: ArrayLike | None = None) -> ComplexArray:
     """Return one representative root per mode, over Omega.
 
     Parameters
     ----------
     k_R, k_Y : array_like
         Roll–yaw inertia ratios (dimensionless).
+    k_P : array_like, optional
+        Pitch ratio ``(I1 - I3) / I2``; by default ``(k_Y - k_R) / (1 - k_R k_Y)``,
+        which is ``nan`` at the corner ``k_R = k_Y = 1`` (give ``k_P`` there).
 
     Returns
     -------
@@ -81,19 +84,24 @@ def mode_roots(k_R: ArrayLike, k_Y: ArrayLike) -> ComplexArray:
         For the modes :data:`MODES`, the root with ``Re >= 0`` (``Im >= 0`` when
         ``Re == 0``). Its negative is the other root of the pair.
     """
-    kp = k_pitch_from_ratios(k_R, k_Y)
+    kp = k_pitch_from_ratios(k_R, k_Y) if k_P is None else np.asarray(k_P, dtype=np.float64)
     lam2_1, lam2_2 = roll_yaw_lambda_squared(k_R, k_Y)
     pitch = (-3.0 * kp).astype(np.complex128)
+    pitch, lam2_1, lam2_2 = np.broadcast_arrays(pitch, lam2_1, lam2_2)
     return np.stack([_principal_root(lam) for lam in (pitch, lam2_1, lam2_2)], axis=-1)
 
 
-def characteristic_roots(k_R: ArrayLike, k_Y: ArrayLike) -> ComplexArray:
+def characteristic_roots(
+    k_R: ArrayLike, k_Y: ArrayLike, *, k_P: ArrayLike | None = None
+) -> ComplexArray:
     """Return the six characteristic roots over Omega.
 
     Parameters
     ----------
     k_R, k_Y : array_like
         Roll–yaw inertia ratios (dimensionless).
+    k_P : array_like, optional
+        Pitch ratio, as for :func:`mode_roots`.
 
     Returns
     -------
@@ -110,7 +118,7 @@ def characteristic_roots(k_R: ArrayLike, k_Y: ArrayLike) -> ComplexArray:
     >>> [round(float(r.imag), 9) for r in roots[::2]]
     [1.430193884, 0.864158931, 1.950861584]
     """
-    m = mode_roots(k_R, k_Y)
+    m = mode_roots(k_R, k_Y, k_P=k_P)
     return np.stack([m[..., 0], -m[..., 0], m[..., 1], -m[..., 1], m[..., 2], -m[..., 2]], axis=-1)
 
 
@@ -130,13 +138,15 @@ class ModeSummary(NamedTuple):
     growth_rate: FloatArray
 
 
-def mode_summary(k_R: ArrayLike, k_Y: ArrayLike) -> ModeSummary:
+def mode_summary(k_R: ArrayLike, k_Y: ArrayLike, *, k_P: ArrayLike | None = None) -> ModeSummary:
     """Return frequency and growth rate of each mode over Omega.
 
     Parameters
     ----------
     k_R, k_Y : array_like
         Roll–yaw inertia ratios (dimensionless).
+    k_P : array_like, optional
+        Pitch ratio, as for :func:`mode_roots`.
 
     Returns
     -------
@@ -149,5 +159,5 @@ def mode_summary(k_R: ArrayLike, k_Y: ArrayLike) -> ModeSummary:
     For a stable body, pitch ``omega_p = Omega sqrt(3 k_P)`` and roll–yaw
     ``omega**2 = Omega**2 (b1 ∓ sqrt(b1**2 - 4 b0)) / 2`` (``PHYSICS.md``).
     """
-    m = mode_roots(k_R, k_Y)
+    m = mode_roots(k_R, k_Y, k_P=k_P)
     return ModeSummary(frequency=np.abs(m.imag), growth_rate=np.abs(m.real))

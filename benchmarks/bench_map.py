@@ -1,0 +1,82 @@
+"""Speed of the map: classification near memory bandwidth, and whole-command wall times.
+
+Prints:
+
+* classification of a 4096 x 4096 grid (materialized k_R and k_Y arrays) beside a
+  plain ``numpy.add`` of the same two arrays (the memory-bandwidth floor), and the
+  same grid from its row and column vectors (``rasterize``, what ``map`` does);
+* wall time of ``ggstab map --out regions.png`` on defaults, interpreter start
+  included (target: about 1.5 s on the project's 2-core machine);
+* wall time of a 1001 x 1001 CSV (target: a couple of seconds).
+
+Run: ``python benchmarks/bench_map.py``.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ggstab import classify
+from ggstab.core.raster import Grid, rasterize
+
+GGSTAB = [sys.executable, "-m", "ggstab"]
+
+
+def best(repeats: int, fn, *args):  # type: ignore[no-untyped-def]
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn(*args)
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def wall(args: list[str], repeats: int = 3) -> float:
+    def run() -> None:
+        subprocess.run([*GGSTAB, *args], check=True, capture_output=True)
+
+    return best(repeats, run)
+
+
+def main() -> None:
+    n = 4096
+    grid = Grid.square(n)
+    k_r = np.repeat(grid.k_r, n).reshape(n, n)
+    k_y = np.tile(grid.k_y, n).reshape(n, n)
+    t_add = best(5, np.add, k_r, k_y)
+    t_classify = best(5, classify, k_r, k_y)
+    t_raster = best(5, rasterize, grid)
+    print(f"{n} x {n} grid ({n * n / 1e6:.1f} M cells)")
+    print(f"  numpy.add(k_R, k_Y)   floor     {t_add * 1e3:7.1f} ms")
+    print(
+        f"  classify(k_R, k_Y)              {t_classify * 1e3:7.1f} ms   "
+        f"{t_classify / t_add:4.2f} x floor (target <= 3)"
+    )
+    print(
+        f"  rasterize(grid) (row/col vecs)  {t_raster * 1e3:7.1f} ms   "
+        f"{t_raster / t_add:4.2f} x floor"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        png = str(Path(tmp) / "regions.png")
+        csv = str(Path(tmp) / "regions.csv")
+        t_png = wall(["map", "--out", png])
+        t_csv = wall(["map", "--out", csv])
+        size = Path(csv).stat().st_size
+    t_start = wall(["--version"])
+    print("whole commands, wall time incl. interpreter start (best of 3)")
+    print(f"  ggstab --version                         {t_start:6.2f} s")
+    print(f"  ggstab map --out regions.png (defaults)  {t_png:6.2f} s   (target ~1.5 s)")
+    print(
+        f"  ggstab map --out regions.csv (1001^2)    {t_csv:6.2f} s   "
+        f"({size / 1e6:.0f} MB; target a couple of seconds)"
+    )
+
+
+if __name__ == "__main__":
+    main()

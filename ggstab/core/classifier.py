@@ -1,0 +1,242 @@
+"""The region classifier: closed-form inequalities, vectorized near memory bandwidth.
+
+A point is classified from the conditions of :mod:`ggstab.core.conditions`, never
+from computed roots (which carry round-off of order 1e-12 at repeated roots).
+:func:`_classify_tolerant` is the definition, term by term; :func:`classify` runs a
+fast path that gives the same answer (tested) and defers to the definition for
+cells that may lie within ``atol`` of a boundary.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import threading
+from collections.abc import Iterator
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ggstab.core.ratios import FloatArray
+from ggstab.core.regions import Region
+
+#: Half-width of the band around each condition's zero that counts as *on* the
+#: boundary (critical). Ratios computed from moments given in floating point carry
+#: ~1e-16 relative error, so exact degenerate bodies (a sphere, an axisymmetric
+#: body, a dumbbell) land within it; no mass budget is known to 1e-9, so no real
+#: design is moved by it. The same band widens the physical square to
+#: ``|k| <= 1 + CRITICAL_ATOL`` so flat plates computed in floating point stay
+#: physical.
+CRITICAL_ATOL = 1e-9
+
+# Cells per block: a block's 7 work buffers (128 k cells, 8 or 1 bytes each) stay
+# in this machine's 2 MB L2 cache with the inputs streaming through.
+_CHUNK = 1 << 17
+# Inputs at least this large are split across threads (numpy releases the GIL).
+_THREADED = 1 << 21
+# For a real body |pitch| <= 2, |k_R k_Y| <= 1 and |disc| <= 41, so a cell within
+# atol of any boundary has |pitch * k_R k_Y * disc| <= 82 atol: this multiple of
+# atol flags every such cell (and a few more, which the definition then decides).
+_NEAR_FACTOR = 100.0
+
+
+def classify(
+    k_R: ArrayLike, k_Y: ArrayLike, *, k_P: ArrayLike | None = None, atol: float = CRITICAL_ATOL
+) -> NDArray[np.int8]:
+    """Classify points of the k-plane into :class:`~ggstab.core.regions.Region` codes.
+
+    Parameters
+    ----------
+    k_R, k_Y : array_like
+        Roll–yaw inertia ratios (dimensionless), any broadcastable shapes.
+    k_P : array_like, optional
+        Pitch ratio ``(I1 - I3) / I2``. Give it when the moments are known: the
+        pitch condition is then ``k_P > 0`` itself. Without it the pitch condition
+        is ``k_Y - k_R > 0``, equivalent inside the open square but undetermined at
+        the corner ``k_R = k_Y = 1``, where every flat plate with its normal on the
+        orbit normal (``I2 = I1 + I3``) lands whatever ``I1 - I3`` is.
+    atol : float, optional
+        Half-width of the critical band around each boundary (see
+        :data:`CRITICAL_ATOL`). ``0`` classifies exact equality only as critical.
+
+    Returns
+    -------
+    ndarray of int8
+        Region codes, shape of the broadcast inputs.
+
+    Notes
+    -----
+    With ``s(x)`` the sign of ``x`` outside ``[-atol, atol]`` and 0 inside, and
+    ``p = k_P`` if given, else ``k_Y - k_R``:
+
+    * nonphysical: ``|k_R| > 1 + atol`` or ``|k_Y| > 1 + atol`` (or ``nan``);
+    * pitch divergent: ``s(p) < 0`` (a real root ``+sqrt(-3 k_P)``);
+    * roll–yaw divergent: ``b0 < 0``, or ``b1 < 0`` with ``b1**2 - 4 b0 >= 0``
+      (a real positive lambda^2);
+    * roll–yaw oscillatory: ``b1**2 - 4 b0 < 0`` (complex lambda^2, so a complex
+      pair with positive real part);
+    * critical: none of those, but a zero condition: ``p = 0``, ``b0 = 0``
+      (``k_R = 0`` or ``k_Y = 0``, tested factor by factor), ``b1 = 0`` or a zero
+      discriminant;
+    * otherwise stable: Lagrange if ``k_R > 0``, DeBra–Delp if ``k_R < 0``.
+
+    Examples
+    --------
+    >>> classify(k_R=0.75, k_Y=0.947)
+    array(1, dtype=int8)
+    >>> classify(k_R=[-0.5, 0.0], k_Y=[-0.02, 0.0]).tolist()
+    [2, 3]
+    >>> classify(k_R=1.0, k_Y=1.0, k_P=0.5)  # the plate I = (3, 4, 1)
+    array(1, dtype=int8)
+    """
+    given = [k_R, k_Y] if k_P is None else [k_R, k_Y, k_P]
+    arrays = list(np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in given)))
+    out = np.empty(arrays[0].shape, dtype=np.int8)
+    blocks = list(_blocks(out, arrays))
+    if out.size < _THREADED or (os.cpu_count() or 1) < 2:
+        for block in blocks:
+            _classify_block(block, atol)
+    else:
+        with ThreadPoolExecutor(min(os.cpu_count() or 1, 8)) as pool:
+            list(pool.map(lambda block: _classify_block(block, atol), blocks))
+    return out
+
+
+Block = tuple[NDArray[np.int8], list[FloatArray]]
+
+
+def _blocks(out: NDArray[np.int8], arrays: list[FloatArray]) -> Iterator[Block]:
+    # Slice the leading axis so that broadcast inputs (a grid's row and column
+    # vectors) are never materialized.
+    if out.ndim == 0:
+        yield out.reshape(1), [a.reshape(1) for a in arrays]
+        return
+    per_index = out.size // max(out.shape[0], 1)
+    if out.ndim > 1 and per_index > _CHUNK:
+        for i in range(out.shape[0]):
+            yield from _blocks(out[i], [a[i] for a in arrays])
+        return
+    step = max(_CHUNK // max(per_index, 1), 1)
+    for start in range(0, out.shape[0], step):
+        yield out[start : start + step], [a[start : start + step] for a in arrays]
+
+
+_local = threading.local()
+
+
+def _buffers(
+    shape: tuple[int, ...],
+) -> tuple[list[FloatArray], list[NDArray[np.bool_]], NDArray[np.int8]]:
+    """Per-thread work buffers, reused across blocks and calls."""
+    size = math.prod(shape)
+    have = getattr(_local, "buffers", None)
+    if have is None or have[0] < size:
+        n = max(size, _CHUNK)
+        have = (
+            n,
+            [np.empty(n) for _ in range(3)],
+            [np.empty(n, dtype=np.bool_) for _ in range(4)],
+            np.empty(n, dtype=np.int8),
+        )
+        _local.buffers = have
+    _, floats, bools, small = have
+    return (
+        [f[:size].reshape(shape) for f in floats],
+        [b[:size].reshape(shape) for b in bools],
+        small[:size].reshape(shape),
+    )
+
+
+def _classify_block(block: Block, atol: float) -> None:
+    # Fast path: away from every boundary (|k_R|, |k_Y|, |pitch| and |disc| all
+    # > atol) the tolerant signs equal the plain signs, disc < 0 implies b0 > 0, and
+    # b1's sign matters only where b0 > 0 and disc >= 0 (so |b1| > 0 there). Cells
+    # that may be near a boundary are redone by the definition. Every step writes
+    # into reused buffers; errstate is per thread, so it is set here.
+    out, (kr, ky, *kp) = block
+    (pitch, prod, work), (osc, div, flag, other), small = _buffers(out.shape)
+    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        if kp:
+            np.copyto(pitch, kp[0])
+        else:
+            np.subtract(ky, kr, out=pitch)
+        np.less(pitch, 0.0, out=flag)
+        # Unstable codes are 3 + pitch + 2 divergent + 4 oscillatory: collect the
+        # flags in `out`, starting with pitch.
+        np.copyto(out, flag.view(np.int8))
+        np.multiply(kr, ky, out=prod)
+        pitch *= prod  # pitch * k_R k_Y, for the near-boundary test
+        np.multiply(ky, 3.0, out=work)
+        work += 1.0
+        work += prod  # b1
+        np.less(work, 0.0, out=div)
+        work *= work
+        np.less(prod, 0.0, out=other)
+        prod *= 16.0  # 4 b0
+        work -= prod  # disc = b1**2 - 4 b0
+        np.less(work, 0.0, out=osc)
+        np.greater(div, osc, out=div)  # b1 < 0 and disc >= 0
+        div |= other  # roll-yaw divergent: also b0 < 0
+        out += div.view(np.int8)
+        out += div.view(np.int8)
+        np.left_shift(osc.view(np.int8), 2, out=small)
+        out += small
+        # No flag: stable, 1 (Lagrange, k_R > 0) or 2 (DeBra–Delp) = 3 - (2 - [k_R < 0]).
+        np.equal(out, 0, out=flag)
+        np.less(kr, 0.0, out=other)
+        np.subtract(2, other.view(np.int8), out=small)
+        small *= flag.view(np.int8)
+        out += 3
+        out -= small
+
+        pitch *= work  # pitch * k_R k_Y * disc
+        np.abs(pitch, out=pitch)
+        np.less_equal(pitch, _NEAR_FACTOR * atol, out=flag)
+        if flag.any():
+            near_kp = np.broadcast_to(kp[0], out.shape)[flag] if kp else None
+            out[flag] = _classify_tolerant(
+                np.broadcast_to(kr, out.shape)[flag],
+                np.broadcast_to(ky, out.shape)[flag],
+                atol,
+                pitch=near_kp,
+            )
+        # Most inputs are all physical: test the block's range before each cell.
+        limit = 1.0 + atol
+        lo, hi = min(kr.min(), ky.min()), max(kr.max(), ky.max())
+        if not (-limit <= lo and hi <= limit):  # also true for nan
+            np.abs(kr, out=pitch)
+            np.abs(ky, out=work)
+            np.maximum(pitch, work, out=pitch)
+            np.less_equal(pitch, limit, out=flag)
+            out[~flag] = Region.NONPHYSICAL
+
+
+def _classify_tolerant(
+    kr: FloatArray, ky: FloatArray, atol: float, pitch: FloatArray | None = None
+) -> NDArray[np.int8]:
+    """Classify term by term as :func:`classify` defines it (the reference path)."""
+    with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        p = ky - kr if pitch is None else pitch
+        b1 = 1.0 + 3.0 * ky + kr * ky
+        disc = b1 * b1 - 16.0 * kr * ky
+
+        b0_zero = (np.abs(kr) <= atol) | (np.abs(ky) <= atol)
+        b0_negative = ~b0_zero & ((kr < 0.0) != (ky < 0.0))
+        disc_negative = disc < -atol
+
+        pitch_divergent = p < -atol
+        ry_divergent = b0_negative | (~disc_negative & (b1 < -atol))
+        ry_oscillatory = disc_negative & ~b0_negative
+        unstable = pitch_divergent | ry_divergent | ry_oscillatory
+        critical = ~unstable & (
+            (np.abs(p) <= atol) | b0_zero | (np.abs(disc) <= atol) | (np.abs(b1) <= atol)
+        )
+        code = np.where(kr > 0.0, np.int8(Region.LAGRANGE), np.int8(Region.DEBRA_DELP))
+        unstable_code = 3 + pitch_divergent + 2 * ry_divergent + 4 * ry_oscillatory
+        code = np.where(unstable, unstable_code.astype(np.int8), code)
+        code[critical] = Region.CRITICAL
+        limit = 1.0 + atol
+        nonphysical = ~((np.abs(kr) <= limit) & (np.abs(ky) <= limit))
+        code[nonphysical] = Region.NONPHYSICAL
+    return code
