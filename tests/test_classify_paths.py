@@ -36,7 +36,10 @@ def boundary_points() -> tuple[np.ndarray, np.ndarray]:
     ]
     kr = np.concatenate([p[0] for p in on])
     ky = np.concatenate([p[1] for p in on])
-    offsets = np.array([0.0, 0.5, 1.0, 1.5, -0.5, -1.0, -1.5])[:, None] * CRITICAL_ATOL
+    # Offsets at the critical band (atol) and at the fast path's float32 margins.
+    scales = np.array([0.0, 0.5, 1.0, 1.5]) * CRITICAL_ATOL
+    scales = np.concatenate([scales, [1e-7, 3e-7, 1e-6, 2e-6, 5e-6, 2e-5, 1e-4, 3e-4, 1e-3]])
+    offsets = np.concatenate([scales, -scales])[:, None]
     return (kr + offsets).reshape(-1), np.broadcast_to(ky, offsets.shape[:1] + ky.shape).reshape(
         -1
     )
@@ -44,7 +47,15 @@ def boundary_points() -> tuple[np.ndarray, np.ndarray]:
 
 def test_fast_path_matches_definition_on_and_near_boundaries() -> None:
     kr, ky = boundary_points()
-    for dk_r, dk_y in ((0.0, 0.0), (0.0, 0.7e-9), (0.0, -2e-9), (3e-9, 0.0)):
+    for dk_r, dk_y in (
+        (0.0, 0.0),
+        (0.0, 0.7e-9),
+        (0.0, -2e-9),
+        (3e-9, 0.0),
+        (0.0, 1e-6),
+        (-4e-6, 0.0),
+        (2e-5, -1e-5),
+    ):
         np.testing.assert_array_equal(
             classify(kr + dk_r, ky + dk_y), reference(kr + dk_r, ky + dk_y)
         )
@@ -62,7 +73,7 @@ def test_fast_path_matches_definition_on_random_and_special_values() -> None:
     assert np.all(codes[~(np.isfinite(sr) & np.isfinite(sy))] == Region.NONPHYSICAL)
 
 
-@given(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0), st.sampled_from([0.0, 1e-12, 1e-9, 1e-6]))
+@given(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0), st.sampled_from([0.0, 1e-12, 1e-9, 1e-6, 1e-3]))
 def test_fast_path_matches_definition_for_any_atol(k_r: float, k_y: float, atol: float) -> None:
     assert classify(k_r, k_y, atol=atol) == reference(np.array(k_r), np.array(k_y), atol)
 
@@ -78,3 +89,25 @@ def test_broadcast_grid_equals_materialized_grid() -> None:
         classify(np.array([[0.3], [-0.5]]), long_y[None, :]),
         reference(np.array([[0.3], [-0.5]]), long_y[None, :]),
     )
+
+
+@given(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0), st.floats(-1.0, 1.0))
+def test_fast_path_matches_definition_with_k_p(k_r: float, k_y: float, k_p: float) -> None:
+    got = classify(k_r, k_y, k_P=k_p)
+    with np.errstate(invalid="ignore"):
+        want = _classify_tolerant(
+            np.array([k_r]), np.array([k_y]), CRITICAL_ATOL, pitch=np.array([k_p])
+        )
+    assert got == want[0]
+
+
+def test_threaded_path_matches_single_block(monkeypatch) -> None:
+    import ggstab.core.classifier as classifier
+
+    rng = np.random.default_rng(11)
+    kr = rng.uniform(-1.05, 1.05, 3_000_000)
+    ky = rng.uniform(-1.05, 1.05, 3_000_000)
+    threaded = classify(kr, ky)
+    monkeypatch.setattr(classifier, "_THREADED", 1 << 40)
+    np.testing.assert_array_equal(threaded, classify(kr, ky))
+    np.testing.assert_array_equal(threaded[:200_000], reference(kr[:200_000], ky[:200_000]))

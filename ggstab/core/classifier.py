@@ -13,7 +13,6 @@ import math
 import os
 import threading
 from collections.abc import Iterator
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -30,15 +29,24 @@ from ggstab.core.regions import Region
 #: physical.
 CRITICAL_ATOL = 1e-9
 
-# Cells per block: a block's 7 work buffers (128 k cells, 8 or 1 bytes each) stay
-# in this machine's 2 MB L2 cache with the inputs streaming through.
+# Cells per block: a block's work buffers (128 k cells: five float32, six of one
+# byte, 3.3 MB in all) mostly stay in cache while the float64 inputs stream through.
 _CHUNK = 1 << 17
 # Inputs at least this large are split across threads (numpy releases the GIL).
 _THREADED = 1 << 21
-# For a real body |pitch| <= 2, |k_R k_Y| <= 1 and |disc| <= 41, so a cell within
-# atol of any boundary has |pitch * k_R k_Y * disc| <= 82 atol: this multiple of
-# atol flags every such cell (and a few more, which the definition then decides).
-_NEAR_FACTOR = 100.0
+# The fast path computes in float32. Its round-off for a real body (inputs
+# rounded, then a few operations) is at most about 2e-5 in disc and 3e-7 in pitch,
+# and k_R k_Y keeps its sign unless it underflows (measured maxima over 4e6 random
+# points: 5.2e-6, 1.2e-7). A cell is handed to the float64 definition when any of
+# |disc|, |pitch|, |k_R k_Y| is within atol plus these margins of zero, so every
+# cell the fast path keeps has all signs exact and is farther than atol from every
+# boundary (|k_R| <= atol or |k_Y| <= atol implies |k_R k_Y| <= atol).
+_DISC_MARGIN = 1e-4
+_PITCH_MARGIN = 2e-6
+_B0_MARGIN = 1e-6
+# float32 bound safely inside the physical square (|k| <= 1 + atol is tested in
+# float64 only for blocks reaching beyond it).
+_INSIDE = np.float32(1.0 - 1e-6)
 
 
 def classify(
@@ -98,6 +106,8 @@ def classify(
         for block in blocks:
             _classify_block(block, atol)
     else:
+        from concurrent.futures import ThreadPoolExecutor  # only for large inputs
+
         with ThreadPoolExecutor(min(os.cpu_count() or 1, 8)) as pool:
             list(pool.map(lambda block: _classify_block(block, atol), blocks))
     return out
@@ -127,7 +137,7 @@ _local = threading.local()
 
 def _buffers(
     shape: tuple[int, ...],
-) -> tuple[list[FloatArray], list[NDArray[np.bool_]], NDArray[np.int8]]:
+) -> tuple[list[NDArray[np.float32]], list[NDArray[np.bool_]], NDArray[np.int8]]:
     """Per-thread work buffers, reused across blocks and calls."""
     size = math.prod(shape)
     have = getattr(_local, "buffers", None)
@@ -135,8 +145,8 @@ def _buffers(
         n = max(size, _CHUNK)
         have = (
             n,
-            [np.empty(n) for _ in range(3)],
-            [np.empty(n, dtype=np.bool_) for _ in range(4)],
+            [np.empty(n, dtype=np.float32) for _ in range(5)],
+            [np.empty(n, dtype=np.bool_) for _ in range(5)],
             np.empty(n, dtype=np.int8),
         )
         _local.buffers = have
@@ -149,16 +159,19 @@ def _buffers(
 
 
 def _classify_block(block: Block, atol: float) -> None:
-    # Fast path: away from every boundary (|k_R|, |k_Y|, |pitch| and |disc| all
-    # > atol) the tolerant signs equal the plain signs, disc < 0 implies b0 > 0, and
-    # b1's sign matters only where b0 > 0 and disc >= 0 (so |b1| > 0 there). Cells
-    # that may be near a boundary are redone by the definition. Every step writes
-    # into reused buffers; errstate is per thread, so it is set here.
-    out, (kr, ky, *kp) = block
-    (pitch, prod, work), (osc, div, flag, other), small = _buffers(out.shape)
+    # Fast path, in float32 (half the memory traffic): away from every boundary
+    # the tolerant signs equal the plain signs, disc < 0 implies b0 > 0, and b1's
+    # sign matters only where b0 > 0 and disc >= 0, where b1**2 >= 16 k_R k_Y >
+    # 16e-6 keeps it far from 0. Cells near a boundary (see _DISC_MARGIN) are
+    # redone by the float64 definition. Every step writes into reused buffers;
+    # errstate is per thread, so it is set here.
+    out, (kr64, ky64, *kp) = block
+    (kr, ky, pitch, prod, work), (osc, div, flag, other, near), small = _buffers(out.shape)
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
+        np.copyto(kr, kr64, casting="same_kind")
+        np.copyto(ky, ky64, casting="same_kind")
         if kp:
-            np.copyto(pitch, kp[0])
+            np.copyto(pitch, kp[0], casting="same_kind")
         else:
             np.subtract(ky, kr, out=pitch)
         np.less(pitch, 0.0, out=flag)
@@ -166,14 +179,18 @@ def _classify_block(block: Block, atol: float) -> None:
         # flags in `out`, starting with pitch.
         np.copyto(out, flag.view(np.int8))
         np.multiply(kr, ky, out=prod)
-        pitch *= prod  # pitch * k_R k_Y, for the near-boundary test
-        np.multiply(ky, 3.0, out=work)
-        work += 1.0
+        np.abs(pitch, out=pitch)
+        np.less_equal(pitch, atol + _PITCH_MARGIN, out=near)
+        np.multiply(ky, np.float32(3.0), out=work)
+        work += np.float32(1.0)
         work += prod  # b1
         np.less(work, 0.0, out=div)
         work *= work
         np.less(prod, 0.0, out=other)
-        prod *= 16.0  # 4 b0
+        np.abs(prod, out=pitch)
+        np.less_equal(pitch, atol + _B0_MARGIN, out=flag)
+        near |= flag
+        prod *= np.float32(16.0)  # 4 b0
         work -= prod  # disc = b1**2 - 4 b0
         np.less(work, 0.0, out=osc)
         np.greater(div, osc, out=div)  # b1 < 0 and disc >= 0
@@ -190,26 +207,24 @@ def _classify_block(block: Block, atol: float) -> None:
         out += 3
         out -= small
 
-        pitch *= work  # pitch * k_R k_Y * disc
-        np.abs(pitch, out=pitch)
-        np.less_equal(pitch, _NEAR_FACTOR * atol, out=flag)
+        np.abs(work, out=work)
+        np.less_equal(work, atol + _DISC_MARGIN, out=flag)
+        flag |= near
         if flag.any():
             near_kp = np.broadcast_to(kp[0], out.shape)[flag] if kp else None
             out[flag] = _classify_tolerant(
-                np.broadcast_to(kr, out.shape)[flag],
-                np.broadcast_to(ky, out.shape)[flag],
+                np.broadcast_to(kr64, out.shape)[flag],
+                np.broadcast_to(ky64, out.shape)[flag],
                 atol,
                 pitch=near_kp,
             )
-        # Most inputs are all physical: test the block's range before each cell.
-        limit = 1.0 + atol
+        # Most inputs lie well inside the physical square: check the block's range
+        # (cheaply, in float32) before testing cells exactly, in float64.
         lo, hi = min(kr.min(), ky.min()), max(kr.max(), ky.max())
-        if not (-limit <= lo and hi <= limit):  # also true for nan
-            np.abs(kr, out=pitch)
-            np.abs(ky, out=work)
-            np.maximum(pitch, work, out=pitch)
-            np.less_equal(pitch, limit, out=flag)
-            out[~flag] = Region.NONPHYSICAL
+        if not (lo >= -_INSIDE and hi <= _INSIDE):  # also true for nan
+            limit = 1.0 + atol
+            inside = (np.abs(kr64) <= limit) & (np.abs(ky64) <= limit)
+            out[~np.broadcast_to(inside, out.shape)] = Region.NONPHYSICAL
 
 
 def _classify_tolerant(
