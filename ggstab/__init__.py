@@ -13,6 +13,7 @@ from importlib.metadata import PackageNotFoundError, version
 from ggstab.core.classifier import classify
 from ggstab.core.conditions import conditions
 from ggstab.core.margin import stability_margin
+from ggstab.core.raster import Grid, rasterize
 from ggstab.core.ratios import k_pitch, k_ratios, moments_from_ratios
 from ggstab.core.regions import REGIONS, Region
 from ggstab.core.roots import characteristic_roots, mode_summary
@@ -24,6 +25,7 @@ except PackageNotFoundError:  # pragma: no cover - running from a source tree
 
 __all__ = [
     "REGIONS",
+    "Grid",
     "Region",
     "__version__",
     "characteristic_roots",
@@ -33,5 +35,6 @@ __all__ = [
     "k_ratios",
     "mode_summary",
     "moments_from_ratios",
+    "rasterize",
     "stability_margin",
 ]

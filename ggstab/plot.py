@@ -105,10 +105,10 @@ def region_map(
     )
     for _, xs, ys in boundary_curves(grid.k_y_range, grid.k_r_range):
         ax.plot(xs, ys, color="black", linewidth=0.9, solid_capstyle="butt")
-    _label_regions(ax, grid)
-    _draw_markers(ax, markers)
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
+    _label_regions(ax, grid)
+    _draw_markers(ax, markers)
     ax.set_xlabel(r"$k_Y = (I_2 - I_3)\,/\,I_1$  (roll stiffness ratio)")
     ax.set_ylabel(r"$k_R = (I_2 - I_1)\,/\,I_3$  (yaw stiffness ratio)")
     ax.set_title(title if title is not None else DEFAULT_TITLE, fontsize=11)
@@ -172,7 +172,7 @@ def _label_regions(ax: Any, grid: Grid) -> None:
         ax.annotate(
             "DeBra–Delp",
             xy=target,
-            xytext=(0.35, -0.62),
+            xytext=(0.3, -0.88),
             fontsize=9,
             bbox=box,
             arrowprops={"arrowstyle": "->", "color": "black", "linewidth": 0.8},
@@ -180,7 +180,10 @@ def _label_regions(ax: Any, grid: Grid) -> None:
 
 
 def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
+    x0, x1 = ax.get_xlim()
     for m in markers:
+        # Labels of points in the right third go to their left, away from the legend.
+        right = m.k_y > x0 + 0.65 * (x1 - x0)
         size = 9 if m.primary else 6
         if m.stable:
             ax.plot(
@@ -209,10 +212,12 @@ def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
         ax.annotate(
             m.label,
             (m.k_y, m.k_r),
-            xytext=(5, 4),
+            xytext=(-6 if right else 6, 4),
             textcoords="offset points",
+            ha="right" if right else "left",
             fontsize=8 if m.primary else 6.5,
             zorder=6,
+            clip_on=True,
             bbox={
                 "boxstyle": "round,pad=0.15",
                 "facecolor": "white",

@@ -128,4 +128,4 @@ def _format(
     console = Console(file=buffer, width=120, no_color=True, force_terminal=False)
     for a in analyses:
         render(a, console)
-    return buffer.getvalue()
+    return "".join(line.rstrip() + "\n" for line in buffer.getvalue().splitlines())
