@@ -33,14 +33,18 @@ class Spacecraft:
         Body-axis index (0-based) flown along (along-track, orbit normal, radial);
         ``(0, 1, 2)`` flies b1 along-track, b2 on the orbit normal, b3 radial.
     full_tensor : bool
-        Whether the config gave a full tensor (products of inertia) rather than
-        principal moments.
+        Whether the tensor may have products of inertia (a full tensor or a mass
+        model) rather than being principal moments.
+    mass_kg, center_of_mass_m : float and ndarray, or None
+        Total mass and centre of mass in body axes, for a mass model.
     """
 
     name: str
     inertia_tensor_kg_m2: FloatArray
     attitude: tuple[int, int, int] = (0, 1, 2)
     full_tensor: bool = False
+    mass_kg: float | None = None
+    center_of_mass_m: FloatArray | None = None
 
     def flight_tensor(self) -> FloatArray:
         """Return the tensor in flight axes: rows/columns reordered to (o1, o2, o3)."""

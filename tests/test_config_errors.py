@@ -111,11 +111,12 @@ altitude_kn = 500
 """,
     ) == [
         "spacecraft.inertia_kgm2: unknown key; did you mean 'inertia_kg_m2'? "
-        "(allowed here: name, inertia_kg_m2, inertia_tensor_kg_m2)",
+        "(allowed here: name, inertia_kg_m2, inertia_tensor_kg_m2, components)",
         "orbit.altitude_kn: unknown key; did you mean 'altitude_km'? (allowed here: body, "
         "mu_km3_s2, body_radius_km, altitude_km, radius_km, period_min, mean_motion_rev_per_day)",
         "spacecraft: missing mass properties: give inertia_kg_m2 (principal moments about b1, "
-        "b2, b3) or inertia_tensor_kg_m2 (full 3x3 tensor)",
+        "b2, b3), inertia_tensor_kg_m2 (full 3x3 tensor) or [[spacecraft.components]] "
+        "(a mass model)",
         "orbit: expected exactly one of altitude_km, radius_km, period_min, "
         "mean_motion_rev_per_day; got none",
     ]
@@ -233,11 +234,13 @@ inertia_kg_m2 = [95.0, 110.0, 20.0]
 inertia_tensor_kg_m2 = [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]]
 """
     assert issues_of(tmp_path, both) == [
-        "spacecraft: give either inertia_kg_m2 or inertia_tensor_kg_m2, not both"
+        "spacecraft: give one of inertia_kg_m2, inertia_tensor_kg_m2 or components, "
+        "not inertia_kg_m2 and inertia_tensor_kg_m2"
     ]
     assert issues_of(tmp_path, "[spacecraft]\nname = 'x'\n") == [
         "spacecraft: missing mass properties: give inertia_kg_m2 (principal moments about b1, "
-        "b2, b3) or inertia_tensor_kg_m2 (full 3x3 tensor)"
+        "b2, b3), inertia_tensor_kg_m2 (full 3x3 tensor) or [[spacecraft.components]] "
+        "(a mass model)"
     ]
 
 

@@ -18,7 +18,13 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ValidationError
 
-from ggstab.config.schema import ORBIT_SIZE_KEYS, ConfigModel, OrbitModel, SpacecraftModel
+from ggstab.config.schema import (
+    ORBIT_SIZE_KEYS,
+    SHAPE_MODELS,
+    ConfigModel,
+    OrbitModel,
+    SpacecraftModel,
+)
 from ggstab.core.orbit import (
     BODIES,
     orbit_rate,
@@ -26,6 +32,8 @@ from ggstab.core.orbit import (
     rate_from_mean_motion,
     rate_from_period,
 )
+from ggstab.core.ratios import FloatArray
+from ggstab.core.shapes import DIMENSIONS, Component, body_properties
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.model import BODY_AXES, ORBIT_AXES, Case, Orbit, Spacecraft
 
@@ -37,6 +45,9 @@ MAX_CONFIG_BYTES = 1 << 20
 TRIANGLE_RTOL = 1e-9
 #: Relative asymmetry of a tensor (to its largest entry) tolerated as round-off.
 SYMMETRY_RTOL = 1e-6
+#: Smallest principal moment, relative to the largest, of a usable body: a point
+#: mass or masses on one line have a zero moment and no attitude equilibrium.
+REPEATED_SCALE = 1e-12
 
 
 def load_case(path: str | Path) -> Case:
@@ -137,9 +148,18 @@ def _read_toml(source: str) -> dict[str, Any]:
 # --- pydantic errors to user messages -------------------------------------------------
 
 
+def _strip_tags(loc: Sequence[int | str]) -> tuple[int | str, ...]:
+    # pydantic puts the component's shape tag in the path: components[1].rod.size_m.
+    return tuple(
+        p
+        for n, p in enumerate(loc)
+        if not (n and isinstance(loc[n - 1], int) and p in SHAPE_MODELS)
+    )
+
+
 def _dotted(loc: Sequence[int | str]) -> str:
     out = ""
-    for part in loc:
+    for part in _strip_tags(loc):
         out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
     return out
 
@@ -159,8 +179,13 @@ def _show(value: Any) -> str:
 
 def _model_at(loc: Sequence[int | str]) -> type[BaseModel] | None:
     model: type[BaseModel] | None = ConfigModel
-    for part in loc:
-        if model is None or not isinstance(part, str) or part not in model.model_fields:
+    for n, part in enumerate(loc):
+        if isinstance(part, int):
+            continue
+        if n and isinstance(loc[n - 1], int) and part in SHAPE_MODELS:
+            model = SHAPE_MODELS[part]
+            continue
+        if model is None or part not in model.model_fields:
             return None
         model = _find_model(model.model_fields[part].annotation)
     return model
@@ -192,6 +217,19 @@ def _issue_from_pydantic(err: Any) -> ConfigIssue:
         if allowed:
             msg += f" (allowed here: {', '.join(allowed)})"
         return ConfigIssue(key, msg)
+    if kind in ("union_tag_invalid", "union_tag_not_found"):
+        shapes = ", ".join(SHAPE_MODELS)
+        if kind == "union_tag_not_found":
+            return ConfigIssue(
+                f"{key}.shape", f"required key is missing; expected one of {shapes}"
+            )
+        tag = str(ctx.get("tag", ""))
+        hint = difflib.get_close_matches(tag, list(SHAPE_MODELS), n=1, cutoff=0.5)
+        return ConfigIssue(
+            f"{key}.shape",
+            f'expected one of {shapes}, got "{tag}"'
+            + (f" (did you mean '{hint[0]}'?)" if hint else ""),
+        )
     if kind == "missing":
         parent = _model_at(loc[:-1])
         field = parent.model_fields.get(str(loc[-1])) if parent else None
@@ -227,8 +265,11 @@ def _unit_of(loc: Sequence[int | str]) -> str:
         if isinstance(part, str):
             for suffix, unit in (
                 ("_kg_m2", "kg m^2"),
+                ("_kg", "kg"),
+                ("_deg", "deg"),
                 ("_km3_s2", "km^3/s^2"),
                 ("_km", "km"),
+                ("_m", "m"),
                 ("_min", "min"),
                 ("_rev_per_day", "rev/day"),
             ):
@@ -288,29 +329,53 @@ def _fmt_list(values: Sequence[float]) -> str:
     return "[" + ", ".join(f"{v:g}" for v in values) + "]"
 
 
+_MASS_KEYS = "inertia_kg_m2, inertia_tensor_kg_m2 or components"
+
+
 def _inertia_issues(sc: SpacecraftModel) -> list[ConfigIssue]:
-    moments, tensor = sc.inertia_kg_m2, sc.inertia_tensor_kg_m2
-    if moments is None and tensor is None:
+    given = [
+        k
+        for k in ("inertia_kg_m2", "inertia_tensor_kg_m2", "components")
+        if getattr(sc, k) is not None
+    ]
+    if not given:
         return [
             ConfigIssue(
                 "spacecraft",
-                "missing mass properties: give inertia_kg_m2 "
-                "(principal moments about b1, b2, b3) or "
-                "inertia_tensor_kg_m2 (full 3x3 tensor)",
+                (
+                    "missing mass properties: give inertia_kg_m2 (principal moments about b1, b2, "
+                    "b3), inertia_tensor_kg_m2 (full 3x3 tensor) or [[spacecraft.components]] "
+                    "(a mass model)"
+                ),
             )
         ]
-    if moments is not None and tensor is not None:
-        return [
-            ConfigIssue(
-                "spacecraft", "give either inertia_kg_m2 or inertia_tensor_kg_m2, not both"
-            )
-        ]
-    if moments is not None:
-        issue = _triangle_issue("spacecraft.inertia_kg_m2", moments, "moments")
+    if len(given) > 1:
+        return [ConfigIssue("spacecraft", f"give one of {_MASS_KEYS}, not {' and '.join(given)}")]
+    if sc.inertia_kg_m2 is not None:
+        issue = _triangle_issue("spacecraft.inertia_kg_m2", sc.inertia_kg_m2, "moments")
         return [issue] if issue else []
-    assert tensor is not None
-    key = "spacecraft.inertia_tensor_kg_m2"
-    t = np.array(tensor, dtype=np.float64)
+    if sc.components is not None:
+        return _component_issues(sc)
+    return tensor_issues(
+        np.array(sc.inertia_tensor_kg_m2, dtype=np.float64), "spacecraft.inertia_tensor_kg_m2"
+    )
+
+
+def tensor_issues(t: FloatArray, key: str, what: str = "") -> list[ConfigIssue]:
+    """Check a 3x3 tensor: symmetric, positive definite, triangle inequality.
+
+    Parameters
+    ----------
+    t : ndarray, shape (3, 3)
+    key : str
+        Dotted key for messages.
+    what : str, optional
+        Prefix for messages (e.g. "the components' tensor is ").
+
+    Returns
+    -------
+    list of ConfigIssue
+    """
     scale = float(np.abs(t).max())
     issues = []
     for i, j in ((0, 1), (0, 2), (1, 2)):
@@ -322,19 +387,67 @@ def _inertia_issues(sc: SpacecraftModel) -> list[ConfigIssue]:
             )
     if issues:
         return issues
-    if scale == 0.0:
-        return [ConfigIssue(key, "all entries are zero; expected a positive-definite tensor")]
     eig = np.linalg.eigvalsh((t + t.T) / 2.0)
-    if eig.min() <= 0.0:
+    if eig.min() <= REPEATED_SCALE * eig.max():
         return [
             ConfigIssue(
                 key,
-                f"not positive definite: principal moments {_fmt_list(eig.tolist())}; "
-                "every principal moment of a real body is > 0",
+                (
+                    f"{what}not positive definite: principal moments {_fmt_list(eig.tolist())}; "
+                    "every principal moment of a real body is > 0"
+                    + (" (a point mass, or masses on one line, has a zero moment)" if what else "")
+                ),
             )
         ]
-    issue = _triangle_issue(key, eig.tolist(), "principal moments")
+    issue = _triangle_issue(key, eig.tolist(), f"{what}principal moments")
     return [issue] if issue else []
+
+
+def component_name(index: int, name: str | None) -> str:
+    """Return a component's name, defaulting to ``component-N`` (1-based)."""
+    return name if name is not None else f"component-{index + 1}"
+
+
+def components(models: list[Any]) -> list[Component]:
+    """Convert validated component tables to :class:`~ggstab.core.shapes.Component`."""
+    out = []
+    for m in models:
+        dims = [getattr(m, key.split("[")[0]) for key in DIMENSIONS[m.shape]]
+        flat = [
+            d[int(k.split("[")[1][:-1])] if "[" in k else d
+            for d, k in zip(dims, DIMENSIONS[m.shape], strict=True)
+        ]
+        out.append(
+            Component(
+                m.shape,
+                np.asarray(m.mass_kg, dtype=float),
+                np.array(m.position_m, dtype=float),
+                np.array(m.orientation_deg, dtype=float),
+                np.array(flat, dtype=float),
+            )
+        )
+    return out
+
+
+def _component_issues(sc: SpacecraftModel) -> list[ConfigIssue]:
+    assert sc.components is not None
+    issues = []
+    names = [component_name(i, c.name) for i, c in enumerate(sc.components)]
+    for name in sorted({n for n in names if names.count(n) > 1}):
+        where = ", ".join(f"[{i}]" for i, n in enumerate(names) if n == name)
+        issues.append(
+            ConfigIssue(
+                "spacecraft.components",
+                (
+                    f'name "{name}" is used by components {where}; names must be unique '
+                    "(sweeps address components by name)"
+                ),
+            )
+        )
+    if issues:
+        return issues
+    _, _, tensor = body_properties(components(sc.components))
+    return tensor_issues(tensor, "spacecraft.components", "the components' tensor is ")
 
 
 def _spacecraft(
@@ -358,8 +471,13 @@ def _spacecraft(
             )
     if issues:
         return None, issues
+    mass: float | None = None
+    com: FloatArray | None = None
     if sc.inertia_kg_m2 is not None:
         tensor = np.diag(np.array(sc.inertia_kg_m2, dtype=np.float64))
+    elif sc.components is not None:
+        total, center, tensor = body_properties(components(sc.components))
+        mass, com = float(total), np.asarray(center, dtype=np.float64)
     else:
         t = np.array(sc.inertia_tensor_kg_m2, dtype=np.float64)
         tensor = (t + t.T) / 2.0
@@ -368,7 +486,9 @@ def _spacecraft(
         name=sc.name if sc.name is not None else default_name,
         inertia_tensor_kg_m2=tensor,
         attitude=attitude,  # type: ignore[arg-type]
-        full_tensor=sc.inertia_tensor_kg_m2 is not None,
+        full_tensor=sc.inertia_kg_m2 is None,
+        mass_kg=mass,
+        center_of_mass_m=com,
     ), []
 
 

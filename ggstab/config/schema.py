@@ -23,12 +23,78 @@ class _Strict(BaseModel):
     model_config = ConfigDict(strict=True, extra="forbid", frozen=True)
 
 
+Vector3 = Annotated[list[Finite], Field(min_length=3, max_length=3)]
+Positive3 = Annotated[list[PositiveFinite], Field(min_length=3, max_length=3)]
+Positive2 = Annotated[list[PositiveFinite], Field(min_length=2, max_length=2)]
+
+
+class _Component(_Strict):
+    """Keys every component has: a name, a mass, a centre and an orientation."""
+
+    name: str | None = None
+    mass_kg: PositiveFinite
+    position_m: Vector3 = [0.0, 0.0, 0.0]
+    orientation_deg: Vector3 = [0.0, 0.0, 0.0]
+
+
+class PointComponent(_Component):
+    """A point mass."""
+
+    shape: Literal["point"]
+
+
+class BoxComponent(_Component):
+    """A solid box; ``size_m`` are its edges along its local x, y, z."""
+
+    shape: Literal["box"]
+    size_m: Positive3
+
+
+class CylinderComponent(_Component):
+    """A solid cylinder; its axis is the local z."""
+
+    shape: Literal["cylinder"]
+    radius_m: PositiveFinite
+    length_m: PositiveFinite
+
+
+class RodComponent(_Component):
+    """A thin rod (a boom) along its local z."""
+
+    shape: Literal["rod"]
+    length_m: PositiveFinite
+
+
+class PlateComponent(_Component):
+    """A thin rectangular plate; ``size_m`` are its edges along local x, y (normal z)."""
+
+    shape: Literal["plate"]
+    size_m: Positive2
+
+
+Component = Annotated[
+    PointComponent | BoxComponent | CylinderComponent | RodComponent | PlateComponent,
+    Field(discriminator="shape"),
+]
+
+
+#: Component table model of each shape name.
+SHAPE_MODELS: dict[str, type[_Component]] = {
+    "point": PointComponent,
+    "box": BoxComponent,
+    "cylinder": CylinderComponent,
+    "rod": RodComponent,
+    "plate": PlateComponent,
+}
+
+
 class SpacecraftModel(_Strict):
     """``[spacecraft]``: name and mass properties in body axes b1, b2, b3."""
 
     name: str | None = None
-    inertia_kg_m2: Annotated[list[PositiveFinite], Field(min_length=3, max_length=3)] | None = None
+    inertia_kg_m2: Positive3 | None = None
     inertia_tensor_kg_m2: Annotated[list[Row3], Field(min_length=3, max_length=3)] | None = None
+    components: Annotated[list[Component], Field(min_length=1)] | None = None
 
 
 class AttitudeModel(_Strict):
