@@ -69,7 +69,7 @@ def load_case(path: str | Path) -> Case:
         keys, wrong types, impossible bodies or orbits.
     """
     source = str(path)
-    data = _read_toml(source)
+    data = read_toml(source)
     return case_from_dict(data, source, default_name=Path(source).stem)
 
 
@@ -97,7 +97,7 @@ def case_from_dict(data: dict[str, Any], source: str, default_name: str = "space
     try:
         model = ConfigModel.model_validate(data)
     except ValidationError as exc:
-        issues = [_issue_from_pydantic(err) for err in exc.errors(include_url=False)]
+        issues = [issue_from_pydantic(err) for err in exc.errors(include_url=False)]
         # Still run the physics checks of the tables that did validate.
         model = None
     if model is None:
@@ -111,7 +111,8 @@ def case_from_dict(data: dict[str, Any], source: str, default_name: str = "space
     return Case(source=source, spacecraft=spacecraft, orbit=orbit)
 
 
-def _read_toml(source: str) -> dict[str, Any]:
+def read_toml(source: str) -> dict[str, Any]:
+    """Read a TOML file (at most :data:`MAX_CONFIG_BYTES`), or raise ConfigError."""
     path = Path(source)
     try:
         size = path.stat().st_size
@@ -201,7 +202,8 @@ def _find_model(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
-def _issue_from_pydantic(err: Any) -> ConfigIssue:
+def issue_from_pydantic(err: Any) -> ConfigIssue:
+    """Turn one pydantic error into a message naming key, value and expectation."""
     loc = tuple(err["loc"])
     key = _dotted(loc)
     kind = err["type"]

@@ -1,0 +1,159 @@
+"""``ggstab sweep SPEC``: design studies and Monte Carlo over a base spacecraft."""
+
+from __future__ import annotations
+
+import sys
+from dataclasses import replace
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+
+from ggstab.errors import UsageError
+from ggstab.exitcodes import ExitStatus
+
+
+class SummaryFormat(StrEnum):
+    """Formats of the summary on stdout."""
+
+    table = "table"
+    json = "json"
+    markdown = "markdown"
+
+
+def sweep_command(
+    spec_path: Annotated[
+        Path, typer.Argument(metavar="SPEC", help="Sweep spec (TOML).", show_default=False)
+    ],
+    out: Annotated[
+        str | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Per-case rows: .csv, .parquet (needs pyarrow), or - for CSV "
+            "on stdout. A JSON summary is written beside a file.",
+        ),
+    ] = None,
+    fmt: Annotated[
+        SummaryFormat,
+        typer.Option("--format", "-f", help="Summary on stdout: table, json or markdown."),
+    ] = SummaryFormat.table,
+    summary_path: Annotated[
+        Path | None,
+        typer.Option(
+            "--summary", help="Also write the JSON summary to this file.", dir_okay=False
+        ),
+    ] = None,
+    junit: Annotated[
+        Path | None,
+        typer.Option(
+            "--junit", help="Write JUnit XML: one test case, the requirement.", dir_okay=False
+        ),
+    ] = None,
+    require_all_stable: Annotated[
+        bool,
+        typer.Option(
+            "--require-all-stable", help="Require every case stable (overrides the spec)."
+        ),
+    ] = False,
+    min_stable_fraction: Annotated[
+        float | None,
+        typer.Option(
+            "--min-stable-fraction",
+            min=0.0,
+            max=1.0,
+            help="Require at least this stable fraction (overrides the spec; Monte Carlo judges "
+            "the lower end of the 95 % interval).",
+        ),
+    ] = None,
+    chunk_size: Annotated[
+        int,
+        typer.Option(
+            "--chunk-size",
+            min=1,
+            help="Cases per chunk: bounds memory; results do not depend on it.",
+        ),
+    ] = 100_000,
+    force: Annotated[
+        bool, typer.Option("--force", help="Run more than the 10,000,000-case limit.")
+    ] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Sweep parameters of a base spacecraft over a grid, together, or by Monte Carlo.
+
+    Exit 0 when the requirement is met (or none is set), 1 when it is not, 2 on
+    bad input.
+    """
+    from ggstab.output.atomic import atomic_open, write_text
+    from ggstab.output.sweep_report import (
+        render_summary,
+        summary_json,
+        summary_junit,
+        summary_markdown,
+    )
+    from ggstab.output.sweep_rows import CsvRows, ParquetRows, row_format
+    from ggstab.sweep.run import run_sweep
+    from ggstab.sweep.spec import MAX_CASES, Requirement, load_spec
+
+    if require_all_stable and min_stable_fraction is not None:
+        raise UsageError("give --require-all-stable or --min-stable-fraction, not both")
+    spec = load_spec(spec_path)
+    if require_all_stable or min_stable_fraction is not None:
+        spec = replace(spec, requirement=Requirement(require_all_stable, min_stable_fraction))
+    if spec.n_cases > MAX_CASES and not force:
+        raise UsageError(
+            f"{spec_path}: {spec.n_cases} cases exceed the limit of {MAX_CASES}; "
+            "pass --force to run them"
+        )
+    kind = row_format(out) if out is not None else None
+    if out == "-" and fmt is not SummaryFormat.table:
+        raise UsageError("--out - puts rows on stdout: write the summary with --summary")
+
+    err = Console(stderr=True, highlight=False)
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    with Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=err,
+        transient=True,
+        disable=quiet or not err.is_terminal,
+    ) as bar:
+        task = bar.add_task("evaluating cases", total=spec.n_cases)
+
+        def advance(done: int) -> None:
+            bar.advance(task, done)
+
+        if out is None:
+            summary = run_sweep(spec, chunk_size, None, advance)
+        elif out == "-":
+            summary = run_sweep(spec, chunk_size, CsvRows(sys.stdout), advance)
+        elif kind == "csv":
+            with atomic_open(out) as handle:
+                summary = run_sweep(spec, chunk_size, CsvRows(handle), advance)
+        else:
+            with atomic_open(out, binary=True) as handle:
+                rows = ParquetRows(handle)
+                summary = run_sweep(spec, chunk_size, rows, advance)
+                rows.close()
+    result = summary.as_dict()
+    text = summary_json(result)
+    if out not in (None, "-"):
+        write_text(f"{out}.json", text)
+    if summary_path is not None:
+        write_text(summary_path, text)
+    if junit is not None:
+        write_text(junit, summary_junit(result))
+    if out != "-":
+        if fmt is SummaryFormat.json:
+            typer.echo(text, nl=False)
+        elif fmt is SummaryFormat.markdown:
+            typer.echo(summary_markdown(result), nl=False)
+        else:
+            render_summary(result, Console())
+    met = result["requirement"]["met"]
+    raise typer.Exit(ExitStatus.UNSTABLE if met is False else ExitStatus.OK)

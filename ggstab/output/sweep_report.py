@@ -1,0 +1,105 @@
+"""Sweep summaries for people (rich), programs (JSON), CI (Markdown, JUnit XML)."""
+
+from __future__ import annotations
+
+import json
+import math
+import xml.etree.ElementTree as ET
+from typing import Any
+
+from rich import box
+from rich.console import Console
+from rich.table import Table
+
+
+def _g(x: float | None) -> str:
+    return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.6g}"
+
+
+def summary_json(summary: dict[str, Any]) -> str:
+    """Return the summary as one JSON document (no NaN)."""
+    return json.dumps(summary, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
+
+
+def _verdict(s: dict[str, Any]) -> str:
+    met = s["requirement"]["met"]
+    return "no requirement" if met is None else ("MET" if met else "NOT MET")
+
+
+def _lines(s: dict[str, Any]) -> list[str]:
+    lines = [
+        f"{s['cases']} cases ({s['invalid_cases']} invalid), mode {s['mode']}"
+        + (f", seed {s['seed']}" if s["seed"] is not None else "")
+    ]
+    frac = f"stable: {s['stable_cases']} ({100 * s['stable_fraction']:.2f} %)"
+    if s["stable_fraction_ci95"] is not None:
+        lo, hi = s["stable_fraction_ci95"]
+        frac += f", 95 % interval {100 * lo:.2f}–{100 * hi:.2f} %"
+    lines.append(frac)
+    for iv in s["stable_intervals"]:
+        lines.append(f"stable for {iv['path']} from {_g(iv['from'])} to {_g(iv['to'])}")
+    for c in s["crossings"]:
+        at = ", ".join(f"{k} = {_g(v)}" for k, v in c["at"].items())
+        lines.append(f"crossing {c['from']} → {c['to']} at {at}")
+    w = s["worst_case"]
+    if w is not None:
+        vals = ", ".join(f"{k} = {_g(v)}" for k, v in w["values"].items())
+        lines.append(f"worst case #{w['case']} ({vals}): {w['region']}, margin {w['margin']:+.4g}")
+    lines.append(f"requirement ({s['requirement']['description']}): {_verdict(s)}")
+    return lines
+
+
+def render_summary(s: dict[str, Any], console: Console) -> None:
+    """Print the summary as a rich report."""
+    style = {"MET": "bold green", "NOT MET": "bold red"}.get(_verdict(s), "bold")
+    console.rule(f"[bold]{s['name']}[/] — {s['source']}", align="left", style="dim")
+    t = Table(box=box.SIMPLE_HEAD, pad_edge=False, title="Cases per region", title_justify="left")
+    t.add_column("region")
+    t.add_column("cases", justify="right")
+    t.add_column("share", justify="right")
+    for region, count in s["counts"].items():
+        if count:
+            t.add_row(region, str(count), f"{100 * count / s['cases']:.2f} %")
+    console.print(t)
+    for line in _lines(s)[:-1]:
+        console.print(line, highlight=False)
+    console.print(_lines(s)[-1], style=style, highlight=False)
+
+
+def summary_markdown(s: dict[str, Any]) -> str:
+    """Return a Markdown summary for CI job pages."""
+    out = [f"### ggstab sweep: {s['name']}", "", "| region | cases |", "|---|---:|"]
+    out += [f"| {r} | {n} |" for r, n in s["counts"].items() if n]
+    out += [""] + [f"- {line}" for line in _lines(s)]
+    return "\n".join(out) + "\n"
+
+
+def summary_junit(s: dict[str, Any]) -> str:
+    """Return JUnit XML with one test case: the requirement."""
+    met = s["requirement"]["met"]
+    root = ET.Element(
+        "testsuites", name="ggstab", tests="1", failures="1" if met is False else "0", errors="0"
+    )
+    suite = ET.SubElement(
+        root,
+        "testsuite",
+        name="ggstab.sweep",
+        tests="1",
+        failures="1" if met is False else "0",
+        errors="0",
+    )
+    case = ET.SubElement(
+        suite,
+        "testcase",
+        classname="ggstab.sweep",
+        name=f"{s['source']}: {s['requirement']['description']}",
+    )
+    if met is False:
+        ET.SubElement(case, "failure", message=_lines(s)[1], type="requirement").text = "\n".join(
+            _lines(s)
+        )
+    ET.SubElement(case, "system-out").text = "\n".join(_lines(s))
+    ET.indent(root)
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    )

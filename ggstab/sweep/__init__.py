@@ -1,0 +1,1 @@
+"""Parameter sweeps and Monte Carlo over a base spacecraft (``ggstab sweep``)."""

@@ -1,0 +1,88 @@
+"""Case values of a sweep, generated chunk by chunk.
+
+Grid cases are the full factorial of the parameters' values (the last parameter
+varies fastest); zip cases take the i-th value of every parameter. Monte Carlo
+draws come in fixed blocks of :data:`RNG_BLOCK` cases, block ``b`` drawn from
+``SeedSequence(seed, spawn_key=(b,))``: any case's values depend only on the seed
+and its index, never on the chunk size or on which worker evaluates it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import ndtr, ndtri
+
+from ggstab.sweep.spec import Distribution, SweepSpec
+
+#: Monte Carlo cases drawn per random stream.
+RNG_BLOCK = 1 << 16
+
+
+def case_values(spec: SweepSpec, start: int, stop: int) -> dict[str, np.ndarray]:
+    """Return each parameter's values for cases ``start`` to ``stop - 1``.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    start, stop : int
+        Case indices.
+
+    Returns
+    -------
+    dict
+        Parameter path -> array of ``stop - start`` values.
+    """
+    if spec.mode == "monte-carlo":
+        return _draws(spec, start, stop)
+    idx = np.arange(start, stop)
+    grids = [p.values for p in spec.parameters]
+    assert all(g is not None for g in grids)
+    if spec.mode == "zip":
+        return {p.path.text: p.values[idx] for p in spec.parameters}  # type: ignore[index]
+    shape = tuple(len(g) for g in grids)  # type: ignore[arg-type]
+    coords = np.unravel_index(idx, shape)
+    return {
+        p.path.text: p.values[c]  # type: ignore[index]
+        for p, c in zip(spec.parameters, coords, strict=True)
+    }
+
+
+def _draws(spec: SweepSpec, start: int, stop: int) -> dict[str, np.ndarray]:
+    out: dict[str, list[np.ndarray]] = {p.path.text: [] for p in spec.parameters}
+    for block in range(start // RNG_BLOCK, (stop - 1) // RNG_BLOCK + 1):
+        rng = np.random.Generator(
+            np.random.PCG64(np.random.SeedSequence(spec.seed, spawn_key=(block,)))
+        )
+        first = block * RNG_BLOCK
+        size = min(RNG_BLOCK, spec.samples - first)
+        lo, hi = max(start, first) - first, min(stop, first + size) - first
+        for p in spec.parameters:  # always the same draws per block, in spec order
+            assert p.distribution is not None
+            out[p.path.text].append(draw(p.distribution, rng, size)[lo:hi])
+    return {k: np.concatenate(v) for k, v in out.items()}
+
+
+def draw(dist: Distribution, rng: np.random.Generator, size: int) -> np.ndarray:
+    """Draw from a distribution.
+
+    ``truncnormal`` uses the inverse CDF: ``mean + std * ndtri(u)`` with ``u``
+    uniform between the normal CDF of the two bounds.
+
+    Parameters
+    ----------
+    dist : Distribution
+    rng : numpy.random.Generator
+    size : int
+
+    Returns
+    -------
+    ndarray
+    """
+    if dist.kind == "uniform":
+        return rng.uniform(dist.low, dist.high, size)
+    if dist.kind == "normal":
+        return rng.normal(dist.mean, dist.std, size)
+    a = ndtr((dist.low - dist.mean) / dist.std)
+    b = ndtr((dist.high - dist.mean) / dist.std)
+    x = dist.mean + dist.std * ndtri(rng.uniform(a, b, size))
+    return np.clip(x, dist.low, dist.high)

@@ -1,0 +1,232 @@
+"""Streaming summary of a sweep: counts, stable fraction, worst case, crossings.
+
+Memory is bounded by the chunk: each chunk is folded into the counts, the worst
+case so far and, for one-dimensional sweeps, the list of boundary crossings
+(found between consecutive cases and then located by bisection on the parameter).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ggstab.core.regions import REGIONS, Region
+from ggstab.sweep.spec import SweepSpec
+
+#: Two-sided 95 % normal quantile, for the Wilson score interval.
+Z95 = 1.959963984540054
+#: Bisection steps when locating a crossing (the interval shrinks by 2**-60).
+BISECTION_STEPS = 60
+
+
+def wilson_interval(stable: int, n: int, z: float = Z95) -> tuple[float, float]:
+    r"""Return the Wilson score interval of a binomial proportion.
+
+    .. math:: \frac{\hat p + z^2/2n \pm z\sqrt{\hat p(1-\hat p)/n + z^2/4n^2}}{1 + z^2/n}
+
+    (Wilson 1927; Agresti and Coull 1998.) Unlike the normal approximation it stays
+    inside [0, 1] and is sensible at 0 or n successes.
+
+    Parameters
+    ----------
+    stable, n : int
+        Successes and trials.
+    z : float, optional
+        Normal quantile (default 95 %).
+
+    Returns
+    -------
+    (float, float)
+    """
+    if n == 0:
+        return (0.0, 1.0)
+    p = stable / n
+    centre = p + z * z / (2 * n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    denom = 1 + z * z / n
+    return (max(0.0, (centre - half) / denom), min(1.0, (centre + half) / denom))
+
+
+@dataclass
+class Crossing:
+    """A change of region between consecutive cases of a one-dimensional sweep."""
+
+    case: int
+    from_code: int
+    to_code: int
+    at: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass
+class Summary:
+    """Accumulates chunks of evaluated cases."""
+
+    spec: SweepSpec
+    n: int = 0
+    valid: int = 0
+    stable: int = 0
+    counts: np.ndarray = field(default_factory=lambda: np.zeros(len(Region), dtype=np.int64))
+    worst_margin: float = math.inf
+    worst: dict[str, Any] | None = None
+    crossings: list[Crossing] = field(default_factory=list)
+    first: dict[str, float] | None = None
+    last: dict[str, float] | None = None
+    first_code: int | None = None
+    _prev_code: int | None = None
+
+    def add(self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]) -> None:
+        """Fold in the cases ``start, start + 1, ...`` of one chunk."""
+        codes = cols["region_code"]
+        size = len(codes)
+        self.n += size
+        self.valid += int(np.count_nonzero(cols["valid"]))
+        self.stable += int(np.count_nonzero(cols["stable"]))
+        self.counts += np.bincount(codes.astype(np.intp), minlength=len(Region))
+        margin = np.where(cols["valid"], cols["margin"], np.inf)
+        if size and np.isfinite(margin).any():
+            i = int(np.argmin(margin))
+            if margin[i] < self.worst_margin:
+                self.worst_margin = float(margin[i])
+                self.worst = {
+                    "case": start + i,
+                    "values": {k: float(v[i]) for k, v in values.items()},
+                    "margin": float(margin[i]),
+                    "region": REGIONS[Region(int(codes[i]))].identifier,
+                }
+        if not self.spec.one_dimensional or not size:
+            return
+        if self.first is None:
+            self.first = {k: float(v[0]) for k, v in values.items()}
+            self.first_code = int(codes[0])
+        self.last = {k: float(v[-1]) for k, v in values.items()}
+        seq = codes if self._prev_code is None else np.concatenate([[self._prev_code], codes])
+        offset = start if self._prev_code is None else start - 1
+        for j in np.flatnonzero(seq[1:] != seq[:-1]):
+            self.crossings.append(Crossing(offset + int(j), int(seq[j]), int(seq[j + 1])))
+        self._prev_code = int(codes[-1])
+
+    def locate(
+        self,
+        value_at: Callable[[int], dict[str, float]],
+        region_at: Callable[[dict[str, float]], int],
+    ) -> None:
+        """Locate each crossing by bisection between its two cases.
+
+        Parameters
+        ----------
+        value_at : callable
+            Case index -> parameter values.
+        region_at : callable
+            Parameter values -> region code.
+        """
+        for c in self.crossings:
+            a, b = value_at(c.case), value_at(c.case + 1)
+            lo, hi = 0.0, 1.0
+            for _ in range(BISECTION_STEPS):
+                mid = (lo + hi) / 2.0
+                point = {k: a[k] + mid * (b[k] - a[k]) for k in a}
+                if region_at(point) == c.from_code:
+                    lo = mid
+                else:
+                    hi = mid
+            t = (lo + hi) / 2.0
+            c.at = {k: a[k] + t * (b[k] - a[k]) for k in a}
+
+    @property
+    def stable_fraction(self) -> float:
+        """Stable cases over all cases (invalid ones count as not stable)."""
+        return self.stable / self.n if self.n else 0.0
+
+    def stable_intervals(self) -> list[dict[str, Any]]:
+        """Parameter intervals over which a one-dimensional sweep is stable."""
+        if not self.spec.one_dimensional or self.first is None or self.last is None:
+            return []
+        path = self.spec.parameters[0].path.text
+        stable = {int(c) for c, info in REGIONS.items() if info.stable}
+        intervals, start = [], (self.first[path] if self.first_code in stable else None)
+        for c in self.crossings:
+            into, out_of = c.to_code in stable, c.from_code in stable
+            if out_of and not into and start is not None:
+                intervals.append({"path": path, "from": start, "to": c.at[path]})
+                start = None
+            elif into and not out_of:
+                start = c.at[path]
+        if start is not None:
+            intervals.append({"path": path, "from": start, "to": self.last[path]})
+        return intervals
+
+    def requirement_met(self) -> bool | None:
+        """Whether the requirement holds (None when there is none).
+
+        ``min_stable_fraction`` is judged on the stable fraction for grid and zip
+        sweeps, and on the lower end of its 95 % Wilson interval for Monte Carlo,
+        so a small sample cannot pass by luck.
+        """
+        r = self.spec.requirement
+        if r.all_stable:
+            return self.stable == self.n
+        if r.min_stable_fraction is None:
+            return None
+        if self.spec.mode == "monte-carlo":
+            return wilson_interval(self.stable, self.n)[0] >= r.min_stable_fraction
+        return self.stable_fraction >= r.min_stable_fraction
+
+    def as_dict(self) -> dict[str, Any]:
+        """Return the JSON-safe summary (schema ``ggstab.sweep/1``)."""
+        spec = self.spec
+        params = []
+        for p in spec.parameters:
+            entry: dict[str, Any] = {"path": p.path.text, "base_value": p.path.base_value}
+            if p.values is not None:
+                entry["values"] = {
+                    "count": int(p.values.size),
+                    "min": float(p.values.min()),
+                    "max": float(p.values.max()),
+                }
+            if p.distribution is not None:
+                d = p.distribution
+                entry["distribution"] = {
+                    "kind": d.kind,
+                    **(
+                        {"low": d.low, "high": d.high}
+                        if d.kind == "uniform"
+                        else {"mean": d.mean, "std": d.std}
+                    ),
+                    **({"low": d.low, "high": d.high} if d.kind == "truncnormal" else {}),
+                }
+            params.append(entry)
+        mc = spec.mode == "monte-carlo"
+        return {
+            "schema": "ggstab.sweep/1",
+            "name": spec.name,
+            "source": spec.source,
+            "mode": spec.mode,
+            "seed": spec.seed if mc else None,
+            "parameters": params,
+            "cases": self.n,
+            "valid_cases": self.valid,
+            "invalid_cases": self.n - self.valid,
+            "counts": {REGIONS[Region(c)].identifier: int(k) for c, k in enumerate(self.counts)},
+            "stable_cases": self.stable,
+            "stable_fraction": self.stable_fraction,
+            "stable_fraction_ci95": list(wilson_interval(self.stable, self.n)) if mc else None,
+            "worst_case": self.worst,
+            "crossings": [
+                {
+                    "between_cases": [c.case, c.case + 1],
+                    "from": REGIONS[Region(c.from_code)].identifier,
+                    "to": REGIONS[Region(c.to_code)].identifier,
+                    "at": c.at,
+                }
+                for c in self.crossings
+            ],
+            "stable_intervals": self.stable_intervals(),
+            "requirement": {
+                "description": spec.requirement.describe(),
+                "met": self.requirement_met(),
+            },
+        }
