@@ -34,7 +34,8 @@ from ggstab.model import BODY_AXES, Case
 SMALL_MARGIN = 0.05
 #: Principal axes further than this from the body axes get a caution.
 MISALIGNMENT_CAUTION_DEG = 1.0
-#: Below this altitude aerodynamic torque usually rivals the gravity gradient.
+#: Below this altitude above the Earth, aerodynamic torque usually rivals the
+#: gravity gradient (the Moon has no atmosphere; Mars's is thin at orbital heights).
 LOW_ALTITUDE_M = 300e3
 
 
@@ -208,7 +209,7 @@ def _conditions(kr: float, ky: float, kp: float) -> tuple[Condition, ...]:
     c = conditions(kr, ky)
     atol = CRITICAL_ATOL
     b0_zero = abs(kr) <= atol or abs(ky) <= atol
-    b0_pass = not b0_zero and (kr > 0) == (ky > 0)
+    b0_pass = not b0_zero and ((kr > 0 and ky > 0) or (kr < 0 and ky < 0))
 
     def cond(name: str, expression: str, value: float) -> Condition:
         return Condition(name, expression, value, value > atol, abs(value) <= atol)
@@ -279,11 +280,22 @@ def _with_cautions(a: Analysis) -> Analysis:
             "aligns the principal axes, not the body axes, with the orbit frame."
         )
     orbit = a.case.orbit
-    if orbit is not None and orbit.altitude_m is not None and orbit.altitude_m < LOW_ALTITUDE_M:
+    if (
+        orbit is not None
+        and orbit.body == "Earth"
+        and orbit.altitude_m is not None
+        and orbit.altitude_m < LOW_ALTITUDE_M
+    ):
         cautions.append(
             f"Altitude {orbit.altitude_m / 1e3:.0f} km: below about "
             f"{LOW_ALTITUDE_M / 1e3:.0f} km aerodynamic torque usually rivals the "
             "gravity-gradient torque, which this analysis ignores."
+        )
+    best = a.recommended
+    if best is not None and not best.configured and best.margin < SMALL_MARGIN:
+        cautions.append(
+            f"The recommended attitude has a small margin too ({best.margin:.3g}, below "
+            f"{SMALL_MARGIN}): it is the best stable assignment of this body, not a robust one."
         )
     if a.recommended is None:
         cautions.append(

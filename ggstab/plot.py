@@ -17,12 +17,18 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.ticker import MaxNLocator
 from numpy.typing import NDArray
 
-from ggstab.core.geometry import DEBRA_DELP_VERTICES, boundary_curves
+from ggstab.core.geometry import boundary_curves
 from ggstab.core.raster import Grid
 from ggstab.core.regions import REGIONS, Region
+from ggstab.errors import UsageError
 
+#: Cells drawn per axis at most: a larger raster is thinned by taking every k-th
+#: cell centre (what nearest-neighbour resampling to the figure's pixels does
+#: anyway), so memory does not grow with --resolution.
+MAX_DRAWN = 4096
 DEFAULT_TITLE = "Gravity-gradient stability regions (linear, circular orbit)"
 CONVENTION = (
     "Schaub's naming: k_R = (I2 − I1)/I3, k_Y = (I2 − I3)/I1, with I1, I2, I3 the principal "
@@ -54,6 +60,17 @@ class Marker:
     primary: bool = True
 
 
+@dataclass(frozen=True)
+class Track:
+    """A sweep's cases to overlay: a curve for a one-dimensional sweep, else a cloud."""
+
+    k_y: NDArray[np.float64]
+    k_r: NDArray[np.float64]
+    stable: NDArray[np.bool_]
+    label: str
+    curve: bool
+
+
 def _cmap() -> tuple[ListedColormap, BoundaryNorm]:
     colours = [REGIONS[Region(code)].colour for code in range(len(Region))]
     return ListedColormap(colours), BoundaryNorm(np.arange(-0.5, len(Region) + 0.5), len(Region))
@@ -65,7 +82,8 @@ def region_map(
     *,
     title: str | None = None,
     markers: Sequence[Marker] = (),
-    figsize: tuple[float, float] = (10.0, 6.6),
+    tracks: Sequence[Track] = (),
+    figsize: tuple[float, float] = (9.4, 6.6),
 ) -> Figure:
     """Draw a raster of region codes with exact boundaries, legend and convention.
 
@@ -79,6 +97,8 @@ def region_map(
         Figure title (default :data:`DEFAULT_TITLE`).
     markers : sequence of Marker, optional
         Spacecraft to overlay.
+    tracks : sequence of Track, optional
+        Sweep results to overlay.
     figsize : (float, float), optional
         Size in inches.
 
@@ -90,12 +110,14 @@ def region_map(
     # A fixed layout (not "constrained"): the legend and caption have reserved room and
     # the axes keep the same place in every map, zoomed or not.
     fig = Figure(figsize=figsize)
-    fig.subplots_adjust(left=0.085, right=0.64, bottom=0.12, top=0.93)
+    fig.subplots_adjust(left=0.095, right=0.665, bottom=0.12, top=0.93)
     ax = fig.add_subplot()
     cmap, norm = _cmap()
     span_ratio = (y1 - y0) / (x1 - x0)
+    step_r, step_y = (-(-n // MAX_DRAWN) for n in codes.shape)
+    drawn = codes[step_r // 2 :: step_r, step_y // 2 :: step_y]
     ax.imshow(
-        codes,
+        drawn,
         origin="lower",
         extent=(x0, x1, y0, y1),
         cmap=cmap,
@@ -107,7 +129,10 @@ def region_map(
         ax.plot(xs, ys, color="black", linewidth=0.9, solid_capstyle="butt")
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=6))
+    ax.yaxis.set_major_locator(MaxNLocator(nbins=8))
     _label_regions(ax, grid)
+    track_handles = _draw_tracks(ax, tracks)
     _draw_markers(ax, markers)
     ax.set_xlabel(r"$k_Y = (I_2 - I_3)\,/\,I_1$  (roll stiffness ratio)")
     ax.set_ylabel(r"$k_R = (I_2 - I_1)\,/\,I_3$  (yaw stiffness ratio)")
@@ -144,10 +169,11 @@ def region_map(
                 label="spacecraft: not stable",
             )
         )
+    handles += track_handles
     fig.legend(
-        handles=handles, loc="upper left", bbox_to_anchor=(0.655, 0.93), fontsize=8, frameon=False
+        handles=handles, loc="upper left", bbox_to_anchor=(0.675, 0.93), fontsize=8, frameon=False
     )
-    fig.text(0.085, 0.012, CONVENTION, fontsize=7.5, color="0.25", ha="left", va="bottom")
+    fig.text(0.095, 0.012, CONVENTION, fontsize=7.5, color="0.25", ha="left", va="bottom")
     return fig
 
 
@@ -162,8 +188,8 @@ def _label_regions(ax: Any, grid: Grid) -> None:
         ax.text(2 / 3, 1 / 3, "Lagrange", ha="center", va="center", fontsize=10, bbox=box)
     # The DeBra–Delp sliver is ~0.05-0.15 wide: label it with an arrow unless it fills
     # enough of the view to hold the text.
-    xs = [v[0] for v in DEBRA_DELP_VERTICES]
-    target = (float(np.mean(xs)) * 0.6, -0.55)
+    # Low in the sliver, where it is widest and designs rarely sit.
+    target = (-0.025, -0.85)
     if not visible(*target):
         return
     if (x1 - x0) < 0.6:
@@ -172,11 +198,50 @@ def _label_regions(ax: Any, grid: Grid) -> None:
         ax.annotate(
             "DeBra–Delp",
             xy=target,
-            xytext=(0.3, -0.88),
+            xytext=(0.3, -0.93),
             fontsize=9,
             bbox=box,
             arrowprops={"arrowstyle": "->", "color": "black", "linewidth": 0.8},
         )
+
+
+def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
+    handles: list[Any] = []
+    for t in tracks:
+        name = t.label if len(t.label) <= 28 else t.label[:27] + "…"
+        share = f"{100 * t.stable.mean():.0f} % stable"
+        if t.curve:
+            (line,) = ax.plot(
+                t.k_y, t.k_r, color="black", linewidth=1.3, zorder=4, label=f"{name}: {share}"
+            )
+            handles.append(line)
+        colours = np.where(t.stable, "white", "black")
+        size = 9 if t.curve else 2
+        ax.scatter(
+            t.k_y,
+            t.k_r,
+            s=size,
+            c=colours,
+            edgecolors="black" if t.curve else "none",
+            linewidths=0.5,
+            zorder=4.5,
+            alpha=1.0 if t.curve else 0.5,
+            rasterized=True,
+        )
+        if not t.curve:
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    marker="o",
+                    linestyle="none",
+                    markersize=3,
+                    markerfacecolor="black",
+                    markeredgecolor="none",
+                    label=f"{name}: {len(t.k_y)} cases, {share}",
+                )
+            )
+    return handles
 
 
 def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
@@ -249,4 +314,10 @@ def save(fig: Figure, handle: IO[bytes], fmt: str, dpi: int) -> None:
     import matplotlib
 
     with matplotlib.rc_context({"svg.hashsalt": "ggstab", "svg.fonttype": "none"}):
-        fig.savefig(handle, format=fmt, dpi=dpi, metadata=_METADATA[fmt])
+        try:
+            fig.savefig(handle, format=fmt, dpi=dpi, metadata=_METADATA[fmt])
+        except ValueError as exc:  # matplotlib's mathtext parser, e.g. a title "$x^$"
+            first = next((line.strip() for line in str(exc).splitlines() if line.strip()), "")
+            raise UsageError(
+                f"the figure cannot be drawn: {first} (check $...$ math in --title)"
+            ) from None

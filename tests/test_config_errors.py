@@ -169,7 +169,7 @@ def test_wrong_array_length(tmp_path: Path) -> None:
 def test_triangle_inequality(tmp_path: Path) -> None:
     assert issues_of(tmp_path, "[spacecraft]\ninertia_kg_m2 = [100.0, 300.0, 150.0]\n") == [
         "spacecraft.inertia_kg_m2: moments [100, 300, 150] violate the triangle inequality: "
-        "I2 = 300 > I3 + I1 = 250; no rigid body has these moments (each must be at most "
+        "300 > 150 + 100 = 250; no rigid body has these moments (each must be at most "
         "the sum of the other two)"
     ]
 
@@ -213,7 +213,7 @@ def test_tensor_violating_triangle_inequality(tmp_path: Path) -> None:
     assert len(issues) == 1
     assert issues[0].startswith(
         "spacecraft.inertia_tensor_kg_m2: principal moments [10, 20, 100] "
-        "violate the triangle inequality: I3 = 100 > I1 + I2 = 30"
+        "violate the triangle inequality: 100 > 10 + 20 = 30"
     )
 
 
@@ -259,7 +259,7 @@ along_track = "b1"
 radial = "b1"
 """,
     ) == [
-        "attitude: b1 is given for both along_track and radial; each body axis goes on "
+        "attitude: b1 is on both along_track and radial; each body axis goes on "
         "exactly one orbit axis"
     ]
     assert issues_of(
@@ -339,4 +339,94 @@ def test_error_text_lists_every_problem_under_the_file(tmp_path: Path) -> None:
         f"{path}: 2 problems",
         "  spacecraft.inertia_kg_m2[0]: expected a finite number (kg m^2), got inf",
         "  spacecraft.inertia_kg_m2[1]: expected a finite number (kg m^2), got nan",
+    ]
+
+
+def test_attitude_duplicate_through_a_default(tmp_path: Path) -> None:
+    assert issues_of(
+        tmp_path,
+        """
+[spacecraft]
+inertia_kg_m2 = [95.0, 110.0, 20.0]
+[attitude]
+along_track = "b2"
+""",
+    ) == [
+        "attitude: b2 is on both along_track and orbit_normal (orbit_normal by default: give "
+        "all three axes); each body axis goes on exactly one orbit axis"
+    ]
+
+
+def test_huge_and_empty_values(tmp_path: Path) -> None:
+    assert issues_of(
+        tmp_path, '[spacecraft]\nname = ""\ninertia_kg_m2 = [1.7e308, 1.0, 1.0]\n'
+    ) == [
+        "spacecraft.name: expected a non-empty string",
+        "spacecraft.inertia_kg_m2[0]: expected a number <= 1e+30 (kg m^2), got 1.7e+308",
+    ]
+
+
+def test_byte_order_mark_is_accepted(tmp_path: Path) -> None:
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf[spacecraft]\ninertia_kg_m2 = [95.0, 110.0, 20.0]\n")
+    assert load_case(path).spacecraft.name == "bom"
+
+
+def test_component_errors(tmp_path: Path) -> None:
+    assert issues_of(
+        tmp_path,
+        """
+[[spacecraft.components]]
+name = "bus"
+shape = "boxx"
+mass_kg = 4.0
+[[spacecraft.components]]
+shape = "rod"
+mass_kg = -0.1
+lenght_m = 3.0
+[[spacecraft.components]]
+mass_kg = 1
+""",
+    ) == [
+        "spacecraft.components[0].shape: expected one of point, box, cylinder, rod, plate, "
+        "got \"boxx\" (did you mean 'box'?)",
+        "spacecraft.components[1].mass_kg: expected a number > 0 (kg), got -0.1",
+        "spacecraft.components[1].length_m: required key is missing",
+        "spacecraft.components[1].lenght_m: unknown key; did you mean 'length_m'? (allowed "
+        "here: name, mass_kg, position_m, orientation_deg, shape, length_m)",
+        "spacecraft.components[2].shape: required key is missing; expected one of point, box, "
+        "cylinder, rod, plate",
+    ]
+    assert issues_of(
+        tmp_path,
+        """
+[[spacecraft.components]]
+shape = "point"
+mass_kg = 1.0
+[[spacecraft.components]]
+shape = "point"
+mass_kg = 1.0
+position_m = [0.0, 0.0, 2.0]
+""",
+    ) == [
+        "spacecraft.components: the components' tensor is not positive definite: principal "
+        "moments [0, 2, 2]; every principal moment of a real body is > 0 (a point mass, or "
+        "masses on one line, has a zero moment)"
+    ]
+    assert issues_of(
+        tmp_path,
+        """
+[[spacecraft.components]]
+name = "a"
+shape = "box"
+mass_kg = 1.0
+size_m = [1.0, 2.0, 3.0]
+[[spacecraft.components]]
+name = "a"
+shape = "point"
+mass_kg = 1.0
+""",
+    ) == [
+        'spacecraft.components: name "a" is used by components [0], [1]; names must be '
+        "unique (sweeps address components by name)"
     ]

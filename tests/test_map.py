@@ -291,8 +291,12 @@ def test_grid_too_large_for_memory(
     monkeypatch.setattr(map_module, "_available_bytes", lambda: 100_000_000)
     r = cli(capsys, "map", "-o", tmp_path / "m.png", "-n", "5000")
     assert r.code == ExitStatus.USAGE
-    assert "needs about 0.6 GB of memory, and 0.1 GB is available" in r.err
+    # 0.3 GB base + 5000^2 bytes of codes + 4096^2 drawn cells x 80 bytes = 1.7 GB
+    assert "needs about 1.7 GB of memory, and 0.1 GB is available" in r.err
     assert list(tmp_path.iterdir()) == []
+    # The largest resolution fits this machine (24 GB): only MAX_DRAWN^2 cells are drawn.
+    monkeypatch.setattr(map_module, "_available_bytes", lambda: 24_000_000_000)
+    map_module._check_memory(Grid.square(map_module.MAX_RESOLUTION), map_module.MapFormat.png)
 
 
 def test_unwritable_destination(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import signal
 import sys
 import traceback
 from collections.abc import Sequence
@@ -111,6 +112,12 @@ def _error(message: str) -> None:
     Console(stderr=True, highlight=False).print(message, style="red", markup=False, soft_wrap=True)
 
 
+def _terminate(signum: int, frame: object) -> None:
+    # SIGTERM unwinds like Ctrl-C, so atomic writes remove their temporary files.
+    raise KeyboardInterrupt
+
+
 def main() -> None:
     """Console-script entry point."""
+    signal.signal(signal.SIGTERM, _terminate)
     sys.exit(run())

@@ -14,7 +14,7 @@ from ggstab.analysis import Analysis, analyze
 from ggstab.config import load_case
 from ggstab.errors import ConfigError
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.atomic import write_text
+from ggstab.output.atomic import guard_outputs, stdout_guard, write_text
 from ggstab.output.formats import to_csv, to_json, to_junit, to_markdown
 from ggstab.output.records import Record, analysis_record, error_record
 
@@ -74,6 +74,7 @@ def check(
     Exit 0 if all are stable, 1 if any is unstable or critical, 2 if any file
     could not be read or validated (the others are still reported).
     """
+    guard_outputs({"--output": output, "--junit": junit}, list(files))
     err = Console(stderr=True, highlight=False)
     records: list[Record] = []
     analyses: list[Analysis] = []
@@ -97,7 +98,8 @@ def check(
     if output is not None:
         write_text(output, text)
     elif text:
-        typer.echo(text, nl=False)
+        with stdout_guard():
+            typer.echo(text, nl=False)
     if junit is not None:
         write_text(junit, to_junit(records))
 
@@ -121,8 +123,9 @@ def _format(
 
     if not to_file:
         console = Console()
-        for a in analyses:
-            render(a, console)
+        with stdout_guard():
+            for a in analyses:
+                render(a, console)
         return ""
     buffer = io.StringIO()
     console = Console(file=buffer, width=120, no_color=True, force_terminal=False)

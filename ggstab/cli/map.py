@@ -14,13 +14,15 @@ from ggstab.core.raster import FULL_RANGE, Grid
 from ggstab.errors import UsageError
 
 if TYPE_CHECKING:
-    from ggstab.plot import Marker
+    from ggstab.plot import Marker, Track
 
 #: Largest --resolution accepted (cells per axis); beyond it a PNG gains nothing.
 MAX_RESOLUTION = 20000
-#: Peak memory per cell when drawing an image (codes plus matplotlib's resampling
-#: buffers), measured with a margin; used to refuse grids that cannot fit.
-IMAGE_BYTES_PER_CELL = 24
+#: Peak memory per drawn cell (matplotlib's float copies and resampling buffers;
+#: measured 66 bytes), with a margin. At most MAX_DRAWN cells per axis are drawn.
+IMAGE_BYTES_PER_CELL = 80
+#: Memory of the interpreter, numpy and matplotlib before any cell (measured ~100 MB).
+IMAGE_BASE_BYTES = 300_000_000
 
 
 class MapFormat(StrEnum):
@@ -75,6 +77,14 @@ def map_command(
             dir_okay=False,
         ),
     ] = None,
+    overlay: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--overlay",
+            help="Overlay a sweep's rows (ggstab sweep --out): a curve "
+            "for a 1-D sweep, a cloud otherwise; repeatable.",
+        ),
+    ] = None,
     orientations: Annotated[
         bool,
         typer.Option(
@@ -91,19 +101,28 @@ def map_command(
     are drawn from their exact closed forms. Files are written atomically.
     """
     err = Console(stderr=True, highlight=False)
+    from ggstab.output.atomic import guard_outputs
+
     kind = _format(out, fmt)
+    guard_outputs(
+        {"--out": out, "sidecar": f"{out}.json" if kind is MapFormat.csv else None},
+        [*(spacecraft or []), *(overlay or []), *(f"{o}.json" for o in overlay or [])],
+    )
     try:
         grid = Grid.square(resolution, (k_y_range[0], k_y_range[1]), (k_r_range[0], k_r_range[1]))
     except ValueError as exc:
         bad = "--k-y-range" if "k_Y" in str(exc) else "--k-r-range"
         raise UsageError(f"{bad}: {exc}") from None
     markers = _markers(spacecraft or [], orientations)
+    tracks = _tracks(overlay or [])
+    if kind is MapFormat.csv and (markers or tracks):
+        raise UsageError("--spacecraft and --overlay draw on figures; a CSV map has no overlay")
 
     if kind is MapFormat.csv:
         _write_csv(out, grid, err, quiet)
     else:
         _check_memory(grid, kind)
-        _write_figure(out, kind, grid, title, dpi, markers)
+        _write_figure(out, kind, grid, title, dpi, markers, tracks)
     if not quiet and out != "-":
         err.print(f"wrote {out} ({kind.value}, {grid.n_y} × {grid.n_r} cells)")
 
@@ -113,6 +132,8 @@ def _format(out: str, fmt: MapFormat | None) -> MapFormat:
         if fmt not in (None, MapFormat.csv):
             raise UsageError(f"--out -: standard output takes CSV only, not {fmt}")
         return MapFormat.csv
+    if Path(out).is_dir():
+        raise UsageError(f"--out {out}: is a directory, expected a file path")
     if fmt is not None:
         return fmt
     suffix = Path(out).suffix.lower().lstrip(".")
@@ -137,7 +158,10 @@ def _available_bytes() -> int | None:
 
 
 def _check_memory(grid: Grid, kind: MapFormat) -> None:
-    need = grid.n_y * grid.n_r * IMAGE_BYTES_PER_CELL
+    from ggstab.plot import MAX_DRAWN
+
+    drawn = min(grid.n_y, MAX_DRAWN) * min(grid.n_r, MAX_DRAWN)
+    need = IMAGE_BASE_BYTES + grid.n_y * grid.n_r + drawn * IMAGE_BYTES_PER_CELL
     have = _available_bytes()
     if have is not None and need > 0.8 * have:
         raise UsageError(
@@ -173,14 +197,41 @@ def _markers(files: list[Path], orientations: bool) -> list[Marker]:
     return markers
 
 
+def _tracks(paths: list[str]) -> list[Track]:
+    if not paths:
+        return []
+    from ggstab.output.sweep_rows import read_overlay
+    from ggstab.plot import Track
+
+    tracks = []
+    for path in paths:
+        k_y, k_r, stable, mode, name = read_overlay(path)
+        tracks.append(
+            Track(
+                k_y,
+                k_r,
+                stable,
+                name,
+                curve=mode == "zip" or (mode == "grid" and len(k_y) <= 5000),
+            )
+        )
+    return tracks
+
+
 def _write_figure(
-    out: str, kind: MapFormat, grid: Grid, title: str | None, dpi: int, markers: list[Marker]
+    out: str,
+    kind: MapFormat,
+    grid: Grid,
+    title: str | None,
+    dpi: int,
+    markers: list[Marker],
+    tracks: list[Track],
 ) -> None:
     from ggstab.core.raster import rasterize
     from ggstab.output.atomic import atomic_open
     from ggstab.plot import region_map, save
 
-    fig = region_map(grid, rasterize(grid), title=title, markers=markers)
+    fig = region_map(grid, rasterize(grid), title=title, markers=markers, tracks=tracks)
     with atomic_open(out, binary=True) as handle:
         save(fig, handle, kind.value, dpi)
 
@@ -189,7 +240,7 @@ def _write_csv(out: str, grid: Grid, err: Console, quiet: bool) -> None:
     from rich.progress import Progress
 
     from ggstab import __version__
-    from ggstab.output.atomic import atomic_open, write_text
+    from ggstab.output.atomic import atomic_open, stdout_guard, write_text
     from ggstab.output.raster_csv import sidecar_text, write_csv
 
     with Progress(console=err, transient=True, disable=quiet or not err.is_terminal) as bar:
@@ -199,7 +250,8 @@ def _write_csv(out: str, grid: Grid, err: Console, quiet: bool) -> None:
             bar.advance(task, rows)
 
         if out == "-":
-            write_csv(sys.stdout, grid, advance)
+            with stdout_guard():
+                write_csv(sys.stdout, grid, advance)
             return
         with atomic_open(out) as handle:
             write_csv(handle, grid, advance)

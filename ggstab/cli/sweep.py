@@ -86,7 +86,7 @@ def sweep_command(
     Exit 0 when the requirement is met (or none is set), 1 when it is not, 2 on
     bad input.
     """
-    from ggstab.output.atomic import atomic_open, write_text
+    from ggstab.output.atomic import atomic_open, guard_outputs, stdout_guard, write_text
     from ggstab.output.sweep_report import (
         render_summary,
         summary_json,
@@ -100,6 +100,15 @@ def sweep_command(
     if require_all_stable and min_stable_fraction is not None:
         raise UsageError("give --require-all-stable or --min-stable-fraction, not both")
     spec = load_spec(spec_path)
+    guard_outputs(
+        {
+            "--out": out,
+            "row sidecar": f"{out}.json" if out not in (None, "-") else None,
+            "--summary": summary_path,
+            "--junit": junit,
+        },
+        [spec_path, *([spec.base.source] if spec.base.source != str(spec_path) else [])],
+    )
     if require_all_stable or min_stable_fraction is not None:
         spec = replace(spec, requirement=Requirement(require_all_stable, min_stable_fraction))
     if spec.n_cases > MAX_CASES and not force:
@@ -131,7 +140,8 @@ def sweep_command(
         if out is None:
             summary = run_sweep(spec, chunk_size, None, advance)
         elif out == "-":
-            summary = run_sweep(spec, chunk_size, CsvRows(sys.stdout), advance)
+            with stdout_guard():
+                summary = run_sweep(spec, chunk_size, CsvRows(sys.stdout), advance)
         elif kind == "csv":
             with atomic_open(out) as handle:
                 summary = run_sweep(spec, chunk_size, CsvRows(handle), advance)
@@ -149,11 +159,12 @@ def sweep_command(
     if junit is not None:
         write_text(junit, summary_junit(result))
     if out != "-":
-        if fmt is SummaryFormat.json:
-            typer.echo(text, nl=False)
-        elif fmt is SummaryFormat.markdown:
-            typer.echo(summary_markdown(result), nl=False)
-        else:
-            render_summary(result, Console())
+        with stdout_guard():
+            if fmt is SummaryFormat.json:
+                typer.echo(text, nl=False)
+            elif fmt is SummaryFormat.markdown:
+                typer.echo(summary_markdown(result), nl=False)
+            else:
+                render_summary(result, Console())
     met = result["requirement"]["met"]
     raise typer.Exit(ExitStatus.UNSTABLE if met is False else ExitStatus.OK)

@@ -135,7 +135,7 @@ def read_toml(source: str) -> dict[str, Any]:
     except OSError as exc:
         raise ConfigError(source, [ConfigIssue("", f"cannot read: {exc.strerror}")]) from None
     try:
-        return tomllib.loads(raw.decode("utf-8"))
+        return tomllib.loads(raw.decode("utf-8-sig"))  # tolerate a byte-order mark
     except UnicodeDecodeError as exc:
         raise ConfigError(
             source,
@@ -241,6 +241,12 @@ def issue_from_pydantic(err: Any) -> ConfigIssue:
         return ConfigIssue(key, f"expected a number{unit}, got {_show(value)}")
     if kind == "finite_number":
         return ConfigIssue(key, f"expected a finite number{unit}, got {value!r}")
+    if kind in ("less_than_equal", "greater_than_equal"):
+        bound = ctx.get("le", ctx.get("ge"))
+        sign = "<=" if kind == "less_than_equal" else ">="
+        return ConfigIssue(key, f"expected a number {sign} {bound:g}{unit}, got {_show(value)}")
+    if kind == "string_too_short":
+        return ConfigIssue(key, "expected a non-empty string")
     if kind == "greater_than":
         return ConfigIssue(
             key, f"expected a number > {ctx.get('gt', 0):g}{unit}, got {_show(value)}"
@@ -319,7 +325,7 @@ def _triangle_issue(key: str, moments: Sequence[float], what: str) -> ConfigIssu
                 key,
                 (
                     f"{what} {_fmt_list(moments)} violate the triangle inequality: "
-                    f"I{i + 1} = {moments[i]:g} > I{j + 1} + I{k + 1} = "
+                    f"{moments[i]:g} > {moments[j]:g} + {moments[k]:g} = "
                     f"{moments[j] + moments[k]:g}; no rigid body has these moments "
                     "(each must be at most the sum of the other two)"
                 ),
@@ -462,11 +468,17 @@ def _spacecraft(
     for body_axis in BODY_AXES:
         used = [axis for axis, b in chosen.items() if b == body_axis]
         if len(used) > 1:
+            defaulted = [a for a in used if a not in att.model_fields_set]
+            note = (
+                f" ({' and '.join(defaulted)} by default: give all three axes)"
+                if defaulted
+                else ""
+            )
             issues.append(
                 ConfigIssue(
                     "attitude",
                     (
-                        f"{body_axis} is given for both {' and '.join(used)}; each body axis goes "
+                        f"{body_axis} is on both {' and '.join(used)}{note}; each body axis goes "
                         "on exactly one orbit axis"
                     ),
                 )

@@ -12,8 +12,10 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-PositiveFinite = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
-Finite = Annotated[float, Field(allow_inf_nan=False)]
+# Numbers are bounded so that squares and products of them stay finite in float64
+# (no real mass property or orbit comes near 1e30 in SI-derived units).
+PositiveFinite = Annotated[float, Field(gt=0.0, le=1e30, allow_inf_nan=False)]
+Finite = Annotated[float, Field(ge=-1e30, le=1e30, allow_inf_nan=False)]
 Row3 = Annotated[list[Finite], Field(min_length=3, max_length=3)]
 BodyAxis = Literal["b1", "b2", "b3"]
 
@@ -91,7 +93,7 @@ SHAPE_MODELS: dict[str, type[_Component]] = {
 class SpacecraftModel(_Strict):
     """``[spacecraft]``: name and mass properties in body axes b1, b2, b3."""
 
-    name: str | None = None
+    name: Annotated[str, Field(min_length=1)] | None = None
     inertia_kg_m2: Positive3 | None = None
     inertia_tensor_kg_m2: Annotated[list[Row3], Field(min_length=3, max_length=3)] | None = None
     components: Annotated[list[Component], Field(min_length=1)] | None = None

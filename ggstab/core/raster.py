@@ -21,6 +21,9 @@ from ggstab.core.roots import mode_roots
 
 #: The physical square: every real body has |k_R|, |k_Y| <= 1.
 FULL_RANGE = (-1.0, 1.0)
+#: Grids may extend beyond the square (to show the non-physical band), but not to
+#: magnitudes where the condition polynomials overflow.
+MAX_ABS_K = 1e6
 
 
 @dataclass(frozen=True)
@@ -44,6 +47,11 @@ class Grid:
         for name, (lo, hi) in (("k_Y", self.k_y_range), ("k_R", self.k_r_range)):
             if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
                 raise ValueError(f"{name} range must be finite with low < high, got {lo}, {hi}")
+            if max(abs(lo), abs(hi)) > MAX_ABS_K:
+                raise ValueError(
+                    f"{name} range must lie within ±{MAX_ABS_K:g} (real bodies have "
+                    f"|k| <= 1), got {lo}, {hi}"
+                )
         if self.n_y < 1 or self.n_r < 1:
             raise ValueError(f"grid needs at least one cell per axis, got {self.n_y}x{self.n_r}")
 

@@ -52,7 +52,8 @@ class RegionInfo:
     label : str
         Human label for legends and reports.
     colour : str
-        Hex colour (Okabe–Ito colour-blind-safe palette, grey for no body).
+        Hex colour: Okabe–Ito colour-blind-safe palette, Paul Tol's pink for roll–yaw
+        oscillatory (kept apart from the DeBra–Delp blue), greys for critical and no body.
     failure_modes : tuple of str
         Which instabilities are present (empty unless unstable).
     short : str
@@ -102,7 +103,7 @@ REGIONS: dict[Region, RegionInfo] = {
             "critical",
             "critical",
             "critical (on a boundary)",
-            "#000000",
+            "#555555",
             (),
             "critical",
         ),
@@ -138,7 +139,7 @@ REGIONS: dict[Region, RegionInfo] = {
             "unstable-roll-yaw-oscillatory",
             "unstable",
             "unstable: roll–yaw oscillatory",
-            "#56B4E9",
+            "#FFAABB",
             (ROLL_YAW_OSCILLATORY,),
             "RY osc.",
         ),

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import sys
 import tempfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -41,9 +42,9 @@ def atomic_open(path: str | Path, *, binary: bool = False) -> Iterator[IO[Any]]:
         raise OutputError(f"{dest}: is a directory, expected a file path")
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{dest.name}.", suffix=".tmp", dir=directory)
-    except FileNotFoundError:
-        raise OutputError(f"{dest}: directory {directory} does not exist") from None
     except OSError as exc:
+        if not directory.is_dir():
+            raise OutputError(f"{dest}: directory {directory} does not exist") from None
         raise OutputError(f"{dest}: cannot write in {directory}: {exc.strerror}") from None
     try:
         handle = (
@@ -83,3 +84,54 @@ def write_text(path: str | Path, text: str) -> None:
     """
     with atomic_open(path) as handle:
         handle.write(text)
+
+
+def guard_outputs(outputs: dict[str, str | Path | None], inputs: list[str | Path]) -> None:
+    """Refuse outputs that would overwrite an input or each other.
+
+    Parameters
+    ----------
+    outputs : dict
+        Option name -> output path (None or ``-`` for none / stdout).
+    inputs : list
+        Files the command reads.
+
+    Raises
+    ------
+    UsageError
+        Naming the option and the file.
+    """
+    from ggstab.errors import UsageError
+
+    seen: dict[str, str] = {}
+    read = {os.path.realpath(p): str(p) for p in inputs}
+    for option, path in outputs.items():
+        if path is None or str(path) == "-":
+            continue
+        real = os.path.realpath(path)
+        if real in read:
+            raise UsageError(f"{option} {path} is also an input file; refusing to overwrite it")
+        if real in seen:
+            raise UsageError(f"{option} {path} is also the {seen[real]} file; give two paths")
+        seen[real] = option
+        parent = Path(real).parent
+        if not parent.is_dir():
+            raise UsageError(f"{option} {path}: directory {Path(path).parent} does not exist")
+
+
+@contextlib.contextmanager
+def stdout_guard() -> Iterator[None]:
+    """Turn a closed or failing standard output into an :class:`OutputError`.
+
+    A reader that stops early (``ggstab map -o - | head``) closes the pipe: the
+    output is incomplete, which is an I/O error (exit 2), not a finding (exit 1).
+    """
+    try:
+        yield
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # Point stdout at devnull so the interpreter's final flush stays quiet.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        raise OutputError("standard output was closed before all output was written") from None
+    except OSError as exc:
+        raise OutputError(f"cannot write to standard output: {exc.strerror or exc}") from None

@@ -23,7 +23,7 @@ def num(x: float | None) -> float | None:
     """Return ``x`` as a float, or None when it is None or not finite."""
     if x is None:
         return None
-    x = float(x)
+    x = float(x) + 0.0  # no -0.0 in outputs
     return x if math.isfinite(x) else None
 
 

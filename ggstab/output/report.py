@@ -32,7 +32,7 @@ def _verdict(a: Analysis) -> Text:
     text.append(f"\n{a.explanation}")
     if a.region.code != Region.CRITICAL:
         text.append(
-            f"\nStability margin: {a.margin:+.4f} (distance in the k-plane to the "
+            f"\nStability margin: {a.margin + 0.0:+.4f} (distance in the k-plane to the "
             f"{'nearest boundary' if a.stable else 'nearest stable region'})"
         )
     return text
@@ -155,7 +155,7 @@ def _orientations(a: Analysis) -> Table:
             f"{o.k_R:+.4f}",
             f"{o.k_Y:+.4f}",
             f"[{style}]{o.region.short}[/]",
-            f"{o.margin:+.4f}",
+            f"{o.margin + 0.0:+.4f}",
             note,
             style="bold" if o.recommended else None,
         )

@@ -106,3 +106,63 @@ def row_format(path: str) -> str:
     raise UsageError(
         f"--out {path}: rows are written as .csv or .parquet (or - for CSV on stdout)"
     )
+
+
+def read_overlay(path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, str, str]:
+    """Read a sweep's rows for ``ggstab map --overlay``.
+
+    Parameters
+    ----------
+    path : str
+        A rows file written by ``ggstab sweep --out`` (CSV or Parquet), with its
+        JSON sidecar (``PATH.json``) if present.
+
+    Returns
+    -------
+    k_y, k_r, stable, mode, name
+        Valid cases only, in case order; ``mode`` from the sidecar (``grid``,
+        ``zip``, ``monte-carlo``), or ``unknown``.
+
+    Raises
+    ------
+    UsageError
+        If the file cannot be read or lacks the k_Y, k_R and stable columns.
+    """
+    import csv
+    import json
+
+    mode, name = "unknown", Path(path).stem
+    side = Path(f"{path}.json")
+    if side.exists():
+        try:
+            meta = json.loads(side.read_text(encoding="utf-8"))
+            mode, name = str(meta.get("mode", mode)), str(meta.get("name", name))
+        except (OSError, ValueError):
+            pass
+    needed = ("k_Y", "k_R", "stable")
+    try:
+        if row_format(path) == "parquet":
+            _, pq = require_pyarrow()
+            table = pq.read_table(path, columns=list(needed)).to_pydict()
+            rows = list(zip(*(table[c] for c in needed), strict=True))
+        else:
+            with open(path, newline="", encoding="utf-8") as f:
+                reader = csv.DictReader(f)
+                missing = [c for c in needed if c not in (reader.fieldnames or [])]
+                if missing:
+                    raise UsageError(
+                        f"--overlay {path}: no column {', '.join(missing)}; "
+                        "expected rows written by ggstab sweep --out"
+                    )
+                rows = [(r["k_Y"], r["k_R"], r["stable"]) for r in reader]
+    except OSError as exc:
+        raise UsageError(f"--overlay {path}: cannot read: {exc.strerror}") from None
+    kept = [
+        (float(y), float(r), s in (True, "true"))
+        for y, r, s in rows
+        if y not in ("", None) and r not in ("", None)
+    ]
+    if not kept:
+        raise UsageError(f"--overlay {path}: no valid cases to draw")
+    k_y, k_r, stable = (np.array(c) for c in zip(*kept, strict=True))
+    return k_y, k_r, stable.astype(bool), mode, name
