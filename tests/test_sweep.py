@@ -351,7 +351,8 @@ values = [1.0]
         ("values = []", "sweep.parameters[0].values: empty: give at least one value"),
         (
             "range = { start = 3.0, stop = 1.0, num = 5 }",
-            "sweep.parameters[0].range: empty or reversed: start = 3, stop = 1; expected start < stop",
+            "sweep.parameters[0].range: empty or reversed: start = 3, stop = 1; "
+            "expected start < stop",
         ),
         (
             "range = { start = 1.0, stop = 3.0, num = 0 }",
