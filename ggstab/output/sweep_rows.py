@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import IO, Any
 
@@ -51,16 +50,19 @@ class CsvRows:
         if not self.header:
             self.handle.write(",".join(table) + "\n")
             self.header = True
-        formatted = []
+        formatted: list[list[str]] = []
         for name, col in table.items():
             if col.dtype == bool:
                 formatted.append(np.where(col, "true", "false").tolist())
             elif col.dtype.kind in "iU":
-                formatted.append([str(v) for v in col.tolist()])
+                formatted.append(list(map(str, col.tolist())))
             else:
-                spec = "%r" if name in values else "%.10g"
-                formatted.append(["" if math.isnan(v) else spec % v for v in col.tolist()])
-        self.handle.write("".join(",".join(row) + "\n" for row in zip(*formatted, strict=True)))
+                strings = list(map(("%r" if name in values else "%.10g").__mod__, col.tolist()))
+                for i in np.flatnonzero(np.isnan(col)).tolist():
+                    strings[i] = ""
+                formatted.append(strings)
+        formatted[-1] = [v + "\n" for v in formatted[-1]]
+        self.handle.write("".join(map(",".join, zip(*formatted, strict=True))))
 
 
 class ParquetRows:
