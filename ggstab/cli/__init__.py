@@ -39,13 +39,19 @@ def _main(
     version: Annotated[
         bool,
         typer.Option(
-            "--version", is_eager=True, callback=_version, help="Print the version and exit."
+            "--version",
+            metavar="",
+            is_eager=True,
+            callback=_version,
+            help="Print the version and exit.",
         ),
     ] = False,
     show_traceback: Annotated[
         bool,
         typer.Option(
-            "--traceback", help="On an error, print the Python traceback (for bug reports)."
+            "--traceback",
+            metavar="",
+            help="On an error, print the Python traceback (for bug reports).",
         ),
     ] = False,
 ) -> None:

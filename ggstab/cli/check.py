@@ -50,6 +50,7 @@ def check(
         typer.Option(
             "--output",
             "-o",
+            metavar="PATH",
             help="Write the report to this file (atomically) instead of stdout.",
             dir_okay=False,
         ),
@@ -58,14 +59,18 @@ def check(
         Path | None,
         typer.Option(
             "--junit",
-            help="Also write JUnit XML: one test case per file, failing when unstable.",
+            metavar="PATH",
+            help="Also write JUnit XML: one test case per file; unstable or critical "
+            "fails, an unreadable file errors.",
             dir_okay=False,
         ),
     ] = None,
     exit_zero: Annotated[
         bool,
         typer.Option(
-            "--exit-zero", help="Exit 0 even when a spacecraft is unstable (errors still exit 2)."
+            "--exit-zero",
+            metavar="",
+            help="Exit 0 even when a spacecraft is unstable (errors still exit 2).",
         ),
     ] = False,
 ) -> None:

@@ -40,6 +40,7 @@ def map_command(
         typer.Option(
             "--out",
             "-o",
+            metavar="PATH",
             help="Output file; the format follows the extension (.png, .svg, .pdf, "
             ".csv). '-' writes CSV to stdout.",
             show_default=False,
@@ -50,7 +51,10 @@ def map_command(
         typer.Option("--format", "-f", help="Override the format implied by the extension."),
     ] = None,
     resolution: Annotated[
-        int, typer.Option("--resolution", "-n", help="Cells per axis.", min=2, max=MAX_RESOLUTION)
+        int,
+        typer.Option(
+            "--resolution", "-n", metavar="N", help="Cells per axis.", min=2, max=MAX_RESOLUTION
+        ),
     ] = 1001,
     k_y_range: Annotated[
         tuple[float, float],
@@ -64,15 +68,21 @@ def map_command(
         tuple[float, float],
         typer.Option("--k-r-range", help="Vertical range LOW HIGH (zoom).", metavar="LOW HIGH"),
     ] = FULL_RANGE,
-    title: Annotated[str | None, typer.Option("--title", help="Figure title.")] = None,
+    title: Annotated[
+        str | None, typer.Option("--title", metavar="TEXT", help="Figure title.")
+    ] = None,
     dpi: Annotated[
-        int, typer.Option("--dpi", help="Raster resolution of the figure.", min=20, max=1200)
+        int,
+        typer.Option(
+            "--dpi", metavar="N", help="Raster resolution of the figure.", min=20, max=1200
+        ),
     ] = 200,
     spacecraft: Annotated[
         list[Path] | None,
         typer.Option(
             "--spacecraft",
             "-s",
+            metavar="PATH",
             help="Overlay a spacecraft config (TOML, as for check); repeatable.",
             dir_okay=False,
         ),
@@ -81,6 +91,7 @@ def map_command(
         list[str] | None,
         typer.Option(
             "--overlay",
+            metavar="PATH",
             help="Overlay a sweep's rows (ggstab sweep --out): a curve "
             "for a 1-D sweep, a cloud otherwise; repeatable.",
         ),
@@ -89,11 +100,14 @@ def map_command(
         bool,
         typer.Option(
             "--orientations",
+            metavar="",
             help="With --spacecraft, also mark the other five axis "
             "assignments of each spacecraft.",
         ),
     ] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress or summary.")] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", metavar="", help="No progress or summary.")
+    ] = False,
 ) -> None:
     """Draw the stability regions of the (k_Y, k_R) plane to PNG, SVG, PDF or CSV.
 

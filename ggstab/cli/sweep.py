@@ -32,6 +32,7 @@ def sweep_command(
         typer.Option(
             "--out",
             "-o",
+            metavar="PATH",
             help="Per-case rows: .csv, .parquet (needs pyarrow), or - for CSV "
             "on stdout. A JSON summary is written beside a file.",
         ),
@@ -43,25 +44,34 @@ def sweep_command(
     summary_path: Annotated[
         Path | None,
         typer.Option(
-            "--summary", help="Also write the JSON summary to this file.", dir_okay=False
+            "--summary",
+            metavar="PATH",
+            help="Also write the JSON summary to this file.",
+            dir_okay=False,
         ),
     ] = None,
     junit: Annotated[
         Path | None,
         typer.Option(
-            "--junit", help="Write JUnit XML: one test case, the requirement.", dir_okay=False
+            "--junit",
+            metavar="PATH",
+            help="Write JUnit XML: one test case, the requirement.",
+            dir_okay=False,
         ),
     ] = None,
     require_all_stable: Annotated[
         bool,
         typer.Option(
-            "--require-all-stable", help="Require every case stable (overrides the spec)."
+            "--require-all-stable",
+            metavar="",
+            help="Require every case stable (overrides the spec).",
         ),
     ] = False,
     min_stable_fraction: Annotated[
         float | None,
         typer.Option(
             "--min-stable-fraction",
+            metavar="F",
             min=0.0,
             max=1.0,
             help="Require at least this stable fraction (overrides the spec; Monte Carlo judges "
@@ -72,14 +82,17 @@ def sweep_command(
         int,
         typer.Option(
             "--chunk-size",
+            metavar="N",
             min=1,
             help="Cases per chunk: bounds memory; results do not depend on it.",
         ),
     ] = 100_000,
     force: Annotated[
-        bool, typer.Option("--force", help="Run more than the 10,000,000-case limit.")
+        bool, typer.Option("--force", metavar="", help="Run more than the 10,000,000-case limit.")
     ] = False,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", metavar="", help="No progress bar.")
+    ] = False,
 ) -> None:
     """Sweep parameters of a base spacecraft over a grid, together, or by Monte Carlo.
 
