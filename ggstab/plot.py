@@ -129,8 +129,9 @@ def region_map(
         ax.plot(xs, ys, color="black", linewidth=0.9, solid_capstyle="butt")
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
-    ax.xaxis.set_major_locator(MaxNLocator(nbins=6))
-    ax.yaxis.set_major_locator(MaxNLocator(nbins=8))
+    # Bounded tick counts keep tiny zooms legible; these steps give 0.25 on [-1, 1].
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
+    ax.yaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
     _label_regions(ax, grid)
     track_handles = _draw_tracks(ax, tracks)
     _draw_markers(ax, markers)
@@ -208,7 +209,7 @@ def _label_regions(ax: Any, grid: Grid) -> None:
 def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
     handles: list[Any] = []
     for t in tracks:
-        name = t.label if len(t.label) <= 28 else t.label[:27] + "…"
+        name = t.label if len(t.label) <= 22 else t.label[:21] + "…"
         share = f"{100 * t.stable.mean():.0f} % stable"
         if t.curve:
             (line,) = ax.plot(
