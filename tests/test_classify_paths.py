@@ -84,7 +84,7 @@ def test_broadcast_grid_equals_materialized_grid() -> None:
     full_r, full_y = np.meshgrid(k_r, k_y, indexing="ij")
     np.testing.assert_array_equal(classify(k_r[:, None], k_y[None, :]), classify(full_r, full_y))
     # Rows longer than a chunk, and a leading axis of one.
-    long_y = np.linspace(-1, 1, 40_000)
+    long_y = np.linspace(-1, 1, 600_000)  # rows longer than a block (2**19 cells)
     np.testing.assert_array_equal(
         classify(np.array([[0.3], [-0.5]]), long_y[None, :]),
         reference(np.array([[0.3], [-0.5]]), long_y[None, :]),

@@ -149,6 +149,10 @@ def test_every_shipped_config(capsys: pytest.CaptureFixture[str]) -> None:
     assert (best["along_track"], best["orbit_normal"], best["radial"]) == ("b2", "b3", "b1")
     assert any("Kelvin" in c for c in by_name["debra-delp"]["cautions"])
     assert any("from the body axes" in c for c in by_name["full-tensor"]["cautions"])
+    boom = by_name["cubesat-boom"]
+    assert boom["region"] == "lagrange" and boom["mass_kg"] == pytest.approx(8.7)
+    # centre of mass: (0.2 * 0.55 + 0.5 * 1.05) / 8.7 along b3 [m]
+    assert boom["center_of_mass_m"] == pytest.approx([0, 0, 0.635 / 8.7], abs=1e-15)
 
 
 def test_csv_one_row_per_file(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:

@@ -107,6 +107,10 @@ def analysis_record(a: Analysis) -> Record:
         ],
         "attitude": {axis: BODY_AXES[i] for axis, i in zip(ORBIT_AXES, sc.attitude, strict=True)},
         "inertia_tensor_kg_m2": [[num(v) for v in row] for row in sc.inertia_tensor_kg_m2],
+        "mass_kg": num(sc.mass_kg),
+        "center_of_mass_m": (
+            None if sc.center_of_mass_m is None else [num(v) for v in sc.center_of_mass_m]
+        ),
         "principal_axis_misalignment_deg": [num(v) for v in a.misalignment_deg],
         "orbit": None
         if orbit is None
