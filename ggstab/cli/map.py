@@ -127,6 +127,10 @@ def map_command(
     except ValueError as exc:
         bad = "--k-y-range" if "k_Y" in str(exc) else "--k-r-range"
         raise UsageError(f"{bad}: {exc}") from None
+    if orientations and not spacecraft:
+        raise UsageError(
+            "--orientations marks the axis assignments of --spacecraft files; give at least one"
+        )
     markers = _markers(spacecraft or [], orientations)
     tracks = _tracks(overlay or [])
     if kind is MapFormat.csv and (markers or tracks):

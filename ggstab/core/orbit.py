@@ -5,7 +5,7 @@ SI inside: metres, seconds, radians. The orbit rate is
 .. math:: \Omega = \sqrt{\mu / R^3}
 
 (Kepler's third law for a circular orbit of radius R about a body of
-gravitational parameter mu). Constants are those of ``PHYSICS.md``.
+gravitational parameter mu). Constants are those of the README's Conventions.
 """
 
 from __future__ import annotations

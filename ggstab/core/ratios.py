@@ -1,6 +1,6 @@
 r"""Inertia ratios k_R, k_Y, k_P and the bodies they describe.
 
-Convention (Schaub's naming, the seed lecture's, ``PHYSICS.md``): I1, I2, I3 are
+Convention (Schaub's naming, the seed lecture's, the README's Conventions): I1, I2, I3 are
 the principal moments about the body axes that point along-track (roll axis, o1),
 along the orbit normal (pitch axis, o2) and along the local vertical (yaw axis, o3).
 

@@ -107,7 +107,8 @@ def sidecar(grid: Grid, version: str) -> dict[str, Any]:
             "discriminant": "b1^2 - 4 b0",
             "stable": "k_Y > k_R and b0 > 0 and b1 > 0 and discriminant > 0 (all strict)",
             "critical_atol": CRITICAL_ATOL,
-            "source": "Schaub's naming; see PHYSICS.md",
+            "source": "Schaub and Junkins, Analytical Mechanics of Space Systems; "
+            "see the ggstab README, Conventions",
         },
         "columns": {
             "k_Y": "cell-centre k_Y",
