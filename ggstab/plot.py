@@ -148,28 +148,14 @@ def region_map(
     ]
     handles.append(Line2D([], [], color="black", linewidth=0.9, label="exact boundaries"))
     if markers:
-        handles.append(
-            Line2D(
-                [],
-                [],
-                marker="o",
-                linestyle="none",
-                markerfacecolor="white",
-                markeredgecolor="black",
-                label="spacecraft: stable",
+        # The legend's markers are the plotted ones (same style, same size).
+        handles += [
+            Line2D([], [], linestyle="none", markersize=8, label=label, **style)
+            for label, style in (
+                ("spacecraft: stable", _STABLE_MARKER),
+                ("spacecraft: not stable", _UNSTABLE_MARKER),
             )
-        )
-        handles.append(
-            Line2D(
-                [],
-                [],
-                marker="X",
-                linestyle="none",
-                color="black",
-                markeredgecolor="white",
-                label="spacecraft: not stable",
-            )
-        )
+        ]
     handles += track_handles
     fig.legend(
         handles=handles, loc="upper left", bbox_to_anchor=(0.675, 0.93), fontsize=8, frameon=False
@@ -245,36 +231,28 @@ def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
     return handles
 
 
+_STABLE_MARKER: dict[str, Any] = {
+    "marker": "o",
+    "markerfacecolor": "white",
+    "markeredgecolor": "black",
+    "markeredgewidth": 1.2,
+}
+_UNSTABLE_MARKER: dict[str, Any] = {
+    "marker": "X",
+    "color": "black",
+    "markeredgecolor": "white",
+    "markeredgewidth": 0.8,
+}
+
+
 def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
     x0, x1 = ax.get_xlim()
     for m in markers:
         # Labels of points in the right third go to their left, away from the legend.
         right = m.k_y > x0 + 0.65 * (x1 - x0)
         size = 9 if m.primary else 6
-        if m.stable:
-            ax.plot(
-                m.k_y,
-                m.k_r,
-                marker="o",
-                markersize=size,
-                markerfacecolor="white",
-                markeredgecolor="black",
-                markeredgewidth=1.2,
-                linestyle="none",
-                zorder=5,
-            )
-        else:
-            ax.plot(
-                m.k_y,
-                m.k_r,
-                marker="X",
-                markersize=size,
-                color="black",
-                markeredgecolor="white",
-                markeredgewidth=0.8,
-                linestyle="none",
-                zorder=5,
-            )
+        style = _STABLE_MARKER if m.stable else _UNSTABLE_MARKER
+        ax.plot(m.k_y, m.k_r, markersize=size, linestyle="none", zorder=5, **style)
         ax.annotate(
             m.label,
             (m.k_y, m.k_r),

@@ -15,7 +15,6 @@ from ggstab.core.conditions import conditions, discriminant_curve_k_R
 from ggstab.core.geometry import (
     DEBRA_DELP_DIAGONAL_VERTEX,
     DEBRA_DELP_EDGE_VERTEX,
-    LAGRANGE_AREA,
 )
 from ggstab.core.orbit import (
     BODIES,
@@ -211,7 +210,6 @@ def test_lagrange_area():
     lo, hi = _area_bounds(Region.LAGRANGE, (0.0, 1.0), (0.0, 1.0), 1000)
     assert lo <= 0.5 <= hi
     assert hi - lo < 5e-3  # ~ perimeter 3.4 * cell 1e-3 (only the diagonal and the axis)
-    assert LAGRANGE_AREA == 0.5
 
 
 def test_debra_delp_area_by_grid():

@@ -17,7 +17,7 @@ from collections.abc import Iterator
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.ratios import FloatArray
+from ggstab.core.ratios import FloatArray, is_physical
 from ggstab.core.regions import Region
 
 #: Half-width of the band around each condition's zero that counts as *on* the
@@ -223,9 +223,7 @@ def _classify_block(block: Block, atol: float) -> None:
         # (cheaply, in float32) before testing cells exactly, in float64.
         lo, hi = min(kr.min(), ky.min()), max(kr.max(), ky.max())
         if not (lo >= -_INSIDE and hi <= _INSIDE):  # also true for nan
-            limit = 1.0 + atol
-            inside = (np.abs(kr64) <= limit) & (np.abs(ky64) <= limit)
-            out[~np.broadcast_to(inside, out.shape)] = Region.NONPHYSICAL
+            out[~np.broadcast_to(is_physical(kr64, ky64, atol), out.shape)] = Region.NONPHYSICAL
 
 
 def _classify_tolerant(
@@ -252,7 +250,5 @@ def _classify_tolerant(
         unstable_code = 3 + pitch_divergent + 2 * ry_divergent + 4 * ry_oscillatory
         code = np.where(unstable, unstable_code.astype(np.int8), code)
         code[critical] = Region.CRITICAL
-        limit = 1.0 + atol
-        nonphysical = ~((np.abs(kr) <= limit) & (np.abs(ky) <= limit))
-        code[nonphysical] = Region.NONPHYSICAL
+        code[~is_physical(kr, ky, atol)] = Region.NONPHYSICAL
     return code

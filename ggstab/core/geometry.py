@@ -27,15 +27,12 @@ DEBRA_DELP_DIAGONAL_VERTEX = (3.0 * math.sqrt(5.0) - 7.0) / 2.0
 #: ``b1 = 1 + 2 k_Y`` and ``b1**2 = -16 k_Y`` give ``4 k_Y**2 + 20 k_Y + 1 = 0``.
 DEBRA_DELP_EDGE_VERTEX = math.sqrt(6.0) - 2.5
 
-LAGRANGE_VERTICES = ((0.0, 0.0), (1.0, 0.0), (1.0, 1.0))
 DEBRA_DELP_VERTICES = (
     (0.0, 0.0),
     (DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_DIAGONAL_VERTEX),
     (DEBRA_DELP_EDGE_VERTEX, -1.0),
     (0.0, -1.0),
 )
-#: Exact area of the Lagrange triangle.
-LAGRANGE_AREA = 0.5
 
 Segment = tuple[tuple[float, float], tuple[float, float]]
 

@@ -121,7 +121,7 @@ def moments_from_ratios(k_R: ArrayLike, k_Y: ArrayLike) -> FloatArray:
     return np.asarray(moments / moments.sum(axis=-1, keepdims=True), dtype=np.float64)
 
 
-def is_physical(k_R: ArrayLike, k_Y: ArrayLike) -> NDArray[np.bool_]:
+def is_physical(k_R: ArrayLike, k_Y: ArrayLike, atol: float = 0.0) -> NDArray[np.bool_]:
     """Return whether ``(k_R, k_Y)`` lies in the closed physical square.
 
     ``|k_R| <= 1`` and ``|k_Y| <= 1`` is equivalent to positive moments obeying
@@ -132,6 +132,8 @@ def is_physical(k_R: ArrayLike, k_Y: ArrayLike) -> NDArray[np.bool_]:
     ----------
     k_R, k_Y : array_like
         Roll–yaw inertia ratios (dimensionless).
+    atol : float, optional
+        Widen the square to ``|k| <= 1 + atol`` (the classifier's critical band).
 
     Returns
     -------
@@ -139,4 +141,5 @@ def is_physical(k_R: ArrayLike, k_Y: ArrayLike) -> NDArray[np.bool_]:
     """
     kr = np.asarray(k_R, dtype=np.float64)
     ky = np.asarray(k_Y, dtype=np.float64)
-    return (np.abs(kr) <= 1.0) & (np.abs(ky) <= 1.0)
+    limit = 1.0 + atol
+    return np.asarray((np.abs(kr) <= limit) & (np.abs(ky) <= limit), dtype=np.bool_)

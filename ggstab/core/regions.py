@@ -171,22 +171,6 @@ def region_info(code: int) -> RegionInfo:
     return REGIONS[Region(int(code))]
 
 
-def verdict(codes: ArrayLike) -> NDArray[np.str_]:
-    """Map region codes to coarse verdict strings (``lagrange``, ``unstable``, ...).
-
-    Parameters
-    ----------
-    codes : array_like of int
-        Region codes.
-
-    Returns
-    -------
-    ndarray of str
-    """
-    table = np.array([REGIONS[Region(c)].verdict for c in range(len(Region))])
-    return table[np.asarray(codes, dtype=np.intp)]
-
-
 def is_stable(codes: ArrayLike) -> NDArray[np.bool_]:
     """Return whether region codes are linearly stable (Lagrange or DeBra–Delp).
 
