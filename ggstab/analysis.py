@@ -8,7 +8,7 @@ orientations and the expert cautions. Formatting lives in :mod:`ggstab.output`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -302,4 +302,4 @@ def _with_cautions(a: Analysis) -> Analysis:
             "No assignment of the principal axes is strictly stable: the body "
             "has repeated principal moments."
         )
-    return Analysis(**{**a.__dict__, "cautions": tuple(cautions)})
+    return replace(a, cautions=tuple(cautions))

@@ -13,7 +13,6 @@ from typing import Any
 import numpy as np
 
 from ggstab.config.load import REPEATED_SCALE, TRIANGLE_RTOL, components
-from ggstab.config.schema import ConfigModel
 from ggstab.core.classifier import classify
 from ggstab.core.margin import stability_margin
 from ggstab.core.orbit import (
@@ -44,7 +43,7 @@ def _tensors(
     spec: SweepSpec, values: dict[str, np.ndarray], n: int
 ) -> tuple[FloatArray, np.ndarray, bool]:
     """Return body-axis tensors (n, 3, 3), a validity mask, and whether all are diagonal."""
-    sc = ConfigModel.model_validate(spec.base_data).spacecraft
+    sc = spec.base_model.spacecraft
     valid = np.ones(n, dtype=bool)
     if sc.inertia_kg_m2 is not None:
         moments = np.tile(np.array(sc.inertia_kg_m2, dtype=np.float64), (n, 1))
@@ -101,7 +100,7 @@ def _omega(
     spec: SweepSpec, values: dict[str, np.ndarray], n: int
 ) -> tuple[np.ndarray | None, np.ndarray]:
     """Return the orbit rate per case (or None without an orbit) and a validity mask."""
-    model = ConfigModel.model_validate(spec.base_data).orbit
+    model = spec.base_model.orbit
     valid = np.ones(n, dtype=bool)
     if model is None:
         return None, valid

@@ -28,6 +28,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ggstab.config.load import case_from_dict, issue_from_pydantic, read_toml
+from ggstab.config.schema import ConfigModel
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.model import Case
 from ggstab.sweep.paths import NumericPath, resolve
@@ -142,6 +143,7 @@ class SweepSpec:
     mode: str
     base: Case
     base_data: dict[str, Any]
+    base_model: ConfigModel
     parameters: tuple[Parameter, ...]
     samples: int
     seed: int
@@ -242,6 +244,7 @@ def load_spec(path: str | Path) -> SweepSpec:
         mode=table.mode,
         base=base,
         base_data=base_data,
+        base_model=ConfigModel.model_validate(base_data),
         parameters=tuple(parameters),
         samples=table.samples or 0,
         seed=table.seed if table.seed is not None else 0,
