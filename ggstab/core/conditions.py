@@ -104,4 +104,7 @@ def discriminant_curve_k_R(k_Y: ArrayLike) -> FloatArray:
         The k_R of the curve (negative).
     """
     ky = np.asarray(k_Y, dtype=np.float64)
-    return (2.0 - np.sqrt(3.0 * (1.0 - ky))) ** 2 / ky
+    # (2 - s)**2 = (4 - s**2)**2 / (2 + s)**2 with s**2 = 3 (1 - k_Y): the same value
+    # without the cancellation of 2 - s near k_Y = -1/3.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return (1.0 + 3.0 * ky) ** 2 / (ky * (2.0 + np.sqrt(3.0 * (1.0 - ky))) ** 2)
