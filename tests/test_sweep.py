@@ -109,6 +109,7 @@ def test_crossings_match_the_hand_solution(tmp_path: Path) -> None:
             "path": "spacecraft.components.boom.length_m",
             "from": pytest.approx(4.0, abs=CROSSING_ATOL),
             "to": 8.0,
+            "region": "lagrange",
         }
     ]
     assert summary["cases"] == 30 and summary["invalid_cases"] == 0
@@ -399,7 +400,7 @@ path = "spacecraft.components.boom.length_m"
         ),
         (
             'distribution = "normal"',
-            "sweep.parameters[0]: normal needs std or rel_std (one of them)",
+            "sweep.parameters[0]: normal needs exactly one of std or rel_std",
         ),
         (
             'distribution = "uniform"\nlow = 2.0\nhigh = 1.0',
@@ -608,3 +609,68 @@ values = [400.0, 800.0]
     np.testing.assert_allclose(
         cols["omega_rad_s"], np.sqrt(mu / (r_earth + np.array([4e5, 8e5])) ** 3), rtol=1e-14
     )
+
+
+def test_intervals_need_ordered_values_and_name_their_region(tmp_path: Path) -> None:
+    base = "[sweep]\n[base.spacecraft]\ninertia_kg_m2 = [100.0, 110.0, 50.0]\n"
+    param = '[[sweep.parameters]]\npath = "spacecraft.inertia_kg_m2[2]"\n'
+    unordered = write(tmp_path, "u.toml", base + param + "values = [120.0, 50.0, 105.0, 60.0]\n")
+    s = run_sweep(load_spec(unordered)).as_dict()
+    assert s["stable_intervals"] == []  # meaningless along an unordered list
+    # still reported, case by case: 120 -> 50 crosses two boundaries (110 and 100)
+    assert len(s["crossings"]) == 4
+    descending = write(tmp_path, "d.toml", base + param + "values = [120.0, 60.0, 20.0, 5.0]\n")
+    (iv,) = run_sweep(load_spec(descending)).as_dict()["stable_intervals"]
+    assert iv["from"] == pytest.approx(10.0, rel=1e-7) and iv["to"] == pytest.approx(100.0)
+    assert iv["region"] == "lagrange"
+
+
+def test_monte_carlo_values_do_not_depend_on_the_sample_count(tmp_path: Path) -> None:
+    from ggstab.sweep.sampling import case_values
+
+    small = load_spec(write(tmp_path, "a.toml", MC_SPEC.format(samples=3, seed=9)))
+    large = load_spec(write(tmp_path, "b.toml", MC_SPEC.format(samples=70_000, seed=9)))
+    a, b = case_values(small, 0, 3), case_values(large, 0, 3)
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
+
+
+def test_truncnormal_far_in_the_upper_tail(tmp_path: Path) -> None:
+    from scipy.stats import truncnorm
+
+    from ggstab.sweep.sampling import draw
+    from ggstab.sweep.spec import Distribution
+
+    rng = np.random.default_rng(0)
+    d = Distribution("truncnormal", mean=0.1, std=0.01, low=0.185, high=0.2)  # 8.5-10 sigma
+    x = draw(d, rng, 100_000)
+    want = truncnorm.mean(8.5, 10.0, loc=0.1, scale=0.01)
+    assert x.mean() == pytest.approx(want, abs=5e-5) and x.min() >= 0.185
+    issues = spec_issues(
+        tmp_path,
+        """
+[sweep]
+base = "base.toml"
+mode = "monte-carlo"
+samples = 10
+[[sweep.parameters]]
+path = "spacecraft.components.bus.mass_kg"
+distribution = "truncnormal"
+std = 0.1
+low = 30.0
+high = 40.0
+""",
+    )
+    assert issues == [
+        "sweep.parameters[0]: truncnormal window [30, 40] has probability 0 "
+        "under normal(mean = 20, std = 0.1); check the bounds"
+    ]
+
+
+def test_invalid_variants_have_no_moments(tmp_path: Path) -> None:
+    spec = load_spec(rod_spec(tmp_path))
+    from ggstab.sweep.evaluate import evaluate
+
+    cols = evaluate(spec, {"spacecraft.components.boom.length_m": np.array([-1.0, 2.0])})
+    assert cols["valid"].tolist() == [False, True]
+    assert np.isnan(cols["I1_kg_m2"][0]) and np.isfinite(cols["I1_kg_m2"][1])

@@ -171,9 +171,9 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
             body = np.diagonal(safe, axis1=-2, axis2=-1).copy()
         else:
             body = principal_axes(safe).moments
+        body[~valid] = np.nan  # no moments for a variant that is not a body
         i1, i2, i3 = (body[:, i] for i in spec.base.spacecraft.attitude)
-        scale = np.max(body, axis=-1)
-        valid &= np.min(body, axis=-1) > REPEATED_SCALE * scale
+        valid &= np.min(body, axis=-1) > REPEATED_SCALE * np.max(body, axis=-1)
         slack = 1.0 + TRIANGLE_RTOL
         valid &= (i1 <= (i2 + i3) * slack) & (i2 <= (i1 + i3) * slack) & (i3 <= (i1 + i2) * slack)
         omega, orbit_ok = _omega(spec, values, n)

@@ -54,19 +54,22 @@ def _draws(spec: SweepSpec, start: int, stop: int) -> dict[str, np.ndarray]:
             np.random.PCG64(np.random.SeedSequence(spec.seed, spawn_key=(block,)))
         )
         first = block * RNG_BLOCK
-        size = min(RNG_BLOCK, spec.samples - first)
-        lo, hi = max(start, first) - first, min(stop, first + size) - first
-        for p in spec.parameters:  # always the same draws per block, in spec order
+        lo, hi = max(start, first) - first, min(stop, first + RNG_BLOCK) - first
+        # Always a full block per parameter, in spec order, whatever `samples` is:
+        # a case's values depend on the seed and its index only.
+        for p in spec.parameters:
             assert p.distribution is not None
-            out[p.path.text].append(draw(p.distribution, rng, size)[lo:hi])
+            out[p.path.text].append(draw(p.distribution, rng, RNG_BLOCK)[lo:hi])
     return {k: np.concatenate(v) for k, v in out.items()}
 
 
 def draw(dist: Distribution, rng: np.random.Generator, size: int) -> np.ndarray:
     """Draw from a distribution.
 
-    ``truncnormal`` uses the inverse CDF: ``mean + std * ndtri(u)`` with ``u``
-    uniform between the normal CDF of the two bounds.
+    ``truncnormal`` uses the inverse CDF, ``mean + std * ndtri(u)`` with ``u``
+    uniform between the normal CDF of the two bounds; a window above the mean is
+    sampled as the mirror image of one below it, where the CDF keeps its precision
+    (``ndtr(8)`` rounds to 1, ``ndtr(-8)`` does not).
 
     Parameters
     ----------
@@ -82,7 +85,17 @@ def draw(dist: Distribution, rng: np.random.Generator, size: int) -> np.ndarray:
         return rng.uniform(dist.low, dist.high, size)
     if dist.kind == "normal":
         return rng.normal(dist.mean, dist.std, size)
-    a = ndtr((dist.low - dist.mean) / dist.std)
-    b = ndtr((dist.high - dist.mean) / dist.std)
-    x = dist.mean + dist.std * ndtri(rng.uniform(a, b, size))
-    return np.clip(x, dist.low, dist.high)
+    za, zb = (dist.low - dist.mean) / dist.std, (dist.high - dist.mean) / dist.std
+    if za > 0.0:  # upper tail: mirror it into the lower one
+        z = -ndtri(rng.uniform(ndtr(-zb), ndtr(-za), size))
+    else:
+        z = ndtri(rng.uniform(ndtr(za), ndtr(zb), size))
+    return np.asarray(np.clip(dist.mean + dist.std * z, dist.low, dist.high))
+
+
+def window_probability(dist: Distribution) -> float:
+    """Return the normal probability of a truncnormal window (computed in the thin tail)."""
+    za, zb = (dist.low - dist.mean) / dist.std, (dist.high - dist.mean) / dist.std
+    if za > 0.0:
+        return float(ndtr(-za) - ndtr(-zb))
+    return float(ndtr(zb) - ndtr(za))

@@ -162,6 +162,23 @@ class SweepSpec:
         """Whether cases lie along one line (crossings and intervals are meaningful)."""
         return self.mode == "zip" or (self.mode == "grid" and len(self.parameters) == 1)
 
+    @property
+    def abscissa(self) -> Parameter | None:
+        """The parameter a one-dimensional sweep is reported along: the first that varies.
+
+        None when the sweep is not one-dimensional, nothing varies, or the values are not
+        monotonic (intervals along an unordered list would mean nothing).
+        """
+        if not self.one_dimensional:
+            return None
+        for p in self.parameters:
+            v = p.values
+            if v is None or v.size < 2 or np.all(v == v[0]):
+                continue
+            steps = np.diff(v)
+            return p if (np.all(steps > 0) or np.all(steps < 0)) else None
+        return None
+
 
 def load_spec(path: str | Path) -> SweepSpec:
     """Read and validate a sweep spec, reporting every problem at once.
@@ -363,7 +380,7 @@ def _distribution(
     else:
         mean = p.mean if p.mean is not None else base
         if (p.std is None) == (p.rel_std is None):
-            return None, [ConfigIssue(key, f"{kind} needs std or rel_std (one of them)")]
+            return None, [ConfigIssue(key, f"{kind} needs exactly one of std or rel_std")]
         std = p.std if p.std is not None else abs(mean) * (p.rel_std or 0.0)
         if not std > 0:
             issues.append(
@@ -381,6 +398,21 @@ def _distribution(
                 ConfigIssue(key, f"truncnormal needs low < high, got {low:g} and {high:g}")
             )
         dist = Distribution(kind, mean=mean, std=std, low=low, high=high)
+        if kind == "truncnormal" and not issues:
+            from ggstab.sweep.sampling import window_probability
+
+            p_window = window_probability(dist)
+            if not p_window > 1e-12:
+                issues.append(
+                    ConfigIssue(
+                        key,
+                        (
+                            f"truncnormal window [{low:g}, {high:g}] has probability "
+                            f"{p_window:.3g} under normal(mean = {mean:g}, std = {std:g}); "
+                            "check the bounds"
+                        ),
+                    )
+                )
     if p.rel_half_width is not None and kind != "uniform":
         issues.append(ConfigIssue(f"{key}.rel_half_width", "applies to uniform only"))
     if issues:

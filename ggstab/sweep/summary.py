@@ -21,6 +21,11 @@ from ggstab.sweep.spec import SweepSpec
 Z95 = 1.959963984540054
 #: Bisection steps when locating a crossing (the interval shrinks by 2**-60).
 BISECTION_STEPS = 60
+#: Most region changes looked for between two consecutive cases.
+MAX_SUB_CROSSINGS = 8
+#: A critical stretch narrower than this fraction of a step is the band of width
+#: ~atol around a boundary, not a region: it is folded into the crossing.
+CRITICAL_BAND_T = 1e-6
 
 
 def wilson_interval(stable: int, n: int, z: float = Z95) -> tuple[float, float]:
@@ -59,6 +64,18 @@ class Crossing:
     from_code: int
     to_code: int
     at: dict[str, float] = field(default_factory=dict)
+
+
+def _merge_critical_bands(found: list[tuple[float, Crossing]]) -> list[Crossing]:
+    """Fold the critical band around a boundary (width ~atol) into one crossing."""
+    out: list[tuple[float, Crossing]] = []
+    for t, c in found:
+        if out and out[-1][1].to_code == Region.CRITICAL and t - out[-1][0] < CRITICAL_BAND_T:
+            prev = out[-1][1]
+            out[-1] = (t, Crossing(prev.case, prev.from_code, c.to_code, prev.at))
+        else:
+            out.append((t, c))
+    return [c for _, c in out]
 
 
 @dataclass
@@ -116,6 +133,10 @@ class Summary:
     ) -> None:
         """Locate each crossing by bisection between its two cases.
 
+        Two consecutive cases may lie several regions apart (a coarse step can jump
+        over a thin region): each change of region on the way is found in turn and
+        reported as a crossing of its own.
+
         Parameters
         ----------
         value_at : callable
@@ -123,18 +144,31 @@ class Summary:
         region_at : callable
             Parameter values -> region code.
         """
+        located: list[Crossing] = []
         for c in self.crossings:
             a, b = value_at(c.case), value_at(c.case + 1)
-            lo, hi = 0.0, 1.0
-            for _ in range(BISECTION_STEPS):
-                mid = (lo + hi) / 2.0
-                point = {k: a[k] + mid * (b[k] - a[k]) for k in a}
-                if region_at(point) == c.from_code:
-                    lo = mid
-                else:
-                    hi = mid
-            t = (lo + hi) / 2.0
-            c.at = {k: a[k] + t * (b[k] - a[k]) for k in a}
+
+            def point(
+                t: float, a: dict[str, float] = a, b: dict[str, float] = b
+            ) -> dict[str, float]:
+                return {k: a[k] + t * (b[k] - a[k]) for k in a}
+
+            start, code, found = 0.0, c.from_code, []
+            for _ in range(MAX_SUB_CROSSINGS):
+                lo, hi = start, 1.0
+                for _ in range(BISECTION_STEPS):
+                    mid = (lo + hi) / 2.0
+                    if region_at(point(mid)) == code:
+                        lo = mid
+                    else:
+                        hi = mid
+                after = c.to_code if hi >= 1.0 else region_at(point(hi))
+                found.append((hi, Crossing(c.case, code, after, point((lo + hi) / 2.0))))
+                if after == c.to_code:
+                    break
+                start, code = hi, after
+            located += _merge_critical_bands(found)
+        self.crossings = located
 
     @property
     def stable_fraction(self) -> float:
@@ -142,21 +176,38 @@ class Summary:
         return self.stable / self.n if self.n else 0.0
 
     def stable_intervals(self) -> list[dict[str, Any]]:
-        """Parameter intervals over which a one-dimensional sweep is stable."""
-        if not self.spec.one_dimensional or self.first is None or self.last is None:
+        """Intervals of the abscissa over which a one-dimensional sweep is stable.
+
+        Each names its region (``lagrange`` or ``debra-delp``: the two never touch, so
+        an interval lies in one) and runs from its lower to its upper end.
+        """
+        axis = self.spec.abscissa
+        if axis is None or self.first is None or self.last is None:
             return []
-        path = self.spec.parameters[0].path.text
+        path = axis.path.text
         stable = {int(c) for c, info in REGIONS.items() if info.stable}
-        intervals, start = [], (self.first[path] if self.first_code in stable else None)
+        intervals: list[dict[str, Any]] = []
+        start, region = (
+            (self.first[path], self.first_code) if self.first_code in stable else (None, None)
+        )
+
+        def close(end: float) -> None:
+            assert start is not None
+            assert region is not None
+            lo, hi = sorted((start, end))
+            intervals.append(
+                {"path": path, "from": lo, "to": hi, "region": REGIONS[Region(region)].identifier}
+            )
+
         for c in self.crossings:
             into, out_of = c.to_code in stable, c.from_code in stable
-            if out_of and not into and start is not None:
-                intervals.append({"path": path, "from": start, "to": c.at[path]})
-                start = None
-            elif into and not out_of:
-                start = c.at[path]
+            if out_of and start is not None:
+                close(c.at[path])
+                start = region = None
+            if into:
+                start, region = c.at[path], c.to_code
         if start is not None:
-            intervals.append({"path": path, "from": start, "to": self.last[path]})
+            close(self.last[path])
         return intervals
 
     def requirement_met(self) -> bool | None:
