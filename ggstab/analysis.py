@@ -270,7 +270,8 @@ def _with_cautions(a: Analysis) -> Analysis:
         )
     if a.stable and a.margin < SMALL_MARGIN:
         cautions.append(
-            f"Small margin: the design is {a.margin:.3g} from a stability boundary in the "
+            f"Small margin: the design is {a.margin if a.margin > 1e-12 else 0.0:.3g} "
+            "from a stability boundary in the "
             f"k-plane (below {SMALL_MARGIN}); mass-property uncertainty could change the verdict."
         )
     worst = float(np.max(a.misalignment_deg))

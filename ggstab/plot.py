@@ -69,6 +69,8 @@ class Track:
     stable: NDArray[np.bool_]
     label: str
     curve: bool
+    cases: int = 0
+    stable_cases: int = 0
 
 
 def _cmap() -> tuple[ListedColormap, BoundaryNorm]:
@@ -195,8 +197,11 @@ def _label_regions(ax: Any, grid: Grid) -> None:
 def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
     handles: list[Any] = []
     for t in tracks:
-        name = t.label if len(t.label) <= 22 else t.label[:21] + "…"
-        share = f"{100 * t.stable.mean():.0f} % stable"
+        name = t.label if len(t.label) <= 20 else t.label[:19] + "…"
+        # Over all cases of the sweep, invalid ones (not drawn) counted as not stable.
+        cases = t.cases or len(t.k_y)
+        stable = t.stable_cases if t.cases else int(t.stable.sum())
+        share = f"{100 * stable / cases:.0f} % of {cases} stable"
         if t.curve:
             (line,) = ax.plot(
                 t.k_y, t.k_r, color="black", linewidth=1.3, zorder=4, label=f"{name}: {share}"
@@ -222,10 +227,11 @@ def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
                     [],
                     marker="o",
                     linestyle="none",
-                    markersize=3,
-                    markerfacecolor="black",
-                    markeredgecolor="none",
-                    label=f"{name}: {len(t.k_y)} cases, {share}",
+                    markersize=4,
+                    markerfacecolor="white",
+                    markeredgecolor="black",
+                    markeredgewidth=0.5,
+                    label=f"{name}: {share}",
                 )
             )
     return handles

@@ -311,6 +311,7 @@ def test_overlay_on_the_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) 
     curve, cloud = _tracks([str(rows), str(mc)])
     assert curve.curve and not cloud.curve
     assert len(curve.k_y) == 30 and len(cloud.k_y) == 300
+    assert (curve.cases, curve.stable_cases) == (30, 17)
     png = tmp_path / "m.png"
     assert cli(capsys, "map", "-o", png, "-n", "50", "--overlay", rows, "--overlay", mc).code == 0
     assert png.read_bytes().startswith(b"\x89PNG")
@@ -487,7 +488,7 @@ values = [2.0]
         '"config.toml" or as an inline [base] table (not both)'
     ]
     assert spec_issues(tmp_path, "[sweep]\nbase = 'base.toml'\nparameters = []\n") == [
-        "sweep.parameters: expected an array of 1 values, got 0"
+        "sweep.parameters: expected at least 1 entry, got 0"
     ]
 
 
@@ -674,3 +675,41 @@ def test_invalid_variants_have_no_moments(tmp_path: Path) -> None:
     cols = evaluate(spec, {"spacecraft.components.boom.length_m": np.array([-1.0, 2.0])})
     assert cols["valid"].tolist() == [False, True]
     assert np.isnan(cols["I1_kg_m2"][0]) and np.isfinite(cols["I1_kg_m2"][1])
+
+
+def test_spec_level_typos_and_a_config_given_as_spec(tmp_path: Path) -> None:
+    issues = spec_issues(
+        tmp_path,
+        """
+[sweep]
+base = "base.toml"
+mdoe = "grid"
+[[sweep.parameters]]
+path = "spacecraft.components.boom.length_m"
+values = [1.0]
+[requirment]
+all_stable = true
+""",
+    )
+    assert issues == [
+        "sweep.mdoe: unknown key; did you mean 'mode'? (allowed here: name, base, mode, "
+        "samples, seed, parameters)",
+        "requirment: unknown key; did you mean 'requirement'? (allowed here: "
+        "schema_version, sweep, base, requirement)",
+    ]
+    write(tmp_path, "cfg.toml", ROD_BASE)
+    with pytest.raises(ConfigError, match="this is a spacecraft config, not a sweep spec"):
+        load_spec(tmp_path / "cfg.toml")
+    assert spec_issues(
+        tmp_path,
+        "[sweep]\nbase = 'nothere.toml'\n[[sweep.parameters]]\npath = 'x'\nvalues = [1.0]\n",
+    ) == [
+        f'sweep.base: "nothere.toml" is not a file (looked for {tmp_path / "nothere.toml"}); '
+        "the path is relative to the spec"
+    ]
+    assert spec_issues(
+        tmp_path,
+        "[sweep]\nbase = 'base.toml'\nmode = 'monte-carlo'\n"
+        "samples = 1e9\n[[sweep.parameters]]\npath = 'x'\n"
+        "distribution = 'normal'\nstd = 1.0\n",
+    ) == ["sweep.samples: expected a whole number, got 1000000000.0"]

@@ -14,7 +14,7 @@ from ggstab.analysis import Analysis, analyze
 from ggstab.config import load_case
 from ggstab.errors import ConfigError
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.atomic import guard_outputs, stdout_guard, write_text
+from ggstab.output.atomic import guard_outputs, stdout_closed, stdout_guard, write_text
 from ggstab.output.formats import to_csv, to_json, to_junit, to_markdown
 from ggstab.output.records import Record, analysis_record, error_record
 
@@ -128,6 +128,7 @@ def _format(
 
     if not to_file:
         console = Console()
+        console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
         with stdout_guard():
             for a in analyses:
                 render(a, console)

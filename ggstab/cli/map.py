@@ -223,14 +223,16 @@ def _tracks(paths: list[str]) -> list[Track]:
 
     tracks = []
     for path in paths:
-        k_y, k_r, stable, mode, name = read_overlay(path)
+        o = read_overlay(path)
         tracks.append(
             Track(
-                k_y,
-                k_r,
-                stable,
-                name,
-                curve=mode == "zip" or (mode == "grid" and len(k_y) <= 5000),
+                o.k_y,
+                o.k_r,
+                o.stable,
+                o.name,
+                curve=o.one_dimensional,
+                cases=o.cases,
+                stable_cases=o.stable_cases,
             )
         )
     return tracks

@@ -99,7 +99,13 @@ def sweep_command(
     Exit 0 when the requirement is met (or none is set), 1 when it is not, 2 on
     bad input.
     """
-    from ggstab.output.atomic import atomic_open, guard_outputs, stdout_guard, write_text
+    from ggstab.output.atomic import (
+        atomic_open,
+        guard_outputs,
+        stdout_closed,
+        stdout_guard,
+        write_text,
+    )
     from ggstab.output.sweep_report import (
         render_summary,
         summary_json,
@@ -178,6 +184,8 @@ def sweep_command(
             elif fmt is SummaryFormat.markdown:
                 typer.echo(summary_markdown(result), nl=False)
             else:
-                render_summary(result, Console())
+                console = Console()
+                console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
+                render_summary(result, console)
     met = result["requirement"]["met"]
     raise typer.Exit(ExitStatus.UNSTABLE if met is False else ExitStatus.OK)

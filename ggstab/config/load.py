@@ -178,8 +178,8 @@ def _show(value: Any) -> str:
     return repr(value)
 
 
-def _model_at(loc: Sequence[int | str]) -> type[BaseModel] | None:
-    model: type[BaseModel] | None = ConfigModel
+def _model_at(loc: Sequence[int | str], root: type[BaseModel]) -> type[BaseModel] | None:
+    model: type[BaseModel] | None = root
     for n, part in enumerate(loc):
         if isinstance(part, int):
             continue
@@ -202,8 +202,11 @@ def _find_model(annotation: Any) -> type[BaseModel] | None:
     return None
 
 
-def issue_from_pydantic(err: Any) -> ConfigIssue:
-    """Turn one pydantic error into a message naming key, value and expectation."""
+def issue_from_pydantic(err: Any, root: type[BaseModel] = ConfigModel) -> ConfigIssue:
+    """Turn one pydantic error into a message naming key, value and expectation.
+
+    ``root`` is the model that was validated (for the keys allowed at a location).
+    """
     loc = tuple(err["loc"])
     key = _dotted(loc)
     kind = err["type"]
@@ -211,7 +214,7 @@ def issue_from_pydantic(err: Any) -> ConfigIssue:
     ctx = err.get("ctx", {})
     unit = _unit_of(loc)
     if kind == "extra_forbidden":
-        parent = _model_at(loc[:-1])
+        parent = _model_at(loc[:-1], root)
         allowed = list(parent.model_fields) if parent else []
         hint = difflib.get_close_matches(str(loc[-1]), allowed, n=1, cutoff=0.6)
         msg = "unknown key"
@@ -233,11 +236,13 @@ def issue_from_pydantic(err: Any) -> ConfigIssue:
             + (f" (did you mean '{hint[0]}'?)" if hint else ""),
         )
     if kind == "missing":
-        parent = _model_at(loc[:-1])
+        parent = _model_at(loc[:-1], root)
         field = parent.model_fields.get(str(loc[-1])) if parent else None
         is_table = field is not None and _find_model(field.annotation) is not None
         return ConfigIssue(key, f"required {'table' if is_table else 'key'} is missing")
-    if kind in ("float_type", "float_parsing", "int_type"):
+    if kind in ("int_type", "int_from_float", "int_parsing"):
+        return ConfigIssue(key, f"expected a whole number, got {_show(value)}")
+    if kind in ("float_type", "float_parsing"):
         return ConfigIssue(key, f"expected a number{unit}, got {_show(value)}")
     if kind == "finite_number":
         return ConfigIssue(key, f"expected a finite number{unit}, got {value!r}")
@@ -252,10 +257,13 @@ def issue_from_pydantic(err: Any) -> ConfigIssue:
             key, f"expected a number > {ctx.get('gt', 0):g}{unit}, got {_show(value)}"
         )
     if kind in ("too_short", "too_long"):
+        want = ctx.get("min_length") if kind == "too_short" else ctx.get("max_length")
+        got = ctx.get("actual_length", "?")
+        if kind == "too_short" and want == 1:
+            return ConfigIssue(key, f"expected at least 1 entry, got {got}")
         return ConfigIssue(
             key,
-            f"expected an array of {ctx.get('min_length', 3)} values, "
-            f"got {ctx.get('actual_length', '?')}",
+            f"expected an array of {want} values, got {got}",
         )
     if kind == "list_type":
         return ConfigIssue(key, f"expected an array{unit}, got {_show(value)}")

@@ -130,8 +130,17 @@ def stdout_guard() -> Iterator[None]:
         yield
         sys.stdout.flush()
     except BrokenPipeError:
-        # Point stdout at devnull so the interpreter's final flush stays quiet.
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        raise OutputError("standard output was closed before all output was written") from None
+        stdout_closed()
     except OSError as exc:
         raise OutputError(f"cannot write to standard output: {exc.strerror or exc}") from None
+
+
+def stdout_closed() -> None:
+    """Raise the error for a reader that closed standard output early.
+
+    Also the ``on_broken_pipe`` of rich consoles on stdout, whose own handler would
+    exit 1 (the "unstable" code).
+    """
+    # Point stdout at devnull so the interpreter's final flush stays quiet.
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    raise OutputError("standard output was closed before all output was written")

@@ -45,7 +45,11 @@ def _lines(s: dict[str, Any]) -> list[str]:
     if w is not None:
         vals = ", ".join(f"{k} = {_g(v)}" for k, v in w["values"].items())
         lines.append(f"worst case #{w['case']} ({vals}): {w['region']}, margin {w['margin']:+.4g}")
-    lines.append(f"requirement ({s['requirement']['description']}): {_verdict(s)}")
+    req = s["requirement"]
+    judged = ""
+    if req["judged_on"] == "stable_fraction_ci95_lower":
+        judged = f", judged on the lower 95 % bound {100 * req['judged_value']:.2f} %"
+    lines.append(f"requirement ({req['description']}{judged}): {_verdict(s)}")
     return lines
 
 
@@ -92,7 +96,7 @@ def summary_junit(s: dict[str, Any]) -> str:
         suite,
         "testcase",
         classname="ggstab.sweep",
-        name=f"{s['source']}: {s['requirement']['description']}",
+        name=f"{s['source']}: requirement {s['requirement']['description']}",
     )
     if met is False:
         ET.SubElement(case, "failure", message=_lines(s)[1], type="requirement").text = "\n".join(

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
@@ -98,19 +99,32 @@ def require_pyarrow() -> tuple[Any, Any]:
     return pa, pq
 
 
-def row_format(path: str) -> str:
-    """Return ``csv`` or ``parquet`` from an output path."""
+def row_format(path: str, option: str = "--out") -> str:
+    """Return ``csv`` or ``parquet`` from a rows path (``option`` names it in errors)."""
     suffix = Path(path).suffix.lower()
     if path == "-" or suffix == ".csv":
         return "csv"
     if suffix in (".parquet", ".pq"):
         return "parquet"
     raise UsageError(
-        f"--out {path}: rows are written as .csv or .parquet (or - for CSV on stdout)"
+        f"{option} {path}: rows are written as .csv or .parquet (or - for CSV on stdout)"
     )
 
 
-def read_overlay(path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, str, str]:
+@dataclass(frozen=True)
+class Overlay:
+    """A sweep's rows as ``map --overlay`` draws them."""
+
+    k_y: np.ndarray
+    k_r: np.ndarray
+    stable: np.ndarray
+    name: str
+    one_dimensional: bool
+    cases: int
+    stable_cases: int
+
+
+def read_overlay(path: str) -> Overlay:
     """Read a sweep's rows for ``ggstab map --overlay``.
 
     Parameters
@@ -121,9 +135,9 @@ def read_overlay(path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, str, st
 
     Returns
     -------
-    k_y, k_r, stable, mode, name
-        Valid cases only, in case order; ``mode`` from the sidecar (``grid``,
-        ``zip``, ``monte-carlo``), or ``unknown``.
+    Overlay
+        Valid cases in case order; ``one_dimensional`` (draw a curve) for a zip sweep
+        or a grid of one parameter, from the sidecar; counts over all cases.
 
     Raises
     ------
@@ -133,17 +147,20 @@ def read_overlay(path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, str, st
     import csv
     import json
 
-    mode, name = "unknown", Path(path).stem
+    one_d, name = False, Path(path).stem
     side = Path(f"{path}.json")
     if side.exists():
         try:
             meta = json.loads(side.read_text(encoding="utf-8"))
-            mode, name = str(meta.get("mode", mode)), str(meta.get("name", name))
-        except (OSError, ValueError):
+            name = str(meta.get("name", name))
+            one_d = meta.get("mode") == "zip" or (
+                meta.get("mode") == "grid" and len(meta.get("parameters", [])) == 1
+            )
+        except (OSError, ValueError, AttributeError):
             pass
     needed = ("k_Y", "k_R", "stable")
     try:
-        if row_format(path) == "parquet":
+        if row_format(path, "--overlay") == "parquet":
             _, pq = require_pyarrow()
             table = pq.read_table(path, columns=list(needed)).to_pydict()
             rows = list(zip(*(table[c] for c in needed), strict=True))
@@ -167,4 +184,12 @@ def read_overlay(path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, str, st
     if not kept:
         raise UsageError(f"--overlay {path}: no valid cases to draw")
     k_y, k_r, stable = (np.array(c) for c in zip(*kept, strict=True))
-    return k_y, k_r, stable.astype(bool), mode, name
+    return Overlay(
+        k_y,
+        k_r,
+        stable.astype(bool),
+        name,
+        one_d,
+        len(rows),
+        int(sum(s in (True, "true") for _, _, s in rows)),
+    )

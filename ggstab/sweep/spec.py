@@ -131,7 +131,7 @@ class Requirement:
             return "every case stable"
         if self.min_stable_fraction is not None:
             return f"stable fraction >= {self.min_stable_fraction:g}"
-        return "none"
+        return "none set"
 
 
 @dataclass(frozen=True)
@@ -199,11 +199,24 @@ def load_spec(path: str | Path) -> SweepSpec:
     """
     source = str(path)
     data = read_toml(source)
+    if "spacecraft" in data and "sweep" not in data:
+        raise ConfigError(
+            source,
+            [
+                ConfigIssue(
+                    "",
+                    (
+                        "this is a spacecraft config, not a sweep spec: a spec has a [sweep] "
+                        "table naming it as base (see the README, ggstab sweep)"
+                    ),
+                )
+            ],
+        )
     try:
         model = SpecModel.model_validate(data)
     except ValidationError as exc:
         raise ConfigError(
-            source, [issue_from_pydantic(e) for e in exc.errors(include_url=False)]
+            source, [issue_from_pydantic(e, SpecModel) for e in exc.errors(include_url=False)]
         ) from None
     table = model.sweep
     issues: list[ConfigIssue] = []
@@ -222,6 +235,19 @@ def load_spec(path: str | Path) -> SweepSpec:
         )
     if table.base is not None:
         base_path = Path(source).parent / table.base
+        if not base_path.is_file():
+            raise ConfigError(
+                source,
+                [
+                    ConfigIssue(
+                        "sweep.base",
+                        (
+                            f'"{table.base}" is not a file (looked for {base_path}); the path is '
+                            "relative to the spec"
+                        ),
+                    )
+                ],
+            )
         base_data = read_toml(str(base_path))
         base = case_from_dict(base_data, str(base_path), default_name=base_path.stem)
     else:

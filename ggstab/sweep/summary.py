@@ -226,6 +226,30 @@ class Summary:
             return wilson_interval(self.stable, self.n)[0] >= r.min_stable_fraction
         return self.stable_fraction >= r.min_stable_fraction
 
+    def _requirement(self) -> dict[str, Any]:
+        r = self.spec.requirement
+        out: dict[str, Any] = {
+            "description": r.describe(),
+            "met": self.requirement_met(),
+            "threshold": None,
+            "judged_on": None,
+            "judged_value": None,
+        }
+        if r.all_stable:
+            out.update(
+                threshold=1.0, judged_on="stable_fraction", judged_value=self.stable_fraction
+            )
+        elif r.min_stable_fraction is not None:
+            mc = self.spec.mode == "monte-carlo"
+            out.update(
+                threshold=r.min_stable_fraction,
+                judged_on="stable_fraction_ci95_lower" if mc else "stable_fraction",
+                judged_value=(
+                    wilson_interval(self.stable, self.n)[0] if mc else self.stable_fraction
+                ),
+            )
+        return out
+
     def as_dict(self) -> dict[str, Any]:
         """Return the JSON-safe summary (schema ``ggstab.sweep/1``)."""
         spec = self.spec
@@ -276,8 +300,5 @@ class Summary:
                 for c in self.crossings
             ],
             "stable_intervals": self.stable_intervals(),
-            "requirement": {
-                "description": spec.requirement.describe(),
-                "met": self.requirement_met(),
-            },
+            "requirement": self._requirement(),
         }
