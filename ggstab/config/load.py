@@ -10,7 +10,6 @@ import contextlib
 import difflib
 import math
 import tomllib
-import typing
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -18,9 +17,9 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ValidationError
 
+from ggstab.config.messages import issue_from_pydantic
 from ggstab.config.schema import (
     ORBIT_SIZE_KEYS,
-    SHAPE_MODELS,
     ConfigModel,
     OrbitModel,
     SpacecraftModel,
@@ -147,152 +146,6 @@ def read_toml(source: str) -> dict[str, Any]:
 
 
 # --- pydantic errors to user messages -------------------------------------------------
-
-
-def _strip_tags(loc: Sequence[int | str]) -> tuple[int | str, ...]:
-    # pydantic puts the component's shape tag in the path: components[1].rod.size_m.
-    return tuple(
-        p
-        for n, p in enumerate(loc)
-        if not (n and isinstance(loc[n - 1], int) and p in SHAPE_MODELS)
-    )
-
-
-def _dotted(loc: Sequence[int | str]) -> str:
-    out = ""
-    for part in _strip_tags(loc):
-        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
-    return out
-
-
-def _show(value: Any) -> str:
-    """Render a value as the user wrote it in TOML, with its kind when that helps."""
-    if isinstance(value, bool):
-        return f"{str(value).lower()} (a boolean)"
-    if isinstance(value, str):
-        return f'"{value}" (a string)'
-    if isinstance(value, dict):
-        return "a table"
-    if isinstance(value, list):
-        return f"an array of {len(value)}"
-    return repr(value)
-
-
-def _model_at(loc: Sequence[int | str], root: type[BaseModel]) -> type[BaseModel] | None:
-    model: type[BaseModel] | None = root
-    for n, part in enumerate(loc):
-        if isinstance(part, int):
-            continue
-        if n and isinstance(loc[n - 1], int) and part in SHAPE_MODELS:
-            model = SHAPE_MODELS[part]
-            continue
-        if model is None or part not in model.model_fields:
-            return None
-        model = _find_model(model.model_fields[part].annotation)
-    return model
-
-
-def _find_model(annotation: Any) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in typing.get_args(annotation):
-        found = _find_model(arg)
-        if found is not None:
-            return found
-    return None
-
-
-def issue_from_pydantic(err: Any, root: type[BaseModel] = ConfigModel) -> ConfigIssue:
-    """Turn one pydantic error into a message naming key, value and expectation.
-
-    ``root`` is the model that was validated (for the keys allowed at a location).
-    """
-    loc = tuple(err["loc"])
-    key = _dotted(loc)
-    kind = err["type"]
-    value = err.get("input")
-    ctx = err.get("ctx", {})
-    unit = _unit_of(loc)
-    if kind == "extra_forbidden":
-        parent = _model_at(loc[:-1], root)
-        allowed = list(parent.model_fields) if parent else []
-        hint = difflib.get_close_matches(str(loc[-1]), allowed, n=1, cutoff=0.6)
-        msg = "unknown key"
-        msg += f"; did you mean '{hint[0]}'?" if hint else ""
-        if allowed:
-            msg += f" (allowed here: {', '.join(allowed)})"
-        return ConfigIssue(key, msg)
-    if kind in ("union_tag_invalid", "union_tag_not_found"):
-        shapes = ", ".join(SHAPE_MODELS)
-        if kind == "union_tag_not_found":
-            return ConfigIssue(
-                f"{key}.shape", f"required key is missing; expected one of {shapes}"
-            )
-        tag = str(ctx.get("tag", ""))
-        hint = difflib.get_close_matches(tag, list(SHAPE_MODELS), n=1, cutoff=0.5)
-        return ConfigIssue(
-            f"{key}.shape",
-            f'expected one of {shapes}, got "{tag}"'
-            + (f" (did you mean '{hint[0]}'?)" if hint else ""),
-        )
-    if kind == "missing":
-        parent = _model_at(loc[:-1], root)
-        field = parent.model_fields.get(str(loc[-1])) if parent else None
-        is_table = field is not None and _find_model(field.annotation) is not None
-        return ConfigIssue(key, f"required {'table' if is_table else 'key'} is missing")
-    if kind in ("int_type", "int_from_float", "int_parsing"):
-        return ConfigIssue(key, f"expected a whole number, got {_show(value)}")
-    if kind in ("float_type", "float_parsing"):
-        return ConfigIssue(key, f"expected a number{unit}, got {_show(value)}")
-    if kind == "finite_number":
-        return ConfigIssue(key, f"expected a finite number{unit}, got {value!r}")
-    if kind in ("less_than_equal", "greater_than_equal"):
-        bound = ctx.get("le", ctx.get("ge"))
-        sign = "<=" if kind == "less_than_equal" else ">="
-        return ConfigIssue(key, f"expected a number {sign} {bound:g}{unit}, got {_show(value)}")
-    if kind == "string_too_short":
-        return ConfigIssue(key, "expected a non-empty string")
-    if kind == "greater_than":
-        return ConfigIssue(
-            key, f"expected a number > {ctx.get('gt', 0):g}{unit}, got {_show(value)}"
-        )
-    if kind in ("too_short", "too_long"):
-        want = ctx.get("min_length") if kind == "too_short" else ctx.get("max_length")
-        got = ctx.get("actual_length", "?")
-        if kind == "too_short" and want == 1:
-            return ConfigIssue(key, f"expected at least 1 entry, got {got}")
-        return ConfigIssue(
-            key,
-            f"expected an array of {want} values, got {got}",
-        )
-    if kind == "list_type":
-        return ConfigIssue(key, f"expected an array{unit}, got {_show(value)}")
-    if kind == "string_type":
-        return ConfigIssue(key, f"expected a string, got {_show(value)}")
-    if kind in ("model_type", "dict_type", "model_attributes_type"):
-        return ConfigIssue(key, f"expected a table, got {_show(value)}")
-    if kind == "literal_error":
-        return ConfigIssue(key, f"expected one of {ctx.get('expected', '?')}, got {_show(value)}")
-    return ConfigIssue(key, f"{err['msg']}, got {_show(value)}")
-
-
-def _unit_of(loc: Sequence[int | str]) -> str:
-    for part in reversed(loc):
-        if isinstance(part, str):
-            for suffix, unit in (
-                ("_kg_m2", "kg m^2"),
-                ("_kg", "kg"),
-                ("_deg", "deg"),
-                ("_km3_s2", "km^3/s^2"),
-                ("_km", "km"),
-                ("_m", "m"),
-                ("_min", "min"),
-                ("_rev_per_day", "rev/day"),
-            ):
-                if part.endswith(suffix):
-                    return f" ({unit})"
-            return ""
-    return ""
 
 
 def _dedupe(issues: list[ConfigIssue]) -> list[ConfigIssue]:

@@ -27,7 +27,8 @@ from typing import Annotated, Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ggstab.config.load import case_from_dict, issue_from_pydantic, read_toml
+from ggstab.config.load import case_from_dict, read_toml
+from ggstab.config.messages import issue_from_pydantic
 from ggstab.config.schema import ConfigModel
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.model import Case
