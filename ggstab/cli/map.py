@@ -111,8 +111,8 @@ def map_command(
 ) -> None:
     """Draw the stability regions of the (k_Y, k_R) plane to PNG, SVG, PDF or CSV.
 
-    Every cell is classified at its centre by the closed-form conditions; boundaries
-    are drawn from their exact closed forms. Files are written atomically.
+    Cells are classified at their centres by the closed-form conditions.
+    Boundaries are drawn from their exact closed forms; files are written atomically.
     """
     err = Console(stderr=True, highlight=False)
     from ggstab.output.atomic import guard_outputs
