@@ -713,3 +713,16 @@ all_stable = true
         "samples = 1e9\n[[sweep.parameters]]\npath = 'x'\n"
         "distribution = 'normal'\nstd = 1.0\n",
     ) == ["sweep.samples: expected a whole number, got 1000000000.0"]
+
+
+def test_bad_spec_still_writes_junit(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    spec = write(
+        tmp_path,
+        "bad.toml",
+        "[sweep]\nbase = 'nothere.toml'\n[[sweep.parameters]]\npath = 'x'\nvalues = [1.0]\n",
+    )
+    junit = tmp_path / "j.xml"
+    r = cli(capsys, "sweep", spec, "--junit", junit)
+    assert r.code == ExitStatus.USAGE
+    suite = ET.parse(junit).getroot().find("testsuite")
+    assert suite is not None and suite.get("errors") == "1"

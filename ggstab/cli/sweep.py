@@ -11,7 +11,7 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from ggstab.errors import UsageError
+from ggstab.errors import ConfigError, UsageError
 from ggstab.exitcodes import ExitStatus
 
 
@@ -107,6 +107,7 @@ def sweep_command(
         write_text,
     )
     from ggstab.output.sweep_report import (
+        junit_error,
         render_summary,
         summary_json,
         summary_junit,
@@ -118,7 +119,13 @@ def sweep_command(
 
     if require_all_stable and min_stable_fraction is not None:
         raise UsageError("give --require-all-stable or --min-stable-fraction, not both")
-    spec = load_spec(spec_path)
+    try:
+        spec = load_spec(spec_path)
+    except ConfigError as exc:
+        if junit is not None:  # CI still gets a report that says why nothing ran
+            guard_outputs({"--junit": junit}, [spec_path])
+            write_text(junit, junit_error(str(spec_path), str(exc)))
+        raise
     guard_outputs(
         {
             "--out": out,

@@ -5,11 +5,11 @@ from __future__ import annotations
 import csv
 import io
 import json
-import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from typing import Any
 
 from ggstab.model import ORBIT_AXES
+from ggstab.output.junit import TestCase, junit_xml
 from ggstab.output.records import CHECK_SCHEMA, Record
 
 
@@ -164,43 +164,29 @@ def to_junit(records: Sequence[Record], suite: str = "ggstab.check") -> str:
     str
         XML document (UTF-8 declaration).
     """
-    failures = sum(1 for r in records if r["error"] is None and not r["stable"])
-    errors = sum(1 for r in records if r["error"] is not None)
-    root = ET.Element(
-        "testsuites",
-        name="ggstab",
-        tests=str(len(records)),
-        failures=str(failures),
-        errors=str(errors),
-    )
-    ts = ET.SubElement(
-        root,
-        "testsuite",
-        name=suite,
-        tests=str(len(records)),
-        failures=str(failures),
-        errors=str(errors),
-    )
+    cases = []
     for r in records:
         name = r["source"] if r["name"] is None else f"{r['source']} ({r['name']})"
-        case = ET.SubElement(ts, "testcase", classname=suite, name=name)
         if r["error"] is not None:
-            ET.SubElement(
-                case, "error", message=r["error"].splitlines()[0], type="config-error"
-            ).text = r["error"]
-        elif not r["stable"]:
-            ET.SubElement(
-                case,
-                "failure",
-                message=f"{r['region_detail']}: {r['explanation']}",
-                type=r["region"],
-            ).text = "\n".join([r["explanation"], *r["cautions"]])
-        if r["error"] is None:
-            ET.SubElement(case, "system-out").text = (
-                f"k_R={r['k_R']!r} k_Y={r['k_Y']!r} k_P={r['k_P']!r} region={r['region_detail']}"
-                f" margin={r['margin']!r}"
+            cases.append(
+                TestCase(name, "error", "config-error", r["error"].splitlines()[0], r["error"])
             )
-    ET.indent(root)
-    return (
-        '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
-    )
+            continue
+        output = (
+            f"k_R={r['k_R']!r} k_Y={r['k_Y']!r} k_P={r['k_P']!r} "
+            f"region={r['region_detail']} margin={r['margin']!r}"
+        )
+        if r["stable"]:
+            cases.append(TestCase(name, output=output))
+        else:
+            cases.append(
+                TestCase(
+                    name,
+                    "failure",
+                    r["region"],
+                    f"{r['region_detail']}: {r['explanation']}",
+                    "\n".join([r["explanation"], *r["cautions"]]),
+                    output,
+                )
+            )
+    return junit_xml(suite, cases)

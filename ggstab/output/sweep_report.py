@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import math
-import xml.etree.ElementTree as ET
 from typing import Any
 
 from rich import box
 from rich.console import Console
 from rich.table import Table
+
+from ggstab.output.junit import TestCase, junit_xml
 
 
 def _g(x: float | None) -> str:
@@ -80,30 +81,20 @@ def summary_markdown(s: dict[str, Any]) -> str:
 
 def summary_junit(s: dict[str, Any]) -> str:
     """Return JUnit XML with one test case: the requirement."""
-    met = s["requirement"]["met"]
-    root = ET.Element(
-        "testsuites", name="ggstab", tests="1", failures="1" if met is False else "0", errors="0"
-    )
-    suite = ET.SubElement(
-        root,
-        "testsuite",
-        name="ggstab.sweep",
-        tests="1",
-        failures="1" if met is False else "0",
-        errors="0",
-    )
-    case = ET.SubElement(
-        suite,
-        "testcase",
-        classname="ggstab.sweep",
-        name=f"{s['source']}: requirement {s['requirement']['description']}",
-    )
-    if met is False:
-        ET.SubElement(case, "failure", message=_lines(s)[1], type="requirement").text = "\n".join(
-            _lines(s)
+    lines = _lines(s)
+    name = f"{s['source']}: requirement {s['requirement']['description']}"
+    if s["requirement"]["met"] is False:
+        case = TestCase(
+            name, "failure", "requirement", lines[1], "\n".join(lines), "\n".join(lines)
         )
-    ET.SubElement(case, "system-out").text = "\n".join(_lines(s))
-    ET.indent(root)
-    return (
-        '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+    else:
+        case = TestCase(name, output="\n".join(lines))
+    return junit_xml("ggstab.sweep", [case])
+
+
+def junit_error(source: str, message: str) -> str:
+    """Return JUnit XML with one errored test case: a spec that could not be loaded."""
+    return junit_xml(
+        "ggstab.sweep",
+        [TestCase(source, "error", "config-error", message.splitlines()[0], message)],
     )
