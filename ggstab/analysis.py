@@ -12,11 +12,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ggstab.core.classifier import CRITICAL_ATOL, classify
+from ggstab.core.classifier import CRITICAL_ATOL
 from ggstab.core.conditions import conditions
-from ggstab.core.margin import stability_margin
 from ggstab.core.orientation import PERMUTATIONS, orientation_table, recommend
-from ggstab.core.ratios import FloatArray, k_pitch, k_ratios
+from ggstab.core.ratios import FloatArray, k_pitch
 from ggstab.core.regions import (
     PITCH,
     ROLL_YAW_DIVERGENT,
@@ -162,13 +161,10 @@ def analyze(case: Case) -> Analysis:
     body_moments = principal.moments
     idx = list(sc.attitude)
     i1, i2, i3 = (float(body_moments[i]) for i in idx)
-    kr, ky = (float(v) for v in k_ratios(i1, i2, i3))
     kp = float(k_pitch(i1, i2, i3))
-    # k_P from the moments decides pitch: (k_R, k_Y) alone cannot at the corner (1, 1).
-    code = int(classify(kr, ky, k_P=kp))
-    info = region_info(code)
-    margin = float(stability_margin(kr, ky, k_P=kp))
 
+    # The configured attitude is one of the six assignments: take its verdict from
+    # the table (classified with k_P, which decides pitch at the corner (1, 1)).
     o_kr, o_ky, o_codes, o_margins = orientation_table(body_moments)
     best = int(recommend(o_codes, o_margins))
     orientations = tuple(
@@ -183,6 +179,8 @@ def analyze(case: Case) -> Analysis:
         )
         for n, perm in enumerate(PERMUTATIONS)
     )
+    configured = orientations[PERMUTATIONS.index(sc.attitude)]
+    kr, ky, info, margin = configured.k_R, configured.k_Y, configured.region, configured.margin
     roots = characteristic_roots(kr, ky, k_P=kp)
     modes = tuple(Mode(name, complex(roots[2 * n])) for n, name in enumerate(MODES))
     conds = _conditions(kr, ky, kp)

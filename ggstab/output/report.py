@@ -20,10 +20,6 @@ _STYLE = {
 }
 
 
-def _g(x: float | None, digits: int = 6) -> str:
-    return "—" if x is None else f"{x:.{digits}g}"
-
-
 def _verdict(a: Analysis) -> Text:
     style = _STYLE[a.region.verdict]
     head = "STABLE" if a.stable else a.region.verdict.upper()

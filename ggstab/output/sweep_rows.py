@@ -14,16 +14,6 @@ from ggstab.errors import UsageError
 _IDENTIFIERS = np.array([REGIONS[Region(c)].identifier for c in range(len(Region))])
 
 
-def columns(values: dict[str, np.ndarray], cols: dict[str, np.ndarray]) -> list[str]:
-    """Return the row columns: case, the varied parameters, then the results."""
-    out = ["case", *values]
-    for name in cols:
-        out.append(name)
-        if name == "region_code":
-            out.append("region")
-    return out
-
-
 def _table(
     start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
