@@ -113,3 +113,36 @@ class Case:
     source: str
     spacecraft: Spacecraft
     orbit: Orbit | None = None
+
+
+@dataclass(frozen=True)
+class SimulationSettings:
+    """How to start and run a nonlinear simulation, in SI units.
+
+    Attributes
+    ----------
+    orbits : float
+        Length of the run in orbital periods.
+    angles_rad : tuple of float
+        Initial 3-2-1 Euler angles (yaw, pitch, roll) of the flown principal axes
+        relative to the orbit frame (rad), from the equilibrium.
+    rates_rad_s : tuple of float
+        Initial body rate relative to the orbit frame, ω_B/O, in body components (rad/s).
+    samples_per_orbit : int or None
+        Output samples per orbit; or None when ``sample_s`` sets the interval.
+    sample_s : float or None
+        Output sample interval (s), when set instead of ``samples_per_orbit``.
+    rtol : float
+        Relative (and absolute, in orbit-rate units) integration tolerance.
+    """
+
+    orbits: float = 20.0
+    angles_rad: tuple[float, float, float] = (
+        math.radians(1.0),
+        math.radians(1.0),
+        math.radians(1.0),
+    )
+    rates_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    samples_per_orbit: int | None = 100
+    sample_s: float | None = None
+    rtol: float = 1e-10

@@ -29,7 +29,7 @@ from ggstab.output.figures.region_map import Marker, Track, region_map, save
 from ggstab.output.junit import TestCase as JUnitCase
 from ggstab.output.junit import junit_xml
 from ggstab.output.raster_csv import write_csv
-from ggstab.output.sweep_rows import CsvRows, format_floats
+from ggstab.output.rows import CsvRows, format_floats
 from ggstab.output.text import markdown, mathtext, visible, xml_text
 
 ESC_NAME = "Sat\x1b[31mRED\x1b[0m\x07\x7f\x9b"

@@ -112,7 +112,7 @@ def sweep_command(
         summary_junit,
         summary_markdown,
     )
-    from ggstab.output.sweep_rows import CsvRows, ParquetRows, row_format
+    from ggstab.output.rows import CsvRows, ParquetRows, row_format
     from ggstab.sweep.load import load_spec
     from ggstab.sweep.run import run_sweep
     from ggstab.sweep.spec import MAX_CASES, Requirement

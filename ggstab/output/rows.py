@@ -1,4 +1,4 @@
-"""Per-case rows of a sweep, streamed to CSV or (with pyarrow) Parquet."""
+"""Tables of rows (sweep cases, trajectory samples), streamed to CSV or (with pyarrow) Parquet."""
 
 from __future__ import annotations
 
@@ -61,8 +61,11 @@ class CsvRows:
     def write(
         self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
     ) -> None:
-        """Write one chunk (the header before the first)."""
-        table = _table(start, values, cols)
+        """Write one chunk of sweep cases (the header before the first)."""
+        self.write_table(_table(start, values, cols))
+
+    def write_table(self, table: dict[str, np.ndarray]) -> None:
+        """Write rows given as equal-length columns (the header before the first)."""
         if not self.header:
             csv.writer(self.handle, lineterminator="\n").writerow(map(csv_text, table))
             self.header = True
@@ -211,8 +214,12 @@ class ParquetRows:
     def write(
         self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
     ) -> None:
-        """Write one chunk as a row group."""
-        batch = self.pa.table({k: v for k, v in _table(start, values, cols).items()})
+        """Write one chunk of sweep cases as a row group."""
+        self.write_table(_table(start, values, cols))
+
+    def write_table(self, table: dict[str, np.ndarray]) -> None:
+        """Write rows given as equal-length columns, as one row group."""
+        batch = self.pa.table(table)
         if self.writer is None:
             self.writer = self.pq.ParquetWriter(self.handle, batch.schema)
         self.writer.write_table(batch)

@@ -1,0 +1,175 @@
+"""Simulate a batch of spacecraft at once and judge each motion against linear theory.
+
+Each spacecraft is simulated in its principal axes as flown (the equilibrium is then
+B = O, and the reported 3-2-1 angles are the libration angles; for a full tensor the
+body axes sit at the principal-axis misalignment from them), in orbit-rate units
+τ = Ω t. The integrator steps every case on its own, so a case's result does not
+depend on the batch it ran in.
+
+Bounded or tumbling is judged against the linear envelope of the same start
+(:func:`ggstab.simulate.linear.envelope`): the motion is bounded when its rotation
+from the equilibrium never exceeds :data:`BOUND_FACTOR` times the envelope, nor
+:data:`TUMBLE_ANGLE_RAD`. A fixed multiple of the initial angle would misjudge a stable
+body whose own linear transient is several times its start (DeBra–Delp bodies).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ggstab.core.motion.attitude import euler321_from_quaternion, euler321_rates, principal_angle
+from ggstab.core.motion.equations import (
+    AttitudeModel,
+    initial_state,
+    jacobi_integral,
+    relative_rates,
+)
+from ggstab.core.motion.linear import linear_system
+from ggstab.core.types import BoolArray, FloatArray
+from ggstab.simulate.integrate import integrate
+from ggstab.simulate.linear import envelope, linear_response
+
+#: Bounded means staying within this multiple of the linear envelope: room for the
+#: amplitude-dependent frequency shifts and mode coupling of moderate angles, while a
+#: motion that doubles what linear theory allows has left it.
+BOUND_FACTOR = 2.0
+#: A rotation from the equilibrium beyond this is tumbling whatever the envelope: past
+#: 90° in pitch or yaw the body heads for another equilibrium.
+TUMBLE_ANGLE_RAD = math.pi / 2
+#: The limit never falls below this (rad): a start at the equilibrium itself has a zero
+#: envelope, and rounding alone must not call it tumbling.
+LIMIT_FLOOR_RAD = 1e-9
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Trajectories and verdicts of a batch of B spacecraft (K samples each).
+
+    Attributes
+    ----------
+    tau : ndarray, shape (K, B)
+        Sample times τ = Ω t (rad of orbit).
+    angles_rad : ndarray, shape (K, 3, B)
+        3-2-1 angles (yaw, pitch, roll) of the flown principal axes relative to O.
+    rates_over_omega : ndarray, shape (K, 3, B)
+        ω_B/O in body components, over Ω.
+    rotation_rad : ndarray, shape (K, B)
+        Principal rotation angle from the equilibrium.
+    linear_rad : ndarray, shape (K, 3, B)
+        Linear-theory angles (yaw, pitch, roll) from the same initial state.
+    envelope_rad : ndarray, shape (3, B)
+        Linear envelope of each angle.
+    limit_rad : ndarray, shape (B,)
+        Largest rotation a bounded motion may reach.
+    bounded : ndarray of bool, shape (B,)
+        Integrated successfully and stayed within the limit.
+    success : ndarray of bool, shape (B,)
+        The integrator reached the end of the run.
+    max_abs_rad : ndarray, shape (3, B)
+        Largest |yaw|, |pitch|, |roll| over the run.
+    jacobi_relative_drift : ndarray, shape (B,)
+        Largest change of the Jacobi integral over the run, relative to Ω² times the
+        largest principal moment (the integral itself can be zero).
+    n_steps : ndarray of int, shape (B,)
+        Integrator steps taken.
+    """
+
+    tau: FloatArray
+    angles_rad: FloatArray
+    rates_over_omega: FloatArray
+    rotation_rad: FloatArray
+    linear_rad: FloatArray
+    envelope_rad: FloatArray
+    limit_rad: FloatArray
+    bounded: BoolArray
+    success: BoolArray
+    max_abs_rad: FloatArray
+    jacobi_relative_drift: FloatArray
+    n_steps: np.ndarray
+
+
+def sample_times(spacing: FloatArray, n_samples: int) -> FloatArray:
+    """Return sample times τ (shape (K, B)): ``n_samples`` per case, ``spacing`` apart, from 0."""
+    return np.arange(n_samples)[:, None] * np.asarray(spacing, dtype=np.float64)[None, :]
+
+
+def simulate_batch(
+    moments: FloatArray,
+    ratios: tuple[FloatArray, FloatArray, FloatArray],
+    critical: BoolArray,
+    angles_rad: FloatArray,
+    rates_over_omega: FloatArray,
+    tau: FloatArray,
+    rtol: float,
+    progress: Callable[[float], None] | None = None,
+) -> BatchResult:
+    """Simulate B spacecraft from the given starts and judge each against linear theory.
+
+    Parameters
+    ----------
+    moments : ndarray, shape (B, 3)
+        Principal moments (I1, I2, I3) on (o1, o2, o3) as flown.
+    ratios : tuple of ndarray, each shape (B,)
+        ``(k_R, k_Y, k_P)`` of the same bodies, for the linear prediction.
+    critical : ndarray of bool, shape (B,)
+        Linear theory is critical (repeated or zero roots).
+    angles_rad : ndarray, shape (3, B)
+        Initial (yaw, pitch, roll) (rad).
+    rates_over_omega : ndarray, shape (3, B)
+        Initial ω_B/O in body components, over Ω.
+    tau : ndarray, shape (K, B)
+        Sample times τ = Ω t, evenly spaced from 0 per case.
+    rtol : float
+        Integration tolerance (relative, and absolute in orbit-rate units).
+    progress : callable, optional
+        Called with the fraction of the run done.
+
+    Returns
+    -------
+    BatchResult
+    """
+    moments = np.asarray(moments, dtype=np.float64)
+    model = AttitudeModel.from_principal(moments)
+    y0 = initial_state(angles_rad, rates_over_omega)
+    solution = integrate(model, y0, tau, rtol=rtol, atol=rtol, progress=progress)
+    states = solution.y
+    quaternions = states[:, :4, :]
+    angles = np.moveaxis(euler321_from_quaternion(np.moveaxis(quaternions, 1, 0)), 0, 1)
+    rates = np.moveaxis(relative_rates(np.moveaxis(states, 1, 0)), 0, 1)
+    rotation = principal_angle(np.moveaxis(quaternions, 1, 0))
+
+    a = linear_system(*ratios)
+    x0 = np.concatenate(
+        [angles_rad, euler321_rates(angles_rad, rates_over_omega)]
+    )  # (yaw, pitch, roll, and their rates): the linear state of the same start
+    response = linear_response(a, x0, tau)
+    env = envelope(a, x0, response, critical)
+    limit = np.maximum(
+        np.minimum(BOUND_FACTOR * np.sqrt(np.sum(env**2, axis=0)), TUMBLE_ANGLE_RAD),
+        LIMIT_FLOOR_RAD,
+    )
+    success = np.asarray(solution.success, dtype=bool)
+    with np.errstate(invalid="ignore"):
+        peak = np.max(rotation, axis=0)
+        bounded = success & (peak <= limit)
+        max_abs = np.max(np.abs(angles), axis=0)
+        energy = jacobi_integral(model.inertia, np.moveaxis(states, 1, 0))
+        drift = np.max(np.abs(energy - energy[0]), axis=0) / np.max(moments, axis=1)
+    return BatchResult(
+        tau=tau,
+        angles_rad=angles,
+        rates_over_omega=rates,
+        rotation_rad=rotation,
+        linear_rad=response[:, :3, :],
+        envelope_rad=env,
+        limit_rad=limit,
+        bounded=bounded,
+        success=success,
+        max_abs_rad=max_abs,
+        jacobi_relative_drift=drift,
+        n_steps=np.asarray(solution.n_steps),
+    )

@@ -1,0 +1,94 @@
+"""Linear theory from the same initial state: the predicted motion and its envelope.
+
+The state matrix is the core's :func:`~ggstab.core.motion.linear.linear_system`; here
+it is propagated exactly (matrix exponential) and decomposed into modes, to draw the
+linear prediction beside the nonlinear motion and to judge whether the nonlinear motion
+stayed bounded.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ggstab.core.types import BoolArray, FloatArray
+
+
+def linear_response(a: FloatArray, x0: FloatArray, tau: FloatArray) -> FloatArray:
+    """Return the exact solution of ``x' = A x`` at uniformly spaced times.
+
+    Parameters
+    ----------
+    a : ndarray, shape (B, 6, 6)
+        State matrices (τ = Ω t).
+    x0 : ndarray, shape (6, B)
+        Initial states.
+    tau : ndarray, shape (K, B)
+        Sample times, uniformly spaced per case, starting at 0.
+
+    Returns
+    -------
+    ndarray, shape (K, 6, B)
+        ``x(τ_k) = (e^{A Δτ})^k x0``; one step matrix per case, so drift, Jordan-block
+        growth and divergence are all exact to rounding.
+    """
+    from scipy.linalg import expm
+
+    step = tau[1] - tau[0] if tau.shape[0] > 1 else np.zeros(tau.shape[1])
+    m = expm(a * step[:, None, None])
+    out = np.empty((tau.shape[0], *x0.shape))
+    x = np.ascontiguousarray(x0.T)[:, :, None]
+    out[0] = x0
+    for k in range(1, tau.shape[0]):
+        x = m @ x
+        out[k] = x[:, :, 0].T
+    return out
+
+
+def modal_envelope(a: FloatArray, x0: FloatArray) -> FloatArray:
+    """Return the per-angle envelope of the linear motion with every mode held neutral.
+
+    Parameters
+    ----------
+    a : ndarray, shape (B, 6, 6)
+    x0 : ndarray, shape (6, B)
+
+    Returns
+    -------
+    ndarray, shape (3, B)
+        ``E_j = Σ_m |c_m| |v_jm|`` over the modes ``x0 = Σ_m c_m v_m`` of A, for the
+        three angles j. For a stable body this is the least upper bound of the linear
+        motion over all time (incommensurate modes eventually align in phase), which is
+        why a stable body's transient can reach several times its initial angle: it
+        is the mode shapes, not the start, that set the envelope. For an unstable body
+        it is the size the motion would keep if nothing grew.
+
+    Notes
+    -----
+    Needs distinct roots (a diagonalizable A): at a critical point the modes are
+    defective; callers use the run's linear maximum there instead.
+    """
+    _, vectors = np.linalg.eig(a)
+    coeffs = np.linalg.solve(vectors, np.asarray(x0.T, dtype=np.complex128)[:, :, None])[:, :, 0]
+    shapes, sizes = np.abs(vectors[:, :3, :]), np.abs(coeffs)
+    # A fixed summation order (no einsum/BLAS): a case's envelope must not depend on
+    # which other cases share its batch.
+    out = np.zeros((3, a.shape[0]))
+    for m in range(a.shape[-1]):
+        out += shapes[:, :, m].T * sizes[:, m]
+    return out
+
+
+def envelope(
+    a: FloatArray, x0: FloatArray, response: FloatArray, critical: BoolArray
+) -> FloatArray:
+    """Return the linear envelope of each angle (shape (3, B)) the nonlinear motion is judged by.
+
+    The modal envelope (:func:`modal_envelope`) where the roots are distinct; at a
+    critical point (repeated or zero roots, no modal decomposition) the largest angle
+    of the exact linear ``response`` (shape (K, 6, B)) over the run, drift included.
+    """
+    out = np.max(np.abs(response[:, :3, :]), axis=0)
+    regular = ~np.asarray(critical, dtype=bool)
+    if np.any(regular):
+        out[:, regular] = modal_envelope(a[regular], x0[:, regular])
+    return np.asarray(out)

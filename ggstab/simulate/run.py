@@ -1,0 +1,349 @@
+"""Simulate configured spacecraft and explain each motion against its linear verdict.
+
+:func:`simulate_cases` runs every case of a ``ggstab simulate`` invocation in vectorized
+batches, then measures each trajectory (libration frequencies, growth rate) and says
+whether the nonlinear motion agrees with linear theory.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ggstab.assess.analysis import Analysis, analyze
+from ggstab.core.rigid.regions import Region
+from ggstab.core.types import FloatArray
+from ggstab.domain import Case, SimulationSettings
+from ggstab.errors import GgstabError
+from ggstab.simulate.batch import BatchResult, sample_times, simulate_batch
+from ggstab.simulate.measure import growth_rate, tones
+
+#: Samples of one run times spacecraft simulated together, at most: about 200 bytes
+#: are kept per sample and spacecraft (states, angles, rates, linear prediction).
+MAX_SAMPLE_POINTS = 5_000_000
+#: Growth is measured while the rotation stays below this (rad), where linear theory
+#: holds; the run's first samples up to there are fitted.
+SMALL_ANGLE_RAD = math.radians(10.0)
+#: A growth fit needs at least this many samples.
+MIN_FIT_SAMPLES = 8
+
+
+class SimulationError(GgstabError):
+    """A case cannot be simulated as asked (e.g. rates in deg/s without an orbit)."""
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """The nonlinear motion of one spacecraft beside its linear analysis.
+
+    Attributes
+    ----------
+    analysis : Analysis
+        The ``check`` analysis of the same body.
+    settings : SimulationSettings
+        The start and length of the run.
+    tau : ndarray, shape (K,)
+        Sample times τ = Ω t.
+    angles_rad, rates_over_omega, linear_rad : ndarray, shape (3, K)
+        Nonlinear 3-2-1 angles (yaw, pitch, roll), body rates relative to O over Ω, and
+        the linear-theory angles from the same start.
+    rotation_rad : ndarray, shape (K,)
+        Rotation from the equilibrium.
+    envelope_rad : ndarray, shape (3,)
+        Linear envelope of each angle; ``limit_rad`` the largest rotation allowed.
+    bounded : bool
+        The motion stayed within the limit over the run.
+    integrated : bool
+        The integrator reached the end of the run.
+    agrees_with_linear : bool or None
+        Bounded exactly when linear theory says stable; None where linear theory is
+        critical and so makes no prediction.
+    max_abs_rad : ndarray, shape (3,)
+        Largest |yaw|, |pitch|, |roll|.
+    frequencies_over_omega : tuple
+        Measured ``(pitch, (roll_yaw_1, roll_yaw_2))`` over Ω, NaN where not measurable;
+        None when the motion is not bounded.
+    growth_over_omega : float or None
+        Measured largest growth rate over Ω; None when bounded.
+    jacobi_relative_drift : float
+        See :class:`~ggstab.simulate.batch.BatchResult`.
+    n_steps : int
+        Integrator steps.
+    explanation : str
+        The verdict in words.
+    """
+
+    analysis: Analysis
+    settings: SimulationSettings
+    tau: FloatArray
+    angles_rad: FloatArray
+    rates_over_omega: FloatArray
+    linear_rad: FloatArray
+    rotation_rad: FloatArray
+    envelope_rad: FloatArray
+    limit_rad: float
+    bounded: bool
+    integrated: bool
+    agrees_with_linear: bool | None
+    max_abs_rad: FloatArray
+    frequencies_over_omega: tuple[float, tuple[float, float]] | None
+    growth_over_omega: float | None
+    jacobi_relative_drift: float
+    n_steps: int
+    explanation: str
+
+    @property
+    def case(self) -> Case:
+        """The simulated config."""
+        return self.analysis.case
+
+    @property
+    def omega_rad_s(self) -> float | None:
+        """Orbit rate (rad/s), if the config has an orbit."""
+        return self.analysis.omega_rad_s
+
+    @property
+    def orbits(self) -> FloatArray:
+        """Sample times in orbital periods."""
+        return np.asarray(self.tau / (2.0 * math.pi))
+
+    @property
+    def linear_frequencies_over_omega(self) -> tuple[float, tuple[float, float]]:
+        """Linear-theory ``(pitch, (roll_yaw_1, roll_yaw_2))`` frequencies over Ω."""
+        pitch, low, high = (m.frequency_over_omega for m in self.analysis.modes)
+        return pitch, (low, high)
+
+    @property
+    def linear_growth_over_omega(self) -> float:
+        """Largest real part of the linear roots over Ω (0 for a stable body)."""
+        return float(np.max(self.analysis.roots_over_omega.real.clip(min=0.0)))
+
+    @property
+    def passed(self) -> bool:
+        """Bounded and not in disagreement with linear theory (the exit-code rule)."""
+        return self.bounded and self.agrees_with_linear is not False
+
+
+@dataclass(frozen=True)
+class _Plan:
+    analysis: Analysis
+    angles: FloatArray
+    rates_over_omega: FloatArray
+    spacing: float
+    n_samples: int
+
+
+def plan(case: Case, settings: SimulationSettings) -> _Plan:
+    """Check that a case can be simulated as asked and fix its start and samples.
+
+    Raises
+    ------
+    SimulationError
+        Rates in deg/s or a sample interval in seconds without an orbit, or more
+        samples than :data:`MAX_SAMPLE_POINTS`.
+    """
+    analysis = analyze(case)
+    omega = analysis.omega_rad_s
+    rates = np.asarray(settings.rates_rad_s, dtype=np.float64)
+    if omega is None and (np.any(rates != 0.0) or settings.sample_s is not None):
+        asked = "initial rates in deg/s" if np.any(rates != 0.0) else "a sample interval in s"
+        raise SimulationError(
+            f"{case.source}: {asked} need the orbit rate, but the config has no [orbit] "
+            "table (add one, e.g. [orbit] altitude_km = 700)"
+        )
+    span = 2.0 * math.pi * settings.orbits
+    if settings.sample_s is not None:
+        assert omega is not None
+        spacing = settings.sample_s * omega
+        n_samples = math.floor(span / spacing * (1.0 + 1e-12)) + 1
+    else:
+        assert settings.samples_per_orbit is not None
+        n_samples = round(settings.orbits * settings.samples_per_orbit) + 1
+        spacing = span / (n_samples - 1)
+    if n_samples > MAX_SAMPLE_POINTS:
+        raise SimulationError(
+            f"{case.source}: {n_samples} samples asked for (at most {MAX_SAMPLE_POINTS}); "
+            "use fewer orbits or a longer sample interval"
+        )
+    if n_samples < 2:
+        raise SimulationError(f"{case.source}: the run is shorter than one sample interval")
+    return _Plan(
+        analysis=analysis,
+        angles=np.asarray(settings.angles_rad, dtype=np.float64),
+        rates_over_omega=rates / omega if omega is not None else rates,
+        spacing=spacing,
+        n_samples=n_samples,
+    )
+
+
+def simulate_cases(
+    cases: Sequence[Case],
+    settings: SimulationSettings,
+    progress: Callable[[float], None] | None = None,
+) -> list[Simulation]:
+    """Simulate each case from the same start; cases of equal length run as one batch.
+
+    Parameters
+    ----------
+    cases : sequence of Case
+    settings : SimulationSettings
+    progress : callable, optional
+        Called with the fraction of the whole work done.
+
+    Returns
+    -------
+    list of Simulation
+        In the order of ``cases``.
+
+    Raises
+    ------
+    SimulationError
+        From :func:`plan`, for the first case that cannot be simulated.
+    """
+    plans = [plan(c, settings) for c in cases]
+    groups: dict[int, list[int]] = {}
+    for i, p in enumerate(plans):
+        groups.setdefault(p.n_samples, []).append(i)
+    points = sum(p.n_samples for p in plans)
+    if points > MAX_SAMPLE_POINTS:
+        raise SimulationError(
+            f"{points} samples over all files (at most {MAX_SAMPLE_POINTS}): simulate "
+            "fewer files at once, or use fewer orbits or a longer sample interval"
+        )
+    results: dict[int, Simulation] = {}
+    done = 0.0
+    for n_samples, members in groups.items():
+        share = n_samples * len(members) / points
+        start = done
+
+        def report(fraction: float, start: float = start, share: float = share) -> None:
+            if progress is not None:
+                progress(start + share * fraction)
+
+        batch = _run([plans[i] for i in members], n_samples, settings.rtol, report)
+        for column, i in enumerate(members):
+            results[i] = _simulation(plans[i].analysis, settings, batch, column)
+        done += share
+    return [results[i] for i in range(len(cases))]
+
+
+def _run(
+    plans: list[_Plan], n_samples: int, rtol: float, progress: Callable[[float], None]
+) -> BatchResult:
+    analyses = [p.analysis for p in plans]
+    return simulate_batch(
+        moments=np.array([a.moments_kg_m2 for a in analyses]),
+        ratios=(
+            np.array([a.k_R for a in analyses]),
+            np.array([a.k_Y for a in analyses]),
+            np.array([a.k_P for a in analyses]),
+        ),
+        critical=np.array([a.region.code == Region.CRITICAL for a in analyses]),
+        angles_rad=np.stack([p.angles for p in plans], axis=1),
+        rates_over_omega=np.stack([p.rates_over_omega for p in plans], axis=1),
+        tau=sample_times(np.array([p.spacing for p in plans]), n_samples),
+        rtol=rtol,
+        progress=progress,
+    )
+
+
+def _simulation(
+    analysis: Analysis, settings: SimulationSettings, batch: BatchResult, b: int
+) -> Simulation:
+    tau = batch.tau[:, b]
+    angles = batch.angles_rad[:, :, b].T
+    rotation = batch.rotation_rad[:, b]
+    bounded = bool(batch.bounded[b])
+    integrated = bool(batch.success[b])
+    linear_stable = analysis.stable
+    critical = analysis.region.code == Region.CRITICAL
+    agrees = None if critical else bounded == linear_stable
+    frequencies = _frequencies(analysis, tau, angles) if bounded else None
+    growth = None if bounded or not integrated else _growth(tau, angles, rotation)
+    sim = Simulation(
+        analysis=analysis,
+        settings=settings,
+        tau=tau,
+        angles_rad=angles,
+        rates_over_omega=batch.rates_over_omega[:, :, b].T,
+        linear_rad=batch.linear_rad[:, :, b].T,
+        rotation_rad=rotation,
+        envelope_rad=batch.envelope_rad[:, b],
+        limit_rad=float(batch.limit_rad[b]),
+        bounded=bounded,
+        integrated=integrated,
+        agrees_with_linear=agrees,
+        max_abs_rad=batch.max_abs_rad[:, b],
+        frequencies_over_omega=frequencies,
+        growth_over_omega=growth,
+        jacobi_relative_drift=float(batch.jacobi_relative_drift[b]),
+        n_steps=int(batch.n_steps[b]),
+        explanation="",
+    )
+    from dataclasses import replace
+
+    return replace(sim, explanation=_explain(sim))
+
+
+def _frequencies(
+    analysis: Analysis, tau: FloatArray, angles: FloatArray
+) -> tuple[float, tuple[float, float]]:
+    pitch_lin, low, high = (m.frequency_over_omega for m in analysis.modes)
+    stable = analysis.stable
+    pitch = tones(tau, angles[1], 1, guess=np.array([pitch_lin]) if stable else None)
+    roll_yaw = tones(tau, angles[[2, 0]], 2, guess=np.array([low, high]) if stable else None)
+    f1, f2 = (float(f) for f in roll_yaw.frequencies)
+    return float(pitch.frequencies[0]), (f1, f2)
+
+
+def _growth(tau: FloatArray, angles: FloatArray, rotation: FloatArray) -> float | None:
+    # Fit while the motion is small (linear theory's domain), up to its first exit.
+    outside = np.nonzero(rotation > SMALL_ANGLE_RAD)[0]
+    end = int(outside[0]) if outside.size else rotation.size
+    if end < MIN_FIT_SAMPLES:
+        return None
+    rate = growth_rate(tau[:end], angles[:, :end])
+    return float(rate) if math.isfinite(rate) else None
+
+
+def _explain(s: Simulation) -> str:
+    orbits = s.settings.orbits
+    lin = s.analysis
+    if not s.integrated:
+        return (
+            "The integration failed before the end of the run (the motion became too "
+            "fast to follow at this tolerance): the body is tumbling."
+        )
+    motion = (
+        f"Bounded over {orbits:g} orbits: the rotation from the equilibrium stayed at or "
+        f"below {math.degrees(float(np.max(s.rotation_rad))):.3g}° (limit "
+        f"{math.degrees(s.limit_rad):.3g}°, from the linear envelope)."
+        if s.bounded
+        else f"Tumbling: the rotation from the equilibrium reached "
+        f"{math.degrees(float(np.max(s.rotation_rad))):.3g}°, beyond the "
+        f"{math.degrees(s.limit_rad):.3g}° a bounded motion may reach."
+    )
+    if s.agrees_with_linear is None:
+        return (
+            f"{motion} Linear theory is critical ({lin.region.verdict}): it makes no "
+            "prediction, and this run is the answer for this start only."
+        )
+    if s.agrees_with_linear:
+        return f"{motion} This agrees with linear theory ({lin.region.verdict})."
+    if s.bounded:
+        growth = s.linear_growth_over_omega
+        factor = math.exp(growth * float(s.tau[-1]))
+        needed = math.log(10.0) / (2.0 * math.pi * growth) if growth > 0.0 else math.inf
+        return (
+            f"{motion} This DISAGREES with linear theory, which says unstable "
+            f"({lin.region.identifier}) with growth e^({growth:.3g} Ω t): only ×{factor:.3g} "
+            f"over this run. Simulate at least {needed:.3g} orbits to see it grow tenfold."
+        )
+    return (
+        f"{motion} This DISAGREES with linear theory, which says stable "
+        f"({lin.region.verdict}): the start is outside the region where linear theory "
+        "holds (try smaller initial angles and rates)."
+    )
