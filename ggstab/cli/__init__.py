@@ -66,11 +66,13 @@ def _main(
 def _register() -> None:
     from ggstab.cli.check import check
     from ggstab.cli.map import map_command
+    from ggstab.cli.simulate import simulate_command
     from ggstab.cli.sweep import sweep_command
 
     app.command("check", no_args_is_help=True)(check)
     app.command("map", no_args_is_help=True)(map_command)
     app.command("sweep", no_args_is_help=True)(sweep_command)
+    app.command("simulate", no_args_is_help=True)(simulate_command)
 
 
 _register()

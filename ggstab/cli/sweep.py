@@ -105,6 +105,7 @@ def sweep_command(
         write_text,
     )
     from ggstab.output.commit import OutputSet, stage
+    from ggstab.output.rows import CsvRows, ParquetRows, row_format
     from ggstab.output.sweep_json import summary_record, summary_text
     from ggstab.output.sweep_report import (
         junit_error,
@@ -112,7 +113,6 @@ def sweep_command(
         summary_junit,
         summary_markdown,
     )
-    from ggstab.output.rows import CsvRows, ParquetRows, row_format
     from ggstab.sweep.load import load_spec
     from ggstab.sweep.run import run_sweep
     from ggstab.sweep.spec import MAX_CASES, Requirement

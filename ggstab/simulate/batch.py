@@ -67,6 +67,10 @@ class BatchResult:
         Largest rotation a bounded motion may reach.
     bounded : ndarray of bool, shape (B,)
         Integrated successfully and stayed within the limit.
+    tumbling : ndarray of bool, shape (B,)
+        Rotated beyond :data:`TUMBLE_ANGLE_RAD` (or the integration failed). A motion
+        neither bounded nor tumbling grew beyond the linear envelope but stayed
+        within 90°: unstable growth, or strong nonlinear coupling of the modes.
     success : ndarray of bool, shape (B,)
         The integrator reached the end of the run.
     max_abs_rad : ndarray, shape (3, B)
@@ -86,6 +90,7 @@ class BatchResult:
     envelope_rad: FloatArray
     limit_rad: FloatArray
     bounded: BoolArray
+    tumbling: BoolArray
     success: BoolArray
     max_abs_rad: FloatArray
     jacobi_relative_drift: FloatArray
@@ -168,6 +173,7 @@ def simulate_batch(
         envelope_rad=env,
         limit_rad=limit,
         bounded=bounded,
+        tumbling=~success | ~(peak <= TUMBLE_ANGLE_RAD),
         success=success,
         max_abs_rad=max_abs,
         jacobi_relative_drift=drift,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -56,6 +56,9 @@ class Simulation:
         Linear envelope of each angle; ``limit_rad`` the largest rotation allowed.
     bounded : bool
         The motion stayed within the limit over the run.
+    motion : str
+        ``bounded``; ``growing`` (beyond the linear envelope, within 90°); or
+        ``tumbling`` (beyond 90° from the equilibrium, or the integration failed).
     integrated : bool
         The integrator reached the end of the run.
     agrees_with_linear : bool or None
@@ -86,6 +89,7 @@ class Simulation:
     envelope_rad: FloatArray
     limit_rad: float
     bounded: bool
+    motion: str
     integrated: bool
     agrees_with_linear: bool | None
     max_abs_rad: FloatArray
@@ -128,7 +132,9 @@ class Simulation:
 
 
 @dataclass(frozen=True)
-class _Plan:
+class Plan:
+    """A case checked and ready to simulate: its analysis, start and sample grid."""
+
     analysis: Analysis
     angles: FloatArray
     rates_over_omega: FloatArray
@@ -136,7 +142,7 @@ class _Plan:
     n_samples: int
 
 
-def plan(case: Case, settings: SimulationSettings) -> _Plan:
+def plan(case: Case, settings: SimulationSettings) -> Plan:
     """Check that a case can be simulated as asked and fix its start and samples.
 
     Raises
@@ -170,7 +176,7 @@ def plan(case: Case, settings: SimulationSettings) -> _Plan:
         )
     if n_samples < 2:
         raise SimulationError(f"{case.source}: the run is shorter than one sample interval")
-    return _Plan(
+    return Plan(
         analysis=analysis,
         angles=np.asarray(settings.angles_rad, dtype=np.float64),
         rates_over_omega=rates / omega if omega is not None else rates,
@@ -184,11 +190,27 @@ def simulate_cases(
     settings: SimulationSettings,
     progress: Callable[[float], None] | None = None,
 ) -> list[Simulation]:
-    """Simulate each case from the same start; cases of equal length run as one batch.
+    """Plan and simulate each case from the same start (see :func:`simulate`).
+
+    Raises
+    ------
+    SimulationError
+        From :func:`plan`, for the first case that cannot be simulated.
+    """
+    return simulate([plan(c, settings) for c in cases], settings, progress)
+
+
+def simulate(
+    plans: Sequence[Plan],
+    settings: SimulationSettings,
+    progress: Callable[[float], None] | None = None,
+) -> list[Simulation]:
+    """Simulate planned cases; cases with the same sample count run as one batch.
 
     Parameters
     ----------
-    cases : sequence of Case
+    plans : sequence of Plan
+        From :func:`plan` with the same ``settings``.
     settings : SimulationSettings
     progress : callable, optional
         Called with the fraction of the whole work done.
@@ -196,14 +218,13 @@ def simulate_cases(
     Returns
     -------
     list of Simulation
-        In the order of ``cases``.
+        In the order of ``plans``.
 
     Raises
     ------
     SimulationError
-        From :func:`plan`, for the first case that cannot be simulated.
+        More samples over all cases than :data:`MAX_SAMPLE_POINTS`.
     """
-    plans = [plan(c, settings) for c in cases]
     groups: dict[int, list[int]] = {}
     for i, p in enumerate(plans):
         groups.setdefault(p.n_samples, []).append(i)
@@ -223,16 +244,20 @@ def simulate_cases(
             if progress is not None:
                 progress(start + share * fraction)
 
-        batch = _run([plans[i] for i in members], n_samples, settings.rtol, report)
+        batch = run_batch([plans[i] for i in members], n_samples, settings.rtol, report)
         for column, i in enumerate(members):
             results[i] = _simulation(plans[i].analysis, settings, batch, column)
         done += share
-    return [results[i] for i in range(len(cases))]
+    return [results[i] for i in range(len(plans))]
 
 
-def _run(
-    plans: list[_Plan], n_samples: int, rtol: float, progress: Callable[[float], None]
+def run_batch(
+    plans: Sequence[Plan],
+    n_samples: int,
+    rtol: float,
+    progress: Callable[[float], None] | None = None,
 ) -> BatchResult:
+    """Simulate planned cases of ``n_samples`` samples each as one vectorized batch."""
     analyses = [p.analysis for p in plans]
     return simulate_batch(
         moments=np.array([a.moments_kg_m2 for a in analyses]),
@@ -274,6 +299,7 @@ def _simulation(
         envelope_rad=batch.envelope_rad[:, b],
         limit_rad=float(batch.limit_rad[b]),
         bounded=bounded,
+        motion="bounded" if bounded else "tumbling" if batch.tumbling[b] else "growing",
         integrated=integrated,
         agrees_with_linear=agrees,
         max_abs_rad=batch.max_abs_rad[:, b],
@@ -283,8 +309,6 @@ def _simulation(
         n_steps=int(batch.n_steps[b]),
         explanation="",
     )
-    from dataclasses import replace
-
     return replace(sim, explanation=_explain(sim))
 
 
@@ -323,8 +347,12 @@ def _explain(s: Simulation) -> str:
         f"{math.degrees(s.limit_rad):.3g}°, from the linear envelope)."
         if s.bounded
         else f"Tumbling: the rotation from the equilibrium reached "
+        f"{math.degrees(float(np.max(s.rotation_rad))):.3g}°: the body left this "
+        "equilibrium."
+        if s.motion == "tumbling"
+        else f"Growing: the rotation from the equilibrium reached "
         f"{math.degrees(float(np.max(s.rotation_rad))):.3g}°, beyond the "
-        f"{math.degrees(s.limit_rad):.3g}° a bounded motion may reach."
+        f"{math.degrees(s.limit_rad):.3g}° the linear envelope allows (but within 90°)."
     )
     if s.agrees_with_linear is None:
         return (

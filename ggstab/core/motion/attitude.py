@@ -79,7 +79,7 @@ def dcm_from_quaternion(q: ArrayLike) -> FloatArray:
     """
     q0, q1, q2, q3 = np.asarray(q, dtype=np.float64)
     n = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
-    return (
+    return np.asarray(
         np.stack(
             [
                 np.stack(

@@ -67,7 +67,9 @@ class AttitudeModel:
         inertia = np.asarray(self.inertia, dtype=np.float64)
         if inertia.ndim != 3 or inertia.shape[:2] != (3, 3):
             raise ValueError(f"inertia must have shape (3, 3, B), got {inertia.shape}")
-        inverse = np.moveaxis(np.linalg.inv(np.moveaxis(inertia, -1, 0)), 0, -1)
+        inverse = np.asarray(
+            np.moveaxis(np.linalg.inv(np.moveaxis(inertia, -1, 0)), 0, -1), dtype=np.float64
+        )
         object.__setattr__(self, "inertia", inertia)
         object.__setattr__(self, "_parts", _symmetric_parts(inertia))
         object.__setattr__(self, "_inverse_parts", _symmetric_parts(inverse))

@@ -1,0 +1,364 @@
+"""``ggstab simulate FILE...``: the nonlinear motion beside the linear verdict."""
+
+from __future__ import annotations
+
+import math
+from enum import StrEnum
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+
+from ggstab.errors import UsageError
+from ggstab.exitcodes import Outcome
+
+if TYPE_CHECKING:
+    from rich.console import Console
+
+    from ggstab.domain import SimulationSettings
+    from ggstab.output.records import Record
+    from ggstab.simulate.capture import Capture
+    from ggstab.simulate.run import Plan, Simulation
+
+#: Longest run accepted (orbits); the sample limit bounds memory separately.
+MAX_ORBITS = 100_000.0
+
+
+class SimulateFormat(StrEnum):
+    """Formats of the report on stdout."""
+
+    table = "table"
+    json = "json"
+    markdown = "markdown"
+
+
+class CaptureAxis(StrEnum):
+    """Axes of a capture search."""
+
+    yaw = "yaw"
+    pitch = "pitch"
+    roll = "roll"
+    all = "all"
+
+
+def simulate_command(
+    files: Annotated[
+        list[str],  # not Path: Path("") would become "." (a directory)
+        typer.Argument(
+            metavar="FILE...",
+            help="Spacecraft config files (TOML). Each is reported even if another fails.",
+            show_default=False,
+        ),
+    ],
+    orbits: Annotated[
+        float, typer.Option("--orbits", metavar="N", help="Length of the run in orbits.")
+    ] = 20.0,
+    angles_deg: Annotated[
+        tuple[float, float, float],
+        typer.Option(
+            "--angles-deg",
+            metavar="YAW PITCH ROLL",
+            help="Initial 3-2-1 angles of the body relative to the orbit frame (deg).",
+        ),
+    ] = (1.0, 1.0, 1.0),
+    rates_deg_s: Annotated[
+        tuple[float, float, float],
+        typer.Option(
+            "--rates-deg-s",
+            metavar="W1 W2 W3",
+            help="Initial body rate relative to the orbit frame, body components (deg/s).",
+        ),
+    ] = (0.0, 0.0, 0.0),
+    samples_per_orbit: Annotated[
+        int | None,
+        typer.Option(
+            "--samples-per-orbit",
+            metavar="N",
+            min=2,
+            help="Output samples per orbit [default: 100].",
+        ),
+    ] = None,
+    sample_s: Annotated[
+        float | None,
+        typer.Option("--sample-s", metavar="S", help="Output sample interval (s), instead."),
+    ] = None,
+    out: Annotated[
+        str | None,
+        typer.Option(
+            "--out",
+            "-o",
+            metavar="PATH",
+            help="Trajectory rows: .csv, .parquet (needs pyarrow), or - for CSV on stdout.",
+        ),
+    ] = None,
+    plot: Annotated[
+        str | None,
+        typer.Option("--plot", metavar="PATH", help="Trajectory figure: .png, .svg or .pdf."),
+    ] = None,
+    fmt: Annotated[
+        SimulateFormat,
+        typer.Option("--format", "-f", help="Report on stdout: table, json or markdown."),
+    ] = SimulateFormat.table,
+    junit: Annotated[
+        str | None,
+        typer.Option(
+            "--junit",
+            metavar="PATH",
+            help="Also write JUnit XML: one test case per file; tumbling or a "
+            "disagreement with linear theory fails.",
+        ),
+    ] = None,
+    rtol: Annotated[
+        float,
+        typer.Option("--rtol", metavar="R", help="Integration tolerance (1e-14 to 1e-3)."),
+    ] = 1e-10,
+    capture_axis: Annotated[
+        CaptureAxis | None,
+        typer.Option(
+            "--capture",
+            help="Also find the largest initial angle on this axis that stays bounded.",
+        ),
+    ] = None,
+    exit_zero: Annotated[
+        bool,
+        typer.Option(
+            "--exit-zero", metavar="", help="Exit 0 even when a motion tumbles (errors exit 2)."
+        ),
+    ] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", metavar="", help="No progress bar.")
+    ] = False,
+) -> Outcome:
+    """Simulate the nonlinear attitude motion and compare it with linear theory.
+
+    Exit 0 if every motion stays bounded and agrees with linear theory, 1 if any
+    tumbles or disagrees, 2 if a file could not be read or simulated (the others are
+    still reported).
+    """
+    from rich.console import Console
+
+    from ggstab.config import load_case
+    from ggstab.domain import SimulationSettings
+    from ggstab.errors import ConfigError
+    from ggstab.output.atomic import guard_outputs
+    from ggstab.output.rows import row_format
+    from ggstab.output.simulation_records import simulation_error_record
+    from ggstab.output.text import rich_text
+    from ggstab.simulate.run import SimulationError, plan
+
+    settings = SimulationSettings(
+        orbits=_checked("--orbits", orbits, low=0.0, high=MAX_ORBITS, open_low=True),
+        angles_rad=_angles(angles_deg),
+        rates_rad_s=tuple(  # type: ignore[arg-type]
+            math.radians(_checked("--rates-deg-s", w, low=-1e6, high=1e6)) for w in rates_deg_s
+        ),
+        samples_per_orbit=None if sample_s is not None else (samples_per_orbit or 100),
+        sample_s=None
+        if sample_s is None
+        else _checked("--sample-s", sample_s, low=0.0, high=1e12, open_low=True),
+        rtol=_checked("--rtol", rtol, low=1e-14, high=1e-3),
+    )
+    if sample_s is not None and samples_per_orbit is not None:
+        raise UsageError("give --sample-s or --samples-per-orbit, not both")
+    if out is not None and out != "-":
+        try:
+            row_format(out)
+        except UsageError as exc:
+            raise UsageError(f"--out {exc}") from None
+    plot_kind = _plot_kind(plot) if plot is not None else None
+    if out == "-" and fmt is not SimulateFormat.table:
+        raise UsageError("--out - puts rows on stdout: write the report with --junit or a file")
+    guard_outputs(
+        {"--out": None if out == "-" else out, "--plot": plot, "--junit": junit}, list(files)
+    )
+
+    err = Console(stderr=True, highlight=False)
+    records: list[Record | None] = []
+    plans: list[Plan] = []
+    failed = False
+    for path in files:
+        try:
+            plans.append(plan(load_case(path), settings))
+            records.append(None)
+        except ConfigError as exc:
+            failed = True
+            err.print(rich_text(f"error: {exc}", "red", keep="\n"), soft_wrap=True)
+            details = [{"key": i.key, "message": i.message} for i in exc.issues]
+            records.append(simulation_error_record(str(path), str(exc), details))
+        except SimulationError as exc:
+            failed = True
+            err.print(rich_text(f"error: {exc}", "red", keep="\n"), soft_wrap=True)
+            records.append(simulation_error_record(str(path), str(exc)))
+
+    sims, captures = _run(plans, settings, capture_axis, err, quiet)
+    done = iter(zip(sims, captures, strict=True))
+    from ggstab.output.simulation_records import simulation_record
+
+    final: list[Record] = []
+    for r in records:
+        if r is not None:
+            final.append(r)
+            continue
+        sim, found = next(done)
+        record = simulation_record(sim)
+        if found is not None:
+            record["capture"] = [_capture_record(c) for c in found]
+        final.append(record)
+
+    _write(final, sims, captures, fmt, out, plot, plot_kind, junit)
+    if failed:
+        return Outcome.BAD_INPUT
+    if not exit_zero and any(not s.passed for s in sims):
+        return Outcome.FINDING
+    return Outcome.DONE
+
+
+def _checked(
+    option: str, value: float, *, low: float, high: float, open_low: bool = False
+) -> float:
+    ok = math.isfinite(value) and (value > low if open_low else value >= low) and value <= high
+    if not ok:
+        bound = f"{'>' if open_low else '>='} {low:g} and <= {high:g}"
+        raise UsageError(f"{option}: got {value!r}, expected a finite number {bound}")
+    return value
+
+
+def _angles(angles_deg: tuple[float, float, float]) -> tuple[float, float, float]:
+    yaw, pitch, roll = (_checked("--angles-deg", a, low=-180.0, high=180.0) for a in angles_deg)
+    if abs(pitch) >= 90.0:
+        raise UsageError(
+            f"--angles-deg: pitch {pitch!r}° is at or beyond ±90°, where 3-2-1 angles are "
+            "singular; give an attitude with |pitch| < 90°"
+        )
+    return math.radians(yaw), math.radians(pitch), math.radians(roll)
+
+
+def _plot_kind(path: str) -> str:
+    from pathlib import Path
+
+    kind = Path(path).suffix.lower().lstrip(".")
+    if kind not in ("png", "svg", "pdf"):
+        raise UsageError(f"--plot {path}: the figure is written as .png, .svg or .pdf")
+    return kind
+
+
+def _run(
+    plans: list[Plan],
+    settings: SimulationSettings,
+    capture_axis: CaptureAxis | None,
+    err: Console,
+    quiet: bool,
+) -> tuple[list[Simulation], list[list[Capture] | None]]:
+    from rich.progress import BarColumn, Progress, TimeRemainingColumn
+
+    from ggstab.simulate.capture import CAPTURE_AXES, capture
+    from ggstab.simulate.run import simulate
+
+    if not plans:
+        return [], []
+    with Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        TimeRemainingColumn(),
+        console=err,
+        transient=True,
+        disable=quiet or not err.is_terminal,
+    ) as bar:
+        task = bar.add_task("simulating", total=1.0)
+        sims = simulate(plans, settings, lambda f: bar.update(task, completed=f))
+        captures: list[list[Capture] | None] = [None] * len(plans)
+        if capture_axis is not None:
+            axes = CAPTURE_AXES if capture_axis is CaptureAxis.all else (capture_axis.value,)
+            search = bar.add_task(f"capture search ({', '.join(axes)})", total=1.0)
+            captures = list(
+                capture(plans, settings, axes, lambda f: bar.update(search, completed=f))
+            )
+    return sims, captures
+
+
+def _capture_record(c: Capture) -> Record:
+    from ggstab.output.records import num
+
+    return {
+        "axis": c.axis,
+        "bounded_deg": num(c.bounded_deg),
+        "tumbling_deg": num(c.tumbling_deg),
+        "simulations": c.simulations,
+    }
+
+
+def _write(
+    records: list[Record],
+    sims: list[Simulation],
+    captures: list[list[Capture] | None],
+    fmt: SimulateFormat,
+    out: str | None,
+    plot: str | None,
+    plot_kind: str | None,
+    junit: str | None,
+) -> None:
+    from ggstab.output.atomic import ChunkedStdout, stdout_guard, write_stdout
+    from ggstab.output.commit import OutputSet, stage
+    from ggstab.output.rows import CsvRows, ParquetRows, row_format
+    from ggstab.output.simulation_records import (
+        simulations_json,
+        simulations_junit,
+        simulations_markdown,
+    )
+    from ggstab.output.trajectory_rows import trajectory_table
+
+    several = len(sims) > 1
+    # Files first, complete together (rows, figure, JUnit); then stdout.
+    with OutputSet() as outputs:
+        if out is not None and out != "-":
+            if row_format(out) == "csv":
+                handle = outputs.open(out)
+                rows = CsvRows(handle)
+                for s in sims:
+                    rows.write_table(trajectory_table(s, source=several, for_csv=True))
+                stage(handle)
+            else:
+                binary = outputs.open(out, binary=True)
+                parquet = ParquetRows(binary)
+                try:
+                    for s in sims:
+                        parquet.write_table(trajectory_table(s, source=several, for_csv=False))
+                except BaseException:
+                    parquet.abandon()
+                    raise
+                parquet.close()
+                stage(binary)
+        if plot is not None and plot_kind is not None and sims:
+            from ggstab.output.figures.trajectory import save, trajectory_figure
+
+            handle = outputs.open(plot, binary=True)
+            save(trajectory_figure(sims), handle, plot_kind)
+            stage(handle)
+        if junit is not None:
+            outputs.write_text(junit, simulations_junit(records))
+    if out == "-":
+        with stdout_guard():
+            rows = CsvRows(ChunkedStdout())
+            for s in sims:
+                rows.write_table(trajectory_table(s, source=several, for_csv=True))
+        return
+    if fmt is SimulateFormat.json:
+        write_stdout(simulations_json(records))
+    elif fmt is SimulateFormat.markdown:
+        write_stdout(simulations_markdown(records))
+    else:
+        _table(sims, captures)
+
+
+def _table(sims: list[Simulation], captures: list[list[Capture] | None]) -> None:
+    from rich.console import Console
+
+    from ggstab.output.atomic import stdout_closed, stdout_guard
+    from ggstab.output.simulation_report import render_capture, render_simulation
+
+    with stdout_guard():
+        console = Console()
+        console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
+        for s, found in zip(sims, captures, strict=True):
+            render_simulation(s, console)
+            if found is not None:
+                render_capture(found, console)

@@ -1,0 +1,172 @@
+"""JSON-safe records of ``ggstab simulate`` results, and their JSON, Markdown and JUnit forms.
+
+The record is the one machine representation of a simulation; every writer reads it.
+Keys carry units; non-finite numbers become ``null``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+
+from ggstab.output.junit import TestCase, junit_xml
+from ggstab.output.records import Record, analysis_record, num
+from ggstab.output.text import json_text, markdown
+from ggstab.simulate.run import Simulation
+
+#: Identifier of the ``simulate`` JSON document format; bump on breaking changes.
+SIMULATE_SCHEMA = "ggstab.simulate/1"
+
+_ANGLES = ("yaw", "pitch", "roll")
+
+
+def _deg(x: float) -> float | None:
+    return num(math.degrees(x))
+
+
+def _frequencies(f: tuple[float, tuple[float, float]] | None) -> Record | None:
+    if f is None:
+        return None
+    return {"pitch": num(f[0]), "roll_yaw": [num(v) for v in f[1]]}
+
+
+def simulation_record(s: Simulation) -> Record:
+    """Return the JSON-safe record of one simulation.
+
+    Parameters
+    ----------
+    s : Simulation
+
+    Returns
+    -------
+    dict
+        ``source, name, error`` (None), ``bounded, agrees_with_linear, integrated,
+        max_abs_deg {yaw, pitch, roll}, frequencies_over_omega {pitch, roll_yaw}``
+        (None unless bounded), ``growth_over_omega`` (None when bounded),
+        ``jacobi_relative_drift, orbits, omega_rad_s`` and ``linear`` (the ``check``
+        record of the same body), with the start, the linear envelope and the linear
+        frequencies and growth beside the measured ones.
+    """
+    omega = s.omega_rad_s
+    settings = s.settings
+    return {
+        "source": s.case.source,
+        "name": s.case.spacecraft.name,
+        "error": None,
+        "bounded": s.bounded,
+        "motion": s.motion,
+        "agrees_with_linear": s.agrees_with_linear,
+        "integrated": s.integrated,
+        "explanation": s.explanation,
+        "max_abs_deg": {a: _deg(v) for a, v in zip(_ANGLES, s.max_abs_rad, strict=True)},
+        "max_rotation_deg": _deg(float(s.rotation_rad.max())),
+        "limit_deg": _deg(s.limit_rad),
+        "linear_envelope_deg": {a: _deg(v) for a, v in zip(_ANGLES, s.envelope_rad, strict=True)},
+        "frequencies_over_omega": _frequencies(s.frequencies_over_omega),
+        "linear_frequencies_over_omega": _frequencies(s.linear_frequencies_over_omega),
+        "growth_over_omega": num(s.growth_over_omega),
+        "linear_growth_over_omega": num(s.linear_growth_over_omega),
+        "jacobi_relative_drift": num(s.jacobi_relative_drift),
+        "orbits": num(settings.orbits),
+        "omega_rad_s": num(omega),
+        "samples": len(s.tau),
+        "integrator_steps": s.n_steps,
+        "rtol": num(settings.rtol),
+        "start": {
+            "angles_deg": {a: _deg(v) for a, v in zip(_ANGLES, settings.angles_rad, strict=True)},
+            "rates_deg_s": [_deg(v) for v in settings.rates_rad_s],
+        },
+        "linear": analysis_record(s.analysis),
+    }
+
+
+def simulation_error_record(
+    source: str, message: str, details: list[Record] | None = None
+) -> Record:
+    """Return the record of a file that could not be simulated (``error`` set)."""
+    return {
+        "source": source,
+        "name": None,
+        "error": message,
+        "error_details": details or [],
+        "bounded": None,
+        "motion": None,
+        "agrees_with_linear": None,
+        "max_abs_deg": None,
+        "frequencies_over_omega": None,
+        "growth_over_omega": None,
+        "jacobi_relative_drift": None,
+        "orbits": None,
+        "omega_rad_s": None,
+        "linear": None,
+    }
+
+
+def simulations_json(records: Sequence[Record]) -> str:
+    """Return ``{"schema": "ggstab.simulate/1", "results": [...]}`` (no NaN, ever)."""
+    document = json.dumps(
+        {"schema": SIMULATE_SCHEMA, "results": list(records)},
+        indent=2,
+        allow_nan=False,
+        ensure_ascii=False,
+    )
+    return json_text(document) + "\n"
+
+
+def _cell(x: float | None, digits: int = 4) -> str:
+    return "" if x is None else f"{x:.{digits}g}"
+
+
+def _verdict(r: Record) -> str:
+    if r["error"] is not None:
+        return "error"
+    motion = str(r["motion"])
+    agrees = r["agrees_with_linear"]
+    return motion + ("" if agrees is None else ", agrees" if agrees else ", DISAGREES")
+
+
+def simulations_markdown(records: Sequence[Record]) -> str:
+    """Return a Markdown table, one row per file (for CI job summaries)."""
+    lines = [
+        "| source | name | linear | nonlinear | max yaw/pitch/roll (°) | "
+        "frequencies / Ω (pitch; roll–yaw) | growth / Ω | Jacobi drift |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in records:
+        if r["error"] is not None:
+            row = [markdown(r["source"]), "", "", "error: " + markdown(r["error"])] + [""] * 4
+        else:
+            m, f = r["max_abs_deg"], r["frequencies_over_omega"]
+            freq = (
+                ""
+                if f is None
+                else f"{_cell(f['pitch'])}; {', '.join(_cell(v) for v in f['roll_yaw'])}"
+            )
+            row = [
+                markdown(r["source"]),
+                markdown(r["name"]),
+                markdown(r["linear"]["region"]),
+                _verdict(r),
+                " / ".join(_cell(m[a], 3) for a in _ANGLES),
+                freq,
+                _cell(r["growth_over_omega"]),
+                _cell(r["jacobi_relative_drift"], 2),
+            ]
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def simulations_junit(records: Sequence[Record]) -> str:
+    """Return JUnit XML: one test case per file; tumbling or a disagreement fails."""
+    cases = []
+    for r in records:
+        name = r["source"] if r["name"] is None else f"{r['source']} ({r['name']})"
+        if r["error"] is not None:
+            cases.append(TestCase(name, "error", "ConfigError", r["error"], r["error"]))
+        elif not r["bounded"] or r["agrees_with_linear"] is False:
+            kind = r["motion"].capitalize() if not r["bounded"] else "Disagreement"
+            cases.append(TestCase(name, "failure", kind, _verdict(r), r["explanation"]))
+        else:
+            cases.append(TestCase(name, output=r["explanation"]))
+    return junit_xml("ggstab.simulate", cases)

@@ -1,0 +1,138 @@
+"""The human report of ``ggstab simulate``: nonlinear motion beside linear theory.
+
+Every cell and line is a :class:`~rich.text.Text` or plain text ggstab wrote, never
+markup built from user text (:mod:`ggstab.output.text`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from rich import box
+from rich.console import Console
+from rich.table import Table
+from rich.text import Text
+
+from ggstab.output.text import rich_text, visible
+from ggstab.simulate.capture import MAX_ANGLE_DEG, Capture
+from ggstab.simulate.run import Simulation
+
+_ANGLES = ("yaw", "pitch", "roll")
+
+
+def _g(x: float | None, digits: int = 6) -> str:
+    return "—" if x is None or not math.isfinite(x) else f"{x:.{digits}g}"
+
+
+def _headline(s: Simulation) -> Text:
+    text = Text(s.motion.upper(), style="bold green" if s.bounded else "bold red")
+    lin = s.analysis
+    text.append(f"  linear theory: {lin.region.label}", style="dim")
+    if s.agrees_with_linear is False:
+        text.append("  — DISAGREES WITH LINEAR THEORY", style="bold yellow")
+    text.append("\n" + visible(s.explanation))
+    return text
+
+
+def _run(s: Simulation) -> Text:
+    yaw, pitch, roll = (math.degrees(v) for v in s.settings.angles_rad)
+    rates = ", ".join(f"{math.degrees(v):.4g}" for v in s.settings.rates_rad_s)
+    omega = s.omega_rad_s
+    span = f"{s.settings.orbits:g} orbits"
+    if omega is not None:
+        span += f" ({s.settings.orbits * 2 * math.pi / omega / 3600:.3g} h)"
+    return rich_text(
+        f"Start: yaw {yaw:.4g}°, pitch {pitch:.4g}°, roll {roll:.4g}°; rates relative to the "
+        f"orbit frame ({rates}) °/s. Run: {span}, {len(s.tau)} samples, "
+        f"{s.n_steps} integrator steps (DOP853, rtol {s.settings.rtol:g}).",
+        "dim",
+    )
+
+
+def _comparison(s: Simulation) -> Table:
+    t = Table(box=box.SIMPLE_HEAD, pad_edge=False)
+    t.add_column("quantity")
+    t.add_column("nonlinear", justify="right")
+    t.add_column("linear theory", justify="right")
+    for name, peak, env in zip(_ANGLES, s.max_abs_rad, s.envelope_rad, strict=True):
+        t.add_row(
+            f"max |{name}| (°)",
+            _g(math.degrees(peak), 4),
+            f"{_g(math.degrees(env), 4)} (envelope)",
+        )
+    t.add_row(
+        "max rotation from equilibrium (°)",
+        _g(math.degrees(float(s.rotation_rad.max())), 4),
+        f"limit {_g(math.degrees(s.limit_rad), 4)}",
+    )
+    lin_pitch, lin_ry = s.linear_frequencies_over_omega
+    measured = s.frequencies_over_omega
+    stable = s.analysis.stable
+    rows = (
+        ("pitch frequency / Ω", None if measured is None else measured[0], lin_pitch),
+        ("roll–yaw frequency 1 / Ω", None if measured is None else measured[1][0], lin_ry[0]),
+        ("roll–yaw frequency 2 / Ω", None if measured is None else measured[1][1], lin_ry[1]),
+    )
+    for label, value, linear in rows:
+        t.add_row(label, _g(value, 7), _g(linear, 7) if stable else "—")
+    t.add_row(
+        "growth rate / Ω",
+        _g(s.growth_over_omega, 5) if not s.bounded else "—",
+        _g(s.linear_growth_over_omega, 5),
+    )
+    t.add_row("Jacobi integral relative drift", _g(s.jacobi_relative_drift, 2), "0 (conserved)")
+    return t
+
+
+def render_simulation(s: Simulation, console: Console) -> None:
+    """Print the report of one simulation.
+
+    Parameters
+    ----------
+    s : Simulation
+    console : rich.console.Console
+    """
+    style = "green" if s.passed else "red"
+    title = Text.assemble((visible(s.case.spacecraft.name), "bold"), " — ", visible(s.case.source))
+    console.rule(title, align="left", style=style)
+    console.print(_headline(s))
+    console.print(_run(s))
+    console.print(_comparison(s))
+    if s.omega_rad_s is None:
+        console.print(
+            rich_text("No [orbit] in the config: times are in orbits and rates over Ω.", "dim")
+        )
+    console.print()
+
+
+def render_capture(captures: Sequence[Capture], console: Console) -> None:
+    """Print the capture search results of one spacecraft.
+
+    Parameters
+    ----------
+    captures : sequence of Capture
+    console : rich.console.Console
+    """
+    t = Table(
+        title="Capture: the largest initial angle that stays bounded "
+        "(the other angles and the rates as started)",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("axis")
+    t.add_column("bounded up to (°)", justify="right")
+    t.add_column("tumbles from (°)", justify="right")
+    t.add_column("runs", justify="right")
+    for c in captures:
+        t.add_row(
+            c.axis,
+            "none (0° tumbles)" if c.bounded_deg is None else f"{c.bounded_deg:.4g}",
+            f"above {MAX_ANGLE_DEG:g} (none found)"
+            if c.tumbling_deg is None
+            else f"{c.tumbling_deg:.4g}",
+            str(c.simulations),
+        )
+    console.print(t)
+    console.print()

@@ -1,0 +1,69 @@
+"""The sampled trajectory of ``ggstab simulate --out``: one row per sample, CSV or Parquet."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ggstab.output.text import csv_text
+from ggstab.simulate.run import Simulation
+
+#: Columns after the optional ``source``: SI time and orbits, the 3-2-1 angles of the
+#: flown principal axes relative to the orbit frame, the body rate relative to the
+#: orbit frame (body components), the rotation from the equilibrium, and the linear
+#: prediction of the same start.
+COLUMNS = (
+    "t_s",
+    "t_orbits",
+    "yaw_deg",
+    "pitch_deg",
+    "roll_deg",
+    "w1_deg_s",
+    "w2_deg_s",
+    "w3_deg_s",
+    "rotation_deg",
+    "linear_yaw_deg",
+    "linear_pitch_deg",
+    "linear_roll_deg",
+)
+
+
+def trajectory_table(s: Simulation, *, source: bool, for_csv: bool) -> dict[str, np.ndarray]:
+    """Return the columns of one simulation's rows.
+
+    Parameters
+    ----------
+    s : Simulation
+    source : bool
+        Lead with a ``source`` column (the config path), for several files.
+    for_csv : bool
+        Escape the source text for a CSV cell (Parquet stores it as it is).
+
+    Returns
+    -------
+    dict of str to ndarray
+        Equal-length columns; ``t_s`` and the rates are empty (NaN) without an orbit,
+        and a linear prediction that overflowed (a diverging body) is NaN.
+    """
+    omega = s.omega_rad_s
+    n = len(s.tau)
+    unknown = np.full(n, math.nan)
+    with np.errstate(invalid="ignore", over="ignore"):
+        linear = np.degrees(s.linear_rad)
+    linear[~np.isfinite(linear)] = math.nan
+    rates = np.degrees(s.rates_over_omega * omega) if omega is not None else None
+    columns = [
+        s.tau / omega if omega is not None else unknown,
+        s.orbits,
+        *np.degrees(s.angles_rad),
+        *(rates if rates is not None else (unknown, unknown, unknown)),
+        np.degrees(s.rotation_rad),
+        *linear,
+    ]
+    table: dict[str, np.ndarray] = {}
+    if source:
+        text = csv_text(s.case.source) if for_csv else s.case.source
+        table["source"] = np.full(n, text)
+    table.update(zip(COLUMNS, (np.ascontiguousarray(c) for c in columns), strict=True))
+    return table
