@@ -1,0 +1,288 @@
+"""The nonlinear attitude core (``ggstab.core.motion``) against independent references.
+
+References, none of them the formula under test restated:
+
+* rotations written here as products of elementary rotations, and scipy's
+  ``Rotation`` to turn a direction cosine matrix back into Euler parameters;
+* finite differences along known rotation histories (constant body rate: the
+  exponential of a skew matrix);
+* the oracle (``tests/oracle.py``): Euler's equations with 3-2-1 angle kinematics,
+  written from first principles in SI time, its complex-step Jacobian and its Jacobi
+  integral;
+* trajectories integrated here with ``scipy.integrate.solve_ivp`` (not the project's
+  batch integrator), Psiaki's published roots, and least-squares fits of sinusoids.
+
+Units: our model runs in orbit-rate units (τ = Ω t, rates over Ω); the oracle runs in
+seconds with any Ω. Angles are (yaw ψ, pitch θ, roll φ) in our arrays and
+(φ, θ, ψ) in the oracle's state.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from oracle import (
+    dcm_body_from_orbit,
+)
+from scipy.integrate import solve_ivp
+from scipy.spatial.transform import Rotation
+
+from ggstab.core.motion.attitude import (
+    dcm_from_quaternion,
+    euler321_from_quaternion,
+    euler321_rates,
+    principal_angle,
+    quaternion_from_euler321,
+)
+
+TWO_PI = 2.0 * math.pi
+LEO_OMEGA = 0.0011  # rad/s, a LEO-like orbit rate for the oracle in seconds
+
+# Test bodies (I1, I2, I3) on (roll, pitch, yaw): no zero and no equal pair.
+PSIAKI = (95.0, 110.0, 20.0)  # Lagrange; the README's published example
+LAGRANGE = [PSIAKI, (300.0, 410.0, 170.0), (200.0, 250.0, 100.0)]
+DEBRA_DELP = [(150.0, 99.0, 102.0), (120.0, 98.0, 110.0)]
+PITCH_UNSTABLE = (40.0, 82.0, 70.0)  # I1 < I3; roll-yaw stable
+ROLL_YAW_DIVERGENT = (130.0, 115.0, 50.0)  # b0 < 0; pitch stable
+ROLL_YAW_OSCILLATORY = (180.0, 76.0, 130.0)  # b1^2 < 4 b0; pitch stable
+BOTH_UNSTABLE = (50.0, 120.0, 140.0)  # pitch and roll-yaw divergent
+STABLE = [*LAGRANGE, *DEBRA_DELP]
+BODIES = [*STABLE, PITCH_UNSTABLE, ROLL_YAW_DIVERGENT, ROLL_YAW_OSCILLATORY, BOTH_UNSTABLE]
+
+# Tight solve_ivp tolerances for reference trajectories: DOP853 then keeps angles to
+# a few 1e-12 over a few orbits (two independent models agree that closely), far below
+# every comparison made with them.
+RTOL = 1e-12
+ATOL = 1e-13
+
+
+def _ratios(moments):
+    i1, i2, i3 = moments
+    return (i2 - i1) / i3, (i2 - i3) / i1, (i1 - i3) / i2
+
+
+def _solve(model, y0, tau):
+    """States (7, K) of a one-case model at times tau, by solve_ivp (DOP853, tight)."""
+    sol = solve_ivp(
+        lambda t, y: model.rhs(np.array([t]), y[:, None])[:, 0],
+        (tau[0], tau[-1]),
+        y0,
+        method="DOP853",
+        rtol=RTOL,
+        atol=ATOL,
+        t_eval=tau,
+    )
+    assert sol.success
+    return sol.y
+
+
+# --- independent rotations ---------------------------------------------------------
+
+
+def _r1(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])
+
+
+def _r2(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+
+
+def _r3(a):
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _dcm321(yaw, pitch, roll):
+    """C_BO = R1(roll) R2(pitch) R3(yaw): frame rotations, B components from O's."""
+    return _r1(roll) @ _r2(pitch) @ _r3(yaw)
+
+
+def _angles_from_dcm(c):
+    """3-2-1 angles (yaw, pitch, roll) read off a DCM, for |pitch| < 90°."""
+    return np.array(
+        [math.atan2(c[0, 1], c[0, 0]), -math.asin(c[0, 2]), math.atan2(c[1, 2], c[2, 2])]
+    )
+
+
+def _quaternion_from_dcm(c):
+    """Euler parameters (scalar first) of C_BO, by scipy.
+
+    scipy's matrices are active (they turn vectors), C_BO is the passive matrix of the
+    same rotation: the two are transposes of each other.
+    """
+    x, y, z, w = Rotation.from_matrix(np.asarray(c).T).as_quat()
+    return math.copysign(1.0, w) * np.array([w, x, y, z])  # q and −q: q0 >= 0 chosen
+
+
+def _skew(v):
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _exp_skew(v):
+    """exp([v×]) by Rodrigues' formula: a rotation by |v| about v."""
+    angle = float(np.linalg.norm(v))
+    if angle == 0.0:
+        return np.eye(3)
+    k = _skew(np.asarray(v) / angle)
+    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+
+
+# --- strategies ----------------------------------------------------------------------
+
+angle = st.floats(min_value=-math.radians(80.0), max_value=math.radians(80.0))
+angles3 = st.tuples(angle, angle, angle)
+rate = st.floats(min_value=-2.0, max_value=2.0)
+rates3 = st.tuples(rate, rate, rate)
+# Principal moments of a real body: I1 = b + c, I2 = a + c, I3 = a + b from the
+# second moments a, b, c of its mass along the three axes (all positive), so the
+# triangle inequality holds strictly and no moment is zero.
+second_moment = st.floats(min_value=0.02, max_value=1.0)
+physical_moments = st.builds(
+    lambda a, b, c, scale: (scale * (b + c), scale * (a + c), scale * (a + b)),
+    second_moment,
+    second_moment,
+    second_moment,
+    st.floats(min_value=1e-2, max_value=1e4),
+)
+omega_s = st.sampled_from([1.0, LEO_OMEGA])
+
+
+# --- 1. Attitude ---------------------------------------------------------------------
+
+
+@given(angles=angles3)
+def test_dcm_of_the_321_quaternion_is_the_product_of_elementary_rotations(angles):
+    yaw, pitch, roll = angles
+    q = quaternion_from_euler321(yaw, pitch, roll)
+    np.testing.assert_allclose(dcm_from_quaternion(q), _dcm321(yaw, pitch, roll), atol=1e-14)
+    np.testing.assert_allclose(
+        dcm_from_quaternion(q), dcm_body_from_orbit(roll, pitch, yaw).real, atol=1e-14
+    )
+    assert math.isclose(float(np.sum(q * q)), 1.0, abs_tol=1e-15)
+    # Within ±80° every half angle is within ±40°: q0 >= c^3 - s^3 > 0.
+    assert q[0] > 0.0
+
+
+def test_single_axis_rotations_put_the_orbit_axes_where_geometry_says():
+    # Yaw by +ψ about o3: b1 = cos ψ o1 + sin ψ o2, so o1 = (cos ψ, −sin ψ, 0) in B.
+    psi = 0.3
+    c = dcm_from_quaternion(quaternion_from_euler321(psi, 0.0, 0.0))
+    np.testing.assert_allclose(c[:, 0], [math.cos(psi), -math.sin(psi), 0.0], atol=1e-15)
+    # Pitch by +θ about o2: b1 = cos θ o1 − sin θ o3, so o3 = (−sin θ, 0, cos θ) in B.
+    theta = -0.4
+    c = dcm_from_quaternion(quaternion_from_euler321(0.0, theta, 0.0))
+    np.testing.assert_allclose(c[:, 2], [-math.sin(theta), 0.0, math.cos(theta)], atol=1e-15)
+    # Roll by +φ about o1: b2 = cos φ o2 + sin φ o3, so o2 = (0, cos φ, −sin φ) in B.
+    phi = 0.7
+    c = dcm_from_quaternion(quaternion_from_euler321(0.0, 0.0, phi))
+    np.testing.assert_allclose(c[:, 1], [0.0, math.cos(phi), -math.sin(phi)], atol=1e-15)
+
+
+@given(angles=angles3)
+def test_angles_round_trip_through_the_quaternion(angles):
+    q = quaternion_from_euler321(*angles)
+    np.testing.assert_allclose(euler321_from_quaternion(q), angles, atol=1e-13)
+    # And against scipy's quaternion of the independently built DCM.
+    np.testing.assert_allclose(q, _quaternion_from_dcm(_dcm321(*angles)), atol=1e-14)
+
+
+def test_angles_are_vectorized_over_a_batch():
+    rng = np.random.default_rng(7)
+    angles = rng.uniform(-1.3, 1.3, size=(3, 4, 5))
+    q = quaternion_from_euler321(*angles)
+    assert q.shape == (4, 4, 5)
+    assert dcm_from_quaternion(q).shape == (3, 3, 4, 5)
+    np.testing.assert_allclose(euler321_from_quaternion(q), angles, atol=1e-13)
+    i, j = 2, 3
+    np.testing.assert_allclose(
+        dcm_from_quaternion(q)[:, :, i, j], _dcm321(*angles[:, i, j]), atol=1e-14
+    )
+
+
+@given(
+    quaternion=st.tuples(*(st.floats(min_value=-1.0, max_value=1.0),) * 4),
+    scale=st.floats(min_value=1e-3, max_value=1e3),
+    sign=st.sampled_from([1.0, -1.0]),
+)
+def test_non_unit_quaternions_give_the_same_rotation(quaternion, scale, sign):
+    q = np.array(quaternion)
+    assume(np.linalg.norm(q) > 0.1)
+    unit = q / np.linalg.norm(q)
+    scaled = sign * scale * q
+    c = dcm_from_quaternion(unit)
+    np.testing.assert_allclose(dcm_from_quaternion(scaled), c, atol=1e-14)
+    # A proper rotation, and scipy's matrix of the same quaternion (transposed).
+    np.testing.assert_allclose(c @ c.T, np.eye(3), atol=1e-14)
+    assert math.isclose(float(np.linalg.det(c)), 1.0, abs_tol=1e-14)
+    np.testing.assert_allclose(
+        c, Rotation.from_quat([*unit[1:], unit[0]]).as_matrix().T, atol=1e-14
+    )
+    assert math.isclose(
+        float(principal_angle(scaled)), float(principal_angle(unit)), abs_tol=1e-14
+    )
+    assume(abs(c[0, 2]) < 0.99)  # away from gimbal lock, angles are well conditioned
+    # Equal as angles: modulo 2π (yaw and roll near ±π may come out as π or −π).
+    difference = euler321_from_quaternion(scaled) - euler321_from_quaternion(unit)
+    np.testing.assert_allclose(np.angle(np.exp(1j * difference)), 0.0, atol=1e-12)
+
+
+@given(quaternion=st.tuples(*(st.floats(min_value=-1.0, max_value=1.0),) * 4))
+def test_principal_angle_is_the_rotation_angle_of_the_dcm(quaternion):
+    q = np.array(quaternion)
+    assume(np.linalg.norm(q) > 0.1)
+    c = dcm_from_quaternion(q)
+    # cos Φ = (tr C − 1)/2 and sin Φ = |vee(Cᵀ − C)|/2: the angle from the matrix alone,
+    # well conditioned at every angle when taken together by atan2.
+    cos_phi = (np.trace(c) - 1.0) / 2.0
+    sin_phi = np.linalg.norm([c[1, 2] - c[2, 1], c[2, 0] - c[0, 2], c[0, 1] - c[1, 0]]) / 2.0
+    expected = math.atan2(sin_phi, cos_phi)
+    got = float(principal_angle(q))
+    assert 0.0 <= got <= math.pi
+    assert math.isclose(got, expected, abs_tol=1e-12)
+    assert math.isclose(math.cos(got), cos_phi, abs_tol=1e-13)
+
+
+def test_principal_angle_of_a_known_rotation():
+    # 50° about an arbitrary axis, built with scipy's rotation vector.
+    axis = np.array([1.0, -2.0, 0.5]) / np.linalg.norm([1.0, -2.0, 0.5])
+    c = Rotation.from_rotvec(math.radians(50.0) * axis).as_matrix().T
+    q = _quaternion_from_dcm(c)
+    assert math.isclose(float(principal_angle(q)), math.radians(50.0), rel_tol=1e-13)
+    assert math.isclose(float(principal_angle(-q)), math.radians(50.0), rel_tol=1e-13)
+    # Small angles: Φ = |(φ, θ, ψ)| to first order (the angles are not the components
+    # of the rotation vector, so they differ at second order).
+    small = np.array([2e-4, -1e-4, 3e-4])
+    phi = float(principal_angle(quaternion_from_euler321(*small)))
+    assert abs(phi - float(np.linalg.norm(small))) < float(np.sum(small**2))
+
+
+@given(angles=st.tuples(*(st.floats(min_value=-1.0, max_value=1.0),) * 3), w=rates3)
+def test_euler321_rates_are_finite_differences_along_a_constant_rate_history(angles, w):
+    # A body turning at constant ω_B/O = w (body components) has C(t) = exp(−t[w×]) C0
+    # (Ċ = −[w×] C; Rodrigues' formula). Its angles, read off C(t), differenced in t,
+    # are the angle rates.
+    w = np.array(w)
+    c0 = _dcm321(*angles)
+    h = 1e-5
+
+    def angles_at(t):
+        return _angles_from_dcm(_exp_skew(-t * w) @ c0)
+
+    fd = (angles_at(h) - angles_at(-h)) / (2.0 * h)
+    # The 3-2-1 rates grow like 1/cos θ: |θ| <= 1 rad keeps them O(1).
+    np.testing.assert_allclose(euler321_rates(np.array(angles), w), fd, atol=1e-8)
+
+
+def test_euler321_rates_are_vectorized():
+    rng = np.random.default_rng(3)
+    angles = rng.uniform(-1.0, 1.0, size=(3, 6))
+    w = rng.uniform(-1.0, 1.0, size=(3, 6))
+    out = euler321_rates(angles, w)
+    assert out.shape == (3, 6)
+    for j in range(6):
+        np.testing.assert_array_equal(out[:, j], euler321_rates(angles[:, j], w[:, j]))
