@@ -22,11 +22,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from oracle import (
     dcm_body_from_orbit,
+    rhs_real,
 )
+from oracle import rhs as oracle_rhs
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
 
@@ -36,6 +39,11 @@ from ggstab.core.motion.attitude import (
     euler321_rates,
     principal_angle,
     quaternion_from_euler321,
+)
+from ggstab.core.motion.equations import (
+    AttitudeModel,
+    initial_state,
+    relative_rates,
 )
 
 TWO_PI = 2.0 * math.pi
@@ -286,3 +294,166 @@ def test_euler321_rates_are_vectorized():
     assert out.shape == (3, 6)
     for j in range(6):
         np.testing.assert_array_equal(out[:, j], euler321_rates(angles[:, j], w[:, j]))
+
+
+# --- 2. Equations of motion against the oracle ---------------------------------------
+
+
+def _our_state(angles, w_over_omega):
+    """State (7, 1) of our model: quaternion of the angles, ω_B/N over Ω."""
+    q = quaternion_from_euler321(*angles)
+    return np.concatenate([q, np.asarray(w_over_omega, dtype=float)])[:, None]
+
+
+def _oracle_state(angles, w_over_omega, omega):
+    yaw, pitch, roll = angles
+    return np.array([roll, pitch, yaw, *(omega * np.asarray(w_over_omega))])
+
+
+def _angle_rates_by_chain_rule(q, q_dot, h=1e-6):
+    """d(yaw, pitch, roll)/dτ from q' by central differences of the angle map."""
+    return (euler321_from_quaternion(q + h * q_dot) - euler321_from_quaternion(q - h * q_dot)) / (
+        2.0 * h
+    )
+
+
+@given(moments=physical_moments, angles=angles3, w=rates3, omega=omega_s)
+def test_rhs_matches_the_oracle(moments, angles, w, omega):
+    model = AttitudeModel.from_principal([moments])
+    y = _our_state(angles, w)
+    ours = model.rhs(np.zeros(1), y)[:, 0]
+    # Oracle in seconds: d/dt = Ω d/dτ, ω = Ω (ω/Ω), so ω' (rad/s²) = Ω² (ω/Ω)'.
+    ref = oracle_rhs(_oracle_state(angles, w, omega), moments, omega).real
+    np.testing.assert_allclose(ours[4:], ref[3:] / omega**2, rtol=1e-11, atol=1e-11)
+    yaw_rate, pitch_rate, roll_rate = ref[2] / omega, ref[1] / omega, ref[0] / omega
+    np.testing.assert_allclose(
+        _angle_rates_by_chain_rule(y[:4, 0], ours[:4]),
+        [yaw_rate, pitch_rate, roll_rate],
+        rtol=1e-7,
+        atol=1e-7,
+    )
+    # The quaternion derivative is orthogonal to q: unit length is kept.
+    assert abs(float(ours[:4] @ y[:4, 0])) < 1e-14
+
+
+@given(moments=physical_moments, angles=angles3, w=rates3, scale=st.floats(0.1, 10.0))
+def test_rhs_of_a_non_unit_quaternion(moments, angles, w, scale):
+    # The attitude is the quaternion's direction: ω' is unchanged and q' scales with q.
+    model = AttitudeModel.from_principal([moments])
+    y = _our_state(angles, w)
+    scaled = y.copy()
+    scaled[:4] *= scale
+    f, g = model.rhs(np.zeros(1), y), model.rhs(np.zeros(1), scaled)
+    np.testing.assert_allclose(g[4:], f[4:], rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(g[:4], scale * f[:4], rtol=1e-12, atol=1e-12 * scale)
+
+
+@pytest.mark.parametrize("omega", [1.0, LEO_OMEGA])
+@pytest.mark.parametrize("moments", [PSIAKI, DEBRA_DELP[1], ROLL_YAW_DIVERGENT])
+def test_trajectory_matches_the_oracle_trajectory(moments, omega):
+    # The oracle integrated in seconds and our model in τ = Ω t, from 20° with rates
+    # 0.1-0.3 Ω, over two orbits: the same attitude at the same instants.
+    angles, w = np.array([0.3, -0.25, 0.35]), np.array([0.2, 1.1, -0.3])
+    tau = np.linspace(0.0, 2 * TWO_PI, 41)
+    sol = solve_ivp(
+        lambda _, x: rhs_real(x, moments, omega),
+        (0.0, tau[-1] / omega),
+        _oracle_state(angles, w, omega),
+        method="DOP853",
+        rtol=RTOL,
+        atol=ATOL * omega,
+        t_eval=tau / omega,
+    )
+    assert sol.success
+    y = _solve(AttitudeModel.from_principal([moments]), _our_state(angles, w)[:, 0], tau)
+    ours = euler321_from_quaternion(y[:4])
+    np.testing.assert_allclose(ours, sol.y[[2, 1, 0]], atol=1e-10)
+    np.testing.assert_allclose(y[4:], sol.y[3:] / omega, atol=1e-10)
+    assert np.max(np.abs(ours - ours[:, :1])) > 0.1  # it moved
+
+
+def test_rhs_is_vectorized_over_the_batch():
+    # A batch gives each column what the column alone gives, whatever its neighbours.
+    rng = np.random.default_rng(11)
+    moments = np.array(BODIES)
+    model = AttitudeModel.from_principal(moments)
+    y = initial_state(
+        rng.uniform(-1.0, 1.0, (3, len(BODIES))), rng.uniform(-1, 1, (3, len(BODIES)))
+    )
+    f = model.rhs(np.zeros(len(BODIES)), y)
+    assert f.shape == (7, len(BODIES))
+    for b in range(len(BODIES)):
+        np.testing.assert_array_equal(f[:, b], model.subset([b]).rhs(np.zeros(1), y[:, [b]])[:, 0])
+
+
+def test_initial_state_and_relative_rates_are_inverse():
+    rng = np.random.default_rng(5)
+    angles = rng.uniform(-1.2, 1.2, (3, 8))
+    rates = rng.uniform(-2.0, 2.0, (3, 8))
+    y = initial_state(angles, rates)
+    np.testing.assert_allclose(relative_rates(y), rates, atol=1e-15)
+    for b in range(8):
+        # ω_B/N = ω_B/O + Ω o2, o2 the second column of the independently built DCM.
+        np.testing.assert_allclose(
+            y[4:, b], rates[:, b] + _dcm321(*angles[:, b])[:, 1], atol=1e-15
+        )
+
+
+# --- 3. Full tensors -----------------------------------------------------------------
+
+# The principal frame P sits at this rotation from the body frame B: R = C_BP.
+MISALIGNMENT = np.radians([25.0, -35.0, 50.0])  # 3-2-1 angles of P relative to B
+R_BP = _dcm321(*MISALIGNMENT).T  # C_BP = C_PB^T
+
+
+def _full_start(angles_p, w_p):
+    """The same physical state seen from B: C_BO = C_BP C_PO, ω_B = C_BP ω_P."""
+    c_bo = R_BP @ _dcm321(*angles_p)
+    return np.concatenate([_quaternion_from_dcm(c_bo), R_BP @ np.asarray(w_p)])
+
+
+@given(moments=physical_moments, angles=angles3, w=rates3)
+def test_full_tensor_rhs_is_the_rotated_diagonal_rhs(moments, angles, w):
+    diagonal = AttitudeModel.from_principal([moments])
+    full = AttitudeModel((R_BP @ np.diag(moments) @ R_BP.T)[:, :, None])
+    f_p = diagonal.rhs(np.zeros(1), _our_state(angles, w))[:, 0]
+    y_b = _full_start(angles, w)
+    f_b = full.rhs(np.zeros(1), y_b[:, None])[:, 0]
+    np.testing.assert_allclose(f_b[4:], R_BP @ f_p[4:], rtol=1e-9, atol=1e-9)
+    # C_BO' = C_BP C_PO': differentiate each DCM along its quaternion derivative.
+    h = 1e-6
+    q_p = _our_state(angles, w)[:4, 0]
+    dc_p = (dcm_from_quaternion(q_p + h * f_p[:4]) - dcm_from_quaternion(q_p - h * f_p[:4])) / (
+        2 * h
+    )
+    dc_b = (
+        dcm_from_quaternion(y_b[:4] + h * f_b[:4]) - dcm_from_quaternion(y_b[:4] - h * f_b[:4])
+    ) / (2 * h)
+    np.testing.assert_allclose(dc_b, R_BP @ dc_p, atol=1e-7)
+
+
+def test_full_tensor_body_moves_like_its_principal_body():
+    # A DeBra-Delp body 8° off its equilibrium with small rates, over two orbits: the
+    # orbit-frame attitude of the principal frame is the same whichever frame the
+    # tensor is given in.
+    moments = DEBRA_DELP[0]
+    angles_p = np.radians([8.0, -5.0, 6.0])
+    w_p = np.array([0.05, 1.02, -0.03])  # ω_B/N over Ω, principal components
+    tau = np.linspace(0.0, 2 * TWO_PI, 41)
+    y_p = _solve(AttitudeModel.from_principal([moments]), _our_state(angles_p, w_p)[:, 0], tau)
+    full = AttitudeModel((R_BP @ np.diag(moments) @ R_BP.T)[:, :, None])
+    y_b = _solve(full, _full_start(angles_p, w_p), tau)
+    c_po = dcm_from_quaternion(y_p[:4])  # (3, 3, K)
+    c_bo = dcm_from_quaternion(y_b[:4])
+    np.testing.assert_allclose(np.einsum("ji,jkn->ikn", R_BP, c_bo), c_po, atol=1e-10)
+    np.testing.assert_allclose(R_BP.T @ y_b[4:], y_p[4:], atol=1e-10)
+    # The motion is not trivial: it swings beyond its start (12.8° from 11.4°).
+    assert np.max(principal_angle(y_p[:4])) > math.radians(12.0)
+
+
+def test_full_tensor_equilibrium_is_the_principal_attitude():
+    # With a full tensor, the equilibrium has the principal axes on the orbit axes:
+    # C_BO = C_BP, ω_B/N = Ω o2 in B components.
+    full = AttitudeModel((R_BP @ np.diag(PSIAKI) @ R_BP.T)[:, :, None])
+    y = np.concatenate([_quaternion_from_dcm(R_BP), R_BP[:, 1]])[:, None]
+    np.testing.assert_allclose(full.rhs(np.zeros(1), y), 0.0, atol=1e-13)
