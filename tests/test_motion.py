@@ -27,6 +27,9 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from oracle import (
     dcm_body_from_orbit,
+    jacobian,
+    linearized_eigenvalues,
+    matched,
     rhs_real,
 )
 from oracle import rhs as oracle_rhs
@@ -45,6 +48,8 @@ from ggstab.core.motion.equations import (
     initial_state,
     relative_rates,
 )
+from ggstab.core.motion.linear import linear_system
+from ggstab.simulate.linear import linear_response
 
 TWO_PI = 2.0 * math.pi
 LEO_OMEGA = 0.0011  # rad/s, a LEO-like orbit rate for the oracle in seconds
@@ -457,3 +462,119 @@ def test_full_tensor_equilibrium_is_the_principal_attitude():
     full = AttitudeModel((R_BP @ np.diag(PSIAKI) @ R_BP.T)[:, :, None])
     y = np.concatenate([_quaternion_from_dcm(R_BP), R_BP[:, 1]])[:, None]
     np.testing.assert_allclose(full.rhs(np.zeros(1), y), 0.0, atol=1e-13)
+
+
+# --- 4. Linear system ----------------------------------------------------------------
+
+
+def _oracle_in_linear_state(moments, omega):
+    """The oracle's Jacobian in our linear state (ψ, θ, φ, ψ', θ', φ'), τ units.
+
+    At the equilibrium the 3-2-1 angle rates are the components (r, q, p) of ω_B/O, and
+    to first order δω_B/O = δω − Ω δ(C_BO e2); the derivative of C_BO e2 by the
+    angles comes from the oracle's DCM by complex step.
+    """
+    j = jacobian(moments, omega)
+    dn = np.empty((3, 3))  # d(C_BO e2)/d(φ, θ, ψ)
+    for k in range(3):
+        a = np.zeros(3, dtype=complex)
+        a[k] = 1e-30j
+        dn[:, k] = dcm_body_from_orbit(*a)[:, 1].imag / 1e-30
+    t = np.zeros((6, 6))
+    for row, oracle_angle in enumerate((2, 1, 0)):  # ψ, θ, φ
+        t[row, oracle_angle] = 1.0
+    for row, component in zip((3, 4, 5), (2, 1, 0), strict=True):  # ψ' = r, θ' = q, φ' = p
+        t[row, 3 + component] = 1.0 / omega  # rates over Ω
+        t[row, :3] = -dn[component]
+    # Cross-check of the transformation: the oracle's own kinematics, linearized,
+    # say the same (its rows for φ', θ', ψ' in τ units).
+    np.testing.assert_allclose(t[3:], j[[2, 1, 0]] / omega, atol=1e-12 / omega)
+    return t, t @ j @ np.linalg.inv(t) / omega
+
+
+@pytest.mark.parametrize("omega", [1.0, LEO_OMEGA])
+@pytest.mark.parametrize("moments", BODIES)
+def test_linear_system_is_the_oracle_jacobian_entry_by_entry(moments, omega):
+    _, expected = _oracle_in_linear_state(moments, omega)
+    np.testing.assert_allclose(linear_system(*_ratios(moments)), expected, atol=1e-10)
+
+
+@pytest.mark.parametrize("moments", BODIES)
+def test_linear_modes_are_the_oracle_modes(moments):
+    # Every eigenpair (λ, v) of the oracle maps to one of ours: A (T v) = (λ/Ω) T v.
+    t, _ = _oracle_in_linear_state(moments, 1.0)
+    values, vectors = np.linalg.eig(jacobian(moments, 1.0))
+    a = linear_system(*_ratios(moments))
+    for lam, v in zip(values, vectors.T, strict=True):
+        u = t @ v
+        np.testing.assert_allclose(a @ u, lam * u, atol=1e-12 * np.linalg.norm(u))
+
+
+def test_coupling_signs_are_seen_that_eigenvalues_hide():
+    # Flipping both gyroscopic couplings keeps the characteristic polynomial (only their
+    # product enters), so eigenvalues alone cannot tell; the entry-wise comparison can.
+    a = linear_system(*_ratios(PSIAKI))
+    flipped = a.copy()
+    flipped[3, 5], flipped[5, 3] = -a[3, 5], -a[5, 3]
+    ev = np.linalg.eigvals(a)
+    np.testing.assert_allclose(matched(ev, np.linalg.eigvals(flipped)), ev, atol=1e-12)
+    _, expected = _oracle_in_linear_state(PSIAKI, 1.0)
+    assert np.max(np.abs(flipped - expected)) > 0.1
+    assert np.max(np.abs(a - expected)) < 1e-12
+
+
+@pytest.mark.parametrize("omega", [1.0, LEO_OMEGA])
+@pytest.mark.parametrize("moments", BODIES)
+def test_linear_eigenvalues_match_the_oracle(moments, omega):
+    expected = linearized_eigenvalues(moments, omega) / omega
+    got = matched(expected, np.linalg.eigvals(linear_system(*_ratios(moments))))
+    np.testing.assert_allclose(got, expected, rtol=1e-10, atol=1e-10)
+
+
+@given(moments=physical_moments)
+def test_linear_eigenvalues_match_the_oracle_for_any_body(moments):
+    expected = linearized_eigenvalues(moments, 1.0)
+    # Repeated roots are ill-conditioned (errors ~ sqrt(eps)); compare separated ones.
+    gaps = np.abs(expected[:, None] - expected[None, :]) + np.eye(6)
+    assume(gaps.min() > 1e-3)
+    got = matched(expected, np.linalg.eigvals(linear_system(*_ratios(moments))))
+    np.testing.assert_allclose(got, expected, rtol=1e-9, atol=1e-9)
+
+
+@given(moments=physical_moments)
+def test_linear_system_is_the_oracle_jacobian_for_any_body(moments):
+    _, expected = _oracle_in_linear_state(moments, 1.0)
+    np.testing.assert_allclose(linear_system(*_ratios(moments)), expected, atol=1e-12)
+
+
+def test_psiaki_published_roots():
+    omega = 0.001
+    published = np.array([0.000864158930789, 0.001430193883868, 0.001950861584348], dtype=complex)
+    expected = np.concatenate([1j * published, -1j * published])
+    a = linear_system(*_ratios(PSIAKI))
+    values, vectors = np.linalg.eig(a)
+    got = matched(expected, values * omega)
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-18)
+    # The 0.00143 pair is the pitch mode: its eigenvectors live in (θ, θ') alone.
+    for lam, v in zip(values, vectors.T, strict=True):
+        pitch = np.linalg.norm(v[[1, 4]]) / np.linalg.norm(v)
+        is_pitch = math.isclose(abs(lam.imag) * omega, 0.001430193883868, rel_tol=1e-9)
+        assert math.isclose(pitch, 1.0 if is_pitch else 0.0, abs_tol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "moments",
+    [PSIAKI, DEBRA_DELP[0], PITCH_UNSTABLE, ROLL_YAW_OSCILLATORY, (1.0, 1.0, 1.0)],
+    ids=["lagrange", "debra-delp", "pitch-unstable", "roll-yaw-oscillatory", "sphere"],
+)
+def test_linear_response_is_the_solution_of_the_linear_system(moments):
+    # Against solve_ivp on x' = A x (the sphere is critical: zero roots, drift).
+    a = linear_system(*_ratios(moments))
+    x0 = np.array([0.01, -0.02, 0.015, 0.003, 0.01, -0.004])
+    tau = np.linspace(0.0, 2 * TWO_PI, 33)
+    got = linear_response(a[None], x0[:, None], tau[:, None])[:, :, 0]
+    sol = solve_ivp(
+        lambda t, x: a @ x, (0, tau[-1]), x0, method="DOP853", rtol=1e-12, atol=1e-15, t_eval=tau
+    )
+    scale = np.max(np.abs(sol.y))
+    np.testing.assert_allclose(got, sol.y.T, rtol=0, atol=1e-10 * scale)
