@@ -49,7 +49,7 @@ from ggstab.core.motion.equations import (
     relative_rates,
 )
 from ggstab.core.motion.linear import linear_system
-from ggstab.simulate.linear import linear_response
+from ggstab.simulate.linear import envelope, linear_response, modal_envelope
 
 TWO_PI = 2.0 * math.pi
 LEO_OMEGA = 0.0011  # rad/s, a LEO-like orbit rate for the oracle in seconds
@@ -578,3 +578,111 @@ def test_linear_response_is_the_solution_of_the_linear_system(moments):
     )
     scale = np.max(np.abs(sol.y))
     np.testing.assert_allclose(got, sol.y.T, rtol=0, atol=1e-10 * scale)
+
+
+# --- 5. Small amplitude --------------------------------------------------------------
+
+
+def _nonlinear_angles(moments, angles, rates_bo, tau):
+    model = AttitudeModel.from_principal([moments])
+    y0 = initial_state(np.asarray(angles)[:, None], np.asarray(rates_bo)[:, None])[:, 0]
+    y = _solve(model, y0, tau)
+    return euler321_from_quaternion(y[:4]), y
+
+
+def _linear_angles(moments, angles, rates_bo, tau):
+    a = linear_system(*_ratios(moments))[None]
+    x0 = np.concatenate([angles, euler321_rates(angles, rates_bo)])[:, None]
+    return linear_response(a, x0, tau[:, None])[:, :3, 0].T
+
+
+@pytest.mark.parametrize("moments", [PSIAKI, LAGRANGE[1], DEBRA_DELP[0]])
+def test_small_motion_is_linear_to_second_order(moments):
+    # From 0.01° (and 0.02°) with rates of the same order over three orbits: the
+    # nonlinear angles differ from linear theory by O(a²) (a relative error O(a)), so
+    # doubling the start quadruples the difference.
+    tau = np.linspace(0.0, 3 * TWO_PI, 151)
+    errors = []
+    for amplitude in (math.radians(0.01), math.radians(0.02)):
+        angles = amplitude * np.array([1.0, -0.7, 0.5])
+        rates = amplitude * np.array([0.3, 0.2, -0.4])
+        nonlinear, _ = _nonlinear_angles(moments, angles, rates, tau)
+        linear = _linear_angles(moments, angles, rates, tau)
+        assert np.max(np.abs(linear)) > amplitude  # the motion is not trivially small
+        errors.append(np.max(np.abs(nonlinear - linear)))
+        assert errors[-1] < 30.0 * amplitude**2
+    assert 3.9 < errors[1] / errors[0] < 4.1
+
+
+def _fitted_amplitudes(signal, tau, frequencies):
+    """Amplitudes of sinusoids at the given frequencies fitted to a signal (lstsq)."""
+    basis = np.concatenate(
+        [np.cos(np.outer(tau, frequencies)), np.sin(np.outer(tau, frequencies))], axis=1
+    )
+    coef, *_ = np.linalg.lstsq(basis, signal, rcond=None)
+    n = len(frequencies)
+    return np.hypot(coef[:n], coef[n:])
+
+
+@pytest.mark.parametrize("moments", [PSIAKI, DEBRA_DELP[0], DEBRA_DELP[1]])
+def test_modal_envelope_of_a_stable_body(moments):
+    a = linear_system(*_ratios(moments))
+    x0 = np.array([0.01, 0.008, -0.006, 0.004, -0.002, 0.005])
+    env = modal_envelope(a[None], x0[:, None])[:, 0]
+    # The envelope is the sum of the amplitudes of the modes in each angle: fit
+    # sinusoids at the oracle's frequencies to a linear run (solve_ivp) and add them.
+    frequencies = np.unique(np.round(np.abs(linearized_eigenvalues(moments, 1.0).imag), 12))
+    assert len(frequencies) == 3
+    tau = np.linspace(0.0, 20 * TWO_PI, 2001)
+    sol = solve_ivp(
+        lambda t, x: a @ x, (0, tau[-1]), x0, method="DOP853", rtol=1e-12, atol=1e-15, t_eval=tau
+    )
+    for j in range(3):
+        np.testing.assert_allclose(
+            env[j], _fitted_amplitudes(sol.y[j], tau, frequencies).sum(), rtol=1e-7
+        )
+    # It bounds the linear motion at all times and is approached over a long run
+    # (incommensurate modes come into phase).
+    long_tau = np.linspace(0.0, 400 * TWO_PI, 400 * 64 + 1)
+    response = linear_response(a[None], x0[:, None], long_tau[:, None])[:, :3, 0]
+    peak = np.max(np.abs(response), axis=0)
+    assert np.all(peak <= env * (1.0 + 1e-9))
+    assert np.all(peak >= 0.97 * env)
+    # The envelope is a property of the start and the body, not of the batch.
+    batch = modal_envelope(np.stack([linear_system(*_ratios(PSIAKI)), a]), np.stack([x0, x0], 1))
+    np.testing.assert_array_equal(batch[:, 1], env)
+
+
+def test_envelope_at_a_critical_point_is_the_run_maximum():
+    # A sphere (k = 0) is critical: pitch has a double zero root (it drifts, θ = θ'0 τ)
+    # and roll-yaw a zero pair. Its envelope is the run's largest angle, drift
+    # included; a regular case in the same batch keeps its modal envelope.
+    a = np.stack([linear_system(0.0, 0.0, 0.0), linear_system(*_ratios(PSIAKI))])
+    x0 = np.array([[0.01, 0.0, 0.0, 0.002, 0.001, 0.0]] * 2).T
+    tau = np.repeat(np.linspace(0.0, 10.0, 101)[:, None], 2, axis=1)
+    response = linear_response(a, x0, tau)
+    env = envelope(a, x0, response, np.array([True, False]))
+    np.testing.assert_allclose(response[:, 1, 0], 0.001 * tau[:, 0], atol=1e-15)
+    np.testing.assert_array_equal(env[:, 0], np.max(np.abs(response[:, :3, 0]), axis=0))
+    assert env[1, 0] == pytest.approx(0.01, abs=1e-15)
+    np.testing.assert_array_equal(env[:, 1], modal_envelope(a[1:], x0[:, 1:])[:, 0])
+
+
+@pytest.mark.parametrize(
+    ("moments", "start"),
+    [
+        (PITCH_UNSTABLE, (0.0, 1.0, 0.0)),  # pitch: one growing root
+        (ROLL_YAW_DIVERGENT, (1.0, 0.0, -0.6)),  # roll-yaw: one growing root
+    ],
+    ids=["pitch", "roll-yaw-divergent"],
+)
+def test_small_unstable_motion_grows_at_the_largest_real_root(moments, start):
+    growth = float(linearized_eigenvalues(moments, 1.0).real.max())
+    a0 = 1e-8
+    # Fit ln Φ after the other modes have faded (e^{−8}) and before Φ reaches 1e-3.
+    t1, t2 = 8.0 / growth, math.log(1e-3 / a0) / growth
+    tau = np.linspace(t1, t2, 60)
+    _, y = _nonlinear_angles(moments, a0 * np.array(start), np.zeros(3), np.r_[0.0, tau])
+    rotation = principal_angle(y[:4, 1:])
+    slope = np.polyfit(tau, np.log(rotation), 1)[0]
+    assert math.isclose(slope, growth, rel_tol=2e-3)
