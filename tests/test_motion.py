@@ -32,6 +32,7 @@ from oracle import (
     matched,
     rhs_real,
 )
+from oracle import jacobi_integral as oracle_jacobi
 from oracle import rhs as oracle_rhs
 from scipy.integrate import solve_ivp
 from scipy.spatial.transform import Rotation
@@ -46,6 +47,7 @@ from ggstab.core.motion.attitude import (
 from ggstab.core.motion.equations import (
     AttitudeModel,
     initial_state,
+    jacobi_integral,
     relative_rates,
 )
 from ggstab.core.motion.linear import linear_system
@@ -686,3 +688,82 @@ def test_small_unstable_motion_grows_at_the_largest_real_root(moments, start):
     rotation = principal_angle(y[:4, 1:])
     slope = np.polyfit(tau, np.log(rotation), 1)[0]
     assert math.isclose(slope, growth, rel_tol=2e-3)
+
+
+# --- 6. Conservation and symmetry ----------------------------------------------------
+
+
+def _oracle_to_ours(x, omega):
+    """Our state of an oracle state: scipy's quaternion of the oracle's DCM, ω over Ω."""
+    q = _quaternion_from_dcm(dcm_body_from_orbit(*x[:3]).real)
+    return np.concatenate([q, x[3:] / omega])
+
+
+@pytest.mark.parametrize("omega", [1.0, LEO_OMEGA])
+@pytest.mark.parametrize("moments", [PSIAKI, DEBRA_DELP[0], ROLL_YAW_OSCILLATORY])
+def test_jacobi_integral_is_conserved_along_the_oracle_trajectory(moments, omega):
+    # 20° off with rates 0.2 Ω for two orbits: the oracle alone moves the state.
+    x0 = np.array([0.35, -0.25, 0.3, 0.2 * omega, 1.1 * omega, -0.15 * omega])
+    t = np.linspace(0.0, 2 * TWO_PI / omega, 81)
+    sol = solve_ivp(
+        lambda _, x: rhs_real(x, moments, omega),
+        (0.0, t[-1]),
+        x0,
+        method="DOP853",
+        rtol=RTOL,
+        atol=1e-13 * omega,
+        t_eval=t,
+    )
+    assert sol.success
+    states = np.array([_oracle_to_ours(x, omega) for x in sol.y.T]).T  # (7, K)
+    e = jacobi_integral(np.diag(moments), states)
+    np.testing.assert_allclose(e, e[0], atol=1e-9 * max(moments))
+    # Its value is the oracle's integral in units of Ω²: the same quantity.
+    ref = np.array([oracle_jacobi(x, moments, omega) for x in sol.y.T])
+    np.testing.assert_allclose(omega**2 * e, ref, rtol=1e-11, atol=1e-12 * omega**2)
+    # And the motion exchanges energy between its terms: a wrong weight would show.
+    kinetic = 0.5 * np.einsum(
+        "ik,i,ik->k", relative_rates(states), moments, relative_rates(states)
+    )
+    assert np.ptp(kinetic) > 1e-3 * max(moments)
+
+
+@pytest.mark.parametrize("full", [False, True], ids=["principal", "full-tensor"])
+def test_jacobi_integral_is_conserved_along_our_trajectory(full):
+    moments = ROLL_YAW_OSCILLATORY  # unstable: the motion wanders far from equilibrium
+    tensor = R_BP @ np.diag(moments) @ R_BP.T if full else np.diag(moments)
+    model = AttitudeModel(tensor[:, :, None])
+    angles, w = np.radians([15.0, 10.0, -12.0]), np.array([0.1, 0.9, -0.2])
+    y0 = _full_start(angles, w) if full else _our_state(angles, w)[:, 0]
+    tau = np.linspace(0.0, 2 * TWO_PI, 41)
+    y = _solve(model, y0, tau)
+    e = jacobi_integral(tensor, y)
+    np.testing.assert_allclose(e, e[0], atol=1e-9 * max(moments))
+    assert np.max(principal_angle(y[:4])) > math.radians(45.0)
+    # Batch form: a (3, 3, B) tensor with states (7, K, B).
+    stacked = jacobi_integral(tensor[:, :, None], y[:, :, None])[:, 0]
+    np.testing.assert_allclose(stacked, e, rtol=1e-15)
+
+
+@pytest.mark.parametrize("moments", [PSIAKI, PITCH_UNSTABLE, DEBRA_DELP[0]])
+def test_pure_pitch_stays_planar(moments):
+    # Pitch 30° and a pitch rate: roll and yaw have no torque and no coupling.
+    tau = np.linspace(0.0, 2 * TWO_PI, 41)
+    angles, y = _nonlinear_angles(moments, [0.0, math.radians(30.0), 0.0], [0.0, 0.4, 0.0], tau)
+    # q1, q3, ω1, ω3 are exact zeros: every term of their derivatives is.
+    np.testing.assert_array_equal(y[[1, 3, 4, 6]], 0.0)
+    # Yaw and roll are 0, or both π once a tumbling pitch passes 90° (the 3-2-1 set
+    # keeps pitch within ±90°): the same planar attitude.
+    assert np.max(np.abs(np.sin(angles[[0, 2]]))) <= 1e-15
+    np.testing.assert_array_equal(np.abs(angles[0]), np.abs(angles[2]))
+    assert np.max(np.abs(angles[1])) > math.radians(30.0)
+
+
+@given(moments=physical_moments)
+def test_equilibrium_is_an_exact_fixed_point(moments):
+    model = AttitudeModel.from_principal([moments])
+    y = initial_state(np.zeros((3, 1)), np.zeros((3, 1)))
+    np.testing.assert_array_equal(y[:, 0], [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0])
+    f = model.rhs(np.zeros(1), y)
+    np.testing.assert_array_equal(f, np.zeros((7, 1)))
+    assert float(jacobi_integral(model.inertia, y)[0]) == 1.5 * moments[2] - 0.5 * moments[1]
