@@ -184,6 +184,20 @@ def test_dcm_of_the_321_quaternion_is_the_product_of_elementary_rotations(angles
     assert q[0] > 0.0
 
 
+@given(angles=st.tuples(*(st.floats(-math.pi / 2, math.pi / 2),) * 3))
+def test_q0_is_non_negative_within_90_degrees(angles):
+    assert quaternion_from_euler321(*angles)[0] >= -1e-16
+
+
+def test_q0_can_be_negative_beyond_90_degrees():
+    # Not every angle in (−π, π) gives q0 >= 0 (the bound above needs ±90°); either
+    # sign is the same attitude.
+    angles = np.radians([179.0, 60.0, -179.0])
+    q = quaternion_from_euler321(*angles)
+    assert q[0] < -0.49
+    np.testing.assert_allclose(dcm_from_quaternion(q), _dcm321(*angles), atol=1e-14)
+
+
 def test_single_axis_rotations_put_the_orbit_axes_where_geometry_says():
     # Yaw by +ψ about o3: b1 = cos ψ o1 + sin ψ o2, so o1 = (cos ψ, −sin ψ, 0) in B.
     psi = 0.3

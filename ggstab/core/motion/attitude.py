@@ -37,7 +37,10 @@ def quaternion_from_euler321(yaw: ArrayLike, pitch: ArrayLike, roll: ArrayLike) 
     Returns
     -------
     ndarray, shape (4, ...)
-        Unit quaternion ``(q0, q1, q2, q3)`` with ``q0 >= 0`` for angles in (−π, π).
+        Unit quaternion ``(q0, q1, q2, q3)``, with ``q0 >= 0`` when every angle is
+        within ±90° (each half angle within ±45°, so the cosine product outweighs the
+        sine product). Beyond, ``q0`` can be negative (yaw 179°, pitch 60°, roll −179°
+        give ``q0 ≈ −0.5``); ``q`` and ``−q`` are the same attitude.
 
     Notes
     -----
