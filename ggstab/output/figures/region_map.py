@@ -9,10 +9,9 @@ matplotlib is imported here only, and this module is imported only by ``map``.
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import IO, Any
+from typing import Any
 
 import numpy as np
 from matplotlib.colors import to_rgba_array
@@ -25,7 +24,7 @@ from numpy.typing import NDArray
 from ggstab.core.plane import Grid
 from ggstab.core.rigid.geometry import boundary_curves
 from ggstab.core.rigid.regions import REGIONS, Region
-from ggstab.errors import UsageError
+from ggstab.output.figures.saving import save as save  # the map command saves through here
 from ggstab.output.text import mathtext, visible
 
 #: Cells drawn per axis at most: a larger raster is thinned by taking every k-th
@@ -331,48 +330,3 @@ def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
                 "linewidth": 0,
             },
         )
-
-
-# No dates or library versions in the files: the same map gives the same bytes.
-_METADATA: dict[str, dict[str, Any]] = {
-    "png": {"Software": None},
-    "svg": {"Date": None, "Creator": "ggstab"},
-    "pdf": {"CreationDate": None, "ModDate": None, "Creator": "ggstab", "Producer": None},
-}
-
-
-# zlib level 2 instead of PIL's 6: a fifth of the map's drawing time for files about
-# 15 % larger (flat colour areas compress well at any level).
-_SAVE: dict[str, dict[str, Any]] = {
-    "png": {"pil_kwargs": {"compress_level": 2}},
-    "svg": {},
-    "pdf": {},
-}
-
-
-def save(fig: Figure, handle: IO[bytes], fmt: str, dpi: int) -> None:
-    """Save a figure reproducibly: no software/date metadata, fixed SVG ids.
-
-    Parameters
-    ----------
-    fig : Figure
-    handle : binary file
-    fmt : {"png", "svg", "pdf"}
-    dpi : int
-        Resolution of raster output (and of the embedded raster in vector files).
-    """
-    import matplotlib
-
-    with (
-        matplotlib.rc_context({"svg.hashsalt": "ggstab", "svg.fonttype": "none"}),
-        warnings.catch_warnings(),
-    ):
-        # A name's emoji or CJK the font lacks is drawn as a box, not a warning.
-        warnings.filterwarnings("ignore", message="Glyph .* missing from font")
-        try:
-            fig.savefig(handle, format=fmt, dpi=dpi, metadata=_METADATA[fmt], **_SAVE[fmt])
-        except ValueError as exc:  # matplotlib's mathtext parser, e.g. a title "$x^$"
-            first = next((line.strip() for line in str(exc).splitlines() if line.strip()), "")
-            raise UsageError(
-                f"the figure cannot be drawn: {first} (check the $...$ math in the title)"
-            ) from None
