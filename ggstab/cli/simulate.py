@@ -21,6 +21,8 @@ if TYPE_CHECKING:
 
 #: Longest run accepted (orbits); the sample limit bounds memory separately.
 MAX_ORBITS = 100_000.0
+#: Resolution of a PNG trajectory figure.
+PLOT_DPI = 150
 
 
 class SimulateFormat(StrEnum):
@@ -164,7 +166,7 @@ def simulate_command(
             row_format(out)
         except UsageError as exc:
             raise UsageError(f"--out {exc}") from None
-    plot_kind = _plot_kind(plot) if plot is not None else None
+    plot_kind = _plot_kind(plot, len(files)) if plot is not None else None
     if out == "-" and fmt is not SimulateFormat.table:
         raise UsageError("--out - puts rows on stdout: write the report with --junit or a file")
     guard_outputs(
@@ -232,12 +234,19 @@ def _angles(angles_deg: tuple[float, float, float]) -> tuple[float, float, float
     return math.radians(yaw), math.radians(pitch), math.radians(roll)
 
 
-def _plot_kind(path: str) -> str:
+def _plot_kind(path: str, n_files: int) -> str:
     from pathlib import Path
+
+    from ggstab.output.figures.trajectory import MAX_SPACECRAFT
 
     kind = Path(path).suffix.lower().lstrip(".")
     if kind not in ("png", "svg", "pdf"):
         raise UsageError(f"--plot {path}: the figure is written as .png, .svg or .pdf")
+    if n_files > MAX_SPACECRAFT:
+        raise UsageError(
+            f"--plot draws at most {MAX_SPACECRAFT} spacecraft, got {n_files} files: "
+            "plot fewer at once"
+        )
     return kind
 
 
@@ -328,10 +337,11 @@ def _write(
                 parquet.close()
                 stage(binary)
         if plot is not None and plot_kind is not None and sims:
-            from ggstab.output.figures.trajectory import save, trajectory_figure
+            from ggstab.output.figures.saving import save
+            from ggstab.output.figures.trajectory import trajectory_figure
 
             handle = outputs.open(plot, binary=True)
-            save(trajectory_figure(sims), handle, plot_kind)
+            save(trajectory_figure(sims), handle, plot_kind, PLOT_DPI)
             stage(handle)
         if junit is not None:
             outputs.write_text(junit, simulations_junit(records))

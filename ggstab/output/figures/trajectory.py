@@ -174,7 +174,11 @@ _EM = 0.6
 _MARGIN = 0.12  # left edge of the header text (inches)
 _LINEAR_LABEL = "linear theory, same start"
 _LINEAR_CLIPPED = " (shown while on scale)"
-_LEGEND_LABELS = ("nonlinear (simulated)", _LINEAR_LABEL + _LINEAR_CLIPPED, "starts tumbling")
+_LEGEND_LABELS = (
+    "nonlinear (simulated)",
+    _LINEAR_LABEL + _LINEAR_CLIPPED,
+    "leaves the linear envelope",
+)
 
 
 def _header(simulations: Sequence[Simulation], title: str | None, width: float) -> _Header:
@@ -491,7 +495,9 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
     elif sim.bounded:
         motion = "bounded"
     else:
-        motion = "tumbling" + (f" from orbit {exit_orbit:.3g}" if exit_orbit is not None else "")
+        motion = sim.motion + (
+            f" from orbit {exit_orbit:.3g}" if exit_orbit is not None else ""
+        )
     if sim.agrees_with_linear is None:
         agreement = "linear theory makes no prediction"
     elif sim.agrees_with_linear:
