@@ -136,6 +136,22 @@ class _Plan:
     n_samples: int
 
 
+def sample_grid(settings: SimulationSettings, omega_rad_s: float | None) -> tuple[float, int]:
+    """Return the spacing of the output samples in τ = Ω t and their number, start included.
+
+    ``sample_s`` needs the orbit rate ``omega_rad_s``; ``samples_per_orbit`` does not.
+    Callers check the count (at least 2, at most :data:`MAX_SAMPLE_POINTS`).
+    """
+    span = 2.0 * math.pi * settings.orbits
+    if settings.sample_s is not None:
+        assert omega_rad_s is not None
+        spacing = settings.sample_s * omega_rad_s
+        return spacing, math.floor(span / spacing * (1.0 + 1e-12)) + 1
+    assert settings.samples_per_orbit is not None
+    n_samples = round(settings.orbits * settings.samples_per_orbit) + 1
+    return (span / (n_samples - 1) if n_samples > 1 else span), n_samples
+
+
 def plan(case: Case, settings: SimulationSettings) -> _Plan:
     """Check that a case can be simulated as asked and fix its start and samples.
 
@@ -154,15 +170,7 @@ def plan(case: Case, settings: SimulationSettings) -> _Plan:
             f"{case.source}: {asked} need the orbit rate, but the config has no [orbit] "
             "table (add one, e.g. [orbit] altitude_km = 700)"
         )
-    span = 2.0 * math.pi * settings.orbits
-    if settings.sample_s is not None:
-        assert omega is not None
-        spacing = settings.sample_s * omega
-        n_samples = math.floor(span / spacing * (1.0 + 1e-12)) + 1
-    else:
-        assert settings.samples_per_orbit is not None
-        n_samples = round(settings.orbits * settings.samples_per_orbit) + 1
-        spacing = span / (n_samples - 1)
+    spacing, n_samples = sample_grid(settings, omega)
     if n_samples > MAX_SAMPLE_POINTS:
         raise SimulationError(
             f"{case.source}: {n_samples} samples asked for (at most {MAX_SAMPLE_POINTS}); "
