@@ -690,7 +690,7 @@ all_stable = true
         "sweep.mdoe: unknown key; did you mean 'mode'? (allowed here: name, base, mode, "
         "samples, seed, parameters)",
         "requirment: unknown key; did you mean 'requirement'? (allowed here: "
-        "schema_version, sweep, base, requirement)",
+        "schema_version, sweep, base, requirement, simulation)",
     ]
     write(tmp_path, "cfg.toml", ROD_BASE)
     with pytest.raises(ConfigError, match="this is a spacecraft config, not a sweep spec"):

@@ -228,6 +228,8 @@ def issue_from_pydantic(
         )
     if kind == "list_type":
         return ConfigIssue(key, f"expected an array{unit}, got {_show(value)}")
+    if kind in ("bool_type", "bool_parsing"):
+        return ConfigIssue(key, f"expected true or false, got {_show(value)}")
     if kind == "string_type":
         return ConfigIssue(key, f"expected a string, got {_show(value)}")
     if kind in ("model_type", "dict_type", "model_attributes_type"):
@@ -241,6 +243,7 @@ def _unit_of(loc: Sequence[int | str]) -> str:
     for part in reversed(loc):
         if isinstance(part, str):
             for suffix, unit in (
+                ("_deg_s", "deg/s"),
                 ("_kg_m2", "kg m^2"),
                 ("_kg", "kg"),
                 ("_deg", "deg"),
@@ -249,6 +252,7 @@ def _unit_of(loc: Sequence[int | str]) -> str:
                 ("_m", "m"),
                 ("_min", "min"),
                 ("_rev_per_day", "rev/day"),
+                ("_s", "s"),
             ):
                 if part.endswith(suffix):
                     return f" ({unit})"

@@ -13,8 +13,13 @@
     path = "spacecraft.components.boom.length_m"
     range = { start = 0.5, stop = 8.0, num = 76 }     # or values = [...], scale = "log"
 
+    [simulation]                   # optional: simulate every valid case too
+    orbits = 5
+    angles_deg = [1.0, 1.0, 1.0]   # yaw, pitch, roll; rates_deg_s = [0, 0, 0]
+    samples_per_orbit = 100        # or sample_s
+
     [requirement]
-    min_stable_fraction = 0.95     # or all_stable = true
+    min_stable_fraction = 0.95     # or all_stable = true; and/or all_bounded = true
 """
 
 from __future__ import annotations
@@ -30,15 +35,16 @@ from pydantic import ValidationError
 
 from ggstab.config import case_from_dict, read_toml
 from ggstab.config.messages import issues_from_pydantic, quoted
-from ggstab.domain import Case
+from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.sweep.paths import NumericPath, resolve
-from ggstab.sweep.schema import ParameterModel, SpecModel, SweepTable
+from ggstab.sweep.schema import ParameterModel, SimulationModel, SpecModel, SweepTable
 from ggstab.sweep.spec import (
     MAX_INDEX,
     Distribution,
     Parameter,
     Requirement,
+    SweepSimulation,
     SweepSpec,
     ValueList,
     ValueRange,
@@ -131,13 +137,26 @@ def load_spec(path: str | Path) -> SweepSpec:
         inline = model.base
         base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
 
+    simulation = None
+    if model.simulation is not None:
+        simulation, problems = _simulation(model.simulation, base)
+        issues += problems
     parameters = []
     for n, p in enumerate(table.parameters):
         key = f"sweep.parameters[{n}]"
         try:
-            numeric = resolve(base, p.path)
+            numeric = resolve(base, p.path, simulation)
         except ValueError as exc:
             issues.append(ConfigIssue(f"{key}.path", str(exc)))
+            continue
+        if numeric.target[:2] == ("simulation", "rates") and base.orbit is None:
+            issues.append(
+                ConfigIssue(
+                    f"{key}.path",
+                    f"{numeric.text}: initial rates in deg/s need the orbit rate, but the "
+                    "base has no [orbit] table (add one, e.g. [orbit] altitude_km = 700)",
+                )
+            )
             continue
         param, problems = _parameter(p, numeric, table.mode, key)
         issues += problems
@@ -147,6 +166,17 @@ def load_spec(path: str | Path) -> SweepSpec:
     for dup in sorted({t for t in paths if paths.count(t) > 1}):
         issues.append(ConfigIssue("sweep.parameters", f"path {dup} is given more than once"))
     issues += _mode_issues(table, parameters)
+    if model.simulation is not None and model.simulation.sample_s is not None:
+        orbit = next((p.path.text for p in parameters if p.path.target[0] == "orbit"), None)
+        if orbit is not None:
+            issues.append(
+                ConfigIssue(
+                    "simulation.sample_s",
+                    f"the sweep varies {orbit}, so a sample interval in s would give each "
+                    "case its own number of samples, but the cases of a chunk are simulated "
+                    "as one batch with the same number; give samples_per_orbit instead",
+                )
+            )
     requirement = Requirement()
     if model.requirement is not None:
         r = model.requirement
@@ -154,7 +184,14 @@ def load_spec(path: str | Path) -> SweepSpec:
             issues.append(
                 ConfigIssue("requirement", "give all_stable or min_stable_fraction, not both")
             )
-        requirement = Requirement(bool(r.all_stable), r.min_stable_fraction)
+        if r.all_bounded and model.simulation is None:
+            issues.append(
+                ConfigIssue(
+                    "requirement.all_bounded",
+                    "needs a [simulation] table: without one no case is simulated",
+                )
+            )
+        requirement = Requirement(bool(r.all_stable), r.min_stable_fraction, bool(r.all_bounded))
     if issues:
         raise ConfigError(source, issues)
     spec = SweepSpec(
@@ -166,6 +203,7 @@ def load_spec(path: str | Path) -> SweepSpec:
         samples=table.samples or 0,
         seed=table.seed if table.seed is not None else 0,
         requirement=requirement,
+        simulation=simulation,
     )
     # Counted from the spec (lazy ranges): no value array exists yet.
     if spec.n_cases > MAX_INDEX:
@@ -181,6 +219,82 @@ def load_spec(path: str | Path) -> SweepSpec:
             ],
         )
     return spec
+
+
+def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, list[ConfigIssue]]:
+    """Return a spec's ``[simulation]`` in SI (degrees become radians here, once)."""
+    # Imported here: a spec without [simulation] does not load the integrator.
+    from ggstab.simulate.run import MAX_SAMPLE_POINTS, sample_grid
+
+    issues = []
+    omega = base.orbit.omega_rad_s if base.orbit is not None else None
+    if table.samples_per_orbit is not None and table.sample_s is not None:
+        issues.append(ConfigIssue("simulation", "give samples_per_orbit or sample_s, not both"))
+    if omega is None and any(r != 0.0 for r in table.rates_deg_s):
+        issues.append(
+            ConfigIssue(
+                "simulation.rates_deg_s",
+                f"initial rates {_listed(table.rates_deg_s)} deg/s need the orbit rate, but "
+                "the base has no [orbit] table (add one, e.g. [orbit] altitude_km = 700)",
+            )
+        )
+    if omega is None and table.sample_s is not None:
+        issues.append(
+            ConfigIssue(
+                "simulation.sample_s",
+                "a sample interval in s needs the orbit rate, but the base has no [orbit] "
+                "table; give samples_per_orbit instead",
+            )
+        )
+    per_orbit = table.samples_per_orbit
+    if per_orbit is None and table.sample_s is None:
+        per_orbit = 100
+    angles, rates = _triple(table.angles_deg), _triple(table.rates_deg_s)
+    settings = SimulationSettings(
+        orbits=table.orbits,
+        angles_rad=_triple([math.radians(a) for a in angles]),
+        rates_rad_s=_triple([math.radians(r) for r in rates]),
+        samples_per_orbit=per_orbit,
+        sample_s=table.sample_s if per_orbit is None else None,
+        rtol=table.rtol,
+    )
+    spacing, n_samples = math.nan, 0
+    if per_orbit is not None and per_orbit > MAX_SAMPLE_POINTS:
+        issues.append(
+            ConfigIssue(
+                "simulation.samples_per_orbit",
+                f"expected a number <= {MAX_SAMPLE_POINTS}, got {per_orbit}",
+            )
+        )
+    elif per_orbit is not None or omega is not None:
+        spacing, n_samples = sample_grid(settings, omega)
+        every = f"every {table.sample_s:g} s" if per_orbit is None else f"{per_orbit} per orbit"
+        if n_samples > MAX_SAMPLE_POINTS:
+            issues.append(
+                ConfigIssue(
+                    "simulation",
+                    f"{n_samples} samples per case ({table.orbits:g} orbits, {every}); at most "
+                    f"{MAX_SAMPLE_POINTS}: use fewer orbits or a longer sample interval",
+                )
+            )
+        elif n_samples < 2:
+            issues.append(
+                ConfigIssue(
+                    "simulation.orbits",
+                    f"{table.orbits:g} orbits, sampled {every}, is shorter than one sample "
+                    "interval; simulate longer or sample more often",
+                )
+            )
+    return SweepSimulation(settings, angles, rates, spacing, n_samples), issues
+
+
+def _triple(values: list[float]) -> tuple[float, float, float]:
+    a, b, c = values
+    return (float(a), float(b), float(c))
+
+
+def _listed(values: list[float]) -> str:
+    return "[" + ", ".join(f"{v:g}" for v in values) + "]"
 
 
 def _prefixed(build: Any, prefix: str) -> Case:

@@ -4,22 +4,38 @@ Paths name a number of the base spacecraft config by its TOML key, components by
 or index: ``spacecraft.inertia_kg_m2[0]``, ``spacecraft.inertia_tensor_kg_m2[0][1]``
 (an off-diagonal entry sets both symmetric entries),
 ``spacecraft.components.boom.length_m``, ``spacecraft.components[2].position_m[2]``,
-``orbit.altitude_km``. Paths are resolved against the validated base
-(:class:`~ggstab.domain.Case`), and each knows its factor to SI: sweep values stay in
-the key's unit (as the user wrote them) until a chunk is evaluated.
+``orbit.altitude_km``, and, in a spec with a ``[simulation]`` table, the start of
+the simulation: ``simulation.angles_deg[1]``, ``simulation.rates_deg_s[0]``. Paths are
+resolved against the validated base (:class:`~ggstab.domain.Case`) and simulation,
+and each knows its factor to SI: sweep values stay in the key's unit (as the user
+wrote them) until a chunk is evaluated.
 """
 
 from __future__ import annotations
 
 import difflib
+import math
 import re
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ggstab.config.schema import KM, KM3, ORBIT_SIZE_KEYS, SHAPE_MODELS
 from ggstab.domain import Case
 
+if TYPE_CHECKING:
+    from ggstab.sweep.spec import SweepSimulation
+
 _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_-]*)|\[(\d+)\]")
+#: Factor from degrees (and deg/s) to radians (rad/s): ``math.radians`` to the bit.
+DEG = math.pi / 180.0
+#: Keys of ``[simulation]`` that are one per sweep: why, and what to do instead.
+_SAMPLES = "with the same number of samples for every case"
+_FIXED_SIMULATION_KEYS = {
+    "orbits": (_SAMPLES, "number of orbits"),
+    "samples_per_orbit": (_SAMPLES, "sample interval"),
+    "sample_s": (_SAMPLES, "sample interval"),
+    "rtol": ("at one tolerance", "tolerance"),
+}
 
 
 @dataclass(frozen=True)
@@ -32,8 +48,9 @@ class NumericPath:
         Canonical dotted text (components by name).
     target : tuple
         What it sets: ``("moment", i)``, ``("tensor", i, j)``,
-        ``("component", index, attribute, k)`` or ``("orbit", quantity)`` with
-        quantity ``size``, ``mu`` or ``body_radius``.
+        ``("component", index, attribute, k)``, ``("orbit", quantity)`` with
+        quantity ``size``, ``mu`` or ``body_radius``, or ``("simulation", start, i)``
+        with start ``angles`` (rad in SI) or ``rates`` (rad/s in SI, ω_B/O).
     base_value : float
         Its value in the base config, in the key's unit.
     positive : bool
@@ -49,7 +66,7 @@ class NumericPath:
     to_si: float = 1.0
 
 
-def sweepable(case: Case) -> dict[str, NumericPath]:
+def sweepable(case: Case, simulation: SweepSimulation | None = None) -> dict[str, NumericPath]:
     """Return every path a sweep may vary in a validated base, by canonical text."""
     out: dict[str, NumericPath] = {}
 
@@ -92,6 +109,11 @@ def sweepable(case: Case) -> dict[str, NumericPath]:
                     True,
                     KM,
                 )
+    if simulation is not None:
+        for start, vec in (("angles", simulation.angles_deg), ("rates", simulation.rates_deg_s)):
+            key = "angles_deg" if start == "angles" else "rates_deg_s"
+            for i in range(3):
+                add(f"simulation.{key}[{i}]", ("simulation", start, i), vec[i], False, DEG)
     return out
 
 
@@ -112,7 +134,7 @@ def _canonical(case: Case, text: str) -> str:
     return rebuilt
 
 
-def resolve(case: Case, text: str) -> NumericPath:
+def resolve(case: Case, text: str, simulation: SweepSimulation | None = None) -> NumericPath:
     """Resolve a path in a validated base.
 
     Parameters
@@ -121,6 +143,8 @@ def resolve(case: Case, text: str) -> NumericPath:
         The base spacecraft and orbit.
     text : str
         The dotted path.
+    simulation : SweepSimulation, optional
+        The spec's ``[simulation]``, whose start may be swept.
 
     Returns
     -------
@@ -131,10 +155,23 @@ def resolve(case: Case, text: str) -> NumericPath:
     ValueError
         With the valid paths suggested.
     """
-    valid = sweepable(case)
+    valid = sweepable(case, simulation)
     canonical = _canonical(case, text)
     if canonical in valid:
         return valid[canonical]
+    table, _, key = canonical.partition(".")
+    if table == "simulation":
+        if key in _FIXED_SIMULATION_KEYS:
+            why, each = _FIXED_SIMULATION_KEYS[key]
+            raise ValueError(
+                f'"{text}" cannot be swept: the cases of a chunk are simulated as one '
+                f"batch, {why}; run one sweep per {each}"
+            )
+        if simulation is None and key.partition("[")[0] in ("angles_deg", "rates_deg_s"):
+            raise ValueError(
+                f'"{text}" needs a [simulation] table in the spec (the start every case is '
+                "simulated from)"
+            )
     hint = difflib.get_close_matches(canonical, list(valid), n=1, cutoff=0.6)
     listed = ", ".join(list(valid)[:12]) + (", ..." if len(valid) > 12 else "")
     message = f'unknown path "{text}"'

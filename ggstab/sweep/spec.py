@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ggstab.domain import Case
+from ggstab.domain import Case, SimulationSettings
 from ggstab.sweep.paths import NumericPath
 
 #: Largest number of cases run without --force.
@@ -145,23 +145,57 @@ class Parameter:
 
 @dataclass(frozen=True)
 class Requirement:
-    """All stable, or a minimum stable fraction (None: no requirement)."""
+    """All stable or a minimum stable fraction, and/or every case bounded when simulated.
+
+    The linear part (``all_stable``, ``min_stable_fraction``) and ``all_bounded`` are
+    independent gates: when both are set, both must hold.
+    """
 
     all_stable: bool = False
     min_stable_fraction: float | None = None
+    all_bounded: bool = False
 
     @property
     def active(self) -> bool:
         """Whether anything is required."""
-        return self.all_stable or self.min_stable_fraction is not None
+        return self.all_stable or self.min_stable_fraction is not None or self.all_bounded
 
     def describe(self) -> str:
         """Return the requirement in words."""
+        parts = []
         if self.all_stable:
-            return "every case stable"
-        if self.min_stable_fraction is not None:
-            return f"stable fraction >= {self.min_stable_fraction:g}"
-        return "none set"
+            parts.append("every case stable")
+        elif self.min_stable_fraction is not None:
+            parts.append(f"stable fraction >= {self.min_stable_fraction:g}")
+        if self.all_bounded:
+            parts.append("every case bounded")
+        return " and ".join(parts) or "none set"
+
+
+@dataclass(frozen=True)
+class SweepSimulation:
+    """A sweep's ``[simulation]``: every valid case is also simulated from this start.
+
+    Attributes
+    ----------
+    settings : SimulationSettings
+        The run in SI units: the start of every case that does not sweep it.
+    angles_deg, rates_deg_s : tuple of float
+        The same start as written in the spec: the base values of the ``simulation.``
+        paths and what the summary echoes (degrees do not survive a round trip
+        through radians exactly: 3 becomes 3.0000000000000004).
+    spacing_over_omega : float
+        Time between samples, in τ = Ω t (the same for every case).
+    n_samples : int
+        Samples per case, the start included: the same for every case, so a chunk is
+        one batch.
+    """
+
+    settings: SimulationSettings
+    angles_deg: tuple[float, float, float]
+    rates_deg_s: tuple[float, float, float]
+    spacing_over_omega: float
+    n_samples: int
 
 
 @dataclass(frozen=True)
@@ -176,6 +210,7 @@ class SweepSpec:
     samples: int
     seed: int
     requirement: Requirement
+    simulation: SweepSimulation | None = None
 
     @property
     def n_cases(self) -> int:
