@@ -36,8 +36,9 @@ class CsvRows:
     Numbers are written at full precision, as the shortest text that reads back
     as the same double: plain decimals from 1e-6 up to 1e10 (``2``, ``0.000015``),
     exponents outside (``1e-7``, ``1.2345678901e+10``), never ``-0``; an empty cell
-    for NaN (an invalid case); ``true``/``false``; region identifiers in quotes;
-    the header quoted only where a name needs it.
+    for NaN (an invalid case); ``true``/``false``, or an empty cell where a boolean
+    column is a masked array (no value: a case that was not simulated); region
+    identifiers in quotes; the header quoted only where a name needs it.
 
     With pyarrow installed its C++ CSV writer formats the cells (the fast path);
     otherwise numpy and Python's shortest ``repr`` produce the same bytes.
@@ -84,6 +85,11 @@ class CsvRows:
 
 
 def _format_column(col: np.ndarray) -> list[str]:
+    if np.ma.isMaskedArray(col):  # a column with missing values: empty cells there
+        out = _format_column(np.ma.getdata(col))
+        for i in np.flatnonzero(np.ma.getmaskarray(col)).tolist():
+            out[i] = ""
+        return out
     if col.dtype == bool:
         return np.where(col, "true", "false").tolist()  # type: ignore[no-any-return]
     if col.dtype.kind in "iu":
@@ -179,7 +185,13 @@ def _arrow_csv() -> Any:
         import pyarrow.csv as pacsv
     except ImportError:
         return None
-    probe = [np.array([True, False]), np.array([-3, 7], dtype=np.int8), _IDENTIFIERS, _PROBE]
+    probe = [
+        np.array([True, False]),
+        np.ma.MaskedArray([True, False, True], mask=[False, False, True]),
+        np.array([-3, 7], dtype=np.int8),
+        _IDENTIFIERS,
+        _PROBE,
+    ]
     expected = ["\n".join(_format_column(c)) + "\n" for c in probe]
     if [bytes(_arrow_rows(pacsv, [c])).decode("utf-8") for c in probe] != expected:
         return None
@@ -192,7 +204,9 @@ def _arrow_rows(pacsv: Any, columns: list[np.ndarray]) -> Any:
 
     arrays = []
     for c in columns:
-        if c.dtype.kind == "f":
+        if np.ma.isMaskedArray(c):  # missing values are nulls: empty cells
+            arrays.append(pa.array(np.ma.getdata(c), mask=np.ma.getmaskarray(c)))
+        elif c.dtype.kind == "f":
             nan = np.isnan(c)  # NaN is written as null: an empty cell
             arrays.append(pa.array(c + 0.0, mask=nan if nan.any() else None))
         else:
@@ -218,7 +232,7 @@ class ParquetRows:
         self.write_table(_table(start, values, cols))
 
     def write_table(self, table: dict[str, np.ndarray]) -> None:
-        """Write rows given as equal-length columns, as one row group."""
+        """Write rows given as equal-length columns, as one row group (masked: nulls)."""
         batch = self.pa.table(table)
         if self.writer is None:
             self.writer = self.pq.ParquetWriter(self.handle, batch.schema)
