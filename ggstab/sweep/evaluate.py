@@ -25,7 +25,7 @@ from ggstab.core.types import FloatArray
 from ggstab.sweep.spec import SweepSpec
 
 
-def _column(
+def parameter_si(
     values: dict[str, np.ndarray], spec: SweepSpec, target: tuple[Any, ...]
 ) -> np.ndarray | None:
     """Return a parameter's values in SI, or None when no parameter sets ``target``."""
@@ -45,9 +45,9 @@ def _tensors(
         tensor = np.tile(sc.inertia_tensor_kg_m2, (n, 1, 1))
         for i in range(3):
             for j in range(i, 3):
-                col = _column(values, spec, ("tensor", i, j))
+                col = parameter_si(values, spec, ("tensor", i, j))
                 if i == j and col is None:
-                    col = _column(values, spec, ("moment", i))
+                    col = parameter_si(values, spec, ("moment", i))
                 if col is not None:
                     tensor[:, i, j] = tensor[:, j, i] = col
         return tensor, valid
@@ -84,7 +84,7 @@ def _omega(
         return None, np.ones(n, dtype=bool)
 
     def get(quantity: str, base: float) -> FloatArray:
-        col = _column(values, spec, ("orbit", quantity))
+        col = parameter_si(values, spec, ("orbit", quantity))
         return np.full(n, base) if col is None else col
 
     radius = orbit.body_radius_m

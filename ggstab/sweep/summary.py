@@ -3,6 +3,8 @@
 Memory is bounded by the chunk: each chunk is folded into the counts, the worst
 case so far and, for one-dimensional sweeps, the list of boundary crossings
 (found between consecutive cases and then located by bisection on the parameter).
+A simulated sweep also counts bounded cases and disagreements with linear theory,
+and keeps the largest angles and the case that rotated furthest.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ggstab.core.rigid.regions import REGIONS, Region
+from ggstab.sweep.simulation import ANGLE_COLUMNS
 from ggstab.sweep.spec import SweepSpec
 
 #: Two-sided 95 % normal quantile, for the Wilson score interval.
@@ -66,6 +69,16 @@ class WorstCase:
 
 
 @dataclass(frozen=True)
+class LargestMotion:
+    """The simulated case that rotated furthest from the equilibrium so far."""
+
+    case: int
+    values: dict[str, float]
+    rotation_deg: float
+    bounded: bool
+
+
+@dataclass(frozen=True)
 class StableInterval:
     """A stretch of the abscissa over which a one-dimensional sweep is stable."""
 
@@ -113,9 +126,20 @@ class Summary:
     last: dict[str, float] | None = None
     first_code: int | None = None
     _prev_code: int | None = None
+    #: Simulated sweeps: cases simulated, bounded, with a linear prediction (not
+    #: critical), and those that disagree with it.
+    simulated: int = 0
+    bounded: int = 0
+    compared: int = 0
+    disagreements: int = 0
+    #: Largest of each angle column (yaw, pitch, roll, rotation; degrees) so far.
+    max_deg: dict[str, float] = field(default_factory=dict)
+    largest: LargestMotion | None = None
 
     def add(self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]) -> None:
         """Fold in the cases ``start, start + 1, ...`` of one chunk."""
+        if self.spec.simulation is not None:
+            self._add_simulated(start, values, cols)
         codes = cols["region_code"]
         size = len(codes)
         self.n += size
@@ -144,6 +168,32 @@ class Summary:
         for j in np.flatnonzero(seq[1:] != seq[:-1]):
             self.crossings.append(Crossing(offset + int(j), int(seq[j]), int(seq[j + 1])))
         self._prev_code = int(codes[-1])
+
+    def _add_simulated(
+        self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
+    ) -> None:
+        bounded = cols["sim_bounded"]
+        agrees = cols["sim_agrees_with_linear"]
+        self.simulated += int(np.count_nonzero(~np.ma.getmaskarray(bounded)))
+        self.bounded += int(np.count_nonzero(np.ma.filled(bounded, False)))
+        self.compared += int(np.count_nonzero(~np.ma.getmaskarray(agrees)))
+        self.disagreements += int(np.count_nonzero(~np.ma.filled(agrees, True)))
+        for name in (*ANGLE_COLUMNS, "sim_max_rotation_deg"):
+            col = cols[name]
+            finite = col[np.isfinite(col)]
+            if finite.size:
+                self.max_deg[name] = max(self.max_deg.get(name, -math.inf), float(finite.max()))
+        rotation = cols["sim_max_rotation_deg"]
+        rotation = np.where(np.isfinite(rotation), rotation, -np.inf)
+        if rotation.size and np.isfinite(rotation).any():
+            i = int(np.argmax(rotation))  # the first of equals: chunking cannot change it
+            if self.largest is None or rotation[i] > self.largest.rotation_deg:
+                self.largest = LargestMotion(
+                    start + i,
+                    {k: float(v[i]) for k, v in values.items()},
+                    float(rotation[i]),
+                    bool(bounded[i]),
+                )
 
     def locate(
         self,
@@ -194,6 +244,11 @@ class Summary:
         """Stable cases over all cases (invalid ones count as not stable)."""
         return self.stable / self.n if self.n else 0.0
 
+    @property
+    def bounded_fraction(self) -> float:
+        """Bounded cases over all cases (invalid ones, never simulated, count as not bounded)."""
+        return self.bounded / self.n if self.n else 0.0
+
     def stable_intervals(self) -> list[StableInterval]:
         """Intervals of the abscissa over which a one-dimensional sweep is stable.
 
@@ -232,17 +287,28 @@ class Summary:
 
         ``min_stable_fraction`` is judged on the stable fraction for grid and zip
         sweeps, and on the lower end of its 95 % Wilson interval for Monte Carlo,
-        so a small sample cannot pass by luck.
+        so a small sample cannot pass by luck. With ``all_bounded`` too, both must hold.
         """
+        bounded = self.bounded_met()
         if self.spec.requirement.all_stable:
-            return self.stable == self.n  # counted exactly, not as a fraction
-        _, value, threshold = self.judged()
-        return None if value is None or threshold is None else value >= threshold
+            linear: bool | None = self.stable == self.n  # counted exactly, not as a fraction
+        else:
+            _, value, threshold = self.judged()
+            linear = None if value is None or threshold is None else value >= threshold
+        if bounded is None or linear is None:
+            return linear if bounded is None else bounded
+        return linear and bounded
+
+    def bounded_met(self) -> bool | None:
+        """Whether every case was simulated and bounded (None unless ``all_bounded``)."""
+        if not self.spec.requirement.all_bounded:
+            return None
+        return self.bounded == self.n  # counted exactly: one tumbling case fails
 
     def judged(self) -> tuple[str | None, float | None, float | None]:
-        """Return what the requirement is judged on, its value, and the threshold.
+        """Return what the linear requirement is judged on, its value, and the threshold.
 
-        ``(None, None, None)`` without a requirement.
+        ``(None, None, None)`` without one (``all_bounded`` is :meth:`bounded_met`).
         """
         r = self.spec.requirement
         if r.all_stable:

@@ -1,0 +1,118 @@
+"""Simulate the valid cases of a chunk as one batch, beside their linear verdict.
+
+Each valid case starts from the spec's ``[simulation]`` angles and rates (or its own
+swept values of them) and runs through :func:`ggstab.simulate.batch.simulate_batch`
+with the principal moments, ratios and region the linear evaluation found. The
+integrator steps every case on its own, so a case's row does not depend on the
+chunk it ran in. Cases that are not bodies are not simulated: their cells are empty.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from ggstab.core.rigid.regions import Region
+from ggstab.sweep.evaluate import parameter_si
+from ggstab.sweep.spec import SweepSpec
+
+#: The angle columns, in the order of the batch's (yaw, pitch, roll).
+ANGLE_COLUMNS = ("sim_max_yaw_deg", "sim_max_pitch_deg", "sim_max_roll_deg")
+#: Every column a simulated sweep adds to its rows, in order.
+COLUMNS = (
+    "sim_bounded",
+    "sim_agrees_with_linear",
+    *ANGLE_COLUMNS,
+    "sim_max_rotation_deg",
+    "sim_jacobi_relative_drift",
+)
+
+
+def simulate_chunk(
+    spec: SweepSpec,
+    values: dict[str, np.ndarray],
+    cols: dict[str, np.ndarray],
+    progress: Callable[[float], None] | None = None,
+) -> dict[str, np.ndarray]:
+    """Simulate the valid cases of one evaluated chunk in one batch.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        With a ``simulation``.
+    values : dict
+        The chunk's parameter values (key units).
+    cols : dict
+        Its linear columns, from :func:`~ggstab.sweep.evaluate.evaluate`.
+    progress : callable, optional
+        Called with the fraction of the batch done.
+
+    Returns
+    -------
+    dict of ndarray
+        :data:`COLUMNS`. ``sim_bounded`` and ``sim_agrees_with_linear`` are masked
+        boolean arrays: masked (an empty cell) for a case that is not a body, and
+        ``sim_agrees_with_linear`` also where linear theory is critical and so makes
+        no prediction. The angles (largest |yaw|, |pitch|, |roll| and rotation from
+        the equilibrium over the run, degrees) and the Jacobi drift are NaN where
+        not simulated (and NaN too where the integrator gave no trajectory).
+    """
+    # Imported here: a sweep without [simulation] never loads the integrator.
+    from ggstab.simulate.batch import sample_times, simulate_batch
+
+    sim = spec.simulation
+    assert sim is not None
+    valid = np.asarray(cols["valid"], dtype=bool)
+    n = valid.size
+    out: dict[str, np.ndarray] = {
+        "sim_bounded": np.ma.masked_all(n, dtype=bool),
+        "sim_agrees_with_linear": np.ma.masked_all(n, dtype=bool),
+        **{name: np.full(n, np.nan) for name in COLUMNS[2:]},
+    }
+    run = np.flatnonzero(valid)
+    if not run.size:
+        return out
+    codes = cols["region_code"][run]
+    omega = cols.get("omega_rad_s")
+    rates = _start(spec, values, "rates", sim.settings.rates_rad_s, run)
+    if omega is not None:
+        rates = rates / omega[run]
+    else:  # load refuses non-zero rates without an orbit
+        assert not np.any(rates)
+    result = simulate_batch(
+        moments=np.stack([cols[f"I{i}_kg_m2"][run] for i in (1, 2, 3)], axis=1),
+        ratios=(cols["k_R"][run], cols["k_Y"][run], cols["k_P"][run]),
+        critical=codes == Region.CRITICAL,
+        angles_rad=_start(spec, values, "angles", sim.settings.angles_rad, run),
+        rates_over_omega=rates,
+        tau=sample_times(np.full(run.size, sim.spacing_over_omega), sim.n_samples),
+        rtol=sim.settings.rtol,
+        progress=progress,
+    )
+    bounded = np.asarray(result.bounded, dtype=bool)
+    out["sim_bounded"][run] = bounded
+    predicted = codes != Region.CRITICAL
+    agrees = bounded == np.asarray(cols["stable"], dtype=bool)[run]
+    out["sim_agrees_with_linear"][run[predicted]] = agrees[predicted]
+    with np.errstate(invalid="ignore"):
+        for k, name in enumerate(ANGLE_COLUMNS):
+            out[name][run] = np.degrees(result.max_abs_rad[k])
+        out["sim_max_rotation_deg"][run] = np.degrees(np.max(result.rotation_rad, axis=0))
+    out["sim_jacobi_relative_drift"][run] = result.jacobi_relative_drift
+    return out
+
+
+def _start(
+    spec: SweepSpec,
+    values: dict[str, np.ndarray],
+    start: str,
+    base: tuple[float, float, float],
+    run: np.ndarray,
+) -> np.ndarray:
+    """Return initial angles (rad) or rates (rad/s) of the cases ``run``, shape (3, B)."""
+    out = np.empty((3, run.size))
+    for i in range(3):
+        col = parameter_si(values, spec, ("simulation", start, i))
+        out[i] = base[i] if col is None else col[run]
+    return out
