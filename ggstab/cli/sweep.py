@@ -60,7 +60,8 @@ def sweep_command(
         typer.Option(
             "--require-all-stable",
             metavar="",
-            help="Require every case stable (overrides the spec).",
+            help="Require every case stable (overrides the spec's all_stable or "
+            "min_stable_fraction; its all_bounded still holds).",
         ),
     ] = False,
     min_stable_fraction: Annotated[
@@ -70,19 +71,21 @@ def sweep_command(
             metavar="F",
             min=0.0,
             max=1.0,
-            help="Require at least this stable fraction (overrides the spec; Monte Carlo judges "
-            "the lower end of the 95 % interval).",
+            help="Require at least this stable fraction (overrides the spec's all_stable or "
+            "min_stable_fraction; Monte Carlo judges the lower end of the 95 % interval).",
         ),
     ] = None,
     chunk_size: Annotated[
-        int,
+        int | None,
         typer.Option(
             "--chunk-size",
             metavar="N",
             min=1,
-            help="Cases per chunk: bounds memory; results do not depend on it.",
+            help="Cases per chunk: bounds memory; results do not depend on it. Default "
+            "100,000, or with [simulation] as many as keep 5,000,000 samples in a chunk.",
+            show_default=False,
         ),
-    ] = 100_000,
+    ] = None,
     force: Annotated[
         bool, typer.Option("--force", metavar="", help="Run more than the 10,000,000-case limit.")
     ] = False,
@@ -105,6 +108,7 @@ def sweep_command(
         write_text,
     )
     from ggstab.output.commit import OutputSet, stage
+    from ggstab.output.rows import CsvRows, ParquetRows, row_format
     from ggstab.output.sweep_json import summary_record, summary_text
     from ggstab.output.sweep_report import (
         junit_error,
@@ -112,9 +116,8 @@ def sweep_command(
         summary_junit,
         summary_markdown,
     )
-    from ggstab.output.rows import CsvRows, ParquetRows, row_format
     from ggstab.sweep.load import load_spec
-    from ggstab.sweep.run import run_sweep
+    from ggstab.sweep.run import chunk_cases, run_sweep
     from ggstab.sweep.spec import MAX_CASES, Requirement
 
     if require_all_stable and min_stable_fraction is not None:
@@ -138,12 +141,17 @@ def sweep_command(
         [spec_path, *([spec.base.source] if spec.base.source != str(spec_path) else [])],
     )
     if require_all_stable or min_stable_fraction is not None:
-        spec = replace(spec, requirement=Requirement(require_all_stable, min_stable_fraction))
+        # The flags replace the linear requirement; all_bounded is a gate of its own.
+        bounded = spec.requirement.all_bounded
+        spec = replace(
+            spec, requirement=Requirement(require_all_stable, min_stable_fraction, bounded)
+        )
     if spec.n_cases > MAX_CASES and not force:
         raise UsageError(
             f"{spec_path}: {spec.n_cases} cases exceed the limit of {MAX_CASES}; "
             "pass --force to run them"
         )
+    chunk = chunk_cases(spec, chunk_size)  # checked before anything is allocated
     try:
         kind = row_format(out) if out is not None else None
     except UsageError as exc:
@@ -165,9 +173,10 @@ def sweep_command(
         transient=True,
         disable=quiet or not err.is_terminal,
     ) as bar:
-        task = bar.add_task("evaluating cases", total=spec.n_cases)
+        doing = "simulating" if spec.simulation is not None else "evaluating"
+        task = bar.add_task(f"{doing} cases", total=spec.n_cases)
 
-        def advance(done: int) -> None:
+        def advance(done: float) -> None:
             bar.advance(task, done)
 
         # Every output is built while the rows are still in their temporary file, and
@@ -176,19 +185,19 @@ def sweep_command(
         with OutputSet() as outputs:
             try:
                 if out is None:
-                    summary = run_sweep(spec, chunk_size, None, advance)
+                    summary = run_sweep(spec, chunk, None, advance)
                 elif out == "-":
                     with stdout_guard():
-                        summary = run_sweep(spec, chunk_size, CsvRows(ChunkedStdout()), advance)
+                        summary = run_sweep(spec, chunk, CsvRows(ChunkedStdout()), advance)
                 elif kind == "csv":
                     handle = outputs.open(out)
-                    summary = run_sweep(spec, chunk_size, CsvRows(handle), advance)
+                    summary = run_sweep(spec, chunk, CsvRows(handle), advance)
                     stage(handle)
                 else:
                     handle = outputs.open(out, binary=True)
                     rows = ParquetRows(handle)
                     try:
-                        summary = run_sweep(spec, chunk_size, rows, advance)
+                        summary = run_sweep(spec, chunk, rows, advance)
                     except BaseException:
                         rows.abandon()
                         raise
@@ -196,7 +205,7 @@ def sweep_command(
                     stage(handle)
             except MemoryError:
                 raise UsageError(
-                    f"{spec_path}: not enough memory for chunks of {chunk_size} cases; "
+                    f"{spec_path}: not enough memory for chunks of {chunk} cases; "
                     "pass a smaller --chunk-size"
                 ) from None
             result = summary_record(summary)

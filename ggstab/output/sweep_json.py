@@ -13,7 +13,8 @@ from typing import Any
 
 from ggstab.core.rigid.regions import region_info
 from ggstab.output.text import json_text
-from ggstab.sweep.spec import Distribution, Parameter
+from ggstab.sweep.simulation import ANGLE_COLUMNS
+from ggstab.sweep.spec import Distribution, Parameter, SweepSimulation
 from ggstab.sweep.summary import Summary, wilson_interval
 
 SCHEMA = "ggstab.sweep/1"
@@ -54,6 +55,49 @@ def _requirement(summary: Summary) -> dict[str, Any]:
         "threshold": threshold,
         "judged_on": judged_on,
         "judged_value": judged_value,
+        "bounded_met": summary.bounded_met(),
+    }
+
+
+def _settings(sim: SweepSimulation) -> dict[str, Any]:
+    s = sim.settings
+    return {
+        "orbits": s.orbits,
+        "angles_deg": list(sim.angles_deg),
+        "rates_deg_s": list(sim.rates_deg_s),
+        "samples_per_orbit": s.samples_per_orbit,
+        "sample_s": s.sample_s,
+        "samples_per_case": sim.n_samples,
+        "rtol": s.rtol,
+    }
+
+
+def _simulation(summary: Summary) -> dict[str, Any] | None:
+    sim = summary.spec.simulation
+    if sim is None:
+        return None
+    largest = summary.largest
+    return {
+        "settings": _settings(sim),
+        "simulated_cases": summary.simulated,
+        "bounded_cases": summary.bounded,
+        "bounded_fraction": summary.bounded_fraction,
+        "compared_cases": summary.compared,
+        "disagreements": summary.disagreements,
+        "max_angles_deg": {
+            name.removeprefix("sim_max_").removesuffix("_deg"): summary.max_deg.get(name)
+            for name in (*ANGLE_COLUMNS, "sim_max_rotation_deg")
+        },
+        "largest_rotation_case": (
+            None
+            if largest is None
+            else {
+                "case": largest.case,
+                "values": dict(largest.values),
+                "rotation_deg": largest.rotation_deg,
+                "bounded": largest.bounded,
+            }
+        ),
     }
 
 
@@ -82,7 +126,8 @@ def summary_record(summary: Summary) -> dict[str, Any]:
         Schema ``ggstab.sweep/1``: ``name``, ``source``, ``mode``, ``seed``,
         ``parameters``, ``cases``, ``valid_cases``, ``invalid_cases``, ``counts``,
         ``stable_cases``, ``stable_fraction``, ``stable_fraction_ci95``, ``worst_case``,
-        ``crossings``, ``stable_intervals`` and ``requirement``; no NaN or infinity.
+        ``crossings``, ``stable_intervals``, ``simulation`` (None without a
+        ``[simulation]`` table) and ``requirement``; no NaN or infinity.
     """
     spec = summary.spec
     mc = spec.mode == "monte-carlo"
@@ -124,6 +169,7 @@ def summary_record(summary: Summary) -> dict[str, Any]:
             {"path": iv.path, "from": iv.low, "to": iv.high, "region": _identifier(iv.code)}
             for iv in summary.stable_intervals()
         ],
+        "simulation": _simulation(summary),
         "requirement": _requirement(summary),
     }
     return _json_safe(record)  # type: ignore[no-any-return]

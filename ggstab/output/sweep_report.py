@@ -28,6 +28,37 @@ def _plural(n: int, noun: str) -> str:
     return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
+def _deg(x: float | None) -> str:
+    return "—" if x is None else f"{x:.4g}°"
+
+
+def _simulation_lines(s: dict[str, Any]) -> list[str]:
+    sim = s.get("simulation")
+    if sim is None:
+        return []
+    st = sim["settings"]
+    every = (
+        f"{st['samples_per_orbit']} samples per orbit"
+        if st["samples_per_orbit"] is not None
+        else f"a sample every {_g(st['sample_s'])} s"
+    )
+    share = 100 * sim["bounded_fraction"]
+    lines = [
+        f"simulated: {_plural(sim['simulated_cases'], 'case')} over {_g(st['orbits'])} orbits "
+        f"({every}); bounded: {sim['bounded_cases']} ({share:.2f} % of all cases); "
+        f"{sim['disagreements']} of {sim['compared_cases']} disagree with linear theory"
+    ]
+    m, largest = sim["max_angles_deg"], sim["largest_rotation_case"]
+    if largest is not None:
+        verdict = "bounded" if largest["bounded"] else "tumbling"
+        lines.append(
+            f"largest angles: yaw {_deg(m['yaw'])}, pitch {_deg(m['pitch'])}, roll "
+            f"{_deg(m['roll'])}; rotation {_deg(m['rotation'])} (case #{largest['case']}, "
+            f"{verdict})"
+        )
+    return lines
+
+
 def _lines(s: dict[str, Any], esc: Callable[[object], str] = str) -> list[str]:
     # ``esc`` escapes user text (parameter paths, the requirement) for the target format.
     lines = [
@@ -39,6 +70,7 @@ def _lines(s: dict[str, Any], esc: Callable[[object], str] = str) -> list[str]:
         lo, hi = s["stable_fraction_ci95"]
         frac += f", 95 % interval {100 * lo:.2f}–{100 * hi:.2f} %"
     lines.append(frac)
+    lines += _simulation_lines(s)
     for iv in s["stable_intervals"]:
         lines.append(f"stable for {esc(iv['path'])} from {_g(iv['from'])} to {_g(iv['to'])}")
     for c in s["crossings"]:
@@ -88,10 +120,17 @@ def summary_markdown(s: dict[str, Any]) -> str:
 def summary_junit(s: dict[str, Any]) -> str:
     """Return JUnit XML with one test case: the requirement."""
     lines = _lines(s)
-    name = f"{s['source']}: requirement {s['requirement']['description']}"
-    if s["requirement"]["met"] is False:
+    req = s["requirement"]
+    name = f"{s['source']}: requirement {req['description']}"
+    if req["met"] is False:
+        # The message says what failed: the stable fraction, or (when only that gate
+        # failed) the simulation's bounded count.
+        linear_ok = req["judged_value"] is None or req["judged_value"] >= req["threshold"]
+        message = (
+            _simulation_lines(s)[0] if req["bounded_met"] is False and linear_ok else lines[1]
+        )
         case = TestCase(
-            name, "failure", "requirement", lines[1], "\n".join(lines), "\n".join(lines)
+            name, "failure", "requirement", message, "\n".join(lines), "\n".join(lines)
         )
     else:
         case = TestCase(name, output="\n".join(lines))
