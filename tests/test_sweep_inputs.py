@@ -529,7 +529,7 @@ def test_sweep_internals_read_only_domain_objects() -> None:
     import ast
 
     package = Path(__file__).resolve().parents[1] / "ggstab" / "sweep"
-    for module in ("spec", "sampling", "evaluate", "run", "summary"):
+    for module in ("spec", "sampling", "evaluate", "simulation", "run", "summary"):
         tree = ast.parse((package / f"{module}.py").read_text())
         imported = {
             n.module if isinstance(n, ast.ImportFrom) else a.name
