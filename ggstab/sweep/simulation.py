@@ -66,8 +66,8 @@ def simulate_chunk(
     valid = np.asarray(cols["valid"], dtype=bool)
     n = valid.size
     out: dict[str, np.ndarray] = {
-        "sim_bounded": np.ma.masked_all(n, dtype=bool),
-        "sim_agrees_with_linear": np.ma.masked_all(n, dtype=bool),
+        "sim_bounded": _unknown(n),
+        "sim_agrees_with_linear": _unknown(n),
         **{name: np.full(n, np.nan) for name in COLUMNS[2:]},
     }
     run = np.flatnonzero(valid)
@@ -101,6 +101,11 @@ def simulate_chunk(
         out["sim_max_rotation_deg"][run] = np.degrees(np.max(result.rotation_rad, axis=0))
     out["sim_jacobi_relative_drift"][run] = result.jacobi_relative_drift
     return out
+
+
+def _unknown(n: int) -> np.ndarray:
+    """Return n booleans with no value yet (masked: empty cells until set)."""
+    return np.ma.MaskedArray(np.zeros(n, dtype=bool), mask=np.ones(n, dtype=bool))
 
 
 def _start(
