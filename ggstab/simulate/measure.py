@@ -1,0 +1,827 @@
+"""Measurements on simulated trajectories: libration frequencies and growth rates.
+
+Both functions take uniformly sampled libration angles (radians) over a time ``t``; in
+``ggstab simulate`` that is ``tau = Omega t``, so frequencies and growth rates come out
+in units of the orbit rate (``omega / Omega``, ``sigma / Omega``).
+
+* :func:`tones` measures ``n`` sinusoid frequencies shared by one or more channels
+  (pitch alone; roll and yaw together): a windowed, zero-padded FFT finds the peaks,
+  and a joint nonlinear least-squares fit by variable projection refines them.
+* :func:`growth_rate` measures the largest exponential growth rate of unstable motion:
+  a matrix pencil gives the exponents of a sum of damped sinusoids, and the same kind
+  of least-squares fit refines them.
+
+Nothing here knows the equations of motion; the tests use synthetic signals with known
+answers.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
+from numpy.typing import NDArray
+from scipy.optimize import least_squares
+
+from ggstab.core.types import BoolArray, ComplexArray, FloatArray
+
+IntArray = NDArray[np.intp]
+
+#: A component whose amplitude (root-sum-square over channels) is below this fraction
+#: of the largest component's is negligible: its frequency is reported as NaN.
+NEGLIGIBLE = 1e-6
+#: A component completing fewer cycles than this over the record is reported as NaN:
+#: with the offset free, a fraction of a cycle cannot be told from a slow drift.
+MIN_CYCLES = 0.75
+#: The FFT length is the next power of two of at least this many times the record.
+ZERO_PADDING = 16
+#: Components extracted beyond the ``n`` requested, to model harmonics (3f, f1 ± f2)
+#: and offsets in the fit and to give a ``guess`` peaks to choose from.
+EXTRA_COMPONENTS = 4
+#: A spectral peak is a component rather than noise only if its power exceeds this
+#: many times the median power of the residual spectrum (about 1e-6 false alarms per
+#: record for white noise, see :func:`tones`).
+NOISE_PEAK_RATIO = 30.0
+#: A component whose amplitude exceeds this many times the signal's largest absolute
+#: value is one of a cancelling pair: the fit is degenerate, reported as NaN.
+DEGENERATE_AMPLITUDE = 10.0
+#: Hann main-lobe half width in frequency bins (``2 pi / T``): peaks nearer than this
+#: to each other are not resolved by the spectrum alone, and peaks below it (at low
+#: frequency) are disturbed by their negative-frequency image.
+HANN_HALF_WIDTH = 2.0
+#: A guess takes the strongest free component within this fraction of its value (or
+#: :data:`HANN_HALF_WIDTH` bins, if wider), else the nearest one.
+GUESS_WINDOW = 0.15
+#: A component seeded at a guess must end at least this many bins from the others.
+SEED_APART = 0.05
+
+#: Growth: a term counts only if its envelope at the end of the window is at least
+#: this fraction of the largest term's (weaker terms are transients, noise or
+#: nonlinear products still too small to matter).
+GROWTH_SHARE = 0.05
+#: Growth: a term whose exponent matches a sum of two or three stronger terms'
+#: exponents within this fraction (plus one over the window length) is a nonlinear
+#: product (``2 lambda``, ``3 lambda``, ``lambda1 + lambda2``), not a mode.
+PRODUCT_TOLERANCE = 0.05
+#: Growth: matrix-pencil singular values below this fraction of the largest are noise.
+PENCIL_RTOL = 1e-10
+#: Growth: at most this many exponents (a conjugate pair counts two).
+MAX_ORDER = 24
+#: Growth: singular values below this many times their median are noise.
+NOISE_SINGULAR = 4.0
+#: Growth: the pencil parameter (Hankel window length) is at most this.
+MAX_PENCIL = 100
+#: Growth: at most this many Hankel rows (shifts) per channel.
+PENCIL_ROWS = 400
+
+_LSQ_TOL = 1e-12
+
+
+@dataclass(frozen=True)
+class Tones:
+    """Sinusoid frequencies shared by the channels of a signal, with their amplitudes.
+
+    Attributes
+    ----------
+    frequencies : ndarray, shape (n,)
+        Angular frequencies in radians per unit of ``t`` (over Omega when ``t`` is
+        ``Omega t``), ascending; NaN (sorted last) where a component could not be
+        resolved: negligible, indistinguishable from noise, too slow for the record,
+        or from a fit that did not converge.
+    amplitudes : ndarray, shape (m, n)
+        Amplitude ``sqrt(a**2 + b**2)`` of each component (column) in each channel
+        (row), in the signal's units; NaN in the columns of unresolved components.
+    residual : float
+        Root-mean-square of what the offset and the resolved components leave of the
+        signal, over the root-mean-square of the signal less its mean (0 for a perfect
+        fit; NaN for a constant signal). Harmonics and noise raise it.
+    """
+
+    frequencies: FloatArray
+    amplitudes: FloatArray
+    residual: float
+
+
+# --------------------------------------------------------------------------- input
+
+
+def _samples(
+    t: FloatArray, signals: FloatArray, min_samples: int
+) -> tuple[FloatArray, FloatArray]:
+    """Validate the sample times and signals; return ``t`` (K,) and the signals as (K, m)."""
+    if np.iscomplexobj(t) or np.iscomplexobj(signals):
+        raise ValueError("t and signals must be real")
+    tt = np.asarray(t, dtype=np.float64)
+    x = np.asarray(signals, dtype=np.float64)
+    if tt.ndim != 1:
+        raise ValueError(f"t must be one-dimensional, got shape {tt.shape}")
+    if x.ndim == 1:
+        x = x[np.newaxis, :]
+    if x.ndim != 2 or x.shape[0] == 0:
+        raise ValueError(f"signals must have shape (K,) or (m, K) with m >= 1, got {x.shape}")
+    if x.shape[1] != tt.size:
+        raise ValueError(
+            f"signals have {x.shape[1]} samples per channel but t has {tt.size}: lengths differ"
+        )
+    if tt.size < min_samples:
+        raise ValueError(f"need at least {min_samples} samples, got {tt.size}")
+    if not (np.all(np.isfinite(tt)) and np.all(np.isfinite(x))):
+        raise ValueError("t and signals must be finite")
+    steps = np.diff(tt)
+    dt = (tt[-1] - tt[0]) / (tt.size - 1)
+    if not dt > 0.0 or np.max(np.abs(steps - dt)) > 1e-6 * dt:
+        raise ValueError("t must be increasing and uniformly sampled")
+    return tt, np.ascontiguousarray(x.T)
+
+
+# ------------------------------------------------------------ variable projection
+
+
+@dataclass(frozen=True)
+class _Projection:
+    """The linear least-squares fit of the columns of X on a basis B (SVD based)."""
+
+    u: FloatArray  # (K, r) orthonormal basis of range(B)
+    s: FloatArray  # (r,) singular values
+    vt: FloatArray  # (r, p)
+    coef: FloatArray  # (p, m) minimum-norm coefficients
+    residual: FloatArray  # (K, m)
+
+
+def _project(b: FloatArray, x: FloatArray) -> _Projection:
+    u, s, vt = np.linalg.svd(b, full_matrices=False)
+    keep = s > s[0] * 1e-12 if s.size and s[0] > 0 else np.zeros(s.size, dtype=bool)
+    u, s, vt = u[:, keep], s[keep], vt[keep]
+    ux = u.T @ x
+    coef = vt.T @ (ux / s[:, np.newaxis])
+    return _Projection(u, s, vt, coef, x - u @ ux)
+
+
+def _tone_basis(tc: FloatArray, freqs: FloatArray) -> FloatArray:
+    """Columns 1, cos(w1 t), sin(w1 t), cos(w2 t), ... (K, 1 + 2 n)."""
+    phase = np.outer(tc, freqs)
+    b = np.empty((tc.size, 1 + 2 * freqs.size))
+    b[:, 0] = 1.0
+    b[:, 1::2] = np.cos(phase)
+    b[:, 2::2] = np.sin(phase)
+    return b
+
+
+def _vp_jacobian(
+    fit: _Projection, dcols: Callable[[int], tuple[FloatArray, list[int]]], n_par: int
+) -> FloatArray:
+    """Golub–Pereyra Jacobian of the projected residual ``(I - B B+) X``.
+
+    ``dcols(j)`` returns the derivative of the basis columns that depend on parameter
+    ``j`` (K, q) and their column indices. For each parameter the derivative of the
+    residual is ``-P_perp dB beta - (B+)^T dB^T r`` (Golub and Pereyra 1973, eq. 4.1).
+    """
+    k, m = fit.residual.shape
+    jac = np.empty((k * m, n_par))
+    for j in range(n_par):
+        d, cols = dcols(j)
+        db_beta = d @ fit.coef[cols]  # (K, m)
+        term1 = db_beta - fit.u @ (fit.u.T @ db_beta)
+        g = np.zeros((fit.coef.shape[0], m))
+        g[cols] = d.T @ fit.residual
+        term2 = fit.u @ ((fit.vt @ g) / fit.s[:, np.newaxis])
+        jac[:, j] = -(term1 + term2).ravel()
+    return jac
+
+
+def _refine_tones(
+    tc: FloatArray, x: FloatArray, freqs: FloatArray, bin_width: float
+) -> tuple[FloatArray, bool]:
+    """Jointly refine the frequencies by variable projection; return them and success."""
+
+    def fun(w: FloatArray) -> FloatArray:
+        return _project(_tone_basis(tc, w), x).residual.ravel()
+
+    def jac(w: FloatArray) -> FloatArray:
+        fit = _project(_tone_basis(tc, w), x)
+
+        def dcols(j: int) -> tuple[FloatArray, list[int]]:
+            ph = w[j] * tc
+            d = np.column_stack((-tc * np.sin(ph), tc * np.cos(ph)))
+            return d, [1 + 2 * j, 2 + 2 * j]
+
+        return _vp_jacobian(fit, dcols, w.size)
+
+    sol = least_squares(
+        fun,
+        freqs,
+        jac=jac,
+        method="lm",
+        x_scale=np.full(freqs.size, bin_width),
+        xtol=_LSQ_TOL,
+        ftol=_LSQ_TOL,
+        gtol=_LSQ_TOL,
+        max_nfev=200 * (freqs.size + 1),
+    )
+    ok = bool(sol.status > 0 and np.all(np.isfinite(sol.x)))
+    return (np.abs(sol.x) if ok else freqs), ok
+
+
+# ------------------------------------------------------------------- spectrum
+
+
+@dataclass(frozen=True)
+class _Peak:
+    omega: float
+    power: float  # summed over channels, in the windowed spectrum's units
+    significant: bool
+
+
+class _Spectrum:
+    """Hann-windowed, zero-padded power spectrum of residuals, summed over channels."""
+
+    def __init__(self, tc: FloatArray, dt: float) -> None:
+        k = tc.size
+        self.tc = tc
+        self.window = np.hanning(k)
+        self.nfft = 1 << max(0, math.ceil(math.log2(ZERO_PADDING * k)))
+        self.domega = 2.0 * math.pi / (self.nfft * dt)
+        self.bin_width = 2.0 * math.pi / (k * dt)
+        self.nyquist = math.pi / dt
+        # A unit-amplitude tone has peak |sum w x e^{-iwt}| = sum(w) / 2.
+        self.unit_power = (self.window.sum() / 2.0) ** 2
+
+    def power(self, r: FloatArray) -> FloatArray:
+        spec = np.fft.rfft(self.window[:, np.newaxis] * r, n=self.nfft, axis=0)
+        p: FloatArray = np.sum(spec.real**2 + spec.imag**2, axis=1)
+        return p
+
+    def noise_floor(self, p: FloatArray) -> float:
+        """Median power away from zero frequency (a robust white-noise level)."""
+        start = int(HANN_HALF_WIDTH * self.bin_width / self.domega) + 1
+        return float(np.median(p[start:])) if p.size > start + 1 else 0.0
+
+    def strongest(self, basis: FloatArray, r: FloatArray) -> _Peak | None:
+        """Find the strongest component left in the residual ``r`` of a fit on ``basis``.
+
+        Candidates are the interpolated local maxima of the Hann spectrum above
+        :data:`HANN_HALF_WIDTH` bins and, below it, the maximum of an exact
+        least-squares scan (where a Hann peak merges with its negative-frequency
+        image). The winner is polished by an exact scan over ±1 bin.
+        """
+        p = self.power(r)
+        floor = self.noise_floor(p)
+        lo = int(HANN_HALF_WIDTH * self.bin_width / self.domega) + 1
+        hi = p.size - 1
+        inner = p[lo:hi]
+        is_max = (inner > p[lo - 1 : hi - 1]) & (inner >= p[lo + 1 : hi + 1])
+        best: tuple[float, float] | None = None
+        if np.any(is_max):
+            idx = lo + np.flatnonzero(is_max)
+            i = int(idx[np.argmax(p[idx])])
+            best = (self._interpolate(p, i), float(p[i]))
+        # Low band: exact scan (powers converted to the windowed spectrum's scale).
+        w_lo = MIN_CYCLES * self.bin_width
+        w_hi = (HANN_HALF_WIDTH + 1.0) * self.bin_width
+        if w_hi < self.nyquist:
+            grid = np.linspace(w_lo, w_hi, 64)
+            gain = _scan(self.tc, basis, r, grid)
+            j = int(np.argmax(gain))
+            low_power = self._gain_to_power(float(gain[j]))
+            if best is None or low_power > best[1]:
+                best = (float(grid[j]), low_power)
+        if best is None or not best[1] > 0.0:
+            return None
+        omega = self._polish(basis, r, best[0])
+        return _Peak(omega, best[1], best[1] > NOISE_PEAK_RATIO * floor)
+
+    def _gain_to_power(self, gain: float) -> float:
+        # Removing a tone of amplitude A cuts the residual sum of squares by K A^2 / 2.
+        return float(2.0 * gain / self.tc.size * self.unit_power)
+
+    def _interpolate(self, p: FloatArray, i: int) -> float:
+        # Quadratic through the log power of the three bins around the maximum
+        # (Gaussian interpolation: nearly exact for a Hann main lobe once zero-padded).
+        with np.errstate(divide="ignore"):
+            a, b, c = np.log(p[i - 1 : i + 2])
+        den = a - 2.0 * b + c
+        delta = 0.5 * (a - c) / den if np.isfinite(den) and den < 0.0 else 0.0
+        return (i + float(np.clip(delta, -0.5, 0.5))) * self.domega
+
+    def _polish(self, basis: FloatArray, r: FloatArray, omega: float) -> float:
+        grid = omega + self.bin_width * np.linspace(-1.0, 1.0, 41)
+        grid = grid[(grid > 0.5 * MIN_CYCLES * self.bin_width) & (grid < self.nyquist)]
+        if grid.size < 3:
+            return omega
+        gain = _scan(self.tc, basis, r, grid)
+        j = int(np.argmax(gain))
+        if 0 < j < grid.size - 1:
+            a, b, c = gain[j - 1 : j + 2]
+            den = a - 2.0 * b + c
+            if den < 0.0:
+                return float(grid[j] + 0.5 * (a - c) / den * (grid[1] - grid[0]))
+        return float(grid[j])
+
+
+def _scan(tc: FloatArray, basis: FloatArray, r: FloatArray, grid: FloatArray) -> FloatArray:
+    """Exact cut in the residual sum of squares from adding a sinusoid at each frequency.
+
+    ``r`` is the residual of the least-squares fit on ``basis``; each candidate pair
+    ``cos, sin`` is projected off the basis and the residual projected on the pair.
+    """
+    u = np.linalg.svd(basis, full_matrices=False)[0]
+    phase = np.outer(tc, grid)
+    c = np.cos(phase)
+    s = np.sin(phase)
+    c -= u @ (u.T @ c)
+    s -= u @ (u.T @ s)
+    gcc = np.einsum("kg,kg->g", c, c)
+    gss = np.einsum("kg,kg->g", s, s)
+    gcs = np.einsum("kg,kg->g", c, s)
+    uc = c.T @ r  # (G, m)
+    us = s.T @ r
+    det = gcc * gss - gcs**2
+    num = (
+        gss[:, np.newaxis] * uc**2
+        - 2.0 * gcs[:, np.newaxis] * uc * us
+        + gcc[:, np.newaxis] * us**2
+    )
+    good = det > 1e-12 * gcc * gss
+    gain = np.zeros(grid.size)
+    gain[good] = np.sum(num[good], axis=1) / det[good]
+    return gain
+
+
+# ---------------------------------------------------------------------- tones
+
+
+def _check_n_and_guess(
+    n: int, guess: FloatArray | None, k: int, nyquist: float
+) -> FloatArray | None:
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
+        raise ValueError(f"n must be a positive integer, got {n!r}")
+    if 2 * n + 2 > k:
+        raise ValueError(f"{n} tones need at least {2 * n + 2} samples, got {k}")
+    if guess is None:
+        return None
+    if np.iscomplexobj(guess):
+        raise ValueError("guess must be real")
+    g = np.asarray(guess, dtype=np.float64)
+    if g.shape != (n,):
+        raise ValueError(f"guess must have shape ({n},), got {g.shape}")
+    if not np.all(np.isfinite(g)) or np.any(g <= 0.0) or np.any(g >= nyquist):
+        raise ValueError(f"guess frequencies must be in (0, {nyquist:.6g}) (the Nyquist limit)")
+    return g
+
+
+def tones(t: FloatArray, signals: FloatArray, n: int, *, guess: FloatArray | None = None) -> Tones:
+    """Measure ``n`` sinusoid frequencies shared by the channels of a signal.
+
+    Parameters
+    ----------
+    t : ndarray, shape (K,)
+        Uniformly spaced, increasing sample times.
+    signals : ndarray, shape (K,) or (m, K)
+        One row per channel (pitch; or roll and yaw), each a sum of the same
+        sinusoids with its own amplitudes and phases, plus an offset.
+    n : int
+        Number of frequencies to measure.
+    guess : ndarray, shape (n,), optional
+        Expected frequencies (e.g. linear theory's). They only choose among the
+        components the spectrum shows and seed a component the spectrum cannot
+        separate from a neighbour; every reported frequency is fitted to the data.
+
+    Returns
+    -------
+    Tones
+        Frequencies (ascending, NaN last for unresolved components), amplitudes per
+        channel and the relative rms residual.
+
+    Raises
+    ------
+    ValueError
+        If ``t`` is not one-dimensional, increasing and uniformly sampled, the lengths
+        differ, values are not finite, ``n`` is not a positive integer or ``guess``
+        has the wrong shape or values outside ``(0, Nyquist)``.
+
+    Notes
+    -----
+    The method, with the signal centred on its mean and time on the record's middle:
+
+    1. **Extraction** (greedy, after Laskar's frequency analysis, NAFF: Laskar,
+       *Icarus* 88, 266, 1990). Repeatedly take the strongest peak of the summed
+       power spectrum of what the current fit leaves: Hann window, zero padding to
+       :data:`ZERO_PADDING` times the record, quadratic interpolation of the log
+       power around the peak bin (a Hann main lobe is nearly Gaussian; Gasior and
+       Gonzalez, CERN-AB-2004-023). Below :data:`HANN_HALF_WIDTH` bins a tone merges
+       with its negative-frequency image, so there an exact least-squares scan (the
+       cut in the residual sum of squares from adding that sinusoid, i.e. the
+       generalized periodogram) takes the spectrum's place; each new frequency is
+       polished by the same scan over ±1 bin. After each addition all frequencies
+       so far are refitted jointly (step 2), so the residual no longer carries the
+       strong components' leakage and a weak or close neighbour shows as a peak of
+       its own. Up to :data:`EXTRA_COMPONENTS` more components than ``n`` are taken
+       while they stand out of the noise, to model harmonics and offsets.
+    2. **Variable projection** (Golub and Pereyra, *SIAM J. Numer. Anal.* 10, 413,
+       1973). For given frequencies the per-channel offset and cosine and sine
+       amplitudes are a linear least-squares problem; its residual, a function of
+       the shared frequencies alone, is minimised by Levenberg–Marquardt
+       (:func:`scipy.optimize.least_squares`) with the exact Golub–Pereyra Jacobian.
+       Noiseless, this converges to the true frequencies to rounding error;
+       with white noise it is the maximum-likelihood estimate, whose error reaches
+       the Cramér–Rao bound (Rife and Boorstyn, *IEEE Trans. Inf. Theory* 20, 591,
+       1974).
+    3. **Selection.** Without ``guess`` the ``n`` components of largest summed
+       squared amplitude are reported. With ``guess`` each guessed frequency takes
+       the nearest extracted component; if that one is already taken by another
+       guess within :data:`HANN_HALF_WIDTH` bins, the two are unresolved by the
+       spectrum and a component is started at the guess itself and the whole fit
+       is refined again. A wrong guess therefore still ends on the nearest
+       component the data show.
+
+    A component is reported as NaN when its amplitude (root-sum-square over the
+    channels) is below :data:`NEGLIGIBLE` of the largest, its power in the residual
+    spectrum would not exceed :data:`NOISE_PEAK_RATIO` times that spectrum's median
+    (white noise reaches that with probability ``2**-30`` per bin for one channel),
+    it completes fewer than :data:`MIN_CYCLES` cycles over the record (too short a
+    record: a fraction of a cycle cannot be told from drift), its amplitude exceeds
+    :data:`DEGENERATE_AMPLITUDE` times the signal (a cancelling pair), or the fit
+    did not converge (then all are NaN). Nothing above the Nyquist frequency can be
+    measured; a tone there aliases.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 40.0 * np.pi, 2000)
+    >>> x = 0.1 * np.cos(0.7 * t + 0.3) + 0.02 * np.sin(1.9 * t)
+    >>> m = tones(t, x, 2)
+    >>> np.round(m.frequencies, 10).tolist(), np.round(m.amplitudes, 10).tolist()
+    ([0.7, 1.9], [[0.1, 0.02]])
+    """
+    tt, x = _samples(t, signals, min_samples=4)
+    k, m = x.shape
+    dt = (tt[-1] - tt[0]) / (k - 1)
+    g = _check_n_and_guess(n, guess, k, math.pi / dt)
+    n = int(n)
+    nan = Tones(np.full(n, np.nan), np.full((m, n), np.nan), math.nan)
+    x = x - x.mean(axis=0)
+    scale = float(np.sqrt(np.mean(x**2)))
+    if scale == 0.0:
+        return nan
+    x = x / scale
+    tc = tt - 0.5 * (tt[0] + tt[-1])
+    spectrum = _Spectrum(tc, dt)
+
+    freqs, ok = _extract(spectrum, x, n)
+    if not ok:
+        return nan
+    if g is not None:
+        freqs, chosen = _choose_by_guess(spectrum, x, freqs, g)
+    else:
+        chosen = np.argsort(-_strength(tc, x, freqs), kind="stable")[:n]
+
+    fit = _project(_tone_basis(tc, freqs), x)
+    amp = _amplitudes(fit.coef)
+    resolved = _resolved(spectrum, fit, freqs, amp, np.max(np.abs(x)))
+    sel = chosen[resolved[chosen]]
+    order = sel[np.argsort(freqs[sel], kind="stable")]
+    out_f = np.full(n, np.nan)
+    out_a = np.full((m, n), np.nan)
+    out_f[: order.size] = freqs[order]
+    out_a[:, : order.size] = amp[:, order] * scale
+    # What the offset and the reported components leave.
+    cols = np.concatenate(([0], 1 + 2 * order, 2 + 2 * order))
+    left = x - _tone_basis(tc, freqs)[:, cols] @ fit.coef[cols]
+    residual = float(np.sqrt(np.mean(left**2)))
+    return Tones(out_f, out_a, residual)
+
+
+def _amplitudes(coef: FloatArray) -> FloatArray:
+    """Per channel amplitude of each component, (m, n), from coefficients (1 + 2 n, m)."""
+    out: FloatArray = np.hypot(coef[1::2], coef[2::2]).T
+    return out
+
+
+def _extract(spectrum: _Spectrum, x: FloatArray, n: int) -> tuple[FloatArray, bool]:
+    """Greedy extraction with joint refinement (step 1 of :func:`tones`)."""
+    tc = spectrum.tc
+    k = tc.size
+    most = min(n + EXTRA_COMPONENTS, (k - 2) // 2)
+    freqs = np.empty(0)
+    largest = 0.0
+    while freqs.size < most:
+        basis = _tone_basis(tc, freqs)
+        fit = _project(basis, x)
+        peak = spectrum.strongest(basis, fit.residual)
+        if peak is None:
+            if freqs.size >= n:
+                break
+            return freqs, False
+        if freqs.size >= n and (not peak.significant or peak.power < (NEGLIGIBLE**2) * largest):
+            break
+        largest = max(largest, peak.power)
+        refined, ok = _refine_tones(tc, x, np.append(freqs, peak.omega), spectrum.bin_width)
+        if not ok:
+            if freqs.size >= n:
+                break
+            return freqs, False
+        freqs = refined
+    return freqs, freqs.size >= n
+
+
+def _strength(tc: FloatArray, x: FloatArray, freqs: FloatArray) -> FloatArray:
+    """Root-sum-square amplitude over the channels of each component."""
+    strength: FloatArray = np.sqrt(
+        np.sum(_amplitudes(_project(_tone_basis(tc, freqs), x).coef) ** 2, axis=0)
+    )
+    return strength
+
+
+def _choose_by_guess(
+    spectrum: _Spectrum, x: FloatArray, freqs: FloatArray, guess: FloatArray
+) -> tuple[FloatArray, IntArray]:
+    """Give each guess a component (step 3 of :func:`tones`); seed unresolved ones."""
+    tc = spectrum.tc
+    near = HANN_HALF_WIDTH * spectrum.bin_width
+    strength = _strength(tc, x, freqs)
+    taken: list[int] = []
+    # Guesses with a clear match first.
+    for gi in np.argsort(np.min(np.abs(freqs[:, None] - guess[None, :]), axis=0)):
+        g = float(guess[gi])
+        dist = np.abs(freqs - g)
+        window = max(near, GUESS_WINDOW * g)
+        free = [c for c in np.argsort(dist).tolist() if c not in taken]
+        in_window = [c for c in free if dist[c] <= window]
+        pick = max(in_window, key=lambda c: strength[c]) if in_window else None
+        nearest = int(np.argmin(dist))
+        if nearest in taken and dist[nearest] < near and (pick is None or dist[pick] >= near):
+            seeded = _seed(spectrum, x, freqs, g)
+            if seeded is not None:
+                freqs = seeded
+                strength = _strength(tc, x, freqs)
+                taken.append(freqs.size - 1)
+                continue
+        if pick is None and free:
+            pick = free[0]
+        if pick is not None:
+            taken.append(pick)
+    return freqs, np.array(taken, dtype=np.intp)
+
+
+def _seed(spectrum: _Spectrum, x: FloatArray, freqs: FloatArray, g: float) -> FloatArray | None:
+    """Refit with a component started at ``g``; None unless it ends resolved and apart."""
+    trial, ok = _refine_tones(spectrum.tc, x, np.append(freqs, g), spectrum.bin_width)
+    if not ok:
+        return None
+    fit = _project(_tone_basis(spectrum.tc, trial), x)
+    resolved = _resolved(spectrum, fit, trial, _amplitudes(fit.coef), float(np.max(np.abs(x))))
+    apart = np.min(np.abs(trial[:-1] - trial[-1])) > SEED_APART * spectrum.bin_width
+    return trial if resolved[-1] and apart else None
+
+
+def _resolved(
+    spectrum: _Spectrum, fit: _Projection, freqs: FloatArray, amp: FloatArray, peak: float
+) -> BoolArray:
+    """Which components are resolved (see the Notes of :func:`tones`)."""
+    strength = np.sqrt(np.sum(amp**2, axis=0))
+    floor = spectrum.noise_floor(spectrum.power(fit.residual))
+    cycles = freqs / spectrum.bin_width
+    ok: BoolArray = (
+        (strength >= NEGLIGIBLE * np.max(strength))
+        & (strength**2 * spectrum.unit_power > NOISE_PEAK_RATIO * floor)
+        & (cycles >= MIN_CYCLES)
+        & (freqs < spectrum.nyquist)
+        & np.all(amp <= DEGENERATE_AMPLITUDE * peak, axis=0)
+    )
+    return ok
+
+
+# ---------------------------------------------------------------- growth rate
+
+
+def growth_rate(t: FloatArray, signals: FloatArray) -> float:
+    """Measure the largest exponential growth rate present in the signals.
+
+    Parameters
+    ----------
+    t : ndarray, shape (K,)
+        Uniformly spaced, increasing sample times: the window to fit, while the
+        motion is still small enough to be linear.
+    signals : ndarray, shape (K,) or (m, K)
+        One row per channel.
+
+    Returns
+    -------
+    float
+        The largest real part ``sigma`` of the exponents ``lambda`` of the terms
+        ``c exp(lambda t)`` the signals are made of, per unit of ``t``. For bounded
+        signals it is about 0 (of either sign: ~1e-10 for clean samples, larger with
+        noise or over a short window), negative for decaying ones; NaN for an
+        all-zero signal. A caller judging stability should compare it with a
+        threshold of the order of one over the window length.
+
+    Raises
+    ------
+    ValueError
+        If ``t`` is not one-dimensional, increasing and uniformly sampled, the lengths
+        differ, values are not finite or there are fewer than 12 samples.
+
+    Notes
+    -----
+    The signals are modelled as a sum of real exponentials and exponentially
+    growing or decaying sinusoids, shared by the channels:
+    ``x_c(t) = sum_i exp(sigma_i t) (a_ci cos(omega_i t) + b_ci sin(omega_i t))``.
+    This covers divergence (``a e^{sigma t} + b e^{-sigma t}``), oscillatory growth
+    with its decaying partners, stable librations (``sigma = 0``) and an offset.
+
+    1. **Matrix pencil** (Hua and Sarkar, *IEEE Trans. ASSP* 38, 814, 1990; Sarkar
+       and Pereira, *IEEE Antennas Propag. Mag.* 37(1), 48, 1995): the channels'
+       Hankel matrices, stacked, are reduced to the right singular vectors above
+       :data:`PENCIL_RTOL` of the largest singular value (and above ten times the
+       median, a noise level); the eigenvalues ``z`` of the shifted pencil give
+       ``lambda = log(z) / dt``. Exact for noiseless sums of exponentials.
+    2. **Least squares**: the exponents are refined by variable projection (for
+       given exponents the per-channel coefficients are linear), started from the
+       pencil's; the refinement is kept only if it lowers the residual.
+    3. **Which terms count**: a term's envelope at the end of the window must be at
+       least :data:`GROWTH_SHARE` of the largest term's there, and a term whose
+       exponent is the sum of two or three stronger terms' exponents (within
+       :data:`PRODUCT_TOLERANCE`) is a nonlinear product (``2 lambda``,
+       ``3 lambda``...), not a mode, and is ignored. Products that grow faster than
+       the mode are thus ignored, but the window should still end while the motion
+       is small.
+
+    Components at the Nyquist frequency (negative real ``z``) are ignored.
+
+    Examples
+    --------
+    >>> t = np.linspace(0.0, 10.0, 500)
+    >>> x = 1e-3 * (np.exp(0.4 * t) + 0.5 * np.exp(-0.4 * t))
+    >>> round(growth_rate(t, x), 10)
+    0.4
+    """
+    tt, x = _samples(t, signals, min_samples=12)
+    k = x.shape[0]
+    dt = (tt[-1] - tt[0]) / (k - 1)
+    peak = float(np.max(np.abs(x)))
+    if peak == 0.0:
+        return math.nan
+    x = x / peak
+    lam = _pencil(x, dt)
+    if lam.size == 0:
+        return math.nan
+    tc = tt - tt[0]
+    span = float(tc[-1])
+    fit = _project(_exp_basis(tc, lam), x)
+    weights = _envelopes(fit.coef, lam, span)[0]
+    lam = lam[weights >= 1e-9]
+    lam, fit = _refine_growth(tc, x, lam, span)
+    return _largest_mode(lam, _envelopes(fit.coef, lam, span)[1], span)
+
+
+def _pencil(x: FloatArray, dt: float) -> ComplexArray:
+    """Matrix-pencil exponents, one per real root or conjugate pair (Im >= 0)."""
+    k = x.shape[0]
+    pencil = min(k // 2, MAX_PENCIL)
+    # Any set of shifts spans the same row space: keep at most PENCIL_ROWS of them
+    # per channel, evenly spread, to bound the SVD's cost.
+    shifts = np.unique(np.linspace(0, k - pencil - 1, min(k - pencil, PENCIL_ROWS)).astype(int))
+    hankel = np.vstack(
+        [sliding_window_view(x[:, c], pencil + 1)[shifts] for c in range(x.shape[1])]
+    )
+    _, s, vt = np.linalg.svd(hankel, full_matrices=False)
+    if not s[0] > 0.0:
+        return np.empty(0, dtype=np.complex128)
+    level = max(PENCIL_RTOL * s[0], NOISE_SINGULAR * float(np.median(s)))
+    order = min(int(np.sum(s > level)), MAX_ORDER, pencil - 1)
+    if order == 0:
+        return np.empty(0, dtype=np.complex128)
+    v = vt[:order].T
+    shift = np.linalg.lstsq(v[:-1], v[1:], rcond=None)[0]
+    z = np.linalg.eigvals(shift)
+    z = z[(z.imag > 0.0) | ((z.imag == 0.0) & (z.real > 0.0))]
+    lam: ComplexArray = np.log(z.astype(np.complex128)) / dt
+    # Terms that would swing by more than e^300 over the record are not measurable.
+    measurable: ComplexArray = lam[np.abs(lam.real) * dt * k < 300.0]
+    return measurable
+
+
+def _exp_basis(tc: FloatArray, lam: ComplexArray) -> FloatArray:
+    """Columns exp(sigma t) [cos, sin](omega t), each scaled to peak 1 at an end."""
+    cols = []
+    span = tc[-1]
+    for lm in lam:
+        ref = span if lm.real > 0.0 else 0.0
+        env = np.exp(lm.real * (tc - ref))
+        if lm.imag > 0.0:
+            cols += [env * np.cos(lm.imag * tc), env * np.sin(lm.imag * tc)]
+        else:
+            cols.append(env)
+    return np.column_stack(cols) if cols else np.empty((tc.size, 0))
+
+
+def _envelopes(coef: FloatArray, lam: ComplexArray, span: float) -> tuple[FloatArray, FloatArray]:
+    """Each term's largest envelope over the window and its envelope at the end.
+
+    Both are the maximum over channels, relative to the signal's peak (1 here).
+    """
+    peak = np.empty(lam.size)
+    end = np.empty(lam.size)
+    row = 0
+    for i, lm in enumerate(lam):
+        width = 2 if lm.imag > 0.0 else 1
+        a = float(np.max(np.sqrt(np.sum(coef[row : row + width] ** 2, axis=0))))
+        row += width
+        peak[i] = a
+        end[i] = a if lm.real > 0.0 else a * math.exp(lm.real * span)
+    return peak, end
+
+
+def _refine_growth(
+    tc: FloatArray, x: FloatArray, lam: ComplexArray, span: float
+) -> tuple[ComplexArray, _Projection]:
+    """Refine the exponents by variable projection; keep the pencil's if that is better.
+
+    Parameters are every term's ``sigma`` then every pair's ``omega``. The basis
+    columns peak at 1 at one end of the window (:func:`_exp_basis`), so no trial
+    exponent overflows and no bounds are needed.
+    """
+    start = _project(_exp_basis(tc, lam), x)
+    if lam.size == 0:
+        return lam, start
+    pairs = lam.imag > 0.0
+    width = np.where(pairs, 2, 1)
+    first = np.concatenate(([0], np.cumsum(width)[:-1]))
+    pair_terms = np.flatnonzero(pairs)
+
+    def unpack(p: FloatArray) -> ComplexArray:
+        out = p[: lam.size].astype(np.complex128)
+        out[pairs] += 1j * p[lam.size :]
+        return out
+
+    def fun(p: FloatArray) -> FloatArray:
+        return _project(_exp_basis(tc, unpack(p)), x).residual.ravel()
+
+    def jac(p: FloatArray) -> FloatArray:
+        lm = unpack(p)
+        basis = _exp_basis(tc, lm)
+        fit = _project(basis, x)
+
+        def dcols(j: int) -> tuple[FloatArray, list[int]]:
+            i = j if j < lam.size else int(pair_terms[j - lam.size])
+            cols = list(range(first[i], first[i] + width[i]))
+            block = basis[:, cols]
+            if j < lam.size:  # d/d sigma: (t - ref) times the columns
+                ref = tc[-1] if lm[i].real > 0.0 else 0.0
+                return (tc - ref)[:, np.newaxis] * block, cols
+            # d/d omega of (e cos, e sin) is (-t e sin, t e cos)
+            return tc[:, np.newaxis] * np.column_stack((-block[:, 1], block[:, 0])), cols
+
+        return _vp_jacobian(fit, dcols, p.size)
+
+    x0 = np.concatenate((lam.real, lam.imag[pairs]))
+    sol = least_squares(
+        fun,
+        x0,
+        jac=jac,
+        method="lm",
+        x_scale=np.full(x0.size, 1.0 / span),
+        xtol=_LSQ_TOL,
+        ftol=_LSQ_TOL,
+        gtol=_LSQ_TOL,
+        max_nfev=50 * (x0.size + 1),
+    )
+    if sol.status > 0 and np.all(np.isfinite(sol.x)):
+        new = unpack(np.concatenate((sol.x[: lam.size], np.abs(sol.x[lam.size :]))))
+        fit = _project(_exp_basis(tc, new), x)
+        # Not if it is worse, or degenerate: near-collinear terms with huge cancelling
+        # coefficients, the least-squares way of fitting a term the model lacks.
+        better = np.sum(fit.residual**2) <= np.sum(start.residual**2)
+        if better and np.max(_envelopes(fit.coef, new, span)[0]) <= DEGENERATE_AMPLITUDE:
+            return new, fit
+    return lam, start
+
+
+def _largest_mode(lam: ComplexArray, end: FloatArray, span: float) -> float:
+    """Largest growth rate among the terms that count (step 3 of :func:`growth_rate`)."""
+    if lam.size == 0 or not np.max(end) > 0.0:
+        return math.nan
+    share = end / np.max(end)
+    order = np.argsort(-share, kind="stable")
+    modes: list[complex] = []
+    for i in order:
+        if share[i] < GROWTH_SHARE:
+            break
+        lm = complex(lam[i])
+        basis = [b for mm in modes if abs(mm) > 1.0 / span for b in (mm, mm.conjugate())]
+        sums = [
+            complex(sum(combo))
+            for r in (2, 3)
+            for combo in itertools.combinations_with_replacement(basis, r)
+        ]
+        product = any(
+            abs(lm - c) <= PRODUCT_TOLERANCE * abs(c) + 0.5 / span
+            for c in sums
+            if abs(c) > 1.0 / span
+        )
+        if not product:
+            modes.append(lm)
+    return max(mm.real for mm in modes) if modes else math.nan
