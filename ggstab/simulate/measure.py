@@ -41,7 +41,7 @@ MIN_CYCLES = 0.75
 ZERO_PADDING = 16
 #: Components extracted beyond the ``n`` requested, to model harmonics (3f, f1 ± f2)
 #: and offsets in the fit and to give a ``guess`` peaks to choose from.
-EXTRA_COMPONENTS = 4
+EXTRA_COMPONENTS = 8
 #: A spectral peak is a component rather than noise only if its power exceeds this
 #: many times the median power of the residual spectrum (about 1e-6 false alarms per
 #: record for white noise, see :func:`tones`).
