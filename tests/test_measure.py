@@ -195,6 +195,21 @@ def test_guess_picks_a_weak_mode_over_stronger_harmonics() -> None:
     assert rel(got.frequencies, (f1, f2)) < 1e-8
 
 
+def test_guess_seeds_a_close_partner_the_spectrum_cannot_separate() -> None:
+    # A partner 0.6 bins from a mode 1000 times stronger, and nine stronger tones
+    # elsewhere that take every extracted component: without a guess the second
+    # strongest is one of those; a guess near the partner seeds it and the fit finds
+    # it exactly.
+    f1, f2 = 0.6, 0.63
+    x = np.cos(f1 * T20) + 1e-3 * np.cos(f2 * T20 + 0.4)
+    for i, h in enumerate((1.9, 2.2, 2.5, 2.8, 3.1, 3.4, 3.7, 4.0, 4.3)):
+        x += 1e-2 * np.cos(h * T20 + i)
+    assert tones(T20, x, 2).frequencies[1] > 1.8
+    for guess in ((0.6, 0.64), (0.58, 0.66)):
+        got = tones(T20, x, 2, guess=np.array(guess))
+        assert rel(got.frequencies, (f1, f2)) < 1e-8, guess
+
+
 @pytest.mark.parametrize(
     "guess", [(0.5, 1.0), (1.0, 1.6), (0.3, 2.2), (0.69, 0.71), (1.3, 1.31), (0.1, 0.2)]
 )
@@ -343,6 +358,29 @@ def test_nonlinear_products_are_not_modes() -> None:
         lin += 0.015 * np.exp(-sigma * (t + t[-1])) * np.sin(omega * t + 0.4)
         x = np.array([lin - 0.5 * lin**2 - lin**3 / 6.0, 0.3 * lin + 0.2 * lin**2])
         assert rel(growth_rate(t, x), sigma) < 1e-3, (sigma, omega)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    sigma=st.floats(0.03, 2.5),
+    efoldings=st.floats(3.0, 6.0),
+    omega=st.one_of(st.just(0.0), st.floats(0.2, 2.3)),
+    coef=st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4),
+)
+def test_growth_property(sigma: float, efoldings: float, omega: float, coef: list[float]) -> None:
+    t = window(sigma, efoldings)
+    if omega * t[-1] < 2.0 * np.pi:
+        t = np.arange(round(2.0 * np.pi / omega / DT) + 1) * DT if omega else t
+    a, b, c, d = coef
+    if abs(a) + abs(b) < 0.05:
+        a = 0.5  # the growing term must be there
+    grow, decay = np.exp(sigma * t), np.exp(-sigma * t)
+    if omega:
+        cos, sin = np.cos(omega * t), np.sin(omega * t)
+        x = grow * (a * cos + b * sin) + decay * (c * cos + d * sin)
+    else:
+        x = (abs(a) + abs(b)) * grow + c * decay
+    assert rel(growth_rate(t, 1e-4 * x), sigma) < 1e-6
 
 
 def test_growth_in_noise() -> None:

@@ -698,10 +698,11 @@ def _pencil(x: FloatArray, dt: float) -> ComplexArray:
     shift = np.linalg.lstsq(v[:-1], v[1:], rcond=None)[0]
     z = np.linalg.eigvals(shift)
     z = z[(z.imag > 0.0) | ((z.imag == 0.0) & (z.real > 0.0))]
+    # Terms that would swing by more than e^300 over the record are not measurable
+    # (and z = 0 has no logarithm).
+    z = z[np.abs(np.log(np.abs(z) + 1e-300)) * k < 300.0]
     lam: ComplexArray = np.log(z.astype(np.complex128)) / dt
-    # Terms that would swing by more than e^300 over the record are not measurable.
-    measurable: ComplexArray = lam[np.abs(lam.real) * dt * k < 300.0]
-    return measurable
+    return lam
 
 
 def _exp_basis(tc: FloatArray, lam: ComplexArray) -> FloatArray:
