@@ -34,8 +34,9 @@ IntArray = NDArray[np.intp]
 #: A component whose amplitude (root-sum-square over channels) is below this fraction
 #: of the largest component's is negligible: its frequency is reported as NaN.
 NEGLIGIBLE = 1e-6
-#: A component completing fewer cycles than this over the record is reported as NaN:
-#: with the offset free, a fraction of a cycle cannot be told from a slow drift.
+#: A component completing fewer cycles than this over the record (K samples of dt) is
+#: reported as NaN: with the offset free, a fraction of a cycle is barely told from a
+#: slow drift; clean records of 0.75 to 1 cycle still give the frequency.
 MIN_CYCLES = 0.75
 #: The FFT length is the next power of two of at least this many times the record.
 ZERO_PADDING = 16
@@ -64,7 +65,7 @@ SEED_APART = 0.05
 #: nonlinear products still too small to matter).
 GROWTH_SHARE = 0.05
 #: Growth: a term whose exponent matches a sum of two or three stronger terms'
-#: exponents within this fraction (plus one over the window length) is a nonlinear
+#: exponents within this fraction (plus half of one over the window length) is a nonlinear
 #: product (``2 lambda``, ``3 lambda``, ``lambda1 + lambda2``), not a mode.
 PRODUCT_TOLERANCE = 0.05
 #: Growth: matrix-pencil singular values below this fraction of the largest are noise.
@@ -431,12 +432,17 @@ def tones(t: FloatArray, signals: FloatArray, n: int, *, guess: FloatArray | Non
        the Cramér–Rao bound (Rife and Boorstyn, *IEEE Trans. Inf. Theory* 20, 591,
        1974).
     3. **Selection.** Without ``guess`` the ``n`` components of largest summed
-       squared amplitude are reported. With ``guess`` each guessed frequency takes
-       the nearest extracted component; if that one is already taken by another
-       guess within :data:`HANN_HALF_WIDTH` bins, the two are unresolved by the
-       spectrum and a component is started at the guess itself and the whole fit
-       is refined again. A wrong guess therefore still ends on the nearest
-       component the data show.
+       squared amplitude are reported (a mode weaker than the ``n``-th strongest
+       harmonic is then missed: give a guess). With ``guess``, each guessed
+       frequency in turn (the best-matched first) takes the strongest component not
+       yet taken within :data:`GUESS_WINDOW` of it (at least
+       :data:`HANN_HALF_WIDTH` bins), else the nearest one not taken. If the
+       nearest component is already taken and lies within
+       :data:`HANN_HALF_WIDTH` bins, the spectrum may not have separated two
+       components: one is started at the guess and the whole fit refined again,
+       and kept only if it ends resolved and at least :data:`SEED_APART` bins from
+       the others. A wrong guess therefore ends on a component the data show, never
+       on the guess.
 
     A component is reported as NaN when its amplitude (root-sum-square over the
     channels) is below :data:`NEGLIGIBLE` of the largest, its power in the residual
@@ -635,9 +641,12 @@ def growth_rate(t: FloatArray, signals: FloatArray) -> float:
     1. **Matrix pencil** (Hua and Sarkar, *IEEE Trans. ASSP* 38, 814, 1990; Sarkar
        and Pereira, *IEEE Antennas Propag. Mag.* 37(1), 48, 1995): the channels'
        Hankel matrices, stacked, are reduced to the right singular vectors above
-       :data:`PENCIL_RTOL` of the largest singular value (and above ten times the
-       median, a noise level); the eigenvalues ``z`` of the shifted pencil give
-       ``lambda = log(z) / dt``. Exact for noiseless sums of exponentials.
+       :data:`PENCIL_RTOL` of the largest singular value and above
+       :data:`NOISE_SINGULAR` times their median (a noise level); the eigenvalues
+       ``z`` of the shifted pencil give ``lambda = log(z) / dt``. The pencil
+       parameter is ``min(K / 2, MAX_PENCIL)`` and at most :data:`PENCIL_ROWS`
+       evenly spread shifts are kept per channel (any shifts span the same row
+       space), which bounds the cost. Exact for noiseless sums of exponentials.
     2. **Least squares**: the exponents are refined by variable projection (for
        given exponents the per-channel coefficients are linear), started from the
        pencil's; the refinement is kept only if it lowers the residual.
@@ -649,7 +658,13 @@ def growth_rate(t: FloatArray, signals: FloatArray) -> float:
        the mode are thus ignored, but the window should still end while the motion
        is small.
 
-    Components at the Nyquist frequency (negative real ``z``) are ignored.
+    Components at the Nyquist frequency (negative real ``z``) are ignored. On clean
+    synthetic signals with three to six e-foldings (and at least one cycle of any
+    oscillation) the tests find the rate to better than 1e-6 relative (about 1e-10
+    typically); with white noise of 1e-3 of the final amplitude, to a few 1e-3;
+    with quadratic and cubic products reaching 5% of a 0.05 rad mode, to 1e-3.
+    A window of under one e-folding, or under a cycle of an oscillatory mode with
+    noise, is unreliable.
 
     Examples
     --------
