@@ -26,7 +26,7 @@ from ggstab.simulate.measure import growth_rate, tones
 MAX_SAMPLE_POINTS = 5_000_000
 #: Growth is measured while the rotation stays below this (rad), where linear theory
 #: holds; the run's first samples up to there are fitted.
-SMALL_ANGLE_RAD = math.radians(10.0)
+SMALL_ANGLE_RAD = math.radians(5.0)
 #: A growth fit needs at least this many samples.
 MIN_FIT_SAMPLES = 8
 

@@ -1,0 +1,213 @@
+"""``ggstab simulate``: exit codes, formats, outputs together, bad input."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
+
+SHORT = ("--orbits", "2", "--samples-per-orbit", "40")
+
+DEBRA_DELP = """
+[spacecraft]
+name = "DD"
+inertia_kg_m2 = [150.0, 99.0, 102.0]
+[orbit]
+altitude_km = 800.0
+"""
+
+
+@pytest.fixture
+def psiaki(tmp_path: Path) -> Path:
+    return write(tmp_path, "psiaki.toml", PSIAKI)
+
+
+@pytest.fixture
+def pitchy(tmp_path: Path) -> Path:
+    return write(tmp_path, "pitchy.toml", PITCH_UNSTABLE)
+
+
+def test_bounded_lagrange_body_exits_0(capsys: pytest.CaptureFixture[str], psiaki: Path) -> None:
+    r = cli(capsys, "simulate", psiaki, *SHORT)
+    assert r.code == 0, r.err
+    assert "BOUNDED" in r.out
+    assert "agrees with linear theory" in r.out
+
+
+def test_tumbling_body_exits_1_and_0_with_exit_zero(
+    capsys: pytest.CaptureFixture[str], pitchy: Path
+) -> None:
+    assert cli(capsys, "simulate", pitchy, "--orbits", "4").code == 1
+    assert cli(capsys, "simulate", pitchy, "--orbits", "4", "--exit-zero").code == 0
+
+
+def test_json_document(capsys: pytest.CaptureFixture[str], psiaki: Path, pitchy: Path) -> None:
+    r = cli(capsys, "simulate", psiaki, pitchy, "--orbits", "4", "-f", "json")
+    assert r.code == 1
+    doc = json.loads(r.out)
+    assert doc["schema"] == "ggstab.simulate/1"
+    good, bad = doc["results"]
+    for key in (
+        "source",
+        "name",
+        "error",
+        "bounded",
+        "agrees_with_linear",
+        "max_abs_deg",
+        "frequencies_over_omega",
+        "growth_over_omega",
+        "jacobi_relative_drift",
+        "orbits",
+        "omega_rad_s",
+        "linear",
+    ):
+        assert key in good and key in bad
+    assert good["bounded"] is True and good["agrees_with_linear"] is True
+    assert good["growth_over_omega"] is None
+    assert set(good["max_abs_deg"]) == {"yaw", "pitch", "roll"}
+    assert len(good["frequencies_over_omega"]["roll_yaw"]) == 2
+    assert good["linear"]["region"] == "lagrange"
+    assert good["omega_rad_s"] == pytest.approx(0.001)
+    assert bad["bounded"] is False and bad["frequencies_over_omega"] is None
+    assert bad["omega_rad_s"] is None  # no [orbit]: times in orbits
+    assert bad["growth_over_omega"] == pytest.approx(bad["linear_growth_over_omega"], rel=0.05)
+
+
+def test_measured_frequencies_match_linear_theory_at_small_amplitude(
+    capsys: pytest.CaptureFixture[str], psiaki: Path
+) -> None:
+    r = cli(capsys, "simulate", psiaki, "--angles-deg", "0.1", "0.1", "0.1", "-f", "json")
+    result = json.loads(r.out)["results"][0]
+    measured, linear = result["frequencies_over_omega"], result["linear_frequencies_over_omega"]
+    assert measured["pitch"] == pytest.approx(linear["pitch"], rel=1e-4)
+    assert measured["roll_yaw"] == pytest.approx(linear["roll_yaw"], rel=1e-4)
+    # The published roots (Psiaki, Omega = 0.001 rad/s) as frequencies over Omega.
+    assert measured["pitch"] == pytest.approx(1.430193883868, rel=1e-4)
+    assert measured["roll_yaw"] == pytest.approx([0.864158930789, 1.950861584348], rel=1e-4)
+
+
+def test_one_bad_file_does_not_hide_the_others(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, psiaki: Path
+) -> None:
+    bad = write(tmp_path, "bad.toml", "[spacecraft]\ninertia_kg_m2 = [1, -2, 3]\n")
+    r = cli(capsys, "simulate", bad, tmp_path / "missing.toml", psiaki, *SHORT, "-f", "json")
+    assert r.code == 2
+    results = json.loads(r.out)["results"]
+    assert [x["error"] is None for x in results] == [False, False, True]
+    assert "inertia_kg_m2" in results[0]["error"]
+    assert "Traceback" not in r.err
+
+
+def test_rates_without_orbit_are_a_clear_error(
+    capsys: pytest.CaptureFixture[str], pitchy: Path
+) -> None:
+    r = cli(capsys, "simulate", pitchy, "--rates-deg-s", "0.01", "0", "0")
+    assert r.code == 2
+    assert "[orbit]" in r.err and str(pitchy) in r.err
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (("--orbits", "0"), "--orbits"),
+        (("--orbits", "nan"), "--orbits"),
+        (("--angles-deg", "0", "90", "0"), "pitch"),
+        (("--angles-deg", "inf", "0", "0"), "--angles-deg"),
+        (("--rtol", "1e-20"), "--rtol"),
+        (("--sample-s", "-1"), "--sample-s"),
+        (("--sample-s", "10", "--samples-per-orbit", "10"), "not both"),
+        (("--out", "traj.txt"), "--out"),
+        (("--plot", "traj.jpg"), "--plot"),
+        (("--capture", "sideways"), "--capture"),
+    ],
+)
+def test_bad_options_exit_2(
+    capsys: pytest.CaptureFixture[str], psiaki: Path, args: tuple[str, ...], needle: str
+) -> None:
+    r = cli(capsys, "simulate", psiaki, *args)
+    assert r.code == 2
+    assert needle in r.err
+    assert "Traceback" not in r.err
+
+
+def test_trajectory_csv_rows(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, psiaki: Path, pitchy: Path
+) -> None:
+    out = tmp_path / "traj.csv"
+    r = cli(capsys, "simulate", psiaki, pitchy, *SHORT, "--out", out, "-f", "json")
+    assert r.code == 1
+    with out.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 2 * 81
+    first = rows[0]
+    assert list(first)[:6] == ["source", "t_s", "t_orbits", "yaw_deg", "pitch_deg", "roll_deg"]
+    assert {"w1_deg_s", "w2_deg_s", "w3_deg_s", "linear_pitch_deg"} <= set(first)
+    assert first["source"] == str(psiaki)
+    assert float(first["yaw_deg"]) == pytest.approx(1.0)
+    assert float(first["w1_deg_s"]) == pytest.approx(0.0, abs=1e-12)
+    last_psiaki = rows[80]
+    assert float(last_psiaki["t_orbits"]) == pytest.approx(2.0)
+    assert float(last_psiaki["t_s"]) == pytest.approx(2 * 2 * math.pi / 0.001)
+    assert rows[81]["t_s"] == ""  # no orbit: no seconds
+
+
+def test_single_file_rows_have_no_source_column(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, psiaki: Path
+) -> None:
+    r = cli(capsys, "simulate", psiaki, *SHORT, "--out", "-")
+    assert r.code == 0
+    header = r.out.splitlines()[0]
+    assert header.startswith("t_s,t_orbits,yaw_deg")
+
+
+def test_outputs_complete_together(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, psiaki: Path
+) -> None:
+    out, plot, junit = tmp_path / "t.csv", tmp_path / "t.png", tmp_path / "j.xml"
+    r = cli(capsys, "simulate", psiaki, *SHORT, "-o", out, "--plot", plot, "--junit", junit)
+    assert r.code == 0, r.err
+    assert plot.read_bytes().startswith(b"\x89PNG")
+    assert 'failures="0"' in junit.read_text()
+    # A plot that cannot be written: no rows and no JUnit either.
+    out.unlink()
+    junit.unlink()
+    blocked = tmp_path / "no-such-dir" / "t.png"
+    r = cli(capsys, "simulate", psiaki, *SHORT, "-o", out, "--plot", blocked, "--junit", junit)
+    assert r.code == 2
+    assert not out.exists() and not junit.exists()
+
+
+def test_junit_fails_tumbling(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, psiaki: Path, pitchy: Path
+) -> None:
+    junit = tmp_path / "j.xml"
+    cli(capsys, "simulate", psiaki, pitchy, "--orbits", "4", "--junit", junit)
+    text = junit.read_text()
+    assert 'tests="2"' in text and 'failures="1"' in text
+
+
+def test_markdown_escapes_user_text(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    path = write(tmp_path, "odd.toml", PSIAKI.replace('"Psiaki"', '"a | b *x* <img>"'))
+    r = cli(capsys, "simulate", path, *SHORT, "-f", "markdown")
+    assert r.code == 0
+    row = r.out.splitlines()[2]
+    assert row.count(" | ") == 7  # the name's | is escaped, not a column
+    assert "<img>" not in row
+
+
+def test_capture_search(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    path = write(tmp_path, "dd.toml", DEBRA_DELP)
+    r = cli(capsys, "simulate", path, "--orbits", "3", "--capture", "pitch", "-f", "json")
+    found = json.loads(r.out)["results"][0]["capture"]
+    assert [c["axis"] for c in found] == ["pitch"]
+    c = found[0]
+    # A pitch libration from rest stays bounded below the separatrix at 90°; the search
+    # brackets its first transition to 0.1°.
+    assert 0.0 < c["bounded_deg"] <= 90.0
+    if c["tumbling_deg"] is not None:
+        assert 0.0 < c["tumbling_deg"] - c["bounded_deg"] <= 0.1 + 1e-9
