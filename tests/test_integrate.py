@@ -339,16 +339,19 @@ def test_any_chunking_gives_the_same_rows(order: list[int], cuts: set[int]) -> N
 
 
 @pytest.mark.parametrize(
-    ("knob", "value"),
+    "knobs",
     [
-        ("EAGER_DENSE_ELEMENTS", 0),  # dense combinations only on steps with samples
-        ("EAGER_DENSE_ELEMENTS", 10**9),
-        ("COMPRESS_BELOW", 0.0),  # never compress: finished columns ride along
-        ("COMPRESS_BELOW", 1.0),  # compress on every finish
+        {"BY_ROW_ELEMENTS": 10**9},  # stage sums by column, dense stages for all cases
+        {"BY_ROW_ELEMENTS": 0},  # by row; dense stages only for the cases with samples
+        {"BY_ROW_ELEMENTS": 0, "COMPRESS_BELOW": 0.0},
+        {"BY_ROW_ELEMENTS": 100, "COMPRESS_BELOW": 0.0},  # subsets (n*c < 100) by column
+        {"COMPRESS_BELOW": 0.0},  # never compress: finished columns ride along
+        {"COMPRESS_BELOW": 1.0},  # compress on every finish
     ],
+    ids=lambda knobs: ",".join(f"{k}={v}" for k, v in knobs.items()),
 )
 def test_tuning_knobs_do_not_change_results(
-    knob: str, value: float, monkeypatch: pytest.MonkeyPatch
+    knobs: dict[str, float], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     """Each knob picks other arrays for the same operations, never other operations."""
     kinds = np.tile(MIX_KIND, 12)
@@ -361,11 +364,13 @@ def test_tuning_knobs_do_not_change_results(
         return integrate(system, y0, t, **MIX_TOL), system.sizes
 
     reference, _ = run()
-    monkeypatch.setattr(integrate_module, knob, value)
+    for knob, value in knobs.items():
+        assert hasattr(integrate_module, knob)
+        monkeypatch.setattr(integrate_module, knob, value)
     changed, subsets = run()
     everything = np.arange(kinds.size)
     assert_same_cases(reference, everything, changed, everything)
-    if knob == "EAGER_DENSE_ELEMENTS" and value == 0:
+    if knobs.get("BY_ROW_ELEMENTS") in (0, 100) and knobs.get("COMPRESS_BELOW") == 0.0:
         assert subsets, "the dense stages were never computed for a subset only"
 
 

@@ -139,15 +139,18 @@ MAX_FACTOR: Final = 10.0
 # A step reaching within 1% of the end is stretched to end there (Hairer).
 _STRETCH: Final = 1.01
 
-# Tuning knobs (module attributes so the tests can force every path; none of them
-# changes a result, only which arrays the same operations are applied to).
+# Tuning knobs: module attributes, so that the tests can force every path. None of
+# them changes a result, only which arrays the same operations are applied to.
 #: Compress the active set when at most this fraction of its columns is still running.
 COMPRESS_BELOW = 0.75
-#: Below this many state elements (n * active cases) numpy call overhead dominates:
-#: the dense-output combinations ride along with every step (no extra calls) and the
-#: dense stages are computed for all cases. Above it they are computed only on steps
-#: with a sample, and only for the cases with one when those are at most half.
-EAGER_DENSE_ELEMENTS = 4096
+#: Below this many state elements (n * running cases) numpy's per-call overhead
+#: dominates and the stage sums go by column (every row of the tableau advances as each
+#: stage arrives, dense-output rows included: few calls). From it on they go by row
+#: (each row summed when needed, in one cache-resident buffer), and the dense-output
+#: stages are computed only for the cases with a sample when those are at most half.
+#: Sums over a case's components follow the same switch (one accumulate call, or one
+#: call per component).
+BY_ROW_ELEMENTS = 512
 #: Seconds between calls of the progress callback.
 PROGRESS_INTERVAL = 0.1
 
@@ -180,12 +183,15 @@ def _combination_rows() -> FloatArray:
 
 
 _ROWS: Final = _combination_rows()
-_N_MAIN: Final = 14  # rows 0..10: stages 1..11; 11: B; 12, 13: E5, E3
+# Rows 0..10: stages 1..11; 11: B; 12, 13: E5, E3; then the dense rows.
 _ROW_B: Final = 11
 _ROWS_E: Final = slice(12, 14)
-_DENSE_ROWS: Final = _ROWS[_N_MAIN:]
+_DENSE: Final = 14  # first dense row
 _DENSE_STAGE: Final = ((0, 13), (1, 14), (6, 15))  # (dense row, stage) of stages 13..15
 _DENSE_D: Final = slice(2, 6)
+# Every combination starts with its k_0 term (relied on by _Combiner.begin).
+assert np.all(_ROWS[:, 0] != 0.0)
+_TINY: Final = float(np.finfo(np.float64).tiny)
 
 
 def _runs(rows: FloatArray, col: int) -> list[tuple[int, int]]:
@@ -201,97 +207,116 @@ def _runs(rows: FloatArray, col: int) -> list[tuple[int, int]]:
     return runs
 
 
-def _max_run(rows: FloatArray) -> int:
-    return max(hi - lo for j in range(1, _N_EXT) for lo, hi in _runs(rows, j))
-
-
-# Every combination starts with its k_0 term (checked here, relied on by _start_rows).
-assert np.all(_ROWS[:, 0] != 0.0)
-
 _Bound = tuple[FloatArray, FloatArray, FloatArray]  # coefficients, product buffer, rows
 
 
-def _bind(rows: FloatArray, cols: range, acc: FloatArray, prod: FloatArray) -> list[list[_Bound]]:
-    """Precompute, per column, the views that add that column's terms into ``acc``."""
-    bound: list[list[_Bound]] = [[] for _ in range(_N_EXT)]
-    for j in cols:
-        for lo, hi in _runs(rows, j):
-            coef = np.ascontiguousarray(rows[lo:hi, j]).reshape(-1, 1, 1)
-            bound[j].append((coef, prod[: hi - lo], acc[lo:hi]))
-    return bound
+class _Combiner:
+    """The sums ``sum_j rows[i, j] * k_j`` over nonzero coefficients, ``j`` ascending.
+
+    Each starts as ``rows[i, 0] * k_0`` and adds one product at a time. Two evaluation
+    orders perform exactly these operations on every element: *by column*, every row
+    advances as each ``k_j`` arrives (two numpy calls per run of consecutive rows:
+    for small batches, where calls cost more than arithmetic), or *by row*, each row is
+    summed when it is asked for, in place, so that one row's partial sum stays in the
+    cache (for large batches, where advancing 20 rows per stage spills it).
+    """
+
+    def __init__(self, rows: FloatArray, n: int, m: int, by_row: bool) -> None:
+        self.by_row = by_row
+        self.acc = np.empty((len(rows), n, m))
+        self.row = list(self.acc)
+        self.ks: list[FloatArray] = []
+        if by_row:
+            self.terms = [[(int(j), float(r[j])) for j in np.flatnonzero(r)] for r in rows]
+            self.tmp = np.empty((n, m))
+        else:
+            self.coef0 = rows[:, 0].reshape(-1, 1, 1).copy()
+            runs = [_runs(rows, j) for j in range(_N_EXT)]
+            prod = np.empty((max(hi - lo for r in runs[1:] for lo, hi in r), n, m))
+            self.cols: list[list[_Bound]] = [
+                [
+                    (rows[lo:hi, j].reshape(-1, 1, 1).copy(), prod[: hi - lo], self.acc[lo:hi])
+                    for lo, hi in runs[j]
+                ]
+                for j in range(_N_EXT)
+            ]
+
+    def begin(self, k0: FloatArray) -> None:
+        """Start the sums with stage 0."""
+        self.ks = [k0]
+        if not self.by_row:
+            np.multiply(self.coef0, k0, out=self.acc)
+
+    def add(self, k: FloatArray) -> None:
+        """Take the next stage."""
+        if not self.by_row:
+            for coef, prod, acc in self.cols[len(self.ks)]:
+                np.multiply(coef, k, out=prod)
+                np.add(acc, prod, out=acc)
+        self.ks.append(k)
+
+    def sum(self, i: int) -> FloatArray:
+        """Return row ``i``; all stages it uses must have been added."""
+        out = self.row[i]
+        if not self.by_row:
+            return out
+        ks, terms, tmp = self.ks, self.terms[i], self.tmp
+        j0, c0 = terms[0]
+        np.multiply(ks[j0], c0, out=out)
+        for j, c in terms[1:]:
+            np.multiply(ks[j], c, out=tmp)
+            np.add(out, tmp, out=out)
+        return out
 
 
-def _add_terms(bound: Sequence[_Bound], k: FloatArray) -> None:
-    """Add ``coef * k`` to the rows of each run (one stage's contribution)."""
-    for coef, prod, acc in bound:
-        np.multiply(coef, k, out=prod)
-        np.add(acc, prod, out=acc)
+def _stage_input(s: FloatArray, hh: FloatArray, y: FloatArray, out: FloatArray) -> FloatArray:
+    """Return ``y + h*s`` in ``out``."""
+    np.multiply(s, hh, out=out)
+    np.add(out, y, out=out)
+    return out
 
 
-class _Dense:
-    """Buffers and bound views for the dense-output combinations of ``m`` cases."""
+def _dense_coefficients(
+    comb: _Combiner,
+    first: int,
+    system: System,
+    y: FloatArray,
+    ynew: FloatArray,
+    fnew: FloatArray,
+    hh: FloatArray,
+    t_extra: Sequence[FloatArray],
+    ys: FloatArray,
+    F: FloatArray,
+) -> FloatArray:
+    """Return in ``F`` (7, n, m) the coefficients of DOP853's continuous extension.
 
-    def __init__(
-        self, n: int, m: int, acc: FloatArray | None = None, prod: FloatArray | None = None
-    ) -> None:
-        # With ``acc`` given (the dense rows of an eager workspace), columns 0..11 are
-        # already summed there by the main step.
-        self.scratch = acc is None
-        self.acc = np.empty((len(_DENSE_ROWS), n, m)) if acc is None else acc
-        if prod is None:
-            prod = np.empty((_max_run(_DENSE_ROWS), n, m))
-        self.cols = _bind(_DENSE_ROWS, range(1 if self.scratch else 12, _N_EXT), self.acc, prod)
-        self.coef0 = _DENSE_ROWS[:, 0].reshape(-1, 1, 1).copy()
-        self.ys = np.empty((n, m))
-        self.F = np.empty((7, n, m))
-
-    def coefficients(
-        self,
-        system: System,
-        ks: Sequence[FloatArray],
-        fnew: FloatArray,
-        y: FloatArray,
-        ynew: FloatArray,
-        hs: FloatArray,
-        t_extra: FloatArray,
-    ) -> FloatArray:
-        """Return the coefficients ``F`` (7, n, m) of the continuous extension.
-
-        The extension is ``y + s*(F0 + s1*(F1 + s*(F2 + s1*(F3 + s*(F4 + s1*(F5 +
-        s*F6))))))`` with ``s = (t - t_old)/h`` and ``s1 = 1 - s`` (Hairer's CONTD8).
-        """
-        acc, cols, ys = self.acc, self.cols, self.ys
-        if self.scratch:
-            np.multiply(self.coef0, ks[0], out=acc)
-            for j in range(1, 12):
-                _add_terms(cols[j], ks[j])
-        _add_terms(cols[12], fnew)
-        for (row, stage), t in zip(_DENSE_STAGE, t_extra, strict=True):
-            np.multiply(acc[row], hs, out=ys)
-            np.add(ys, y, out=ys)
-            _add_terms(cols[stage], system.rhs(t, ys))
-        F = self.F
-        np.subtract(ynew, y, out=F[0])
-        np.multiply(ks[0], hs, out=F[1])
-        np.subtract(F[1], F[0], out=F[1])
-        np.multiply(fnew, hs, out=F[2])
-        np.subtract(F[0], F[2], out=F[2])
-        np.subtract(F[2], F[1], out=F[2])
-        np.multiply(acc[_DENSE_D], hs, out=F[3:])
-        return F
+    ``comb`` holds stages 0..11 of the step; its dense rows start at ``first``. The
+    extension (Hairer's CONTD8) is ``y + s*(F0 + s1*(F1 + s*(F2 + s1*(F3 + s*(F4 +
+    s1*(F5 + s*F6))))))`` with ``s = (t - t_old)/h`` and ``s1 = 1 - s``. ``hh`` is the
+    step broadcast to the shape of ``y``.
+    """
+    comb.add(fnew)
+    for (row, _), t in zip(_DENSE_STAGE, t_extra, strict=True):
+        comb.add(system.rhs(t, _stage_input(comb.sum(first + row), hh, y, ys)))
+    np.subtract(ynew, y, out=F[0])
+    np.multiply(comb.ks[0], hh, out=F[1])
+    np.subtract(F[1], F[0], out=F[1])
+    np.multiply(fnew, hh, out=F[2])
+    np.subtract(F[0], F[2], out=F[2])
+    np.subtract(F[2], F[1], out=F[2])
+    for r in range(_DENSE_D.start, _DENSE_D.stop):
+        comb.sum(first + r)  # by column, already there
+    np.multiply(comb.acc[first + _DENSE_D.start : first + _DENSE_D.stop], hh, out=F[3:])
+    return F
 
 
 class _Workspace:
     """Preallocated buffers for stepping ``m`` cases with ``n`` components."""
 
     def __init__(self, n: int, m: int) -> None:
-        self.eager = n * m <= EAGER_DENSE_ELEMENTS
-        rows = _ROWS if self.eager else _ROWS[:_N_MAIN]
-        self.acc = np.empty((len(rows), n, m))
-        self.prod = np.empty((_max_run(rows), n, m))
-        self.row = list(self.acc)
-        self.coef0 = rows[:, 0].reshape(-1, 1, 1).copy()
-        self.cols = _bind(rows, range(1, 12), self.acc, self.prod)
+        self.by_row = n * m >= BY_ROW_ELEMENTS
+        self.comb = _Combiner(_ROWS, n, m, self.by_row)
+        self.hh = np.empty((n, m))  # the step, broadcast
         self.ys = np.empty((n, m))
         self.ynew = np.empty((n, m))
         self.scale = np.empty((n, m))
@@ -299,15 +324,27 @@ class _Workspace:
         self.e = np.empty((2, n, m))
         self.esum = np.empty((2, n, m))
         self.tc = np.empty((_N_EXT, m))
-        self.dense = (
-            _Dense(n, m, self.acc[_N_MAIN:], self.prod) if self.eager else None
-        )  # a lazy workspace makes its own when a step has samples for all cases
+        self.t_stage = list(self.tc)
+        self.F = np.empty((7, n, m))
 
 
 def _accumulated_last(x: FloatArray, out: FloatArray) -> FloatArray:
-    """Return the sums of ``x`` over axis -2, added strictly in order (see module doc)."""
+    """Return the sums of ``x`` over axis -2, added strictly in order (see module doc).
+
+    One ``np.add.accumulate`` call; it iterates slowly over a large batch, where
+    :func:`_summed_rows` does the same additions faster.
+    """
     np.add.accumulate(x, axis=-2, out=out)
     return out[..., -1, :]
+
+
+def _summed_rows(x: FloatArray, out: FloatArray) -> FloatArray:
+    """Return what :func:`_accumulated_last` returns, one row at a time."""
+    s = out[..., 0, :]
+    np.copyto(s, x[..., 0, :])
+    for i in range(1, x.shape[-2]):
+        np.add(s, x[..., i, :], out=s)
+    return s
 
 
 def _eighth_root(x: FloatArray) -> FloatArray:
@@ -472,36 +509,34 @@ class _Run:
     def _step(self) -> None:
         """Attempt one step for every active column; accept, reject, sample, finish."""
         t, h, tend, y, f = self.t, self.h, self.tend, self.y, self.f
-        last = h * _STRETCH + t >= tend
-        underflow = (h < 10.0 * np.spacing(np.abs(t))) > last  # and not a final step
-        if underflow.any():
+        rem = tend - t
+        last = h * _STRETCH >= rem  # a final step, stretched or shortened to end on tend
+        # Hairer's test: the step no longer moves t by a tenth of itself (h below about
+        # 5 ulp of t), on a step that is not the final one.
+        underflow = (0.1 * h + t == t) > last
+        if np.count_nonzero(underflow):
             slots = np.flatnonzero(underflow)
             codes = np.where(self.bad[slots], Status.NONFINITE, Status.STEP_UNDERFLOW)
             self._finish(slots, codes)
             if not self.n_alive:
                 return
-            last = h * _STRETCH + t >= tend
-        hs = np.where(last, tend - t, h)
-        tnew = np.where(last, tend, t + hs)
+            rem = tend - t
+            last = h * _STRETCH >= rem
+        hs = np.where(last, rem, h)
+        tnew = t + hs
+        np.copyto(tnew, tend, where=last)
         self.attempts += 1
 
         # Stages 1..11 (k_0 = f is the last stage of the previous step).
         ws, rhs = self.ws, self.system.rhs
-        acc, row, cols, ys, tc = ws.acc, ws.row, ws.cols, ws.ys, ws.tc
-        np.multiply(_C_COLUMN, hs, out=tc)
-        np.add(tc, t, out=tc)
-        np.multiply(ws.coef0, f, out=acc)
-        ks = [f]
+        comb, hh, ys, t_stage = ws.comb, ws.hh, ws.ys, ws.t_stage
+        hh[...] = hs
+        np.multiply(_C_COLUMN, hs, out=ws.tc)
+        np.add(ws.tc, t, out=ws.tc)
+        comb.begin(f)
         for i in range(1, 12):
-            if i > 1:
-                _add_terms(cols[i - 1], ks[i - 1])
-            np.multiply(row[i - 1], hs, out=ys)
-            np.add(ys, y, out=ys)
-            ks.append(rhs(tc[i], ys))
-        _add_terms(cols[11], ks[11])
-        ynew = ws.ynew
-        np.multiply(row[_ROW_B], hs, out=ynew)
-        np.add(ynew, y, out=ynew)
+            comb.add(rhs(t_stage[i], _stage_input(comb.sum(i - 1), hh, y, ys)))
+        ynew = _stage_input(comb.sum(_ROW_B), hh, y, ws.ynew)
         fnew = rhs(tnew, ynew)
 
         # Error: Hairer's combination of the 5th- and 3rd-order estimators, each scaled
@@ -512,25 +547,26 @@ class _Run:
         np.maximum(scale, w, out=scale)
         np.multiply(scale, self.rtol, out=scale)
         np.add(scale, self.atol, out=scale)
-        np.divide(acc[_ROWS_E], scale, out=e)
+        comb.sum(_ROWS_E.start)
+        comb.sum(_ROWS_E.start + 1)
+        np.divide(comb.acc[_ROWS_E], scale, out=e)
         np.multiply(e, e, out=e)
         # + 0*(y_new + f_new): NaN when either is non-finite, +0 (no change) otherwise.
         np.add(ynew, fnew, out=w)
         np.multiply(w, 0.0, out=w)
         np.add(e[0], w, out=e[0])
-        err5, err3 = _accumulated_last(e, ws.esum)
-        den = err3 * 0.01 + err5
-        den = np.where(den == 0.0, 1.0, den)
+        err5, err3 = (_summed_rows if ws.by_row else _accumulated_last)(e, ws.esum)
+        den = np.maximum(err3 * 0.01 + err5, _TINY)  # both zero: err = 0; NaN stays NaN
         err = err5 * hs / np.sqrt(den * self.n)
         ok = err < 1.0
         factor = np.fmax(SAFETY / _eighth_root(err), MIN_FACTOR)  # NaN: MIN_FACTOR
         np.minimum(factor, self.cap, out=factor)
-        hnew = hs * factor
+        hnew = np.multiply(factor, hs, out=factor)
 
-        if ok.all():
+        if np.count_nonzero(ok) == self.m:
             has = self.next_ts <= tnew
-            if has.any():
-                self._sample(has, ks, fnew, ynew, hs, tnew)
+            if np.count_nonzero(has):
+                self._sample(has, fnew, ynew, hs, tnew)
             self.y, ws.ynew = ynew, y
             self.f, self.t, self.h = fnew, tnew, hnew
             if self.capped:
@@ -538,8 +574,8 @@ class _Run:
                 self.capped = False
         else:
             has = ok & (self.next_ts <= tnew)
-            if has.any():
-                self._sample(has, ks, fnew, ynew, hs, tnew)
+            if np.count_nonzero(has):
+                self._sample(has, fnew, ynew, hs, tnew)
             self.y = np.where(ok, ynew, y)
             self.f = np.where(ok, fnew, f)
             self.t = np.where(ok, tnew, t)
@@ -548,57 +584,58 @@ class _Run:
             self.cap = np.where(ok, MAX_FACTOR, 1.0)
             self.capped = True
             self.bad = ~np.isfinite(err)
-        if last.any():
+        if np.count_nonzero(last):
             done = last & ok
             if self.n_alive < self.m:
                 done &= self.alive
-            if done.any():
+            if np.count_nonzero(done):
                 self._finish(np.flatnonzero(done), Status.SUCCESS)
 
     # --- samples ---------------------------------------------------------------------
 
     def _sample(
-        self,
-        has: BoolArray,
-        ks: list[FloatArray],
-        fnew: FloatArray,
-        ynew: FloatArray,
-        hs: FloatArray,
-        tnew: FloatArray,
+        self, has: BoolArray, fnew: FloatArray, ynew: FloatArray, hs: FloatArray, tnew: FloatArray
     ) -> None:
         """Write the samples inside the accepted steps of the columns ``has``."""
         p = np.flatnonzero(has)
-        c, m = p.size, self.m
+        c, m, n = p.size, self.m, self.n
         y, ws = self.y, self.ws
-        all_columns = ws.eager or 2 * c > m
+        all_columns = not ws.by_row or 2 * c > m
         if all_columns:  # dense output for every column
-            if ws.dense is None:
-                ws.dense = _Dense(self.n, m)
-            F = ws.dense.coefficients(self.system, ks, fnew, y, ynew, hs, ws.tc[13:])
-        else:  # only for the columns with samples
-            dense = _Dense(self.n, c)
-            F = dense.coefficients(
-                self.system.subset(p),
-                [k[:, p] for k in ks],
-                fnew[:, p],
-                y[:, p],
-                ynew[:, p],
-                hs[p],
-                ws.tc[13:, p],
+            F = _dense_coefficients(
+                ws.comb, _DENSE, self.system, y, ynew, fnew, ws.hh, ws.t_stage[13:], ws.ys, ws.F
             )
+        else:  # only for the columns with samples
+            comb = _Combiner(_ROWS[_DENSE:], n, c, n * c >= BY_ROW_ELEMENTS)
+            ks = ws.comb.ks
+            comb.begin(ks[0][:, p])
+            for kj in ks[1:12]:
+                comb.add(kj[:, p])
             y, ynew = y[:, p], ynew[:, p]
+            F = _dense_coefficients(
+                comb,
+                0,
+                self.system.subset(p),
+                y,
+                ynew,
+                fnew[:, p],
+                ws.hh[:, p],
+                list(ws.tc[13:, p]),
+                np.empty((n, c)),
+                np.empty((7, n, c)),
+            )
 
         # The samples in (t, tnew] of each column: indices start..end-1.
-        gid = self.gid[p]
-        tn = tnew[p]
-        start = self.nxt[p]
+        gid, tn, start = (
+            (self.gid, tnew, self.nxt) if c == m else (self.gid[p], tnew[p], self.nxt[p])
+        )
         if self.shared:
             end: IntArray = np.searchsorted(self.t_pad, tn, side="right")
         else:
             end = start + 1
             while True:
                 more = self.t_pad[end, gid] <= tn
-                if not more.any():
+                if not np.count_nonzero(more):
                     break
                 end += more
         count = end - start
@@ -628,8 +665,11 @@ class _Run:
         np.add(v, y, out=v)
         np.copyto(v, ynew, where=ts == tn)  # a sample on the step's end is y_new itself
         self.out[k, :, gid] = v.T
-        self.nxt[p] = end
-        self.next_ts[p] = self._sample_times(end, self.gid[p])
+        if c == m:
+            self.nxt, self.next_ts = end, self._sample_times(end, self.gid)
+        else:
+            self.nxt[p] = end
+            self.next_ts[p] = self._sample_times(end, self.gid[p])
 
     def solution(self) -> Solution:
         """Return the result."""
