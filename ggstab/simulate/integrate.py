@@ -24,13 +24,15 @@ every array depends on case ``b`` only:
   sum in another order, or fuse multiply-adds differently, depending on the array
   shape. A stage is ``y + h*(a_i0*k_0 + a_i1*k_1 + ...)`` summed term by term in
   ascending stage order over the nonzero coefficients only, whatever the batch size.
-* sums over a case's own components use ``np.add.accumulate``, which adds strictly in
-  order; ``np.sum`` is pairwise and its order changes with the memory layout.
+* sums over a case's own components add strictly in order (``np.add.accumulate``, or
+  one ``np.add`` per component for large batches); ``np.sum`` is pairwise, and its
+  order changes with the memory layout.
 * ``err**(-1/8)`` is taken as three square roots (correctly rounded everywhere) rather
   than ``np.power``, whose SIMD and scalar paths may differ in the last bit.
-* the workspace layout, how often the active set is compressed and whether the dense
-  output stages are computed for all cases or a subset are chosen from the batch
-  size, but each choice performs the same floating-point operations on each case.
+* what is chosen from the batch size (stage sums by column for small batches, by row
+  for large ones; dense-output stages for all cases or only those with a sample; how
+  often the active set is compressed) changes which arrays the operations apply to,
+  never the floating-point operations applied to a case.
 
 The system's ``rhs`` must honour the same contract: column ``b`` of its result depends
 on ``t[b]`` and ``y[:, b]`` alone, computed the same way whatever the batch.
@@ -422,7 +424,7 @@ class _Run:
         self.n_rej = np.zeros(m, dtype=np.intp)
         self.cap = np.full(m, MAX_FACTOR)
         self.capped = False
-        self.bad = np.zeros(m, dtype=bool)  # the last rejection was for a non-finite value
+        self.bad = np.zeros(m, dtype=bool)  # the last attempt failed on a non-finite value
         self.nxt = np.ones(m, dtype=np.intp)  # index of each case's next sample
         self.next_ts = self._sample_times(self.nxt, gid)
         self.h: FloatArray = self._initial_step() if m else np.zeros(0)
@@ -571,6 +573,7 @@ class _Run:
             self.f, self.t, self.h = fnew, tnew, hnew
             if self.capped:
                 self.cap.fill(MAX_FACTOR)
+                self.bad.fill(False)
                 self.capped = False
         else:
             has = ok & (self.next_ts <= tnew)
@@ -582,8 +585,8 @@ class _Run:
             self.h = hnew
             self.n_rej += ~ok
             self.cap = np.where(ok, MAX_FACTOR, 1.0)
-            self.capped = True
             self.bad = ~np.isfinite(err)
+            self.capped = True  # some case was rejected: cap and bad need a reset later
         if np.count_nonzero(last):
             done = last & ok
             if self.n_alive < self.m:
