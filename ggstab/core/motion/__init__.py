@@ -1,2 +1,4 @@
-"""Attitude motion of a spacecraft in orbit: kinematics, the nonlinear equations of
-motion and the linearized system, vectorized over a batch axis."""
+"""Attitude motion of a spacecraft in orbit, vectorized over a batch axis.
+
+Kinematics, the nonlinear equations of motion and the linearized system.
+"""
