@@ -2,8 +2,9 @@
 
 The system has n = 7 components per case (the size of an attitude state: quaternion
 and rate): three rotating pairs and one decaying component, a 2-call numpy rhs. Its
-time is measured inside the run (a perf_counter pair per call) and subtracted; the rest,
-divided by the iterations, is the integrator's overhead per step attempt. Two sampling
+calls are counted, its cost per call is timed alone on arrays of the same shape, and
+that is subtracted; the rest, divided by the iterations, is the integrator's overhead
+per step attempt. Two sampling
 regimes: the two ends only, and about one sample per step. For B = 1, scipy's
 ``solve_ivp(method="DOP853")`` on the same case is timed the same way for comparison.
 Run: ``python benchmarks/bench_integrate.py``.
@@ -29,11 +30,8 @@ class Rotations:
         self.clock = clock
 
     def rhs(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
-        t0 = time.perf_counter()
-        out = np.multiply(y[SWAP], self.w)
-        self.clock[0] += time.perf_counter() - t0
         self.clock[1] += 1
-        return out
+        return np.multiply(y[SWAP], self.w)
 
     def subset(self, index: np.ndarray) -> Rotations:
         return Rotations(self.w[:, index], self.clock)
@@ -47,22 +45,38 @@ def rates(b: int, rng: np.random.Generator) -> np.ndarray:
     return w
 
 
+def rhs_cost(w: np.ndarray, y: np.ndarray) -> float:
+    """Return the best time of one rhs call on arrays of this shape."""
+    system = Rotations(w, [0.0, 0])
+    t = np.zeros(y.shape[1])
+    number = max(1, 20_000 // y.shape[1])
+    best = np.inf
+    for _ in range(7):
+        start = time.perf_counter()
+        for _ in range(number):
+            system.rhs(t, y)
+        best = min(best, (time.perf_counter() - start) / number)
+    return best
+
+
 def measure(b: int, samples: int, rtol: float, repeats: int) -> tuple[float, float, int]:
     """Return (integrator s/iteration, rhs s/call, iterations), best of ``repeats``."""
     rng = np.random.default_rng(1)
     w = rates(b, rng)
     y0 = rng.uniform(-1.0, 1.0, (N, b))
     t = np.linspace(0.0, 60.0, samples)
-    best = (np.inf, 0.0, 0)
+    rhs = rhs_cost(w, y0)
+    best = (np.inf, rhs, 0)
     for _ in range(repeats):
         clock = [0.0, 0]
         start = time.perf_counter()
         sol = integrate(Rotations(w, clock), y0, t, rtol=rtol, atol=rtol)
         total = time.perf_counter() - start
         iterations = int((sol.n_steps + sol.n_rejected).max())
-        own = (total - clock[0]) / iterations
-        if own < best[0]:
-            best = (own, clock[0] / clock[1], iterations)
+        # Calls on shrinking active sets cost at most the full-batch time: an upper
+        # bound on the rhs, so a lower bound on the integrator's own time.
+        own = (total - clock[1] * rhs) / iterations
+        best = min(best, (own, rhs, iterations))
     return best
 
 
@@ -70,15 +84,13 @@ def scipy_step(samples: int, rtol: float) -> tuple[float, float]:
     """Return (scipy's own s/step, rhs s/call) for one case."""
     w = rates(1, np.random.default_rng(1))[:, 0]
     y0 = np.random.default_rng(1).uniform(-1.0, 1.0, (N, 1))[:, 0]
-    clock = [0.0, 0]
+    calls = [0]
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
-        t0 = time.perf_counter()
-        out = np.multiply(y[SWAP], w)
-        clock[0] += time.perf_counter() - t0
-        clock[1] += 1
-        return out
+        calls[0] += 1
+        return np.multiply(y[SWAP], w)
 
+    rhs = rhs_cost(w[:, None], y0[:, None])
     start = time.perf_counter()
     sol = solve_ivp(
         f, (0.0, 60.0), y0, method="DOP853", rtol=rtol, atol=rtol,
@@ -86,7 +98,7 @@ def scipy_step(samples: int, rtol: float) -> tuple[float, float]:
     )  # fmt: skip
     total = time.perf_counter() - start
     steps = int(sol.nfev - 1) // 12  # attempts: 12 evaluations each (FSAL) + 2 initial
-    return (total - clock[0]) / steps, clock[0] / clock[1]
+    return (total - calls[0] * rhs) / steps, rhs
 
 
 def main() -> None:

@@ -536,8 +536,11 @@ class _Run:
         np.multiply(_C_COLUMN, hs, out=ws.tc)
         np.add(ws.tc, t, out=ws.tc)
         comb.begin(f)
+        by_column, sums = not comb.by_row, comb.row
         for i in range(1, 12):
-            comb.add(rhs(t_stage[i], _stage_input(comb.sum(i - 1), hh, y, ys)))
+            np.multiply(sums[i - 1] if by_column else comb.sum(i - 1), hh, out=ys)
+            np.add(ys, y, out=ys)  # y + h*sum: the input of stage i
+            comb.add(rhs(t_stage[i], ys))
         ynew = _stage_input(comb.sum(_ROW_B), hh, y, ws.ynew)
         fnew = rhs(tnew, ynew)
 
