@@ -72,7 +72,10 @@ class System(Protocol):
     def subset(self, index: IntArray) -> System:
         """Return the same system restricted to cases ``index``.
 
-        ``index`` holds positions into this system's cases, in the order wanted.
+        ``index`` holds positions into this system's cases, in the order wanted. It is
+        called when finished cases are dropped (a few dozen times per run at most)
+        and, for large batches, on steps where only some cases have a sample, so it
+        should be cheap: index the per-case parameters, copy nothing else.
         """
         ...
 
@@ -556,7 +559,8 @@ class _Run:
         comb.sum(_ROWS_E.start + 1)
         np.divide(comb.acc[_ROWS_E], scale, out=e)
         np.multiply(e, e, out=e)
-        # + 0*(y_new + f_new): NaN when either is non-finite, +0 (no change) otherwise.
+        # + 0*(y_new + f_new): NaN when either is non-finite (or their sum overflows),
+        # a zero that changes nothing otherwise.
         np.add(ynew, fnew, out=w)
         np.multiply(w, 0.0, out=w)
         np.add(e[0], w, out=e[0])
