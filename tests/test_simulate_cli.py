@@ -8,7 +8,6 @@ import math
 from pathlib import Path
 
 import pytest
-
 from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
 
 SHORT = ("--orbits", "2", "--samples-per-orbit", "40")

@@ -362,24 +362,36 @@ def _explain(s: Simulation) -> str:
         f"{math.degrees(float(np.max(s.rotation_rad))):.3g}°, beyond the "
         f"{math.degrees(s.limit_rad):.3g}° the linear envelope allows (but within 90°)."
     )
+    if not s.bounded:
+        # Which angles ran away: a yaw drift about a near-symmetry axis reads differently
+        # from a flip in pitch.
+        names = ("yaw", "pitch", "roll")
+        away = [n for n, peak in zip(names, s.max_abs_rad, strict=True) if peak > s.limit_rad]
+        held = [n for n in names if n not in away]
+        if away and held:
+            peak = math.degrees(float(max(s.max_abs_rad[names.index(n)] for n in held)))
+            motion += (
+                f" It is {' and '.join(away)} that ran away; {' and '.join(held)} stayed "
+                f"within {peak:.3g}°."
+            )
     if s.agrees_with_linear is None:
         return (
-            f"{motion} Linear theory is critical ({lin.region.verdict}): it makes no "
+            f"{motion} Linear theory is critical (on a stability boundary): it makes no "
             "prediction, and this run is the answer for this start only."
         )
     if s.agrees_with_linear:
-        return f"{motion} This agrees with linear theory ({lin.region.verdict})."
+        return f"{motion} This agrees with linear theory ({lin.region.label})."
     if s.bounded:
         growth = s.linear_growth_over_omega
         factor = math.exp(growth * float(s.tau[-1]))
         needed = math.log(10.0) / (2.0 * math.pi * growth) if growth > 0.0 else math.inf
         return (
             f"{motion} This DISAGREES with linear theory, which says unstable "
-            f"({lin.region.identifier}) with growth e^({growth:.3g} Ω t): only ×{factor:.3g} "
+            f"({lin.region.label}) with growth e^({growth:.3g} Ω t): only ×{factor:.3g} "
             f"over this run. Simulate at least {needed:.3g} orbits to see it grow tenfold."
         )
     return (
         f"{motion} This DISAGREES with linear theory, which says stable "
-        f"({lin.region.verdict}): the start is outside the region where linear theory "
+        f"({lin.region.label}): the start is outside the region where linear theory "
         "holds (try smaller initial angles and rates)."
     )

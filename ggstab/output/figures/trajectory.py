@@ -495,9 +495,7 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
     elif sim.bounded:
         motion = "bounded"
     else:
-        motion = sim.motion + (
-            f" from orbit {exit_orbit:.3g}" if exit_orbit is not None else ""
-        )
+        motion = sim.motion + (f" from orbit {exit_orbit:.3g}" if exit_orbit is not None else "")
     if sim.agrees_with_linear is None:
         agreement = "linear theory makes no prediction"
     elif sim.agrees_with_linear:
