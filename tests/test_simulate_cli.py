@@ -208,5 +208,5 @@ def test_capture_search(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
     # A pitch libration from rest stays bounded below the separatrix at 90°; the search
     # brackets its first transition to 0.1°.
     assert 0.0 < c["bounded_deg"] <= 90.0
-    if c["tumbling_deg"] is not None:
-        assert 0.0 < c["tumbling_deg"] - c["bounded_deg"] <= 0.1 + 1e-9
+    if c["unbounded_deg"] is not None:
+        assert 0.0 < c["unbounded_deg"] - c["bounded_deg"] <= 0.1 + 1e-9

@@ -135,7 +135,7 @@ def test_a_diverging_prediction_is_cut_at_the_panel_edge(sims: list[Simulation])
     fig = trajectory_figure([sim])
     texts = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "linear theory, same start (shown while on scale)" in texts
-    assert "starts tumbling" in texts
+    assert "leaves the linear envelope" in texts
     for ax in fig.axes:
         lo, hi = ax.get_ylim()
         assert -180 <= lo < hi <= 180

@@ -97,6 +97,11 @@ def run(argv: Sequence[str] | None = None) -> int:
     # Config validation must not depend on which third-party pydantic plugins happen
     # to be installed (and scanning every package's metadata for them costs ~25 ms).
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+    # ggstab's linear algebra is many small problems (6x6 eigenproblems, least squares
+    # over a few columns), where OpenBLAS threads only contend: on a loaded 2-core
+    # machine they made a simulation 5x slower. Read when numpy first loads (here,
+    # later than this line); a value the user set wins.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     # --traceback is a global flag; accept it after the command too (before any "--").
     end = args.index("--") if "--" in args else len(args)
     show_traceback = "--traceback" in args[:end]

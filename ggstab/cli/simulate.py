@@ -290,7 +290,7 @@ def _capture_record(c: Capture) -> Record:
     return {
         "axis": c.axis,
         "bounded_deg": num(c.bounded_deg),
-        "tumbling_deg": num(c.tumbling_deg),
+        "unbounded_deg": num(c.unbounded_deg),
         "simulations": c.simulations,
     }
 

@@ -123,15 +123,15 @@ def render_capture(captures: Sequence[Capture], console: Console) -> None:
     )
     t.add_column("axis")
     t.add_column("bounded up to (°)", justify="right")
-    t.add_column("tumbles from (°)", justify="right")
+    t.add_column("not bounded from (°)", justify="right")
     t.add_column("runs", justify="right")
     for c in captures:
         t.add_row(
             c.axis,
-            "none (0° tumbles)" if c.bounded_deg is None else f"{c.bounded_deg:.4g}",
+            "none (0° is not)" if c.bounded_deg is None else f"{c.bounded_deg:.4g}",
             f"above {MAX_ANGLE_DEG:g} (none found)"
-            if c.tumbling_deg is None
-            else f"{c.tumbling_deg:.4g}",
+            if c.unbounded_deg is None
+            else f"{c.unbounded_deg:.4g}",
             str(c.simulations),
         )
     console.print(t)

@@ -21,7 +21,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ggstab.core.motion.attitude import euler321_from_quaternion, euler321_rates, principal_angle
+from ggstab.core.motion.attitude import (
+    dcm_from_quaternion,
+    euler321_from_dcm,
+    euler321_rates,
+    principal_angle,
+)
 from ggstab.core.motion.equations import (
     AttitudeModel,
     initial_state,
@@ -40,6 +45,8 @@ BOUND_FACTOR = 2.0
 #: A rotation from the equilibrium beyond this is tumbling whatever the envelope: past
 #: 90° in pitch or yaw the body heads for another equilibrium.
 TUMBLE_ANGLE_RAD = math.pi / 2
+#: Samples post-processed at a time (angles, rates, the Jacobi integral).
+SAMPLE_BLOCK = 128
 #: The limit never falls below this (rad): a start at the equilibrium itself has a zero
 #: envelope, and rounding alone must not call it tumbling.
 LIMIT_FLOOR_RAD = 1e-9
@@ -142,10 +149,24 @@ def simulate_batch(
     y0 = initial_state(angles_rad, rates_over_omega)
     solution = integrate(model, y0, tau, rtol=rtol, atol=rtol, progress=progress)
     states = solution.y
-    quaternions = states[:, :4, :]
-    angles = np.moveaxis(euler321_from_quaternion(np.moveaxis(quaternions, 1, 0)), 0, 1)
-    rates = np.moveaxis(relative_rates(np.moveaxis(states, 1, 0)), 0, 1)
-    rotation = principal_angle(np.moveaxis(quaternions, 1, 0))
+    n_samples, _, n_cases = states.shape
+    angles = np.empty((n_samples, 3, n_cases))
+    rates = np.empty((n_samples, 3, n_cases))
+    rotation = np.empty((n_samples, n_cases))
+    energy_low = np.full(n_cases, np.inf)
+    energy_high = np.full(n_cases, -np.inf)
+    # Samples in blocks: the rotation matrices of a whole run would take 72 bytes per
+    # sample and case, and blocks stay in cache.
+    with np.errstate(invalid="ignore"):
+        for k in range(0, n_samples, SAMPLE_BLOCK):
+            y = np.moveaxis(states[k : k + SAMPLE_BLOCK], 1, 0)
+            c = dcm_from_quaternion(y[:4])
+            angles[k : k + SAMPLE_BLOCK] = np.moveaxis(euler321_from_dcm(c), 0, 1)
+            rates[k : k + SAMPLE_BLOCK] = np.moveaxis(relative_rates(y, c), 0, 1)
+            rotation[k : k + SAMPLE_BLOCK] = principal_angle(y[:4])
+            energy = jacobi_integral(model.inertia, y, c)
+            energy_low = np.fmin(energy_low, energy.min(axis=0))
+            energy_high = np.fmax(energy_high, energy.max(axis=0))
 
     a = linear_system(*ratios)
     x0 = np.concatenate(
@@ -162,8 +183,10 @@ def simulate_batch(
         peak = np.max(rotation, axis=0)
         bounded = success & (peak <= limit)
         max_abs = np.max(np.abs(angles), axis=0)
-        energy = jacobi_integral(model.inertia, np.moveaxis(states, 1, 0))
-        drift = np.max(np.abs(energy - energy[0]), axis=0) / np.max(moments, axis=1)
+        # The largest change from the start is the larger distance to the run's extremes.
+        energy_0 = jacobi_integral(model.inertia, states[0])
+        drift = np.fmax(energy_high - energy_0, energy_0 - energy_low) / np.max(moments, axis=1)
+        drift[~success] = np.nan
     return BatchResult(
         tau=tau,
         angles_rad=angles,

@@ -44,8 +44,8 @@ class Capture:
         ``yaw``, ``pitch`` or ``roll``.
     bounded_deg : float or None
         Largest initial angle found bounded (None if even 0° tumbles).
-    tumbling_deg : float or None
-        Smallest initial angle found tumbling above it (None if every angle up to
+    unbounded_deg : float or None
+        Smallest initial angle found not bounded above it (None if every angle up to
         :data:`MAX_ANGLE_DEG` stayed bounded).
     simulations : int
         Runs simulated.
@@ -53,7 +53,7 @@ class Capture:
 
     axis: str
     bounded_deg: float | None
-    tumbling_deg: float | None
+    unbounded_deg: float | None
     simulations: int
 
 
@@ -117,7 +117,7 @@ def capture(
         Capture(
             axis=CAPTURE_AXES[axis],
             bounded_deg=float(lo[i]) if start_bounded[i] else None,
-            tumbling_deg=(float(hi[i]) if end_tumbles[i] else None) if start_bounded[i] else 0.0,
+            unbounded_deg=(float(hi[i]) if end_tumbles[i] else None) if start_bounded[i] else 0.0,
             simulations=int(count[i]),
         )
         for i, (_, axis) in enumerate(searches)

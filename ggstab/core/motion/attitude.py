@@ -81,35 +81,18 @@ def dcm_from_quaternion(q: ArrayLike) -> FloatArray:
         body components (Schaub eq. 3.98 divided by ``|q|²``).
     """
     q0, q1, q2, q3 = np.asarray(q, dtype=np.float64)
-    n = q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3
-    return np.asarray(
-        np.stack(
-            [
-                np.stack(
-                    [
-                        q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3,
-                        2 * (q1 * q2 + q0 * q3),
-                        2 * (q1 * q3 - q0 * q2),
-                    ]
-                ),
-                np.stack(
-                    [
-                        2 * (q1 * q2 - q0 * q3),
-                        q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3,
-                        2 * (q2 * q3 + q0 * q1),
-                    ]
-                ),
-                np.stack(
-                    [
-                        2 * (q1 * q3 + q0 * q2),
-                        2 * (q2 * q3 - q0 * q1),
-                        q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3,
-                    ]
-                ),
-            ]
-        )
-        / n
-    )
+    inv_n = 1.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+    c = np.empty((3, 3, *np.shape(inv_n)))
+    c[0, 0] = (q0 * q0 + q1 * q1 - q2 * q2 - q3 * q3) * inv_n
+    c[0, 1] = 2.0 * (q1 * q2 + q0 * q3) * inv_n
+    c[0, 2] = 2.0 * (q1 * q3 - q0 * q2) * inv_n
+    c[1, 0] = 2.0 * (q1 * q2 - q0 * q3) * inv_n
+    c[1, 1] = (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * inv_n
+    c[1, 2] = 2.0 * (q2 * q3 + q0 * q1) * inv_n
+    c[2, 0] = 2.0 * (q1 * q3 + q0 * q2) * inv_n
+    c[2, 1] = 2.0 * (q2 * q3 - q0 * q1) * inv_n
+    c[2, 2] = (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * inv_n
+    return c
 
 
 def euler321_from_quaternion(q: ArrayLike) -> FloatArray:
@@ -133,7 +116,21 @@ def euler321_from_quaternion(q: ArrayLike) -> FloatArray:
     >>> bool(np.allclose(euler321_from_quaternion(quaternion_from_euler321(*angles)), angles))
     True
     """
-    c = dcm_from_quaternion(q)
+    return euler321_from_dcm(dcm_from_quaternion(q))
+
+
+def euler321_from_dcm(c: FloatArray) -> FloatArray:
+    """Return the 3-2-1 angles (yaw, pitch, roll) (rad) of rotation matrices ``C_BO``.
+
+    Parameters
+    ----------
+    c : ndarray, shape (3, 3, ...)
+
+    Returns
+    -------
+    ndarray, shape (3, ...)
+        As :func:`euler321_from_quaternion`.
+    """
     # The clip keeps asin defined where rounding puts |C13| a hair above 1.
     return np.stack(
         [

@@ -168,13 +168,19 @@ def initial_state(angles: ArrayLike, rates_bo: ArrayLike) -> FloatArray:
     return np.concatenate([q, np.asarray(rates_bo, dtype=np.float64) + normal])
 
 
-def relative_rates(y: FloatArray) -> FloatArray:
-    """Return ω_B/O / Ω (shape (3, ...)) from states ``(7, ...)``: ω_B/N / Ω − n̂."""
+def relative_rates(y: FloatArray, dcm: FloatArray | None = None) -> FloatArray:
+    """Return ω_B/O / Ω (shape (3, ...)) from states ``(7, ...)``: ω_B/N / Ω − n̂.
+
+    ``dcm`` is ``C_BO`` of the same states, when the caller has it already.
+    """
     y = np.asarray(y, dtype=np.float64)
-    return np.asarray(y[4:7] - dcm_from_quaternion(y[:4])[:, 1])
+    c = dcm_from_quaternion(y[:4]) if dcm is None else dcm
+    return np.asarray(y[4:7] - c[:, 1])
 
 
-def jacobi_integral(inertia: FloatArray, y: FloatArray) -> FloatArray:
+def jacobi_integral(
+    inertia: FloatArray, y: FloatArray, dcm: FloatArray | None = None
+) -> FloatArray:
     """Return the Jacobi integral of states ``y`` (shape (7, ...)), in units of Ω² I.
 
     ``E = ½ ω_BOᵀ I ω_BO − ½ n̂ᵀ I n̂ + (3/2) r̂ᵀ I r̂`` (n̂ orbit normal, r̂ radial, both in
@@ -189,14 +195,21 @@ def jacobi_integral(inertia: FloatArray, y: FloatArray) -> FloatArray:
         The tensor of the model (body frame).
     y : ndarray, shape (7, ...)
         States; a trailing batch axis must match the tensor's.
+    dcm : ndarray, shape (3, 3, ...), optional
+        ``C_BO`` of the same states, when the caller has it already.
     """
     y = np.asarray(y, dtype=np.float64)
-    c = dcm_from_quaternion(y[:4])
+    c = dcm_from_quaternion(y[:4]) if dcm is None else dcm
     normal, radial = c[:, 1], c[:, 2]
     w = y[4:7] - normal
     tensor = np.asarray(inertia, dtype=np.float64)
 
     def quadratic(v: FloatArray) -> FloatArray:
-        return np.asarray(np.einsum("i...,ij...,j...->...", v, tensor, v))
+        # Term by term in a fixed order: a case's value must not depend on its batch.
+        out = np.zeros(v.shape[1:])
+        for i in range(3):
+            for j in range(3):
+                out += v[i] * tensor[i, j] * v[j]
+        return out
 
     return np.asarray(0.5 * quadratic(w) - 0.5 * quadratic(normal) + 1.5 * quadratic(radial))
