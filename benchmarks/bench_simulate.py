@@ -158,7 +158,8 @@ def accuracy() -> None:
         lp, (l1, l2) = s.linear_frequencies_over_omega
         worst = max(worst, *(abs(a / b - 1.0) for a, b in ((pitch, lp), (f1, l1), (f2, l2))))
     print(
-        f"0.1° start, {ORBITS} orbits: frequencies within {worst:.1e} of linear theory (target 1e-4)"
+        f"0.1° start, {ORBITS} orbits: frequencies within {worst:.1e} of linear theory "
+        "(target 1e-4)"
     )
     drift = max(
         s.jacobi_relative_drift for s in simulate_cases(cases, SimulationSettings(orbits=100))
