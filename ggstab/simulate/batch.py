@@ -104,6 +104,23 @@ class BatchResult:
     n_steps: np.ndarray
 
 
+def agrees_with_linear(
+    bounded: BoolArray, stable: BoolArray, critical: BoolArray
+) -> tuple[BoolArray, BoolArray]:
+    """Return whether each motion agrees with linear theory, and where that is defined.
+
+    A motion agrees when it is bounded exactly where linear theory says stable. Where
+    linear theory is critical it makes no prediction: ``predicted`` is False there and
+    ``agrees`` carries no meaning.
+
+    Returns
+    -------
+    agrees, predicted : ndarray of bool
+    """
+    bounded, stable, critical = (np.asarray(x, dtype=bool) for x in (bounded, stable, critical))
+    return bounded == stable, ~critical
+
+
 def sample_times(spacing: FloatArray, n_samples: int) -> FloatArray:
     """Return sample times τ (shape (K, B)): ``n_samples`` per case, ``spacing`` apart, from 0."""
     return np.arange(n_samples)[:, None] * np.asarray(spacing, dtype=np.float64)[None, :]

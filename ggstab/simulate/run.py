@@ -18,7 +18,7 @@ from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import GgstabError
-from ggstab.simulate.batch import BatchResult, sample_times, simulate_batch
+from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times, simulate_batch
 from ggstab.simulate.measure import growth_rate, tones
 
 #: Samples of one run times spacecraft simulated together, at most: about 200 bytes
@@ -274,7 +274,7 @@ def run_batch(
             np.array([a.k_Y for a in analyses]),
             np.array([a.k_P for a in analyses]),
         ),
-        critical=np.array([a.region.code == Region.CRITICAL for a in analyses]),
+        critical=np.array([_critical(a) for a in analyses]),
         angles_rad=np.stack([p.angles for p in plans], axis=1),
         rates_over_omega=np.stack([p.rates_over_omega for p in plans], axis=1),
         tau=sample_times(np.array([p.spacing for p in plans]), n_samples),
@@ -291,9 +291,9 @@ def _simulation(
     rotation = batch.rotation_rad[:, b]
     bounded = bool(batch.bounded[b])
     integrated = bool(batch.success[b])
-    linear_stable = analysis.stable
-    critical = analysis.region.code == Region.CRITICAL
-    agrees = None if critical else bounded == linear_stable
+    agrees, predicted = agrees_with_linear(
+        np.array(bounded), np.array(analysis.stable), np.array(_critical(analysis))
+    )
     frequencies = _frequencies(analysis, tau, angles) if bounded else None
     growth = None if bounded or not integrated else _growth(tau, angles, rotation)
     sim = Simulation(
@@ -309,7 +309,7 @@ def _simulation(
         bounded=bounded,
         motion="bounded" if bounded else "tumbling" if batch.tumbling[b] else "growing",
         integrated=integrated,
-        agrees_with_linear=agrees,
+        agrees_with_linear=bool(agrees) if predicted else None,
         max_abs_rad=batch.max_abs_rad[:, b],
         frequencies_over_omega=frequencies,
         growth_over_omega=growth,
@@ -318,6 +318,10 @@ def _simulation(
         explanation="",
     )
     return replace(sim, explanation=_explain(sim))
+
+
+def _critical(analysis: Analysis) -> bool:
+    return analysis.region.code == Region.CRITICAL
 
 
 def _frequencies(

@@ -59,7 +59,7 @@ def simulate_chunk(
         not simulated (and NaN too where the integrator gave no trajectory).
     """
     # Imported here: a sweep without [simulation] never loads the integrator.
-    from ggstab.simulate.batch import sample_times, simulate_batch
+    from ggstab.simulate.batch import agrees_with_linear, sample_times, simulate_batch
 
     sim = spec.simulation
     assert sim is not None
@@ -92,8 +92,9 @@ def simulate_chunk(
     )
     bounded = np.asarray(result.bounded, dtype=bool)
     out["sim_bounded"][run] = bounded
-    predicted = codes != Region.CRITICAL
-    agrees = bounded == np.asarray(cols["stable"], dtype=bool)[run]
+    agrees, predicted = agrees_with_linear(
+        bounded, np.asarray(cols["stable"], dtype=bool)[run], codes == Region.CRITICAL
+    )
     out["sim_agrees_with_linear"][run[predicted]] = agrees[predicted]
     with np.errstate(invalid="ignore"):
         for k, name in enumerate(ANGLE_COLUMNS):
