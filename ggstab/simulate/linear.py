@@ -12,6 +12,9 @@ import numpy as np
 
 from ggstab.core.types import BoolArray, FloatArray
 
+#: Samples of the linear response stepped one by one before stepping by blocks.
+LINEAR_BLOCK = 512
+
 
 def linear_response(a: FloatArray, x0: FloatArray, tau: FloatArray) -> FloatArray:
     """Return the exact solution of ``x' = A x`` at uniformly spaced times.
@@ -33,14 +36,27 @@ def linear_response(a: FloatArray, x0: FloatArray, tau: FloatArray) -> FloatArra
     """
     from scipy.linalg import expm
 
-    step = tau[1] - tau[0] if tau.shape[0] > 1 else np.zeros(tau.shape[1])
+    n_samples = tau.shape[0]
+    step = tau[1] - tau[0] if n_samples > 1 else np.zeros(tau.shape[1])
+    out = np.empty((n_samples, *x0.shape))
+    # Step by step through the first block, then a block at a time: x over the next
+    # block is e^{A L Δτ} times x over this one (one matrix product per block, not per
+    # sample, for long records).
+    block = min(n_samples, LINEAR_BLOCK)
     m = expm(a * step[:, None, None])
-    out = np.empty((tau.shape[0], *x0.shape))
     x = np.ascontiguousarray(x0.T)[:, :, None]
     out[0] = x0
-    for k in range(1, tau.shape[0]):
+    for k in range(1, block):
         x = m @ x
         out[k] = x[:, :, 0].T
+    if block < n_samples:
+        jump = expm(a * (block * step)[:, None, None])
+        states = np.moveaxis(out[:block], 0, -1)  # (6, B, L)
+        states = np.ascontiguousarray(np.moveaxis(states, 1, 0))  # (B, 6, L)
+        for k in range(block, n_samples, block):
+            states = jump @ states
+            stop = min(k + block, n_samples)
+            out[k:stop] = np.moveaxis(states[:, :, : stop - k], -1, 0).transpose(0, 2, 1)
     return out
 
 

@@ -29,6 +29,10 @@ MAX_SAMPLE_POINTS = 5_000_000
 SMALL_ANGLE_RAD = math.radians(5.0)
 #: A growth fit needs at least this many samples.
 MIN_FIT_SAMPLES = 8
+#: Frequency and growth fits use at most about this many samples of a record ...
+MAX_FIT_SAMPLES = 8192
+#: ... keeping at least this many per orbit.
+MIN_FIT_PER_ORBIT = 32
 
 
 class SimulationError(GgstabError):
@@ -329,6 +333,8 @@ def _frequencies(
 ) -> tuple[float, tuple[float, float]]:
     pitch_lin, low, high = (m.frequency_over_omega for m in analysis.modes)
     stable = analysis.stable
+    step = _fit_stride(tau)
+    tau, angles = tau[::step], angles[:, ::step]
     pitch = tones(tau, angles[1], 1, guess=np.array([pitch_lin]) if stable else None)
     roll_yaw = tones(tau, angles[[2, 0]], 2, guess=np.array([low, high]) if stable else None)
     f1, f2 = (float(f) for f in roll_yaw.frequencies)
@@ -341,8 +347,19 @@ def _growth(tau: FloatArray, angles: FloatArray, rotation: FloatArray) -> float 
     end = int(outside[0]) if outside.size else rotation.size
     if end < MIN_FIT_SAMPLES:
         return None
-    rate = growth_rate(tau[:end], angles[:, :end])
+    step = _fit_stride(tau[:end])
+    rate = growth_rate(tau[:end:step], angles[:, :end:step])
     return float(rate) if math.isfinite(rate) else None
+
+
+def _fit_stride(tau: FloatArray) -> int:
+    # Fits cost grows with the samples (FFTs, least squares): thin a long record to at
+    # most MAX_FIT_SAMPLES, but never below MIN_FIT_PER_ORBIT samples per orbit, far
+    # above the Nyquist rate of librations (at most about 2.3 Ω: 4.6 per orbit).
+    if tau.size < 2:
+        return 1
+    per_orbit = 2.0 * math.pi / float(tau[1] - tau[0])
+    return max(1, min(math.ceil(tau.size / MAX_FIT_SAMPLES), int(per_orbit // MIN_FIT_PER_ORBIT)))
 
 
 def _explain(s: Simulation) -> str:
