@@ -210,3 +210,67 @@ def test_capture_search(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
     assert 0.0 < c["bounded_deg"] <= 90.0
     if c["unbounded_deg"] is not None:
         assert 0.0 < c["unbounded_deg"] - c["bounded_deg"] <= 0.1 + 1e-9
+
+
+SPHERE = """
+[spacecraft]
+name = "sphere"
+inertia_kg_m2 = [1.0, 1.0, 1.0]
+"""
+
+
+@pytest.mark.parametrize("args", [("--orbits", "0.02"), ("--samples-per-orbit", "2")])
+def test_short_or_coarse_runs_give_a_verdict_not_an_internal_error(
+    capsys: pytest.CaptureFixture[str], psiaki: Path, args: tuple[str, ...]
+) -> None:
+    r = cli(capsys, "simulate", psiaki, *args, "-f", "json")
+    assert r.code == 0, r.err
+    result = json.loads(r.out)["results"][0]
+    assert result["bounded"] is True
+    f = result["frequencies_over_omega"]
+    assert all(v is None or math.isfinite(v) for v in [f["pitch"], *f["roll_yaw"]])
+
+
+def test_a_single_measured_roll_yaw_tone_goes_to_its_own_mode(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # Over 5 orbits the 6U's slow roll-yaw mode (0.615) is not resolved, its fast one
+    # (1.927) is: it must be reported as mode 2, not mode 1.
+    r = cli(capsys, "simulate", "configs/cubesat-boom.toml", "--orbits", "1.2", "-f", "json")
+    result = json.loads(r.out)["results"][0]
+    low, high = result["frequencies_over_omega"]["roll_yaw"]
+    lin_low, lin_high = result["linear_frequencies_over_omega"]["roll_yaw"]
+    if low is None:
+        assert high == pytest.approx(lin_high, rel=1e-2)
+    else:
+        assert low == pytest.approx(lin_low, rel=2e-2)
+        assert high is None or high == pytest.approx(lin_high, rel=1e-2)
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (("--angles-deg", "180", "0", "0"), "from the equilibrium"),
+        (("--angles-deg", "0", "0", "0"), "nothing to simulate"),
+        (("--rates-deg-s", "10", "0", "0"), "times the orbit rate"),
+    ],
+)
+def test_starts_that_are_not_librations_are_refused(
+    capsys: pytest.CaptureFixture[str], psiaki: Path, args: tuple[str, ...], needle: str
+) -> None:
+    r = cli(capsys, "simulate", psiaki, *args)
+    assert r.code == 2
+    assert needle in r.err
+
+
+def test_a_torque_free_sphere_has_no_frequencies_and_captures_everything(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    path = write(tmp_path, "sphere.toml", SPHERE)
+    r = cli(capsys, "simulate", path, "--orbits", "2", "--capture", "pitch", "-f", "json")
+    result = json.loads(r.out)["results"][0]
+    assert result["bounded"] is True and result["agrees_with_linear"] is None
+    f = result["frequencies_over_omega"]
+    assert f["pitch"] is None and f["roll_yaw"] == [None, None]
+    (c,) = result["capture"]
+    assert c["bounded_deg"] == 89.0 and c["unbounded_deg"] is None

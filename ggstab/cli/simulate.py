@@ -59,7 +59,8 @@ def simulate_command(
         typer.Option(
             "--angles-deg",
             metavar="YAW PITCH ROLL",
-            help="Initial 3-2-1 angles of the body relative to the orbit frame (deg).",
+            help="Initial 3-2-1 angles of the principal axes as flown relative to the orbit "
+            "frame (deg), less than 90° from the equilibrium in all.",
         ),
     ] = (1.0, 1.0, 1.0),
     rates_deg_s: Annotated[
@@ -67,7 +68,8 @@ def simulate_command(
         typer.Option(
             "--rates-deg-s",
             metavar="W1 W2 W3",
-            help="Initial body rate relative to the orbit frame, body components (deg/s).",
+            help="Initial rate relative to the orbit frame, in the principal axes as "
+            "flown (deg/s).",
         ),
     ] = (0.0, 0.0, 0.0),
     samples_per_orbit: Annotated[
@@ -76,7 +78,7 @@ def simulate_command(
             "--samples-per-orbit",
             metavar="N",
             min=2,
-            help="Output samples per orbit [default: 100].",
+            help="Output samples per orbit (default 100).",
         ),
     ] = None,
     sample_s: Annotated[
@@ -133,8 +135,8 @@ def simulate_command(
     """Simulate the nonlinear attitude motion and compare it with linear theory.
 
     Exit 0 if every motion stays bounded and agrees with linear theory, 1 if any
-    tumbles or disagrees, 2 if a file could not be read or simulated (the others are
-    still reported).
+    is not bounded or disagrees, 2 if a file could not be read or simulated (the others
+    are still reported), 70 on an internal error.
     """
     from rich.console import Console
 
@@ -159,6 +161,7 @@ def simulate_command(
         else _checked("--sample-s", sample_s, low=0.0, high=1e12, open_low=True),
         rtol=_checked("--rtol", rtol, low=1e-14, high=1e-3),
     )
+    _check_start(settings)
     if sample_s is not None and samples_per_orbit is not None:
         raise UsageError("give --sample-s or --samples-per-orbit, not both")
     if out is not None and out != "-":
@@ -232,6 +235,23 @@ def _angles(angles_deg: tuple[float, float, float]) -> tuple[float, float, float
             "singular; give an attitude with |pitch| < 90°"
         )
     return math.radians(yaw), math.radians(pitch), math.radians(roll)
+
+
+def _check_start(settings: SimulationSettings) -> None:
+    from ggstab.simulate.run import start_rotation_rad
+
+    rotation = math.degrees(start_rotation_rad(settings))
+    if rotation >= 90.0:
+        raise UsageError(
+            f"--angles-deg: the start is {rotation:.4g}° from the equilibrium; give less "
+            "than 90° (nearer 180° is another equilibrium: the same attitude with two "
+            "axes flipped, which sign flips of the axes make this one)"
+        )
+    if rotation == 0.0 and not any(settings.rates_rad_s):
+        raise UsageError(
+            "--angles-deg and --rates-deg-s are all zero: a start at the equilibrium stays "
+            "there, so there is nothing to simulate"
+        )
 
 
 def _plot_kind(path: str, n_files: int) -> str:

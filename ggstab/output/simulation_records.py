@@ -115,7 +115,7 @@ def simulations_json(records: Sequence[Record]) -> str:
 
 
 def _cell(x: float | None, digits: int = 4) -> str:
-    return "" if x is None else f"{x:.{digits}g}"
+    return "—" if x is None else f"{x:.{digits}g}"
 
 
 def _verdict(r: Record) -> str:

@@ -87,6 +87,8 @@ class BatchResult:
         largest principal moment (the integral itself can be zero).
     n_steps : ndarray of int, shape (B,)
         Integrator steps taken.
+    status : ndarray of int, shape (B,)
+        The integrator's :class:`~ggstab.simulate.integrate.Status` of each case.
     """
 
     tau: FloatArray
@@ -102,23 +104,27 @@ class BatchResult:
     max_abs_rad: FloatArray
     jacobi_relative_drift: FloatArray
     n_steps: np.ndarray
+    status: np.ndarray
 
 
 def agrees_with_linear(
-    bounded: BoolArray, stable: BoolArray, critical: BoolArray
+    bounded: BoolArray, stable: BoolArray, critical: BoolArray, envelope_rad: FloatArray
 ) -> tuple[BoolArray, BoolArray]:
     """Return whether each motion agrees with linear theory, and where that is defined.
 
-    A motion agrees when it is bounded exactly where linear theory says stable. Where
-    linear theory is critical it makes no prediction: ``predicted`` is False there and
-    ``agrees`` carries no meaning.
+    A motion agrees when it is bounded exactly where linear theory says stable. Linear
+    theory makes no prediction where it is critical, nor where its own envelope of the
+    start (``envelope_rad``, shape (3, B)) reaches :data:`TUMBLE_ANGLE_RAD`: that motion
+    is not small. ``predicted`` is False there and ``agrees`` carries no meaning.
 
     Returns
     -------
     agrees, predicted : ndarray of bool
     """
     bounded, stable, critical = (np.asarray(x, dtype=bool) for x in (bounded, stable, critical))
-    return bounded == stable, ~critical
+    with np.errstate(over="ignore", invalid="ignore"):
+        small = np.sqrt(np.sum(np.square(envelope_rad), axis=0)) < TUMBLE_ANGLE_RAD
+    return bounded == stable, ~critical & small
 
 
 def sample_times(spacing: FloatArray, n_samples: int) -> FloatArray:
@@ -189,12 +195,12 @@ def simulate_batch(
     x0 = np.concatenate(
         [angles_rad, euler321_rates(angles_rad, rates_over_omega)]
     )  # (yaw, pitch, roll, and their rates): the linear state of the same start
-    response = linear_response(a, x0, tau)
+    with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows
+        response = linear_response(a, x0, tau)
     env = envelope(a, x0, response, critical)
-    limit = np.maximum(
-        np.minimum(BOUND_FACTOR * np.sqrt(np.sum(env**2, axis=0)), TUMBLE_ANGLE_RAD),
-        LIMIT_FLOOR_RAD,
-    )
+    with np.errstate(over="ignore"):  # a near-degenerate body's envelope may overflow
+        size = np.sqrt(np.sum(np.square(env), axis=0))
+    limit = np.maximum(np.minimum(BOUND_FACTOR * size, TUMBLE_ANGLE_RAD), LIMIT_FLOOR_RAD)
     success = np.asarray(solution.success, dtype=bool)
     with np.errstate(invalid="ignore"):
         peak = np.max(rotation, axis=0)
@@ -218,4 +224,5 @@ def simulate_batch(
         max_abs_rad=max_abs,
         jacobi_relative_drift=drift,
         n_steps=np.asarray(solution.n_steps),
+        status=np.asarray(solution.status),
     )

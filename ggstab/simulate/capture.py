@@ -5,12 +5,12 @@ how large may it be? The search simulates a spacecraft from growing initial angl
 on one axis (the other angles and the rates as in the start given) and narrows the
 first step from bounded to tumbling by multisection: each round simulates
 :data:`POINTS_PER_ROUND` angles inside the current bracket as one vectorized batch,
-so a search of 0.1° over [0°, 90°] takes four rounds.
+so a search of 0.1° over [0°, 89°] takes four rounds.
 
 Boundedness need not be monotone in the initial angle (near a separatrix the motion
-can be chaotic): the result is the first transition found from 0°, and the README says
-so. Beyond 90° on any axis the body is closer to another equilibrium than to this
-one, so the search stops there.
+can be chaotic): the result is the first transition found from 0° (README, "Capture
+analysis"). From 90° on any axis the body is nearer another equilibrium than this one,
+so the search stops at 89°.
 """
 
 from __future__ import annotations
@@ -26,8 +26,9 @@ from ggstab.simulate.run import Plan, run_batch
 
 #: Axes a capture search can run on, in the order of the 3-2-1 angles.
 CAPTURE_AXES = ("yaw", "pitch", "roll")
-#: Upper end of the search (deg).
-MAX_ANGLE_DEG = 90.0
+#: Upper end of the search (deg): a start 90° or more from the equilibrium is nearer
+#: another one.
+MAX_ANGLE_DEG = 89.0
 #: The search stops when the bracket is narrower than this (deg).
 RESOLUTION_DEG = 0.1
 #: Angles simulated together in each round.
@@ -116,7 +117,9 @@ def capture(
     out = [
         Capture(
             axis=CAPTURE_AXES[axis],
-            bounded_deg=float(lo[i]) if start_bounded[i] else None,
+            bounded_deg=(
+                (float(lo[i]) if end_tumbles[i] else MAX_ANGLE_DEG) if start_bounded[i] else None
+            ),
             unbounded_deg=(float(hi[i]) if end_tumbles[i] else None) if start_bounded[i] else 0.0,
             simulations=int(count[i]),
         )

@@ -80,6 +80,10 @@ class System(Protocol):
         ...
 
 
+#: Step attempts (accepted and rejected) a case may take unless the caller says otherwise.
+DEFAULT_MAX_STEPS = 100_000
+
+
 class Status(IntEnum):
     """Outcome of one case (:attr:`Solution.status`)."""
 
@@ -700,7 +704,7 @@ def integrate(
     *,
     rtol: float,
     atol: float,
-    max_steps: int = 100_000,
+    max_steps: int = DEFAULT_MAX_STEPS,
     progress: Callable[[float], None] | None = None,
 ) -> Solution:
     """Integrate a batch of independent cases with per-case adaptive DOP853.

@@ -19,14 +19,20 @@ from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import GgstabError
 from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times, simulate_batch
+from ggstab.simulate.integrate import DEFAULT_MAX_STEPS, Status
 from ggstab.simulate.measure import growth_rate, tones
 
 #: Samples of one run times spacecraft simulated together, at most: about 200 bytes
 #: are kept per sample and spacecraft (states, angles, rates, linear prediction).
-MAX_SAMPLE_POINTS = 5_000_000
+MAX_SAMPLE_POINTS = 2_000_000
 #: Growth is measured while the rotation stays below this (rad), where linear theory
 #: holds; the run's first samples up to there are fitted.
 SMALL_ANGLE_RAD = math.radians(5.0)
+#: A signal whose range is below this (rad) has no motion to measure.
+STILL_RAD = 1e-9
+#: Largest initial rate relative to the orbit frame (over Ω): about 6°/s in low orbit.
+#: Steps grow with the rate; far beyond, the motion is a spin, not a libration.
+MAX_RATE_OVER_OMEGA = 100.0
 #: A growth fit needs at least this many samples.
 MIN_FIT_SAMPLES = 8
 #: Frequency and growth fits use at most about this many samples of a record ...
@@ -79,6 +85,8 @@ class Simulation:
         See :class:`~ggstab.simulate.batch.BatchResult`.
     n_steps : int
         Integrator steps.
+    integrator_status : Status
+        How the integration ended.
     explanation : str
         The verdict in words.
     """
@@ -101,6 +109,7 @@ class Simulation:
     growth_over_omega: float | None
     jacobi_relative_drift: float
     n_steps: int
+    integrator_status: Status
     explanation: str
 
     @property
@@ -146,6 +155,13 @@ class Plan:
     n_samples: int
 
 
+def start_rotation_rad(settings: SimulationSettings) -> float:
+    """Return how far the start is from the equilibrium: its principal rotation angle (rad)."""
+    from ggstab.core.motion.attitude import principal_angle, quaternion_from_euler321
+
+    return float(principal_angle(quaternion_from_euler321(*settings.angles_rad)))
+
+
 def sample_grid(settings: SimulationSettings, omega_rad_s: float | None) -> tuple[float, int]:
     """Return the spacing of the output samples in τ = Ω t and their number, start included.
 
@@ -168,8 +184,9 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
     Raises
     ------
     SimulationError
-        Rates in deg/s or a sample interval in seconds without an orbit, or more
-        samples than :data:`MAX_SAMPLE_POINTS`.
+        Rates in deg/s or a sample interval in seconds without an orbit, a rate above
+        :data:`MAX_RATE_OVER_OMEGA`, a single sample, or more samples than
+        :data:`MAX_SAMPLE_POINTS`.
     """
     analysis = analyze(case)
     omega = analysis.omega_rad_s
@@ -180,6 +197,15 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
             f"{case.source}: {asked} need the orbit rate, but the config has no [orbit] "
             "table (add one, e.g. [orbit] altitude_km = 700)"
         )
+    speed = float(np.linalg.norm(rates)) / omega if omega is not None else 0.0
+    if speed > MAX_RATE_OVER_OMEGA:
+        assert omega is not None
+        raise SimulationError(
+            f"{case.source}: an initial rate of {math.degrees(speed * omega):.4g}°/s is "
+            f"{speed:.3g} times the orbit rate; at most {MAX_RATE_OVER_OMEGA:g} times "
+            f"({math.degrees(MAX_RATE_OVER_OMEGA * omega):.3g}°/s in this orbit) is a "
+            "libration problem (beyond, the body spins)"
+        )
     spacing, n_samples = sample_grid(settings, omega)
     if n_samples > MAX_SAMPLE_POINTS:
         raise SimulationError(
@@ -187,7 +213,10 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
             "use fewer orbits or a longer sample interval"
         )
     if n_samples < 2:
-        raise SimulationError(f"{case.source}: the run is shorter than one sample interval")
+        raise SimulationError(
+            f"{case.source}: {settings.orbits:g} orbits give a single sample; run at least "
+            "one sample interval (more orbits, or more samples per orbit)"
+        )
     return Plan(
         analysis=analysis,
         angles=np.asarray(settings.angles_rad, dtype=np.float64),
@@ -296,7 +325,10 @@ def _simulation(
     bounded = bool(batch.bounded[b])
     integrated = bool(batch.success[b])
     agrees, predicted = agrees_with_linear(
-        np.array(bounded), np.array(analysis.stable), np.array(_critical(analysis))
+        np.array(bounded),
+        np.array(analysis.stable),
+        np.array(_critical(analysis)),
+        batch.envelope_rad[:, b : b + 1],
     )
     frequencies = _frequencies(analysis, tau, angles) if bounded else None
     growth = None if bounded or not integrated else _growth(tau, angles, rotation)
@@ -319,6 +351,7 @@ def _simulation(
         growth_over_omega=growth,
         jacobi_relative_drift=float(batch.jacobi_relative_drift[b]),
         n_steps=int(batch.n_steps[b]),
+        integrator_status=Status(int(batch.status[b])),
         explanation="",
     )
     return replace(sim, explanation=_explain(sim))
@@ -331,14 +364,33 @@ def _critical(analysis: Analysis) -> bool:
 def _frequencies(
     analysis: Analysis, tau: FloatArray, angles: FloatArray
 ) -> tuple[float, tuple[float, float]]:
-    pitch_lin, low, high = (m.frequency_over_omega for m in analysis.modes)
-    stable = analysis.stable
+    linear_pitch, low, high = (m.frequency_over_omega for m in analysis.modes)
     step = _fit_stride(tau)
     tau, angles = tau[::step], angles[:, ::step]
-    pitch = tones(tau, angles[1], 1, guess=np.array([pitch_lin]) if stable else None)
-    roll_yaw = tones(tau, angles[[2, 0]], 2, guess=np.array([low, high]) if stable else None)
-    f1, f2 = (float(f) for f in roll_yaw.frequencies)
-    return float(pitch.frequencies[0]), (f1, f2)
+    stable = analysis.stable
+    pitch = _tones(tau, angles[1:2], np.array([linear_pitch]) if stable else None)
+    roll_yaw = _tones(tau, angles[[2, 0]], np.array([low, high]) if stable else None)
+    if stable and np.isnan(roll_yaw).sum() == 1:
+        # One tone found: it belongs to the linear mode it is nearer to, not to slot 1.
+        found = float(roll_yaw[~np.isnan(roll_yaw)][0])
+        roll_yaw = (
+            np.array([found, math.nan])
+            if abs(found - low) <= abs(found - high)
+            else np.array([math.nan, found])
+        )
+    return float(pitch[0]), (float(roll_yaw[0]), float(roll_yaw[1]))
+
+
+def _tones(tau: FloatArray, signals: FloatArray, guess: FloatArray | None) -> FloatArray:
+    # NaN for what this record cannot measure: too few samples for the tones asked,
+    # a guess at or above the Nyquist rate, or no motion at all (a torque-free sphere
+    # keeps its start: there is nothing to measure).
+    n = signals.shape[0]  # one tone in pitch, two shared by roll and yaw
+    nyquist = math.pi / float(tau[1] - tau[0]) if tau.size > 1 else 0.0
+    still = float(np.max(np.ptp(signals, axis=1))) <= STILL_RAD
+    if tau.size < 2 * n + 2 or still or (guess is not None and np.any(guess >= nyquist)):
+        return np.full(n, math.nan)
+    return np.asarray(tones(tau, signals, n, guess=guess).frequencies, dtype=np.float64)
 
 
 def _growth(tau: FloatArray, angles: FloatArray, rotation: FloatArray) -> float | None:
@@ -366,10 +418,14 @@ def _explain(s: Simulation) -> str:
     orbits = s.settings.orbits
     lin = s.analysis
     if not s.integrated:
-        return (
-            "The integration failed before the end of the run (the motion became too "
-            "fast to follow at this tolerance): the body is tumbling."
+        why = (
+            f"it took more than {DEFAULT_MAX_STEPS} steps (the motion is too fast for "
+            "this run length: a spin, not a libration)"
+            if s.integrator_status is Status.MAX_STEPS
+            else "the step size collapsed or the state became non-finite (the motion "
+            "became too fast to follow at this tolerance)"
         )
+        return f"Tumbling: the integration stopped before the end of the run: {why}."
     motion = (
         f"Bounded over {orbits:g} orbits: the rotation from the equilibrium stayed at or "
         f"below {math.degrees(float(np.max(s.rotation_rad))):.3g}° (limit "
@@ -395,6 +451,12 @@ def _explain(s: Simulation) -> str:
                 f" It is {' and '.join(away)} that ran away; {' and '.join(held)} stayed "
                 f"within {peak:.3g}°."
             )
+    if s.agrees_with_linear is None and not _critical(lin):
+        return (
+            f"{motion} Linear theory makes no prediction for this start: its own envelope "
+            f"reaches {math.degrees(float(np.linalg.norm(s.envelope_rad))):.3g}°, far "
+            "beyond small angles."
+        )
     if s.agrees_with_linear is None:
         return (
             f"{motion} Linear theory is critical (on a stability boundary): it makes no "
@@ -404,7 +466,14 @@ def _explain(s: Simulation) -> str:
         return f"{motion} This agrees with linear theory ({lin.region.label})."
     if s.bounded:
         growth = s.linear_growth_over_omega
-        factor = math.exp(growth * float(s.tau[-1]))
+        factor = math.exp(min(growth * float(s.tau[-1]), 700.0))
+        if factor >= 10.0:
+            return (
+                f"{motion} This DISAGREES with linear theory, which says unstable "
+                f"({lin.region.label}) with growth ×{factor:.3g} over this run: the start "
+                "excites no unstable mode (an exact equilibrium, or a start along a "
+                "stable mode), so rounding alone would have to grow."
+            )
         needed = math.log(10.0) / (2.0 * math.pi * growth) if growth > 0.0 else math.inf
         return (
             f"{motion} This DISAGREES with linear theory, which says unstable "

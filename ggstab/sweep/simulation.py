@@ -93,7 +93,10 @@ def simulate_chunk(
     bounded = np.asarray(result.bounded, dtype=bool)
     out["sim_bounded"][run] = bounded
     agrees, predicted = agrees_with_linear(
-        bounded, np.asarray(cols["stable"], dtype=bool)[run], codes == Region.CRITICAL
+        bounded,
+        np.asarray(cols["stable"], dtype=bool)[run],
+        codes == Region.CRITICAL,
+        result.envelope_rad,
     )
     out["sim_agrees_with_linear"][run[predicted]] = agrees[predicted]
     with np.errstate(invalid="ignore"):
