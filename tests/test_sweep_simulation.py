@@ -389,8 +389,8 @@ def test_all_bounded_gates_the_exit_code(
 def test_a_chunk_too_large_for_memory_is_refused_before_running(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    # 1000 orbits at 1000 samples: 1,000,001 samples per case, so 4 cases per chunk.
-    extra = "[simulation]\norbits = 1000\nsamples_per_orbit = 1000\n"
+    # 400 orbits at 1000 samples: 400,001 samples per case, so 4 cases per chunk.
+    extra = "[simulation]\norbits = 400\nsamples_per_orbit = 1000\n"
     path = spec_file(tmp_path, grid("simulation.angles_deg[1]", "[1.0, 2.0]", extra))
     spec = load_spec(path)
     assert chunk_cases(spec) == 4
@@ -400,8 +400,8 @@ def test_a_chunk_too_large_for_memory_is_refused_before_running(
     r = cli(capsys, "sweep", path, "--chunk-size", "5", "-o", out)
     assert r.code == ExitStatus.USAGE and not out.exists()
     assert (
-        "--chunk-size 5: a simulated chunk keeps all 1000001 samples of each case (about 200 "
-        "bytes each), and 5 cases would be 5000005 samples, more than 5000000" in r.err
+        "--chunk-size 5: a simulated chunk keeps all 400001 samples of each case (about 280 "
+        "bytes each), and 5 cases would be 2000005 samples, more than 2000000" in r.err
     )
 
 

@@ -82,7 +82,7 @@ def sweep_command(
             metavar="N",
             min=1,
             help="Cases per chunk: bounds memory; results do not depend on it. Default "
-            "100,000, or with [simulation] as many as keep 5,000,000 samples in a chunk.",
+            "100,000, or with [simulation] as many as keep 2,000,000 samples in a chunk.",
             show_default=False,
         ),
     ] = None,

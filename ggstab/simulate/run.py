@@ -22,7 +22,7 @@ from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times,
 from ggstab.simulate.integrate import DEFAULT_MAX_STEPS, Status
 from ggstab.simulate.measure import growth_rate, tones
 
-#: Samples of one run times spacecraft simulated together, at most: about 200 bytes
+#: Samples of one run times spacecraft simulated together, at most: about 280 bytes
 #: are kept per sample and spacecraft (states, angles, rates, linear prediction).
 MAX_SAMPLE_POINTS = 2_000_000
 #: Growth is measured while the rotation stays below this (rad), where linear theory

@@ -22,7 +22,7 @@ DEFAULT_CHUNK = 100_000
 def chunk_cases(spec: SweepSpec, requested: int | None = None) -> int:
     """Return the cases per chunk: ``requested``, or the default for this spec.
 
-    A simulated chunk keeps every sample of every case (about 200 bytes each), so its
+    A simulated chunk keeps every sample of every case (about 280 bytes each), so its
     cases times the samples per case may not exceed
     :data:`~ggstab.simulate.run.MAX_SAMPLE_POINTS`: the default is as many cases as
     fit (at most :data:`DEFAULT_CHUNK`), and a larger request is refused before
@@ -47,7 +47,7 @@ def chunk_cases(spec: SweepSpec, requested: int | None = None) -> int:
     if requested > most:
         raise UsageError(
             f"--chunk-size {requested}: a simulated chunk keeps all {samples} samples of "
-            f"each case (about 200 bytes each), and {requested} cases would be "
+            f"each case (about 280 bytes each), and {requested} cases would be "
             f"{requested * samples} samples, more than {MAX_SAMPLE_POINTS}; use "
             f"--chunk-size {most} or less (without it, chunks of {default})"
         )
