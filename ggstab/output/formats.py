@@ -14,14 +14,16 @@ from ggstab.output.records import CHECK_SCHEMA, Record
 from ggstab.output.text import csv_text, json_text, markdown
 
 
-def to_json(records: Sequence[Record]) -> str:
+def to_json(records: Sequence[Record], schema: str = CHECK_SCHEMA) -> str:
     """Return one JSON document ``{"schema": "ggstab.check/1", "results": [...]}``.
+
+    ``schema`` names another command's document format (``ggstab.simulate/1``).
 
     NaN and infinity are never written (records hold None instead); a stray one
     raises rather than producing invalid JSON.
     """
     document = json.dumps(
-        {"schema": CHECK_SCHEMA, "results": list(records)},
+        {"schema": schema, "results": list(records)},
         indent=2,
         allow_nan=False,
         ensure_ascii=False,

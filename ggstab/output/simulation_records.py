@@ -6,13 +6,13 @@ Keys carry units; non-finite numbers become ``null``.
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
 
+from ggstab.output.formats import to_json
 from ggstab.output.junit import TestCase, junit_xml
 from ggstab.output.records import Record, analysis_record, num
-from ggstab.output.text import json_text, markdown
+from ggstab.output.text import markdown
 from ggstab.simulate.run import Simulation
 
 #: Identifier of the ``simulate`` JSON document format; bump on breaking changes.
@@ -105,13 +105,7 @@ def simulation_error_record(
 
 def simulations_json(records: Sequence[Record]) -> str:
     """Return ``{"schema": "ggstab.simulate/1", "results": [...]}`` (no NaN, ever)."""
-    document = json.dumps(
-        {"schema": SIMULATE_SCHEMA, "results": list(records)},
-        indent=2,
-        allow_nan=False,
-        ensure_ascii=False,
-    )
-    return json_text(document) + "\n"
+    return to_json(records, SIMULATE_SCHEMA)
 
 
 def _cell(x: float | None, digits: int = 4) -> str:
