@@ -107,8 +107,8 @@ def simulate_command(
         typer.Option(
             "--junit",
             metavar="PATH",
-            help="Also write JUnit XML: one test case per file; tumbling or a "
-            "disagreement with linear theory fails.",
+            help="Also write JUnit XML: one test case per file; a motion not bounded, or "
+            "disagreeing with linear theory, fails.",
         ),
     ] = None,
     rtol: Annotated[
@@ -125,7 +125,9 @@ def simulate_command(
     exit_zero: Annotated[
         bool,
         typer.Option(
-            "--exit-zero", metavar="", help="Exit 0 even when a motion tumbles (errors exit 2)."
+            "--exit-zero",
+            metavar="",
+            help="Exit 0 even when a motion is not bounded (errors exit 2).",
         ),
     ] = False,
     quiet: Annotated[
