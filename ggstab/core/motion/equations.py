@@ -15,10 +15,28 @@ Everything is in orbit-rate units: time τ = Ω t and rates over Ω, so a circul
 needs no constants at all (μ/R³ = Ω² becomes 1) and one batch can mix orbits. The
 inertia tensor may be in any unit: only I⁻¹ times quantities linear in I appear.
 
-State, component axis first, shape ``(7, B)`` for a batch of B spacecraft:
-``(q0, q1, q2, q3, ω1/Ω, ω2/Ω, ω3/Ω)``. Later terms (a wheel's momentum in the
-angular momentum, damper states appended to the state, an eccentric orbit's varying
-Ω(τ) and μ/r³) enter as added terms of :meth:`AttitudeModel.rhs`.
+State, component axis first, shape ``(7 + n, B)`` for a batch of B spacecraft with n
+ring dampers: ``(q0, q1, q2, q3, ω1/Ω, ω2/Ω, ω3/Ω, ρ_1/Ω, ..., ρ_n/Ω)``.
+
+Wheel and ring dampers (issue 9) are added terms of the same equations:
+
+* a pitch wheel of constant momentum h along body axis b2 (positive along +o2 at the
+  equilibrium) and rings k of axial inertia J_k about body axis a_k (one of b1, b2, b3)
+  spinning at ρ_k relative to the body, with viscous coefficient c_k. The body's
+  inertia I includes the rings' (rings locked). The angular momentum is
+  ``H = I ω + h b2 + Σ J_k ρ_k a_k``;
+* Euler's equation ``H' + ω × H = L`` with ``H' = I ω' + Σ J_k ρ_k' a_k`` (h constant)
+  and each ring's axial equation ``J_k (a_k·ω' + ρ_k') = −c_k ρ_k``. Eliminating ρ_k'
+  with the ring equations gives
+
+      (I − Σ J_k a_k a_kᵀ) ω' = H × ω + L + Σ c_k ρ_k a_k,
+      ρ_k' = −(c_k / J_k) ρ_k − a_k·ω';
+
+  the mass matrix of ω' is the inertia with the rings' axial inertia taken out.
+
+In orbit-rate units the wheel enters as h/Ω and the damping as c/Ω (both in the unit of
+the inertia). Later terms (an eccentric orbit's varying Ω(τ) and μ/r³) enter the same
+way as added terms of :meth:`AttitudeModel.rhs`.
 """
 
 from __future__ import annotations
@@ -26,7 +44,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 
 from ggstab.core.motion.attitude import dcm_from_quaternion, quaternion_from_euler321
 from ggstab.core.types import FloatArray
@@ -44,14 +62,81 @@ def _symmetric_parts(t: FloatArray) -> tuple[FloatArray, ...]:
 
 
 @dataclass(frozen=True)
+class RingDampers:
+    """n viscous ring dampers, each about one body axis, with per-case parameters.
+
+    Parameters
+    ----------
+    axis : array_like of int, shape (n,)
+        Body axis of each ring: 0, 1 or 2 for b1 (roll), b2 (pitch), b3 (yaw).
+    inertia : array_like, shape (n, B)
+        Axial inertia J of each ring (unit of the body's inertia), included in the
+        body's inertia tensor. Must be positive, or zero together with the damping
+        (a ring that is not there).
+    damping : array_like, shape (n, B)
+        Viscous coefficient over the orbit rate, c/Ω (unit of the inertia); >= 0.
+    """
+
+    axis: NDArray[np.int64]
+    inertia: FloatArray
+    damping: FloatArray
+
+    def __post_init__(self) -> None:
+        axis = np.asarray(self.axis, dtype=np.int64).reshape(-1)
+        inertia = np.asarray(self.inertia, dtype=np.float64)
+        damping = np.asarray(self.damping, dtype=np.float64)
+        if inertia.ndim == 1:
+            inertia = inertia[:, None]
+        if damping.ndim == 1:
+            damping = damping[:, None]
+        inertia, damping = np.broadcast_arrays(inertia, damping)
+        if inertia.ndim != 2 or inertia.shape[0] != axis.size:
+            raise ValueError(
+                f"ring inertia and damping must have shape (n, B) with n = {axis.size}, "
+                f"got {inertia.shape}"
+            )
+        if np.any((axis < 0) | (axis > 2)):
+            raise ValueError("ring axes must be 0, 1 or 2 (b1, b2, b3)")
+        if not (np.all(np.isfinite(inertia)) and np.all(np.isfinite(damping))):
+            raise ValueError("ring inertia and damping must be finite")
+        if np.any(inertia < 0.0) or np.any(damping < 0.0):
+            raise ValueError("ring inertia and damping must not be negative")
+        if np.any((inertia == 0.0) & (damping != 0.0)):
+            raise ValueError("a ring of zero inertia cannot have damping")
+        object.__setattr__(self, "axis", axis)
+        object.__setattr__(self, "inertia", np.array(inertia))
+        object.__setattr__(self, "damping", np.array(damping))
+
+    @property
+    def n_rings(self) -> int:
+        """Number of rings n."""
+        return int(self.axis.size)
+
+    def rate(self) -> FloatArray:
+        """Return c/J per ring and case, shape (n, B) (0 for an absent ring)."""
+        j = self.inertia
+        return np.asarray(np.where(j > 0.0, self.damping / np.where(j > 0.0, j, 1.0), 0.0))
+
+    def subset(self, index: ArrayLike) -> RingDampers:
+        """Return the rings of the cases at positions ``index`` (in order)."""
+        i = np.asarray(index)
+        return RingDampers(self.axis, self.inertia[:, i], self.damping[:, i])
+
+
+@dataclass(frozen=True)
 class AttitudeModel:
     """Rigid spacecraft in circular orbits, one per batch column.
 
     Parameters
     ----------
     inertia : ndarray, shape (3, 3, B)
-        Symmetric inertia tensor of each spacecraft in its body frame B (any unit).
-        Diagonal when B is the principal frame flown on (o1, o2, o3).
+        Symmetric inertia tensor of each spacecraft in its body frame B (any unit),
+        rings included. Diagonal when B is the principal frame flown on (o1, o2, o3).
+    wheel_momentum : array_like, shape (B,), optional
+        Constant pitch-wheel momentum h/Ω along b2 (unit of the inertia), positive
+        along the orbital angular momentum at the equilibrium. Default: no wheel.
+    dampers : RingDampers, optional
+        Ring dampers; their relative spins ρ/Ω are appended to the state.
 
     Notes
     -----
@@ -60,28 +145,74 @@ class AttitudeModel:
     """
 
     inertia: FloatArray
+    wheel_momentum: FloatArray | None = None
+    dampers: RingDampers | None = None
     _parts: tuple[FloatArray, ...] = field(init=False, repr=False, compare=False)
     _inverse_parts: tuple[FloatArray, ...] = field(init=False, repr=False, compare=False)
+    _ring_rate: FloatArray | None = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         inertia = np.asarray(self.inertia, dtype=np.float64)
         if inertia.ndim != 3 or inertia.shape[:2] != (3, 3):
             raise ValueError(f"inertia must have shape (3, 3, B), got {inertia.shape}")
+        n_cases = inertia.shape[2]
+        wheel = None
+        if self.wheel_momentum is not None:
+            wheel = np.broadcast_to(
+                np.asarray(self.wheel_momentum, dtype=np.float64), (n_cases,)
+            ).copy()
+            if not np.all(np.isfinite(wheel)):
+                raise ValueError("wheel momentum must be finite")
+        dampers = self.dampers
+        mass = inertia
+        ring_rate = None
+        if dampers is not None:
+            if dampers.inertia.shape[1] != n_cases:
+                dampers = RingDampers(
+                    dampers.axis,
+                    np.broadcast_to(dampers.inertia, (dampers.n_rings, n_cases)),
+                    np.broadcast_to(dampers.damping, (dampers.n_rings, n_cases)),
+                )
+            # Mass matrix of ω': I − Σ J a aᵀ (a ring's axial inertia taken out).
+            mass = inertia.copy()
+            for k in range(dampers.n_rings):
+                i = int(dampers.axis[k])
+                mass[i, i] = mass[i, i] - dampers.inertia[k]
+            ring_rate = dampers.rate()
         inverse = np.asarray(
-            np.moveaxis(np.linalg.inv(np.moveaxis(inertia, -1, 0)), 0, -1), dtype=np.float64
+            np.moveaxis(np.linalg.inv(np.moveaxis(mass, -1, 0)), 0, -1), dtype=np.float64
         )
         object.__setattr__(self, "inertia", inertia)
+        object.__setattr__(self, "wheel_momentum", wheel)
+        object.__setattr__(self, "dampers", dampers)
         object.__setattr__(self, "_parts", _symmetric_parts(inertia))
         object.__setattr__(self, "_inverse_parts", _symmetric_parts(inverse))
+        object.__setattr__(self, "_ring_rate", ring_rate)
 
     @classmethod
-    def from_principal(cls, moments: ArrayLike) -> AttitudeModel:
+    def from_principal(
+        cls,
+        moments: ArrayLike,
+        wheel_momentum: ArrayLike | None = None,
+        dampers: RingDampers | None = None,
+    ) -> AttitudeModel:
         """Return the model of bodies given by principal moments ``(..., 3)`` on (o1, o2, o3)."""
         m = np.atleast_2d(np.asarray(moments, dtype=np.float64))
         tensor = np.zeros((3, 3, m.shape[0]))
         for i in range(3):
             tensor[i, i] = m[:, i]
-        return cls(tensor)
+        wheel = None if wheel_momentum is None else np.asarray(wheel_momentum, dtype=np.float64)
+        return cls(tensor, wheel, dampers)
+
+    @property
+    def n_rings(self) -> int:
+        """Number of ring dampers (states appended after the 7 of the rigid body)."""
+        return 0 if self.dampers is None else self.dampers.n_rings
+
+    @property
+    def state_size(self) -> int:
+        """Length of the state vector, 7 + number of rings."""
+        return STATE_SIZE + self.n_rings
 
     @property
     def n_cases(self) -> int:
@@ -90,7 +221,12 @@ class AttitudeModel:
 
     def subset(self, index: ArrayLike) -> AttitudeModel:
         """Return the model of the cases at positions ``index`` (in order)."""
-        return AttitudeModel(self.inertia[:, :, np.asarray(index)])
+        i = np.asarray(index)
+        return AttitudeModel(
+            self.inertia[:, :, i],
+            None if self.wheel_momentum is None else self.wheel_momentum[i],
+            None if self.dampers is None else self.dampers.subset(i),
+        )
 
     def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
         """Return dy/dτ for states ``y`` (shape (7, B)) at orbit-rate times ``t``.
@@ -99,15 +235,20 @@ class AttitudeModel:
         ----------
         t : ndarray, shape (B,)
             τ = Ω t (unused by the circular orbit; part of the integrator's protocol).
-        y : ndarray, shape (7, B)
-            ``(q0, q1, q2, q3, ω1/Ω, ω2/Ω, ω3/Ω)``.
+        y : ndarray, shape (7 + n, B)
+            ``(q0, q1, q2, q3, ω1/Ω, ω2/Ω, ω3/Ω, ρ_1/Ω, ..., ρ_n/Ω)``.
 
         Returns
         -------
-        ndarray, shape (7, B)
+        ndarray, shape (7 + n, B)
             ``q' = ½ B(q) (ω − n̂)`` and ``ω' = I⁻¹ (I ω × ω + 3 r̂ × I r̂)``, with
             n̂ = o2 and r̂ = o3 in body components (columns 2 and 3 of C_BO over |q|²).
+            With a wheel or rings, ``ω' = (I − Σ J a aᵀ)⁻¹ (H × ω + 3 r̂ × I r̂ + Σ c ρ a)``
+            and ``ρ' = −(c/J) ρ − a·ω'`` (module docstring). Without them the
+            arithmetic is exactly that of the rigid body.
         """
+        if self.wheel_momentum is not None or self.dampers is not None:
+            return self._rhs_gyrostat(y)
         q0, q1, q2, q3, w1, w2, w3 = y
         a11, a22, a33, a12, a13, a23 = self._parts
         b11, b22, b33, b12, b13, b23 = self._inverse_parts
@@ -146,8 +287,72 @@ class AttitudeModel:
             ]
         )
 
+    def _rhs_gyrostat(self, y: FloatArray) -> FloatArray:
+        # The rigid-body arithmetic of rhs with the wheel and ring terms added; kept
+        # apart so that the rigid body's results stay bit for bit what they were.
+        q0, q1, q2, q3, w1, w2, w3 = y[:STATE_SIZE]
+        a11, a22, a33, a12, a13, a23 = self._parts
+        b11, b22, b33, b12, b13, b23 = self._inverse_parts
+        inv_n = 1.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
+        n1 = 2.0 * (q1 * q2 + q0 * q3) * inv_n
+        n2 = (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * inv_n
+        n3 = 2.0 * (q2 * q3 - q0 * q1) * inv_n
+        r1 = 2.0 * (q1 * q3 - q0 * q2) * inv_n
+        r2 = 2.0 * (q2 * q3 + q0 * q1) * inv_n
+        r3 = (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * inv_n
+        # H = I ω + h b2 + Σ J ρ a; c ρ a collects the rings' viscous torques on the body.
+        h = [a11 * w1 + a12 * w2 + a13 * w3, a12 * w1 + a22 * w2 + a23 * w3]
+        h.append(a13 * w1 + a23 * w2 + a33 * w3)
+        if self.wheel_momentum is not None:
+            h[1] = h[1] + self.wheel_momentum
+        viscous: list[FloatArray | None] = [None, None, None]
+        dampers = self.dampers
+        if dampers is not None:
+            for k in range(dampers.n_rings):
+                i = int(dampers.axis[k])
+                rho = y[STATE_SIZE + k]
+                h[i] = h[i] + dampers.inertia[k] * rho
+                torque = dampers.damping[k] * rho
+                v = viscous[i]
+                viscous[i] = torque if v is None else v + torque
+        h1, h2, h3 = h
+        g1 = a11 * r1 + a12 * r2 + a13 * r3
+        g2 = a12 * r1 + a22 * r2 + a23 * r3
+        g3 = a13 * r1 + a23 * r2 + a33 * r3
+        m = [
+            h2 * w3 - h3 * w2 + 3.0 * (r2 * g3 - r3 * g2),
+            h3 * w1 - h1 * w3 + 3.0 * (r3 * g1 - r1 * g3),
+            h1 * w2 - h2 * w1 + 3.0 * (r1 * g2 - r2 * g1),
+        ]
+        for i in range(3):
+            v = viscous[i]
+            if v is not None:
+                m[i] = m[i] + v
+        m1, m2, m3 = m
+        p = w1 - n1
+        s = w2 - n2
+        r = w3 - n3
+        dw = [
+            b11 * m1 + b12 * m2 + b13 * m3,
+            b12 * m1 + b22 * m2 + b23 * m3,
+            b13 * m1 + b23 * m2 + b33 * m3,
+        ]
+        rows = [
+            -0.5 * (q1 * p + q2 * s + q3 * r),
+            0.5 * (q0 * p - q3 * s + q2 * r),
+            0.5 * (q3 * p + q0 * s - q1 * r),
+            0.5 * (q1 * s - q2 * p + q0 * r),
+            *dw,
+        ]
+        if dampers is not None and self._ring_rate is not None:
+            for k in range(dampers.n_rings):
+                rows.append(-self._ring_rate[k] * y[STATE_SIZE + k] - dw[int(dampers.axis[k])])
+        return np.stack(rows)
 
-def initial_state(angles: ArrayLike, rates_bo: ArrayLike) -> FloatArray:
+
+def initial_state(
+    angles: ArrayLike, rates_bo: ArrayLike, ring_rates: ArrayLike | None = None
+) -> FloatArray:
     """Return states ``(7, B)`` for 3-2-1 angles and body rates relative to O.
 
     Parameters
@@ -156,16 +361,23 @@ def initial_state(angles: ArrayLike, rates_bo: ArrayLike) -> FloatArray:
         (yaw, pitch, roll) of B relative to O (rad), from the equilibrium B = O.
     rates_bo : array_like, shape (3, B)
         ω_B/O in body components, over Ω.
+    ring_rates : array_like, shape (n, B), optional
+        Initial ring spins relative to the body, ρ/Ω, appended to the state.
 
     Returns
     -------
-    ndarray, shape (7, B)
-        Unit quaternion and ``ω_B/N / Ω = ω_B/O / Ω + n̂`` (n̂ = o2 in body components).
+    ndarray, shape (7, B) or (7 + n, B)
+        Unit quaternion and ``ω_B/N / Ω = ω_B/O / Ω + n̂`` (n̂ = o2 in body components),
+        then the ring spins.
     """
     yaw, pitch, roll = np.asarray(angles, dtype=np.float64)
     q = quaternion_from_euler321(yaw, pitch, roll)
     normal = dcm_from_quaternion(q)[:, 1]
-    return np.concatenate([q, np.asarray(rates_bo, dtype=np.float64) + normal])
+    parts = [q, np.asarray(rates_bo, dtype=np.float64) + normal]
+    if ring_rates is not None:
+        rings = np.asarray(ring_rates, dtype=np.float64)
+        parts.append(np.broadcast_to(rings, (rings.shape[0], *q.shape[1:])))
+    return np.concatenate(parts)
 
 
 def relative_rates(y: FloatArray, dcm: FloatArray | None = None) -> FloatArray:
@@ -179,7 +391,12 @@ def relative_rates(y: FloatArray, dcm: FloatArray | None = None) -> FloatArray:
 
 
 def jacobi_integral(
-    inertia: FloatArray, y: FloatArray, dcm: FloatArray | None = None
+    inertia: FloatArray,
+    y: FloatArray,
+    dcm: FloatArray | None = None,
+    *,
+    wheel_momentum: ArrayLike | None = None,
+    dampers: RingDampers | None = None,
 ) -> FloatArray:
     """Return the Jacobi integral of states ``y`` (shape (7, ...)), in units of Ω² I.
 
@@ -189,14 +406,28 @@ def jacobi_integral(
     circular-orbit rigid-body motion (Hughes, *Spacecraft Attitude Dynamics*, §9.3), so
     its drift measures the integration error.
 
+    With a wheel of constant momentum h along b2 and rings (module docstring), the
+    Lagrangian gains ``h b2·ω + Σ (J ρ a·ω + ½ J ρ²)`` (ω = ω_B/O + Ω n̂). Its part
+    linear in the velocities (``Ω J ρ a·n̂``, ``h·ω_BO``) drops out of the Jacobi
+    integral, which becomes
+
+        E = ½ ω_BOᵀ I ω_BO + Σ J ρ a·ω_BO + ½ Σ J ρ² − ½ n̂ᵀ I n̂ − h b2·n̂ + (3/2) r̂ᵀ I r̂
+
+    (over Ω², h and ρ over Ω). The rings' viscous torques dissipate it:
+    ``dE/dτ = −Σ (c/Ω) (ρ/Ω)²`` ≤ 0, so it is conserved when every c is zero.
+
     Parameters
     ----------
     inertia : ndarray, shape (3, 3) or (3, 3, B)
-        The tensor of the model (body frame).
-    y : ndarray, shape (7, ...)
+        The tensor of the model (body frame), rings included.
+    y : ndarray, shape (7, ...) or (7 + n, ...)
         States; a trailing batch axis must match the tensor's.
     dcm : ndarray, shape (3, 3, ...), optional
         ``C_BO`` of the same states, when the caller has it already.
+    wheel_momentum : array_like, optional
+        h/Ω of the model (broadcast against the batch axes of ``y``).
+    dampers : RingDampers, optional
+        The model's rings; their spins are ``y[7:]``.
     """
     y = np.asarray(y, dtype=np.float64)
     c = dcm_from_quaternion(y[:4]) if dcm is None else dcm
@@ -212,4 +443,12 @@ def jacobi_integral(
                 out += v[i] * tensor[i, j] * v[j]
         return out
 
-    return np.asarray(0.5 * quadratic(w) - 0.5 * quadratic(normal) + 1.5 * quadratic(radial))
+    energy = 0.5 * quadratic(w) - 0.5 * quadratic(normal) + 1.5 * quadratic(radial)
+    if wheel_momentum is not None:
+        energy = energy - np.asarray(wheel_momentum, dtype=np.float64) * normal[1]
+    if dampers is not None:
+        for k in range(dampers.n_rings):
+            j = dampers.inertia[k]
+            rho = y[STATE_SIZE + k]
+            energy = energy + j * rho * w[int(dampers.axis[k])] + 0.5 * j * rho * rho
+    return np.asarray(energy)
