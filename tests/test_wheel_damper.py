@@ -40,6 +40,7 @@ from ggstab.core.motion.linear import (
     linear_system_from_moments,
     roll_yaw_matrices,
 )
+from ggstab.simulate.integrate import integrate
 
 DEBRA_DELP = (150.0, 99.0, 102.0)
 LAGRANGE = (95.0, 110.0, 20.0)
@@ -70,7 +71,7 @@ def _ratios(moments):
     return (i2 - i1) / i3, (i2 - i3) / i1, (i1 - i3) / i2
 
 
-def _to_model_state(x, n):
+def _to_model_state(x):
     """Model state (7 + n,) of linear state x (6 + n,): angles, ω_B/O = angle rates (first
     order at the equilibrium, the issue's convention), then ρ."""
     yaw, pitch, roll, dyaw, dpitch, droll = x[:6]
@@ -80,7 +81,7 @@ def _to_model_state(x, n):
     return np.concatenate([q[:, 0], w[:, 0], x[6:]])
 
 
-def _to_linear_state(y, n):
+def _to_linear_state(y):
     """Linear state of a model state: 3-2-1 angles, their exact rates, ρ."""
     q = y[:4, None]
     angles = euler321_from_quaternion(q)
@@ -110,8 +111,8 @@ def _model_jacobian_in_linear_state(moments, h, spec):
         y[k] += 1e-30j
         jac[:, k] = model.rhs(np.zeros(1), y[:, None])[:, 0].imag / 1e-30
     x0 = np.zeros(6 + n)
-    into = _central(lambda x: _to_model_state(x, n), x0)  # (7 + n, 6 + n)
-    back = _central(lambda y: _to_linear_state(y, n), y0)  # (6 + n, 7 + n)
+    into = _central(_to_model_state, x0)  # (7 + n, 6 + n)
+    back = _central(_to_linear_state, y0)  # (6 + n, 7 + n)
     np.testing.assert_allclose(back @ into, np.eye(6 + n), atol=1e-9)
     return back @ jac @ into
 
@@ -396,3 +397,25 @@ def test_ring_dampers_reject_bad_parameters():
         RingDampers([0], [[0.0]], [[1.0]])
     with pytest.raises(ValueError, match="shape"):
         RingDampers([0, 1], [[1.0]], [[0.0]])
+
+
+def test_batch_integrator_runs_the_gyrostat_independently_of_its_batch():
+    # The project's integrator (which drops cases through subset) on mixed wheels and
+    # rings: each case is bit-identical alone and in the batch, and matches solve_ivp.
+    rng = np.random.default_rng(5)
+    moments = np.array(BODIES)
+    b = len(BODIES)
+    dampers = RingDampers([0, 2], rng.uniform(1, 5, (2, b)), rng.uniform(0, 1, (2, b)))
+    model = AttitudeModel.from_principal(moments, rng.uniform(-50, 50, b), dampers)
+    y0 = initial_state(
+        rng.uniform(-0.3, 0.3, (3, b)), rng.uniform(-0.2, 0.2, (3, b)), rng.normal(size=(2, b))
+    )
+    tau = np.linspace(0.0, 2 * math.pi, 21)
+    batch = integrate(model, y0, tau, rtol=1e-11, atol=1e-12)
+    assert np.all(batch.success)
+    for k in range(b):
+        solo = integrate(model.subset(np.array([k])), y0[:, [k]], tau, rtol=1e-11, atol=1e-12)
+        np.testing.assert_array_equal(solo.y[:, :, 0], batch.y[:, :, k])
+        one = model.subset(np.array([k]))
+        reference = _trajectory(one, y0[:, k], tau)
+        np.testing.assert_allclose(batch.y[:, :, k], reference.T, atol=1e-8)
