@@ -23,6 +23,28 @@ BODY_AXES = ("b1", "b2", "b3")
 
 
 @dataclass(frozen=True)
+class RingDamper:
+    """A ring (wheel) damper: a rotor about a body axis, coupled by viscous friction.
+
+    Attributes
+    ----------
+    axis : int
+        Body axis index (0-based) of the ring: 0, 1, 2 for b1, b2, b3.
+    inertia_kg_m2 : float
+        Axial moment of inertia of the ring (already included in the body's tensor).
+    damping_N_m_s : float
+        Viscous coefficient c of the torque −c ρ on the ring's relative spin ρ.
+    name : str or None
+        Display name, if the config gave one.
+    """
+
+    axis: int
+    inertia_kg_m2: float
+    damping_N_m_s: float
+    name: str | None = None
+
+
+@dataclass(frozen=True)
 class Spacecraft:
     """A rigid spacecraft's mass properties in its body axes.
 
@@ -43,6 +65,11 @@ class Spacecraft:
         The mass model, when the config gave one (empty otherwise).
     mass_kg, center_of_mass_m : float and ndarray, or None
         Total mass and centre of mass in body axes, for a mass model.
+    wheel_momentum_N_m_s : float
+        Constant momentum of a wheel along the body axis flown on the orbit normal,
+        positive along the orbital angular momentum (+o2); 0 without a wheel.
+    dampers : tuple of RingDamper
+        Ring dampers (empty without).
     """
 
     name: str
@@ -52,11 +79,22 @@ class Spacecraft:
     components: tuple[Component, ...] = ()
     mass_kg: float | None = None
     center_of_mass_m: FloatArray | None = None
+    wheel_momentum_N_m_s: float = 0.0
+    dampers: tuple[RingDamper, ...] = ()
 
     @property
     def full_tensor(self) -> bool:
         """Whether the tensor may have products of inertia (a full tensor or a mass model)."""
         return not self.principal
+
+    def flight_damper_axes(self) -> tuple[int, ...]:
+        """Return each damper's flight axis (0, 1, 2 for o1, o2, o3) as flown.
+
+        A ring about body axis b_k sits on the orbit axis that b_k is flown on. For a
+        full tensor this takes the ring along the principal axis matched to b_k, off
+        it by the principal-axis misalignment ``check`` reports.
+        """
+        return tuple(self.attitude.index(d.axis) for d in self.dampers)
 
     def flight_tensor(self) -> FloatArray:
         """Return the tensor in flight axes: rows/columns reordered to (o1, o2, o3)."""
