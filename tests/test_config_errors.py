@@ -126,7 +126,7 @@ def test_unknown_top_level_table(tmp_path: Path) -> None:
     issues = issues_of(tmp_path, "[spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n[orbitt]\n")
     assert issues == [
         "orbitt: unknown key; did you mean 'orbit'? "
-        "(allowed here: schema_version, spacecraft, attitude, orbit)"
+        "(allowed here: schema_version, spacecraft, attitude, orbit, wheel, damper)"
     ]
 
 

@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
 from ggstab.core.body.tensor import principal_axes
+from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.linear import KreinModes, krein_modes, linear_system_from_moments
 from ggstab.core.rigid.classifier import condition_signs
 from ggstab.core.rigid.conditions import conditions
 from ggstab.core.rigid.orientation import PERMUTATIONS, orientation_table, recommend
@@ -37,6 +40,14 @@ MISALIGNMENT_CAUTION_DEG = 1.0
 #: Below this altitude above the Earth, aerodynamic torque usually rivals the
 #: gravity gradient (the Moon has no atmosphere; Mars's is thin at orbital heights).
 LOW_ALTITUDE_M = 300e3
+#: A root whose real part is within this of zero (over Ω) counts as on the imaginary
+#: axis: far below any growth visible in a mission (1e-9 Ω is an e-fold in 1.6e8 orbits)
+#: and far above the round-off of the eigenvalues.
+GROWTH_TOLERANCE = 1e-9
+#: Stability classes of the configured attitude with its wheel and dampers.
+DAMPING_ROBUST = "damping_robust"
+GYROSCOPIC = "gyroscopic"
+UNSTABLE = "unstable"
 
 
 @dataclass(frozen=True)
@@ -128,11 +139,43 @@ class Analysis:
     orientations: tuple[Orientation, ...]
     explanation: str
     cautions: tuple[str, ...]
+    wheel_over_omega: float = 0.0
+    damped_roots_over_omega: np.ndarray | None = None
+    growth_over_omega: float = 0.0
+    damping_robust: bool = False
+    krein: KreinModes | None = None
+    damped_failure_modes: tuple[str, ...] = ()
+
+    @property
+    def augmented(self) -> bool:
+        """Whether the spacecraft has a wheel momentum or dampers (the verdict is theirs)."""
+        sc = self.case.spacecraft
+        return sc.wheel_momentum_N_m_s != 0.0 or bool(sc.dampers)
 
     @property
     def stable(self) -> bool:
-        """Whether the configured attitude is linearly stable."""
-        return self.region.stable
+        """Whether the configured attitude is linearly stable (with its wheel and dampers)."""
+        if not self.augmented:
+            return self.region.stable
+        return self.region.code != Region.NONPHYSICAL and self.growth_over_omega <= 0.0
+
+    @property
+    def stability(self) -> str:
+        """``damping_robust``, ``gyroscopic`` (any dissipation destabilizes) or ``unstable``."""
+        if not self.stable:
+            return UNSTABLE
+        return DAMPING_ROBUST if self.damping_robust else GYROSCOPIC
+
+    @property
+    def failure_modes(self) -> tuple[str, ...]:
+        """The modes that fail: the rigid body's, or with a wheel or dampers the damped ones."""
+        return self.damped_failure_modes if self.augmented else tuple(self.region.failure_modes)
+
+    @property
+    def e_folding_orbits(self) -> float | None:
+        """Orbits for the fastest-growing mode to grow by e, or None when nothing grows."""
+        g = self.growth_over_omega
+        return 1.0 / (2.0 * math.pi * g) if g > 0.0 else None
 
     @property
     def omega_rad_s(self) -> float | None:
@@ -185,6 +228,8 @@ def analyze(case: Case) -> Analysis:
     roots = characteristic_roots(kr, ky, k_P=kp)
     modes = tuple(Mode(name, complex(roots[2 * n])) for n, name in enumerate(MODES))
     conds = _conditions(kr, ky, kp)
+    moments = np.array([i1, i2, i3])
+    damped = _damped(case, moments, roots, info)
     analysis = Analysis(
         case=case,
         moments_kg_m2=np.array([i1, i2, i3]),
@@ -200,8 +245,118 @@ def analyze(case: Case) -> Analysis:
         orientations=orientations,
         explanation=_explain(info, conds),
         cautions=(),
+        **damped,
     )
+    if analysis.augmented:
+        analysis = replace(analysis, explanation=_explain_damped(analysis))
     return _with_cautions(analysis)
+
+
+def _damped(
+    case: Case, moments: FloatArray, rigid_roots: np.ndarray, info: RegionInfo
+) -> dict[str, Any]:
+    """Return the linear verdict with the wheel and dampers (roots, growth, Krein signs)."""
+    sc = case.spacecraft
+    omega = case.orbit.omega_rad_s if case.orbit is not None else None
+    # The edge of orbit-rate units: h/Ω and c/Ω in kg m² (the config requires an orbit
+    # for nonzero values, so None means both are zero).
+    h = sc.wheel_momentum_N_m_s / omega if omega else 0.0
+    dampers = None
+    if sc.dampers:
+        dampers = RingDampers(
+            np.array(sc.flight_damper_axes()),
+            np.array([[d.inertia_kg_m2] for d in sc.dampers]),
+            np.array([[d.damping_N_m_s / omega if omega else 0.0] for d in sc.dampers]),
+        )
+    i1, i2, i3 = (float(v) for v in moments)
+    scale = float(np.max(moments))
+    stiffness = (4.0 * (i2 - i3) + h, i2 - i1 + h)
+    robust = (
+        info.code != Region.NONPHYSICAL
+        and i1 - i3 > GROWTH_TOLERANCE * scale
+        and min(stiffness) > GROWTH_TOLERANCE * scale
+    )
+    failure: tuple[str, ...] = ()
+    if h == 0.0 and dampers is None:
+        roots = np.asarray(rigid_roots, dtype=np.complex128)
+        growth = float(np.max(roots.real)) if info.code != Region.NONPHYSICAL else math.nan
+    else:
+        a = linear_system_from_moments(moments, h, dampers)
+        values, vectors = np.linalg.eig(a)
+        order = np.lexsort((-values.imag, -values.real))
+        roots, vectors = values[order], vectors[:, order]
+        growth = float(roots.real[0])
+        if growth > GROWTH_TOLERANCE:
+            failure = _failing(roots, vectors)
+    if math.isfinite(growth) and growth <= GROWTH_TOLERANCE:
+        growth = min(growth, 0.0) if growth < -GROWTH_TOLERANCE else 0.0
+    krein = krein_modes(moments, h) if info.code != Region.NONPHYSICAL else None
+    return {
+        "wheel_over_omega": h,
+        "damped_roots_over_omega": roots,
+        "growth_over_omega": growth,
+        "damping_robust": bool(robust),
+        "krein": krein,
+        "damped_failure_modes": failure,
+    }
+
+
+def _failing(roots: np.ndarray, vectors: np.ndarray) -> tuple[str, ...]:
+    """Name the failing modes by where each growing eigenvector lives (pitch or roll–yaw)."""
+    out: list[str] = []
+    for lam, v in zip(roots, vectors.T, strict=True):
+        if lam.real <= GROWTH_TOLERANCE:
+            break
+        pitch = float(np.linalg.norm(v[[1, 4]]))
+        roll_yaw = float(np.linalg.norm(v[[0, 2, 3, 5]]))
+        if pitch >= roll_yaw:
+            name = PITCH
+        elif abs(lam.imag) > GROWTH_TOLERANCE:
+            name = ROLL_YAW_OSCILLATORY
+        else:
+            name = ROLL_YAW_DIVERGENT
+        if name not in out:
+            out.append(name)
+    return tuple(out)
+
+
+def _explain_damped(a: Analysis) -> str:
+    sc = a.case.spacecraft
+    parts = []
+    if sc.wheel_momentum_N_m_s != 0.0:
+        parts.append(f"a pitch wheel of h/Ω = {a.wheel_over_omega:.6g} kg m²")
+    if sc.dampers:
+        parts.append(f"{len(sc.dampers)} ring damper{'s' if len(sc.dampers) > 1 else ''}")
+    with_ = " and ".join(parts)
+    if a.region.code == Region.NONPHYSICAL:
+        return "No real body has these inertia ratios."
+    if not a.stable:
+        e = a.e_folding_orbits
+        modes = ", ".join(a.failure_modes)
+        negative = (
+            " (a mode of negative energy, which dissipation makes grow)"
+            if a.krein is not None and np.any(a.krein.energy_sign < 0) and sc.dampers
+            else ""
+        )
+        return (
+            f"Unstable with {with_}: {modes} grows{negative}, largest Re λ = "
+            f"{a.growth_over_omega:.3g} Ω, an e-fold in {e:.3g} orbits."
+        )
+    if a.damping_robust:
+        tail = (
+            "the dampers make it asymptotically stable."
+            if a.growth_over_omega < 0.0
+            else "dampers about the axes that move make it asymptotically stable."
+        )
+        return (
+            f"Stable and damping-robust with {with_}: the stiffness K is positive definite "
+            f"and pitch is stable, so dissipation cannot destabilize it; {tail}"
+        )
+    return (
+        f"Stable, gyroscopically only, with {with_}: the stiffness K is not positive "
+        "definite, so roll and yaw are held by gyroscopic coupling; any dissipation "
+        "destabilizes it."
+    )
 
 
 def _conditions(kr: float, ky: float, kp: float) -> tuple[Condition, ...]:
@@ -260,13 +415,20 @@ def _explain(info: RegionInfo, conds: tuple[Condition, ...]) -> str:
 
 def _with_cautions(a: Analysis) -> Analysis:
     cautions = []
-    if a.region.code == Region.DEBRA_DELP:
+    if a.augmented and a.stable and not a.damping_robust:
+        cautions.append(
+            "Gyroscopic stability only: the stiffness K is not positive definite, so any "
+            "energy dissipation (fuel slosh, flexible appendages, nutation dampers) destroys "
+            "it (Kelvin–Tait–Chetaev); a negative-energy mode grows under damping. Raise the "
+            "pitch wheel momentum until K is positive definite, or fly a Lagrange attitude."
+        )
+    elif not a.augmented and a.region.code == Region.DEBRA_DELP:
         cautions.append(
             "DeBra–Delp stability is gyroscopic: any energy dissipation (fuel slosh, "
             "flexible appendages, nutation dampers) destroys it (Kelvin–Tait–Chetaev). "
             "Prefer a Lagrange attitude for a passive design."
         )
-    if a.stable and a.margin < SMALL_MARGIN:
+    if a.region.stable and not a.augmented and a.margin < SMALL_MARGIN:
         cautions.append(
             f"Small margin: the design is {a.margin if a.margin > 1e-12 else 0.0:.3g} "
             "from a stability boundary in the "

@@ -22,7 +22,12 @@ from ggstab.config.schema import (
     OrbitModel,
     SpacecraftModel,
 )
-from ggstab.config.spacecraft import attitude_issues, build_spacecraft, mass_issues
+from ggstab.config.spacecraft import (
+    attitude_issues,
+    build_spacecraft,
+    mass_issues,
+    wheel_damper_issues,
+)
 from ggstab.domain import Case
 from ggstab.errors import ConfigError, ConfigIssue
 
@@ -89,7 +94,8 @@ def case_from_dict(data: dict[str, Any], source: str, default_name: str = "space
         issues += _untagged_component_issues(data) + _partial_physics_issues(data)
         raise ConfigError(source, _dedupe(issues)) from None
     orbit, issues = build_orbit(model.orbit)
-    issues = mass_issues(model.spacecraft) + attitude_issues(model) + issues
+    mass = mass_issues(model.spacecraft)
+    issues = mass + attitude_issues(model) + issues + wheel_damper_issues(model, not mass)
     if issues:
         raise ConfigError(source, issues)
     return Case(source=source, spacecraft=build_spacecraft(model, default_name), orbit=orbit)

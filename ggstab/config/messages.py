@@ -243,6 +243,7 @@ def _unit_of(loc: Sequence[int | str]) -> str:
     for part in reversed(loc):
         if isinstance(part, str):
             for suffix, unit in (
+                ("_N_m_s", "N m s"),
                 ("_deg_s", "deg/s"),
                 ("_kg_m2", "kg m^2"),
                 ("_kg", "kg"),

@@ -188,6 +188,30 @@ class OrbitModel(_Strict):
     mean_motion_rev_per_day: PositiveFinite | None = None
 
 
+class WheelModel(_Strict):
+    """``[wheel]``: a constant-momentum wheel on the body axis flown on the orbit normal."""
+
+    #: Momentum along the orbit normal, positive along the orbital angular momentum.
+    momentum_N_m_s: Finite
+
+
+NonNegativeFinite = Annotated[
+    float,
+    Field(ge=0.0, le=SIGNED_MAX, allow_inf_nan=False),
+    AfterValidator(_not_tiny),
+]
+
+
+class RingDamperModel(_Strict):
+    """``[[damper]]`` with ``kind = "ring"``: a ring about a body axis, viscously coupled."""
+
+    kind: Literal["ring"]
+    name: Name | None = None
+    axis: BodyAxis
+    inertia_kg_m2: PositiveFinite
+    damping_N_m_s: NonNegativeFinite
+
+
 class ConfigModel(_Strict):
     """A whole spacecraft config file."""
 
@@ -195,6 +219,8 @@ class ConfigModel(_Strict):
     spacecraft: SpacecraftModel
     attitude: AttitudeModel = AttitudeModel()
     orbit: OrbitModel | None = None
+    wheel: WheelModel | None = None
+    damper: list[RingDamperModel] | None = None
 
 
 #: Keys of ``[orbit]`` that fix the orbit's size (exactly one must be given), each

@@ -21,7 +21,7 @@ from ggstab.core.body.physical import (
 )
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.types import FloatArray
-from ggstab.domain import BODY_AXES, ORBIT_AXES, Spacecraft
+from ggstab.domain import BODY_AXES, ORBIT_AXES, RingDamper, Spacecraft
 from ggstab.errors import ConfigIssue
 
 _MASS_KEYS = ("inertia_kg_m2", "inertia_tensor_kg_m2", "components")
@@ -209,6 +209,86 @@ def attitude_issues(model: ConfigModel) -> list[ConfigIssue]:
     return issues
 
 
+def _body_tensor(sc: SpacecraftModel) -> FloatArray:
+    if sc.inertia_kg_m2 is not None:
+        return np.diag(np.array(sc.inertia_kg_m2, dtype=np.float64))
+    if sc.components:
+        return np.asarray(body_properties(components(sc))[2], dtype=np.float64)
+    t = np.array(sc.inertia_tensor_kg_m2, dtype=np.float64)
+    return np.asarray((t + t.T) / 2.0)
+
+
+def damper_name(index: int, name: str | None) -> str:
+    """Return a damper's name, defaulting to ``damper-N`` (1-based)."""
+    return name if name is not None else f"damper-{index + 1}"
+
+
+def wheel_damper_issues(model: ConfigModel, mass_ok: bool) -> list[ConfigIssue]:
+    """Return the problems of ``[wheel]`` and ``[[damper]]`` beyond the schema.
+
+    A ring's inertia is part of the body's tensor, so the rings about one body axis must
+    have less inertia together than the body about that axis (what is left is the
+    platform the rings turn against). The verdict depends on h/Ω and c/Ω, so a nonzero
+    wheel momentum or damping needs an ``[orbit]``.
+    """
+    issues: list[ConfigIssue] = []
+    dampers = model.damper or []
+    names = [damper_name(n, d.name) for n, d in enumerate(dampers)]
+    for name in sorted({n for n in names if names.count(n) > 1}):
+        where = ", ".join(f"[{i}]" for i, n in enumerate(names) if n == name)
+        issues.append(
+            ConfigIssue(
+                "damper",
+                f'name "{name}" is used by dampers {where}; names must be unique '
+                "(sweeps address dampers by name)",
+            )
+        )
+    if model.orbit is None:
+        if model.wheel is not None and model.wheel.momentum_N_m_s != 0.0:
+            issues.append(
+                ConfigIssue(
+                    "wheel.momentum_N_m_s",
+                    f"{model.wheel.momentum_N_m_s:.12g} N m s needs an [orbit]: the verdict "
+                    "depends on the wheel momentum over the orbit rate, h/Ω (give 0 or an "
+                    "[orbit] table)",
+                )
+            )
+        for n, d in enumerate(dampers):
+            if d.damping_N_m_s != 0.0:
+                issues.append(
+                    ConfigIssue(
+                        f"damper[{n}].damping_N_m_s",
+                        f"{d.damping_N_m_s:.12g} N m s needs an [orbit]: the verdict depends "
+                        "on the damping over the orbit rate, c/Ω (give 0 or an [orbit] table)",
+                    )
+                )
+    if not mass_ok or not dampers:
+        return issues
+    tensor = _body_tensor(model.spacecraft)
+    for axis_name in BODY_AXES:
+        on = [n for n, d in enumerate(dampers) if d.axis == axis_name]
+        k = BODY_AXES.index(axis_name)
+        total = sum(dampers[n].inertia_kg_m2 for n in on)
+        moment = float(tensor[k, k])
+        if on and total >= moment:
+            which = (
+                f"damper[{on[0]}].inertia_kg_m2 = {total:.12g}"
+                if len(on) == 1
+                else f"the rings about {axis_name} ({', '.join(f'[{n}]' for n in on)}) "
+                f"total {total:.12g}"
+            )
+            issues.append(
+                ConfigIssue(
+                    f"damper[{on[0]}].inertia_kg_m2" if len(on) == 1 else "damper",
+                    f"{which} kg m^2 is not smaller than the body's moment about "
+                    f"{axis_name}, {moment:.12g} kg m^2; expected less: the ring's inertia "
+                    "is included in the body's tensor, and the rest of the body (the platform "
+                    "the ring turns against) must keep a positive moment",
+                )
+            )
+    return issues
+
+
 def build_spacecraft(model: ConfigModel, default_name: str) -> Spacecraft:
     """Return the domain spacecraft of a config with no mass or attitude issues."""
     sc = model.spacecraft
@@ -233,4 +313,14 @@ def build_spacecraft(model: ConfigModel, default_name: str) -> Spacecraft:
         components=parts,
         mass_kg=mass,
         center_of_mass_m=com,
+        wheel_momentum_N_m_s=0.0 if model.wheel is None else model.wheel.momentum_N_m_s,
+        dampers=tuple(
+            RingDamper(
+                axis=BODY_AXES.index(d.axis),
+                inertia_kg_m2=d.inertia_kg_m2,
+                damping_N_m_s=d.damping_N_m_s,
+                name=d.name,
+            )
+            for n, d in enumerate(model.damper or [])
+        ),
     )

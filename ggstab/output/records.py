@@ -71,7 +71,7 @@ def analysis_record(a: Analysis) -> Record:
         "region": a.region.verdict,
         "region_detail": a.region.identifier,
         "region_code": int(a.region.code),
-        "failure_modes": list(a.region.failure_modes),
+        "failure_modes": list(a.failure_modes),
         "margin": num(a.margin),
         "explanation": a.explanation,
         "cautions": list(a.cautions),
@@ -124,6 +124,45 @@ def analysis_record(a: Analysis) -> Record:
         },
         "orientations": [_orientation(o) for o in a.orientations],
         "recommended_orientation": None if best is None else _orientation(best),
+        **_damped(a),
+    }
+
+
+def _damped(a: Analysis) -> Record:
+    """Return the keys of the wheel and dampers (issue 9), present for every body."""
+    sc = a.case.spacecraft
+    omega = a.omega_rad_s
+    roots: Any = a.damped_roots_over_omega if a.damped_roots_over_omega is not None else []
+    e_fold = a.e_folding_orbits
+    krein = a.krein
+    return {
+        "stability": a.stability,
+        "damping_robust": a.damping_robust,
+        "growth_over_omega": num(a.growth_over_omega),
+        "growth_rate_per_s": None if omega is None else num(a.growth_over_omega * omega),
+        "e_folding_orbits": num(e_fold),
+        "roots_with_dampers_over_omega": [[num(r.real), num(r.imag)] for r in roots],
+        "krein": []
+        if krein is None
+        else [
+            {"frequency_over_omega": num(f), "energy_sign": int(e)}
+            for f, e in zip(krein.frequency, krein.energy_sign, strict=True)
+        ],
+        "wheel": {
+            "momentum_N_m_s": num(sc.wheel_momentum_N_m_s),
+            "momentum_over_omega_kg_m2": num(a.wheel_over_omega),
+        },
+        "dampers": [
+            {
+                "kind": "ring",
+                "name": d.name,
+                "axis": BODY_AXES[d.axis],
+                "flight_axis": ORBIT_AXES[f],
+                "inertia_kg_m2": num(d.inertia_kg_m2),
+                "damping_N_m_s": num(d.damping_N_m_s),
+            }
+            for d, f in zip(sc.dampers, sc.flight_damper_axes(), strict=True)
+        ],
     }
 
 
