@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from ggstab.assess.analysis import Analysis
+from ggstab.assess.analysis import DAMPING_ROBUST, GYROSCOPIC, UNSTABLE, Analysis
 from ggstab.core.rigid.regions import Region
 from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
 from ggstab.output.text import rich_text, visible
@@ -25,13 +25,33 @@ _STYLE = {
 }
 
 
+_DAMPED_LABEL = {
+    DAMPING_ROBUST: "damping-robust (K positive definite, pitch stable)",
+    GYROSCOPIC: "gyroscopically stable only (any dissipation destabilizes)",
+    UNSTABLE: "unstable with the wheel and dampers",
+}
+
+
+def _style(a: Analysis) -> str:
+    if not a.augmented or a.region.code == Region.NONPHYSICAL:
+        return _STYLE[a.region.verdict]
+    return {DAMPING_ROBUST: "bold green", GYROSCOPIC: "bold blue", UNSTABLE: "bold red"}[
+        a.stability
+    ]
+
+
 def _verdict(a: Analysis) -> Text:
-    style = _STYLE[a.region.verdict]
-    head = "STABLE" if a.stable else a.region.verdict.upper()
-    text = Text(f"{head}", style=style)
-    text.append(f"  {a.region.label}", style=style.replace("bold ", ""))
+    style = _style(a)
+    if a.augmented and a.region.code != Region.NONPHYSICAL:
+        text = Text("STABLE" if a.stable else "UNSTABLE", style=style)
+        text.append(f"  {_DAMPED_LABEL[a.stability]}", style=style.replace("bold ", ""))
+        text.append(f"\nRigid body alone: {a.region.label}", style="dim")
+    else:
+        head = "STABLE" if a.stable else a.region.verdict.upper()
+        text = Text(f"{head}", style=style)
+        text.append(f"  {a.region.label}", style=style.replace("bold ", ""))
     text.append("\n" + visible(a.explanation))
-    if a.region.code != Region.CRITICAL:
+    if a.region.code != Region.CRITICAL and not a.augmented:
         text.append(
             f"\nStability margin: {_signed(a.margin)} (distance in the k-plane to the "
             f"{'nearest boundary' if a.stable else 'nearest stable region'})"
@@ -147,6 +167,57 @@ def _modes(a: Analysis) -> Table:
     return t
 
 
+def _damped_roots(a: Analysis) -> Table:
+    omega = a.omega_rad_s
+    n = len(a.case.spacecraft.dampers)
+    t = Table(
+        title=f"All roots λ with the wheel{' and the damper states' if n else ''}",
+        caption=_growth_caption(a, omega),
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+        min_width=72,
+    )
+    t.add_column("Re λ/Ω", justify="right", no_wrap=True)
+    t.add_column("Im λ/Ω", justify="right", no_wrap=True)
+    roots = a.damped_roots_over_omega
+    for r in [] if roots is None else roots:
+        t.add_row(f"{r.real:+.6f}", f"{r.imag:+.6f}")
+    return t
+
+
+def _growth_caption(a: Analysis, omega: float | None) -> str:
+    g = a.growth_over_omega
+    e = a.e_folding_orbits
+    if e is None:
+        return f"Largest growth rate Re λ/Ω = {g:+.3g}: nothing grows."
+    per_s = "" if omega is None else f" ({g * omega:.3g} /s)"
+    return f"Largest growth rate Re λ/Ω = {g:.3g}{per_s}: an e-fold in {e:.3g} orbits."
+
+
+def _krein(a: Analysis) -> Table | None:
+    k = a.krein
+    if k is None or not k.frequency.size:
+        return None
+    t = Table(
+        title="Roll–yaw oscillatory modes (undamped, with the wheel): energy (Krein) sign",
+        caption="A mode of negative energy grows under dissipation (a damper destabilizes it).",
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+        min_width=72,
+    )
+    t.add_column("ω/Ω", justify="right", no_wrap=True)
+    t.add_column("energy", no_wrap=True)
+    for f, e in zip(k.frequency, k.energy_sign, strict=True):
+        t.add_row(
+            f"{f:.6f}", rich_text("positive" if e > 0 else "negative", None if e > 0 else "red")
+        )
+    return t
+
+
 def _orientations(a: Analysis) -> Table:
     t = Table(
         title="All six axis assignments (o1 along-track, o2 orbit normal, o3 radial)",
@@ -188,11 +259,17 @@ def render(a: Analysis, console: Console) -> None:
     console : rich.console.Console
         Where to print (stdout in the CLI).
     """
-    style = _STYLE[a.region.verdict].replace("bold ", "")
+    style = _style(a).replace("bold ", "")
     title = Text.assemble((visible(a.case.spacecraft.name), "bold"), " — ", visible(a.case.source))
     console.rule(title, align="left", style=style)
     console.print(_verdict(a))
-    for table in (_inputs(a), _conditions(a), _modes(a), _orientations(a)):
+    tables = [_inputs(a), _conditions(a), _modes(a)]
+    if a.augmented:
+        tables.append(_damped_roots(a))
+    krein = _krein(a)
+    if krein is not None:
+        tables.append(krein)
+    for table in (*tables, _orientations(a)):
         console.print()
         console.print(table)
     best = a.recommended
