@@ -148,9 +148,12 @@ class Analysis:
 
     @property
     def augmented(self) -> bool:
-        """Whether the spacecraft has a wheel momentum or dampers (the verdict is theirs)."""
+        """Whether a wheel momentum or a damping acts (the verdict is then the damped one).
+
+        Rings of zero damping only add free ring spins: the verdict stays the rigid body's.
+        """
         sc = self.case.spacecraft
-        return sc.wheel_momentum_N_m_s != 0.0 or bool(sc.dampers)
+        return sc.wheel_momentum_N_m_s != 0.0 or any(d.damping_N_m_s > 0.0 for d in sc.dampers)
 
     @property
     def stable(self) -> bool:
@@ -286,7 +289,10 @@ def _damped(
         order = np.lexsort((-values.imag, -values.real))
         roots, vectors = values[order], vectors[:, order]
         growth = float(roots.real[0])
-        if growth > GROWTH_TOLERANCE:
+        if h == 0.0 and dampers is not None and not np.any(dampers.damping > 0.0):
+            # Free rings only (c = 0): the rigid body's verdict, from its exact roots.
+            growth = float(np.max(np.asarray(rigid_roots).real))
+        elif growth > GROWTH_TOLERANCE:
             failure = _failing(roots, vectors)
     if math.isfinite(growth) and growth <= GROWTH_TOLERANCE:
         growth = min(growth, 0.0) if growth < -GROWTH_TOLERANCE else 0.0

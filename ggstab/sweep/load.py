@@ -137,6 +137,17 @@ def load_spec(path: str | Path) -> SweepSpec:
         inline = model.base
         base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
 
+    sc = base.spacecraft
+    if sc.wheel_momentum_N_m_s != 0.0 or any(d.damping_N_m_s > 0.0 for d in sc.dampers):
+        # Sweeps evaluate the rigid body only so far: refuse rather than give its verdict.
+        issues.append(
+            ConfigIssue(
+                "sweep.base",
+                "the base has a [wheel] momentum or a damping [[damper]], which sweeps do "
+                "not evaluate yet (their verdict would be the rigid body's); check it with "
+                "ggstab check, or sweep the body without them",
+            )
+        )
     simulation = None
     if model.simulation is not None:
         simulation, problems = _simulation(model.simulation, base)
