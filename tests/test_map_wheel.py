@@ -1,0 +1,126 @@
+"""Issue 9, map: the closed-form wheel classifier, the damping-robust predicate, the CLI.
+
+References: eigenvalues of ``linear_system_from_moments`` (the nonlinear model's
+linearization, tested in test_wheel_damper.py), ``krein_modes`` and the damped roots
+with a small ring damper; the rigid classifier at H = 0.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ggstab import Region, classify
+from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.linear import krein_modes, linear_system_from_moments
+from ggstab.core.plane import Grid, rasterize
+from ggstab.core.rigid.wheel import (
+    classify_wheel,
+    gyroscopic_only,
+    wheel_conditions,
+    wheel_max_real,
+)
+
+STABLE = (Region.LAGRANGE, Region.DEBRA_DELP)
+
+
+def test_zero_wheel_is_the_rigid_classifier_on_the_default_raster() -> None:
+    grid = Grid.square(1001)
+    codes = classify_wheel(grid.k_r[:, None], grid.k_y[None, :], 0.0)
+    assert np.array_equal(codes, rasterize(grid))
+
+
+def test_zero_wheel_is_the_rigid_classifier_on_boundaries() -> None:
+    k = np.array([-1.0, -0.5, -1e-10, 0.0, 1e-10, 0.3, 1.0])
+    kr, ky = np.meshgrid(k, k)
+    assert np.array_equal(classify_wheel(kr, ky, 0.0), classify(kr, ky))
+
+
+def _random_bodies(rng: np.random.Generator, n: int) -> np.ndarray:
+    m = rng.uniform(0.05, 1.0, size=(4 * n, 3))
+    ok = (m.sum(axis=1) > 2.0 * m.max(axis=1) + 0.05) & (np.ptp(m, axis=1) > 0.02)
+    return m[ok][:n]
+
+
+def _ratios(m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    i1, i2, i3 = m.T
+    return (i2 - i1) / i3, (i2 - i3) / i1, (i1 - i3) / i2
+
+
+def _clear(kr, ky, h, kp):  # type: ignore[no-untyped-def]
+    """Cells with every condition clearly away from zero."""
+    c = wheel_conditions(kr, ky, h)
+    scale = 1.0 + np.abs(c.b1) ** 2
+    return (
+        (np.abs(kp) > 1e-2)
+        & (np.abs(c.roll_stiffness) > 1e-2)
+        & (np.abs(c.yaw_stiffness) > 1e-2)
+        & (np.abs(c.b1) > 1e-2)
+        & (np.abs(c.discriminant) > 1e-2 * scale)
+    )
+
+
+def test_wheel_classifier_matches_eigenvalues_of_the_linearization() -> None:
+    rng = np.random.default_rng(9)
+    m = _random_bodies(rng, 3000)
+    big_h = rng.uniform(-3.0, 3.0, size=len(m))
+    kr, ky, kp = _ratios(m)
+    keep = _clear(kr, ky, big_h, kp)
+    m, big_h, kr, ky, kp = m[keep], big_h[keep], kr[keep], ky[keep], kp[keep]
+    codes = classify_wheel(kr, ky, big_h, k_P=kp)
+    a = linear_system_from_moments(m, wheel_momentum=big_h * m[:, 1])
+    growth = np.abs(np.linalg.eigvals(a).real).max(axis=-1)
+    stable = np.isin(codes, STABLE)
+    assert stable.sum() > 200 and (~stable).sum() > 200
+    assert np.all(growth[stable] < 1e-7)
+    assert np.all(growth[~stable] > 1e-4)
+    assert np.allclose(wheel_max_real(kr, ky, big_h, k_P=kp), growth, atol=1e-6)
+    # Both kinds of stability occur with a wheel.
+    assert np.count_nonzero(codes == Region.DEBRA_DELP) > 20
+    assert np.count_nonzero(codes == Region.LAGRANGE) > 20
+
+
+def test_wheel_classifier_on_the_plane_bodies() -> None:
+    # The map's cells: I1 : I2 : I3 = (1 − k_R) : (1 − k_R k_Y) : (1 − k_Y).
+    rng = np.random.default_rng(3)
+    kr, ky = rng.uniform(-0.98, 0.98, size=(2, 2000))
+    big_h = rng.uniform(-3.0, 3.0, size=2000)
+    m = np.stack([1 - kr, 1 - kr * ky, 1 - ky], axis=1)
+    keep = _clear(kr, ky, big_h, ky - kr)
+    codes = classify_wheel(kr[keep], ky[keep], big_h[keep])
+    a = linear_system_from_moments(m[keep], wheel_momentum=big_h[keep] * m[keep, 1])
+    growth = np.abs(np.linalg.eigvals(a).real).max(axis=-1)
+    stable = np.isin(codes, STABLE)
+    assert np.array_equal(stable, growth < 1e-7)
+
+
+def test_gyroscopic_only_cells_grow_with_a_ring_damper() -> None:
+    rng = np.random.default_rng(5)
+    m = _random_bodies(rng, 4000)
+    big_h = rng.uniform(-3.0, 3.0, size=len(m))
+    kr, ky, kp = _ratios(m)
+    keep = _clear(kr, ky, big_h, kp)
+    m, big_h, kr, ky, kp = m[keep], big_h[keep], kr[keep], ky[keep], kp[keep]
+    codes = classify_wheel(kr, ky, big_h, k_P=kp)
+    weak = gyroscopic_only(codes)
+    robust = codes == Region.LAGRANGE
+    assert weak.sum() > 20 and robust.sum() > 20
+    for axis in (0, 2):  # a roll ring, then a yaw ring: 1 % of the moment, light damping
+        j = 0.01 * m[:, axis]
+        rings = RingDampers([axis], j[None, :], 0.5 * j[None, :])
+        a = linear_system_from_moments(m, wheel_momentum=big_h * m[:, 1], dampers=rings)
+        growth = np.linalg.eigvals(a).real.max(axis=-1)
+        assert np.all(growth[weak] > 1e-11), axis  # round-off is ~1e-14
+        assert np.all(growth[robust] < 1e-11), axis
+    # The Krein picture: a mode of negative energy, which damping makes grow.
+    for body, h in zip(m[weak][:20], big_h[weak][:20], strict=True):
+        modes = krein_modes(body, h * body[1], damping=np.diag([0.01, 0.0]))
+        assert np.any(modes.energy_sign < 0) and np.any(modes.growth > 0.0)
+    for body, h in zip(m[robust][:20], big_h[robust][:20], strict=True):
+        modes = krein_modes(body, h * body[1], damping=np.diag([0.01, 0.0]))
+        assert np.all(modes.energy_sign > 0) and np.all(modes.growth <= 0.0)
+
+
+def test_classifier_broadcasts() -> None:
+    codes = classify_wheel(np.zeros((3, 1)) - 0.5, np.full((1, 4), -0.02), np.zeros((2, 1, 1)))
+    assert codes.shape == (2, 3, 4)
+    assert np.all(codes == Region.DEBRA_DELP)
