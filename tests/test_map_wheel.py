@@ -8,6 +8,7 @@ with a small ring damper; the rigid classifier at H = 0.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from ggstab import Region, classify
 from ggstab.core.motion.equations import RingDampers
@@ -16,6 +17,7 @@ from ggstab.core.plane import Grid, rasterize
 from ggstab.core.rigid.wheel import (
     classify_wheel,
     gyroscopic_only,
+    stable_intervals,
     wheel_conditions,
     wheel_max_real,
 )
@@ -124,3 +126,37 @@ def test_classifier_broadcasts() -> None:
     codes = classify_wheel(np.zeros((3, 1)) - 0.5, np.full((1, 4), -0.02), np.zeros((2, 1, 1)))
     assert codes.shape == (2, 3, 4)
     assert np.all(codes == Region.DEBRA_DELP)
+
+
+@pytest.mark.parametrize(
+    "moments", [(150.0, 99.0, 102.0), (95.0, 110.0, 20.0), (300.0, 410.0, 170.0), (40, 82, 70)]
+)
+def test_stable_intervals_match_a_dense_classification(moments) -> None:  # type: ignore[no-untyped-def]
+    m = np.asarray(moments, dtype=np.float64)
+    kr, ky, kp = _ratios(m[None, :])
+    big_h = np.linspace(-3.0, 3.0, 60001)
+    codes = classify_wheel(kr, ky, big_h, k_P=kp)
+    inside = np.zeros(big_h.shape, dtype=np.int8)
+    intervals = stable_intervals(m, (-3.0, 3.0))
+    for i in intervals:
+        above = big_h >= i.low if i.clipped_low else big_h > i.low
+        below = big_h <= i.high if i.clipped_high else big_h < i.high
+        inside[above & below] = i.code
+    stable = np.isin(codes, STABLE)
+    assert np.array_equal(np.where(stable, codes, 0), inside)
+    if kp[0] < 0:  # the wheel does not change pitch
+        assert not intervals
+    # And against eigenvalues at the interval midpoints.
+    for i in intervals:
+        mid = 0.5 * (i.low + i.high)
+        a = linear_system_from_moments(m, wheel_momentum=mid * m[1])
+        assert np.abs(np.linalg.eigvals(a).real).max() < 1e-7
+
+
+def test_debra_delp_intervals() -> None:
+    got = [(round(i.low, 6), round(i.high, 6), i.code) for i in stable_intervals((150, 99, 102))]
+    assert got == [
+        (-3.0, -1.465324, Region.DEBRA_DELP),
+        (-0.521229, 0.121212, Region.DEBRA_DELP),
+        (0.515152, 3.0, Region.LAGRANGE),
+    ]

@@ -222,3 +222,101 @@ def wheel_max_real(
         pitch = np.sqrt(np.maximum(-3.0 * np.asarray(k_P, dtype=np.float64), 0.0))
         ry = np.maximum(np.abs(lam[0].real), np.abs(lam[1].real))
         return np.asarray(np.maximum(ry, pitch), dtype=np.float64)
+
+
+class StableInterval(NamedTuple):
+    """An interval of wheel momentum ratio H over which one body is stable.
+
+    Attributes
+    ----------
+    low, high : float
+        Ends (H = h / (I2 Ω)); open: the ends themselves are critical, unless an end
+        is the edge of the range searched (``clipped_low`` / ``clipped_high``).
+    code : Region
+        :attr:`Region.LAGRANGE` (K positive definite) or :attr:`Region.DEBRA_DELP`
+        (gyroscopic only: destroyed by dissipation).
+    clipped_low, clipped_high : bool
+        Whether the interval continues past the range searched.
+    """
+
+    low: float
+    high: float
+    code: Region
+    clipped_low: bool
+    clipped_high: bool
+
+
+def wheel_breakpoints(moments: ArrayLike) -> FloatArray:
+    """Return every real H at which a roll–yaw condition of one body is zero, ascending.
+
+    In H the conditions are polynomials (``A``, ``C`` linear, ``b1`` quadratic,
+    ``Δ`` quartic; see the module notes), so the classification is constant between
+    consecutive roots: no sampling decides an interval end.
+
+    Parameters
+    ----------
+    moments : array_like, shape (3,)
+        Principal moments (I1, I2, I3) on (o1, o2, o3).
+
+    Returns
+    -------
+    ndarray
+    """
+    from numpy.polynomial import Polynomial as P
+
+    i1, i2, i3 = (float(x) for x in np.asarray(moments, dtype=np.float64))
+    kr, ky = (i2 - i1) / i3, (i2 - i3) / i1
+    u, v = P([0.0, i2 / i1]), P([0.0, i2 / i3])
+    a, c = ky + 0.25 * u, kr + v
+    b1 = (1.0 + 3.0 * ky + kr * ky) + kr * u + ky * v + u * v
+    disc = b1 * b1 - 16.0 * a * c
+    roots: list[float] = []
+    for poly in (a, c, b1, disc):
+        for r in poly.trim().roots():
+            if abs(r.imag) <= 1e-9 * max(1.0, abs(r.real)):
+                roots.append(float(r.real))
+    return np.unique(np.asarray(roots, dtype=np.float64))
+
+
+def stable_intervals(
+    moments: ArrayLike, H_range: tuple[float, float] = (-3.0, 3.0)
+) -> list[StableInterval]:
+    """Return the intervals of wheel momentum ratio H in a range where a body is stable.
+
+    Parameters
+    ----------
+    moments : array_like, shape (3,)
+        Principal moments (I1, I2, I3) on (o1, o2, o3).
+    H_range : (float, float)
+        Range of ``H = h / (I2 Ω)`` searched.
+
+    Returns
+    -------
+    list of StableInterval
+        Ascending; empty if pitch is unstable (the wheel does not change pitch).
+
+    Examples
+    --------
+    >>> [(round(i.low, 4), round(i.high, 4), int(i.code)) for i in
+    ...  stable_intervals((95.0, 110.0, 20.0))]
+    [(-0.1364, 3.0, 1)]
+    """
+    m = np.asarray(moments, dtype=np.float64)
+    i1, i2, i3 = (float(x) for x in m)
+    lo, hi = H_range
+    cuts = wheel_breakpoints(m)
+    edges = np.concatenate([[lo], cuts[(cuts > lo) & (cuts < hi)], [hi]])
+    mids = 0.5 * (edges[:-1] + edges[1:])
+    codes = classify_wheel(
+        (i2 - i1) / i3, (i2 - i3) / i1, mids, k_P=(i1 - i3) / i2, atol=0.0
+    ).tolist()
+    out: list[StableInterval] = []
+    for k, code in enumerate(codes):
+        if code not in (Region.LAGRANGE, Region.DEBRA_DELP):
+            continue
+        a, b = float(edges[k]), float(edges[k + 1])
+        if out and out[-1].code == code and out[-1].high == a:  # a root of b1 only
+            out[-1] = out[-1]._replace(high=b, clipped_high=k == len(codes) - 1)
+            continue
+        out.append(StableInterval(a, b, Region(code), k == 0, k == len(codes) - 1))
+    return out
