@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from enum import StrEnum
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -27,6 +27,19 @@ MAX_RESOLUTION = 20000
 IMAGE_BYTES_PER_CELL = 80
 #: Memory of the interpreter, numpy and matplotlib before any cell (measured ~100 MB).
 IMAGE_BASE_BYTES = 300_000_000
+
+
+#: Largest |--wheel-momentum-ratio| accepted (a wheel of 1e6 I2 Omega is no design).
+MAX_WHEEL_RATIO = 1e6
+#: Default range of the wheel momentum ratio H = h / (I2 Omega) of ``--plane wheel``.
+WHEEL_RANGE = (-3.0, 3.0)
+
+
+class Plane(StrEnum):
+    """What ``map`` draws: the k-plane, or one spacecraft against its wheel momentum."""
+
+    k = "k"
+    wheel = "wheel"
 
 
 class MapFormat(StrEnum):
@@ -108,6 +121,40 @@ def map_command(
             "assignments of each spacecraft.",
         ),
     ] = False,
+    wheel_ratio: Annotated[
+        float,
+        typer.Option(
+            "--wheel-momentum-ratio",
+            metavar="H",
+            help="Classify every cell with a pitch wheel of momentum H·I2·Ω "
+            "(+ along the orbit normal).",
+        ),
+    ] = 0.0,
+    damping_robust: Annotated[
+        bool,
+        typer.Option(
+            "--damping-robust",
+            metavar="",
+            help="Mark the cells stable only gyroscopically (K not positive definite): "
+            "dissipation destroys their stability.",
+        ),
+    ] = False,
+    plane: Annotated[
+        Plane,
+        typer.Option(
+            "--plane",
+            help="k: the (k_Y, k_R) plane; wheel: one --spacecraft against its "
+            "wheel momentum, with the stable intervals printed.",
+        ),
+    ] = Plane.k,
+    h_range: Annotated[
+        tuple[float, float],
+        typer.Option(
+            "--h-range",
+            metavar="LOW HIGH",
+            help="With --plane wheel: range of H = h/(I2 Ω) drawn and searched.",
+        ),
+    ] = WHEEL_RANGE,
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", metavar="", help="No progress or summary.")
     ] = False,
@@ -124,7 +171,16 @@ def map_command(
 
     err = Console(stderr=True, highlight=False)
 
+    import math
+
+    if not math.isfinite(wheel_ratio) or abs(wheel_ratio) > MAX_WHEEL_RATIO:
+        raise UsageError(
+            f"--wheel-momentum-ratio: expected a finite H within ±{MAX_WHEEL_RATIO:g}, "
+            f"got {wheel_ratio}"
+        )
     kind = _format(out, fmt)
+    if plane is Plane.wheel:
+        return _wheel_plane(out, kind, spacecraft, overlay, orientations, h_range, title, dpi)
     sidecar = kind is MapFormat.csv and not is_stream(out)
     guard_outputs(
         {"--out": out, "sidecar": f"{out}.json" if sidecar else None},
@@ -142,7 +198,7 @@ def map_command(
     # Every overlay file is read, and all their problems reported, before anything
     # is drawn or written.
     problems: list[GgstabError] = []
-    markers = _markers(spacecraft or [], orientations, problems)
+    markers = _markers(spacecraft or [], orientations, problems, wheel_ratio)
     tracks = _tracks(overlay or [], problems)
     if problems:
         raise problems[0] if len(problems) == 1 else InputErrors(problems)
@@ -150,10 +206,10 @@ def map_command(
         raise UsageError("--spacecraft and --overlay draw on figures; a CSV map has no overlay")
 
     if kind is MapFormat.csv:
-        _write_csv(out, grid, err, quiet)
+        _write_csv(out, grid, err, quiet, wheel_ratio, damping_robust)
     else:
         _check_memory(grid, kind)
-        _write_figure(out, kind, grid, title, dpi, markers, tracks)
+        _write_figure(out, kind, grid, title, dpi, markers, tracks, wheel_ratio, damping_robust)
     if not quiet and out != "-":
         from ggstab.output.text import rich_text
 
@@ -222,12 +278,22 @@ def _check_memory(grid: Grid, kind: MapFormat) -> None:
         )
 
 
-def _markers(files: list[str], orientations: bool, problems: list[GgstabError]) -> list[Marker]:
+def _markers(
+    files: list[str], orientations: bool, problems: list[GgstabError], wheel_ratio: float = 0.0
+) -> list[Marker]:
     if not files:
         return []
     from ggstab.assess.analysis import analyze
     from ggstab.config import load_case
+    from ggstab.core.rigid.wheel import classify_wheel, is_stable
     from ggstab.output.figures.region_map import Marker
+
+    def stable(k_y: float, k_r: float, k_p: float | None, rigid: bool) -> bool:
+        # On a wheel map a point is judged with the map's wheel (the cell's body is
+        # the point's body: k_R and k_Y fix I1 : I2 : I3).
+        if wheel_ratio == 0.0:
+            return rigid
+        return bool(is_stable(classify_wheel(k_r, k_y, wheel_ratio, k_P=k_p)))
 
     markers: list[Marker] = []
     for path in files:
@@ -236,14 +302,16 @@ def _markers(files: list[str], orientations: bool, problems: list[GgstabError]) 
         except GgstabError as exc:
             problems.append(exc)
             continue
-        markers.append(Marker(a.k_Y, a.k_R, a.case.spacecraft.name, a.stable))
+        markers.append(
+            Marker(a.k_Y, a.k_R, a.case.spacecraft.name, stable(a.k_Y, a.k_R, a.k_P, a.stable))
+        )
         if orientations:
             markers += [
                 Marker(
                     o.k_Y,
                     o.k_R,
                     f"{a.case.spacecraft.name}: " + " ".join(f"b{i + 1}" for i in o.axes),
-                    o.region.stable,
+                    stable(o.k_Y, o.k_R, None, o.region.stable),
                     primary=False,
                 )
                 for o in a.orientations
@@ -287,17 +355,34 @@ def _write_figure(
     dpi: int,
     markers: list[Marker],
     tracks: list[Track],
+    wheel_ratio: float = 0.0,
+    damping_robust: bool = False,
 ) -> None:
     from ggstab.core.plane import rasterize
     from ggstab.output.atomic import atomic_open
     from ggstab.output.figures.region_map import region_map, save
 
-    fig = region_map(grid, rasterize(grid), title=title, markers=markers, tracks=tracks)
+    fig = region_map(
+        grid,
+        rasterize(grid, wheel_ratio),
+        title=title,
+        markers=markers,
+        tracks=tracks,
+        wheel_ratio=wheel_ratio,
+        damping_robust=damping_robust,
+    )
     with atomic_open(out, binary=True) as handle:
         save(fig, handle, kind.value, dpi)
 
 
-def _write_csv(out: str, grid: Grid, err: Console, quiet: bool) -> None:
+def _write_csv(
+    out: str,
+    grid: Grid,
+    err: Console,
+    quiet: bool,
+    wheel_ratio: float = 0.0,
+    damping_robust: bool = False,
+) -> None:
     from rich.progress import Progress
 
     from ggstab import __version__
@@ -313,13 +398,114 @@ def _write_csv(out: str, grid: Grid, err: Console, quiet: bool) -> None:
 
         if out == "-":
             with stdout_guard():
-                write_csv(ChunkedStdout(), grid, advance)
+                write_csv(ChunkedStdout(), grid, advance, wheel_ratio, damping_robust)
             return
         # The CSV and its sidecar are complete together or not written; a device or
         # FIFO (/dev/null, a pipe) takes the CSV but has no "beside" for a sidecar.
         with OutputSet() as outputs:
             handle = outputs.open(out)
-            write_csv(handle, grid, advance)
+            write_csv(handle, grid, advance, wheel_ratio, damping_robust)
             stage(handle)
             if not is_stream(out):
-                outputs.write_text(f"{out}.json", sidecar_text(grid, __version__))
+                outputs.write_text(
+                    f"{out}.json", sidecar_text(grid, __version__, wheel_ratio, damping_robust)
+                )
+
+
+def _wheel_plane(
+    out: str,
+    kind: MapFormat,
+    spacecraft: list[str] | None,
+    overlay: list[str] | None,
+    orientations: bool,
+    h_range: tuple[float, float],
+    title: str | None,
+    dpi: int,
+) -> Outcome:
+    import math
+
+    from ggstab.output.atomic import guard_outputs
+
+    if kind is MapFormat.csv:
+        raise UsageError("--plane wheel draws a chart: --out must be .png, .svg or .pdf")
+    if overlay or orientations:
+        raise UsageError("--plane wheel takes one --spacecraft, not --overlay or --orientations")
+    if not spacecraft or len(spacecraft) != 1:
+        raise UsageError("--plane wheel charts one spacecraft: give exactly one --spacecraft")
+    lo, hi = h_range
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi) or max(-lo, hi) > MAX_WHEEL_RATIO:
+        raise UsageError(
+            f"--h-range: expected finite LOW < HIGH within ±{MAX_WHEEL_RATIO:g}, got {lo}, {hi}"
+        )
+    guard_outputs({"--out": out}, list[str | Path](spacecraft))
+
+    from ggstab.assess.analysis import analyze
+    from ggstab.config import load_case
+    from ggstab.core.rigid.wheel import stable_intervals
+    from ggstab.output.atomic import atomic_open
+    from ggstab.output.figures.region_map import save
+    from ggstab.output.figures.wheel_chart import wheel_chart
+
+    a = analyze(load_case(spacecraft[0]))
+    moments = a.moments_kg_m2
+    omega = a.omega_rad_s
+    scale = float(moments[1]) * omega if omega else None  # h = H I2 Omega (N m s)
+    wheel = a.case.spacecraft.wheel_momentum_N_m_s
+    configured = wheel / scale if scale else (0.0 if wheel == 0.0 else None)
+    intervals = stable_intervals(moments, (lo, hi))
+    fig = wheel_chart(
+        moments,
+        intervals,
+        (lo, hi),
+        name=a.case.spacecraft.name,
+        scale=scale,
+        configured_H=configured,
+        title=title,
+    )
+    with atomic_open(out, binary=True) as handle:
+        save(fig, handle, kind.value, dpi)
+    _print_intervals(a.case.spacecraft.name, intervals, scale, (lo, hi))
+    return Outcome.DONE
+
+
+def _print_intervals(
+    name: str, intervals: list[Any], scale: float | None, h_range: tuple[float, float]
+) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from ggstab.core.rigid.regions import Region
+    from ggstab.output.text import rich_text
+
+    table = Table(
+        title=rich_text(
+            f"{name}: stable pitch wheel momentum, H = h/(I2 Ω) in "
+            f"[{h_range[0]:g}, {h_range[1]:g}]"
+        ),
+        caption="Ends are critical (open intervals); (edge): the range searched ends there. "
+        "gyroscopic: stable, but K is not positive definite, so dissipation destroys it.",
+        title_justify="left",
+        caption_justify="left",
+    )
+    if scale:
+        table.add_column("h from (N m s)", justify="right")
+        table.add_column("h to (N m s)", justify="right")
+    table.add_column("H from", justify="right")
+    table.add_column("H to", justify="right")
+    table.add_column("stability")
+
+    def end(value: float, clipped: bool, k: float) -> str:
+        return f"{value * k:.6g}" + (" (edge)" if clipped else "")
+
+    for i in intervals:
+        kind = "stiffness (K > 0)" if i.code == Region.LAGRANGE else "gyroscopic"
+        row = (
+            [end(i.low, i.clipped_low, scale), end(i.high, i.clipped_high, scale)] if scale else []
+        )
+        row += [end(i.low, i.clipped_low, 1.0), end(i.high, i.clipped_high, 1.0)]
+        table.add_row(*row, kind)
+    out = Console(highlight=False, soft_wrap=True)
+    if intervals:
+        out.print(table)
+    else:
+        out.print(rich_text(f"{name}: no stable wheel momentum in the range"))

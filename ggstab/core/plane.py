@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from ggstab.core.rigid.classifier import classify
 from ggstab.core.rigid.conditions import Conditions, conditions
 from ggstab.core.rigid.roots import mode_roots
+from ggstab.core.rigid.wheel import classify_wheel, wheel_conditions, wheel_max_real
 from ggstab.core.types import FloatArray
 
 #: The physical square: every real body has |k_R|, |k_Y| <= 1.
@@ -117,12 +118,15 @@ class Grid:
         return None
 
 
-def rasterize(grid: Grid) -> NDArray[np.int8]:
+def rasterize(grid: Grid, wheel_ratio: float = 0.0) -> NDArray[np.int8]:
     """Classify every cell centre of a grid.
 
     Parameters
     ----------
     grid : Grid
+    wheel_ratio : float, optional
+        Pitch wheel momentum ratio ``H = h / (I2 Omega)`` of every cell's body
+        (:func:`~ggstab.core.rigid.wheel.classify_wheel`); 0, the rigid classifier.
 
     Returns
     -------
@@ -135,11 +139,13 @@ def rasterize(grid: Grid) -> NDArray[np.int8]:
     >>> rasterize(Grid.square(4)).tolist()
     [[7, 7, 5, 5], [8, 7, 5, 5], [6, 6, 3, 1], [6, 6, 4, 3]]
     """
+    if wheel_ratio != 0.0:
+        return classify_wheel(grid.k_r[:, None], grid.k_y[None, :], wheel_ratio)
     return classify(grid.k_r[:, None], grid.k_y[None, :])
 
 
 def raster_rows(
-    grid: Grid, rows: slice
+    grid: Grid, rows: slice, wheel_ratio: float = 0.0
 ) -> tuple[FloatArray, FloatArray, NDArray[np.int8], Conditions, FloatArray]:
     """Return the cells of some grid rows, flattened, with their condition values.
 
@@ -150,6 +156,9 @@ def raster_rows(
     grid : Grid
     rows : slice
         Rows (k_R indices) to evaluate.
+    wheel_ratio : float, optional
+        Pitch wheel momentum ratio H; with a wheel the conditions and roots are the
+        wheel's (:mod:`ggstab.core.rigid.wheel`).
 
     Returns
     -------
@@ -166,6 +175,12 @@ def raster_rows(
     k_r = grid.k_r[rows]
     ky_2d, kr_2d = np.meshgrid(grid.k_y, k_r)
     ky, kr = ky_2d.reshape(-1), kr_2d.reshape(-1)
+    if wheel_ratio != 0.0:
+        codes = classify_wheel(kr, ky, wheel_ratio)
+        w = wheel_conditions(kr, ky, wheel_ratio)
+        max_real = wheel_max_real(kr, ky, wheel_ratio)
+        max_real[codes == 0] = np.nan
+        return ky, kr, codes, Conditions(ky - kr, w.b1, w.b0, w.discriminant), max_real
     codes = classify(kr, ky)
     with np.errstate(invalid="ignore", divide="ignore"):
         max_real = np.abs(mode_roots(kr, ky).real).max(axis=-1)

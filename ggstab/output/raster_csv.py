@@ -5,6 +5,11 @@ Columns: ``k_Y, k_R`` (cell centre, full precision), ``region_code, region``, th
 ``max_real_root_over_omega`` (largest real part of the six roots over Omega: 0 when
 stable, the growth rate when not; empty where no real body exists), to 10
 significant digits. Rows run with k_Y fastest, k_R from low to high.
+
+With a pitch wheel (``--wheel-momentum-ratio H``) the codes, condition values and
+roots are the wheel's (:mod:`ggstab.core.rigid.wheel`) and the sidecar records H;
+with ``--damping-robust`` a last column ``gyroscopic_only`` is 1 where the cell is
+stable only gyroscopically (dissipation destroys it), else 0.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ from typing import Any
 from ggstab.core.plane import Grid, raster_rows
 from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.rigid.regions import REGIONS
+from ggstab.core.rigid.wheel import gyroscopic_only
 from ggstab.output.atomic import TextSink
 
 MAP_SCHEMA = "ggstab.map/1"
@@ -34,7 +40,18 @@ CSV_COLUMNS = (
 CHUNK_ROWS = 64
 
 
-def write_csv(handle: TextSink, grid: Grid, progress: Callable[[int], None] | None = None) -> None:
+def columns(damping_robust: bool = False) -> tuple[str, ...]:
+    """Return the CSV's columns (``gyroscopic_only`` last with ``--damping-robust``)."""
+    return (*CSV_COLUMNS, "gyroscopic_only") if damping_robust else CSV_COLUMNS
+
+
+def write_csv(
+    handle: TextSink,
+    grid: Grid,
+    progress: Callable[[int], None] | None = None,
+    wheel_ratio: float = 0.0,
+    damping_robust: bool = False,
+) -> None:
     """Write the long-format CSV of a grid in row chunks.
 
     Parameters
@@ -44,17 +61,25 @@ def write_csv(handle: TextSink, grid: Grid, progress: Callable[[int], None] | No
     grid : Grid
     progress : callable, optional
         Called with the number of grid rows done after each chunk.
+    wheel_ratio : float, optional
+        Pitch wheel momentum ratio H of every cell's body.
+    damping_robust : bool, optional
+        Add the ``gyroscopic_only`` column.
     """
-    handle.write(",".join(CSV_COLUMNS) + "\n")
+    handle.write(",".join(columns(damping_robust)) + "\n")
     tags = [f"{int(code)},{info.identifier}," for code, info in REGIONS.items()]
     k_y = [repr(v) for v in (grid.k_y + 0.0).tolist()]
     fmt = "%s%s%.10g,%.10g,%.10g,%s\n"
+
     for start in range(0, grid.n_r, CHUNK_ROWS):
         rows = slice(start, min(start + CHUNK_ROWS, grid.n_r))
-        _, _, codes, conds, max_real = raster_rows(grid, rows)
+        _, _, codes, conds, max_real = raster_rows(grid, rows, wheel_ratio)
         coords = [f"{y},{r}," for r in map(repr, (grid.k_r[rows] + 0.0).tolist()) for y in k_y]
         # "+ 0.0" turns -0.0 (e.g. b0 = 4 k_R k_Y on the k_R = 0 row) into 0: no "-0".
         growth = ["" if math.isnan(v) else f"{v:.10g}" for v in (max_real + 0.0).tolist()]
+        if damping_robust:
+            flags = gyroscopic_only(codes).tolist()
+            growth = [f"{g},{int(f)}" for g, f in zip(growth, flags, strict=True)]
         handle.write(
             "".join(
                 map(
@@ -75,7 +100,9 @@ def write_csv(handle: TextSink, grid: Grid, progress: Callable[[int], None] | No
             progress(rows.stop - rows.start)
 
 
-def sidecar(grid: Grid, version: str) -> dict[str, Any]:
+def sidecar(
+    grid: Grid, version: str, wheel_ratio: float = 0.0, damping_robust: bool = False
+) -> dict[str, Any]:
     """Return the JSON sidecar describing a map CSV: grid, convention, columns, regions.
 
     Parameters
@@ -83,12 +110,32 @@ def sidecar(grid: Grid, version: str) -> dict[str, Any]:
     grid : Grid
     version : str
         ggstab version that wrote the file.
+    wheel_ratio : float, optional
+        Pitch wheel momentum ratio H the cells were classified with.
+    damping_robust : bool, optional
+        Whether the CSV has the ``gyroscopic_only`` column.
 
     Returns
     -------
     dict
     """
-    return {
+    cols = {
+        "k_Y": "cell-centre k_Y",
+        "k_R": "cell-centre k_R",
+        "region_code": "integer region code (see regions)",
+        "region": "region identifier",
+        "b1": "b1 (10 significant digits)",
+        "b0": "b0 (10 significant digits)",
+        "discriminant": "b1^2 - 4 b0 (10 significant digits)",
+        "max_real_root_over_omega": "largest real part of the six characteristic roots "
+        "over the orbit rate; empty where no real body exists",
+    }
+    if damping_robust:
+        cols["gyroscopic_only"] = (
+            "1 where the cell is stable but K is not positive definite (gyroscopic "
+            "stability only: any roll or yaw dissipation destroys it), else 0"
+        )
+    out = {
         "schema": MAP_SCHEMA,
         "ggstab_version": version,
         "grid": {
@@ -112,17 +159,7 @@ def sidecar(grid: Grid, version: str) -> dict[str, Any]:
             "source": "Schaub and Junkins, Analytical Mechanics of Space Systems; "
             "see the ggstab README, Conventions",
         },
-        "columns": {
-            "k_Y": "cell-centre k_Y",
-            "k_R": "cell-centre k_R",
-            "region_code": "integer region code (see regions)",
-            "region": "region identifier",
-            "b1": "b1 (10 significant digits)",
-            "b0": "b0 (10 significant digits)",
-            "discriminant": "b1^2 - 4 b0 (10 significant digits)",
-            "max_real_root_over_omega": "largest real part of the six characteristic roots "
-            "over the orbit rate; empty where no real body exists",
-        },
+        "columns": cols,
         "regions": [
             {
                 "code": int(code),
@@ -135,8 +172,25 @@ def sidecar(grid: Grid, version: str) -> dict[str, Any]:
             for code, info in REGIONS.items()
         ],
     }
+    out["wheel"] = {
+        "wheel_momentum_ratio": wheel_ratio,
+        "H": "h / (I2 Omega): pitch wheel momentum along the orbit normal over I2 times "
+        "the orbit rate; each cell is the body I1 : I2 : I3 = (1 - k_R) : (1 - k_R k_Y) "
+        ": (1 - k_Y)",
+        "b1": "(I1 K33 + I3 K11 + g^2) / (I1 I3), g = I1 + I3 - I2 - h, "
+        "K = diag(4 (I2 - I3) + h, I2 - I1 + h), h over Omega",
+        "b0": "K11 K33 / (I1 I3)",
+        "lagrange": "with a wheel: stable with K positive definite",
+        "debra-delp": "with a wheel: stable, gyroscopic only (K not positive definite)",
+    }
+    return out
 
 
-def sidecar_text(grid: Grid, version: str) -> str:
+def sidecar_text(
+    grid: Grid, version: str, wheel_ratio: float = 0.0, damping_robust: bool = False
+) -> str:
     """Return the sidecar as JSON text."""
-    return json.dumps(sidecar(grid, version), indent=2, ensure_ascii=False) + "\n"
+    text = json.dumps(
+        sidecar(grid, version, wheel_ratio, damping_robust), indent=2, ensure_ascii=False
+    )
+    return text + "\n"

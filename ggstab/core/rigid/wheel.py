@@ -193,6 +193,12 @@ def gyroscopic_only(codes: ArrayLike) -> NDArray[np.bool_]:
     return np.asarray(np.asarray(codes) == Region.DEBRA_DELP, dtype=np.bool_)
 
 
+def is_stable(codes: ArrayLike) -> NDArray[np.bool_]:
+    """Whether codes are stable (:attr:`Region.LAGRANGE` or :attr:`Region.DEBRA_DELP`)."""
+    c = np.asarray(codes)
+    return np.asarray((c == Region.LAGRANGE) | (c == Region.DEBRA_DELP), dtype=np.bool_)
+
+
 def wheel_max_real(
     k_R: ArrayLike, k_Y: ArrayLike, H: ArrayLike, k_P: ArrayLike | None = None
 ) -> FloatArray:

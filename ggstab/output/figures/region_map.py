@@ -38,6 +38,13 @@ CONVENTION = (
     "Stable iff k_Y > k_R, k_R k_Y > 0, 1 + 3k_Y + k_R k_Y > 4√(k_R k_Y)."
 )
 
+WHEEL_CONVENTION = (
+    "Cell = body I1 : I2 : I3 = (1 − k_R) : (1 − k_R k_Y) : (1 − k_Y) with a pitch wheel "
+    "h = {0:g} I2 Ω (along the orbit normal).\nStable iff k_Y > k_R and "
+    "b0 = K11 K33/(I1 I3) > 0, b1 = (I1 K33 + I3 K11 + g²)/(I1 I3) > 0, b1² > 4 b0 "
+    "(README, map)."
+)
+
 
 @dataclass(frozen=True)
 class Marker:
@@ -93,6 +100,8 @@ def region_map(
     markers: Sequence[Marker] = (),
     tracks: Sequence[Track] = (),
     figsize: tuple[float, float] = (9.4, 6.6),
+    wheel_ratio: float = 0.0,
+    damping_robust: bool = False,
 ) -> Figure:
     """Draw a raster of region codes with exact boundaries, legend and convention.
 
@@ -110,6 +119,13 @@ def region_map(
         Sweep results to overlay.
     figsize : (float, float), optional
         Size in inches.
+    wheel_ratio : float, optional
+        Pitch wheel momentum ratio ``H = h / (I2 Ω)`` the codes were classified with
+        (:func:`~ggstab.core.rigid.wheel.classify_wheel`); named in the legend. With a
+        wheel the rigid closed-form boundary curves do not apply and are not drawn.
+    damping_robust : bool, optional
+        Hatch the cells stable only gyroscopically (code DEBRA_DELP): dissipation
+        destroys their stability.
 
     Returns
     -------
@@ -134,30 +150,57 @@ def region_map(
     )
     if not to_scale:
         _note_stretch(fig, ax, span_ratio)
-    for _, xs, ys in boundary_curves(grid.k_y_range, grid.k_r_range):
+    wheel = wheel_ratio != 0.0
+    for _, xs, ys in () if wheel else boundary_curves(grid.k_y_range, grid.k_r_range):
         ax.plot(xs, ys, color="black", linewidth=0.9, solid_capstyle="butt")
+    if damping_robust and np.any(drawn == Region.DEBRA_DELP):
+        ax.contourf(
+            np.linspace(x0, x1, drawn.shape[1]),
+            np.linspace(y0, y1, drawn.shape[0]),
+            (drawn == Region.DEBRA_DELP).astype(np.float64),
+            levels=[0.5, 1.5],
+            colors="none",
+            hatches=["////"],
+        )
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     # Bounded tick counts keep tiny zooms legible; these steps give 0.25 on [-1, 1].
     ax.xaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
-    _label_regions(ax, grid, drawn)
+    if not wheel:  # the named regions are the rigid body's
+        _label_regions(ax, grid, drawn)
     track_handles = _draw_tracks(ax, tracks)
     _draw_markers(ax, markers)
     ax.set_xlabel(r"$k_Y = (I_2 - I_3)\,/\,I_1$  (roll stiffness ratio)")
     ax.set_ylabel(r"$k_R = (I_2 - I_1)\,/\,I_3$  (yaw stiffness ratio)")
     # The title may hold $...$ math (on purpose), but no control character.
-    ax.set_title(visible(title) if title is not None else DEFAULT_TITLE, fontsize=11)
+    default = DEFAULT_TITLE if not wheel else f"{DEFAULT_TITLE}, pitch wheel H = {wheel_ratio:g}"
+    ax.set_title(visible(title) if title is not None else default, fontsize=11)
     ax.grid(True, color="white", linewidth=0.3, alpha=0.6)
 
     # The legend lists what is drawn (the thinned raster), counted without a sort.
     present = set(np.flatnonzero(np.bincount(drawn.ravel(), minlength=len(Region))).tolist())
+    labels = {int(code): info.label for code, info in REGIONS.items()}
+    if wheel:
+        labels[Region.LAGRANGE] = "stable (K positive definite)"
+        labels[Region.DEBRA_DELP] = "stable, gyroscopic only"
     handles: list[Any] = [
-        Patch(facecolor=info.colour, edgecolor="0.3", linewidth=0.5, label=info.label)
+        Patch(facecolor=info.colour, edgecolor="0.3", linewidth=0.5, label=labels[int(code)])
         for code, info in REGIONS.items()
         if int(code) in present
     ]
-    handles.append(Line2D([], [], color="black", linewidth=0.9, label="exact boundaries"))
+    if damping_robust and Region.DEBRA_DELP in present:
+        handles.append(
+            Patch(
+                facecolor="none",
+                edgecolor="0.1",
+                hatch="////",
+                linewidth=0.5,
+                label="destroyed by dissipation (damper)",
+            )
+        )
+    if not wheel:
+        handles.append(Line2D([], [], color="black", linewidth=0.9, label="exact boundaries"))
     if markers:
         # The legend's markers are the plotted ones (same style, same size).
         handles += [
@@ -176,10 +219,26 @@ def region_map(
                 ("sweep case: not stable", _TRACK_UNSTABLE),
             )
         ]
+    legend_title = f"pitch wheel H = h/(I₂Ω) = {wheel_ratio:g}" if wheel else None
     fig.legend(
-        handles=handles, loc="upper left", bbox_to_anchor=(0.675, 0.93), fontsize=8, frameon=False
+        handles=handles,
+        loc="upper left",
+        bbox_to_anchor=(0.675, 0.93),
+        fontsize=8,
+        frameon=False,
+        title=legend_title,
+        title_fontsize=8.5,
+        alignment="left",
     )
-    fig.text(0.095, 0.012, CONVENTION, fontsize=7.5, color="0.25", ha="left", va="bottom")
+    fig.text(
+        0.095,
+        0.012,
+        WHEEL_CONVENTION.format(wheel_ratio) if wheel else CONVENTION,
+        fontsize=7.5,
+        color="0.25",
+        ha="left",
+        va="bottom",
+    )
     return fig
 
 
