@@ -5,6 +5,8 @@ Prints:
 * classification of a 4096 x 4096 grid (materialized k_R and k_Y arrays) beside a
   plain ``numpy.add`` of the same two arrays (the memory-bandwidth floor), and the
   same grid from its row and column vectors (``rasterize``, what ``map`` does);
+* the same with a pitch wheel (``classify_wheel``, ``rasterize(grid, H)``: what
+  ``map --wheel-momentum-ratio H`` does; target: the rigid map's ratio to the floor);
 * wall time of ``ggstab map --out regions.png`` on defaults, interpreter start
   included (target: about 1.5 s on the project's 2-core machine);
 * wall time of a 1001 x 1001 CSV (target: a couple of seconds).
@@ -24,6 +26,7 @@ import numpy as np
 
 from ggstab import classify
 from ggstab.core.plane import Grid, rasterize
+from ggstab.core.rigid.wheel import classify_wheel
 
 GGSTAB = [sys.executable, "-m", "ggstab"]
 
@@ -62,16 +65,28 @@ def main() -> None:
         f"  rasterize(grid) (row/col vecs)  {t_raster * 1e3:7.1f} ms   "
         f"{t_raster / t_add:4.2f} x floor"
     )
+    t_wheel = best(5, classify_wheel, k_r, k_y, 0.5)
+    t_wheel_raster = best(5, rasterize, grid, 0.5)
+    print(
+        f"  classify_wheel(k_R, k_Y, 0.5)   {t_wheel * 1e3:7.1f} ms   "
+        f"{t_wheel / t_add:4.2f} x floor (target: classify's)"
+    )
+    print(
+        f"  rasterize(grid, 0.5)            {t_wheel_raster * 1e3:7.1f} ms   "
+        f"{t_wheel_raster / t_add:4.2f} x floor (target: rasterize's)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         png = str(Path(tmp) / "regions.png")
         csv = str(Path(tmp) / "regions.csv")
         t_png = wall(["map", "--out", png])
         t_csv = wall(["map", "--out", csv])
+        t_wheel_png = wall(["map", "--out", png, "--wheel-momentum-ratio", "0.5"])
         size = Path(csv).stat().st_size
     t_start = wall(["--version"])
     print("whole commands, wall time incl. interpreter start (best of 3)")
     print(f"  ggstab --version                         {t_start:6.2f} s")
     print(f"  ggstab map --out regions.png (defaults)  {t_png:6.2f} s   (target ~1.5 s)")
+    print(f"  ggstab map --out regions.png --wheel-mom... 0.5 {t_wheel_png:6.2f} s")
     print(
         f"  ggstab map --out regions.csv (1001^2)    {t_csv:6.2f} s   "
         f"({size / 1e6:.0f} MB; target a couple of seconds)"

@@ -276,3 +276,28 @@ def test_wheel_usage_errors(
     r = cli(capsys, "map", *args)
     assert r.code == 2, (r.code, r.err)
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("big_h", [0.0, 0.5, -1.5, 3.0, 1e-6, -1e-9])
+def test_fast_path_equals_the_definition(big_h: float) -> None:
+    from ggstab.core.rigid.wheel import _definition
+
+    grid = Grid.square(1001, (-1.2, 1.2), (-1.2, 1.2))
+    kr, ky = grid.k_r[:, None], grid.k_y[None, :]
+    assert np.array_equal(classify_wheel(kr, ky, big_h), _definition(kr, ky, big_h))
+    # Points on and near the boundaries: zeros of A and C, exact degenerate values.
+    rng = np.random.default_rng(11)
+    k_r = rng.uniform(-1.0, 1.0, 200_000)
+    k_y = rng.uniform(-1.0, 1.0, 200_000)
+    noise = rng.normal(0, 1e-9, 50_000)
+    with np.errstate(divide="ignore"):
+        on_a = -big_h / (4 * (1 - k_r[:50_000]) - big_h * k_r[:50_000])  # A = 0
+        on_c = -big_h / (1 - k_y[50_000:100_000] * (1 + big_h))  # C = 0
+    k_y[:50_000] = np.where(np.abs(on_a) < 1, on_a, k_y[:50_000]) + noise
+    k_r[50_000:100_000] = np.where(np.abs(on_c) < 1, on_c, k_r[50_000:100_000]) + noise
+    k_r[100_000:110_000] = k_y[100_000:110_000]  # pitch = 0
+    k_r[110_000:111_000] = 1.0
+    codes = classify_wheel(k_r, k_y, big_h)
+    assert np.array_equal(codes, _definition(k_r, k_y, big_h))
+    if big_h != 0.0:
+        assert np.count_nonzero(codes[:100_000] == Region.CRITICAL) > 1000

@@ -37,12 +37,14 @@ negative energy and any roll or yaw dissipation destroys the stability
 
 from __future__ import annotations
 
+import os
+from collections.abc import Iterator
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.rigid.classifier import CRITICAL_ATOL
+from ggstab.core.rigid.classifier import _INSIDE, _THREADED, CRITICAL_ATOL, Block
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
@@ -145,11 +147,111 @@ def classify_wheel(
         :attr:`Region.DEBRA_DELP` if ``A, C < 0`` (gyroscopic only). At ``H = 0``
         this equals ``classify`` cell for cell.
 
+    Notes
+    -----
+    :func:`_definition` is the rule term by term, in float64. For a scalar H and no
+    k_P (a map), cells are classified in float32 blocks near memory bandwidth and
+    every cell within round-off of a boundary is redone by the definition (the same
+    scheme as the rigid classifier; tested equal).
+
     Examples
     --------
     >>> classify_wheel(-0.5, -0.02, [0.0, 2.0]).tolist()
     [2, 1]
     """
+    h = np.asarray(H, dtype=np.float64)
+    if h.ndim != 0 or k_P is not None:
+        return _definition(k_R, k_Y, h, k_P=k_P, atol=atol)
+    kr, ky = np.broadcast_arrays(np.asarray(k_R, np.float64), np.asarray(k_Y, np.float64))
+    out = np.empty(kr.shape, dtype=np.int8)
+    blocks = list(_wheel_blocks(out, [kr, ky]))
+    if out.size < _THREADED or (os.cpu_count() or 1) < 2:
+        for block in blocks:
+            _fast_block(block, float(h), atol)
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        with ThreadPoolExecutor(min(os.cpu_count() or 1, 8)) as pool:
+            list(pool.map(lambda block: _fast_block(block, float(h), atol), blocks))
+    return out
+
+
+#: Cells per float32 block of the fast path: its ~20 temporaries stay in cache
+#: (measured fastest of 2**13 to 2**17 on the project's 2-core machine).
+_WHEEL_CHUNK = 1 << 15
+#: Relative round-off allowance of the float32 fast path (measured maxima are ~1e-6).
+_REL_MARGIN = 1e-4
+
+
+def _wheel_blocks(out: NDArray[np.int8], arrays: list[FloatArray]) -> Iterator[Block]:
+    # Slices of the leading axis (broadcast inputs are never materialized).
+    if out.ndim == 0:
+        yield out.reshape(1), [a.reshape(1) for a in arrays]
+        return
+    per_index = out.size // max(out.shape[0], 1)
+    if out.ndim > 1 and per_index > _WHEEL_CHUNK:
+        for i in range(out.shape[0]):
+            yield from _wheel_blocks(out[i], [a[i] for a in arrays])
+        return
+    step = max(_WHEEL_CHUNK // max(per_index, 1), 1)
+    for start in range(0, out.shape[0], step):
+        yield out[start : start + step], [a[start : start + step] for a in arrays]
+
+
+def _fast_block(block: Block, h: float, atol: float) -> None:
+    out, (kr64, ky64) = block
+    with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
+        kr = kr64.astype(np.float32)
+        ky = ky64.astype(np.float32)
+        hh = np.float32(h)
+        krky = kr * ky
+        m = np.float32(1.0) - krky
+        u = hh * m / (np.float32(1.0) - kr)
+        v = hh * m / (np.float32(1.0) - ky)
+        a = ky + np.float32(0.25) * u
+        c = kr + v
+        b1 = np.float32(1.0) + np.float32(3.0) * ky + krky + (u * kr + v * ky + u * v)
+        ac = a * c
+        disc = b1 * b1 - np.float32(16.0) * ac
+        pitch = ky - kr
+        pitch_div = pitch < 0
+        ry_div = (ac < 0) | ((disc >= 0) & (b1 < 0))
+        osc = (disc < 0) & ~(ac < 0)
+        code = np.where(c > 0, np.int8(Region.LAGRANGE), np.int8(Region.DEBRA_DELP))
+        unstable = pitch_div | ry_div | osc
+        unstable_code = 3 + pitch_div.view(np.int8) + 2 * ry_div.view(np.int8)
+        unstable_code = unstable_code + 4 * osc.view(np.int8)
+        out[...] = np.where(unstable, unstable_code, code)
+        # Redo by the definition every cell whose signs round-off could change.
+        scale = np.float32(1.0) + np.abs(u) + np.abs(v)
+        band = np.float32(atol) + np.float32(_REL_MARGIN) * scale
+        near = np.abs(pitch) <= np.float32(atol) + np.float32(_REL_MARGIN) * (1 + np.abs(kr))
+        near |= np.abs(a) <= band
+        near |= np.abs(c) <= band
+        near |= np.abs(b1) <= band * scale
+        near |= np.abs(disc) <= band * scale * scale * np.float32(16.0)
+        near |= ~np.isfinite(disc)
+        if near.any():
+            out[near] = _definition(
+                np.broadcast_to(kr64, out.shape)[near],
+                np.broadcast_to(ky64, out.shape)[near],
+                np.float64(h),
+                atol=atol,
+            )
+        lo, hi = min(kr.min(), ky.min()), max(kr.max(), ky.max())
+        if not (lo >= -_INSIDE and hi <= _INSIDE):  # also true for nan
+            out[~np.broadcast_to(is_physical(kr64, ky64, atol), out.shape)] = Region.NONPHYSICAL
+
+
+def _definition(
+    k_R: ArrayLike,
+    k_Y: ArrayLike,
+    H: ArrayLike,
+    *,
+    k_P: ArrayLike | None = None,
+    atol: float = CRITICAL_ATOL,
+) -> NDArray[np.int8]:
+    """Classify term by term as :func:`classify_wheel` defines it (the reference path)."""
     kr, ky, h = np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in (k_R, k_Y, H)))
     c = wheel_conditions(kr, ky, h)
     with np.errstate(invalid="ignore"):
