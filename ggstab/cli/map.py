@@ -483,7 +483,8 @@ def _print_intervals(
             f"[{h_range[0]:g}, {h_range[1]:g}]"
         ),
         caption="Ends are critical (open intervals); (edge): the range searched ends there. "
-        "gyroscopic: stable, but K is not positive definite, so dissipation destroys it.",
+        "stiffness: K positive definite; gyroscopic: stable, but K is not positive "
+        "definite, so dissipation destroys it.",
         title_justify="left",
         caption_justify="left",
     )
@@ -498,7 +499,7 @@ def _print_intervals(
         return f"{value * k:.6g}" + (" (edge)" if clipped else "")
 
     for i in intervals:
-        kind = "stiffness (K > 0)" if i.code == Region.LAGRANGE else "gyroscopic"
+        kind = "stiffness" if i.code == Region.LAGRANGE else "gyroscopic"
         row = (
             [end(i.low, i.clipped_low, scale), end(i.high, i.clipped_high, scale)] if scale else []
         )
