@@ -264,6 +264,7 @@ def test_wheel_chart_without_an_orbit_is_in_H(
         ["--plane", "wheel", "-o", "c.png", "-s", str(DEBRA), "-s", str(DEBRA)],
         ["--plane", "wheel", "-o", "c.png", "-s", str(DEBRA), "--h-range", "1", "1"],
         ["-o", "m.png", "--wheel-momentum-ratio", "nan"],
+        ["-o", "m.png", "--wheel-momentum-ratio", "1", "--overlay", "rows.csv"],
     ],
 )
 def test_wheel_usage_errors(

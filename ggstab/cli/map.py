@@ -191,6 +191,11 @@ def map_command(
     except GridRangeError as exc:
         bad = "--k-y-range" if exc.axis == "k_Y" else "--k-r-range"
         raise UsageError(f"{bad}: {exc}") from None
+    if overlay and wheel_ratio != 0.0:
+        raise UsageError(
+            "--overlay draws a sweep's verdicts, which are without a wheel; "
+            "not with --wheel-momentum-ratio"
+        )
     if orientations and not spacecraft:
         raise UsageError(
             "--orientations marks the axis assignments of --spacecraft files; give at least one"
