@@ -720,14 +720,20 @@ def _pencil(x: FloatArray, dt: float) -> ComplexArray:
     return lam
 
 
-def _exp_basis(tc: FloatArray, lam: ComplexArray) -> FloatArray:
-    """Columns exp(sigma t) [cos, sin](omega t), each scaled to peak 1 at an end."""
+def _exp_basis(tc: FloatArray, lam: ComplexArray, pairs: BoolArray | None = None) -> FloatArray:
+    """Columns exp(sigma t) [cos, sin](omega t), each scaled to peak 1 at an end.
+
+    ``pairs`` marks the terms that take two columns; by default those with omega > 0.
+    A refinement passes its own, fixed, so that a trial omega crossing zero keeps the
+    basis's layout.
+    """
     cols = []
     span = tc[-1]
-    for lm in lam:
+    two = lam.imag > 0.0 if pairs is None else pairs
+    for lm, pair in zip(lam, two, strict=True):
         ref = span if lm.real > 0.0 else 0.0
         env = np.exp(lm.real * (tc - ref))
-        if lm.imag > 0.0:
+        if pair:
             cols += [env * np.cos(lm.imag * tc), env * np.sin(lm.imag * tc)]
         else:
             cols.append(env)
@@ -774,11 +780,11 @@ def _refine_growth(
         return out
 
     def fun(p: FloatArray) -> FloatArray:
-        return _project(_exp_basis(tc, unpack(p)), x).residual.ravel()
+        return _project(_exp_basis(tc, unpack(p), pairs), x).residual.ravel()
 
     def jac(p: FloatArray) -> FloatArray:
         lm = unpack(p)
-        basis = _exp_basis(tc, lm)
+        basis = _exp_basis(tc, lm, pairs)
         fit = _project(basis, x)
 
         def dcols(j: int) -> tuple[FloatArray, list[int]]:
