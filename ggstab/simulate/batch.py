@@ -11,6 +11,13 @@ Bounded or tumbling is judged against the linear envelope of the same start
 from the equilibrium never exceeds :data:`BOUND_FACTOR` times the envelope, nor
 :data:`TUMBLE_ANGLE_RAD`. A fixed multiple of the initial angle would misjudge a stable
 body whose own linear transient is several times its start (DeBra–Delp bodies).
+
+A pitch wheel and ring dampers (issue 9) are optional per-case terms: the nonlinear
+model gains the rings' relative spins as states, and the linear prediction and its
+envelope come from :func:`~ggstab.core.motion.linear.linear_system_from_moments` with
+the same wheel and rings (the envelope is over the three angles; with damping, the
+modal envelope holds the decaying modes neutral, so it still bounds the linear
+motion). Without a wheel and rings every number is what the rigid body gives.
 """
 
 from __future__ import annotations
@@ -29,14 +36,15 @@ from ggstab.core.motion.attitude import (
 )
 from ggstab.core.motion.equations import (
     AttitudeModel,
+    RingDampers,
     initial_state,
     jacobi_integral,
     relative_rates,
 )
-from ggstab.core.motion.linear import linear_system
+from ggstab.core.motion.linear import linear_system, linear_system_from_moments
 from ggstab.core.types import BoolArray, FloatArray
 from ggstab.simulate.integrate import integrate
-from ggstab.simulate.linear import envelope, linear_response
+from ggstab.simulate.linear import envelope, excited_growth, linear_response
 
 #: Bounded means staying within this multiple of the linear envelope: room for the
 #: amplitude-dependent frequency shifts and mode coupling of moderate angles, while a
@@ -50,6 +58,9 @@ SAMPLE_BLOCK = 128
 #: The limit never falls below this (rad): a start at the equilibrium itself has a zero
 #: envelope, and rounding alone must not call it tumbling.
 LIMIT_FLOOR_RAD = 1e-9
+#: With a wheel or rings, linear theory says stable when no root's real part (over Ω)
+#: exceeds this: an undamped gyrostat's roots are imaginary up to rounding.
+STABLE_GROWTH = 1e-9
 
 
 @dataclass(frozen=True)
@@ -84,11 +95,21 @@ class BatchResult:
         Largest |yaw|, |pitch|, |roll| over the run.
     jacobi_relative_drift : ndarray, shape (B,)
         Largest change of the Jacobi integral over the run, relative to Ω² times the
-        largest principal moment (the integral itself can be zero).
+        largest principal moment (the integral itself can be zero). With a wheel the
+        integral includes its term (still conserved); with damping (a ring of c > 0)
+        the integral is dissipated, not conserved, and the drift is NaN.
     n_steps : ndarray of int, shape (B,)
         Integrator steps taken.
     status : ndarray of int, shape (B,)
         The integrator's :class:`~ggstab.simulate.integrate.Status` of each case.
+    linear_growth_over_omega : ndarray, shape (B,), or None
+        With a wheel or rings: the largest Re λ over Ω of the linear system with them,
+        over the subsystems (pitch, roll–yaw) the start excites
+        (:func:`~ggstab.simulate.linear.excited_growth`); negative when they decay.
+        None for a batch of rigid bodies.
+    linear_stable : ndarray of bool, shape (B,), or None
+        With a wheel or rings: no root of that linear system has a positive real part
+        (beyond rounding). None for a batch of rigid bodies.
     """
 
     tau: FloatArray
@@ -105,6 +126,8 @@ class BatchResult:
     jacobi_relative_drift: FloatArray
     n_steps: np.ndarray
     status: np.ndarray
+    linear_growth_over_omega: FloatArray | None = None
+    linear_stable: BoolArray | None = None
 
 
 def agrees_with_linear(
@@ -141,6 +164,8 @@ def simulate_batch(
     tau: FloatArray,
     rtol: float,
     progress: Callable[[float], None] | None = None,
+    wheel_over_omega: FloatArray | None = None,
+    dampers: RingDampers | None = None,
 ) -> BatchResult:
     """Simulate B spacecraft from the given starts and judge each against linear theory.
 
@@ -162,14 +187,23 @@ def simulate_batch(
         Integration tolerance (relative, and absolute in orbit-rate units).
     progress : callable, optional
         Called with the fraction of the run done.
+    wheel_over_omega : ndarray, shape (B,), optional
+        Pitch-wheel momentum h/Ω along o2 (unit of the moments).
+    dampers : RingDampers, optional
+        Ring dampers on the flight axes (0, 1, 2 for o1, o2, o3), J in the unit of the
+        moments and c/Ω; they start at rest relative to the body.
 
     Returns
     -------
     BatchResult
     """
     moments = np.asarray(moments, dtype=np.float64)
-    model = AttitudeModel.from_principal(moments)
-    y0 = initial_state(angles_rad, rates_over_omega)
+    gyrostat = wheel_over_omega is not None or dampers is not None
+    model = AttitudeModel.from_principal(moments, wheel_over_omega, dampers)
+    n_rings = model.n_rings
+    n_cases = moments.shape[0]
+    rings0 = np.zeros((n_rings, n_cases)) if n_rings else None
+    y0 = initial_state(angles_rad, rates_over_omega, rings0)
     solution = integrate(model, y0, tau, rtol=rtol, atol=rtol, progress=progress)
     states = solution.y
     n_samples, _, n_cases = states.shape
@@ -187,14 +221,27 @@ def simulate_batch(
             angles[k : k + SAMPLE_BLOCK] = np.moveaxis(euler321_from_dcm(c), 0, 1)
             rates[k : k + SAMPLE_BLOCK] = np.moveaxis(relative_rates(y, c), 0, 1)
             rotation[k : k + SAMPLE_BLOCK] = principal_angle(y[:4])
-            energy = jacobi_integral(model.inertia, y, c)
+            energy = jacobi_integral(
+                model.inertia, y, c, wheel_momentum=model.wheel_momentum, dampers=model.dampers
+            )
             energy_low = np.fmin(energy_low, energy.min(axis=0))
             energy_high = np.fmax(energy_high, energy.max(axis=0))
 
-    a = linear_system(*ratios)
-    x0 = np.concatenate(
-        [angles_rad, euler321_rates(angles_rad, rates_over_omega)]
-    )  # (yaw, pitch, roll, and their rates): the linear state of the same start
+    # (yaw, pitch, roll, and their rates, then the rings at rest): the linear state of
+    # the same start.
+    x0 = np.concatenate([angles_rad, euler321_rates(angles_rad, rates_over_omega)])
+    growth = stable = None
+    if gyrostat:
+        wheel = np.zeros(n_cases) if model.wheel_momentum is None else model.wheel_momentum
+        a = linear_system_from_moments(moments, wheel, model.dampers)
+        if n_rings:
+            x0 = np.concatenate([x0, np.zeros((n_rings, n_cases))])
+        axes = () if model.dampers is None else tuple(int(k) for k in model.dampers.axis)
+        growth = excited_growth(a, x0, axes)
+        with np.errstate(invalid="ignore"):
+            stable = np.max(np.linalg.eigvals(a).real, axis=-1) <= STABLE_GROWTH
+    else:
+        a = linear_system(*ratios)
     with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows
         response = linear_response(a, x0, tau)
     env = envelope(a, x0, response, critical)
@@ -207,9 +254,13 @@ def simulate_batch(
         bounded = success & (peak <= limit)
         max_abs = np.max(np.abs(angles), axis=0)
         # The largest change from the start is the larger distance to the run's extremes.
-        energy_0 = jacobi_integral(model.inertia, states[0])
+        energy_0 = jacobi_integral(
+            model.inertia, states[0], wheel_momentum=model.wheel_momentum, dampers=model.dampers
+        )
         drift = np.fmax(energy_high - energy_0, energy_0 - energy_low) / np.max(moments, axis=1)
         drift[~success] = np.nan
+        if model.dampers is not None:  # dissipated by the rings: no conservation to check
+            drift[np.any(model.dampers.damping > 0.0, axis=0)] = np.nan
     return BatchResult(
         tau=tau,
         angles_rad=angles,
@@ -225,4 +276,6 @@ def simulate_batch(
         jacobi_relative_drift=drift,
         n_steps=np.asarray(solution.n_steps),
         status=np.asarray(solution.status),
+        linear_growth_over_omega=growth,
+        linear_stable=stable,
     )

@@ -108,3 +108,55 @@ def envelope(
     if np.any(regular):
         out[:, regular] = modal_envelope(a[regular], x0[:, regular])
     return np.asarray(out)
+
+
+#: Linear-state indices of the pitch and roll–yaw subsystems (before the rings): the
+#: wheel couples roll and yaw only, and a ring on o2 couples to pitch only, so the two
+#: never exchange motion in linear theory.
+PITCH_STATES = (1, 4)
+ROLL_YAW_STATES = (0, 2, 3, 5)
+
+
+def excited_subsystems(x0: FloatArray) -> tuple[BoolArray, BoolArray]:
+    """Return whether each start (shape (6 + n, B)) moves pitch, and roll–yaw, in linear theory."""
+    x0 = np.asarray(x0, dtype=np.float64)
+    pitch = np.any(x0[list(PITCH_STATES)] != 0.0, axis=0)
+    roll_yaw = np.any(x0[list(ROLL_YAW_STATES)] != 0.0, axis=0)
+    return pitch, roll_yaw
+
+
+def excited_growth(a: FloatArray, x0: FloatArray, ring_axes: tuple[int, ...]) -> FloatArray:
+    """Return the largest Re λ of the subsystems a start excites, shape (B,).
+
+    Parameters
+    ----------
+    a : ndarray, shape (B, 6 + n, 6 + n)
+        State matrices with a wheel and rings
+        (:func:`~ggstab.core.motion.linear.linear_system_from_moments`).
+    x0 : ndarray, shape (6 + n, B)
+        Starts (the rings at rest).
+    ring_axes : tuple of int
+        Flight axis of each ring (0, 1, 2 for o1, o2, o3).
+
+    Returns
+    -------
+    ndarray, shape (B,)
+        The largest real part of the roots (over Ω) of the pitch subsystem (pitch and
+        the rings on o2) if the start moves pitch, and of the roll–yaw subsystem (roll,
+        yaw, the rings on o1 and o3) if it moves roll or yaw: the rate at which this
+        start's linear motion grows (negative: decays). A subsystem the start leaves at
+        rest stays at rest, so its roots do not count. NaN for a start at rest.
+    """
+    rings = [6 + k for k, axis in enumerate(ring_axes) if axis == 1]
+    others = [6 + k for k, axis in enumerate(ring_axes) if axis != 1]
+    out = np.full(a.shape[0], -np.inf)
+    for states, moved in zip(
+        ([*PITCH_STATES, *rings], [*ROLL_YAW_STATES, *others]), excited_subsystems(x0), strict=True
+    ):
+        if np.any(moved):
+            index = np.asarray(states, dtype=np.int64)
+            sub = a[np.ix_(np.flatnonzero(moved), index, index)]
+            rate = np.max(np.linalg.eigvals(sub).real, axis=-1)
+            out[moved] = np.fmax(out[moved], rate)
+    out[~np.isfinite(out)] = np.nan
+    return out
