@@ -246,6 +246,20 @@ def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, li
                 "table; give samples_per_orbit instead",
             )
         )
+    craft = base.spacecraft
+    if craft.wheel_momentum_N_m_s != 0.0 or craft.dampers:
+        # The sweep's evaluation has no wheel or damper columns: its linear verdicts are
+        # the rigid body's, so a simulation beside them would be judged against the
+        # wrong theory. Simulated sweeps are of rigid bodies only.
+        what = "a pitch wheel" if craft.wheel_momentum_N_m_s != 0.0 else "ring dampers"
+        issues.append(
+            ConfigIssue(
+                "simulation",
+                f"the base spacecraft has {what}: a simulated sweep simulates rigid bodies "
+                "only (simulate single configs with `ggstab simulate`, or drop "
+                "[simulation] from the sweep)",
+            )
+        )
     per_orbit = table.samples_per_orbit
     if per_orbit is None and table.sample_s is None:
         per_orbit = 100

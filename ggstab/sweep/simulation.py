@@ -5,6 +5,10 @@ swept values of them) and runs through :func:`ggstab.simulate.batch.simulate_bat
 with the principal moments, ratios and region the linear evaluation found. The
 integrator steps every case on its own, so a case's row does not depend on the
 chunk it ran in. Cases that are not bodies are not simulated: their cells are empty.
+
+Swept cases are rigid bodies: the evaluation has no wheel or damper columns, so
+:mod:`ggstab.sweep.load` refuses a ``[simulation]`` for a base with a pitch wheel or
+ring dampers, and no wheel or rings reach :func:`simulate_batch` from here.
 """
 
 from __future__ import annotations
