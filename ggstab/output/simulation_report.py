@@ -27,8 +27,7 @@ def _g(x: float | None, digits: int = 6) -> str:
 
 def _headline(s: Simulation) -> Text:
     text = Text(s.motion.upper(), style="bold green" if s.bounded else "bold red")
-    lin = s.analysis
-    text.append(f"  linear theory: {lin.region.label}", style="dim")
+    text.append(f"  linear theory: {s.linear_label}", style="dim")
     if s.agrees_with_linear is False:
         text.append("  — DISAGREES WITH LINEAR THEORY", style="bold yellow")
     text.append("\n" + visible(s.explanation))
@@ -68,7 +67,8 @@ def _comparison(s: Simulation) -> Table:
     )
     lin_pitch, lin_ry = s.linear_frequencies_over_omega
     measured = s.frequencies_over_omega
-    stable = s.analysis.stable
+    # With a wheel or dampers the rigid body's linear frequencies are not the body's own.
+    stable = s.analysis.stable and not s.gyrostat
     rows = (
         ("pitch frequency / Ω", None if measured is None else measured[0], lin_pitch),
         ("roll–yaw frequency 1 / Ω", None if measured is None else measured[1][0], lin_ry[0]),
@@ -78,10 +78,16 @@ def _comparison(s: Simulation) -> Table:
         t.add_row(label, _g(value, 7), _g(linear, 7) if stable else "—")
     t.add_row(
         "growth rate / Ω",
-        _g(s.growth_over_omega, 5) if not s.bounded else "—",
+        _g(s.growth_over_omega, 5) if not s.bounded or s.gyrostat else "—",
         _g(s.linear_growth_over_omega, 5),
     )
-    t.add_row("Jacobi integral relative drift", _g(s.jacobi_relative_drift, 2), "0 (conserved)")
+    t.add_row(
+        "Jacobi integral relative drift",
+        _g(s.jacobi_relative_drift, 2),
+        "— (dissipated by the dampers)"
+        if s.gyrostat and not math.isfinite(s.jacobi_relative_drift)
+        else "0 (conserved)",
+    )
     return t
 
 

@@ -3,6 +3,12 @@
 :func:`simulate_cases` runs every case of a ``ggstab simulate`` invocation in vectorized
 batches, then measures each trajectory (libration frequencies, growth rate) and says
 whether the nonlinear motion agrees with linear theory.
+
+A spacecraft with a pitch wheel or ring dampers (issue 9) is simulated with them: the
+rings' relative spins are extra states, and linear theory is that of the same wheel and
+rings. Such a body's growth or decay rate is measured whether or not the motion stays
+bounded (a damped body's libration decays: the rate is then negative), beside the
+largest Re λ of the modes its start excites.
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ggstab.assess.analysis import Analysis, analyze
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
@@ -80,15 +87,25 @@ class Simulation:
         Measured ``(pitch, (roll_yaw_1, roll_yaw_2))`` over Ω, NaN where not measurable;
         None when the motion is not bounded.
     growth_over_omega : float or None
-        Measured largest growth rate over Ω; None when bounded.
+        Measured largest growth rate over Ω; None when bounded. With a wheel or ring
+        dampers it is measured bounded or not (negative: the libration decays), over
+        the angles of the subsystems (pitch, roll–yaw) the start moves.
     jacobi_relative_drift : float
-        See :class:`~ggstab.simulate.batch.BatchResult`.
+        See :class:`~ggstab.simulate.batch.BatchResult`: NaN with damping (the
+        integral is then dissipated, not conserved).
     n_steps : int
         Integrator steps.
     integrator_status : Status
         How the integration ended.
     explanation : str
         The verdict in words.
+    gyrostat_linear_growth_over_omega : float or None
+        With a wheel or ring dampers: the largest Re λ over Ω of the linear system
+        with them, over the subsystems the start moves (negative when they decay);
+        None for a rigid body.
+    gyrostat_linear_stable : bool or None
+        With a wheel or ring dampers: no root of that linear system grows; None for a
+        rigid body (then ``analysis.stable`` is the linear verdict).
     """
 
     analysis: Analysis
@@ -111,6 +128,8 @@ class Simulation:
     n_steps: int
     integrator_status: Status
     explanation: str
+    gyrostat_linear_growth_over_omega: float | None = None
+    gyrostat_linear_stable: bool | None = None
 
     @property
     def case(self) -> Case:
@@ -134,9 +153,32 @@ class Simulation:
         return pitch, (low, high)
 
     @property
+    def gyrostat(self) -> bool:
+        """The spacecraft has a pitch wheel or ring dampers (simulated with them)."""
+        return self.gyrostat_linear_stable is not None
+
+    @property
+    def linear_stable(self) -> bool:
+        """Linear theory's verdict of the body as simulated (wheel and rings included)."""
+        if self.gyrostat_linear_stable is not None:
+            return self.gyrostat_linear_stable
+        return self.analysis.stable
+
+    @property
     def linear_growth_over_omega(self) -> float:
-        """Largest real part of the linear roots over Ω (0 for a stable body)."""
+        """Largest real part of the linear roots over Ω (0 for a stable rigid body).
+
+        With a wheel or ring dampers, that of the linear system with them over the
+        subsystems the start moves: negative when the start's motion decays.
+        """
+        if self.gyrostat_linear_growth_over_omega is not None:
+            return self.gyrostat_linear_growth_over_omega
         return float(np.max(self.analysis.roots_over_omega.real.clip(min=0.0)))
+
+    @property
+    def linear_label(self) -> str:
+        """Linear theory's verdict in words: the region, and with a wheel or dampers theirs."""
+        return _linear_label(self)
 
     @property
     def passed(self) -> bool:
@@ -153,6 +195,15 @@ class Plan:
     rates_over_omega: FloatArray
     spacing: float
     n_samples: int
+    wheel_over_omega: float = 0.0
+    damper_axes: tuple[int, ...] = ()
+    damper_inertia: tuple[float, ...] = ()
+    damper_damping_over_omega: tuple[float, ...] = ()
+
+    @property
+    def gyrostat(self) -> bool:
+        """A wheel of non-zero momentum or ring dampers are simulated."""
+        return self.wheel_over_omega != 0.0 or bool(self.damper_axes)
 
 
 def start_rotation_rad(settings: SimulationSettings) -> float:
@@ -184,9 +235,9 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
     Raises
     ------
     SimulationError
-        Rates in deg/s or a sample interval in seconds without an orbit, a rate above
-        :data:`MAX_RATE_OVER_OMEGA`, a single sample, or more samples than
-        :data:`MAX_SAMPLE_POINTS`.
+        Rates in deg/s, a sample interval in seconds, a wheel or a damping ring without
+        an orbit (h/Ω and c/Ω need Ω), a rate above :data:`MAX_RATE_OVER_OMEGA`, a
+        single sample, or more samples than :data:`MAX_SAMPLE_POINTS`.
     """
     analysis = analyze(case)
     omega = analysis.omega_rad_s
@@ -197,6 +248,7 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
             f"{case.source}: {asked} need the orbit rate, but the config has no [orbit] "
             "table (add one, e.g. [orbit] altitude_km = 700)"
         )
+    wheel, axes, inertia, damping = _wheel_and_dampers(case, analysis)
     speed = float(np.linalg.norm(rates)) / omega if omega is not None else 0.0
     if speed > MAX_RATE_OVER_OMEGA:
         assert omega is not None
@@ -223,6 +275,45 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
         rates_over_omega=rates / omega if omega is not None else rates,
         spacing=spacing,
         n_samples=n_samples,
+        wheel_over_omega=wheel,
+        damper_axes=axes,
+        damper_inertia=inertia,
+        damper_damping_over_omega=damping,
+    )
+
+
+def _wheel_and_dampers(
+    case: Case, analysis: Analysis
+) -> tuple[float, tuple[int, ...], tuple[float, ...], tuple[float, ...]]:
+    """Return h/Ω, the rings' flight axes, J (kg m²) and c/Ω of a case's spacecraft."""
+    craft = case.spacecraft
+    omega = analysis.omega_rad_s
+    h = float(craft.wheel_momentum_N_m_s)
+    damped = [
+        d.name or f"damper {k + 1}" for k, d in enumerate(craft.dampers) if d.damping_N_m_s != 0.0
+    ]
+    if omega is None and (h != 0.0 or damped):
+        what = "a pitch wheel's momentum" if h != 0.0 else f"the ring damper {damped[0]!r}"
+        raise SimulationError(
+            f"{case.source}: {what} is simulated over the orbit rate (h/Ω, c/Ω), but the "
+            "config has no [orbit] table (add one, e.g. [orbit] altitude_km = 700)"
+        )
+    scale = 1.0 / omega if omega is not None else 0.0
+    axes = craft.flight_damper_axes()
+    moments = np.asarray(analysis.moments_kg_m2, dtype=np.float64)
+    for axis in set(axes):
+        rings = sum(d.inertia_kg_m2 for d, a in zip(craft.dampers, axes, strict=True) if a == axis)
+        if not rings < moments[axis]:
+            raise SimulationError(
+                f"{case.source}: the ring dampers on flight axis o{axis + 1} have "
+                f"{rings:g} kg m² of axial inertia, not less than the body's moment "
+                f"{moments[axis]:g} kg m² about that axis (which includes them)"
+            )
+    return (
+        h * scale,
+        axes,
+        tuple(float(d.inertia_kg_m2) for d in craft.dampers),
+        tuple(float(d.damping_N_m_s) * scale for d in craft.dampers),
     )
 
 
@@ -266,9 +357,11 @@ def simulate(
     SimulationError
         More samples over all cases than :data:`MAX_SAMPLE_POINTS`.
     """
-    groups: dict[int, list[int]] = {}
+    # Batches share a sample count, ring axes and whether there is a wheel (the model's
+    # state and terms); rigid bodies run exactly as they always did.
+    groups: dict[tuple[int, tuple[int, ...], bool], list[int]] = {}
     for i, p in enumerate(plans):
-        groups.setdefault(p.n_samples, []).append(i)
+        groups.setdefault((p.n_samples, p.damper_axes, p.wheel_over_omega != 0.0), []).append(i)
     points = sum(p.n_samples for p in plans)
     if points > MAX_SAMPLE_POINTS:
         raise SimulationError(
@@ -277,7 +370,7 @@ def simulate(
         )
     results: dict[int, Simulation] = {}
     done = 0.0
-    for n_samples, members in groups.items():
+    for (n_samples, _, _), members in groups.items():
         share = n_samples * len(members) / points
         start = done
 
@@ -300,6 +393,16 @@ def run_batch(
 ) -> BatchResult:
     """Simulate planned cases of ``n_samples`` samples each as one vectorized batch."""
     analyses = [p.analysis for p in plans]
+    wheel = None
+    if any(p.wheel_over_omega != 0.0 for p in plans):
+        wheel = np.array([p.wheel_over_omega for p in plans])
+    dampers = None
+    if plans and plans[0].damper_axes:
+        dampers = RingDampers(
+            np.array(plans[0].damper_axes),
+            np.array([p.damper_inertia for p in plans]).T,
+            np.array([p.damper_damping_over_omega for p in plans]).T,
+        )
     return simulate_batch(
         moments=np.array([a.moments_kg_m2 for a in analyses]),
         ratios=(
@@ -313,6 +416,8 @@ def run_batch(
         tau=sample_times(np.array([p.spacing for p in plans]), n_samples),
         rtol=rtol,
         progress=progress,
+        wheel_over_omega=wheel,
+        dampers=dampers,
     )
 
 
@@ -324,14 +429,26 @@ def _simulation(
     rotation = batch.rotation_rad[:, b]
     bounded = bool(batch.bounded[b])
     integrated = bool(batch.success[b])
+    gyrostat = batch.linear_stable is not None
+    stable = bool(batch.linear_stable[b]) if batch.linear_stable is not None else analysis.stable
+    linear_growth = (
+        float(batch.linear_growth_over_omega[b])
+        if batch.linear_growth_over_omega is not None
+        else None
+    )
     agrees, predicted = agrees_with_linear(
         np.array(bounded),
-        np.array(analysis.stable),
+        np.array(stable),
         np.array(_critical(analysis)),
         batch.envelope_rad[:, b : b + 1],
     )
-    frequencies = _frequencies(analysis, tau, angles) if bounded else None
-    growth = None if bounded or not integrated else _growth(tau, angles, rotation)
+    frequencies = _frequencies(analysis, tau, angles, rigid=not gyrostat) if bounded else None
+    if gyrostat:
+        # Measured bounded or not: a damped body's decay rate is its verdict's evidence.
+        channels = _excited_channels(settings)
+        growth = _growth(tau, angles[channels], rotation) if integrated and channels else None
+    else:
+        growth = None if bounded or not integrated else _growth(tau, angles, rotation)
     sim = Simulation(
         analysis=analysis,
         settings=settings,
@@ -353,6 +470,8 @@ def _simulation(
         n_steps=int(batch.n_steps[b]),
         integrator_status=Status(int(batch.status[b])),
         explanation="",
+        gyrostat_linear_growth_over_omega=linear_growth,
+        gyrostat_linear_stable=stable if gyrostat else None,
     )
     return replace(sim, explanation=_explain(sim))
 
@@ -361,13 +480,25 @@ def _critical(analysis: Analysis) -> bool:
     return analysis.region.code == Region.CRITICAL
 
 
+def _excited_channels(settings: SimulationSettings) -> list[int]:
+    """Return the angle rows (yaw 0, pitch 1, roll 2) of the subsystems the start moves."""
+    from ggstab.core.motion.attitude import euler321_rates
+    from ggstab.simulate.linear import excited_subsystems
+
+    angles = np.asarray(settings.angles_rad, dtype=np.float64)[:, None]
+    rates = np.asarray(settings.rates_rad_s, dtype=np.float64)[:, None]
+    pitch, roll_yaw = excited_subsystems(np.concatenate([angles, euler321_rates(angles, rates)]))
+    return ([1] if pitch[0] else []) + ([0, 2] if roll_yaw[0] else [])
+
+
 def _frequencies(
-    analysis: Analysis, tau: FloatArray, angles: FloatArray
+    analysis: Analysis, tau: FloatArray, angles: FloatArray, rigid: bool = True
 ) -> tuple[float, tuple[float, float]]:
     linear_pitch, low, high = (m.frequency_over_omega for m in analysis.modes)
     step = _fit_stride(tau)
     tau, angles = tau[::step], angles[:, ::step]
-    stable = analysis.stable
+    # The rigid body's modes guide the fit; a wheel or rings move them (no guess then).
+    stable = analysis.stable and rigid
     pitch = _tones(tau, angles[1:2], np.array([linear_pitch]) if stable else None)
     roll_yaw = _tones(tau, angles[[2, 0]], np.array([low, high]) if stable else None)
     if stable and np.isnan(roll_yaw).sum() == 1:
@@ -414,9 +545,37 @@ def _fit_stride(tau: FloatArray) -> int:
     return max(1, min(math.ceil(tau.size / MAX_FIT_SAMPLES), int(per_orbit // MIN_FIT_PER_ORBIT)))
 
 
+def _linear_label(s: Simulation) -> str:
+    if not s.gyrostat:
+        return s.analysis.region.label
+    craft = s.case.spacecraft
+    parts = [
+        *(["wheel"] if craft.wheel_momentum_N_m_s != 0.0 else []),
+        *(["dampers"] if craft.dampers else []),
+    ]
+    verdict = "stable" if s.linear_stable else "unstable"
+    return f"{verdict} with {' and '.join(parts)}; rigid: {s.analysis.region.label}"
+
+
+def _measured_rate(s: Simulation) -> str:
+    # A wheel's or damper's evidence: the measured rate beside the linear one.
+    if not s.gyrostat or s.growth_over_omega is None:
+        return ""
+    sign = "growth" if s.growth_over_omega > 0.0 else "decay"
+    return (
+        f" Measured {sign} rate σ/Ω {s.growth_over_omega:.3g} (linear "
+        f"{s.linear_growth_over_omega:.3g})."
+    )
+
+
 def _explain(s: Simulation) -> str:
+    return _explain_motion(s) + _measured_rate(s)
+
+
+def _explain_motion(s: Simulation) -> str:
     orbits = s.settings.orbits
     lin = s.analysis
+    label = _linear_label(s)
     if not s.integrated:
         why = (
             f"it took more than {DEFAULT_MAX_STEPS} steps (the motion is too fast for "
@@ -463,25 +622,25 @@ def _explain(s: Simulation) -> str:
             "prediction, and this run is the answer for this start only."
         )
     if s.agrees_with_linear:
-        return f"{motion} This agrees with linear theory ({lin.region.label})."
+        return f"{motion} This agrees with linear theory ({label})."
     if s.bounded:
         growth = s.linear_growth_over_omega
         factor = math.exp(min(growth * float(s.tau[-1]), 700.0))
         if factor >= 10.0:
             return (
                 f"{motion} This DISAGREES with linear theory, which says unstable "
-                f"({lin.region.label}) with growth ×{factor:.3g} over this run: the start "
+                f"({label}) with growth ×{factor:.3g} over this run: the start "
                 "excites no unstable mode (an exact equilibrium, or a start along a "
                 "stable mode), so rounding alone would have to grow."
             )
         needed = math.log(10.0) / (2.0 * math.pi * growth) if growth > 0.0 else math.inf
         return (
             f"{motion} This DISAGREES with linear theory, which says unstable "
-            f"({lin.region.label}) with growth e^({growth:.3g} Ω t): only ×{factor:.3g} "
+            f"({label}) with growth e^({growth:.3g} Ω t): only ×{factor:.3g} "
             f"over this run. Simulate at least {needed:.3g} orbits to see it grow tenfold."
         )
     return (
         f"{motion} This DISAGREES with linear theory, which says stable "
-        f"({lin.region.label}): the start is outside the region where linear theory "
+        f"({label}): the start is outside the region where linear theory "
         "holds (try smaller initial angles and rates)."
     )

@@ -487,7 +487,6 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
 
     Plain text (the name and source are not yet escaped for mathtext).
     """
-    region = sim.analysis.region
     failed = _failed_orbit(sim)
     exit_orbit = _tumble_orbit(sim)
     if failed is not None:
@@ -502,7 +501,7 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
         agreement = "agrees with linear theory"
     else:
         agreement = "DISAGREES with linear theory"
-    if sim.frequencies_over_omega is not None:
+    if sim.frequencies_over_omega is not None and not sim.gyrostat:
         (pitch, (ry1, ry2)), (lin_p, (lin1, lin2)) = (
             sim.frequencies_over_omega,
             sim.linear_frequencies_over_omega,
@@ -512,6 +511,8 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
             f"{_number(ry1)} ({_number(lin1)}), {_number(ry2)} ({_number(lin2)})"
         )
     else:
+        # Also a wheel's or damper's body, bounded or not: its growth or decay rate is
+        # the evidence (the rigid body's linear frequencies are not its own).
         numbers = (
             f"growth σ/Ω {_number(sim.growth_over_omega)} "
             f"(linear {_number(sim.linear_growth_over_omega)})"
@@ -519,7 +520,10 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
     return (
         _shorten(sim.case.spacecraft.name, 48),
         _shorten(str(sim.case.source), 64, keep_end=True),
-        f"linear theory: {region.label}",
+        # A wheel's or damper's verdict comes with the rigid region's: keep it in its panel.
+        _shorten(f"linear theory: {sim.linear_label}", 64)
+        if sim.gyrostat
+        else f"linear theory: {sim.linear_label}",
         f"simulated: {motion}; {agreement}",
         numbers,
     )
