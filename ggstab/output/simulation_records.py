@@ -43,9 +43,11 @@ def simulation_record(s: Simulation) -> Record:
     dict
         ``source, name, error`` (None), ``bounded, agrees_with_linear, integrated,
         max_abs_deg {yaw, pitch, roll}, frequencies_over_omega {pitch, roll_yaw}``
-        (None unless bounded), ``growth_over_omega`` (None when bounded),
-        ``jacobi_relative_drift, orbits, omega_rad_s`` and ``linear`` (the ``check``
-        record of the same body), with the start, the linear envelope and the linear
+        (None unless bounded), ``growth_over_omega`` (None when bounded, except for a
+        body with a wheel or ring dampers, whose measured growth or decay rate it always
+        is: negative when the libration decays), ``jacobi_relative_drift`` (None under
+        damping, which dissipates the integral), ``orbits, omega_rad_s`` and ``linear``
+        (the ``check`` record of the same body), with the start, the linear envelope and the linear
         frequencies and growth beside the measured ones.
     """
     omega = s.omega_rad_s
