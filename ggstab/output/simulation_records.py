@@ -114,6 +114,16 @@ def _cell(x: float | None, digits: int = 4) -> str:
     return "—" if x is None else f"{x:.{digits}g}"
 
 
+def _linear_cell(linear: Record) -> str:
+    # With a wheel or dampers the verdict is the damped one, beside the rigid region.
+    wheel = linear.get("wheel") or {}
+    extras = bool(wheel.get("momentum_N_m_s")) or bool(linear.get("dampers"))
+    if not extras:
+        return str(linear["region"])
+    damped = "stable" if linear["stable"] else "unstable"
+    return f"{damped} with wheel/dampers (rigid: {linear['region']})"
+
+
 def _verdict(r: Record) -> str:
     if r["error"] is not None:
         return "error"
@@ -142,7 +152,7 @@ def simulations_markdown(records: Sequence[Record]) -> str:
             row = [
                 markdown(r["source"]),
                 markdown(r["name"]),
-                markdown(r["linear"]["region"]),
+                markdown(_linear_cell(r["linear"])),
                 _verdict(r),
                 " / ".join(_cell(m[a], 3) for a in _ANGLES),
                 freq,

@@ -106,6 +106,8 @@ class BatchResult:
         With a wheel or rings: the largest Re λ over Ω of the linear system with them,
         over the subsystems (pitch, roll–yaw) the start excites
         (:func:`~ggstab.simulate.linear.excited_growth`); negative when they decay.
+    linear_growth_from_pitch : ndarray of bool, shape (B,), or None
+        That rate is the pitch subsystem's (else roll–yaw's).
         None for a batch of rigid bodies.
     linear_stable : ndarray of bool, shape (B,), or None
         With a wheel or rings: no root of that linear system has a positive real part
@@ -127,6 +129,7 @@ class BatchResult:
     n_steps: np.ndarray
     status: np.ndarray
     linear_growth_over_omega: FloatArray | None = None
+    linear_growth_from_pitch: BoolArray | None = None
     linear_stable: BoolArray | None = None
 
 
@@ -230,14 +233,14 @@ def simulate_batch(
     # (yaw, pitch, roll, and their rates, then the rings at rest): the linear state of
     # the same start.
     x0 = np.concatenate([angles_rad, euler321_rates(angles_rad, rates_over_omega)])
-    growth = stable = None
+    growth = stable = from_pitch = None
     if gyrostat:
         wheel = np.zeros(n_cases) if model.wheel_momentum is None else model.wheel_momentum
         a = linear_system_from_moments(moments, wheel, model.dampers)
         if n_rings:
             x0 = np.concatenate([x0, np.zeros((n_rings, n_cases))])
         axes = () if model.dampers is None else tuple(int(k) for k in model.dampers.axis)
-        growth = excited_growth(a, x0, axes)
+        growth, from_pitch = excited_growth(a, x0, axes)
         with np.errstate(invalid="ignore"):
             stable = np.max(np.linalg.eigvals(a).real, axis=-1) <= STABLE_GROWTH
     else:
@@ -278,4 +281,5 @@ def simulate_batch(
         status=np.asarray(solution.status),
         linear_growth_over_omega=growth,
         linear_stable=stable,
+        linear_growth_from_pitch=from_pitch,
     )

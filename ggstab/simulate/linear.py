@@ -125,8 +125,10 @@ def excited_subsystems(x0: FloatArray) -> tuple[BoolArray, BoolArray]:
     return pitch, roll_yaw
 
 
-def excited_growth(a: FloatArray, x0: FloatArray, ring_axes: tuple[int, ...]) -> FloatArray:
-    """Return the largest Re λ of the subsystems a start excites, shape (B,).
+def excited_growth(
+    a: FloatArray, x0: FloatArray, ring_axes: tuple[int, ...]
+) -> tuple[FloatArray, BoolArray]:
+    """Return the largest Re λ of the subsystems a start excites, and which one it is.
 
     Parameters
     ----------
@@ -140,23 +142,29 @@ def excited_growth(a: FloatArray, x0: FloatArray, ring_axes: tuple[int, ...]) ->
 
     Returns
     -------
-    ndarray, shape (B,)
+    growth : ndarray, shape (B,)
         The largest real part of the roots (over Ω) of the pitch subsystem (pitch and
         the rings on o2) if the start moves pitch, and of the roll–yaw subsystem (roll,
         yaw, the rings on o1 and o3) if it moves roll or yaw: the rate at which this
         start's linear motion grows (negative: decays). A subsystem the start leaves at
         rest stays at rest, so its roots do not count. NaN for a start at rest.
+    from_pitch : ndarray of bool, shape (B,)
+        The largest is the pitch subsystem's (else roll–yaw's): the one a measurement of
+        the same rate must fit.
     """
     rings = [6 + k for k, axis in enumerate(ring_axes) if axis == 1]
     others = [6 + k for k, axis in enumerate(ring_axes) if axis != 1]
-    out = np.full(a.shape[0], -np.inf)
+    rates = []
     for states, moved in zip(
         ([*PITCH_STATES, *rings], [*ROLL_YAW_STATES, *others]), excited_subsystems(x0), strict=True
     ):
+        rate = np.full(a.shape[0], -np.inf)
         if np.any(moved):
             index = np.asarray(states, dtype=np.int64)
             sub = a[np.ix_(np.flatnonzero(moved), index, index)]
-            rate = np.max(np.linalg.eigvals(sub).real, axis=-1)
-            out[moved] = np.fmax(out[moved], rate)
+            rate[moved] = np.max(np.linalg.eigvals(sub).real, axis=-1)
+        rates.append(rate)
+    pitch, roll_yaw = rates
+    out = np.fmax(pitch, roll_yaw)
     out[~np.isfinite(out)] = np.nan
-    return out
+    return out, pitch >= roll_yaw

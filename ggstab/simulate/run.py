@@ -445,8 +445,13 @@ def _simulation(
     frequencies = _frequencies(analysis, tau, angles, rigid=not gyrostat) if bounded else None
     if gyrostat:
         # Measured bounded or not: a damped body's decay rate is its verdict's evidence.
-        channels = _excited_channels(settings)
-        growth = _growth(tau, angles[channels], rotation) if integrated and channels else None
+        # Pitch and roll–yaw are separate linear subsystems: fitted together, an
+        # undamped pitch libration beside a decaying roll–yaw one gave the pencil a
+        # spurious growing term. Fit the subsystem whose linear rate is the reported one.
+        assert batch.linear_growth_from_pitch is not None
+        rows = [1] if batch.linear_growth_from_pitch[b] else [0, 2]
+        moved = [c for c in _excited_channels(settings) if c in rows]
+        growth = _growth(tau, angles[moved], rotation) if integrated and moved else None
     else:
         growth = None if bounded or not integrated else _growth(tau, angles, rotation)
     sim = Simulation(
