@@ -247,49 +247,8 @@ class AttitudeModel:
             and ``ρ' = −(c/J) ρ − a·ω'`` (module docstring). Without them the
             arithmetic is exactly that of the rigid body.
         """
-        if self.wheel_momentum is not None or self.dampers is not None:
-            return self._rhs_gyrostat(y)
-        q0, q1, q2, q3, w1, w2, w3 = y
-        a11, a22, a33, a12, a13, a23 = self._parts
-        b11, b22, b33, b12, b13, b23 = self._inverse_parts
-        inv_n = 1.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        # Orbit normal n̂ and radial r̂ in body components (columns 2 and 3 of C_BO).
-        n1 = 2.0 * (q1 * q2 + q0 * q3) * inv_n
-        n2 = (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * inv_n
-        n3 = 2.0 * (q2 * q3 - q0 * q1) * inv_n
-        r1 = 2.0 * (q1 * q3 - q0 * q2) * inv_n
-        r2 = 2.0 * (q2 * q3 + q0 * q1) * inv_n
-        r3 = (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * inv_n
-        # Angular momentum H = I ω and I r̂.
-        h1 = a11 * w1 + a12 * w2 + a13 * w3
-        h2 = a12 * w1 + a22 * w2 + a23 * w3
-        h3 = a13 * w1 + a23 * w2 + a33 * w3
-        g1 = a11 * r1 + a12 * r2 + a13 * r3
-        g2 = a12 * r1 + a22 * r2 + a23 * r3
-        g3 = a13 * r1 + a23 * r2 + a33 * r3
-        # Torque-free gyroscopic term H × ω plus the gravity gradient 3 r̂ × I r̂.
-        m1 = h2 * w3 - h3 * w2 + 3.0 * (r2 * g3 - r3 * g2)
-        m2 = h3 * w1 - h1 * w3 + 3.0 * (r3 * g1 - r1 * g3)
-        m3 = h1 * w2 - h2 * w1 + 3.0 * (r1 * g2 - r2 * g1)
-        # Rate relative to the orbit frame: ω_B/O = ω_B/N − n̂ (Ω = 1).
-        p = w1 - n1
-        s = w2 - n2
-        r = w3 - n3
-        return np.stack(
-            [
-                -0.5 * (q1 * p + q2 * s + q3 * r),
-                0.5 * (q0 * p - q3 * s + q2 * r),
-                0.5 * (q3 * p + q0 * s - q1 * r),
-                0.5 * (q1 * s - q2 * p + q0 * r),
-                b11 * m1 + b12 * m2 + b13 * m3,
-                b12 * m1 + b22 * m2 + b23 * m3,
-                b13 * m1 + b23 * m2 + b33 * m3,
-            ]
-        )
-
-    def _rhs_gyrostat(self, y: FloatArray) -> FloatArray:
-        # The rigid-body arithmetic of rhs with the wheel and ring terms added; kept
-        # apart so that the rigid body's results stay bit for bit what they were.
+        # Without a wheel or rings the added terms are skipped, not added as zeros: the
+        # rigid body's arithmetic (and so its results, bit for bit) is the same as before.
         q0, q1, q2, q3, w1, w2, w3 = y[:STATE_SIZE]
         a11, a22, a33, a12, a13, a23 = self._parts
         b11, b22, b33, b12, b13, b23 = self._inverse_parts
