@@ -96,6 +96,26 @@ class Spacecraft:
         """
         return tuple(self.attitude.index(d.axis) for d in self.dampers)
 
+    def gyrostat_over_omega(
+        self, omega_rad_s: float | None
+    ) -> tuple[float, tuple[int, ...], tuple[float, ...], tuple[float, ...]]:
+        """Return the wheel and rings in orbit-rate units, as the core's models take them.
+
+        Returns
+        -------
+        tuple
+            ``(h/Ω, ring flight axes, ring inertias J (kg m²), ring dampings c/Ω)``;
+            h/Ω and c/Ω in kg m². Without an orbit (``omega_rad_s`` None) they are 0:
+            the config allows only zero momentum and damping there.
+        """
+        scale = 1.0 / omega_rad_s if omega_rad_s else 0.0
+        return (
+            self.wheel_momentum_N_m_s * scale,
+            self.flight_damper_axes(),
+            tuple(float(d.inertia_kg_m2) for d in self.dampers),
+            tuple(float(d.damping_N_m_s) * scale for d in self.dampers),
+        )
+
     def flight_tensor(self) -> FloatArray:
         """Return the tensor in flight axes: rows/columns reordered to (o1, o2, o3)."""
         idx = np.array(self.attitude)

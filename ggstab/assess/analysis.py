@@ -261,15 +261,11 @@ def _damped(
     """Return the linear verdict with the wheel and dampers (roots, growth, Krein signs)."""
     sc = case.spacecraft
     omega = case.orbit.omega_rad_s if case.orbit is not None else None
-    # The edge of orbit-rate units: h/Ω and c/Ω in kg m² (the config requires an orbit
-    # for nonzero values, so None means both are zero).
-    h = sc.wheel_momentum_N_m_s / omega if omega else 0.0
+    h, axes, inertia, damping = sc.gyrostat_over_omega(omega)
     dampers = None
     if sc.dampers:
         dampers = RingDampers(
-            np.array(sc.flight_damper_axes()),
-            np.array([[d.inertia_kg_m2] for d in sc.dampers]),
-            np.array([[d.damping_N_m_s / omega if omega else 0.0] for d in sc.dampers]),
+            np.array(axes), np.array(inertia)[:, None], np.array(damping)[:, None]
         )
     i1, i2, i3 = (float(v) for v in moments)
     scale = float(np.max(moments))

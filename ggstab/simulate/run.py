@@ -298,8 +298,7 @@ def _wheel_and_dampers(
             f"{case.source}: {what} is simulated over the orbit rate (h/Ω, c/Ω), but the "
             "config has no [orbit] table (add one, e.g. [orbit] altitude_km = 700)"
         )
-    scale = 1.0 / omega if omega is not None else 0.0
-    axes = craft.flight_damper_axes()
+    wheel, axes, inertia, damping = craft.gyrostat_over_omega(omega)
     moments = np.asarray(analysis.moments_kg_m2, dtype=np.float64)
     for axis in set(axes):
         rings = sum(d.inertia_kg_m2 for d, a in zip(craft.dampers, axes, strict=True) if a == axis)
@@ -309,12 +308,7 @@ def _wheel_and_dampers(
                 f"{rings:g} kg m² of axial inertia, not less than the body's moment "
                 f"{moments[axis]:g} kg m² about that axis (which includes them)"
             )
-    return (
-        h * scale,
-        axes,
-        tuple(float(d.inertia_kg_m2) for d in craft.dampers),
-        tuple(float(d.damping_N_m_s) * scale for d in craft.dampers),
-    )
+    return wheel, axes, inertia, damping
 
 
 def simulate_cases(
