@@ -274,3 +274,12 @@ def test_a_torque_free_sphere_has_no_frequencies_and_captures_everything(
     assert f["pitch"] is None and f["roll_yaw"] == [None, None]
     (c,) = result["capture"]
     assert c["bounded_deg"] == 89.0 and c["unbounded_deg"] is None
+
+
+def test_a_wheel_far_beyond_the_orbit_rate_is_refused_not_chased(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    text = DEBRA_DELP + "[wheel]\nmomentum_N_m_s = 1e6\n"
+    r = cli(capsys, "simulate", write(tmp_path, "w.toml", text), "--orbits", "2")
+    assert r.code == 2
+    assert "nutate" in r.err and "w.toml" in r.err

@@ -300,6 +300,17 @@ def _wheel_and_dampers(
         )
     wheel, axes, inertia, damping = craft.gyrostat_over_omega(omega)
     moments = np.asarray(analysis.moments_kg_m2, dtype=np.float64)
+    # A wheel's nutation runs at about h/sqrt(I1 I3) (over Ω): far above the orbit rate
+    # the run is a stiff spin the integrator would chase step by step for minutes, as
+    # with a large initial rate.
+    nutation = abs(wheel) / math.sqrt(moments[0] * moments[2])
+    if nutation > MAX_RATE_OVER_OMEGA:
+        raise SimulationError(
+            f"{case.source}: the wheel's {craft.wheel_momentum_N_m_s:.6g} N m s makes the "
+            f"body nutate at about {nutation:.3g} times the orbit rate; at most "
+            f"{MAX_RATE_OVER_OMEGA:g} times is a libration problem for simulate "
+            "(check and map give the linear verdict at any momentum)"
+        )
     for axis in set(axes):
         rings = sum(d.inertia_kg_m2 for d, a in zip(craft.dampers, axes, strict=True) if a == axis)
         if not rings < moments[axis]:
