@@ -201,18 +201,3 @@ def test_zero_wheel_and_damping_change_nothing(tmp_path: Path, config: str) -> N
     for key in plain.keys() - {"dampers", "roots_with_dampers_over_omega"}:
         assert zero[key] == plain[key], key
     assert zero["dampers"][0]["damping_N_m_s"] == 0.0
-
-
-def test_sweep_refuses_a_base_with_a_wheel_or_damping(tmp_path: Path) -> None:
-    from ggstab.sweep.load import load_spec
-
-    write(tmp_path, "b.toml", (CONFIGS / "debra-delp-wheel.toml").read_text(encoding="utf-8"))
-    spec = write(
-        tmp_path,
-        "s.toml",
-        '[sweep]\nbase = "b.toml"\n[[sweep.parameters]]\n'
-        'path = "spacecraft.inertia_kg_m2[0]"\nvalues = [140.0, 150.0]\n',
-    )
-    with pytest.raises(ConfigError) as info:
-        load_spec(spec)
-    assert any(i.key == "sweep.base" and "do not evaluate" in i.message for i in info.value.issues)

@@ -208,14 +208,3 @@ def test_dampers_on_several_axes_batch_by_axes() -> None:
     alone = simulate_cases([cases[1]], settings)[0]
     np.testing.assert_array_equal(sims[1].angles_rad, alone.angles_rad)
     np.testing.assert_array_equal(sims[0].angles_rad, sims[2].angles_rad)
-
-
-def test_a_simulated_sweep_of_a_gyrostat_base_is_refused_clearly() -> None:
-    from ggstab.sweep.load import _simulation
-    from ggstab.sweep.schema import SimulationModel
-
-    for base in (_case(DEBRA_DELP, YAW_RING), _case(DEBRA_DELP, wheel_over_omega=60.0)):
-        _, issues = _simulation(SimulationModel(orbits=1), base)
-        assert any("rigid bodies only" in i.message for i in issues)
-    _, issues = _simulation(SimulationModel(orbits=1), _case(DEBRA_DELP))
-    assert not issues

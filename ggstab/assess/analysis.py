@@ -15,6 +15,13 @@ import numpy as np
 
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.gyrostat import (
+    GROWTH_TOLERANCE,
+    Stability,
+    damping_robust,
+    gyrostat_growth,
+    snap_growth,
+)
 from ggstab.core.motion.linear import KreinModes, krein_modes, linear_system_from_moments
 from ggstab.core.rigid.classifier import condition_signs
 from ggstab.core.rigid.conditions import conditions
@@ -40,14 +47,10 @@ MISALIGNMENT_CAUTION_DEG = 1.0
 #: Below this altitude above the Earth, aerodynamic torque usually rivals the
 #: gravity gradient (the Moon has no atmosphere; Mars's is thin at orbital heights).
 LOW_ALTITUDE_M = 300e3
-#: A root whose real part is within this of zero (over Ω) counts as on the imaginary
-#: axis: far below any growth visible in a mission (1e-9 Ω is an e-fold in 1.6e8 orbits)
-#: and far above the round-off of the eigenvalues.
-GROWTH_TOLERANCE = 1e-9
 #: Stability classes of the configured attitude with its wheel and dampers.
-DAMPING_ROBUST = "damping_robust"
-GYROSCOPIC = "gyroscopic"
-UNSTABLE = "unstable"
+DAMPING_ROBUST = Stability.DAMPING_ROBUST.identifier
+GYROSCOPIC = Stability.GYROSCOPIC.identifier
+UNSTABLE = Stability.UNSTABLE.identifier
 
 
 @dataclass(frozen=True)
@@ -267,14 +270,7 @@ def _damped(
         dampers = RingDampers(
             np.array(axes), np.array(inertia)[:, None], np.array(damping)[:, None]
         )
-    i1, i2, i3 = (float(v) for v in moments)
-    scale = float(np.max(moments))
-    stiffness = (4.0 * (i2 - i3) + h, i2 - i1 + h)
-    robust = (
-        info.code != Region.NONPHYSICAL
-        and i1 - i3 > GROWTH_TOLERANCE * scale
-        and min(stiffness) > GROWTH_TOLERANCE * scale
-    )
+    robust = info.code != Region.NONPHYSICAL and bool(damping_robust(moments, h))
     failure: tuple[str, ...] = ()
     if h == 0.0 and dampers is None:
         roots = np.asarray(rigid_roots, dtype=np.complex128)
@@ -284,14 +280,11 @@ def _damped(
         values, vectors = np.linalg.eig(a)
         order = np.lexsort((-values.imag, -values.real))
         roots, vectors = values[order], vectors[:, order]
-        growth = float(roots.real[0])
-        if h == 0.0 and dampers is not None and not np.any(dampers.damping > 0.0):
-            # Free rings only (c = 0): the rigid body's verdict, from its exact roots.
-            growth = float(np.max(np.asarray(rigid_roots).real))
-        elif growth > GROWTH_TOLERANCE:
+        rigid = float(np.max(np.asarray(rigid_roots).real))
+        growth = float(gyrostat_growth(moments, h, dampers, rigid_growth=rigid))
+        if growth > 0.0:
             failure = _failing(roots, vectors)
-    if math.isfinite(growth) and growth <= GROWTH_TOLERANCE:
-        growth = min(growth, 0.0) if growth < -GROWTH_TOLERANCE else 0.0
+    growth = float(snap_growth(growth))
     krein = krein_modes(moments, h) if info.code != Region.NONPHYSICAL else None
     return {
         "wheel_over_omega": h,

@@ -10,12 +10,14 @@ from typing import IO, Any
 
 import numpy as np
 
+from ggstab.core.motion.gyrostat import Stability
 from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.errors import UsageError
 from ggstab.output.atomic import TextSink
 from ggstab.output.text import csv_text
 
 _IDENTIFIERS = np.array([REGIONS[Region(c)].identifier for c in range(len(Region))])
+_STABILITY = np.array([Stability(c).identifier for c in range(len(Stability))])
 
 
 def _table(
@@ -27,6 +29,8 @@ def _table(
         table[name] = col
         if name == "region_code":
             table["region"] = _IDENTIFIERS[col.astype(np.intp)]
+        elif name == "stability_code":
+            table["stability"] = _STABILITY[col.astype(np.intp)]
     return table
 
 

@@ -11,6 +11,7 @@ import json
 import math
 from typing import Any
 
+from ggstab.core.motion.gyrostat import Stability
 from ggstab.core.rigid.regions import region_info
 from ggstab.output.text import json_text
 from ggstab.sweep.simulation import ANGLE_COLUMNS
@@ -126,7 +127,10 @@ def summary_record(summary: Summary) -> dict[str, Any]:
         Schema ``ggstab.sweep/1``: ``name``, ``source``, ``mode``, ``seed``,
         ``parameters``, ``cases``, ``valid_cases``, ``invalid_cases``, ``counts``,
         ``stable_cases``, ``stable_fraction``, ``stable_fraction_ci95``, ``worst_case``,
-        ``crossings``, ``stable_intervals``, ``simulation`` (None without a
+        ``stability_counts`` (cases per damped verdict with a wheel or a damping, else
+        None), ``crossings_of`` (``region``, or ``stability`` with a wheel or a damping: what
+        the crossings' ``from`` and ``to`` and the intervals name), ``crossings``,
+        ``stable_intervals``, ``simulation`` (None without a
         ``[simulation]`` table) and ``requirement``; no NaN or infinity.
     """
     spec = summary.spec
@@ -143,6 +147,11 @@ def summary_record(summary: Summary) -> dict[str, Any]:
         "valid_cases": summary.valid,
         "invalid_cases": summary.n - summary.valid,
         "counts": {_identifier(c): int(k) for c, k in enumerate(summary.counts)},
+        "stability_counts": (
+            {Stability(c).identifier: int(k) for c, k in enumerate(summary.stability_counts)}
+            if summary.gyrostat
+            else None
+        ),
         "stable_cases": summary.stable,
         "stable_fraction": summary.stable_fraction,
         "stable_fraction_ci95": (list(wilson_interval(summary.stable, summary.n)) if mc else None),
@@ -154,19 +163,33 @@ def summary_record(summary: Summary) -> dict[str, Any]:
                 "values": dict(w.values),
                 "margin": w.margin,
                 "region": _identifier(w.code),
+                **(
+                    {}
+                    if w.stability is None
+                    else {
+                        "stability": summary.code_name(w.stability),
+                        "growth_over_omega": w.growth_over_omega,
+                    }
+                ),
             }
         ),
+        "crossings_of": "stability" if summary.gyrostat else "region",
         "crossings": [
             {
                 "between_cases": [c.case, c.case + 1],
-                "from": _identifier(c.from_code),
-                "to": _identifier(c.to_code),
+                "from": summary.code_name(c.from_code),
+                "to": summary.code_name(c.to_code),
                 "at": dict(c.at),
             }
             for c in summary.crossings
         ],
         "stable_intervals": [
-            {"path": iv.path, "from": iv.low, "to": iv.high, "region": _identifier(iv.code)}
+            {
+                "path": iv.path,
+                "from": iv.low,
+                "to": iv.high,
+                ("stability" if summary.gyrostat else "region"): summary.code_name(iv.code),
+            }
             for iv in summary.stable_intervals()
         ],
         "simulation": _simulation(summary),

@@ -72,16 +72,24 @@ def _lines(s: dict[str, Any], esc: Callable[[object], str] = str) -> list[str]:
     lines.append(frac)
     lines += _simulation_lines(s)
     for iv in s["stable_intervals"]:
-        lines.append(f"stable for {esc(iv['path'])} from {_g(iv['from'])} to {_g(iv['to'])}")
+        kind = f" ({iv['stability']})" if "stability" in iv else ""
+        lines.append(f"stable{kind} for {esc(iv['path'])} from {_g(iv['from'])} to {_g(iv['to'])}")
     for c in s["crossings"]:
         at = ", ".join(f"{esc(k)} = {_g(v)}" for k, v in c["at"].items())
         lines.append(f"crossing {c['from']} → {c['to']} at {at}")
     w = s["worst_case"]
     if w is not None:
         vals = ", ".join(f"{esc(k)} = {_g(v)}" for k, v in w["values"].items())
-        lines.append(
-            f"worst case #{w['case']} ({vals}): {w['region']}, margin {w['margin'] + 0.0:+.4g}"
-        )
+        if "stability" in w:  # with a wheel or a damping: the damped verdict
+            e = w["growth_over_omega"]
+            lines.append(
+                f"worst case #{w['case']} ({vals}): {w['stability']}, growth "
+                f"{e + 0.0:+.4g} Ω (rigid body: {w['region']})"
+            )
+        else:
+            lines.append(
+                f"worst case #{w['case']} ({vals}): {w['region']}, margin {w['margin'] + 0.0:+.4g}"
+            )
     req = s["requirement"]
     judged = ""
     if req["judged_on"] == "stable_fraction_ci95_lower":
@@ -95,7 +103,10 @@ def render_summary(s: dict[str, Any], console: Console) -> None:
     style = {"MET": "bold green", "NOT MET": "bold red"}.get(_verdict(s), "bold")
     title = Text.assemble((visible(s["name"]), "bold"), " — ", visible(s["source"]))
     console.rule(title, align="left", style="dim")
-    t = Table(box=box.SIMPLE_HEAD, pad_edge=False, title="Cases per region", title_justify="left")
+    rigid = " (rigid body)" if s.get("stability_counts") else ""
+    t = Table(
+        box=box.SIMPLE_HEAD, pad_edge=False, title=f"Cases per region{rigid}", title_justify="left"
+    )
     t.add_column("region")
     t.add_column("cases", justify="right")
     t.add_column("share", justify="right")
@@ -103,6 +114,20 @@ def render_summary(s: dict[str, Any], console: Console) -> None:
         if count:
             t.add_row(rich_text(region), str(count), f"{100 * count / s['cases']:.2f} %")
     console.print(t)
+    if s.get("stability_counts"):
+        t = Table(
+            box=box.SIMPLE_HEAD,
+            pad_edge=False,
+            title="Cases by damped verdict",
+            title_justify="left",
+        )
+        t.add_column("stability")
+        t.add_column("cases", justify="right")
+        t.add_column("share", justify="right")
+        for kind, count in s["stability_counts"].items():
+            if count:
+                t.add_row(kind, str(count), f"{100 * count / s['cases']:.2f} %")
+        console.print(t)
     lines = _lines(s, visible)
     for line in lines[:-1]:
         console.print(Text(line))
@@ -113,6 +138,9 @@ def summary_markdown(s: dict[str, Any]) -> str:
     """Return a Markdown summary for CI job pages (user text escaped, shown literally)."""
     out = [f"### ggstab sweep: {markdown(s['name'])}", "", "| region | cases |", "|---|---:|"]
     out += [f"| {markdown(r)} | {n} |" for r, n in s["counts"].items() if n]
+    if s.get("stability_counts"):
+        out += ["", "| damped verdict | cases |", "|---|---:|"]
+        out += [f"| {k} | {n} |" for k, n in s["stability_counts"].items() if n]
     out += [""] + [f"- {line}" for line in _lines(s, markdown)]
     return "\n".join(out) + "\n"
 

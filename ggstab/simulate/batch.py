@@ -41,7 +41,9 @@ from ggstab.core.motion.equations import (
     jacobi_integral,
     relative_rates,
 )
+from ggstab.core.motion.gyrostat import gyrostat_growth
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
+from ggstab.core.rigid.roots import mode_summary
 from ggstab.core.types import BoolArray, FloatArray
 from ggstab.simulate.integrate import integrate
 from ggstab.simulate.linear import envelope, excited_growth, linear_response
@@ -58,9 +60,6 @@ SAMPLE_BLOCK = 128
 #: The limit never falls below this (rad): a start at the equilibrium itself has a zero
 #: envelope, and rounding alone must not call it tumbling.
 LIMIT_FLOOR_RAD = 1e-9
-#: With a wheel or rings, linear theory says stable when no root's real part (over Ω)
-#: exceeds this: an undamped gyrostat's roots are imaginary up to rounding.
-STABLE_GROWTH = 1e-9
 
 
 @dataclass(frozen=True)
@@ -241,8 +240,9 @@ def simulate_batch(
             x0 = np.concatenate([x0, np.zeros((n_rings, n_cases))])
         axes = () if model.dampers is None else tuple(int(k) for k in model.dampers.axis)
         growth, from_pitch = excited_growth(a, x0, axes)
+        rigid = mode_summary(*ratios[:2], k_P=ratios[2]).growth_rate.max(axis=-1)
         with np.errstate(invalid="ignore"):
-            stable = np.max(np.linalg.eigvals(a).real, axis=-1) <= STABLE_GROWTH
+            stable = gyrostat_growth(moments, wheel, model.dampers, rigid_growth=rigid) <= 0.0
     else:
         a = linear_system(*ratios)
     with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows

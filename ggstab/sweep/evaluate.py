@@ -2,8 +2,14 @@
 
 A chunk of cases is a dict of parameter arrays; the base config supplies every
 other number. Invalid variants (a non-positive size or mass, moments breaking the
-triangle inequality, a non-positive-definite tensor, an orbit below the surface)
-are data, not errors: they get ``valid = False`` and region ``nonphysical``.
+triangle inequality, a non-positive-definite tensor, an orbit below the surface, a
+negative damping, rings as heavy as the body about their axis) are data, not errors:
+they get ``valid = False`` and region ``nonphysical``.
+
+With a pitch wheel or a damping (in the base, or swept), the verdict is the damped
+one, as ``check`` gives it: ``stable`` is ``growth_over_omega <= 0``
+(:func:`~ggstab.core.motion.gyrostat.gyrostat_growth`), and ``region_code`` stays the
+rigid body's region.
 """
 
 from __future__ import annotations
@@ -15,6 +21,8 @@ import numpy as np
 from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.body.tensor import principal_axes
+from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.gyrostat import damping_robust, gyrostat_growth, stability_codes
 from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.classifier import classify
 from ggstab.core.rigid.margin import stability_margin
@@ -97,6 +105,80 @@ def _omega(
     return resolved.omega_rad_s, resolved.valid
 
 
+def gyrostat(spec: SweepSpec) -> bool:
+    """Whether a wheel momentum or a damping acts in the sweep (in the base, or swept).
+
+    Rings of zero damping only add free ring spins: the verdict stays the rigid
+    body's, as in ``check``.
+    """
+    sc = spec.base.spacecraft
+    swept = any(
+        p.path.target[0] == "wheel" or p.path.target[-1] == "damping" for p in spec.parameters
+    )
+    damped = any(d.damping_N_m_s > 0.0 for d in sc.dampers)
+    return swept or damped or sc.wheel_momentum_N_m_s != 0.0
+
+
+def wheel_and_rings(
+    spec: SweepSpec, values: dict[str, np.ndarray], n: int
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Return each case's wheel momentum (N m s, shape (n,)), and ring inertias and dampings.
+
+    The rings' arrays have shape (number of dampers, n), in ``[[damper]]`` order.
+    """
+    sc = spec.base.spacecraft
+    wheel = parameter_si(values, spec, ("wheel", "momentum"))
+    inertia = np.empty((len(sc.dampers), n))
+    damping = np.empty((len(sc.dampers), n))
+    for k, d in enumerate(sc.dampers):
+        j = parameter_si(values, spec, ("damper", k, "inertia"))
+        c = parameter_si(values, spec, ("damper", k, "damping"))
+        inertia[k] = d.inertia_kg_m2 if j is None else j
+        damping[k] = d.damping_N_m_s if c is None else c
+    return (np.full(n, sc.wheel_momentum_N_m_s) if wheel is None else wheel), inertia, damping
+
+
+def _rings_valid(spec: SweepSpec, tensor: FloatArray, inertia: FloatArray) -> np.ndarray:
+    """Cases whose rings are positive, and lighter than the body about each ring's axis."""
+    valid = np.asarray(np.all(inertia > 0.0, axis=0), dtype=bool)
+    axes = np.array([d.axis for d in spec.base.spacecraft.dampers], dtype=np.int64)
+    for k in range(3):
+        on = axes == k
+        if np.any(on):
+            # The platform the rings turn against keeps a positive moment (as in check).
+            valid &= inertia[on].sum(axis=0) < tensor[:, k, k]
+    return valid
+
+
+def _damped(
+    spec: SweepSpec,
+    body: FloatArray,
+    omega: FloatArray,
+    gyro: tuple[FloatArray, FloatArray, FloatArray],
+    rigid_growth: FloatArray,
+    valid: np.ndarray,
+) -> tuple[FloatArray, np.ndarray]:
+    """Return the damped growth over Ω and the damping-robustness of the valid cases.
+
+    NaN and False for the others (they are not bodies, or have no valid rings).
+    """
+    sc = spec.base.spacecraft
+    wheel, ring_inertia, ring_damping = (x[..., valid] for x in gyro)
+    run = np.flatnonzero(valid)
+    moments = np.stack([body[run, i] for i in sc.attitude], axis=-1)  # on (o1, o2, o3)
+    h = wheel / omega[run]
+    dampers = None
+    if sc.dampers:
+        axes = np.array(sc.flight_damper_axes())
+        dampers = RingDampers(axes, ring_inertia, ring_damping / omega[run])
+    growth = np.full(valid.size, np.nan)
+    robust = np.zeros(valid.size, dtype=bool)
+    if run.size:
+        growth[run] = gyrostat_growth(moments, h, dampers, rigid_growth=rigid_growth[run])
+        robust[run] = damping_robust(moments, h)
+    return growth, robust
+
+
 def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
     """Analyse a chunk of cases.
 
@@ -112,12 +194,20 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
         Columns ``valid``, ``I1_kg_m2``..``I3_kg_m2`` (on roll, pitch, yaw), ``k_R``,
         ``k_Y``, ``k_P``, ``region_code``, ``stable``, ``margin``, the frequency
         (and, with an orbit, the period) of each mode, ``max_growth_rate_over_omega``
-        and ``omega_rad_s`` when the orbit is known.
+        (the rigid body's) and ``omega_rad_s`` when the orbit is known. With a wheel or
+        a damping (:func:`gyrostat`) also ``growth_over_omega`` (the largest real part
+        of all roots over Ω, the rings' included), ``damping_robust`` and
+        ``stability_code`` (:class:`~ggstab.core.motion.gyrostat.Stability`); ``stable``
+        is then the damped verdict.
     """
     n = len(next(iter(values.values())))
     tensor, valid = _tensors(spec, values, n)
+    gyro = wheel_and_rings(spec, values, n)
+    wheel, ring_inertia, ring_damping = gyro
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         valid &= np.all(np.isfinite(tensor), axis=(-1, -2))
+        valid &= _rings_valid(spec, tensor, ring_inertia)
+        valid &= np.isfinite(wheel) & np.all(ring_damping >= 0.0, axis=0)
         safe = np.where(valid[:, None, None], tensor, np.eye(3))
         body = principal_axes(safe, diagonal=spec.base.spacecraft.principal).moments
         valid &= is_rigid_body(body)  # the rule check applies, from the core
@@ -149,6 +239,16 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
     for m, name in enumerate(MODES):
         cols[f"{name.replace('-', '_')}_frequency_over_omega"] = modes.frequency[:, m]
     cols["max_growth_rate_over_omega"] = modes.growth_rate.max(axis=-1)
+    if gyrostat(spec):
+        assert omega is not None  # a wheel or a damping needs an orbit (config, paths)
+        growth, robust = _damped(
+            spec, body, omega, gyro, cols["max_growth_rate_over_omega"], valid
+        )
+        cols["growth_over_omega"] = growth
+        cols["damping_robust"] = robust
+        cols["stability_code"] = stability_codes(growth, robust, valid)
+        with np.errstate(invalid="ignore"):
+            cols["stable"] = valid & (growth <= 0.0)
     if omega is not None:
         cols["omega_rad_s"] = np.where(valid, omega, np.nan)
         for m, name in enumerate(MODES):

@@ -137,17 +137,6 @@ def load_spec(path: str | Path) -> SweepSpec:
         inline = model.base
         base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
 
-    sc = base.spacecraft
-    if sc.wheel_momentum_N_m_s != 0.0 or any(d.damping_N_m_s > 0.0 for d in sc.dampers):
-        # Sweeps evaluate the rigid body only so far: refuse rather than give its verdict.
-        issues.append(
-            ConfigIssue(
-                "sweep.base",
-                "the base has a [wheel] momentum or a damping [[damper]], which sweeps do "
-                "not evaluate yet (their verdict would be the rigid body's); check it with "
-                "ggstab check, or sweep the body without them",
-            )
-        )
     simulation = None
     if model.simulation is not None:
         simulation, problems = _simulation(model.simulation, base)
@@ -255,20 +244,6 @@ def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, li
                 "simulation.sample_s",
                 "a sample interval in s needs the orbit rate, but the base has no [orbit] "
                 "table; give samples_per_orbit instead",
-            )
-        )
-    craft = base.spacecraft
-    if craft.wheel_momentum_N_m_s != 0.0 or craft.dampers:
-        # The sweep's evaluation has no wheel or damper columns: its linear verdicts are
-        # the rigid body's, so a simulation beside them would be judged against the
-        # wrong theory. Simulated sweeps are of rigid bodies only.
-        what = "a pitch wheel" if craft.wheel_momentum_N_m_s != 0.0 else "ring dampers"
-        issues.append(
-            ConfigIssue(
-                "simulation",
-                f"the base spacecraft has {what}: a simulated sweep simulates rigid bodies "
-                "only (simulate single configs with `ggstab simulate`, or drop "
-                "[simulation] from the sweep)",
             )
         )
     per_orbit = table.samples_per_orbit
@@ -424,6 +399,12 @@ def _parameter(
         return None, [
             ConfigIssue(
                 key, (f"{numeric.text} must be > 0, but the values reach {values.min():g}")
+            )
+        ]
+    if numeric.nonnegative and values.min() < 0.0:
+        return None, [
+            ConfigIssue(
+                key, (f"{numeric.text} must be >= 0, but the values reach {values.min():g}")
             )
         ]
     return Parameter(numeric, values=values), []

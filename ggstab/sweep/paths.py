@@ -4,11 +4,15 @@ Paths name a number of the base spacecraft config by its TOML key, components by
 or index: ``spacecraft.inertia_kg_m2[0]``, ``spacecraft.inertia_tensor_kg_m2[0][1]``
 (an off-diagonal entry sets both symmetric entries),
 ``spacecraft.components.boom.length_m``, ``spacecraft.components[2].position_m[2]``,
-``orbit.altitude_km``, and, in a spec with a ``[simulation]`` table, the start of
-the simulation: ``simulation.angles_deg[1]``, ``simulation.rates_deg_s[0]``. Paths are
-resolved against the validated base (:class:`~ggstab.domain.Case`) and simulation,
-and each knows its factor to SI: sweep values stay in the key's unit (as the user
-wrote them) until a chunk is evaluated.
+``orbit.altitude_km``; the pitch wheel's ``wheel.momentum_N_m_s`` (with an orbit, even
+when the base has no ``[wheel]``: its momentum is then 0); a ring damper's
+``damper.<name>.damping_N_m_s`` or ``damper[0].inertia_kg_m2`` (by name, or by index
+in ``[[damper]]`` order; unnamed dampers are ``damper-1``, ``damper-2``, ...); and, in
+a spec with a ``[simulation]`` table, the start of the simulation:
+``simulation.angles_deg[1]``, ``simulation.rates_deg_s[0]``. Paths are resolved against
+the validated base (:class:`~ggstab.domain.Case`) and simulation, and each knows its
+factor to SI: sweep values stay in the key's unit (as the user wrote them) until a
+chunk is evaluated.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ggstab.config.schema import KM, KM3, ORBIT_SIZE_KEYS, SHAPE_MODELS
+from ggstab.config.spacecraft import damper_name
 from ggstab.domain import Case
 
 if TYPE_CHECKING:
@@ -49,7 +54,8 @@ class NumericPath:
     target : tuple
         What it sets: ``("moment", i)``, ``("tensor", i, j)``,
         ``("component", index, attribute, k)``, ``("orbit", quantity)`` with
-        quantity ``size``, ``mu`` or ``body_radius``, or ``("simulation", start, i)``
+        quantity ``size``, ``mu`` or ``body_radius``, ``("wheel", "momentum")``,
+        ``("damper", index, "inertia" | "damping")``, or ``("simulation", start, i)``
         with start ``angles`` (rad in SI) or ``rates`` (rad/s in SI, ω_B/O).
     base_value : float
         Its value in the base config, in the key's unit.
@@ -57,6 +63,8 @@ class NumericPath:
         Whether valid values must be > 0.
     to_si : float
         Factor from the key's unit to SI.
+    nonnegative : bool
+        Whether valid values must be >= 0 (a damping: 0 is a free ring).
     """
 
     text: str
@@ -64,6 +72,7 @@ class NumericPath:
     base_value: float
     positive: bool
     to_si: float = 1.0
+    nonnegative: bool = False
 
 
 def sweepable(case: Case, simulation: SweepSimulation | None = None) -> dict[str, NumericPath]:
@@ -71,9 +80,14 @@ def sweepable(case: Case, simulation: SweepSimulation | None = None) -> dict[str
     out: dict[str, NumericPath] = {}
 
     def add(
-        text: str, target: tuple[Any, ...], value: Any, positive: bool, si: float = 1.0
+        text: str,
+        target: tuple[Any, ...],
+        value: Any,
+        positive: bool,
+        si: float = 1.0,
+        nonnegative: bool = False,
     ) -> None:
-        out[text] = NumericPath(text, target, float(value), positive, si)
+        out[text] = NumericPath(text, target, float(value), positive, si, nonnegative)
 
     sc = case.spacecraft
     t = sc.inertia_tensor_kg_m2
@@ -109,6 +123,20 @@ def sweepable(case: Case, simulation: SweepSimulation | None = None) -> dict[str
                     True,
                     KM,
                 )
+    if orbit is not None:
+        # The wheel and the dampings act through h/Ω and c/Ω: without an orbit they are 0.
+        add("wheel.momentum_N_m_s", ("wheel", "momentum"), sc.wheel_momentum_N_m_s, False)
+    for n, d in enumerate(sc.dampers):
+        stem = f"damper.{damper_name(n, d.name)}"
+        add(f"{stem}.inertia_kg_m2", ("damper", n, "inertia"), d.inertia_kg_m2, True)
+        if orbit is not None:
+            add(
+                f"{stem}.damping_N_m_s",
+                ("damper", n, "damping"),
+                d.damping_N_m_s,
+                False,
+                nonnegative=True,
+            )
     if simulation is not None:
         for start, vec in (("angles", simulation.angles_deg), ("rates", simulation.rates_deg_s)):
             key = "angles_deg" if start == "angles" else "rates_deg_s"
@@ -127,6 +155,12 @@ def _canonical(case: Case, text: str) -> str:
     m = re.match(r"spacecraft\.components\[(\d+)\](.*)", rebuilt)
     if m and int(m.group(1)) < len(comps):
         rebuilt = f"spacecraft.components.{comps[int(m.group(1))].name}{m.group(2)}"
+    # damper[0] -> damper.<name>
+    dampers = case.spacecraft.dampers
+    m = re.match(r"damper\[(\d+)\](.*)", rebuilt)
+    if m and int(m.group(1)) < len(dampers):
+        n = int(m.group(1))
+        rebuilt = f"damper.{damper_name(n, dampers[n].name)}{m.group(2)}"
     # an off-diagonal below the diagonal names its symmetric twin
     t = re.fullmatch(r"spacecraft\.inertia_tensor_kg_m2\[(\d)\]\[(\d)\]", rebuilt)
     if t and int(t.group(1)) > int(t.group(2)):
@@ -172,6 +206,14 @@ def resolve(case: Case, text: str, simulation: SweepSimulation | None = None) ->
                 f'"{text}" needs a [simulation] table in the spec (the start every case is '
                 "simulated from)"
             )
+    if case.orbit is None and (
+        canonical == "wheel.momentum_N_m_s"
+        or (table == "damper" and canonical.endswith(".damping_N_m_s"))
+    ):
+        raise ValueError(
+            f'"{text}" needs an [orbit] in the base: the verdict depends on it over the '
+            "orbit rate (h/Ω, c/Ω)"
+        )
     hint = difflib.get_close_matches(canonical, list(valid), n=1, cutoff=0.6)
     listed = ", ".join(list(valid)[:12]) + (", ..." if len(valid) > 12 else "")
     message = f'unknown path "{text}"'

@@ -114,7 +114,7 @@ def run_sweep(
 
     def region_at(point: dict[str, float]) -> int:
         cols = evaluate(spec, {k: np.array([v]) for k, v in point.items()})
-        return int(cols["region_code"][0])
+        return int(cols[summary.code_column][0])
 
     summary.locate(value_at, region_at)
     return summary

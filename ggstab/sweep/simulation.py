@@ -6,9 +6,9 @@ with the principal moments, ratios and region the linear evaluation found. The
 integrator steps every case on its own, so a case's row does not depend on the
 chunk it ran in. Cases that are not bodies are not simulated: their cells are empty.
 
-Swept cases are rigid bodies: the evaluation has no wheel or damper columns, so
-:mod:`ggstab.sweep.load` refuses a ``[simulation]`` for a base with a pitch wheel or
-ring dampers, and no wheel or rings reach :func:`simulate_batch` from here.
+A base with a pitch wheel or ring dampers simulates them too (each case's own, when
+swept), judged against the damped linear verdict of its row (``stable``); the rings
+start at rest relative to the body.
 """
 
 from __future__ import annotations
@@ -17,8 +17,9 @@ from collections.abc import Callable
 
 import numpy as np
 
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.regions import Region
-from ggstab.sweep.evaluate import parameter_si
+from ggstab.sweep.evaluate import parameter_si, wheel_and_rings
 from ggstab.sweep.spec import SweepSpec
 
 #: The angle columns, in the order of the batch's (yaw, pitch, roll).
@@ -84,6 +85,21 @@ def simulate_chunk(
         rates = rates / omega[run]
     else:  # load refuses non-zero rates without an orbit
         assert not np.any(rates)
+    wheel = dampers = None
+    sc = spec.base.spacecraft
+    if (
+        sc.wheel_momentum_N_m_s != 0.0
+        or sc.dampers
+        or any(p.path.target[0] in ("wheel", "damper") for p in spec.parameters)
+    ):
+        h, inertia, damping = wheel_and_rings(spec, values, n)
+        # Over Ω; without an orbit the config and the paths allow only h = c = 0.
+        per_omega = np.zeros(run.size) if omega is None else 1.0 / omega[run]
+        wheel = h[run] * per_omega
+        if sc.dampers:
+            dampers = RingDampers(
+                np.array(sc.flight_damper_axes()), inertia[:, run], damping[:, run] * per_omega
+            )
     result = simulate_batch(
         moments=np.stack([cols[f"I{i}_kg_m2"][run] for i in (1, 2, 3)], axis=1),
         ratios=(cols["k_R"][run], cols["k_Y"][run], cols["k_P"][run]),
@@ -93,6 +109,8 @@ def simulate_chunk(
         tau=sample_times(np.full(run.size, sim.spacing_over_omega), sim.n_samples),
         rtol=sim.settings.rtol,
         progress=progress,
+        wheel_over_omega=wheel,
+        dampers=dampers,
     )
     bounded = np.asarray(result.bounded, dtype=bool)
     out["sim_bounded"][run] = bounded

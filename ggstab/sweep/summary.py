@@ -15,7 +15,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ggstab.core.motion.gyrostat import Stability
 from ggstab.core.rigid.regions import REGIONS, Region
+from ggstab.sweep.evaluate import gyrostat
 from ggstab.sweep.simulation import ANGLE_COLUMNS
 from ggstab.sweep.spec import SweepSpec
 
@@ -60,12 +62,18 @@ def wilson_interval(stable: int, n: int, z: float = Z95) -> tuple[float, float]:
 
 @dataclass(frozen=True)
 class WorstCase:
-    """The case with the smallest stability margin so far."""
+    """The case with the smallest stability margin so far.
+
+    With a wheel or a damping: the largest damped growth (the rigid margin does not
+    see them).
+    """
 
     case: int
     values: dict[str, float]
     margin: float
     code: int
+    growth_over_omega: float | None = None
+    stability: int | None = None
 
 
 @dataclass(frozen=True)
@@ -98,11 +106,18 @@ class Crossing:
     at: dict[str, float] = field(default_factory=dict)
 
 
-def _merge_critical_bands(found: list[tuple[float, Crossing]]) -> list[Crossing]:
-    """Fold the critical band around a boundary (width ~atol) into one crossing."""
+def _merge_critical_bands(
+    found: list[tuple[float, Crossing]], band: int = Region.CRITICAL
+) -> list[Crossing]:
+    """Fold the ``band`` code's sliver around a boundary (width ~atol) into one crossing.
+
+    Rigid bodies: the critical band. With a wheel or a damping: the gyroscopic sliver
+    where a stiffness passes through zero (within the growth tolerance, no longer
+    robust and not yet growing).
+    """
     out: list[tuple[float, Crossing]] = []
     for t, c in found:
-        if out and out[-1][1].to_code == Region.CRITICAL and t - out[-1][0] < CRITICAL_BAND_T:
+        if out and out[-1][1].to_code == band and t - out[-1][0] < CRITICAL_BAND_T:
             prev = out[-1][1]
             out[-1] = (t, Crossing(prev.case, prev.from_code, c.to_code, prev.at))
         else:
@@ -119,13 +134,17 @@ class Summary:
     valid: int = 0
     stable: int = 0
     counts: np.ndarray = field(default_factory=lambda: np.zeros(len(Region), dtype=np.int64))
-    worst_margin: float = math.inf
+    #: Cases per :class:`Stability` (the damped verdict; counted with a wheel or a damping).
+    stability_counts: np.ndarray = field(
+        default_factory=lambda: np.zeros(len(Stability), dtype=np.int64)
+    )
     worst: WorstCase | None = None
     crossings: list[Crossing] = field(default_factory=list)
     first: dict[str, float] | None = None
     last: dict[str, float] | None = None
     first_code: int | None = None
     _prev_code: int | None = None
+    _worst_badness: float = -math.inf
     #: Simulated sweeps: cases simulated, bounded, with a linear prediction (not
     #: critical), and those that disagree with it.
     simulated: int = 0
@@ -136,26 +155,46 @@ class Summary:
     max_deg: dict[str, float] = field(default_factory=dict)
     largest: LargestMotion | None = None
 
+    @property
+    def gyrostat(self) -> bool:
+        """A wheel or a damping acts: crossings and intervals follow the damped verdict."""
+        return gyrostat(self.spec)
+
+    @property
+    def code_column(self) -> str:
+        """The column whose changes are crossings: ``stability_code`` or ``region_code``."""
+        return "stability_code" if self.gyrostat else "region_code"
+
+    def code_name(self, code: int) -> str:
+        """Return the identifier of a crossing's or an interval's code."""
+        return Stability(code).identifier if self.gyrostat else REGIONS[Region(code)].identifier
+
     def add(self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]) -> None:
         """Fold in the cases ``start, start + 1, ...`` of one chunk."""
         if self.spec.simulation is not None:
             self._add_simulated(start, values, cols)
-        codes = cols["region_code"]
-        size = len(codes)
+        size = len(cols["region_code"])
         self.n += size
         self.valid += int(np.count_nonzero(cols["valid"]))
         self.stable += int(np.count_nonzero(cols["stable"]))
-        self.counts += np.bincount(codes.astype(np.intp), minlength=len(Region))
-        margin = np.where(cols["valid"], cols["margin"], np.inf)
-        if size and np.isfinite(margin).any():
-            i = int(np.argmin(margin))
-            if margin[i] < self.worst_margin:
-                self.worst_margin = float(margin[i])
+        self.counts += np.bincount(cols["region_code"].astype(np.intp), minlength=len(Region))
+        codes = cols[self.code_column]
+        if self.gyrostat:
+            self.stability_counts += np.bincount(codes.astype(np.intp), minlength=len(Stability))
+        # Worst: the smallest margin; with a wheel or a damping the largest growth.
+        growth = cols.get("growth_over_omega")
+        badness = np.where(cols["valid"], -cols["margin"] if growth is None else growth, -np.inf)
+        if size and np.isfinite(badness).any():
+            i = int(np.argmax(badness))  # the first of equals: chunking cannot change it
+            if self.worst is None or badness[i] > self._worst_badness:
+                self._worst_badness = float(badness[i])
                 self.worst = WorstCase(
                     start + i,
                     {k: float(v[i]) for k, v in values.items()},
-                    float(margin[i]),
-                    int(codes[i]),
+                    float(cols["margin"][i]),
+                    int(cols["region_code"][i]),
+                    None if growth is None else float(growth[i]),
+                    None if growth is None else int(codes[i]),
                 )
         if not self.spec.one_dimensional or not size:
             return
@@ -236,7 +275,8 @@ class Summary:
                 if after == c.to_code:
                     break
                 start, code = hi, after
-            located += _merge_critical_bands(found)
+            band = Stability.GYROSCOPIC if self.gyrostat else Region.CRITICAL
+            located += _merge_critical_bands(found, band)
         self.crossings = located
 
     @property
@@ -253,13 +293,18 @@ class Summary:
         """Intervals of the abscissa over which a one-dimensional sweep is stable.
 
         Each names its region (``lagrange`` or ``debra-delp``: the two never touch, so
-        an interval lies in one) and runs from its lower to its upper end.
+        an interval lies in one), or with a wheel or a damping its
+        :class:`~ggstab.core.motion.gyrostat.Stability`, and runs from its lower to its
+        upper end.
         """
         axis = self.spec.abscissa
         if axis is None or self.first is None or self.last is None:
             return []
         path = axis.path.text
-        stable = {int(c) for c, info in REGIONS.items() if info.stable}
+        if self.gyrostat:
+            stable = {int(Stability.GYROSCOPIC), int(Stability.DAMPING_ROBUST)}
+        else:
+            stable = {int(c) for c, info in REGIONS.items() if info.stable}
         intervals: list[StableInterval] = []
         start, region = (
             (self.first[path], self.first_code) if self.first_code in stable else (None, None)

@@ -1,0 +1,173 @@
+r"""The linear verdict of a body with a pitch wheel and ring dampers, vectorized.
+
+One rule, used by ``check``, by sweeps and by ``simulate``'s linear prediction:
+
+- **growth**: the largest real part of the roots of
+  :func:`~ggstab.core.motion.linear.linear_system_from_moments` (over Ω), the wheel
+  and the ring spins included. With damping there is no closed form, so the roots
+  are LAPACK's (a batched ``eigvals``). A root within :data:`GROWTH_TOLERANCE` of
+  the imaginary axis counts as on it: stable means ``growth <= 0`` after that.
+- **damping-robust**: the stiffness of ``M q'' + G q' + K q = 0`` is positive
+  definite (``K11 = 4 (I2 − I3) + h > 0``, ``K33 = I2 − I1 + h > 0``) and pitch
+  is restoring (``I1 > I3``). Then the undamped body is stable by its energy alone,
+  and any damping that reaches every mode makes it asymptotically stable. Without
+  it, a stable body is stable only gyroscopically: complete dissipation destroys it
+  (Kelvin–Tait–Chetaev theorem; Hughes, *Spacecraft Attitude Dynamics*, 1986, §9.3).
+"""
+
+from __future__ import annotations
+
+from enum import IntEnum
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.linear import linear_system_from_moments
+from ggstab.core.types import FloatArray
+
+#: A root whose real part is within this of zero (over Ω) counts as on the imaginary
+#: axis: far below any growth visible in a mission (1e-9 Ω is an e-fold in 1.6e8
+#: orbits) and far above the round-off of the eigenvalues.
+GROWTH_TOLERANCE = 1e-9
+
+
+class Stability(IntEnum):
+    """The damped verdict of one body, as a code (for arrays of cases)."""
+
+    UNSTABLE = 0
+    #: Stable, but only gyroscopically: complete dissipation destroys it.
+    GYROSCOPIC = 1
+    #: Stable with a positive definite stiffness: dampers cannot destabilize it.
+    DAMPING_ROBUST = 2
+    #: Not a body (a sweep's invalid variant).
+    NONPHYSICAL = 3
+
+    @property
+    def identifier(self) -> str:
+        """The name used in JSON and CSV (``damping_robust``, ``gyroscopic``, ...)."""
+        return self.name.lower()
+
+
+def stability_codes(
+    growth: ArrayLike, robust: ArrayLike, valid: ArrayLike = True
+) -> NDArray[np.int8]:
+    """Return :class:`Stability` codes from the growth, robustness and validity of cases.
+
+    Examples
+    --------
+    >>> stability_codes([0.0, 0.0, 0.1, np.nan], [True, False, False, False]).tolist()
+    [2, 1, 0, 3]
+    """
+    g = np.asarray(growth, dtype=np.float64)
+    with np.errstate(invalid="ignore"):
+        stable = g <= 0.0
+    code = np.where(
+        stable,
+        np.where(np.asarray(robust, dtype=bool), Stability.DAMPING_ROBUST, Stability.GYROSCOPIC),
+        Stability.UNSTABLE,
+    )
+    ok = np.asarray(valid, dtype=bool) & ~np.isnan(g)
+    return np.asarray(np.where(ok, code, Stability.NONPHYSICAL), dtype=np.int8)
+
+
+def snap_growth(growth: ArrayLike) -> FloatArray:
+    """Return growth rates with those within :data:`GROWTH_TOLERANCE` of 0 set to 0.
+
+    Examples
+    --------
+    >>> snap_growth([3e-10, -3e-10, -0.2, 0.1]).tolist()
+    [0.0, 0.0, -0.2, 0.1]
+    """
+    g = np.asarray(growth, dtype=np.float64)
+    return np.asarray(np.where(np.abs(g) <= GROWTH_TOLERANCE, 0.0, g), dtype=np.float64)
+
+
+def gyrostat_growth(
+    moments: ArrayLike,
+    wheel_momentum: ArrayLike = 0.0,
+    dampers: RingDampers | None = None,
+    rigid_growth: ArrayLike | None = None,
+) -> FloatArray:
+    """Largest real part over Ω of the linear roots with a wheel and ring dampers.
+
+    Where no wheel momentum and no damping acts (h = 0 and every c = 0), the body is
+    rigid with free rings: ``rigid_growth``, when given, is returned there. The rigid
+    body's roots are exact in closed form, whereas the rings' zero roots and a critical
+    body's repeated roots would leave ``eigvals`` round-off of order √ε on the axis.
+
+    Parameters
+    ----------
+    moments : array_like, shape (..., 3)
+        Principal moments (I1, I2, I3) on (o1, o2, o3), rings included.
+    wheel_momentum : array_like
+        h/Ω (unit of the moments), broadcast against the batch shape.
+    dampers : RingDampers, optional
+        As :func:`~ggstab.core.motion.linear.linear_system_from_moments` takes them.
+    rigid_growth : array_like, optional
+        The rigid body's largest real root part over Ω (e.g. from
+        :func:`~ggstab.core.rigid.roots.mode_summary`), broadcast against the batch.
+
+    Returns
+    -------
+    ndarray
+        Snapped by :func:`snap_growth`; NaN where the state matrix is not finite
+        (not a body).
+
+    Examples
+    --------
+    Psiaki's Lagrange body with no wheel has all its roots on the imaginary axis:
+
+    >>> float(gyrostat_growth([95.0, 110.0, 20.0]))
+    0.0
+    """
+    a = linear_system_from_moments(moments, wheel_momentum, dampers)
+    finite = np.all(np.isfinite(a), axis=(-1, -2))
+    growth = np.full(a.shape[:-2], np.nan)
+    if np.any(finite):
+        growth[finite] = np.max(np.linalg.eigvals(a[finite]).real, axis=-1)
+    if rigid_growth is not None:
+        h = np.asarray(wheel_momentum, dtype=np.float64)
+        rigid = h == 0.0
+        if dampers is not None:
+            undamped = np.all(np.asarray(dampers.damping) == 0.0, axis=0)
+            # One case (B = 1) applies to every body, as in the state matrix.
+            rigid = rigid & (undamped.reshape(()) if undamped.size == 1 else undamped)
+        growth = np.where(rigid, rigid_growth, growth)
+    return snap_growth(growth)
+
+
+def damping_robust(moments: ArrayLike, wheel_momentum: ArrayLike = 0.0) -> NDArray[np.bool_]:
+    """Whether the stiffness is positive definite, so that damping cannot destabilize.
+
+    ``I1 − I3 > 0``, ``4 (I2 − I3) + h > 0`` and ``I2 − I1 + h > 0``, each by more than
+    :data:`GROWTH_TOLERANCE` times the largest moment (a body on the boundary is not
+    robust).
+
+    Parameters
+    ----------
+    moments : array_like, shape (..., 3)
+        Principal moments (I1, I2, I3) on (o1, o2, o3).
+    wheel_momentum : array_like
+        h/Ω (unit of the moments).
+
+    Returns
+    -------
+    ndarray of bool
+        False where any moment is not finite.
+
+    Examples
+    --------
+    A DeBra–Delp body is stable only gyroscopically; a pitch wheel of h/Ω above
+    4 (I3 − I2) (and so above I1 − I2) makes its stiffness positive definite:
+
+    >>> damping_robust([10.0, 8.0, 9.5], [0.0, 6.5]).tolist()
+    [False, True]
+    """
+    m = np.asarray(moments, dtype=np.float64)
+    i1, i2, i3 = m[..., 0], m[..., 1], m[..., 2]
+    h = np.asarray(wheel_momentum, dtype=np.float64)
+    with np.errstate(invalid="ignore"):
+        tol = GROWTH_TOLERANCE * np.max(m, axis=-1)
+        robust = (i1 - i3 > tol) & (4.0 * (i2 - i3) + h > tol) & (i2 - i1 + h > tol)
+    return np.asarray(robust, dtype=np.bool_)
