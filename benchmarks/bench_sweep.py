@@ -1,7 +1,8 @@
 """Speed and memory of sweeps.
 
-Prints the time to evaluate 10^6 Monte Carlo cases of a principal-inertia body and
-of a five-component mass model (bus, boom, tip mass, two solar panels), then the
+Prints the time to evaluate 10^6 Monte Carlo cases of a principal-inertia body, of a
+five-component mass model (bus, boom, tip mass, two solar panels) and of a body with
+a pitch wheel and a ring damper (the damped verdict: batched eigenvalues), then the
 time that writing rows adds (CSV through pyarrow's writer and through the numpy
 fallback, Parquet) and its ratio to the evaluation beside the 2x target, and the
 peak memory at two chunk sizes (it follows the chunk, not the case count).
@@ -95,6 +96,36 @@ rel_half_width = 0.02
 """
 )
 
+#: The damped DeBra–Delp body of configs/debra-delp-damped.toml with an uncertain pitch
+#: wheel and ring damping: each case's damped verdict is an 8 x 8 eigenvalue solve.
+DAMPED = """
+[sweep]
+mode = "monte-carlo"
+samples = {n}
+seed = 1
+[base.spacecraft]
+inertia_kg_m2 = [150.0, 99.0, 102.0]
+[base.orbit]
+altitude_km = 800.0
+[[base.damper]]
+kind = "ring"
+name = "yaw-ring"
+axis = "b3"
+inertia_kg_m2 = 5.0
+damping_N_m_s = 0.005
+[base.wheel]
+momentum_N_m_s = 0.1
+[[sweep.parameters]]
+path = "wheel.momentum_N_m_s"
+distribution = "normal"
+rel_std = 0.3
+[[sweep.parameters]]
+path = "damper.yaw-ring.damping_N_m_s"
+distribution = "uniform"
+low = 0.0
+high = 0.01
+"""
+
 
 def timed(spec_text: str, n: int, rows: str, chunk: int = 100_000) -> float:
     """Seconds to run the sweep, writing rows: none, csv (pyarrow), csv-numpy, parquet."""
@@ -146,6 +177,7 @@ def main() -> None:
     for label, text in (
         ("principal moments (3 parameters)", PRINCIPAL),
         ("5-component mass model (6 parameters)", MASS_MODEL),
+        ("wheel and ring damper (damped verdict, 2 parameters)", DAMPED),
     ):
         t = timed(text, n, "none")
         print(f"  {label}: {t:5.2f} s evaluated")

@@ -35,8 +35,17 @@ Wheel and ring dampers (issue 9) are added terms of the same equations:
   the mass matrix of ω' is the inertia with the rings' axial inertia taken out.
 
 In orbit-rate units the wheel enters as h/Ω and the damping as c/Ω (both in the unit of
-the inertia). Later terms (an eccentric orbit's varying Ω(τ) and μ/r³) enter the same
-way as added terms of :meth:`AttitudeModel.rhs`.
+the inertia).
+
+An elliptic orbit (issue 10) is two more added terms. Time is τ = n t with n the mean
+motion (Ω of a circular orbit) and perigee at τ = 0, so τ is the mean anomaly; Kepler's
+equation (:func:`ggstab.core.kepler.orbit_state`) gives at each τ the orbit frame's rate
+``ω_O/N = (ν̇/n) n o2`` and the gravity-gradient strength ``μ/r³ = n² (a/r)³``. So
+
+    ω_B/O = ω_B/N − (ν̇/n) n̂        and        L = 3 (a/r)³ r̂ × I r̂   (over n²),
+
+with ``ν̇/n = √(1 − e²) (a/r)²``; everything else is unchanged. At e = 0 both factors are
+1 and the terms are skipped: the circular arithmetic is the same, bit for bit.
 """
 
 from __future__ import annotations
@@ -46,6 +55,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ggstab.core.kepler import orbit_state
 from ggstab.core.motion.attitude import dcm_from_quaternion, quaternion_from_euler321
 from ggstab.core.types import FloatArray
 
@@ -137,6 +147,9 @@ class AttitudeModel:
         along the orbital angular momentum at the equilibrium. Default: no wheel.
     dampers : RingDampers, optional
         Ring dampers; their relative spins ρ/Ω are appended to the state.
+    eccentricity : array_like, shape (B,), optional
+        Orbit eccentricity e in [0, 1) of each case; time is then the mean anomaly from
+        perigee (module docstring). Default: circular orbits.
 
     Notes
     -----
@@ -147,6 +160,7 @@ class AttitudeModel:
     inertia: FloatArray
     wheel_momentum: FloatArray | None = None
     dampers: RingDampers | None = None
+    eccentricity: FloatArray | None = None
     _parts: tuple[FloatArray, ...] = field(init=False, repr=False, compare=False)
     _inverse_parts: tuple[FloatArray, ...] = field(init=False, repr=False, compare=False)
     _ring_rate: FloatArray | None = field(init=False, repr=False, compare=False)
@@ -182,6 +196,14 @@ class AttitudeModel:
         inverse = np.asarray(
             np.moveaxis(np.linalg.inv(np.moveaxis(mass, -1, 0)), 0, -1), dtype=np.float64
         )
+        eccentricity = None
+        if self.eccentricity is not None:
+            eccentricity = np.broadcast_to(
+                np.asarray(self.eccentricity, dtype=np.float64), (n_cases,)
+            ).copy()
+            if not np.all((eccentricity >= 0.0) & (eccentricity < 1.0)):
+                raise ValueError("eccentricity must be in [0, 1)")
+        object.__setattr__(self, "eccentricity", eccentricity)
         object.__setattr__(self, "inertia", inertia)
         object.__setattr__(self, "wheel_momentum", wheel)
         object.__setattr__(self, "dampers", dampers)
@@ -195,6 +217,7 @@ class AttitudeModel:
         moments: ArrayLike,
         wheel_momentum: ArrayLike | None = None,
         dampers: RingDampers | None = None,
+        eccentricity: ArrayLike | None = None,
     ) -> AttitudeModel:
         """Return the model of bodies given by principal moments ``(..., 3)`` on (o1, o2, o3)."""
         m = np.atleast_2d(np.asarray(moments, dtype=np.float64))
@@ -202,7 +225,8 @@ class AttitudeModel:
         for i in range(3):
             tensor[i, i] = m[:, i]
         wheel = None if wheel_momentum is None else np.asarray(wheel_momentum, dtype=np.float64)
-        return cls(tensor, wheel, dampers)
+        e = None if eccentricity is None else np.asarray(eccentricity, dtype=np.float64)
+        return cls(tensor, wheel, dampers, e)
 
     @property
     def n_rings(self) -> int:
@@ -226,7 +250,14 @@ class AttitudeModel:
             self.inertia[:, :, i],
             None if self.wheel_momentum is None else self.wheel_momentum[i],
             None if self.dampers is None else self.dampers.subset(i),
+            None if self.eccentricity is None else self.eccentricity[i],
         )
+
+    def orbit_rate(self, t: ArrayLike) -> FloatArray | None:
+        """Return ν̇/n of each case at times τ = ``t`` (None for circular orbits: 1)."""
+        if self.eccentricity is None:
+            return None
+        return orbit_state(t, self.eccentricity)[2]
 
     def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
         """Return dy/dτ for states ``y`` (shape (7, B)) at orbit-rate times ``t``.
@@ -234,7 +265,7 @@ class AttitudeModel:
         Parameters
         ----------
         t : ndarray, shape (B,)
-            τ = Ω t (unused by the circular orbit; part of the integrator's protocol).
+            τ = Ω t (the mean anomaly in an elliptic orbit; unused by a circular one).
         y : ndarray, shape (7 + n, B)
             ``(q0, q1, q2, q3, ω1/Ω, ω2/Ω, ω3/Ω, ρ_1/Ω, ..., ρ_n/Ω)``.
 
@@ -244,8 +275,9 @@ class AttitudeModel:
             ``q' = ½ B(q) (ω − n̂)`` and ``ω' = I⁻¹ (I ω × ω + 3 r̂ × I r̂)``, with
             n̂ = o2 and r̂ = o3 in body components (columns 2 and 3 of C_BO over |q|²).
             With a wheel or rings, ``ω' = (I − Σ J a aᵀ)⁻¹ (H × ω + 3 r̂ × I r̂ + Σ c ρ a)``
-            and ``ρ' = −(c/J) ρ − a·ω'`` (module docstring). Without them the
-            arithmetic is exactly that of the rigid body.
+            and ``ρ' = −(c/J) ρ − a·ω'`` (module docstring); in an elliptic orbit
+            n̂ is scaled by ν̇/n and the torque by (a/r)³. Without them the
+            arithmetic is exactly that of the rigid body in a circular orbit.
         """
         # Without a wheel or rings the added terms are skipped, not added as zeros: the
         # rigid body's arithmetic (and so its results, bit for bit) is the same as before.
@@ -278,10 +310,15 @@ class AttitudeModel:
         g1 = a11 * r1 + a12 * r2 + a13 * r3
         g2 = a12 * r1 + a22 * r2 + a23 * r3
         g3 = a13 * r1 + a23 * r2 + a33 * r3
+        gravity: FloatArray | float = 3.0
+        if self.eccentricity is not None:
+            _, a_over_r, rate = orbit_state(t, self.eccentricity)
+            gravity = 3.0 * a_over_r * a_over_r * a_over_r
+            n1, n2, n3 = rate * n1, rate * n2, rate * n3
         m = [
-            h2 * w3 - h3 * w2 + 3.0 * (r2 * g3 - r3 * g2),
-            h3 * w1 - h1 * w3 + 3.0 * (r3 * g1 - r1 * g3),
-            h1 * w2 - h2 * w1 + 3.0 * (r1 * g2 - r2 * g1),
+            h2 * w3 - h3 * w2 + gravity * (r2 * g3 - r3 * g2),
+            h3 * w1 - h1 * w3 + gravity * (r3 * g1 - r1 * g3),
+            h1 * w2 - h2 * w1 + gravity * (r1 * g2 - r2 * g1),
         ]
         for i in range(3):
             v = viscous[i]
@@ -310,7 +347,10 @@ class AttitudeModel:
 
 
 def initial_state(
-    angles: ArrayLike, rates_bo: ArrayLike, ring_rates: ArrayLike | None = None
+    angles: ArrayLike,
+    rates_bo: ArrayLike,
+    ring_rates: ArrayLike | None = None,
+    orbit_rate: ArrayLike | None = None,
 ) -> FloatArray:
     """Return states ``(7, B)`` for 3-2-1 angles and body rates relative to O.
 
@@ -322,16 +362,21 @@ def initial_state(
         ω_B/O in body components, over Ω.
     ring_rates : array_like, shape (n, B), optional
         Initial ring spins relative to the body, ρ/Ω, appended to the state.
+    orbit_rate : array_like, shape (B,), optional
+        The orbit frame's rate at the start over Ω (ν̇/n in an elliptic orbit,
+        :meth:`AttitudeModel.orbit_rate`); default 1.
 
     Returns
     -------
     ndarray, shape (7, B) or (7 + n, B)
-        Unit quaternion and ``ω_B/N / Ω = ω_B/O / Ω + n̂`` (n̂ = o2 in body components),
-        then the ring spins.
+        Unit quaternion and ``ω_B/N / Ω = ω_B/O / Ω + n̂`` (n̂ = o2 in body components,
+        times ``orbit_rate``), then the ring spins.
     """
     yaw, pitch, roll = np.asarray(angles, dtype=np.float64)
     q = quaternion_from_euler321(yaw, pitch, roll)
     normal = dcm_from_quaternion(q)[:, 1]
+    if orbit_rate is not None:
+        normal = normal * np.asarray(orbit_rate, dtype=np.float64)
     parts = [q, np.asarray(rates_bo, dtype=np.float64) + normal]
     if ring_rates is not None:
         rings = np.asarray(ring_rates, dtype=np.float64)
@@ -339,14 +384,19 @@ def initial_state(
     return np.concatenate(parts)
 
 
-def relative_rates(y: FloatArray, dcm: FloatArray | None = None) -> FloatArray:
+def relative_rates(
+    y: FloatArray, dcm: FloatArray | None = None, orbit_rate: ArrayLike | None = None
+) -> FloatArray:
     """Return ω_B/O / Ω (shape (3, ...)) from states ``(7, ...)``: ω_B/N / Ω − n̂.
 
-    ``dcm`` is ``C_BO`` of the same states, when the caller has it already.
+    ``dcm`` is ``C_BO`` of the same states, when the caller has it already;
+    ``orbit_rate`` the orbit frame's rate over Ω at each state (ν̇/n; default 1).
     """
     y = np.asarray(y, dtype=np.float64)
     c = dcm_from_quaternion(y[:4]) if dcm is None else dcm
-    return np.asarray(y[4:7] - c[:, 1])
+    if orbit_rate is None:
+        return np.asarray(y[4:7] - c[:, 1])
+    return np.asarray(y[4:7] - c[:, 1] * np.asarray(orbit_rate, dtype=np.float64))
 
 
 def jacobi_integral(
