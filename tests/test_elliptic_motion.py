@@ -93,3 +93,55 @@ def test_impossible_eccentricities_are_refused() -> None:
     for e in (1.0, -0.1, np.nan):
         with pytest.raises(ValueError, match="eccentricity"):
             AttitudeModel.from_principal(MOMENTS, eccentricity=np.full(2, e))
+
+
+def _periodic_rate(k_p: float, e: float) -> tuple[float, float]:
+    """The odd forced periodic pitch libration by shooting with scipy: θ'(0) and amplitude."""
+
+    def flow(v: float, x: np.ndarray) -> list[float]:
+        forcing = 2 * e * np.sin(v) * (x[1] + 1) - 3 * k_p * np.sin(x[0]) * np.cos(x[0])
+        return [x[1], forcing / (1 + e * np.cos(v))]
+
+    def at_pi(p: float) -> float:
+        return float(solve_ivp(flow, (0, np.pi), [0.0, p], rtol=1e-12, atol=1e-13).y[0, -1])
+
+    first = 2 * e / (3 * k_p - 1)  # first-order θ = first · sin ν
+    p = brentq(at_pi, 0.5 * first, 1.5 * first, xtol=1e-14)
+    nu = np.linspace(0, 2 * np.pi, 4001)
+    orbit = solve_ivp(flow, (0, 2 * np.pi), [0.0, p], t_eval=nu, rtol=1e-12, atol=1e-13)
+    return p, float(np.max(np.abs(orbit.y[0])))
+
+
+def test_a_start_on_the_forced_libration_stays_on_it() -> None:
+    from ggstab.simulate.batch import sample_times, simulate_batch
+
+    e = np.array([0.05, 0.1])
+    k_p = (MOMENTS[:, 0] - MOMENTS[:, 2]) / MOMENTS[:, 1]
+    k_r = (MOMENTS[:, 1] - MOMENTS[:, 0]) / MOMENTS[:, 2]
+    k_y = (MOMENTS[:, 1] - MOMENTS[:, 2]) / MOMENTS[:, 0]
+    shots = [_periodic_rate(float(k), float(x)) for k, x in zip(k_p, e, strict=True)]
+    amplitude = np.array([a for _, a in shots])
+    # dθ/dτ = θ'(ν) · ν̇/n, with ν̇/n at perigee.
+    rate0 = np.array([p for p, _ in shots]) * orbit_state(0.0, e)[2]
+    rates = np.zeros((3, 2))
+    rates[1] = rate0
+    result = simulate_batch(
+        moments=MOMENTS,
+        ratios=(k_r, k_y, k_p),
+        critical=np.zeros(2, dtype=bool),
+        angles_rad=np.zeros((3, 2)),
+        rates_over_omega=rates,
+        tau=sample_times(np.full(2, 2 * np.pi / 4000), 12001),  # 3 orbits, peaks resolved
+        rtol=1e-11,
+        eccentricity=e,
+        forced_amplitude_rad=amplitude,
+        forced_pitch_rate=rate0,
+    )
+    np.testing.assert_allclose(result.max_abs_rad[1], amplitude, rtol=1e-6)
+    assert np.all(result.max_abs_rad[[0, 2]] == 0.0)
+    assert np.all(result.bounded)
+    # The deviation from the forced libration is zero: the envelope is the forced one.
+    np.testing.assert_allclose(result.envelope_rad[1], amplitude, rtol=1e-12)
+    assert np.all(np.isnan(result.linear_rad)) and np.all(np.isnan(result.jacobi_relative_drift))
+    # Relative rates come back out: pitch rate at perigee is the one started with.
+    np.testing.assert_allclose(result.rates_over_omega[0, 1], rate0, rtol=1e-12)

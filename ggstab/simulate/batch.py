@@ -168,6 +168,9 @@ def simulate_batch(
     progress: Callable[[float], None] | None = None,
     wheel_over_omega: FloatArray | None = None,
     dampers: RingDampers | None = None,
+    eccentricity: FloatArray | None = None,
+    forced_amplitude_rad: FloatArray | None = None,
+    forced_pitch_rate: FloatArray | None = None,
 ) -> BatchResult:
     """Simulate B spacecraft from the given starts and judge each against linear theory.
 
@@ -194,6 +197,15 @@ def simulate_batch(
     dampers : RingDampers, optional
         Ring dampers on the flight axes (0, 1, 2 for o1, o2, o3), J in the unit of the
         moments and c/Ω; they start at rest relative to the body.
+    eccentricity : ndarray, shape (B,), optional
+        Elliptic orbits: τ is then the mean anomaly from perigee and Ω the mean motion.
+    forced_amplitude_rad, forced_pitch_rate : ndarray, shape (B,), optional
+        With ``eccentricity``: the amplitude of the forced periodic pitch libration
+        and its pitch rate at perigee (dθ/dτ), 0 where there is none. The starts
+        (``rates_over_omega``) include that rate; linear theory judges the deviation
+        from the forced libration, whose circular-orbit envelope plus the forced
+        amplitude (in pitch) is the envelope. There is no linear trajectory
+        (``linear_rad`` is NaN) and no Jacobi integral (the orbit is not steady).
 
     Returns
     -------
@@ -201,11 +213,13 @@ def simulate_batch(
     """
     moments = np.asarray(moments, dtype=np.float64)
     gyrostat = wheel_over_omega is not None or dampers is not None
-    model = AttitudeModel.from_principal(moments, wheel_over_omega, dampers)
+    model = AttitudeModel.from_principal(moments, wheel_over_omega, dampers, eccentricity)
     n_rings = model.n_rings
     n_cases = moments.shape[0]
     rings0 = np.zeros((n_rings, n_cases)) if n_rings else None
-    y0 = initial_state(angles_rad, rates_over_omega, rings0)
+    y0 = initial_state(
+        angles_rad, rates_over_omega, rings0, orbit_rate=model.orbit_rate(np.zeros(n_cases))
+    )
     solution = integrate(model, y0, tau, rtol=rtol, atol=rtol, progress=progress)
     states = solution.y
     n_samples, _, n_cases = states.shape
@@ -221,7 +235,8 @@ def simulate_batch(
             y = np.moveaxis(states[k : k + SAMPLE_BLOCK], 1, 0)
             c = dcm_from_quaternion(y[:4])
             angles[k : k + SAMPLE_BLOCK] = np.moveaxis(euler321_from_dcm(c), 0, 1)
-            rates[k : k + SAMPLE_BLOCK] = np.moveaxis(relative_rates(y, c), 0, 1)
+            frame = model.orbit_rate(tau[k : k + SAMPLE_BLOCK])
+            rates[k : k + SAMPLE_BLOCK] = np.moveaxis(relative_rates(y, c, frame), 0, 1)
             rotation[k : k + SAMPLE_BLOCK] = principal_angle(y[:4])
             energy = jacobi_integral(
                 model.inertia, y, c, wheel_momentum=model.wheel_momentum, dampers=model.dampers
@@ -230,8 +245,11 @@ def simulate_batch(
             energy_high = np.fmax(energy_high, energy.max(axis=0))
 
     # (yaw, pitch, roll, and their rates, then the rings at rest): the linear state of
-    # the same start.
-    x0 = np.concatenate([angles_rad, euler321_rates(angles_rad, rates_over_omega)])
+    # the same start (in an elliptic orbit, of its deviation from the forced libration).
+    free_rates = np.array(rates_over_omega, dtype=np.float64)
+    if forced_pitch_rate is not None:
+        free_rates[1] = free_rates[1] - forced_pitch_rate
+    x0 = np.concatenate([angles_rad, euler321_rates(angles_rad, free_rates)])
     growth = stable = from_pitch = None
     if gyrostat:
         wheel = np.zeros(n_cases) if model.wheel_momentum is None else model.wheel_momentum
@@ -248,6 +266,11 @@ def simulate_batch(
     with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows
         response = linear_response(a, x0, tau)
     env = envelope(a, x0, response, critical)
+    if eccentricity is not None:
+        response = np.full_like(response, np.nan)
+        if forced_amplitude_rad is not None:
+            env = env.copy()
+            env[1] = env[1] + forced_amplitude_rad
     with np.errstate(over="ignore"):  # a near-degenerate body's envelope may overflow
         size = np.sqrt(np.sum(np.square(env), axis=0))
     limit = np.maximum(np.minimum(BOUND_FACTOR * size, TUMBLE_ANGLE_RAD), LIMIT_FLOOR_RAD)
@@ -264,6 +287,8 @@ def simulate_batch(
         drift[~success] = np.nan
         if model.dampers is not None:  # dissipated by the rings: no conservation to check
             drift[np.any(model.dampers.damping > 0.0, axis=0)] = np.nan
+        if eccentricity is not None:  # the orbit is not steady: no Jacobi integral
+            drift[np.asarray(eccentricity) > 0.0] = np.nan
     return BatchResult(
         tau=tau,
         angles_rad=angles,
