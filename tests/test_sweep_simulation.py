@@ -434,3 +434,31 @@ def test_shipped_monte_carlo_spec_loads() -> None:
     assert "spacecraft.inertia_kg_m2[0]" in paths
     values = case_values(spec, 0, spec.n_cases)
     assert np.all(np.isfinite(np.stack(list(values.values()))))
+
+
+def test_starts_simulate_refuses_are_not_simulated_in_a_sweep(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # Psiaki's orbit rate is 0.001 rad/s = 0.0573°/s: 6°/s is about 105 Ω, a spin.
+    # 95° of yaw is past the 90° simulate accepts; 89° and 1°/s are librations.
+    path = spec_file(
+        tmp_path,
+        '[sweep]\nbase = "base.toml"\nmode = "zip"\n'
+        '[[sweep.parameters]]\npath = "simulation.angles_deg[0]"\n'
+        "values = [1.0, 95.0, 89.0, 1.0]\n"
+        '[[sweep.parameters]]\npath = "simulation.rates_deg_s[2]"\n'
+        "values = [1.0, 0.0, 0.0, 6.0]\n" + SIM,
+    )
+    _, rows = rows_of(path)
+    simulated = [r["sim_bounded"] != "" for r in rows]
+    assert simulated == [True, False, True, False]
+    assert all(r["valid"] == "true" for r in rows)
+    summary = json.loads(cli(capsys, "sweep", path, "-f", "json").out)["simulation"]
+    assert (summary["simulated_cases"], summary["not_simulated_cases"]) == (2, 2)
+    assert "not simulated: 2 valid cases" in cli(capsys, "sweep", path).out
+    # The same rule as simulate: it refuses the skipped starts.
+    base = tmp_path / "base.toml"
+    refused = cli(capsys, "simulate", base, "--angles-deg", "95", "0", "0")
+    assert refused.code == 2
+    refused = cli(capsys, "simulate", base, "--rates-deg-s", "0", "0", "6")
+    assert refused.code == 2

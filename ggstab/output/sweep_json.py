@@ -81,6 +81,8 @@ def _simulation(summary: Summary) -> dict[str, Any] | None:
     return {
         "settings": _settings(sim),
         "simulated_cases": summary.simulated,
+        # Valid cases whose start is not a libration (as simulate refuses them).
+        "not_simulated_cases": summary.valid - summary.simulated,
         "bounded_cases": summary.bounded,
         "bounded_fraction": summary.bounded_fraction,
         "compared_cases": summary.compared,

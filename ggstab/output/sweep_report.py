@@ -48,6 +48,12 @@ def _simulation_lines(s: dict[str, Any]) -> list[str]:
         f"({every}); bounded: {sim['bounded_cases']} ({share:.2f} % of all cases); "
         f"{sim['disagreements']} of {sim['compared_cases']} disagree with linear theory"
     ]
+    skipped = sim.get("not_simulated_cases")
+    if skipped:
+        lines.append(
+            f"not simulated: {_plural(skipped, 'valid case')} whose start is not a libration "
+            "(90° or more from the equilibrium, or a rate or wheel nutation above 100 Ω)"
+        )
     m, largest = sim["max_angles_deg"], sim["largest_rotation_case"]
     if largest is not None:
         verdict = "bounded" if largest["bounded"] else "tumbling"

@@ -18,6 +18,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ggstab.assess.analysis import Analysis, analyze
 from ggstab.core.motion.equations import RingDampers
@@ -206,6 +207,56 @@ class Plan:
         return self.wheel_over_omega != 0.0 or bool(self.damper_axes)
 
 
+def librating(
+    angles_rad: FloatArray,
+    rates_over_omega: FloatArray,
+    wheel_over_omega: FloatArray | float = 0.0,
+    moments: FloatArray | None = None,
+) -> np.ndarray:
+    """Whether starts are libration problems simulate takes, vectorized over cases.
+
+    A start is less than 90° from the equilibrium with |pitch| < 90° (3-2-1 angles are
+    singular there, and near 180° lies another equilibrium), turns at most
+    :data:`MAX_RATE_OVER_OMEGA` times the orbit rate, and a wheel makes the body nutate
+    (at about ``h / sqrt(I1 I3)``) no faster than that: beyond, the body spins and the
+    integrator would chase it step by step.
+
+    Parameters
+    ----------
+    angles_rad, rates_over_omega : ndarray, shape (3, B)
+        Initial (yaw, pitch, roll) and ω_B/O over Ω.
+    wheel_over_omega : ndarray, shape (B,) or float
+        h/Ω (unit of the moments).
+    moments : ndarray, shape (B, 3), optional
+        Principal moments on (o1, o2, o3); needed with a wheel.
+
+    Returns
+    -------
+    ndarray of bool, shape (B,)
+    """
+    from ggstab.core.motion.attitude import principal_angle, quaternion_from_euler321
+
+    angles = np.asarray(angles_rad, dtype=np.float64)
+    rotation = principal_angle(quaternion_from_euler321(*angles))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ok = (rotation < 0.5 * math.pi) & (np.abs(angles[1]) < 0.5 * math.pi)
+        ok &= np.sqrt(np.sum(np.square(rates_over_omega), axis=0)) <= MAX_RATE_OVER_OMEGA
+        h = np.asarray(wheel_over_omega, dtype=np.float64)
+        if moments is not None and np.any(h != 0.0):
+            ok &= nutation_over_omega(h, np.asarray(moments).T) <= MAX_RATE_OVER_OMEGA
+    return np.asarray(ok, dtype=bool)
+
+
+def nutation_over_omega(wheel_over_omega: ArrayLike, moments: ArrayLike) -> FloatArray:
+    """Return a wheel's nutation rate over Ω, about ``|h| / sqrt(I1 I3)``.
+
+    ``moments`` has the principal moments (I1, I2, I3) on its first axis.
+    """
+    m = np.asarray(moments, dtype=np.float64)
+    h = np.abs(np.asarray(wheel_over_omega, dtype=np.float64))
+    return np.asarray(h / np.sqrt(m[0] * m[2]), dtype=np.float64)
+
+
 def start_rotation_rad(settings: SimulationSettings) -> float:
     """Return how far the start is from the equilibrium: its principal rotation angle (rad)."""
     from ggstab.core.motion.attitude import principal_angle, quaternion_from_euler321
@@ -303,7 +354,7 @@ def _wheel_and_dampers(
     # A wheel's nutation runs at about h/sqrt(I1 I3) (over Ω): far above the orbit rate
     # the run is a stiff spin the integrator would chase step by step for minutes, as
     # with a large initial rate.
-    nutation = abs(wheel) / math.sqrt(moments[0] * moments[2])
+    nutation = float(nutation_over_omega(wheel, moments))
     if nutation > MAX_RATE_OVER_OMEGA:
         raise SimulationError(
             f"{case.source}: the wheel's {craft.wheel_momentum_N_m_s:.6g} N m s makes the "

@@ -4,7 +4,10 @@ Each valid case starts from the spec's ``[simulation]`` angles and rates (or its
 swept values of them) and runs through :func:`ggstab.simulate.batch.simulate_batch`
 with the principal moments, ratios and region the linear evaluation found. The
 integrator steps every case on its own, so a case's row does not depend on the
-chunk it ran in. Cases that are not bodies are not simulated: their cells are empty.
+chunk it ran in. Cases that are not bodies are not simulated: their cells are empty;
+nor are cases whose start is not a libration problem (:func:`~ggstab.simulate.run.librating`:
+90° or more from the equilibrium, a rate or a wheel nutation above 100 Ω), which
+``ggstab simulate`` refuses.
 
 A base with a pitch wheel or ring dampers simulates them too (each case's own, when
 swept), judged against the damped linear verdict of its row (``stable``); the rings
@@ -65,6 +68,7 @@ def simulate_chunk(
     """
     # Imported here: a sweep without [simulation] never loads the integrator.
     from ggstab.simulate.batch import agrees_with_linear, sample_times, simulate_batch
+    from ggstab.simulate.run import librating
 
     sim = spec.simulation
     assert sim is not None
@@ -76,35 +80,43 @@ def simulate_chunk(
         **{name: np.full(n, np.nan) for name in COLUMNS[2:]},
     }
     run = np.flatnonzero(valid)
-    if not run.size:
-        return out
-    codes = cols["region_code"][run]
     omega = cols.get("omega_rad_s")
+    angles = _start(spec, values, "angles", sim.settings.angles_rad, run)
     rates = _start(spec, values, "rates", sim.settings.rates_rad_s, run)
     if omega is not None:
         rates = rates / omega[run]
     else:  # load refuses non-zero rates without an orbit
         assert not np.any(rates)
-    wheel = dampers = None
+    moments = np.stack([cols[f"I{i}_kg_m2"][run] for i in (1, 2, 3)], axis=1)
+    wheel: np.ndarray | None = None
+    rings: tuple[np.ndarray, np.ndarray] | None = None
     sc = spec.base.spacecraft
     if (
         sc.wheel_momentum_N_m_s != 0.0
         or sc.dampers
         or any(p.path.target[0] in ("wheel", "damper") for p in spec.parameters)
     ):
-        h, inertia, damping = wheel_and_rings(spec, values, n)
+        h, j, c = wheel_and_rings(spec, values, n)
         # Over Ω; without an orbit the config and the paths allow only h = c = 0.
         per_omega = np.zeros(run.size) if omega is None else 1.0 / omega[run]
-        wheel = h[run] * per_omega
-        if sc.dampers:
-            dampers = RingDampers(
-                np.array(sc.flight_damper_axes()), inertia[:, run], damping[:, run] * per_omega
-            )
+        wheel, rings = h[run] * per_omega, (j[:, run], c[:, run] * per_omega)
+    # What simulate refuses is not simulated here either: its cells stay empty.
+    keep = librating(angles, rates, 0.0 if wheel is None else wheel, moments)
+    run, angles, rates, moments = run[keep], angles[:, keep], rates[:, keep], moments[keep]
+    if not run.size:
+        return out
+    dampers = None
+    if wheel is not None:
+        wheel = wheel[keep]
+    if rings is not None and sc.dampers:
+        axes = np.array(sc.flight_damper_axes())
+        dampers = RingDampers(axes, rings[0][:, keep], rings[1][:, keep])
+    codes = cols["region_code"][run]
     result = simulate_batch(
-        moments=np.stack([cols[f"I{i}_kg_m2"][run] for i in (1, 2, 3)], axis=1),
+        moments=moments,
         ratios=(cols["k_R"][run], cols["k_Y"][run], cols["k_P"][run]),
         critical=codes == Region.CRITICAL,
-        angles_rad=_start(spec, values, "angles", sim.settings.angles_rad, run),
+        angles_rad=angles,
         rates_over_omega=rates,
         tau=sample_times(np.full(run.size, sim.spacing_over_omega), sim.n_samples),
         rtol=sim.settings.rtol,
