@@ -335,3 +335,42 @@ def _toml_message(text: str, document: str = "") -> str:
             return f"key {key} is already defined{at}"
         return "key is already defined" + at
     return text
+
+
+# A [spacecraft] table header, an array-of-tables header or a dotted key under it.
+_SPACECRAFT = re.compile(
+    r"""^[ \t]*(?:\[\[?[ \t]*(?:spacecraft|"spacecraft"|'spacecraft')[ \t]*[\].]"""
+    r"""|(?:spacecraft|"spacecraft"|'spacecraft')[ \t]*[.=])""",
+    re.M,
+)
+
+
+def has_spacecraft_table(source: str) -> bool:
+    """Whether a file is a spacecraft config: a TOML document with a ``spacecraft`` table.
+
+    For hooks handed every changed ``*.toml`` (``pyproject.toml``, sweep specs): those
+    without the table are skipped. A file that cannot be told apart is kept, so that
+    checking it reports the problem: one that cannot be read, is too large or is not a
+    regular file, or TOML that does not parse but has a ``[spacecraft]`` line.
+
+    Parameters
+    ----------
+    source : str
+        The path as the user gave it.
+
+    Returns
+    -------
+    bool
+    """
+    try:
+        info = os.stat(source)
+        if not stat.S_ISREG(info.st_mode) or info.st_size > MAX_CONFIG_BYTES:
+            return True
+        with open(source, "rb") as handle:
+            text = handle.read(MAX_CONFIG_BYTES + 1).decode("utf-8-sig", errors="replace")
+    except (OSError, ValueError):
+        return True
+    try:
+        return "spacecraft" in tomllib.loads(text)
+    except (tomllib.TOMLDecodeError, RecursionError, ValueError):
+        return _SPACECRAFT.search(text) is not None
