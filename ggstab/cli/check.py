@@ -2,15 +2,20 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import StrEnum
 from typing import TYPE_CHECKING, Annotated
 
 import typer
 
+from ggstab.errors import UsageError
 from ggstab.exitcodes import Outcome
 
 if TYPE_CHECKING:  # the work is imported when the command runs, not for --help
+    from rich.console import Console
+
     from ggstab.assess.analysis import Analysis
+    from ggstab.output.baseline import Baseline, CheckComparison
     from ggstab.output.records import Record
 
 
@@ -21,6 +26,7 @@ class CheckFormat(StrEnum):
     json = "json"
     csv = "csv"
     markdown = "markdown"
+    github = "github"
 
 
 def check(
@@ -38,7 +44,8 @@ def check(
             "--format",
             "-f",
             help="table: rich report; json: one document; csv: one row per "
-            "file; markdown: a table for CI job summaries.",
+            "file; markdown: a table for CI job summaries; github: GitHub Actions "
+            "annotations on the TOML lines responsible.",
         ),
     ] = CheckFormat.table,
     output: Annotated[
@@ -59,6 +66,47 @@ def check(
             "fails, an unreadable file errors.",
         ),
     ] = None,
+    min_margin: Annotated[
+        float | None,
+        typer.Option(
+            "--min-margin",
+            metavar="X",
+            min=0.0,
+            help="Fail (exit 1) a body that is stable but closer than X to a stability "
+            "boundary (the margin, a distance in the k-plane).",
+            show_default=False,
+        ),
+    ] = None,
+    baseline: Annotated[
+        str | None,
+        typer.Option(
+            "--baseline",
+            metavar="PREVIOUS.json",
+            help="Compare with an earlier --format json output of check: bodies matched "
+            "by source path, then name; changes shown in every format.",
+            show_default=False,
+        ),
+    ] = None,
+    max_margin_drop: Annotated[
+        float | None,
+        typer.Option(
+            "--max-margin-drop",
+            metavar="X",
+            min=0.0,
+            help="With --baseline: fail (exit 1) when a margin fell by more than X or a "
+            "verdict got worse.",
+            show_default=False,
+        ),
+    ] = None,
+    only_spacecraft: Annotated[
+        bool,
+        typer.Option(
+            "--only-spacecraft",
+            metavar="",
+            help="Skip the files that have no [spacecraft] table (for hooks given every "
+            "changed TOML file).",
+        ),
+    ] = False,
     exit_zero: Annotated[
         bool,
         typer.Option(
@@ -70,8 +118,9 @@ def check(
 ) -> Outcome:
     """Check the gravity-gradient stability of spacecraft configs.
 
-    Exit 0 if all are stable, 1 if any is unstable or critical, 2 if any file
-    could not be read or validated (the others are still reported).
+    Exit 0 if all are stable, 1 if any is unstable or critical (or fails
+    --min-margin or --max-margin-drop), 2 if any file could not be read or
+    validated (the others are still reported).
     """
     from rich.console import Console
 
@@ -81,12 +130,28 @@ def check(
     from ggstab.output.atomic import guard_outputs, write_stdout
     from ggstab.output.commit import OutputSet
     from ggstab.output.formats import to_junit
+    from ggstab.output.gates import failed as gate_failed
     from ggstab.output.records import analysis_record, error_record
     from ggstab.output.text import rich_text
 
     if output == "-":  # as for map and sweep: standard output
         output = None
-    guard_outputs({"--output": output, "--junit": junit}, list(files))
+    if max_margin_drop is not None and baseline is None:
+        raise UsageError("--max-margin-drop compares with a baseline: give --baseline")
+    guard_outputs(
+        {"--output": output, "--junit": junit},
+        [*files, *([baseline] if baseline is not None else [])],
+    )
+    previous = None
+    if baseline is not None:
+        from ggstab.output.baseline import read_baseline
+        from ggstab.output.records import CHECK_SCHEMA
+
+        previous = read_baseline(baseline, CHECK_SCHEMA)
+    if only_spacecraft:
+        from ggstab.config.read import has_spacecraft_table
+
+        files = [f for f in files if has_spacecraft_table(f)]
     err = Console(stderr=True, highlight=False)
     records: list[Record] = []
     analyses: list[Analysis] = []
@@ -105,42 +170,106 @@ def check(
             continue
         analyses.append(analysis)
         records.append(analysis_record(analysis))
+    report = _report(records, min_margin, previous, max_margin_drop)
 
     # Files first, complete together: a reader closing stdout early (| head) must not
     # cost the JUnit file, and a failure writing one file leaves neither.
     with OutputSet() as outputs:
         if output is not None:
-            outputs.write_text(output, _format(fmt, records, analyses, to_file=True))
+            outputs.write_text(output, _format(fmt, report, analyses, to_file=True))
         if junit is not None:
-            outputs.write_text(junit, to_junit(records))
+            outputs.write_text(junit, to_junit(report.records))
+    _step_summary(report, err)
     if output is None:
-        text = _format(fmt, records, analyses, to_file=False)
+        text = _format(fmt, report, analyses, to_file=False)
         if text:
             write_stdout(text)
 
     if failed:
         return Outcome.BAD_INPUT
-    if not exit_zero and any(not a.stable for a in analyses):
+    if not exit_zero and (any(not a.stable for a in analyses) or gate_failed(report.records)):
         return Outcome.FINDING
     return Outcome.DONE
 
 
-def _format(
-    fmt: CheckFormat, records: list[Record], analyses: list[Analysis], to_file: bool
-) -> str:
+@dataclass(frozen=True)
+class _Report:
+    """The records as every format shows them, with the baseline comparison if any."""
+
+    records: list[Record]
+    comparison: CheckComparison | None
+    min_margin: float | None
+
+
+def _report(
+    records: list[Record],
+    min_margin: float | None,
+    previous: Baseline | None,
+    max_drop: float | None,
+) -> _Report:
+    from ggstab.output.baseline import compare_check
+    from ggstab.output.gates import with_min_margin
+
+    if min_margin is not None:
+        records = with_min_margin(records, min_margin)
+    comparison = None if previous is None else compare_check(previous, records, max_drop)
+    return _Report(records if comparison is None else comparison.records, comparison, min_margin)
+
+
+def _markdown(report: _Report) -> str:
+    from ggstab.output.baseline import check_markdown
+    from ggstab.output.formats import to_markdown
+
+    text = to_markdown(report.records)
+    if report.comparison is not None:
+        text += "\n" + check_markdown(report.comparison)
+    return text
+
+
+def _step_summary(report: _Report, err: Console) -> None:
+    """Append the Markdown report to $GITHUB_STEP_SUMMARY when it is set."""
+    from ggstab.errors import OutputError
+    from ggstab.output.github import append_step_summary
+    from ggstab.output.text import rich_text
+
+    try:
+        append_step_summary("## ggstab check\n\n" + _markdown(report))
+    except OutputError as exc:  # the verdicts and exit code stand; the summary page lacks it
+        err.print(rich_text(f"warning: {exc}", "yellow"), soft_wrap=True)
+
+
+def _format(fmt: CheckFormat, report: _Report, analyses: list[Analysis], to_file: bool) -> str:
     import io
+    import os
 
     from rich.console import Console
 
     from ggstab.output.atomic import stdout_closed, stdout_guard
-    from ggstab.output.formats import to_csv, to_json, to_markdown
+    from ggstab.output.formats import to_csv, to_json
 
+    records, comparison = report.records, report.comparison
     if fmt is CheckFormat.json:
-        return to_json(records)
+        extra: dict[str, object] = {}
+        if report.min_margin is not None:
+            extra["min_margin"] = report.min_margin
+        if comparison is not None:
+            extra["baseline"] = comparison.document()
+        return to_json(records, extra=extra)
     if fmt is CheckFormat.csv:
-        return to_csv(records)
+        return to_csv(records, None if comparison is None else comparison.vanished)
     if fmt is CheckFormat.markdown:
-        return to_markdown(records)
+        return _markdown(report)
+    if fmt is CheckFormat.github:
+        from ggstab.config.locate import locate_file
+        from ggstab.output.github import check_annotations
+
+        return check_annotations(
+            records,
+            locate_file,
+            comparison=comparison,
+            workspace=os.environ.get("GITHUB_WORKSPACE"),
+        )
+    from ggstab.output.gates import render_gates
     from ggstab.output.report import render
 
     if not to_file:
@@ -149,9 +278,11 @@ def _format(
         with stdout_guard():
             for a in analyses:
                 render(a, console)
+            render_gates(records, comparison, console)
         return ""
     buffer = io.StringIO()
     console = Console(file=buffer, width=120, no_color=True, force_terminal=False)
     for a in analyses:
         render(a, console)
+    render_gates(records, comparison, console)
     return "".join(line.rstrip() + "\n" for line in buffer.getvalue().splitlines())

@@ -4,12 +4,15 @@ from __future__ import annotations
 
 from dataclasses import replace
 from enum import StrEnum
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ggstab.errors import ConfigError, UsageError
 from ggstab.exitcodes import Outcome
+
+if TYPE_CHECKING:
+    from rich.console import Console
 
 
 class SummaryFormat(StrEnum):
@@ -18,6 +21,7 @@ class SummaryFormat(StrEnum):
     table = "table"
     json = "json"
     markdown = "markdown"
+    github = "github"
 
 
 def sweep_command(
@@ -37,7 +41,12 @@ def sweep_command(
     ] = None,
     fmt: Annotated[
         SummaryFormat,
-        typer.Option("--format", "-f", help="Summary on stdout: table, json or markdown."),
+        typer.Option(
+            "--format",
+            "-f",
+            help="Summary on stdout: table, json, markdown, or github (GitHub Actions "
+            "annotations on the spec's lines).",
+        ),
     ] = SummaryFormat.table,
     summary_path: Annotated[
         str | None,  # not Path: Typer would turn "" into "." (a directory)
@@ -86,6 +95,28 @@ def sweep_command(
             show_default=False,
         ),
     ] = None,
+    baseline: Annotated[
+        str | None,
+        typer.Option(
+            "--baseline",
+            metavar="PREVIOUS.json",
+            help="Compare with an earlier JSON summary of a sweep (--format json or the "
+            "sidecar): stable fraction, worst margin, crossings.",
+            show_default=False,
+        ),
+    ] = None,
+    max_margin_drop: Annotated[
+        float | None,
+        typer.Option(
+            "--max-margin-drop",
+            metavar="X",
+            min=0.0,
+            help="With --baseline: fail (exit 1) when the stable fraction, its 95 % "
+            "interval's lower end or the worst margin fell by more than X, or a crossing "
+            "appeared.",
+            show_default=False,
+        ),
+    ] = None,
     force: Annotated[
         bool, typer.Option("--force", metavar="", help="Run more than the 10,000,000-case limit.")
     ] = False,
@@ -122,13 +153,23 @@ def sweep_command(
 
     if require_all_stable and min_stable_fraction is not None:
         raise UsageError("give --require-all-stable or --min-stable-fraction, not both")
+    if max_margin_drop is not None and baseline is None:
+        raise UsageError("--max-margin-drop compares with a baseline: give --baseline")
     try:
         spec = load_spec(spec_path)
     except ConfigError as exc:
         if junit is not None:  # CI still gets a report that says why nothing ran
             guard_outputs({"--junit": junit}, [spec_path])
             write_text(junit, junit_error(str(spec_path), str(exc)))
+        if fmt is SummaryFormat.github:
+            _annotate_error(exc)
         raise
+    previous = None
+    if baseline is not None:
+        from ggstab.output.baseline import read_baseline
+        from ggstab.output.sweep_json import SCHEMA
+
+        previous = read_baseline(baseline, SCHEMA)
     # A device or FIFO (/dev/null, a pipe) takes the rows but has no "beside".
     sidecar = None if out is None or is_stream(out) else f"{out}.json"
     guard_outputs(
@@ -138,7 +179,11 @@ def sweep_command(
             "--summary": summary_path,
             "--junit": junit,
         },
-        [spec_path, *([spec.base.source] if spec.base.source != str(spec_path) else [])],
+        [
+            spec_path,
+            *([spec.base.source] if spec.base.source != str(spec_path) else []),
+            *([baseline] if baseline is not None else []),
+        ],
     )
     if require_all_stable or min_stable_fraction is not None:
         # The flags replace the linear requirement; all_bounded is a gate of its own.
@@ -209,6 +254,10 @@ def sweep_command(
                     "pass a smaller --chunk-size"
                 ) from None
             result = summary_record(summary)
+            if previous is not None:
+                from ggstab.output.baseline import compare_sweep
+
+                result = compare_sweep(previous, result, max_margin_drop)
             text = summary_text(result)
             if sidecar is not None:
                 outputs.write_text(sidecar, text)
@@ -216,15 +265,58 @@ def sweep_command(
                 outputs.write_text(summary_path, text)
             if junit is not None:
                 outputs.write_text(junit, summary_junit(result))
+    _step_summary(summary_markdown(result), err)
     if out != "-":
         if fmt is SummaryFormat.json:
             write_stdout(text)
         elif fmt is SummaryFormat.markdown:
             write_stdout(summary_markdown(result))
+        elif fmt is SummaryFormat.github:
+            import os
+
+            from ggstab.config.locate import locate_file
+            from ggstab.output.github import sweep_annotations
+
+            annotations = sweep_annotations(
+                result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
+            )
+            if annotations:
+                write_stdout(annotations)
         else:
             with stdout_guard():
                 console = Console()
                 console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
                 render_summary(result, console)
     met = result["requirement"]["met"]
-    return Outcome.FINDING if met is False else Outcome.DONE
+    worse = bool(result.get("baseline", {}).get("failures"))
+    return Outcome.FINDING if met is False or worse else Outcome.DONE
+
+
+def _annotate_error(exc: ConfigError) -> None:
+    """Write the annotations of a spec (or base config) that could not be loaded."""
+    import os
+
+    from ggstab.config.locate import locate_file
+    from ggstab.output.atomic import write_stdout
+    from ggstab.output.github import config_error_annotations
+
+    write_stdout(
+        config_error_annotations(
+            exc.source,
+            exc.issues,
+            locate_file(exc.source),
+            workspace=os.environ.get("GITHUB_WORKSPACE"),
+        )
+    )
+
+
+def _step_summary(markdown: str, err: Console) -> None:
+    """Append the Markdown summary to $GITHUB_STEP_SUMMARY when it is set."""
+    from ggstab.errors import OutputError
+    from ggstab.output.github import append_step_summary
+    from ggstab.output.text import rich_text
+
+    try:
+        append_step_summary(markdown)
+    except OutputError as exc:  # the verdict and exit code stand; the summary page lacks it
+        err.print(rich_text(f"warning: {exc}", "yellow"), soft_wrap=True)

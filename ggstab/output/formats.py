@@ -14,16 +14,19 @@ from ggstab.output.records import CHECK_SCHEMA, Record
 from ggstab.output.text import csv_text, json_text, markdown
 
 
-def to_json(records: Sequence[Record], schema: str = CHECK_SCHEMA) -> str:
+def to_json(
+    records: Sequence[Record], schema: str = CHECK_SCHEMA, extra: Record | None = None
+) -> str:
     """Return one JSON document ``{"schema": "ggstab.check/1", "results": [...]}``.
 
-    ``schema`` names another command's document format (``ggstab.simulate/1``).
+    ``schema`` names another command's document format (``ggstab.simulate/1``);
+    ``extra`` holds further top-level keys (``min_margin``, ``baseline``).
 
     NaN and infinity are never written (records hold None instead); a stray one
     raises rather than producing invalid JSON.
     """
     document = json.dumps(
-        {"schema": schema, "results": list(records)},
+        {"schema": schema, "results": list(records), **(extra or {})},
         indent=2,
         allow_nan=False,
         ensure_ascii=False,
@@ -60,6 +63,39 @@ CSV_COLUMNS = (
     "recommended_radial",
     "recommended_region",
 )
+
+
+#: Columns added when a minimum margin is asked for.
+MIN_MARGIN_COLUMNS = ("min_margin", "below_min_margin")
+#: Columns added with a baseline; a vanished body is a row with only these and its
+#: source and name.
+BASELINE_COLUMNS = (
+    "baseline_status",
+    "baseline_source",
+    "baseline_name",
+    "baseline_verdict",
+    "verdict",
+    "baseline_margin",
+    "margin_change",
+    "baseline_failures",
+)
+
+
+def _gate_cells(r: Record) -> dict[str, Any]:
+    row: dict[str, Any] = {k: r[k] for k in MIN_MARGIN_COLUMNS if k in r}
+    b = r.get("baseline")
+    if b is not None:
+        row.update(
+            baseline_status=b["status"],
+            baseline_source=b["source"],
+            baseline_name=b["name"],
+            baseline_verdict=b["verdict"]["from"],
+            verdict=b["verdict"]["to"],
+            baseline_margin=b["margin"]["from"],
+            margin_change=b["margin"]["change"],
+            baseline_failures="; ".join(b["failures"]),
+        )
+    return row
 
 
 def _csv_row(r: Record) -> dict[str, Any]:
@@ -106,20 +142,42 @@ def _cell(value: Any) -> Any:
     return csv_text(value) if isinstance(value, str) else value
 
 
-def to_csv(records: Sequence[Record]) -> str:
-    """Return CSV text with header :data:`CSV_COLUMNS`; empty cells for missing values."""
+def to_csv(records: Sequence[Record], vanished: Sequence[Record] | None = None) -> str:
+    """Return CSV text with header :data:`CSV_COLUMNS`; empty cells for missing values.
+
+    Records with a minimum margin add :data:`MIN_MARGIN_COLUMNS`; with a baseline
+    (``vanished`` given, perhaps empty) :data:`BASELINE_COLUMNS`, and a row per
+    vanished body of the baseline.
+    """
+    columns = list(CSV_COLUMNS)
+    if any("min_margin" in r for r in records):
+        columns += MIN_MARGIN_COLUMNS
+    if vanished is not None:
+        columns += BASELINE_COLUMNS
     buffer = io.StringIO()
-    writer = csv.DictWriter(buffer, fieldnames=CSV_COLUMNS, lineterminator="\n")
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n")
     writer.writeheader()
     for r in records:
-        row = _csv_row(r)
+        row = {**_csv_row(r), **_gate_cells(r)}
         writer.writerow({k: _cell(v) for k, v in row.items()})
+    for v in vanished or []:
+        row = {
+            "source": v["source"],
+            "name": v.get("name"),
+            "baseline_status": "vanished",
+            "baseline_source": v["source"],
+            "baseline_name": v.get("name"),
+            "baseline_margin": v.get("margin"),
+        }
+        writer.writerow({k: _cell(x) for k, x in row.items()})
     return buffer.getvalue()
 
 
 def _status(r: Record) -> str:
     if r["error"] is not None:
         return "ERROR"
+    if r.get("below_min_margin"):
+        return f"MARGIN BELOW {r['min_margin']:g}"
     if r["stable"]:
         return "stable"
     return str(r["region"]).upper()
@@ -157,6 +215,18 @@ def to_markdown(records: Sequence[Record]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _gate_failures(r: Record) -> list[str]:
+    """Return the failures of a stable body: a margin below the minimum, a worse baseline."""
+    out = []
+    if r.get("below_min_margin"):
+        out.append(
+            f"stable ({r['region_detail']}) but the margin {r['margin']:.4g} is below the "
+            f"required {r['min_margin']:g}"
+        )
+    b = r.get("baseline")
+    return out + ([] if b is None else list(b["failures"]))
+
+
 def to_junit(records: Sequence[Record], suite: str = "ggstab.check") -> str:
     """Return JUnit XML: one test case per file; unstable or critical is a failure.
 
@@ -184,7 +254,11 @@ def to_junit(records: Sequence[Record], suite: str = "ggstab.check") -> str:
             f"k_R={r['k_R']!r} k_Y={r['k_Y']!r} k_P={r['k_P']!r} "
             f"region={r['region_detail']} margin={r['margin']!r}"
         )
-        if r["stable"]:
+        gates = _gate_failures(r)
+        if r["stable"] and gates:
+            kind = "min-margin" if r.get("below_min_margin") else "baseline"
+            cases.append(TestCase(name, "failure", kind, gates[0], "\n".join(gates), output))
+        elif r["stable"]:
             cases.append(TestCase(name, output=output))
         else:
             cases.append(

@@ -11,6 +11,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
+from ggstab.output.baseline import sweep_lines
 from ggstab.output.junit import TestCase, junit_xml
 from ggstab.output.text import markdown, rich_text, visible
 
@@ -107,6 +108,10 @@ def render_summary(s: dict[str, Any], console: Console) -> None:
     for line in lines[:-1]:
         console.print(Text(line))
     console.print(Text(lines[-1], style=style))
+    if "baseline" in s:
+        for line in sweep_lines(s):
+            bad = line.startswith("FAILED")
+            console.print(Text(visible(line), style="bold red" if bad else ""))
 
 
 def summary_markdown(s: dict[str, Any]) -> str:
@@ -114,6 +119,9 @@ def summary_markdown(s: dict[str, Any]) -> str:
     out = [f"### ggstab sweep: {markdown(s['name'])}", "", "| region | cases |", "|---|---:|"]
     out += [f"| {markdown(r)} | {n} |" for r, n in s["counts"].items() if n]
     out += [""] + [f"- {line}" for line in _lines(s, markdown)]
+    if "baseline" in s:
+        out += ["", "#### Since the baseline", ""]
+        out += [f"- {markdown(line)}" for line in sweep_lines(s)]
     return "\n".join(out) + "\n"
 
 
@@ -134,7 +142,17 @@ def summary_junit(s: dict[str, Any]) -> str:
         )
     else:
         case = TestCase(name, output="\n".join(lines))
-    return junit_xml("ggstab.sweep", [case])
+    cases = [case]
+    if "baseline" in s:
+        changes = sweep_lines(s)
+        failures = s["baseline"]["failures"]
+        name = f"{s['source']}: compared with the baseline {s['baseline']['file']}"
+        cases.append(
+            TestCase(name, "failure", "baseline", failures[0], "\n".join(changes), None)
+            if failures
+            else TestCase(name, output="\n".join(changes))
+        )
+    return junit_xml("ggstab.sweep", cases)
 
 
 def junit_error(source: str, message: str) -> str:

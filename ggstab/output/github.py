@@ -1,0 +1,421 @@
+"""GitHub Actions: workflow-command annotations, and the job summary.
+
+One workflow command per finding, pointing at the TOML line of the key responsible,
+so that the annotation lands on that line of the pull request:
+
+- ``::error`` for an unstable or critical body, a config that cannot be used, a
+  margin below ``--min-margin``, a baseline comparison that failed, a sweep
+  requirement not met;
+- ``::warning`` for a stable body held only gyroscopically or with a small margin;
+- ``::notice`` for other changes since a baseline;
+- nothing for a plain stable body.
+
+Messages and properties are escaped as the workflow-command format requires
+(https://github.com/actions/toolkit/blob/main/packages/core/src/command.ts): data
+``%``, CR and LF; properties also ``:`` and ``,``. Other invisible characters are
+shown as escapes first (:func:`~ggstab.output.text.visible`), so user text can never
+end a command early or start another one.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import stat
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+from ggstab.assess.analysis import SMALL_MARGIN
+from ggstab.config.locate import MASS_KEYS, KeyLines
+from ggstab.errors import ConfigIssue, OutputError
+from ggstab.output.baseline import CheckComparison, change_line, verdict
+from ggstab.output.records import Record
+from ggstab.output.text import visible
+
+#: Annotations written per config file with errors; the rest are counted in one more.
+MAX_ISSUE_ANNOTATIONS = 10
+#: Title prefix of every annotation.
+TITLE = "ggstab"
+
+Locate = Callable[[str], KeyLines]
+NEWLINE = "\n"
+
+
+def escape_data(text: str) -> str:
+    r"""Escape a workflow command's message: ``%``, CR, LF.
+
+    Examples
+    --------
+    >>> escape_data("50% done\r\nnext")
+    '50%25 done%0D%0Anext'
+    """
+    return text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+
+
+def escape_property(text: str) -> str:
+    r"""Escape a workflow command's property value: as data, and ``:`` and ``,``.
+
+    Examples
+    --------
+    >>> escape_property("a,b: c%")
+    'a%2Cb%3A c%25'
+    """
+    return escape_data(text).replace(":", "%3A").replace(",", "%2C")
+
+
+def command(
+    level: str,
+    message: str,
+    *,
+    file: str | None = None,
+    line: int | None = None,
+    col: int | None = None,
+    title: str | None = None,
+) -> str:
+    """Return one workflow command line (``::error file=F,line=L,title=T::message``).
+
+    Parameters
+    ----------
+    level : {"error", "warning", "notice"}
+    message : str
+        May span lines (written as ``%0A``).
+    file, line, col, title : optional
+        Where the annotation goes and its title.
+
+    Returns
+    -------
+    str
+        The command, without a final newline.
+    """
+    props = []
+    if file is not None:
+        props.append(f"file={escape_property(visible(file))}")
+        if line is not None:
+            props.append(f"line={line}")
+            if col is not None:
+                props.append(f"col={col}")
+    if title is not None:
+        props.append(f"title={escape_property(visible(title))}")
+    head = f"::{level} {','.join(props)}" if props else f"::{level}"
+    return f"{head}::{escape_data(visible(message, keep=NEWLINE))}"
+
+
+def workspace_path(source: str, workspace: str | None) -> str:
+    """Return ``source`` relative to the workspace when it lies inside it.
+
+    Annotations name files relative to the repository root; a path given absolute
+    (``$GITHUB_WORKSPACE/configs/a.toml``) is made relative, any other kept.
+    """
+    if not workspace or not os.path.isabs(source):
+        return source
+    try:
+        rel = os.path.relpath(source, workspace)
+    except ValueError:  # another drive (Windows)
+        return source
+    return source if rel.startswith("..") else rel.replace(os.sep, "/")
+
+
+def _body(r: Record) -> str:
+    return r["source"] if r.get("name") is None else f"{r['name']} ({r['source']})"
+
+
+def _error_annotations(r: Record, lines: KeyLines, file: str) -> list[str]:
+    details = r.get("error_details") or []
+    if not details:
+        line, col = lines.issue_position(ConfigIssue("", r["error"]))
+        return [
+            command("error", r["error"], file=file, line=line, col=col, title=f"{TITLE}: error")
+        ]
+    out = []
+    for d in details[:MAX_ISSUE_ANNOTATIONS]:
+        issue = ConfigIssue(d["key"], d["message"])
+        line, col = lines.issue_position(issue)
+        out.append(
+            command(
+                "error",
+                f"{r['source']}: {issue}",
+                file=file,
+                line=line,
+                col=col,
+                title=f"{TITLE}: config error" + (f" in {d['key']}" if d["key"] else ""),
+            )
+        )
+    if len(details) > MAX_ISSUE_ANNOTATIONS:
+        out.append(
+            command(
+                "error",
+                f"{r['source']}: {len(details) - MAX_ISSUE_ANNOTATIONS} more problems "
+                "(see the log)",
+                file=file,
+                title=f"{TITLE}: config error",
+            )
+        )
+    return out
+
+
+def _responsible_line(r: Record, lines: KeyLines) -> int | None:
+    """Return the line of the key a verdict comes from: the mass model, or the dampers or wheel.
+
+    A body stable by its inertia alone but unstable with its wheel or dampers owes
+    the verdict to them.
+    """
+    rigid_stable = r.get("region") in ("lagrange", "debra-delp")
+    if rigid_stable and not r.get("stable"):
+        found = lines.first((("damper", 0), ("damper",), ("wheel",)))
+        if found is not None:
+            return found
+    return lines.first(MASS_KEYS)
+
+
+def check_annotations(
+    records: Sequence[Record],
+    locate: Locate,
+    *,
+    comparison: CheckComparison | None = None,
+    workspace: str | None = None,
+) -> str:
+    """Return the workflow commands of a check run, one per finding.
+
+    Parameters
+    ----------
+    records : sequence of dict
+        Check records (with ``below_min_margin`` and ``min_margin`` when a minimum
+        margin was asked for).
+    locate : callable
+        Source path -> :class:`~ggstab.config.locate.KeyLines` of that file.
+    comparison : CheckComparison, optional
+        With a baseline: its records replace ``records``, and changes are annotated.
+    workspace : str, optional
+        ``$GITHUB_WORKSPACE``: absolute paths inside it are written relative to it.
+
+    Returns
+    -------
+    str
+        Lines of workflow commands (empty when everything is plainly stable).
+    """
+    out: list[str] = []
+    if comparison is not None:
+        records = comparison.records
+    for r in records:
+        lines = locate(r["source"])
+        file = workspace_path(r["source"], workspace)
+        if r.get("error") is not None:
+            out += _error_annotations(r, lines, file)
+            continue
+        line = _responsible_line(r, lines)
+        margin = r.get("margin")
+        margin_text = "n/a" if margin is None else f"{margin:.4g}"
+        if not r["stable"]:
+            modes = ", ".join(r.get("failure_modes") or [])
+            detail = [] if r["region_detail"] == verdict(r) else [r["region_detail"]]
+            detail += [f"failing: {modes}"] if modes else []
+            out.append(
+                command(
+                    "error",
+                    f"{_body(r)}: {verdict(r)}"
+                    + (f" ({'; '.join(detail)})" if detail else "")
+                    + f". {r.get('explanation', '')}".rstrip(),
+                    file=file,
+                    line=line,
+                    title=f"{TITLE}: {verdict(r)}",
+                )
+            )
+        elif r.get("below_min_margin"):
+            out.append(
+                command(
+                    "error",
+                    f"{_body(r)}: stable ({r['region_detail']}) but the margin {margin_text} "
+                    f"is below the required {r['min_margin']:g}",
+                    file=file,
+                    line=line,
+                    title=f"{TITLE}: margin below {r['min_margin']:g}",
+                )
+            )
+        elif r.get("stability") == "gyroscopic":
+            out.append(
+                command(
+                    "warning",
+                    f"{_body(r)}: stable only gyroscopically ({r['region_detail']}, margin "
+                    f"{margin_text}): any energy dissipation destabilizes it",
+                    file=file,
+                    line=line,
+                    title=f"{TITLE}: gyroscopic stability only",
+                )
+            )
+        elif margin is not None and margin < SMALL_MARGIN and r.get("min_margin") is None:
+            out.append(
+                command(
+                    "warning",
+                    f"{_body(r)}: stable ({r['region_detail']}) with a small margin "
+                    f"{margin_text} (below {SMALL_MARGIN:g})",
+                    file=file,
+                    line=line,
+                    title=f"{TITLE}: small margin",
+                )
+            )
+        if "baseline" in r:
+            out += _baseline_annotations(r, file, line)
+    if comparison is not None:
+        for v in comparison.vanished:
+            out.append(
+                command(
+                    "notice",
+                    f"{_body(v)}: in the baseline {comparison.path}, not checked now",
+                    title=f"{TITLE}: vanished since the baseline",
+                )
+            )
+    return "".join(line + "\n" for line in out)
+
+
+def _baseline_annotations(r: Record, file: str, line: int | None) -> list[str]:
+    b = r["baseline"]
+    if b["failures"]:
+        return [
+            command(
+                "error",
+                failure,
+                file=file,
+                line=line,
+                title=f"{TITLE}: worse than the baseline",
+            )
+            for failure in b["failures"]
+        ]
+    text = change_line(r)
+    if text is None:
+        return []
+    return [
+        command(
+            "notice",
+            f"since the baseline: {text}",
+            file=file,
+            line=line,
+            title=f"{TITLE}: baseline change",
+        )
+    ]
+
+
+#: Keys of a sweep spec that state its requirement, in the order looked for.
+_REQUIREMENT_KEYS = (
+    ("requirement", "min_stable_fraction"),
+    ("requirement", "all_stable"),
+    ("requirement", "all_bounded"),
+    ("requirement",),
+    ("sweep",),
+)
+
+
+def sweep_annotations(record: Record, lines: KeyLines, *, workspace: str | None = None) -> str:
+    """Return the workflow commands of a sweep: the requirement, the baseline failures.
+
+    Parameters
+    ----------
+    record : dict
+        The sweep's summary record (with ``baseline`` when compared).
+    lines : KeyLines
+        Of the spec file.
+    workspace : str, optional
+        As for :func:`check_annotations`.
+
+    Returns
+    -------
+    str
+    """
+    out = []
+    file = workspace_path(record["source"], workspace)
+    req = record["requirement"]
+    name = f"{record['name']} ({record['source']})"
+    if req["met"] is False:
+        judged = req["judged_value"]
+        detail = (
+            f"{req['judged_on'].replace('_', ' ')} {judged:.4g}, required {req['threshold']:g}"
+            if judged is not None and req["threshold"] is not None
+            else "see the log"
+        )
+        out.append(
+            command(
+                "error",
+                f"{name}: requirement {req['description']} not met ({detail})",
+                file=file,
+                line=lines.first(_REQUIREMENT_KEYS),
+                title=f"{TITLE}: sweep requirement not met",
+            )
+        )
+    b = record.get("baseline")
+    if b is not None:
+        line = lines.first((("sweep",),))
+        out += [
+            command("error", f, file=file, line=line, title=f"{TITLE}: worse than the baseline")
+            for f in b["failures"]
+        ]
+    return "".join(line + "\n" for line in out)
+
+
+def config_error_annotations(
+    source: str, issues: Sequence[ConfigIssue], lines: KeyLines, workspace: str | None = None
+) -> str:
+    """Return the annotations of a file that could not be used (a sweep spec or its base)."""
+    record: dict[str, Any] = {
+        "source": source,
+        "error": f"{source}: " + "; ".join(map(str, issues[:1])),
+        "error_details": [{"key": i.key, "message": i.message} for i in issues],
+    }
+    file = workspace_path(source, workspace)
+    return "".join(line + "\n" for line in _error_annotations(record, lines, file))
+
+
+def append_step_summary(text: str, environ: Mapping[str, str] | None = None) -> str | None:
+    """Append Markdown to the file ``$GITHUB_STEP_SUMMARY`` names, if it is set.
+
+    The report is appended whole or not at all: written with one ``O_APPEND`` file
+    descriptor, and on a failure part way the file is cut back to its previous size.
+    Only a regular file (or a new one) is written; a FIFO or device is refused, as it
+    could block or could not be cut back.
+
+    Parameters
+    ----------
+    text : str
+        The Markdown report.
+    environ : mapping, optional
+        The environment (default ``os.environ``).
+
+    Returns
+    -------
+    str or None
+        The summary file's path, or None when the variable is unset or empty.
+
+    Raises
+    ------
+    OutputError
+        If the file cannot be appended to.
+    """
+    path = (os.environ if environ is None else environ).get("GITHUB_STEP_SUMMARY")
+    if not path:
+        return None
+    data = ("\n" + text if not text.startswith("\n") else text).encode("utf-8")
+    flags = os.O_WRONLY | os.O_APPEND | os.O_CREAT | getattr(os, "O_NONBLOCK", 0)
+    flags |= getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOCTTY", 0)
+    where = f"GITHUB_STEP_SUMMARY {path}"
+    try:
+        fd = os.open(path, flags, 0o644)
+    except OSError as exc:
+        raise OutputError(f"{where}: cannot append the job summary: {exc.strerror}") from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            raise OutputError(f"{where}: not a regular file; the job summary is not written")
+        start = info.st_size
+        try:
+            view = memoryview(data)
+            while view:
+                view = view[os.write(fd, view) :]
+        except BaseException as exc:
+            with contextlib.suppress(OSError):
+                os.ftruncate(fd, start)  # never half a report
+            if isinstance(exc, OSError):
+                raise OutputError(
+                    f"{where}: cannot append the job summary: {exc.strerror}"
+                ) from None
+            raise
+    finally:
+        os.close(fd)
+    return path
