@@ -1,0 +1,349 @@
+"""--baseline and --max-margin-drop: check body by body, sweeps by fraction and crossings."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
+
+from ggstab.exitcodes import ExitStatus
+
+
+@pytest.fixture(autouse=True)
+def _no_runner(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("GITHUB_STEP_SUMMARY", raising=False)
+    monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)
+
+
+def body(name: str, moments: str) -> str:
+    return f'[spacecraft]\nname = "{name}"\ninertia_kg_m2 = [{moments}]\n'
+
+
+# Psiaki's body (margin 0.1396) and two nearby designs.
+PSIAKI_BODY = "95.0, 110.0, 20.0"
+SLIGHTLY_WORSE = "95.0, 110.2, 20.0"  # margin 0.1340: a drop of 0.0056
+MUCH_WORSE = "95.0, 111.0, 20.0"  # margin 0.1116: a drop of 0.0279
+
+
+def baseline_of(capsys: pytest.CaptureFixture[str], tmp_path: Path, *files: Path) -> Path:
+    r = cli(capsys, "check", "-f", "json", *files)
+    path = tmp_path / "baseline.json"
+    path.write_text(r.out, encoding="utf-8")
+    return path
+
+
+def compared(capsys: pytest.CaptureFixture[str], *args: str | Path) -> tuple[int, dict]:
+    r = cli(capsys, "check", "-f", "json", *args)
+    return r.code, json.loads(r.out)
+
+
+def test_margin_drop_within_and_beyond(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    f = write(tmp_path, "sat.toml", body("sat", PSIAKI_BODY))
+    base = baseline_of(capsys, tmp_path, f)
+    code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "0.01")
+    assert code == 0
+    assert doc["results"][0]["baseline"]["status"] == "unchanged"
+    assert doc["baseline"] == {
+        "file": str(base),
+        "max_margin_drop": 0.01,
+        "vanished": [],
+        "failed": False,
+    }
+
+    write(tmp_path, "sat.toml", body("sat", SLIGHTLY_WORSE))
+    code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "0.01")
+    b = doc["results"][0]["baseline"]
+    assert code == 0 and b["status"] == "changed" and b["failures"] == []
+    assert -0.01 < b["margin"]["change"] < 0
+    assert b["margin"]["from"] == pytest.approx(0.1395605489183975)
+    assert any(fr["changed"] for fr in b["frequencies"])
+
+    write(tmp_path, "sat.toml", body("sat", MUCH_WORSE))
+    code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "0.01")
+    b = doc["results"][0]["baseline"]
+    assert code == ExitStatus.UNSTABLE and doc["baseline"]["failed"] is True
+    [failure] = b["failures"]
+    assert "sat" in failure and "0.1396" in failure and "0.1116" in failure
+    assert "-0.0279" in failure and "0.01" in failure
+    # without --max-margin-drop: reported, not failed
+    code, doc = compared(capsys, f, "--baseline", base)
+    assert code == 0 and doc["results"][0]["baseline"]["failures"] == []
+    # the drop is exactly at the limit: allowed
+    drop = -doc["results"][0]["baseline"]["margin"]["change"]
+    code, _ = compared(capsys, f, "--baseline", base, "--max-margin-drop", repr(drop))
+    assert code == 0
+
+
+def test_verdict_worsening_fails(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    f = write(tmp_path, "sat.toml", body("sat", PSIAKI_BODY))
+    base = baseline_of(capsys, tmp_path, f)
+    write(tmp_path, "sat.toml", body("sat", "150.0, 99.0, 102.0"))  # DeBra-Delp: gyroscopic
+    code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "1")
+    b = doc["results"][0]["baseline"]
+    assert code == 1 and b["verdict"] == {
+        "from": "stable",
+        "to": "stable (gyroscopic only)",
+        "worse": True,
+    }
+    assert "verdict got worse: stable -> stable (gyroscopic only)" in b["failures"][0]
+    # the other way round is an improvement, never a failure
+    base2 = baseline_of(capsys, tmp_path, f)
+    write(tmp_path, "sat.toml", body("sat", PSIAKI_BODY))
+    code, doc = compared(capsys, f, "--baseline", base2, "--max-margin-drop", "0")
+    assert code == 0 and doc["results"][0]["baseline"]["verdict"]["worse"] is False
+
+
+def test_renamed_moved_new_and_vanished_bodies(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    a = write(tmp_path, "a.toml", body("alpha", PSIAKI_BODY))
+    b = write(tmp_path, "b.toml", body("beta", PSIAKI_BODY))
+    c = write(tmp_path, "c.toml", body("gamma", PSIAKI_BODY))
+    base = baseline_of(capsys, tmp_path, a, b, c)
+    write(tmp_path, "a.toml", body("alpha-2", PSIAKI_BODY))  # renamed in place
+    (tmp_path / "moved").mkdir()
+    moved = write(tmp_path, "moved/beta.toml", body("beta", PSIAKI_BODY))  # moved, same name
+    new = write(tmp_path, "d.toml", body("delta", PSIAKI_BODY))
+    code, doc = compared(capsys, a, moved, new, "--baseline", base, "--max-margin-drop", "0")
+    assert code == 0
+    ra, rb, rd = (r["baseline"] for r in doc["results"])
+    assert (ra["matched_by"], ra["name"], ra["status"]) == ("source", "alpha", "changed")
+    assert (rb["matched_by"], rb["source"]) == ("name", str(b))
+    assert rd["status"] == "new" and rd["source"] is None
+    assert doc["baseline"]["vanished"] == [{"source": str(c), "name": "gamma"}]
+    # every format says so
+    md = cli(capsys, "check", "-f", "markdown", a, moved, new, "--baseline", base).out
+    assert "vanished" in md and "new" in md and "was " in md
+    table = cli(capsys, "check", a, moved, new, "--baseline", base).out
+    assert "gamma" in table and "vanished" in table and "new" in table
+    rows = list(
+        csv.DictReader(
+            io.StringIO(cli(capsys, "check", "-f", "csv", a, moved, new, "--baseline", base).out)
+        )
+    )
+    assert [r["baseline_status"] for r in rows] == ["changed", "changed", "new", "vanished"]
+    gh = cli(capsys, "check", "-f", "github", a, moved, new, "--baseline", base).out
+    assert gh.count("::notice") == 4 and "vanished" in gh
+
+
+def test_baseline_with_errors_in_it(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    f = write(tmp_path, "sat.toml", "[spacecraft]\ninertia_kg_m2 = [1.0, 2.0]\n")
+    u = write(tmp_path, "u.toml", PITCH_UNSTABLE)
+    base = baseline_of(capsys, tmp_path, f, u)
+    write(tmp_path, "sat.toml", body("sat", PSIAKI_BODY))  # fixed
+    code, doc = compared(capsys, f, u, "--baseline", base, "--max-margin-drop", "0")
+    assert code == 1  # u is still unstable; the fixed file is no failure
+    fixed, still = (r["baseline"] for r in doc["results"])
+    assert fixed["verdict"] == {"from": "error", "to": "stable", "worse": False}
+    assert fixed["margin"]["change"] is None and fixed["failures"] == []
+    assert still["status"] == "unchanged" and still["failures"] == []
+    # and a body that breaks: its error is the worse verdict
+    base = baseline_of(capsys, tmp_path, f)
+    write(tmp_path, "sat.toml", "[spacecraft]\n")
+    code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "0")
+    assert code == 2
+    assert doc["results"][0]["baseline"]["verdict"]["to"] == "error"
+
+
+def test_junit_failure_for_a_worse_baseline(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    f = write(tmp_path, "sat.toml", body("sat", PSIAKI_BODY))
+    base = baseline_of(capsys, tmp_path, f)
+    write(tmp_path, "sat.toml", body("sat", MUCH_WORSE))
+    junit = tmp_path / "j.xml"
+    r = cli(capsys, "check", f, "--baseline", base, "--max-margin-drop", "0.01", "--junit", junit)
+    assert r.code == 1 and "FAILED" in r.out
+    failure = ET.parse(junit).getroot().find(".//failure")
+    assert failure is not None and failure.get("type") == "baseline"
+    assert "margin fell" in (failure.get("message") or "")
+    gh = cli(capsys, "check", "-f", "github", f, "--baseline", base, "--max-margin-drop", "0.01")
+    assert gh.out.startswith("::error file=") and "line=3" in gh.out and "margin fell" in gh.out
+
+
+@pytest.mark.parametrize(
+    ("content", "message"),
+    [
+        (b"{not json", "not a JSON document"),
+        (b"[1, 2]", "not a ggstab document"),
+        (b'{"schema": "ggstab.check/2", "results": []}', "another ggstab schema version"),
+        (b'{"schema": "ggstab.sweep/1"}', "is the output of ggstab sweep"),
+        (b'{"schema": "other/1"}', "not a ggstab schema"),
+        (
+            b'{"schema": "ggstab.check/1", "results": [{"source": "a", "margin": NaN}]}',
+            "NaN is not JSON",
+        ),
+        (
+            b'{"schema": "ggstab.check/1", "results": [{"source": "a", "margin": "0.1"}]}',
+            "results[0].margin: expected a number or null, got a string",
+        ),
+        (b'{"schema": "ggstab.check/1", "results": {}}', "results: expected an array"),
+        (b"\xff\xfe", "not UTF-8"),
+    ],
+)
+def test_bad_baselines_are_refused(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, content: bytes, message: str
+) -> None:
+    base = tmp_path / "base.json"
+    base.write_bytes(content)
+    f = write(tmp_path, "p.toml", PSIAKI)
+    r = cli(capsys, "check", f, "--baseline", base)
+    assert r.code == ExitStatus.USAGE
+    assert str(base) in r.err and message in r.err and "Traceback" not in r.err
+    assert r.out == ""  # refused before anything is checked
+
+
+def test_huge_missing_and_fifo_baselines(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from ggstab.config import read
+    from ggstab.output import baseline
+
+    f = write(tmp_path, "p.toml", PSIAKI)
+    big = tmp_path / "big.json"
+    big.write_bytes(b" " * 2000)
+    monkeypatch.setattr(baseline, "MAX_BASELINE_BYTES", 1000)
+    r = cli(capsys, "check", f, "--baseline", big)
+    assert r.code == 2 and "baseline files are limited to 1000 bytes" in r.err
+    r = cli(capsys, "check", f, "--baseline", tmp_path / "none.json")
+    assert r.code == 2 and "no such file" in r.err
+    fifo = tmp_path / "fifo.json"
+    os.mkfifo(fifo)
+    monkeypatch.setattr(read, "FIFO_WRITER_WAIT_S", 0.05)
+    r = cli(capsys, "check", f, "--baseline", fifo)
+    assert r.code == 2 and "FIFO" in r.err
+
+
+def test_usage(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    f = write(tmp_path, "p.toml", PSIAKI)
+    r = cli(capsys, "check", f, "--max-margin-drop", "0.1")
+    assert r.code == 2 and "--baseline" in r.err
+    base = baseline_of(capsys, tmp_path, f)
+    r = cli(capsys, "check", f, "--baseline", base, "-o", base)
+    assert r.code == 2 and "input" in r.err  # never overwrite the baseline
+
+
+# --- sweeps ----------------------------------------------------------------------------
+
+# A grid over the pitch moment of Psiaki's body: Lagrange from I2 = 95 kg m^2 up.
+SPEC = """\
+[sweep]
+name = "pitch moment"
+
+[base.spacecraft]
+inertia_kg_m2 = [95.0, 110.0, 20.0]
+
+[[sweep.parameters]]
+path = "spacecraft.inertia_kg_m2[1]"
+range = {{ start = {start}, stop = 114.0, num = 30 }}
+"""
+MONTE_CARLO = """\
+[sweep]
+name = "pitch moment, Monte Carlo"
+mode = "monte-carlo"
+samples = 200
+seed = 1
+
+[base.spacecraft]
+inertia_kg_m2 = [95.0, 110.0, 20.0]
+
+[[sweep.parameters]]
+path = "spacecraft.inertia_kg_m2[1]"
+distribution = "uniform"
+low = {low}
+high = 114.0
+"""
+
+
+def sweep_json(
+    capsys: pytest.CaptureFixture[str], spec: Path, *args: str | Path
+) -> tuple[int, dict]:
+    r = cli(capsys, "sweep", spec, "-q", "-f", "json", *args)
+    return r.code, json.loads(r.out)
+
+
+def test_sweep_baseline(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    spec = write(tmp_path, "spec.toml", SPEC.format(start=100.0))
+    code, first = sweep_json(capsys, spec)
+    assert code == 0 and first["crossings"] == []  # stable all along
+    base = write(tmp_path, "base.json", json.dumps(first))
+    code, same = sweep_json(capsys, spec, "--baseline", base, "--max-margin-drop", "0")
+    b = same["baseline"]
+    assert code == 0 and b["failures"] == [] and b["stable_fraction"]["change"] == 0.0
+    # a wider range reaches unstable lengths: the fraction falls and a crossing appears
+    write(tmp_path, "spec.toml", SPEC.format(start=80.0))
+    code, now = sweep_json(capsys, spec, "--baseline", base, "--max-margin-drop", "0.01")
+    b = now["baseline"]
+    assert code == 1
+    assert b["stable_fraction"]["from"] == 1.0 and b["stable_fraction"]["to"] < 1.0
+    assert [c["status"] for c in b["crossings"]] == ["new"] * len(now["crossings"])
+    text = "\n".join(b["failures"])
+    assert "stable fraction fell from 1 to" in text and "a new crossing" in text
+    assert "worst-case margin fell" in text
+    # within a generous limit only the crossing fails
+    code, now = sweep_json(capsys, spec, "--baseline", base, "--max-margin-drop", "1")
+    assert code == 1 and all("crossing" in f for f in now["baseline"]["failures"])
+    # the other formats
+    r = cli(capsys, "sweep", spec, "-q", "-f", "markdown", "--baseline", base)
+    assert r.code == 0 and "Since the baseline" in r.out
+    r = cli(
+        capsys,
+        "sweep",
+        spec,
+        "-q",
+        "-f",
+        "github",
+        "--baseline",
+        base,
+        "--max-margin-drop",
+        "0.01",
+    )
+    assert r.code == 1 and r.out.count("::error") == len(b["failures"])
+    assert all("line=1," in line for line in r.out.splitlines())  # the [sweep] table
+    junit = tmp_path / "j.xml"
+    cli(
+        capsys,
+        "sweep",
+        spec,
+        "-q",
+        "--baseline",
+        base,
+        "--max-margin-drop",
+        "0.01",
+        "--junit",
+        junit,
+    )
+    cases = ET.parse(junit).getroot().findall(".//testcase")
+    assert len(cases) == 2 and cases[1].find("failure") is not None
+    r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
+    assert r.code == 0 and "stable fraction: 1 ->" in r.out
+
+
+def test_sweep_monte_carlo_interval(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    spec = write(tmp_path, "mc.toml", MONTE_CARLO.format(low=100.0))
+    _, first = sweep_json(capsys, spec)
+    base = write(tmp_path, "base.json", json.dumps(first))
+    write(tmp_path, "mc.toml", MONTE_CARLO.format(low=80.0))
+    code, now = sweep_json(capsys, spec, "--baseline", base, "--max-margin-drop", "0.01")
+    b = now["baseline"]
+    assert code == 1
+    low = b["stable_fraction_ci95_lower"]
+    assert low["from"] == first["stable_fraction_ci95"][0] and low["change"] < -0.01
+    assert any("lower end of the stable fraction's 95 % interval" in f for f in b["failures"])
+
+
+def test_sweep_refuses_a_check_baseline(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    spec = write(tmp_path, "spec.toml", SPEC.format(start=100.0))
+    check = write(tmp_path, "check.json", cli(capsys, "check", "-f", "json", spec).out)
+    r = cli(capsys, "sweep", spec, "-q", "--baseline", check)
+    assert r.code == 2 and "is the output of ggstab check" in r.err
+    r = cli(capsys, "sweep", spec, "-q", "--max-margin-drop", "0.1")
+    assert r.code == 2 and "--baseline" in r.err
