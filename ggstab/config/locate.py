@@ -39,6 +39,7 @@ _KEY_PART = re.compile(r"\[(\d+)\]|([^.\[\]]+)")
 # Positions that messages carry: tomllib's "(at line 3, column 7)", read.py's "line 3: ...",
 # a key written as "line 3, column 7 (k_R)".
 _AT_LINE = re.compile(r"\bline (\d+)(?:, column (\d+))?")
+_AT_END = "(at end of document)"
 
 #: The keys holding a spacecraft's mass model, in the order looked for: the key an
 #: annotation about the body's verdict points at.
@@ -80,6 +81,8 @@ class KeyLines:
     """The line of each key path of one TOML file (empty when the file was not read)."""
 
     lines: Mapping[KeyPath, int] = field(default_factory=dict)
+    #: The last line holding text (where "at end of document" is).
+    last_line: int | None = None
 
     def line(self, path: KeyPath) -> int | None:
         """Return the line of ``path``, or of its longest prefix that has one (None if none).
@@ -111,6 +114,8 @@ class KeyLines:
             m = _AT_LINE.search(text)
             if m:
                 return int(m[1]), (int(m[2]) if m[2] else None)
+        if _AT_END in issue.message:  # tomllib: an unclosed array or string
+            return self.last_line, None
         return None, None
 
 
@@ -284,7 +289,7 @@ def key_lines(text: str) -> KeyLines:
     scanner = _Scanner(_tokens(text))
     with contextlib.suppress(_Stop, RecursionError):
         scanner.document()
-    return KeyLines(scanner.lines)
+    return KeyLines(scanner.lines, text.rstrip().count("\n") + 1 if text.strip() else None)
 
 
 def locate_file(source: str) -> KeyLines:
