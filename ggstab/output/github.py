@@ -396,6 +396,13 @@ def append_step_summary(text: str, environ: Mapping[str, str] | None = None) -> 
     flags |= getattr(os, "O_CLOEXEC", 0) | getattr(os, "O_NOCTTY", 0)
     where = f"GITHUB_STEP_SUMMARY {path}"
     try:
+        if not stat.S_ISREG(os.stat(path).st_mode):
+            raise OutputError(f"{where}: not a regular file; the job summary is not written")
+    except FileNotFoundError:
+        pass  # a new file (or a dangling link's target) is created
+    except OSError as exc:
+        raise OutputError(f"{where}: cannot append the job summary: {exc.strerror}") from None
+    try:
         fd = os.open(path, flags, 0o644)
     except OSError as exc:
         raise OutputError(f"{where}: cannot append the job summary: {exc.strerror}") from None
