@@ -15,12 +15,6 @@ from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
 from ggstab.exitcodes import ExitStatus
 
 
-@pytest.fixture(autouse=True)
-def _no_runner(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("GITHUB_STEP_SUMMARY", raising=False)
-    monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)
-
-
 def body(name: str, moments: str) -> str:
     return f'[spacecraft]\nname = "{name}"\ninertia_kg_m2 = [{moments}]\n'
 

@@ -26,12 +26,6 @@ REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "configs"
 
 
-@pytest.fixture(autouse=True)
-def _no_runner(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delenv("GITHUB_STEP_SUMMARY", raising=False)
-    monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)
-
-
 def parse(out: str) -> list[tuple[str, dict[str, str], str]]:
     """Split workflow commands into (level, properties, message), as the runner does."""
     found = []
