@@ -1,0 +1,20 @@
+# pre-commit hooks of ggstab (https://pre-commit.com). In a project's
+# .pre-commit-config.yaml:
+#
+#   - repo: https://github.com/OWNER/ggstab
+#     rev: vX.Y.Z
+#     hooks:
+#       - id: ggstab-check
+#         args: [--min-margin, "0.05"]   # optional
+#
+# pre-commit hands the hook every changed *.toml file; --only-spacecraft skips those
+# without a [spacecraft] table (pyproject.toml, sweep specs), so only spacecraft
+# configs are checked. Exit 1 (an unstable or critical body, a margin below
+# --min-margin) or 2 (a config that cannot be read) fails the commit.
+- id: ggstab-check
+  name: ggstab check (gravity-gradient stability)
+  description: Check the gravity-gradient stability of changed spacecraft configs.
+  entry: ggstab check --only-spacecraft
+  language: python
+  types: [toml]
+  minimum_pre_commit_version: "3.0.0"
