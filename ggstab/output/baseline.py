@@ -24,7 +24,6 @@ from ggstab.config.messages import quoted
 from ggstab.config.read import read_bounded
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.output.records import CHECK_SCHEMA, Record
-from ggstab.output.sweep_json import SCHEMA as SWEEP_SCHEMA
 from ggstab.output.text import markdown
 
 #: Largest baseline file read (a check of thousands of files is a few MB).
@@ -33,8 +32,14 @@ MAX_BASELINE_BYTES = 64 << 20
 #: same config analysed twice gives the same bits; this absorbs printing round-off).
 FREQUENCY_RTOL = 1e-9
 
-#: The command whose JSON output each schema is.
-_COMMAND = {CHECK_SCHEMA: "check", SWEEP_SCHEMA: "sweep"}
+
+def _commands() -> dict[str, str]:
+    """Return the command whose JSON output each schema is."""
+    # Imported here: the sweep schema's module loads the sweep package, which a plain
+    # check does not need (github.py imports this module for every check).
+    from ggstab.output.sweep_json import SCHEMA as SWEEP_SCHEMA
+
+    return {CHECK_SCHEMA: "check", SWEEP_SCHEMA: "sweep"}
 
 
 @dataclass(frozen=True)
@@ -161,7 +166,8 @@ def read_baseline(path: str, schema: str) -> Baseline:
         raise _issue(path, "", f"not a JSON document: {exc}") from None
     except RecursionError:
         raise _issue(path, "", "not a JSON document: nested too deep") from None
-    command = _COMMAND[schema]
+    commands = _commands()
+    command = commands[schema]
     if not isinstance(document, dict) or not isinstance(document.get("schema"), str):
         raise _issue(
             path,
@@ -171,7 +177,7 @@ def read_baseline(path: str, schema: str) -> Baseline:
         )
     found = document["schema"]
     if found != schema:
-        other = _COMMAND.get(found)
+        other = commands.get(found)
         expected = (
             f"this ggstab compares with {schema}, the --format json output of ggstab {command}"
         )
@@ -185,7 +191,7 @@ def read_baseline(path: str, schema: str) -> Baseline:
         else:
             message = f"{quoted(found)} is not a ggstab schema; {expected}"
         raise _issue(path, "schema", message)
-    if schema == SWEEP_SCHEMA:
+    if command == "sweep":
         _check_keys(path, "sweep", document, _SWEEP_KEYS)
         _check_sweep(path, document)
         return Baseline(path, schema, [document])
