@@ -276,3 +276,12 @@ def test_sweep_spec_errors_are_annotated(
     assert r.code == 2
     [(_, props, _)] = parse(r.out)
     assert unescape(props["file"]).endswith("base.toml") and props["line"] == "12"  # its mass_kg
+
+
+def test_help_shows_the_new_options(capsys: pytest.CaptureFixture[str]) -> None:
+    r = cli(capsys, "check", "--help")
+    text = " ".join(r.out.replace("│", " ").split())
+    assert "--min-margin" in text and "--baseline" in text and "github" in text
+    assert "no [spacecraft] table" in text  # not eaten as markup
+    r = cli(capsys, "sweep", "--help")
+    assert "--max-margin-drop" in r.out and "github" in r.out

@@ -103,7 +103,7 @@ def check(
         typer.Option(
             "--only-spacecraft",
             metavar="",
-            help="Skip the files that have no [spacecraft] table (for hooks given every "
+            help="Skip the files that have no \\[spacecraft] table (for hooks given every "
             "changed TOML file).",
         ),
     ] = False,
