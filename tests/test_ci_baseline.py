@@ -178,6 +178,10 @@ def test_junit_failure_for_a_worse_baseline(
             "results[0].margin: expected a number or null, got a string",
         ),
         (b'{"schema": "ggstab.check/1", "results": {}}', "results: expected an array"),
+        (
+            b'{"schema": "ggstab.check/1", "results": [{"source": "a", "error": null}]}',
+            "results[0].stable: expected true or false in a result without an error",
+        ),
         (b"\xff\xfe", "not UTF-8"),
     ],
 )
@@ -341,3 +345,43 @@ def test_sweep_refuses_a_check_baseline(
     assert r.code == 2 and "is the output of ggstab check" in r.err
     r = cli(capsys, "sweep", spec, "-q", "--max-margin-drop", "0.1")
     assert r.code == 2 and "--baseline" in r.err
+
+
+def test_matching_is_by_source_then_name_in_order() -> None:
+    from ggstab.output.baseline import Baseline, compare_check
+
+    def rec(source: str, name: str | None, margin: float) -> dict[str, object]:
+        return {
+            "source": source,
+            "name": name,
+            "error": None,
+            "stable": True,
+            "margin": margin,
+            "modes": [],
+        }
+
+    old = [rec("a", "x", 0.3), rec("a", "x", 0.2), rec("b", "y", 0.1), rec("c", None, 0.1)]
+    new = [rec("a", "x", 0.3), rec("moved", "y", 0.1), rec("a", "x", 0.2), rec("d", None, 0.1)]
+    c = compare_check(Baseline("base.json", "ggstab.check/1", old), new, 0.0)
+    got = [(r["baseline"]["matched_by"], r["baseline"]["status"]) for r in c.records]
+    assert got == [
+        ("source", "unchanged"),
+        ("name", "changed"),
+        ("source", "unchanged"),
+        (None, "new"),
+    ]
+    assert [v["source"] for v in c.vanished] == ["c"]
+    assert c.failures == []
+
+
+def test_sweep_baseline_needs_a_stable_fraction(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    spec = write(tmp_path, "spec.toml", SPEC.format(start=100.0))
+    base = tmp_path / "b.json"
+    base.write_text('{"schema": "ggstab.sweep/1", "stable_fraction": null}', encoding="utf-8")
+    r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
+    assert r.code == 2 and "stable_fraction: expected a number, got null" in r.err
+    base.write_text('{"schema": "ggstab.sweep/1", "stable_fraction": 1, "crossings": [1]}')
+    r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
+    assert r.code == 2 and "crossings[0]: expected an object with from, to and at" in r.err

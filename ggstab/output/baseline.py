@@ -103,7 +103,8 @@ def _check_keys(path: str, where: str, record: dict[str, Any], keys: dict[str, A
     for key, (ok, expected) in keys.items():
         value = record.get(key)
         if not ok(value):
-            raise _issue(path, f"{where}.{key}", f"expected {expected}, got {_kind(value)}")
+            at = f"{where}.{key}" if where else key
+            raise _issue(path, at, f"expected {expected}, got {_kind(value)}")
 
 
 def _check_modes(path: str, where: str, modes: list[Any]) -> None:
@@ -192,7 +193,9 @@ def read_baseline(path: str, schema: str) -> Baseline:
             message = f"{quoted(found)} is not a ggstab schema; {expected}"
         raise _issue(path, "schema", message)
     if command == "sweep":
-        _check_keys(path, "sweep", document, _SWEEP_KEYS)
+        _check_keys(path, "", document, _SWEEP_KEYS)
+        if document.get("stable_fraction") is None:
+            raise _issue(path, "stable_fraction", "expected a number, got null")
         _check_sweep(path, document)
         return Baseline(path, schema, [document])
     results = document.get("results")
@@ -203,6 +206,10 @@ def read_baseline(path: str, schema: str) -> Baseline:
         if not isinstance(record, dict) or not isinstance(record.get("source"), str):
             raise _issue(path, where, "expected an object with a string source")
         _check_keys(path, where, record, _CHECK_KEYS)
+        if record.get("error") is None and not isinstance(record.get("stable"), bool):
+            raise _issue(
+                path, f"{where}.stable", "expected true or false in a result without an error"
+            )
         _check_modes(path, where, record.get("modes") or [])
     return Baseline(path, schema, results)
 
@@ -351,16 +358,21 @@ def compare_check(
         baseline's ``source`` and ``name``, ``verdict``, ``margin``, ``frequencies``
         and ``failures``.
     """
-    left = list(range(len(baseline.records)))
+    used: set[int] = set()
     match: dict[int, tuple[int, str]] = {}
     for how in ("source", "name"):
+        # Baseline bodies by source (or name), in order: one pass, however many files.
+        by_key: dict[Any, list[int]] = {}
+        for k, old in enumerate(baseline.records):
+            if k not in used and old.get(how) is not None:
+                by_key.setdefault(old[how], []).append(k)
         for n, r in enumerate(records):
-            if n in match or (how == "name" and r.get("name") is None):
-                continue
-            found = next((k for k in left if baseline.records[k].get(how) == r.get(how)), None)
-            if found is not None:
-                left.remove(found)
+            candidates = by_key.get(r.get(how)) if n not in match else None
+            if candidates:
+                found = candidates.pop(0)
+                used.add(found)
                 match[n] = (found, how)
+    left = [k for k in range(len(baseline.records)) if k not in used]
     out = []
     for n, r in enumerate(records):
         if n in match:
