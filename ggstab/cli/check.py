@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from enum import StrEnum
 from typing import TYPE_CHECKING, Annotated
 
@@ -15,7 +14,7 @@ if TYPE_CHECKING:  # the work is imported when the command runs, not for --help
     from rich.console import Console
 
     from ggstab.assess.analysis import Analysis
-    from ggstab.output.baseline import Baseline, CheckComparison
+    from ggstab.output.gates import CheckReport
     from ggstab.output.records import Record
 
 
@@ -130,6 +129,7 @@ def check(
     from ggstab.output.atomic import guard_outputs, write_stdout
     from ggstab.output.commit import OutputSet
     from ggstab.output.formats import to_junit
+    from ggstab.output.gates import check_report
     from ggstab.output.gates import failed as gate_failed
     from ggstab.output.records import analysis_record, error_record
     from ggstab.output.text import rich_text
@@ -170,7 +170,7 @@ def check(
             continue
         analyses.append(analysis)
         records.append(analysis_record(analysis))
-    report = _report(records, min_margin, previous, max_margin_drop)
+    report = check_report(records, min_margin, previous, max_margin_drop)
 
     # Files first, complete together: a reader closing stdout early (| head) must not
     # cost the JUnit file, and a failure writing one file leaves neither.
@@ -192,53 +192,19 @@ def check(
     return Outcome.DONE
 
 
-@dataclass(frozen=True)
-class _Report:
-    """The records as every format shows them, with the baseline comparison if any."""
-
-    records: list[Record]
-    comparison: CheckComparison | None
-    min_margin: float | None
-
-
-def _report(
-    records: list[Record],
-    min_margin: float | None,
-    previous: Baseline | None,
-    max_drop: float | None,
-) -> _Report:
-    from ggstab.output.baseline import compare_check
-    from ggstab.output.gates import with_min_margin
-
-    if min_margin is not None:
-        records = with_min_margin(records, min_margin)
-    comparison = None if previous is None else compare_check(previous, records, max_drop)
-    return _Report(records if comparison is None else comparison.records, comparison, min_margin)
-
-
-def _markdown(report: _Report) -> str:
-    from ggstab.output.baseline import check_markdown
-    from ggstab.output.formats import to_markdown
-
-    text = to_markdown(report.records)
-    if report.comparison is not None:
-        text += "\n" + check_markdown(report.comparison)
-    return text
-
-
-def _step_summary(report: _Report, err: Console) -> None:
+def _step_summary(report: CheckReport, err: Console) -> None:
     """Append the Markdown report to $GITHUB_STEP_SUMMARY when it is set."""
     from ggstab.errors import OutputError
     from ggstab.output.github import append_step_summary
     from ggstab.output.text import rich_text
 
     try:
-        append_step_summary("## ggstab check\n\n" + _markdown(report))
+        append_step_summary("## ggstab check\n\n" + report.markdown())
     except OutputError as exc:  # the verdicts and exit code stand; the summary page lacks it
         err.print(rich_text(f"warning: {exc}", "yellow"), soft_wrap=True)
 
 
-def _format(fmt: CheckFormat, report: _Report, analyses: list[Analysis], to_file: bool) -> str:
+def _format(fmt: CheckFormat, report: CheckReport, analyses: list[Analysis], to_file: bool) -> str:
     import io
     import os
 
@@ -249,16 +215,11 @@ def _format(fmt: CheckFormat, report: _Report, analyses: list[Analysis], to_file
 
     records, comparison = report.records, report.comparison
     if fmt is CheckFormat.json:
-        extra: dict[str, object] = {}
-        if report.min_margin is not None:
-            extra["min_margin"] = report.min_margin
-        if comparison is not None:
-            extra["baseline"] = comparison.document()
-        return to_json(records, extra=extra)
+        return to_json(records, extra=report.document_keys())
     if fmt is CheckFormat.csv:
         return to_csv(records, None if comparison is None else comparison.vanished)
     if fmt is CheckFormat.markdown:
-        return _markdown(report)
+        return report.markdown()
     if fmt is CheckFormat.github:
         from ggstab.config.locate import locate_file
         from ggstab.output.github import check_annotations

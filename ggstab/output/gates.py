@@ -3,10 +3,19 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
 
 from rich.console import Console
 
-from ggstab.output.baseline import CheckComparison, change_lines
+from ggstab.output.baseline import (
+    Baseline,
+    CheckComparison,
+    change_lines,
+    check_markdown,
+    compare_check,
+)
+from ggstab.output.formats import to_markdown
 from ggstab.output.records import Record
 from ggstab.output.text import rich_text
 
@@ -80,3 +89,59 @@ def render_gates(
         console.print(rich_text(f"  {line}"), soft_wrap=True)
     for failure in comparison.failures:
         console.print(rich_text(f"FAILED: {failure}", "bold red"), soft_wrap=True)
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    """Check records as every format shows them: judged, and compared with a baseline."""
+
+    records: list[Record]
+    comparison: CheckComparison | None
+    min_margin: float | None
+
+    def markdown(self) -> str:
+        """Return the Markdown report: the table, and the changes since the baseline."""
+        text = to_markdown(self.records)
+        if self.comparison is not None:
+            text += "\n" + check_markdown(self.comparison)
+        return text
+
+    def document_keys(self) -> dict[str, Any]:
+        """Return the top-level JSON keys added: ``min_margin``, ``baseline`` (when asked)."""
+        keys: dict[str, Any] = {}
+        if self.min_margin is not None:
+            keys["min_margin"] = self.min_margin
+        if self.comparison is not None:
+            keys["baseline"] = self.comparison.document()
+        return keys
+
+
+def check_report(
+    records: list[Record],
+    min_margin: float | None = None,
+    baseline: Baseline | None = None,
+    max_drop: float | None = None,
+) -> CheckReport:
+    """Judge check records against a minimum margin and compare them with a baseline.
+
+    Parameters
+    ----------
+    records : list of dict
+        Check records, in order.
+    min_margin : float, optional
+        See :func:`with_min_margin`.
+    baseline : Baseline, optional
+        See :func:`~ggstab.output.baseline.compare_check`.
+    max_drop : float, optional
+        Largest allowed margin drop since the baseline.
+
+    Returns
+    -------
+    CheckReport
+    """
+    if min_margin is not None:
+        records = with_min_margin(records, min_margin)
+    comparison = None if baseline is None else compare_check(baseline, records, max_drop)
+    return CheckReport(
+        records if comparison is None else comparison.records, comparison, min_margin
+    )
