@@ -231,3 +231,19 @@ def test_a_rigid_sweep_keeps_its_summary_keys(capsys: pytest.CaptureFixture[str]
     assert s["crossings_of"] == "region" and s["stability_counts"] is None
     assert all("region" in iv and "stability" not in iv for iv in s["stable_intervals"])
     assert "stability" not in s["worst_case"]
+
+
+def test_a_baseline_of_a_damped_sweep_compares_the_damped_verdict(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    old = _spec(tmp_path, _param("wheel.momentum_N_m_s", "values = [0.1, 0.2]"))
+    summary = tmp_path / "old.json"
+    assert cli(capsys, "sweep", old, "-q", "--summary", summary).code == 0
+    new = _spec(tmp_path, _param("wheel.momentum_N_m_s", "values = [0.0, 0.2]"))
+    r = cli(capsys, "sweep", new, "-f", "json", "--baseline", summary, "--max-margin-drop", "0.1")
+    assert r.code == 1
+    b = json.loads(r.out)["baseline"]
+    assert b["stable_fraction"]["change"] == -0.5
+    # The worst case is the fastest-growing one: its rigid margin is not compared.
+    assert b["worst_margin"] == {"from": None, "to": None, "change": None}
+    assert any("stable fraction fell" in f for f in b["failures"])

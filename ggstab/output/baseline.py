@@ -502,8 +502,10 @@ def _lower(r: Record) -> float | None:
 
 
 def _worst(r: Record) -> float | None:
+    # With a wheel or a damping the worst case is the fastest-growing one, and its rigid
+    # margin does not measure the damped verdict: not compared.
     w = r.get("worst_case")
-    return None if w is None else w.get("margin")
+    return None if w is None or "stability" in w else w.get("margin")
 
 
 def compare_sweep(baseline: Baseline, record: Record, max_drop: float | None = None) -> Record:
