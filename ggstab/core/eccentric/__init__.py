@@ -1,0 +1,29 @@
+"""Attitude stability in an eccentric (Keplerian elliptic) orbit, true anomaly ν as the variable.
+
+Modules, one concept each: :mod:`.stepper` (the batched fixed-step integrator),
+:mod:`.pitch` (planar pitch: the linear equation about θ = 0, its Hill form and the
+first-order forced libration), :mod:`.periodic` (the forced 2π-periodic pitch
+libration by shooting and its variational Floquet verdict), :mod:`.roll_yaw`
+(linear roll–yaw with periodic coefficients). Every function takes arrays of
+parameters and integrates the whole batch at once.
+"""
+
+from ggstab.core.eccentric.periodic import PeriodicPitch, periodic_pitch
+from ggstab.core.eccentric.pitch import (
+    LinearPitch,
+    forced_amplitude_first_order,
+    linear_pitch,
+)
+from ggstab.core.eccentric.roll_yaw import RollYaw, roll_yaw_floquet
+from ggstab.core.eccentric.stepper import steps_for
+
+__all__ = [
+    "LinearPitch",
+    "PeriodicPitch",
+    "RollYaw",
+    "forced_amplitude_first_order",
+    "linear_pitch",
+    "periodic_pitch",
+    "roll_yaw_floquet",
+    "steps_for",
+]
