@@ -1,0 +1,338 @@
+"""Eccentric-orbit Floquet core against independent references.
+
+References: closed forms at e = 0 and the circular classifier; Mathieu's
+first-order band edges; the Hill form u = (1 + e cos ν) θ integrated by scipy;
+coexistence at k_P = 1/3; the linear forced response as e → 0; scipy integrations
+of the nonlinear pitch equation; the full nonlinear Euler equations in a Kepler
+orbit, linearized numerically, for roll–yaw.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+
+from ggstab.core.eccentric import (
+    forced_amplitude_first_order,
+    linear_pitch,
+    periodic_pitch,
+    roll_yaw_floquet,
+    steps_for,
+)
+from ggstab.core.rigid.classifier import classify
+from ggstab.core.rigid.ratios import moments_from_ratios
+from ggstab.core.rigid.regions import Region
+
+TIGHT = {"rtol": 1e-12, "atol": 1e-13, "method": "DOP853"}
+
+
+# --- e = 0: the circular results ------------------------------------------------------
+
+
+def test_circular_pitch_trace_is_the_closed_form() -> None:
+    k = np.array([-0.7, -0.1, 0.05, 0.2, 1 / 3, 0.6, 0.95])
+    trace = linear_pitch(k, 0.0).trace
+    w = np.sqrt(3 * np.abs(k))
+    expected = np.where(k > 0, 2 * np.cos(2 * np.pi * w), 2 * np.cosh(2 * np.pi * w))
+    np.testing.assert_allclose(trace, expected, rtol=1e-7, atol=1e-7)
+    assert list(linear_pitch(k, 0.0).stable) == list(k > 0)
+
+
+def test_circular_periodic_solution_is_rest_with_the_linear_verdict() -> None:
+    k = np.array([-0.4, 0.2, 0.7])
+    r = periodic_pitch(k, 0.0)
+    assert r.found.all() and r.unique.all()
+    np.testing.assert_array_equal(r.amplitude_rad, 0.0)
+    np.testing.assert_allclose(r.trace, linear_pitch(k, 0.0).trace, rtol=1e-12)
+
+
+def test_circular_roll_yaw_matches_the_classifier() -> None:
+    ky, kr = np.meshgrid(np.linspace(-0.97, 0.97, 27), np.linspace(-0.97, 0.97, 27))
+    codes = classify(kr, ky)
+    wide = classify(kr, ky, atol=2e-2)  # cells near a boundary are left out
+    sure = (wide != Region.CRITICAL) & (wide == codes)
+    expected = np.isin(codes, [Region.LAGRANGE, Region.DEBRA_DELP, Region.UNSTABLE_PITCH])
+    got = roll_yaw_floquet(kr, ky, 0.0).stable
+    assert sure.sum() > 500
+    np.testing.assert_array_equal(got[sure], expected[sure])
+
+
+def test_circular_roll_yaw_multipliers_are_exponentials_of_the_roots() -> None:
+    kr, ky = 0.75, 0.947368  # Lagrange
+    b1, b0 = 1 + 3 * ky + kr * ky, 4 * kr * ky
+    w2 = (b1 + np.array([-1, 1]) * math.sqrt(b1 * b1 - 4 * b0)) / 2
+    expected = np.sort(np.concatenate([np.exp(2j * np.pi * np.sqrt(w2))] * 2).real)
+    mult = roll_yaw_floquet(kr, ky, 0.0).multipliers
+    np.testing.assert_allclose(np.sort(mult.real), np.sort(np.r_[expected]), atol=1e-7)
+
+
+# --- pitch about θ = 0 ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("e", [0.005, 0.01, 0.02])
+def test_main_band_edges_are_one_twelfth_minus_and_plus_e_over_8(e: float) -> None:
+    def excess(k: float) -> float:
+        return float(abs(linear_pitch(k, e, 2000).trace) - 2.0)
+
+    centre = 1 / 12
+    assert excess(centre) > 0
+    lower = brentq(excess, centre - 3 * e / 8, centre, xtol=1e-12)
+    upper = brentq(excess, centre, centre + 3 * e / 8, xtol=1e-12)
+    # Mathieu: δ = 3k_P, ε = (1 − 3k_P) e, edges δ = 1/4 ± ε/2 + O(ε²).
+    assert lower == pytest.approx(centre - e / 8, abs=3 * e * e)
+    assert upper == pytest.approx(centre + e / 8, abs=3 * e * e)
+
+
+def _hill_trace(k: float, e: float) -> float:
+    """Trace from u'' + [1 + (3k − 1)/(1 + e cos ν)] u = 0 (scipy, independent form)."""
+
+    def f(nu: float, y: np.ndarray) -> np.ndarray:
+        q = 1 + (3 * k - 1) / (1 + e * math.cos(nu))
+        return np.array([y[1], -q * y[0], y[3], -q * y[2]])
+
+    y = solve_ivp(f, (0, 2 * np.pi), [1, 0, 0, 1], **TIGHT).y[:, -1]  # type: ignore[call-overload]
+    return float(y[0] + y[3])
+
+
+@pytest.mark.parametrize(
+    ("k", "e"), [(0.08, 0.1), (0.5, 0.3), (-0.3, 0.2), (0.9, 0.6), (0.3, 0.8)]
+)
+def test_hill_form_gives_the_same_trace(k: float, e: float) -> None:
+    got = float(linear_pitch(k, e).trace)
+    assert got == pytest.approx(_hill_trace(k, e), rel=1e-6, abs=1e-7)
+
+
+@pytest.mark.parametrize("e", [0.0, 0.1, 0.4, 0.7, 0.9])
+def test_coexistence_at_one_third_monodromy_is_identity(e: float) -> None:
+    np.testing.assert_allclose(linear_pitch(1 / 3, e).monodromy, np.eye(2), atol=1e-8)
+
+
+def test_step_count_is_converged() -> None:
+    k = np.array([-0.8, 0.07, 0.2, 0.5, 0.9, 0.3])
+    for e in (0.1, 0.5, 0.9):
+        n = steps_for(e)
+        coarse = linear_pitch(k, e, n).trace
+        fine = linear_pitch(k, e, 2 * n).trace
+        np.testing.assert_allclose(coarse, fine, rtol=1e-7, atol=1e-7)
+        ry = roll_yaw_floquet(-0.5, -0.1, e, n).max_abs
+        assert float(ry) == pytest.approx(float(roll_yaw_floquet(-0.5, -0.1, e, 2 * n).max_abs))
+
+
+# --- the forced periodic libration ----------------------------------------------------
+
+
+@pytest.mark.parametrize("k", [-0.5, 0.2, 0.8])
+def test_forced_amplitude_tends_to_first_order(k: float) -> None:
+    e = 1e-4
+    r = periodic_pitch(k, e)
+    first = forced_amplitude_first_order(k, e)
+    assert float(r.amplitude_rad) == pytest.approx(float(first), rel=5e-3)
+    # and the error shrinks like e
+    e2 = 1e-5
+    r2 = periodic_pitch(k, e2)
+    err1 = abs(float(r.amplitude_rad) / float(first) - 1)
+    err2 = abs(float(r2.amplitude_rad) / float(forced_amplitude_first_order(k, e2)) - 1)
+    assert err2 < err1 / 5 + 1e-6
+
+
+def _pitch_flow(k: float, e: float, x0: np.ndarray, nu_end: float) -> np.ndarray:
+    def f(nu: float, y: np.ndarray) -> np.ndarray:
+        rho = 1 + e * math.cos(nu)
+        acc = (2 * e * math.sin(nu) * (y[1] + 1) - 3 * k * math.sin(y[0]) * math.cos(y[0])) / rho
+        return np.array([y[1], acc])
+
+    sol = solve_ivp(f, (0, nu_end), x0, dense_output=True, **TIGHT)  # type: ignore[call-overload]
+    return np.asarray(sol.y[:, -1])
+
+
+@pytest.mark.parametrize(("k", "e"), [(0.8, 0.1), (0.2, 0.05), (0.6, 0.05), (-0.3, 0.1)])
+def test_periodic_solution_against_scipy(k: float, e: float) -> None:
+    r = periodic_pitch(k, e)
+    assert bool(r.found) and bool(r.unique)
+    x0 = np.array([0.0, float(r.rate0)])
+    # closes after one orbit
+    np.testing.assert_allclose(_pitch_flow(k, e, x0, 2 * np.pi), x0, atol=1e-7)
+    # amplitude: scipy's densely sampled maximum
+    nus = np.linspace(0, 2 * np.pi, 4001)
+
+    def f(nu: float, y: np.ndarray) -> np.ndarray:
+        rho = 1 + e * math.cos(nu)
+        acc = (2 * e * math.sin(nu) * (y[1] + 1) - 1.5 * k * math.sin(2 * y[0])) / rho
+        return np.array([y[1], acc])
+
+    sol = solve_ivp(f, (0, 2 * np.pi), x0, t_eval=nus, **TIGHT)  # type: ignore[call-overload]
+    assert float(r.amplitude_rad) == pytest.approx(np.abs(sol.y[0]).max(), rel=1e-6)
+    # variational monodromy: central differences of scipy's flow map
+    h = 1e-6
+    cols = []
+    for j in range(2):
+        dx = np.zeros(2)
+        dx[j] = h
+        cols.append(
+            (_pitch_flow(k, e, x0 + dx, 2 * np.pi) - _pitch_flow(k, e, x0 - dx, 2 * np.pi))
+            / (2 * h)
+        )
+    mono = np.stack(cols, axis=1)
+    assert float(r.trace) == pytest.approx(float(np.trace(mono)), rel=1e-5, abs=1e-5)
+
+
+def test_no_forced_libration_is_reported_not_found() -> None:
+    # k_P = 0.6, e = 0.2: the odd solution from θ = 0 folds away (the libration
+    # softens toward the resonance): θ(π; p) has no root near the linear one
+    # (p_lin ≈ 0.38) for −0.3 <= p <= 1.5; a large libration (p ≈ −0.9) is another branch.
+    k, e = 0.6, 0.2
+    g = [_pitch_flow(k, e, np.array([0.0, p]), np.pi)[0] for p in np.linspace(-0.3, 1.5, 61)]
+    assert min(g) > 0  # scipy: no sign change
+    r = periodic_pitch(k, e)
+    assert not bool(r.found) and not bool(r.stable) and math.isnan(float(r.trace))
+
+
+def test_near_resonance_not_unique_or_not_found() -> None:
+    k = np.array([1 / 3 - 1e-3, 1 / 3 + 1e-3])
+    r = periodic_pitch(k, 0.05)
+    assert not np.any(r.found & r.unique & (r.amplitude_rad < 0.05))
+
+
+# --- roll–yaw against the nonlinear Euler equations in a Kepler orbit ------------------
+
+
+def _euler_rhs(x: np.ndarray, moments: np.ndarray, e: float) -> np.ndarray:
+    """Nonlinear attitude in an elliptic orbit (μ = a = 1), state (φ, θ, ψ, ω, ν)."""
+    phi, theta, psi = x[0], x[1], x[2]
+    w = x[3:6]
+    nu = x[6]
+    p = 1 - e * e
+    rho = 1 + e * np.cos(nu)
+    nu_dot = rho**2 / p**1.5
+    grav = rho**3 / p**3  # μ / r³
+
+    def r1(a: complex) -> np.ndarray:
+        c, s = np.cos(a), np.sin(a)
+        return np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
+
+    def r2(a: complex) -> np.ndarray:
+        c, s = np.cos(a), np.sin(a)
+        return np.array([[c, 0, -s], [0, 1, 0], [s, 0, c]])
+
+    def r3(a: complex) -> np.ndarray:
+        c, s = np.cos(a), np.sin(a)
+        return np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
+
+    c_bo = r1(phi) @ r2(theta) @ r3(psi)
+    r_hat = c_bo[:, 2]
+    torque = 3 * grav * np.cross(r_hat, moments * r_hat)
+    w_dot = (-np.cross(w, moments * w) + torque) / moments
+    q_, r_ = (w - nu_dot * c_bo[:, 1])[1:]
+    p_ = (w - nu_dot * c_bo[:, 1])[0]
+    sp, cp = np.sin(phi), np.cos(phi)
+    return np.concatenate(
+        [
+            [p_ + (q_ * sp + r_ * cp) * np.tan(theta), q_ * cp - r_ * sp],
+            [(q_ * sp + r_ * cp) / np.cos(theta)],
+            w_dot,
+            [nu_dot],
+        ]
+    )
+
+
+def _nonlinear_roll_yaw_multipliers(kr: float, ky: float, e: float) -> np.ndarray:
+    moments = moments_from_ratios(kr, ky)
+    idx = [0, 2, 3, 5]  # roll, yaw, ω1, ω3
+
+    def jac(nu: float) -> np.ndarray:
+        x0 = np.zeros(7, dtype=complex)
+        x0[4] = (1 + e * math.cos(nu)) ** 2 / (1 - e * e) ** 1.5
+        x0[6] = nu
+        out = np.empty((4, 4))
+        for col, j in enumerate(idx):
+            dx = np.zeros(7, dtype=complex)
+            dx[j] = 1e-30j
+            out[:, col] = _euler_rhs(x0 + dx, moments, e)[idx].imag / 1e-30
+        return out
+
+    def f(_t: float, y: np.ndarray) -> np.ndarray:
+        nu = y[0]
+        phi = y[1:].reshape(4, 4)
+        nu_dot = (1 + e * math.cos(nu)) ** 2 / (1 - e * e) ** 1.5
+        return np.concatenate([[nu_dot], (jac(nu) @ phi).ravel()])
+
+    y0 = np.concatenate([[0.0], np.eye(4).ravel()])
+    sol = solve_ivp(f, (0, 2 * np.pi), y0, **TIGHT)  # type: ignore[call-overload]
+    assert sol.y[0, -1] == pytest.approx(2 * np.pi, abs=1e-9)  # one orbit, perigee to perigee
+    return np.asarray(np.linalg.eigvals(sol.y[1:, -1].reshape(4, 4)))
+
+
+@pytest.mark.parametrize(
+    ("kr", "ky", "e"),
+    [(0.5, 0.8, 0.1), (-0.8, -0.05, 0.05), (0.3, 0.9, 0.3), (-0.3, 0.4, 0.2), (0.9, 0.95, 0.15)],
+)
+def test_roll_yaw_multipliers_match_the_nonlinear_equations(
+    kr: float, ky: float, e: float
+) -> None:
+    expected = _nonlinear_roll_yaw_multipliers(kr, ky, e)
+    got = roll_yaw_floquet(kr, ky, e).multipliers
+    # compare as sets (nearest partner)
+    for m in expected:
+        assert np.min(np.abs(got - m)) < 1e-6 * max(1.0, abs(m))
+    assert float(roll_yaw_floquet(kr, ky, e).max_abs) == pytest.approx(
+        np.abs(expected).max(), rel=1e-6
+    )
+
+
+# --- properties -----------------------------------------------------------------------
+
+_k = st.floats(-1.0, 1.0)
+_e = st.floats(0.0, 0.8)
+
+
+@settings(max_examples=25, deadline=None)
+@given(k=_k, e=_e)
+def test_pitch_monodromy_has_unit_determinant(k: float, e: float) -> None:
+    # Liouville: the trace of the system, 2e sin ν/(1 + e cos ν), integrates to 0.
+    m = linear_pitch(k, e).monodromy
+    assert float(np.linalg.det(m)) == pytest.approx(1.0, rel=1e-6)
+
+
+@settings(max_examples=15, deadline=None)
+@given(k=st.floats(0.05, 1.0), e=st.floats(0.001, 0.3))
+def test_periodic_variational_monodromy_has_unit_determinant(k: float, e: float) -> None:
+    r = periodic_pitch(k, e)
+    if bool(r.found):
+        assert float(np.linalg.det(r.monodromy)) == pytest.approx(1.0, rel=1e-6)
+
+
+@settings(max_examples=15, deadline=None)
+@given(kr=st.floats(-0.95, 0.95), ky=st.floats(-0.95, 0.95), e=st.floats(0.0, 0.6))
+def test_roll_yaw_monodromy_is_volume_preserving_with_reciprocal_multipliers(
+    kr: float, ky: float, e: float
+) -> None:
+    r = roll_yaw_floquet(kr, ky, e)
+    assert float(np.linalg.det(r.monodromy)).real == pytest.approx(1.0, rel=1e-5)
+    # Hamiltonian: the characteristic polynomial is palindromic (λ ↔ 1/λ).
+    c = np.poly(r.monodromy)
+    np.testing.assert_allclose(c, c[::-1], rtol=1e-5, atol=1e-5 * np.abs(c).max())
+
+
+def test_batch_equals_single_cells() -> None:
+    k = np.array([[0.1, 0.5], [0.9, -0.2]])
+    e = np.array([[0.1, 0.2], [0.3, 0.05]])
+    batch = periodic_pitch(k, e)
+    for i in range(2):
+        for j in range(2):
+            one = periodic_pitch(k[i, j], e[i, j], batch.steps)
+            assert bool(one.found) == bool(batch.found[i, j])
+            np.testing.assert_allclose(one.trace, batch.trace[i, j], rtol=1e-12, equal_nan=True)
+    assert batch.found.sum() >= 3
+
+
+def test_out_of_range_eccentricity_is_refused() -> None:
+    with pytest.raises(ValueError, match="eccentricit"):
+        linear_pitch(0.5, 0.99)
+    with pytest.raises(ValueError, match="eccentricit"):
+        roll_yaw_floquet(0.5, 0.8, -0.1)
