@@ -124,14 +124,16 @@ class Spacecraft:
 
 @dataclass(frozen=True)
 class Orbit:
-    """A circular orbit, in SI units.
+    """A circular or eccentric (Keplerian) orbit, in SI units.
 
     Attributes
     ----------
     omega_rad_s : float
-        Orbit rate Omega (rad/s).
+        Orbit rate Omega (rad/s); for an eccentric orbit the mean motion
+        n = sqrt(mu / a**3), which replaces Omega wherever it is used.
     radius_m : float
-        Orbit radius from the central body's centre (m).
+        Orbit radius from the central body's centre (m); for an eccentric orbit the
+        semi-major axis a.
     mu_m3_s2 : float
         Gravitational parameter of the central body (m^3/s^2).
     size : str
@@ -143,6 +145,8 @@ class Orbit:
         The built-in central body's name, or None for a custom ``mu``.
     body_radius_m : float or None
         The central body's reference radius (m), if known.
+    eccentricity : float
+        Orbit eccentricity e in [0, 1); 0 for a circular orbit.
     """
 
     omega_rad_s: float
@@ -152,6 +156,22 @@ class Orbit:
     size_value: float
     body: str | None = None
     body_radius_m: float | None = None
+    eccentricity: float = 0.0
+
+    @property
+    def perigee_radius_m(self) -> float:
+        """Perigee radius ``a (1 - e)`` (m); the radius for a circular orbit."""
+        return self.radius_m * (1.0 - self.eccentricity)
+
+    @property
+    def apogee_radius_m(self) -> float:
+        """Apogee radius ``a (1 + e)`` (m); the radius for a circular orbit."""
+        return self.radius_m * (1.0 + self.eccentricity)
+
+    @property
+    def perigee_altitude_m(self) -> float | None:
+        """Perigee altitude above the body's reference radius (m), if the radius is known."""
+        return None if self.body_radius_m is None else self.perigee_radius_m - self.body_radius_m
 
     @property
     def altitude_m(self) -> float | None:

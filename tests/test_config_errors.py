@@ -113,7 +113,8 @@ altitude_kn = 500
         "spacecraft.inertia_kgm2: unknown key; did you mean 'inertia_kg_m2'? "
         "(allowed here: name, inertia_kg_m2, inertia_tensor_kg_m2, components)",
         "orbit.altitude_kn: unknown key; did you mean 'altitude_km'? (allowed here: body, "
-        "mu_km3_s2, body_radius_km, altitude_km, radius_km, period_min, mean_motion_rev_per_day)",
+        "mu_km3_s2, body_radius_km, altitude_km, radius_km, period_min, mean_motion_rev_per_day, "
+        "eccentricity, semi_major_axis_km, perigee_altitude_km)",
         "spacecraft: missing mass properties: give inertia_kg_m2 (principal moments about b1, "
         "b2, b3), inertia_tensor_kg_m2 (full 3x3 tensor) or [[spacecraft.components]] "
         "(a mass model)",

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.linear import KreinModes, krein_modes, linear_system_from_moments
@@ -145,6 +146,7 @@ class Analysis:
     damping_robust: bool = False
     krein: KreinModes | None = None
     damped_failure_modes: tuple[str, ...] = ()
+    eccentric: EccentricVerdict | None = None
 
     @property
     def augmented(self) -> bool:
@@ -157,7 +159,13 @@ class Analysis:
 
     @property
     def stable(self) -> bool:
-        """Whether the configured attitude is linearly stable (with its wheel and dampers)."""
+        """Whether the configured attitude is linearly stable (with its wheel and dampers).
+
+        In an eccentric orbit: the Floquet verdicts of pitch about its periodic
+        libration and of roll–yaw (:class:`~ggstab.assess.eccentric.EccentricVerdict`).
+        """
+        if self.eccentric is not None:
+            return self.region.code != Region.NONPHYSICAL and self.eccentric.stable
         if not self.augmented:
             return self.region.stable
         return self.region.code != Region.NONPHYSICAL and self.growth_over_omega <= 0.0
@@ -171,7 +179,12 @@ class Analysis:
 
     @property
     def failure_modes(self) -> tuple[str, ...]:
-        """The modes that fail: the rigid body's, or with a wheel or dampers the damped ones."""
+        """The modes that fail: the rigid body's, or with a wheel or dampers the damped ones.
+
+        In an eccentric orbit, the Floquet failures (``pitch-periodic``, ...).
+        """
+        if self.eccentric is not None:
+            return self.eccentric.failure_modes
         return self.damped_failure_modes if self.augmented else tuple(self.region.failure_modes)
 
     @property
@@ -252,6 +265,10 @@ def analyze(case: Case) -> Analysis:
     )
     if analysis.augmented:
         analysis = replace(analysis, explanation=_explain_damped(analysis))
+    orbit = case.orbit
+    if orbit is not None and orbit.eccentricity > 0.0 and info.code != Region.NONPHYSICAL:
+        verdict = eccentric_verdict(kr, ky, kp, orbit.eccentricity)
+        analysis = replace(analysis, eccentric=verdict, explanation=verdict.explanation())
     return _with_cautions(analysis)
 
 
@@ -430,6 +447,19 @@ def _with_cautions(a: Analysis) -> Analysis:
             "flexible appendages, nutation dampers) destroys it (Kelvin–Tait–Chetaev). "
             "Prefer a Lagrange attitude for a passive design."
         )
+    if a.eccentric is not None:
+        cautions.append(
+            "Eccentric orbit: times and rates are in units of the mean motion "
+            "n = sqrt(μ/a³), which replaces the orbit rate Ω; the region, roots and "
+            "orientation table are the circular orbit's of the same mean motion, the "
+            "verdict is the Floquet one over an orbit. Roll–yaw is linearized about the "
+            "nominal attitude: its coupling to the pitch libration is neglected."
+        )
+        if a.eccentric.resonance:
+            cautions.append(
+                "Pitch resonance (k_P near 1/3): the eccentricity forces pitch at its own "
+                "frequency; the libration is large and the linear theory is not reliable."
+            )
     if a.region.stable and not a.augmented and a.margin < SMALL_MARGIN:
         cautions.append(
             f"Small margin: the design is {a.margin if a.margin > 1e-12 else 0.0:.3g} "
@@ -443,14 +473,11 @@ def _with_cautions(a: Analysis) -> Analysis:
             "aligns the principal axes, not the body axes, with the orbit frame."
         )
     orbit = a.case.orbit
-    if (
-        orbit is not None
-        and orbit.body == "Earth"
-        and orbit.altitude_m is not None
-        and orbit.altitude_m < LOW_ALTITUDE_M
-    ):
+    low = None if orbit is None else orbit.perigee_altitude_m  # the altitude when circular
+    if orbit is not None and orbit.body == "Earth" and low is not None and low < LOW_ALTITUDE_M:
+        where = "Altitude" if orbit.eccentricity == 0.0 else "Perigee altitude"
         cautions.append(
-            f"Altitude {orbit.altitude_m / 1e3:.0f} km: below about "
+            f"{where} {low / 1e3:.0f} km: below about "
             f"{LOW_ALTITUDE_M / 1e3:.0f} km aerodynamic torque usually rivals the "
             "gravity-gradient torque, which this analysis ignores."
         )

@@ -13,7 +13,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from ggstab.config.messages import issues_from_pydantic
-from ggstab.config.orbit import build_orbit
+from ggstab.config.orbit import build_orbit, eccentric_rigid_issues
 from ggstab.config.read import read_toml
 from ggstab.config.schema import (
     SHAPE_MODELS,
@@ -96,6 +96,7 @@ def case_from_dict(data: dict[str, Any], source: str, default_name: str = "space
     orbit, issues = build_orbit(model.orbit)
     mass = mass_issues(model.spacecraft)
     issues = mass + attitude_issues(model) + issues + wheel_damper_issues(model, not mass)
+    issues += eccentric_rigid_issues(model)
     if issues:
         raise ConfigError(source, issues)
     return Case(source=source, spacecraft=build_spacecraft(model, default_name), orbit=orbit)

@@ -1,4 +1,8 @@
-"""``[orbit]``: a circular orbit checked and made a domain object.
+"""``[orbit]``: a circular or eccentric orbit checked and made a domain object.
+
+An eccentric orbit is ``eccentricity`` with ``semi_major_axis_km`` or
+``perigee_altitude_km``; its mean motion n = sqrt(mu / a**3) is the domain orbit's
+rate (it replaces Omega wherever Omega is used) and its semi-major axis the radius.
 
 Units are converted to SI here, once (:data:`~ggstab.config.schema.ORBIT_SIZE_KEYS`);
 the orbit itself is resolved by the core's :func:`~ggstab.core.orbit.circular_orbit`,
@@ -9,8 +13,16 @@ from __future__ import annotations
 
 import difflib
 
-from ggstab.config.schema import KM, KM3, ORBIT_SIZE_KEYS, OrbitModel
-from ggstab.core.orbit import BODIES, circular_orbit
+from ggstab.config.schema import (
+    ECCENTRIC_SIZE_KEYS,
+    KM,
+    KM3,
+    ORBIT_SIZE_KEYS,
+    ConfigModel,
+    OrbitModel,
+)
+from ggstab.core.eccentric.stepper import MAX_ECCENTRICITY
+from ggstab.core.orbit import BODIES, circular_orbit, mean_motion, semi_major_axis_from_perigee
 from ggstab.domain import Orbit
 from ggstab.errors import ConfigIssue
 
@@ -32,7 +44,18 @@ def build_orbit(model: OrbitModel | None) -> tuple[Orbit | None, list[ConfigIssu
         return None, []
     issues: list[ConfigIssue] = []
     given = [k for k in ORBIT_SIZE_KEYS if getattr(model, k) is not None]
-    if len(given) != 1:
+    eccentric = [k for k in ECCENTRIC_SIZE_KEYS if getattr(model, k) is not None]
+    if model.eccentricity is not None:
+        issues += _eccentric_shape_issues(model.eccentricity, given, eccentric)
+    elif eccentric:
+        issues.append(
+            ConfigIssue(
+                f"orbit.{eccentric[0]}",
+                f"{eccentric[0]} sizes an eccentric orbit: add eccentricity (0 for circular), "
+                f"or give one of {', '.join(ORBIT_SIZE_KEYS)}",
+            )
+        )
+    elif len(given) != 1:
         found = f"got {', '.join(given)}" if given else "got none"
         issues.append(
             ConfigIssue("orbit", f"expected exactly one of {', '.join(ORBIT_SIZE_KEYS)}; {found}")
@@ -76,6 +99,8 @@ def build_orbit(model: OrbitModel | None) -> tuple[Orbit | None, list[ConfigIssu
         return None, issues
 
     label = name or "the central body"
+    if model.eccentricity is not None:
+        return _eccentric_orbit(model, model.eccentricity, eccentric[0], name, mu, radius_body)
     size_key = given[0]
     value = float(getattr(model, size_key))
     size, factor = ORBIT_SIZE_KEYS[size_key]
@@ -116,3 +141,120 @@ def build_orbit(model: OrbitModel | None) -> tuple[Orbit | None, list[ConfigIssu
         body=name,
         body_radius_m=radius_body,
     ), []
+
+
+def _eccentric_shape_issues(e: float, given: list[str], eccentric: list[str]) -> list[ConfigIssue]:
+    """Problems of an ``[orbit]`` with ``eccentricity``: its value and its size keys."""
+    issues: list[ConfigIssue] = []
+    if not 0.0 <= e < 1.0:
+        issues.append(
+            ConfigIssue(
+                "orbit.eccentricity",
+                f"expected a number in [0, 1) (0 circular, below 1 an ellipse), got {e:g}",
+            )
+        )
+    elif e > MAX_ECCENTRICITY:
+        issues.append(
+            ConfigIssue(
+                "orbit.eccentricity",
+                f"expected at most {MAX_ECCENTRICITY:g}, got {e:g}: beyond, the orbit rate "
+                "varies too sharply at apogee for the one-orbit Floquet analysis",
+            )
+        )
+    issues += [
+        ConfigIssue(
+            f"orbit.{key}",
+            f"{key} sizes a circular orbit; with eccentricity give "
+            f"{' or '.join(ECCENTRIC_SIZE_KEYS)}",
+        )
+        for key in given
+    ]
+    if len(eccentric) != 1:
+        found = f"got {', '.join(eccentric)}" if eccentric else "got none"
+        issues.append(
+            ConfigIssue(
+                "orbit",
+                f"with eccentricity, expected exactly one of {', '.join(ECCENTRIC_SIZE_KEYS)}; "
+                f"{found}",
+            )
+        )
+    return issues
+
+
+def _eccentric_orbit(
+    model: OrbitModel,
+    e: float,
+    size_key: str,
+    name: str | None,
+    mu: float,
+    radius_body: float | None,
+) -> tuple[Orbit | None, list[ConfigIssue]]:
+    """Resolve a checked eccentric ``[orbit]``: semi-major axis, mean motion, perigee check."""
+    label = name or "the central body"
+    value = float(getattr(model, size_key))
+    if size_key == "perigee_altitude_km":
+        if radius_body is None:
+            return None, [
+                ConfigIssue(
+                    "orbit.perigee_altitude_km",
+                    "a perigee altitude needs the body's radius: add body_radius_km, "
+                    "or give semi_major_axis_km",
+                )
+            ]
+        if value <= 0.0:
+            return None, [
+                ConfigIssue(
+                    "orbit.perigee_altitude_km",
+                    f"expected a number > 0 (km, above the surface of {label}), got {value:g}",
+                )
+            ]
+        a = float(semi_major_axis_from_perigee(radius_body + value * KM, e))
+    else:
+        a = value * KM
+    perigee = a * (1.0 - e)
+    if radius_body is not None and perigee <= radius_body:
+        return None, [
+            ConfigIssue(
+                f"orbit.{size_key}",
+                f"perigee radius {perigee / KM:.1f} km (from {size_key} = {value:g} and "
+                f"eccentricity = {e:g}) is below the surface of {label} "
+                f"(radius {radius_body / KM:.1f} km)",
+            )
+        ]
+    n = float(mean_motion(mu, a))
+    if not (n > 0.0 and n < float("inf")):
+        return None, [ConfigIssue(f"orbit.{size_key}", f"{value:g} km is not a usable orbit")]
+    orbit = Orbit(
+        omega_rad_s=n,
+        radius_m=a,
+        mu_m3_s2=mu,
+        size="radius_m",
+        size_value=a,
+        body=name,
+        body_radius_m=radius_body,
+        eccentricity=e,
+    )
+    return orbit, []
+
+
+def eccentric_rigid_issues(model: ConfigModel) -> list[ConfigIssue]:
+    """Refuse a wheel momentum or a damping in an eccentric orbit (e > 0).
+
+    The eccentric-orbit Floquet analysis is the rigid body's; a gyrostat's verdict
+    there would silently be the rigid one.
+    """
+    orbit = model.orbit
+    if orbit is None or orbit.eccentricity is None or orbit.eccentricity <= 0.0:
+        return []
+    wheel = model.wheel is not None and model.wheel.momentum_N_m_s != 0.0
+    damped = any(d.damping_N_m_s > 0.0 for d in model.damper or [])
+    if not (wheel or damped):
+        return []
+    what = "a [wheel] momentum" if wheel else "a damping [[damper]]"
+    return [
+        ConfigIssue(
+            "orbit.eccentricity",
+            f"{orbit.eccentricity:g} with {what}: the eccentric-orbit analysis is for a "
+            "rigid body only (give eccentricity = 0, or remove the wheel and dampers)",
+        )
+    ]

@@ -177,7 +177,11 @@ class AttitudeModel(_Strict):
 
 
 class OrbitModel(_Strict):
-    """``[orbit]``: a circular orbit; exactly one of the size keys."""
+    """``[orbit]``: a circular orbit (one size key) or an eccentric one.
+
+    An eccentric orbit gives ``eccentricity`` with exactly one of
+    :data:`ECCENTRIC_SIZE_KEYS` instead of a circular size key.
+    """
 
     body: str | None = None
     mu_km3_s2: PositiveFinite | None = None
@@ -186,6 +190,9 @@ class OrbitModel(_Strict):
     radius_km: PositiveFinite | None = None
     period_min: PositiveFinite | None = None
     mean_motion_rev_per_day: PositiveFinite | None = None
+    eccentricity: Finite | None = None
+    semi_major_axis_km: PositiveFinite | None = None
+    perigee_altitude_km: Finite | None = None
 
 
 class WheelModel(_Strict):
@@ -232,6 +239,9 @@ ORBIT_SIZE_KEYS: dict[str, tuple[str, float]] = {
     "period_min": ("period_s", 60.0),
     "mean_motion_rev_per_day": ("mean_motion_rad_s", 2.0 * math.pi / 86400.0),
 }
+#: Keys of ``[orbit]`` that fix an eccentric orbit's size (exactly one, with
+#: ``eccentricity``): the semi-major axis, or the perigee altitude above the body's radius.
+ECCENTRIC_SIZE_KEYS = ("semi_major_axis_km", "perigee_altitude_km")
 #: Factor from km (and km^3/s^2 for mu: 1e9) to SI.
 KM = 1e3
 KM3 = 1e9

@@ -1,4 +1,8 @@
-r"""Circular orbits: the rate and radius from altitude, radius, period or mean motion.
+r"""Orbits: circular ones from a size quantity, and the mean motion of eccentric ones.
+
+A circular orbit's rate and radius follow from its altitude, radius, period or mean
+motion; an eccentric orbit's mean motion from its semi-major axis, which a perigee
+altitude and the eccentricity may fix.
 
 SI inside: metres, seconds, radians. The orbit rate is
 
@@ -168,3 +172,49 @@ def circular_orbit(
     return CircularOrbit(
         np.asarray(omega, dtype=np.float64), np.asarray(radius, dtype=np.float64), valid
     )
+
+
+def semi_major_axis_from_perigee(
+    perigee_radius_m: ArrayLike, eccentricity: ArrayLike
+) -> FloatArray:
+    """Return the semi-major axis ``a = r_p / (1 - e)`` (m) of a Keplerian ellipse.
+
+    Parameters
+    ----------
+    perigee_radius_m : array_like
+        Perigee radius from the body's centre (m).
+    eccentricity : array_like
+        Eccentricity in [0, 1).
+
+    Returns
+    -------
+    ndarray
+
+    Examples
+    --------
+    >>> float(semi_major_axis_from_perigee(7000e3, 0.3))
+    10000000.0
+    """
+    rp = np.asarray(perigee_radius_m, dtype=np.float64)
+    e = np.asarray(eccentricity, dtype=np.float64)
+    return np.asarray(rp / (1.0 - e), dtype=np.float64)
+
+
+def mean_motion(mu_m3_s2: ArrayLike, semi_major_axis_m: ArrayLike) -> FloatArray:
+    """Return the mean motion ``n = sqrt(mu / a**3)`` (rad/s) of a Keplerian orbit.
+
+    The orbit rate of a circular orbit of radius a; for an eccentric orbit the
+    average of the true-anomaly rate, the unit of time in its attitude equations.
+
+    Parameters
+    ----------
+    mu_m3_s2 : array_like
+        Gravitational parameter (m^3/s^2).
+    semi_major_axis_m : array_like
+        Semi-major axis (m).
+
+    Returns
+    -------
+    ndarray
+    """
+    return orbit_rate(mu_m3_s2, semi_major_axis_m)

@@ -59,6 +59,11 @@ CSV_COLUMNS = (
     "recommended_orbit_normal",
     "recommended_radial",
     "recommended_region",
+    # Eccentric orbits (issue 10); empty for a circular one.
+    "eccentricity",
+    "pitch_periodic_amplitude_deg",
+    "pitch_periodic_stable",
+    "roll_yaw_max_multiplier_abs",
 )
 
 
@@ -94,6 +99,10 @@ def _csv_row(r: Record) -> dict[str, Any]:
         for axis in ORBIT_AXES:
             row[f"recommended_{axis}"] = best[axis]
         row["recommended_region"] = best["region"]
+    eccentric = r.get("eccentric")
+    if eccentric is not None:
+        for key in CSV_COLUMNS[-4:]:
+            row[key] = eccentric[key]
     return row
 
 
@@ -122,7 +131,28 @@ def _status(r: Record) -> str:
         return "ERROR"
     if r["stable"]:
         return "stable"
+    if r.get("eccentric") is not None:
+        return "UNSTABLE"  # the eccentric verdict; the region is the circular orbit's
     return str(r["region"]).upper()
+
+
+def _eccentric_note(r: Record) -> str:
+    """`` (circular); e = 0.1: pitch libration 11.5°, ...`` for an eccentric orbit, else ``""``."""
+    v = r.get("eccentric")
+    if v is None:
+        return ""
+    amp = v["pitch_periodic_amplitude_deg"]
+    pitch = (
+        "no unique periodic pitch libration"
+        if amp is None
+        else f"pitch libration {amp:.3g}° "
+        + ("stable" if v["pitch_periodic_stable"] else "unstable")
+    )
+    roll_yaw = "stable" if v["roll_yaw_stable"] else "unstable"
+    return (
+        f" (circular); e = {v['eccentricity']:g}: {pitch}, roll–yaw {roll_yaw} "
+        f"(max abs multiplier {v['roll_yaw_max_multiplier_abs']:.4g})"
+    )
 
 
 def to_markdown(records: Sequence[Record]) -> str:
@@ -149,9 +179,10 @@ def to_markdown(records: Sequence[Record]) -> str:
             f"{best['radial']} radial"
         )
         margin = "" if r["margin"] is None else f"{r['margin']:.4f}"
+        region = markdown(r["region_detail"]) + _eccentric_note(r)
         lines.append(
             f"| {markdown(r['source'])} | {markdown(r['name'])} | {_status(r)} "
-            f"| {markdown(r['region_detail'])} "
+            f"| {region} "
             f"| {r['k_R']:.4f} | {r['k_Y']:.4f} | {margin} | {fly} |"
         )
     return "\n".join(lines) + "\n"
@@ -184,6 +215,8 @@ def to_junit(records: Sequence[Record], suite: str = "ggstab.check") -> str:
             f"k_R={r['k_R']!r} k_Y={r['k_Y']!r} k_P={r['k_P']!r} "
             f"region={r['region_detail']} margin={r['margin']!r}"
         )
+        if r.get("eccentric") is not None:
+            output += f" eccentricity={r['eccentric']['eccentricity']!r}"
         if r["stable"]:
             cases.append(TestCase(name, output=output))
         else:
@@ -191,7 +224,7 @@ def to_junit(records: Sequence[Record], suite: str = "ggstab.check") -> str:
                 TestCase(
                     name,
                     "failure",
-                    r["region"],
+                    "eccentric-orbit" if r.get("eccentric") is not None else r["region"],
                     f"{r['region_detail']}: {r['explanation']}",
                     "\n".join([r["explanation"], *r["cautions"]]),
                     output,

@@ -121,10 +121,64 @@ def analysis_record(a: Analysis) -> Record:
             "altitude_m": num(orbit.altitude_m),
             "period_s": num(orbit.period_s),
             "omega_rad_s": num(orbit.omega_rad_s),
+            **_eccentric_orbit(a),
         },
         "orientations": [_orientation(o) for o in a.orientations],
         "recommended_orientation": None if best is None else _orientation(best),
         **_damped(a),
+        **_eccentric(a),
+    }
+
+
+#: Keys of the ``eccentric`` object (issue 10), present when e > 0.
+ECCENTRIC_KEYS = (
+    "eccentricity",
+    "pitch_forced_amplitude_deg",
+    "pitch_periodic_amplitude_deg",
+    "pitch_linear_trace",
+    "pitch_linear_stable",
+    "pitch_periodic_trace",
+    "pitch_periodic_stable",
+    "roll_yaw_max_multiplier_abs",
+    "roll_yaw_stable",
+)
+
+
+def _eccentric_orbit(a: Analysis) -> Record:
+    """Orbit keys of an eccentric orbit (none for a circular one, whose record is unchanged).
+
+    ``radius_m`` is then the semi-major axis and ``omega_rad_s`` the mean motion.
+    """
+    orbit = a.case.orbit
+    if orbit is None or orbit.eccentricity == 0.0:
+        return {}
+    return {
+        "eccentricity": num(orbit.eccentricity),
+        "semi_major_axis_m": num(orbit.radius_m),
+        "perigee_radius_m": num(orbit.perigee_radius_m),
+        "perigee_altitude_m": num(orbit.perigee_altitude_m),
+        "apogee_radius_m": num(orbit.apogee_radius_m),
+        "mean_motion_rad_s": num(orbit.omega_rad_s),
+    }
+
+
+def _eccentric(a: Analysis) -> Record:
+    """Return ``{"eccentric": {...}}`` for an eccentric orbit, else nothing."""
+    v = a.eccentric
+    if v is None:
+        return {}
+    return {
+        "eccentric": {
+            "eccentricity": num(v.eccentricity),
+            "pitch_forced_amplitude_deg": num(v.pitch_forced_amplitude_deg),
+            "pitch_periodic_amplitude_deg": num(v.pitch_periodic_amplitude_deg),
+            "pitch_linear_trace": num(v.pitch_linear_trace),
+            "pitch_linear_stable": v.pitch_linear_stable,
+            "pitch_periodic_trace": num(v.pitch_periodic_trace),
+            "pitch_periodic_stable": v.pitch_periodic_stable,
+            "roll_yaw_max_multiplier_abs": num(v.roll_yaw_max_multiplier_abs),
+            "roll_yaw_stable": v.roll_yaw_stable,
+        }
     }
 
 

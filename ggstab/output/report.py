@@ -33,6 +33,8 @@ _DAMPED_LABEL = {
 
 
 def _style(a: Analysis) -> str:
+    if a.eccentric is not None and a.region.code != Region.NONPHYSICAL:
+        return "bold green" if a.stable else "bold red"
     if not a.augmented or a.region.code == Region.NONPHYSICAL:
         return _STYLE[a.region.verdict]
     return {DAMPING_ROBUST: "bold green", GYROSCOPIC: "bold blue", UNSTABLE: "bold red"}[
@@ -42,6 +44,17 @@ def _style(a: Analysis) -> str:
 
 def _verdict(a: Analysis) -> Text:
     style = _style(a)
+    if a.eccentric is not None and a.region.code != Region.NONPHYSICAL:
+        text = Text("STABLE" if a.stable else "UNSTABLE", style=style)
+        label = (
+            f"  in an eccentric orbit (e = {a.eccentric.eccentricity:g}), Floquet over one orbit"
+        )
+        if a.eccentric.resonance:
+            label += "; pitch resonance"
+        text.append(label, style=style.replace("bold ", ""))
+        text.append(f"\nCircular orbit of the same mean motion: {a.region.label}", style="dim")
+        text.append("\n" + visible(a.explanation))
+        return text
     if a.augmented and a.region.code != Region.NONPHYSICAL:
         text = Text("STABLE" if a.stable else "UNSTABLE", style=style)
         text.append(f"  {_DAMPED_LABEL[a.stability]}", style=style.replace("bold ", ""))
@@ -77,6 +90,22 @@ def _inputs(a: Analysis) -> Table:
         t.add_row(
             rich_text("orbit"),
             rich_text("not given: frequencies are in units of the orbit rate Ω"),
+        )
+    elif orbit.eccentricity > 0.0:
+        where = orbit.body or "custom body"
+        where += f", e = {orbit.eccentricity:g}, a = {orbit.radius_m / 1e3:.1f} km"
+        if orbit.perigee_altitude_m is not None:
+            apogee = orbit.apogee_radius_m - (orbit.body_radius_m or 0.0)
+            where += (
+                f", perigee altitude {orbit.perigee_altitude_m / 1e3:.1f} km, "
+                f"apogee altitude {apogee / 1e3:.1f} km"
+            )
+        t.add_row(
+            rich_text("orbit"),
+            rich_text(
+                f"{where}; mean motion n = {orbit.omega_rad_s:.6g} rad/s (replaces Ω), "
+                f"period {orbit.period_s / 60:.2f} min"
+            ),
         )
     else:
         where = orbit.body or "custom body"
@@ -250,6 +279,57 @@ def _orientations(a: Analysis) -> Table:
     return t
 
 
+def _eccentric(a: Analysis) -> Table | None:
+    v = a.eccentric
+    if v is None:
+        return None
+    t = Table(
+        title=f"Eccentric orbit (e = {v.eccentricity:g}): Floquet over one orbit",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("question")
+    t.add_column("value", justify="right")
+    t.add_column("result")
+
+    def verdict(ok: bool | None) -> Text:
+        if ok is None:
+            return rich_text("no verdict", "yellow")
+        return rich_text("stable", "green") if ok else rich_text("UNSTABLE", "red")
+
+    first = v.pitch_forced_amplitude_deg
+    t.add_row(
+        "pitch forced libration, first order 2e/|3k_P − 1|",
+        "unbounded (resonance)" if first == float("inf") else f"{first:.4g}°",
+        rich_text("resonance (k_P ≈ 1/3)", "yellow") if v.resonance else Text(""),
+    )
+    if v.pitch_periodic_amplitude_deg is not None:
+        amp, note = f"{v.pitch_periodic_amplitude_deg:.4g}°", Text("")
+    else:
+        amp = "—"
+        note = rich_text("not found" if not v.periodic_found else "not unique", "yellow")
+    t.add_row("pitch periodic libration (shooting), amplitude", amp, note)
+    t.add_row(
+        "pitch about θ = 0, monodromy trace",
+        f"{v.pitch_linear_trace:+.6f}",
+        verdict(v.pitch_linear_stable),
+    )
+    t.add_row(
+        "pitch about the periodic libration, trace",
+        "—" if v.pitch_periodic_trace is None else f"{v.pitch_periodic_trace:+.6f}",
+        verdict(v.pitch_periodic_stable),
+    )
+    t.add_row(
+        "roll–yaw, largest |Floquet multiplier|",
+        f"{v.roll_yaw_max_multiplier_abs:.6f}",
+        verdict(v.roll_yaw_stable),
+    )
+    t.caption = "Stable: |trace| ≤ 2 (pitch), every |multiplier| ≤ 1 (roll–yaw)."
+    t.caption_justify = "left"
+    return t
+
+
 def render(a: Analysis, console: Console) -> None:
     """Print the full report of one analysis.
 
@@ -264,6 +344,9 @@ def render(a: Analysis, console: Console) -> None:
     console.rule(title, align="left", style=style)
     console.print(_verdict(a))
     tables = [_inputs(a), _conditions(a), _modes(a)]
+    eccentric = _eccentric(a)
+    if eccentric is not None:
+        tables.append(eccentric)
     if a.augmented:
         tables.append(_damped_roots(a))
     krein = _krein(a)

@@ -138,6 +138,15 @@ def load_spec(path: str | Path) -> SweepSpec:
         base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
 
     sc = base.spacecraft
+    if base.orbit is not None and base.orbit.eccentricity > 0.0:
+        # The sweep's evaluation is the circular orbit's: refuse rather than mislead.
+        issues.append(
+            ConfigIssue(
+                "sweep.base",
+                "the base's orbit is eccentric, which sweeps do not evaluate yet (their "
+                "verdict would be the circular orbit's); check it with ggstab check",
+            )
+        )
     if sc.wheel_momentum_N_m_s != 0.0 or any(d.damping_N_m_s > 0.0 for d in sc.dampers):
         # Sweeps evaluate the rigid body only so far: refuse rather than give its verdict.
         issues.append(
