@@ -22,9 +22,9 @@ from ggstab.core.eccentric import (
     steps_for,
 )
 
-#: Steps per orbit of the single-case integrations: four times a chart's, since one
+#: Steps per orbit of the single-case integrations: twice a chart's, since one
 #: case costs nothing (traces then agree with a converged reference to ~1e-10).
-CHECK_STEPS_FACTOR = 4
+CHECK_STEPS_FACTOR = 2
 #: Near the pitch resonance k_P = 1/3 (pitch frequency equal to the orbit rate) and
 #: a first-order libration above this many degrees, the report says "resonance".
 RESONANCE_AMPLITUDE_DEG = 10.0

@@ -30,7 +30,7 @@ Rhs = Callable[[float, FloatArray], FloatArray]
 BASE_STEPS = 720
 #: Largest eccentricity the integrator is used for: beyond it the apoapsis
 #: coefficients (1 / (1 - e)) need step counts that no chart can afford.
-MAX_ECCENTRICITY = 0.95
+MAX_ECCENTRICITY = 0.99
 
 
 def steps_for(e_max: float, base: int = BASE_STEPS) -> int:
