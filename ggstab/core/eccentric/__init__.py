@@ -4,10 +4,11 @@ Modules, one concept each: :mod:`.stepper` (the batched fixed-step integrator),
 :mod:`.pitch` (planar pitch: the linear equation about θ = 0, its Hill form and the
 first-order forced libration), :mod:`.periodic` (the forced 2π-periodic pitch
 libration by shooting and its variational Floquet verdict), :mod:`.roll_yaw`
-(linear roll–yaw with periodic coefficients). Every function takes arrays of
-parameters and integrates the whole batch at once.
+(linear roll–yaw with periodic coefficients), :mod:`.chart` (whole grids). Every
+function takes arrays of parameters and integrates the whole batch at once.
 """
 
+from ggstab.core.eccentric.chart import PitchChart, PlaneCode, eccentric_plane, pitch_chart
 from ggstab.core.eccentric.periodic import PeriodicPitch, periodic_pitch
 from ggstab.core.eccentric.pitch import (
     LinearPitch,
@@ -20,10 +21,14 @@ from ggstab.core.eccentric.stepper import steps_for
 __all__ = [
     "LinearPitch",
     "PeriodicPitch",
+    "PitchChart",
+    "PlaneCode",
     "RollYaw",
+    "eccentric_plane",
     "forced_amplitude_first_order",
     "linear_pitch",
     "periodic_pitch",
+    "pitch_chart",
     "roll_yaw_floquet",
     "steps_for",
 ]
