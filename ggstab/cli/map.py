@@ -36,10 +36,27 @@ WHEEL_RANGE = (-3.0, 3.0)
 
 
 class Plane(StrEnum):
-    """What ``map`` draws: the k-plane, or one spacecraft against its wheel momentum."""
+    """What ``map`` draws: the k-plane, a wheel chart, or the (k_P, e) pitch chart."""
 
     k = "k"
     wheel = "wheel"
+    eccentricity = "eccentricity"
+
+
+class PitchAbout(StrEnum):
+    """Which pitch verdict colours the (k_P, e) chart."""
+
+    periodic = "periodic"
+    zero = "zero"
+
+
+#: Default cells per axis of the eccentric-orbit charts (a Floquet integration per
+#: cell: about 1000 cells per second on one core).
+ECCENTRIC_RESOLUTION = 161
+#: Largest cells per axis of the eccentric-orbit charts (4 million cells, about an hour).
+MAX_ECCENTRIC_RESOLUTION = 2001
+#: Default eccentricity range of the (k_P, e) chart.
+E_RANGE = (0.0, 0.5)
 
 
 class MapFormat(StrEnum):
@@ -68,11 +85,18 @@ def map_command(
         typer.Option("--format", "-f", help="Override the format implied by the extension."),
     ] = None,
     resolution: Annotated[
-        int,
+        int | None,
         typer.Option(
-            "--resolution", "-n", metavar="N", help="Cells per axis.", min=2, max=MAX_RESOLUTION
+            "--resolution",
+            "-n",
+            metavar="N",
+            help=f"Cells per axis [default: 1001; {ECCENTRIC_RESOLUTION} for the "
+            "eccentric-orbit charts].",
+            min=2,
+            max=MAX_RESOLUTION,
+            show_default=False,
         ),
-    ] = 1001,
+    ] = None,
     k_y_range: Annotated[
         tuple[float, float],
         typer.Option(
@@ -155,6 +179,37 @@ def map_command(
             help="With --plane wheel: range of H = h/(I2 Ω) drawn and searched.",
         ),
     ] = WHEEL_RANGE,
+    eccentricity: Annotated[
+        float,
+        typer.Option(
+            "--eccentricity",
+            metavar="E",
+            help="Classify the (k_Y, k_R) plane in an orbit of eccentricity E (Floquet: "
+            "pitch about its forced libration, roll–yaw); a figure.",
+        ),
+    ] = 0.0,
+    about: Annotated[
+        PitchAbout,
+        typer.Option(
+            "--about",
+            help="With --plane eccentricity: colour by pitch stability about the forced "
+            "periodic libration (what the spacecraft does) or about θ = 0 (linear).",
+        ),
+    ] = PitchAbout.periodic,
+    k_p_range: Annotated[
+        tuple[float, float],
+        typer.Option(
+            "--k-p-range", metavar="LOW HIGH", help="With --plane eccentricity: k_P range."
+        ),
+    ] = FULL_RANGE,
+    e_range: Annotated[
+        tuple[float, float],
+        typer.Option(
+            "--e-range",
+            metavar="LOW HIGH",
+            help="With --plane eccentricity: eccentricity range.",
+        ),
+    ] = E_RANGE,
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", metavar="", help="No progress or summary.")
     ] = False,
@@ -179,6 +234,44 @@ def map_command(
             f"got {wheel_ratio}"
         )
     kind = _format(out, fmt)
+    eccentric_only = {
+        "--about": about is not PitchAbout.periodic,
+        "--k-p-range": k_p_range != FULL_RANGE,
+        "--e-range": e_range != E_RANGE,
+    }
+    if plane is not Plane.eccentricity and any(eccentric_only.values()):
+        used = ", ".join(k for k, v in eccentric_only.items() if v)
+        raise UsageError(f"{used}: only with --plane eccentricity")
+    if plane is Plane.eccentricity or eccentricity != 0.0:
+        from ggstab.cli.map_eccentric import EccentricRequest, eccentric_map
+
+        return eccentric_map(
+            EccentricRequest(
+                out=out,
+                kind=kind.value,
+                chart=plane is Plane.eccentricity,
+                eccentricity=eccentricity,
+                resolution=resolution,
+                about_periodic=about is PitchAbout.periodic,
+                k_p_range=k_p_range,
+                e_range=e_range,
+                k_y_range=k_y_range,
+                k_r_range=k_r_range,
+                title=title,
+                dpi=dpi,
+                quiet=quiet,
+                others={
+                    "--spacecraft": bool(spacecraft),
+                    "--overlay": bool(overlay),
+                    "--orientations": orientations,
+                    "--wheel-momentum-ratio": wheel_ratio != 0.0,
+                    "--damping-robust": damping_robust,
+                    "--plane": plane is Plane.wheel,
+                },
+            ),
+            err,
+        )
+    resolution = 1001 if resolution is None else resolution
     if plane is Plane.wheel:
         return _wheel_plane(out, kind, spacecraft, overlay, orientations, h_range, title, dpi)
     sidecar = kind is MapFormat.csv and not is_stream(out)

@@ -113,7 +113,7 @@ def pitch_chart_figure(
     # formula where it is not computed (the linear chart).
     if about == "periodic" and np.any(chart.known):
         amp = np.degrees(np.where(chart.known, chart.amplitude_rad, np.nan))
-        style = "solid"
+        style: Any = "solid"
         amp_label = "libration amplitude, periodic solution"
     else:
         kk, ee = np.meshgrid(k, e)
@@ -150,10 +150,10 @@ def pitch_chart_figure(
                 [], [], color="#2b5d9c", linewidth=0.9, linestyle=":", label="resonance k_P = 1/3"
             )
         )
-    edge_style = {"color": "#6a3d9a", "linewidth": 0.8, "linestyle": (0, (4, 2))}
-    ax.plot(1 / 12 - ev / 8, ev, **edge_style)
-    ax.plot(1 / 12 + ev / 8, ev, **edge_style)
-    handles.append(Line2D([], [], label="first-order band edges 1/12 ∓ e/8", **edge_style))
+    edge: Any = {"color": "#6a3d9a", "linewidth": 0.8, "linestyle": (0, (4, 2))}
+    ax.plot(1 / 12 - ev / 8, ev, **edge)
+    ax.plot(1 / 12 + ev / 8, ev, **edge)
+    handles.append(Line2D([], [], label="first-order band edges 1/12 ∓ e/8", **edge))
     if x0 < 0.0 < x1:
         ax.axvline(0.0, color="black", linewidth=0.9)
         handles.append(
