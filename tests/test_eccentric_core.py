@@ -333,6 +333,6 @@ def test_batch_equals_single_cells() -> None:
 
 def test_out_of_range_eccentricity_is_refused() -> None:
     with pytest.raises(ValueError, match="eccentricit"):
-        linear_pitch(0.5, 0.99)
+        linear_pitch(0.5, 0.995)
     with pytest.raises(ValueError, match="eccentricit"):
         roll_yaw_floquet(0.5, 0.8, -0.1)

@@ -11,7 +11,8 @@ g'(p) from the variational equation, for every cell of a grid at once.
 
 Newton starts from two guesses per cell: the exact periodic solution of the
 *linear* forced equation and the first-order 2e/(3k_P − 1) (0 where that exceeds
-2, beyond its validity). The solution is
+2, beyond its validity); the second is run only where it lies farther than
+``NEAR_START`` (relative) from the first's root. The solution is
 ``found`` when a start converges and the full-orbit residual confirms
 periodicity; ``unique`` when every start that converged agrees. Near the
 resonance k_P = 1/3 (and in the nonlinear bands) the starts reach different
@@ -50,6 +51,13 @@ PERIODIC_TOL = 1e-7
 SAME_TOL = 1e-6
 #: Largest Newton step in p = θ'(0): keeps an iterate from jumping to a tumbling motion.
 MAX_STEP = 0.5
+#: After this many Newton iterations, a start whose |θ(π)| is still above
+#: SLOW_RESIDUAL is abandoned: it wanders (no root near), and costs the whole batch.
+SLOW_AFTER = 6
+SLOW_RESIDUAL = 1e-4
+#: A second start within this fraction of the first start's root is taken to reach
+#: it (Newton converges quadratically near a simple root) and is not run.
+NEAR_START = 0.1
 #: An iterate with |θ'(0)| beyond this has left the librations (θ' = −1 is the body
 #: at rest in inertial space, 2 already a tumble): the start is abandoned.
 MAX_RATE = 3.0
@@ -118,11 +126,13 @@ def _newton(
     p = np.array(p0, dtype=np.float64, copy=True)
     done = np.zeros(p.shape, dtype=np.bool_)
     active = np.flatnonzero(np.isfinite(p))
-    for _ in range(MAX_NEWTON):
+    for it in range(MAX_NEWTON):
         if active.size == 0:
             break
         g, dg = _shoot_half(k[active], e[active], p[active], steps)
         ok = np.isfinite(g) & np.isfinite(dg) & (dg != 0.0)
+        if it >= SLOW_AFTER:  # Newton near a simple root is done by now: a wanderer
+            ok &= np.abs(g) <= SLOW_RESIDUAL
         conv = ok & (np.abs(g) < RESIDUAL_TOL)
         done[active[conv]] = True
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -167,8 +177,14 @@ def periodic_pitch(k_P: ArrayLike, e: ArrayLike, steps: int | None = None) -> Pe
     starts = np.stack([lin.forced_state[:, 1], first])  # (2, n)
     starts = np.where(ecc[None] == 0.0, 0.0, starts)
     m = k.size
-    p_all, conv = _newton(np.tile(k, 2), np.tile(ecc, 2), starts.ravel(), n)
-    p_all, conv = p_all.reshape(2, m), conv.reshape(2, m)
+    p_all = np.full((2, m), np.nan)
+    conv = np.zeros((2, m), dtype=np.bool_)
+    p_all[0], conv[0] = _newton(k, ecc, starts[0], n)
+    near = conv[0] & (np.abs(starts[1] - p_all[0]) <= NEAR_START * np.abs(p_all[0]))
+    near |= conv[0] & (ecc == 0.0)
+    p_all[1, near], conv[1, near] = p_all[0, near], True
+    run = np.flatnonzero(~near)
+    p_all[1, run], conv[1, run] = _newton(k[run], ecc[run], starts[1, run], n)
     pick = np.argmax(conv, axis=0)  # the first start that converged
     any_conv = conv.any(axis=0)
     p = np.where(any_conv, p_all[pick, np.arange(m)], np.nan)
