@@ -295,8 +295,11 @@ _e = st.floats(0.0, 0.8)
 @given(k=_k, e=_e)
 def test_pitch_monodromy_has_unit_determinant(k: float, e: float) -> None:
     # Liouville: the trace of the system, 2e sin ν/(1 + e cos ν), integrates to 0.
+    # The entries' relative error (~1e-8) is amplified by cancellation in ad − bc
+    # when the monodromy is large (a strongly unstable cell): scale the tolerance.
     m = linear_pitch(k, e).monodromy
-    assert float(np.linalg.det(m)) == pytest.approx(1.0, rel=1e-6)
+    scale = 1.0 + abs(m[0, 0] * m[1, 1]) + abs(m[0, 1] * m[1, 0])
+    assert abs(float(np.linalg.det(m)) - 1.0) <= 1e-6 * scale
 
 
 @settings(max_examples=15, deadline=None)
@@ -304,7 +307,9 @@ def test_pitch_monodromy_has_unit_determinant(k: float, e: float) -> None:
 def test_periodic_variational_monodromy_has_unit_determinant(k: float, e: float) -> None:
     r = periodic_pitch(k, e)
     if bool(r.found):
-        assert float(np.linalg.det(r.monodromy)) == pytest.approx(1.0, rel=1e-6)
+        m = r.monodromy
+        scale = 1.0 + abs(m[0, 0] * m[1, 1]) + abs(m[0, 1] * m[1, 0])
+        assert abs(float(np.linalg.det(m)) - 1.0) <= 1e-6 * scale
 
 
 @settings(max_examples=15, deadline=None)
@@ -313,7 +318,8 @@ def test_roll_yaw_monodromy_is_volume_preserving_with_reciprocal_multipliers(
     kr: float, ky: float, e: float
 ) -> None:
     r = roll_yaw_floquet(kr, ky, e)
-    assert float(np.linalg.det(r.monodromy)).real == pytest.approx(1.0, rel=1e-5)
+    scale = float(np.prod(np.maximum(1.0, np.abs(r.multipliers))))
+    assert abs(float(np.linalg.det(r.monodromy)) - 1.0) <= 1e-5 * scale
     # Hamiltonian: the characteristic polynomial is palindromic (λ ↔ 1/λ).
     c = np.poly(r.monodromy)
     np.testing.assert_allclose(c, c[::-1], rtol=1e-5, atol=1e-5 * np.abs(c).max())
