@@ -25,9 +25,9 @@ from ggstab.core.eccentric import (
     roll_yaw_floquet,
     steps_for,
 )
-from ggstab.core.rigid.classifier import classify
-from ggstab.core.rigid.ratios import moments_from_ratios
-from ggstab.core.rigid.regions import Region
+from ggstab.core.rigid.classifier import classify, condition_signs
+from ggstab.core.rigid.ratios import k_pitch_from_ratios, moments_from_ratios
+from ggstab.core.rigid.regions import Region, is_stable
 
 TIGHT = {"rtol": 1e-12, "atol": 1e-13, "method": "DOP853"}
 
@@ -54,13 +54,23 @@ def test_circular_periodic_solution_is_rest_with_the_linear_verdict() -> None:
 
 def test_circular_roll_yaw_matches_the_classifier() -> None:
     ky, kr = np.meshgrid(np.linspace(-0.97, 0.97, 27), np.linspace(-0.97, 0.97, 27))
-    codes = classify(kr, ky)
-    wide = classify(kr, ky, atol=2e-2)  # cells near a boundary are left out
-    sure = (wide != Region.CRITICAL) & (wide == codes)
-    expected = np.isin(codes, [Region.LAGRANGE, Region.DEBRA_DELP, Region.UNSTABLE_PITCH])
+    # Roll–yaw alone: the classifier's signs of b0, b1 and the discriminant; cells
+    # within 2e-2 of a roll–yaw boundary are left out (there the verdict is critical).
+    signs = condition_signs(kr, ky, atol=2e-2)
+    roll_yaw = np.stack([signs.b0, signs.b1, signs.discriminant])
+    sure = np.all(roll_yaw != 0, axis=0)
+    expected = np.all(roll_yaw > 0, axis=0)
     got = roll_yaw_floquet(kr, ky, 0.0).stable
-    assert sure.sum() > 500
+    assert sure.sum() > 500 and expected[sure].sum() > 100
     np.testing.assert_array_equal(got[sure], expected[sure])
+    # and with pitch, the classifier's region verdict, away from every boundary
+    codes = classify(kr, ky)
+    wide = classify(kr, ky, atol=2e-2)
+    clear = (wide != Region.CRITICAL) & (wide == codes) & sure
+    pitch = linear_pitch(k_pitch_from_ratios(kr, ky), 0.0).stable
+    np.testing.assert_array_equal((got & pitch)[clear], is_stable(codes)[clear])
+    # on a roll–yaw boundary (b0 = 0: k_R = 0) the double multiplier is not stable
+    assert not roll_yaw_floquet(0.0, 0.5, 0.0).stable
 
 
 def test_circular_roll_yaw_multipliers_are_exponentials_of_the_roots() -> None:
@@ -342,3 +352,15 @@ def test_out_of_range_eccentricity_is_refused() -> None:
         linear_pitch(0.5, 0.995)
     with pytest.raises(ValueError, match="eccentricit"):
         roll_yaw_floquet(0.5, 0.8, -0.1)
+
+
+def test_band_edge_is_critical_but_coexistence_is_stable() -> None:
+    from ggstab.core.eccentric.pitch import pitch_stable
+
+    jordan = np.array([[-1.0, 0.5], [0.0, -1.0]])  # trace −2, secular growth
+    assert not bool(pitch_stable(-2.0, jordan))
+    assert not bool(pitch_stable(2.0))  # without the matrix an edge is not stable
+    assert bool(pitch_stable(2.0, np.eye(2)))
+    assert bool(pitch_stable(-2.0 + 1e-9, -np.eye(2)))
+    # coexistence at k_P = 1/3: the monodromy is I, and that is stable for every e
+    assert linear_pitch(1 / 3, np.array([0.1, 0.5, 0.9])).stable.all()

@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ggstab.core.eccentric.periodic import periodic_pitch
-from ggstab.core.eccentric.pitch import check_eccentricity, linear_pitch, pitch_stable
+from ggstab.core.eccentric.pitch import check_eccentricity, linear_pitch
 from ggstab.core.eccentric.roll_yaw import roll_yaw_floquet
 from ggstab.core.eccentric.stepper import steps_for
 from ggstab.core.rigid.ratios import is_physical, k_pitch_from_ratios
@@ -98,12 +98,14 @@ def pitch_chart(
     n = steps if steps is not None else steps_for(check_eccentricity(ecc))
     n += n % 2
     lt = np.full(k.size, np.nan)
+    ls = np.zeros(k.size, dtype=np.bool_)
     pt = np.full(k.size, np.nan)
     amp = np.full(k.size, np.nan)
     known = np.zeros(k.size, dtype=np.bool_)
     ps = np.zeros(k.size, dtype=np.bool_)
     for part in _chunks(k.size):
-        lt[part] = linear_pitch(k[part], ecc[part], n).trace
+        lin = linear_pitch(k[part], ecc[part], n)
+        lt[part], ls[part] = lin.trace, lin.stable
         if periodic:
             r = periodic_pitch(k[part], ecc[part], n)
             ok = r.found & r.unique
@@ -118,7 +120,7 @@ def pitch_chart(
         np.asarray(k_P, float),
         np.asarray(e, float),
         lt.reshape(shape),
-        pitch_stable(lt).reshape(shape),
+        ls.reshape(shape),
         pt.reshape(shape),
         ps.reshape(shape),
         known.reshape(shape),

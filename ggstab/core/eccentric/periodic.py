@@ -82,7 +82,7 @@ class PeriodicPitch(NamedTuple):
     trace : ndarray
         Its trace (NaN where not found).
     stable : ndarray of bool
-        Found and ``|trace| <= 2 + TRACE_TOL``.
+        Found and stable by :func:`~.pitch.pitch_stable`.
     steps : int
         RK4 steps per orbit used.
     """
@@ -255,7 +255,7 @@ def periodic_pitch(k_P: ArrayLike, e: ArrayLike, steps: int | None = None) -> Pe
         unique.reshape(shape),
         mono.reshape((*shape, 2, 2)),
         trace.reshape(shape),
-        (found & pitch_stable(trace)).reshape(shape),
+        (found & pitch_stable(trace, mono)).reshape(shape),
         n,
     )
 

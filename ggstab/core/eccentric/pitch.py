@@ -37,10 +37,13 @@ from numpy.typing import ArrayLike
 from ggstab.core.eccentric.stepper import MAX_ECCENTRICITY, rk4, steps_for
 from ggstab.core.types import BoolArray, FloatArray
 
-#: |trace| − 2 above which a 2×2 monodromy is called unstable: well above the RK4
-#: error of the traces (< 1e-7 at the default step counts), well below any band
-#: that matters (a band of width 1e-6 in k_P grows by 1e-3 per orbit at most).
+#: Half-width of the band around |trace| = 2 where a 2×2 monodromy is a band edge
+#: (critical): well above the RK4 error of the traces (about 1e-7 relative at the
+#: default step counts), well below any band that matters (a growth of 1e-3 per orbit).
 TRACE_TOL = 1e-6
+#: Largest entry of M ∓ I at which a monodromy at a band edge is ±I itself
+#: (coexistence: bounded) rather than a Jordan block (secular growth).
+COEXISTENCE_TOL = 1e-6
 
 
 def forced_amplitude_first_order(k_P: ArrayLike, e: ArrayLike) -> FloatArray:
@@ -71,15 +74,29 @@ def forced_amplitude_first_order(k_P: ArrayLike, e: ArrayLike) -> FloatArray:
     return np.asarray(np.where(ecc == 0.0, 0.0, amp), dtype=np.float64)
 
 
-def pitch_stable(trace: ArrayLike, tol: float = TRACE_TOL) -> BoolArray:
-    """Return whether a 2×2 area-preserving monodromy with this trace is stable.
+def pitch_stable(
+    trace: ArrayLike, monodromy: ArrayLike | None = None, tol: float = TRACE_TOL
+) -> BoolArray:
+    """Return whether a 2×2 area-preserving monodromy is stable (bounded, strictly).
 
-    Stable means ``|trace| <= 2 + tol`` (multipliers on the unit circle); NaN is
-    not stable.
+    ``|trace| < 2 − tol`` is stable (multipliers distinct on the unit circle);
+    ``|trace| > 2 + tol`` unstable. Within ``tol`` of 2 the multipliers are a double
+    ±1: stable only when the monodromy is ±I itself (coexistence, e.g. k_P = 1/3),
+    not when it is a Jordan block (secular growth), which is the boundary of a band
+    and, as on the circular-orbit boundaries, not called stable. Without the
+    monodromy the band edge is not stable. NaN is not stable.
     """
     t = np.asarray(trace, dtype=np.float64)
     with np.errstate(invalid="ignore"):
-        return np.asarray(np.abs(t) <= 2.0 + tol, dtype=np.bool_)
+        inside = np.abs(t) < 2.0 - tol
+        edge = np.abs(np.abs(t) - 2.0) <= tol
+    if monodromy is None:
+        return np.asarray(inside, dtype=np.bool_)
+    m = np.asarray(monodromy, dtype=np.float64)
+    sign = np.where(t >= 0.0, 1.0, -1.0)[..., None, None]
+    with np.errstate(invalid="ignore"):
+        scalar = np.max(np.abs(m - sign * np.eye(2)), axis=(-2, -1)) <= COEXISTENCE_TOL
+    return np.asarray(inside | (edge & scalar), dtype=np.bool_)
 
 
 def multiplier_abs(trace: ArrayLike) -> FloatArray:
@@ -105,7 +122,8 @@ class LinearPitch(NamedTuple):
     trace : ndarray
         Its trace.
     stable : ndarray of bool
-        ``|trace| <= 2 + TRACE_TOL``.
+        :func:`pitch_stable`: strictly inside |trace| < 2, or the identity-like
+        monodromy of coexistence.
     forced_state : ndarray, shape ``(*batch, 2)``
         (θ, θ') at ν = 0 of the 2π-periodic solution of the linear forced equation
         (NaN where ``I − M`` is singular, e.g. at e = 0 or k_P = 1/3 exactly).
@@ -197,4 +215,4 @@ def linear_pitch(k_P: ArrayLike, e: ArrayLike, steps: int | None = None) -> Line
             -1,
         )
     x0 = np.where((np.abs(det) > 1e-12)[..., None], x0, np.nan)
-    return LinearPitch(mono, trace, pitch_stable(trace), x0)
+    return LinearPitch(mono, trace, pitch_stable(trace, mono), x0)

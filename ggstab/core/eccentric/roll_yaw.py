@@ -29,7 +29,8 @@ multiplied by ρ:
 At e = 0 these are the circular-orbit equations of the README's Conventions. The
 monodromy over ν ∈ [0, 2π] is 4×4 with determinant 1 (the system's trace is
 −4ρ'/ρ, which integrates to zero over an orbit); the motion is stable when every
-multiplier has |λ| <= 1 + ``MULTIPLIER_TOL``.
+multiplier has |λ| <= 1 + ``MULTIPLIER_TOL`` and no two coincide (a double
+multiplier is a band edge, critical, as equality is on the circular boundaries).
 
 Limitation: linear in all three angles, so the coupling of roll–yaw to the forced
 pitch libration (of amplitude about 2e/|3k_P − 1|) is neglected; near the pitch
@@ -52,6 +53,10 @@ from ggstab.core.types import BoolArray, ComplexArray, FloatArray
 #: the multipliers is below 1e-8 at the default step counts, and near a double
 #: multiplier it grows like its square root, hence the margin).
 MULTIPLIER_TOL = 1e-5
+#: Two multipliers closer than this are a double multiplier: a band edge (a Krein
+#: collision, or a double ±1 where a parametric band starts), where the motion may
+#: grow secularly; as on the circular-orbit boundaries, not called stable.
+REPEAT_TOL = 1e-4
 
 
 class RollYaw(NamedTuple):
@@ -66,7 +71,8 @@ class RollYaw(NamedTuple):
     max_abs : ndarray
         Largest |multiplier| (growth factor per orbit).
     stable : ndarray of bool
-        ``max_abs <= 1 + MULTIPLIER_TOL``.
+        ``max_abs <= 1 + MULTIPLIER_TOL`` and no two multipliers within
+        ``REPEAT_TOL`` (a double multiplier is a boundary, critical).
     """
 
     monodromy: FloatArray
@@ -128,7 +134,9 @@ def roll_yaw_floquet(
     mono = np.moveaxis(y, -1, 0)  # (n, 4 state, 4 columns)
     mult = np.linalg.eigvals(mono)
     max_abs = np.abs(mult).max(axis=-1)
-    stable = np.isfinite(max_abs) & (max_abs <= 1.0 + MULTIPLIER_TOL)
+    gaps = np.abs(mult[:, :, None] - mult[:, None, :]) + 2.0 * REPEAT_TOL * np.eye(4)
+    distinct = gaps.reshape(-1, 16).min(axis=-1) > REPEAT_TOL
+    stable = np.isfinite(max_abs) & (max_abs <= 1.0 + MULTIPLIER_TOL) & distinct
     return RollYaw(
         mono.reshape((*shape, 4, 4)),
         mult.reshape((*shape, 4)).astype(np.complex128),
