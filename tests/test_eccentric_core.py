@@ -364,3 +364,16 @@ def test_band_edge_is_critical_but_coexistence_is_stable() -> None:
     assert bool(pitch_stable(-2.0 + 1e-9, -np.eye(2)))
     # coexistence at k_P = 1/3: the monodromy is I, and that is stable for every e
     assert linear_pitch(1 / 3, np.array([0.1, 0.5, 0.9])).stable.all()
+
+
+def test_libration_path_against_scipy() -> None:
+    from ggstab.core.eccentric import libration_path
+
+    k, e = 0.8, 0.1
+    r = periodic_pitch(k, e)
+    nu, th, dth = libration_path(k, e, float(r.rate0), samples=9)
+    np.testing.assert_allclose(nu, np.linspace(0, 2 * np.pi, 9))
+    for j in (2, 5, 8):
+        ref = _pitch_flow(k, e, np.array([0.0, float(r.rate0)]), float(nu[j]))
+        np.testing.assert_allclose([th[j], dth[j]], ref, atol=1e-8)
+    assert np.abs(th).max() <= float(r.amplitude_rad) + 1e-9

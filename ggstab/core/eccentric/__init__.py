@@ -9,7 +9,7 @@ function takes arrays of parameters and integrates the whole batch at once.
 """
 
 from ggstab.core.eccentric.chart import PitchChart, PlaneCode, eccentric_plane, pitch_chart
-from ggstab.core.eccentric.periodic import PeriodicPitch, periodic_pitch
+from ggstab.core.eccentric.periodic import PeriodicPitch, libration_path, periodic_pitch
 from ggstab.core.eccentric.pitch import (
     LinearPitch,
     forced_amplitude_first_order,
@@ -26,6 +26,7 @@ __all__ = [
     "RollYaw",
     "eccentric_plane",
     "forced_amplitude_first_order",
+    "libration_path",
     "linear_pitch",
     "periodic_pitch",
     "pitch_chart",

@@ -260,4 +260,56 @@ def periodic_pitch(k_P: ArrayLike, e: ArrayLike, steps: int | None = None) -> Pe
     )
 
 
-__all__ = ["PeriodicPitch", "forced_amplitude_first_order", "periodic_pitch"]
+def libration_path(
+    k_P: float, e: float, rate0: float, samples: int = 361, steps: int | None = None
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Return the pitch motion from perigee with θ(0) = 0, θ'(0) = ``rate0`` over one orbit.
+
+    With ``rate0`` from :func:`periodic_pitch` this is the forced periodic libration
+    (e.g. to compare a simulation with). Times: ν̇ = n (1 + e cos ν)² / (1 − e²)^{3/2},
+    so the pitch rate relative to the orbit frame is θ' ν̇ (rad/s).
+
+    Parameters
+    ----------
+    k_P, e : float
+        Pitch inertia ratio and eccentricity.
+    rate0 : float
+        θ'(0) at perigee (rad per rad of true anomaly).
+    samples : int, optional
+        Points over ν ∈ [0, 2π], both ends included.
+    steps : int, optional
+        RK4 steps per orbit (rounded up to a multiple of ``samples − 1``).
+
+    Returns
+    -------
+    nu, theta, theta_prime : ndarray
+        True anomaly (rad), pitch angle (rad) and dθ/dν at each sample.
+
+    Examples
+    --------
+    >>> r = periodic_pitch(0.8, 0.01)
+    >>> nu, th, _ = libration_path(0.8, 0.01, float(r.rate0), samples=5)
+    >>> bool(abs(th[-1]) < 1e-9), round(float(np.degrees(th[1])), 3)
+    (True, 0.819)
+    """
+    n = steps if steps is not None else steps_for(check_eccentricity(np.array([e])))
+    per = max(1, math.ceil(n / (samples - 1)))
+    out = np.zeros((2, samples))
+    out[1, 0] = rate0
+    count = [0]
+
+    def rhs(nu: float, y: FloatArray) -> FloatArray:
+        inv_rho = 1.0 / (1.0 + e * math.cos(nu))
+        acc = (2.0 * e * math.sin(nu) * (y[1] + 1.0) - 1.5 * k_P * np.sin(2.0 * y[0])) * inv_rho
+        return np.stack([y[1], acc])
+
+    def observe(_nu: float, y: FloatArray) -> None:
+        count[0] += 1
+        if count[0] % per == 0:
+            out[:, count[0] // per] = y[:, 0]
+
+    rk4(rhs, np.array([[0.0], [rate0]]), 2.0 * math.pi, per * (samples - 1), observe)
+    return np.linspace(0.0, 2.0 * math.pi, samples), out[0], out[1]
+
+
+__all__ = ["PeriodicPitch", "forced_amplitude_first_order", "libration_path", "periodic_pitch"]
