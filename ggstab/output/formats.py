@@ -149,10 +149,9 @@ def _eccentric_note(r: Record) -> str:
         + ("stable" if v["pitch_periodic_stable"] else "unstable")
     )
     roll_yaw = "stable" if v["roll_yaw_stable"] else "unstable"
-    return (
-        f" (circular); e = {v['eccentricity']:g}: {pitch}, roll–yaw {roll_yaw} "
-        f"(max abs multiplier {v['roll_yaw_max_multiplier_abs']:.4g})"
-    )
+    mult = v["roll_yaw_max_multiplier_abs"]
+    growth = "" if mult is None else f" (max abs multiplier {mult:.4g})"
+    return f" (circular); e = {v['eccentricity']:g}: {pitch}, roll–yaw {roll_yaw}{growth}"
 
 
 def to_markdown(records: Sequence[Record]) -> str:
