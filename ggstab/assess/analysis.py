@@ -271,7 +271,12 @@ def analyze(case: Case) -> Analysis:
     orbit = case.orbit
     if orbit is not None and orbit.eccentricity > 0.0 and info.code != Region.NONPHYSICAL:
         verdict = eccentric_verdict(kr, ky, kp, orbit.eccentricity)
-        analysis = replace(analysis, eccentric=verdict, explanation=verdict.explanation())
+        analysis = replace(
+            analysis,
+            eccentric=verdict,
+            explanation=verdict.explanation(),
+            growth_over_omega=verdict.growth_over_omega,  # the Floquet exponent
+        )
     return _with_cautions(analysis)
 
 

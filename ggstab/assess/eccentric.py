@@ -63,6 +63,10 @@ class EccentricVerdict:
     roll_yaw_stable : bool
     resonance : bool
         k_P is near the pitch resonance 1/3 with a large first-order libration.
+    pitch_periodic_rate0 : float or None
+        θ'(0) = dθ/dν of the periodic libration at perigee, where θ(0) = 0 (rad per
+        rad of true anomaly), or None when it was not found or not unique: the start
+        ``simulate`` takes the deviation from.
     """
 
     eccentricity: float
@@ -78,6 +82,22 @@ class EccentricVerdict:
     roll_yaw_max_multiplier_abs: float
     roll_yaw_stable: bool
     resonance: bool
+    pitch_periodic_rate0: float | None = None
+
+    @property
+    def growth_over_omega(self) -> float:
+        """Largest Floquet exponent over the mean motion: ln |μ| / 2π, 0 when stable.
+
+        μ is the largest multiplier of pitch about its periodic libration
+        (``(|tr| + √(tr² − 4)) / 2`` beyond the band edge) and of roll–yaw; one orbit
+        is 2π in τ = n t, so a departure grows as e^(growth · n t). 0 where the
+        libration is not found (no exponent is known).
+        """
+        largest = max(self.roll_yaw_max_multiplier_abs, 1.0)
+        tr = self.pitch_periodic_trace
+        if tr is not None and abs(tr) > 2.0:
+            largest = max(largest, 0.5 * (abs(tr) + math.sqrt(tr * tr - 4.0)))
+        return 0.0 if self.stable else math.log(largest) / (2.0 * math.pi)
 
     @property
     def stable(self) -> bool:
@@ -172,4 +192,5 @@ def eccentric_verdict(k_R: float, k_Y: float, k_P: float, e: float) -> Eccentric
         roll_yaw_max_multiplier_abs=float(ry.max_abs),
         roll_yaw_stable=bool(ry.stable),
         resonance=abs(k_P - 1.0 / 3.0) < RESONANCE_WINDOW and first > RESONANCE_AMPLITUDE_DEG,
+        pitch_periodic_rate0=float(per.rate0) if known else None,
     )

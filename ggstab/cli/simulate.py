@@ -196,6 +196,12 @@ def simulate_command(
             err.print(rich_text(f"error: {exc}", "red", keep="\n"), soft_wrap=True)
             records.append(simulation_error_record(str(path), str(exc)))
 
+    if plans and not any(p.eccentricity > 0.0 for p in plans) and _at_rest(settings):
+        raise UsageError(
+            "--angles-deg and --rates-deg-s are all zero: a start at the equilibrium stays "
+            "there, so there is nothing to simulate (in an elliptic orbit it is the forced "
+            "libration)"
+        )
     sims, captures = _run(plans, settings, capture_axis, err, quiet)
     done = iter(zip(sims, captures, strict=True))
     from ggstab.output.simulation_records import simulation_record
@@ -239,6 +245,10 @@ def _angles(angles_deg: tuple[float, float, float]) -> tuple[float, float, float
     return math.radians(yaw), math.radians(pitch), math.radians(roll)
 
 
+def _at_rest(settings: SimulationSettings) -> bool:
+    return not any(settings.angles_rad) and not any(settings.rates_rad_s)
+
+
 def _check_start(settings: SimulationSettings) -> None:
     from ggstab.simulate.run import start_rotation_rad
 
@@ -248,11 +258,6 @@ def _check_start(settings: SimulationSettings) -> None:
             f"--angles-deg: the start is {rotation:.4g}° from the equilibrium; give less "
             "than 90° (nearer 180° is another equilibrium: the same attitude with two "
             "axes flipped, which sign flips of the axes make this one)"
-        )
-    if rotation == 0.0 and not any(settings.rates_rad_s):
-        raise UsageError(
-            "--angles-deg and --rates-deg-s are all zero: a start at the equilibrium stays "
-            "there, so there is nothing to simulate"
         )
 
 

@@ -48,7 +48,10 @@ def simulation_record(s: Simulation) -> Record:
         is: negative when the libration decays), ``jacobi_relative_drift`` (None under
         damping, which dissipates the integral), ``orbits, omega_rad_s`` and ``linear``
         (the ``check`` record of the same body), with the start, the linear envelope and the linear
-        frequencies and growth beside the measured ones.
+        frequencies and growth beside the measured ones; ``eccentric`` (None for a
+        circular orbit): ``eccentricity``, ``pitch_periodic_amplitude_deg`` (check's
+        forced libration) and ``start_relative_to`` (``forced_libration``, or
+        ``orbit_frame`` where there is no unique one).
     """
     omega = s.omega_rad_s
     settings = s.settings
@@ -79,6 +82,17 @@ def simulation_record(s: Simulation) -> Record:
             "angles_deg": {a: _deg(v) for a, v in zip(_ANGLES, settings.angles_rad, strict=True)},
             "rates_deg_s": [_deg(v) for v in settings.rates_rad_s],
         },
+        "eccentric": (
+            None
+            if s.analysis.eccentric is None
+            else {
+                "eccentricity": s.eccentricity,
+                "pitch_periodic_amplitude_deg": num(s.forced_libration_deg),
+                "start_relative_to": (
+                    "orbit_frame" if s.forced_libration_deg is None else "forced_libration"
+                ),
+            }
+        ),
         "linear": analysis_record(s.analysis),
     }
 
@@ -115,6 +129,10 @@ def _cell(x: float | None, digits: int = 4) -> str:
 
 
 def _linear_cell(linear: Record) -> str:
+    if linear.get("eccentric") is not None:  # the Floquet verdict, beside the circular one
+        floquet = "stable" if linear["stable"] else "unstable"
+        e = linear["eccentric"]["eccentricity"]
+        return f"{floquet} at e = {e:g} (circular: {linear['region']})"
     # With a wheel or dampers the verdict is the damped one, beside the rigid region.
     wheel = linear.get("wheel") or {}
     extras = bool(wheel.get("momentum_N_m_s")) or bool(linear.get("dampers"))

@@ -84,7 +84,9 @@ def _comparison(s: Simulation) -> Table:
     t.add_row(
         "Jacobi integral relative drift",
         _g(s.jacobi_relative_drift, 2),
-        "— (dissipated by the dampers)"
+        "— (not conserved: elliptic orbit)"
+        if s.eccentricity > 0.0
+        else "— (dissipated by the dampers)"
         if s.gyrostat and not math.isfinite(s.jacobi_relative_drift)
         else "0 (conserved)",
     )

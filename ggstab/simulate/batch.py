@@ -204,8 +204,9 @@ def simulate_batch(
         and its pitch rate at perigee (dθ/dτ), 0 where there is none. The starts
         (``rates_over_omega``) include that rate; linear theory judges the deviation
         from the forced libration, whose circular-orbit envelope plus the forced
-        amplitude (in pitch) is the envelope. There is no linear trajectory
-        (``linear_rad`` is NaN) and no Jacobi integral (the orbit is not steady).
+        amplitude (in pitch) is the envelope. Where e > 0 there is no linear
+        trajectory (``linear_rad`` is NaN) and no Jacobi integral (the orbit is not
+        steady).
 
     Returns
     -------
@@ -267,7 +268,8 @@ def simulate_batch(
         response = linear_response(a, x0, tau)
     env = envelope(a, x0, response, critical)
     if eccentricity is not None:
-        response = np.full_like(response, np.nan)
+        elliptic = np.asarray(eccentricity) > 0.0
+        response[:, :, elliptic] = np.nan
         if forced_amplitude_rad is not None:
             env = env.copy()
             env[1] = env[1] + forced_amplitude_rad

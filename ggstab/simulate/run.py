@@ -159,6 +159,23 @@ class Simulation:
         return self.gyrostat_linear_stable is not None
 
     @property
+    def eccentricity(self) -> float:
+        """The orbit's eccentricity (0 for a circular orbit or none)."""
+        orbit = self.case.orbit
+        return 0.0 if orbit is None else orbit.eccentricity
+
+    @property
+    def forced_libration_deg(self) -> float | None:
+        """The forced pitch libration's amplitude in an elliptic orbit (deg), or None.
+
+        ``check`` found it; the start is a deviation from it. None for a circular
+        orbit, or without a unique libration (the start is then relative to the orbit
+        frame).
+        """
+        verdict = self.analysis.eccentric
+        return None if verdict is None else verdict.pitch_periodic_amplitude_deg
+
+    @property
     def linear_stable(self) -> bool:
         """Linear theory's verdict of the body as simulated (wheel and rings included)."""
         if self.gyrostat_linear_stable is not None:
@@ -170,10 +187,13 @@ class Simulation:
         """Largest real part of the linear roots over Ω (0 for a stable rigid body).
 
         With a wheel or ring dampers, that of the linear system with them over the
-        subsystems the start moves: negative when the start's motion decays.
+        subsystems the start moves: negative when the start's motion decays. In an
+        elliptic orbit, the largest Floquet exponent (``EccentricVerdict.growth_over_omega``).
         """
         if self.gyrostat_linear_growth_over_omega is not None:
             return self.gyrostat_linear_growth_over_omega
+        if self.analysis.eccentric is not None:  # Floquet, over one orbit
+            return self.analysis.eccentric.growth_over_omega
         return float(np.max(self.analysis.roots_over_omega.real.clip(min=0.0)))
 
     @property
@@ -200,6 +220,9 @@ class Plan:
     damper_axes: tuple[int, ...] = ()
     damper_inertia: tuple[float, ...] = ()
     damper_damping_over_omega: tuple[float, ...] = ()
+    eccentricity: float = 0.0
+    forced_amplitude_rad: float = 0.0
+    forced_pitch_rate: float = 0.0
 
     @property
     def gyrostat(self) -> bool:
@@ -320,16 +343,50 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
             f"{case.source}: {settings.orbits:g} orbits give a single sample; run at least "
             "one sample interval (more orbits, or more samples per orbit)"
         )
+    relative = rates / omega if omega is not None else rates
+    eccentricity, amplitude, forced = _forced_libration(analysis)
+    if forced:
+        relative = relative.copy()
+        relative[1] += forced
     return Plan(
         analysis=analysis,
         angles=np.asarray(settings.angles_rad, dtype=np.float64),
-        rates_over_omega=rates / omega if omega is not None else rates,
+        rates_over_omega=relative,
         spacing=spacing,
         n_samples=n_samples,
         wheel_over_omega=wheel,
         damper_axes=axes,
         damper_inertia=inertia,
         damper_damping_over_omega=damping,
+        eccentricity=eccentricity,
+        forced_amplitude_rad=amplitude,
+        forced_pitch_rate=forced,
+    )
+
+
+def _forced_libration(analysis: Analysis) -> tuple[float, float, float]:
+    """Return e, and the forced pitch libration's amplitude (rad) and perigee rate dθ/dτ.
+
+    In an elliptic orbit a simulation starts at perigee, and its start is a deviation
+    from the forced periodic libration ``check`` found (θ = 0 there, dθ/dν =
+    ``pitch_periodic_rate0``; dθ/dτ = dθ/dν · ν̇/n), as in a circular orbit it is a
+    deviation from the equilibrium. Where that libration was not found or is not
+    unique, the start is relative to the orbit frame and the amplitude is 0.
+    """
+    orbit = analysis.case.orbit
+    verdict = analysis.eccentric
+    if orbit is None or orbit.eccentricity == 0.0 or verdict is None:
+        return 0.0, 0.0, 0.0
+    from ggstab.core.kepler import orbit_state
+
+    e = orbit.eccentricity
+    if verdict.pitch_periodic_rate0 is None or verdict.pitch_periodic_amplitude_deg is None:
+        return e, 0.0, 0.0
+    perigee_rate = float(orbit_state(0.0, e)[2])
+    return (
+        e,
+        math.radians(verdict.pitch_periodic_amplitude_deg),
+        verdict.pitch_periodic_rate0 * perigee_rate,
     )
 
 
@@ -474,7 +531,19 @@ def run_batch(
         progress=progress,
         wheel_over_omega=wheel,
         dampers=dampers,
+        **_elliptic(plans),
     )
+
+
+def _elliptic(plans: Sequence[Plan]) -> dict[str, FloatArray]:
+    """Return the elliptic-orbit arguments of :func:`simulate_batch` (none if all circular)."""
+    if not any(p.eccentricity > 0.0 for p in plans):
+        return {}
+    return {
+        "eccentricity": np.array([p.eccentricity for p in plans]),
+        "forced_amplitude_rad": np.array([p.forced_amplitude_rad for p in plans]),
+        "forced_pitch_rate": np.array([p.forced_pitch_rate for p in plans]),
+    }
 
 
 def _simulation(
@@ -498,7 +567,14 @@ def _simulation(
         np.array(_critical(analysis)),
         batch.envelope_rad[:, b : b + 1],
     )
-    frequencies = _frequencies(analysis, tau, angles, rigid=not gyrostat) if bounded else None
+    # In an elliptic orbit the motion is forced at the orbit rate and its harmonics: no
+    # free-libration frequencies to set beside the circular theory's.
+    elliptic = analysis.case.orbit is not None and analysis.case.orbit.eccentricity > 0.0
+    frequencies = (
+        _frequencies(analysis, tau, angles, rigid=not gyrostat)
+        if bounded and not elliptic
+        else None
+    )
     if gyrostat:
         # Measured bounded or not: a damped body's decay rate is its verdict's evidence.
         # Pitch and roll–yaw are separate linear subsystems: fitted together, an
@@ -607,6 +683,12 @@ def _fit_stride(tau: FloatArray) -> int:
 
 
 def _linear_label(s: Simulation) -> str:
+    if s.analysis.eccentric is not None:
+        verdict = "stable" if s.linear_stable else "unstable"
+        return (
+            f"{verdict} in the orbit of e = {s.eccentricity:g} (Floquet); circular: "
+            f"{s.analysis.region.label}"
+        )
     if not s.gyrostat:
         return s.analysis.region.label
     craft = s.case.spacecraft
@@ -630,7 +712,25 @@ def _measured_rate(s: Simulation) -> str:
 
 
 def _explain(s: Simulation) -> str:
-    return _explain_motion(s) + _measured_rate(s)
+    return _explain_motion(s) + _measured_rate(s) + _forced(s)
+
+
+def _forced(s: Simulation) -> str:
+    # An elliptic orbit's evidence: the simulated pitch beside the forced libration.
+    if s.analysis.eccentric is None:
+        return ""
+    pitch = math.degrees(float(s.max_abs_rad[1]))
+    if s.forced_libration_deg is None:
+        return (
+            f" The orbit (e = {s.eccentricity:g}) has no unique forced pitch libration "
+            f"(check): the start is relative to the orbit frame, at perigee; pitch reached "
+            f"{pitch:.4g}°."
+        )
+    return (
+        f" In the orbit of e = {s.eccentricity:g} the start, at perigee, is a deviation "
+        f"from the forced pitch libration of {s.forced_libration_deg:.4g}° (check); pitch "
+        f"reached {pitch:.4g}°."
+    )
 
 
 def _explain_motion(s: Simulation) -> str:

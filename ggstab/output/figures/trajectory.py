@@ -265,8 +265,6 @@ def _start_text(simulations: Sequence[Simulation]) -> str:
 
 def _draw_block(axes: list[Axes], sim: Simulation) -> tuple[bool, bool]:
     """Draw one spacecraft's panels; return (a linear line was clipped, tumbling marked)."""
-    from matplotlib.ticker import MaxNLocator, MultipleLocator
-
     orbits = sim.orbits
     # Degrees of a diverging prediction overflow: infinities are handled as non-finite.
     with np.errstate(over="ignore", invalid="ignore"):
@@ -274,10 +272,16 @@ def _draw_block(axes: list[Axes], sim: Simulation) -> tuple[bool, bool]:
         linear = np.degrees(sim.linear_rad)
     exit_orbit = _tumble_orbit(sim)
     clipped = False
+    # An elliptic orbit has no linear trajectory (the motion is forced): none is drawn.
+    has_linear = bool(np.any(np.isfinite(linear)))
     for ax, (name, domain, wraps), y_n, y_l in zip(axes, ANGLES, nonlinear, linear, strict=True):
-        lo, hi, off_scale = _limits(y_n, y_l, domain)
+        lo, hi, off_scale = _limits(y_n, y_l if has_linear else y_n, domain)
         drawn = [_nonlinear_line(orbits, y_n, wraps)]
         ax.plot(*drawn[0], color=NONLINEAR_COLOUR, linewidth=1.0, zorder=2)
+        if not has_linear:
+            off_scale = False
+            _axis_style(ax, name, lo, hi, exit_orbit)
+            continue
         # Clipped one panel height beyond the edges: the line leaves the panel where the
         # prediction does, the clipped stretch is out of sight, and no huge value
         # reaches matplotlib's transforms.
@@ -294,16 +298,7 @@ def _draw_block(axes: list[Axes], sim: Simulation) -> tuple[bool, bool]:
             clipped = True
             text = _off_scale_text(y_l, float(orbits[leaves]))
             _note(ax, text, drawn, (float(orbits[-1]), lo, hi))
-        if exit_orbit is not None:
-            ax.axvline(exit_orbit, color="0.35", linewidth=0.8, linestyle=":", zorder=1)
-        ax.set_ylim(lo, hi)
-        if hi - lo >= 150:
-            ax.yaxis.set_major_locator(MultipleLocator(90 if hi - lo > 200 else 45))
-        else:
-            ax.yaxis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
-        ax.set_ylabel(f"{name} (°)", fontsize=8.5)
-        ax.tick_params(labelsize=7.5)
-        ax.grid(True, color="0.88", linewidth=0.5)
+        _axis_style(ax, name, lo, hi, exit_orbit)
     for ax in axes[:-1]:
         ax.tick_params(labelbottom=False)
     axes[-1].set_xlim(0.0, float(orbits[-1]))
@@ -365,6 +360,22 @@ def _off_scale_text(linear_deg: FloatArray, leaves: float) -> str:
         else f"up to {float(np.max(np.abs(finite))):.2g}°"
     )
     return f"linear theory off scale from orbit {leaves:.3g} ({reach})"
+
+
+def _axis_style(ax: Axes, name: str, lo: float, hi: float, exit_orbit: float | None) -> None:
+    """Mark the exit from the envelope, and set the panel's range, ticks and labels."""
+    from matplotlib.ticker import MaxNLocator, MultipleLocator
+
+    if exit_orbit is not None:
+        ax.axvline(exit_orbit, color="0.35", linewidth=0.8, linestyle=":", zorder=1)
+    ax.set_ylim(lo, hi)
+    if hi - lo >= 150:
+        ax.yaxis.set_major_locator(MultipleLocator(90 if hi - lo > 200 else 45))
+    else:
+        ax.yaxis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
+    ax.set_ylabel(f"{name} (°)", fontsize=8.5)
+    ax.tick_params(labelsize=7.5)
+    ax.grid(True, color="0.88", linewidth=0.5)
 
 
 def _limits(nonlinear: FloatArray, linear: FloatArray, domain: float) -> tuple[float, float, bool]:

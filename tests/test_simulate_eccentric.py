@@ -1,0 +1,79 @@
+"""simulate in elliptic orbits: the forced libration check finds, and its Floquet verdict."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from helpers import cli
+
+REPO = Path(__file__).resolve().parents[1]
+LEO = REPO / "configs" / "eccentric-leo.toml"
+BAND = REPO / "configs" / "eccentric-band.toml"
+
+
+def _record(capsys: pytest.CaptureFixture[str], *args: str | Path) -> tuple[int, dict]:
+    r = cli(capsys, "simulate", *args, "--format", "json")
+    return r.code, json.loads(r.out)["results"][0]
+
+
+def test_a_start_on_the_forced_libration_reproduces_checks_amplitude(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    periodic = json.loads(cli(capsys, "check", LEO, "--format", "json").out)["results"][0]
+    amplitude = periodic["eccentric"]["pitch_periodic_amplitude_deg"]
+    code, r = _record(
+        capsys, LEO, "--angles-deg", "0", "0", "0", "--orbits", "2", "--samples-per-orbit", "2000"
+    )
+    assert code == 0 and r["bounded"] and r["agrees_with_linear"]
+    # Sampled 2000 times an orbit, the peak is found to (2π/2000)²/8 of the amplitude.
+    assert r["max_abs_deg"]["pitch"] == pytest.approx(amplitude, rel=1e-5)
+    assert r["max_abs_deg"]["yaw"] == 0.0 and r["max_abs_deg"]["roll"] == 0.0
+    assert r["eccentric"] == {
+        "eccentricity": 0.05,
+        "pitch_periodic_amplitude_deg": amplitude,
+        "start_relative_to": "forced_libration",
+    }
+    assert r["jacobi_relative_drift"] is None  # the orbit is not steady
+    assert r["frequencies_over_omega"] is None  # forced, not a free libration
+
+
+def test_a_body_in_the_parametric_band_grows_as_floquet_says(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    # Circular-stable (Lagrange), but k_P = 1/12 at e = 0.02 is in the main band.
+    code, r = _record(capsys, BAND, "--orbits", "120")
+    assert code == 1
+    assert r["motion"] == "growing" and r["agrees_with_linear"] is True
+    assert r["linear"]["region"] == "lagrange" and r["linear"]["stable"] is False
+    # The Floquet exponent, and a measured rate of the same order (nonlinear detuning
+    # slows the growth as the amplitude rises).
+    assert r["linear_growth_over_omega"] == pytest.approx(0.00747, rel=0.01)
+    assert (
+        0.3 * r["linear_growth_over_omega"]
+        < r["growth_over_omega"]
+        < r["linear_growth_over_omega"] * 1.2
+    )
+    # Over a short run the same body looks bounded: linear theory says how long to wait.
+    code, short = _record(capsys, BAND, "--orbits", "10")
+    assert short["bounded"] and short["agrees_with_linear"] is False
+    assert "orbits to see it grow tenfold" in short["explanation"]
+
+
+def test_a_circular_config_has_no_eccentric_record_and_a_zero_start_is_still_refused(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    psiaki = REPO / "configs" / "psiaki.toml"
+    code, r = _record(capsys, psiaki, "--orbits", "1")
+    assert code == 0 and r["eccentric"] is None
+    refused = cli(capsys, "simulate", psiaki, "--angles-deg", "0", "0", "0")
+    assert refused.code == 2 and "nothing to simulate" in refused.err
+
+
+def test_the_figure_of_an_elliptic_run_has_no_linear_line(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    out = tmp_path / "band.png"
+    r = cli(capsys, "simulate", BAND, "--orbits", "5", "--plot", out, "-q")
+    assert r.code in (0, 1) and out.stat().st_size > 10_000
