@@ -528,7 +528,7 @@ def test_case_limit_and_bad_input_exit_2(
 def test_failed_run_leaves_no_partial_rows(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import ggstab.sweep.run as run_module
+    import ggstab.sweep.chunks as run_module  # where chunks are evaluated
 
     real = run_module.evaluate
     calls = []

@@ -295,7 +295,7 @@ def test_lazy_ranges_hold_exactly_what_numpy_would(
 def test_running_out_of_memory_is_exit_2(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import ggstab.sweep.run as run_module
+    import ggstab.sweep.chunks as run_module  # where chunks are evaluated
 
     def no_memory(spec: object, values: object) -> None:
         raise MemoryError

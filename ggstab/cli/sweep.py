@@ -2,14 +2,20 @@
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Iterator
+from contextlib import ExitStack, contextmanager
 from dataclasses import replace
 from enum import StrEnum
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
 from ggstab.errors import ConfigError, UsageError
 from ggstab.exitcodes import Outcome
+
+if TYPE_CHECKING:
+    from ggstab.sweep.run import Executor
 
 
 class SummaryFormat(StrEnum):
@@ -92,6 +98,28 @@ def sweep_command(
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", metavar="", help="No progress bar.")
     ] = False,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler",
+            metavar="ADDRESS",
+            help="Run the chunks on a Dask cluster: a scheduler's address (tcp://host:8786), "
+            "or local[:N] to start N worker processes here (needs ggstab[dask]). Rows are "
+            "the same as without it.",
+            show_default=False,
+        ),
+    ] = None,
+    only: Annotated[
+        int | None,
+        typer.Option(
+            "--only",
+            metavar="INDEX",
+            min=0,
+            help="Run only the case with this index (the rows' case column), e.g. one "
+            "reported as failed.",
+            show_default=False,
+        ),
+    ] = None,
 ) -> Outcome:
     """Sweep parameters of a base spacecraft over a grid, together, or by Monte Carlo.
 
@@ -116,8 +144,10 @@ def sweep_command(
         summary_junit,
         summary_markdown,
     )
+    from ggstab.sweep.chunks import CaseFailed
     from ggstab.sweep.load import load_spec
-    from ggstab.sweep.run import chunk_cases, run_sweep
+    from ggstab.sweep.provenance import Provenance, spec_digest
+    from ggstab.sweep.run import chunk_cases, cluster_chunk, plan_chunks, run_sweep
     from ggstab.sweep.spec import MAX_CASES, Requirement
 
     if require_all_stable and min_stable_fraction is not None:
@@ -153,6 +183,10 @@ def sweep_command(
         )
     chunk = chunk_cases(spec, chunk_size)  # checked before anything is allocated
     try:
+        plan_chunks(spec, chunk, only)
+    except UsageError as exc:
+        raise UsageError(f"--only {only}: {exc}") from None
+    try:
         kind = row_format(out) if out is not None else None
     except UsageError as exc:
         raise UsageError(f"--out {exc}") from None
@@ -164,20 +198,33 @@ def sweep_command(
     err = Console(stderr=True, highlight=False)
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
-    with Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeRemainingColumn(),
-        console=err,
-        transient=True,
-        disable=quiet or not err.is_terminal,
-    ) as bar:
+    # A cluster is started (or reached) once the inputs are known to be usable.
+    with (
+        _executor(scheduler) as executor,
+        Progress(
+            "[progress.description]{task.description}",
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeRemainingColumn(),
+            console=err,
+            transient=True,
+            disable=quiet or not err.is_terminal,
+        ) as bar,
+    ):
         doing = "simulating" if spec.simulation is not None else "evaluating"
         task = bar.add_task(f"{doing} cases", total=spec.n_cases)
 
         def advance(done: float) -> None:
             bar.advance(task, done)
+
+        if scheduler is not None:
+            chunk = cluster_chunk(spec, executor.workers, chunk_size)
+            dashboard = getattr(executor, "dashboard", None)
+            if dashboard and not quiet:
+                from ggstab.output.text import rich_text
+
+                err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
+        run = functools.partial(run_sweep, executor=executor, only=only)
 
         # Every output is built while the rows are still in their temporary file, and
         # the files are committed together: rows, sidecar, --summary and --junit are
@@ -185,19 +232,19 @@ def sweep_command(
         with OutputSet() as outputs:
             try:
                 if out is None:
-                    summary = run_sweep(spec, chunk, None, advance)
+                    summary = run(spec, chunk, None, advance)
                 elif out == "-":
                     with stdout_guard():
-                        summary = run_sweep(spec, chunk, CsvRows(ChunkedStdout()), advance)
+                        summary = run(spec, chunk, CsvRows(ChunkedStdout()), advance)
                 elif kind == "csv":
                     handle = outputs.open(out)
-                    summary = run_sweep(spec, chunk, CsvRows(handle), advance)
+                    summary = run(spec, chunk, CsvRows(handle), advance)
                     stage(handle)
                 else:
                     handle = outputs.open(out, binary=True)
                     rows = ParquetRows(handle)
                     try:
-                        summary = run_sweep(spec, chunk, rows, advance)
+                        summary = run(spec, chunk, rows, advance)
                     except BaseException:
                         rows.abandon()
                         raise
@@ -208,7 +255,22 @@ def sweep_command(
                     f"{spec_path}: not enough memory for chunks of {chunk} cases; "
                     "pass a smaller --chunk-size"
                 ) from None
-            result = summary_record(summary)
+            except CaseFailed as exc:  # a bug: say how to reproduce it alone
+                exc.rerun = f"ggstab sweep {spec_path} --only {exc.case}"
+                raise
+            from ggstab import __version__
+
+            provenance = Provenance(
+                spec_sha256=spec_digest(spec),
+                seed=spec.seed if spec.mode == "monte-carlo" else None,
+                version=__version__,
+                cases_per_chunk=chunk,
+                chunks=len(plan_chunks(spec, chunk, only)),
+                scheduler=executor.scheduler,
+                workers=executor.workers,
+                only=only,
+            )
+            result = summary_record(summary, provenance)
             text = summary_text(result)
             if sidecar is not None:
                 outputs.write_text(sidecar, text)
@@ -228,3 +290,21 @@ def sweep_command(
                 render_summary(result, console)
     met = result["requirement"]["met"]
     return Outcome.FINDING if met is False else Outcome.DONE
+
+
+@contextmanager
+def _executor(scheduler: str | None) -> Iterator[Executor]:
+    """Yield the serial executor, or a Dask cluster's (started or reached here)."""
+    from ggstab.sweep.run import SerialExecutor
+
+    if scheduler is None:
+        yield SerialExecutor()
+        return
+    from ggstab.sweep.distributed import ClusterError, dask_executor
+
+    with ExitStack() as stack:
+        try:
+            executor = stack.enter_context(dask_executor(scheduler))
+        except (UsageError, ClusterError) as exc:
+            raise type(exc)(f"--scheduler {scheduler}: {exc}") from None
+        yield executor

@@ -13,6 +13,7 @@ from typing import Any
 
 from ggstab.core.rigid.regions import region_info
 from ggstab.output.text import json_text
+from ggstab.sweep.provenance import Provenance
 from ggstab.sweep.simulation import ANGLE_COLUMNS
 from ggstab.sweep.spec import Distribution, Parameter, SweepSimulation
 from ggstab.sweep.summary import Summary, wilson_interval
@@ -112,13 +113,30 @@ def _json_safe(obj: Any) -> Any:
     return obj
 
 
-def summary_record(summary: Summary) -> dict[str, Any]:
+def _provenance(p: Provenance) -> dict[str, Any]:
+    return {
+        "spec_sha256": p.spec_sha256,
+        "seed": p.seed,
+        "ggstab_version": p.version,
+        "chunking": {"cases_per_chunk": p.cases_per_chunk, "chunks": p.chunks},
+        "scheduler": p.scheduler,
+        "workers": p.workers,
+        "only_case": p.only,
+    }
+
+
+def summary_record(summary: Summary, provenance: Provenance | None = None) -> dict[str, Any]:
     """Return a sweep's summary as a JSON-ready record.
 
     Parameters
     ----------
     summary : Summary
         A finished (located) sweep summary.
+    provenance : Provenance, optional
+        How it was run: adds ``provenance`` (``spec_sha256``, ``seed``,
+        ``ggstab_version``, ``chunking`` with ``cases_per_chunk`` and ``chunks``,
+        ``scheduler`` (``serial``, ``local:N`` or an address), ``workers``,
+        ``only_case``).
 
     Returns
     -------
@@ -172,6 +190,8 @@ def summary_record(summary: Summary) -> dict[str, Any]:
         "simulation": _simulation(summary),
         "requirement": _requirement(summary),
     }
+    if provenance is not None:
+        record["provenance"] = _provenance(provenance)
     return _json_safe(record)  # type: ignore[no-any-return]
 
 

@@ -1,22 +1,34 @@
-"""Run a sweep chunk by chunk: generate cases, evaluate, simulate, summarize, stream rows out."""
+"""Run a sweep chunk by chunk: generate cases, evaluate, simulate, summarize, stream rows out.
+
+Chunks run through an :class:`Executor`: :class:`SerialExecutor` here, in this
+process, or a Dask cluster (:mod:`ggstab.sweep.distributed`). Both run
+:func:`~ggstab.sweep.chunks.run_chunk` on each chunk and hand back the results in
+case order, so rows and summary are the same wherever the chunks ran.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Sequence
 from typing import Protocol
 
 import numpy as np
 
 from ggstab.errors import UsageError
+from ggstab.sweep.chunks import ChunkResult, run_chunk
 from ggstab.sweep.evaluate import evaluate
-from ggstab.sweep.sampling import case_values
-from ggstab.sweep.simulation import simulate_chunk
+from ggstab.sweep.sampling import RNG_BLOCK, case_values
 from ggstab.sweep.spec import SweepSpec
 from ggstab.sweep.summary import Summary
 
 #: Cases evaluated per chunk unless --chunk-size says otherwise; memory grows
 #: with the chunk (about 2 kB per case at peak), never with the case count.
 DEFAULT_CHUNK = 100_000
+#: Linear cases per task on a cluster: four random-number blocks, about 0.2 s of
+#: work on one core (a task should do 0.1 to 1 s, so its overhead, a few ms, is small).
+CLUSTER_CHUNK = 4 * RNG_BLOCK
+#: Tasks per worker a simulated sweep is cut into on a cluster (for load balance); a
+#: batch of any size costs at least ~0.1 s (the integrator's steps), so tasks stay long.
+TASKS_PER_WORKER = 4
 
 
 def chunk_cases(spec: SweepSpec, requested: int | None = None) -> int:
@@ -54,6 +66,52 @@ def chunk_cases(spec: SweepSpec, requested: int | None = None) -> int:
     return requested
 
 
+def cluster_chunk(spec: SweepSpec, workers: int, requested: int | None = None) -> int:
+    """Return the cases per task on a cluster of ``workers`` worker processes.
+
+    ``requested`` wins (checked by :func:`chunk_cases`). Otherwise linear sweeps run
+    :data:`CLUSTER_CHUNK` cases per task; simulated ones split into about
+    :data:`TASKS_PER_WORKER` tasks per worker, within :func:`chunk_cases`' memory limit.
+
+    Raises
+    ------
+    UsageError
+        From :func:`chunk_cases`.
+    """
+    if requested is not None:
+        return chunk_cases(spec, requested)
+    if spec.simulation is None:
+        return CLUSTER_CHUNK
+    share = -(-spec.n_cases // (TASKS_PER_WORKER * max(1, workers)))
+    return max(1, min(chunk_cases(spec), share))
+
+
+def plan_chunks(
+    spec: SweepSpec, chunk_size: int, only: int | None = None
+) -> list[tuple[int, int]]:
+    """Return the ``(start, stop)`` of each chunk, in case order.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    chunk_size : int
+        Cases per chunk.
+    only : int, optional
+        Run this case alone.
+
+    Raises
+    ------
+    UsageError
+        For an ``only`` outside the sweep's cases.
+    """
+    n = spec.n_cases
+    if only is not None:
+        if not 0 <= only < n:
+            raise UsageError(f"not a case of this sweep, whose cases are 0 to {n - 1}")
+        return [(only, only + 1)]
+    return [(a, min(a + chunk_size, n)) for a in range(0, n, chunk_size)]
+
+
 class RowSink(Protocol):
     """Receives each chunk's rows."""
 
@@ -63,11 +121,57 @@ class RowSink(Protocol):
         """Write the rows of cases ``start, start + 1, ...``."""
 
 
+class Executor(Protocol):
+    """Runs chunks and yields their results in case order."""
+
+    #: ``serial``, ``local:N`` or a scheduler address (for provenance).
+    scheduler: str
+    #: Worker processes.
+    workers: int
+
+    def results(
+        self,
+        spec: SweepSpec,
+        chunks: Sequence[tuple[int, int]],
+        rows: bool,
+        progress: Callable[[float], None] | None,
+    ) -> Iterator[ChunkResult]:
+        """Run :func:`~ggstab.sweep.chunks.run_chunk` on every chunk; yield in order.
+
+        ``progress`` is called with cases done (as chunks, or parts of them, finish).
+        """
+        ...
+
+
+class SerialExecutor:
+    """Runs the chunks one after another in this process."""
+
+    scheduler = "serial"
+    workers = 1
+
+    def results(
+        self,
+        spec: SweepSpec,
+        chunks: Sequence[tuple[int, int]],
+        rows: bool,
+        progress: Callable[[float], None] | None,
+    ) -> Iterator[ChunkResult]:
+        """Run each chunk in turn, reporting progress during its simulation too."""
+        for start, stop in chunks:
+            reported = _Reported(stop - start, progress)
+            result = run_chunk(spec, start, stop, rows, reported.fraction)
+            reported.fraction(1.0)
+            yield result
+
+
 def run_sweep(
     spec: SweepSpec,
     chunk_size: int | None = None,
     sink: RowSink | None = None,
     progress: Callable[[float], None] | None = None,
+    *,
+    executor: Executor | None = None,
+    only: int | None = None,
 ) -> Summary:
     """Evaluate (and, with a ``[simulation]``, simulate) every case of a sweep.
 
@@ -78,36 +182,37 @@ def run_sweep(
         Cases per chunk (results do not depend on it); default and limit from
         :func:`chunk_cases`.
     sink : RowSink, optional
-        Where rows go.
+        Where rows go, chunk by chunk in case order as the chunks finish.
     progress : callable, optional
-        Called with the number of cases done since the last call: after each chunk,
-        and during a chunk's simulation as it proceeds.
+        Called with the number of cases done since the last call.
+    executor : Executor, optional
+        Where chunks run (default: :class:`SerialExecutor`).
+    only : int, optional
+        Run this one case (its row keeps its index).
 
     Returns
     -------
     Summary
-        With crossings of a one-dimensional sweep located by bisection (on the
-        linear verdict: nothing is simulated while bisecting).
+        Merged from the chunks' summaries in case order, with crossings of a
+        one-dimensional sweep located by bisection (on the linear verdict: nothing
+        is simulated while bisecting).
 
     Raises
     ------
     UsageError
-        From :func:`chunk_cases`.
+        From :func:`chunk_cases` or :func:`plan_chunks`.
+    CaseFailed
+        When a case's evaluation raised (a bug), naming it.
     """
     chunk_size = chunk_cases(spec, chunk_size)
+    chunks = plan_chunks(spec, chunk_size, only)
     summary = Summary(spec)
-    n = spec.n_cases
-    for start in range(0, n, chunk_size):
-        stop = min(start + chunk_size, n)
-        values = case_values(spec, start, stop)
-        cols = evaluate(spec, values)
-        reported = _Reported(stop - start, progress)
-        if spec.simulation is not None:
-            cols.update(simulate_chunk(spec, values, cols, reported.fraction))
-        summary.add(start, values, cols)
+    for result in (executor or SerialExecutor()).results(spec, chunks, sink is not None, progress):
+        summary.merge(result.summary)
         if sink is not None:
-            sink.write(start, values, cols)
-        reported.fraction(1.0)
+            assert result.values is not None
+            assert result.cols is not None
+            sink.write(result.start, result.values, result.cols)
 
     def value_at(i: int) -> dict[str, float]:
         return {k: float(v[0]) for k, v in case_values(spec, i, i + 1).items()}

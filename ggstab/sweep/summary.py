@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -169,6 +169,53 @@ class Summary:
             self.crossings.append(Crossing(offset + int(j), int(seq[j]), int(seq[j + 1])))
         self._prev_code = int(codes[-1])
 
+    def merge(self, later: Summary) -> None:
+        """Fold in the summary of the cases that follow this one's (the next chunk).
+
+        ``a.merge(b)``, with ``b`` the summary of the cases right after ``a``'s, leaves
+        ``a`` exactly as if ``b``'s chunks had been added to it: chunks summarized on
+        different workers, merged in case order, give the serial summary. A crossing
+        between the last case of ``a`` and the first of ``b`` is found here.
+
+        Raises
+        ------
+        TypeError
+            If :class:`Summary` has a field this method does not know how to merge
+            (a new statistic needs its rule here, or merged sweeps would drop it).
+        """
+        unknown = {f.name for f in fields(self)} - _MERGED
+        if unknown:
+            raise TypeError(f"Summary.merge has no rule for {sorted(unknown)}")
+        if later.n == 0:
+            return
+        start = self.n  # chunks are contiguous from the sweep's first case
+        self.n += later.n
+        self.valid += later.valid
+        self.stable += later.stable
+        self.counts = self.counts + later.counts
+        if later.worst is not None and later.worst_margin < self.worst_margin:
+            self.worst_margin, self.worst = later.worst_margin, later.worst
+        self.simulated += later.simulated
+        self.bounded += later.bounded
+        self.compared += later.compared
+        self.disagreements += later.disagreements
+        for name, deg in later.max_deg.items():
+            self.max_deg[name] = max(self.max_deg.get(name, -math.inf), deg)
+        if later.largest is not None and (
+            self.largest is None or later.largest.rotation_deg > self.largest.rotation_deg
+        ):
+            self.largest = later.largest
+        if later.first is None:  # not one-dimensional: no crossings to join
+            return
+        if self.first is None:
+            self.first, self.first_code = later.first, later.first_code
+        elif self._prev_code != later.first_code:
+            assert self._prev_code is not None
+            assert later.first_code is not None
+            self.crossings.append(Crossing(start - 1, self._prev_code, later.first_code))
+        self.crossings += later.crossings
+        self.last, self._prev_code = later.last, later._prev_code
+
     def _add_simulated(
         self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
     ) -> None:
@@ -319,6 +366,31 @@ class Summary:
             lower = wilson_interval(self.stable, self.n)[0]
             return "stable_fraction_ci95_lower", lower, r.min_stable_fraction
         return "stable_fraction", self.stable_fraction, r.min_stable_fraction
+
+
+#: The fields :meth:`Summary.merge` combines.
+_MERGED = frozenset(
+    {
+        "spec",
+        "n",
+        "valid",
+        "stable",
+        "counts",
+        "worst_margin",
+        "worst",
+        "crossings",
+        "first",
+        "last",
+        "first_code",
+        "_prev_code",
+        "simulated",
+        "bounded",
+        "compared",
+        "disagreements",
+        "max_deg",
+        "largest",
+    }
+)
 
 
 def _between(a: float, b: float, t: float) -> float:

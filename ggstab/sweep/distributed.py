@@ -1,0 +1,204 @@
+"""Run a sweep's chunks on a Dask cluster: a local one, or one already running.
+
+Dask (``pip install 'ggstab[dask]'``) is imported here only, and only when a
+cluster is asked for. Every chunk is a task running
+:func:`~ggstab.sweep.chunks.run_chunk`, the function the serial run calls; results
+come back in case order, so rows and summary are those of the serial run. A worker
+lost mid-run is Dask's to handle: it reruns that worker's tasks elsewhere, and as a
+chunk's cases depend only on the spec and their indices, the rows are unchanged.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from typing import Any
+
+from ggstab.errors import GgstabError, UsageError
+from ggstab.sweep.chunks import ChunkResult, run_chunk
+from ggstab.sweep.spec import SweepSpec
+
+#: Seconds to wait for a scheduler to answer.
+CONNECT_TIMEOUT_S = 10
+#: Seconds to wait for a first worker to join a scheduler that has none.
+WORKER_TIMEOUT_S = 60
+#: Chunks in flight or waiting to be written, per worker: enough to keep every worker
+#: busy while the head chunk finishes, few enough to bound the memory of the rows.
+WINDOW_PER_WORKER = 2
+
+INSTALL_HINT = "running on a Dask cluster needs dask and distributed: pip install 'ggstab[dask]'"
+
+
+class ClusterError(GgstabError):
+    """A Dask cluster that could not be reached or started, or lost every try of a task."""
+
+
+def parse_scheduler(text: str) -> tuple[str, int | None]:
+    """Split a scheduler given as ``local``, ``local:N`` or an address.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    (str, int or None)
+        ``("local", N)`` (N defaults to the CPUs this process may use) or
+        ``(address, None)``.
+
+    Raises
+    ------
+    UsageError
+        For ``local:`` with anything but a positive whole number, or an empty text.
+    """
+    if text == "local":
+        return "local", len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
+            os.cpu_count() or 1
+        )
+    if text.startswith("local:"):
+        count = text.removeprefix("local:")
+        if not count.isdigit() or int(count) < 1:
+            raise UsageError("expected local:N with N a number of worker processes (1 or more)")
+        return "local", int(count)
+    if not text.strip():
+        raise UsageError("expected a scheduler address (tcp://host:port), local or local:N")
+    return text, None
+
+
+def _distributed() -> Any:
+    try:
+        import distributed
+    except ImportError:
+        raise UsageError(INSTALL_HINT) from None
+    return distributed
+
+
+class DaskExecutor:
+    """Runs chunks as tasks of a Dask ``distributed.Client``; yields them in case order.
+
+    Parameters
+    ----------
+    client : distributed.Client
+    scheduler : str
+        How the cluster was named (``local:N`` or its address), for provenance.
+    """
+
+    def __init__(self, client: Any, scheduler: str) -> None:
+        self.client = client
+        self.scheduler = scheduler
+        self.workers = max(1, len(client.scheduler_info()["workers"]))
+        #: The dashboard's address (None when the scheduler serves none).
+        self.dashboard: str | None = client.dashboard_link or None
+
+    def results(
+        self,
+        spec: SweepSpec,
+        chunks: Sequence[tuple[int, int]],
+        rows: bool,
+        progress: Callable[[float], None] | None,
+    ) -> Iterator[ChunkResult]:
+        """Submit the chunks (a bounded window at a time); yield results in case order.
+
+        ``progress`` gets each chunk's cases as its task finishes, in any order.
+
+        Raises
+        ------
+        CaseFailed
+            From the worker, naming the case that failed.
+        ClusterError
+            When a chunk's workers died every time Dask tried it.
+        """
+        distributed = _distributed()
+        window = WINDOW_PER_WORKER * self.workers
+        todo = iter(chunks)
+        order: deque[int] = deque()
+        finished: dict[int, ChunkResult] = {}
+        running = distributed.as_completed()
+        submitted = []
+
+        def submit() -> None:
+            chunk = next(todo, None)
+            if chunk is not None:
+                future = self.client.submit(run_chunk, spec, *chunk, rows, pure=False)
+                submitted.append(future)
+                running.add(future)
+                order.append(chunk[0])
+
+        for _ in range(window):
+            submit()
+        try:
+            for future in running:
+                try:
+                    result: ChunkResult = future.result()
+                except distributed.KilledWorker as exc:
+                    raise ClusterError(
+                        f"the workers running a chunk of cases died each time it was tried "
+                        f"({exc}); out of memory? try smaller chunks"
+                    ) from None
+                future.release()
+                if progress is not None:
+                    progress(result.stop - result.start)
+                finished[result.start] = result
+                while order and order[0] in finished:
+                    yield finished.pop(order.popleft())
+                    submit()
+        finally:  # an error or Ctrl-C: nothing of ours keeps running on the cluster
+            with contextlib.suppress(Exception):
+                self.client.cancel([f for f in submitted if not f.done()])
+
+
+@contextlib.contextmanager
+def dask_executor(scheduler: str) -> Iterator[DaskExecutor]:
+    """Connect to (or start) a Dask cluster for the duration of a sweep.
+
+    Parameters
+    ----------
+    scheduler : str
+        ``local[:N]`` starts a ``distributed.LocalCluster`` of N single-threaded
+        worker processes on 127.0.0.1 (closed on leaving); anything else is the
+        address of a running scheduler (``tcp://host:8786``), which stays up.
+
+    Yields
+    ------
+    DaskExecutor
+
+    Raises
+    ------
+    UsageError
+        Without dask installed (saying how to install it), or for a malformed ``local:N``.
+    ClusterError
+        When the scheduler cannot be reached, has no worker, or the cluster cannot start.
+    """
+    address, count = parse_scheduler(scheduler)
+    distributed = _distributed()
+    with contextlib.ExitStack() as stack:
+        try:
+            if count is not None:
+                cluster = stack.enter_context(
+                    distributed.LocalCluster(
+                        n_workers=count,
+                        threads_per_worker=1,  # ggstab's arrays are one core's work
+                        processes=True,
+                        host="127.0.0.1",
+                        dashboard_address="127.0.0.1:0",  # any free port; printed
+                    )
+                )
+                client = stack.enter_context(distributed.Client(cluster))
+                label = f"local:{count}"
+            else:
+                client = stack.enter_context(
+                    distributed.Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
+                )
+                label = address
+        except (OSError, TimeoutError, ValueError) as exc:
+            what = "start a local Dask cluster" if count is not None else "reach the scheduler"
+            raise ClusterError(f"cannot {what}: {type(exc).__name__}: {exc}") from None
+        try:
+            client.wait_for_workers(1, timeout=WORKER_TIMEOUT_S)
+        except TimeoutError:
+            raise ClusterError(
+                f"the scheduler has no worker (none joined in {WORKER_TIMEOUT_S} s)"
+            ) from None
+        yield DaskExecutor(client, label)
