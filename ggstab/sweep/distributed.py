@@ -11,6 +11,7 @@ chunk's cases depend only on the spec and their indices, the rows are unchanged.
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 from collections import deque
 from collections.abc import Callable, Iterator, Sequence
@@ -183,6 +184,12 @@ def dask_executor(scheduler: str) -> Iterator[DaskExecutor]:
                         processes=True,
                         host="127.0.0.1",
                         dashboard_address="127.0.0.1:0",  # any free port; printed
+                        # Ctrl-C is the sweep's to handle, not each worker's.
+                        preload=["ggstab.sweep.worker"],
+                        # Dask's warnings of a worker lost (and rerun) or of tasks
+                        # cancelled on Ctrl-C, or its heartbeats cut short by closing, are
+                        # its business: what went wrong reaches the sweep as an exception.
+                        silence_logs=logging.CRITICAL,
                     )
                 )
                 client = stack.enter_context(distributed.Client(cluster))
@@ -192,7 +199,7 @@ def dask_executor(scheduler: str) -> Iterator[DaskExecutor]:
                     distributed.Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
                 )
                 label = address
-        except (OSError, TimeoutError, ValueError) as exc:
+        except (OSError, TimeoutError, ValueError, RuntimeError) as exc:
             what = "start a local Dask cluster" if count is not None else "reach the scheduler"
             raise ClusterError(f"cannot {what}: {type(exc).__name__}: {exc}") from None
         try:

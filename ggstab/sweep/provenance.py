@@ -1,9 +1,9 @@
 """Where a sweep's numbers came from: what was run, by which ggstab, in which chunks, where.
 
 The digest is of the validated sweep as run (parameters, base spacecraft and orbit,
-requirement, simulation settings), not of the file's bytes: comments, layout and
-file paths do not change it, a changed number does, and so does a requirement set on
-the command line.
+requirement, simulation settings), not of the file's bytes: comments, layout, file
+paths and names (labels for reports, defaulting to the file's name) do not change it;
+a changed number does, and so does a requirement set on the command line.
 """
 
 from __future__ import annotations
@@ -54,8 +54,12 @@ class Provenance:
     only: int | None = None
 
 
+#: Fields that say where a file was or what to call a thing, not what is computed.
+_LABELS = frozenset({"source", "name"})
+
+
 def spec_digest(spec: SweepSpec) -> str:
-    """Return the SHA-256 (hex) of a sweep's content, independent of file paths.
+    """Return the SHA-256 (hex) of a sweep's content, independent of file paths and names.
 
     Floats enter by their exact bits (``float.hex``), arrays by dtype, shape and
     bytes, so two specs share a digest exactly when they run the same cases.
@@ -79,7 +83,7 @@ def _feed(h: Any, obj: Any) -> None:
     if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         h.update(f"<{type(obj).__name__}".encode())
         for f in dataclasses.fields(obj):
-            if f.name == "source":  # where a file was, not what it says
+            if f.name in _LABELS:
                 continue
             h.update(f"|{f.name}=".encode())
             _feed(h, getattr(obj, f.name))
