@@ -62,8 +62,8 @@ def test_shipped_specs_give_the_serial_rows_byte_for_byte(
     spec = load_spec(path)
     serial, summary = csv_rows(spec)
     assert serial.count("\n") == spec.n_cases + 1
-    # The cluster's own chunking (several tasks for the simulated spec) and an odd
-    # one that cuts through everything.
+    # The cluster's own chunking, and an odd one that cuts through everything (many
+    # tasks, on both workers).
     for chunk in (cluster_chunk(spec, cluster.workers), 29 if spec.simulation else 997):
         rows, merged = csv_rows(spec, chunk, cluster)
         assert rows == serial, chunk
@@ -165,13 +165,13 @@ def test_cli_local_cluster_gives_the_serial_outputs(
     spec = REPO / "configs/sweeps/mc-deployment-error.toml"
     serial = cli(capsys, "sweep", spec, "-o", tmp_path / "serial.csv", "-f", "json")
     r = cli(capsys, "sweep", spec, "-o", tmp_path / "dask.csv", "-f", "json",
-            "--scheduler", "local:2")  # fmt: skip
+            "--scheduler", "local:2", "--chunk-size", "60")  # fmt: skip
     assert r.code == serial.code == ExitStatus.UNSTABLE  # a tumbling case: not all bounded
     assert (tmp_path / "dask.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
     assert r.err.startswith("Dask dashboard: http://127.0.0.1:")
     ran, want = json.loads(r.out), json.loads(serial.out)
     assert ran["provenance"]["scheduler"] == "local:2" and ran["provenance"]["workers"] == 2
-    assert ran["provenance"]["chunking"] == {"cases_per_chunk": 38, "chunks": 8}
+    assert ran["provenance"]["chunking"] == {"cases_per_chunk": 60, "chunks": 5}
     for key in ("scheduler", "workers", "chunking"):
         del ran["provenance"][key], want["provenance"][key]
     assert ran == want

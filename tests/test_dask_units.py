@@ -11,6 +11,7 @@ import io
 import json
 import subprocess
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +28,7 @@ from ggstab.sweep.load import load_spec
 from ggstab.sweep.provenance import spec_digest
 from ggstab.sweep.run import (
     CLUSTER_CHUNK,
+    MIN_SIMULATED_TASK,
     TASKS_PER_WORKER,
     chunk_cases,
     cluster_chunk,
@@ -276,12 +278,16 @@ def test_spec_digest_follows_the_content_not_the_file(tmp_path: Path) -> None:
 
 
 def test_cluster_chunks_do_enough_work_per_task(tmp_path: Path) -> None:
-    linear = load_spec(write(tmp_path, "mc.toml", MC_SPEC))
+    linear = load_spec(write(tmp_path, "mc.toml", MC_SPEC.replace("3000", "10000000")))
     assert cluster_chunk(linear, 2) == CLUSTER_CHUNK == 4 * RNG_BLOCK
     assert cluster_chunk(linear, 2, 500) == 500
+    assert cluster_chunk(load_spec(write(tmp_path, "small.toml", MC_SPEC)), 2) == 3000
     sim = load_spec(REPO / "configs/sweeps/mc-deployment-error.toml")
-    assert cluster_chunk(sim, 2) == -(-300 // (2 * TASKS_PER_WORKER)) == 38
-    assert cluster_chunk(sim, 1000) == 1
+    assert cluster_chunk(sim, 2) == 300  # fewer cases than a task's least: one task
+    sim = replace(sim, samples=10_000)
+    assert cluster_chunk(sim, 2) == 10_000 // (2 * TASKS_PER_WORKER) == 1250
+    assert cluster_chunk(sim, 1000) == MIN_SIMULATED_TASK
+    assert cluster_chunk(sim, 2, 7) == 7
     many = SIM_SPEC.replace("samples = 12", "samples = 1000000")
     big = load_spec(write(tmp_path, "big.toml", many))
     assert cluster_chunk(big, 1) == chunk_cases(big)  # never above the memory limit

@@ -26,9 +26,12 @@ DEFAULT_CHUNK = 100_000
 #: Linear cases per task on a cluster: four random-number blocks, about 0.2 s of
 #: work on one core (a task should do 0.1 to 1 s, so its overhead, a few ms, is small).
 CLUSTER_CHUNK = 4 * RNG_BLOCK
-#: Tasks per worker a simulated sweep is cut into on a cluster (for load balance); a
-#: batch of any size costs at least ~0.1 s (the integrator's steps), so tasks stay long.
+#: Tasks per worker a simulated sweep is cut into on a cluster (for load balance).
 TASKS_PER_WORKER = 4
+#: Fewest simulated cases per task on a cluster. A batch's integrator steps cost about
+#: as much as 200 to 300 cases' arithmetic (both grow with the orbits run), so a task
+#: of 1000 cases spends most of its time on its cases (about 0.7 s for 5 orbits).
+MIN_SIMULATED_TASK = 1000
 
 
 def chunk_cases(spec: SweepSpec, requested: int | None = None) -> int:
@@ -71,7 +74,8 @@ def cluster_chunk(spec: SweepSpec, workers: int, requested: int | None = None) -
 
     ``requested`` wins (checked by :func:`chunk_cases`). Otherwise linear sweeps run
     :data:`CLUSTER_CHUNK` cases per task; simulated ones split into about
-    :data:`TASKS_PER_WORKER` tasks per worker, within :func:`chunk_cases`' memory limit.
+    :data:`TASKS_PER_WORKER` tasks per worker of at least :data:`MIN_SIMULATED_TASK`
+    cases, within :func:`chunk_cases`' memory limit. Never more than the sweep's cases.
 
     Raises
     ------
@@ -80,10 +84,11 @@ def cluster_chunk(spec: SweepSpec, workers: int, requested: int | None = None) -
     """
     if requested is not None:
         return chunk_cases(spec, requested)
+    n = max(1, spec.n_cases)
     if spec.simulation is None:
-        return CLUSTER_CHUNK
-    share = -(-spec.n_cases // (TASKS_PER_WORKER * max(1, workers)))
-    return max(1, min(chunk_cases(spec), share))
+        return min(CLUSTER_CHUNK, n)
+    share = -(-n // (TASKS_PER_WORKER * max(1, workers)))
+    return min(chunk_cases(spec), max(MIN_SIMULATED_TASK, share), n)
 
 
 def plan_chunks(

@@ -1,0 +1,89 @@
+"""Sweeps on a Dask cluster against the serial run.
+
+Runs 10^7 linear Monte Carlo cases (``configs/sweeps/mc-inertia-5pct.toml`` with more
+samples) and 10^4 simulations (``configs/sweeps/mc-deployment-error.toml``, 5 orbits
+each) serially and on a ``distributed.LocalCluster`` of 2 single-threaded worker
+processes, each with its default chunking and without writing rows (the workers send
+back their chunks' summaries only). Prints the times, the speed-up, the cluster's
+start-up time and its overhead per task,
+
+    overhead per task = (workers * cluster time - serial time) / tasks,
+
+the extra core-seconds each task cost over the serial run (scheduling, transfer,
+regenerating random blocks). The workers' imports, on their first tasks, are timed
+apart. Checks that both runs give the same summary.
+
+Run: ``python benchmarks/bench_dask.py`` (``--small`` for 10^6 cases and 10^3
+simulations; ``--workers N``). Needs ``pip install 'ggstab[dask]'``. On a machine
+with fewer free cores than workers the speed-up is correspondingly lower.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import time
+from dataclasses import replace
+from pathlib import Path
+
+# As the CLI does: ggstab's small linear-algebra problems gain nothing from BLAS threads.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+from ggstab.output.sweep_json import summary_record
+from ggstab.sweep.distributed import dask_executor
+from ggstab.sweep.load import load_spec
+from ggstab.sweep.run import chunk_cases, cluster_chunk, plan_chunks, run_sweep
+from ggstab.sweep.spec import SweepSpec
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def timed(spec: SweepSpec, chunk: int, executor: object = None) -> tuple[float, str]:
+    t = time.perf_counter()
+    summary = run_sweep(spec, chunk, executor=executor)  # type: ignore[arg-type]
+    return time.perf_counter() - t, json.dumps(summary_record(summary))
+
+
+def compare(label: str, spec: SweepSpec, workers: int, executor: object) -> None:
+    serial_chunk = chunk_cases(spec)
+    task_chunk = cluster_chunk(spec, workers)
+    tasks = len(plan_chunks(spec, task_chunk))
+    serial, want = timed(spec, serial_chunk)
+    ran, got = timed(spec, task_chunk, executor)
+    assert got == want, "the cluster's summary differs from the serial one"
+    overhead = (workers * ran - serial) / tasks
+    print(
+        f"{label}: serial {serial:7.2f} s ({serial_chunk} cases per chunk); "
+        f"{workers} workers {ran:7.2f} s ({tasks} tasks of {task_chunk}); "
+        f"speed-up {serial / ran:4.2f}x; overhead {1e3 * overhead:+8.1f} ms per task "
+        f"({1e6 * overhead / task_chunk:+.3f} us per case)"
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--small", action="store_true", help="10^6 cases, 10^3 simulations")
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args()
+    cases, sims = (10**6, 10**3) if args.small else (10**7, 10**4)
+    linear = replace(load_spec(REPO / "configs/sweeps/mc-inertia-5pct.toml"), samples=cases)
+    simulated = replace(load_spec(REPO / "configs/sweeps/mc-deployment-error.toml"), samples=sims)
+    print(f"CPUs available: {len(os.sched_getaffinity(0))}")
+    t = time.perf_counter()
+    with dask_executor(f"local:{args.workers}") as executor:
+        started = time.perf_counter() - t
+        print(f"local cluster of {args.workers} workers started in {started:.2f} s")
+        # Each worker imports ggstab (numpy, scipy, the integrator) on its first task:
+        # a one-off cost, timed apart from the runs.
+        t = time.perf_counter()
+        for spec in (linear, simulated):
+            tiny = replace(spec, samples=2 * executor.workers)
+            run_sweep(tiny, 1, executor=executor)
+        print(f"workers' first tasks (imports) took {time.perf_counter() - t:.2f} s")
+        compare(f"{cases:.0e} Monte Carlo cases", linear, executor.workers, executor)
+        compare(f"{sims:.0e} simulations (5 orbits)", simulated, executor.workers, executor)
+
+
+if __name__ == "__main__":
+    main()
