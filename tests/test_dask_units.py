@@ -337,3 +337,29 @@ def test_cli_start_up_and_a_serial_sweep_do_not_import_dask(tmp_path: Path) -> N
         [sys.executable, "-c", probe], capture_output=True, text=True, check=False, cwd=REPO
     )
     assert done.stderr.splitlines()[-1] == "LOADED 0", done.stderr
+
+
+class FakeClient:
+    """Answers client.run(versions) as workers with other packages would."""
+
+    def __init__(self, answer: object) -> None:
+        self.answer = answer
+
+    def run(self, function: object) -> object:
+        if isinstance(self.answer, Exception):
+            raise self.answer
+        return self.answer
+
+
+def test_workers_with_other_versions_are_refused() -> None:
+    from ggstab.sweep.distributed import ClusterError, check_workers
+    from ggstab.sweep.worker import versions
+
+    here = versions()
+    check_workers(FakeClient({"tcp://a:1": here, "tcp://b:1": dict(here)}))
+    other = {**here, "numpy": "1.0.0"}
+    with pytest.raises(ClusterError, match=r"worker tcp://b:1 runs numpy 1\.0\.0 \(here "):
+        check_workers(FakeClient({"tcp://a:1": here, "tcp://b:1": other}))
+    missing = ModuleNotFoundError("No module named 'ggstab'")
+    with pytest.raises(ClusterError, match=r"the workers cannot run ggstab .*install ggstab"):
+        check_workers(FakeClient(missing))

@@ -105,7 +105,8 @@ def sweep_command(
             metavar="ADDRESS",
             help="Run the chunks on a Dask cluster: a scheduler's address (tcp://host:8786), "
             "or local[:N] to start N worker processes here (needs ggstab[dask]). Rows are "
-            "the same as without it.",
+            "the same as without it; chunks default to 262,144 cases (simulated: 4 per "
+            "worker, at least 1,000 cases each).",
             show_default=False,
         ),
     ] = None,

@@ -208,4 +208,35 @@ def dask_executor(scheduler: str) -> Iterator[DaskExecutor]:
             raise ClusterError(
                 f"the scheduler has no worker (none joined in {WORKER_TIMEOUT_S} s)"
             ) from None
+        check_workers(client)
         yield DaskExecutor(client, label)
+
+
+def check_workers(client: Any) -> None:
+    """Refuse workers that cannot run ggstab, or run other versions of what decides the rows.
+
+    A chunk's numbers are the serial run's only with the same ggstab, numpy and scipy.
+    Workers that join later are not checked.
+
+    Raises
+    ------
+    ClusterError
+        Naming the first worker that differs, and how.
+    """
+    from ggstab.sweep.worker import versions
+
+    here = versions()
+    try:
+        theirs = client.run(versions)
+    except Exception as exc:  # e.g. ggstab not installed there: it cannot unpickle
+        raise ClusterError(
+            f"the workers cannot run ggstab ({type(exc).__name__}: {exc}); install "
+            f"ggstab {here['ggstab']} where they run"
+        ) from None
+    for worker, found in sorted(theirs.items()):
+        differ = [f"{k} {found.get(k)} (here {v})" for k, v in here.items() if found.get(k) != v]
+        if differ:
+            raise ClusterError(
+                f"worker {worker} runs {', '.join(differ)}: its rows could differ from "
+                "a run here; install the same versions on the workers"
+            )

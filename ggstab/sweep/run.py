@@ -9,7 +9,7 @@ case order, so rows and summary are the same wherever the chunks ran.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
-from typing import Protocol
+from typing import Protocol, overload
 
 import numpy as np
 
@@ -91,10 +91,39 @@ def cluster_chunk(spec: SweepSpec, workers: int, requested: int | None = None) -
     return min(chunk_cases(spec), max(MIN_SIMULATED_TASK, share), n)
 
 
-def plan_chunks(
-    spec: SweepSpec, chunk_size: int, only: int | None = None
-) -> list[tuple[int, int]]:
-    """Return the ``(start, stop)`` of each chunk, in case order.
+class ChunkPlan(Sequence[tuple[int, int]]):
+    """The ``(start, stop)`` of each chunk, in case order, computed as asked for.
+
+    Never a list: 10**9 cases in chunks of one would be 10**9 tuples.
+
+    Parameters
+    ----------
+    first, stop : int
+        The cases ``first`` to ``stop - 1``.
+    size : int
+        Cases per chunk (the last may hold fewer).
+    """
+
+    def __init__(self, first: int, stop: int, size: int) -> None:
+        self.first, self.stop, self.size = first, stop, size
+        self._starts = range(first, stop, size)
+
+    def __len__(self) -> int:
+        return len(self._starts)
+
+    @overload
+    def __getitem__(self, index: int) -> tuple[int, int]: ...
+    @overload
+    def __getitem__(self, index: slice) -> Sequence[tuple[int, int]]: ...
+    def __getitem__(self, index: int | slice) -> tuple[int, int] | Sequence[tuple[int, int]]:
+        if isinstance(index, slice):
+            return [self[i] for i in range(*index.indices(len(self)))]
+        start = self._starts[index]
+        return start, min(start + self.size, self.stop)
+
+
+def plan_chunks(spec: SweepSpec, chunk_size: int, only: int | None = None) -> ChunkPlan:
+    """Return the chunks of a sweep, in case order.
 
     Parameters
     ----------
@@ -113,8 +142,8 @@ def plan_chunks(
     if only is not None:
         if not 0 <= only < n:
             raise UsageError(f"not a case of this sweep, whose cases are 0 to {n - 1}")
-        return [(only, only + 1)]
-    return [(a, min(a + chunk_size, n)) for a in range(0, n, chunk_size)]
+        return ChunkPlan(only, only + 1, 1)
+    return ChunkPlan(0, n, chunk_size)
 
 
 class RowSink(Protocol):
