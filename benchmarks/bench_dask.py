@@ -10,8 +10,11 @@ start-up time and its overhead per task,
     overhead per task = (workers * cluster time - serial time) / tasks,
 
 the extra core-seconds each task cost over the serial run (scheduling, transfer,
-regenerating random blocks). The workers' imports, on their first tasks, are timed
-apart. Checks that both runs give the same summary.
+contention: with fewer free cores than workers it counts the waiting too). The
+overhead is also measured directly, as one task's round trip on an idle cluster
+minus the same chunk run in this process (best of 3). The workers' imports, on
+their first tasks, are timed apart. Checks that both runs give the same summary.
+The load average is printed first: other processes on the cores lower the speed-up.
 
 Run: ``python benchmarks/bench_dask.py`` (``--small`` for 10^6 cases and 10^3
 simulations; ``--workers N``). Needs ``pip install 'ggstab[dask]'``. On a machine
@@ -31,6 +34,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 from ggstab.output.sweep_json import summary_record
+from ggstab.sweep.chunks import run_chunk
 from ggstab.sweep.distributed import dask_executor
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import chunk_cases, cluster_chunk, plan_chunks, run_sweep
@@ -43,6 +47,36 @@ def timed(spec: SweepSpec, chunk: int, executor: object = None) -> tuple[float, 
     t = time.perf_counter()
     summary = run_sweep(spec, chunk, executor=executor)  # type: ignore[arg-type]
     return time.perf_counter() - t, json.dumps(summary_record(summary))
+
+
+def best_of(f: object, k: int = 3) -> float:
+    times = []
+    for _ in range(k):
+        t = time.perf_counter()
+        f()  # type: ignore[operator]
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def task_overhead(label: str, spec: SweepSpec, chunk: int, executor: object) -> None:
+    client = executor.client  # type: ignore[attr-defined]
+    here = best_of(lambda: run_chunk(spec, 0, chunk, False))
+    there = best_of(lambda: client.submit(run_chunk, spec, 0, chunk, False, pure=False).result())
+    workers = executor.workers  # type: ignore[attr-defined]
+
+    def at_once() -> None:
+        futures = [
+            client.submit(run_chunk, spec, 0, chunk, False, pure=False) for _ in range(workers)
+        ]
+        client.gather(futures)
+
+    together = best_of(at_once)
+    print(
+        f"{label}: one task of {chunk} cases {there:.3f} s on the cluster, {here:.3f} s "
+        f"in this process: overhead {1e3 * (there - here):+.1f} ms per task "
+        f"({100 * (there - here) / here:+.1f} %); {workers} tasks at once took "
+        f"{together / there:.2f}x one (1.00: the cores are free)"
+    )
 
 
 def compare(label: str, spec: SweepSpec, workers: int, executor: object) -> None:
@@ -69,7 +103,8 @@ def main() -> None:
     cases, sims = (10**6, 10**3) if args.small else (10**7, 10**4)
     linear = replace(load_spec(REPO / "configs/sweeps/mc-inertia-5pct.toml"), samples=cases)
     simulated = replace(load_spec(REPO / "configs/sweeps/mc-deployment-error.toml"), samples=sims)
-    print(f"CPUs available: {len(os.sched_getaffinity(0))}")
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    print(f"CPUs available: {len(os.sched_getaffinity(0))}; load average {load}")
     t = time.perf_counter()
     with dask_executor(f"local:{args.workers}") as executor:
         started = time.perf_counter() - t
@@ -81,6 +116,8 @@ def main() -> None:
             tiny = replace(spec, samples=2 * executor.workers)
             run_sweep(tiny, 1, executor=executor)
         print(f"workers' first tasks (imports) took {time.perf_counter() - t:.2f} s")
+        for label, spec in (("linear", linear), ("simulated", simulated)):
+            task_overhead(label, spec, cluster_chunk(spec, executor.workers), executor)
         compare(f"{cases:.0e} Monte Carlo cases", linear, executor.workers, executor)
         compare(f"{sims:.0e} simulations (5 orbits)", simulated, executor.workers, executor)
 

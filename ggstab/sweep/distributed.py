@@ -68,6 +68,23 @@ def parse_scheduler(text: str) -> tuple[str, int | None]:
     return text, None
 
 
+def _local_config() -> contextlib.AbstractContextManager[Any]:
+    """Dask settings for the workers of a local cluster (a value in the environment wins).
+
+    Dask's nannies start workers with ``MALLOC_TRIM_THRESHOLD_=65536``, which also
+    fixes glibc's mmap threshold: every large temporary array of a chunk is then
+    mapped afresh, 20-40 % slower. Its sampling profiler (every 10 ms) is off too.
+    """
+    import dask.config
+
+    return dask.config.set(
+        {
+            "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+            "distributed.worker.profile.enabled": False,
+        }
+    )
+
+
 def _distributed() -> Any:
     try:
         import distributed
@@ -177,6 +194,7 @@ def dask_executor(scheduler: str) -> Iterator[DaskExecutor]:
     with contextlib.ExitStack() as stack:
         try:
             if count is not None:
+                stack.enter_context(_local_config())
                 cluster = stack.enter_context(
                     distributed.LocalCluster(
                         n_workers=count,
