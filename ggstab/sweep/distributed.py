@@ -129,23 +129,26 @@ class DaskExecutor:
             When a chunk's workers died every time Dask tried it.
         """
         distributed = _distributed()
-        window = WINDOW_PER_WORKER * self.workers
         todo = iter(chunks)
-        order: deque[int] = deque()
+        order: deque[int] = deque()  # chunks submitted and not yet yielded, by start
         finished: dict[int, ChunkResult] = {}
         running = distributed.as_completed()
-        submitted = []
+        live: set[Any] = set()
 
         def submit() -> None:
-            chunk = next(todo, None)
-            if chunk is not None:
+            # Workers may join as the run goes (an adaptive or queued cluster): the
+            # window follows the count the client knows now.
+            workers = len(self.client.scheduler_info()["workers"])
+            while len(order) < WINDOW_PER_WORKER * max(1, workers, self.workers):
+                chunk = next(todo, None)
+                if chunk is None:
+                    return
                 future = self.client.submit(run_chunk, spec, *chunk, rows, pure=False)
-                submitted.append(future)
+                live.add(future)
                 running.add(future)
                 order.append(chunk[0])
 
-        for _ in range(window):
-            submit()
+        submit()
         try:
             for future in running:
                 try:
@@ -155,6 +158,7 @@ class DaskExecutor:
                         f"the workers running a chunk of cases died each time it was tried "
                         f"({exc}); out of memory? try smaller chunks"
                     ) from None
+                live.discard(future)
                 future.release()
                 if progress is not None:
                     progress(result.stop - result.start)
@@ -164,7 +168,7 @@ class DaskExecutor:
                     submit()
         finally:  # an error or Ctrl-C: nothing of ours keeps running on the cluster
             with contextlib.suppress(Exception):
-                self.client.cancel([f for f in submitted if not f.done()])
+                self.client.cancel(list(live))
 
 
 @contextlib.contextmanager
