@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import functools
+import shlex
 from collections.abc import Iterator
 from contextlib import ExitStack, contextmanager
 from dataclasses import replace
@@ -257,7 +258,7 @@ def sweep_command(
                     "pass a smaller --chunk-size"
                 ) from None
             except CaseFailed as exc:  # a bug: say how to reproduce it alone
-                exc.rerun = f"ggstab sweep {spec_path} --only {exc.case}"
+                exc.rerun = f"ggstab sweep {shlex.quote(spec_path)} --only {exc.case}"
                 raise
             from ggstab import __version__
 
