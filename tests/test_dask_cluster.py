@@ -258,3 +258,19 @@ def test_ctrl_c_in_a_terminal_stops_cluster_and_workers_quietly(tmp_path: Path) 
                 os.killpg(proc.pid, signal.SIGKILL)
     assert code == ExitStatus.INTERRUPTED and rest.strip() == "interrupted", rest
     assert sorted(p.name for p in tmp_path.iterdir()) == ["spec.toml"]
+
+
+def test_cli_on_an_existing_scheduler_leaves_it_running(
+    capsys: pytest.CaptureFixture[str], cluster: DaskExecutor, tmp_path: Path
+) -> None:
+    address = cluster.client.scheduler.address  # the module's cluster, as a remote one
+    spec = REPO / "configs/sweeps/boom-length.toml"
+    serial = cli(capsys, "sweep", spec, "-o", tmp_path / "serial.csv", "-q")
+    r = cli(capsys, "sweep", spec, "-o", tmp_path / "remote.csv", "-q",
+            "--scheduler", address, "--chunk-size", "7")  # fmt: skip
+    assert r.code == serial.code == ExitStatus.OK and r.err == ""
+    assert (tmp_path / "remote.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
+    provenance = json.loads((tmp_path / "remote.csv.json").read_text())["provenance"]
+    assert provenance["scheduler"] == address and provenance["workers"] == 2
+    assert provenance["chunking"] == {"cases_per_chunk": 7, "chunks": 9}
+    assert len(cluster.client.scheduler_info()["workers"]) == 2  # still up
