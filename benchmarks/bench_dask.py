@@ -12,7 +12,7 @@ start-up time and its overhead per task,
 the extra core-seconds each task cost over the serial run (scheduling, transfer,
 contention: with fewer free cores than workers it counts the waiting too). The
 overhead is also measured directly, as one task's round trip on an idle cluster
-minus the same chunk run in this process (best of 3). The workers' imports, on
+minus the same chunk run in this process (medians of 5, interleaved). The workers' imports, on
 their first tasks, are timed apart. Checks that both runs give the same summary.
 The load average is printed first: other processes on the cores lower the speed-up.
 
@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import statistics
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -60,8 +61,16 @@ def best_of(f: object, k: int = 3) -> float:
 
 def task_overhead(label: str, spec: SweepSpec, chunk: int, executor: object) -> None:
     client = executor.client  # type: ignore[attr-defined]
-    here = best_of(lambda: run_chunk(spec, 0, chunk, False))
-    there = best_of(lambda: client.submit(run_chunk, spec, 0, chunk, False, pure=False).result())
+    # Interleaved, so that other load on the machine falls on both alike; medians.
+    here, there = [], []
+    for _ in range(5):
+        t = time.perf_counter()
+        run_chunk(spec, 0, chunk, False)
+        here.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        client.submit(run_chunk, spec, 0, chunk, False, pure=False).result()
+        there.append(time.perf_counter() - t)
+    here_s, there_s = statistics.median(here), statistics.median(there)
     workers = executor.workers  # type: ignore[attr-defined]
 
     def at_once() -> None:
@@ -72,10 +81,11 @@ def task_overhead(label: str, spec: SweepSpec, chunk: int, executor: object) -> 
 
     together = best_of(at_once)
     print(
-        f"{label}: one task of {chunk} cases {there:.3f} s on the cluster, {here:.3f} s "
-        f"in this process: overhead {1e3 * (there - here):+.1f} ms per task "
-        f"({100 * (there - here) / here:+.1f} %); {workers} tasks at once took "
-        f"{together / there:.2f}x one (1.00: the cores are free)"
+        f"{label}: one task of {chunk} cases {there_s:.3f} s on the cluster, {here_s:.3f} s "
+        f"in this process (medians of 5, interleaved): overhead "
+        f"{1e3 * (there_s - here_s):+.1f} ms per task ({100 * (there_s / here_s - 1):+.1f} %); "
+        f"{workers} tasks at once took {together / min(there):.2f}x one "
+        "(1.00: the cores are free)"
     )
 
 
