@@ -65,15 +65,24 @@ def _kind(value: Any) -> str:
     if isinstance(value, bool):
         return "a boolean"
     if isinstance(value, int | float):
-        return "a number"
+        return "a number" if _finite(value) else "a number beyond the range of a float"
     if isinstance(value, str):
         return "a string"
     return "an array" if isinstance(value, list) else "an object"
 
 
+def _finite(value: Any) -> bool:
+    """Whether a JSON value is a number a float holds: not 1e999, not a 400-digit integer."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return False
+    try:
+        return math.isfinite(float(value))
+    except OverflowError:
+        return False
+
+
 # What each checked key of a record must be: a predicate and its description.
-_NUMBER = (lambda v: v is None or (isinstance(v, int | float) and not isinstance(v, bool)),
-           "a number or null")  # fmt: skip
+_NUMBER = (lambda v: v is None or _finite(v), "a number or null")
 _TEXT = (lambda v: v is None or isinstance(v, str), "a string or null")
 _FLAG = (lambda v: v is None or isinstance(v, bool), "true, false or null")
 _LIST = (lambda v: v is None or isinstance(v, list), "an array or null")
@@ -113,7 +122,7 @@ def _check_modes(path: str, where: str, modes: list[Any]) -> None:
             raise _issue(path, f"{where}.modes[{n}]", "expected an object with a string name")
         if not _NUMBER[0](mode.get("frequency_over_omega")):
             raise _issue(
-                path, f"{where}.modes[{n}].frequency_over_omega", "expected a number or null"
+                path, f"{where}.modes[{n}].frequency_over_omega", f"expected {_NUMBER[1]}"
             )
 
 
@@ -123,7 +132,8 @@ def _check_sweep(path: str, record: dict[str, Any]) -> None:
         raise _issue(path, "stable_fraction_ci95", "expected null or two numbers")
     worst = record.get("worst_case")
     if worst is not None and not _NUMBER[0](worst.get("margin")):
-        raise _issue(path, "worst_case.margin", "expected a number or null")
+        got = _kind(worst.get("margin"))
+        raise _issue(path, "worst_case.margin", f"expected {_NUMBER[1]}, got {got}")
     for n, c in enumerate(record.get("crossings") or []):
         if not (
             isinstance(c, dict)
@@ -132,6 +142,13 @@ def _check_sweep(path: str, record: dict[str, Any]) -> None:
             and isinstance(c.get("at"), dict)
         ):
             raise _issue(path, f"crossings[{n}]", "expected an object with from, to and at")
+        for key, value in c["at"].items():
+            if not _NUMBER[0](value):
+                raise _issue(
+                    path,
+                    f"crossings[{n}].at.{key}",
+                    f"expected {_NUMBER[1]}, got {_kind(value)}",
+                )
 
 
 def read_baseline(path: str, schema: str) -> Baseline:
