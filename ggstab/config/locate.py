@@ -11,6 +11,7 @@ raises: on text that is not valid TOML it keeps what it found before the problem
 from __future__ import annotations
 
 import contextlib
+import functools
 import os
 import re
 import stat
@@ -76,6 +77,20 @@ def parse_key(key: str) -> KeyPath:
     return tuple(int(m[1]) if m[1] is not None else m[2].strip() for m in _KEY_PART.finditer(key))
 
 
+def render_key(path: KeyPath) -> str:
+    """Write a key path as messages write it (the inverse of :func:`parse_key` for bare keys).
+
+    Examples
+    --------
+    >>> render_key(("spacecraft", "components", 1, "size_m", 0))
+    'spacecraft.components[1].size_m[0]'
+    """
+    out = ""
+    for part in path:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else part)
+    return out
+
+
 @dataclass(frozen=True)
 class KeyLines:
     """The line of each key path of one TOML file (empty when the file was not read)."""
@@ -96,6 +111,13 @@ class KeyLines:
                 return found
         return None
 
+    @functools.cached_property
+    def _by_text(self) -> dict[str, int]:
+        out: dict[str, int] = {}
+        for path, line in self.lines.items():
+            out.setdefault(render_key(path), line)
+        return out
+
     def first(self, paths: tuple[KeyPath, ...]) -> int | None:
         """Return the line of the first of ``paths`` present in the file."""
         return next((self.lines[p] for p in paths if p in self.lines), None)
@@ -107,7 +129,11 @@ class KeyLines:
         the message states (a TOML syntax error: ``(at line 3, column 7)``).
         """
         if issue.key:
-            line = self.line(parse_key(issue.key))
+            # A quoted key may hold dots or brackets ("a.b"): its text names it exactly,
+            # where splitting the text would name a key that is not there.
+            line = self._by_text.get(issue.key)
+            if line is None:
+                line = self.line(parse_key(issue.key))
             if line is not None:
                 return line, None
         for text in (issue.key, issue.message):

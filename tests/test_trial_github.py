@@ -1,0 +1,38 @@
+"""check --format github on hostile keys: each annotation on its key's line, none forged."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from helpers import cli, write
+
+from ggstab.config.locate import key_lines
+from ggstab.errors import ConfigIssue
+
+# Quoted keys: one holding a dot, one holding brackets, one a newline and a command.
+HOSTILE_KEYS = (
+    "[spacecraft]\n"
+    "inertia_kg_m2 = [100.0, 90.0, 50.0]\n"
+    '"a.b" = 1\n'
+    '"x\\n::error::forged%0A,y" = 2\n'
+    '"[0]" = 3\n'
+)
+
+
+def test_quoted_key_with_dots_or_brackets_is_on_its_own_line() -> None:
+    lines = key_lines(HOSTILE_KEYS)
+    assert lines.issue_position(ConfigIssue("spacecraft.a.b", "unknown key")) == (3, None)
+    assert lines.issue_position(ConfigIssue("spacecraft.[0]", "unknown key")) == (5, None)
+    key = "spacecraft.x\n::error::forged%0A,y"
+    assert lines.issue_position(ConfigIssue(key, "unknown key")) == (4, None)
+
+
+def test_annotations_of_hostile_keys(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    f = write(tmp_path, "k.toml", HOSTILE_KEYS)
+    r = cli(capsys, "check", "-f", "github", f)
+    assert r.code == 2
+    found = re.findall(r"^::error file=[^,]*,line=(\d+),", r.out, flags=re.M)
+    assert found == ["3", "4", "5"]
+    assert len(r.out.splitlines()) == 3
