@@ -36,3 +36,15 @@ def test_annotations_of_hostile_keys(capsys: pytest.CaptureFixture[str], tmp_pat
     found = re.findall(r"^::error file=[^,]*,line=(\d+),", r.out, flags=re.M)
     assert found == ["3", "4", "5"]
     assert len(r.out.splitlines()) == 3
+
+
+@pytest.mark.parametrize("fmt", ["github", "table", "json"])
+def test_a_key_cannot_forge_a_workflow_command_on_stderr(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, fmt: str
+) -> None:
+    # The runner reads workflow commands on stderr too: a key's newline must not start one.
+    f = write(tmp_path, "k.toml", HOSTILE_KEYS)
+    r = cli(capsys, "check", "-f", fmt, f)
+    assert r.code == 2
+    assert not any(line.startswith("::") for line in r.err.splitlines()), r.err
+    assert "x\\n::error::forged" in r.err
