@@ -48,3 +48,26 @@ def test_a_key_cannot_forge_a_workflow_command_on_stderr(
     assert r.code == 2
     assert not any(line.startswith("::") for line in r.err.splitlines()), r.err
     assert "x\\n::error::forged" in r.err
+
+
+def test_a_sweep_base_above_the_spec_is_annotated_at_its_repository_path(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # As the shipped configs/sweeps/*.toml name "../x.toml": the diff has no ".." parts.
+    (tmp_path / "configs" / "sweeps").mkdir(parents=True)
+    write(tmp_path, "configs/bad.toml", "[spacecraft]\ninertia_kg_m2 = [\n  150.0,\n  -99.0,\n]\n")
+    spec = (
+        '[sweep]\nname = "s"\nbase = "../bad.toml"\n[[sweep.parameters]]\n'
+        'path = "spacecraft.inertia_kg_m2[0]"\nvalues = [1.0]\n'
+    )
+    write(tmp_path, "configs/sweeps/s.toml", spec)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)
+    r = cli(capsys, "sweep", "configs/sweeps/s.toml", "-f", "github")
+    assert r.code == 2
+    assert "::error file=configs/bad.toml,line=4," in r.out
+    # run from a working directory below the workspace: still the repository's path
+    monkeypatch.setenv("GITHUB_WORKSPACE", str(tmp_path))
+    monkeypatch.chdir(tmp_path / "configs")
+    r = cli(capsys, "sweep", "sweeps/s.toml", "-f", "github")
+    assert "::error file=configs/bad.toml,line=4," in r.out

@@ -103,16 +103,21 @@ def command(
 def workspace_path(source: str, workspace: str | None) -> str:
     """Return ``source`` relative to the workspace when it lies inside it.
 
-    Annotations name files relative to the repository root; a path given absolute
-    (``$GITHUB_WORKSPACE/configs/a.toml``) is made relative, any other kept.
+    Annotations name files relative to the repository root, as the pull request's
+    diff does: a path inside ``$GITHUB_WORKSPACE`` (absolute, or relative to a working
+    directory below it) is made relative to it, and ``..`` and ``.`` parts are
+    resolved (a sweep's base ``configs/sweeps/../base.toml`` is ``configs/base.toml``).
+    Any other path is kept, normalized.
     """
-    if not workspace or not os.path.isabs(source):
-        return source
+    normal = source if os.path.isabs(source) else os.path.normpath(source).replace(os.sep, "/")
+    if not workspace:
+        return normal
     try:
-        rel = os.path.relpath(source, workspace)
+        rel = os.path.relpath(os.path.abspath(source), os.path.abspath(workspace))
     except ValueError:  # another drive (Windows)
-        return source
-    return source if rel.startswith("..") else rel.replace(os.sep, "/")
+        return normal
+    outside = rel == os.pardir or rel.startswith(os.pardir + os.sep)
+    return normal if outside else rel.replace(os.sep, "/")
 
 
 def _body(r: Record) -> str:
