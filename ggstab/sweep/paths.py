@@ -190,6 +190,8 @@ def resolve(case: Case, text: str, simulation: SweepSimulation | None = None) ->
         With the valid paths suggested.
     """
     valid = sweepable(case, simulation)
+    if text in valid:  # as written: a name may hold spaces the canonical form drops
+        return valid[text]
     canonical = _canonical(case, text)
     if canonical in valid:
         return valid[canonical]
