@@ -44,3 +44,29 @@ def test_a_damper_is_swept_by_its_name_as_written(
     r = cli(capsys, "sweep", spec, "-q", "-f", "json")
     assert r.code == 0, r.err
     assert json.loads(r.out)["parameters"][0]["path"] == f"damper.{name}.damping_N_m_s"
+
+
+@pytest.mark.parametrize(
+    ("path", "value"),
+    [
+        ("wheel.momentum_N_m_s", 1e31),
+        ("wheel.momentum_N_m_s", -1e31),
+        ("damper[0].damping_N_m_s", 1e31),
+        ("damper[0].inertia_kg_m2", 1e-31),
+    ],
+)
+def test_values_check_refuses_are_invalid_cases(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, path: str, value: float
+) -> None:
+    # Beyond the config's limits the roots are numerical noise (a wheel of 1e31 N m s
+    # was "unstable" at 1.2 Ω); check refuses such a config, a sweep marks the case.
+    write(tmp_path, "base.toml", BASE.format(name="r"))
+    spec = SPEC.replace("damper.{name}.damping_N_m_s", path).replace(
+        "[0.001, 0.01]", f"[0.001, {value!r}]"
+    )
+    rows = tmp_path / "rows.csv"
+    r = cli(capsys, "sweep", write(tmp_path, "spec.toml", spec), "-q", "-o", rows)
+    assert r.code == 0, r.err
+    lines = rows.read_text(encoding="utf-8").splitlines()
+    valid = lines[0].split(",").index("valid")
+    assert [line.split(",")[valid] for line in lines[1:]] == ["true", "false"]

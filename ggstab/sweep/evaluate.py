@@ -3,7 +3,8 @@
 A chunk of cases is a dict of parameter arrays; the base config supplies every
 other number. Invalid variants (a non-positive size or mass, moments breaking the
 triangle inequality, a non-positive-definite tensor, an orbit below the surface, a
-negative damping, rings as heavy as the body about their axis) are data, not errors:
+negative damping, rings as heavy as the body about their axis, a wheel momentum, a
+damping or a ring inertia outside the limits a config has) are data, not errors:
 they get ``valid = False`` and region ``nonphysical``.
 
 With a pitch wheel or a damping (in the base, or swept), the verdict is the damped
@@ -30,6 +31,7 @@ from ggstab.core.rigid.ratios import k_pitch, k_ratios
 from ggstab.core.rigid.regions import Region, is_stable
 from ggstab.core.rigid.roots import MODES, mode_summary
 from ggstab.core.types import FloatArray
+from ggstab.sweep.paths import POSITIVE_RANGE, SIGNED_MAX
 from ggstab.sweep.spec import SweepSpec
 
 
@@ -140,7 +142,8 @@ def wheel_and_rings(
 
 def _rings_valid(spec: SweepSpec, tensor: FloatArray, inertia: FloatArray) -> np.ndarray:
     """Cases whose rings are positive, and lighter than the body about each ring's axis."""
-    valid = np.asarray(np.all(inertia > 0.0, axis=0), dtype=bool)
+    low, high = POSITIVE_RANGE  # check's bounds on a ring's inertia
+    valid = np.asarray(np.all((inertia >= low) & (inertia <= high), axis=0), dtype=bool)
     axes = np.array([d.axis for d in spec.base.spacecraft.dampers], dtype=np.int64)
     for k in range(3):
         on = axes == k
@@ -207,7 +210,9 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
         valid &= np.all(np.isfinite(tensor), axis=(-1, -2))
         valid &= _rings_valid(spec, tensor, ring_inertia)
-        valid &= np.isfinite(wheel) & np.all(ring_damping >= 0.0, axis=0)
+        # check's bounds: past them the roots are rounding noise, not a verdict
+        valid &= np.abs(wheel) <= SIGNED_MAX
+        valid &= np.all((ring_damping >= 0.0) & (ring_damping <= SIGNED_MAX), axis=0)
         safe = np.where(valid[:, None, None], tensor, np.eye(3))
         body = principal_axes(safe, diagonal=spec.base.spacecraft.principal).moments
         valid &= is_rigid_body(body)  # the rule check applies, from the core

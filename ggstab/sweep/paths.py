@@ -24,6 +24,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ggstab.config.schema import KM, KM3, ORBIT_SIZE_KEYS, SHAPE_MODELS
+
+# The limits a config sets, for the evaluation of swept values (a ring's inertia in
+# POSITIVE_RANGE; a wheel momentum or a damping of magnitude at most SIGNED_MAX): past
+# them the roots are rounding noise, and check refuses such a config.
+from ggstab.config.schema import POSITIVE_RANGE as POSITIVE_RANGE
+from ggstab.config.schema import SIGNED_MAX as SIGNED_MAX
 from ggstab.config.spacecraft import damper_name
 from ggstab.domain import Case
 
