@@ -71,3 +71,12 @@ def test_a_sweep_base_above_the_spec_is_annotated_at_its_repository_path(
     monkeypatch.chdir(tmp_path / "configs")
     r = cli(capsys, "sweep", "sweeps/s.toml", "-f", "github")
     assert "::error file=configs/bad.toml,line=4," in r.out
+
+
+@pytest.mark.parametrize(
+    "name", ['"""a"""""', '"""a""""', "'''it's ''''", "'''x'''''"], ids=["b2", "b1", "l1", "l2"]
+)
+def test_a_multiline_string_ending_in_quotes_does_not_hide_the_keys_after_it(name: str) -> None:
+    # TOML lets one or two quotes sit before the closing delimiter.
+    lines = key_lines(f"[spacecraft]\nname = {name}\ninertia_kg_m2 = [100.0, 90.0, 50.0]\n")
+    assert lines.line(("spacecraft", "inertia_kg_m2")) == 3

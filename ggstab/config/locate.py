@@ -27,7 +27,9 @@ KeyPath = tuple[str | int, ...]
 # One token: strings and comments whole, punctuation, line ends, or a run of anything
 # else (bare keys, numbers, dates, booleans).
 _TOKEN = re.compile(
-    r'(?P<s>"""(?:[^\\]|\\.)*?"""|\'\'\'.*?\'\'\'|"(?:[^"\\\n]|\\.)*"|\'[^\'\n]*\')'
+    # (a multi-line string may end in one or two quotes before its closing three)
+    r'(?P<s>"""(?:[^\\]|\\.)*?"""(?:"{1,2})?|\'\'\'.*?\'\'\'(?:\'{1,2})?'
+    r'|"(?:[^"\\\n]|\\.)*"|\'[^\'\n]*\')'
     r"|(?P<c>#[^\n]*)"
     r"|(?P<n>\r?\n)"
     r"|(?P<p>[\[\]{}=,.])"

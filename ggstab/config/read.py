@@ -240,8 +240,8 @@ def _too_deep() -> str:
 
 # TOML's strings and comments (matched whole, to skip them), brackets, separators, dots.
 _TOKENS = re.compile(
-    r'"""(?:[^\\]|\\.)*?"""'
-    r"|'''.*?'''"
+    r'"""(?:[^\\]|\\.)*?"""(?:"{1,2})?'  # up to two quotes before the closing three
+    r"|'''.*?'''(?:'{1,2})?"
     r'|"(?:[^"\\\n]|\\.)*"'
     r"|'[^'\n]*'"
     r"|#[^\n]*"
