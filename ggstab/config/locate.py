@@ -198,6 +198,8 @@ class _Scanner:
                     raise _Stop from None
             else:
                 raise _Stop
+            if len(parts) > MAX_NESTING:  # refused by read.py; a path per part is quadratic
+                raise _Stop
             nxt = self.peek()
             if nxt is not None and nxt.kind == "p" and nxt.text == ".":
                 self.pos += 1

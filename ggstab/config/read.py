@@ -370,6 +370,8 @@ def has_spacecraft_table(source: str) -> bool:
             text = handle.read(MAX_CONFIG_BYTES + 1).decode("utf-8-sig", errors="replace")
     except (OSError, ValueError):
         return True
+    if _deep_line(text) is not None:  # refused by check before parsing; parsing could take minutes
+        return True
     try:
         return "spacecraft" in tomllib.loads(text)
     except (tomllib.TOMLDecodeError, RecursionError, ValueError):
