@@ -84,3 +84,20 @@ def test_sweep_baseline_fraction_too_large_for_a_float(
     base.write_text(json.dumps(doc), encoding="utf-8")
     r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
     assert r.code == ExitStatus.USAGE and "stable_fraction" in r.err
+
+
+def test_a_crossing_along_another_parameter_is_not_the_same_crossing(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    write(tmp_path, "base.toml", DAMPED)
+    spec = write(tmp_path, "spec.toml", WHEEL_SWEEP)
+    summary = tmp_path / "summary.json"
+    cli(capsys, "sweep", spec, "-q", "--summary", summary)
+    doc = json.loads(summary.read_text(encoding="utf-8"))
+    [crossing] = doc["crossings"]
+    crossing["at"] = {"orbit.altitude_km": 500.0}  # the baseline swept something else
+    base = tmp_path / "old.json"
+    base.write_text(json.dumps(doc), encoding="utf-8")
+    r = cli(capsys, "sweep", spec, "-q", "-f", "json", "--baseline", base)
+    statuses = [c["status"] for c in json.loads(r.out)["baseline"]["crossings"]]
+    assert statuses == ["new", "vanished"]

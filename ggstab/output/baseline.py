@@ -488,11 +488,19 @@ def check_markdown(c: CheckComparison) -> str:
 
 
 def _pair_crossings(old: list[Record], new: list[Record]) -> list[Record]:
-    """Pair the crossings of two sweeps by (from, to) regions, in order along the sweep."""
+    """Pair the crossings of two sweeps by (from, to) regions, in order along the sweep.
+
+    Only crossings along the same parameters pair: one at another path (a parameter
+    renamed or replaced) is new, and the baseline's is vanished.
+    """
     out: list[Record] = []
     unused = list(old)
+
+    def same(o: Record, c: Record) -> bool:
+        return (o["from"], o["to"]) == (c["from"], c["to"]) and set(o["at"]) == set(c["at"])
+
     for c in new:
-        found = next((o for o in unused if (o["from"], o["to"]) == (c["from"], c["to"])), None)
+        found = next((o for o in unused if same(o, c)), None)
         if found is None:
             out.append({"from": c["from"], "to": c["to"], "status": "new", "at": c["at"]})
             continue
