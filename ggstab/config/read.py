@@ -240,8 +240,8 @@ def _too_deep() -> str:
 
 # TOML's strings and comments (matched whole, to skip them), brackets, separators, dots.
 _TOKENS = re.compile(
-    r'"""(?:[^\\]|\\.)*?"""'
-    r"|'''.*?'''"
+    r'"""(?:[^\\]|\\.)*?"""(?:"{1,2})?'  # up to two quotes before the closing three
+    r"|'''.*?'''(?:'{1,2})?"
     r'|"(?:[^"\\\n]|\\.)*"'
     r"|'[^'\n]*'"
     r"|#[^\n]*"
@@ -369,6 +369,8 @@ def has_spacecraft_table(source: str) -> bool:
         with open(source, "rb") as handle:
             text = handle.read(MAX_CONFIG_BYTES + 1).decode("utf-8-sig", errors="replace")
     except (OSError, ValueError):
+        return True
+    if _deep_line(text) is not None:  # refused by check before parsing; parsing could take minutes
         return True
     try:
         return "spacecraft" in tomllib.loads(text)

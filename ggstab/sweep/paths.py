@@ -24,6 +24,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ggstab.config.schema import KM, KM3, ORBIT_SIZE_KEYS, SHAPE_MODELS
+
+# The limits a config sets, for the evaluation of swept values (a ring's inertia in
+# POSITIVE_RANGE; a wheel momentum or a damping of magnitude at most SIGNED_MAX): past
+# them the roots are rounding noise, and check refuses such a config.
+from ggstab.config.schema import POSITIVE_RANGE as POSITIVE_RANGE
+from ggstab.config.schema import SIGNED_MAX as SIGNED_MAX
 from ggstab.config.spacecraft import damper_name
 from ggstab.domain import Case
 
@@ -190,6 +196,8 @@ def resolve(case: Case, text: str, simulation: SweepSimulation | None = None) ->
         With the valid paths suggested.
     """
     valid = sweepable(case, simulation)
+    if text in valid:  # as written: a name may hold spaces the canonical form drops
+        return valid[text]
     canonical = _canonical(case, text)
     if canonical in valid:
         return valid[canonical]
