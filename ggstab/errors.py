@@ -2,7 +2,22 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
+
+#: Line breaks in user text (a quoted TOML key, a path) shown as escapes in an error's
+#: text: a problem is one line, so no key can start a line of its own (the GitHub
+#: Actions runner reads workflow commands, ``::error::``, from any line of stderr).
+_BREAKS = re.compile("[\n\r\x0b\x0c\x1c-\x1e\x85\u2028\u2029]")
+
+
+def one_line(text: str) -> str:
+    r"""Return ``text`` with its line breaks escaped (a newline as the two characters ``\n``).
+
+    >>> one_line("x\n::error::")
+    'x\\n::error::'
+    """
+    return _BREAKS.sub(lambda m: m.group().encode("unicode_escape").decode("ascii"), text)
 
 
 class GgstabError(Exception):
@@ -27,7 +42,8 @@ class ConfigIssue:
     message: str
 
     def __str__(self) -> str:
-        return f"{self.key}: {self.message}" if self.key else self.message
+        key, message = one_line(self.key), one_line(self.message)
+        return f"{key}: {message}" if key else message
 
 
 #: Issues one :class:`ConfigError` keeps (the JSON ``error_details``); the rest are
@@ -63,9 +79,10 @@ class ConfigError(GgstabError):
         return len(self.issues) + self.omitted
 
     def __str__(self) -> str:
+        source = one_line(self.source)
         if self.total == 1 and self.issues:
-            return f"{self.source}: {self.issues[0]}"
-        lines = [f"{self.source}: {self.total} problems"]
+            return f"{source}: {self.issues[0]}"
+        lines = [f"{source}: {self.total} problems"]
         listed = self.issues[:MAX_LISTED_ISSUES]
         lines += [f"  {issue}" for issue in listed]
         if self.total > len(listed):

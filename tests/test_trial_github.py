@@ -80,3 +80,30 @@ def test_a_multiline_string_ending_in_quotes_does_not_hide_the_keys_after_it(nam
     # TOML lets one or two quotes sit before the closing delimiter.
     lines = key_lines(f"[spacecraft]\nname = {name}\ninertia_kg_m2 = [100.0, 90.0, 50.0]\n")
     assert lines.line(("spacecraft", "inertia_kg_m2")) == 3
+
+
+@pytest.mark.parametrize("command", ["simulate", "map", "sweep"])
+def test_no_command_lets_a_key_forge_a_workflow_command_on_stderr(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, command: str
+) -> None:
+    config = tmp_path / "hk.toml"
+    config.write_text(
+        '[spacecraft]\ninertia_kg_m2 = [100.0, 90.0, 50.0]\n"x\\n::error::forged" = 2\n',
+        encoding="utf-8",
+    )
+    if command == "simulate":
+        args: list[str | Path] = ["simulate", config]
+    elif command == "map":
+        args = ["map", "-o", tmp_path / "m.png", "-s", config]
+    else:
+        spec = tmp_path / "s.toml"
+        spec.write_text(
+            '[sweep]\nbase = "hk.toml"\n[[sweep.parameters]]\n'
+            'path = "spacecraft.inertia_kg_m2[0]"\nvalues = [100.0]\n',
+            encoding="utf-8",
+        )
+        args = ["sweep", spec]
+    r = cli(capsys, *args)
+    assert r.code == 2
+    assert not any(line.lstrip().startswith("::") for line in r.err.splitlines()), r.err
+    assert "forged" in r.err  # shown, escaped, not dropped

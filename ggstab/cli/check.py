@@ -14,7 +14,6 @@ if TYPE_CHECKING:  # the work is imported when the command runs, not for --help
     from rich.console import Console
 
     from ggstab.assess.analysis import Analysis
-    from ggstab.errors import ConfigError
     from ggstab.output.gates import CheckReport
     from ggstab.output.records import Record
 
@@ -162,7 +161,7 @@ def check(
             analysis = analyze(load_case(path))
         except ConfigError as exc:
             failed = True
-            err.print(rich_text(f"error: {_shown(exc)}", "red", keep="\n"), soft_wrap=True)
+            err.print(rich_text(f"error: {exc}", "red", keep="\n"), soft_wrap=True)
             records.append(
                 error_record(
                     str(path), str(exc), [{"key": i.key, "message": i.message} for i in exc.issues]
@@ -191,19 +190,6 @@ def check(
     if not exit_zero and (any(not a.stable for a in analyses) or gate_failed(report.records)):
         return Outcome.FINDING
     return Outcome.DONE
-
-
-def _shown(exc: ConfigError) -> str:
-    """Return the error's text with line breaks only between its problems.
-
-    A quoted TOML key or a path may hold a newline; printed as is, the next line could
-    start a workflow command (the Actions runner reads them on stderr too).
-    """
-    from ggstab.errors import ConfigError, ConfigIssue
-    from ggstab.output.text import visible
-
-    issues = [ConfigIssue(visible(i.key), visible(i.message)) for i in exc.issues]
-    return str(ConfigError(visible(exc.source), issues, exc.omitted))
 
 
 def _step_summary(report: CheckReport, err: Console) -> None:

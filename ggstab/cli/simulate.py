@@ -191,9 +191,9 @@ def simulate_command(
             err.print(rich_text(f"error: {exc}", "red", keep="\n"), soft_wrap=True)
             details = [{"key": i.key, "message": i.message} for i in exc.issues]
             records.append(simulation_error_record(str(path), str(exc), details))
-        except SimulationError as exc:
+        except SimulationError as exc:  # one line: a path's line break is escaped
             failed = True
-            err.print(rich_text(f"error: {exc}", "red", keep="\n"), soft_wrap=True)
+            err.print(rich_text(f"error: {exc}", "red"), soft_wrap=True)
             records.append(simulation_error_record(str(path), str(exc)))
 
     if plans and not any(p.eccentricity > 0.0 for p in plans) and _at_rest(settings):
