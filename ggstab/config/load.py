@@ -25,6 +25,7 @@ from ggstab.config.schema import (
 from ggstab.config.spacecraft import (
     attitude_issues,
     build_spacecraft,
+    locked_ring_issues,
     mass_issues,
     wheel_damper_issues,
 )
@@ -97,6 +98,8 @@ def case_from_dict(data: dict[str, Any], source: str, default_name: str = "space
     mass = mass_issues(model.spacecraft)
     issues = mass + attitude_issues(model) + issues + wheel_damper_issues(model, not mass)
     issues += eccentric_rigid_issues(model)
+    if orbit is not None:
+        issues += locked_ring_issues(model, orbit.omega_rad_s)
     if issues:
         raise ConfigError(source, issues)
     return Case(source=source, spacecraft=build_spacecraft(model, default_name), orbit=orbit)

@@ -20,6 +20,7 @@ from ggstab.core.body.physical import (
     body_defect,
 )
 from ggstab.core.body.shapes import Component, body_properties
+from ggstab.core.motion.gyrostat import MAX_RING_RATE_OVER_OMEGA, ring_rate_over_omega
 from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, ORBIT_AXES, RingDamper, Spacecraft
 from ggstab.errors import ConfigIssue
@@ -221,6 +222,30 @@ def _body_tensor(sc: SpacecraftModel) -> FloatArray:
 def damper_name(index: int, name: str | None) -> str:
     """Return a damper's name, defaulting to ``damper-N`` (1-based)."""
     return name if name is not None else f"damper-{index + 1}"
+
+
+def locked_ring_issues(model: ConfigModel, omega_rad_s: float | None) -> list[ConfigIssue]:
+    """Return the rings damped so hard that they are locked to the body.
+
+    The rule is :data:`~ggstab.core.motion.gyrostat.MAX_RING_RATE_OVER_OMEGA`.
+    """
+    if omega_rad_s is None:
+        return []
+    issues = []
+    for n, d in enumerate(model.damper or []):
+        rate = float(ring_rate_over_omega(d.damping_N_m_s / omega_rad_s, d.inertia_kg_m2))
+        if rate > MAX_RING_RATE_OVER_OMEGA:
+            most = MAX_RING_RATE_OVER_OMEGA * d.inertia_kg_m2 * omega_rad_s
+            issues.append(
+                ConfigIssue(
+                    f"damper[{n}].damping_N_m_s",
+                    f"{d.damping_N_m_s:.6g} N m s makes the ring relax at c/(J Ω) = "
+                    f"{rate:.3g} times the orbit rate; expected at most "
+                    f"{MAX_RING_RATE_OVER_OMEGA:g} ({most:.3g} N m s here): a ring this "
+                    "stiff is locked to the body and damps nothing (leave it out)",
+                )
+            )
+    return issues
 
 
 def wheel_damper_issues(model: ConfigModel, mass_ok: bool) -> list[ConfigIssue]:

@@ -22,6 +22,7 @@ from numpy.typing import ArrayLike
 
 from ggstab.assess.analysis import Analysis, analyze
 from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.gyrostat import ring_rate_over_omega
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
@@ -235,14 +236,15 @@ def librating(
     rates_over_omega: FloatArray,
     wheel_over_omega: FloatArray | float = 0.0,
     moments: FloatArray | None = None,
+    ring_rates: FloatArray | None = None,
 ) -> np.ndarray:
     """Whether starts are libration problems simulate takes, vectorized over cases.
 
     A start is less than 90° from the equilibrium with |pitch| < 90° (3-2-1 angles are
     singular there, and near 180° lies another equilibrium), turns at most
     :data:`MAX_RATE_OVER_OMEGA` times the orbit rate, and a wheel makes the body nutate
-    (at about ``h / sqrt(I1 I3)``) no faster than that: beyond, the body spins and the
-    integrator would chase it step by step.
+    (at about ``h / sqrt(I1 I3)``), and a ring relaxes, no faster than that: beyond, the
+    motion is a spin or stiff, and the integrator would chase it step by step.
 
     Parameters
     ----------
@@ -252,6 +254,9 @@ def librating(
         h/Ω (unit of the moments).
     moments : ndarray, shape (B, 3), optional
         Principal moments on (o1, o2, o3); needed with a wheel.
+    ring_rates : ndarray, shape (n, B), optional
+        Each ring's relaxation rate c/(J Ω) (:func:`ring_rate_over_omega`): a ring
+        relaxing faster than that limit is stiff for the integrator too.
 
     Returns
     -------
@@ -267,6 +272,8 @@ def librating(
         h = np.asarray(wheel_over_omega, dtype=np.float64)
         if moments is not None and np.any(h != 0.0):
             ok &= nutation_over_omega(h, np.asarray(moments).T) <= MAX_RATE_OVER_OMEGA
+        if ring_rates is not None and np.size(ring_rates):
+            ok &= np.all(np.asarray(ring_rates) <= MAX_RATE_OVER_OMEGA, axis=0)
     return np.asarray(ok, dtype=bool)
 
 
@@ -419,6 +426,15 @@ def _wheel_and_dampers(
             f"{MAX_RATE_OVER_OMEGA:g} times is a libration problem for simulate "
             "(check and map give the linear verdict at any momentum)"
         )
+    for k, rate in enumerate(ring_rate_over_omega(np.array(damping), np.array(inertia))):
+        if rate > MAX_RATE_OVER_OMEGA:
+            raise SimulationError(
+                f"{case.source}: the ring damper {craft.dampers[k].name or f'damper-{k + 1}'!r} "
+                f"relaxes at c/(J Ω) = {rate:.3g} times "
+                f"the orbit rate; at most {MAX_RATE_OVER_OMEGA:g} times is a libration "
+                "problem for simulate (a stiffer ring is nearly locked: the integrator "
+                "would follow its relaxation step by step; check gives the linear verdict)"
+            )
     for axis in set(axes):
         rings = sum(d.inertia_kg_m2 for d, a in zip(craft.dampers, axes, strict=True) if a == axis)
         if not rings < moments[axis]:

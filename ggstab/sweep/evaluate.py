@@ -23,7 +23,13 @@ from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import damping_robust, gyrostat_growth, stability_codes
+from ggstab.core.motion.gyrostat import (
+    MAX_RING_RATE_OVER_OMEGA,
+    damping_robust,
+    gyrostat_growth,
+    ring_rate_over_omega,
+    stability_codes,
+)
 from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.classifier import classify
 from ggstab.core.rigid.margin import stability_margin
@@ -220,6 +226,9 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
         i1, i2, i3 = (body[:, i] for i in spec.base.spacecraft.attitude)
         omega, orbit_ok = _omega(spec, values, n)
         valid &= orbit_ok
+        if omega is not None and ring_damping.size:  # a locked ring, as check refuses
+            rate = ring_rate_over_omega(ring_damping / omega, ring_inertia)
+            valid &= np.all(rate <= MAX_RING_RATE_OVER_OMEGA, axis=0)
         k_R, k_Y = k_ratios(i1, i2, i3)
         k_P = k_pitch(i1, i2, i3)
         nan = ~valid

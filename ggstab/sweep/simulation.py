@@ -6,7 +6,8 @@ with the principal moments, ratios and region the linear evaluation found. The
 integrator steps every case on its own, so a case's row does not depend on the
 chunk it ran in. Cases that are not bodies are not simulated: their cells are empty;
 nor are cases whose start is not a libration problem (:func:`~ggstab.simulate.run.librating`:
-90° or more from the equilibrium, a rate or a wheel nutation above 100 Ω), which
+90° or more from the equilibrium, a rate, a wheel nutation or a ring relaxation above
+100 Ω), which
 ``ggstab simulate`` refuses.
 
 A base with a pitch wheel or ring dampers simulates them too (each case's own, when
@@ -21,6 +22,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.gyrostat import ring_rate_over_omega
 from ggstab.core.rigid.regions import Region
 from ggstab.sweep.evaluate import parameter_si, wheel_and_rings
 from ggstab.sweep.spec import SweepSpec
@@ -101,7 +103,8 @@ def simulate_chunk(
         per_omega = np.zeros(run.size) if omega is None else 1.0 / omega[run]
         wheel, rings = h[run] * per_omega, (j[:, run], c[:, run] * per_omega)
     # What simulate refuses is not simulated here either: its cells stay empty.
-    keep = librating(angles, rates, 0.0 if wheel is None else wheel, moments)
+    ring_rates = None if rings is None else ring_rate_over_omega(rings[1], rings[0])
+    keep = librating(angles, rates, 0.0 if wheel is None else wheel, moments, ring_rates)
     run, angles, rates, moments = run[keep], angles[:, keep], rates[:, keep], moments[keep]
     if not run.size:
         return out

@@ -32,6 +32,21 @@ from ggstab.core.types import FloatArray
 GROWTH_TOLERANCE = 1e-9
 
 
+#: A ring whose relaxation rate c/J exceeds this many times the orbit rate is locked to
+#: the body: its damping no longer acts at the libration frequencies (its effect falls
+#: as Ω J / c), and the eigenvalues of the slow modes lose their accuracy (their
+#: round-off grows with c/J, about 1e-16 times it): beyond it a ring is refused.
+MAX_RING_RATE_OVER_OMEGA = 1e6
+
+
+def ring_rate_over_omega(damping_over_omega: ArrayLike, inertia: ArrayLike) -> FloatArray:
+    """Return each ring's relaxation rate over Ω, ``(c/Ω) / J`` (0 for an absent ring)."""
+    c = np.asarray(damping_over_omega, dtype=np.float64)
+    j = np.asarray(inertia, dtype=np.float64)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.asarray(np.where(j > 0.0, c / np.where(j > 0.0, j, 1.0), 0.0))
+
+
 class Stability(IntEnum):
     """The damped verdict of one body, as a code (for arrays of cases)."""
 
