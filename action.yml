@@ -93,6 +93,14 @@ runs:
         extra=($GGSTAB_ARGS)
         set +f
         [ "${#files[@]}" -gt 0 ] || fail "the files input is empty"
+        # The JSON output must not overwrite the baseline (read below) or an input.
+        if [ -n "$GGSTAB_JSON" ]; then
+          json_path=$(realpath -m -- "$GGSTAB_JSON")
+          for other in "$GGSTAB_BASELINE" "${files[@]}"; do
+            [ -z "$other" ] || [ "$(realpath -m -- "$other")" != "$json_path" ] \
+              || fail "the json output names an input or the baseline"
+          done
+        fi
 
         gates=()
         if [ -n "$GGSTAB_BASELINE" ]; then

@@ -243,6 +243,12 @@ def test_action_refuses_bad_inputs(tmp_path: Path) -> None:
     assert run.returncode == 2 and "one spec" in run.stdout
     _, run = _run_action(tmp_path, proj, {"files": "$(touch pwned) ;x", "command": "check"})
     assert not (proj / "pwned").exists() and run.returncode == 2
+    # A JSON output on the baseline would be refused by ggstab, and the step must say so
+    # rather than pass with no next baseline written.
+    write(proj, "out.json", "{}")
+    inputs = {"files": "spec.toml", "baseline": "out.json", "json": "./out.json"}
+    _, run = _run_action(tmp_path, proj, inputs)
+    assert run.returncode == 2 and "names an input or the baseline" in run.stdout
 
 
 @pytest.mark.skipif(shutil.which("bash") is None, reason="composite steps run in bash")

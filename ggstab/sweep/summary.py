@@ -50,6 +50,11 @@ def wilson_interval(stable: int, n: int, z: float = Z95) -> tuple[float, float]:
     Returns
     -------
     (float, float)
+
+    Examples
+    --------
+    >>> wilson_interval(0, 200)[0], wilson_interval(200, 200)[1]
+    (0.0, 1.0)
     """
     if n == 0:
         return (0.0, 1.0)
@@ -57,7 +62,10 @@ def wilson_interval(stable: int, n: int, z: float = Z95) -> tuple[float, float]:
     centre = p + z * z / (2 * n)
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
     denom = 1 + z * z / n
-    return (max(0.0, (centre - half) / denom), min(1.0, (centre + half) / denom))
+    # At 0 (or n) successes the bound is exactly 0 (or 1); the formula leaves rounding.
+    low = 0.0 if stable == 0 else max(0.0, (centre - half) / denom)
+    high = 1.0 if stable == n else min(1.0, (centre + half) / denom)
+    return (low, high)
 
 
 @dataclass(frozen=True)
