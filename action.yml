@@ -78,7 +78,9 @@ runs:
       run: |
         set -euo pipefail
         shopt -s globstar nullglob
-        fail() { echo "::error title=ggstab action::$1"; exit 2; }
+        # Workflow-command data escaping (%, CR, LF): an input cannot end the command.
+        esc() { local m=${1//%/%25}; m=${m//$'\r'/%0D}; printf '%s' "${m//$'\n'/%0A}"; }
+        fail() { echo "::error title=ggstab action::$(esc "$1")"; exit 2; }
 
         # Split on whitespace, then expand each pattern; no match is an error, not nothing.
         files=()
@@ -108,7 +110,7 @@ runs:
             gates+=(--baseline "$GGSTAB_BASELINE")
             [ -z "$GGSTAB_MAX_MARGIN_DROP" ] || gates+=(--max-margin-drop "$GGSTAB_MAX_MARGIN_DROP")
           else
-            echo "::warning title=ggstab action::baseline $GGSTAB_BASELINE not found: nothing to compare with"
+            echo "::warning title=ggstab action::$(esc "baseline $GGSTAB_BASELINE not found: nothing to compare with")"
           fi
         fi
 

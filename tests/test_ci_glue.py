@@ -243,6 +243,12 @@ def test_action_refuses_bad_inputs(tmp_path: Path) -> None:
     assert run.returncode == 2 and "one spec" in run.stdout
     _, run = _run_action(tmp_path, proj, {"files": "$(touch pwned) ;x", "command": "check"})
     assert not (proj / "pwned").exists() and run.returncode == 2
+    # An input's text is data in the step's own workflow commands: no second command.
+    _, run = _run_action(tmp_path, proj, {"files": "no*%0A::error::forged"})
+    assert run.returncode == 2
+    assert run.stdout == "::error title=ggstab action::no file matches no*%250A::error::forged\n"
+    _, run = _run_action(tmp_path, proj, {"files": "spec.toml", "baseline": "b%0A::x.json"})
+    assert run.stdout.startswith("::warning title=ggstab action::baseline b%250A::x.json not")
     # A JSON output on the baseline would be refused by ggstab, and the step must say so
     # rather than pass with no next baseline written.
     write(proj, "out.json", "{}")
