@@ -385,3 +385,14 @@ def test_sweep_baseline_needs_a_stable_fraction(
     base.write_text('{"schema": "ggstab.sweep/1", "stable_fraction": 1, "crossings": [1]}')
     r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
     assert r.code == 2 and "crossings[0]: expected an object with from, to and at" in r.err
+
+
+def test_a_file_given_twice_in_the_baseline_has_not_vanished(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    a = write(tmp_path, "a.toml", body("alpha", PSIAKI_BODY))
+    base = baseline_of(capsys, tmp_path, a, a)
+    code, doc = compared(capsys, a, "--baseline", base, "--max-margin-drop", "0")
+    assert code == 0
+    assert doc["results"][0]["baseline"]["status"] == "unchanged"
+    assert doc["baseline"]["vanished"] == []

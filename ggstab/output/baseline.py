@@ -407,7 +407,12 @@ def compare_check(
                 "failures": [],
             }
         out.append({**r, "baseline": entry})
-    vanished = [baseline.records[k] for k in left]
+    # A leftover baseline body whose file is checked now is a duplicate (the file was
+    # given twice then), not a body that vanished.
+    checked = {r.get("source") for r in records}
+    vanished = [
+        baseline.records[k] for k in left if baseline.records[k].get("source") not in checked
+    ]
     return CheckComparison(out, vanished, max_drop, baseline.path)
 
 
