@@ -44,8 +44,9 @@ def _simulation_lines(s: dict[str, Any]) -> list[str]:
         else f"a sample every {_g(st['sample_s'])} s"
     )
     share = 100 * sim["bounded_fraction"]
+    orbits = f"{_g(st['orbits'])} orbit{'' if st['orbits'] == 1 else 's'}"
     lines = [
-        f"simulated: {_plural(sim['simulated_cases'], 'case')} over {_g(st['orbits'])} orbits "
+        f"simulated: {_plural(sim['simulated_cases'], 'case')} over {orbits} "
         f"({every}); bounded: {sim['bounded_cases']} ({share:.2f} % of all cases); "
         f"{sim['disagreements']} of {sim['compared_cases']} disagree with linear theory"
     ]
