@@ -77,3 +77,22 @@ def test_the_figure_of_an_elliptic_run_has_no_linear_line(
     out = tmp_path / "band.png"
     r = cli(capsys, "simulate", BAND, "--orbits", "5", "--plot", out, "-q")
     assert r.code in (0, 1) and out.stat().st_size > 10_000
+
+
+def test_the_elliptic_figure_says_what_it_draws() -> None:
+    from ggstab.config import load_case
+    from ggstab.domain import SimulationSettings
+    from ggstab.output.figures.trajectory import ELLIPTIC_TITLE, trajectory_figure
+    from ggstab.simulate.run import simulate_cases
+
+    settings = SimulationSettings(orbits=2.0)
+    (elliptic,) = simulate_cases([load_case(str(LEO))], settings)
+    fig = trajectory_figure([elliptic])
+    texts = " ".join(t.get_text() for t in fig.texts).replace("\n", " ")
+    assert ELLIPTIC_TITLE in texts and "At perigee, from the forced pitch libration" in texts
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert not any("linear theory" in label for label in labels)
+    (circular,) = simulate_cases([load_case(str(REPO / "configs" / "psiaki.toml"))], settings)
+    mixed = trajectory_figure([elliptic, circular])
+    labels = [t.get_text() for t in mixed.legends[0].get_texts()]
+    assert any("linear theory" in label for label in labels)

@@ -58,6 +58,8 @@ MAX_SPACECRAFT = 24
 #: A line of more samples than ``4 * THIN_BINS`` is thinned to four per bin.
 THIN_BINS = 2000
 DEFAULT_TITLE = "Attitude motion: nonlinear simulation and linear theory from the same start"
+#: The default title when every run is in an elliptic orbit (no linear trajectory).
+ELLIPTIC_TITLE = "Attitude motion in an elliptic orbit: nonlinear simulation"
 
 NONLINEAR_COLOUR = "#0072B2"  # Okabe–Ito blue and vermillion: apart for every reader
 LINEAR_COLOUR = "#D55E00"
@@ -138,7 +140,9 @@ def trajectory_figure(simulations: Sequence[Simulation], *, title: str | None = 
         block_clipped, block_tumbling = _draw_block(axes, sim)
         clipped |= block_clipped
         tumbling |= block_tumbling
-    _draw_header(fig, header, clipped=clipped, tumbling=tumbling)
+    # Elliptic orbits have no linear trajectory: no legend entry when none is drawn.
+    linear = any(np.any(np.isfinite(sim.linear_rad)) for sim in simulations)
+    _draw_header(fig, header, clipped=clipped, tumbling=tumbling, linear=linear)
     return fig
 
 
@@ -186,7 +190,9 @@ def _header(simulations: Sequence[Simulation], title: str | None, width: float) 
     if title is None:
         # The default title wraps to the width; a given one may hold $...$ math, which
         # a line break must not split, so it is kept on one line.
-        title = "\n".join(textwrap.wrap(DEFAULT_TITLE, int(room / (_EM * _SIZE_TITLE))))
+        elliptic = all(not np.any(np.isfinite(s.linear_rad)) for s in simulations)
+        default = ELLIPTIC_TITLE if elliptic else DEFAULT_TITLE
+        title = "\n".join(textwrap.wrap(default, int(room / (_EM * _SIZE_TITLE))))
     else:
         title = visible(title)
     start = "\n".join(textwrap.wrap(_start_text(simulations), int(room / (_EM * _SIZE_TEXT))))
@@ -205,7 +211,9 @@ def _header(simulations: Sequence[Simulation], title: str | None, width: float) 
     )
 
 
-def _draw_header(fig: Figure, header: _Header, *, clipped: bool, tumbling: bool) -> None:
+def _draw_header(
+    fig: Figure, header: _Header, *, clipped: bool, tumbling: bool, linear: bool = True
+) -> None:
     from matplotlib.lines import Line2D
 
     width, height = fig.get_size_inches()
@@ -224,11 +232,14 @@ def _draw_header(fig: Figure, header: _Header, *, clipped: bool, tumbling: bool)
             va="top",
         )
         top += header.start_lines * _LINE_TEXT + _PAD
-    linear = _LINEAR_LABEL + (_LINEAR_CLIPPED if clipped else "")
+    label = _LINEAR_LABEL + (_LINEAR_CLIPPED if clipped else "")
     handles: list[Any] = [
         Line2D([], [], color=NONLINEAR_COLOUR, linewidth=1.1, label=_LEGEND_LABELS[0]),
-        Line2D([], [], color=LINEAR_COLOUR, linewidth=1.1, linestyle="--", label=linear),
     ]
+    if linear:
+        handles.append(
+            Line2D([], [], color=LINEAR_COLOUR, linewidth=1.1, linestyle="--", label=label)
+        )
     if tumbling:
         handles.append(
             Line2D([], [], color="0.35", linewidth=0.8, linestyle=":", label=_LEGEND_LABELS[2])
@@ -257,8 +268,17 @@ def _start_text(simulations: Sequence[Simulation]) -> str:
         for (name, _, _), a in zip(ANGLES, settings.angles_rad, strict=True)
     )
     rates = ", ".join(f"{math.degrees(r):.3g}" for r in settings.rates_rad_s)
+    elliptic = [s.forced_libration_deg is not None for s in simulations]
+    origin = (
+        "At perigee, from the forced pitch libration"
+        if all(elliptic)
+        else "From the equilibrium (in an elliptic orbit: at perigee, from the forced "
+        "pitch libration)"
+        if any(elliptic)
+        else "Start from the equilibrium"
+    )
     return (
-        f"Start from the equilibrium: {angles}; body rates relative to the orbit frame "
+        f"{origin}: {angles}; body rates relative to the orbit frame "
         f"({rates}) °/s; {settings.orbits:g} orbits."
     )
 
