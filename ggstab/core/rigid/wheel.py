@@ -37,7 +37,9 @@ negative energy and any roll or yaw dissipation destroys the stability
 
 from __future__ import annotations
 
+import math
 import os
+import threading
 from collections.abc import Iterator
 from typing import NamedTuple
 
@@ -198,39 +200,113 @@ def _wheel_blocks(out: NDArray[np.int8], arrays: list[FloatArray]) -> Iterator[B
         yield out[start : start + step], [a[start : start + step] for a in arrays]
 
 
+_local = threading.local()
+
+
+def _buffers(
+    shape: tuple[int, ...],
+) -> tuple[list[NDArray[np.float32]], list[NDArray[np.bool_]]]:
+    """Per-thread float32 and bool work buffers, reused across blocks and calls."""
+    size = math.prod(shape)
+    have = getattr(_local, "buffers", None)
+    if have is None or have[0] < size:
+        n = max(size, _WHEEL_CHUNK)
+        have = (
+            n,
+            [np.empty(n, dtype=np.float32) for _ in range(9)],
+            [np.empty(n, dtype=np.bool_) for _ in range(4)],
+        )
+        _local.buffers = have
+    _, floats, bools = have
+    return [f[:size].reshape(shape) for f in floats], [b[:size].reshape(shape) for b in bools]
+
+
 def _fast_block(block: Block, h: float, atol: float) -> None:
+    # The conditions of wheel_conditions in float32, every step into reused buffers
+    # (temporaries of a block would cost more than the arithmetic); cells within the
+    # round-off margins of a boundary are redone by the float64 definition.
     out, (kr64, ky64) = block
+    (kr, ky, u, v, a, c, b1, t, w), (f1, f2, f3, near) = _buffers(out.shape)
+    one, f32 = np.float32(1.0), np.float32
     with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
-        kr = kr64.astype(np.float32)
-        ky = ky64.astype(np.float32)
-        hh = np.float32(h)
-        krky = kr * ky
-        m = np.float32(1.0) - krky
-        u = hh * m / (np.float32(1.0) - kr)
-        v = hh * m / (np.float32(1.0) - ky)
-        a = ky + np.float32(0.25) * u
-        c = kr + v
-        b1 = np.float32(1.0) + np.float32(3.0) * ky + krky + (u * kr + v * ky + u * v)
-        ac = a * c
-        disc = b1 * b1 - np.float32(16.0) * ac
-        pitch = ky - kr
-        pitch_div = pitch < 0
-        ry_div = (ac < 0) | ((disc >= 0) & (b1 < 0))
-        osc = (disc < 0) & ~(ac < 0)
-        code = np.where(c > 0, np.int8(Region.LAGRANGE), np.int8(Region.DEBRA_DELP))
-        unstable = pitch_div | ry_div | osc
-        unstable_code = 3 + pitch_div.view(np.int8) + 2 * ry_div.view(np.int8)
-        unstable_code = unstable_code + 4 * osc.view(np.int8)
-        out[...] = np.where(unstable, unstable_code, code)
-        # Redo by the definition every cell whose signs round-off could change.
-        scale = np.float32(1.0) + np.abs(u) + np.abs(v)
-        band = np.float32(atol) + np.float32(_REL_MARGIN) * scale
-        near = np.abs(pitch) <= np.float32(atol) + np.float32(_REL_MARGIN) * (1 + np.abs(kr))
-        near |= np.abs(a) <= band
-        near |= np.abs(c) <= band
-        near |= np.abs(b1) <= band * scale
-        near |= np.abs(disc) <= band * scale * scale * np.float32(16.0)
-        near |= ~np.isfinite(disc)
+        np.copyto(kr, kr64, casting="same_kind")
+        np.copyto(ky, ky64, casting="same_kind")
+        np.multiply(kr, ky, out=t)  # k_R k_Y
+        np.subtract(one, t, out=w)
+        w *= f32(h)  # H (1 − k_R k_Y)
+        np.subtract(one, kr, out=u)
+        np.divide(w, u, out=u)  # u = H / j_1
+        np.subtract(one, ky, out=v)
+        np.divide(w, v, out=v)  # v = H / j_3
+        np.multiply(u, f32(0.25), out=a)
+        a += ky  # A
+        np.add(kr, v, out=c)  # C
+        # b1 = (1 + 3 k_Y + k_R k_Y) + (u k_R + v k_Y + u v), as wheel_conditions sums it
+        np.multiply(ky, f32(3.0), out=b1)
+        b1 += one
+        b1 += t
+        np.multiply(u, kr, out=t)
+        np.multiply(v, ky, out=w)
+        t += w
+        np.multiply(u, v, out=w)
+        t += w
+        b1 += t
+        np.multiply(a, c, out=t)  # A C = b0 / 4
+        np.multiply(b1, b1, out=w)
+        np.multiply(t, f32(16.0), out=kr)  # kr is read again from kr64 below
+        w -= kr  # disc = b1² − 4 b0
+        # Codes: unstable 3 + pitch + 2 divergent + 4 oscillatory; stable 1 (C > 0) or 2.
+        np.subtract(ky64, kr64, out=kr, casting="same_kind")  # pitch = k_Y − k_R
+        np.less(kr, 0.0, out=f1)
+        np.copyto(out, f1.view(np.int8))
+        np.less(t, 0.0, out=f1)  # b0 < 0
+        np.less(b1, 0.0, out=f2)
+        np.greater_equal(w, 0.0, out=f3)
+        f2 &= f3
+        f2 |= f1  # roll–yaw divergent
+        out += f2.view(np.int8)
+        out += f2.view(np.int8)
+        np.less(w, 0.0, out=f2)
+        np.greater(f2, f1, out=f2)  # oscillatory: disc < 0 and not b0 < 0
+        np.left_shift(f2.view(np.int8), 2, out=f2.view(np.int8))
+        out += f2.view(np.int8)
+        np.equal(out, 0, out=f1)  # stable
+        np.less_equal(c, 0.0, out=f2)  # DeBra–Delp-like: 2, else 1
+        np.subtract(2, f2.view(np.int8), out=f2.view(np.int8))
+        f2.view(np.int8)[...] *= f1.view(np.int8)
+        out += 3
+        out -= f2.view(np.int8)
+        # Near a boundary: within the margins of pitch, A, C, b1 or disc, or not finite.
+        np.abs(kr, out=kr)
+        np.copyto(t, kr64, casting="same_kind")
+        np.abs(t, out=t)
+        t *= f32(_REL_MARGIN)
+        t += f32(atol + _REL_MARGIN)
+        np.less_equal(kr, t, out=near)
+        np.abs(u, out=u)
+        np.abs(v, out=v)
+        u += v
+        u += one  # scale = 1 + |u| + |v|
+        np.multiply(u, f32(_REL_MARGIN), out=v)
+        v += f32(atol)  # band
+        np.abs(a, out=a)
+        np.less_equal(a, v, out=f1)
+        near |= f1
+        np.abs(c, out=c)
+        np.less_equal(c, v, out=f1)
+        near |= f1
+        v *= u  # band · scale
+        np.abs(b1, out=b1)
+        np.less_equal(b1, v, out=f1)
+        near |= f1
+        v *= u
+        v *= f32(16.0)  # 16 band · scale²
+        np.abs(w, out=a)
+        np.less_equal(a, v, out=f1)
+        near |= f1
+        np.isfinite(w, out=f1)
+        np.logical_not(f1, out=f1)
+        near |= f1
         if near.any():
             out[near] = _definition(
                 np.broadcast_to(kr64, out.shape)[near],
@@ -238,7 +314,8 @@ def _fast_block(block: Block, h: float, atol: float) -> None:
                 np.float64(h),
                 atol=atol,
             )
-        lo, hi = min(kr.min(), ky.min()), max(kr.max(), ky.max())
+        lo = min(float(np.min(kr64)), float(np.min(ky64)))
+        hi = max(float(np.max(kr64)), float(np.max(ky64)))
         if not (lo >= -_INSIDE and hi <= _INSIDE):  # also true for nan
             out[~np.broadcast_to(is_physical(kr64, ky64, atol), out.shape)] = Region.NONPHYSICAL
 
