@@ -13,7 +13,7 @@ import math
 import os
 import threading
 from collections.abc import Iterator
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -138,26 +138,31 @@ def _blocks(out: NDArray[np.int8], arrays: list[FloatArray]) -> Iterator[Block]:
 _local = threading.local()
 
 
-def _buffers(
-    shape: tuple[int, ...],
-) -> tuple[list[NDArray[np.float32]], list[NDArray[np.bool_]], NDArray[np.int8]]:
-    """Per-thread work buffers, reused across blocks and calls."""
+def thread_buffers(
+    key: str, shape: tuple[int, ...], floats: int, bools: int, int8s: int = 0
+) -> tuple[list[NDArray[np.float32]], list[NDArray[np.bool_]], list[NDArray[np.int8]]]:
+    """Per-thread float32, bool and int8 work buffers of a fast path, reused across calls.
+
+    ``key`` names the fast path (each keeps its own set); the buffers grow to the
+    largest block seen and are returned as views of ``shape``.
+    """
     size = math.prod(shape)
-    have = getattr(_local, "buffers", None)
+    store: dict[str, Any] = _local.__dict__.setdefault("buffers", {})
+    have = store.get(key)
     if have is None or have[0] < size:
         n = max(size, _CHUNK)
         have = (
             n,
-            [np.empty(n, dtype=np.float32) for _ in range(5)],
-            [np.empty(n, dtype=np.bool_) for _ in range(5)],
-            np.empty(n, dtype=np.int8),
+            [np.empty(n, dtype=np.float32) for _ in range(floats)],
+            [np.empty(n, dtype=np.bool_) for _ in range(bools)],
+            [np.empty(n, dtype=np.int8) for _ in range(int8s)],
         )
-        _local.buffers = have
-    _, floats, bools, small = have
+        store[key] = have
+    _, f, b, i = have
     return (
-        [f[:size].reshape(shape) for f in floats],
-        [b[:size].reshape(shape) for b in bools],
-        small[:size].reshape(shape),
+        [x[:size].reshape(shape) for x in f],
+        [x[:size].reshape(shape) for x in b],
+        [x[:size].reshape(shape) for x in i],
     )
 
 
@@ -169,7 +174,8 @@ def _classify_block(block: Block, atol: float) -> None:
     # redone by the float64 definition. Every step writes into reused buffers;
     # errstate is per thread, so it is set here.
     out, (kr64, ky64, *kp) = block
-    (kr, ky, pitch, prod, work), (osc, div, flag, other, near), small = _buffers(out.shape)
+    floats, bools, (small,) = thread_buffers("rigid", out.shape, 5, 5, 1)
+    (kr, ky, pitch, prod, work), (osc, div, flag, other, near) = floats, bools
     with np.errstate(invalid="ignore", over="ignore", under="ignore"):
         np.copyto(kr, kr64, casting="same_kind")
         np.copyto(ky, ky64, casting="same_kind")

@@ -37,16 +37,14 @@ negative energy and any roll or yaw dissipation destroys the stability
 
 from __future__ import annotations
 
-import math
 import os
-import threading
 from collections.abc import Iterator
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.rigid.classifier import _INSIDE, _THREADED, CRITICAL_ATOL, Block
+from ggstab.core.rigid.classifier import _INSIDE, _THREADED, CRITICAL_ATOL, Block, thread_buffers
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
@@ -200,33 +198,13 @@ def _wheel_blocks(out: NDArray[np.int8], arrays: list[FloatArray]) -> Iterator[B
         yield out[start : start + step], [a[start : start + step] for a in arrays]
 
 
-_local = threading.local()
-
-
-def _buffers(
-    shape: tuple[int, ...],
-) -> tuple[list[NDArray[np.float32]], list[NDArray[np.bool_]]]:
-    """Per-thread float32 and bool work buffers, reused across blocks and calls."""
-    size = math.prod(shape)
-    have = getattr(_local, "buffers", None)
-    if have is None or have[0] < size:
-        n = max(size, _WHEEL_CHUNK)
-        have = (
-            n,
-            [np.empty(n, dtype=np.float32) for _ in range(9)],
-            [np.empty(n, dtype=np.bool_) for _ in range(4)],
-        )
-        _local.buffers = have
-    _, floats, bools = have
-    return [f[:size].reshape(shape) for f in floats], [b[:size].reshape(shape) for b in bools]
-
-
 def _fast_block(block: Block, h: float, atol: float) -> None:
     # The conditions of wheel_conditions in float32, every step into reused buffers
     # (temporaries of a block would cost more than the arithmetic); cells within the
     # round-off margins of a boundary are redone by the float64 definition.
     out, (kr64, ky64) = block
-    (kr, ky, u, v, a, c, b1, t, w), (f1, f2, f3, near) = _buffers(out.shape)
+    floats, bools, _ = thread_buffers("wheel", out.shape, 9, 4)
+    (kr, ky, u, v, a, c, b1, t, w), (f1, f2, f3, near) = floats, bools
     one, f32 = np.float32(1.0), np.float32
     with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
         np.copyto(kr, kr64, casting="same_kind")
