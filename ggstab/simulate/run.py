@@ -42,8 +42,8 @@ STILL_RAD = 1e-9
 #: Largest initial rate relative to the orbit frame (over Ω): about 6°/s in low orbit.
 #: Steps grow with the rate; far beyond, the motion is a spin, not a libration.
 MAX_RATE_OVER_OMEGA = 100.0
-#: A growth fit needs at least this many samples.
-MIN_FIT_SAMPLES = 8
+#: A growth fit needs at least this many samples (``growth_rate``'s minimum).
+MIN_FIT_SAMPLES = 12
 #: Frequency and growth fits use at most about this many samples of a record ...
 MAX_FIT_SAMPLES = 8192
 #: ... keeping at least this many per orbit.
@@ -683,7 +683,9 @@ def _growth(tau: FloatArray, angles: FloatArray, rotation: FloatArray) -> float 
     end = int(outside[0]) if outside.size else rotation.size
     if end < MIN_FIT_SAMPLES:
         return None
-    step = _fit_stride(tau[:end])
+    # Thinning must keep the fit's minimum: a motion leaving small angles within a
+    # fraction of an orbit has few samples to thin.
+    step = min(_fit_stride(tau[:end]), (end - 1) // (MIN_FIT_SAMPLES - 1))
     rate = growth_rate(tau[:end:step], angles[:, :end:step])
     return float(rate) if math.isfinite(rate) else None
 
