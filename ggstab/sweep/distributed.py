@@ -29,6 +29,9 @@ WORKER_TIMEOUT_S = 60
 #: busy while the head chunk finishes, few enough to bound the memory of the rows.
 WINDOW_PER_WORKER = 2
 
+#: A local cluster has at most this many worker processes per usable CPU.
+LOCAL_WORKERS_PER_CPU = 4
+
 INSTALL_HINT = "running on a Dask cluster needs dask and distributed: pip install 'ggstab[dask]'"
 
 
@@ -52,16 +55,26 @@ def parse_scheduler(text: str) -> tuple[str, int | None]:
     Raises
     ------
     UsageError
-        For ``local:`` with anything but a positive whole number, or an empty text.
+        For ``local:`` with anything but a positive whole number, or more than
+        :data:`LOCAL_WORKERS_PER_CPU` workers per usable CPU, or an empty text.
     """
+    cpus = (
+        len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    )
     if text == "local":
-        return "local", len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (
-            os.cpu_count() or 1
-        )
+        return "local", cpus
     if text.startswith("local:"):
         count = text.removeprefix("local:")
-        if not count.isdigit() or int(count) < 1:
+        # ASCII digits only: '²'.isdigit() is true, but int('²') fails.
+        if not (count.isascii() and count.isdigit()) or int(count) < 1:
             raise UsageError("expected local:N with N a number of worker processes (1 or more)")
+        # Each worker is a process on this machine: a typo must not start thousands.
+        most = LOCAL_WORKERS_PER_CPU * cpus
+        if int(count) > most:
+            raise UsageError(
+                f"expected at most {most} local worker processes "
+                f"({LOCAL_WORKERS_PER_CPU} per CPU, {cpus} CPUs here)"
+            )
         return "local", int(count)
     if not text.strip():
         raise UsageError("expected a scheduler address (tcp://host:port), local or local:N")
