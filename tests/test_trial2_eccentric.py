@@ -33,3 +33,20 @@ def test_a_motion_leaving_small_angles_early_is_fitted_not_an_internal_error(
     assert r.code == 1, r.err  # tumbling, as check (roll–yaw unstable) predicts
     record = json.loads(r.out)["results"][0]
     assert record["error"] is None and record["motion"] == "tumbling"
+
+
+@pytest.mark.parametrize(
+    ("args", "option"),
+    [
+        (["--plane", "eccentricity", "--k-y-range", "0", "1"], "--k-y-range"),
+        (["--plane", "eccentricity", "--k-r-range", "0", "1"], "--k-r-range"),
+        (["--eccentricity", "0.1", "--h-range", "0", "1"], "--h-range"),
+    ],
+)
+def test_a_range_the_eccentric_chart_does_not_use_is_refused_not_ignored(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: list[str], option: str
+) -> None:
+    out = tmp_path / "chart.png"
+    r = cli(capsys, "map", "-n", "3", "-o", out, *args)
+    assert r.code == 2 and r.err.startswith(f"error: {option}: not with "), r.err
+    assert not out.exists()

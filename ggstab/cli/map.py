@@ -267,6 +267,10 @@ def map_command(
                     "--wheel-momentum-ratio": wheel_ratio != 0.0,
                     "--damping-robust": damping_robust,
                     "--plane": plane is Plane.wheel,
+                    # The (k_P, e) chart has its own ranges: a k-plane zoom was ignored.
+                    "--k-y-range": plane is Plane.eccentricity and k_y_range != FULL_RANGE,
+                    "--k-r-range": plane is Plane.eccentricity and k_r_range != FULL_RANGE,
+                    "--h-range": h_range != WHEEL_RANGE,
                 },
             ),
             err,
