@@ -50,3 +50,27 @@ def test_a_range_the_eccentric_chart_does_not_use_is_refused_not_ignored(
     r = cli(capsys, "map", "-n", "3", "-o", out, *args)
     assert r.code == 2 and r.err.startswith(f"error: {option}: not with "), r.err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("forced", [None, 5.5])
+def test_a_run_the_integrator_gave_up_on_does_not_report_a_nan_pitch(
+    forced: float | None,
+) -> None:
+    # At e = 0.99 over 20 orbits the integrator stops at its step limit: the peaks are
+    # NaN, and the explanation said "pitch reached nan°".
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from ggstab.simulate.run import _forced
+
+    s = SimpleNamespace(
+        analysis=SimpleNamespace(eccentric=object()),
+        max_abs_rad=np.full(3, np.nan),
+        forced_libration_deg=forced,
+        eccentricity=0.99,
+    )
+    text = _forced(s)  # type: ignore[arg-type]
+    assert "nan" not in text and text.endswith("(check)." if forced else "at perigee.")
+    s.max_abs_rad = np.array([0.0, 0.1, 0.0])
+    assert _forced(s).endswith("pitch reached 5.73°.")  # type: ignore[arg-type]

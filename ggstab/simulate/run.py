@@ -738,16 +738,16 @@ def _forced(s: Simulation) -> str:
     if s.analysis.eccentric is None:
         return ""
     pitch = math.degrees(float(s.max_abs_rad[1]))
+    # A run the integrator gave up on has no peak (NaN): say nothing of it.
+    reached = f"; pitch reached {pitch:.4g}°." if math.isfinite(pitch) else "."
     if s.forced_libration_deg is None:
         return (
             f" The orbit (e = {s.eccentricity:g}) has no unique forced pitch libration "
-            f"(check): the start is relative to the orbit frame, at perigee; pitch reached "
-            f"{pitch:.4g}°."
+            f"(check): the start is relative to the orbit frame, at perigee{reached}"
         )
     return (
         f" In the orbit of e = {s.eccentricity:g} the start, at perigee, is a deviation "
-        f"from the forced pitch libration of {s.forced_libration_deg:.4g}° (check); pitch "
-        f"reached {pitch:.4g}°."
+        f"from the forced pitch libration of {s.forced_libration_deg:.4g}° (check){reached}"
     )
 
 
