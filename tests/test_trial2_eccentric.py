@@ -74,3 +74,19 @@ def test_a_run_the_integrator_gave_up_on_does_not_report_a_nan_pitch(
     assert "nan" not in text and text.endswith("(check)." if forced else "at perigee.")
     s.max_abs_rad = np.array([0.0, 0.1, 0.0])
     assert _forced(s).endswith("pitch reached 5.73°.")  # type: ignore[arg-type]
+
+
+def test_a_band_edge_is_called_critical_not_parametric(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # k_P = 0: the pitch monodromy is a Jordan block with trace 2 (a linear drift).
+    path = tmp_path / "edge.toml"
+    path.write_text(
+        "[spacecraft]\ninertia_kg_m2 = [50.0, 100.0, 50.0]\n"
+        "[orbit]\neccentricity = 0.05\nperigee_altitude_km = 600\n",
+        encoding="utf-8",
+    )
+    r = cli(capsys, "check", path)
+    assert r.code == 1
+    text = " ".join(r.out.split())
+    assert "pitch is critical (a band edge" in text and "parametric" not in text

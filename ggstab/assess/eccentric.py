@@ -21,6 +21,7 @@ from ggstab.core.eccentric import (
     roll_yaw_floquet,
     steps_for,
 )
+from ggstab.core.eccentric.pitch import TRACE_TOL
 
 #: Steps per orbit of the single-case integrations: twice a chart's, since one
 #: case costs nothing (traces then agree with a converged reference to ~1e-10).
@@ -138,7 +139,15 @@ class EccentricVerdict:
             )
         else:
             assert self.pitch_periodic_amplitude_deg is not None
-            verdict = "stable" if self.pitch_periodic_stable else "unstable (parametric)"
+            tr = self.pitch_periodic_trace
+            edge = tr is not None and abs(abs(tr) - 2.0) <= TRACE_TOL
+            verdict = (
+                "stable"
+                if self.pitch_periodic_stable
+                else "critical (a band edge, |trace| = 2: a departure drifts, not stable)"
+                if edge
+                else "unstable (parametric)"
+            )
             parts.append(
                 f"In an orbit of eccentricity {e:g} pitch librates with amplitude "
                 f"{self.pitch_periodic_amplitude_deg:.3g}° (periodic solution; first order "
