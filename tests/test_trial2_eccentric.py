@@ -90,3 +90,14 @@ def test_a_band_edge_is_called_critical_not_parametric(
     assert r.code == 1
     text = " ".join(r.out.split())
     assert "pitch is critical (a band edge" in text and "parametric" not in text
+    # Roll–yaw unstable too here (k_R = k_Y = 1): the headline stays UNSTABLE. With
+    # I = (80, 100, 80) roll–yaw is stable and the headline says CRITICAL.
+    assert "UNSTABLE in an eccentric orbit" in text
+    path.write_text(
+        "[spacecraft]\ninertia_kg_m2 = [80.0, 100.0, 80.0]\n"
+        "[orbit]\neccentricity = 0.05\nperigee_altitude_km = 600\n",
+        encoding="utf-8",
+    )
+    r = cli(capsys, "check", path)
+    headline = r.out.splitlines()[1]
+    assert r.code == 1 and headline.startswith("CRITICAL  in an eccentric orbit")

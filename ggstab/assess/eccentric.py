@@ -22,6 +22,7 @@ from ggstab.core.eccentric import (
     steps_for,
 )
 from ggstab.core.eccentric.pitch import TRACE_TOL
+from ggstab.core.eccentric.roll_yaw import MULTIPLIER_TOL
 
 #: Steps per orbit of the single-case integrations: twice a chart's, since one
 #: case costs nothing (traces then agree with a converged reference to ~1e-10).
@@ -99,6 +100,21 @@ class EccentricVerdict:
         if tr is not None and abs(tr) > 2.0:
             largest = max(largest, 0.5 * (abs(tr) + math.sqrt(tr * tr - 4.0)))
         return 0.0 if self.stable else math.log(largest) / (2.0 * math.pi)
+
+    @property
+    def critical(self) -> bool:
+        """Not stable, but only at a band edge: no Floquet multiplier beyond |μ| = 1.
+
+        |trace| = 2 for pitch (a Jordan block: a departure drifts linearly), or
+        roll–yaw's largest |μ| = 1 with a double multiplier. Not stable, as equality is
+        on the circular boundaries, but nothing grows exponentially either.
+        """
+        tr = self.pitch_periodic_trace
+        if self.stable or tr is None:
+            return False
+        pitch = bool(self.pitch_periodic_stable) or abs(abs(tr) - 2.0) <= TRACE_TOL
+        ry = self.roll_yaw_stable or abs(self.roll_yaw_max_multiplier_abs - 1.0) <= MULTIPLIER_TOL
+        return pitch and ry
 
     @property
     def stable(self) -> bool:

@@ -34,7 +34,7 @@ _DAMPED_LABEL = {
 
 def _style(a: Analysis) -> str:
     if a.eccentric is not None and a.region.code != Region.NONPHYSICAL:
-        return "bold green" if a.stable else "bold red"
+        return "bold green" if a.stable else "bold yellow" if a.eccentric.critical else "bold red"
     if not a.augmented or a.region.code == Region.NONPHYSICAL:
         return _STYLE[a.region.verdict]
     return {DAMPING_ROBUST: "bold green", GYROSCOPIC: "bold blue", UNSTABLE: "bold red"}[
@@ -45,7 +45,8 @@ def _style(a: Analysis) -> str:
 def _verdict(a: Analysis) -> Text:
     style = _style(a)
     if a.eccentric is not None and a.region.code != Region.NONPHYSICAL:
-        text = Text("STABLE" if a.stable else "UNSTABLE", style=style)
+        word = "STABLE" if a.stable else "CRITICAL" if a.eccentric.critical else "UNSTABLE"
+        text = Text(word, style=style)
         label = (
             f"  in an eccentric orbit (e = {a.eccentric.eccentricity:g}), Floquet over one orbit"
         )
