@@ -119,18 +119,20 @@ def classify(
 Block = tuple[NDArray[np.int8], list[FloatArray]]
 
 
-def _blocks(out: NDArray[np.int8], arrays: list[FloatArray]) -> Iterator[Block]:
-    # Slice the leading axis so that broadcast inputs (a grid's row and column
-    # vectors) are never materialized.
+def _blocks(
+    out: NDArray[np.int8], arrays: list[FloatArray], chunk: int = _CHUNK
+) -> Iterator[Block]:
+    # Slice the leading axis into blocks of about ``chunk`` cells, so that broadcast
+    # inputs (a grid's row and column vectors) are never materialized.
     if out.ndim == 0:
         yield out.reshape(1), [a.reshape(1) for a in arrays]
         return
     per_index = out.size // max(out.shape[0], 1)
-    if out.ndim > 1 and per_index > _CHUNK:
+    if out.ndim > 1 and per_index > chunk:
         for i in range(out.shape[0]):
-            yield from _blocks(out[i], [a[i] for a in arrays])
+            yield from _blocks(out[i], [a[i] for a in arrays], chunk)
         return
-    step = max(_CHUNK // max(per_index, 1), 1)
+    step = max(chunk // max(per_index, 1), 1)
     for start in range(0, out.shape[0], step):
         yield out[start : start + step], [a[start : start + step] for a in arrays]
 
@@ -144,7 +146,7 @@ def thread_buffers(
     """Per-thread float32, bool and int8 work buffers of a fast path, reused across calls.
 
     ``key`` names the fast path (each keeps its own set); the buffers grow to the
-    largest block seen and are returned as views of ``shape``.
+    largest block seen (and ``_CHUNK`` cells at least) and are views of ``shape``.
     """
     size = math.prod(shape)
     store: dict[str, Any] = _local.__dict__.setdefault("buffers", {})

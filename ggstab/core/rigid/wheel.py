@@ -38,13 +38,19 @@ negative energy and any roll or yaw dissipation destroys the stability
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.rigid.classifier import _INSIDE, _THREADED, CRITICAL_ATOL, Block, thread_buffers
+from ggstab.core.rigid.classifier import (
+    _INSIDE,
+    _THREADED,
+    CRITICAL_ATOL,
+    Block,
+    _blocks,
+    thread_buffers,
+)
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
@@ -164,7 +170,7 @@ def classify_wheel(
         return _definition(k_R, k_Y, h, k_P=k_P, atol=atol)
     kr, ky = np.broadcast_arrays(np.asarray(k_R, np.float64), np.asarray(k_Y, np.float64))
     out = np.empty(kr.shape, dtype=np.int8)
-    blocks = list(_wheel_blocks(out, [kr, ky]))
+    blocks = list(_blocks(out, [kr, ky], _WHEEL_CHUNK))
     if out.size < _THREADED or (os.cpu_count() or 1) < 2:
         for block in blocks:
             _fast_block(block, float(h), atol)
@@ -181,21 +187,6 @@ def classify_wheel(
 _WHEEL_CHUNK = 1 << 15
 #: Relative round-off allowance of the float32 fast path (measured maxima are ~1e-6).
 _REL_MARGIN = 1e-4
-
-
-def _wheel_blocks(out: NDArray[np.int8], arrays: list[FloatArray]) -> Iterator[Block]:
-    # Slices of the leading axis (broadcast inputs are never materialized).
-    if out.ndim == 0:
-        yield out.reshape(1), [a.reshape(1) for a in arrays]
-        return
-    per_index = out.size // max(out.shape[0], 1)
-    if out.ndim > 1 and per_index > _WHEEL_CHUNK:
-        for i in range(out.shape[0]):
-            yield from _wheel_blocks(out[i], [a[i] for a in arrays])
-        return
-    step = max(_WHEEL_CHUNK // max(per_index, 1), 1)
-    for start in range(0, out.shape[0], step):
-        yield out[start : start + step], [a[start : start + step] for a in arrays]
 
 
 def _fast_block(block: Block, h: float, atol: float) -> None:
