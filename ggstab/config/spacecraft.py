@@ -20,7 +20,11 @@ from ggstab.core.body.physical import (
     body_defect,
 )
 from ggstab.core.body.shapes import Component, body_properties
-from ggstab.core.motion.gyrostat import MAX_RING_RATE_OVER_OMEGA, ring_rate_over_omega
+from ggstab.core.motion.gyrostat import (
+    MAX_RING_RATE_OVER_OMEGA,
+    ring_rate_over_omega,
+    rings_fit,
+)
 from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, ORBIT_AXES, RingDamper, Spacecraft
 from ggstab.errors import ConfigIssue
@@ -290,12 +294,13 @@ def wheel_damper_issues(model: ConfigModel, mass_ok: bool) -> list[ConfigIssue]:
     if not mass_ok or not dampers:
         return issues
     tensor = _body_tensor(model.spacecraft)
-    for axis_name in BODY_AXES:
-        on = [n for n, d in enumerate(dampers) if d.axis == axis_name]
-        k = BODY_AXES.index(axis_name)
-        total = sum(dampers[n].inertia_kg_m2 for n in on)
-        moment = float(tensor[k, k])
-        if on and total >= moment:
+    axes = [BODY_AXES.index(d.axis) for d in dampers]
+    fit = rings_fit(axes, [d.inertia_kg_m2 for d in dampers], np.diagonal(tensor))
+    for k, axis_name in enumerate(BODY_AXES):
+        if not fit[k]:
+            on = [n for n, d in enumerate(dampers) if d.axis == axis_name]
+            total = sum(dampers[n].inertia_kg_m2 for n in on)
+            moment = float(tensor[k, k])
             which = (
                 f"damper[{on[0]}].inertia_kg_m2 = {total:.12g}"
                 if len(on) == 1

@@ -22,7 +22,7 @@ from numpy.typing import ArrayLike
 
 from ggstab.assess.analysis import Analysis, analyze
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import ring_rate_over_omega
+from ggstab.core.motion.gyrostat import ring_rate_over_omega, rings_fit
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
@@ -435,14 +435,13 @@ def _wheel_and_dampers(
                 "problem for simulate (a stiffer ring is nearly locked: the integrator "
                 "would follow its relaxation step by step; check gives the linear verdict)"
             )
-    for axis in set(axes):
+    for axis in np.flatnonzero(~rings_fit(axes, inertia, moments)):
         rings = sum(d.inertia_kg_m2 for d, a in zip(craft.dampers, axes, strict=True) if a == axis)
-        if not rings < moments[axis]:
-            raise SimulationError(
-                f"{case.source}: the ring dampers on flight axis o{axis + 1} have "
-                f"{rings:g} kg m² of axial inertia, not less than the body's moment "
-                f"{moments[axis]:g} kg m² about that axis (which includes them)"
-            )
+        raise SimulationError(
+            f"{case.source}: the ring dampers on flight axis o{axis + 1} have "
+            f"{rings:g} kg m² of axial inertia, not less than the body's moment "
+            f"{moments[axis]:g} kg m² about that axis (which includes them)"
+        )
     return wheel, axes, inertia, damping
 
 

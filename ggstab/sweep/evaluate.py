@@ -28,6 +28,7 @@ from ggstab.core.motion.gyrostat import (
     damping_robust,
     gyrostat_growth,
     ring_rate_over_omega,
+    rings_fit,
     stability_codes,
 )
 from ggstab.core.orbit import circular_orbit
@@ -150,12 +151,10 @@ def _rings_valid(spec: SweepSpec, tensor: FloatArray, inertia: FloatArray) -> np
     """Cases whose rings are positive, and lighter than the body about each ring's axis."""
     low, high = POSITIVE_RANGE  # check's bounds on a ring's inertia
     valid = np.asarray(np.all((inertia >= low) & (inertia <= high), axis=0), dtype=bool)
-    axes = np.array([d.axis for d in spec.base.spacecraft.dampers], dtype=np.int64)
-    for k in range(3):
-        on = axes == k
-        if np.any(on):
-            # The platform the rings turn against keeps a positive moment (as in check).
-            valid &= inertia[on].sum(axis=0) < tensor[:, k, k]
+    axes = [d.axis for d in spec.base.spacecraft.dampers]
+    if axes:
+        moments = np.moveaxis(np.diagonal(tensor, axis1=1, axis2=2), -1, 0)
+        valid &= np.all(rings_fit(axes, inertia, moments), axis=0)
     return valid
 
 

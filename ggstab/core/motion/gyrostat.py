@@ -39,6 +39,44 @@ GROWTH_TOLERANCE = 1e-9
 MAX_RING_RATE_OVER_OMEGA = 1e6
 
 
+def rings_fit(axes: ArrayLike, inertia: ArrayLike, moments: ArrayLike) -> NDArray[np.bool_]:
+    """Whether the body keeps a positive moment about each axis once its rings turn.
+
+    A ring's axial inertia J is part of the body's inertia I, and the mass matrix of
+    the equations of motion is ``I − Σ J a aᵀ``: about every axis that carries rings,
+    the rings together must have less inertia than the body (what is left is the
+    platform they turn against).
+
+    Parameters
+    ----------
+    axes : array_like of int, shape (n,)
+        Axis (0, 1, 2) of each ring.
+    inertia : array_like, shape (n, ...)
+        Each ring's axial inertia, per case.
+    moments : array_like, shape (3, ...)
+        The body's moment about each axis (rings included), per case.
+
+    Returns
+    -------
+    ndarray of bool, shape (3, ...)
+        Per axis: True without rings on it, else whether their total is below the moment.
+
+    Examples
+    --------
+    >>> rings_fit([2, 2], [3.0, 4.0], [10.0, 10.0, 6.0]).tolist()
+    [True, True, False]
+    """
+    a = np.asarray(axes, dtype=np.int64).reshape(-1)
+    j = np.asarray(inertia, dtype=np.float64)
+    m = np.asarray(moments, dtype=np.float64)
+    fit = np.ones(np.broadcast_shapes(m.shape, (3, *j.shape[1:])), dtype=bool)
+    for k in range(3):
+        on = a == k
+        if np.any(on):
+            fit[k] = j[on].sum(axis=0) < m[k]
+    return fit
+
+
 def ring_rate_over_omega(damping_over_omega: ArrayLike, inertia: ArrayLike) -> FloatArray:
     """Return each ring's relaxation rate over Ω, ``(c/Ω) / J`` (0 for an absent ring)."""
     c = np.asarray(damping_over_omega, dtype=np.float64)
