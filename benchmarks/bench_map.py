@@ -5,8 +5,10 @@ Prints:
 * classification of a 4096 x 4096 grid (materialized k_R and k_Y arrays) beside a
   plain ``numpy.add`` of the same two arrays (the memory-bandwidth floor), and the
   same grid from its row and column vectors (``rasterize``, what ``map`` does);
-* the same with a pitch wheel (``classify_wheel``, ``rasterize(grid, H)``: what
-  ``map --wheel-momentum-ratio H`` does; target: the rigid map's ratio to the floor);
+* the same with a pitch wheel: ``rasterize(grid, H)``, what
+  ``map --wheel-momentum-ratio H`` does (target: the rigid map's ratio to the floor),
+  for several H; and ``classify_wheel`` on the materialized arrays (the cell path,
+  which scattered points take; for reference);
 * wall time of ``ggstab map --out regions.png`` on defaults, interpreter start
   included (target: about 1.5 s on the project's 2-core machine);
 * wall time of a 1001 x 1001 CSV (target: a couple of seconds).
@@ -65,15 +67,16 @@ def main() -> None:
         f"  rasterize(grid) (row/col vecs)  {t_raster * 1e3:7.1f} ms   "
         f"{t_raster / t_add:4.2f} x floor"
     )
+    for big_h in (0.5, 0.05, -1.5, 3.0):
+        t_wheel_raster = best(5, rasterize, grid, big_h)
+        print(
+            f"  rasterize(grid, {big_h:5})          {t_wheel_raster * 1e3:7.1f} ms   "
+            f"{t_wheel_raster / t_add:4.2f} x floor (target <= rasterize(grid)'s)"
+        )
     t_wheel = best(5, classify_wheel, k_r, k_y, 0.5)
-    t_wheel_raster = best(5, rasterize, grid, 0.5)
     print(
         f"  classify_wheel(k_R, k_Y, 0.5)   {t_wheel * 1e3:7.1f} ms   "
-        f"{t_wheel / t_add:4.2f} x floor (target: classify's)"
-    )
-    print(
-        f"  rasterize(grid, 0.5)            {t_wheel_raster * 1e3:7.1f} ms   "
-        f"{t_wheel_raster / t_add:4.2f} x floor (target: rasterize's)"
+        f"{t_wheel / t_add:4.2f} x floor (cell path, for reference)"
     )
     with tempfile.TemporaryDirectory() as tmp:
         png = str(Path(tmp) / "regions.png")

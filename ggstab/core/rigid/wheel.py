@@ -37,22 +37,16 @@ negative energy and any roll or yaw dissipation destroys the stability
 
 from __future__ import annotations
 
-import os
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.rigid.classifier import (
-    _INSIDE,
-    _THREADED,
-    CRITICAL_ATOL,
-    Block,
-    _blocks,
-    thread_buffers,
-)
+from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
+from ggstab.core.rigid.wheel_cells import classify_cells
+from ggstab.core.rigid.wheel_tiles import classify_grid
 from ggstab.core.types import FloatArray
 
 
@@ -156,9 +150,11 @@ def classify_wheel(
     Notes
     -----
     :func:`_definition` is the rule term by term, in float64. For a scalar H and no
-    k_P (a map), cells are classified in float32 blocks near memory bandwidth and
-    every cell within round-off of a boundary is redone by the definition (the same
-    scheme as the rigid classifier; tested equal).
+    k_P the same codes come faster (tested equal): a grid (a column of k_R by a row
+    of k_Y, what a map classifies) by tiles proven uniform by interval bounds
+    (:mod:`~ggstab.core.rigid.wheel_tiles`), any other cells by scaled conditions in
+    float32 with proven round-off bands (:mod:`~ggstab.core.rigid.wheel_cells`);
+    whatever neither can prove is left to the definition.
 
     Examples
     --------
@@ -169,124 +165,17 @@ def classify_wheel(
     if h.ndim != 0 or k_P is not None:
         return _definition(k_R, k_Y, h, k_P=k_P, atol=atol)
     kr, ky = np.broadcast_arrays(np.asarray(k_R, np.float64), np.asarray(k_Y, np.float64))
-    out = np.empty(kr.shape, dtype=np.int8)
-    blocks = list(_blocks(out, [kr, ky], _WHEEL_CHUNK))
-    if out.size < _THREADED or (os.cpu_count() or 1) < 2:
-        for block in blocks:
-            _fast_block(block, float(h), atol)
-    else:
-        from concurrent.futures import ThreadPoolExecutor
-
-        with ThreadPoolExecutor(min(os.cpu_count() or 1, 8)) as pool:
-            list(pool.map(lambda block: _fast_block(block, float(h), atol), blocks))
-    return out
+    if kr.ndim == 2 and kr.size >= _GRID_CELLS and kr.strides[1] == 0 and ky.strides[0] == 0:
+        return classify_grid(kr[:, 0], ky[0, :], float(h), atol, _rule)
+    return classify_cells(kr, ky, float(h), atol, _rule)
 
 
-#: Cells per float32 block of the fast path: its ~20 temporaries stay in cache
-#: (measured fastest of 2**13 to 2**17 on the project's 2-core machine).
-_WHEEL_CHUNK = 1 << 15
-#: Relative round-off allowance of the float32 fast path (measured maxima are ~1e-6).
-_REL_MARGIN = 1e-4
+#: Grids at least this large are classified by tiles (below it the cell path is as fast).
+_GRID_CELLS = 1 << 16
 
 
-def _fast_block(block: Block, h: float, atol: float) -> None:
-    # The conditions of wheel_conditions in float32, every step into reused buffers
-    # (temporaries of a block would cost more than the arithmetic); cells within the
-    # round-off margins of a boundary are redone by the float64 definition.
-    out, (kr64, ky64) = block
-    floats, bools, _ = thread_buffers("wheel", out.shape, 9, 4)
-    (kr, ky, u, v, a, c, b1, t, w), (f1, f2, f3, near) = floats, bools
-    one, f32 = np.float32(1.0), np.float32
-    with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
-        np.copyto(kr, kr64, casting="same_kind")
-        np.copyto(ky, ky64, casting="same_kind")
-        np.multiply(kr, ky, out=t)  # k_R k_Y
-        np.subtract(one, t, out=w)
-        w *= f32(h)  # H (1 − k_R k_Y)
-        np.subtract(one, kr, out=u)
-        np.divide(w, u, out=u)  # u = H / j_1
-        np.subtract(one, ky, out=v)
-        np.divide(w, v, out=v)  # v = H / j_3
-        np.multiply(u, f32(0.25), out=a)
-        a += ky  # A
-        np.add(kr, v, out=c)  # C
-        # b1 = (1 + 3 k_Y + k_R k_Y) + (u k_R + v k_Y + u v), as wheel_conditions sums it
-        np.multiply(ky, f32(3.0), out=b1)
-        b1 += one
-        b1 += t
-        np.multiply(u, kr, out=t)
-        np.multiply(v, ky, out=w)
-        t += w
-        np.multiply(u, v, out=w)
-        t += w
-        b1 += t
-        np.multiply(a, c, out=t)  # A C = b0 / 4
-        np.multiply(b1, b1, out=w)
-        np.multiply(t, f32(16.0), out=kr)  # kr is read again from kr64 below
-        w -= kr  # disc = b1² − 4 b0
-        # Codes: unstable 3 + pitch + 2 divergent + 4 oscillatory; stable 1 (C > 0) or 2.
-        np.subtract(ky64, kr64, out=kr, casting="same_kind")  # pitch = k_Y − k_R
-        np.less(kr, 0.0, out=f1)
-        np.copyto(out, f1.view(np.int8))
-        np.less(t, 0.0, out=f1)  # b0 < 0
-        np.less(b1, 0.0, out=f2)
-        np.greater_equal(w, 0.0, out=f3)
-        f2 &= f3
-        f2 |= f1  # roll–yaw divergent
-        out += f2.view(np.int8)
-        out += f2.view(np.int8)
-        np.less(w, 0.0, out=f2)
-        np.greater(f2, f1, out=f2)  # oscillatory: disc < 0 and not b0 < 0
-        np.left_shift(f2.view(np.int8), 2, out=f2.view(np.int8))
-        out += f2.view(np.int8)
-        np.equal(out, 0, out=f1)  # stable
-        np.less_equal(c, 0.0, out=f2)  # DeBra–Delp-like: 2, else 1
-        np.subtract(2, f2.view(np.int8), out=f2.view(np.int8))
-        f2.view(np.int8)[...] *= f1.view(np.int8)
-        out += 3
-        out -= f2.view(np.int8)
-        # Near a boundary: within the margins of pitch, A, C, b1 or disc, or not finite.
-        np.abs(kr, out=kr)
-        np.copyto(t, kr64, casting="same_kind")
-        np.abs(t, out=t)
-        t *= f32(_REL_MARGIN)
-        t += f32(atol + _REL_MARGIN)
-        np.less_equal(kr, t, out=near)
-        np.abs(u, out=u)
-        np.abs(v, out=v)
-        u += v
-        u += one  # scale = 1 + |u| + |v|
-        np.multiply(u, f32(_REL_MARGIN), out=v)
-        v += f32(atol)  # band
-        np.abs(a, out=a)
-        np.less_equal(a, v, out=f1)
-        near |= f1
-        np.abs(c, out=c)
-        np.less_equal(c, v, out=f1)
-        near |= f1
-        v *= u  # band · scale
-        np.abs(b1, out=b1)
-        np.less_equal(b1, v, out=f1)
-        near |= f1
-        v *= u
-        v *= f32(16.0)  # 16 band · scale²
-        np.abs(w, out=a)
-        np.less_equal(a, v, out=f1)
-        near |= f1
-        np.isfinite(w, out=f1)
-        np.logical_not(f1, out=f1)
-        near |= f1
-        if near.any():
-            out[near] = _definition(
-                np.broadcast_to(kr64, out.shape)[near],
-                np.broadcast_to(ky64, out.shape)[near],
-                np.float64(h),
-                atol=atol,
-            )
-        lo = min(float(np.min(kr64)), float(np.min(ky64)))
-        hi = max(float(np.max(kr64)), float(np.max(ky64)))
-        if not (lo >= -_INSIDE and hi <= _INSIDE):  # also true for nan
-            out[~np.broadcast_to(is_physical(kr64, ky64, atol), out.shape)] = Region.NONPHYSICAL
+def _rule(k_R: FloatArray, k_Y: FloatArray, h: float, atol: float) -> NDArray[np.int8]:
+    return _definition(k_R, k_Y, np.float64(h), atol=atol)
 
 
 def _definition(
