@@ -234,3 +234,15 @@ def test_cell_path_across_the_pitch_band() -> None:
     codes = classify_wheel(k_r, k_y, 0.4)
     assert np.array_equal(codes, _definition(k_r, k_y, 0.4))
     assert (codes == Region.CRITICAL).sum() > 1000
+
+
+@pytest.mark.parametrize("h", [1e35, -1e200, np.inf, np.nan, 5e-324])
+def test_extreme_wheels_give_the_definitions_codes_without_warnings(h: float) -> None:
+    # pytest turns warnings into errors: an overflow inside a fast path would fail.
+    grid = Grid.square(300, (-1.2, 1.2), (-1.2, 1.2))
+    kr, ky = grid.k_r[:, None], grid.k_y[None, :]
+    with np.errstate(all="ignore"):
+        reference = _definition(kr, ky, h)
+    assert np.array_equal(classify_wheel(kr, ky, h), reference)
+    full = np.broadcast_arrays(kr, ky)
+    assert np.array_equal(classify_wheel(full[0].copy(), full[1].copy(), h), reference)

@@ -136,7 +136,7 @@ def enclosures(
         box, up to float64 round-off.
     """
     kr, ky = Interval(r_lo, r_hi), Interval(y_lo, y_hi)
-    with np.errstate(invalid="ignore", over="ignore"):
+    with np.errstate(all="ignore"):  # a huge H overflows: the tile is then not clear
         pitch = ky - kr
         roll = _corners(lambda r, y: h + y * (4.0 - (4.0 + h) * r), kr, ky)
         yaw = _corners(lambda r, y: h + r * (1.0 - (1.0 + h) * y), kr, ky)
@@ -179,7 +179,7 @@ def uniform_tiles(
     """
     e = enclosures(r_lo, r_hi, y_lo, y_hi, h)
     big_h = abs(h)
-    with np.errstate(invalid="ignore"):
+    with np.errstate(all="ignore"):
         inside = (r_lo >= -_INSIDE) & (r_hi <= _INSIDE) & (y_lo >= -_INSIDE) & (y_hi <= _INSIDE)
         clear = (
             inside
