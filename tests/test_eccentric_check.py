@@ -28,6 +28,7 @@ ECCENTRIC_KEYS = [
     "pitch_periodic_stable",
     "roll_yaw_max_multiplier_abs",
     "roll_yaw_stable",
+    "critical",
 ]
 
 

@@ -101,3 +101,30 @@ def test_a_band_edge_is_called_critical_not_parametric(
     r = cli(capsys, "check", path)
     headline = r.out.splitlines()[1]
     assert r.code == 1 and headline.startswith("CRITICAL  in an eccentric orbit")
+
+
+def test_a_band_edge_is_critical_in_json_markdown_and_junit_too(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # The table's headline said CRITICAL while Markdown said UNSTABLE and the JSON had
+    # no way to tell a band edge from a growing body.
+    import json
+
+    path = tmp_path / "edge.toml"
+    path.write_text(
+        "[spacecraft]\ninertia_kg_m2 = [80.0, 100.0, 80.0]\n"
+        "[orbit]\neccentricity = 0.05\nperigee_altitude_km = 600\n",
+        encoding="utf-8",
+    )
+    rec = json.loads(cli(capsys, "check", path, "--format", "json").out)["results"][0]
+    assert rec["stable"] is False and rec["eccentric"]["critical"] is True
+    markdown = cli(capsys, "check", path, "--format", "markdown").out
+    assert "| CRITICAL |" in markdown and "UNSTABLE" not in markdown
+    growing = tmp_path / "growing.toml"  # the k_P = 1/12 band: parametrically unstable
+    growing.write_text(
+        "[spacecraft]\ninertia_kg_m2 = [100.0, 120.0, 90.0]\n"
+        "[orbit]\neccentricity = 0.1\nperigee_altitude_km = 600\n",
+        encoding="utf-8",
+    )
+    rec = json.loads(cli(capsys, "check", growing, "--format", "json").out)["results"][0]
+    assert rec["eccentric"]["critical"] is False

@@ -189,8 +189,8 @@ def _status(r: Record) -> str:
         return f"MARGIN BELOW {r['min_margin']:g}"
     if r["stable"]:
         return "stable"
-    if r.get("eccentric") is not None:
-        return "UNSTABLE"  # the eccentric verdict; the region is the circular orbit's
+    if r.get("eccentric") is not None:  # its verdict; the region is the circular orbit's
+        return "CRITICAL" if r["eccentric"]["critical"] else "UNSTABLE"
     return str(r["region"]).upper()
 
 

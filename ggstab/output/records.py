@@ -141,6 +141,7 @@ ECCENTRIC_KEYS = (
     "pitch_periodic_stable",
     "roll_yaw_max_multiplier_abs",
     "roll_yaw_stable",
+    "critical",
 )
 
 
@@ -178,6 +179,7 @@ def _eccentric(a: Analysis) -> Record:
             "pitch_periodic_stable": v.pitch_periodic_stable,
             "roll_yaw_max_multiplier_abs": num(v.roll_yaw_max_multiplier_abs),
             "roll_yaw_stable": v.roll_yaw_stable,
+            "critical": v.critical,
         }
     }
 
