@@ -76,6 +76,11 @@ def classify(
     ndarray of int8
         Region codes, shape of the broadcast inputs.
 
+    Raises
+    ------
+    ValueError
+        If ``atol`` is negative or nan.
+
     Notes
     -----
     With ``s(x)`` the sign of ``x`` outside ``[-atol, atol]`` and 0 inside, and
@@ -101,6 +106,7 @@ def classify(
     >>> classify(k_R=1.0, k_Y=1.0, k_P=0.5)  # the plate I = (3, 4, 1)
     array(1, dtype=int8)
     """
+    check_atol(atol)
     given = [k_R, k_Y] if k_P is None else [k_R, k_Y, k_P]
     arrays = list(np.broadcast_arrays(*(np.asarray(a, dtype=np.float64) for a in given)))
     out = np.empty(arrays[0].shape, dtype=np.int8)
@@ -123,7 +129,9 @@ def _blocks(
     out: NDArray[np.int8], arrays: list[FloatArray], chunk: int = _CHUNK
 ) -> Iterator[Block]:
     # Slice the leading axis into blocks of about ``chunk`` cells, so that broadcast
-    # inputs (a grid's row and column vectors) are never materialized.
+    # inputs (a grid's row and column vectors) are never materialized; no empty block.
+    if out.size == 0:
+        return
     if out.ndim == 0:
         yield out.reshape(1), [a.reshape(1) for a in arrays]
         return
@@ -135,6 +143,23 @@ def _blocks(
     step = max(chunk // max(per_index, 1), 1)
     for start in range(0, out.shape[0], step):
         yield out[start : start + step], [a[start : start + step] for a in arrays]
+
+
+def inside_square(k_r: NDArray[np.float32], k_y: NDArray[np.float32]) -> bool:
+    """Whether every value lies within ``±_INSIDE`` (false if any is nan).
+
+    The fast paths test exact physicality only for blocks reaching beyond.
+    ``np.minimum`` keeps a nan that Python's ``min`` would drop.
+    """
+    lo = np.minimum(k_r.min(), k_y.min())
+    hi = np.maximum(k_r.max(), k_y.max())
+    return bool(lo >= -_INSIDE and hi <= _INSIDE)
+
+
+def check_atol(atol: float) -> None:
+    """Refuse a critical band that is not a half-width (negative or nan)."""
+    if not atol >= 0.0:
+        raise ValueError(f"atol is the critical band's half-width, >= 0; got {atol!r}")
 
 
 _local = threading.local()
@@ -231,8 +256,7 @@ def _classify_block(block: Block, atol: float) -> None:
             )
         # Most inputs lie well inside the physical square: check the block's range
         # (cheaply, in float32) before testing cells exactly, in float64.
-        lo, hi = min(kr.min(), ky.min()), max(kr.max(), ky.max())
-        if not (lo >= -_INSIDE and hi <= _INSIDE):  # also true for nan
+        if not inside_square(kr, ky):
             out[~np.broadcast_to(is_physical(kr64, ky64, atol), out.shape)] = Region.NONPHYSICAL
 
 

@@ -42,7 +42,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.rigid.classifier import CRITICAL_ATOL
+from ggstab.core.rigid.classifier import CRITICAL_ATOL, check_atol
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
 from ggstab.core.rigid.wheel_cells import classify_cells
@@ -147,6 +147,11 @@ def classify_wheel(
         :attr:`Region.DEBRA_DELP` if ``A, C < 0`` (gyroscopic only). At ``H = 0``
         this equals ``classify`` cell for cell.
 
+    Raises
+    ------
+    ValueError
+        If ``atol`` is negative or nan.
+
     Notes
     -----
     :func:`_definition` is the rule term by term, in float64. For a scalar H and no
@@ -161,6 +166,7 @@ def classify_wheel(
     >>> classify_wheel(-0.5, -0.02, [0.0, 2.0]).tolist()
     [2, 1]
     """
+    check_atol(atol)
     h = np.asarray(H, dtype=np.float64)
     if h.ndim != 0 or k_P is not None:
         return _definition(k_R, k_Y, h, k_P=k_P, atol=atol)

@@ -47,7 +47,14 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import NDArray
 
-from ggstab.core.rigid.classifier import _INSIDE, _THREADED, Block, _blocks, thread_buffers
+from ggstab.core.rigid.classifier import (
+    _INSIDE,
+    _THREADED,
+    Block,
+    _blocks,
+    inside_square,
+    thread_buffers,
+)
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
@@ -267,7 +274,7 @@ def classify_block(block: Block, sb: StageBands) -> Residue | None:
     with np.errstate(invalid="ignore", over="ignore", under="ignore", divide="ignore"):
         kr, ky = kr_v.astype(np.float32), ky_v.astype(np.float32)
         # In float32 (cheaper): a value rounded to _INSIDE still has w, w' > 0.
-        inside = bool(min(kr.min(), ky.min()) >= -_INSIDE and max(kr.max(), ky.max()) <= _INSIDE)
+        inside = inside_square(kr, ky)
         if abs(h) <= _MAX_H_32:
             floats, bools, _ = thread_buffers("wheel", out.shape, 4, 4)
             proven = decide(out, kr, ky, h, sb.single, floats, bools)

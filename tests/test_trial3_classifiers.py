@@ -1,0 +1,43 @@
+"""Defects found by the third hostile trial (the wheel fast paths and the rigid classifier).
+
+Each test failed before its fix.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ggstab import Region, classify
+from ggstab.core.rigid.classifier import _classify_tolerant
+from ggstab.core.rigid.wheel import _definition, classify_wheel
+
+
+def test_a_nan_k_y_is_nonphysical_in_both_classifiers() -> None:
+    # Python's min(0.5, nan) is 0.5: the block's range check lost a NaN in k_Y, so a
+    # NaN cell came back LAGRANGE and a cell beyond the square got an ordinary code.
+    kr, ky = np.array([0.5, 0.5, 0.5]), np.array([3.0, np.nan, 0.9])
+    assert classify(kr, ky).tolist() == [Region.NONPHYSICAL, Region.NONPHYSICAL, 1]
+    assert np.array_equal(classify(kr, ky), _classify_tolerant(kr, ky, 1e-9))
+    assert np.array_equal(classify_wheel(kr, ky, 0.5), _definition(kr, ky, 0.5))
+    grid = np.r_[np.linspace(-1.2, 1.2, 300), np.nan]
+    assert np.array_equal(
+        classify_wheel(grid[:, None], grid[None, :], 0.5),
+        _definition(grid[:, None], grid[None, :], 0.5),
+    )
+
+
+@pytest.mark.parametrize("shape", [(5, 0), (0, 5), (0,), (3, 0, 2)])
+def test_empty_inputs_of_any_shape(shape: tuple[int, ...]) -> None:
+    z = np.zeros(shape)
+    assert classify(z, 0.0).shape == shape
+    assert classify_wheel(z, 0.0, 0.5).shape == shape
+
+
+@pytest.mark.parametrize("atol", [-3e-6, float("nan")])
+def test_a_negative_or_nan_critical_band_is_refused(atol: float) -> None:
+    # A negative half-width flipped the wheel fast path's C <= 0 flag (code 2, not 1).
+    with pytest.raises(ValueError, match="atol"):
+        classify_wheel(0.5, 0.9, 0.5, atol=atol)
+    with pytest.raises(ValueError, match="atol"):
+        classify(0.5, 0.9, atol=atol)
