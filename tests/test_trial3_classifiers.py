@@ -41,3 +41,18 @@ def test_a_negative_or_nan_critical_band_is_refused(atol: float) -> None:
         classify_wheel(0.5, 0.9, 0.5, atol=atol)
     with pytest.raises(ValueError, match="atol"):
         classify(0.5, 0.9, atol=atol)
+
+
+def test_a_tile_within_ulps_of_a_discriminant_zero_at_a_large_wheel() -> None:
+    # H = 1e4 near the (-1, -1) corner: the tile's bound on the discriminant missed
+    # the true value (the centre rounded by half an ulp, float64 round-off of the
+    # cancelling terms H + k_Y (4 - (4 + H) k_R) not in the slack), so the tile was
+    # called uniform while its corner cell is critical.
+    h = 1e4
+    rows = -0.9999190639858743 + np.arange(32) * 2.0**-53
+    cols = -0.9999371761218508 + np.arange(32) * 2.0**-53
+    kr = rows[:, None]
+    ky = np.concatenate([cols, np.linspace(-0.5, 0.5, 2016)])[None, :]
+    fast, reference = classify_wheel(kr, ky, h), _definition(kr, ky, h)
+    assert fast[31, 31] == reference[31, 31] == 6  # the helper measured 8 beside 6
+    assert np.array_equal(fast, reference)

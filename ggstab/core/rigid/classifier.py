@@ -166,12 +166,18 @@ _local = threading.local()
 
 
 def thread_buffers(
-    key: str, shape: tuple[int, ...], floats: int, bools: int, int8s: int = 0
-) -> tuple[list[NDArray[np.float32]], list[NDArray[np.bool_]], list[NDArray[np.int8]]]:
-    """Per-thread float32, bool and int8 work buffers of a fast path, reused across calls.
+    key: str,
+    shape: tuple[int, ...],
+    floats: int,
+    bools: int,
+    int8s: int = 0,
+    dtype: type[np.floating[Any]] = np.float32,
+) -> tuple[list[NDArray[np.floating[Any]]], list[NDArray[np.bool_]], list[NDArray[np.int8]]]:
+    """Per-thread float, bool and int8 work buffers of a fast path, reused across calls.
 
     ``key`` names the fast path (each keeps its own set); the buffers grow to the
     largest block seen (and ``_CHUNK`` cells at least) and are views of ``shape``.
+    The floats are ``dtype`` (float32 unless given).
     """
     size = math.prod(shape)
     store: dict[str, Any] = _local.__dict__.setdefault("buffers", {})
@@ -180,7 +186,7 @@ def thread_buffers(
         n = max(size, _CHUNK)
         have = (
             n,
-            [np.empty(n, dtype=np.float32) for _ in range(floats)],
+            [np.empty(n, dtype=dtype) for _ in range(floats)],
             [np.empty(n, dtype=np.bool_) for _ in range(bools)],
             [np.empty(n, dtype=np.int8) for _ in range(int8s)],
         )

@@ -288,20 +288,36 @@ def classify_block(block: Block, sb: StageBands) -> Residue | None:
             proven &= (kr64 <= _INSIDE) & (ky64 <= _INSIDE)
             proven |= ~physical
         residue = None
-        if not proven.all():
-            near = ~proven
+        near = ~proven
+        n_near = int(np.count_nonzero(near))
+        if n_near > out.size // 4:
+            # Most of the block (a small H near an edge, a wide critical band): stage 2
+            # over the whole block, whose vectors stay vectors, beats gathering cells.
+            floats64, bools64, _ = thread_buffers("wheel64", out.shape, 4, 4, dtype=np.float64)
+            proven = decide(out, kr_v, ky_v, h, sb.double, floats64, bools64)
+            proven &= (kr64 <= _INSIDE) & (ky64 <= _INSIDE)
+            if physical is not None:
+                proven |= ~physical
+            if not proven.all():
+                left = ~proven
+                residue = Residue(
+                    out,
+                    np.flatnonzero(left),
+                    np.broadcast_to(kr64, out.shape)[left],
+                    np.broadcast_to(ky64, out.shape)[left],
+                )
+        elif n_near:
             k_r = np.broadcast_to(kr64, out.shape)[near]
             k_y = np.broadcast_to(ky64, out.shape)[near]
-            n = k_r.size
-            codes = np.empty(n, dtype=np.int8)
+            codes = np.empty(n_near, dtype=np.int8)
             proven64 = decide(
                 codes,
                 k_r,
                 k_y,
                 h,
                 sb.double,
-                [np.empty(n) for _ in range(4)],
-                [np.empty(n, dtype=np.bool_) for _ in range(4)],
+                [np.empty(n_near) for _ in range(4)],
+                [np.empty(n_near, dtype=np.bool_) for _ in range(4)],
             )
             proven64 &= (k_r <= _INSIDE) & (k_y <= _INSIDE)
             out[near] = codes

@@ -158,14 +158,42 @@ def enclosures(
         ww = w * w2
         disc_r = (2.0 * b1) * b1_r - 4.0 * (-(w2 * prod) + ww * prod_r)
         disc_y = (2.0 * b1) * b1_y - 4.0 * (-(w * prod) + ww * prod_y)
-        centre = _scaled_disc(0.5 * (r_lo + r_hi), 0.5 * (y_lo + y_hi), h)
-        spread = disc_r.magnitude() * (0.5 * (r_hi - r_lo)) + disc_y.magnitude() * (
-            0.5 * (y_hi - y_lo)
-        )
+        # The centre is rounded: the half-widths are measured from it.
+        r_c, y_c = 0.5 * (r_lo + r_hi), 0.5 * (y_lo + y_hi)
+        half_r = np.maximum(r_hi - r_c, r_c - r_lo)
+        half_y = np.maximum(y_hi - y_c, y_c - y_lo)
+        centre = _scaled_disc(r_c, y_c, h)
+        spread = disc_r.magnitude() * half_r + disc_y.magnitude() * half_y
         disc = Interval(
             np.maximum(natural.lo, centre - spread), np.minimum(natural.hi, centre + spread)
         )
     return {"pitch": pitch, "roll": roll, "yaw": yaw, "b1": b1, "disc": disc}
+
+
+def term_scales(
+    r_lo: FloatArray, r_hi: FloatArray, y_lo: FloatArray, y_hi: FloatArray, h: float
+) -> dict[str, FloatArray]:
+    """Bound the magnitudes of the terms each scaled condition sums, over boxes.
+
+    Float64 round-off in evaluating a condition is a few units of round-off of these
+    (not of the condition itself, whose terms can cancel: ``Â = H + k_Y (4 − (4 + H)
+    k_R)`` is small near (−1, −1) for a large H).
+
+    Returns
+    -------
+    dict of ndarray
+        ``roll``, ``yaw`` and ``disc``.
+    """
+    big_h = abs(h)
+    with np.errstate(all="ignore"):
+        kr = np.maximum(np.abs(r_lo), np.abs(r_hi))
+        ky = np.maximum(np.abs(y_lo), np.abs(y_hi))
+        w, w2 = 1.0 + kr, 1.0 + ky
+        roll = big_h + ky * (4.0 + (4.0 + big_h) * kr)
+        yaw = big_h + kr * (1.0 + (1.0 + big_h) * ky)
+        b1 = w * ((1.0 + 3.0 * ky) * w2 + 3.0 * ky * yaw) + roll * yaw
+        disc = b1 * b1 + 4.0 * w * w2 * roll * yaw
+    return {"roll": roll, "yaw": yaw, "disc": disc}
 
 
 def uniform_tiles(
@@ -175,22 +203,18 @@ def uniform_tiles(
 
     The bands are those of the unscaled conditions (``atol``) times the scale
     factors' largest values (``4w ≤ 8``, ``w' ≤ 2``, ``(w w')² ≤ 16``), plus
-    :data:`_SLACK` of the magnitudes involved.
+    :data:`_SLACK` of the magnitudes of the terms involved (:func:`term_scales`).
     """
     e = enclosures(r_lo, r_hi, y_lo, y_hi, h)
-    big_h = abs(h)
+    m = term_scales(r_lo, r_hi, y_lo, y_hi, h)
     with np.errstate(all="ignore"):
         inside = (r_lo >= -_INSIDE) & (r_hi <= _INSIDE) & (y_lo >= -_INSIDE) & (y_hi <= _INSIDE)
         clear = (
             inside
             & e["pitch"].clear_of(2.0 * atol + _SLACK)
-            & e["roll"].clear_of(8.001 * atol + _SLACK * (1.0 + big_h + e["roll"].magnitude()))
-            & e["yaw"].clear_of(2.001 * atol + _SLACK * (1.0 + big_h + e["yaw"].magnitude()))
-            & e["disc"].clear_of(
-                16.01 * atol
-                + _SLACK
-                * (1.0 + e["b1"].magnitude() ** 2 + 16.0 * (e["roll"] * e["yaw"]).magnitude())
-            )
+            & e["roll"].clear_of(8.001 * atol + _SLACK * (1.0 + m["roll"]))
+            & e["yaw"].clear_of(2.001 * atol + _SLACK * (1.0 + m["yaw"]))
+            & e["disc"].clear_of(16.01 * atol + _SLACK * (1.0 + m["disc"]))
         )
         limit = 1.0 + atol  # ratios.is_physical's square
         outside = (r_lo > limit) | (r_hi < -limit) | (y_lo > limit) | (y_hi < -limit)
