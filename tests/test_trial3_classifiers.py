@@ -56,3 +56,41 @@ def test_a_tile_within_ulps_of_a_discriminant_zero_at_a_large_wheel() -> None:
     fast, reference = classify_wheel(kr, ky, h), _definition(kr, ky, h)
     assert fast[31, 31] == reference[31, 31] == 6  # the helper measured 8 beside 6
     assert np.array_equal(fast, reference)
+
+
+def test_nothing_provable_goes_straight_to_the_definition(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # H = 1e78 overflows the round-off bounds and H = nan has none: the fast paths
+    # proved nothing, copied every cell and handed them all to the definition at once
+    # (4-5 s and 2 GB for a 4096² map, three times the definition alone).
+    from ggstab.core.rigid import wheel
+
+    def refuse(*args: object) -> None:
+        raise AssertionError("a fast path ran")
+
+    monkeypatch.setattr(wheel, "classify_grid", refuse)
+    monkeypatch.setattr(wheel, "classify_cells", refuse)
+    kr, ky = np.linspace(-1, 1, 300)[:, None], np.linspace(-1, 1, 300)[None, :]
+    for h in (1e78, float("nan")):
+        with np.errstate(all="ignore"):
+            reference = _definition(kr, ky, h)
+        assert np.array_equal(classify_wheel(kr, ky, h), reference)
+
+
+def test_large_leftovers_are_resolved_block_by_block() -> None:
+    # A wide critical band leaves most cells to the definition: each block's go in
+    # their own call, so memory stays a block's, not the whole input's.
+    from ggstab.core.rigid import wheel_cells
+
+    calls: list[int] = []
+
+    def rule(k_r: np.ndarray, k_y: np.ndarray, h: float, atol: float) -> np.ndarray:
+        calls.append(k_r.size)
+        return _definition(k_r, k_y, h, atol=atol)
+
+    rng = np.random.default_rng(4)
+    k_r, k_y = rng.uniform(-1, 1, (2, 3 * wheel_cells.CHUNK))
+    codes = wheel_cells.classify_cells(k_r, k_y, wheel_cells.stages(0.5, 0.1, rule))
+    assert np.array_equal(codes, _definition(k_r, k_y, 0.5, atol=0.1))
+    assert len(calls) >= 3 and max(calls) <= wheel_cells.CHUNK

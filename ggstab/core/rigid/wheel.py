@@ -45,7 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 from ggstab.core.rigid.classifier import CRITICAL_ATOL, check_atol
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
-from ggstab.core.rigid.wheel_cells import classify_cells
+from ggstab.core.rigid.wheel_cells import classify_cells, stages
 from ggstab.core.rigid.wheel_tiles import classify_grid
 from ggstab.core.types import FloatArray
 
@@ -170,10 +170,13 @@ def classify_wheel(
     h = np.asarray(H, dtype=np.float64)
     if h.ndim != 0 or k_P is not None:
         return _definition(k_R, k_Y, h, k_P=k_P, atol=atol)
+    sb = stages(float(h), atol, _rule)
+    if not sb.provable:  # H nan or so vast that no round-off bound is finite
+        return _definition(k_R, k_Y, h, atol=atol)
     kr, ky = np.broadcast_arrays(np.asarray(k_R, np.float64), np.asarray(k_Y, np.float64))
     if kr.ndim == 2 and kr.size >= _GRID_CELLS and kr.strides[1] == 0 and ky.strides[0] == 0:
-        return classify_grid(kr[:, 0], ky[0, :], float(h), atol, _rule)
-    return classify_cells(kr, ky, float(h), atol, _rule)
+        return classify_grid(kr[:, 0], ky[0, :], sb)
+    return classify_cells(kr, ky, sb)
 
 
 #: Grids at least this large are classified by tiles (below it the cell path is as fast).

@@ -247,26 +247,39 @@ def _compact(a: FloatArray) -> FloatArray:
     return a[tuple(slice(0, 1) if s == 0 else slice(None) for s in a.strides)]
 
 
-class StageBands(NamedTuple):
-    """The bands of both stages for one H and atol (:func:`stage_bands`)."""
+class Stages(NamedTuple):
+    """One classification's H, band half-width, both stages' bands and the definition."""
 
     h: float
     atol: float
     single: Bands
     double: Bands
+    definition: Definition
+
+    @property
+    def provable(self) -> bool:
+        """Whether stage 2 can prove anything (its bands finite: H not nan or vast)."""
+        return bool(np.all(np.isfinite(self.double)))
 
 
-def stage_bands(h: float, atol: float) -> StageBands:
+def stages(h: float, atol: float, definition: Definition) -> Stages:
     """Bands of stage 1 (float32, safety 2) and stage 2 (float64, safety 16)."""
-    return StageBands(h, atol, bands(h, atol, UNIT_32, 2.0), bands(h, atol, UNIT_64, 16.0))
+    single, double = bands(h, atol, UNIT_32, 2.0), bands(h, atol, UNIT_64, 16.0)
+    return Stages(h, atol, single, double, definition)
 
 
-def classify_block(block: Block, sb: StageBands) -> Residue | None:
+#: A block's leftover cells are handed to the definition at once from this many
+#: (memory stays a block's); fewer wait for one call for the whole input.
+_RESOLVE_NOW = 1 << 14
+
+
+def classify_block(block: Block, sb: Stages) -> Residue | None:
     """Classify one block by stages 1 and 2; return the cells left to the definition.
 
     ``block`` is ``(out, [k_r, k_y])`` with float64 inputs broadcasting to ``out``
     (a grid block's vectors stay vectors). Nonphysical cells are written as
-    :attr:`Region.NONPHYSICAL`.
+    :attr:`Region.NONPHYSICAL`. Leftovers of :data:`_RESOLVE_NOW` cells or more are
+    resolved here.
     """
     h, atol = sb.h, sb.atol
     out, (kr64, ky64) = block
@@ -324,18 +337,21 @@ def classify_block(block: Block, sb: StageBands) -> Residue | None:
             if not proven64.all():
                 again = ~proven64
                 residue = Residue(out, np.flatnonzero(near)[again], k_r[again], k_y[again])
+        if residue is not None and residue.cells.size >= _RESOLVE_NOW:
+            resolve([residue], sb)
+            residue = None
         if physical is not None:
             out[~physical] = Region.NONPHYSICAL
     return residue
 
 
-def resolve(residues: list[Residue | None], h: float, atol: float, definition: Definition) -> None:
-    """Write the definition's codes for every block's leftover cells, in one call."""
+def resolve(residues: list[Residue | None], sb: Stages) -> None:
+    """Write the definition's codes for blocks' leftover cells, in one call."""
     left = [r for r in residues if r is not None]
     if not left:
         return
-    codes = definition(
-        np.concatenate([r.k_r for r in left]), np.concatenate([r.k_y for r in left]), h, atol
+    codes = sb.definition(
+        np.concatenate([r.k_r for r in left]), np.concatenate([r.k_y for r in left]), sb.h, sb.atol
     )
     start = 0
     for r in left:
@@ -344,9 +360,7 @@ def resolve(residues: list[Residue | None], h: float, atol: float, definition: D
         start = stop
 
 
-def classify_cells(
-    k_r: FloatArray, k_y: FloatArray, h: float, atol: float, definition: Definition
-) -> NDArray[np.int8]:
+def classify_cells(k_r: FloatArray, k_y: FloatArray, sb: Stages) -> NDArray[np.int8]:
     """Classify cells of any broadcastable shapes (float64) with a scalar wheel ratio.
 
     Blocks of :data:`CHUNK` cells; inputs of :data:`~ggstab.core.rigid.classifier._THREADED`
@@ -355,11 +369,10 @@ def classify_cells(
     kr, ky = np.broadcast_arrays(k_r, k_y)
     out = np.empty(kr.shape, dtype=np.int8)
     blocks = list(_blocks(out, [kr, ky], CHUNK))
-    sb = stage_bands(h, atol)
     if out.size < _THREADED or (os.cpu_count() or 1) < 2:
         residues = [classify_block(block, sb) for block in blocks]
     else:
         with ThreadPoolExecutor(min(os.cpu_count() or 1, 8)) as pool:
             residues = list(pool.map(lambda block: classify_block(block, sb), blocks))
-    resolve(residues, h, atol, definition)
+    resolve(residues, sb)
     return out

@@ -33,13 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ggstab.core.rigid.classifier import _INSIDE
-from ggstab.core.rigid.wheel_cells import (
-    Definition,
-    Residue,
-    classify_block,
-    resolve,
-    stage_bands,
-)
+from ggstab.core.rigid.wheel_cells import Residue, Stages, classify_block, resolve
 from ggstab.core.types import FloatArray
 
 #: Tile shape in cells: measured fastest of 16–64 by 16–64 on 4096² maps (smaller
@@ -227,9 +221,7 @@ def _spans(v: FloatArray, size: int) -> tuple[FloatArray, FloatArray, NDArray[np
     return np.minimum.reduceat(v, starts), np.maximum.reduceat(v, starts), starts
 
 
-def classify_grid(
-    k_r: FloatArray, k_y: FloatArray, h: float, atol: float, definition: Definition
-) -> NDArray[np.int8]:
+def classify_grid(k_r: FloatArray, k_y: FloatArray, sb: Stages) -> NDArray[np.int8]:
     """Classify the grid ``k_r[:, None] × k_y[None, :]`` (1-d float64 vectors).
 
     Returns
@@ -237,15 +229,15 @@ def classify_grid(
     ndarray of int8, shape ``(k_r.size, k_y.size)``
         The codes of :func:`~ggstab.core.rigid.wheel.classify_wheel`.
     """
+    h, atol = sb.h, sb.atol
     out = np.empty((k_r.size, k_y.size), dtype=np.int8)
     r_lo, r_hi, row_starts = _spans(k_r, TILE_ROWS)
     y_lo, y_hi, col_starts = _spans(k_y, TILE_COLS)
     uniform = uniform_tiles(r_lo[:, None], r_hi[:, None], y_lo[None, :], y_hi[None, :], h, atol)
     ti, tj = np.nonzero(uniform)
     tile_code = np.zeros(uniform.shape, dtype=np.int8)
-    tile_code[ti, tj] = definition(k_r[row_starts[ti]], k_y[col_starts[tj]], h, atol)
+    tile_code[ti, tj] = sb.definition(k_r[row_starts[ti]], k_y[col_starts[tj]], h, atol)
     tile_of_col = np.arange(k_y.size) // TILE_COLS
-    sb = stage_bands(h, atol)
     pending: list[tuple[slice, NDArray[np.intp], NDArray[np.int8]]] = []
     residues: list[Residue | None] = []
     for i, start in enumerate(row_starts):
@@ -256,7 +248,7 @@ def classify_grid(
             block = np.empty((out[rows].shape[0], cols.size), dtype=np.int8)
             residues.append(classify_block((block, [k_r[rows, None], k_y[None, cols]]), sb))
             pending.append((rows, cols, block))
-    resolve(residues, h, atol, definition)
+    resolve(residues, sb)
     for rows, cols, block in pending:
         out[rows, cols] = block
     return out
