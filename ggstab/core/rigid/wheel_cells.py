@@ -118,8 +118,8 @@ def bands(h: float, atol: float, unit: float, safety: float) -> Bands:
 
     The bounds follow :func:`decide`'s operations one by one, for any cell with
     ``|k_R|, |k_Y| <= 1 + atol`` (others are nonphysical and overwritten); each
-    coefficient is taken as rounded six times (its own operations and the scale
-    folded into it). Each half-width is twice the critical band plus ``safety``
+    coefficient is taken as rounded eight times (its own operations and the scale
+    folded into it, at most seven). Each half-width is twice the critical band plus ``safety``
     times the round-off bound: 2 or more proves the sign and that the cell lies
     outside the band; in float64 it must also cover the definition's own round-off,
     which is of the same order.
@@ -141,7 +141,7 @@ def bands(h: float, atol: float, unit: float, safety: float) -> Bands:
     """
 
     def coef(m: float) -> _Bound:
-        return _Bound(m, 6.0 * unit * m, unit)
+        return _Bound(m, 8.0 * unit * m, unit)
 
     k = coef(1.0 + 2.0 * atol)
     big_h = abs(h)
