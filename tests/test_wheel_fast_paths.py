@@ -246,3 +246,21 @@ def test_extreme_wheels_give_the_definitions_codes_without_warnings(h: float) ->
     assert np.array_equal(classify_wheel(kr, ky, h), reference)
     full = np.broadcast_arrays(kr, ky)
     assert np.array_equal(classify_wheel(full[0].copy(), full[1].copy(), h), reference)
+
+
+def test_a_wide_grid_strip_is_split_into_blocks(monkeypatch: pytest.MonkeyPatch) -> None:
+    # Two rows by 600 000 columns: each block handed to the cell path stays within
+    # CHUNK cells (its work buffers are a block's size).
+    sizes: list[int] = []
+    inner = wheel_tiles.classify_block
+
+    def spy(block, sb):  # type: ignore[no-untyped-def]
+        sizes.append(block[0].size)
+        return inner(block, sb)
+
+    monkeypatch.setattr(wheel_tiles, "classify_block", spy)
+    kr = np.array([[0.3], [0.31]])
+    ky = np.linspace(-1.0, 1.0, 600_000)[None, :]
+    codes = classify_wheel(kr, ky, 0.5, atol=0.05)
+    assert np.array_equal(codes, _definition(kr, ky, 0.5, atol=0.05))
+    assert len(sizes) > 1 and max(sizes) <= wheel_cells.CHUNK

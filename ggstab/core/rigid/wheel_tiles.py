@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ggstab.core.rigid.classifier import _INSIDE
-from ggstab.core.rigid.wheel_cells import Residue, Stages, classify_block, resolve
+from ggstab.core.rigid.wheel_cells import CHUNK, Residue, Stages, classify_block, resolve
 from ggstab.core.types import FloatArray
 
 #: Tile shape in cells: measured fastest of 16–64 by 16–64 on 4096² maps (smaller
@@ -243,9 +243,12 @@ def classify_grid(k_r: FloatArray, k_y: FloatArray, sb: Stages) -> NDArray[np.in
     for i, start in enumerate(row_starts):
         rows = slice(int(start), int(start) + TILE_ROWS)
         out[rows] = tile_code[i, tile_of_col]
-        cols = np.flatnonzero(~uniform[i, tile_of_col])
-        if cols.size:
-            block = np.empty((out[rows].shape[0], cols.size), dtype=np.int8)
+        strip = np.flatnonzero(~uniform[i, tile_of_col])
+        n_rows = out[rows].shape[0]
+        step = max(CHUNK // n_rows, 1)  # a block's buffers stay a block's size
+        for c0 in range(0, strip.size, step):
+            cols = strip[c0 : c0 + step]
+            block = np.empty((n_rows, cols.size), dtype=np.int8)
             residues.append(classify_block((block, [k_r[rows, None], k_y[None, cols]]), sb))
             pending.append((rows, cols, block))
     resolve(residues, sb)
