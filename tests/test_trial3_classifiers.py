@@ -94,3 +94,14 @@ def test_large_leftovers_are_resolved_block_by_block() -> None:
     codes = wheel_cells.classify_cells(k_r, k_y, wheel_cells.stages(0.5, 0.1, rule))
     assert np.array_equal(codes, _definition(k_r, k_y, 0.5, atol=0.1))
     assert len(calls) >= 3 and max(calls) <= wheel_cells.CHUNK
+
+
+def test_a_nan_pitch_ratio_is_critical_as_the_definition_says() -> None:
+    # The fast path never sent a nan k_P to the definition (|nan| <= margin is false)
+    # and kept the stable code it had worked out as if pitch were fine.
+    kr, ky = np.array([0.5, -0.5, 0.5]), np.array([0.9, -0.02, 0.9])
+    kp = np.array([np.nan, np.nan, np.inf])
+    codes = classify(kr, ky, k_P=kp)
+    assert np.array_equal(codes, _classify_tolerant(kr, ky, 1e-9, pitch=kp))
+    assert codes.tolist()[:2] == [Region.CRITICAL, Region.CRITICAL]
+    assert classify(0.5, 0.9, k_P=np.nan) == Region.CRITICAL

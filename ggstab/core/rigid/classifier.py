@@ -222,7 +222,11 @@ def _classify_block(block: Block, atol: float) -> None:
         np.copyto(out, flag.view(np.int8))
         np.multiply(kr, ky, out=prod)
         np.abs(pitch, out=pitch)
-        np.less_equal(pitch, atol + _PITCH_MARGIN, out=near)
+        if kp:  # a given k_P may be nan: only a negated comparison catches it
+            np.greater(pitch, atol + _PITCH_MARGIN, out=near)
+            np.logical_not(near, out=near)
+        else:  # k_Y − k_R is nan only where k_R or k_Y is, nonphysical below
+            np.less_equal(pitch, atol + _PITCH_MARGIN, out=near)
         np.multiply(ky, np.float32(3.0), out=work)
         work += np.float32(1.0)
         work += prod  # b1
