@@ -244,16 +244,33 @@ def test_table_csv_markdown_junit_show_the_eccentric_verdict(
     assert failure is not None and failure.get("type") == "eccentric-orbit"
 
 
-def test_sweep_refuses_an_eccentric_base(
+def test_sweep_takes_an_eccentric_base_with_checks_floquet_verdict(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
+    """Sweeps once refused an eccentric base; they now give check's verdict per case."""
     write(tmp_path, "base.toml", config("eccentricity = 0.1\nperigee_altitude_km = 500"))
     spec = write(
         tmp_path,
         "s.toml",
+        # Two parameters: a grid, not a line, so no crossing is bisected (each point of
+        # a bisection is a Floquet analysis of its own).
         '[sweep]\nbase = "base.toml"\n[[sweep.parameters]]\n'
-        'path = "spacecraft.inertia_kg_m2[0]"\nrange = { start = 90, stop = 100, num = 3 }\n',
+        'path = "spacecraft.inertia_kg_m2[0]"\nrange = { start = 90, stop = 100, num = 2 }\n'
+        '[[sweep.parameters]]\npath = "spacecraft.inertia_kg_m2[1]"\nvalues = [110.0]\n',
     )
     r = cli(capsys, "sweep", spec, "--out", tmp_path / "rows.csv")
-    assert r.code == ExitStatus.USAGE and "eccentric" in r.err
-    assert not (tmp_path / "rows.csv").exists()
+    assert r.code == ExitStatus.OK  # no requirement: a finding is not a failure
+    with (tmp_path / "rows.csv").open(newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    verdicts = []
+    for row in rows:
+        moments = f"[{row['spacecraft.inertia_kg_m2[0]']}, 110.0, 20.0]"
+        one = write(
+            tmp_path, "one.toml", config("eccentricity = 0.1\nperigee_altitude_km = 500", moments)
+        )
+        _, record = check_json(capsys, one)
+        assert row["stable"] == str(record["stable"]).lower()
+        assert float(row["growth_over_omega"]) == record["growth_over_omega"]
+        assert float(row["pitch_linear_trace"]) == record["eccentric"]["pitch_linear_trace"]
+        verdicts.append(record["stable"])
+    assert verdicts == [False, True]  # I1 = 90 fails in this orbit, 100 holds

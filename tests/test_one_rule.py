@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 
 from ggstab.assess import analyze
 from ggstab.config import load_case
+from ggstab.core.motion.gyrostat import Stability
 from ggstab.core.rigid.regions import Region
 from ggstab.errors import ConfigError
 from ggstab.sweep.evaluate import evaluate
@@ -106,7 +107,7 @@ def test_sweep_applies_the_same_body_rule(tmp_path: Path) -> None:
     assert cols["valid"].tolist() == [False, True, True]
 
 
-# --- check and sweep: identical results for identical bodies ------------------------
+# --- check and sweep: one function, so one row for one case -------------------------
 
 # I1 = b + c, I2 = a + c, I3 = a + b with a, b, c the second moments of the mass
 # along each axis (> 0): every such triple is a real body, and only those are.
@@ -121,24 +122,26 @@ def body(abc: list[float]) -> list[float]:
     return m
 
 
-def _same(analysis_value: float, column: np.ndarray) -> bool:
-    c = float(column[0])
-    return analysis_value == c or (np.isnan(analysis_value) and np.isnan(c))
+def _bits(x: object) -> bytes:
+    """The bytes of a value: equal bits, not merely equal numbers (-0.0 != 0.0 here)."""
+    return np.ascontiguousarray(np.asarray(x)).tobytes()
 
 
 def _compare(a, cols) -> None:  # type: ignore[no-untyped-def]
+    """Check's analysis and the sweep's one row hold the same bits for every number."""
     assert cols["valid"][0]
-    assert a.moments_kg_m2.tolist() == [float(cols[f"I{n}_kg_m2"][0]) for n in (1, 2, 3)]
-    assert (a.k_R, a.k_Y, a.k_P) == (
-        float(cols["k_R"][0]),
-        float(cols["k_Y"][0]),
-        float(cols["k_P"][0]),
-    )
+    assert _bits(a.moments_kg_m2) == _bits([cols[f"I{n}_kg_m2"][0] for n in (1, 2, 3)])
+    for name in ("k_R", "k_Y", "k_P", "margin"):
+        assert _bits(getattr(a, name)) == _bits(cols[name][0]), name
     assert int(a.region.code) == int(cols["region_code"][0])
-    assert _same(a.margin, cols["margin"])
+    assert a.stable == bool(cols["stable"][0])
     for m in a.modes:
         stem = m.name.replace("-", "_")
-        assert m.frequency_over_omega == float(cols[f"{stem}_frequency_over_omega"][0])
+        assert _bits(m.frequency_over_omega) == _bits(cols[f"{stem}_frequency_over_omega"][0])
+    if "growth_over_omega" in cols:
+        assert _bits(a.growth_over_omega) == _bits(cols["growth_over_omega"][0])
+        assert a.stability == Stability(int(cols["stability_code"][0])).identifier
+        assert a.damping_robust == bool(cols["damping_robust"][0])
 
 
 def _one_case_sweep(tmp_path: Path, config: str, path: str):  # type: ignore[no-untyped-def]
@@ -181,6 +184,29 @@ def test_check_and_sweep_agree_on_full_tensors(tmp_path_factory, abc, angles) ->
     t = (t + t.T) / 2.0
     tmp = tmp_path_factory.mktemp("t")
     a, cols = _one_case_sweep(tmp, tensor_config(t), "spacecraft.inertia_tensor_kg_m2[0][0]")
+    _compare(a, cols)
+
+
+@given(
+    abc=second_moments,
+    att=attitudes,
+    h=st.sampled_from([0.0, 0.001, -0.02, 0.05]),
+    ring=st.sampled_from([None, ("b1", 0.0), ("b3", 0.002), ("b2", 0.01)]),
+)
+def test_check_and_sweep_agree_with_a_wheel_and_dampers(  # type: ignore[no-untyped-def]
+    tmp_path_factory, abc, att, h, ring
+) -> None:
+    m = body(abc)
+    text = principal_config(m, tuple(att)) + "[orbit]\naltitude_km = 700.0\n"
+    text += f"[wheel]\nmomentum_N_m_s = {h!r}\n"
+    if ring is not None:
+        axis, c = ring
+        j = 0.05 * m[["b1", "b2", "b3"].index(axis)]
+        text += (
+            f'[[damper]]\nkind = "ring"\naxis = "{axis}"\ninertia_kg_m2 = {j!r}\n'
+            f"damping_N_m_s = {c!r}\n"
+        )
+    a, cols = _one_case_sweep(tmp_path_factory.mktemp("w"), text, "wheel.momentum_N_m_s")
     _compare(a, cols)
 
 

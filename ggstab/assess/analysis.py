@@ -9,25 +9,21 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
 
 import numpy as np
 
-from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
-from ggstab.core.body.tensor import principal_axes
-from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import (
-    GROWTH_TOLERANCE,
-    Stability,
-    damping_robust,
-    gyrostat_growth,
-    snap_growth,
+from ggstab.assess.batch import (
+    FAIL_PITCH,
+    FAIL_ROLL_YAW_DIVERGENT,
+    FAIL_ROLL_YAW_OSCILLATORY,
+    Assessment,
+    CaseBatch,
+    assess,
 )
-from ggstab.core.motion.linear import KreinModes, krein_modes, linear_system_from_moments
-from ggstab.core.rigid.classifier import condition_signs
-from ggstab.core.rigid.conditions import conditions
-from ggstab.core.rigid.orientation import PERMUTATIONS, orientation_table, recommend
-from ggstab.core.rigid.ratios import k_pitch
+from ggstab.assess.eccentric import EccentricVerdict
+from ggstab.core.motion.gyrostat import Stability
+from ggstab.core.motion.linear import KreinModes, krein_modes
+from ggstab.core.rigid.orientation import PERMUTATIONS
 from ggstab.core.rigid.regions import (
     PITCH,
     ROLL_YAW_DIVERGENT,
@@ -36,7 +32,7 @@ from ggstab.core.rigid.regions import (
     RegionInfo,
     region_info,
 )
-from ggstab.core.rigid.roots import MODES, characteristic_roots
+from ggstab.core.rigid.roots import MODES
 from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, Case
 
@@ -93,8 +89,8 @@ class Mode:
 
     @property
     def growth_rate_over_omega(self) -> float:
-        """Growth rate ``Re lambda / Omega`` (0 when the mode is stable)."""
-        return abs(self.root_over_omega.real)
+        """Growth rate ``Re lambda / Omega`` (0 when the mode does not grow)."""
+        return max(self.root_over_omega.real, 0.0)
 
     def period_s(self, omega_rad_s: float) -> float | None:
         """Libration period ``2 pi / omega`` (s), or None for a non-oscillating mode."""
@@ -150,6 +146,9 @@ class Analysis:
     krein: KreinModes | None = None
     damped_failure_modes: tuple[str, ...] = ()
     eccentric: EccentricVerdict | None = None
+    rigid_roots_over_omega: np.ndarray | None = None
+    rigid_modes: tuple[Mode, ...] = ()
+    verdict_stable: bool | None = None
 
     @property
     def augmented(self) -> bool:
@@ -167,6 +166,8 @@ class Analysis:
         In an eccentric orbit: the Floquet verdicts of pitch about its periodic
         libration and of roll–yaw (:class:`~ggstab.assess.eccentric.EccentricVerdict`).
         """
+        if self.verdict_stable is not None:  # the batch's verdict (assess.batch)
+            return self.verdict_stable
         if self.eccentric is not None:
             return self.region.code != Region.NONPHYSICAL and self.eccentric.stable
         if not self.augmented:
@@ -208,7 +209,7 @@ class Analysis:
 
 
 def analyze(case: Case) -> Analysis:
-    """Analyse a loaded config.
+    """Analyse a loaded config: row 0 of the batch of one, with the prose.
 
     Parameters
     ----------
@@ -219,122 +220,89 @@ def analyze(case: Case) -> Analysis:
     -------
     Analysis
     """
-    sc = case.spacecraft
-    principal = principal_axes(sc.inertia_tensor_kg_m2, diagonal=sc.principal)
-    body_moments = principal.moments
-    idx = list(sc.attitude)
-    i1, i2, i3 = (float(body_moments[i]) for i in idx)
-    kp = float(k_pitch(i1, i2, i3))
+    return analysis_row(case, assess(CaseBatch.from_case(case), orientations=True), 0)
 
-    # The configured attitude is one of the six assignments: take its verdict from
-    # the table (classified with k_P, which decides pitch at the corner (1, 1)).
-    o_kr, o_ky, o_codes, o_margins = orientation_table(body_moments)
-    best = int(recommend(o_codes, o_margins))
+
+def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
+    """Return the :class:`Analysis` of row ``i`` of an assessment of ``case``'s batch.
+
+    Parameters
+    ----------
+    case : Case
+        The case that row ``i`` describes (for the prose).
+    batch : Assessment
+        With ``orientations`` (:func:`~ggstab.assess.batch.assess`).
+    i : int
+    """
+    sc = case.spacecraft
+    table = batch.orientations
+    assert table is not None
+    best = int(table.best[i])
     orientations = tuple(
         Orientation(
             axes=perm,
-            k_R=float(o_kr[n]),
-            k_Y=float(o_ky[n]),
-            region=region_info(int(o_codes[n])),
-            margin=float(o_margins[n]),
+            k_R=float(table.k_R[i, n]),
+            k_Y=float(table.k_Y[i, n]),
+            region=region_info(int(table.codes[i, n])),
+            margin=float(table.margins[i, n]),
             configured=perm == sc.attitude,
             recommended=n == best,
         )
         for n, perm in enumerate(PERMUTATIONS)
     )
-    configured = orientations[PERMUTATIONS.index(sc.attitude)]
-    kr, ky, info, margin = configured.k_R, configured.k_Y, configured.region, configured.margin
-    roots = characteristic_roots(kr, ky, k_P=kp)
-    modes = tuple(Mode(name, complex(roots[2 * n])) for n, name in enumerate(MODES))
-    conds = _conditions(kr, ky, kp)
-    moments = np.array([i1, i2, i3])
-    damped = _damped(case, moments, roots, info)
+    kr, ky, kp = float(batch.k_R[i]), float(batch.k_Y[i]), float(batch.k_P[i])
+    info = region_info(int(batch.region[i]))
+    conds = _conditions(batch, i)
+    rigid_roots = np.asarray(batch.rigid_roots[i])
+    augmented = bool(batch.augmented[i])
+    roots = np.asarray(batch.system_roots[i]) if augmented else rigid_roots
+    modes = tuple(Mode(name, complex(batch.mode_roots[i, n])) for n, name in enumerate(MODES))
+    rigid_modes = tuple(Mode(name, complex(rigid_roots[2 * n])) for n, name in enumerate(MODES))
+    h = float(batch.wheel_over_omega[i])
+    physical = info.code != Region.NONPHYSICAL
+    ecc = batch.eccentric
+    eccentric = ecc.row(i) if ecc is not None and ecc.assessed[i] else None
     analysis = Analysis(
         case=case,
-        moments_kg_m2=np.array([i1, i2, i3]),
-        misalignment_deg=principal.misalignment_deg[idx],
+        moments_kg_m2=np.array(batch.moments[i]),
+        misalignment_deg=np.array(batch.misalignment_deg[i, list(sc.attitude)]),
         k_R=kr,
         k_Y=ky,
         k_P=kp,
         conditions=conds,
         region=info,
-        margin=margin,
+        margin=float(batch.margin[i]),
         roots_over_omega=roots,
         modes=modes,
         orientations=orientations,
         explanation=_explain(info, conds),
         cautions=(),
-        **damped,
+        wheel_over_omega=h,
+        damped_roots_over_omega=roots,
+        growth_over_omega=float(batch.growth[i]),
+        damping_robust=bool(batch.damping_robust[i]),
+        krein=krein_modes(np.array(batch.moments[i]), h) if physical else None,
+        damped_failure_modes=tuple(
+            _FAILURE_NAMES[int(k)] for k in batch.system_failure[i] if int(k) != 0
+        ),
+        eccentric=eccentric,
+        rigid_roots_over_omega=rigid_roots,
+        rigid_modes=rigid_modes,
+        verdict_stable=bool(batch.stable[i]),
     )
     if analysis.augmented:
         analysis = replace(analysis, explanation=_explain_damped(analysis))
-    orbit = case.orbit
-    if orbit is not None and orbit.eccentricity > 0.0 and info.code != Region.NONPHYSICAL:
-        verdict = eccentric_verdict(kr, ky, kp, orbit.eccentricity)
-        analysis = replace(
-            analysis,
-            eccentric=verdict,
-            explanation=verdict.explanation(),
-            growth_over_omega=verdict.growth_over_omega,  # the Floquet exponent
-        )
+    if eccentric is not None:
+        analysis = replace(analysis, explanation=eccentric.explanation())
     return _with_cautions(analysis)
 
 
-def _damped(
-    case: Case, moments: FloatArray, rigid_roots: np.ndarray, info: RegionInfo
-) -> dict[str, Any]:
-    """Return the linear verdict with the wheel and dampers (roots, growth, Krein signs)."""
-    sc = case.spacecraft
-    omega = case.orbit.omega_rad_s if case.orbit is not None else None
-    h, axes, inertia, damping = sc.gyrostat_over_omega(omega)
-    dampers = None
-    if sc.dampers:
-        dampers = RingDampers(
-            np.array(axes), np.array(inertia)[:, None], np.array(damping)[:, None]
-        )
-    robust = info.code != Region.NONPHYSICAL and bool(damping_robust(moments, h))
-    failure: tuple[str, ...] = ()
-    if h == 0.0 and dampers is None:
-        roots = np.asarray(rigid_roots, dtype=np.complex128)
-        growth = float(np.max(roots.real)) if info.code != Region.NONPHYSICAL else math.nan
-    else:
-        a = linear_system_from_moments(moments, h, dampers)
-        values, vectors = np.linalg.eig(a)
-        order = np.lexsort((-values.imag, -values.real))
-        roots, vectors = values[order], vectors[:, order]
-        rigid = float(np.max(np.asarray(rigid_roots).real))
-        growth = float(gyrostat_growth(moments, h, dampers, rigid_growth=rigid))
-        if growth > 0.0:
-            failure = _failing(roots, vectors)
-    growth = float(snap_growth(growth))
-    krein = krein_modes(moments, h) if info.code != Region.NONPHYSICAL else None
-    return {
-        "wheel_over_omega": h,
-        "damped_roots_over_omega": roots,
-        "growth_over_omega": growth,
-        "damping_robust": bool(robust),
-        "krein": krein,
-        "damped_failure_modes": failure,
-    }
-
-
-def _failing(roots: np.ndarray, vectors: np.ndarray) -> tuple[str, ...]:
-    """Name the failing modes by where each growing eigenvector lives (pitch or roll–yaw)."""
-    out: list[str] = []
-    for lam, v in zip(roots, vectors.T, strict=True):
-        if lam.real <= GROWTH_TOLERANCE:
-            break
-        pitch = float(np.linalg.norm(v[[1, 4]]))
-        roll_yaw = float(np.linalg.norm(v[[0, 2, 3, 5]]))
-        if pitch >= roll_yaw:
-            name = PITCH
-        elif abs(lam.imag) > GROWTH_TOLERANCE:
-            name = ROLL_YAW_OSCILLATORY
-        else:
-            name = ROLL_YAW_DIVERGENT
-        if name not in out:
-            out.append(name)
-    return tuple(out)
+#: Names of :data:`~ggstab.assess.batch.FAILURES` codes.
+_FAILURE_NAMES = {
+    FAIL_PITCH: PITCH,
+    FAIL_ROLL_YAW_OSCILLATORY: ROLL_YAW_OSCILLATORY,
+    FAIL_ROLL_YAW_DIVERGENT: ROLL_YAW_DIVERGENT,
+}
 
 
 def _explain_damped(a: Analysis) -> str:
@@ -376,15 +344,14 @@ def _explain_damped(a: Analysis) -> str:
     )
 
 
-def _conditions(kr: float, ky: float, kp: float) -> tuple[Condition, ...]:
+def _conditions(batch: Assessment, i: int) -> tuple[Condition, ...]:
     # Values for the report; pass/boundary from the signs the classifier decides with.
-    c = conditions(kr, ky)
-    signs = condition_signs(kr, ky, k_P=kp)
+    signs = batch.signs[i]
     rows = (
-        ("pitch", "k_P = (I1 - I3)/I2 > 0", kp, signs.pitch),
-        ("b0", "b0 = 4 k_R k_Y > 0", float(c.b0), signs.b0),
-        ("b1", "b1 = 1 + 3 k_Y + k_R k_Y > 0", float(c.b1), signs.b1),
-        ("discriminant", "b1^2 - 4 b0 > 0", float(c.discriminant), signs.discriminant),
+        ("pitch", "k_P = (I1 - I3)/I2 > 0", float(batch.k_P[i]), signs[0]),
+        ("b0", "b0 = 4 k_R k_Y > 0", float(batch.b0[i]), signs[1]),
+        ("b1", "b1 = 1 + 3 k_Y + k_R k_Y > 0", float(batch.b1[i]), signs[2]),
+        ("discriminant", "b1^2 - 4 b0 > 0", float(batch.discriminant[i]), signs[3]),
     )
     return tuple(
         Condition(name, expression, value, int(sign) > 0, int(sign) == 0)

@@ -13,6 +13,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ggstab.core.eccentric import (
     forced_amplitude_first_order,
@@ -23,6 +24,7 @@ from ggstab.core.eccentric import (
 )
 from ggstab.core.eccentric.pitch import TRACE_TOL
 from ggstab.core.eccentric.roll_yaw import MULTIPLIER_TOL
+from ggstab.core.types import BoolArray, FloatArray
 
 #: Steps per orbit of the single-case integrations: twice a chart's, since one
 #: case costs nothing (traces then agree with a converged reference to ~1e-10).
@@ -182,8 +184,170 @@ def _deg(value: float) -> str:
     return "unbounded" if not math.isfinite(value) else f"{value:.3g}°"
 
 
+@dataclass(frozen=True)
+class EccentricColumns:
+    """The Floquet verdicts of N cases, as columns (the fields of :class:`EccentricVerdict`).
+
+    Rows not assessed (a circular orbit, or not a body) hold NaN and False.
+    """
+
+    eccentricity: FloatArray
+    pitch_forced_amplitude_deg: FloatArray
+    pitch_periodic_amplitude_deg: FloatArray
+    pitch_linear_trace: FloatArray
+    pitch_linear_stable: BoolArray
+    pitch_periodic_trace: FloatArray
+    pitch_periodic_stable: BoolArray
+    periodic_found: BoolArray
+    periodic_unique: BoolArray
+    roll_yaw_multipliers: np.ndarray
+    roll_yaw_max_multiplier_abs: FloatArray
+    roll_yaw_stable: BoolArray
+    resonance: BoolArray
+    pitch_periodic_rate0: FloatArray
+    assessed: BoolArray
+
+    @property
+    def known(self) -> BoolArray:
+        """The periodic libration was found and is unique."""
+        return np.asarray(self.periodic_found & self.periodic_unique, dtype=np.bool_)
+
+    @property
+    def stable(self) -> BoolArray:
+        """Pitch stable about a unique periodic libration, and roll–yaw stable."""
+        return np.asarray(
+            self.assessed & self.known & self.pitch_periodic_stable & self.roll_yaw_stable,
+            dtype=np.bool_,
+        )
+
+    @property
+    def critical(self) -> BoolArray:
+        """Not stable, but only at a band edge (:attr:`EccentricVerdict.critical`)."""
+        tr = self.pitch_periodic_trace
+        with np.errstate(invalid="ignore"):
+            pitch = self.pitch_periodic_stable | (np.abs(np.abs(tr) - 2.0) <= TRACE_TOL)
+            ry = self.roll_yaw_stable | (
+                np.abs(self.roll_yaw_max_multiplier_abs - 1.0) <= MULTIPLIER_TOL
+            )
+        return np.asarray(~self.stable & self.known & pitch & ry, dtype=np.bool_)
+
+    @property
+    def growth_over_omega(self) -> FloatArray:
+        """Largest Floquet exponent over n (:attr:`EccentricVerdict.growth_over_omega`)."""
+        largest = np.maximum(self.roll_yaw_max_multiplier_abs, 1.0)
+        tr = np.where(self.known, self.pitch_periodic_trace, 0.0)
+        with np.errstate(invalid="ignore"):
+            beyond = np.abs(tr) > 2.0
+            pitch = 0.5 * (np.abs(tr) + np.sqrt(np.where(beyond, tr * tr - 4.0, 0.0)))
+            largest = np.where(beyond, np.maximum(largest, pitch), largest)
+            growth = np.log(largest) / (2.0 * math.pi)
+        growth = np.where(self.stable, 0.0, growth)
+        return np.asarray(np.where(self.assessed, growth, np.nan), dtype=np.float64)
+
+    def row(self, i: int) -> EccentricVerdict:
+        """Return case ``i``'s verdict."""
+        known = bool(self.known[i])
+        return EccentricVerdict(
+            eccentricity=float(self.eccentricity[i]),
+            pitch_forced_amplitude_deg=float(self.pitch_forced_amplitude_deg[i]),
+            pitch_periodic_amplitude_deg=(
+                float(self.pitch_periodic_amplitude_deg[i]) if known else None
+            ),
+            pitch_linear_trace=float(self.pitch_linear_trace[i]),
+            pitch_linear_stable=bool(self.pitch_linear_stable[i]),
+            pitch_periodic_trace=float(self.pitch_periodic_trace[i]) if known else None,
+            pitch_periodic_stable=bool(self.pitch_periodic_stable[i]) if known else None,
+            periodic_found=bool(self.periodic_found[i]),
+            periodic_unique=bool(self.periodic_unique[i]),
+            roll_yaw_multipliers=np.asarray(self.roll_yaw_multipliers[i]),
+            roll_yaw_max_multiplier_abs=float(self.roll_yaw_max_multiplier_abs[i]),
+            roll_yaw_stable=bool(self.roll_yaw_stable[i]),
+            resonance=bool(self.resonance[i]),
+            pitch_periodic_rate0=float(self.pitch_periodic_rate0[i]) if known else None,
+        )
+
+
+def check_steps(e: ArrayLike) -> NDArray[np.int64]:
+    """Return each case's RK4 steps per orbit: :data:`CHECK_STEPS_FACTOR` times a chart's."""
+    x = np.asarray(e, dtype=np.float64).reshape(-1)
+    return np.array([CHECK_STEPS_FACTOR * steps_for(float(v)) for v in x], dtype=np.int64)
+
+
+def eccentric_columns(
+    k_R: ArrayLike, k_Y: ArrayLike, k_P: ArrayLike, e: ArrayLike, where: ArrayLike
+) -> EccentricColumns:
+    """Return the Floquet verdicts of the cases ``where`` is True, batched.
+
+    Each case is integrated with its own step count (:func:`check_steps`); cases of
+    one step count are one batch. Every operation is elementwise over the batch, so a
+    case's verdict does not depend on the cases beside it.
+
+    Parameters
+    ----------
+    k_R, k_Y, k_P : array_like, shape (N,)
+        Inertia ratios of the configured attitudes.
+    e : array_like, shape (N,)
+        Eccentricities (in (0, MAX_ECCENTRICITY] where assessed).
+    where : array_like of bool, shape (N,)
+        The cases to assess.
+
+    Returns
+    -------
+    EccentricColumns
+    """
+    kr, ky, kp, ecc = (np.asarray(x, dtype=np.float64).reshape(-1) for x in (k_R, k_Y, k_P, e))
+    run = np.asarray(where, dtype=bool).reshape(-1)
+    n = kr.size
+    nan = np.full(n, np.nan)
+    cols: dict[str, np.ndarray] = {
+        "pitch_forced_amplitude_deg": nan.copy(),
+        "pitch_periodic_amplitude_deg": nan.copy(),
+        "pitch_linear_trace": nan.copy(),
+        "pitch_linear_stable": np.zeros(n, dtype=bool),
+        "pitch_periodic_trace": nan.copy(),
+        "pitch_periodic_stable": np.zeros(n, dtype=bool),
+        "periodic_found": np.zeros(n, dtype=bool),
+        "periodic_unique": np.zeros(n, dtype=bool),
+        "roll_yaw_multipliers": np.full((n, 4), np.nan + 0j),
+        "roll_yaw_max_multiplier_abs": nan.copy(),
+        "roll_yaw_stable": np.zeros(n, dtype=bool),
+        "resonance": np.zeros(n, dtype=bool),
+        "pitch_periodic_rate0": nan.copy(),
+    }
+    todo = np.flatnonzero(run)
+    steps = check_steps(ecc[todo]) if todo.size else np.zeros(0, dtype=np.int64)
+    for count in np.unique(steps):
+        idx = todo[steps == count]
+        k, y, p, x = kr[idx], ky[idx], kp[idx], ecc[idx]
+        lin = linear_pitch(p, x, int(count))
+        per = periodic_pitch(p, x, int(count))
+        ry = roll_yaw_floquet(k, y, x, int(count))
+        first = np.degrees(forced_amplitude_first_order(p, x))
+        known = per.found & per.unique
+        cols["pitch_forced_amplitude_deg"][idx] = first
+        cols["pitch_periodic_amplitude_deg"][idx] = np.where(
+            known, np.degrees(per.amplitude_rad), np.nan
+        )
+        cols["pitch_linear_trace"][idx] = lin.trace
+        cols["pitch_linear_stable"][idx] = lin.stable
+        cols["pitch_periodic_trace"][idx] = np.where(known, per.trace, np.nan)
+        cols["pitch_periodic_stable"][idx] = known & per.stable
+        cols["periodic_found"][idx] = per.found
+        cols["periodic_unique"][idx] = per.unique
+        cols["roll_yaw_multipliers"][idx] = ry.multipliers
+        cols["roll_yaw_max_multiplier_abs"][idx] = ry.max_abs
+        cols["roll_yaw_stable"][idx] = ry.stable
+        cols["resonance"][idx] = (np.abs(p - 1.0 / 3.0) < RESONANCE_WINDOW) & (
+            first > RESONANCE_AMPLITUDE_DEG
+        )
+        cols["pitch_periodic_rate0"][idx] = np.where(known, per.rate0, np.nan)
+    return EccentricColumns(eccentricity=np.where(run, ecc, np.nan), assessed=run, **cols)
+
+
 def eccentric_verdict(k_R: float, k_Y: float, k_P: float, e: float) -> EccentricVerdict:
     """Return the Floquet verdict of one configured attitude in an eccentric orbit.
+
+    The batch of one of :func:`eccentric_columns`.
 
     Parameters
     ----------
@@ -196,26 +360,4 @@ def eccentric_verdict(k_R: float, k_Y: float, k_P: float, e: float) -> Eccentric
     -------
     EccentricVerdict
     """
-    steps = CHECK_STEPS_FACTOR * steps_for(e)
-    lin = linear_pitch(k_P, e, steps)
-    per = periodic_pitch(k_P, e, steps)
-    ry = roll_yaw_floquet(k_R, k_Y, e, steps)
-    first = float(np.degrees(forced_amplitude_first_order(k_P, e)))
-    found, unique = bool(per.found), bool(per.unique)
-    known = found and unique
-    return EccentricVerdict(
-        eccentricity=e,
-        pitch_forced_amplitude_deg=first,
-        pitch_periodic_amplitude_deg=float(np.degrees(per.amplitude_rad)) if known else None,
-        pitch_linear_trace=float(lin.trace),
-        pitch_linear_stable=bool(lin.stable),
-        pitch_periodic_trace=float(per.trace) if known else None,
-        pitch_periodic_stable=bool(per.stable) if known else None,
-        periodic_found=found,
-        periodic_unique=unique,
-        roll_yaw_multipliers=np.asarray(ry.multipliers),
-        roll_yaw_max_multiplier_abs=float(ry.max_abs),
-        roll_yaw_stable=bool(ry.stable),
-        resonance=abs(k_P - 1.0 / 3.0) < RESONANCE_WINDOW and first > RESONANCE_AMPLITUDE_DEG,
-        pitch_periodic_rate0=float(per.rate0) if known else None,
-    )
+    return eccentric_columns([k_R], [k_Y], [k_P], [e], [True]).row(0)

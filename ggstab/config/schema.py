@@ -15,12 +15,9 @@ from typing import Annotated, ClassVar, Literal
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field
 from pydantic_core import PydanticCustomError
 
-#: Bounds of positive quantities (moments, masses, sizes, orbit values, mu): squares
-#: and products of them stay finite and normal in float64, and no real mass property
-#: or orbit comes near either end in SI-derived units.
-POSITIVE_RANGE = (1e-30, 1e30)
-#: Largest magnitude of a signed number (tensor entries, positions, angles, altitude).
-SIGNED_MAX = 1e30
+from ggstab.core.limits import POSITIVE_RANGE as POSITIVE_RANGE  # the core's limits
+from ggstab.core.limits import SIGNED_MAX as SIGNED_MAX
+
 #: Smallest nonzero magnitude of a signed number: below it (subnormal numbers start
 #: at 2.2e-308) a value has lost precision, and nothing physical is that small.
 SIGNED_MIN = 1e-300

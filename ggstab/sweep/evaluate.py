@@ -1,11 +1,13 @@
-"""Evaluate many variants of a base spacecraft at once (vectorized over cases).
+"""Evaluate many variants of a base spacecraft at once: a thin adapter to the one assessment.
 
 A chunk of cases is a dict of parameter arrays; the base config supplies every
-other number. Invalid variants (a non-positive size or mass, moments breaking the
-triangle inequality, a non-positive-definite tensor, an orbit below the surface, a
-negative damping, rings as heavy as the body about their axis, a wheel momentum, a
-damping or a ring inertia outside the limits a config has) are data, not errors:
-they get ``valid = False`` and region ``nonphysical``.
+other number. :func:`case_batch` makes it a :class:`~ggstab.assess.batch.CaseBatch`,
+:func:`~ggstab.assess.batch.assess` gives the verdict ``check`` gives, and
+:func:`evaluate` names its columns. Invalid variants (a non-positive size or
+mass, moments breaking the triangle inequality, a non-positive-definite tensor, an
+orbit below the surface, a negative damping, rings as heavy as the body about their
+axis, a wheel momentum, a damping or a ring inertia outside the limits a config has)
+are data, not errors: they get ``valid = False`` and region ``nonphysical``.
 
 With a pitch wheel or a damping (in the base, or swept), the verdict is the damped
 one, as ``check`` gives it: ``stable`` is ``growth_over_omega <= 0``
@@ -19,26 +21,11 @@ from typing import Any
 
 import numpy as np
 
-from ggstab.core.body.physical import is_rigid_body
+from ggstab.assess.batch import CaseBatch, assess
 from ggstab.core.body.shapes import Component, body_properties
-from ggstab.core.body.tensor import principal_axes
-from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import (
-    MAX_RING_RATE_OVER_OMEGA,
-    damping_robust,
-    gyrostat_growth,
-    ring_rate_over_omega,
-    rings_fit,
-    stability_codes,
-)
 from ggstab.core.orbit import circular_orbit
-from ggstab.core.rigid.classifier import classify
-from ggstab.core.rigid.margin import stability_margin
-from ggstab.core.rigid.ratios import k_pitch, k_ratios
-from ggstab.core.rigid.regions import Region, is_stable
-from ggstab.core.rigid.roots import MODES, mode_summary
+from ggstab.core.rigid.roots import MODES
 from ggstab.core.types import FloatArray
-from ggstab.sweep.paths import POSITIVE_RANGE, SIGNED_MAX
 from ggstab.sweep.spec import SweepSpec
 
 
@@ -93,9 +80,13 @@ def _tensors(
 
 
 def _omega(
-    spec: SweepSpec, values: dict[str, np.ndarray], n: int
+    spec: SweepSpec, values: dict[str, np.ndarray], n: int, e: FloatArray
 ) -> tuple[np.ndarray | None, np.ndarray]:
-    """Return the orbit rate per case (or None without an orbit) and a validity mask."""
+    """Return the orbit rate per case (or None without an orbit) and a validity mask.
+
+    An eccentric orbit's size is its semi-major axis a, its rate the mean motion; its
+    perigee a (1 − e) must clear the surface, as ``check`` requires.
+    """
     orbit = spec.base.orbit
     if orbit is None:
         return None, np.ones(n, dtype=bool)
@@ -111,7 +102,12 @@ def _omega(
         get("size", orbit.size_value),
         None if radius is None else get("body_radius", radius),
     )
-    return resolved.omega_rad_s, resolved.valid
+    valid = resolved.valid
+    if radius is not None:
+        body = get("body_radius", radius)
+        with np.errstate(invalid="ignore"):
+            valid = valid & (resolved.radius_m * (1.0 - e) > body)
+    return resolved.omega_rad_s, valid
 
 
 def gyrostat(spec: SweepSpec) -> bool:
@@ -147,48 +143,58 @@ def wheel_and_rings(
     return (np.full(n, sc.wheel_momentum_N_m_s) if wheel is None else wheel), inertia, damping
 
 
-def _rings_valid(spec: SweepSpec, tensor: FloatArray, inertia: FloatArray) -> np.ndarray:
-    """Cases whose rings are positive, and lighter than the body about each ring's axis."""
-    low, high = POSITIVE_RANGE  # check's bounds on a ring's inertia
-    valid = np.asarray(np.all((inertia >= low) & (inertia <= high), axis=0), dtype=bool)
-    axes = [d.axis for d in spec.base.spacecraft.dampers]
-    if axes:
-        moments = np.moveaxis(np.diagonal(tensor, axis1=1, axis2=2), -1, 0)
-        valid &= np.all(rings_fit(axes, inertia, moments), axis=0)
-    return valid
+def eccentric(spec: SweepSpec) -> bool:
+    """Whether an orbit of the sweep is eccentric (the base's, or a swept eccentricity)."""
+    orbit = spec.base.orbit
+    swept = any(p.path.target == ("orbit", "eccentricity") for p in spec.parameters)
+    return swept or (orbit is not None and orbit.eccentricity > 0.0)
 
 
-def _damped(
-    spec: SweepSpec,
-    body: FloatArray,
-    omega: FloatArray,
-    gyro: tuple[FloatArray, FloatArray, FloatArray],
-    rigid_growth: FloatArray,
-    valid: np.ndarray,
-) -> tuple[FloatArray, np.ndarray]:
-    """Return the damped growth over Ω and the damping-robustness of the valid cases.
-
-    NaN and False for the others (they are not bodies, or have no valid rings).
-    """
+def case_batch(spec: SweepSpec, values: dict[str, np.ndarray]) -> CaseBatch:
+    """Return a chunk's cases as the batch :func:`~ggstab.assess.batch.assess` takes."""
+    n = len(next(iter(values.values())))
     sc = spec.base.spacecraft
-    wheel, ring_inertia, ring_damping = (x[..., valid] for x in gyro)
-    run = np.flatnonzero(valid)
-    moments = np.stack([body[run, i] for i in sc.attitude], axis=-1)  # on (o1, o2, o3)
-    h = wheel / omega[run]
-    dampers = None
-    if sc.dampers:
-        axes = np.array(sc.flight_damper_axes())
-        dampers = RingDampers(axes, ring_inertia, ring_damping / omega[run])
-    growth = np.full(valid.size, np.nan)
-    robust = np.zeros(valid.size, dtype=bool)
-    if run.size:
-        growth[run] = gyrostat_growth(moments, h, dampers, rigid_growth=rigid_growth[run])
-        robust[run] = damping_robust(moments, h)
-    return growth, robust
+    tensor, valid = _tensors(spec, values, n)
+    wheel, ring_inertia, ring_damping = wheel_and_rings(spec, values, n)
+    e = _eccentricity(spec, values, n)
+    omega, orbit_ok = _omega(spec, values, n, e)
+    return CaseBatch(
+        tensor_kg_m2=tensor,
+        principal=sc.principal,
+        attitude=sc.attitude,
+        omega_rad_s=omega,
+        eccentricity=e,
+        wheel_N_m_s=wheel,
+        ring_axes=tuple(d.axis for d in sc.dampers),
+        ring_inertia_kg_m2=ring_inertia,
+        ring_damping_N_m_s=ring_damping,
+        valid=valid & orbit_ok,
+    )
+
+
+def _eccentricity(spec: SweepSpec, values: dict[str, np.ndarray], n: int) -> FloatArray:
+    orbit = spec.base.orbit
+    col = parameter_si(values, spec, ("orbit", "eccentricity"))
+    if col is not None:
+        return np.asarray(col, dtype=np.float64)
+    return np.full(n, 0.0 if orbit is None else orbit.eccentricity)
+
+
+#: Columns of the eccentric-orbit verdict, from :class:`~ggstab.assess.eccentric.EccentricColumns`.
+ECCENTRIC_COLUMNS = (
+    "eccentricity",
+    "pitch_forced_amplitude_deg",
+    "pitch_periodic_amplitude_deg",
+    "pitch_linear_trace",
+    "pitch_periodic_trace",
+    "pitch_periodic_stable",
+    "roll_yaw_max_multiplier_abs",
+    "roll_yaw_stable",
+)
 
 
 def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """Analyse a chunk of cases.
+    """Analyse a chunk of cases: :func:`~ggstab.assess.batch.assess` of its batch, as columns.
 
     Parameters
     ----------
@@ -200,72 +206,55 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
     -------
     dict of ndarray
         Columns ``valid``, ``I1_kg_m2``..``I3_kg_m2`` (on roll, pitch, yaw), ``k_R``,
-        ``k_Y``, ``k_P``, ``region_code``, ``stable``, ``margin``, the frequency
-        (and, with an orbit, the period) of each mode, ``max_growth_rate_over_omega``
-        (the rigid body's) and ``omega_rad_s`` when the orbit is known. With a wheel or
-        a damping (:func:`gyrostat`) also ``growth_over_omega`` (the largest real part
-        of all roots over Ω, the rings' included), ``damping_robust`` and
-        ``stability_code`` (:class:`~ggstab.core.motion.gyrostat.Stability`); ``stable``
-        is then the damped verdict.
+        ``k_Y``, ``k_P``, ``region_code`` (the rigid body's, circular orbit),
+        ``stable`` (the verdict ``check`` gives), ``margin``, the frequency (and, with
+        an orbit, the period) of each mode of the spacecraft as configured,
+        ``max_growth_rate_over_omega`` (the rigid body's) and ``omega_rad_s`` when the
+        orbit is known. With a wheel or a damping (:func:`gyrostat`) or an eccentric
+        orbit (:func:`eccentric`) also ``growth_over_omega`` (the largest real part of
+        all roots over Ω, the rings' included; the Floquet exponent when e > 0),
+        ``damping_robust`` and ``stability_code``
+        (:class:`~ggstab.core.motion.gyrostat.Stability`); with an eccentric orbit the
+        :data:`ECCENTRIC_COLUMNS` too.
     """
-    n = len(next(iter(values.values())))
-    tensor, valid = _tensors(spec, values, n)
-    gyro = wheel_and_rings(spec, values, n)
-    wheel, ring_inertia, ring_damping = gyro
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        valid &= np.all(np.isfinite(tensor), axis=(-1, -2))
-        valid &= _rings_valid(spec, tensor, ring_inertia)
-        # check's bounds: past them the roots are rounding noise, not a verdict
-        valid &= np.abs(wheel) <= SIGNED_MAX
-        valid &= np.all((ring_damping >= 0.0) & (ring_damping <= SIGNED_MAX), axis=0)
-        safe = np.where(valid[:, None, None], tensor, np.eye(3))
-        body = principal_axes(safe, diagonal=spec.base.spacecraft.principal).moments
-        valid &= is_rigid_body(body)  # the rule check applies, from the core
-        body[~valid] = np.nan  # no moments for a variant that is not a body
-        i1, i2, i3 = (body[:, i] for i in spec.base.spacecraft.attitude)
-        omega, orbit_ok = _omega(spec, values, n)
-        valid &= orbit_ok
-        if omega is not None and ring_damping.size:  # a locked ring, as check refuses
-            rate = ring_rate_over_omega(ring_damping / omega, ring_inertia)
-            valid &= np.all(rate <= MAX_RING_RATE_OVER_OMEGA, axis=0)
-        k_R, k_Y = k_ratios(i1, i2, i3)
-        k_P = k_pitch(i1, i2, i3)
-        nan = ~valid
-        for arr in (k_R, k_Y, k_P):
-            arr[nan] = np.nan
-        codes = classify(k_R, k_Y, k_P=k_P)
-        codes[nan] = Region.NONPHYSICAL
-        margin = stability_margin(k_R, k_Y, k_P=k_P)
-        modes = mode_summary(k_R, k_Y, k_P=k_P)
+    batch = case_batch(spec, values)
+    a = assess(batch)
+    valid = a.valid
+    i1, i2, i3 = (a.moments[:, k] for k in range(3))
     cols: dict[str, np.ndarray] = {
         "valid": valid,
         "I1_kg_m2": i1,
         "I2_kg_m2": i2,
         "I3_kg_m2": i3,
-        "k_R": k_R,
-        "k_Y": k_Y,
-        "k_P": k_P,
-        "region_code": codes,
-        "stable": is_stable(codes),
-        "margin": margin,
+        "k_R": a.k_R,
+        "k_Y": a.k_Y,
+        "k_P": a.k_P,
+        "region_code": a.region,
+        "stable": a.stable,
+        "margin": a.margin,
     }
+    frequency = a.mode_frequency
     for m, name in enumerate(MODES):
-        cols[f"{name.replace('-', '_')}_frequency_over_omega"] = modes.frequency[:, m]
-    cols["max_growth_rate_over_omega"] = modes.growth_rate.max(axis=-1)
-    if gyrostat(spec):
-        assert omega is not None  # a wheel or a damping needs an orbit (config, paths)
-        growth, robust = _damped(
-            spec, body, omega, gyro, cols["max_growth_rate_over_omega"], valid
-        )
-        cols["growth_over_omega"] = growth
-        cols["damping_robust"] = robust
-        cols["stability_code"] = stability_codes(growth, robust, valid)
-        with np.errstate(invalid="ignore"):
-            cols["stable"] = valid & (growth <= 0.0)
-    if omega is not None:
-        cols["omega_rad_s"] = np.where(valid, omega, np.nan)
+        cols[f"{name.replace('-', '_')}_frequency_over_omega"] = frequency[:, m]
+    cols["max_growth_rate_over_omega"] = a.rigid_growth
+    if gyrostat(spec) or eccentric(spec):
+        cols["growth_over_omega"] = a.growth
+        cols["damping_robust"] = a.damping_robust
+        cols["stability_code"] = a.stability
+    if a.eccentric is not None or eccentric(spec):
+        ecc = a.eccentric
+        for name in ECCENTRIC_COLUMNS:
+            if ecc is None:
+                flag = name.endswith("stable")
+                cols[name] = np.zeros(batch.n, dtype=bool) if flag else np.full(batch.n, np.nan)
+            else:
+                cols[name] = np.asarray(getattr(ecc, name))
+        if ecc is not None:
+            cols["eccentricity"] = np.where(valid, batch.eccentricity, np.nan)
+    if a.omega_rad_s is not None:
+        cols["omega_rad_s"] = a.omega_rad_s
         for m, name in enumerate(MODES):
-            f = modes.frequency[:, m] * cols["omega_rad_s"]
+            f = frequency[:, m] * a.omega_rad_s
             with np.errstate(divide="ignore", invalid="ignore"):
                 cols[f"{name.replace('-', '_')}_period_s"] = np.where(f > 0, 2 * np.pi / f, np.nan)
     return cols

@@ -137,15 +137,6 @@ def load_spec(path: str | Path) -> SweepSpec:
         inline = model.base
         base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
 
-    if base.orbit is not None and base.orbit.eccentricity > 0.0:
-        # The sweep's evaluation is the circular orbit's: refuse rather than mislead.
-        issues.append(
-            ConfigIssue(
-                "sweep.base",
-                "the base's orbit is eccentric, which sweeps do not evaluate yet (their "
-                "verdict would be the circular orbit's); check it with ggstab check",
-            )
-        )
     simulation = None
     if model.simulation is not None:
         simulation, problems = _simulation(model.simulation, base)

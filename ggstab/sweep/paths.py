@@ -118,7 +118,12 @@ def sweepable(case: Case, simulation: SweepSimulation | None = None) -> dict[str
     orbit = case.orbit
     if orbit is not None:
         key, factor = next((k, f) for k, (q, f) in ORBIT_SIZE_KEYS.items() if q == orbit.size)
+        if orbit.eccentricity > 0.0:
+            key = "semi_major_axis_km"  # an eccentric orbit's size, as check resolves it
         add(f"orbit.{key}", ("orbit", "size"), orbit.size_value / factor, True, factor)
+        if orbit.eccentricity > 0.0 or orbit.size == "radius_m":
+            # The semi-major axis stays as resolved (a perigee altitude becomes a).
+            add("orbit.eccentricity", ("orbit", "eccentricity"), orbit.eccentricity, False)
         if orbit.body is None:
             add("orbit.mu_km3_s2", ("orbit", "mu"), orbit.mu_m3_s2 / KM3, True, KM3)
             if orbit.body_radius_m is not None:

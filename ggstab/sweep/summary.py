@@ -17,7 +17,7 @@ import numpy as np
 
 from ggstab.core.motion.gyrostat import Stability
 from ggstab.core.rigid.regions import REGIONS, Region
-from ggstab.sweep.evaluate import gyrostat
+from ggstab.sweep.evaluate import eccentric, gyrostat
 from ggstab.sweep.simulation import ANGLE_COLUMNS
 from ggstab.sweep.spec import SweepSpec
 
@@ -165,8 +165,8 @@ class Summary:
 
     @property
     def gyrostat(self) -> bool:
-        """A wheel or a damping acts: crossings and intervals follow the damped verdict."""
-        return gyrostat(self.spec)
+        """A wheel, a damping or an eccentric orbit: crossings follow the stability class."""
+        return gyrostat(self.spec) or eccentric(self.spec)
 
     @property
     def code_column(self) -> str:

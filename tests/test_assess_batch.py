@@ -1,0 +1,185 @@
+"""The one assessment: a case's row does not depend on its batch, and sweeps take every
+input check takes (eccentric bases and a swept eccentricity among them)."""
+
+from __future__ import annotations
+
+from dataclasses import fields, replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from helpers import write
+
+from ggstab.assess.analysis import analyze
+from ggstab.assess.batch import Assessment, CaseBatch, assess
+from ggstab.assess.eccentric import EccentricColumns
+from ggstab.config import load_case
+from ggstab.core.motion.gyrostat import Stability
+from ggstab.core.rigid.regions import Region
+from ggstab.sweep.evaluate import evaluate
+from ggstab.sweep.load import load_spec
+
+
+def _bits(x: object) -> bytes:
+    return np.ascontiguousarray(np.asarray(x)).tobytes()
+
+
+def _row(a: Assessment | EccentricColumns, i: int) -> dict[str, bytes]:
+    out: dict[str, bytes] = {}
+    for f in fields(a):
+        v = getattr(a, f.name)
+        if v is None or isinstance(v, bool):
+            continue
+        if isinstance(v, EccentricColumns):
+            out.update({f"eccentric.{k}": b for k, b in _row(v, i).items()})
+        elif hasattr(v, "__dataclass_fields__"):
+            out.update({f"{f.name}.{g.name}": _bits(getattr(v, g.name)[i]) for g in fields(v)})
+        else:
+            out[f.name] = _bits(np.asarray(v)[i])
+    return out
+
+
+def _batch(rng: np.random.Generator, n: int, e: np.ndarray) -> CaseBatch:
+    abc = rng.uniform(0.5, 500.0, (n, 3))
+    moments = np.stack([abc[:, 1] + abc[:, 2], abc[:, 0] + abc[:, 2], abc[:, 0] + abc[:, 1]], -1)
+    tensor = np.zeros((n, 3, 3))
+    tensor[:, [0, 1, 2], [0, 1, 2]] = moments
+    rigid = e > 0.0
+    wheel = np.where(rigid, 0.0, rng.choice([0.0, 1e-4, -3e-5], n))
+    return CaseBatch(
+        tensor_kg_m2=tensor,
+        principal=True,
+        attitude=(0, 1, 2),
+        omega_rad_s=np.full(n, 1.0e-3),
+        eccentricity=e,
+        wheel_N_m_s=wheel,
+        ring_axes=(2,),
+        ring_inertia_kg_m2=(0.05 * moments[:, 2])[None],
+        ring_damping_N_m_s=np.where(rigid, 0.0, rng.choice([0.0, 2e-6, 1e-5], n))[None],
+        valid=np.ones(n, dtype=bool),
+    )
+
+
+def _one(batch: CaseBatch, i: int) -> CaseBatch:
+    def take(x: np.ndarray | None, axis: int = 0) -> np.ndarray | None:
+        return None if x is None else np.take(x, [i], axis=axis)
+
+    return replace(
+        batch,
+        tensor_kg_m2=take(batch.tensor_kg_m2),
+        omega_rad_s=take(batch.omega_rad_s),
+        eccentricity=take(batch.eccentricity),
+        wheel_N_m_s=take(batch.wheel_N_m_s),
+        ring_inertia_kg_m2=take(batch.ring_inertia_kg_m2, 1),
+        ring_damping_N_m_s=take(batch.ring_damping_N_m_s, 1),
+        valid=take(batch.valid),
+    )
+
+
+def test_a_cases_row_is_the_same_bits_alone_and_in_a_batch() -> None:
+    """Every column of every case, wheel, rings and eccentric orbits included."""
+    rng = np.random.default_rng(18)
+    e = np.array([0.0, 0.0, 0.0, 0.0, 0.03, 0.2, 0.0, 0.6, 0.0, 0.0])
+    batch = _batch(rng, e.size, e)
+    together = assess(batch, orientations=True)
+    assert together.eccentric is not None
+    assert np.any(together.augmented) and np.any(~together.augmented)
+    for i in range(batch.n):
+        alone = assess(_one(batch, i), orientations=True)
+        mine, theirs = _row(together, i), _row(alone, 0)
+        if alone.eccentric is None:  # a circular case alone has no eccentric columns
+            mine = {k: v for k, v in mine.items() if not k.startswith("eccentric.")}
+        assert mine == theirs, i
+
+
+def test_a_wheel_in_an_eccentric_orbit_is_invalid_as_check_refuses_it() -> None:
+    batch = _batch(np.random.default_rng(1), 2, np.zeros(2))
+    batch = replace(batch, eccentricity=np.array([0.1, 0.1]), wheel_N_m_s=np.array([0.0, 1e-3]))
+    batch = replace(batch, ring_damping_N_m_s=np.zeros((1, 2)))
+    a = assess(batch)
+    assert a.valid.tolist() == [True, False]
+    assert int(a.stability[1]) == Stability.NONPHYSICAL
+
+
+# k_P = 1/12: the pitch band of the eccentric example (configs/eccentric-band.toml).
+ECCENTRIC_BASE = """
+[spacecraft]
+name = "band"
+inertia_kg_m2 = [100.0, 120.0, 90.0]
+[orbit]
+eccentricity = {e}
+semi_major_axis_km = 7500.0
+"""
+
+
+def test_sweep_over_an_eccentric_base_is_checks_verdict(tmp_path: Path) -> None:
+    """A sweep of e (an eccentric base) gives, case by case, the bits check gives."""
+    values = [0.0, 0.01, 0.02, 0.05, 0.12]
+    base = write(tmp_path, "base.toml", ECCENTRIC_BASE.format(e=0.05))
+    spec = load_spec(
+        write(
+            tmp_path,
+            "s.toml",
+            f'[sweep]\nbase = "{base.name}"\nmode = "grid"\n'
+            f'[[sweep.parameters]]\npath = "orbit.eccentricity"\nvalues = {values}\n',
+        )
+    )
+    cols = evaluate(spec, {"orbit.eccentricity": np.array(values)})
+    assert cols["valid"].all()
+    for i, e in enumerate(values):
+        a = analyze(load_case(write(tmp_path, f"c{i}.toml", ECCENTRIC_BASE.format(e=e))))
+        assert a.stable == bool(cols["stable"][i]), e
+        assert _bits(a.growth_over_omega) == _bits(cols["growth_over_omega"][i]), e
+        assert a.stability == Stability(int(cols["stability_code"][i])).identifier
+        v = a.eccentric
+        if e == 0.0:
+            assert v is None and np.isnan(cols["pitch_linear_trace"][i])
+            continue
+        assert v is not None
+        assert _bits(v.pitch_linear_trace) == _bits(cols["pitch_linear_trace"][i])
+        assert _bits(v.roll_yaw_max_multiplier_abs) == _bits(
+            cols["roll_yaw_max_multiplier_abs"][i]
+        )
+        assert v.roll_yaw_stable == bool(cols["roll_yaw_stable"][i])
+    # The eccentric verdict differs from the circular region somewhere in this range.
+    assert int(cols["region_code"][0]) == Region.LAGRANGE
+    assert cols["stable"].tolist() != [True] * len(values)
+
+
+def test_sweeping_the_semi_major_axis_of_an_eccentric_base(tmp_path: Path) -> None:
+    base = write(tmp_path, "base.toml", ECCENTRIC_BASE.format(e=0.1))
+    spec = load_spec(
+        write(
+            tmp_path,
+            "s.toml",
+            f'[sweep]\nbase = "{base.name}"\nmode = "grid"\n'
+            '[[sweep.parameters]]\npath = "orbit.semi_major_axis_km"\n'
+            "values = [7000.0, 7500.0]\n",
+        )
+    )
+    cols = evaluate(spec, {"orbit.semi_major_axis_km": np.array([7000.0, 7500.0])})
+    # a (1 - e) = 6300 km is below the Earth's surface; 6750 km is above it.
+    assert cols["valid"].tolist() == [False, True]
+    a = analyze(load_case(base))
+    assert _bits(a.growth_over_omega) == _bits(cols["growth_over_omega"][1])
+
+
+@pytest.mark.parametrize("h", [0.0, 2e-3])
+def test_the_analysis_reports_the_systems_modes_and_the_rigid_ones_beside(
+    tmp_path: Path, h: float
+) -> None:
+    text = (
+        "[spacecraft]\ninertia_kg_m2 = [10.0, 8.0, 9.5]\n[orbit]\naltitude_km = 700.0\n"
+        f"[wheel]\nmomentum_N_m_s = {h}\n"
+    )
+    a = analyze(load_case(write(tmp_path, "w.toml", text)))
+    rigid = [m.frequency_over_omega for m in a.rigid_modes]
+    system = [m.frequency_over_omega for m in a.modes]
+    assert system[0] == rigid[0]  # a pitch wheel leaves pitch alone
+    if h == 0.0:
+        assert system == rigid
+    else:
+        assert system[1:] != rigid[1:]
+        # The system's modes are the roots of the system: each is one of its roots.
+        for m in a.modes:
+            assert np.min(np.abs(a.roots_over_omega - m.root_over_omega)) == 0.0
