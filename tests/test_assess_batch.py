@@ -180,6 +180,69 @@ def test_the_analysis_reports_the_systems_modes_and_the_rigid_ones_beside(
         assert system == rigid
     else:
         assert system[1:] != rigid[1:]
-        # The system's modes are the roots of the system: each is one of its roots.
+        # The system's modes are roots of the system (a real part within the growth
+        # tolerance of the axis is put on it), and no mode is the rigid body's.
         for m in a.modes:
-            assert np.min(np.abs(a.roots_over_omega - m.root_over_omega)) == 0.0
+            assert np.min(np.abs(a.roots_over_omega - m.root_over_omega)) <= 1e-9
+        # Independently: the wheel's roll–yaw roots solve det(λ² M + λ G + K) = 0.
+        i1, i2, i3 = a.moments_kg_m2
+        hw = a.wheel_over_omega
+        g, k1, k3 = i1 + i3 - i2 - hw, 4.0 * (i2 - i3) + hw, i2 - i1 + hw
+        for m in a.modes[1:]:
+            lam = m.root_over_omega
+            det = (lam**2 * i1 + k1) * (lam**2 * i3 + k3) + (lam * g) ** 2
+            assert abs(det) <= 1e-9 * (i1 * i3)
+
+
+WHEEL_DAMPER = """
+[spacecraft]
+name = "wheel and ring"
+inertia_kg_m2 = [150.0, 99.0, 102.0]
+[orbit]
+altitude_km = 800.0
+[wheel]
+momentum_N_m_s = {h}
+[[damper]]
+kind = "ring"
+axis = "b3"
+inertia_kg_m2 = 5.0
+damping_N_m_s = 0.005
+"""
+
+
+@pytest.mark.parametrize(
+    "text",
+    [WHEEL_DAMPER.format(h=0.0), WHEEL_DAMPER.format(h=0.1), ECCENTRIC_BASE.format(e=0.02)],
+    ids=["damped", "wheel-and-damper", "eccentric"],
+)
+def test_check_sweep_and_simulate_give_one_verdict(tmp_path: Path, text: str) -> None:
+    """The same bits from check, from a sweep's row (with [simulation]) and from simulate."""
+    from ggstab.domain import SimulationSettings
+    from ggstab.simulate.run import plan, simulate
+    from ggstab.sweep.chunks import compute
+
+    base = write(tmp_path, "base.toml", text)
+    case = load_case(base)
+    a = analyze(case)
+    settings = SimulationSettings(orbits=0.5, samples_per_orbit=40)
+    (sim,) = simulate([plan(case, settings)], settings)
+    spec = load_spec(
+        write(
+            tmp_path,
+            "s.toml",
+            f'[sweep]\nbase = "{base.name}"\nmode = "zip"\n'
+            '[[sweep.parameters]]\npath = "spacecraft.inertia_kg_m2[0]"\n'
+            f"values = [{float(a.moments_kg_m2[0])!r}]\n"
+            "[simulation]\norbits = 0.5\nsamples_per_orbit = 40\n",
+        )
+    )
+    _, cols = compute(spec, 0, 1)
+    assert a.stable == bool(cols["stable"][0]) == sim.linear_stable
+    assert _bits(a.growth_over_omega) == _bits(cols["growth_over_omega"][0])
+    assert a.stability == Stability(int(cols["stability_code"][0])).identifier
+    if a.eccentric is not None:
+        assert _bits(sim.linear_growth_over_omega) == _bits(a.growth_over_omega)
+    # The sweep simulated the case from the same inputs simulate built.
+    assert not np.ma.is_masked(cols["sim_bounded"][0])
+    assert bool(cols["sim_bounded"][0]) == sim.bounded
+    np.testing.assert_array_equal(cols["sim_max_pitch_deg"][0], np.degrees(sim.max_abs_rad[1]))

@@ -424,6 +424,8 @@ def _system_modes(
         first = pair[:, 0]  # largest real part of the pair; of a conjugate pair, Im >= 0
         mode[:, m] = np.where(first.imag < 0.0, np.conj(first), first)
     mode[~regular] = np.nan
+    # A root within the growth tolerance of the imaginary axis is on it (as the verdict).
+    mode = np.where(np.abs(mode.real) <= GROWTH_TOLERANCE, 1j * mode.imag, mode)
     # Failing modes, as check has always named them: each growing root (by decreasing
     # real part) is pitch where its eigenvector is more pitch than roll–yaw, else
     # roll–yaw, oscillatory when it has an imaginary part.

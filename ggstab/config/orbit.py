@@ -22,6 +22,7 @@ from ggstab.config.schema import (
     OrbitModel,
 )
 from ggstab.core.eccentric.stepper import MAX_ECCENTRICITY
+from ggstab.core.limits import eccentricity_ellipse, eccentricity_valid, rigid_if_eccentric
 from ggstab.core.orbit import BODIES, circular_orbit, mean_motion, semi_major_axis_from_perigee
 from ggstab.domain import Orbit
 from ggstab.errors import ConfigIssue
@@ -146,14 +147,14 @@ def build_orbit(model: OrbitModel | None) -> tuple[Orbit | None, list[ConfigIssu
 def _eccentric_shape_issues(e: float, given: list[str], eccentric: list[str]) -> list[ConfigIssue]:
     """Problems of an ``[orbit]`` with ``eccentricity``: its value and its size keys."""
     issues: list[ConfigIssue] = []
-    if not 0.0 <= e < 1.0:
+    if not bool(eccentricity_ellipse(e)):
         issues.append(
             ConfigIssue(
                 "orbit.eccentricity",
                 f"expected a number in [0, 1) (0 circular, below 1 an ellipse), got {e:g}",
             )
         )
-    elif e > MAX_ECCENTRICITY:
+    elif not bool(eccentricity_valid(e)):
         issues.append(
             ConfigIssue(
                 "orbit.eccentricity",
@@ -244,12 +245,13 @@ def eccentric_rigid_issues(model: ConfigModel) -> list[ConfigIssue]:
     there would silently be the rigid one.
     """
     orbit = model.orbit
-    if orbit is None or orbit.eccentricity is None or orbit.eccentricity <= 0.0:
+    if orbit is None or orbit.eccentricity is None:
         return []
-    wheel = model.wheel is not None and model.wheel.momentum_N_m_s != 0.0
-    damped = any(d.damping_N_m_s > 0.0 for d in model.damper or [])
-    if not (wheel or damped):
-        return []
+    momentum = 0.0 if model.wheel is None else model.wheel.momentum_N_m_s
+    damping = [d.damping_N_m_s for d in model.damper or []]
+    if bool(rigid_if_eccentric([orbit.eccentricity], [momentum], [[c] for c in damping])[0]):
+        return []  # the core's rule (:func:`~ggstab.core.limits.rigid_if_eccentric`)
+    wheel = momentum != 0.0
     what = "a [wheel] momentum" if wheel else "a damping [[damper]]"
     return [
         ConfigIssue(

@@ -20,6 +20,7 @@ from ggstab.core.body.physical import (
     body_defect,
 )
 from ggstab.core.body.shapes import Component, body_properties
+from ggstab.core.limits import ring_locked
 from ggstab.core.motion.gyrostat import (
     MAX_RING_RATE_OVER_OMEGA,
     ring_rate_over_omega,
@@ -231,14 +232,19 @@ def damper_name(index: int, name: str | None) -> str:
 def locked_ring_issues(model: ConfigModel, omega_rad_s: float | None) -> list[ConfigIssue]:
     """Return the rings damped so hard that they are locked to the body.
 
-    The rule is :data:`~ggstab.core.motion.gyrostat.MAX_RING_RATE_OVER_OMEGA`.
+    The rule is the core's :func:`~ggstab.core.limits.ring_locked` (the mask sweeps
+    apply); this words the rings it finds.
     """
-    if omega_rad_s is None:
+    dampers = model.damper or []
+    if omega_rad_s is None or not dampers:
         return []
+    damping = np.array([d.damping_N_m_s for d in dampers], dtype=np.float64)
+    inertia = np.array([d.inertia_kg_m2 for d in dampers], dtype=np.float64)
+    locked = ring_locked(damping, inertia, omega_rad_s)
     issues = []
-    for n, d in enumerate(model.damper or []):
+    for n, d in enumerate(dampers):
         rate = float(ring_rate_over_omega(d.damping_N_m_s / omega_rad_s, d.inertia_kg_m2))
-        if rate > MAX_RING_RATE_OVER_OMEGA:
+        if locked[n]:
             most = MAX_RING_RATE_OVER_OMEGA * d.inertia_kg_m2 * omega_rad_s
             issues.append(
                 ConfigIssue(

@@ -8,6 +8,7 @@ import json
 from collections.abc import Sequence
 from typing import Any
 
+from ggstab.core.rigid.regions import Region
 from ggstab.domain import ORBIT_AXES
 from ggstab.output.junit import TestCase, junit_xml
 from ggstab.output.records import CHECK_SCHEMA, Record
@@ -58,6 +59,9 @@ CSV_COLUMNS = (
     "roll_yaw_1_period_s",
     "roll_yaw_2_period_s",
     "max_growth_rate_over_omega",
+    # The verdict of the spacecraft as configured (wheel, dampers, orbit included).
+    "growth_over_omega",
+    "stability",
     "recommended_along_track",
     "recommended_orbit_normal",
     "recommended_radial",
@@ -130,6 +134,8 @@ def _csv_row(r: Record) -> dict[str, Any]:
         row[f"{stem}_frequency_over_omega"] = mode["frequency_over_omega"]
         row[f"{stem}_period_s"] = mode["period_s"]
     row["max_growth_rate_over_omega"] = max(m["growth_rate_over_omega"] for m in r["modes"])
+    row["growth_over_omega"] = r.get("growth_over_omega")
+    row["stability"] = r.get("stability")
     best = r["recommended_orientation"]
     if best is not None:
         for axis in ORBIT_AXES:
@@ -191,6 +197,8 @@ def _status(r: Record) -> str:
         return "stable"
     if r.get("eccentric") is not None:  # its verdict; the region is the circular orbit's
         return "CRITICAL" if r["eccentric"]["critical"] else "UNSTABLE"
+    if r.get("augmented") and r.get("region_code") != Region.NONPHYSICAL:
+        return "UNSTABLE"  # the wheel and dampers' verdict; the region is the rigid body's
     return str(r["region"]).upper()
 
 
@@ -237,6 +245,9 @@ def to_markdown(records: Sequence[Record]) -> str:
         )
         margin = "" if r["margin"] is None else f"{r['margin']:.4f}"
         region = markdown(r["region_detail"]) + _eccentric_note(r)
+        if r.get("augmented") and r.get("region_code") != Region.NONPHYSICAL:
+            stability = markdown(str(r["stability"]))
+            region = f"{stability} with the wheel and dampers (rigid: {region})"
         lines.append(
             f"| {markdown(r['source'])} | {markdown(r['name'])} | {_status(r)} "
             f"| {region} "

@@ -191,8 +191,13 @@ def _damped(a: Analysis) -> Record:
     roots: Any = a.damped_roots_over_omega if a.damped_roots_over_omega is not None else []
     e_fold = a.e_folding_orbits
     krein = a.krein
+    rigid = a.rigid_roots_over_omega
     return {
         "stability": a.stability,
+        "augmented": a.augmented,
+        "rigid_roots_over_omega": (
+            None if rigid is None else [[num(r.real), num(r.imag)] for r in rigid]
+        ),
         "damping_robust": a.damping_robust,
         "growth_over_omega": num(a.growth_over_omega),
         "growth_rate_per_s": None if omega is None else num(a.growth_over_omega * omega),

@@ -157,6 +157,8 @@ def _signed(x: float) -> str:
 
 
 def _root(r: complex) -> str:
+    if r.real < -1e-12:  # a damped mode: its pair is conjugate, not of opposite sign
+        return f"{r.real:.4f}±{abs(r.imag):.4f}i" if abs(r.imag) >= 1e-12 else f"{r.real:.6f}"
     if abs(r.real) < 1e-12:
         return f"±{r.imag:.6f}i"
     if abs(r.imag) < 1e-12:
@@ -166,8 +168,13 @@ def _root(r: complex) -> str:
 
 def _modes(a: Analysis) -> Table:
     omega = a.omega_rad_s
+    system = a.augmented and a.region.code != Region.NONPHYSICAL
     t = Table(
-        title="Characteristic roots λ and modes",
+        title=(
+            "Characteristic roots λ and modes, with the wheel and dampers (rigid body beside)"
+            if system
+            else "Characteristic roots λ and modes"
+        ),
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
@@ -179,7 +186,10 @@ def _modes(a: Analysis) -> Table:
     if omega is not None:
         t.add_column("period", justify="right", no_wrap=True)
         t.add_column("e-folding", justify="right", no_wrap=True)
-    for m in a.modes:
+    if system:
+        t.add_column("rigid ω/Ω", justify="right", no_wrap=True, style="dim")
+    rigid = a.rigid_modes or a.modes
+    for m, r in zip(a.modes, rigid, strict=True):
         row: list[str | Text] = [
             rich_text(m.name),
             _root(m.root_over_omega),
@@ -193,6 +203,8 @@ def _modes(a: Analysis) -> Table:
                 "—" if period is None else f"{period / 60:.2f} min",
                 "—" if fold is None else f"{fold / 60:.2f} min",
             ]
+        if system:
+            row.append(f"{r.frequency_over_omega:.6f}")
         t.add_row(*row)
     return t
 

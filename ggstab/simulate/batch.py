@@ -171,6 +171,7 @@ def simulate_batch(
     eccentricity: FloatArray | None = None,
     forced_amplitude_rad: FloatArray | None = None,
     forced_pitch_rate: FloatArray | None = None,
+    linear_stable: BoolArray | None = None,
 ) -> BatchResult:
     """Simulate B spacecraft from the given starts and judge each against linear theory.
 
@@ -199,6 +200,11 @@ def simulate_batch(
         moments and c/Ω; they start at rest relative to the body.
     eccentricity : ndarray, shape (B,), optional
         Elliptic orbits: τ is then the mean anomaly from perigee and Ω the mean motion.
+    linear_stable : ndarray of bool, shape (B,), optional
+        With a wheel or rings: the linear verdict of each case, from the one assessment
+        (:func:`ggstab.assess.batch.assess`, through
+        :func:`~ggstab.simulate.inputs.simulation_inputs`); without it, the largest
+        real part of the linear system's roots (:func:`gyrostat_growth`) decides.
     forced_amplitude_rad, forced_pitch_rate : ndarray, shape (B,), optional
         With ``eccentricity``: the amplitude of the forced periodic pitch libration
         and its pitch rate at perigee (dθ/dτ), 0 where there is none. The starts
@@ -259,9 +265,12 @@ def simulate_batch(
             x0 = np.concatenate([x0, np.zeros((n_rings, n_cases))])
         axes = () if model.dampers is None else tuple(int(k) for k in model.dampers.axis)
         growth, from_pitch = excited_growth(a, x0, axes)
-        rigid = mode_summary(*ratios[:2], k_P=ratios[2]).growth_rate.max(axis=-1)
-        with np.errstate(invalid="ignore"):
-            stable = gyrostat_growth(moments, wheel, model.dampers, rigid_growth=rigid) <= 0.0
+        if linear_stable is not None:
+            stable = np.asarray(linear_stable, dtype=bool)
+        else:
+            rigid = mode_summary(*ratios[:2], k_P=ratios[2]).growth_rate.max(axis=-1)
+            with np.errstate(invalid="ignore"):
+                stable = gyrostat_growth(moments, wheel, model.dampers, rigid_growth=rigid) <= 0.0
     else:
         a = linear_system(*ratios)
     with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows

@@ -18,9 +18,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-from numpy.typing import ArrayLike
 
-from ggstab.assess.analysis import Analysis, analyze
+from ggstab.assess.analysis import Analysis, analysis_row
+from ggstab.assess.batch import CaseBatch, assess
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.gyrostat import ring_rate_over_omega, rings_fit
 from ggstab.core.rigid.regions import Region
@@ -28,6 +28,14 @@ from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import GgstabError
 from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times, simulate_batch
+from ggstab.simulate.inputs import MAX_RATE_OVER_OMEGA as MAX_RATE_OVER_OMEGA
+from ggstab.simulate.inputs import (
+    SimulationInputs,
+    StartDefect,
+    nutation_over_omega,
+    simulation_inputs,
+    start_defects,
+)
 from ggstab.simulate.integrate import DEFAULT_MAX_STEPS, Status
 from ggstab.simulate.measure import growth_rate, tones
 
@@ -39,9 +47,6 @@ MAX_SAMPLE_POINTS = 2_000_000
 SMALL_ANGLE_RAD = math.radians(5.0)
 #: A signal whose range is below this (rad) has no motion to measure.
 STILL_RAD = 1e-9
-#: Largest initial rate relative to the orbit frame (over Ω): about 6°/s in low orbit.
-#: Steps grow with the rate; far beyond, the motion is a spin, not a libration.
-MAX_RATE_OVER_OMEGA = 100.0
 #: A growth fit needs at least this many samples (``growth_rate``'s minimum).
 MIN_FIT_SAMPLES = 12
 #: Frequency and growth fits use at most about this many samples of a record ...
@@ -193,8 +198,8 @@ class Simulation:
         """
         if self.gyrostat_linear_growth_over_omega is not None:
             return self.gyrostat_linear_growth_over_omega
-        if self.analysis.eccentric is not None:  # Floquet, over one orbit
-            return self.analysis.eccentric.growth_over_omega
+        if self.analysis.eccentric is not None:  # Floquet, over one orbit: check's number
+            return self.analysis.growth_over_omega
         return float(np.max(self.analysis.roots_over_omega.real.clip(min=0.0)))
 
     @property
@@ -224,6 +229,7 @@ class Plan:
     eccentricity: float = 0.0
     forced_amplitude_rad: float = 0.0
     forced_pitch_rate: float = 0.0
+    linear_stable: bool | None = None
 
     @property
     def gyrostat(self) -> bool:
@@ -238,53 +244,9 @@ def librating(
     moments: FloatArray | None = None,
     ring_rates: FloatArray | None = None,
 ) -> np.ndarray:
-    """Whether starts are libration problems simulate takes, vectorized over cases.
-
-    A start is less than 90° from the equilibrium with |pitch| < 90° (3-2-1 angles are
-    singular there, and near 180° lies another equilibrium), turns at most
-    :data:`MAX_RATE_OVER_OMEGA` times the orbit rate, and a wheel makes the body nutate
-    (at about ``h / sqrt(I1 I3)``), and a ring relaxes, no faster than that: beyond, the
-    motion is a spin or stiff, and the integrator would chase it step by step.
-
-    Parameters
-    ----------
-    angles_rad, rates_over_omega : ndarray, shape (3, B)
-        Initial (yaw, pitch, roll) and ω_B/O over Ω.
-    wheel_over_omega : ndarray, shape (B,) or float
-        h/Ω (unit of the moments).
-    moments : ndarray, shape (B, 3), optional
-        Principal moments on (o1, o2, o3); needed with a wheel.
-    ring_rates : ndarray, shape (n, B), optional
-        Each ring's relaxation rate c/(J Ω) (:func:`ring_rate_over_omega`): a ring
-        relaxing faster than that limit is stiff for the integrator too.
-
-    Returns
-    -------
-    ndarray of bool, shape (B,)
-    """
-    from ggstab.core.motion.attitude import principal_angle, quaternion_from_euler321
-
-    angles = np.asarray(angles_rad, dtype=np.float64)
-    rotation = principal_angle(quaternion_from_euler321(*angles))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ok = (rotation < 0.5 * math.pi) & (np.abs(angles[1]) < 0.5 * math.pi)
-        ok &= np.sqrt(np.sum(np.square(rates_over_omega), axis=0)) <= MAX_RATE_OVER_OMEGA
-        h = np.asarray(wheel_over_omega, dtype=np.float64)
-        if moments is not None and np.any(h != 0.0):
-            ok &= nutation_over_omega(h, np.asarray(moments).T) <= MAX_RATE_OVER_OMEGA
-        if ring_rates is not None and np.size(ring_rates):
-            ok &= np.all(np.asarray(ring_rates) <= MAX_RATE_OVER_OMEGA, axis=0)
-    return np.asarray(ok, dtype=bool)
-
-
-def nutation_over_omega(wheel_over_omega: ArrayLike, moments: ArrayLike) -> FloatArray:
-    """Return a wheel's nutation rate over Ω, about ``|h| / sqrt(I1 I3)``.
-
-    ``moments`` has the principal moments (I1, I2, I3) on its first axis.
-    """
-    m = np.asarray(moments, dtype=np.float64)
-    h = np.abs(np.asarray(wheel_over_omega, dtype=np.float64))
-    return np.asarray(h / np.sqrt(m[0] * m[2]), dtype=np.float64)
+    """Whether starts are libration problems simulate takes: no :func:`start_defects`."""
+    defects = start_defects(angles_rad, rates_over_omega, wheel_over_omega, moments, ring_rates)
+    return np.asarray(defects == StartDefect.NONE, dtype=bool)
 
 
 def start_rotation_rad(settings: SimulationSettings) -> float:
@@ -313,14 +275,22 @@ def sample_grid(settings: SimulationSettings, omega_rad_s: float | None) -> tupl
 def plan(case: Case, settings: SimulationSettings) -> Plan:
     """Check that a case can be simulated as asked and fix its start and samples.
 
+    The start, the wheel, the rings and the elliptic terms come from the one builder,
+    :func:`~ggstab.simulate.inputs.simulation_inputs`, of the batch of one ``check``
+    assesses; its start limits (:func:`~ggstab.simulate.inputs.start_defects`) are
+    worded here.
+
     Raises
     ------
     SimulationError
         Rates in deg/s, a sample interval in seconds, a wheel or a damping ring without
-        an orbit (h/Ω and c/Ω need Ω), a rate above :data:`MAX_RATE_OVER_OMEGA`, a
-        single sample, or more samples than :data:`MAX_SAMPLE_POINTS`.
+        an orbit (h/Ω and c/Ω need Ω), a rate, a wheel nutation or a ring relaxation
+        above :data:`MAX_RATE_OVER_OMEGA` times Ω, a single sample, or more samples
+        than :data:`MAX_SAMPLE_POINTS`.
     """
-    analysis = analyze(case)
+    batch = CaseBatch.from_case(case)
+    assessment = assess(batch, orientations=True)
+    analysis = analysis_row(case, assessment, 0)
     omega = analysis.omega_rad_s
     rates = np.asarray(settings.rates_rad_s, dtype=np.float64)
     if omega is None and (np.any(rates != 0.0) or settings.sample_s is not None):
@@ -329,16 +299,11 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
             f"{case.source}: {asked} need the orbit rate, but the config has no [orbit] "
             "table (add one, e.g. [orbit] altitude_km = 700)"
         )
-    wheel, axes, inertia, damping = _wheel_and_dampers(case, analysis)
-    speed = float(np.linalg.norm(rates)) / omega if omega is not None else 0.0
-    if speed > MAX_RATE_OVER_OMEGA:
-        assert omega is not None
-        raise SimulationError(
-            f"{case.source}: an initial rate of {math.degrees(speed * omega):.4g}°/s is "
-            f"{speed:.3g} times the orbit rate; at most {MAX_RATE_OVER_OMEGA:g} times "
-            f"({math.degrees(MAX_RATE_OVER_OMEGA * omega):.3g}°/s in this orbit) is a "
-            "libration problem (beyond, the body spins)"
-        )
+    _needs_orbit(case, omega)
+    _rings_fit(case, analysis)
+    angles = np.asarray(settings.angles_rad, dtype=np.float64)
+    inputs = simulation_inputs(batch, assessment, [0], angles[:, None], rates[:, None])
+    _refuse(case, inputs, settings)
     spacing, n_samples = sample_grid(settings, omega)
     if n_samples > MAX_SAMPLE_POINTS:
         raise SimulationError(
@@ -350,59 +315,41 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
             f"{case.source}: {settings.orbits:g} orbits give a single sample; run at least "
             "one sample interval (more orbits, or more samples per orbit)"
         )
-    relative = rates / omega if omega is not None else rates
-    eccentricity, amplitude, forced = _forced_libration(analysis)
-    if forced:
-        relative = relative.copy()
-        relative[1] += forced
+    return _plan(analysis, inputs, angles, spacing, n_samples)
+
+
+def _plan(
+    analysis: Analysis, inputs: SimulationInputs, angles: FloatArray, spacing: float, n: int
+) -> Plan:
+    """Return the plan of a case from its (batch of one) simulation inputs."""
+    wheel, dampers = inputs.wheel_over_omega, inputs.dampers
+    ecc, amplitude, forced = (
+        inputs.eccentricity,
+        inputs.forced_amplitude_rad,
+        inputs.forced_pitch_rate,
+    )
     return Plan(
         analysis=analysis,
-        angles=np.asarray(settings.angles_rad, dtype=np.float64),
-        rates_over_omega=relative,
+        angles=angles,
+        rates_over_omega=inputs.rates_over_omega[:, 0],
         spacing=spacing,
-        n_samples=n_samples,
-        wheel_over_omega=wheel,
-        damper_axes=axes,
-        damper_inertia=inertia,
-        damper_damping_over_omega=damping,
-        eccentricity=eccentricity,
-        forced_amplitude_rad=amplitude,
-        forced_pitch_rate=forced,
+        n_samples=n,
+        wheel_over_omega=0.0 if wheel is None else float(wheel[0]),
+        damper_axes=() if dampers is None else tuple(int(k) for k in dampers.axis),
+        damper_inertia=() if dampers is None else tuple(float(j) for j in dampers.inertia[:, 0]),
+        damper_damping_over_omega=(
+            () if dampers is None else tuple(float(c) for c in dampers.damping[:, 0])
+        ),
+        eccentricity=0.0 if ecc is None else float(ecc[0]),
+        forced_amplitude_rad=0.0 if amplitude is None else float(amplitude[0]),
+        forced_pitch_rate=0.0 if forced is None else float(forced[0]),
+        linear_stable=bool(inputs.linear_stable[0]),
     )
 
 
-def _forced_libration(analysis: Analysis) -> tuple[float, float, float]:
-    """Return e, and the forced pitch libration's amplitude (rad) and perigee rate dθ/dτ.
-
-    In an elliptic orbit a simulation starts at perigee, and its start is a deviation
-    from the forced periodic libration ``check`` found (θ = 0 there, dθ/dν =
-    ``pitch_periodic_rate0``; dθ/dτ = dθ/dν · ν̇/n), as in a circular orbit it is a
-    deviation from the equilibrium. Where that libration was not found or is not
-    unique, the start is relative to the orbit frame and the amplitude is 0.
-    """
-    orbit = analysis.case.orbit
-    verdict = analysis.eccentric
-    if orbit is None or orbit.eccentricity == 0.0 or verdict is None:
-        return 0.0, 0.0, 0.0
-    from ggstab.core.kepler import orbit_state
-
-    e = orbit.eccentricity
-    if verdict.pitch_periodic_rate0 is None or verdict.pitch_periodic_amplitude_deg is None:
-        return e, 0.0, 0.0
-    perigee_rate = float(orbit_state(0.0, e)[2])
-    return (
-        e,
-        math.radians(verdict.pitch_periodic_amplitude_deg),
-        verdict.pitch_periodic_rate0 * perigee_rate,
-    )
-
-
-def _wheel_and_dampers(
-    case: Case, analysis: Analysis
-) -> tuple[float, tuple[int, ...], tuple[float, ...], tuple[float, ...]]:
-    """Return h/Ω, the rings' flight axes, J (kg m²) and c/Ω of a case's spacecraft."""
+def _needs_orbit(case: Case, omega: float | None) -> None:
+    """Refuse a wheel momentum or a damping without an orbit (h/Ω and c/Ω need Ω)."""
     craft = case.spacecraft
-    omega = analysis.omega_rad_s
     h = float(craft.wheel_momentum_N_m_s)
     damped = [
         d.name or f"damper {k + 1}" for k, d in enumerate(craft.dampers) if d.damping_N_m_s != 0.0
@@ -413,28 +360,14 @@ def _wheel_and_dampers(
             f"{case.source}: {what} is simulated over the orbit rate (h/Ω, c/Ω), but the "
             "config has no [orbit] table (add one, e.g. [orbit] altitude_km = 700)"
         )
-    wheel, axes, inertia, damping = craft.gyrostat_over_omega(omega)
+
+
+def _rings_fit(case: Case, analysis: Analysis) -> None:
+    """Refuse rings with as much axial inertia as the body about their flight axis."""
+    craft = case.spacecraft
+    axes = craft.flight_damper_axes()
     moments = np.asarray(analysis.moments_kg_m2, dtype=np.float64)
-    # A wheel's nutation runs at about h/sqrt(I1 I3) (over Ω): far above the orbit rate
-    # the run is a stiff spin the integrator would chase step by step for minutes, as
-    # with a large initial rate.
-    nutation = float(nutation_over_omega(wheel, moments))
-    if nutation > MAX_RATE_OVER_OMEGA:
-        raise SimulationError(
-            f"{case.source}: the wheel's {craft.wheel_momentum_N_m_s:.6g} N m s makes the "
-            f"body nutate at about {nutation:.3g} times the orbit rate; at most "
-            f"{MAX_RATE_OVER_OMEGA:g} times is a libration problem for simulate "
-            "(check and map give the linear verdict at any momentum)"
-        )
-    for k, rate in enumerate(ring_rate_over_omega(np.array(damping), np.array(inertia))):
-        if rate > MAX_RATE_OVER_OMEGA:
-            raise SimulationError(
-                f"{case.source}: the ring damper {craft.dampers[k].name or f'damper-{k + 1}'!r} "
-                f"relaxes at c/(J Ω) = {rate:.3g} times "
-                f"the orbit rate; at most {MAX_RATE_OVER_OMEGA:g} times is a libration "
-                "problem for simulate (a stiffer ring is nearly locked: the integrator "
-                "would follow its relaxation step by step; check gives the linear verdict)"
-            )
+    inertia = [d.inertia_kg_m2 for d in craft.dampers]
     for axis in np.flatnonzero(~rings_fit(axes, inertia, moments)):
         rings = sum(d.inertia_kg_m2 for d, a in zip(craft.dampers, axes, strict=True) if a == axis)
         raise SimulationError(
@@ -442,7 +375,48 @@ def _wheel_and_dampers(
             f"{rings:g} kg m² of axial inertia, not less than the body's moment "
             f"{moments[axis]:g} kg m² about that axis (which includes them)"
         )
-    return wheel, axes, inertia, damping
+
+
+def _refuse(case: Case, inputs: SimulationInputs, settings: SimulationSettings) -> None:
+    """Word the start limit a planned case breaks (:func:`start_defects`), if any."""
+    defect = StartDefect(int(inputs.defects[0]))
+    craft = case.spacecraft
+    omega = case.orbit.omega_rad_s if case.orbit is not None else None
+    if defect is StartDefect.RATE:
+        assert omega is not None
+        speed = float(np.linalg.norm(settings.rates_rad_s)) / omega
+        raise SimulationError(
+            f"{case.source}: an initial rate of {math.degrees(speed * omega):.4g}°/s is "
+            f"{speed:.3g} times the orbit rate; at most {MAX_RATE_OVER_OMEGA:g} times "
+            f"({math.degrees(MAX_RATE_OVER_OMEGA * omega):.3g}°/s in this orbit) is a "
+            "libration problem (beyond, the body spins)"
+        )
+    if defect is StartDefect.NUTATION:
+        assert inputs.wheel_over_omega is not None
+        nutation = float(nutation_over_omega(inputs.wheel_over_omega, inputs.moments.T)[0])
+        raise SimulationError(
+            f"{case.source}: the wheel's {craft.wheel_momentum_N_m_s:.6g} N m s makes the "
+            f"body nutate at about {nutation:.3g} times the orbit rate; at most "
+            f"{MAX_RATE_OVER_OMEGA:g} times is a libration problem for simulate "
+            "(check and map give the linear verdict at any momentum)"
+        )
+    if defect is StartDefect.RING:
+        assert inputs.dampers is not None
+        rates = ring_rate_over_omega(inputs.dampers.damping[:, 0], inputs.dampers.inertia[:, 0])
+        k = int(np.argmax(rates > MAX_RATE_OVER_OMEGA))
+        name = craft.dampers[k].name or f"damper-{k + 1}"
+        raise SimulationError(
+            f"{case.source}: the ring damper {name!r} relaxes at c/(J Ω) = "
+            f"{float(rates[k]):.3g} times the orbit rate; at most {MAX_RATE_OVER_OMEGA:g} "
+            "times is a libration problem for simulate (a stiffer ring is nearly locked: "
+            "the integrator would follow its relaxation step by step; check gives the "
+            "linear verdict)"
+        )
+    if defect is StartDefect.ANGLE:
+        raise SimulationError(
+            f"{case.source}: the start is {math.degrees(start_rotation_rad(settings)):.4g}° "
+            "from the equilibrium (or |pitch| >= 90°); give less than 90°"
+        )
 
 
 def simulate_cases(
@@ -546,7 +520,15 @@ def run_batch(
         progress=progress,
         wheel_over_omega=wheel,
         dampers=dampers,
+        linear_stable=_linear_stable(plans) if wheel is not None or dampers is not None else None,
         **_elliptic(plans),
+    )
+
+
+def _linear_stable(plans: Sequence[Plan]) -> np.ndarray:
+    """Return the assessment's verdict of each plan (``check``'s, wheel and rings included)."""
+    return np.array(
+        [p.analysis.stable if p.linear_stable is None else p.linear_stable for p in plans]
     )
 
 

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from ggstab.assess.batch import CaseBatch, assess
+from ggstab.assess.batch import Assessment, CaseBatch, assess
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.roots import MODES
@@ -217,6 +217,13 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
         (:class:`~ggstab.core.motion.gyrostat.Stability`); with an eccentric orbit the
         :data:`ECCENTRIC_COLUMNS` too.
     """
+    return evaluate_chunk(spec, values)[2]
+
+
+def evaluate_chunk(
+    spec: SweepSpec, values: dict[str, np.ndarray]
+) -> tuple[CaseBatch, Assessment, dict[str, np.ndarray]]:
+    """Return a chunk's batch, its assessment and :func:`evaluate`'s columns of it."""
     batch = case_batch(spec, values)
     a = assess(batch)
     valid = a.valid
@@ -257,4 +264,4 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
             f = frequency[:, m] * a.omega_rad_s
             with np.errstate(divide="ignore", invalid="ignore"):
                 cols[f"{name.replace('-', '_')}_period_s"] = np.where(f > 0, 2 * np.pi / f, np.nan)
-    return cols
+    return batch, a, cols

@@ -2,13 +2,16 @@
 
 Each valid case starts from the spec's ``[simulation]`` angles and rates (or its own
 swept values of them) and runs through :func:`ggstab.simulate.batch.simulate_batch`
-with the principal moments, ratios and region the linear evaluation found. The
+with the inputs the one builder gives
+(:func:`~ggstab.simulate.inputs.simulation_inputs`, the same as ``simulate``'s): the
+principal moments, ratios and verdict of the chunk's assessment, the wheel, the rings
+and, in an elliptic orbit, the start relative to the forced pitch libration. The
 integrator steps every case on its own, so a case's row does not depend on the
 chunk it ran in. Cases that are not bodies are not simulated: their cells are empty;
-nor are cases whose start is not a libration problem (:func:`~ggstab.simulate.run.librating`:
-90° or more from the equilibrium, a rate, a wheel nutation or a ring relaxation above
-100 Ω), which
-``ggstab simulate`` refuses.
+nor are cases whose start is not a libration problem
+(:func:`~ggstab.simulate.inputs.start_defects`: 90° or more from the equilibrium, a
+rate, a wheel nutation or a ring relaxation above 100 Ω), which ``ggstab simulate``
+refuses.
 
 A base with a pitch wheel or ring dampers simulates them too (each case's own, when
 swept), judged against the damped linear verdict of its row (``stable``); the rings
@@ -21,10 +24,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import ring_rate_over_omega
-from ggstab.core.rigid.regions import Region
-from ggstab.sweep.evaluate import parameter_si, wheel_and_rings
+from ggstab.assess.batch import Assessment, CaseBatch
+from ggstab.sweep.evaluate import evaluate_chunk, parameter_si
 from ggstab.sweep.spec import SweepSpec
 
 #: The angle columns, in the order of the batch's (yaw, pitch, roll).
@@ -44,6 +45,8 @@ def simulate_chunk(
     values: dict[str, np.ndarray],
     cols: dict[str, np.ndarray],
     progress: Callable[[float], None] | None = None,
+    batch: CaseBatch | None = None,
+    assessment: Assessment | None = None,
 ) -> dict[str, np.ndarray]:
     """Simulate the valid cases of one evaluated chunk in one batch.
 
@@ -57,6 +60,9 @@ def simulate_chunk(
         Its linear columns, from :func:`~ggstab.sweep.evaluate.evaluate`.
     progress : callable, optional
         Called with the fraction of the batch done.
+    batch, assessment : CaseBatch and Assessment, optional
+        The chunk's batch and its assessment (from
+        :func:`~ggstab.sweep.evaluate.evaluate_chunk`; assessed again when not given).
 
     Returns
     -------
@@ -70,10 +76,12 @@ def simulate_chunk(
     """
     # Imported here: a sweep without [simulation] never loads the integrator.
     from ggstab.simulate.batch import agrees_with_linear, sample_times, simulate_batch
-    from ggstab.simulate.run import librating
+    from ggstab.simulate.inputs import StartDefect, simulation_inputs
 
     sim = spec.simulation
     assert sim is not None
+    if batch is None or assessment is None:
+        batch, assessment, _ = evaluate_chunk(spec, values)
     valid = np.asarray(cols["valid"], dtype=bool)
     n = valid.size
     out: dict[str, np.ndarray] = {
@@ -82,58 +90,32 @@ def simulate_chunk(
         **{name: np.full(n, np.nan) for name in COLUMNS[2:]},
     }
     run = np.flatnonzero(valid)
-    omega = cols.get("omega_rad_s")
     angles = _start(spec, values, "angles", sim.settings.angles_rad, run)
     rates = _start(spec, values, "rates", sim.settings.rates_rad_s, run)
-    if omega is not None:
-        rates = rates / omega[run]
-    else:  # load refuses non-zero rates without an orbit
+    if assessment.omega_rad_s is None:  # load refuses non-zero rates without an orbit
         assert not np.any(rates)
-    moments = np.stack([cols[f"I{i}_kg_m2"][run] for i in (1, 2, 3)], axis=1)
-    wheel: np.ndarray | None = None
-    rings: tuple[np.ndarray, np.ndarray] | None = None
     sc = spec.base.spacecraft
-    if (
+    gyrostat = (
         sc.wheel_momentum_N_m_s != 0.0
-        or sc.dampers
+        or bool(sc.dampers)
         or any(p.path.target[0] in ("wheel", "damper") for p in spec.parameters)
-    ):
-        h, j, c = wheel_and_rings(spec, values, n)
-        # Over Ω; without an orbit the config and the paths allow only h = c = 0.
-        per_omega = np.zeros(run.size) if omega is None else 1.0 / omega[run]
-        wheel, rings = h[run] * per_omega, (j[:, run], c[:, run] * per_omega)
+    )
+    inputs = simulation_inputs(batch, assessment, run, angles, rates, gyrostat=gyrostat)
     # What simulate refuses is not simulated here either: its cells stay empty.
-    ring_rates = None if rings is None else ring_rate_over_omega(rings[1], rings[0])
-    keep = librating(angles, rates, 0.0 if wheel is None else wheel, moments, ring_rates)
-    run, angles, rates, moments = run[keep], angles[:, keep], rates[:, keep], moments[keep]
+    keep = np.flatnonzero(inputs.defects == StartDefect.NONE)
+    run, inputs = run[keep], inputs.take(keep)
     if not run.size:
         return out
-    dampers = None
-    if wheel is not None:
-        wheel = wheel[keep]
-    if rings is not None and sc.dampers:
-        axes = np.array(sc.flight_damper_axes())
-        dampers = RingDampers(axes, rings[0][:, keep], rings[1][:, keep])
-    codes = cols["region_code"][run]
     result = simulate_batch(
-        moments=moments,
-        ratios=(cols["k_R"][run], cols["k_Y"][run], cols["k_P"][run]),
-        critical=codes == Region.CRITICAL,
-        angles_rad=angles,
-        rates_over_omega=rates,
         tau=sample_times(np.full(run.size, sim.spacing_over_omega), sim.n_samples),
         rtol=sim.settings.rtol,
         progress=progress,
-        wheel_over_omega=wheel,
-        dampers=dampers,
+        **inputs.batch_arguments(),
     )
     bounded = np.asarray(result.bounded, dtype=bool)
     out["sim_bounded"][run] = bounded
     agrees, predicted = agrees_with_linear(
-        bounded,
-        np.asarray(cols["stable"], dtype=bool)[run],
-        codes == Region.CRITICAL,
-        result.envelope_rad,
+        bounded, inputs.linear_stable, inputs.critical, result.envelope_rad
     )
     out["sim_agrees_with_linear"][run[predicted]] = agrees[predicted]
     with np.errstate(invalid="ignore"):
