@@ -1,0 +1,1 @@
+"""Outputs of ggstab check: records, their formats and the terminal report."""

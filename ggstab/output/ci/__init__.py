@@ -1,0 +1,1 @@
+"""CI integrations: GitHub annotations and summaries, JUnit XML, the margin and baseline gates."""

@@ -1,0 +1,1 @@
+"""Shared output plumbing: atomic and committed writes, row tables, safe text."""

@@ -1,0 +1,1 @@
+"""Tidy CSV outputs of ggstab map (the figures are in ggstab.output.figures)."""

@@ -1,0 +1,1 @@
+"""Outputs of ggstab simulate: records, the report and the trajectory rows."""

@@ -1,0 +1,1 @@
+"""Outputs of ggstab sweep: the JSON record and the summaries."""
