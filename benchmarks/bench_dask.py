@@ -34,7 +34,7 @@ from pathlib import Path
 # As the CLI does: ggstab's small linear-algebra problems gain nothing from BLAS threads.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from ggstab.output.sweep_json import summary_record
+from ggstab.output.sweep.sweep_json import summary_record
 from ggstab.sweep.chunks import run_chunk
 from ggstab.sweep.distributed import dask_executor
 from ggstab.sweep.load import load_spec

@@ -1,4 +1,4 @@
-"""Per-step cost of ggstab.simulate.integrate itself, with the right-hand side excluded.
+"""Per-step cost of ggstab.numerics.dop853 itself, with the right-hand side excluded.
 
 The system has n = 7 components per case (the size of an attitude state: quaternion
 and rate): three rotating pairs and one decaying component, a 2-call numpy rhs. Its
@@ -18,7 +18,7 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ggstab.simulate.integrate import integrate
+from ggstab.numerics.dop853 import integrate
 
 N = 7
 SWAP = np.array([1, 0, 3, 2, 5, 4, 6])

@@ -28,7 +28,7 @@ import numpy as np
 
 from ggstab import classify
 from ggstab.core.plane import Grid, rasterize
-from ggstab.core.rigid.wheel import classify_wheel
+from ggstab.core.gyrostat.wheel import classify_wheel
 
 GGSTAB = [sys.executable, "-m", "ggstab"]
 

@@ -18,7 +18,7 @@ import time
 from importlib.util import find_spec
 from pathlib import Path
 
-from ggstab.output.rows import CsvRows, ParquetRows
+from ggstab.output.io.rows import CsvRows, ParquetRows
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
 

@@ -11,7 +11,7 @@ from helpers import cli, write
 from ggstab.assess.analysis import analyze
 from ggstab.config.load import load_case
 from ggstab.errors import ConfigError
-from ggstab.output.records import analysis_record
+from ggstab.output.check.records import analysis_record
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "configs"

@@ -201,7 +201,7 @@ def test_huge_missing_and_fifo_baselines(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     from ggstab.config import read
-    from ggstab.output import baseline
+    from ggstab.config import baseline
 
     f = write(tmp_path, "p.toml", PSIAKI)
     big = tmp_path / "big.json"
@@ -348,7 +348,7 @@ def test_sweep_refuses_a_check_baseline(
 
 
 def test_matching_is_by_source_then_name_in_order() -> None:
-    from ggstab.output.baseline import Baseline, compare_check
+    from ggstab.config.baseline import Baseline, compare_check
 
     def rec(source: str, name: str | None, margin: float) -> dict[str, object]:
         return {

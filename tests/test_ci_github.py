@@ -14,7 +14,7 @@ from helpers import PITCH_UNSTABLE, PSIAKI, ROD_BASE, cli, write
 
 from ggstab.errors import OutputError
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.github import (
+from ggstab.output.ci.github import (
     append_step_summary,
     command,
     escape_data,

@@ -21,8 +21,8 @@ import pytest
 from helpers import cli, write
 
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.rows import CsvRows, ParquetRows
-from ggstab.output.sweep_json import summary_record
+from ggstab.output.io.rows import CsvRows, ParquetRows
+from ggstab.output.sweep.sweep_json import summary_record
 from ggstab.sweep.chunks import CaseFailed
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import cluster_chunk, run_sweep

@@ -19,8 +19,8 @@ import pytest
 from helpers import ROD_BASE, cli, write
 
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.rows import CsvRows
-from ggstab.output.sweep_json import summary_record
+from ggstab.output.io.rows import CsvRows
+from ggstab.output.sweep.sweep_json import summary_record
 from ggstab.sweep import summary as summary_module
 from ggstab.sweep.chunks import CaseFailed, run_chunk
 from ggstab.sweep.distributed import INSTALL_HINT, parse_scheduler

@@ -12,7 +12,7 @@ from scipy.optimize import brentq
 from ggstab.core.kepler import eccentric_anomaly, orbit_state
 from ggstab.core.motion.attitude import euler321_from_quaternion
 from ggstab.core.motion.equations import AttitudeModel, initial_state
-from ggstab.simulate.integrate import integrate
+from ggstab.numerics.dop853 import integrate
 
 # No zero and no equal pair; k_P = (I1 − I3)/I2 = 0.68 and 0.6.
 MOMENTS = np.array([[95.0, 110.0, 20.0], [120.0, 100.0, 60.0]])

@@ -14,8 +14,8 @@ from scipy.integrate import solve_ivp
 from scipy.integrate._ivp import dop853_coefficients as dop853
 
 from ggstab.core.types import FloatArray
-from ggstab.simulate import integrate as integrate_module
-from ggstab.simulate.integrate import Solution, Status, System, integrate
+from ggstab.numerics import dop853 as integrate_module
+from ggstab.numerics.dop853 import Solution, Status, System, integrate
 
 # --- Systems ---------------------------------------------------------------------------
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from helpers import cli, write
 
-from ggstab.output.rows import CsvRows
+from ggstab.output.io.rows import CsvRows
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
 

@@ -20,7 +20,7 @@ from ggstab import Region, classify
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.linear import krein_modes, linear_system_from_moments
 from ggstab.core.plane import Grid, rasterize
-from ggstab.core.rigid.wheel import (
+from ggstab.core.gyrostat.wheel import (
     classify_wheel,
     gyroscopic_only,
     stable_intervals,
@@ -281,7 +281,7 @@ def test_wheel_usage_errors(
 
 @pytest.mark.parametrize("big_h", [0.0, 0.5, -1.5, 3.0, 1e-6, -1e-9])
 def test_fast_path_equals_the_definition(big_h: float) -> None:
-    from ggstab.core.rigid.wheel import _definition
+    from ggstab.core.gyrostat.wheel import _definition
 
     grid = Grid.square(1001, (-1.2, 1.2), (-1.2, 1.2))
     kr, ky = grid.k_r[:, None], grid.k_y[None, :]

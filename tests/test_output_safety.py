@@ -24,13 +24,13 @@ from markdown_it import MarkdownIt
 from ggstab.core.plane import Grid, rasterize
 from ggstab.errors import OutputError
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.atomic import atomic_open, write_text
+from ggstab.output.io.atomic import atomic_open, write_text
 from ggstab.output.figures.region_map import Marker, Track, region_map, save
-from ggstab.output.junit import TestCase as JUnitCase
-from ggstab.output.junit import junit_xml
-from ggstab.output.raster_csv import write_csv
-from ggstab.output.rows import CsvRows, format_floats
-from ggstab.output.text import markdown, mathtext, visible, xml_text
+from ggstab.output.ci.junit import TestCase as JUnitCase
+from ggstab.output.ci.junit import junit_xml
+from ggstab.output.map.raster_csv import write_csv
+from ggstab.output.io.rows import CsvRows, format_floats
+from ggstab.output.io.text import markdown, mathtext, visible, xml_text
 
 ESC_NAME = "Sat\x1b[31mRED\x1b[0m\x07\x7f\x9b"
 
@@ -510,7 +510,7 @@ def test_a_reader_that_stops_early_is_detected_in_every_format(tmp_path: Path) -
 def test_fifo_nobody_reads_is_an_error_not_a_hang(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import ggstab.output.atomic as atomic
+    import ggstab.output.io.atomic as atomic
 
     monkeypatch.setattr(atomic, "FIFO_READER_WAIT_S", 0.2)
     fifo = tmp_path / "pipe"

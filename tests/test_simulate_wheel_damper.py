@@ -20,7 +20,7 @@ from ggstab.core.motion.linear import linear_system_from_moments
 from ggstab.core.orbit import BODIES, circular_orbit
 from ggstab.domain import Case, Orbit, RingDamper, SimulationSettings, Spacecraft
 from ggstab.output.figures.trajectory import title_lines
-from ggstab.output.simulation_records import simulation_record
+from ggstab.output.simulate.simulation_records import simulation_record
 from ggstab.simulate.batch import simulate_batch
 from ggstab.simulate.run import SimulationError, plan, run_batch, simulate, simulate_cases
 

@@ -17,7 +17,7 @@ from helpers import ROD_BASE, cli, write
 
 from ggstab.errors import ConfigError
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.sweep_json import summary_record
+from ggstab.output.sweep.sweep_json import summary_record
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
 from ggstab.sweep.summary import wilson_interval
@@ -140,14 +140,14 @@ def test_rows_are_identical_for_any_chunk_size(tmp_path: Path) -> None:
     outputs = []
     for chunk in (997, 65_536, 100_000):
         buffer = io.StringIO()
-        from ggstab.output.rows import CsvRows
+        from ggstab.output.io.rows import CsvRows
 
         run_sweep(spec, chunk_size=chunk, sink=CsvRows(buffer))
         outputs.append(buffer.getvalue())
     assert outputs[0] == outputs[1] == outputs[2]
     other = load_spec(write(tmp_path, "mc2.toml", MC_SPEC.format(samples=70_000, seed=8)))
     buffer = io.StringIO()
-    from ggstab.output.rows import CsvRows
+    from ggstab.output.io.rows import CsvRows
 
     run_sweep(other, sink=CsvRows(buffer))
     assert buffer.getvalue() != outputs[0]
@@ -171,7 +171,7 @@ def test_monte_carlo_draws_follow_their_distributions(tmp_path: Path) -> None:
 
 def test_summary_statistics(tmp_path: Path) -> None:
     spec = load_spec(write(tmp_path, "mc.toml", MC_SPEC.format(samples=5000, seed=3)))
-    from ggstab.output.rows import CsvRows
+    from ggstab.output.io.rows import CsvRows
 
     buffer = io.StringIO()
     s = summary_record(run_sweep(spec, chunk_size=777, sink=CsvRows(buffer)))

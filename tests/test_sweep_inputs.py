@@ -127,7 +127,7 @@ def test_outputs_are_committed_together_or_not_at_all(
     paths = [out / "rows.csv", out / "rows.csv.json", out / "s.json", out / "j.xml"]
     for p in paths:
         p.write_text(f"previous {p.name}\n")
-    import ggstab.output.sweep_report as report
+    import ggstab.output.sweep.sweep_report as report
 
     monkeypatch.setattr(report, "summary_junit", _failing_junit)
     args = ("-o", paths[0], "--summary", paths[2], "--junit", paths[3])

@@ -21,8 +21,8 @@ from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
 
 from ggstab.errors import ConfigError, UsageError
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.rows import CsvRows
-from ggstab.output.sweep_json import summary_record
+from ggstab.output.io.rows import CsvRows
+from ggstab.output.sweep.sweep_json import summary_record
 from ggstab.simulate.run import MAX_SAMPLE_POINTS
 from ggstab.sweep.evaluate import parameter_si
 from ggstab.sweep.load import load_spec

@@ -13,8 +13,8 @@ from helpers import cli, write
 from ggstab.config.load import load_case
 from ggstab.domain import SimulationSettings
 from ggstab.errors import ConfigError
-from ggstab.output.rows import CsvRows
-from ggstab.output.sweep_json import summary_record
+from ggstab.output.io.rows import CsvRows
+from ggstab.output.sweep.sweep_json import summary_record
 from ggstab.simulate.run import simulate_cases
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
@@ -46,7 +46,7 @@ def _rows(spec: Path, chunk: int | None = None) -> str:
 
 def _check(tmp_path: Path, text: str) -> dict[str, object]:
     from ggstab.assess.analysis import analyze
-    from ggstab.output.records import analysis_record
+    from ggstab.output.check.records import analysis_record
 
     return analysis_record(analyze(load_case(str(write(tmp_path, "one.toml", text)))))
 

@@ -10,7 +10,7 @@ import pytest
 
 from ggstab import Region, classify
 from ggstab.core.rigid.classifier import _classify_tolerant
-from ggstab.core.rigid.wheel import _definition, classify_wheel
+from ggstab.core.gyrostat.wheel import _definition, classify_wheel
 
 
 def test_a_nan_k_y_is_nonphysical_in_both_classifiers() -> None:
@@ -64,7 +64,7 @@ def test_nothing_provable_goes_straight_to_the_definition(
     # H = 1e78 overflows the round-off bounds and H = nan has none: the fast paths
     # proved nothing, copied every cell and handed them all to the definition at once
     # (4-5 s and 2 GB for a 4096² map, three times the definition alone).
-    from ggstab.core.rigid import wheel
+    from ggstab.core.gyrostat import wheel
 
     def refuse(*args: object) -> None:
         raise AssertionError("a fast path ran")
@@ -81,7 +81,7 @@ def test_nothing_provable_goes_straight_to_the_definition(
 def test_large_leftovers_are_resolved_block_by_block() -> None:
     # A wide critical band leaves most cells to the definition: each block's go in
     # their own call, so memory stays a block's, not the whole input's.
-    from ggstab.core.rigid import wheel_cells
+    from ggstab.core.gyrostat import wheel_cells
 
     calls: list[int] = []
 

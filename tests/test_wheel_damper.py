@@ -40,7 +40,7 @@ from ggstab.core.motion.linear import (
     linear_system_from_moments,
     roll_yaw_matrices,
 )
-from ggstab.simulate.integrate import integrate
+from ggstab.numerics.dop853 import integrate
 
 DEBRA_DELP = (150.0, 99.0, 102.0)
 LAGRANGE = (95.0, 110.0, 20.0)

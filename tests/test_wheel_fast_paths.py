@@ -14,8 +14,8 @@ from hypothesis import strategies as st
 
 from ggstab import Region
 from ggstab.core.plane import Grid
-from ggstab.core.rigid import wheel_cells, wheel_tiles
-from ggstab.core.rigid.wheel import _definition, classify_wheel, wheel_conditions
+from ggstab.core.gyrostat import wheel_cells, wheel_tiles
+from ggstab.core.gyrostat.wheel import _definition, classify_wheel, wheel_conditions
 
 
 def _scaled(kr, ky, h):  # type: ignore[no-untyped-def]

@@ -16,7 +16,7 @@ import numpy as np
 from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import (
+from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
     damping_robust,

@@ -146,7 +146,7 @@ def run(argv: Sequence[str] | None = None) -> int:
 def _error(message: str) -> None:
     from rich.console import Console
 
-    from ggstab.output.text import rich_text
+    from ggstab.output.io.text import rich_text
 
     # A Text is printed literally (no markup, no :emoji:), controls escaped.
     Console(stderr=True, highlight=False).print(

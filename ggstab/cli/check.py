@@ -14,8 +14,8 @@ if TYPE_CHECKING:  # the work is imported when the command runs, not for --help
     from rich.console import Console
 
     from ggstab.assess.analysis import Analysis
-    from ggstab.output.gates import CheckReport
-    from ggstab.output.records import Record
+    from ggstab.output.ci.gates import CheckReport
+    from ggstab.output.check.records import Record
 
 
 class CheckFormat(StrEnum):
@@ -126,13 +126,13 @@ def check(
     from ggstab.assess.analysis import analyze
     from ggstab.config import load_case
     from ggstab.errors import ConfigError
-    from ggstab.output.atomic import guard_outputs, write_stdout
-    from ggstab.output.commit import OutputSet
-    from ggstab.output.formats import to_junit
-    from ggstab.output.gates import check_report
-    from ggstab.output.gates import failed as gate_failed
-    from ggstab.output.records import analysis_record, error_record
-    from ggstab.output.text import rich_text
+    from ggstab.output.io.atomic import guard_outputs, write_stdout
+    from ggstab.output.io.commit import OutputSet
+    from ggstab.output.check.formats import to_junit
+    from ggstab.output.ci.gates import check_report
+    from ggstab.output.ci.gates import failed as gate_failed
+    from ggstab.output.check.records import analysis_record, error_record
+    from ggstab.output.io.text import rich_text
 
     if output == "-":  # as for map and sweep: standard output
         output = None
@@ -144,8 +144,8 @@ def check(
     )
     previous = None
     if baseline is not None:
-        from ggstab.output.baseline import read_baseline
-        from ggstab.output.records import CHECK_SCHEMA
+        from ggstab.config.baseline import read_baseline
+        from ggstab.output.check.records import CHECK_SCHEMA
 
         previous = read_baseline(baseline, CHECK_SCHEMA)
     if only_spacecraft:
@@ -195,8 +195,8 @@ def check(
 def _step_summary(report: CheckReport, err: Console) -> None:
     """Append the Markdown report to $GITHUB_STEP_SUMMARY when it is set."""
     from ggstab.errors import OutputError
-    from ggstab.output.github import append_step_summary
-    from ggstab.output.text import rich_text
+    from ggstab.output.ci.github import append_step_summary
+    from ggstab.output.io.text import rich_text
 
     try:
         append_step_summary("## ggstab check\n\n" + report.markdown())
@@ -210,8 +210,8 @@ def _format(fmt: CheckFormat, report: CheckReport, analyses: list[Analysis], to_
 
     from rich.console import Console
 
-    from ggstab.output.atomic import stdout_closed, stdout_guard
-    from ggstab.output.formats import to_csv, to_json
+    from ggstab.output.io.atomic import stdout_closed, stdout_guard
+    from ggstab.output.check.formats import to_csv, to_json
 
     records, comparison = report.records, report.comparison
     if fmt is CheckFormat.json:
@@ -222,7 +222,7 @@ def _format(fmt: CheckFormat, report: CheckReport, analyses: list[Analysis], to_
         return report.markdown()
     if fmt is CheckFormat.github:
         from ggstab.config.locate import locate_file
-        from ggstab.output.github import check_annotations
+        from ggstab.output.ci.github import check_annotations
 
         return check_annotations(
             records,
@@ -230,8 +230,8 @@ def _format(fmt: CheckFormat, report: CheckReport, analyses: list[Analysis], to_
             comparison=comparison,
             workspace=os.environ.get("GITHUB_WORKSPACE"),
         )
-    from ggstab.output.gates import render_gates
-    from ggstab.output.report import render
+    from ggstab.output.ci.gates import render_gates
+    from ggstab.output.check.report import render
 
     if not to_file:
         console = Console()

@@ -222,7 +222,7 @@ def map_command(
     from rich.console import Console
 
     from ggstab.core.plane import Grid, GridRangeError
-    from ggstab.output.atomic import guard_outputs, is_stream
+    from ggstab.output.io.atomic import guard_outputs, is_stream
 
     err = Console(stderr=True, highlight=False)
 
@@ -313,7 +313,7 @@ def map_command(
         _check_memory(grid, kind)
         _write_figure(out, kind, grid, title, dpi, markers, tracks, wheel_ratio, damping_robust)
     if not quiet and out != "-":
-        from ggstab.output.text import rich_text
+        from ggstab.output.io.text import rich_text
 
         err.print(rich_text(f"wrote {out} ({kind.value}, {grid.n_y} × {grid.n_r} cells)"))
     return Outcome.DONE
@@ -387,7 +387,7 @@ def _markers(
         return []
     from ggstab.assess.analysis import analyze
     from ggstab.config import load_case
-    from ggstab.core.rigid.wheel import classify_wheel, is_stable
+    from ggstab.core.gyrostat.wheel import classify_wheel, is_stable
     from ggstab.output.figures.region_map import Marker
 
     def stable(k_y: float, k_r: float, k_p: float | None, rigid: bool) -> bool:
@@ -426,7 +426,7 @@ def _tracks(paths: list[str], problems: list[GgstabError]) -> list[Track]:
     if not paths:
         return []
     from ggstab.output.figures.region_map import Track
-    from ggstab.output.overlay import read_overlay
+    from ggstab.config.overlay import read_overlay
 
     tracks = []
     for path in paths:
@@ -461,7 +461,7 @@ def _write_figure(
     damping_robust: bool = False,
 ) -> None:
     from ggstab.core.plane import rasterize
-    from ggstab.output.atomic import atomic_open
+    from ggstab.output.io.atomic import atomic_open
     from ggstab.output.figures.region_map import region_map, save
 
     fig = region_map(
@@ -488,9 +488,9 @@ def _write_csv(
     from rich.progress import Progress
 
     from ggstab import __version__
-    from ggstab.output.atomic import ChunkedStdout, is_stream, stdout_guard
-    from ggstab.output.commit import OutputSet, stage
-    from ggstab.output.raster_csv import sidecar_text, write_csv
+    from ggstab.output.io.atomic import ChunkedStdout, is_stream, stdout_guard
+    from ggstab.output.io.commit import OutputSet, stage
+    from ggstab.output.map.raster_csv import sidecar_text, write_csv
 
     with Progress(console=err, transient=True, disable=quiet or not err.is_terminal) as bar:
         task = bar.add_task("classifying and writing cells", total=grid.n_r)
@@ -526,7 +526,7 @@ def _wheel_plane(
 ) -> Outcome:
     import math
 
-    from ggstab.output.atomic import guard_outputs
+    from ggstab.output.io.atomic import guard_outputs
 
     if kind is MapFormat.csv:
         raise UsageError("--plane wheel draws a chart: --out must be .png, .svg or .pdf")
@@ -543,8 +543,8 @@ def _wheel_plane(
 
     from ggstab.assess.analysis import analyze
     from ggstab.config import load_case
-    from ggstab.core.rigid.wheel import stable_intervals
-    from ggstab.output.atomic import atomic_open
+    from ggstab.core.gyrostat.wheel import stable_intervals
+    from ggstab.output.io.atomic import atomic_open
     from ggstab.output.figures.region_map import save
     from ggstab.output.figures.wheel_chart import wheel_chart
 
@@ -577,7 +577,7 @@ def _print_intervals(
     from rich.table import Table
 
     from ggstab.core.rigid.regions import Region
-    from ggstab.output.text import rich_text
+    from ggstab.output.io.text import rich_text
 
     table = Table(
         title=rich_text(

@@ -52,7 +52,7 @@ def eccentric_map(req: EccentricRequest, err: Console) -> Outcome:
         resolution beyond :data:`~ggstab.cli.map.MAX_ECCENTRIC_RESOLUTION`.
     """
     from ggstab.cli.map import ECCENTRIC_RESOLUTION, MAX_ECCENTRIC_RESOLUTION
-    from ggstab.core.eccentric.stepper import MAX_ECCENTRICITY
+    from ggstab.numerics.rk4 import MAX_ECCENTRICITY
 
     what = "--plane eccentricity" if req.chart else "--eccentricity"
     given = [k for k, v in req.others.items() if v]
@@ -70,7 +70,7 @@ def eccentric_map(req: EccentricRequest, err: Console) -> Outcome:
             f"--resolution {n}: the eccentric-orbit charts integrate every cell over an "
             f"orbit; at most {MAX_ECCENTRIC_RESOLUTION} per axis"
         )
-    from ggstab.output.atomic import guard_outputs, is_stream
+    from ggstab.output.io.atomic import guard_outputs, is_stream
 
     sidecar = req.kind == "csv" and not is_stream(req.out)
     guard_outputs({"--out": req.out, "sidecar": f"{req.out}.json" if sidecar else None}, [])
@@ -85,7 +85,7 @@ def eccentric_map(req: EccentricRequest, err: Console) -> Outcome:
         k_r = _range("--k-r-range", req.k_r_range, -1.0, 1.0)
         _plane(req, n, k_y, k_r, err)
     if not req.quiet and req.out != "-":
-        from ggstab.output.text import rich_text
+        from ggstab.output.io.text import rich_text
 
         err.print(rich_text(f"wrote {req.out} ({req.kind}, {n} × {n} cells)"))
     return Outcome.DONE
@@ -115,9 +115,9 @@ def _pitch_chart(
         )
     if csv:
         from ggstab import __version__
-        from ggstab.output.atomic import ChunkedStdout, is_stream, stdout_guard
-        from ggstab.output.commit import OutputSet, stage
-        from ggstab.output.eccentric_csv import chart_sidecar_text, write_chart_csv
+        from ggstab.output.io.atomic import ChunkedStdout, is_stream, stdout_guard
+        from ggstab.output.io.commit import OutputSet, stage
+        from ggstab.output.map.eccentric_csv import chart_sidecar_text, write_chart_csv
 
         if req.out == "-":
             with stdout_guard():
@@ -130,7 +130,7 @@ def _pitch_chart(
             if not is_stream(req.out):
                 outputs.write_text(f"{req.out}.json", chart_sidecar_text(chart, __version__))
         return
-    from ggstab.output.atomic import atomic_open
+    from ggstab.output.io.atomic import atomic_open
     from ggstab.output.figures.eccentric_chart import pitch_chart_figure
     from ggstab.output.figures.saving import save
 
@@ -152,7 +152,7 @@ def _plane(
 
     from ggstab.core.eccentric import eccentric_plane
     from ggstab.core.eccentric.chart import centres
-    from ggstab.output.atomic import atomic_open
+    from ggstab.output.io.atomic import atomic_open
     from ggstab.output.figures.eccentric_chart import eccentric_plane_figure
     from ggstab.output.figures.saving import save
 

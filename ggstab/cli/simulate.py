@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     from rich.console import Console
 
     from ggstab.domain import SimulationSettings
-    from ggstab.output.records import Record
+    from ggstab.output.check.records import Record
     from ggstab.simulate.capture import Capture
     from ggstab.simulate.run import Plan, Simulation
 
@@ -145,10 +145,10 @@ def simulate_command(
     from ggstab.config import load_case
     from ggstab.domain import SimulationSettings
     from ggstab.errors import ConfigError
-    from ggstab.output.atomic import guard_outputs
-    from ggstab.output.rows import row_format
-    from ggstab.output.simulation_records import simulation_error_record
-    from ggstab.output.text import rich_text
+    from ggstab.output.io.atomic import guard_outputs
+    from ggstab.output.io.rows import row_format
+    from ggstab.output.simulate.simulation_records import simulation_error_record
+    from ggstab.output.io.text import rich_text
     from ggstab.simulate.run import SimulationError, plan
 
     settings = SimulationSettings(
@@ -204,7 +204,7 @@ def simulate_command(
         )
     sims, captures = _run(plans, settings, capture_axis, err, quiet)
     done = iter(zip(sims, captures, strict=True))
-    from ggstab.output.simulation_records import simulation_record
+    from ggstab.output.simulate.simulation_records import simulation_record
 
     final: list[Record] = []
     for r in records:
@@ -312,7 +312,7 @@ def _run(
 
 
 def _capture_record(c: Capture) -> Record:
-    from ggstab.output.records import num
+    from ggstab.output.check.records import num
 
     return {
         "axis": c.axis,
@@ -332,15 +332,15 @@ def _write(
     plot_kind: str | None,
     junit: str | None,
 ) -> None:
-    from ggstab.output.atomic import ChunkedStdout, stdout_guard, write_stdout
-    from ggstab.output.commit import OutputSet, stage
-    from ggstab.output.rows import CsvRows, ParquetRows, row_format
-    from ggstab.output.simulation_records import (
+    from ggstab.output.io.atomic import ChunkedStdout, stdout_guard, write_stdout
+    from ggstab.output.io.commit import OutputSet, stage
+    from ggstab.output.io.rows import CsvRows, ParquetRows, row_format
+    from ggstab.output.simulate.simulation_records import (
         simulations_json,
         simulations_junit,
         simulations_markdown,
     )
-    from ggstab.output.trajectory_rows import trajectory_table
+    from ggstab.output.simulate.trajectory_rows import trajectory_table
 
     several = len(sims) > 1
     # Files first, complete together (rows, figure, JUnit); then stdout.
@@ -389,8 +389,8 @@ def _write(
 def _table(sims: list[Simulation], captures: list[list[Capture] | None]) -> None:
     from rich.console import Console
 
-    from ggstab.output.atomic import stdout_closed, stdout_guard
-    from ggstab.output.simulation_report import render_capture, render_simulation
+    from ggstab.output.io.atomic import stdout_closed, stdout_guard
+    from ggstab.output.simulate.simulation_report import render_capture, render_simulation
 
     with stdout_guard():
         console = Console()

@@ -158,7 +158,7 @@ def sweep_command(
     Exit 0 when the requirement is met (or none is set), 1 when it is not, 2 on
     bad input.
     """
-    from ggstab.output.atomic import (
+    from ggstab.output.io.atomic import (
         ChunkedStdout,
         guard_outputs,
         is_stream,
@@ -167,10 +167,10 @@ def sweep_command(
         write_stdout,
         write_text,
     )
-    from ggstab.output.commit import OutputSet, stage
-    from ggstab.output.rows import CsvRows, ParquetRows, row_format
-    from ggstab.output.sweep_json import summary_record, summary_text
-    from ggstab.output.sweep_report import (
+    from ggstab.output.io.commit import OutputSet, stage
+    from ggstab.output.io.rows import CsvRows, ParquetRows, row_format
+    from ggstab.output.sweep.sweep_json import summary_record, summary_text
+    from ggstab.output.sweep.sweep_report import (
         junit_error,
         render_summary,
         summary_junit,
@@ -197,8 +197,8 @@ def sweep_command(
         raise
     previous = None
     if baseline is not None:
-        from ggstab.output.baseline import read_baseline
-        from ggstab.output.sweep_json import SCHEMA
+        from ggstab.config.baseline import read_baseline
+        from ggstab.output.sweep.sweep_json import SCHEMA
 
         previous = read_baseline(baseline, SCHEMA)
     # A device or FIFO (/dev/null, a pipe) takes the rows but has no "beside".
@@ -267,7 +267,7 @@ def sweep_command(
             chunk = cluster_chunk(spec, executor.workers, chunk_size)
             dashboard = getattr(executor, "dashboard", None)
             if dashboard and not quiet:
-                from ggstab.output.text import rich_text
+                from ggstab.output.io.text import rich_text
 
                 err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
         run = functools.partial(run_sweep, executor=executor, only=only)
@@ -318,7 +318,7 @@ def sweep_command(
             )
             result = summary_record(summary, provenance)
             if previous is not None:
-                from ggstab.output.baseline import compare_sweep
+                from ggstab.config.baseline import compare_sweep
 
                 result = compare_sweep(previous, result, max_margin_drop)
             text = summary_text(result)
@@ -338,7 +338,7 @@ def sweep_command(
             import os
 
             from ggstab.config.locate import locate_file
-            from ggstab.output.github import sweep_annotations
+            from ggstab.output.ci.github import sweep_annotations
 
             annotations = sweep_annotations(
                 result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
@@ -360,8 +360,8 @@ def _annotate_error(exc: ConfigError) -> None:
     import os
 
     from ggstab.config.locate import locate_file
-    from ggstab.output.atomic import write_stdout
-    from ggstab.output.github import config_error_annotations
+    from ggstab.output.io.atomic import write_stdout
+    from ggstab.output.ci.github import config_error_annotations
 
     write_stdout(
         config_error_annotations(
@@ -376,8 +376,8 @@ def _annotate_error(exc: ConfigError) -> None:
 def _step_summary(markdown: str, err: Console) -> None:
     """Append the Markdown summary to $GITHUB_STEP_SUMMARY when it is set."""
     from ggstab.errors import OutputError
-    from ggstab.output.github import append_step_summary
-    from ggstab.output.text import rich_text
+    from ggstab.output.ci.github import append_step_summary
+    from ggstab.output.io.text import rich_text
 
     try:
         append_step_summary(markdown)

@@ -23,8 +23,8 @@ from typing import Any
 from ggstab.config.messages import quoted
 from ggstab.config.read import read_bounded
 from ggstab.errors import ConfigError, ConfigIssue
-from ggstab.output.records import CHECK_SCHEMA, Record
-from ggstab.output.text import markdown
+from ggstab.output.check.records import CHECK_SCHEMA, Record
+from ggstab.output.io.text import markdown
 
 #: Largest baseline file read (a check of thousands of files is a few MB).
 MAX_BASELINE_BYTES = 64 << 20
@@ -37,7 +37,7 @@ def _commands() -> dict[str, str]:
     """Return the command whose JSON output each schema is."""
     # Imported here: the sweep schema's module loads the sweep package, which a plain
     # check does not need (github.py imports this module for every check).
-    from ggstab.output.sweep_json import SCHEMA as SWEEP_SCHEMA
+    from ggstab.output.sweep.sweep_json import SCHEMA as SWEEP_SCHEMA
 
     return {CHECK_SCHEMA: "check", SWEEP_SCHEMA: "sweep"}
 

@@ -20,7 +20,7 @@ from ggstab.core.body.physical import (
     body_defect,
 )
 from ggstab.core.body.shapes import Component, body_properties
-from ggstab.core.motion.gyrostat import (
+from ggstab.core.gyrostat.verdict import (
     MAX_RING_RATE_OVER_OMEGA,
     ring_rate_over_omega,
     rings_fit,
@@ -231,7 +231,7 @@ def damper_name(index: int, name: str | None) -> str:
 def locked_ring_issues(model: ConfigModel, omega_rad_s: float | None) -> list[ConfigIssue]:
     """Return the rings damped so hard that they are locked to the body.
 
-    The rule is :data:`~ggstab.core.motion.gyrostat.MAX_RING_RATE_OVER_OMEGA`.
+    The rule is :data:`~ggstab.core.gyrostat.verdict.MAX_RING_RATE_OVER_OMEGA`.
     """
     if omega_rad_s is None:
         return []

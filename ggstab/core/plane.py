@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from ggstab.core.rigid.classifier import classify
 from ggstab.core.rigid.conditions import Conditions, conditions
 from ggstab.core.rigid.roots import mode_roots
-from ggstab.core.rigid.wheel import classify_wheel, wheel_conditions, wheel_max_real
+from ggstab.core.gyrostat.wheel import classify_wheel, wheel_conditions, wheel_max_real
 from ggstab.core.types import FloatArray
 
 #: The physical square: every real body has |k_R|, |k_Y| <= 1.
@@ -126,7 +126,7 @@ def rasterize(grid: Grid, wheel_ratio: float = 0.0) -> NDArray[np.int8]:
     grid : Grid
     wheel_ratio : float, optional
         Pitch wheel momentum ratio ``H = h / (I2 Omega)`` of every cell's body
-        (:func:`~ggstab.core.rigid.wheel.classify_wheel`); 0, the rigid classifier.
+        (:func:`~ggstab.core.gyrostat.wheel.classify_wheel`); 0, the rigid classifier.
 
     Returns
     -------
@@ -158,7 +158,7 @@ def raster_rows(
         Rows (k_R indices) to evaluate.
     wheel_ratio : float, optional
         Pitch wheel momentum ratio H; with a wheel the conditions and roots are the
-        wheel's (:mod:`ggstab.core.rigid.wheel`).
+        wheel's (:mod:`ggstab.core.gyrostat.wheel`).
 
     Returns
     -------

@@ -41,11 +41,11 @@ from ggstab.core.motion.equations import (
     jacobi_integral,
     relative_rates,
 )
-from ggstab.core.motion.gyrostat import gyrostat_growth
+from ggstab.core.gyrostat.verdict import gyrostat_growth
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
 from ggstab.core.rigid.roots import mode_summary
 from ggstab.core.types import BoolArray, FloatArray
-from ggstab.simulate.integrate import integrate
+from ggstab.numerics.dop853 import integrate
 from ggstab.simulate.linear import envelope, excited_growth, linear_response
 
 #: Bounded means staying within this multiple of the linear envelope: room for the
@@ -100,7 +100,7 @@ class BatchResult:
     n_steps : ndarray of int, shape (B,)
         Integrator steps taken.
     status : ndarray of int, shape (B,)
-        The integrator's :class:`~ggstab.simulate.integrate.Status` of each case.
+        The integrator's :class:`~ggstab.numerics.dop853.Status` of each case.
     linear_growth_over_omega : ndarray, shape (B,), or None
         With a wheel or rings: the largest Re λ over Ω of the linear system with them,
         over the subsystems (pitch, roll–yaw) the start excites

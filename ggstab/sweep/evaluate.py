@@ -9,7 +9,7 @@ they get ``valid = False`` and region ``nonphysical``.
 
 With a pitch wheel or a damping (in the base, or swept), the verdict is the damped
 one, as ``check`` gives it: ``stable`` is ``growth_over_omega <= 0``
-(:func:`~ggstab.core.motion.gyrostat.gyrostat_growth`), and ``region_code`` stays the
+(:func:`~ggstab.core.gyrostat.verdict.gyrostat_growth`), and ``region_code`` stays the
 rigid body's region.
 """
 
@@ -23,7 +23,7 @@ from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import (
+from ggstab.core.gyrostat.verdict import (
     MAX_RING_RATE_OVER_OMEGA,
     damping_robust,
     gyrostat_growth,
@@ -205,7 +205,7 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
         (the rigid body's) and ``omega_rad_s`` when the orbit is known. With a wheel or
         a damping (:func:`gyrostat`) also ``growth_over_omega`` (the largest real part
         of all roots over Ω, the rings' included), ``damping_robust`` and
-        ``stability_code`` (:class:`~ggstab.core.motion.gyrostat.Stability`); ``stable``
+        ``stability_code`` (:class:`~ggstab.core.gyrostat.verdict.Stability`); ``stable``
         is then the damped verdict.
     """
     n = len(next(iter(values.values())))

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
-from ggstab.core.motion.gyrostat import Stability
+from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.sweep.evaluate import gyrostat
 from ggstab.sweep.simulation import ANGLE_COLUMNS
@@ -353,7 +353,7 @@ class Summary:
 
         Each names its region (``lagrange`` or ``debra-delp``: the two never touch, so
         an interval lies in one), or with a wheel or a damping its
-        :class:`~ggstab.core.motion.gyrostat.Stability`, and runs from its lower to its
+        :class:`~ggstab.core.gyrostat.verdict.Stability`, and runs from its lower to its
         upper end.
         """
         axis = self.spec.abscissa

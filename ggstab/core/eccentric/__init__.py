@@ -16,7 +16,7 @@ from ggstab.core.eccentric.pitch import (
     linear_pitch,
 )
 from ggstab.core.eccentric.roll_yaw import RollYaw, roll_yaw_floquet
-from ggstab.core.eccentric.stepper import steps_for
+from ggstab.numerics.rk4 import steps_for
 
 __all__ = [
     "LinearPitch",

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from ggstab.core.eccentric.periodic import periodic_pitch
 from ggstab.core.eccentric.pitch import check_eccentricity, linear_pitch
 from ggstab.core.eccentric.roll_yaw import roll_yaw_floquet
-from ggstab.core.eccentric.stepper import steps_for
+from ggstab.numerics.rk4 import steps_for
 from ggstab.core.rigid.ratios import is_physical, k_pitch_from_ratios
 from ggstab.core.types import BoolArray, FloatArray
 

@@ -38,7 +38,7 @@ from ggstab.core.eccentric.pitch import (
     linear_pitch,
     pitch_stable,
 )
-from ggstab.core.eccentric.stepper import rk4, steps_for
+from ggstab.numerics.rk4 import rk4, steps_for
 from ggstab.core.types import BoolArray, FloatArray
 
 #: Newton iterations at most; converged cells leave the batch.

@@ -34,7 +34,7 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ggstab.core.eccentric.stepper import MAX_ECCENTRICITY, rk4, steps_for
+from ggstab.numerics.rk4 import MAX_ECCENTRICITY, rk4, steps_for
 from ggstab.core.types import BoolArray, FloatArray
 
 #: Half-width of the band around |trace| = 2 where a 2×2 monodromy is a band edge

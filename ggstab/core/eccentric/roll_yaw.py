@@ -46,7 +46,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ggstab.core.eccentric.pitch import check_eccentricity
-from ggstab.core.eccentric.stepper import rk4, steps_for
+from ggstab.numerics.rk4 import rk4, steps_for
 from ggstab.core.types import BoolArray, ComplexArray, FloatArray
 
 #: max |multiplier| − 1 above which roll–yaw is called unstable (the RK4 error of

@@ -45,8 +45,8 @@ from numpy.typing import ArrayLike, NDArray
 from ggstab.core.rigid.classifier import CRITICAL_ATOL, check_atol
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
-from ggstab.core.rigid.wheel_cells import classify_cells, stages
-from ggstab.core.rigid.wheel_tiles import classify_grid
+from ggstab.core.gyrostat.wheel_cells import classify_cells, stages
+from ggstab.core.gyrostat.wheel_tiles import classify_grid
 from ggstab.core.types import FloatArray
 
 
@@ -157,8 +157,8 @@ def classify_wheel(
     :func:`_definition` is the rule term by term, in float64. For a scalar H and no
     k_P the same codes come faster (tested equal): a grid (a column of k_R by a row
     of k_Y, what a map classifies) by tiles proven uniform by interval bounds
-    (:mod:`~ggstab.core.rigid.wheel_tiles`), any other cells by scaled conditions in
-    float32 with proven round-off bands (:mod:`~ggstab.core.rigid.wheel_cells`);
+    (:mod:`~ggstab.core.gyrostat.wheel_tiles`), any other cells by scaled conditions in
+    float32 with proven round-off bands (:mod:`~ggstab.core.gyrostat.wheel_cells`);
     whatever neither can prove is left to the definition.
 
     Examples

@@ -1,6 +1,6 @@
 r"""The wheel classifier's fast path, cell by cell: scaled conditions, proven signs.
 
-:func:`~ggstab.core.rigid.wheel.classify_wheel` defines the classification with a
+:func:`~ggstab.core.gyrostat.wheel.classify_wheel` defines the classification with a
 pitch wheel term by term (its ``_definition``). This module gives the same codes
 faster, in three stages:
 
@@ -11,7 +11,7 @@ faster, in three stages:
    the square's edge, or not finite) by the definition.
 
 With ``w = 1 − k_R``, ``w' = 1 − k_Y`` (both positive inside the square) and the
-module notes of :mod:`~ggstab.core.rigid.wheel` (``A``, ``C``, ``b1``, ``Δ``):
+module notes of :mod:`~ggstab.core.gyrostat.wheel` (``A``, ``C``, ``b1``, ``Δ``):
 
 .. math:: \hat A = 4 w A = H + k_Y \bigl(4 - (4 + H) k_R\bigr),\qquad
           \hat C = w' C = H + k_R \bigl(1 - (1 + H) k_Y\bigr),
@@ -20,7 +20,7 @@ module notes of :mod:`~ggstab.core.rigid.wheel` (``A``, ``C``, ``b1``, ``Δ``):
           \hat\Delta = (w w')^2 \Delta = \hat b_1^2 - 4 w w' \hat A \hat C,
 
 (from ``b1 = 1 + 3 k_Y (1 − C) + 4AC``, the module's ``b1`` rearranged; the tests
-check each against :func:`~ggstab.core.rigid.wheel.wheel_conditions`). Every
+check each against :func:`~ggstab.core.gyrostat.wheel.wheel_conditions`). Every
 coefficient is bounded by a few times ``1 + |H|`` on the square, so float32
 round-off has an absolute bound (:func:`bands`, propagated operation by
 operation). A cell is *proven* when ``|Â|``, ``|Ĉ|``, ``|Δ̂|`` and ``|k_Y − k_R|``
@@ -176,7 +176,7 @@ def decide(
     ``k_r`` and ``k_y`` broadcast to ``out.shape`` (a grid block's column and row
     vectors, or whole arrays) in the working precision; ``floats`` (four) and
     ``bools`` (four) are work buffers of that shape and precision. Codes are those of
-    :func:`~ggstab.core.rigid.wheel.classify_wheel` wherever the returned mask is
+    :func:`~ggstab.core.gyrostat.wheel.classify_wheel` wherever the returned mask is
     true; elsewhere they are to be redone.
     """
     (x1, x2, x3, x4), (f1, f2, f3, f4) = floats, bools

@@ -3,7 +3,7 @@ r"""Grid maps with a wheel: tiles proven uniform by interval bounds, classified 
 A map's grid is a column of k_R values by a row of k_Y values. The grid is cut
 into tiles of :data:`TILE_ROWS` × :data:`TILE_COLS` cells; over the box a tile's cell
 centres span, :func:`enclosures` bounds the scaled conditions of
-:mod:`~ggstab.core.rigid.wheel_cells` (``k_Y − k_R``, ``Â``, ``Ĉ``, ``Δ̂``) by
+:mod:`~ggstab.core.gyrostat.wheel_cells` (``k_Y − k_R``, ``Â``, ``Ĉ``, ``Δ̂``) by
 interval arithmetic:
 
 * ``k_Y − k_R``, ``Â = H + 4 k_Y − (4 + H) k_R k_Y`` and
@@ -18,7 +18,7 @@ A tile whose every bound stays clear of its critical band, inside the open squar
 has one code (``b1``'s sign follows, as in the cell path): it is the definition's
 code at one of its cells. A tile wholly outside the square is nonphysical. Every
 other tile (about 5 % of a 4096² map, along the boundaries) is classified cell by
-cell (:func:`~ggstab.core.rigid.wheel_cells.classify_block`). The codes equal the
+cell (:func:`~ggstab.core.gyrostat.wheel_cells.classify_block`). The codes equal the
 definition's cell for cell (tested).
 
 Interval arithmetic and the centred (mean value) form: R. E. Moore, R. B. Kearfott
@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ggstab.core.rigid.classifier import _INSIDE
-from ggstab.core.rigid.wheel_cells import CHUNK, Residue, Stages, classify_block, resolve
+from ggstab.core.gyrostat.wheel_cells import CHUNK, Residue, Stages, classify_block, resolve
 from ggstab.core.types import FloatArray
 
 #: Tile shape in cells: measured fastest of 16–64 by 16–64 on 4096² maps (smaller
@@ -227,7 +227,7 @@ def classify_grid(k_r: FloatArray, k_y: FloatArray, sb: Stages) -> NDArray[np.in
     Returns
     -------
     ndarray of int8, shape ``(k_r.size, k_y.size)``
-        The codes of :func:`~ggstab.core.rigid.wheel.classify_wheel`.
+        The codes of :func:`~ggstab.core.gyrostat.wheel.classify_wheel`.
     """
     h, atol = sb.h, sb.atol
     out = np.empty((k_r.size, k_y.size), dtype=np.int8)

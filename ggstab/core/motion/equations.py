@@ -153,7 +153,7 @@ class AttitudeModel:
 
     Notes
     -----
-    Implements the ``System`` protocol of :mod:`ggstab.simulate.integrate`
+    Implements the ``System`` protocol of :mod:`ggstab.numerics.dop853`
     (``rhs`` and ``subset``) without depending on it.
     """
 

@@ -9,9 +9,9 @@ from collections.abc import Sequence
 from typing import Any
 
 from ggstab.domain import ORBIT_AXES
-from ggstab.output.junit import TestCase, junit_xml
-from ggstab.output.records import CHECK_SCHEMA, Record
-from ggstab.output.text import csv_text, json_text, markdown
+from ggstab.output.ci.junit import TestCase, junit_xml
+from ggstab.output.check.records import CHECK_SCHEMA, Record
+from ggstab.output.io.text import csv_text, json_text, markdown
 
 
 def to_json(
@@ -215,7 +215,7 @@ def _eccentric_note(r: Record) -> str:
 def to_markdown(records: Sequence[Record]) -> str:
     """Return a Markdown table, one row per file, for CI job summaries.
 
-    Names, paths and messages are escaped (:func:`~ggstab.output.text.markdown`):
+    Names, paths and messages are escaped (:func:`~ggstab.output.io.text.markdown`):
     they show literally, never as Markdown.
     """
     lines = [

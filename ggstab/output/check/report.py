@@ -1,7 +1,7 @@
 """The human report of ``ggstab check``: rich tables on a console.
 
 Every cell and line is a :class:`~rich.text.Text`, never a markup string: names,
-paths and values show literally (:mod:`ggstab.output.text`).
+paths and values show literally (:mod:`ggstab.output.io.text`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from rich.text import Text
 from ggstab.assess.analysis import DAMPING_ROBUST, GYROSCOPIC, UNSTABLE, Analysis
 from ggstab.core.rigid.regions import Region
 from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
-from ggstab.output.text import rich_text, visible
+from ggstab.output.io.text import rich_text, visible
 
 _STYLE = {
     "lagrange": "bold green",

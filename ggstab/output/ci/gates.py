@@ -8,16 +8,16 @@ from typing import Any
 
 from rich.console import Console
 
-from ggstab.output.baseline import (
+from ggstab.config.baseline import (
     Baseline,
     CheckComparison,
     change_lines,
     check_markdown,
     compare_check,
 )
-from ggstab.output.formats import to_markdown
-from ggstab.output.records import Record
-from ggstab.output.text import rich_text
+from ggstab.output.check.formats import to_markdown
+from ggstab.output.check.records import Record
+from ggstab.output.io.text import rich_text
 
 
 def with_min_margin(records: Sequence[Record], minimum: float) -> list[Record]:
@@ -131,7 +131,7 @@ def check_report(
     min_margin : float, optional
         See :func:`with_min_margin`.
     baseline : Baseline, optional
-        See :func:`~ggstab.output.baseline.compare_check`.
+        See :func:`~ggstab.config.baseline.compare_check`.
     max_drop : float, optional
         Largest allowed margin drop since the baseline.
 

@@ -13,7 +13,7 @@ so that the annotation lands on that line of the pull request:
 Messages and properties are escaped as the workflow-command format requires
 (https://github.com/actions/toolkit/blob/main/packages/core/src/command.ts): data
 ``%``, CR and LF; properties also ``:`` and ``,``. Other invisible characters are
-shown as escapes first (:func:`~ggstab.output.text.visible`), so user text can never
+shown as escapes first (:func:`~ggstab.output.io.text.visible`), so user text can never
 end a command early or start another one.
 """
 
@@ -28,9 +28,9 @@ from typing import Any
 from ggstab.assess.analysis import SMALL_MARGIN
 from ggstab.config.locate import MASS_KEYS, KeyLines
 from ggstab.errors import ConfigIssue, OutputError
-from ggstab.output.baseline import CheckComparison, change_line, verdict
-from ggstab.output.records import Record
-from ggstab.output.text import visible
+from ggstab.config.baseline import CheckComparison, change_line, verdict
+from ggstab.output.check.records import Record
+from ggstab.output.io.text import visible
 
 #: Annotations written per config file with errors; the rest are counted in one more.
 MAX_ISSUE_ANNOTATIONS = 10

@@ -6,7 +6,7 @@ import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ggstab.output.text import xml_text
+from ggstab.output.io.text import xml_text
 
 
 @dataclass(frozen=True)
@@ -35,7 +35,7 @@ def junit_xml(suite: str, cases: Sequence[TestCase]) -> str:
     str
         XML 1.0 with a UTF-8 declaration: characters XML cannot hold (controls,
         lone surrogates, U+FFFE/U+FFFF) shown as escapes by
-        :func:`~ggstab.output.text.xml_text`; ElementTree escapes the rest.
+        :func:`~ggstab.output.io.text.xml_text`; ElementTree escapes the rest.
     """
     x = xml_text
     counts = {

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 
 from ggstab.core.eccentric import PitchChart, PlaneCode
 from ggstab.core.rigid.geometry import boundary_curves
-from ggstab.output.text import visible
+from ggstab.output.io.text import visible
 
 #: Amplitude contours (degrees) of the forced libration.
 AMPLITUDE_LEVELS_DEG = (0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0, 45.0, 60.0)

@@ -25,7 +25,7 @@ from ggstab.core.plane import Grid
 from ggstab.core.rigid.geometry import boundary_curves
 from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.output.figures.saving import save as save  # the map command saves through here
-from ggstab.output.text import mathtext, visible
+from ggstab.output.io.text import mathtext, visible
 
 #: Cells drawn per axis at most: a larger raster is thinned by taking every k-th
 #: cell centre (what nearest-neighbour resampling to the figure's pixels does
@@ -121,7 +121,7 @@ def region_map(
         Size in inches.
     wheel_ratio : float, optional
         Pitch wheel momentum ratio ``H = h / (I2 Ω)`` the codes were classified with
-        (:func:`~ggstab.core.rigid.wheel.classify_wheel`); named in the legend. With a
+        (:func:`~ggstab.core.gyrostat.wheel.classify_wheel`); named in the legend. With a
         wheel the rigid closed-form boundary curves do not apply and are not drawn.
     damping_robust : bool, optional
         Hatch the cells stable only gyroscopically (code DEBRA_DELP): dissipation

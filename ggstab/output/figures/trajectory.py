@@ -23,7 +23,7 @@ not rasterized in SVG and PDF: thinned, they drew faster and smaller as vectors 
 spacecraft of 10⁵ samples: a 0.3 MB PDF against 0.7 MB rasterized).
 
 matplotlib is imported only by the functions that draw. Write the figure as the map
-is written, e.g. through an :class:`~ggstab.output.commit.OutputSet`::
+is written, e.g. through an :class:`~ggstab.output.io.commit.OutputSet`::
 
     fig = trajectory_figure(simulations, title=title)
     handle = outputs.open(path, binary=True)
@@ -43,7 +43,7 @@ import numpy as np
 
 from ggstab.core.types import FloatArray
 from ggstab.errors import UsageError
-from ggstab.output.text import mathtext, visible
+from ggstab.output.io.text import mathtext, visible
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes

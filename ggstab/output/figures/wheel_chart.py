@@ -2,7 +2,7 @@
 
 x is the wheel momentum (h in N m s when the orbit is known, else H = h / (I2 Ω)), y the
 largest growth rate of the six characteristic roots over Ω (closed form). The stable
-intervals (exact, from :func:`~ggstab.core.rigid.wheel.stable_intervals`) are shaded:
+intervals (exact, from :func:`~ggstab.core.gyrostat.wheel.stable_intervals`) are shaded:
 green where K is positive definite, blue and hatched where the stability is
 gyroscopic only (destroyed by dissipation); their ends are marked and labelled.
 """
@@ -19,8 +19,8 @@ from matplotlib.patches import Patch
 from numpy.typing import ArrayLike
 
 from ggstab.core.rigid.regions import REGIONS, Region
-from ggstab.core.rigid.wheel import StableInterval, wheel_max_real
-from ggstab.output.text import mathtext, visible
+from ggstab.core.gyrostat.wheel import StableInterval, wheel_max_real
+from ggstab.output.io.text import mathtext, visible
 
 #: Samples of the growth-rate curve (the interval ends are added exactly).
 SAMPLES = 2001

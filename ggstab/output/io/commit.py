@@ -1,6 +1,6 @@
 """Outputs committed together: a set of files is complete together or not written.
 
-Each file of the set is written through :func:`ggstab.output.atomic.atomic_open` into
+Each file of the set is written through :func:`ggstab.output.io.atomic.atomic_open` into
 its temporary file, and the temporary files are renamed into place only when the
 whole set has been written: if anything fails before (building a summary, a full
 disk), every temporary file is removed and the previous files are untouched.
@@ -20,7 +20,7 @@ from types import TracebackType
 from typing import IO, Any
 
 from ggstab.errors import OutputError
-from ggstab.output.atomic import atomic_open
+from ggstab.output.io.atomic import atomic_open
 
 
 class OutputSet:

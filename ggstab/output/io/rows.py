@@ -10,11 +10,11 @@ from typing import IO, Any
 
 import numpy as np
 
-from ggstab.core.motion.gyrostat import Stability
+from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.errors import UsageError
-from ggstab.output.atomic import TextSink
-from ggstab.output.text import csv_text
+from ggstab.output.io.atomic import TextSink
+from ggstab.output.io.text import csv_text
 
 _IDENTIFIERS = np.array([REGIONS[Region(c)].identifier for c in range(len(Region))])
 _STABILITY = np.array([Stability(c).identifier for c in range(len(Stability))])
@@ -281,7 +281,7 @@ def row_format(path: str) -> str:
     UsageError
         For any other extension.
     """
-    from ggstab.output.atomic import is_stream
+    from ggstab.output.io.atomic import is_stream
 
     suffix = Path(path).suffix.lower()
     if suffix in (".parquet", ".pq"):

@@ -7,7 +7,7 @@ stable, the growth rate when not; empty where no real body exists), to 10
 significant digits. Rows run with k_Y fastest, k_R from low to high.
 
 With a pitch wheel (``--wheel-momentum-ratio H``) the codes, condition values and
-roots are the wheel's (:mod:`ggstab.core.rigid.wheel`) and the sidecar records H;
+roots are the wheel's (:mod:`ggstab.core.gyrostat.wheel`) and the sidecar records H;
 with ``--damping-robust`` a last column ``gyroscopic_only`` is 1 where the cell is
 stable only gyroscopically (dissipation destroys it), else 0.
 """
@@ -22,8 +22,8 @@ from typing import Any
 from ggstab.core.plane import Grid, raster_rows
 from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.rigid.regions import REGIONS
-from ggstab.core.rigid.wheel import gyroscopic_only
-from ggstab.output.atomic import TextSink
+from ggstab.core.gyrostat.wheel import gyroscopic_only
+from ggstab.output.io.atomic import TextSink
 
 MAP_SCHEMA = "ggstab.map/1"
 CSV_COLUMNS = (

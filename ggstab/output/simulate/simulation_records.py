@@ -9,10 +9,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from ggstab.output.formats import to_json
-from ggstab.output.junit import TestCase, junit_xml
-from ggstab.output.records import Record, analysis_record, num
-from ggstab.output.text import markdown
+from ggstab.output.check.formats import to_json
+from ggstab.output.ci.junit import TestCase, junit_xml
+from ggstab.output.check.records import Record, analysis_record, num
+from ggstab.output.io.text import markdown
 from ggstab.simulate.run import Simulation
 
 #: Identifier of the ``simulate`` JSON document format; bump on breaking changes.

@@ -1,7 +1,7 @@
 """The human report of ``ggstab simulate``: nonlinear motion beside linear theory.
 
 Every cell and line is a :class:`~rich.text.Text` or plain text ggstab wrote, never
-markup built from user text (:mod:`ggstab.output.text`).
+markup built from user text (:mod:`ggstab.output.io.text`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from ggstab.output.text import rich_text, visible
+from ggstab.output.io.text import rich_text, visible
 from ggstab.simulate.capture import MAX_ANGLE_DEG, Capture
 from ggstab.simulate.run import Simulation
 

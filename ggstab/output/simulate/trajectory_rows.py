@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ggstab.output.text import csv_text
+from ggstab.output.io.text import csv_text
 from ggstab.simulate.run import Simulation
 
 #: Columns after the optional ``source``: SI time and orbits, the 3-2-1 angles of the

@@ -11,9 +11,9 @@ import json
 import math
 from typing import Any
 
-from ggstab.core.motion.gyrostat import Stability
+from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import region_info
-from ggstab.output.text import json_text
+from ggstab.output.io.text import json_text
 from ggstab.sweep.provenance import Provenance
 from ggstab.sweep.simulation import ANGLE_COLUMNS
 from ggstab.sweep.spec import Distribution, Parameter, SweepSimulation

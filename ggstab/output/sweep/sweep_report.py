@@ -11,9 +11,9 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from ggstab.output.baseline import sweep_lines
-from ggstab.output.junit import TestCase, junit_xml
-from ggstab.output.text import markdown, rich_text, visible
+from ggstab.config.baseline import sweep_lines
+from ggstab.output.ci.junit import TestCase, junit_xml
+from ggstab.output.io.text import markdown, rich_text, visible
 
 
 def _g(x: float | None) -> str:
