@@ -13,7 +13,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ggstab.numerics.tones import MIN_CYCLES, growth_rate, tones
+from ggstab.numerics.growth import growth_rate
+from ggstab.numerics.tones import MIN_CYCLES, tones
 
 T20 = np.linspace(0.0, 40.0 * np.pi, 2000)  # 20 orbits, ~100 samples per orbit
 DT = T20[1] - T20[0]

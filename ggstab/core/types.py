@@ -1,10 +1,7 @@
-"""Array types shared by the core (numpy only)."""
+"""Array types shared by the core (numpy only): those of :mod:`ggstab.numerics.arrays`."""
 
 from __future__ import annotations
 
-import numpy as np
-from numpy.typing import NDArray
+from ggstab.numerics.arrays import BoolArray, ComplexArray, FloatArray
 
-FloatArray = NDArray[np.float64]
-ComplexArray = NDArray[np.complex128]
-BoolArray = NDArray[np.bool_]
+__all__ = ["BoolArray", "ComplexArray", "FloatArray"]

@@ -50,7 +50,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.integrate._ivp import dop853_coefficients as _dop853
 
-from ggstab.core.types import BoolArray, FloatArray
+from ggstab.numerics.arrays import BoolArray, FloatArray
 
 IntArray = NDArray[np.intp]
 

@@ -21,7 +21,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ggstab.core.types import FloatArray
+from ggstab.numerics.arrays import FloatArray
 
 #: Right-hand side ``f(nu, y) -> dy/dnu`` for a state of shape ``(n_state, *batch)``.
 Rhs = Callable[[float, FloatArray], FloatArray]

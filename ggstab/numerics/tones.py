@@ -1,15 +1,12 @@
-"""Measurements on simulated trajectories: libration frequencies and growth rates.
+"""Libration frequencies of sampled signals: sinusoids shared by the channels.
 
-Both functions take uniformly sampled libration angles (radians) over a time ``t``; in
-``ggstab simulate`` that is ``tau = Omega t``, so frequencies and growth rates come out
-in units of the orbit rate (``omega / Omega``, ``sigma / Omega``).
-
-* :func:`tones` measures ``n`` sinusoid frequencies shared by one or more channels
-  (pitch alone; roll and yaw together): a windowed, zero-padded FFT finds the peaks,
-  and a joint nonlinear least-squares fit by variable projection refines them.
-* :func:`growth_rate` measures the largest exponential growth rate of unstable motion:
-  a matrix pencil gives the exponents of a sum of damped sinusoids, and the same kind
-  of least-squares fit refines them.
+:func:`tones` takes uniformly sampled libration angles (radians) over a time ``t``; in
+``ggstab simulate`` that is ``tau = Omega t``, so frequencies come out in units of the
+orbit rate (``omega / Omega``). It measures ``n`` sinusoid frequencies shared by one or
+more channels (pitch alone; roll and yaw together): a windowed, zero-padded FFT finds
+the peaks, and a joint nonlinear least-squares fit by variable projection
+(:mod:`ggstab.numerics.projection`) refines them. Growth rates of unstable motion are
+measured by :func:`ggstab.numerics.growth.growth_rate`.
 
 Nothing here knows the equations of motion; the tests use synthetic signals with known
 answers.
@@ -17,17 +14,22 @@ answers.
 
 from __future__ import annotations
 
-import itertools
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
 from numpy.typing import NDArray
 from scipy.optimize import least_squares
 
-from ggstab.core.types import BoolArray, ComplexArray, FloatArray
+from ggstab.numerics.arrays import BoolArray, FloatArray
+from ggstab.numerics.projection import (
+    DEGENERATE_AMPLITUDE,
+    LSQ_TOL,
+    Projection,
+    project,
+    samples,
+    vp_jacobian,
+)
 
 IntArray = NDArray[np.intp]
 
@@ -47,9 +49,6 @@ EXTRA_COMPONENTS = 8
 #: many times the median power of the residual spectrum (about 1e-6 false alarms per
 #: record for white noise, see :func:`tones`).
 NOISE_PEAK_RATIO = 30.0
-#: A component whose amplitude exceeds this many times the signal's largest absolute
-#: value is one of a cancelling pair: the fit is degenerate, reported as NaN.
-DEGENERATE_AMPLITUDE = 10.0
 #: Hann main-lobe half width in frequency bins (``2 pi / T``): peaks nearer than this
 #: to each other are not resolved by the spectrum alone, and peaks below it (at low
 #: frequency) are disturbed by their negative-frequency image.
@@ -59,27 +58,6 @@ HANN_HALF_WIDTH = 2.0
 GUESS_WINDOW = 0.15
 #: A component seeded at a guess must end at least this many bins from the others.
 SEED_APART = 0.05
-
-#: Growth: a term counts only if its envelope at the end of the window is at least
-#: this fraction of the largest term's (weaker terms are transients, noise or
-#: nonlinear products still too small to matter).
-GROWTH_SHARE = 0.05
-#: Growth: a term whose exponent matches a sum of two or three stronger terms'
-#: exponents within this fraction (plus half of one over the window length) is a nonlinear
-#: product (``2 lambda``, ``3 lambda``, ``lambda1 + lambda2``), not a mode.
-PRODUCT_TOLERANCE = 0.05
-#: Growth: matrix-pencil singular values below this fraction of the largest are noise.
-PENCIL_RTOL = 1e-10
-#: Growth: at most this many exponents (a conjugate pair counts two).
-MAX_ORDER = 24
-#: Growth: singular values below this many times their median are noise.
-NOISE_SINGULAR = 4.0
-#: Growth: the pencil parameter (Hankel window length) is at most this.
-MAX_PENCIL = 100
-#: Growth: at most this many Hankel rows (shifts) per channel.
-PENCIL_ROWS = 400
-
-_LSQ_TOL = 1e-12
 
 
 @dataclass(frozen=True)
@@ -110,58 +88,6 @@ class Tones:
 # --------------------------------------------------------------------------- input
 
 
-def _samples(
-    t: FloatArray, signals: FloatArray, min_samples: int
-) -> tuple[FloatArray, FloatArray]:
-    """Validate the sample times and signals; return ``t`` (K,) and the signals as (K, m)."""
-    if np.iscomplexobj(t) or np.iscomplexobj(signals):
-        raise ValueError("t and signals must be real")
-    tt = np.asarray(t, dtype=np.float64)
-    x = np.asarray(signals, dtype=np.float64)
-    if tt.ndim != 1:
-        raise ValueError(f"t must be one-dimensional, got shape {tt.shape}")
-    if x.ndim == 1:
-        x = x[np.newaxis, :]
-    if x.ndim != 2 or x.shape[0] == 0:
-        raise ValueError(f"signals must have shape (K,) or (m, K) with m >= 1, got {x.shape}")
-    if x.shape[1] != tt.size:
-        raise ValueError(
-            f"signals have {x.shape[1]} samples per channel but t has {tt.size}: lengths differ"
-        )
-    if tt.size < min_samples:
-        raise ValueError(f"need at least {min_samples} samples, got {tt.size}")
-    if not (np.all(np.isfinite(tt)) and np.all(np.isfinite(x))):
-        raise ValueError("t and signals must be finite")
-    steps = np.diff(tt)
-    dt = (tt[-1] - tt[0]) / (tt.size - 1)
-    if not dt > 0.0 or np.max(np.abs(steps - dt)) > 1e-6 * dt:
-        raise ValueError("t must be increasing and uniformly sampled")
-    return tt, np.ascontiguousarray(x.T)
-
-
-# ------------------------------------------------------------ variable projection
-
-
-@dataclass(frozen=True)
-class _Projection:
-    """The linear least-squares fit of the columns of X on a basis B (SVD based)."""
-
-    u: FloatArray  # (K, r) orthonormal basis of range(B)
-    s: FloatArray  # (r,) singular values
-    vt: FloatArray  # (r, p)
-    coef: FloatArray  # (p, m) minimum-norm coefficients
-    residual: FloatArray  # (K, m)
-
-
-def _project(b: FloatArray, x: FloatArray) -> _Projection:
-    u, s, vt = np.linalg.svd(b, full_matrices=False)
-    keep = s > s[0] * 1e-12 if s.size and s[0] > 0 else np.zeros(s.size, dtype=bool)
-    u, s, vt = u[:, keep], s[keep], vt[keep]
-    ux = u.T @ x
-    coef = vt.T @ (ux / s[:, np.newaxis])
-    return _Projection(u, s, vt, coef, x - u @ ux)
-
-
 def _tone_basis(tc: FloatArray, freqs: FloatArray) -> FloatArray:
     """Columns 1, cos(w1 t), sin(w1 t), cos(w2 t), ... (K, 1 + 2 n)."""
     phase = np.outer(tc, freqs)
@@ -172,45 +98,23 @@ def _tone_basis(tc: FloatArray, freqs: FloatArray) -> FloatArray:
     return b
 
 
-def _vp_jacobian(
-    fit: _Projection, dcols: Callable[[int], tuple[FloatArray, list[int]]], n_par: int
-) -> FloatArray:
-    """Golub–Pereyra Jacobian of the projected residual ``(I - B B+) X``.
-
-    ``dcols(j)`` returns the derivative of the basis columns that depend on parameter
-    ``j`` (K, q) and their column indices. For each parameter the derivative of the
-    residual is ``-P_perp dB beta - (B+)^T dB^T r`` (Golub and Pereyra 1973, eq. 4.1).
-    """
-    k, m = fit.residual.shape
-    jac = np.empty((k * m, n_par))
-    for j in range(n_par):
-        d, cols = dcols(j)
-        db_beta = d @ fit.coef[cols]  # (K, m)
-        term1 = db_beta - fit.u @ (fit.u.T @ db_beta)
-        g = np.zeros((fit.coef.shape[0], m))
-        g[cols] = d.T @ fit.residual
-        term2 = fit.u @ ((fit.vt @ g) / fit.s[:, np.newaxis])
-        jac[:, j] = -(term1 + term2).ravel()
-    return jac
-
-
 def _refine_tones(
     tc: FloatArray, x: FloatArray, freqs: FloatArray, bin_width: float
 ) -> tuple[FloatArray, bool]:
     """Jointly refine the frequencies by variable projection; return them and success."""
 
     def fun(w: FloatArray) -> FloatArray:
-        return _project(_tone_basis(tc, w), x).residual.ravel()
+        return project(_tone_basis(tc, w), x).residual.ravel()
 
     def jac(w: FloatArray) -> FloatArray:
-        fit = _project(_tone_basis(tc, w), x)
+        fit = project(_tone_basis(tc, w), x)
 
         def dcols(j: int) -> tuple[FloatArray, list[int]]:
             ph = w[j] * tc
             d = np.column_stack((-tc * np.sin(ph), tc * np.cos(ph)))
             return d, [1 + 2 * j, 2 + 2 * j]
 
-        return _vp_jacobian(fit, dcols, w.size)
+        return vp_jacobian(fit, dcols, w.size)
 
     sol = least_squares(
         fun,
@@ -218,9 +122,9 @@ def _refine_tones(
         jac=jac,
         method="lm",
         x_scale=np.full(freqs.size, bin_width),
-        xtol=_LSQ_TOL,
-        ftol=_LSQ_TOL,
-        gtol=_LSQ_TOL,
+        xtol=LSQ_TOL,
+        ftol=LSQ_TOL,
+        gtol=LSQ_TOL,
         max_nfev=200 * (freqs.size + 1),
     )
     ok = bool(sol.status > 0 and np.all(np.isfinite(sol.x)))
@@ -462,7 +366,7 @@ def tones(t: FloatArray, signals: FloatArray, n: int, *, guess: FloatArray | Non
     >>> np.round(m.frequencies, 10).tolist(), np.round(m.amplitudes, 10).tolist()
     ([0.7, 1.9], [[0.1, 0.02]])
     """
-    tt, x = _samples(t, signals, min_samples=4)
+    tt, x = samples(t, signals, min_samples=4)
     k, m = x.shape
     dt = (tt[-1] - tt[0]) / (k - 1)
     g = _check_n_and_guess(n, guess, k, math.pi / dt)
@@ -484,7 +388,7 @@ def tones(t: FloatArray, signals: FloatArray, n: int, *, guess: FloatArray | Non
     else:
         chosen = np.argsort(-_strength(tc, x, freqs), kind="stable")[:n]
 
-    fit = _project(_tone_basis(tc, freqs), x)
+    fit = project(_tone_basis(tc, freqs), x)
     amp = _amplitudes(fit.coef)
     resolved = _resolved(spectrum, fit, freqs, amp, np.max(np.abs(x)))
     sel = chosen[resolved[chosen]]
@@ -515,7 +419,7 @@ def _extract(spectrum: _Spectrum, x: FloatArray, n: int) -> tuple[FloatArray, bo
     largest = 0.0
     while freqs.size < most:
         basis = _tone_basis(tc, freqs)
-        fit = _project(basis, x)
+        fit = project(basis, x)
         peak = spectrum.strongest(basis, fit.residual)
         if peak is None:
             if freqs.size >= n:
@@ -536,7 +440,7 @@ def _extract(spectrum: _Spectrum, x: FloatArray, n: int) -> tuple[FloatArray, bo
 def _strength(tc: FloatArray, x: FloatArray, freqs: FloatArray) -> FloatArray:
     """Root-sum-square amplitude over the channels of each component."""
     strength: FloatArray = np.sqrt(
-        np.sum(_amplitudes(_project(_tone_basis(tc, freqs), x).coef) ** 2, axis=0)
+        np.sum(_amplitudes(project(_tone_basis(tc, freqs), x).coef) ** 2, axis=0)
     )
     return strength
 
@@ -577,14 +481,14 @@ def _seed(spectrum: _Spectrum, x: FloatArray, freqs: FloatArray, g: float) -> Fl
     trial, ok = _refine_tones(spectrum.tc, x, np.append(freqs, g), spectrum.bin_width)
     if not ok:
         return None
-    fit = _project(_tone_basis(spectrum.tc, trial), x)
+    fit = project(_tone_basis(spectrum.tc, trial), x)
     resolved = _resolved(spectrum, fit, trial, _amplitudes(fit.coef), float(np.max(np.abs(x))))
     apart = np.min(np.abs(trial[:-1] - trial[-1])) > SEED_APART * spectrum.bin_width
     return trial if resolved[-1] and apart else None
 
 
 def _resolved(
-    spectrum: _Spectrum, fit: _Projection, freqs: FloatArray, amp: FloatArray, peak: float
+    spectrum: _Spectrum, fit: Projection, freqs: FloatArray, amp: FloatArray, peak: float
 ) -> BoolArray:
     """Which components are resolved (see the Notes of :func:`tones`)."""
     strength = np.sqrt(np.sum(amp**2, axis=0))
@@ -598,252 +502,3 @@ def _resolved(
         & np.all(amp <= DEGENERATE_AMPLITUDE * peak, axis=0)
     )
     return ok
-
-
-# ---------------------------------------------------------------- growth rate
-
-
-def growth_rate(t: FloatArray, signals: FloatArray) -> float:
-    """Measure the largest exponential growth rate present in the signals.
-
-    Parameters
-    ----------
-    t : ndarray, shape (K,)
-        Uniformly spaced, increasing sample times: the window to fit, while the
-        motion is still small enough to be linear.
-    signals : ndarray, shape (K,) or (m, K)
-        One row per channel.
-
-    Returns
-    -------
-    float
-        The largest real part ``sigma`` of the exponents ``lambda`` of the terms
-        ``c exp(lambda t)`` the signals are made of, per unit of ``t``. For bounded
-        signals it is about 0 (of either sign: ~1e-10 for clean samples, larger with
-        noise or over a short window), negative for decaying ones; NaN for an
-        all-zero signal. A caller judging stability should compare it with a
-        threshold of the order of one over the window length.
-
-    Raises
-    ------
-    ValueError
-        If ``t`` is not one-dimensional, increasing and uniformly sampled, the lengths
-        differ, values are not finite or there are fewer than 12 samples.
-
-    Notes
-    -----
-    The signals are modelled as a sum of real exponentials and exponentially
-    growing or decaying sinusoids, shared by the channels:
-    ``x_c(t) = sum_i exp(sigma_i t) (a_ci cos(omega_i t) + b_ci sin(omega_i t))``.
-    This covers divergence (``a e^{sigma t} + b e^{-sigma t}``), oscillatory growth
-    with its decaying partners, stable librations (``sigma = 0``) and an offset.
-
-    1. **Matrix pencil** (Hua and Sarkar, *IEEE Trans. ASSP* 38, 814, 1990; Sarkar
-       and Pereira, *IEEE Antennas Propag. Mag.* 37(1), 48, 1995): the channels'
-       Hankel matrices, stacked, are reduced to the right singular vectors above
-       :data:`PENCIL_RTOL` of the largest singular value and above
-       :data:`NOISE_SINGULAR` times their median (a noise level); the eigenvalues
-       ``z`` of the shifted pencil give ``lambda = log(z) / dt``. The pencil
-       parameter is ``min(K / 2, MAX_PENCIL)`` and at most :data:`PENCIL_ROWS`
-       evenly spread shifts are kept per channel (any shifts span the same row
-       space), which bounds the cost. Exact for noiseless sums of exponentials.
-    2. **Least squares**: the exponents are refined by variable projection (for
-       given exponents the per-channel coefficients are linear), started from the
-       pencil's; the refinement is kept only if it lowers the residual.
-    3. **Which terms count**: a term's envelope at the end of the window must be at
-       least :data:`GROWTH_SHARE` of the largest term's there, and a term whose
-       exponent is the sum of two or three stronger terms' exponents (within
-       :data:`PRODUCT_TOLERANCE`) is a nonlinear product (``2 lambda``,
-       ``3 lambda``...), not a mode, and is ignored. Products that grow faster than
-       the mode are thus ignored, but the window should still end while the motion
-       is small.
-
-    Components at the Nyquist frequency (negative real ``z``) are ignored. On clean
-    synthetic signals with three to six e-foldings (and at least one cycle of any
-    oscillation) the tests find the rate to better than 1e-6 relative (about 1e-10
-    typically); with white noise of 1e-3 of the final amplitude, to a few 1e-3;
-    with quadratic and cubic products reaching 5% of a 0.05 rad mode, to 1e-3.
-    A window of under one e-folding, or under a cycle of an oscillatory mode with
-    noise, is unreliable.
-
-    Examples
-    --------
-    >>> t = np.linspace(0.0, 10.0, 500)
-    >>> x = 1e-3 * (np.exp(0.4 * t) + 0.5 * np.exp(-0.4 * t))
-    >>> round(growth_rate(t, x), 10)
-    0.4
-    """
-    tt, x = _samples(t, signals, min_samples=12)
-    k = x.shape[0]
-    dt = (tt[-1] - tt[0]) / (k - 1)
-    peak = float(np.max(np.abs(x)))
-    if peak == 0.0:
-        return math.nan
-    x = x / peak
-    lam = _pencil(x, dt)
-    if lam.size == 0:
-        return math.nan
-    tc = tt - tt[0]
-    span = float(tc[-1])
-    fit = _project(_exp_basis(tc, lam), x)
-    weights = _envelopes(fit.coef, lam, span)[0]
-    lam = lam[weights >= 1e-9]
-    lam, fit = _refine_growth(tc, x, lam, span)
-    return _largest_mode(lam, _envelopes(fit.coef, lam, span)[1], span)
-
-
-def _pencil(x: FloatArray, dt: float) -> ComplexArray:
-    """Matrix-pencil exponents, one per real root or conjugate pair (Im >= 0)."""
-    k = x.shape[0]
-    pencil = min(k // 2, MAX_PENCIL)
-    # Any set of shifts spans the same row space: keep at most PENCIL_ROWS of them
-    # per channel, evenly spread, to bound the SVD's cost.
-    shifts = np.unique(np.linspace(0, k - pencil - 1, min(k - pencil, PENCIL_ROWS)).astype(int))
-    hankel = np.vstack(
-        [sliding_window_view(x[:, c], pencil + 1)[shifts] for c in range(x.shape[1])]
-    )
-    _, s, vt = np.linalg.svd(hankel, full_matrices=False)
-    if not s[0] > 0.0:
-        return np.empty(0, dtype=np.complex128)
-    level = max(PENCIL_RTOL * s[0], NOISE_SINGULAR * float(np.median(s)))
-    order = min(int(np.sum(s > level)), MAX_ORDER, pencil - 1)
-    if order == 0:
-        return np.empty(0, dtype=np.complex128)
-    v = vt[:order].T
-    shift = np.linalg.lstsq(v[:-1], v[1:], rcond=None)[0]
-    z = np.linalg.eigvals(shift)
-    z = z[(z.imag > 0.0) | ((z.imag == 0.0) & (z.real > 0.0))]
-    # Terms that would swing by more than e^300 over the record are not measurable
-    # (and z = 0 has no logarithm).
-    z = z[np.abs(np.log(np.abs(z) + 1e-300)) * k < 300.0]
-    lam: ComplexArray = np.log(z.astype(np.complex128)) / dt
-    return lam
-
-
-def _exp_basis(tc: FloatArray, lam: ComplexArray, pairs: BoolArray | None = None) -> FloatArray:
-    """Columns exp(sigma t) [cos, sin](omega t), each scaled to peak 1 at an end.
-
-    ``pairs`` marks the terms that take two columns; by default those with omega > 0.
-    A refinement passes its own, fixed, so that a trial omega crossing zero keeps the
-    basis's layout.
-    """
-    cols = []
-    span = tc[-1]
-    two = lam.imag > 0.0 if pairs is None else pairs
-    for lm, pair in zip(lam, two, strict=True):
-        ref = span if lm.real > 0.0 else 0.0
-        env = np.exp(lm.real * (tc - ref))
-        if pair:
-            cols += [env * np.cos(lm.imag * tc), env * np.sin(lm.imag * tc)]
-        else:
-            cols.append(env)
-    return np.column_stack(cols) if cols else np.empty((tc.size, 0))
-
-
-def _envelopes(coef: FloatArray, lam: ComplexArray, span: float) -> tuple[FloatArray, FloatArray]:
-    """Each term's largest envelope over the window and its envelope at the end.
-
-    Both are the maximum over channels, relative to the signal's peak (1 here).
-    """
-    peak = np.empty(lam.size)
-    end = np.empty(lam.size)
-    row = 0
-    for i, lm in enumerate(lam):
-        width = 2 if lm.imag > 0.0 else 1
-        a = float(np.max(np.sqrt(np.sum(coef[row : row + width] ** 2, axis=0))))
-        row += width
-        peak[i] = a
-        end[i] = a if lm.real > 0.0 else a * math.exp(lm.real * span)
-    return peak, end
-
-
-def _refine_growth(
-    tc: FloatArray, x: FloatArray, lam: ComplexArray, span: float
-) -> tuple[ComplexArray, _Projection]:
-    """Refine the exponents by variable projection; keep the pencil's if that is better.
-
-    Parameters are every term's ``sigma`` then every pair's ``omega``. The basis
-    columns peak at 1 at one end of the window (:func:`_exp_basis`), so no trial
-    exponent overflows and no bounds are needed.
-    """
-    start = _project(_exp_basis(tc, lam), x)
-    if lam.size == 0:
-        return lam, start
-    pairs = lam.imag > 0.0
-    width = np.where(pairs, 2, 1)
-    first = np.concatenate(([0], np.cumsum(width)[:-1]))
-    pair_terms = np.flatnonzero(pairs)
-
-    def unpack(p: FloatArray) -> ComplexArray:
-        out = p[: lam.size].astype(np.complex128)
-        out[pairs] += 1j * p[lam.size :]
-        return out
-
-    def fun(p: FloatArray) -> FloatArray:
-        return _project(_exp_basis(tc, unpack(p), pairs), x).residual.ravel()
-
-    def jac(p: FloatArray) -> FloatArray:
-        lm = unpack(p)
-        basis = _exp_basis(tc, lm, pairs)
-        fit = _project(basis, x)
-
-        def dcols(j: int) -> tuple[FloatArray, list[int]]:
-            i = j if j < lam.size else int(pair_terms[j - lam.size])
-            cols = list(range(first[i], first[i] + width[i]))
-            block = basis[:, cols]
-            if j < lam.size:  # d/d sigma: (t - ref) times the columns
-                ref = tc[-1] if lm[i].real > 0.0 else 0.0
-                return (tc - ref)[:, np.newaxis] * block, cols
-            # d/d omega of (e cos, e sin) is (-t e sin, t e cos)
-            return tc[:, np.newaxis] * np.column_stack((-block[:, 1], block[:, 0])), cols
-
-        return _vp_jacobian(fit, dcols, p.size)
-
-    x0 = np.concatenate((lam.real, lam.imag[pairs]))
-    sol = least_squares(
-        fun,
-        x0,
-        jac=jac,
-        method="lm",
-        x_scale=np.full(x0.size, 1.0 / span),
-        xtol=_LSQ_TOL,
-        ftol=_LSQ_TOL,
-        gtol=_LSQ_TOL,
-        max_nfev=50 * (x0.size + 1),
-    )
-    if sol.status > 0 and np.all(np.isfinite(sol.x)):
-        new = unpack(np.concatenate((sol.x[: lam.size], np.abs(sol.x[lam.size :]))))
-        fit = _project(_exp_basis(tc, new), x)
-        # Not if it is worse, or degenerate: near-collinear terms with huge cancelling
-        # coefficients, the least-squares way of fitting a term the model lacks.
-        better = np.sum(fit.residual**2) <= np.sum(start.residual**2)
-        if better and np.max(_envelopes(fit.coef, new, span)[0]) <= DEGENERATE_AMPLITUDE:
-            return new, fit
-    return lam, start
-
-
-def _largest_mode(lam: ComplexArray, end: FloatArray, span: float) -> float:
-    """Largest growth rate among the terms that count (step 3 of :func:`growth_rate`)."""
-    if lam.size == 0 or not np.max(end) > 0.0:
-        return math.nan
-    share = end / np.max(end)
-    order = np.argsort(-share, kind="stable")
-    modes: list[complex] = []
-    for i in order:
-        if share[i] < GROWTH_SHARE:
-            break
-        lm = complex(lam[i])
-        basis = [b for mm in modes if abs(mm) > 1.0 / span for b in (mm, mm.conjugate())]
-        sums = [
-            complex(sum(combo))
-            for r in (2, 3)
-            for combo in itertools.combinations_with_replacement(basis, r)
-        ]
-        product = any(
-            abs(lm - c) <= PRODUCT_TOLERANCE * abs(c) + 0.5 / span
-            for c in sums
-            if abs(c) > 1.0 / span
-        )
-        if not product:
-            modes.append(lm)
-    return max(mm.real for mm in modes) if modes else math.nan

@@ -29,7 +29,8 @@ from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import GgstabError
 from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times, simulate_batch
 from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status
-from ggstab.numerics.tones import growth_rate, tones
+from ggstab.numerics.growth import growth_rate
+from ggstab.numerics.tones import tones
 
 #: Samples of one run times spacecraft simulated together, at most: about 280 bytes
 #: are kept per sample and spacecraft (states, angles, rates, linear prediction).
