@@ -52,7 +52,7 @@ def eccentric_map(req: EccentricRequest, err: Console) -> Outcome:
         resolution beyond :data:`~ggstab.cli.map.MAX_ECCENTRIC_RESOLUTION`.
     """
     from ggstab.cli.map import ECCENTRIC_RESOLUTION, MAX_ECCENTRIC_RESOLUTION
-    from ggstab.numerics.rk4 import MAX_ECCENTRICITY
+    from ggstab.core.eccentric.steps import MAX_ECCENTRICITY
 
     what = "--plane eccentricity" if req.chart else "--eccentricity"
     given = [k for k, v in req.others.items() if v]
@@ -130,9 +130,9 @@ def _pitch_chart(
             if not is_stream(req.out):
                 outputs.write_text(f"{req.out}.json", chart_sidecar_text(chart, __version__))
         return
-    from ggstab.output.io.atomic import atomic_open
     from ggstab.output.figures.eccentric_chart import pitch_chart_figure
     from ggstab.output.figures.saving import save
+    from ggstab.output.io.atomic import atomic_open
 
     fig = pitch_chart_figure(
         chart, about="periodic" if req.about_periodic else "zero", title=req.title
@@ -152,9 +152,9 @@ def _plane(
 
     from ggstab.core.eccentric import eccentric_plane
     from ggstab.core.eccentric.chart import centres
-    from ggstab.output.io.atomic import atomic_open
     from ggstab.output.figures.eccentric_chart import eccentric_plane_figure
     from ggstab.output.figures.saving import save
+    from ggstab.output.io.atomic import atomic_open
 
     ky, kr = centres(*k_y, n), centres(*k_r, n)
     with Progress(console=err, transient=True, disable=req.quiet or not err.is_terminal) as bar:

@@ -21,7 +21,7 @@ from ggstab.config.schema import (
     ConfigModel,
     OrbitModel,
 )
-from ggstab.numerics.rk4 import MAX_ECCENTRICITY
+from ggstab.core.eccentric.steps import MAX_ECCENTRICITY
 from ggstab.core.orbit import BODIES, circular_orbit, mean_motion, semi_major_axis_from_perigee
 from ggstab.domain import Orbit
 from ggstab.errors import ConfigIssue

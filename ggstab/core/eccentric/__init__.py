@@ -1,6 +1,6 @@
 """Attitude stability in an eccentric (Keplerian elliptic) orbit, true anomaly ν as the variable.
 
-Modules, one concept each: :mod:`.stepper` (the batched fixed-step integrator),
+Modules, one concept each: :mod:`.steps` (RK4 steps per orbit for :func:`ggstab.numerics.rk4.rk4`),
 :mod:`.pitch` (planar pitch: the linear equation about θ = 0, its Hill form and the
 first-order forced libration), :mod:`.periodic` (the forced 2π-periodic pitch
 libration by shooting and its variational Floquet verdict), :mod:`.roll_yaw`
@@ -16,7 +16,7 @@ from ggstab.core.eccentric.pitch import (
     linear_pitch,
 )
 from ggstab.core.eccentric.roll_yaw import RollYaw, roll_yaw_floquet
-from ggstab.numerics.rk4 import steps_for
+from ggstab.core.eccentric.steps import steps_for
 
 __all__ = [
     "LinearPitch",

@@ -1,6 +1,6 @@
 """Stability charts for eccentric orbits: the (k_P, e) pitch chart and the k-plane at one e.
 
-Both evaluate every cell of a grid in batched integrations (:mod:`.stepper`): the
+Both evaluate every cell of a grid in batched integrations (:func:`ggstab.numerics.rk4.rk4`): the
 cells are cut into chunks of :data:`CHUNK` only to bound memory, never integrated
 one by one. Cells are sampled at their centres, as the circular map's are.
 """
@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from ggstab.core.eccentric.periodic import periodic_pitch
 from ggstab.core.eccentric.pitch import check_eccentricity, linear_pitch
 from ggstab.core.eccentric.roll_yaw import roll_yaw_floquet
-from ggstab.numerics.rk4 import steps_for
+from ggstab.core.eccentric.steps import steps_for
 from ggstab.core.rigid.ratios import is_physical, k_pitch_from_ratios
 from ggstab.core.types import BoolArray, FloatArray
 

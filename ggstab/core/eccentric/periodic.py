@@ -38,8 +38,9 @@ from ggstab.core.eccentric.pitch import (
     linear_pitch,
     pitch_stable,
 )
-from ggstab.numerics.rk4 import rk4, steps_for
+from ggstab.core.eccentric.steps import steps_for
 from ggstab.core.types import BoolArray, FloatArray
+from ggstab.numerics.rk4 import rk4
 
 #: Newton iterations at most; converged cells leave the batch.
 MAX_NEWTON = 15
@@ -153,7 +154,7 @@ def periodic_pitch(k_P: ArrayLike, e: ArrayLike, steps: int | None = None) -> Pe
         Pitch inertia ratio and eccentricity (broadcast together). At e = 0 the
         solution is θ ≡ 0 and the verdict is the circular one.
     steps : int, optional
-        RK4 steps per orbit (even); default :func:`~.stepper.steps_for` the largest e.
+        RK4 steps per orbit (even); default :func:`~.steps.steps_for` the largest e.
 
     Returns
     -------

@@ -34,8 +34,9 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ggstab.numerics.rk4 import MAX_ECCENTRICITY, rk4, steps_for
+from ggstab.core.eccentric.steps import MAX_ECCENTRICITY, steps_for
 from ggstab.core.types import BoolArray, FloatArray
+from ggstab.numerics.rk4 import rk4
 
 #: Half-width of the band around |trace| = 2 where a 2×2 monodromy is a band edge
 #: (critical): well above the RK4 error of the traces (about 1e-7 relative at the
@@ -168,7 +169,7 @@ def linear_pitch(k_P: ArrayLike, e: ArrayLike, steps: int | None = None) -> Line
     k_P, e : array_like
         Pitch inertia ratio and eccentricity (broadcast together).
     steps : int, optional
-        RK4 steps per orbit; default :func:`~.stepper.steps_for` the largest e.
+        RK4 steps per orbit; default :func:`~.steps.steps_for` the largest e.
 
     Returns
     -------

@@ -46,8 +46,9 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ggstab.core.eccentric.pitch import check_eccentricity
-from ggstab.numerics.rk4 import rk4, steps_for
+from ggstab.core.eccentric.steps import steps_for
 from ggstab.core.types import BoolArray, ComplexArray, FloatArray
+from ggstab.numerics.rk4 import rk4
 
 #: max |multiplier| − 1 above which roll–yaw is called unstable (the RK4 error of
 #: the multipliers is below 1e-8 at the default step counts, and near a double
@@ -93,7 +94,7 @@ def roll_yaw_floquet(
     e : array_like
         Eccentricity (broadcast with the ratios).
     steps : int, optional
-        RK4 steps per orbit; default :func:`~.stepper.steps_for` the largest e.
+        RK4 steps per orbit; default :func:`~.steps.steps_for` the largest e.
 
     Returns
     -------
