@@ -15,7 +15,6 @@ import numpy as np
 
 from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
 from ggstab.core.body.tensor import principal_axes
-from ggstab.core.motion.equations import RingDampers
 from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
@@ -23,6 +22,7 @@ from ggstab.core.gyrostat.verdict import (
     gyrostat_growth,
     snap_growth,
 )
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.linear import KreinModes, krein_modes, linear_system_from_moments
 from ggstab.core.rigid.classifier import condition_signs
 from ggstab.core.rigid.conditions import conditions

@@ -14,8 +14,8 @@ if TYPE_CHECKING:  # the work is imported when the command runs, not for --help
     from rich.console import Console
 
     from ggstab.assess.analysis import Analysis
-    from ggstab.output.ci.gates import CheckReport
     from ggstab.output.check.records import Record
+    from ggstab.output.ci.gates import CheckReport
 
 
 class CheckFormat(StrEnum):
@@ -126,12 +126,12 @@ def check(
     from ggstab.assess.analysis import analyze
     from ggstab.config import load_case
     from ggstab.errors import ConfigError
-    from ggstab.output.io.atomic import guard_outputs, write_stdout
-    from ggstab.output.io.commit import OutputSet
     from ggstab.output.check.formats import to_junit
+    from ggstab.output.check.records import analysis_record, error_record
     from ggstab.output.ci.gates import check_report
     from ggstab.output.ci.gates import failed as gate_failed
-    from ggstab.output.check.records import analysis_record, error_record
+    from ggstab.output.io.atomic import guard_outputs, write_stdout
+    from ggstab.output.io.commit import OutputSet
     from ggstab.output.io.text import rich_text
 
     if output == "-":  # as for map and sweep: standard output
@@ -210,8 +210,8 @@ def _format(fmt: CheckFormat, report: CheckReport, analyses: list[Analysis], to_
 
     from rich.console import Console
 
-    from ggstab.output.io.atomic import stdout_closed, stdout_guard
     from ggstab.output.check.formats import to_csv, to_json
+    from ggstab.output.io.atomic import stdout_closed, stdout_guard
 
     records, comparison = report.records, report.comparison
     if fmt is CheckFormat.json:
@@ -230,8 +230,8 @@ def _format(fmt: CheckFormat, report: CheckReport, analyses: list[Analysis], to_
             comparison=comparison,
             workspace=os.environ.get("GITHUB_WORKSPACE"),
         )
-    from ggstab.output.ci.gates import render_gates
     from ggstab.output.check.report import render
+    from ggstab.output.ci.gates import render_gates
 
     if not to_file:
         console = Console()

@@ -425,8 +425,8 @@ def _markers(
 def _tracks(paths: list[str], problems: list[GgstabError]) -> list[Track]:
     if not paths:
         return []
-    from ggstab.output.figures.region_map import Track
     from ggstab.config.overlay import read_overlay
+    from ggstab.output.figures.region_map import Track
 
     tracks = []
     for path in paths:
@@ -461,8 +461,8 @@ def _write_figure(
     damping_robust: bool = False,
 ) -> None:
     from ggstab.core.plane import rasterize
-    from ggstab.output.io.atomic import atomic_open
     from ggstab.output.figures.region_map import region_map, save
+    from ggstab.output.io.atomic import atomic_open
 
     fig = region_map(
         grid,
@@ -544,9 +544,9 @@ def _wheel_plane(
     from ggstab.assess.analysis import analyze
     from ggstab.config import load_case
     from ggstab.core.gyrostat.wheel import stable_intervals
-    from ggstab.output.io.atomic import atomic_open
     from ggstab.output.figures.region_map import save
     from ggstab.output.figures.wheel_chart import wheel_chart
+    from ggstab.output.io.atomic import atomic_open
 
     a = analyze(load_case(spacecraft[0]))
     moments = a.moments_kg_m2

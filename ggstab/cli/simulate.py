@@ -147,8 +147,8 @@ def simulate_command(
     from ggstab.errors import ConfigError
     from ggstab.output.io.atomic import guard_outputs
     from ggstab.output.io.rows import row_format
-    from ggstab.output.simulate.simulation_records import simulation_error_record
     from ggstab.output.io.text import rich_text
+    from ggstab.output.simulate.simulation_records import simulation_error_record
     from ggstab.simulate.run import SimulationError, plan
 
     settings = SimulationSettings(

@@ -360,8 +360,8 @@ def _annotate_error(exc: ConfigError) -> None:
     import os
 
     from ggstab.config.locate import locate_file
-    from ggstab.output.io.atomic import write_stdout
     from ggstab.output.ci.github import config_error_annotations
+    from ggstab.output.io.atomic import write_stdout
 
     write_stdout(
         config_error_annotations(

@@ -14,10 +14,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from ggstab.core.gyrostat.wheel import classify_wheel, wheel_conditions, wheel_max_real
 from ggstab.core.rigid.classifier import classify
 from ggstab.core.rigid.conditions import Conditions, conditions
 from ggstab.core.rigid.roots import mode_roots
-from ggstab.core.gyrostat.wheel import classify_wheel, wheel_conditions, wheel_max_real
 from ggstab.core.types import FloatArray
 
 #: The physical square: every real body has |k_R|, |k_Y| <= 1.

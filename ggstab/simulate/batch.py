@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ggstab.core.gyrostat.verdict import gyrostat_growth
 from ggstab.core.motion.attitude import (
     dcm_from_quaternion,
     euler321_from_dcm,
@@ -41,7 +42,6 @@ from ggstab.core.motion.equations import (
     jacobi_integral,
     relative_rates,
 )
-from ggstab.core.gyrostat.verdict import gyrostat_growth
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
 from ggstab.core.rigid.roots import mode_summary
 from ggstab.core.types import BoolArray, FloatArray

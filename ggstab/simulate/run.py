@@ -21,16 +21,16 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ggstab.assess.analysis import Analysis, analyze
-from ggstab.core.motion.equations import RingDampers
 from ggstab.core.gyrostat.verdict import ring_rate_over_omega, rings_fit
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import GgstabError
-from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times, simulate_batch
 from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status
 from ggstab.numerics.growth import growth_rate
 from ggstab.numerics.tones import tones
+from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times, simulate_batch
 
 #: Samples of one run times spacecraft simulated together, at most: about 280 bytes
 #: are kept per sample and spacecraft (states, angles, rates, linear prediction).

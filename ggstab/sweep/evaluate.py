@@ -22,7 +22,6 @@ import numpy as np
 from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.body.tensor import principal_axes
-from ggstab.core.motion.equations import RingDampers
 from ggstab.core.gyrostat.verdict import (
     MAX_RING_RATE_OVER_OMEGA,
     damping_robust,
@@ -31,6 +30,7 @@ from ggstab.core.gyrostat.verdict import (
     rings_fit,
     stability_codes,
 )
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.classifier import classify
 from ggstab.core.rigid.margin import stability_margin

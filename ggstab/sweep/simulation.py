@@ -21,8 +21,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ggstab.core.motion.equations import RingDampers
 from ggstab.core.gyrostat.verdict import ring_rate_over_omega
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.regions import Region
 from ggstab.sweep.evaluate import parameter_si, wheel_and_rings
 from ggstab.sweep.spec import SweepSpec

@@ -42,11 +42,11 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ggstab.core.gyrostat.wheel_cells import classify_cells, stages
+from ggstab.core.gyrostat.wheel_tiles import classify_grid
 from ggstab.core.rigid.classifier import CRITICAL_ATOL, check_atol
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
-from ggstab.core.gyrostat.wheel_cells import classify_cells, stages
-from ggstab.core.gyrostat.wheel_tiles import classify_grid
 from ggstab.core.types import FloatArray
 
 

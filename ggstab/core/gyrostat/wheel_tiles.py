@@ -32,8 +32,8 @@ from typing import cast
 import numpy as np
 from numpy.typing import NDArray
 
-from ggstab.core.rigid.classifier import _INSIDE
 from ggstab.core.gyrostat.wheel_cells import CHUNK, Residue, Stages, classify_block, resolve
+from ggstab.core.rigid.classifier import _INSIDE
 from ggstab.core.types import FloatArray
 
 #: Tile shape in cells: measured fastest of 16–64 by 16–64 on 4096² maps (smaller

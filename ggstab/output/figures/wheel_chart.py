@@ -18,8 +18,8 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 from numpy.typing import ArrayLike
 
-from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.core.gyrostat.wheel import StableInterval, wheel_max_real
+from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.output.io.text import mathtext, visible
 
 #: Samples of the growth-rate curve (the interval ends are added exactly).

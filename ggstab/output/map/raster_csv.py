@@ -19,10 +19,10 @@ import math
 from collections.abc import Callable
 from typing import Any
 
+from ggstab.core.gyrostat.wheel import gyroscopic_only
 from ggstab.core.plane import Grid, raster_rows
 from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.rigid.regions import REGIONS
-from ggstab.core.gyrostat.wheel import gyroscopic_only
 from ggstab.output.io.atomic import TextSink
 
 MAP_SCHEMA = "ggstab.map/1"

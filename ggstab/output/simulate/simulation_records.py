@@ -10,8 +10,8 @@ import math
 from collections.abc import Sequence
 
 from ggstab.output.check.formats import to_json
-from ggstab.output.ci.junit import TestCase, junit_xml
 from ggstab.output.check.records import Record, analysis_record, num
+from ggstab.output.ci.junit import TestCase, junit_xml
 from ggstab.output.io.text import markdown
 from ggstab.simulate.run import Simulation
 
