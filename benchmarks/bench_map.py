@@ -27,8 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from ggstab import classify
-from ggstab.core.plane import Grid, rasterize
 from ggstab.core.gyrostat.wheel import classify_wheel
+from ggstab.core.plane import Grid, rasterize
 
 GGSTAB = [sys.executable, "-m", "ggstab"]
 

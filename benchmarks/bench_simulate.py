@@ -32,8 +32,8 @@ import numpy as np
 from ggstab.config import load_case
 from ggstab.core.motion.equations import AttitudeModel, initial_state
 from ggstab.domain import SimulationSettings
-from ggstab.simulate.batch import sample_times, simulate_batch
 from ggstab.numerics.dop853 import integrate
+from ggstab.simulate.batch import sample_times, simulate_batch
 from ggstab.simulate.run import MAX_SAMPLE_POINTS, simulate_cases
 
 CONFIGS = Path(__file__).resolve().parent.parent / "configs"

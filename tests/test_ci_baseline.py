@@ -200,8 +200,7 @@ def test_bad_baselines_are_refused(
 def test_huge_missing_and_fifo_baselines(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from ggstab.config import read
-    from ggstab.config import baseline
+    from ggstab.config import baseline, read
 
     f = write(tmp_path, "p.toml", PSIAKI)
     big = tmp_path / "big.json"

@@ -17,9 +17,6 @@ import pytest
 from helpers import cli
 
 from ggstab import Region, classify
-from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.linear import krein_modes, linear_system_from_moments
-from ggstab.core.plane import Grid, rasterize
 from ggstab.core.gyrostat.wheel import (
     classify_wheel,
     gyroscopic_only,
@@ -27,6 +24,9 @@ from ggstab.core.gyrostat.wheel import (
     wheel_conditions,
     wheel_max_real,
 )
+from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.linear import krein_modes, linear_system_from_moments
+from ggstab.core.plane import Grid, rasterize
 
 STABLE = (Region.LAGRANGE, Region.DEBRA_DELP)
 

@@ -24,13 +24,13 @@ from markdown_it import MarkdownIt
 from ggstab.core.plane import Grid, rasterize
 from ggstab.errors import OutputError
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.io.atomic import atomic_open, write_text
-from ggstab.output.figures.region_map import Marker, Track, region_map, save
 from ggstab.output.ci.junit import TestCase as JUnitCase
 from ggstab.output.ci.junit import junit_xml
-from ggstab.output.map.raster_csv import write_csv
+from ggstab.output.figures.region_map import Marker, Track, region_map, save
+from ggstab.output.io.atomic import atomic_open, write_text
 from ggstab.output.io.rows import CsvRows, format_floats
 from ggstab.output.io.text import markdown, mathtext, visible, xml_text
+from ggstab.output.map.raster_csv import write_csv
 
 ESC_NAME = "Sat\x1b[31mRED\x1b[0m\x07\x7f\x9b"
 

@@ -19,9 +19,9 @@ import pytest
 from helpers import cli, write
 
 import ggstab.config.overlay as overlay
+from ggstab.config.overlay import read_overlay
 from ggstab.errors import MAX_LISTED_ISSUES, ConfigError
 from ggstab.exitcodes import ExitStatus
-from ggstab.config.overlay import read_overlay
 
 # Principal moments I1, I2, I3 = 95, 110, I3 with I3 swept; I3 = 500 is no body
 # (500 > 95 + 110) and its row has empty k cells.

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from ggstab import Region, classify
-from ggstab.core.rigid.classifier import _classify_tolerant
 from ggstab.core.gyrostat.wheel import _definition, classify_wheel
+from ggstab.core.rigid.classifier import _classify_tolerant
 
 
 def test_a_nan_k_y_is_nonphysical_in_both_classifiers() -> None:

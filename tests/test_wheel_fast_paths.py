@@ -13,9 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ggstab import Region
-from ggstab.core.plane import Grid
 from ggstab.core.gyrostat import wheel_cells, wheel_tiles
 from ggstab.core.gyrostat.wheel import _definition, classify_wheel, wheel_conditions
+from ggstab.core.plane import Grid
 
 
 def _scaled(kr, ky, h):  # type: ignore[no-untyped-def]
