@@ -347,7 +347,8 @@ def test_sweep_refuses_a_check_baseline(
 
 
 def test_matching_is_by_source_then_name_in_order() -> None:
-    from ggstab.config.baseline import Baseline, compare_check
+    from ggstab.config.baseline import Baseline
+    from ggstab.output.ci.compare import compare_check
 
     def rec(source: str, name: str | None, margin: float) -> dict[str, object]:
         return {

@@ -144,8 +144,7 @@ def check(
     )
     previous = None
     if baseline is not None:
-        from ggstab.config.baseline import read_baseline
-        from ggstab.output.check.records import CHECK_SCHEMA
+        from ggstab.config.baseline import CHECK_SCHEMA, read_baseline
 
         previous = read_baseline(baseline, CHECK_SCHEMA)
     if only_spacecraft:

@@ -197,10 +197,9 @@ def sweep_command(
         raise
     previous = None
     if baseline is not None:
-        from ggstab.config.baseline import read_baseline
-        from ggstab.output.sweep.sweep_json import SCHEMA
+        from ggstab.config.baseline import SWEEP_SCHEMA, read_baseline
 
-        previous = read_baseline(baseline, SCHEMA)
+        previous = read_baseline(baseline, SWEEP_SCHEMA)
     # A device or FIFO (/dev/null, a pipe) takes the rows but has no "beside".
     sidecar = None if out is None or is_stream(out) else f"{out}.json"
     guard_outputs(
@@ -318,7 +317,7 @@ def sweep_command(
             )
             result = summary_record(summary, provenance)
             if previous is not None:
-                from ggstab.config.baseline import compare_sweep
+                from ggstab.output.ci.compare import compare_sweep
 
                 result = compare_sweep(previous, result, max_margin_drop)
             text = summary_text(result)

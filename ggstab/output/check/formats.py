@@ -8,8 +8,9 @@ import json
 from collections.abc import Sequence
 from typing import Any
 
+from ggstab.config.baseline import CHECK_SCHEMA
 from ggstab.domain import ORBIT_AXES
-from ggstab.output.check.records import CHECK_SCHEMA, Record
+from ggstab.output.check.records import Record
 from ggstab.output.ci.junit import TestCase, junit_xml
 from ggstab.output.io.text import csv_text, json_text, markdown
 

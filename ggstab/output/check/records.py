@@ -11,12 +11,9 @@ import math
 from typing import Any
 
 from ggstab.assess.analysis import Analysis, Orientation
+from ggstab.config.baseline import CHECK_SCHEMA as CHECK_SCHEMA
+from ggstab.config.baseline import Record
 from ggstab.domain import BODY_AXES, ORBIT_AXES
-
-#: Identifier of the ``check`` JSON document format; bump on breaking changes.
-CHECK_SCHEMA = "ggstab.check/1"
-
-Record = dict[str, Any]
 
 
 def num(x: float | None) -> float | None:

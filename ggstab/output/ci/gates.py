@@ -8,15 +8,15 @@ from typing import Any
 
 from rich.console import Console
 
-from ggstab.config.baseline import (
-    Baseline,
+from ggstab.config.baseline import Baseline
+from ggstab.output.check.formats import to_markdown
+from ggstab.output.check.records import Record
+from ggstab.output.ci.compare import (
     CheckComparison,
     change_lines,
     check_markdown,
     compare_check,
 )
-from ggstab.output.check.formats import to_markdown
-from ggstab.output.check.records import Record
 from ggstab.output.io.text import rich_text
 
 
@@ -131,7 +131,7 @@ def check_report(
     min_margin : float, optional
         See :func:`with_min_margin`.
     baseline : Baseline, optional
-        See :func:`~ggstab.config.baseline.compare_check`.
+        See :func:`~ggstab.output.ci.compare.compare_check`.
     max_drop : float, optional
         Largest allowed margin drop since the baseline.
 

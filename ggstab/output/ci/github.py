@@ -26,10 +26,10 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 from ggstab.assess.analysis import SMALL_MARGIN
-from ggstab.config.baseline import CheckComparison, change_line, verdict
 from ggstab.config.locate import MASS_KEYS, KeyLines
 from ggstab.errors import ConfigIssue, OutputError
 from ggstab.output.check.records import Record
+from ggstab.output.ci.compare import CheckComparison, change_line, verdict
 from ggstab.output.io.text import visible
 
 #: Annotations written per config file with errors; the rest are counted in one more.

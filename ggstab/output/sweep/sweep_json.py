@@ -11,6 +11,7 @@ import json
 import math
 from typing import Any
 
+from ggstab.config.baseline import SWEEP_SCHEMA as SCHEMA
 from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import region_info
 from ggstab.output.io.text import json_text
@@ -18,8 +19,6 @@ from ggstab.sweep.provenance import Provenance
 from ggstab.sweep.simulation import ANGLE_COLUMNS
 from ggstab.sweep.spec import Distribution, Parameter, SweepSimulation
 from ggstab.sweep.summary import Summary, wilson_interval
-
-SCHEMA = "ggstab.sweep/1"
 
 
 def _identifier(code: int) -> str:

@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from ggstab.config.baseline import sweep_lines
+from ggstab.output.ci.compare import sweep_lines
 from ggstab.output.ci.junit import TestCase, junit_xml
 from ggstab.output.io.text import markdown, rich_text, visible
 
