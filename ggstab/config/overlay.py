@@ -22,9 +22,8 @@ from typing import IO, Any
 import numpy as np
 
 from ggstab.config.messages import quoted
-from ggstab.config.read import open_input, read_bounded
+from ggstab.config.read import open_input, read_bounded, require_pyarrow, row_format
 from ggstab.errors import MAX_KEPT_ISSUES, ConfigError, ConfigIssue, UsageError
-from ggstab.output.io.rows import require_pyarrow, row_format
 
 #: Most rows (cases) an overlay may have: a million dots is already a solid cloud.
 MAX_OVERLAY_ROWS = 1_000_000

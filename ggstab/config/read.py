@@ -2,7 +2,9 @@
 
 Every input is read through :func:`open_input`, which never trusts a reported size
 (``/dev/zero`` and pipes report 0) and never blocks forever on a FIFO nobody writes
-to; callers read at most their limit plus one byte.
+to; callers read at most their limit plus one byte. The rules for paths that inputs and
+outputs share (:func:`is_stream`, :func:`row_format`) are here, on the input side, so
+that readers need nothing of the output layer.
 """
 
 from __future__ import annotations
@@ -16,9 +18,10 @@ import select
 import stat
 import tomllib
 from collections.abc import Iterator
+from pathlib import Path
 from typing import IO, Any
 
-from ggstab.errors import ConfigError, ConfigIssue
+from ggstab.errors import ConfigError, ConfigIssue, UsageError
 
 #: Config files larger than this are refused before parsing (TOML parsing of
 #: hostile input can take much memory and time; real configs are a few kB).
@@ -376,3 +379,47 @@ def has_spacecraft_table(source: str) -> bool:
         return "spacecraft" in tomllib.loads(text)
     except (tomllib.TOMLDecodeError, RecursionError, ValueError):
         return _SPACECRAFT.search(text) is not None
+
+
+def is_stream(path: str | Path) -> bool:
+    """Return whether ``path`` is ``-`` or (after links) a character device or FIFO.
+
+    Such outputs are written through, not atomically, and get no sidecar file: a
+    sidecar beside ``/dev/null`` would be a new file in ``/dev``.
+    """
+    if str(path) == "-":
+        return True
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)
+
+
+def require_pyarrow() -> tuple[Any, Any]:
+    """Import pyarrow, or explain how to install it."""
+    try:
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise UsageError("Parquet output needs pyarrow: pip install 'ggstab[parquet]'") from None
+    return pa, pq
+
+
+def row_format(path: str) -> str:
+    """Return ``csv`` or ``parquet`` from a rows path's extension.
+
+    ``-`` (stdout), a character device or a FIFO without a ``.parquet`` extension
+    take CSV, the streaming format.
+
+    Raises
+    ------
+    UsageError
+        For any other extension.
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix in (".parquet", ".pq"):
+        return "parquet"
+    if suffix == ".csv" or is_stream(path):
+        return "csv"
+    raise UsageError(f"{path}: rows are written as .csv or .parquet (or - for CSV on stdout)")

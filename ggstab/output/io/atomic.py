@@ -13,6 +13,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO, Any, Protocol
 
+from ggstab.config.read import is_stream as is_stream
 from ggstab.errors import OutputError
 
 
@@ -92,21 +93,6 @@ def atomic_open(path: str | Path, *, binary: bool = False) -> Iterator[IO[Any]]:
     except BaseException:
         _discard(tmp)
         raise
-
-
-def is_stream(path: str | Path) -> bool:
-    """Return whether ``path`` is ``-`` or (after links) a character device or FIFO.
-
-    Such outputs are written through, not atomically, and get no sidecar file: a
-    sidecar beside ``/dev/null`` would be a new file in ``/dev``.
-    """
-    if str(path) == "-":
-        return True
-    try:
-        mode = os.stat(path).st_mode
-    except OSError:
-        return False
-    return stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)
 
 
 def _copy_permissions(tmp: str, st: os.stat_result | None) -> None:

@@ -5,11 +5,12 @@ from __future__ import annotations
 import contextlib
 import csv
 import functools
-from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 
+from ggstab.config.read import require_pyarrow as require_pyarrow
+from ggstab.config.read import row_format as row_format
 from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.errors import UsageError
@@ -258,34 +259,3 @@ class ParquetRows:
             writer, self.writer = self.writer, None
             with contextlib.suppress(Exception):
                 writer.close()
-
-
-def require_pyarrow() -> tuple[Any, Any]:
-    """Import pyarrow, or explain how to install it."""
-    try:
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-    except ImportError:
-        raise UsageError("Parquet output needs pyarrow: pip install 'ggstab[parquet]'") from None
-    return pa, pq
-
-
-def row_format(path: str) -> str:
-    """Return ``csv`` or ``parquet`` from a rows path's extension.
-
-    ``-`` (stdout), a character device or a FIFO without a ``.parquet`` extension
-    take CSV, the streaming format.
-
-    Raises
-    ------
-    UsageError
-        For any other extension.
-    """
-    from ggstab.output.io.atomic import is_stream
-
-    suffix = Path(path).suffix.lower()
-    if suffix in (".parquet", ".pq"):
-        return "parquet"
-    if suffix == ".csv" or is_stream(path):
-        return "csv"
-    raise UsageError(f"{path}: rows are written as .csv or .parquet (or - for CSV on stdout)")
