@@ -12,7 +12,7 @@ from typing import Any
 
 from ggstab.assess.analysis import Analysis, Orientation
 from ggstab.config.baseline import CHECK_SCHEMA as CHECK_SCHEMA
-from ggstab.config.baseline import Record
+from ggstab.config.baseline import Record as Record
 from ggstab.domain import BODY_AXES, ORBIT_AXES
 
 
