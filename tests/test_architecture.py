@@ -22,7 +22,8 @@ def test_import_contracts_are_kept() -> None:
     assert "0 broken" in done.stdout
 
 
-HEAVY = ("numpy", "pydantic", "matplotlib", "scipy", "ggstab.config", "ggstab.sweep")
+# ggstab.config.load is the validation of configs; its small readers (config.read) are not heavy.
+HEAVY = ("numpy", "pydantic", "matplotlib", "scipy", "ggstab.config.load", "ggstab.sweep")
 
 
 def loaded_after(code: str) -> set[str]:
@@ -56,7 +57,7 @@ def test_version_and_help_import_neither_numpy_nor_pydantic() -> None:
 
 
 def test_one_file_check_does_not_load_matplotlib_or_scipy() -> None:
-    expected = {"numpy", "pydantic", "ggstab.config"}
+    expected = {"numpy", "pydantic", "ggstab.config.load"}
     assert loaded_after(RUN + "run(['check', 'configs/psiaki.toml'])") == expected
     assert loaded_after(RUN + "run(['check', 'configs/psiaki.toml', '-f', 'json'])") == expected
 
