@@ -14,7 +14,7 @@ from ggstab.assess.analysis import analyze
 from ggstab.assess.batch import Assessment, CaseBatch, assess
 from ggstab.assess.eccentric import EccentricColumns
 from ggstab.config import load_case
-from ggstab.core.motion.gyrostat import Stability
+from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import Region
 from ggstab.sweep.evaluate import evaluate
 from ggstab.sweep.load import load_spec

@@ -200,8 +200,7 @@ def test_bad_baselines_are_refused(
 def test_huge_missing_and_fifo_baselines(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from ggstab.config import read
-    from ggstab.output import baseline
+    from ggstab.config import baseline, read
 
     f = write(tmp_path, "p.toml", PSIAKI)
     big = tmp_path / "big.json"
@@ -348,7 +347,8 @@ def test_sweep_refuses_a_check_baseline(
 
 
 def test_matching_is_by_source_then_name_in_order() -> None:
-    from ggstab.output.baseline import Baseline, compare_check
+    from ggstab.config.baseline import Baseline
+    from ggstab.output.ci.compare import compare_check
 
     def rec(source: str, name: str | None, margin: float) -> dict[str, object]:
         return {

@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from ggstab.assess import analyze
 from ggstab.config import load_case
-from ggstab.core.motion.gyrostat import Stability
+from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import Region
 from ggstab.errors import ConfigError
 from ggstab.sweep.evaluate import evaluate

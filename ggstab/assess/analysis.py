@@ -21,7 +21,7 @@ from ggstab.assess.batch import (
     assess,
 )
 from ggstab.assess.eccentric import EccentricVerdict
-from ggstab.core.motion.gyrostat import Stability
+from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.motion.linear import KreinModes, krein_modes
 from ggstab.core.rigid.orientation import PERMUTATIONS
 from ggstab.core.rigid.regions import (

@@ -23,7 +23,7 @@ The rules (README, Conventions; Hughes, *Spacecraft Attitude Dynamics*, 1986, §
 - without a wheel and without a damping the verdict is the rigid body's region
   (:func:`~ggstab.core.rigid.classifier.classify`);
 - with them it is the largest real part of the roots of the full linear system
-  (:func:`~ggstab.core.motion.gyrostat.gyrostat_growth`): stable when ``<= 0``;
+  (:func:`~ggstab.core.gyrostat.verdict.gyrostat_growth`): stable when ``<= 0``;
 - in an eccentric orbit (e > 0) it is the Floquet verdict
   (:func:`ggstab.assess.eccentric.eccentric_columns`).
 """
@@ -37,15 +37,15 @@ import numpy as np
 from ggstab.assess.eccentric import EccentricColumns, eccentric_columns
 from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.tensor import principal_axes
-from ggstab.core.limits import eccentricity_valid, rigid_if_eccentric, rings_valid, wheel_valid
-from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import (
+from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
     damping_robust,
     gyrostat_growth,
     snap_growth,
 )
+from ggstab.core.limits import eccentricity_valid, rigid_if_eccentric, rings_valid, wheel_valid
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.linear import linear_system_from_moments
 from ggstab.core.rigid.classifier import classify, condition_signs
 from ggstab.core.rigid.conditions import conditions
@@ -186,7 +186,7 @@ class Assessment:
     damping_robust : ndarray of bool, shape (N,)
     stable : ndarray of bool, shape (N,)
     stability : ndarray of int8, shape (N,)
-        :class:`~ggstab.core.motion.gyrostat.Stability` codes.
+        :class:`~ggstab.core.gyrostat.verdict.Stability` codes.
     system_failure : ndarray of int8, shape (N, 3)
         Codes :data:`FAILURES` of the growing modes of an augmented system, in the
         order of their fastest root, then 0.

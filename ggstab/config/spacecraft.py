@@ -20,12 +20,12 @@ from ggstab.core.body.physical import (
     body_defect,
 )
 from ggstab.core.body.shapes import Component, body_properties
-from ggstab.core.limits import ring_locked
-from ggstab.core.motion.gyrostat import (
+from ggstab.core.gyrostat.verdict import (
     MAX_RING_RATE_OVER_OMEGA,
     ring_rate_over_omega,
     rings_fit,
 )
+from ggstab.core.limits import ring_locked
 from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, ORBIT_AXES, RingDamper, Spacecraft
 from ggstab.errors import ConfigIssue

@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ggstab.core.eccentric.stepper import MAX_ECCENTRICITY
-from ggstab.core.motion.gyrostat import MAX_RING_RATE_OVER_OMEGA, ring_rate_over_omega, rings_fit
+from ggstab.core.eccentric.steps import MAX_ECCENTRICITY
+from ggstab.core.gyrostat.verdict import MAX_RING_RATE_OVER_OMEGA, ring_rate_over_omega, rings_fit
 from ggstab.core.types import BoolArray
 
 #: Bounds of positive quantities (moments, masses, sizes, orbit values, mu, a ring's
@@ -84,7 +84,7 @@ def rings_valid(
     -------
     ndarray of bool, shape (N,)
         Every inertia and damping in range, the rings lighter than the body about each
-        axis (:func:`~ggstab.core.motion.gyrostat.rings_fit`), and none locked.
+        axis (:func:`~ggstab.core.gyrostat.verdict.rings_fit`), and none locked.
     """
     j = np.asarray(inertia, dtype=np.float64)
     c = np.asarray(damping, dtype=np.float64)

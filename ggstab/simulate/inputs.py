@@ -24,8 +24,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ggstab.assess.batch import Assessment, CaseBatch
+from ggstab.core.gyrostat.verdict import ring_rate_over_omega
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import ring_rate_over_omega
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import BoolArray, FloatArray
 

@@ -11,7 +11,7 @@ are data, not errors: they get ``valid = False`` and region ``nonphysical``.
 
 With a pitch wheel or a damping (in the base, or swept), the verdict is the damped
 one, as ``check`` gives it: ``stable`` is ``growth_over_omega <= 0``
-(:func:`~ggstab.core.motion.gyrostat.gyrostat_growth`), and ``region_code`` stays the
+(:func:`~ggstab.core.gyrostat.verdict.gyrostat_growth`), and ``region_code`` stays the
 rigid body's region.
 """
 
@@ -214,7 +214,7 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
         orbit (:func:`eccentric`) also ``growth_over_omega`` (the largest real part of
         all roots over Ω, the rings' included; the Floquet exponent when e > 0),
         ``damping_robust`` and ``stability_code``
-        (:class:`~ggstab.core.motion.gyrostat.Stability`); with an eccentric orbit the
+        (:class:`~ggstab.core.gyrostat.verdict.Stability`); with an eccentric orbit the
         :data:`ECCENTRIC_COLUMNS` too.
     """
     return evaluate_chunk(spec, values)[2]

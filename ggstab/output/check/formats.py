@@ -1,0 +1,318 @@
+"""Writers for check records: JSON, CSV, Markdown (CI job summaries) and JUnit XML."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from collections.abc import Sequence
+from typing import Any
+
+from ggstab.config.baseline import CHECK_SCHEMA
+from ggstab.core.rigid.regions import Region
+from ggstab.domain import ORBIT_AXES
+from ggstab.output.check.records import Record
+from ggstab.output.ci.junit import TestCase, junit_xml
+from ggstab.output.io.text import csv_text, json_text, markdown
+
+
+def to_json(
+    records: Sequence[Record], schema: str = CHECK_SCHEMA, extra: Record | None = None
+) -> str:
+    """Return one JSON document ``{"schema": "ggstab.check/1", "results": [...]}``.
+
+    ``schema`` names another command's document format (``ggstab.simulate/1``);
+    ``extra`` holds further top-level keys (``min_margin``, ``baseline``).
+
+    NaN and infinity are never written (records hold None instead); a stray one
+    raises rather than producing invalid JSON.
+    """
+    document = json.dumps(
+        {"schema": schema, "results": list(records), **(extra or {})},
+        indent=2,
+        allow_nan=False,
+        ensure_ascii=False,
+    )
+    return json_text(document) + "\n"
+
+
+#: CSV columns, one row per config file.
+CSV_COLUMNS = (
+    "source",
+    "name",
+    "error",
+    "I1_kg_m2",
+    "I2_kg_m2",
+    "I3_kg_m2",
+    "k_R",
+    "k_Y",
+    "k_P",
+    "stable",
+    "region",
+    "region_detail",
+    "failure_modes",
+    "margin",
+    "omega_rad_s",
+    "pitch_frequency_over_omega",
+    "roll_yaw_1_frequency_over_omega",
+    "roll_yaw_2_frequency_over_omega",
+    "pitch_period_s",
+    "roll_yaw_1_period_s",
+    "roll_yaw_2_period_s",
+    "max_growth_rate_over_omega",
+    # The verdict of the spacecraft as configured (wheel, dampers, orbit included).
+    "growth_over_omega",
+    "stability",
+    "recommended_along_track",
+    "recommended_orbit_normal",
+    "recommended_radial",
+    "recommended_region",
+    # Eccentric orbits (issue 10); empty for a circular one.
+    "eccentricity",
+    "pitch_periodic_amplitude_deg",
+    "pitch_periodic_stable",
+    "roll_yaw_max_multiplier_abs",
+)
+
+
+#: Columns added when a minimum margin is asked for.
+MIN_MARGIN_COLUMNS = ("min_margin", "below_min_margin")
+#: Columns added with a baseline; a vanished body is a row with only these and its
+#: source and name.
+BASELINE_COLUMNS = (
+    "baseline_status",
+    "baseline_source",
+    "baseline_name",
+    "baseline_verdict",
+    "verdict",
+    "baseline_margin",
+    "margin_change",
+    "baseline_failures",
+)
+
+
+def _gate_cells(r: Record) -> dict[str, Any]:
+    row: dict[str, Any] = {k: r[k] for k in MIN_MARGIN_COLUMNS if k in r}
+    b = r.get("baseline")
+    if b is not None:
+        row.update(
+            baseline_status=b["status"],
+            baseline_source=b["source"],
+            baseline_name=b["name"],
+            baseline_verdict=b["verdict"]["from"],
+            verdict=b["verdict"]["to"],
+            baseline_margin=b["margin"]["from"],
+            margin_change=b["margin"]["change"],
+            baseline_failures="; ".join(b["failures"]),
+        )
+    return row
+
+
+def _csv_row(r: Record) -> dict[str, Any]:
+    row: dict[str, Any] = {
+        key: r.get(key)
+        for key in (
+            "source",
+            "name",
+            "error",
+            "k_R",
+            "k_Y",
+            "k_P",
+            "stable",
+            "region",
+            "region_detail",
+            "margin",
+            "omega_rad_s",
+        )
+    }
+    if r.get("error") is not None:
+        return row
+    for n, value in enumerate(r["principal_inertia_kg_m2"], start=1):
+        row[f"I{n}_kg_m2"] = value
+    row["failure_modes"] = ";".join(r["failure_modes"])
+    for mode in r["modes"]:
+        stem = mode["name"].replace("-", "_")
+        row[f"{stem}_frequency_over_omega"] = mode["frequency_over_omega"]
+        row[f"{stem}_period_s"] = mode["period_s"]
+    row["max_growth_rate_over_omega"] = max(m["growth_rate_over_omega"] for m in r["modes"])
+    row["growth_over_omega"] = r.get("growth_over_omega")
+    row["stability"] = r.get("stability")
+    best = r["recommended_orientation"]
+    if best is not None:
+        for axis in ORBIT_AXES:
+            row[f"recommended_{axis}"] = best[axis]
+        row["recommended_region"] = best["region"]
+    eccentric = r.get("eccentric")
+    if eccentric is not None:
+        for key in CSV_COLUMNS[-4:]:
+            row[key] = eccentric[key]
+    return row
+
+
+def _cell(value: Any) -> Any:
+    """Return a CSV cell: empty for None, ``true``/``false``, text with controls escaped."""
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return str(value).lower()
+    return csv_text(value) if isinstance(value, str) else value
+
+
+def to_csv(records: Sequence[Record], vanished: Sequence[Record] | None = None) -> str:
+    """Return CSV text with header :data:`CSV_COLUMNS`; empty cells for missing values.
+
+    Records with a minimum margin add :data:`MIN_MARGIN_COLUMNS`; with a baseline
+    (``vanished`` given, perhaps empty) :data:`BASELINE_COLUMNS`, and a row per
+    vanished body of the baseline.
+    """
+    columns = list(CSV_COLUMNS)
+    if any("min_margin" in r for r in records):
+        columns += MIN_MARGIN_COLUMNS
+    if vanished is not None:
+        columns += BASELINE_COLUMNS
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=columns, lineterminator="\n")
+    writer.writeheader()
+    for r in records:
+        row = {**_csv_row(r), **_gate_cells(r)}
+        writer.writerow({k: _cell(v) for k, v in row.items()})
+    for v in vanished or []:
+        row = {
+            "source": v["source"],
+            "name": v.get("name"),
+            "baseline_status": "vanished",
+            "baseline_source": v["source"],
+            "baseline_name": v.get("name"),
+            "baseline_margin": v.get("margin"),
+        }
+        writer.writerow({k: _cell(x) for k, x in row.items()})
+    return buffer.getvalue()
+
+
+def _status(r: Record) -> str:
+    if r["error"] is not None:
+        return "ERROR"
+    if r.get("below_min_margin"):
+        return f"MARGIN BELOW {r['min_margin']:g}"
+    if r["stable"]:
+        return "stable"
+    if r.get("eccentric") is not None:  # its verdict; the region is the circular orbit's
+        return "CRITICAL" if r["eccentric"]["critical"] else "UNSTABLE"
+    if r.get("augmented") and r.get("region_code") != Region.NONPHYSICAL:
+        return "UNSTABLE"  # the wheel and dampers' verdict; the region is the rigid body's
+    return str(r["region"]).upper()
+
+
+def _eccentric_note(r: Record) -> str:
+    """`` (circular); e = 0.1: pitch libration 11.5°, ...`` for an eccentric orbit, else ``""``."""
+    v = r.get("eccentric")
+    if v is None:
+        return ""
+    amp = v["pitch_periodic_amplitude_deg"]
+    pitch = (
+        "no unique periodic pitch libration"
+        if amp is None
+        else f"pitch libration {amp:.3g}° "
+        + ("stable" if v["pitch_periodic_stable"] else "unstable")
+    )
+    roll_yaw = "stable" if v["roll_yaw_stable"] else "unstable"
+    mult = v["roll_yaw_max_multiplier_abs"]
+    growth = "" if mult is None else f" (max abs multiplier {mult:.4g})"
+    return f" (circular); e = {v['eccentricity']:g}: {pitch}, roll–yaw {roll_yaw}{growth}"
+
+
+def to_markdown(records: Sequence[Record]) -> str:
+    """Return a Markdown table, one row per file, for CI job summaries.
+
+    Names, paths and messages are escaped (:func:`~ggstab.output.io.text.markdown`):
+    they show literally, never as Markdown.
+    """
+    lines = [
+        "| File | Spacecraft | Verdict | Region | k_R | k_Y | Margin | Recommended attitude |",
+        "|---|---|---|---|---:|---:|---:|---|",
+    ]
+    for r in records:
+        if r["error"] is not None:
+            # A message of several lines reads as one in a cell.
+            error = " ".join(r["error"].splitlines())
+            lines.append(f"| {markdown(r['source'])} | | ERROR | {markdown(error)} | | | | |")
+            continue
+        best = r["recommended_orientation"]
+        fly = (
+            "none stable"
+            if best is None
+            else f"{best['along_track']} along-track, {best['orbit_normal']} orbit normal, "
+            f"{best['radial']} radial"
+        )
+        margin = "" if r["margin"] is None else f"{r['margin']:.4f}"
+        region = markdown(r["region_detail"]) + _eccentric_note(r)
+        if r.get("augmented") and r.get("region_code") != Region.NONPHYSICAL:
+            stability = markdown(str(r["stability"]))
+            region = f"{stability} with the wheel and dampers (rigid: {region})"
+        lines.append(
+            f"| {markdown(r['source'])} | {markdown(r['name'])} | {_status(r)} "
+            f"| {region} "
+            f"| {r['k_R']:.4f} | {r['k_Y']:.4f} | {margin} | {fly} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def _gate_failures(r: Record) -> list[str]:
+    """Return the failures of a stable body: a margin below the minimum, a worse baseline."""
+    out = []
+    if r.get("below_min_margin"):
+        out.append(
+            f"stable ({r['region_detail']}) but the margin {r['margin']:.4g} is below the "
+            f"required {r['min_margin']:g}"
+        )
+    b = r.get("baseline")
+    return out + ([] if b is None else list(b["failures"]))
+
+
+def to_junit(records: Sequence[Record], suite: str = "ggstab.check") -> str:
+    """Return JUnit XML: one test case per file; unstable or critical is a failure.
+
+    Parameters
+    ----------
+    records : sequence of dict
+        Check records.
+    suite : str, optional
+        Test-suite (and class) name.
+
+    Returns
+    -------
+    str
+        XML document (UTF-8 declaration).
+    """
+    cases = []
+    for r in records:
+        name = r["source"] if r["name"] is None else f"{r['source']} ({r['name']})"
+        if r["error"] is not None:
+            cases.append(
+                TestCase(name, "error", "config-error", r["error"].splitlines()[0], r["error"])
+            )
+            continue
+        output = (
+            f"k_R={r['k_R']!r} k_Y={r['k_Y']!r} k_P={r['k_P']!r} "
+            f"region={r['region_detail']} margin={r['margin']!r}"
+        )
+        if r.get("eccentric") is not None:
+            output += f" eccentricity={r['eccentric']['eccentricity']!r}"
+        gates = _gate_failures(r)
+        if r["stable"] and gates:
+            kind = "min-margin" if r.get("below_min_margin") else "baseline"
+            cases.append(TestCase(name, "failure", kind, gates[0], "\n".join(gates), output))
+        elif r["stable"]:
+            cases.append(TestCase(name, output=output))
+        else:
+            cases.append(
+                TestCase(
+                    name,
+                    "failure",
+                    "eccentric-orbit" if r.get("eccentric") is not None else r["region"],
+                    f"{r['region_detail']}: {r['explanation']}",
+                    "\n".join([r["explanation"], *r["cautions"]]),
+                    output,
+                )
+            )
+    return junit_xml(suite, cases)

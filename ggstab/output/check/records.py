@@ -1,0 +1,258 @@
+"""JSON-safe records of check results: one dict per config file.
+
+The record is the single machine representation; the JSON, CSV, Markdown and
+JUnit writers all read it. Keys carry units (``omega_rad_s``, ``period_s``);
+complex roots are ``[re, im]`` pairs; non-finite numbers become ``null``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from ggstab.assess.analysis import Analysis, Orientation
+from ggstab.config.baseline import CHECK_SCHEMA as CHECK_SCHEMA
+from ggstab.config.baseline import Record as Record
+from ggstab.domain import BODY_AXES, ORBIT_AXES
+
+
+def num(x: float | None) -> float | None:
+    """Return ``x`` as a float, or None when it is None or not finite."""
+    if x is None:
+        return None
+    x = float(x) + 0.0  # no -0.0 in outputs
+    return x if math.isfinite(x) else None
+
+
+def _orientation(o: Orientation) -> Record:
+    return {
+        **{axis: BODY_AXES[i] for axis, i in zip(ORBIT_AXES, o.axes, strict=True)},
+        "k_R": num(o.k_R),
+        "k_Y": num(o.k_Y),
+        "stable": o.region.stable,
+        "region": o.region.verdict,
+        "region_detail": o.region.identifier,
+        "margin": num(o.margin),
+        "configured": o.configured,
+        "recommended": o.recommended,
+    }
+
+
+def analysis_record(a: Analysis) -> Record:
+    """Return the JSON-safe record of one analysis.
+
+    Parameters
+    ----------
+    a : Analysis
+
+    Returns
+    -------
+    dict
+        Fixed keys ``source``, ``name``, ``error`` (None), ``principal_inertia_kg_m2``,
+        ``k_R``, ``k_Y``, ``k_P``, ``stable``, ``region``, ``failure_modes``,
+        ``roots_over_omega``, ``omega_rad_s``; and more (see the README).
+    """
+    omega = a.omega_rad_s
+    orbit = a.case.orbit
+    sc = a.case.spacecraft
+    best = a.recommended
+    return {
+        "source": a.case.source,
+        "name": sc.name,
+        "error": None,
+        "principal_inertia_kg_m2": [num(v) for v in a.moments_kg_m2],
+        "k_R": num(a.k_R),
+        "k_Y": num(a.k_Y),
+        "k_P": num(a.k_P),
+        "stable": a.stable,
+        "region": a.region.verdict,
+        "region_detail": a.region.identifier,
+        "region_code": int(a.region.code),
+        "failure_modes": list(a.failure_modes),
+        "margin": num(a.margin),
+        "explanation": a.explanation,
+        "cautions": list(a.cautions),
+        "conditions": {
+            c.name: {
+                "expression": c.expression,
+                "value": num(c.value),
+                "passed": c.passed,
+                "on_boundary": c.on_boundary,
+            }
+            for c in a.conditions
+        },
+        "roots_over_omega": [[num(r.real), num(r.imag)] for r in a.roots_over_omega],
+        "omega_rad_s": num(omega),
+        "roots_rad_s": (
+            None
+            if omega is None
+            else [[num(r.real * omega), num(r.imag * omega)] for r in a.roots_over_omega]
+        ),
+        "modes": [
+            {
+                "name": m.name,
+                "frequency_over_omega": num(m.frequency_over_omega),
+                "growth_rate_over_omega": num(m.growth_rate_over_omega),
+                "frequency_rad_s": None if omega is None else num(m.frequency_over_omega * omega),
+                "period_s": None if omega is None else num(m.period_s(omega)),
+                "growth_rate_per_s": (
+                    None if omega is None else num(m.growth_rate_over_omega * omega)
+                ),
+                "e_folding_time_s": None if omega is None else num(m.e_folding_time_s(omega)),
+            }
+            for m in a.modes
+        ],
+        "attitude": {axis: BODY_AXES[i] for axis, i in zip(ORBIT_AXES, sc.attitude, strict=True)},
+        "inertia_tensor_kg_m2": [[num(v) for v in row] for row in sc.inertia_tensor_kg_m2],
+        "mass_kg": num(sc.mass_kg),
+        "center_of_mass_m": (
+            None if sc.center_of_mass_m is None else [num(v) for v in sc.center_of_mass_m]
+        ),
+        "principal_axis_misalignment_deg": [num(v) for v in a.misalignment_deg],
+        "orbit": None
+        if orbit is None
+        else {
+            "body": orbit.body,
+            "mu_m3_s2": num(orbit.mu_m3_s2),
+            "radius_m": num(orbit.radius_m),
+            "altitude_m": num(orbit.altitude_m),
+            "period_s": num(orbit.period_s),
+            "omega_rad_s": num(orbit.omega_rad_s),
+            **_eccentric_orbit(a),
+        },
+        "orientations": [_orientation(o) for o in a.orientations],
+        "recommended_orientation": None if best is None else _orientation(best),
+        **_damped(a),
+        **_eccentric(a),
+    }
+
+
+#: Keys of the ``eccentric`` object (issue 10), present when e > 0.
+ECCENTRIC_KEYS = (
+    "eccentricity",
+    "pitch_forced_amplitude_deg",
+    "pitch_periodic_amplitude_deg",
+    "pitch_linear_trace",
+    "pitch_linear_stable",
+    "pitch_periodic_trace",
+    "pitch_periodic_stable",
+    "roll_yaw_max_multiplier_abs",
+    "roll_yaw_stable",
+    "critical",
+)
+
+
+def _eccentric_orbit(a: Analysis) -> Record:
+    """Orbit keys of an eccentric orbit (none for a circular one, whose record is unchanged).
+
+    ``radius_m`` is then the semi-major axis and ``omega_rad_s`` the mean motion.
+    """
+    orbit = a.case.orbit
+    if orbit is None or orbit.eccentricity == 0.0:
+        return {}
+    return {
+        "eccentricity": num(orbit.eccentricity),
+        "semi_major_axis_m": num(orbit.radius_m),
+        "perigee_radius_m": num(orbit.perigee_radius_m),
+        "perigee_altitude_m": num(orbit.perigee_altitude_m),
+        "apogee_radius_m": num(orbit.apogee_radius_m),
+        "mean_motion_rad_s": num(orbit.omega_rad_s),
+    }
+
+
+def _eccentric(a: Analysis) -> Record:
+    """Return ``{"eccentric": {...}}`` for an eccentric orbit, else nothing."""
+    v = a.eccentric
+    if v is None:
+        return {}
+    return {
+        "eccentric": {
+            "eccentricity": num(v.eccentricity),
+            "pitch_forced_amplitude_deg": num(v.pitch_forced_amplitude_deg),
+            "pitch_periodic_amplitude_deg": num(v.pitch_periodic_amplitude_deg),
+            "pitch_linear_trace": num(v.pitch_linear_trace),
+            "pitch_linear_stable": v.pitch_linear_stable,
+            "pitch_periodic_trace": num(v.pitch_periodic_trace),
+            "pitch_periodic_stable": v.pitch_periodic_stable,
+            "roll_yaw_max_multiplier_abs": num(v.roll_yaw_max_multiplier_abs),
+            "roll_yaw_stable": v.roll_yaw_stable,
+            "critical": v.critical,
+        }
+    }
+
+
+def _damped(a: Analysis) -> Record:
+    """Return the keys of the wheel and dampers (issue 9), present for every body."""
+    sc = a.case.spacecraft
+    omega = a.omega_rad_s
+    roots: Any = a.damped_roots_over_omega if a.damped_roots_over_omega is not None else []
+    e_fold = a.e_folding_orbits
+    krein = a.krein
+    rigid = a.rigid_roots_over_omega
+    return {
+        "stability": a.stability,
+        "augmented": a.augmented,
+        "rigid_roots_over_omega": (
+            None if rigid is None else [[num(r.real), num(r.imag)] for r in rigid]
+        ),
+        "damping_robust": a.damping_robust,
+        "growth_over_omega": num(a.growth_over_omega),
+        "growth_rate_per_s": None if omega is None else num(a.growth_over_omega * omega),
+        "e_folding_orbits": num(e_fold),
+        "roots_with_dampers_over_omega": [[num(r.real), num(r.imag)] for r in roots],
+        "krein": []
+        if krein is None
+        else [
+            {"frequency_over_omega": num(f), "energy_sign": int(e)}
+            for f, e in zip(krein.frequency, krein.energy_sign, strict=True)
+        ],
+        "wheel": {
+            "momentum_N_m_s": num(sc.wheel_momentum_N_m_s),
+            "momentum_over_omega_kg_m2": num(a.wheel_over_omega),
+        },
+        "dampers": [
+            {
+                "kind": "ring",
+                "name": d.name,
+                "axis": BODY_AXES[d.axis],
+                "flight_axis": ORBIT_AXES[f],
+                "inertia_kg_m2": num(d.inertia_kg_m2),
+                "damping_N_m_s": num(d.damping_N_m_s),
+            }
+            for d, f in zip(sc.dampers, sc.flight_damper_axes(), strict=True)
+        ],
+    }
+
+
+def error_record(source: str, message: str, details: list[Record] | None = None) -> Record:
+    """Return the record of a file that could not be analysed.
+
+    Parameters
+    ----------
+    source : str
+        The file as given.
+    message : str
+        The full error text.
+    details : list of dict, optional
+        One ``{"key", "message"}`` per config issue.
+
+    Returns
+    -------
+    dict
+        ``error`` set; the analysis keys present and None.
+    """
+    return {
+        "source": source,
+        "name": None,
+        "error": message,
+        "error_details": details or [],
+        "principal_inertia_kg_m2": None,
+        "k_R": None,
+        "k_Y": None,
+        "k_P": None,
+        "stable": None,
+        "region": None,
+        "failure_modes": None,
+        "roots_over_omega": None,
+        "omega_rad_s": None,
+    }

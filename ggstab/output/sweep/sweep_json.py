@@ -1,0 +1,235 @@
+"""The sweep summary as a JSON record (schema ``ggstab.sweep/1``).
+
+Built here, in the output layer, from the statistics of :mod:`ggstab.sweep.summary`:
+the record is also what the table, Markdown and JUnit renderings read. Every float in
+it is finite: an infinite bound (a one-sided ``truncnormal``) is ``null``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+from ggstab.config.baseline import SWEEP_SCHEMA as SCHEMA
+from ggstab.core.gyrostat.verdict import Stability
+from ggstab.core.rigid.regions import region_info
+from ggstab.output.io.text import json_text
+from ggstab.sweep.provenance import Provenance
+from ggstab.sweep.simulation import ANGLE_COLUMNS
+from ggstab.sweep.spec import Distribution, Parameter, SweepSimulation
+from ggstab.sweep.summary import Summary, wilson_interval
+
+
+def _identifier(code: int) -> str:
+    return region_info(code).identifier
+
+
+def _finite(x: float) -> float | None:
+    """Return ``x``, or None for an infinite (or NaN) value, which JSON cannot hold."""
+    return x if math.isfinite(x) else None
+
+
+def _distribution(d: Distribution) -> dict[str, Any]:
+    if d.kind == "uniform":
+        return {"kind": d.kind, "low": d.low, "high": d.high}
+    entry: dict[str, Any] = {"kind": d.kind, "mean": d.mean, "std": d.std}
+    if d.kind == "truncnormal":
+        entry.update(low=d.low, high=d.high)  # an open bound is null (_json_safe)
+    return entry
+
+
+def _parameter(p: Parameter) -> dict[str, Any]:
+    entry: dict[str, Any] = {"path": p.path.text, "base_value": p.path.base_value}
+    if p.values is not None:
+        entry["values"] = {"count": p.values.size, "min": p.values.min(), "max": p.values.max()}
+    if p.distribution is not None:
+        entry["distribution"] = _distribution(p.distribution)
+    return entry
+
+
+def _requirement(summary: Summary) -> dict[str, Any]:
+    judged_on, judged_value, threshold = summary.judged()
+    return {
+        "description": summary.spec.requirement.describe(),
+        "met": summary.requirement_met(),
+        "threshold": threshold,
+        "judged_on": judged_on,
+        "judged_value": judged_value,
+        "bounded_met": summary.bounded_met(),
+    }
+
+
+def _settings(sim: SweepSimulation) -> dict[str, Any]:
+    s = sim.settings
+    return {
+        "orbits": s.orbits,
+        "angles_deg": list(sim.angles_deg),
+        "rates_deg_s": list(sim.rates_deg_s),
+        "samples_per_orbit": s.samples_per_orbit,
+        "sample_s": s.sample_s,
+        "samples_per_case": sim.n_samples,
+        "rtol": s.rtol,
+    }
+
+
+def _simulation(summary: Summary) -> dict[str, Any] | None:
+    sim = summary.spec.simulation
+    if sim is None:
+        return None
+    largest = summary.largest
+    return {
+        "settings": _settings(sim),
+        "simulated_cases": summary.simulated,
+        # Valid cases whose start is not a libration (as simulate refuses them).
+        "not_simulated_cases": summary.valid - summary.simulated,
+        "bounded_cases": summary.bounded,
+        "bounded_fraction": summary.bounded_fraction,
+        "compared_cases": summary.compared,
+        "disagreements": summary.disagreements,
+        "max_angles_deg": {
+            name.removeprefix("sim_max_").removesuffix("_deg"): summary.max_deg.get(name)
+            for name in (*ANGLE_COLUMNS, "sim_max_rotation_deg")
+        },
+        "largest_rotation_case": (
+            None
+            if largest is None
+            else {
+                "case": largest.case,
+                "values": dict(largest.values),
+                "rotation_deg": largest.rotation_deg,
+                "bounded": largest.bounded,
+            }
+        ),
+    }
+
+
+def _json_safe(obj: Any) -> Any:
+    """Replace any non-finite float by None, so the record is always valid JSON."""
+    if isinstance(obj, float):
+        return _finite(obj)
+    if isinstance(obj, dict):
+        return {k: _json_safe(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_json_safe(v) for v in obj]
+    return obj
+
+
+def _provenance(p: Provenance) -> dict[str, Any]:
+    return {
+        "spec_sha256": p.spec_sha256,
+        "seed": p.seed,
+        "ggstab_version": p.version,
+        "chunking": {"cases_per_chunk": p.cases_per_chunk, "chunks": p.chunks},
+        "scheduler": p.scheduler,
+        "workers": p.workers,
+        "only_case": p.only,
+    }
+
+
+def summary_record(summary: Summary, provenance: Provenance | None = None) -> dict[str, Any]:
+    """Return a sweep's summary as a JSON-ready record.
+
+    Parameters
+    ----------
+    summary : Summary
+        A finished (located) sweep summary.
+    provenance : Provenance, optional
+        How it was run: adds ``provenance`` (``spec_sha256``, ``seed``,
+        ``ggstab_version``, ``chunking`` with ``cases_per_chunk`` and ``chunks``,
+        ``scheduler`` (``serial``, ``local:N`` or an address), ``workers``,
+        ``only_case``).
+
+    Returns
+    -------
+    dict
+        Schema ``ggstab.sweep/1``: ``name``, ``source``, ``mode``, ``seed``,
+        ``parameters``, ``cases``, ``valid_cases``, ``invalid_cases``, ``counts``,
+        ``stable_cases``, ``stable_fraction``, ``stable_fraction_ci95``, ``worst_case``,
+        ``stability_counts`` (cases per damped verdict with a wheel or a damping, else
+        None), ``crossings_of`` (``region``, or ``stability`` with a wheel or a damping: what
+        the crossings' ``from`` and ``to`` and the intervals name), ``crossings``,
+        ``stable_intervals``, ``simulation`` (None without a
+        ``[simulation]`` table) and ``requirement``; no NaN or infinity.
+    """
+    spec = summary.spec
+    mc = spec.mode == "monte-carlo"
+    w = summary.worst
+    record = {
+        "schema": SCHEMA,
+        "name": spec.name,
+        "source": spec.source,
+        "mode": spec.mode,
+        "seed": spec.seed if mc else None,
+        "parameters": [_parameter(p) for p in spec.parameters],
+        "cases": summary.n,
+        "valid_cases": summary.valid,
+        "invalid_cases": summary.n - summary.valid,
+        "counts": {_identifier(c): int(k) for c, k in enumerate(summary.counts)},
+        "stability_counts": (
+            {Stability(c).identifier: int(k) for c, k in enumerate(summary.stability_counts)}
+            if summary.gyrostat
+            else None
+        ),
+        "stable_cases": summary.stable,
+        "stable_fraction": summary.stable_fraction,
+        "stable_fraction_ci95": (list(wilson_interval(summary.stable, summary.n)) if mc else None),
+        "worst_case": (
+            None
+            if w is None
+            else {
+                "case": w.case,
+                "values": dict(w.values),
+                "margin": w.margin,
+                "region": _identifier(w.code),
+                **(
+                    {}
+                    if w.stability is None
+                    else {
+                        "stability": summary.code_name(w.stability),
+                        "growth_over_omega": w.growth_over_omega,
+                    }
+                ),
+            }
+        ),
+        "crossings_of": "stability" if summary.gyrostat else "region",
+        "crossings": [
+            {
+                "between_cases": [c.case, c.case + 1],
+                "from": summary.code_name(c.from_code),
+                "to": summary.code_name(c.to_code),
+                "at": dict(c.at),
+            }
+            for c in summary.crossings
+        ],
+        "stable_intervals": [
+            {
+                "path": iv.path,
+                "from": iv.low,
+                "to": iv.high,
+                ("stability" if summary.gyrostat else "region"): summary.code_name(iv.code),
+            }
+            for iv in summary.stable_intervals()
+        ],
+        "simulation": _simulation(summary),
+        "requirement": _requirement(summary),
+    }
+    if provenance is not None:
+        record["provenance"] = _provenance(provenance)
+    return _json_safe(record)  # type: ignore[no-any-return]
+
+
+def summary_text(record: dict[str, Any]) -> str:
+    """Return a summary record as one JSON document (strict: no NaN or infinity).
+
+    Parameters
+    ----------
+    record : dict
+        From :func:`summary_record`.
+
+    Returns
+    -------
+    str
+        Indented JSON, non-ASCII kept, with a final newline.
+    """
+    return json_text(json.dumps(record, indent=2, allow_nan=False, ensure_ascii=False)) + "\n"

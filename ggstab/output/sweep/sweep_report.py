@@ -1,0 +1,198 @@
+"""Sweep summaries for people (rich), programs (JSON), CI (Markdown, JUnit XML)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+from rich import box
+from rich.console import Console
+from rich.table import Table
+from rich.text import Text
+
+from ggstab.output.ci.compare import sweep_lines
+from ggstab.output.ci.junit import TestCase, junit_xml
+from ggstab.output.io.text import markdown, rich_text, visible
+
+
+def _g(x: float | None) -> str:
+    return "—" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.6g}"
+
+
+def _verdict(s: dict[str, Any]) -> str:
+    met = s["requirement"]["met"]
+    return "no requirement" if met is None else ("MET" if met else "NOT MET")
+
+
+def _plural(n: int, noun: str) -> str:
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
+def _deg(x: float | None) -> str:
+    return "—" if x is None else f"{x:.4g}°"
+
+
+def _simulation_lines(s: dict[str, Any]) -> list[str]:
+    sim = s.get("simulation")
+    if sim is None:
+        return []
+    st = sim["settings"]
+    every = (
+        f"{st['samples_per_orbit']} samples per orbit"
+        if st["samples_per_orbit"] is not None
+        else f"a sample every {_g(st['sample_s'])} s"
+    )
+    share = 100 * sim["bounded_fraction"]
+    orbits = f"{_g(st['orbits'])} orbit{'' if st['orbits'] == 1 else 's'}"
+    lines = [
+        f"simulated: {_plural(sim['simulated_cases'], 'case')} over {orbits} "
+        f"({every}); bounded: {sim['bounded_cases']} ({share:.2f} % of all cases); "
+        f"{sim['disagreements']} of {sim['compared_cases']} disagree with linear theory"
+    ]
+    skipped = sim.get("not_simulated_cases")
+    if skipped:
+        lines.append(
+            f"not simulated: {_plural(skipped, 'valid case')} whose start is not a libration "
+            "(90° or more from the equilibrium, or a rate or wheel nutation above 100 Ω)"
+        )
+    m, largest = sim["max_angles_deg"], sim["largest_rotation_case"]
+    if largest is not None:
+        verdict = "bounded" if largest["bounded"] else "tumbling"
+        lines.append(
+            f"largest angles: yaw {_deg(m['yaw'])}, pitch {_deg(m['pitch'])}, roll "
+            f"{_deg(m['roll'])}; rotation {_deg(m['rotation'])} (case #{largest['case']}, "
+            f"{verdict})"
+        )
+    return lines
+
+
+def _lines(s: dict[str, Any], esc: Callable[[object], str] = str) -> list[str]:
+    # ``esc`` escapes user text (parameter paths, the requirement) for the target format.
+    lines = [
+        f"{_plural(s['cases'], 'case')} ({s['invalid_cases']} invalid), mode {s['mode']}"
+        + (f", seed {s['seed']}" if s["seed"] is not None else "")
+    ]
+    frac = f"stable: {s['stable_cases']} ({100 * s['stable_fraction']:.2f} %)"
+    if s["stable_fraction_ci95"] is not None:
+        lo, hi = s["stable_fraction_ci95"]
+        frac += f", 95 % interval {100 * lo:.2f}–{100 * hi:.2f} %"
+    lines.append(frac)
+    lines += _simulation_lines(s)
+    for iv in s["stable_intervals"]:
+        kind = f" ({iv['stability']})" if "stability" in iv else ""
+        lines.append(f"stable{kind} for {esc(iv['path'])} from {_g(iv['from'])} to {_g(iv['to'])}")
+    for c in s["crossings"]:
+        at = ", ".join(f"{esc(k)} = {_g(v)}" for k, v in c["at"].items())
+        lines.append(f"crossing {c['from']} → {c['to']} at {at}")
+    w = s["worst_case"]
+    if w is not None:
+        vals = ", ".join(f"{esc(k)} = {_g(v)}" for k, v in w["values"].items())
+        if "stability" in w:  # with a wheel or a damping: the damped verdict
+            e = w["growth_over_omega"]
+            lines.append(
+                f"worst case #{w['case']} ({vals}): {w['stability']}, growth "
+                f"{e + 0.0:+.4g} Ω (rigid body: {w['region']})"
+            )
+        else:
+            lines.append(
+                f"worst case #{w['case']} ({vals}): {w['region']}, margin {w['margin'] + 0.0:+.4g}"
+            )
+    req = s["requirement"]
+    judged = ""
+    if req["judged_on"] == "stable_fraction_ci95_lower":
+        judged = f", judged on the lower 95 % bound {100 * req['judged_value']:.2f} %"
+    lines.append(f"requirement ({esc(req['description'])}{judged}): {_verdict(s)}")
+    return lines
+
+
+def render_summary(s: dict[str, Any], console: Console) -> None:
+    """Print the summary as a rich report."""
+    style = {"MET": "bold green", "NOT MET": "bold red"}.get(_verdict(s), "bold")
+    title = Text.assemble((visible(s["name"]), "bold"), " — ", visible(s["source"]))
+    console.rule(title, align="left", style="dim")
+    rigid = " (rigid body)" if s.get("stability_counts") else ""
+    t = Table(
+        box=box.SIMPLE_HEAD, pad_edge=False, title=f"Cases per region{rigid}", title_justify="left"
+    )
+    t.add_column("region")
+    t.add_column("cases", justify="right")
+    t.add_column("share", justify="right")
+    for region, count in s["counts"].items():
+        if count:
+            t.add_row(rich_text(region), str(count), f"{100 * count / s['cases']:.2f} %")
+    console.print(t)
+    if s.get("stability_counts"):
+        t = Table(
+            box=box.SIMPLE_HEAD,
+            pad_edge=False,
+            title="Cases by damped verdict",
+            title_justify="left",
+        )
+        t.add_column("stability")
+        t.add_column("cases", justify="right")
+        t.add_column("share", justify="right")
+        for kind, count in s["stability_counts"].items():
+            if count:
+                t.add_row(kind, str(count), f"{100 * count / s['cases']:.2f} %")
+        console.print(t)
+    lines = _lines(s, visible)
+    for line in lines[:-1]:
+        console.print(Text(line))
+    console.print(Text(lines[-1], style=style))
+    if "baseline" in s:
+        for line in sweep_lines(s):
+            bad = line.startswith("FAILED")
+            console.print(Text(visible(line), style="bold red" if bad else ""))
+
+
+def summary_markdown(s: dict[str, Any]) -> str:
+    """Return a Markdown summary for CI job pages (user text escaped, shown literally)."""
+    out = [f"### ggstab sweep: {markdown(s['name'])}", "", "| region | cases |", "|---|---:|"]
+    out += [f"| {markdown(r)} | {n} |" for r, n in s["counts"].items() if n]
+    if s.get("stability_counts"):
+        out += ["", "| damped verdict | cases |", "|---|---:|"]
+        out += [f"| {k} | {n} |" for k, n in s["stability_counts"].items() if n]
+    out += [""] + [f"- {line}" for line in _lines(s, markdown)]
+    if "baseline" in s:
+        out += ["", "#### Since the baseline", ""]
+        out += [f"- {markdown(line)}" for line in sweep_lines(s)]
+    return "\n".join(out) + "\n"
+
+
+def summary_junit(s: dict[str, Any]) -> str:
+    """Return JUnit XML with one test case: the requirement."""
+    lines = _lines(s)
+    req = s["requirement"]
+    name = f"{s['source']}: requirement {req['description']}"
+    if req["met"] is False:
+        # The message says what failed: the stable fraction, or (when only that gate
+        # failed) the simulation's bounded count.
+        linear_ok = req["judged_value"] is None or req["judged_value"] >= req["threshold"]
+        message = (
+            _simulation_lines(s)[0] if req["bounded_met"] is False and linear_ok else lines[1]
+        )
+        case = TestCase(
+            name, "failure", "requirement", message, "\n".join(lines), "\n".join(lines)
+        )
+    else:
+        case = TestCase(name, output="\n".join(lines))
+    cases = [case]
+    if "baseline" in s:
+        changes = sweep_lines(s)
+        failures = s["baseline"]["failures"]
+        name = f"{s['source']}: compared with the baseline {s['baseline']['file']}"
+        cases.append(
+            TestCase(name, "failure", "baseline", failures[0], "\n".join(changes), None)
+            if failures
+            else TestCase(name, output="\n".join(changes))
+        )
+    return junit_xml("ggstab.sweep", cases)
+
+
+def junit_error(source: str, message: str) -> str:
+    """Return JUnit XML with one errored test case: a spec that could not be loaded."""
+    return junit_xml(
+        "ggstab.sweep",
+        [TestCase(source, "error", "config-error", message.splitlines()[0], message)],
+    )
