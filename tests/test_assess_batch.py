@@ -246,3 +246,55 @@ def test_check_sweep_and_simulate_give_one_verdict(tmp_path: Path, text: str) ->
     assert not np.ma.is_masked(cols["sim_bounded"][0])
     assert bool(cols["sim_bounded"][0]) == sim.bounded
     np.testing.assert_array_equal(cols["sim_max_pitch_deg"][0], np.degrees(sim.max_abs_rad[1]))
+
+
+@pytest.mark.parametrize("e", [-0.1, 0.0, 0.5, 0.99, 0.9900001, 1.0])
+def test_config_refuses_an_eccentricity_exactly_where_the_core_mask_does(
+    tmp_path: Path, e: float
+) -> None:
+    from ggstab.core.limits import eccentricity_valid
+    from ggstab.errors import ConfigError
+
+    text = f"[spacecraft]\ninertia_kg_m2 = [95.0, 110.0, 20.0]\n[orbit]\neccentricity = {e!r}\n"
+    text += "semi_major_axis_km = 1e9\n"  # far out: the perigee is never the problem
+    path = write(tmp_path, "e.toml", text)
+    keys: list[str] = []
+    try:
+        load_case(path)
+    except ConfigError as exc:
+        keys = [i.key for i in exc.issues]
+    assert (not keys) == bool(eccentricity_valid(e))
+    assert set(keys) <= {"orbit.eccentricity"}
+
+
+@pytest.mark.parametrize("c", [0.0, 0.0049, 0.0051, 1.0])
+def test_config_refuses_a_locked_ring_exactly_where_a_sweep_case_is_invalid(
+    tmp_path: Path, c: float
+) -> None:
+    """c/(J Ω) > 1e6 locks the ring: 0.005 N m s here (J = 5e-6 kg m², Ω ≈ 1e-3 rad/s)."""
+    from ggstab.errors import ConfigError
+
+    text = (
+        "[spacecraft]\ninertia_kg_m2 = [150.0, 99.0, 102.0]\n"
+        "[orbit]\nperiod_min = 104.71975511965977\n"  # Ω = 1e-3 rad/s
+        '[[damper]]\nkind = "ring"\naxis = "b3"\ninertia_kg_m2 = 5e-6\n'
+        f"damping_N_m_s = {c!r}\n"
+    )
+    try:
+        load_case(write(tmp_path, "c.toml", text))
+        accepted = True
+    except ConfigError:
+        accepted = False
+    base = write(
+        tmp_path, "base.toml", text.replace(f"damping_N_m_s = {c!r}", "damping_N_m_s = 0.0")
+    )
+    spec = load_spec(
+        write(
+            tmp_path,
+            "s.toml",
+            f'[sweep]\nbase = "{base.name}"\nmode = "zip"\n'
+            f'[[sweep.parameters]]\npath = "damper[0].damping_N_m_s"\nvalues = [{c!r}]\n',
+        )
+    )
+    cols = evaluate(spec, {"damper.damper-1.damping_N_m_s": np.array([c])})
+    assert bool(cols["valid"][0]) == accepted == (c < 0.005)

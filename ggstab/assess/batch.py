@@ -311,6 +311,7 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
             if batch.ring_axes:
                 dampers = RingDampers(np.array(batch.flight_ring_axes), j[:, run], damping[:, run])
             growth[run] = _system_growth(moments[run], h[run], dampers, rigid_growth[run])
+            margin[run] = _system_margin(moments[run], h[run], dampers, margin[run])
             roots, mode, fail = _system_modes(moments[run], h[run], dampers)
             system_roots[run] = roots
             modes[run] = mode
@@ -372,6 +373,18 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
 def _margin(k_R: FloatArray, k_Y: FloatArray, k_P: FloatArray) -> FloatArray:
     """Return the signed margin: the rigid body's k-plane distance to its nearest boundary."""
     return np.asarray(stability_margin(k_R, k_Y, k_P=k_P), dtype=np.float64)
+
+
+def _system_margin(
+    moments: FloatArray, h: FloatArray, dampers: RingDampers | None, rigid: FloatArray
+) -> FloatArray:
+    """Return the margin of a body with its wheel and rings.
+
+    The k-plane distance to the nearest boundary of the stable set at the same wheel
+    ratio and dampers (issue 18) is the core's to give (``core/gyrostat/margin.py``);
+    until it is there, the rigid body's margin stands here.
+    """
+    return rigid
 
 
 def _system_growth(
