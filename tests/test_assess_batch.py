@@ -89,6 +89,8 @@ def test_a_cases_row_is_the_same_bits_alone_and_in_a_batch() -> None:
         mine, theirs = _row(together, i), _row(alone, 0)
         if alone.eccentric is None:  # a circular case alone has no eccentric columns
             mine = {k: v for k, v in mine.items() if not k.startswith("eccentric.")}
+        if not alone.augmented[0]:  # a rigid case alone has no system roots
+            mine.pop("system_roots", None)
         assert mine == theirs, i
 
 

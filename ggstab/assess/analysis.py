@@ -255,7 +255,8 @@ def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
     conds = _conditions(batch, i)
     rigid_roots = np.asarray(batch.rigid_roots[i])
     augmented = bool(batch.augmented[i])
-    roots = np.asarray(batch.system_roots[i]) if augmented else rigid_roots
+    system = batch.system_roots
+    roots = np.asarray(system[i]) if augmented and system is not None else rigid_roots
     modes = tuple(Mode(name, complex(batch.mode_roots[i, n])) for n, name in enumerate(MODES))
     rigid_modes = tuple(Mode(name, complex(rigid_roots[2 * n])) for n, name in enumerate(MODES))
     h = float(batch.wheel_over_omega[i])

@@ -53,7 +53,7 @@ from ggstab.core.rigid.margin import stability_margin
 from ggstab.core.rigid.orientation import orientation_table, recommend
 from ggstab.core.rigid.ratios import k_pitch, k_ratios
 from ggstab.core.rigid.regions import Region, is_stable
-from ggstab.core.rigid.roots import characteristic_roots, mode_roots
+from ggstab.core.rigid.roots import mode_roots
 from ggstab.core.types import BoolArray, ComplexArray, FloatArray
 from ggstab.domain import Case
 
@@ -169,15 +169,16 @@ class Assessment:
         Tolerant signs of (pitch, b0, b1, discriminant), what the classifier decides from.
     margin : ndarray, shape (N,)
         Signed k-plane distance to the nearest stability boundary.
-    rigid_roots : ndarray of complex, shape (N, 6)
-        The rigid body's characteristic roots over Ω.
+    rigid_mode_roots : ndarray of complex, shape (N, 3)
+        The rigid body's root of each mode over Ω (Re >= 0); :attr:`rigid_roots` all six.
     augmented : ndarray of bool, shape (N,)
         A wheel momentum or a damping acts (the verdict is the system's).
     wheel_over_omega : ndarray, shape (N,)
         h/Ω (kg m²), 0 without an orbit.
-    system_roots : ndarray of complex, shape (N, 6 + n_rings)
+    system_roots : ndarray of complex, shape (N, 6 + n_rings), or None
         Roots over Ω of the spacecraft as configured (wheel and rings included),
-        ordered by decreasing real part; the rigid body's where nothing is augmented.
+        ordered by decreasing real part, in the augmented rows (the rigid body's, and a
+        zero per ring, in the others); None when no case is augmented.
     mode_roots : ndarray of complex, shape (N, 3)
         One root per mode (pitch, roll–yaw-1, roll–yaw-2) of the system as configured.
     growth : ndarray, shape (N,)
@@ -209,10 +210,10 @@ class Assessment:
     discriminant: FloatArray
     signs: np.ndarray
     margin: FloatArray
-    rigid_roots: ComplexArray
+    rigid_mode_roots: ComplexArray
     augmented: BoolArray
     wheel_over_omega: FloatArray
-    system_roots: ComplexArray
+    system_roots: ComplexArray | None
     mode_roots: ComplexArray
     growth: FloatArray
     damping_robust: BoolArray
@@ -224,9 +225,14 @@ class Assessment:
     omega_rad_s: FloatArray | None
 
     @property
+    def rigid_roots(self) -> ComplexArray:
+        """The rigid body's six characteristic roots over Ω, shape (N, 6)."""
+        return _pairs(self.rigid_mode_roots)
+
+    @property
     def rigid_growth(self) -> FloatArray:
         """The rigid body's largest real root part over Ω (>= 0)."""
-        return np.asarray(np.max(self.rigid_roots.real, axis=-1), dtype=np.float64)
+        return _rigid_growth(self.rigid_mode_roots)
 
     @property
     def mode_frequency(self) -> FloatArray:
@@ -291,7 +297,6 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
         signs = np.stack([s.pitch, s.b0, s.b1, s.discriminant], axis=-1).astype(np.int8)
         margin = _margin(k_R, k_Y, k_P)
         # modes of the rigid body
-        rigid_roots = characteristic_roots(k_R, k_Y, k_P=k_P)
         rigid_modes = mode_roots(k_R, k_Y, k_P=k_P)
         # wheel and dampers
         scale = np.zeros(n) if omega is None else 1.0 / omega
@@ -300,13 +305,15 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
         augmented = (wheel != 0.0) | np.any(c > 0.0, axis=0)
         physical = region != Region.NONPHYSICAL
         robust = physical & damping_robust(moments, h)
-        rigid_growth = np.max(rigid_roots.real, axis=-1)
+        rigid_growth = _rigid_growth(rigid_modes)
         growth = np.where(physical, rigid_growth, np.nan)
-        system_roots = _pad(rigid_roots, len(batch.ring_axes))
-        modes = rigid_modes.copy()
+        system_roots = None
+        modes = rigid_modes
         failure = np.zeros((n, 3), dtype=np.int8)
         run = np.flatnonzero(augmented & valid)
         if run.size:
+            system_roots = _pad(_pairs(rigid_modes), len(batch.ring_axes))
+            modes = rigid_modes.copy()
             dampers = None
             if batch.ring_axes:
                 dampers = RingDampers(np.array(batch.flight_ring_axes), j[:, run], damping[:, run])
@@ -351,7 +358,7 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
         discriminant=np.asarray(cond.discriminant, dtype=np.float64),
         signs=signs,
         margin=margin,
-        rigid_roots=rigid_roots,
+        rigid_mode_roots=rigid_modes,
         augmented=np.asarray(augmented, dtype=bool),
         wheel_over_omega=h,
         system_roots=system_roots,
@@ -392,6 +399,17 @@ def _system_growth(
 ) -> FloatArray:
     """Return the largest real root part over Ω of the system with its wheel and rings."""
     return np.asarray(gyrostat_growth(moments, h, dampers, rigid_growth=rigid), dtype=np.float64)
+
+
+def _rigid_growth(modes: ComplexArray) -> FloatArray:
+    """Return the largest ``|Re λ|`` of the rigid modes (their roots come in ± pairs)."""
+    return np.asarray(np.abs(modes.real).max(axis=-1), dtype=np.float64)
+
+
+def _pairs(modes: ComplexArray) -> ComplexArray:
+    """Return ``[p, -p, r1, -r1, r2, -r2]``: the roots as ``characteristic_roots`` orders them."""
+    m = modes
+    return np.stack([m[..., 0], -m[..., 0], m[..., 1], -m[..., 1], m[..., 2], -m[..., 2]], axis=-1)
 
 
 def _pad(roots: ComplexArray, rings: int) -> ComplexArray:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ggstab.sweep.evaluate import evaluate_chunk
+from ggstab.sweep.evaluate import evaluate
 from ggstab.sweep.sampling import case_values
 from ggstab.sweep.simulation import simulate_chunk
 from ggstab.sweep.spec import SweepSpec
@@ -92,9 +92,11 @@ def compute(
         Parameter path -> values, and column name -> values.
     """
     values = case_values(spec, start, stop)
-    batch, assessment, cols = evaluate_chunk(spec, values)
+    cols = evaluate(spec, values)
     if spec.simulation is not None:
-        cols.update(simulate_chunk(spec, values, cols, progress, batch, assessment))
+        # The simulation assesses the chunk again for its inputs: a fraction of the
+        # cost of integrating it.
+        cols.update(simulate_chunk(spec, values, cols, progress))
     return values, cols
 
 
