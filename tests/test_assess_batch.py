@@ -300,3 +300,38 @@ def test_config_refuses_a_locked_ring_exactly_where_a_sweep_case_is_invalid(
     )
     cols = evaluate(spec, {"damper.damper-1.damping_N_m_s": np.array([c])})
     assert bool(cols["valid"][0]) == accepted == (c < 0.005)
+
+
+def test_check_outputs_give_the_damped_bodys_own_numbers(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """A DeBra–Delp body that its yaw ring destabilizes: no output says the rigid verdict.
+
+    The Markdown verdict said DEBRA-DELP and the CSV gave the rigid frequencies and a
+    growth of 0 for a body whose own roots grow at 0.008 Ω.
+    """
+    import csv
+    import io
+
+    from helpers import cli
+
+    path = Path(__file__).resolve().parents[1] / "configs" / "debra-delp-damped.toml"
+    a = analyze(load_case(path))
+    assert not a.stable and a.growth_over_omega > 0.007
+    md = cli(capsys, "check", path, "-f", "markdown")
+    row = md.out.splitlines()[2].split("|")
+    assert row[3].strip() == "UNSTABLE"
+    assert "unstable with the wheel and dampers (rigid: debra-delp)" in row[4]
+    out = cli(capsys, "check", path, "-f", "csv").out
+    (record,) = list(csv.DictReader(io.StringIO(out)))
+    assert record["stability"] == "unstable"
+    assert float(record["growth_over_omega"]) == a.growth_over_omega
+    assert float(record["max_growth_rate_over_omega"]) == max(
+        m.growth_rate_over_omega for m in a.modes
+    )
+    assert float(record["max_growth_rate_over_omega"]) > 0.007  # the system's, not 0
+    for m in a.modes:
+        stem = m.name.replace("-", "_")
+        assert float(record[f"{stem}_frequency_over_omega"]) == m.frequency_over_omega
+    # The roll–yaw mode the ring moves: the system's frequency is not the rigid one.
+    assert a.modes[1].frequency_over_omega != a.rigid_modes[1].frequency_over_omega
