@@ -149,6 +149,7 @@ class Analysis:
     rigid_roots_over_omega: np.ndarray | None = None
     rigid_modes: tuple[Mode, ...] = ()
     verdict_stable: bool | None = None
+    verdict_augmented: bool | None = None
 
     @property
     def augmented(self) -> bool:
@@ -156,6 +157,8 @@ class Analysis:
 
         Rings of zero damping only add free ring spins: the verdict stays the rigid body's.
         """
+        if self.verdict_augmented is not None:  # the batch's rule (assess.batch)
+            return self.verdict_augmented
         sc = self.case.spacecraft
         return sc.wheel_momentum_N_m_s != 0.0 or any(d.damping_N_m_s > 0.0 for d in sc.dampers)
 
@@ -290,6 +293,7 @@ def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
         rigid_roots_over_omega=rigid_roots,
         rigid_modes=rigid_modes,
         verdict_stable=bool(batch.stable[i]),
+        verdict_augmented=augmented,
     )
     if analysis.augmented:
         analysis = replace(analysis, explanation=_explain_damped(analysis))
