@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -18,7 +19,7 @@ def test_import_contracts_are_kept() -> None:
         check=False,
         cwd=PACKAGE.parent,
     )
-    assert done.returncode == 0, done.stdout + done.stderr
+    assert done.returncode == os.EX_OK, done.stdout + done.stderr
     assert "0 broken" in done.stdout
 
 

@@ -11,6 +11,7 @@ from helpers import cli, write
 from ggstab.assess.analysis import analyze
 from ggstab.config.load import load_case
 from ggstab.errors import ConfigError
+from ggstab.exitcodes import ExitStatus
 from ggstab.output.records import analysis_record
 
 REPO = Path(__file__).resolve().parents[1]
@@ -123,7 +124,7 @@ def test_damper_axes_follow_the_attitude(tmp_path: Path) -> None:
 
 def test_damped_debra_delp_is_unstable(capsys: pytest.CaptureFixture[str]) -> None:
     code, rec = _json(capsys, CONFIGS / "debra-delp-damped.toml")
-    assert code == 1
+    assert code == ExitStatus.UNSTABLE
     assert rec["stable"] is False and rec["stability"] == "unstable"
     assert rec["damping_robust"] is False
     assert rec["region"] == "debra-delp"  # the rigid body's region keeps its meaning
@@ -139,7 +140,7 @@ def test_damped_debra_delp_is_unstable(capsys: pytest.CaptureFixture[str]) -> No
 
 def test_wheel_makes_debra_delp_damping_robust(capsys: pytest.CaptureFixture[str]) -> None:
     code, rec = _json(capsys, CONFIGS / "debra-delp-wheel.toml")
-    assert code == 0
+    assert code == ExitStatus.OK
     assert rec["stable"] is True and rec["stability"] == "damping_robust"
     assert rec["damping_robust"] is True
     assert rec["growth_over_omega"] == 0.0  # pitch is undamped (a yaw ring): Re λ = 0
@@ -153,14 +154,14 @@ def test_wheel_makes_debra_delp_damping_robust(capsys: pytest.CaptureFixture[str
 
 def test_report_shows_roots_growth_and_krein(capsys: pytest.CaptureFixture[str]) -> None:
     r = cli(capsys, "check", CONFIGS / "debra-delp-damped.toml")
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     assert "UNSTABLE" in r.out and "damper states" in r.out
     assert "e-fold in 20" in r.out and "negative" in r.out
 
 
 def test_undamped_debra_delp_is_gyroscopic(capsys: pytest.CaptureFixture[str]) -> None:
     code, rec = _json(capsys, CONFIGS / "debra-delp.toml")
-    assert code == 0
+    assert code == ExitStatus.OK
     assert rec["stability"] == "gyroscopic" and rec["damping_robust"] is False
     assert rec["growth_over_omega"] == 0.0
     assert [m["energy_sign"] for m in rec["krein"]] == [-1, 1]

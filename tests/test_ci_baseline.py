@@ -41,7 +41,7 @@ def test_margin_drop_within_and_beyond(capsys: pytest.CaptureFixture[str], tmp_p
     f = write(tmp_path, "sat.toml", body("sat", PSIAKI_BODY))
     base = baseline_of(capsys, tmp_path, f)
     code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "0.01")
-    assert code == 0
+    assert code == ExitStatus.OK
     assert doc["results"][0]["baseline"]["status"] == "unchanged"
     assert doc["baseline"] == {
         "file": str(base),
@@ -53,7 +53,7 @@ def test_margin_drop_within_and_beyond(capsys: pytest.CaptureFixture[str], tmp_p
     write(tmp_path, "sat.toml", body("sat", SLIGHTLY_WORSE))
     code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "0.01")
     b = doc["results"][0]["baseline"]
-    assert code == 0 and b["status"] == "changed" and b["failures"] == []
+    assert code == ExitStatus.OK and b["status"] == "changed" and b["failures"] == []
     assert -0.01 < b["margin"]["change"] < 0
     assert b["margin"]["from"] == pytest.approx(0.1395605489183975)
     assert any(fr["changed"] for fr in b["frequencies"])
@@ -67,11 +67,11 @@ def test_margin_drop_within_and_beyond(capsys: pytest.CaptureFixture[str], tmp_p
     assert "-0.0279" in failure and "0.01" in failure
     # without --max-margin-drop: reported, not failed
     code, doc = compared(capsys, f, "--baseline", base)
-    assert code == 0 and doc["results"][0]["baseline"]["failures"] == []
+    assert code == ExitStatus.OK and doc["results"][0]["baseline"]["failures"] == []
     # the drop is exactly at the limit: allowed
     drop = -doc["results"][0]["baseline"]["margin"]["change"]
     code, _ = compared(capsys, f, "--baseline", base, "--max-margin-drop", repr(drop))
-    assert code == 0
+    assert code == ExitStatus.OK
 
 
 def test_verdict_worsening_fails(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -80,7 +80,7 @@ def test_verdict_worsening_fails(capsys: pytest.CaptureFixture[str], tmp_path: P
     write(tmp_path, "sat.toml", body("sat", "150.0, 99.0, 102.0"))  # DeBra-Delp: gyroscopic
     code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "1")
     b = doc["results"][0]["baseline"]
-    assert code == 1 and b["verdict"] == {
+    assert code == ExitStatus.UNSTABLE and b["verdict"] == {
         "from": "stable",
         "to": "stable (gyroscopic only)",
         "worse": True,
@@ -90,7 +90,7 @@ def test_verdict_worsening_fails(capsys: pytest.CaptureFixture[str], tmp_path: P
     base2 = baseline_of(capsys, tmp_path, f)
     write(tmp_path, "sat.toml", body("sat", PSIAKI_BODY))
     code, doc = compared(capsys, f, "--baseline", base2, "--max-margin-drop", "0")
-    assert code == 0 and doc["results"][0]["baseline"]["verdict"]["worse"] is False
+    assert code == ExitStatus.OK and doc["results"][0]["baseline"]["verdict"]["worse"] is False
 
 
 def test_renamed_moved_new_and_vanished_bodies(
@@ -105,7 +105,7 @@ def test_renamed_moved_new_and_vanished_bodies(
     moved = write(tmp_path, "moved/beta.toml", body("beta", PSIAKI_BODY))  # moved, same name
     new = write(tmp_path, "d.toml", body("delta", PSIAKI_BODY))
     code, doc = compared(capsys, a, moved, new, "--baseline", base, "--max-margin-drop", "0")
-    assert code == 0
+    assert code == ExitStatus.OK
     ra, rb, rd = (r["baseline"] for r in doc["results"])
     assert (ra["matched_by"], ra["name"], ra["status"]) == ("source", "alpha", "changed")
     assert (rb["matched_by"], rb["source"]) == ("name", str(b))
@@ -132,7 +132,7 @@ def test_baseline_with_errors_in_it(capsys: pytest.CaptureFixture[str], tmp_path
     base = baseline_of(capsys, tmp_path, f, u)
     write(tmp_path, "sat.toml", body("sat", PSIAKI_BODY))  # fixed
     code, doc = compared(capsys, f, u, "--baseline", base, "--max-margin-drop", "0")
-    assert code == 1  # u is still unstable; the fixed file is no failure
+    assert code == ExitStatus.UNSTABLE  # u is still unstable; the fixed file is no failure
     fixed, still = (r["baseline"] for r in doc["results"])
     assert fixed["verdict"] == {"from": "error", "to": "stable", "worse": False}
     assert fixed["margin"]["change"] is None and fixed["failures"] == []
@@ -141,7 +141,7 @@ def test_baseline_with_errors_in_it(capsys: pytest.CaptureFixture[str], tmp_path
     base = baseline_of(capsys, tmp_path, f)
     write(tmp_path, "sat.toml", "[spacecraft]\n")
     code, doc = compared(capsys, f, "--baseline", base, "--max-margin-drop", "0")
-    assert code == 2
+    assert code == ExitStatus.USAGE
     assert doc["results"][0]["baseline"]["verdict"]["to"] == "error"
 
 
@@ -153,7 +153,7 @@ def test_junit_failure_for_a_worse_baseline(
     write(tmp_path, "sat.toml", body("sat", MUCH_WORSE))
     junit = tmp_path / "j.xml"
     r = cli(capsys, "check", f, "--baseline", base, "--max-margin-drop", "0.01", "--junit", junit)
-    assert r.code == 1 and "FAILED" in r.out
+    assert r.code == ExitStatus.UNSTABLE and "FAILED" in r.out
     failure = ET.parse(junit).getroot().find(".//failure")
     assert failure is not None and failure.get("type") == "baseline"
     assert "margin fell" in (failure.get("message") or "")
@@ -208,23 +208,23 @@ def test_huge_missing_and_fifo_baselines(
     big.write_bytes(b" " * 2000)
     monkeypatch.setattr(baseline, "MAX_BASELINE_BYTES", 1000)
     r = cli(capsys, "check", f, "--baseline", big)
-    assert r.code == 2 and "baseline files are limited to 1000 bytes" in r.err
+    assert r.code == ExitStatus.USAGE and "baseline files are limited to 1000 bytes" in r.err
     r = cli(capsys, "check", f, "--baseline", tmp_path / "none.json")
-    assert r.code == 2 and "no such file" in r.err
+    assert r.code == ExitStatus.USAGE and "no such file" in r.err
     fifo = tmp_path / "fifo.json"
     os.mkfifo(fifo)
     monkeypatch.setattr(read, "FIFO_WRITER_WAIT_S", 0.05)
     r = cli(capsys, "check", f, "--baseline", fifo)
-    assert r.code == 2 and "FIFO" in r.err
+    assert r.code == ExitStatus.USAGE and "FIFO" in r.err
 
 
 def test_usage(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     f = write(tmp_path, "p.toml", PSIAKI)
     r = cli(capsys, "check", f, "--max-margin-drop", "0.1")
-    assert r.code == 2 and "--baseline" in r.err
+    assert r.code == ExitStatus.USAGE and "--baseline" in r.err
     base = baseline_of(capsys, tmp_path, f)
     r = cli(capsys, "check", f, "--baseline", base, "-o", base)
-    assert r.code == 2 and "input" in r.err  # never overwrite the baseline
+    assert r.code == ExitStatus.USAGE and "input" in r.err  # never overwrite the baseline
 
 
 # --- sweeps ----------------------------------------------------------------------------
@@ -269,16 +269,16 @@ def sweep_json(
 def test_sweep_baseline(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     spec = write(tmp_path, "spec.toml", SPEC.format(start=100.0))
     code, first = sweep_json(capsys, spec)
-    assert code == 0 and first["crossings"] == []  # stable all along
+    assert code == ExitStatus.OK and first["crossings"] == []  # stable all along
     base = write(tmp_path, "base.json", json.dumps(first))
     code, same = sweep_json(capsys, spec, "--baseline", base, "--max-margin-drop", "0")
     b = same["baseline"]
-    assert code == 0 and b["failures"] == [] and b["stable_fraction"]["change"] == 0.0
+    assert code == ExitStatus.OK and b["failures"] == [] and b["stable_fraction"]["change"] == 0.0
     # a wider range reaches unstable lengths: the fraction falls and a crossing appears
     write(tmp_path, "spec.toml", SPEC.format(start=80.0))
     code, now = sweep_json(capsys, spec, "--baseline", base, "--max-margin-drop", "0.01")
     b = now["baseline"]
-    assert code == 1
+    assert code == ExitStatus.UNSTABLE
     assert b["stable_fraction"]["from"] == 1.0 and b["stable_fraction"]["to"] < 1.0
     assert [c["status"] for c in b["crossings"]] == ["new"] * len(now["crossings"])
     text = "\n".join(b["failures"])
@@ -286,10 +286,12 @@ def test_sweep_baseline(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
     assert "worst-case margin fell" in text
     # within a generous limit only the crossing fails
     code, now = sweep_json(capsys, spec, "--baseline", base, "--max-margin-drop", "1")
-    assert code == 1 and all("crossing" in f for f in now["baseline"]["failures"])
+    assert code == ExitStatus.UNSTABLE and all(
+        "crossing" in f for f in now["baseline"]["failures"]
+    )
     # the other formats
     r = cli(capsys, "sweep", spec, "-q", "-f", "markdown", "--baseline", base)
-    assert r.code == 0 and "Since the baseline" in r.out
+    assert r.code == ExitStatus.OK and "Since the baseline" in r.out
     r = cli(
         capsys,
         "sweep",
@@ -302,7 +304,7 @@ def test_sweep_baseline(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
         "--max-margin-drop",
         "0.01",
     )
-    assert r.code == 1 and r.out.count("::error") == len(b["failures"])
+    assert r.code == ExitStatus.UNSTABLE and r.out.count("::error") == len(b["failures"])
     assert all("line=1," in line for line in r.out.splitlines())  # the [sweep] table
     junit = tmp_path / "j.xml"
     cli(
@@ -320,7 +322,7 @@ def test_sweep_baseline(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
     cases = ET.parse(junit).getroot().findall(".//testcase")
     assert len(cases) == 2 and cases[1].find("failure") is not None
     r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
-    assert r.code == 0 and "stable fraction: 1 ->" in r.out
+    assert r.code == ExitStatus.OK and "stable fraction: 1 ->" in r.out
 
 
 def test_sweep_monte_carlo_interval(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -330,7 +332,7 @@ def test_sweep_monte_carlo_interval(capsys: pytest.CaptureFixture[str], tmp_path
     write(tmp_path, "mc.toml", MONTE_CARLO.format(low=80.0))
     code, now = sweep_json(capsys, spec, "--baseline", base, "--max-margin-drop", "0.01")
     b = now["baseline"]
-    assert code == 1
+    assert code == ExitStatus.UNSTABLE
     low = b["stable_fraction_ci95_lower"]
     assert low["from"] == first["stable_fraction_ci95"][0] and low["change"] < -0.01
     assert any("lower end of the stable fraction's 95 % interval" in f for f in b["failures"])
@@ -342,9 +344,9 @@ def test_sweep_refuses_a_check_baseline(
     spec = write(tmp_path, "spec.toml", SPEC.format(start=100.0))
     check = write(tmp_path, "check.json", cli(capsys, "check", "-f", "json", spec).out)
     r = cli(capsys, "sweep", spec, "-q", "--baseline", check)
-    assert r.code == 2 and "is the output of ggstab check" in r.err
+    assert r.code == ExitStatus.USAGE and "is the output of ggstab check" in r.err
     r = cli(capsys, "sweep", spec, "-q", "--max-margin-drop", "0.1")
-    assert r.code == 2 and "--baseline" in r.err
+    assert r.code == ExitStatus.USAGE and "--baseline" in r.err
 
 
 def test_matching_is_by_source_then_name_in_order() -> None:
@@ -381,10 +383,13 @@ def test_sweep_baseline_needs_a_stable_fraction(
     base = tmp_path / "b.json"
     base.write_text('{"schema": "ggstab.sweep/1", "stable_fraction": null}', encoding="utf-8")
     r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
-    assert r.code == 2 and "stable_fraction: expected a number, got null" in r.err
+    assert r.code == ExitStatus.USAGE and "stable_fraction: expected a number, got null" in r.err
     base.write_text('{"schema": "ggstab.sweep/1", "stable_fraction": 1, "crossings": [1]}')
     r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
-    assert r.code == 2 and "crossings[0]: expected an object with from, to and at" in r.err
+    assert (
+        r.code == ExitStatus.USAGE
+        and "crossings[0]: expected an object with from, to and at" in r.err
+    )
 
 
 def test_a_file_given_twice_in_the_baseline_has_not_vanished(
@@ -393,6 +398,6 @@ def test_a_file_given_twice_in_the_baseline_has_not_vanished(
     a = write(tmp_path, "a.toml", body("alpha", PSIAKI_BODY))
     base = baseline_of(capsys, tmp_path, a, a)
     code, doc = compared(capsys, a, "--baseline", base, "--max-margin-drop", "0")
-    assert code == 0
+    assert code == ExitStatus.OK
     assert doc["results"][0]["baseline"]["status"] == "unchanged"
     assert doc["baseline"]["vanished"] == []

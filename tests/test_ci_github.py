@@ -61,7 +61,7 @@ def test_user_text_cannot_break_out_of_a_command(
     sub.mkdir()
     f = write(sub, "x.toml", PITCH_UNSTABLE.replace('"pitchy"', json.dumps(name)))
     r = cli(capsys, "check", "-f", "github", f)
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     [(level, props, message)] = parse(r.out)  # one command: nothing forged
     assert level == "error"
     assert unescape(props["file"]) == str(f)
@@ -80,7 +80,7 @@ def test_levels_per_verdict(capsys: pytest.CaptureFixture[str]) -> None:
         "debra-delp-damped.toml",
     ]
     r = cli(capsys, "check", "-f", "github", *[CONFIGS / f for f in files])
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     by_file = {Path(unescape(p["file"])).name: (lvl, p) for lvl, p, _ in parse(r.out)}
     assert "psiaki.toml" not in by_file  # plain stable: nothing
     assert by_file["debra-delp.toml"][0] == "warning"  # gyroscopic only
@@ -107,7 +107,7 @@ def test_many_issues_are_capped(capsys: pytest.CaptureFixture[str], tmp_path: Pa
     keys = "".join(f"typo{n} = 1\n" for n in range(30))
     f = write(tmp_path, "t.toml", "[spacecraft]\ninertia_kg_m2 = [3.0, 4.0, 5.0]\n" + keys)
     r = cli(capsys, "check", "-f", "github", f)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     found = parse(r.out)
     assert len(found) <= 11
     assert "more problems" in unescape(found[-1][2])
@@ -118,7 +118,7 @@ def test_many_issues_are_capped(capsys: pytest.CaptureFixture[str], tmp_path: Pa
 
 def test_min_margin_in_every_format(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     f = write(tmp_path, "p.toml", PSIAKI)  # margin 0.1396
-    assert cli(capsys, "check", "--min-margin", "0.1", f).code == 0
+    assert cli(capsys, "check", "--min-margin", "0.1", f).code == ExitStatus.OK
     r = cli(capsys, "check", "--min-margin", "0.2", "-f", "json", f)
     assert r.code == ExitStatus.UNSTABLE
     doc = json.loads(r.out)
@@ -137,11 +137,14 @@ def test_min_margin_in_every_format(capsys: pytest.CaptureFixture[str], tmp_path
     r = cli(capsys, "check", "--min-margin", "0.2", f)
     assert "FAILED" in r.out and "below the required 0.2" in r.out
     junit = tmp_path / "j.xml"
-    assert cli(capsys, "check", "--min-margin", "0.2", "--junit", junit, f).code == 1
+    assert (
+        cli(capsys, "check", "--min-margin", "0.2", "--junit", junit, f).code
+        == ExitStatus.UNSTABLE
+    )
     failure = ET.parse(junit).getroot().find(".//failure")
     assert failure is not None and failure.get("type") == "min-margin"
     # --exit-zero: reported, not failed
-    assert cli(capsys, "check", "--min-margin", "0.2", "--exit-zero", f).code == 0
+    assert cli(capsys, "check", "--min-margin", "0.2", "--exit-zero", f).code == ExitStatus.OK
 
 
 def test_min_margin_leaves_unstable_and_errors_alone(
@@ -150,9 +153,9 @@ def test_min_margin_leaves_unstable_and_errors_alone(
     u = write(tmp_path, "u.toml", PITCH_UNSTABLE)
     bad = write(tmp_path, "bad.toml", "[spacecraft]\n")
     r = cli(capsys, "check", "--min-margin", "0.2", "-f", "json", u, bad)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert [x["below_min_margin"] for x in json.loads(r.out)["results"]] == [None, None]
-    assert cli(capsys, "check", "--min-margin", "-1", u).code == 2  # not a margin
+    assert cli(capsys, "check", "--min-margin", "-1", u).code == ExitStatus.USAGE  # not a margin
 
 
 def test_without_the_options_json_is_unchanged(
@@ -175,7 +178,7 @@ def test_summary_appended_when_set(
     summary.write_text("# earlier step\n", encoding="utf-8")
     monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(summary))
     r = cli(capsys, "check", "-f", "json", f)
-    assert r.code == 0
+    assert r.code == ExitStatus.OK
     json.loads(r.out)  # stdout keeps its format
     text = summary.read_text(encoding="utf-8")
     assert text.startswith("# earlier step\n")
@@ -189,7 +192,7 @@ def test_no_summary_when_unset(
 ) -> None:
     monkeypatch.chdir(tmp_path)
     monkeypatch.setenv("GITHUB_STEP_SUMMARY", "")
-    assert cli(capsys, "check", write(tmp_path, "p.toml", PSIAKI)).code == 0
+    assert cli(capsys, "check", write(tmp_path, "p.toml", PSIAKI)).code == ExitStatus.OK
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.toml"]
     assert append_step_summary("x", {}) is None
 
@@ -201,11 +204,11 @@ def test_summary_that_cannot_be_written_warns(
     os.mkfifo(fifo)
     monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(fifo))
     r = cli(capsys, "check", write(tmp_path, "u.toml", PITCH_UNSTABLE))
-    assert r.code == 1  # the verdict stands
+    assert r.code == ExitStatus.UNSTABLE  # the verdict stands
     assert "GITHUB_STEP_SUMMARY" in r.err and "not a regular file" in r.err
     monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(tmp_path / "no" / "dir.md"))
     r = cli(capsys, "check", write(tmp_path, "p.toml", PSIAKI))
-    assert r.code == 0 and "cannot append" in r.err
+    assert r.code == ExitStatus.OK and "cannot append" in r.err
 
 
 def test_summary_is_never_half_appended(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -252,13 +255,13 @@ def test_sweep_annotations_and_summary(
     summary = tmp_path / "summary.md"
     monkeypatch.setenv("GITHUB_STEP_SUMMARY", str(summary))
     r = cli(capsys, "sweep", spec, "-q", "-f", "github")
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     [(level, props, message)] = parse(r.out)
     assert (level, props["line"]) == ("error", "10")  # min_stable_fraction
     assert "not met" in unescape(message)
     assert "### ggstab sweep: boom" in summary.read_text(encoding="utf-8")
     r = cli(capsys, "sweep", spec, "-q", "-f", "github", "--min-stable-fraction", "0.1")
-    assert (r.code, r.out) == (0, "")
+    assert (r.code, r.out) == (ExitStatus.OK, "")
 
 
 def test_sweep_spec_errors_are_annotated(
@@ -267,13 +270,13 @@ def test_sweep_spec_errors_are_annotated(
     write(tmp_path, "base.toml", ROD_BASE.replace("mass_kg = 1.0", "mass_kg = -1.0"))
     spec = write(tmp_path, "spec.toml", SPEC.replace("values =", "valuez ="))
     r = cli(capsys, "sweep", spec, "-q", "-f", "github")
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     found = parse(r.out)
     assert found and all(level == "error" for level, _, _ in found)
     assert {p.get("line") for _, p, _ in found} == {"7"}  # the misspelt key
     spec = write(tmp_path, "spec.toml", SPEC)
     r = cli(capsys, "sweep", spec, "-q", "-f", "github")
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     [(_, props, _)] = parse(r.out)
     assert unescape(props["file"]).endswith("base.toml") and props["line"] == "12"  # its mass_kg
 

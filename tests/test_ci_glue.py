@@ -15,8 +15,12 @@ import pytest
 import yaml
 from helpers import PITCH_UNSTABLE, PSIAKI, write
 
+from ggstab.exitcodes import ExitStatus
+
 REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent  # the ggstab console script of this environment
+#: pre-commit's own exit code when any hook fails (the hook's code is in its output).
+PRE_COMMIT_HOOK_FAILED = 1
 
 
 def _env(**extra: str) -> dict[str, str]:
@@ -74,14 +78,14 @@ def test_hook_entry_as_pre_commit_runs_it(tmp_path: Path) -> None:
         )
 
     r = run(files)
-    assert r.returncode == 0, r.stdout + r.stderr  # only good.toml is checked
+    assert r.returncode == ExitStatus.OK, r.stdout + r.stderr  # only good.toml is checked
     assert "good.toml" in r.stdout and "pyproject" not in r.stdout + r.stderr
     write(proj, "bad.toml", PITCH_UNSTABLE)
-    assert run([*files, "bad.toml"]).returncode == 1
+    assert run([*files, "bad.toml"]).returncode == ExitStatus.UNSTABLE
     write(proj, "broken.toml", "[spacecraft]\ninertia_kg_m2 = [1.0,\n")
     r = run(["broken.toml", "pyproject.toml"])
-    assert r.returncode == 2 and "broken.toml" in r.stderr
-    assert run(["pyproject.toml"]).returncode == 0  # nothing to check
+    assert r.returncode == ExitStatus.USAGE and "broken.toml" in r.stderr
+    assert run(["pyproject.toml"]).returncode == ExitStatus.OK  # nothing to check
 
 
 @pytest.mark.slow
@@ -119,8 +123,9 @@ def test_pre_commit_try_repo(tmp_path: Path) -> None:
     write(proj, "bad.toml", PITCH_UNSTABLE)
     subprocess.run([*git, "add", "bad.toml"], cwd=proj, check=True)
     r = try_repo("good.toml", "pyproject.toml", "sweep.toml", "bad.toml")
-    assert r.returncode == 1, r.stdout + r.stderr
-    assert re.search(r"ggstab check .*Failed", r.stdout) and "exit code: 1" in r.stdout
+    assert r.returncode == PRE_COMMIT_HOOK_FAILED, r.stdout + r.stderr
+    assert re.search(r"ggstab check .*Failed", r.stdout)
+    assert f"exit code: {ExitStatus.UNSTABLE:d}" in r.stdout
     assert "bad.toml" in r.stdout and "good.toml" in r.stdout
     assert "pyproject" not in r.stdout.split("Failed", 1)[1]
 
@@ -202,9 +207,9 @@ def test_action_check_with_baseline_and_summary(tmp_path: Path) -> None:
         {"files": "configs/*.toml", "json": "out.json", "baseline": "missing.json"},
         **env,
     )
-    assert install.returncode == 0
+    assert install.returncode == os.EX_OK  # the step that installs ggstab
     assert (tmp_path / "pip.log").read_text().split()[-1] == str(REPO)  # this checkout
-    assert run.returncode == 0, run.stdout + run.stderr
+    assert run.returncode == ExitStatus.OK, run.stdout + run.stderr
     assert "::warning title=ggstab action::baseline missing.json not found" in run.stdout
     assert (proj / "out.json").is_file()
     assert summary.read_text().count("## ggstab check") == 1  # the JSON run adds none
@@ -220,7 +225,7 @@ def test_action_check_with_baseline_and_summary(tmp_path: Path) -> None:
         },
         **env,
     )
-    assert run.returncode == 1
+    assert run.returncode == ExitStatus.UNSTABLE
     lines = run.stdout.splitlines()
     assert any(x.startswith("::error file=configs/deep/u.toml,line=4") for x in lines)
     assert any("margin below 0.2" in x for x in lines)  # a b.toml, margin 0.14
@@ -236,16 +241,16 @@ def test_action_refuses_bad_inputs(tmp_path: Path) -> None:
     proj.mkdir()
     write(proj, "spec.toml", '[sweep]\nname = "s"\n')
     _, run = _run_action(tmp_path, proj, {"files": "nothing/*.toml"})
-    assert run.returncode == 2 and "no file matches nothing/*.toml" in run.stdout
+    assert run.returncode == ExitStatus.USAGE and "no file matches nothing/*.toml" in run.stdout
     _, run = _run_action(tmp_path, proj, {"files": "spec.toml", "command": "map"})
-    assert run.returncode == 2 and "check or sweep" in run.stdout
+    assert run.returncode == ExitStatus.USAGE and "check or sweep" in run.stdout
     _, run = _run_action(tmp_path, proj, {"files": "spec.toml spec.toml", "command": "sweep"})
-    assert run.returncode == 2 and "one spec" in run.stdout
+    assert run.returncode == ExitStatus.USAGE and "one spec" in run.stdout
     _, run = _run_action(tmp_path, proj, {"files": "$(touch pwned) ;x", "command": "check"})
-    assert not (proj / "pwned").exists() and run.returncode == 2
+    assert not (proj / "pwned").exists() and run.returncode == ExitStatus.USAGE
     # An input's text is data in the step's own workflow commands: no second command.
     _, run = _run_action(tmp_path, proj, {"files": "no*%0A::error::forged"})
-    assert run.returncode == 2
+    assert run.returncode == ExitStatus.USAGE
     assert run.stdout == "::error title=ggstab action::no file matches no*%250A::error::forged\n"
     _, run = _run_action(tmp_path, proj, {"files": "spec.toml", "baseline": "b%0A::x.json"})
     assert run.stdout.startswith("::warning title=ggstab action::baseline b%250A::x.json not")
@@ -254,7 +259,7 @@ def test_action_refuses_bad_inputs(tmp_path: Path) -> None:
     write(proj, "out.json", "{}")
     inputs = {"files": "spec.toml", "baseline": "out.json", "json": "./out.json"}
     _, run = _run_action(tmp_path, proj, inputs)
-    assert run.returncode == 2 and "names an input or the baseline" in run.stdout
+    assert run.returncode == ExitStatus.USAGE and "names an input or the baseline" in run.stdout
 
 
 @pytest.mark.skipif(shutil.which("bash") is None, reason="composite steps run in bash")
@@ -270,6 +275,6 @@ def test_action_sweep(tmp_path: Path) -> None:
     _, run = _run_action(
         tmp_path, proj, {"files": "spec.toml", "command": "sweep", "json": "s.json"}
     )
-    assert run.returncode == 1
+    assert run.returncode == ExitStatus.UNSTABLE
     assert run.stdout.startswith("::error file=spec.toml,line=9,")  # all_stable
     assert (proj / "s.json").is_file()

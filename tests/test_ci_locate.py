@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 from ggstab.config.locate import KeyLines, key_lines, locate_file, parse_key
 from ggstab.config.read import has_spacecraft_table
 from ggstab.errors import ConfigIssue
+from ggstab.exitcodes import ExitStatus
 
 COMPONENTS = """\
 # a bus and a boom
@@ -164,7 +165,7 @@ def test_annotation_lines_of_config_errors(
         tmp_path, "unknown.toml", "[spacecraft]\ninertia_kg_m2 = [3.0, 4.0, 5.0]\n\nmas = 1\n"
     )
     r = cli(capsys, "check", "-f", "github", bad_component, bad_tensor, syntax, value, unknown)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     found = {(a[1]["file"], a[1].get("line")) for a in _annotations(r.out) if a[0] == "error"}
     assert (str(bad_component), "14") in found  # mass_kg of the second component
     assert (str(bad_tensor), "4") in found  # the tensor row holding the string
@@ -181,7 +182,7 @@ def test_annotation_lines_of_verdicts(capsys: pytest.CaptureFixture[str], tmp_pa
         tmp_path, "table.toml", "# pitch\n\n[spacecraft]\ninertia_kg_m2 = [40.0, 82.0, 70.0]\n"
     )
     r = cli(capsys, "check", "-f", "github", parts, tensor, table)
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     lines = {a[1]["file"]: a[1].get("line") for a in _annotations(r.out)}
     assert lines == {str(parts): "5", str(tensor): "2", str(table): "4"}
 

@@ -37,12 +37,12 @@ FIXED_KEYS = {
 
 def test_version_and_help(capsys: pytest.CaptureFixture[str]) -> None:
     r = cli(capsys, "--version")
-    assert (r.code, r.out) == (0, f"ggstab {__version__}\n")
+    assert (r.code, r.out) == (ExitStatus.OK, f"ggstab {__version__}\n")
     r = cli(capsys, "--help")
-    assert r.code == 0
+    assert r.code == ExitStatus.OK
     assert "check" in r.out and "Exit codes" in r.out
     r = cli(capsys, "check", "--help")
-    assert r.code == 0 and "--format" in r.out and "--junit" in r.out
+    assert r.code == ExitStatus.OK and "--format" in r.out and "--junit" in r.out
 
 
 def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -217,11 +217,13 @@ def test_output_file_is_written_atomically(
 ) -> None:
     out = tmp_path / "report.json"
     r = cli(capsys, "check", write(tmp_path, "a.toml", PSIAKI), "-f", "json", "-o", out)
-    assert r.code == 0 and r.out == ""
+    assert r.code == ExitStatus.OK and r.out == ""
     assert json.loads(out.read_text())["results"][0]["name"] == "Psiaki"
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
     table = tmp_path / "report.txt"
-    assert cli(capsys, "check", write(tmp_path, "a.toml", PSIAKI), "-o", table).code == 0
+    assert (
+        cli(capsys, "check", write(tmp_path, "a.toml", PSIAKI), "-o", table).code == ExitStatus.OK
+    )
     assert "STABLE" in table.read_text() and "\x1b[" not in table.read_text()
 
 
@@ -275,5 +277,5 @@ def test_console_script_and_module_entry_points(tmp_path: Path) -> None:
         done = subprocess.run(
             [*cmd, "check", str(f), "-f", "json"], capture_output=True, text=True, check=False
         )
-        assert done.returncode == 0, done.stderr
+        assert done.returncode == ExitStatus.OK, done.stderr
         assert json.loads(done.stdout)["results"][0]["region"] == "lagrange"

@@ -336,7 +336,7 @@ def test_cli_start_up_and_a_serial_sweep_do_not_import_dask(tmp_path: Path) -> N
     done = subprocess.run(
         [sys.executable, "-c", probe], capture_output=True, text=True, check=False, cwd=REPO
     )
-    assert done.stderr.splitlines()[-1] == "LOADED 0", done.stderr
+    assert done.stderr.splitlines()[-1] == f"LOADED {ExitStatus.OK:d}", done.stderr
 
 
 class FakeClient:

@@ -32,7 +32,9 @@ def chart_rows(tmp_path_factory: pytest.TempPathFactory) -> tuple[list[dict[str,
     out = tmp_path_factory.mktemp("map") / "chart.csv"
     from ggstab.cli import run
 
-    assert run(["map", "--plane", "eccentricity", "-n", "12", "-o", str(out), "-q"]) == 0
+    assert (
+        run(["map", "--plane", "eccentricity", "-n", "12", "-o", str(out), "-q"]) == ExitStatus.OK
+    )
     with out.open(newline="") as f:
         reader = csv.DictReader(f)
         assert reader.fieldnames == COLUMNS

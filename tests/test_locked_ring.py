@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 from helpers import cli, write
 
+from ggstab.exitcodes import ExitStatus
 from ggstab.output.rows import CsvRows
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
@@ -27,11 +28,14 @@ def test_check_refuses_a_locked_ring_and_says_how_much_is_allowed(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     r = cli(capsys, "check", write(tmp_path, "a.toml", _with_damping(1e20)))
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert "damper[0].damping_N_m_s" in r.err and "locked to the body" in r.err
     assert "5.19e+03 N m s here" in r.err
     # Just under the limit is a verdict (the ring relaxes 9.6e5 times faster than Ω).
-    assert cli(capsys, "check", write(tmp_path, "b.toml", _with_damping(5000.0))).code in (0, 1)
+    assert cli(capsys, "check", write(tmp_path, "b.toml", _with_damping(5000.0))).code in (
+        ExitStatus.OK,
+        ExitStatus.UNSTABLE,
+    )
 
 
 def test_a_sweep_marks_locked_rings_invalid(tmp_path: Path) -> None:
@@ -54,8 +58,8 @@ def test_simulate_refuses_a_ring_stiff_for_the_integrator(
     # c/(J Ω) = 193: a verdict for check, but a stiff problem for an explicit integrator.
     path = write(tmp_path, "stiff.toml", _with_damping(1.0))
     r = cli(capsys, "simulate", path, "--orbits", "1")
-    assert r.code == 2 and "'yaw-ring' relaxes at c/(J Ω) = 193" in r.err
-    assert cli(capsys, "check", path).code in (0, 1)
+    assert r.code == ExitStatus.USAGE and "'yaw-ring' relaxes at c/(J Ω) = 193" in r.err
+    assert cli(capsys, "check", path).code in (ExitStatus.OK, ExitStatus.UNSTABLE)
     # A simulated sweep leaves such cases unsimulated instead of running them for minutes.
     write(tmp_path, "base.toml", DAMPED)
     spec = write(

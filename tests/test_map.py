@@ -127,14 +127,14 @@ def test_default_png(
     assert image.shape[0] > 1000 and image.shape[1] > 1500  # 10 x 6.6 in at 200 dpi
     assert "wrote regions.png (png, 1001 × 1001 cells)" in r.err
     # Reproducible bytes: no dates or versions in the file.
-    assert cli(capsys, "map", "--out", "again.png").code == 0
+    assert cli(capsys, "map", "--out", "again.png").code == ExitStatus.OK
     assert (tmp_path / "again.png").read_bytes() == data
 
 
 @pytest.mark.parametrize("suffix", ["svg", "pdf"])
 def test_vector_formats(capsys: pytest.CaptureFixture[str], tmp_path: Path, suffix: str) -> None:
     out = tmp_path / f"m.{suffix}"
-    assert cli(capsys, "map", "-o", out, "-n", "101", "--title", "Test map").code == 0
+    assert cli(capsys, "map", "-o", out, "-n", "101", "--title", "Test map").code == ExitStatus.OK
     data = out.read_bytes()
     if suffix == "svg":
         root = ET.fromstring(data)
@@ -148,14 +148,14 @@ def test_format_option_overrides_extension(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     out = tmp_path / "map.dat"
-    assert cli(capsys, "map", "-o", out, "--format", "svg", "-n", "20").code == 0
+    assert cli(capsys, "map", "-o", out, "--format", "svg", "-n", "20").code == ExitStatus.OK
     assert ET.fromstring(out.read_bytes()).tag.endswith("svg")
 
 
 def test_csv_round_trip_and_sidecar(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     out = tmp_path / "r.csv"
     ranges = ("--k-y-range", "-1.2", "1", "--k-r-range", "-1", "0.5")
-    assert cli(capsys, "map", "-o", out, "-n", "37", *ranges).code == 0
+    assert cli(capsys, "map", "-o", out, "-n", "37", *ranges).code == ExitStatus.OK
     grid = Grid.square(37, (-1.2, 1.0), (-1.0, 0.5))
     with out.open(newline="") as f:
         rows = list(csv.DictReader(f))
@@ -201,7 +201,7 @@ def test_csv_round_trip_and_sidecar(capsys: pytest.CaptureFixture[str], tmp_path
 
 def test_csv_to_stdout(capsys: pytest.CaptureFixture[str]) -> None:
     r = cli(capsys, "map", "--out", "-", "-n", "4")
-    assert r.code == 0
+    assert r.code == ExitStatus.OK
     rows = list(csv.DictReader(io.StringIO(r.out)))
     assert [int(x["region_code"]) for x in rows] == rasterize(Grid.square(4)).reshape(-1).tolist()
     assert r.err == ""
@@ -250,7 +250,7 @@ def test_overlay_from_the_command_line(capsys: pytest.CaptureFixture[str], tmp_p
         write(tmp_path, "a.toml", PSIAKI),
         "--orientations",
     )
-    assert r.code == 0 and out.exists()
+    assert r.code == ExitStatus.OK and out.exists()
 
 
 @pytest.mark.parametrize(
@@ -332,7 +332,7 @@ def test_failed_write_leaves_previous_file_intact(
 
     monkeypatch.setattr(ggstab.output.figures.region_map, "save", broken_save)
     r = cli(capsys, "map", "-o", out, "-n", "10")
-    assert r.code == 130
+    assert r.code == ExitStatus.INTERRUPTED
     assert out.read_bytes() == b"previous"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m.png"]  # no temporary left
 

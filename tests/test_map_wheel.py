@@ -27,6 +27,7 @@ from ggstab.core.rigid.wheel import (
     wheel_conditions,
     wheel_max_real,
 )
+from ggstab.exitcodes import ExitStatus
 
 STABLE = (Region.LAGRANGE, Region.DEBRA_DELP)
 
@@ -189,7 +190,7 @@ def test_wheel_csv_has_the_wheel_codes_sidecar_and_gyroscopic_column(
         "--damping-robust",
         "-q",
     )
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     rows = list(csv.DictReader(io.StringIO(out.read_text())))
     assert len(rows) == 41 * 41
     grid = Grid.square(41)
@@ -206,8 +207,11 @@ def test_rigid_csv_is_unchanged_by_the_wheel_options(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
-    assert cli(capsys, "map", "-o", a, "-n", "31", "-q").code == 0
-    assert cli(capsys, "map", "-o", b, "-n", "31", "-q", "--wheel-momentum-ratio", "0").code == 0
+    assert cli(capsys, "map", "-o", a, "-n", "31", "-q").code == ExitStatus.OK
+    assert (
+        cli(capsys, "map", "-o", b, "-n", "31", "-q", "--wheel-momentum-ratio", "0").code
+        == ExitStatus.OK
+    )
     assert a.read_text() == b.read_text()
     assert "gyroscopic_only" not in a.read_text().splitlines()[0]
 
@@ -227,7 +231,7 @@ def test_wheel_map_figure(tmp_path: Path, capsys: pytest.CaptureFixture[str]) ->
         "-s",
         DEBRA,
     )
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     text = out.read_text()
     assert "pitch wheel H = h/(I₂Ω) = -1.5" in text
     assert "destroyed by dissipation" in text
@@ -238,12 +242,12 @@ def test_wheel_chart_prints_the_intervals(
 ) -> None:
     out = tmp_path / "c.svg"
     r = cli(capsys, "map", "--plane", "wheel", "-s", DEBRA, "-o", out, "-q")
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     assert "-0.521229" in r.out and "0.121212" in r.out and "0.515152" in r.out
     assert "h from (N m s)" in r.out  # the config has an orbit
     assert "stability against wheel momentum" in out.read_text()
     r = cli(capsys, "map", "--plane", "wheel", "-s", DEBRA, "-o", out, "--h-range", "0.2", "0.4")
-    assert r.code == 0 and "no stable wheel momentum" in r.out
+    assert r.code == ExitStatus.OK and "no stable wheel momentum" in r.out
 
 
 def test_wheel_chart_without_an_orbit_is_in_H(
@@ -252,7 +256,7 @@ def test_wheel_chart_without_an_orbit_is_in_H(
     config = tmp_path / "s.toml"
     config.write_text('[spacecraft]\nname = "x"\ninertia_kg_m2 = [150.0, 99.0, 102.0]\n')
     r = cli(capsys, "map", "--plane", "wheel", "-s", config, "-o", tmp_path / "c.png")
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     assert "N m s" not in r.out and "H from" in r.out
 
 
@@ -275,7 +279,7 @@ def test_wheel_usage_errors(
 ) -> None:
     monkeypatch.chdir(tmp_path)
     r = cli(capsys, "map", *args)
-    assert r.code == 2, (r.code, r.err)
+    assert r.code == ExitStatus.USAGE, (r.code, r.err)
     assert not list(tmp_path.iterdir())
 
 

@@ -40,7 +40,10 @@ values = [20.0, 30.0, 500.0, 40.0, 150.0]
 def rows_csv(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> Path:
     write(tmp_path, "base.toml", BASE)
     out = tmp_path / "rows.csv"
-    assert cli(capsys, "sweep", write(tmp_path, "spec.toml", SPEC), "-q", "-o", out).code == 0
+    assert (
+        cli(capsys, "sweep", write(tmp_path, "spec.toml", SPEC), "-q", "-o", out).code
+        == ExitStatus.OK
+    )
     (tmp_path / "rows.csv.json").unlink()  # tests write their own variants without it
     return out
 
@@ -258,7 +261,10 @@ def test_parquet_rows_from_sweep(
 ) -> None:
     write(tmp_path, "base.toml", BASE)
     out = tmp_path / "rows.parquet"
-    assert cli(capsys, "sweep", write(tmp_path, "spec.toml", SPEC), "-q", "-o", out).code == 0
+    assert (
+        cli(capsys, "sweep", write(tmp_path, "spec.toml", SPEC), "-q", "-o", out).code
+        == ExitStatus.OK
+    )
     o = read_overlay(str(out))
     assert (o.cases, o.stable_cases, o.k_r.tolist()) == (5, 3, [0.75, 0.5, 0.375, 0.1])
     assert o.one_dimensional  # a zip sweep, from the sidecar

@@ -10,6 +10,8 @@ from pathlib import Path
 import pytest
 from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
 
+from ggstab.exitcodes import ExitStatus
+
 SHORT = ("--orbits", "2", "--samples-per-orbit", "40")
 
 DEBRA_DELP = """
@@ -33,7 +35,7 @@ def pitchy(tmp_path: Path) -> Path:
 
 def test_bounded_lagrange_body_exits_0(capsys: pytest.CaptureFixture[str], psiaki: Path) -> None:
     r = cli(capsys, "simulate", psiaki, *SHORT)
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     assert "BOUNDED" in r.out
     assert "agrees with linear theory" in r.out
 
@@ -41,13 +43,13 @@ def test_bounded_lagrange_body_exits_0(capsys: pytest.CaptureFixture[str], psiak
 def test_tumbling_body_exits_1_and_0_with_exit_zero(
     capsys: pytest.CaptureFixture[str], pitchy: Path
 ) -> None:
-    assert cli(capsys, "simulate", pitchy, "--orbits", "4").code == 1
-    assert cli(capsys, "simulate", pitchy, "--orbits", "4", "--exit-zero").code == 0
+    assert cli(capsys, "simulate", pitchy, "--orbits", "4").code == ExitStatus.UNSTABLE
+    assert cli(capsys, "simulate", pitchy, "--orbits", "4", "--exit-zero").code == ExitStatus.OK
 
 
 def test_json_document(capsys: pytest.CaptureFixture[str], psiaki: Path, pitchy: Path) -> None:
     r = cli(capsys, "simulate", psiaki, pitchy, "--orbits", "4", "-f", "json")
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     doc = json.loads(r.out)
     assert doc["schema"] == "ggstab.simulate/1"
     good, bad = doc["results"]
@@ -95,7 +97,7 @@ def test_one_bad_file_does_not_hide_the_others(
 ) -> None:
     bad = write(tmp_path, "bad.toml", "[spacecraft]\ninertia_kg_m2 = [1, -2, 3]\n")
     r = cli(capsys, "simulate", bad, tmp_path / "missing.toml", psiaki, *SHORT, "-f", "json")
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     results = json.loads(r.out)["results"]
     assert [x["error"] is None for x in results] == [False, False, True]
     assert "inertia_kg_m2" in results[0]["error"]
@@ -106,7 +108,7 @@ def test_rates_without_orbit_are_a_clear_error(
     capsys: pytest.CaptureFixture[str], pitchy: Path
 ) -> None:
     r = cli(capsys, "simulate", pitchy, "--rates-deg-s", "0.01", "0", "0")
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert "[orbit]" in r.err and str(pitchy) in r.err
 
 
@@ -129,7 +131,7 @@ def test_bad_options_exit_2(
     capsys: pytest.CaptureFixture[str], psiaki: Path, args: tuple[str, ...], needle: str
 ) -> None:
     r = cli(capsys, "simulate", psiaki, *args)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert needle in r.err
     assert "Traceback" not in r.err
 
@@ -139,7 +141,7 @@ def test_trajectory_csv_rows(
 ) -> None:
     out = tmp_path / "traj.csv"
     r = cli(capsys, "simulate", psiaki, pitchy, *SHORT, "--out", out, "-f", "json")
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     with out.open(newline="") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 2 * 81
@@ -159,7 +161,7 @@ def test_single_file_rows_have_no_source_column(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, psiaki: Path
 ) -> None:
     r = cli(capsys, "simulate", psiaki, *SHORT, "--out", "-")
-    assert r.code == 0
+    assert r.code == ExitStatus.OK
     header = r.out.splitlines()[0]
     assert header.startswith("t_s,t_orbits,yaw_deg")
 
@@ -169,7 +171,7 @@ def test_outputs_complete_together(
 ) -> None:
     out, plot, junit = tmp_path / "t.csv", tmp_path / "t.png", tmp_path / "j.xml"
     r = cli(capsys, "simulate", psiaki, *SHORT, "-o", out, "--plot", plot, "--junit", junit)
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     assert plot.read_bytes().startswith(b"\x89PNG")
     assert 'failures="0"' in junit.read_text()
     # A plot that cannot be written: no rows and no JUnit either.
@@ -177,7 +179,7 @@ def test_outputs_complete_together(
     junit.unlink()
     blocked = tmp_path / "no-such-dir" / "t.png"
     r = cli(capsys, "simulate", psiaki, *SHORT, "-o", out, "--plot", blocked, "--junit", junit)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert not out.exists() and not junit.exists()
 
 
@@ -193,7 +195,7 @@ def test_junit_fails_tumbling(
 def test_markdown_escapes_user_text(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     path = write(tmp_path, "odd.toml", PSIAKI.replace('"Psiaki"', '"a | b *x* <img>"'))
     r = cli(capsys, "simulate", path, *SHORT, "-f", "markdown")
-    assert r.code == 0
+    assert r.code == ExitStatus.OK
     row = r.out.splitlines()[2]
     assert row.count(" | ") == 7  # the name's | is escaped, not a column
     assert "<img>" not in row
@@ -224,7 +226,7 @@ def test_short_or_coarse_runs_give_a_verdict_not_an_internal_error(
     capsys: pytest.CaptureFixture[str], psiaki: Path, args: tuple[str, ...]
 ) -> None:
     r = cli(capsys, "simulate", psiaki, *args, "-f", "json")
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     result = json.loads(r.out)["results"][0]
     assert result["bounded"] is True
     f = result["frequencies_over_omega"]
@@ -259,7 +261,7 @@ def test_starts_that_are_not_librations_are_refused(
     capsys: pytest.CaptureFixture[str], psiaki: Path, args: tuple[str, ...], needle: str
 ) -> None:
     r = cli(capsys, "simulate", psiaki, *args)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert needle in r.err
 
 
@@ -281,5 +283,5 @@ def test_a_wheel_far_beyond_the_orbit_rate_is_refused_not_chased(
 ) -> None:
     text = DEBRA_DELP + "[wheel]\nmomentum_N_m_s = 1e6\n"
     r = cli(capsys, "simulate", write(tmp_path, "w.toml", text), "--orbits", "2")
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert "nutate" in r.err and "w.toml" in r.err

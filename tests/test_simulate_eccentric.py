@@ -8,6 +8,8 @@ from pathlib import Path
 import pytest
 from helpers import cli
 
+from ggstab.exitcodes import ExitStatus
+
 REPO = Path(__file__).resolve().parents[1]
 LEO = REPO / "configs" / "eccentric-leo.toml"
 BAND = REPO / "configs" / "eccentric-band.toml"
@@ -26,7 +28,7 @@ def test_a_start_on_the_forced_libration_reproduces_checks_amplitude(
     code, r = _record(
         capsys, LEO, "--angles-deg", "0", "0", "0", "--orbits", "2", "--samples-per-orbit", "2000"
     )
-    assert code == 0 and r["bounded"] and r["agrees_with_linear"]
+    assert code == ExitStatus.OK and r["bounded"] and r["agrees_with_linear"]
     # Sampled 2000 times an orbit, the peak is found to (2π/2000)²/8 of the amplitude.
     assert r["max_abs_deg"]["pitch"] == pytest.approx(amplitude, rel=1e-5)
     assert r["max_abs_deg"]["yaw"] == 0.0 and r["max_abs_deg"]["roll"] == 0.0
@@ -44,7 +46,7 @@ def test_a_body_in_the_parametric_band_grows_as_floquet_says(
 ) -> None:
     # Circular-stable (Lagrange), but k_P = 1/12 at e = 0.02 is in the main band.
     code, r = _record(capsys, BAND, "--orbits", "120")
-    assert code == 1
+    assert code == ExitStatus.UNSTABLE
     assert r["motion"] == "growing" and r["agrees_with_linear"] is True
     assert r["linear"]["region"] == "lagrange" and r["linear"]["stable"] is False
     # The Floquet exponent, and a measured rate of the same order (nonlinear detuning
@@ -66,9 +68,9 @@ def test_a_circular_config_has_no_eccentric_record_and_a_zero_start_is_still_ref
 ) -> None:
     psiaki = REPO / "configs" / "psiaki.toml"
     code, r = _record(capsys, psiaki, "--orbits", "1")
-    assert code == 0 and r["eccentric"] is None
+    assert code == ExitStatus.OK and r["eccentric"] is None
     refused = cli(capsys, "simulate", psiaki, "--angles-deg", "0", "0", "0")
-    assert refused.code == 2 and "nothing to simulate" in refused.err
+    assert refused.code == ExitStatus.USAGE and "nothing to simulate" in refused.err
 
 
 def test_the_figure_of_an_elliptic_run_has_no_linear_line(
@@ -76,7 +78,7 @@ def test_the_figure_of_an_elliptic_run_has_no_linear_line(
 ) -> None:
     out = tmp_path / "band.png"
     r = cli(capsys, "simulate", BAND, "--orbits", "5", "--plot", out, "-q")
-    assert r.code in (0, 1) and out.stat().st_size > 10_000
+    assert r.code in (ExitStatus.OK, ExitStatus.UNSTABLE) and out.stat().st_size > 10_000
 
 
 def test_the_elliptic_figure_says_what_it_draws() -> None:

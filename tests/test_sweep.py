@@ -280,10 +280,10 @@ def test_monte_carlo_requirement_uses_the_lower_confidence_bound(
 def test_rows_to_stdout_and_parquet(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     spec = rod_spec(tmp_path)
     r = cli(capsys, "sweep", spec, "-o", "-")
-    assert r.code == 0 and len(list(csv.DictReader(io.StringIO(r.out)))) == 30
+    assert r.code == ExitStatus.OK and len(list(csv.DictReader(io.StringIO(r.out)))) == 30
     pq = pytest.importorskip("pyarrow.parquet")
     out = tmp_path / "rows.parquet"
-    assert cli(capsys, "sweep", spec, "-o", out, "--chunk-size", "10").code == 0
+    assert cli(capsys, "sweep", spec, "-o", out, "--chunk-size", "10").code == ExitStatus.OK
     table = pq.read_table(out).to_pydict()
     assert table["case"] == list(range(30))
     assert table["region"][-1] == "lagrange"
@@ -291,7 +291,7 @@ def test_rows_to_stdout_and_parquet(capsys: pytest.CaptureFixture[str], tmp_path
 
 def test_overlay_on_the_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     rows = tmp_path / "rows.csv"
-    assert cli(capsys, "sweep", rod_spec(tmp_path), "-o", rows).code == 0
+    assert cli(capsys, "sweep", rod_spec(tmp_path), "-o", rows).code == ExitStatus.OK
     mc = tmp_path / "mc.csv"
     write(tmp_path, "mc.toml", MC_SPEC.format(samples=300, seed=1))
     cli(capsys, "sweep", tmp_path / "mc.toml", "-o", mc)
@@ -302,7 +302,10 @@ def test_overlay_on_the_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) 
     assert len(curve.k_y) == 30 and len(cloud.k_y) == 300
     assert (curve.cases, curve.stable_cases) == (30, 17)
     png = tmp_path / "m.png"
-    assert cli(capsys, "map", "-o", png, "-n", "50", "--overlay", rows, "--overlay", mc).code == 0
+    assert (
+        cli(capsys, "map", "-o", png, "-n", "50", "--overlay", rows, "--overlay", mc).code
+        == ExitStatus.OK
+    )
     assert png.read_bytes().startswith(b"\x89PNG")
     bad = write(tmp_path, "bad.csv", "a,b\n1,2\n")
     r = cli(capsys, "map", "-o", tmp_path / "x.png", "--overlay", bad)
@@ -546,7 +549,10 @@ def test_failed_run_leaves_no_partial_rows(
         calls.clear()
         r = cli(capsys, "sweep", spec, "-o", tmp_path / name, "--chunk-size", "10")
         gc.collect()  # a Parquet writer left open would complain from its finalizer
-        assert r.code == 130 and calls == [10, 10]  # memory bounded by the chunk
+        assert r.code == ExitStatus.INTERRUPTED and calls == [
+            10,
+            10,
+        ]  # memory bounded by the chunk
         assert "Traceback" not in r.err and r.err.strip() == "interrupted"
         assert sorted(p.name for p in tmp_path.iterdir()) == ["base.toml", "spec.toml"]
 

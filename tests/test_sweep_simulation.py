@@ -421,7 +421,7 @@ def test_a_linear_sweep_does_not_load_the_integrator(tmp_path: Path) -> None:
     done = subprocess.run(
         [sys.executable, "-c", probe], capture_output=True, text=True, check=False, cwd=REPO
     )
-    assert done.stderr.splitlines()[-1] == "0 False", done.stderr
+    assert done.stderr.splitlines()[-1] == f"{ExitStatus.OK:d} False", done.stderr
 
 
 def test_shipped_monte_carlo_spec_loads() -> None:
@@ -459,6 +459,6 @@ def test_starts_simulate_refuses_are_not_simulated_in_a_sweep(
     # The same rule as simulate: it refuses the skipped starts.
     base = tmp_path / "base.toml"
     refused = cli(capsys, "simulate", base, "--angles-deg", "95", "0", "0")
-    assert refused.code == 2
+    assert refused.code == ExitStatus.USAGE
     refused = cli(capsys, "simulate", base, "--rates-deg-s", "0", "0", "6")
-    assert refused.code == 2
+    assert refused.code == ExitStatus.USAGE

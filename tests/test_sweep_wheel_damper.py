@@ -13,6 +13,7 @@ from helpers import cli, write
 from ggstab.config.load import load_case
 from ggstab.domain import SimulationSettings
 from ggstab.errors import ConfigError
+from ggstab.exitcodes import ExitStatus
 from ggstab.output.rows import CsvRows
 from ggstab.output.sweep_json import summary_record
 from ggstab.simulate.run import simulate_cases
@@ -196,7 +197,7 @@ def test_cli_sweep_of_the_damper_exits_1_when_unstable_cases_fail_a_requirement(
         "[requirement]\nall_stable = true\n",
     )
     r = cli(capsys, "sweep", spec, "--format", "json")
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     assert json.loads(r.out)["stable_cases"] == 1
 
 
@@ -209,7 +210,7 @@ def csv_rows(text: str) -> list[dict[str, str]]:
 def test_the_shipped_wheel_rescue_spec(capsys: pytest.CaptureFixture[str]) -> None:
     spec = REPO / "configs" / "sweeps" / "wheel-rescue.toml"
     r = cli(capsys, "sweep", spec, "--format", "json")
-    assert r.code == 1  # its requirement: every case stable
+    assert r.code == ExitStatus.UNSTABLE  # its requirement: every case stable
     s = json.loads(r.out)
     assert s["stability_counts"] == {
         "unstable": 11,
@@ -238,10 +239,10 @@ def test_a_baseline_of_a_damped_sweep_compares_the_damped_verdict(
 ) -> None:
     old = _spec(tmp_path, _param("wheel.momentum_N_m_s", "values = [0.1, 0.2]"))
     summary = tmp_path / "old.json"
-    assert cli(capsys, "sweep", old, "-q", "--summary", summary).code == 0
+    assert cli(capsys, "sweep", old, "-q", "--summary", summary).code == ExitStatus.OK
     new = _spec(tmp_path, _param("wheel.momentum_N_m_s", "values = [0.0, 0.2]"))
     r = cli(capsys, "sweep", new, "-f", "json", "--baseline", summary, "--max-margin-drop", "0.1")
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     b = json.loads(r.out)["baseline"]
     assert b["stable_fraction"]["change"] == -0.5
     # The worst case is the fastest-growing one: its rigid margin is not compared.

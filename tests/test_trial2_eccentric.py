@@ -8,6 +8,8 @@ from pathlib import Path
 import pytest
 from helpers import cli
 
+from ggstab.exitcodes import ExitStatus
+
 
 def _write(tmp_path: Path, name: str, inertia: str, orbit: str) -> Path:
     path = tmp_path / name
@@ -30,7 +32,7 @@ def test_a_motion_leaving_small_angles_early_is_fitted_not_an_internal_error(
     r = cli(
         capsys, "simulate", path, "--orbits", "10", "--angles-deg", "0", "0", "0", "-f", "json"
     )
-    assert r.code == 1, r.err  # tumbling, as check (roll–yaw unstable) predicts
+    assert r.code == ExitStatus.UNSTABLE, r.err  # tumbling, as check (roll–yaw unstable) predicts
     record = json.loads(r.out)["results"][0]
     assert record["error"] is None and record["motion"] == "tumbling"
 
@@ -48,7 +50,7 @@ def test_a_range_the_eccentric_chart_does_not_use_is_refused_not_ignored(
 ) -> None:
     out = tmp_path / "chart.png"
     r = cli(capsys, "map", "-n", "3", "-o", out, *args)
-    assert r.code == 2 and r.err.startswith(f"error: {option}: not with "), r.err
+    assert r.code == ExitStatus.USAGE and r.err.startswith(f"error: {option}: not with "), r.err
     assert not out.exists()
 
 
@@ -91,7 +93,7 @@ def test_a_band_edge_is_called_critical_not_parametric(
 ) -> None:
     # k_P = 0: the pitch monodromy is a Jordan block with trace 2 (a linear drift).
     r = cli(capsys, "check", _eccentric(tmp_path, "edge", "[50.0, 100.0, 50.0]", 0.05))
-    assert r.code == 1
+    assert r.code == ExitStatus.UNSTABLE
     text = " ".join(r.out.split())
     assert "pitch is critical (a band edge" in text and "parametric" not in text
     # Roll–yaw unstable too here (k_R = k_Y = 1): the headline stays UNSTABLE. With
@@ -99,7 +101,7 @@ def test_a_band_edge_is_called_critical_not_parametric(
     assert "UNSTABLE in an eccentric orbit" in text
     r = cli(capsys, "check", _eccentric(tmp_path, "edge", "[80.0, 100.0, 80.0]", 0.05))
     headline = r.out.splitlines()[1]
-    assert r.code == 1 and headline.startswith("CRITICAL  in an eccentric orbit")
+    assert r.code == ExitStatus.UNSTABLE and headline.startswith("CRITICAL  in an eccentric orbit")
 
 
 def test_a_band_edge_is_critical_in_json_and_markdown_too(

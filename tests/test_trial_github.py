@@ -10,6 +10,7 @@ from helpers import cli, write
 
 from ggstab.config.locate import key_lines
 from ggstab.errors import ConfigIssue
+from ggstab.exitcodes import ExitStatus
 
 # Quoted keys: one holding a dot, one holding brackets, one a newline and a command.
 HOSTILE_KEYS = (
@@ -32,7 +33,7 @@ def test_quoted_key_with_dots_or_brackets_is_on_its_own_line() -> None:
 def test_annotations_of_hostile_keys(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     f = write(tmp_path, "k.toml", HOSTILE_KEYS)
     r = cli(capsys, "check", "-f", "github", f)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     found = re.findall(r"^::error file=[^,]*,line=(\d+),", r.out, flags=re.M)
     assert found == ["3", "4", "5"]
     assert len(r.out.splitlines()) == 3
@@ -45,7 +46,7 @@ def test_a_key_cannot_forge_a_workflow_command_on_stderr(
     # The runner reads workflow commands on stderr too: a key's newline must not start one.
     f = write(tmp_path, "k.toml", HOSTILE_KEYS)
     r = cli(capsys, "check", "-f", fmt, f)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert not any(line.startswith("::") for line in r.err.splitlines()), r.err
     assert "x\\n::error::forged" in r.err
 
@@ -64,7 +65,7 @@ def test_a_sweep_base_above_the_spec_is_annotated_at_its_repository_path(
     monkeypatch.chdir(tmp_path)
     monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)
     r = cli(capsys, "sweep", "configs/sweeps/s.toml", "-f", "github")
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert "::error file=configs/bad.toml,line=4," in r.out
     # run from a working directory below the workspace: still the repository's path
     monkeypatch.setenv("GITHUB_WORKSPACE", str(tmp_path))
@@ -104,6 +105,6 @@ def test_no_command_lets_a_key_forge_a_workflow_command_on_stderr(
         )
         args = ["sweep", spec]
     r = cli(capsys, *args)
-    assert r.code == 2
+    assert r.code == ExitStatus.USAGE
     assert not any(line.lstrip().startswith("::") for line in r.err.splitlines()), r.err
     assert "forged" in r.err  # shown, escaped, not dropped

@@ -8,6 +8,8 @@ from pathlib import Path
 import pytest
 from helpers import cli, write
 
+from ggstab.exitcodes import ExitStatus
+
 BASE = """
 [spacecraft]
 inertia_kg_m2 = [150.0, 99.0, 102.0]
@@ -42,7 +44,7 @@ def test_a_damper_is_swept_by_its_name_as_written(
     write(tmp_path, "base.toml", BASE.format(name=name))
     spec = write(tmp_path, "spec.toml", SPEC.format(name=name))
     r = cli(capsys, "sweep", spec, "-q", "-f", "json")
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     assert json.loads(r.out)["parameters"][0]["path"] == f"damper.{name}.damping_N_m_s"
 
 
@@ -66,7 +68,7 @@ def test_values_check_refuses_are_invalid_cases(
     )
     rows = tmp_path / "rows.csv"
     r = cli(capsys, "sweep", write(tmp_path, "spec.toml", spec), "-q", "-o", rows)
-    assert r.code == 0, r.err
+    assert r.code == ExitStatus.OK, r.err
     lines = rows.read_text(encoding="utf-8").splitlines()
     valid = lines[0].split(",").index("valid")
     assert [line.split(",")[valid] for line in lines[1:]] == ["true", "false"]
