@@ -57,3 +57,13 @@ def cli(capsys: pytest.CaptureFixture[str], *args: str | Path) -> Result:
     code = run([str(a) for a in args])
     captured = capsys.readouterr()
     return Result(code, captured.out, captured.err)
+
+
+# Quoted keys: one holding a dot, one holding brackets, one a newline and a command.
+HOSTILE_KEYS = (
+    "[spacecraft]\n"
+    "inertia_kg_m2 = [100.0, 90.0, 50.0]\n"
+    '"a.b" = 1\n'
+    '"x\\n::error::forged%0A,y" = 2\n'
+    '"[0]" = 3\n'
+)

@@ -1,4 +1,4 @@
-"""Issue 9 at the config and ``check`` edge: [wheel], [[damper]], the damped verdict."""
+"""A pitch wheel and ring dampers at the config and ``check`` edge: the damped verdict."""
 
 from __future__ import annotations
 

@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-from helpers import PITCH_UNSTABLE, PSIAKI, ROD_BASE, cli, write
+from helpers import HOSTILE_KEYS, PITCH_UNSTABLE, PSIAKI, ROD_BASE, cli, write
 
 from ggstab.errors import OutputError
 from ggstab.exitcodes import ExitStatus
@@ -288,3 +288,42 @@ def test_help_shows_the_new_options(capsys: pytest.CaptureFixture[str]) -> None:
     assert "no [spacecraft] table" in text  # not eaten as markup
     r = cli(capsys, "sweep", "--help")
     assert "--max-margin-drop" in r.out and "github" in r.out
+
+
+@pytest.mark.parametrize("fmt", ["github", "table", "json"])
+def test_a_key_cannot_forge_a_workflow_command_on_stderr(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, fmt: str
+) -> None:
+    # The runner reads workflow commands on stderr too: a key's newline must not start one.
+    f = write(tmp_path, "k.toml", HOSTILE_KEYS)
+    r = cli(capsys, "check", "-f", fmt, f)
+    assert r.code == ExitStatus.USAGE
+    assert not any(line.startswith("::") for line in r.err.splitlines()), r.err
+    assert "x\\n::error::forged" in r.err
+
+
+@pytest.mark.parametrize("command", ["simulate", "map", "sweep"])
+def test_no_command_lets_a_key_forge_a_workflow_command_on_stderr(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, command: str
+) -> None:
+    config = tmp_path / "hk.toml"
+    config.write_text(
+        '[spacecraft]\ninertia_kg_m2 = [100.0, 90.0, 50.0]\n"x\\n::error::forged" = 2\n',
+        encoding="utf-8",
+    )
+    if command == "simulate":
+        args: list[str | Path] = ["simulate", config]
+    elif command == "map":
+        args = ["map", "-o", tmp_path / "m.png", "-s", config]
+    else:
+        spec = tmp_path / "s.toml"
+        spec.write_text(
+            '[sweep]\nbase = "hk.toml"\n[[sweep.parameters]]\n'
+            'path = "spacecraft.inertia_kg_m2[0]"\nvalues = [100.0]\n',
+            encoding="utf-8",
+        )
+        args = ["sweep", spec]
+    r = cli(capsys, *args)
+    assert r.code == ExitStatus.USAGE
+    assert not any(line.lstrip().startswith("::") for line in r.err.splitlines()), r.err
+    assert "forged" in r.err  # shown, escaped, not dropped

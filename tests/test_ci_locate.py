@@ -3,16 +3,17 @@
 from __future__ import annotations
 
 import os
+import re
 import tomllib
 from pathlib import Path
 
 import pytest
-from helpers import cli, write
+from helpers import HOSTILE_KEYS, cli, write
 from hypothesis import given
 from hypothesis import strategies as st
 
 from ggstab.config.locate import KeyLines, key_lines, locate_file, parse_key
-from ggstab.config.read import has_spacecraft_table
+from ggstab.config.read import MAX_NESTING, has_spacecraft_table
 from ggstab.errors import ConfigIssue
 from ggstab.exitcodes import ExitStatus
 
@@ -194,3 +195,66 @@ def test_has_spacecraft_table(tmp_path: Path) -> None:
     assert has_spacecraft_table(str(write(tmp_path, "b.toml", "[spacecraft]\nname = \n")))
     assert not has_spacecraft_table(str(write(tmp_path, "c.toml", 'x = "[spacecraft]\n')))
     assert has_spacecraft_table(str(tmp_path / "missing.toml"))  # reported as missing
+
+
+def test_quoted_key_with_dots_or_brackets_is_on_its_own_line() -> None:
+    lines = key_lines(HOSTILE_KEYS)
+    assert lines.issue_position(ConfigIssue("spacecraft.a.b", "unknown key")) == (3, None)
+    assert lines.issue_position(ConfigIssue("spacecraft.[0]", "unknown key")) == (5, None)
+    key = "spacecraft.x\n::error::forged%0A,y"
+    assert lines.issue_position(ConfigIssue(key, "unknown key")) == (4, None)
+
+
+def test_quoted_keys_are_annotated_on_their_own_lines(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    f = write(tmp_path, "k.toml", HOSTILE_KEYS)
+    r = cli(capsys, "check", "-f", "github", f)
+    assert r.code == ExitStatus.USAGE
+    found = re.findall(r"^::error file=[^,]*,line=(\d+),", r.out, flags=re.M)
+    assert found == ["3", "4", "5"]
+    assert len(r.out.splitlines()) == 3
+
+
+def test_a_sweep_base_above_the_spec_is_annotated_at_its_repository_path(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # As the shipped configs/sweeps/*.toml name "../x.toml": the diff has no ".." parts.
+    (tmp_path / "configs" / "sweeps").mkdir(parents=True)
+    write(tmp_path, "configs/bad.toml", "[spacecraft]\ninertia_kg_m2 = [\n  150.0,\n  -99.0,\n]\n")
+    spec = (
+        '[sweep]\nname = "s"\nbase = "../bad.toml"\n[[sweep.parameters]]\n'
+        'path = "spacecraft.inertia_kg_m2[0]"\nvalues = [1.0]\n'
+    )
+    write(tmp_path, "configs/sweeps/s.toml", spec)
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.delenv("GITHUB_WORKSPACE", raising=False)
+    r = cli(capsys, "sweep", "configs/sweeps/s.toml", "-f", "github")
+    assert r.code == ExitStatus.USAGE
+    assert "::error file=configs/bad.toml,line=4," in r.out
+    # run from a working directory below the workspace: still the repository's path
+    monkeypatch.setenv("GITHUB_WORKSPACE", str(tmp_path))
+    monkeypatch.chdir(tmp_path / "configs")
+    r = cli(capsys, "sweep", "sweeps/s.toml", "-f", "github")
+    assert "::error file=configs/bad.toml,line=4," in r.out
+
+
+@pytest.mark.parametrize(
+    "name", ['"""a"""""', '"""a""""', "'''it's ''''", "'''x'''''"], ids=["b2", "b1", "l1", "l2"]
+)
+def test_a_multiline_string_ending_in_quotes_does_not_hide_the_keys_after_it(name: str) -> None:
+    # TOML lets one or two quotes sit before the closing delimiter.
+    lines = key_lines(f"[spacecraft]\nname = {name}\ninertia_kg_m2 = [100.0, 90.0, 50.0]\n")
+    assert lines.line(("spacecraft", "inertia_kg_m2")) == 3
+
+
+# tomllib takes time quadratic in the parts of a dotted key: minutes at 1e5 parts.
+LONG_KEY = "a" + ".a" * 2000 + " = 1\n"
+
+
+def test_key_lines_do_not_build_a_path_per_part_of_a_long_key() -> None:
+    # A path per prefix of a key of n parts is n^2/2 entries: memory and minutes at 3e5.
+    lines = key_lines("[spacecraft]\n" + LONG_KEY)
+    assert max((len(p) for p in lines.lines), default=0) <= MAX_NESTING + 1
+    lines = key_lines("[" + LONG_KEY.split(" ")[0] + "]\nx = 1\n")
+    assert max((len(p) for p in lines.lines), default=0) <= MAX_NESTING + 1

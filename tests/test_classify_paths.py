@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -10,6 +11,7 @@ from ggstab.core.rigid.classifier import CRITICAL_ATOL, _classify_tolerant, clas
 from ggstab.core.rigid.conditions import discriminant_curve_k_R
 from ggstab.core.rigid.geometry import DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX
 from ggstab.core.rigid.regions import Region
+from ggstab.core.rigid.wheel import _definition, classify_wheel
 
 
 def reference(k_r: np.ndarray, k_y: np.ndarray, atol: float = CRITICAL_ATOL) -> np.ndarray:
@@ -111,3 +113,44 @@ def test_threaded_path_matches_single_block(monkeypatch) -> None:
     monkeypatch.setattr(classifier, "_THREADED", 1 << 40)
     np.testing.assert_array_equal(threaded, classify(kr, ky))
     np.testing.assert_array_equal(threaded[:200_000], reference(kr[:200_000], ky[:200_000]))
+
+
+def test_a_nan_k_y_is_nonphysical_in_both_classifiers() -> None:
+    # Python's min(0.5, nan) is 0.5: the block's range check lost a NaN in k_Y, so a
+    # NaN cell came back LAGRANGE and a cell beyond the square got an ordinary code.
+    kr, ky = np.array([0.5, 0.5, 0.5]), np.array([3.0, np.nan, 0.9])
+    assert classify(kr, ky).tolist() == [Region.NONPHYSICAL, Region.NONPHYSICAL, 1]
+    assert np.array_equal(classify(kr, ky), _classify_tolerant(kr, ky, 1e-9))
+    assert np.array_equal(classify_wheel(kr, ky, 0.5), _definition(kr, ky, 0.5))
+    grid = np.r_[np.linspace(-1.2, 1.2, 300), np.nan]
+    assert np.array_equal(
+        classify_wheel(grid[:, None], grid[None, :], 0.5),
+        _definition(grid[:, None], grid[None, :], 0.5),
+    )
+
+
+@pytest.mark.parametrize("shape", [(5, 0), (0, 5), (0,), (3, 0, 2)])
+def test_both_classifiers_keep_empty_inputs_of_any_shape(shape: tuple[int, ...]) -> None:
+    z = np.zeros(shape)
+    assert classify(z, 0.0).shape == shape
+    assert classify_wheel(z, 0.0, 0.5).shape == shape
+
+
+@pytest.mark.parametrize("atol", [-3e-6, float("nan")])
+def test_a_negative_or_nan_critical_band_is_refused(atol: float) -> None:
+    # A negative half-width flipped the wheel fast path's C <= 0 flag (code 2, not 1).
+    with pytest.raises(ValueError, match="atol"):
+        classify_wheel(0.5, 0.9, 0.5, atol=atol)
+    with pytest.raises(ValueError, match="atol"):
+        classify(0.5, 0.9, atol=atol)
+
+
+def test_a_nan_pitch_ratio_is_critical_as_the_definition_says() -> None:
+    # The fast path never sent a nan k_P to the definition (|nan| <= margin is false)
+    # and kept the stable code it had worked out as if pitch were fine.
+    kr, ky = np.array([0.5, -0.5, 0.5]), np.array([0.9, -0.02, 0.9])
+    kp = np.array([np.nan, np.nan, np.inf])
+    codes = classify(kr, ky, k_P=kp)
+    assert np.array_equal(codes, _classify_tolerant(kr, ky, 1e-9, pitch=kp))
+    assert codes.tolist()[:2] == [Region.CRITICAL, Region.CRITICAL]
+    assert classify(0.5, 0.9, k_P=np.nan) == Region.CRITICAL

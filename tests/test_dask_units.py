@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import io
 import json
+import os
 import subprocess
 import sys
 from dataclasses import replace
@@ -18,6 +19,7 @@ import numpy as np
 import pytest
 from helpers import ROD_BASE, cli, write
 
+from ggstab.errors import UsageError
 from ggstab.exitcodes import ExitStatus
 from ggstab.output.rows import CsvRows
 from ggstab.output.sweep_json import summary_record
@@ -363,3 +365,20 @@ def test_workers_with_other_versions_are_refused() -> None:
     missing = ModuleNotFoundError("No module named 'ggstab'")
     with pytest.raises(ClusterError, match=r"the workers cannot run ggstab .*install ggstab"):
         check_workers(FakeClient(missing))
+
+
+def test_a_local_count_of_non_ascii_digits_is_a_usage_error() -> None:
+    # '²'.isdigit() is True but int('²') raises ValueError: that was exit 70.
+    with pytest.raises(UsageError, match="local:N"):
+        parse_scheduler("local:²")
+
+
+def test_local_workers_are_capped_at_four_per_cpu_before_any_process_starts() -> None:
+    # local:100000 started a hundred thousand worker processes on a 2-core machine and
+    # hung; a typo must not fork-bomb the machine.
+    cpus = len(os.sched_getaffinity(0))
+    with pytest.raises(UsageError, match="at most"):
+        parse_scheduler("local:100000")
+    assert parse_scheduler(f"local:{4 * cpus}") == ("local", 4 * cpus)
+    with pytest.raises(UsageError, match="at most"):
+        parse_scheduler(f"local:{4 * cpus + 1}")

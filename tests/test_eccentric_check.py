@@ -257,3 +257,45 @@ def test_sweep_refuses_an_eccentric_base(
     r = cli(capsys, "sweep", spec, "--out", tmp_path / "rows.csv")
     assert r.code == ExitStatus.USAGE and "eccentric" in r.err
     assert not (tmp_path / "rows.csv").exists()
+
+
+def _eccentric(tmp_path: Path, name: str, inertia: str, e: float) -> Path:
+    path = tmp_path / f"{name}.toml"
+    path.write_text(
+        f"[spacecraft]\ninertia_kg_m2 = {inertia}\n"
+        f"[orbit]\neccentricity = {e}\nperigee_altitude_km = 600\n",
+        encoding="utf-8",
+    )
+    return path
+
+
+def test_a_pitch_band_edge_is_critical_not_parametric(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # k_P = 0: the pitch monodromy is a Jordan block with trace 2 (a linear drift).
+    r = cli(capsys, "check", _eccentric(tmp_path, "edge", "[50.0, 100.0, 50.0]", 0.05))
+    assert r.code == ExitStatus.UNSTABLE
+    text = " ".join(r.out.split())
+    assert "pitch is critical (a band edge" in text and "parametric" not in text
+    # Roll–yaw unstable too here (k_R = k_Y = 1): the headline stays UNSTABLE. With
+    # I = (80, 100, 80) roll–yaw is stable and the headline says CRITICAL.
+    assert "UNSTABLE in an eccentric orbit" in text
+    r = cli(capsys, "check", _eccentric(tmp_path, "edge", "[80.0, 100.0, 80.0]", 0.05))
+    headline = r.out.splitlines()[1]
+    assert r.code == ExitStatus.UNSTABLE and headline.startswith("CRITICAL  in an eccentric orbit")
+
+
+def test_a_pitch_band_edge_is_critical_in_json_and_markdown(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # The table's headline said CRITICAL while Markdown said UNSTABLE and the JSON had
+    # no way to tell a band edge from a growing body.
+    path = _eccentric(tmp_path, "edge", "[80.0, 100.0, 80.0]", 0.05)
+    rec = json.loads(cli(capsys, "check", path, "--format", "json").out)["results"][0]
+    assert rec["stable"] is False and rec["eccentric"]["critical"] is True
+    markdown = cli(capsys, "check", path, "--format", "markdown").out
+    assert "| CRITICAL |" in markdown and "UNSTABLE" not in markdown
+    # The k_P = 1/12 band: parametrically unstable, not critical.
+    growing = _eccentric(tmp_path, "growing", "[100.0, 120.0, 90.0]", 0.1)
+    rec = json.loads(cli(capsys, "check", growing, "--format", "json").out)["results"][0]
+    assert rec["eccentric"]["critical"] is False

@@ -210,3 +210,20 @@ def test_chart_csv_to_stdout(capsys: pytest.CaptureFixture[str]) -> None:
     assert r.code == ExitStatus.OK
     lines = r.out.splitlines()
     assert lines[0] == ",".join(COLUMNS) and len(lines) == 10
+
+
+@pytest.mark.parametrize(
+    ("args", "option"),
+    [
+        (["--plane", "eccentricity", "--k-y-range", "0", "1"], "--k-y-range"),
+        (["--plane", "eccentricity", "--k-r-range", "0", "1"], "--k-r-range"),
+        (["--eccentricity", "0.1", "--h-range", "0", "1"], "--h-range"),
+    ],
+)
+def test_a_range_the_eccentric_chart_does_not_use_is_refused(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: list[str], option: str
+) -> None:
+    out = tmp_path / "chart.png"
+    r = cli(capsys, "map", "-n", "3", "-o", out, *args)
+    assert r.code == ExitStatus.USAGE and r.err.startswith(f"error: {option}: not with "), r.err
+    assert not out.exists()

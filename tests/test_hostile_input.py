@@ -20,6 +20,7 @@ from helpers import PSIAKI, cli, write
 
 import ggstab.config.read as read
 from ggstab.config import MAX_CONFIG_BYTES, case_from_dict, load_case, read_toml
+from ggstab.config.read import has_spacecraft_table
 from ggstab.errors import MAX_KEPT_ISSUES, MAX_LISTED_ISSUES, ConfigError, ConfigIssue
 from ggstab.exitcodes import ExitStatus
 
@@ -519,3 +520,24 @@ def test_non_utf8_is_located_by_line_and_column(tmp_path: Path) -> None:
     path.write_bytes(b'[spacecraft]\nname = "caf\xe9"\n')
     with pytest.raises(ConfigError, match=r"not UTF-8 text \(at line 2, column 12, byte 24\)"):
         load_case(path)
+
+
+# tomllib takes time quadratic in the parts of a dotted key: minutes at 1e5 parts.
+LONG_KEY = "a" + ".a" * 2000 + " = 1\n"
+
+
+def test_only_spacecraft_keeps_a_long_dotted_key_without_parsing_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    f = write(tmp_path, "dots.toml", LONG_KEY)
+
+    class NoParse:
+        TOMLDecodeError = ValueError
+
+        @staticmethod
+        def loads(text: str) -> None:
+            raise AssertionError("parsed a key check refuses before parsing")
+
+    monkeypatch.setattr(read, "tomllib", NoParse)
+    # kept, so that checking it reports why it is refused
+    assert has_spacecraft_table(str(f)) is True

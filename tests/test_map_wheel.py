@@ -1,4 +1,4 @@
-"""Issue 9, map: the closed-form wheel classifier, the damping-robust predicate, the CLI.
+"""The wheel map: the closed-form wheel classifier, the damping-robust predicate, the CLI.
 
 References: eigenvalues of ``linear_system_from_moments`` (the nonlinear model's
 linearization, tested in test_wheel_damper.py), ``krein_modes`` and the damped roots

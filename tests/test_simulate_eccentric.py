@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
-from helpers import cli
+from helpers import cli, write
 
 from ggstab.exitcodes import ExitStatus
 
@@ -98,3 +98,47 @@ def test_the_elliptic_figure_says_what_it_draws() -> None:
     mixed = trajectory_figure([elliptic, circular])
     labels = [t.get_text() for t in mixed.legends[0].get_texts()]
     assert any("linear theory" in label for label in labels)
+
+
+def test_a_motion_leaving_small_angles_within_an_orbit_is_still_measured(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # Started on the orbit frame at e = 0.3 (no forced libration is found), this body
+    # leaves the small-angle window within a third of an orbit: thinned to 32 samples
+    # an orbit, the growth fit had 10 samples where it needs 12 (exit 70).
+    path = write(
+        tmp_path,
+        "e03.toml",
+        "[spacecraft]\ninertia_kg_m2 = [95.0, 110.0, 20.0]\n\n"
+        "[orbit]\neccentricity = 0.3\nperigee_altitude_km = 600.0\n",
+    )
+    r = cli(
+        capsys, "simulate", path, "--orbits", "10", "--angles-deg", "0", "0", "0", "-f", "json"
+    )
+    assert r.code == ExitStatus.UNSTABLE, r.err  # tumbling, as check (roll–yaw unstable) predicts
+    record = json.loads(r.out)["results"][0]
+    assert record["error"] is None and record["motion"] == "tumbling"
+
+
+@pytest.mark.parametrize("forced", [None, 5.5])
+def test_the_forced_libration_of_an_unfinished_run_names_no_nan_pitch(
+    forced: float | None,
+) -> None:
+    # At e = 0.99 over 20 orbits the integrator stops at its step limit: the peaks are
+    # NaN, and the explanation said "pitch reached nan°".
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from ggstab.simulate.run import _forced
+
+    s = SimpleNamespace(
+        analysis=SimpleNamespace(eccentric=object()),
+        max_abs_rad=np.full(3, np.nan),
+        forced_libration_deg=forced,
+        eccentricity=0.99,
+    )
+    text = _forced(s)  # type: ignore[arg-type]
+    assert "nan" not in text and text.endswith("(check)." if forced else "at perigee.")
+    s.max_abs_rad = np.array([0.0, 0.1, 0.0])
+    assert _forced(s).endswith("pitch reached 5.73°.")  # type: ignore[arg-type]

@@ -1,4 +1,4 @@
-"""``simulate`` with a pitch wheel and ring dampers (issue 9): growth, decay and energy.
+"""``simulate`` with a pitch wheel and ring dampers: growth, decay and energy.
 
 Cases are built from the domain dataclasses directly (not from config files). The
 references are the linear system of the core

@@ -1,4 +1,4 @@
-"""A pitch wheel and ring dampers (issue 9, physics core) against independent references.
+"""A pitch wheel and ring dampers (the physics core) against independent references.
 
 References, none of them the formula under test restated:
 

@@ -1,4 +1,4 @@
-"""Issue 9, benchmark: the wheel classifier's fast paths give the definition's codes.
+"""The wheel classifier's fast paths give the definition's codes.
 
 References: ``wheel_conditions`` (the u, v form of the conditions, not the scaled
 polynomials the fast paths use) and the term-by-term definition ``_definition``,
@@ -264,3 +264,56 @@ def test_a_wide_grid_strip_is_split_into_blocks(monkeypatch: pytest.MonkeyPatch)
     codes = classify_wheel(kr, ky, 0.5, atol=0.05)
     assert np.array_equal(codes, _definition(kr, ky, 0.5, atol=0.05))
     assert len(sizes) > 1 and max(sizes) <= wheel_cells.CHUNK
+
+
+def test_a_tile_within_ulps_of_a_discriminant_zero_at_a_large_wheel() -> None:
+    # H = 1e4 near the (-1, -1) corner: the tile's bound on the discriminant missed
+    # the true value (the centre rounded by half an ulp, float64 round-off of the
+    # cancelling terms H + k_Y (4 - (4 + H) k_R) not in the slack), so the tile was
+    # called uniform while its corner cell is critical.
+    h = 1e4
+    rows = -0.9999190639858743 + np.arange(32) * 2.0**-53
+    cols = -0.9999371761218508 + np.arange(32) * 2.0**-53
+    kr = rows[:, None]
+    ky = np.concatenate([cols, np.linspace(-0.5, 0.5, 2016)])[None, :]
+    fast, reference = classify_wheel(kr, ky, h), _definition(kr, ky, h)
+    assert fast[31, 31] == reference[31, 31] == 6  # the tile's bound said 8
+    assert np.array_equal(fast, reference)
+
+
+def test_a_wheel_the_fast_paths_cannot_bound_goes_straight_to_the_definition(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # H = 1e78 overflows the round-off bounds and H = nan has none: the fast paths
+    # proved nothing, copied every cell and handed them all to the definition at once
+    # (4-5 s and 2 GB for a 4096² map, three times the definition alone).
+    from ggstab.core.rigid import wheel
+
+    def refuse(*args: object) -> None:
+        raise AssertionError("a fast path ran")
+
+    monkeypatch.setattr(wheel, "classify_grid", refuse)
+    monkeypatch.setattr(wheel, "classify_cells", refuse)
+    kr, ky = np.linspace(-1, 1, 300)[:, None], np.linspace(-1, 1, 300)[None, :]
+    for h in (1e78, float("nan")):
+        with np.errstate(all="ignore"):
+            reference = _definition(kr, ky, h)
+        assert np.array_equal(classify_wheel(kr, ky, h), reference)
+
+
+def test_cells_left_to_the_definition_are_resolved_block_by_block() -> None:
+    # A wide critical band leaves most cells to the definition: each block's go in
+    # their own call, so memory stays a block's, not the whole input's.
+    from ggstab.core.rigid import wheel_cells
+
+    calls: list[int] = []
+
+    def rule(k_r: np.ndarray, k_y: np.ndarray, h: float, atol: float) -> np.ndarray:
+        calls.append(k_r.size)
+        return _definition(k_r, k_y, h, atol=atol)
+
+    rng = np.random.default_rng(4)
+    k_r, k_y = rng.uniform(-1, 1, (2, 3 * wheel_cells.CHUNK))
+    codes = wheel_cells.classify_cells(k_r, k_y, wheel_cells.stages(0.5, 0.1, rule))
+    assert np.array_equal(codes, _definition(k_r, k_y, 0.5, atol=0.1))
+    assert len(calls) >= 3 and max(calls) <= wheel_cells.CHUNK
