@@ -9,6 +9,13 @@ import pytest
 
 from ggstab.cli import run
 
+#: The tests' folder and the repository root, for test modules at any depth below.
+TESTS = Path(__file__).resolve().parent
+REPO = TESTS.parent
+CONFIGS = REPO / "configs"
+#: Reference rasters of the region map.
+GOLDEN = TESTS / "golden"
+
 PSIAKI = """
 [spacecraft]
 name = "Psiaki"

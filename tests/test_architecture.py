@@ -7,7 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parents[1] / "ggstab"
+from helpers import REPO
+
+PACKAGE = REPO / "ggstab"
 
 
 def test_import_contracts_are_kept() -> None:

@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 
 import pytest
-from helpers import cli, write
+from helpers import REPO, cli, write
 
 from ggstab.assess.analysis import analyze
 from ggstab.config.load import load_case
@@ -14,7 +14,6 @@ from ggstab.errors import ConfigError
 from ggstab.exitcodes import ExitStatus
 from ggstab.output.records import analysis_record
 
-REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "configs"
 BODY = "[spacecraft]\ninertia_kg_m2 = [150.0, 99.0, 102.0]\n"
 ORBIT = "[orbit]\naltitude_km = 800.0\n"

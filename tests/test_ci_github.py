@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-from helpers import HOSTILE_KEYS, PITCH_UNSTABLE, PSIAKI, ROD_BASE, cli, write
+from helpers import HOSTILE_KEYS, PITCH_UNSTABLE, PSIAKI, REPO, ROD_BASE, cli, write
 
 from ggstab.errors import OutputError
 from ggstab.exitcodes import ExitStatus
@@ -22,7 +22,6 @@ from ggstab.output.github import (
     workspace_path,
 )
 
-REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "configs"
 
 

@@ -13,11 +13,10 @@ from typing import Any
 
 import pytest
 import yaml
-from helpers import PITCH_UNSTABLE, PSIAKI, write
+from helpers import PITCH_UNSTABLE, PSIAKI, REPO, write
 
 from ggstab.exitcodes import ExitStatus
 
-REPO = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent  # the ggstab console script of this environment
 #: pre-commit's own exit code when any hook fails (the hook's code is in its output).
 PRE_COMMIT_HOOK_FAILED = 1

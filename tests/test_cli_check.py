@@ -12,12 +12,11 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
+from helpers import PITCH_UNSTABLE, PSIAKI, REPO, cli, write
 
 from ggstab import __version__
 from ggstab.exitcodes import ExitStatus
 
-REPO = Path(__file__).resolve().parents[1]
 CONFIGS = REPO / "configs"
 FIXED_KEYS = {
     "source",

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import cli, write
+from helpers import REPO, cli, write
 
 from ggstab.exitcodes import ExitStatus
 from ggstab.output.rows import CsvRows, ParquetRows
@@ -33,7 +33,6 @@ distributed = pytest.importorskip("distributed")
 
 from ggstab.sweep.distributed import DaskExecutor, dask_executor  # noqa: E402
 
-REPO = Path(__file__).resolve().parents[1]
 SHIPPED = sorted(REPO.glob("configs/sweeps/*.toml"))
 
 

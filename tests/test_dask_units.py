@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import ROD_BASE, cli, write
+from helpers import REPO, ROD_BASE, cli, write
 
 from ggstab.errors import UsageError
 from ggstab.exitcodes import ExitStatus
@@ -40,8 +40,6 @@ from ggstab.sweep.run import (
 from ggstab.sweep.sampling import RNG_BLOCK, case_values
 from ggstab.sweep.spec import SweepSpec
 from ggstab.sweep.summary import Summary
-
-REPO = Path(__file__).resolve().parents[1]
 
 ROD_SPEC = """
 [sweep]

@@ -10,11 +10,10 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-from helpers import PSIAKI, cli, write
+from helpers import CONFIGS, PSIAKI, cli, write
 
 from ggstab.exitcodes import ExitStatus
 
-CONFIGS = Path(__file__).resolve().parent.parent / "configs"
 MU = 398600.4418e9
 R_EARTH = 6378.1363e3
 

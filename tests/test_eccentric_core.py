@@ -13,6 +13,7 @@ import math
 
 import numpy as np
 import pytest
+from eccentric_oracle import TIGHT, pitch_flow, roll_yaw_multipliers
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
@@ -26,11 +27,8 @@ from ggstab.core.eccentric import (
     steps_for,
 )
 from ggstab.core.rigid.classifier import classify, condition_signs
-from ggstab.core.rigid.ratios import k_pitch_from_ratios, moments_from_ratios
+from ggstab.core.rigid.ratios import k_pitch_from_ratios
 from ggstab.core.rigid.regions import Region, is_stable
-
-TIGHT = {"rtol": 1e-12, "atol": 1e-13, "method": "DOP853"}
-
 
 # --- e = 0: the circular results ------------------------------------------------------
 
@@ -151,23 +149,13 @@ def test_forced_amplitude_tends_to_first_order(k: float) -> None:
     assert err2 < err1 / 5 + 1e-6
 
 
-def _pitch_flow(k: float, e: float, x0: np.ndarray, nu_end: float) -> np.ndarray:
-    def f(nu: float, y: np.ndarray) -> np.ndarray:
-        rho = 1 + e * math.cos(nu)
-        acc = (2 * e * math.sin(nu) * (y[1] + 1) - 3 * k * math.sin(y[0]) * math.cos(y[0])) / rho
-        return np.array([y[1], acc])
-
-    sol = solve_ivp(f, (0, nu_end), x0, dense_output=True, **TIGHT)  # type: ignore[call-overload]
-    return np.asarray(sol.y[:, -1])
-
-
 @pytest.mark.parametrize(("k", "e"), [(0.8, 0.1), (0.2, 0.05), (0.6, 0.05), (-0.3, 0.1)])
 def test_periodic_solution_against_scipy(k: float, e: float) -> None:
     r = periodic_pitch(k, e)
     assert bool(r.found) and bool(r.unique)
     x0 = np.array([0.0, float(r.rate0)])
     # closes after one orbit
-    np.testing.assert_allclose(_pitch_flow(k, e, x0, 2 * np.pi), x0, atol=1e-7)
+    np.testing.assert_allclose(pitch_flow(k, e, x0, 2 * np.pi), x0, atol=1e-7)
     # amplitude: scipy's densely sampled maximum
     nus = np.linspace(0, 2 * np.pi, 4001)
 
@@ -185,8 +173,7 @@ def test_periodic_solution_against_scipy(k: float, e: float) -> None:
         dx = np.zeros(2)
         dx[j] = h
         cols.append(
-            (_pitch_flow(k, e, x0 + dx, 2 * np.pi) - _pitch_flow(k, e, x0 - dx, 2 * np.pi))
-            / (2 * h)
+            (pitch_flow(k, e, x0 + dx, 2 * np.pi) - pitch_flow(k, e, x0 - dx, 2 * np.pi)) / (2 * h)
         )
     mono = np.stack(cols, axis=1)
     assert float(r.trace) == pytest.approx(float(np.trace(mono)), rel=1e-5, abs=1e-5)
@@ -197,7 +184,7 @@ def test_no_forced_libration_is_reported_not_found() -> None:
     # softens toward the resonance): θ(π; p) has no root near the linear one
     # (p_lin ≈ 0.38) for −0.3 <= p <= 1.5; a large libration (p ≈ −0.9) is another branch.
     k, e = 0.6, 0.2
-    g = [_pitch_flow(k, e, np.array([0.0, p]), np.pi)[0] for p in np.linspace(-0.3, 1.5, 61)]
+    g = [pitch_flow(k, e, np.array([0.0, p]), np.pi)[0] for p in np.linspace(-0.3, 1.5, 61)]
     assert min(g) > 0  # scipy: no sign change
     r = periodic_pitch(k, e)
     assert not bool(r.found) and not bool(r.stable) and math.isnan(float(r.trace))
@@ -212,72 +199,6 @@ def test_near_resonance_not_unique_or_not_found() -> None:
 # --- roll–yaw against the nonlinear Euler equations in a Kepler orbit ------------------
 
 
-def _euler_rhs(x: np.ndarray, moments: np.ndarray, e: float) -> np.ndarray:
-    """Nonlinear attitude in an elliptic orbit (μ = a = 1), state (φ, θ, ψ, ω, ν)."""
-    phi, theta, psi = x[0], x[1], x[2]
-    w = x[3:6]
-    nu = x[6]
-    p = 1 - e * e
-    rho = 1 + e * np.cos(nu)
-    nu_dot = rho**2 / p**1.5
-    grav = rho**3 / p**3  # μ / r³
-
-    def r1(a: complex) -> np.ndarray:
-        c, s = np.cos(a), np.sin(a)
-        return np.array([[1, 0, 0], [0, c, s], [0, -s, c]])
-
-    def r2(a: complex) -> np.ndarray:
-        c, s = np.cos(a), np.sin(a)
-        return np.array([[c, 0, -s], [0, 1, 0], [s, 0, c]])
-
-    def r3(a: complex) -> np.ndarray:
-        c, s = np.cos(a), np.sin(a)
-        return np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
-
-    c_bo = r1(phi) @ r2(theta) @ r3(psi)
-    r_hat = c_bo[:, 2]
-    torque = 3 * grav * np.cross(r_hat, moments * r_hat)
-    w_dot = (-np.cross(w, moments * w) + torque) / moments
-    q_, r_ = (w - nu_dot * c_bo[:, 1])[1:]
-    p_ = (w - nu_dot * c_bo[:, 1])[0]
-    sp, cp = np.sin(phi), np.cos(phi)
-    return np.concatenate(
-        [
-            [p_ + (q_ * sp + r_ * cp) * np.tan(theta), q_ * cp - r_ * sp],
-            [(q_ * sp + r_ * cp) / np.cos(theta)],
-            w_dot,
-            [nu_dot],
-        ]
-    )
-
-
-def _nonlinear_roll_yaw_multipliers(kr: float, ky: float, e: float) -> np.ndarray:
-    moments = moments_from_ratios(kr, ky)
-    idx = [0, 2, 3, 5]  # roll, yaw, ω1, ω3
-
-    def jac(nu: float) -> np.ndarray:
-        x0 = np.zeros(7, dtype=complex)
-        x0[4] = (1 + e * math.cos(nu)) ** 2 / (1 - e * e) ** 1.5
-        x0[6] = nu
-        out = np.empty((4, 4))
-        for col, j in enumerate(idx):
-            dx = np.zeros(7, dtype=complex)
-            dx[j] = 1e-30j
-            out[:, col] = _euler_rhs(x0 + dx, moments, e)[idx].imag / 1e-30
-        return out
-
-    def f(_t: float, y: np.ndarray) -> np.ndarray:
-        nu = y[0]
-        phi = y[1:].reshape(4, 4)
-        nu_dot = (1 + e * math.cos(nu)) ** 2 / (1 - e * e) ** 1.5
-        return np.concatenate([[nu_dot], (jac(nu) @ phi).ravel()])
-
-    y0 = np.concatenate([[0.0], np.eye(4).ravel()])
-    sol = solve_ivp(f, (0, 2 * np.pi), y0, **TIGHT)  # type: ignore[call-overload]
-    assert sol.y[0, -1] == pytest.approx(2 * np.pi, abs=1e-9)  # one orbit, perigee to perigee
-    return np.asarray(np.linalg.eigvals(sol.y[1:, -1].reshape(4, 4)))
-
-
 @pytest.mark.parametrize(
     ("kr", "ky", "e"),
     [(0.5, 0.8, 0.1), (-0.8, -0.05, 0.05), (0.3, 0.9, 0.3), (-0.3, 0.4, 0.2), (0.9, 0.95, 0.15)],
@@ -285,7 +206,7 @@ def _nonlinear_roll_yaw_multipliers(kr: float, ky: float, e: float) -> np.ndarra
 def test_roll_yaw_multipliers_match_the_nonlinear_equations(
     kr: float, ky: float, e: float
 ) -> None:
-    expected = _nonlinear_roll_yaw_multipliers(kr, ky, e)
+    expected = roll_yaw_multipliers(kr, ky, e)
     got = roll_yaw_floquet(kr, ky, e).multipliers
     # compare as sets (nearest partner)
     for m in expected:
@@ -374,6 +295,6 @@ def test_libration_path_against_scipy() -> None:
     nu, th, dth = libration_path(k, e, float(r.rate0), samples=9)
     np.testing.assert_allclose(nu, np.linspace(0, 2 * np.pi, 9))
     for j in (2, 5, 8):
-        ref = _pitch_flow(k, e, np.array([0.0, float(r.rate0)]), float(nu[j]))
+        ref = pitch_flow(k, e, np.array([0.0, float(r.rate0)]), float(nu[j]))
         np.testing.assert_allclose([th[j], dth[j]], ref, atol=1e-8)
     assert np.abs(th).max() <= float(r.amplitude_rad) + 1e-9

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from eccentric_oracle import pitch_flow, roll_yaw_multipliers
 from helpers import cli
-from test_eccentric_core import _nonlinear_roll_yaw_multipliers, _pitch_flow
 
 from ggstab.core.eccentric import PlaneCode, eccentric_plane, pitch_chart
 from ggstab.core.eccentric.chart import centres
@@ -95,19 +95,19 @@ def test_chart_periodic_cells_against_scipy(k: float, e: float) -> None:
     from ggstab.core.eccentric import periodic_pitch
 
     p = float(periodic_pitch(k, e, ch.steps).rate0)
-    x = _pitch_flow(k, e, np.array([0.0, p]), 2 * np.pi)
+    x = pitch_flow(k, e, np.array([0.0, p]), 2 * np.pi)
     np.testing.assert_allclose(x, [0.0, p], atol=1e-7)
     h = 1e-6
     m = np.stack(
         [
             (
-                _pitch_flow(k, e, np.array([h, p]), 2 * np.pi)
-                - _pitch_flow(k, e, np.array([-h, p]), 2 * np.pi)
+                pitch_flow(k, e, np.array([h, p]), 2 * np.pi)
+                - pitch_flow(k, e, np.array([-h, p]), 2 * np.pi)
             )
             / (2 * h),
             (
-                _pitch_flow(k, e, np.array([0, p + h]), 2 * np.pi)
-                - _pitch_flow(k, e, np.array([0, p - h]), 2 * np.pi)
+                pitch_flow(k, e, np.array([0, p + h]), 2 * np.pi)
+                - pitch_flow(k, e, np.array([0, p - h]), 2 * np.pi)
             )
             / (2 * h),
         ],
@@ -124,7 +124,7 @@ def test_chart_periodic_cells_against_scipy(k: float, e: float) -> None:
 def test_plane_roll_yaw_cells_against_the_nonlinear_equations(ky: float, kr: float) -> None:
     e = 0.1
     code = int(eccentric_plane(np.array([ky]), np.array([kr]), e)[0, 0])
-    ry_unstable = np.abs(_nonlinear_roll_yaw_multipliers(kr, ky, e)).max() > 1 + 1e-5
+    ry_unstable = np.abs(roll_yaw_multipliers(kr, ky, e)).max() > 1 + 1e-5
     roll_yaw_codes = {
         PlaneCode.ROLL_YAW,
         PlaneCode.PITCH_AND_ROLL_YAW,

@@ -16,7 +16,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from helpers import PSIAKI, cli, write
+from helpers import CONFIGS, PSIAKI, cli, write
 
 import ggstab.config.read as read
 from ggstab.config import MAX_CONFIG_BYTES, case_from_dict, load_case, read_toml
@@ -454,7 +454,7 @@ def test_an_empty_output_path_says_so(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, args: tuple[str, ...], option: str
 ) -> None:
     good = write(tmp_path, "good.toml", PSIAKI)
-    spec = Path(__file__).parents[1] / "configs" / "sweeps" / "boom-length.toml"
+    spec = CONFIGS / "sweeps" / "boom-length.toml"
     r = cli(capsys, *(a.format(good=good, spec=spec) for a in args))
     assert r.code == ExitStatus.USAGE
     assert f"{option}: empty path, expected a file path" in r.err
@@ -507,7 +507,7 @@ def test_huge_and_long_values_are_shown_short(tmp_path: Path) -> None:
 def test_a_sweep_spec_given_to_check_says_what_it_is(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    spec = Path(__file__).parents[1] / "configs" / "sweeps" / "boom-length.toml"
+    spec = CONFIGS / "sweeps" / "boom-length.toml"
     r = cli(capsys, "check", spec)
     assert r.code == ExitStatus.USAGE
     assert "this is a sweep spec, not a spacecraft config: run it with ggstab sweep" in r.err

@@ -7,14 +7,13 @@ import io
 from pathlib import Path
 
 import pytest
-from helpers import cli, write
+from helpers import REPO, cli, write
 
 from ggstab.exitcodes import ExitStatus
 from ggstab.output.rows import CsvRows
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
 
-REPO = Path(__file__).resolve().parents[1]
 DAMPED = (REPO / "configs" / "debra-delp-damped.toml").read_text(encoding="utf-8")
 # 800 km: Ω = 1.0381e-3 rad/s; the yaw ring has J = 5 kg m², so c/(J Ω) = 1e6 at
 # c = 5190 N m s (check's limit) and 100 at c = 0.519 N m s (simulate's).

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
+from helpers import GOLDEN, PITCH_UNSTABLE, PSIAKI, cli, write
 
 from ggstab import REGIONS, Region, classify
 from ggstab.core.plane import Grid, rasterize
@@ -24,7 +24,6 @@ from ggstab.core.rigid.geometry import (
 from ggstab.errors import UsageError
 from ggstab.exitcodes import ExitStatus
 
-GOLDEN = Path(__file__).parent / "golden"
 # The README's Conventions: DeBra–Delp area ≈ 0.079465 (6 significant digits).
 DEBRA_DELP_AREA = 0.079465
 

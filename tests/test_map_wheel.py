@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import cli
+from helpers import CONFIGS, cli
 
 from ggstab import Region, classify
 from ggstab.core.motion.equations import RingDampers
@@ -171,7 +171,7 @@ def test_debra_delp_intervals() -> None:
 
 # --- the command ------------------------------------------------------------------
 
-DEBRA = Path(__file__).parent.parent / "configs" / "debra-delp.toml"
+DEBRA = CONFIGS / "debra-delp.toml"
 
 
 def test_wheel_csv_has_the_wheel_codes_sidecar_and_gyroscopic_column(

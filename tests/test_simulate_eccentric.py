@@ -6,11 +6,10 @@ import json
 from pathlib import Path
 
 import pytest
-from helpers import cli, write
+from helpers import REPO, cli, write
 
 from ggstab.exitcodes import ExitStatus
 
-REPO = Path(__file__).resolve().parents[1]
 LEO = REPO / "configs" / "eccentric-leo.toml"
 BAND = REPO / "configs" / "eccentric-band.toml"
 

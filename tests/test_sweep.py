@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import ROD_BASE, cli, write
+from helpers import REPO, ROD_BASE, cli, write
 
 from ggstab.errors import ConfigError
 from ggstab.exitcodes import ExitStatus
@@ -22,7 +22,6 @@ from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
 from ggstab.sweep.summary import wilson_interval
 
-REPO = Path(__file__).resolve().parents[1]
 # The critical band of 1e-9 in a condition moves a crossing by up to ~1e-8 in these
 # parameters (the condition's slope is ~0.1 per unit of the parameter).
 CROSSING_ATOL = 5e-8

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import ROD_BASE, cli, write
+from helpers import REPO, ROD_BASE, cli, write
 
 from ggstab.errors import ConfigError, OutputError
 from ggstab.exitcodes import ExitStatus
@@ -528,7 +528,7 @@ def test_sweep_internals_read_only_domain_objects() -> None:
     """Past load.py, the sweep reads spec.py's objects: no pydantic model, no raw mapping."""
     import ast
 
-    package = Path(__file__).resolve().parents[1] / "ggstab" / "sweep"
+    package = REPO / "ggstab" / "sweep"
     for module in ("spec", "sampling", "evaluate", "simulation", "run", "summary"):
         tree = ast.parse((package / f"{module}.py").read_text())
         imported = {

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
+from helpers import PITCH_UNSTABLE, PSIAKI, REPO, cli, write
 
 from ggstab.errors import ConfigError, UsageError
 from ggstab.exitcodes import ExitStatus
@@ -29,8 +29,6 @@ from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import DEFAULT_CHUNK, chunk_cases, run_sweep
 from ggstab.sweep.sampling import case_values
 from ggstab.sweep.simulation import COLUMNS
-
-REPO = Path(__file__).resolve().parents[1]
 
 SIM = """
 [simulation]

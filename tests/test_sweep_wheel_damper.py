@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import cli, write
+from helpers import REPO, cli, write
 
 from ggstab.config.load import load_case
 from ggstab.domain import SimulationSettings
@@ -20,7 +20,6 @@ from ggstab.simulate.run import simulate_cases
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
 
-REPO = Path(__file__).resolve().parents[1]
 DAMPED = (REPO / "configs" / "debra-delp-damped.toml").read_text(encoding="utf-8")
 # The shipped body: I = (150, 99, 102) kg m^2 flown as given, at 800 km.
 I1, I2, I3 = 150.0, 99.0, 102.0

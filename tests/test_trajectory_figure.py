@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import CONFIGS
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
@@ -28,7 +29,6 @@ from ggstab.output.figures.trajectory import (
 )
 from ggstab.simulate.run import Simulation, simulate_cases
 
-CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 SHORT = SimulationSettings(orbits=2, samples_per_orbit=50)
 HOSTILE = "$x^$ a_b two\nlines <script>x</script> \\alpha"
 
