@@ -2,7 +2,7 @@
 
 Run from the repository root: ``python docs/make_simulate_damped.py``. The cases are
 built from the domain dataclasses (no config file), as in
-``tests/test_simulate_wheel_damper.py``: the body (150, 99, 102) kg m² at 800 km with a
+``tests/simulate/test_wheel_damper.py``: the body (150, 99, 102) kg m² at 800 km with a
 yaw ring of J = 5 kg m², c = 5 Ω kg m²; with no wheel its libration grows, with a wheel of
 150 Ω kg m² (above max(4 (I3 − I2), I1 − I2) Ω) it decays.
 """

@@ -3,7 +3,8 @@
 Cases are built from the domain dataclasses directly (not from config files). The
 references are the linear system of the core
 (:func:`~ggstab.core.motion.linear.linear_system_from_moments`, itself tested against
-the nonlinear model's Jacobian in ``test_wheel_damper.py``) and the rigid-body path
+the nonlinear model's Jacobian in ``tests/core/motion/test_wheel_damper.py``) and the
+rigid-body path
 of :func:`~ggstab.simulate.batch.simulate_batch`, which must not change.
 """
 

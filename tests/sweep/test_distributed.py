@@ -1,7 +1,7 @@
 """Sweeps beyond one process, without a cluster: merging chunk summaries, --only, failed
 cases, provenance, --scheduler's errors, and ggstab without Dask installed.
 
-The cluster itself is exercised in test_dask_cluster.py.
+The cluster itself is exercised in test_distributed_cluster.py.
 """
 
 from __future__ import annotations

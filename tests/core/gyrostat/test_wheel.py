@@ -1,8 +1,8 @@
 """The wheel map: the closed-form wheel classifier, the damping-robust predicate, the CLI.
 
 References: eigenvalues of ``linear_system_from_moments`` (the nonlinear model's
-linearization, tested in test_wheel_damper.py), ``krein_modes`` and the damped roots
-with a small ring damper; the rigid classifier at H = 0.
+linearization, tested in tests/core/motion/test_wheel_damper.py), ``krein_modes`` and
+the damped roots with a small ring damper; the rigid classifier at H = 0.
 """
 
 from __future__ import annotations
