@@ -154,3 +154,10 @@ def test_a_nan_pitch_ratio_is_critical_as_the_definition_says() -> None:
     assert np.array_equal(codes, _classify_tolerant(kr, ky, 1e-9, pitch=kp))
     assert codes.tolist()[:2] == [Region.CRITICAL, Region.CRITICAL]
     assert classify(0.5, 0.9, k_P=np.nan) == Region.CRITICAL
+
+
+def test_classify_accepts_any_shape_by_keyword() -> None:
+    k_r = np.linspace(-0.9, 0.9, 24).reshape(2, 3, 4)
+    codes = classify(k_R=k_r, k_Y=0.5)
+    assert codes.shape == (2, 3, 4) and codes.dtype == np.int8
+    np.testing.assert_array_equal(codes.reshape(-1), classify(k_r.reshape(-1), 0.5))
