@@ -11,7 +11,7 @@ from helpers import REPO, cli, write
 from ggstab.assess.analysis import analyze
 from ggstab.config.load import load_case
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.records import analysis_record
+from ggstab.output.check.records import analysis_record
 
 CONFIGS = REPO / "configs"
 ORBIT = "[orbit]\naltitude_km = 800.0\n"

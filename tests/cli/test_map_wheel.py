@@ -10,11 +10,11 @@ from pathlib import Path
 import pytest
 from helpers import CONFIGS, cli
 
-from ggstab.core.plane import Grid
-from ggstab.core.rigid.wheel import (
+from ggstab.core.gyrostat.wheel import (
     classify_wheel,
     gyroscopic_only,
 )
+from ggstab.core.plane import Grid
 from ggstab.exitcodes import ExitStatus
 
 DEBRA = CONFIGS / "debra-delp.toml"

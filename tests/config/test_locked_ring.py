@@ -10,7 +10,7 @@ import pytest
 from helpers import REPO, cli, write
 
 from ggstab.exitcodes import ExitStatus
-from ggstab.output.rows import CsvRows
+from ggstab.output.io.rows import CsvRows
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
 

@@ -13,9 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from ggstab import Region
+from ggstab.core.gyrostat import wheel_cells, wheel_tiles
+from ggstab.core.gyrostat.wheel import _definition, classify_wheel, wheel_conditions
 from ggstab.core.plane import Grid
-from ggstab.core.rigid import wheel_cells, wheel_tiles
-from ggstab.core.rigid.wheel import _definition, classify_wheel, wheel_conditions
 
 
 def _scaled(kr, ky, h):  # type: ignore[no-untyped-def]
@@ -287,7 +287,7 @@ def test_a_wheel_the_fast_paths_cannot_bound_goes_straight_to_the_definition(
     # H = 1e78 overflows the round-off bounds and H = nan has none: the fast paths
     # proved nothing, copied every cell and handed them all to the definition at once
     # (4-5 s and 2 GB for a 4096² map, three times the definition alone).
-    from ggstab.core.rigid import wheel
+    from ggstab.core.gyrostat import wheel
 
     def refuse(*args: object) -> None:
         raise AssertionError("a fast path ran")
@@ -304,7 +304,7 @@ def test_a_wheel_the_fast_paths_cannot_bound_goes_straight_to_the_definition(
 def test_cells_left_to_the_definition_are_resolved_block_by_block() -> None:
     # A wide critical band leaves most cells to the definition: each block's go in
     # their own call, so memory stays a block's, not the whole input's.
-    from ggstab.core.rigid import wheel_cells
+    from ggstab.core.gyrostat import wheel_cells
 
     calls: list[int] = []
 

@@ -7,11 +7,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from ggstab.core.gyrostat.wheel import _definition, classify_wheel
 from ggstab.core.rigid.classifier import CRITICAL_ATOL, _classify_tolerant, classify
 from ggstab.core.rigid.conditions import discriminant_curve_k_R
 from ggstab.core.rigid.geometry import DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX
 from ggstab.core.rigid.regions import Region
-from ggstab.core.rigid.wheel import _definition, classify_wheel
 
 
 def reference(k_r: np.ndarray, k_y: np.ndarray, atol: float = CRITICAL_ATOL) -> np.ndarray:
