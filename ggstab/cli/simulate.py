@@ -137,7 +137,8 @@ def simulate_command(
     """Simulate the nonlinear attitude motion and compare it with linear theory.
 
     Exit 0 if every motion stays bounded and agrees with linear theory, 1 if any
-    is not bounded or disagrees, 2 if a file could not be read or simulated (the others
+    is not bounded or disagrees, 2 if a file could not be read or simulated, or a run
+    stopped on its integrator step budget undecided (the others
     are still reported), 70 on an internal error.
     """
     from rich.console import Console
@@ -218,6 +219,19 @@ def simulate_command(
         final.append(record)
 
     _write(final, sims, captures, fmt, out, plot, plot_kind, junit)
+    # A run stopped on its step budget has no verdict: a resource limit, not physics.
+    for s in sims:
+        if not s.decided:
+            failed = True
+            err.print(
+                rich_text(
+                    f"error: {s.case.source}: not decided (step budget): the integrator "
+                    f"stopped after {s.n_steps} steps, this run's budget; simulate fewer "
+                    "orbits or loosen --rtol",
+                    "red",
+                ),
+                soft_wrap=True,
+            )
     if failed:
         return Outcome.BAD_INPUT
     if not exit_zero and any(not s.passed for s in sims):

@@ -41,7 +41,8 @@ def simulation_record(s: Simulation) -> Record:
     Returns
     -------
     dict
-        ``source, name, error`` (None), ``bounded, agrees_with_linear, integrated,
+        ``source, name, error`` (None), ``bounded`` (None when the run stopped on its
+        step budget undecided: ``motion`` is then ``undecided``), ``agrees_with_linear, integrated,
         max_abs_deg {yaw, pitch, roll}, frequencies_over_omega {pitch, roll_yaw}``
         (None unless bounded), ``growth_over_omega`` (None when bounded, except for a
         body with a wheel or ring dampers, whose measured growth or decay rate it always
@@ -59,7 +60,7 @@ def simulation_record(s: Simulation) -> Record:
         "source": s.case.source,
         "name": s.case.spacecraft.name,
         "error": None,
-        "bounded": s.bounded,
+        "bounded": s.bounded if s.decided else None,
         "motion": s.motion,
         "agrees_with_linear": s.agrees_with_linear,
         "integrated": s.integrated,
@@ -146,6 +147,8 @@ def _verdict(r: Record) -> str:
     if r["error"] is not None:
         return "error"
     motion = str(r["motion"])
+    if motion == "undecided":
+        return "not decided (step budget)"
     agrees = r["agrees_with_linear"]
     return motion + ("" if agrees is None else ", agrees" if agrees else ", DISAGREES")
 
@@ -188,6 +191,8 @@ def simulations_junit(records: Sequence[Record]) -> str:
         name = r["source"] if r["name"] is None else f"{r['source']} ({r['name']})"
         if r["error"] is not None:
             cases.append(TestCase(name, "error", "ConfigError", r["error"], r["error"]))
+        elif r["motion"] == "undecided":  # a resource limit: no verdict to fail on
+            cases.append(TestCase(name, "error", "StepBudget", _verdict(r), r["explanation"]))
         elif not r["bounded"] or r["agrees_with_linear"] is False:
             kind = r["motion"].capitalize() if not r["bounded"] else "Disagreement"
             cases.append(TestCase(name, "failure", kind, _verdict(r), r["explanation"]))

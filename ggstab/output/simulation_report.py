@@ -26,7 +26,10 @@ def _g(x: float | None, digits: int = 6) -> str:
 
 
 def _headline(s: Simulation) -> Text:
-    text = Text(s.motion.upper(), style="bold green" if s.bounded else "bold red")
+    if not s.decided:
+        text = Text("NOT DECIDED (STEP BUDGET)", style="bold yellow")
+    else:
+        text = Text(s.motion.upper(), style="bold green" if s.bounded else "bold red")
     text.append(f"  linear theory: {s.linear_label}", style="dim")
     if s.agrees_with_linear is False:
         text.append("  — DISAGREES WITH LINEAR THEORY", style="bold yellow")

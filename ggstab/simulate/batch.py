@@ -45,7 +45,7 @@ from ggstab.core.motion.gyrostat import gyrostat_growth
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
 from ggstab.core.rigid.roots import mode_summary
 from ggstab.core.types import BoolArray, FloatArray
-from ggstab.simulate.integrate import integrate
+from ggstab.simulate.integrate import DEFAULT_MAX_STEPS, Status, integrate
 from ggstab.simulate.linear import envelope, excited_growth, linear_response
 
 #: Bounded means staying within this multiple of the linear envelope: room for the
@@ -85,9 +85,10 @@ class BatchResult:
     bounded : ndarray of bool, shape (B,)
         Integrated successfully and stayed within the limit.
     tumbling : ndarray of bool, shape (B,)
-        Rotated beyond :data:`TUMBLE_ANGLE_RAD` (or the integration failed). A motion
-        neither bounded nor tumbling grew beyond the linear envelope but stayed
-        within 90°: unstable growth, or strong nonlinear coupling of the modes.
+        Rotated beyond :data:`TUMBLE_ANGLE_RAD` (or the integration failed, other than
+        on its step budget). A motion neither bounded nor tumbling (nor undecided) grew
+        beyond the linear envelope but stayed within 90°: unstable growth, or strong
+        nonlinear coupling of the modes.
     success : ndarray of bool, shape (B,)
         The integrator reached the end of the run.
     max_abs_rad : ndarray, shape (3, B)
@@ -101,6 +102,10 @@ class BatchResult:
         Integrator steps taken.
     status : ndarray of int, shape (B,)
         The integrator's :class:`~ggstab.simulate.integrate.Status` of each case.
+    undecided : ndarray of bool, shape (B,)
+        The integrator stopped on its step budget (``max_steps``) before the motion
+        left the limit: a resource limit, so neither bounded nor not bounded. A run
+        that had already left the limit (or passed 90°) when it stopped is decided.
     linear_growth_over_omega : ndarray, shape (B,), or None
         With a wheel or rings: the largest Re λ over Ω of the linear system with them,
         over the subsystems (pitch, roll–yaw) the start excites
@@ -127,6 +132,7 @@ class BatchResult:
     jacobi_relative_drift: FloatArray
     n_steps: np.ndarray
     status: np.ndarray
+    undecided: BoolArray
     linear_growth_over_omega: FloatArray | None = None
     linear_growth_from_pitch: BoolArray | None = None
     linear_stable: BoolArray | None = None
@@ -171,6 +177,7 @@ def simulate_batch(
     eccentricity: FloatArray | None = None,
     forced_amplitude_rad: FloatArray | None = None,
     forced_pitch_rate: FloatArray | None = None,
+    max_steps: int | np.ndarray = DEFAULT_MAX_STEPS,
 ) -> BatchResult:
     """Simulate B spacecraft from the given starts and judge each against linear theory.
 
@@ -207,6 +214,10 @@ def simulate_batch(
         amplitude (in pitch) is the envelope. Where e > 0 there is no linear
         trajectory (``linear_rad`` is NaN) and no Jacobi integral (the orbit is not
         steady).
+    max_steps : int or ndarray of int, shape (B,)
+        The integrator's step budget of each case
+        (:func:`~ggstab.simulate.budget.step_budget`); a case stopped on it is
+        ``undecided`` unless it had already left the limit.
 
     Returns
     -------
@@ -221,7 +232,9 @@ def simulate_batch(
     y0 = initial_state(
         angles_rad, rates_over_omega, rings0, orbit_rate=model.orbit_rate(np.zeros(n_cases))
     )
-    solution = integrate(model, y0, tau, rtol=rtol, atol=rtol, progress=progress)
+    solution = integrate(
+        model, y0, tau, rtol=rtol, atol=rtol, max_steps=max_steps, progress=progress
+    )
     states = solution.y
     n_samples, _, n_cases = states.shape
     angles = np.empty((n_samples, 3, n_cases))
@@ -280,6 +293,11 @@ def simulate_batch(
     with np.errstate(invalid="ignore"):
         peak = np.max(rotation, axis=0)
         bounded = success & (peak <= limit)
+        # Stopped on the budget: decided only if it had already left the limit (the
+        # samples after the stop are NaN; fmax skips them).
+        reached = np.fmax.reduce(rotation, axis=0)
+        budget = np.asarray(solution.status) == Status.MAX_STEPS
+        undecided = budget & (reached <= limit)
         max_abs = np.max(np.abs(angles), axis=0)
         # The largest change from the start is the larger distance to the run's extremes.
         energy_0 = jacobi_integral(
@@ -300,12 +318,13 @@ def simulate_batch(
         envelope_rad=env,
         limit_rad=limit,
         bounded=bounded,
-        tumbling=~success | ~(peak <= TUMBLE_ANGLE_RAD),
+        tumbling=(~success & ~budget) | (reached > TUMBLE_ANGLE_RAD),
         success=success,
         max_abs_rad=max_abs,
         jacobi_relative_drift=drift,
         n_steps=np.asarray(solution.n_steps),
         status=np.asarray(solution.status),
+        undecided=undecided,
         linear_growth_over_omega=growth,
         linear_stable=stable,
         linear_growth_from_pitch=from_pitch,

@@ -372,11 +372,13 @@ class _Run:
         t_eval: FloatArray,
         rtol: float,
         atol: float,
-        max_steps: int,
+        max_steps: IntArray,
         progress: Callable[[float], None] | None,
     ) -> None:
         n, b = y0.shape
-        self.n, self.rtol, self.atol, self.max_steps = n, rtol, atol, max_steps
+        self.n, self.rtol, self.atol = n, rtol, atol
+        self.budget = max_steps  # (b,): each case's own, so its result is the batch's
+        self.next_budget = int(max_steps.min())  # the smallest budget still running
         self.progress = progress
         self.shared = t_eval.ndim == 1
         pad = np.full((1, *t_eval.shape[1:]), np.inf)
@@ -503,9 +505,14 @@ class _Run:
     def run(self) -> None:
         """Step all running cases until each has finished or failed."""
         while self.n_alive:
-            if self.attempts >= self.max_steps:
-                self._finish(np.flatnonzero(self.alive), Status.MAX_STEPS)
-                break
+            if self.attempts >= self.next_budget:
+                budgets = self.budget[self.gid]
+                self._finish(
+                    np.flatnonzero(self.alive & (budgets <= self.attempts)), Status.MAX_STEPS
+                )
+                if not self.n_alive:
+                    break
+                self.next_budget = int(budgets[self.alive].min())
             self._step()
             if self.progress is not None and time.monotonic() >= self.next_report:
                 self._report()
@@ -704,7 +711,7 @@ def integrate(
     *,
     rtol: float,
     atol: float,
-    max_steps: int = DEFAULT_MAX_STEPS,
+    max_steps: int | IntArray = DEFAULT_MAX_STEPS,
     progress: Callable[[float], None] | None = None,
 ) -> Solution:
     """Integrate a batch of independent cases with per-case adaptive DOP853.
@@ -722,8 +729,10 @@ def integrate(
         do not affect the steps taken.
     rtol, atol : float
         Relative and absolute tolerance of each component (``atol > 0``).
-    max_steps : int
-        Maximum number of step attempts (accepted plus rejected) per case.
+    max_steps : int or IntArray
+        Maximum number of step attempts (accepted plus rejected) per case: one for
+        all, or ``(B,)`` each case's own (a case stops on its own budget, whatever
+        the others', so its result does not depend on its batch).
     progress : callable, optional
         Called about every :data:`PROGRESS_INTERVAL` seconds with the fraction of the
         total time span done (over all cases), non-decreasing, and with 1.0 at the end.
@@ -759,8 +768,11 @@ def integrate(
         raise ValueError("t_eval must be finite and strictly increasing along axis 0")
     if not (np.isfinite(rtol) and rtol >= 0.0 and np.isfinite(atol) and atol > 0.0):
         raise ValueError(f"need rtol >= 0 and atol > 0, both finite; got {rtol=}, {atol=}")
-    if max_steps < 1:
-        raise ValueError(f"max_steps must be at least 1; got {max_steps}")
+    budget = np.broadcast_to(np.asarray(max_steps), (b,)).astype(np.intp)
+    if budget.shape != (b,) or (b and int(budget.min()) < 1):
+        raise ValueError(
+            f"max_steps must be at least 1 for each of the {b} cases; got {max_steps}"
+        )
     if b == 0 or t_eval.shape[0] == 1:
         out = np.repeat(y0[None], t_eval.shape[0], axis=0)
         t_end = np.broadcast_to(t_eval[-1], (b,)).copy()
@@ -769,6 +781,6 @@ def integrate(
             progress(1.0)
         return Solution(out, np.ones(b, dtype=bool), zeros.copy(), t_end, zeros, zeros.copy())
     with np.errstate(all="ignore"):
-        run = _Run(system, y0, t_eval, float(rtol), float(atol), int(max_steps), progress)
+        run = _Run(system, y0, t_eval, float(rtol), float(atol), budget, progress)
         run.run()
     return run.solution()

@@ -28,7 +28,8 @@ from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import GgstabError
 from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times, simulate_batch
-from ggstab.simulate.integrate import DEFAULT_MAX_STEPS, Status
+from ggstab.simulate.budget import MAX_ESTIMATED_STEPS, step_budget, step_estimate
+from ggstab.simulate.integrate import Status
 from ggstab.simulate.measure import growth_rate, tones
 
 #: Samples of one run times spacecraft simulated together, at most: about 280 bytes
@@ -48,6 +49,10 @@ MIN_FIT_SAMPLES = 12
 MAX_FIT_SAMPLES = 8192
 #: ... keeping at least this many per orbit.
 MIN_FIT_PER_ORBIT = 32
+
+
+#: The motion of a run the integrator stopped on its step budget, undecided.
+UNDECIDED = "undecided"
 
 
 class SimulationError(GgstabError):
@@ -76,8 +81,11 @@ class Simulation:
     bounded : bool
         The motion stayed within the limit over the run.
     motion : str
-        ``bounded``; ``growing`` (beyond the linear envelope, within 90°); or
-        ``tumbling`` (beyond 90° from the equilibrium, or the integration failed).
+        ``bounded``; ``growing`` (beyond the linear envelope, within 90°);
+        ``tumbling`` (beyond 90° from the equilibrium, or the integration failed); or
+        ``undecided``: the integrator stopped on its step budget before the motion
+        left the limit (a resource limit, not a verdict; ``bounded`` is then False and
+        :attr:`decided` False).
     integrated : bool
         The integrator reached the end of the run.
     agrees_with_linear : bool or None
@@ -108,6 +116,10 @@ class Simulation:
     gyrostat_linear_stable : bool or None
         With a wheel or ring dampers: no root of that linear system grows; None for a
         rigid body (then ``analysis.stable`` is the linear verdict).
+    max_steps : int
+        The integrator's step budget for this run.
+    estimated_steps : float
+        The steps it was expected to take (:mod:`ggstab.simulate.budget`).
     """
 
     analysis: Analysis
@@ -132,6 +144,8 @@ class Simulation:
     explanation: str
     gyrostat_linear_growth_over_omega: float | None = None
     gyrostat_linear_stable: bool | None = None
+    max_steps: int = 0
+    estimated_steps: float = 0.0
 
     @property
     def case(self) -> Case:
@@ -158,6 +172,11 @@ class Simulation:
     def gyrostat(self) -> bool:
         """The spacecraft has a pitch wheel or ring dampers (simulated with them)."""
         return self.gyrostat_linear_stable is not None
+
+    @property
+    def decided(self) -> bool:
+        """The run has a verdict: it did not stop on its step budget undecided."""
+        return self.motion != UNDECIDED
 
     @property
     def eccentricity(self) -> float:
@@ -224,6 +243,10 @@ class Plan:
     eccentricity: float = 0.0
     forced_amplitude_rad: float = 0.0
     forced_pitch_rate: float = 0.0
+    #: Integrator steps expected (:func:`~ggstab.simulate.budget.step_estimate`) and
+    #: the budget the case may spend (:func:`~ggstab.simulate.budget.step_budget`).
+    estimated_steps: float = 0.0
+    max_steps: int = 1000
 
     @property
     def gyrostat(self) -> bool:
@@ -352,6 +375,20 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
         )
     relative = rates / omega if omega is not None else rates
     eccentricity, amplitude, forced = _forced_libration(analysis)
+    moments = np.asarray(analysis.moments_kg_m2, dtype=np.float64)
+    speed = max(
+        speed,
+        float(nutation_over_omega(wheel, moments)),
+        *ring_rate_over_omega(np.array(damping), np.array(inertia)).tolist(),
+    )
+    estimate = float(step_estimate(settings.orbits, settings.rtol, speed, eccentricity))
+    if estimate > MAX_ESTIMATED_STEPS:
+        raise SimulationError(
+            f"{case.source}: this run needs about {estimate:.3g} integrator steps "
+            f"({settings.orbits:g} orbits at about {estimate / settings.orbits:.3g} steps "
+            f"per orbit, rtol {settings.rtol:g}); the limit is {MAX_ESTIMATED_STEPS:,} "
+            "steps per run: use fewer orbits or a looser --rtol"
+        )
     if forced:
         relative = relative.copy()
         relative[1] += forced
@@ -368,6 +405,8 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
         eccentricity=eccentricity,
         forced_amplitude_rad=amplitude,
         forced_pitch_rate=forced,
+        estimated_steps=estimate,
+        max_steps=int(step_budget(estimate)),
     )
 
 
@@ -508,7 +547,7 @@ def simulate(
 
         batch = run_batch([plans[i] for i in members], n_samples, settings.rtol, report)
         for column, i in enumerate(members):
-            results[i] = _simulation(plans[i].analysis, settings, batch, column)
+            results[i] = _simulation(plans[i], settings, batch, column)
         done += share
     return [results[i] for i in range(len(plans))]
 
@@ -546,6 +585,7 @@ def run_batch(
         progress=progress,
         wheel_over_omega=wheel,
         dampers=dampers,
+        max_steps=np.array([p.max_steps for p in plans], dtype=np.intp),
         **_elliptic(plans),
     )
 
@@ -562,12 +602,14 @@ def _elliptic(plans: Sequence[Plan]) -> dict[str, FloatArray]:
 
 
 def _simulation(
-    analysis: Analysis, settings: SimulationSettings, batch: BatchResult, b: int
+    plan: Plan, settings: SimulationSettings, batch: BatchResult, b: int
 ) -> Simulation:
+    analysis = plan.analysis
     tau = batch.tau[:, b]
     angles = batch.angles_rad[:, :, b].T
     rotation = batch.rotation_rad[:, b]
     bounded = bool(batch.bounded[b])
+    undecided = bool(batch.undecided[b])
     integrated = bool(batch.success[b])
     gyrostat = batch.linear_stable is not None
     stable = bool(batch.linear_stable[b]) if batch.linear_stable is not None else analysis.stable
@@ -612,9 +654,17 @@ def _simulation(
         envelope_rad=batch.envelope_rad[:, b],
         limit_rad=float(batch.limit_rad[b]),
         bounded=bounded,
-        motion="bounded" if bounded else "tumbling" if batch.tumbling[b] else "growing",
+        motion=(
+            "bounded"
+            if bounded
+            else UNDECIDED
+            if undecided
+            else "tumbling"
+            if batch.tumbling[b]
+            else "growing"
+        ),
         integrated=integrated,
-        agrees_with_linear=bool(agrees) if predicted else None,
+        agrees_with_linear=bool(agrees) if predicted and not undecided else None,
         max_abs_rad=batch.max_abs_rad[:, b],
         frequencies_over_omega=frequencies,
         growth_over_omega=growth,
@@ -624,6 +674,8 @@ def _simulation(
         explanation="",
         gyrostat_linear_growth_over_omega=linear_growth,
         gyrostat_linear_stable=stable if gyrostat else None,
+        max_steps=plan.max_steps,
+        estimated_steps=plan.estimated_steps,
     )
     return replace(sim, explanation=_explain(sim))
 
@@ -754,12 +806,26 @@ def _explain_motion(s: Simulation) -> str:
     orbits = s.settings.orbits
     lin = s.analysis
     label = _linear_label(s)
+    peak = math.degrees(float(np.nanmax(s.rotation_rad)))
+    if not s.decided:
+        return (
+            f"Not decided (step budget): the integrator stopped after {s.n_steps} steps, "
+            f"its budget for this run ({s.max_steps}, four times the {s.estimated_steps:.3g} "
+            f"expected), with the rotation from the equilibrium at most {peak:.3g}° so far "
+            f"(limit {math.degrees(s.limit_rad):.3g}°). That is a resource limit, not a "
+            "verdict: the motion is faster than its start suggests; simulate fewer orbits "
+            "or loosen --rtol to see it to the end."
+        )
+    if s.integrator_status is Status.MAX_STEPS:
+        where = "beyond 90°" if s.motion == "tumbling" else "beyond the limit"
+        return (
+            f"{s.motion.capitalize()}: the rotation from the equilibrium reached {peak:.3g}° "
+            f"({where}) before the integrator stopped on its step budget of "
+            f"{s.max_steps} steps."
+        )
     if not s.integrated:
         why = (
-            f"it took more than {DEFAULT_MAX_STEPS} steps (the motion is too fast for "
-            "this run length: a spin, not a libration)"
-            if s.integrator_status is Status.MAX_STEPS
-            else "the step size collapsed or the state became non-finite (the motion "
+            "the step size collapsed or the state became non-finite (the motion "
             "became too fast to follow at this tolerance)"
         )
         return f"Tumbling: the integration stopped before the end of the run: {why}."

@@ -294,7 +294,27 @@ def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, li
                     "interval; simulate longer or sample more often",
                 )
             )
+    issues.extend(_step_issues(settings, omega))
     return SweepSimulation(settings, angles, rates, spacing, n_samples), issues
+
+
+def _step_issues(settings: SimulationSettings, omega: float | None) -> list[ConfigIssue]:
+    """Refuse a run each case would need more integrator steps for than the limit."""
+    from ggstab.simulate.budget import MAX_ESTIMATED_STEPS, step_estimate
+
+    speed = math.hypot(*settings.rates_rad_s) / omega if omega else 0.0
+    estimate = float(step_estimate(settings.orbits, settings.rtol, speed))
+    if estimate <= MAX_ESTIMATED_STEPS:
+        return []
+    return [
+        ConfigIssue(
+            "simulation.orbits",
+            f"each case needs about {estimate:.3g} integrator steps ({settings.orbits:g} "
+            f"orbits at about {estimate / settings.orbits:.3g} steps per orbit, rtol "
+            f"{settings.rtol:g}); the limit is {MAX_ESTIMATED_STEPS:,} steps per case: "
+            "use fewer orbits or a looser rtol",
+        )
+    ]
 
 
 def _triple(values: list[float]) -> tuple[float, float, float]:

@@ -64,13 +64,16 @@ def simulate_chunk(
         :data:`COLUMNS`. ``sim_bounded`` and ``sim_agrees_with_linear`` are masked
         boolean arrays: masked (an empty cell) for a case that is not a body, and
         ``sim_agrees_with_linear`` also where linear theory is critical and so makes
-        no prediction. The angles (largest |yaw|, |pitch|, |roll| and rotation from
+        no prediction, and both where the integrator stopped on the case's step budget
+        (:mod:`ggstab.simulate.budget`) before the motion left its limit: a resource
+        limit, not a verdict. The angles (largest |yaw|, |pitch|, |roll| and rotation from
         the equilibrium over the run, degrees) and the Jacobi drift are NaN where
         not simulated (and NaN too where the integrator gave no trajectory).
     """
     # Imported here: a sweep without [simulation] never loads the integrator.
     from ggstab.simulate.batch import agrees_with_linear, sample_times, simulate_batch
-    from ggstab.simulate.run import librating
+    from ggstab.simulate.budget import step_budget, step_estimate
+    from ggstab.simulate.run import librating, nutation_over_omega
 
     sim = spec.simulation
     assert sim is not None
@@ -115,6 +118,13 @@ def simulate_chunk(
         axes = np.array(sc.flight_damper_axes())
         dampers = RingDampers(axes, rings[0][:, keep], rings[1][:, keep])
     codes = cols["region_code"][run]
+    # Each case's step budget from its own speed (so a row does not depend on its chunk).
+    speed = np.sqrt(np.sum(np.square(rates), axis=0))
+    if wheel is not None:
+        speed = np.fmax(speed, nutation_over_omega(wheel, moments.T))
+    if ring_rates is not None and np.size(ring_rates):
+        speed = np.fmax(speed, np.max(ring_rates[:, keep], axis=0))
+    budget = step_budget(step_estimate(sim.settings.orbits, sim.settings.rtol, speed))
     result = simulate_batch(
         moments=moments,
         ratios=(cols["k_R"][run], cols["k_Y"][run], cols["k_P"][run]),
@@ -126,16 +136,19 @@ def simulate_chunk(
         progress=progress,
         wheel_over_omega=wheel,
         dampers=dampers,
+        max_steps=budget,
     )
     bounded = np.asarray(result.bounded, dtype=bool)
-    out["sim_bounded"][run] = bounded
+    # A case stopped on its step budget has no verdict: its cells stay empty.
+    decided = ~np.asarray(result.undecided, dtype=bool)
+    out["sim_bounded"][run[decided]] = bounded[decided]
     agrees, predicted = agrees_with_linear(
         bounded,
         np.asarray(cols["stable"], dtype=bool)[run],
         codes == Region.CRITICAL,
         result.envelope_rad,
     )
-    out["sim_agrees_with_linear"][run[predicted]] = agrees[predicted]
+    out["sim_agrees_with_linear"][run[predicted & decided]] = agrees[predicted & decided]
     with np.errstate(invalid="ignore"):
         for k, name in enumerate(ANGLE_COLUMNS):
             out[name][run] = np.degrees(result.max_abs_rad[k])
