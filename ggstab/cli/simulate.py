@@ -332,6 +332,8 @@ def _capture_record(c: Capture) -> Record:
         "axis": c.axis,
         "bounded_deg": num(c.bounded_deg),
         "unbounded_deg": num(c.unbounded_deg),
+        "bounded_intervals_deg": [[num(lo), num(hi)] for lo, hi in c.bounded_intervals_deg],
+        "undecided_deg": [num(a) for a in c.undecided_deg],
         "simulations": c.simulations,
     }
 

@@ -120,6 +120,9 @@ def render_simulation(s: Simulation, console: Console) -> None:
 def render_capture(captures: Sequence[Capture], console: Console) -> None:
     """Print the capture search results of one spacecraft.
 
+    The first transition from 0° (the capture angle), and the whole bounded set found,
+    since boundedness need not be monotone in the initial angle.
+
     Parameters
     ----------
     captures : sequence of Capture
@@ -135,15 +138,39 @@ def render_capture(captures: Sequence[Capture], console: Console) -> None:
     t.add_column("axis")
     t.add_column("bounded up to (°)", justify="right")
     t.add_column("not bounded from (°)", justify="right")
+    t.add_column("bounded set (°)")
     t.add_column("runs", justify="right")
     for c in captures:
         t.add_row(
             c.axis,
             "none (0° is not)" if c.bounded_deg is None else f"{c.bounded_deg:.4g}",
-            f"above {MAX_ANGLE_DEG:g} (none found)"
-            if c.unbounded_deg is None
-            else f"{c.unbounded_deg:.4g}",
+            _first_end(c),
+            _intervals(c),
             str(c.simulations),
         )
     console.print(t)
+    for c in captures:
+        if c.undecided_deg:
+            angles = ", ".join(f"{a:.4g}°" for a in c.undecided_deg[:8])
+            more = f" and {len(c.undecided_deg) - 8} more" if len(c.undecided_deg) > 8 else ""
+            console.print(
+                f"{c.axis}: not decided (step budget) from {angles}{more}: the integrator "
+                "stopped on its step budget, which is a resource limit, not a verdict."
+            )
     console.print()
+
+
+def _first_end(c: Capture) -> str:
+    if c.unbounded_deg is not None:
+        return f"{c.unbounded_deg:.4g}"
+    if c.bounded_deg == MAX_ANGLE_DEG:
+        return f"above {MAX_ANGLE_DEG:g} (none found)"
+    return "not decided (step budget)"
+
+
+def _intervals(c: Capture) -> str:
+    if not c.bounded_intervals_deg:
+        return "none"
+    return ", ".join(
+        f"{lo:.4g}" if lo == hi else f"{lo:.4g}–{hi:.4g}" for lo, hi in c.bounded_intervals_deg
+    )

@@ -1,16 +1,29 @@
-"""Capture analysis: the largest initial angle on an axis from which the motion stays bounded.
+"""Capture analysis: the initial angles on an axis from which the motion stays bounded.
 
 A deployment or separation leaves the spacecraft some angle from the equilibrium;
-how large may it be? The search simulates a spacecraft from growing initial angles
-on one axis (the other angles and the rates as in the start given) and narrows the
-first step from bounded to tumbling by multisection: each round simulates
-:data:`POINTS_PER_ROUND` angles inside the current bracket as one vectorized batch,
-so a search of 0.1° over [0°, 89°] takes four rounds.
+how large may it be? Boundedness is not monotone in the initial angle: near a
+separatrix, or where a large libration's amplitude-dependent frequency meets a
+resonance, the motion can tumble from one angle and stay bounded from a larger one
+(Psiaki's body tumbles from about 15° of pitch and is bounded again from about 27°;
+README, "Capture analysis"). So the search does not bisect one bracket:
 
-Boundedness need not be monotone in the initial angle (near a separatrix the motion
-can be chaotic): the result is the first transition found from 0° (README, "Capture
-analysis"). From 90° on any axis the body is nearer another equilibrium than this one,
-so the search stops at 89°.
+1. **Scan.** :data:`SCAN_POINTS` angles evenly over [0°, :data:`MAX_ANGLE_DEG`] are
+   simulated as one vectorized batch (with the other angles and the rates as started).
+2. **Refine.** Every pair of neighbouring angles with different outcomes is a
+   transition; each round simulates :data:`POINTS_PER_ROUND` angles inside every
+   transition wider than :data:`RESOLUTION_DEG`, all in one batch, and the new
+   neighbours with different outcomes are the next round's transitions (so a
+   transition that splits into several is followed in each part).
+
+The result is the bounded set as intervals of sampled angles, each end within
+:data:`RESOLUTION_DEG` of the sampled angle beyond it, and the first transition from
+0°, which is the capture angle the README reports. Features of the bounded set
+narrower than the scan's spacing (0.9°) can be missed: a scan is a sample, not a proof.
+
+A run the integrator stopped on its step budget decides nothing (a resource limit,
+not physics): its angle is listed as undecided, and it breaks the bounded intervals
+and the first transition without counting as not bounded. From 90° on any axis the
+body is nearer another equilibrium than this one, so the search stops at 89°.
 """
 
 from __future__ import annotations
@@ -29,10 +42,20 @@ CAPTURE_AXES = ("yaw", "pitch", "roll")
 #: Upper end of the search (deg): a start 90° or more from the equilibrium is nearer
 #: another one.
 MAX_ANGLE_DEG = 89.0
-#: The search stops when the bracket is narrower than this (deg).
+#: Transitions are refined until their bracket is at most this wide (deg).
 RESOLUTION_DEG = 0.1
-#: Angles simulated together in each round.
+#: Angles of the first scan, evenly over [0°, MAX_ANGLE_DEG] (89/99 ≈ 0.9° apart: one
+#: refinement round of POINTS_PER_ROUND brings a transition to 0.0999°).
+SCAN_POINTS = 100
+#: Angles simulated inside each transition per refinement round.
 POINTS_PER_ROUND = 8
+
+#: Outcomes of one trial run.
+BOUNDED, NOT_BOUNDED, UNDECIDED = 1, 0, -1
+
+#: Simulates trials: for each search, the angles (deg) to try; returns an outcome code
+#: (:data:`BOUNDED`, :data:`NOT_BOUNDED`, :data:`UNDECIDED`) per angle.
+Trials = Callable[[Sequence[np.ndarray]], list[np.ndarray]]
 
 
 @dataclass(frozen=True)
@@ -44,18 +67,29 @@ class Capture:
     axis : str
         ``yaw``, ``pitch`` or ``roll``.
     bounded_deg : float or None
-        Largest initial angle found bounded (None if even 0° tumbles).
+        First transition from 0°: the largest angle found bounded with every sampled
+        angle below it bounded too (None if 0° is not bounded).
     unbounded_deg : float or None
-        Smallest initial angle found not bounded above it (None if every angle up to
-        :data:`MAX_ANGLE_DEG` stayed bounded).
+        The sampled angle just above ``bounded_deg``, found not bounded (None if every
+        angle up to :data:`MAX_ANGLE_DEG` stayed bounded, or if that run was
+        undecided).
     simulations : int
         Runs simulated.
+    bounded_intervals_deg : tuple of (float, float)
+        The bounded set: maximal runs of sampled angles that stayed bounded, as
+        (first, last) angle, ascending. An end other than 0° or
+        :data:`MAX_ANGLE_DEG` is within :data:`RESOLUTION_DEG` of a sampled angle
+        that is not bounded (or undecided).
+    undecided_deg : tuple of float
+        Angles whose runs stopped on the integrator's step budget (no verdict).
     """
 
     axis: str
     bounded_deg: float | None
     unbounded_deg: float | None
     simulations: int
+    bounded_intervals_deg: tuple[tuple[float, float], ...] = ()
+    undecided_deg: tuple[float, ...] = ()
 
 
 def capture(
@@ -64,7 +98,7 @@ def capture(
     axes: Sequence[str],
     progress: Callable[[float], None] | None = None,
 ) -> list[list[Capture]]:
-    """Search the capture angle of each planned spacecraft on each axis.
+    """Search the bounded initial angles of each planned spacecraft on each axis.
 
     Parameters
     ----------
@@ -83,52 +117,104 @@ def capture(
         ``result[i][j]`` for plan i and axis j.
     """
     searches = [(p, CAPTURE_AXES.index(a)) for p in plans for a in axes]
-    n = len(searches)
-    rounds = math.ceil(math.log(MAX_ANGLE_DEG / RESOLUTION_DEG) / math.log(POINTS_PER_ROUND + 1))
-    ends = _bounded(searches, [np.array([0.0, MAX_ANGLE_DEG])] * n, settings.rtol)
-    start_bounded = np.array([e[0] for e in ends])
-    end_tumbles = np.array([not e[1] for e in ends])
-    lo, hi = np.zeros(n), np.full(n, MAX_ANGLE_DEG)
-    count = np.full(n, 2)
-    for r in range(rounds):
-        if progress is not None:
-            progress(r / (rounds + 1))
-        active = np.nonzero(start_bounded & end_tumbles & (hi - lo > RESOLUTION_DEG))[0]
-        if active.size == 0:
-            break
-        trials = [np.linspace(lo[i], hi[i], POINTS_PER_ROUND + 2)[1:-1] for i in active]
-        for i, angles, ok in zip(
-            active,
-            trials,
-            _bounded([searches[i] for i in active], trials, settings.rtol),
-            strict=True,
-        ):
-            count[i] += len(angles)
-            tumbling = np.nonzero(~ok)[0]
-            if tumbling.size == 0:
-                lo[i] = angles[-1]
-                continue
-            j = int(tumbling[0])
-            hi[i] = angles[j]
-            if j > 0:
-                lo[i] = angles[j - 1]
-    if progress is not None:
-        progress(1.0)
+
+    def trials(angles: Sequence[np.ndarray]) -> list[np.ndarray]:
+        return _outcomes(searches, angles, settings.rtol)
+
+    found = search(len(searches), trials, progress)
     out = [
-        Capture(
-            axis=CAPTURE_AXES[axis],
-            bounded_deg=(
-                (float(lo[i]) if end_tumbles[i] else MAX_ANGLE_DEG) if start_bounded[i] else None
-            ),
-            unbounded_deg=(float(hi[i]) if end_tumbles[i] else None) if start_bounded[i] else 0.0,
-            simulations=int(count[i]),
-        )
-        for i, (_, axis) in enumerate(searches)
+        replace(c, axis=CAPTURE_AXES[axis]) for c, (_, axis) in zip(found, searches, strict=True)
     ]
     return [out[i * len(axes) : (i + 1) * len(axes)] for i in range(len(plans))]
 
 
-def _bounded(
+def search(
+    n: int, trials: Trials, progress: Callable[[float], None] | None = None
+) -> list[Capture]:
+    """Scan and refine ``n`` searches over [0°, :data:`MAX_ANGLE_DEG`] together.
+
+    Parameters
+    ----------
+    n : int
+        Number of searches.
+    trials : callable
+        Given one array of angles (deg) per search, returns their outcomes (see
+        :data:`Trials`); called once per round with every search's angles.
+    progress : callable, optional
+        Called with the fraction of the rounds done.
+
+    Returns
+    -------
+    list of Capture
+        One per search, with ``axis`` empty (the caller names it).
+
+    Examples
+    --------
+    A bounded set of two intervals, [0°, 20°] and [40°, 60°]:
+
+    >>> import numpy as np
+    >>> inside = lambda a: ((a <= 20.0) | ((a >= 40.0) & (a <= 60.0))).astype(int)
+    >>> (c,) = search(1, lambda angles: [inside(a) for a in angles])
+    >>> c.bounded_deg <= 20.0 < c.unbounded_deg <= c.bounded_deg + RESOLUTION_DEG
+    True
+    >>> [(round(lo, 1), round(hi, 1)) for lo, hi in c.bounded_intervals_deg]
+    [(0.0, 20.0), (40.0, 60.0)]
+    """
+    rounds = math.ceil(
+        math.log(MAX_ANGLE_DEG / (SCAN_POINTS - 1) / RESOLUTION_DEG)
+        / math.log(POINTS_PER_ROUND + 1)
+    )
+    angles = [np.linspace(0.0, MAX_ANGLE_DEG, SCAN_POINTS) for _ in range(n)]
+    codes = trials(angles)
+    for r in range(rounds):
+        if progress is not None:
+            progress((r + 1) / (rounds + 1))
+        # Every transition still wider than the resolution, in every search, at once.
+        new: list[np.ndarray] = []
+        for a, c in zip(angles, codes, strict=True):
+            edges = np.flatnonzero((c[1:] != c[:-1]) & (np.diff(a) > RESOLUTION_DEG))
+            inner = [np.linspace(a[k], a[k + 1], POINTS_PER_ROUND + 2)[1:-1] for k in edges]
+            new.append(np.concatenate(inner) if inner else np.empty(0))
+        if not any(t.size for t in new):
+            break
+        for i, (t, c) in enumerate(zip(new, trials(new), strict=True)):
+            merged = np.concatenate([angles[i], t])
+            order = np.argsort(merged, kind="stable")
+            angles[i], codes[i] = merged[order], np.concatenate([codes[i], c])[order]
+    if progress is not None:
+        progress(1.0)
+    return [_result(a, np.asarray(c)) for a, c in zip(angles, codes, strict=True)]
+
+
+def _result(angles: np.ndarray, codes: np.ndarray) -> Capture:
+    bounded = codes == BOUNDED
+    # Maximal runs of bounded samples: starts where a run begins, ends where it stops.
+    padded = np.concatenate([[False], bounded, [False]])
+    starts = np.flatnonzero(padded[1:-1] & ~padded[:-2])
+    ends = np.flatnonzero(padded[1:-1] & ~padded[2:])
+    intervals = tuple(
+        (float(angles[s]), float(angles[e])) for s, e in zip(starts, ends, strict=True)
+    )
+    first: float | None = None
+    beyond: float | None = None
+    if bounded[0]:
+        last = int(ends[0])
+        first = float(angles[last])
+        if last + 1 < angles.size and codes[last + 1] == NOT_BOUNDED:
+            beyond = float(angles[last + 1])
+    elif codes[0] == NOT_BOUNDED:
+        beyond = 0.0
+    return Capture(
+        axis="",
+        bounded_deg=first,
+        unbounded_deg=beyond,
+        simulations=int(angles.size),
+        bounded_intervals_deg=intervals,
+        undecided_deg=tuple(float(a) for a in angles[codes == UNDECIDED]),
+    )
+
+
+def _outcomes(
     searches: Sequence[tuple[Plan, int]], trials: Sequence[np.ndarray], rtol: float
 ) -> list[np.ndarray]:
     # Every trial of every search in one batch per sample count.
@@ -141,8 +227,11 @@ def _bounded(
     by_samples: dict[int, list[int]] = {}
     for k, run in enumerate(runs):
         by_samples.setdefault(run.n_samples, []).append(k)
-    ok = np.empty(len(runs), dtype=bool)
+    out = np.empty(len(runs), dtype=np.int8)
     for n_samples, members in by_samples.items():
-        ok[members] = run_batch([runs[k] for k in members], n_samples, rtol).bounded
+        batch = run_batch([runs[k] for k in members], n_samples, rtol)
+        out[members] = np.where(
+            batch.undecided, UNDECIDED, np.where(batch.bounded, BOUNDED, NOT_BOUNDED)
+        )
     split = np.cumsum([len(t) for t in trials])[:-1]
-    return list(np.split(ok, split))
+    return list(np.split(out, split))
