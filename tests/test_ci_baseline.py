@@ -396,3 +396,33 @@ def test_a_file_given_twice_in_the_baseline_has_not_vanished(
     assert code == 0
     assert doc["results"][0]["baseline"]["status"] == "unchanged"
     assert doc["baseline"]["vanished"] == []
+
+
+def test_sweep_github_annotates_a_moved_crossing_as_the_table_reports_it(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # The roll moment grows: the pitch moment where the body leaves the Lagrange region
+    # (I2 = I1) moves with it, and -f github says so (it annotated only failures, so a
+    # moved crossing left no trace in a pull request).
+    spec = write(tmp_path, "spec.toml", SPEC.format(start=80.0))
+    _, first = sweep_json(capsys, spec)
+    assert first["crossings"]
+    base = write(tmp_path, "base.json", json.dumps(first))
+    write(tmp_path, "spec.toml", SPEC.format(start=80.0).replace("[95.0,", "[97.0,"))
+    _, now = sweep_json(capsys, spec, "--baseline", base)
+    assert [c["status"] for c in now["baseline"]["crossings"]] == ["moved"] * len(
+        first["crossings"]
+    )
+    from ggstab.output.baseline import sweep_lines
+
+    moved = [line for line in sweep_lines(now) if " moved: " in line]  # the table's lines
+    assert moved
+    table = cli(capsys, "sweep", spec, "-q", "--baseline", base)
+    assert all(" ".join(line.split()) in " ".join(table.out.split()) for line in moved)
+    r = cli(capsys, "sweep", spec, "-q", "-f", "github", "--baseline", base)
+    assert r.code == 0
+    notices = [line for line in r.out.splitlines() if line.startswith("::notice")]
+    assert len(notices) == len(moved)
+    for text, notice in zip(moved, notices, strict=True):
+        assert "crossing moved since the baseline" in notice
+        assert notice.endswith("since the baseline: " + text)

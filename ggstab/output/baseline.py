@@ -619,13 +619,25 @@ def sweep_lines(record: Record) -> list[str]:
             continue
         delta = "" if v["change"] is None else f" ({v['change']:+.4g})"
         lines.append(f"{label}: {_g(v['from'])} -> {_g(v['to'])}{delta}")
-    for c in b["crossings"]:
+    lines += [line for _, line in crossing_lines(record)]
+    lines += [f"FAILED: {f}" for f in b["failures"]]
+    return lines
+
+
+def crossing_lines(record: Record) -> list[tuple[Record, str]]:
+    """Return each crossing that changed since the baseline, with its line in words.
+
+    New, vanished and moved crossings (``moved``: where along each parameter it was and
+    is); unchanged ones are left out. Every format (table, Markdown, GitHub
+    annotations) says them in these words.
+    """
+    out = []
+    for c in record["baseline"]["crossings"]:
         if c["status"] == "unchanged":
             continue
         if c["status"] == "moved":
             at = ", ".join(f"{k} {_g(m['from'])} -> {_g(m['to'])}" for k, m in c["at"].items())
         else:
             at = ", ".join(f"{k} = {_g(v)}" for k, v in c["at"].items())
-        lines.append(f"crossing {c['from']} -> {c['to']} {c['status']}: {at}")
-    lines += [f"FAILED: {f}" for f in b["failures"]]
-    return lines
+        out.append((c, f"crossing {c['from']} -> {c['to']} {c['status']}: {at}"))
+    return out

@@ -28,7 +28,7 @@ from typing import Any
 from ggstab.assess.analysis import SMALL_MARGIN
 from ggstab.config.locate import MASS_KEYS, KeyLines
 from ggstab.errors import ConfigIssue, OutputError
-from ggstab.output.baseline import CheckComparison, change_line, verdict
+from ggstab.output.baseline import CheckComparison, change_line, crossing_lines, verdict
 from ggstab.output.records import Record
 from ggstab.output.text import visible
 
@@ -310,7 +310,10 @@ _REQUIREMENT_KEYS = (
 
 
 def sweep_annotations(record: Record, lines: KeyLines, *, workspace: str | None = None) -> str:
-    """Return the workflow commands of a sweep: the requirement, the baseline failures.
+    """Return the workflow commands of a sweep: the requirement, the baseline changes.
+
+    Errors for a requirement not met and for the baseline comparison's failures;
+    notices for crossings that moved, appeared or vanished since the baseline.
 
     Parameters
     ----------
@@ -351,6 +354,20 @@ def sweep_annotations(record: Record, lines: KeyLines, *, workspace: str | None 
         out += [
             command("error", f, file=file, line=line, title=f"{TITLE}: worse than the baseline")
             for f in b["failures"]
+        ]
+        # Crossings that moved, appeared or vanished, as the table reports them; a new
+        # crossing under --max-margin-drop is a failure, annotated above as an error.
+        gated = b.get("max_margin_drop") is not None
+        out += [
+            command(
+                "notice",
+                f"{name}: since the baseline: {text}",
+                file=file,
+                line=line,
+                title=f"{TITLE}: crossing {c['status']} since the baseline",
+            )
+            for c, text in crossing_lines(record)
+            if not (gated and c["status"] == "new")
         ]
     return "".join(line + "\n" for line in out)
 
