@@ -89,9 +89,25 @@ def _disc_on_edge(k_y: float) -> float:
     return float(conditions(-1.0, k_y).discriminant)
 
 
+# The physics reference's decimals of the two vertices (7 decimals: each stands for
+# the interval of half a unit in the last place about it).
+PHYSICS_MD_DIAGONAL = -0.1458980
+PHYSICS_MD_EDGE = -0.0505103
+HALF_ULP_7 = 5e-8
+
+
 def test_physics_md_decimals_of_vertices():
-    np.testing.assert_allclose(DIAGONAL_VERTEX, -0.1458980, rtol=0, atol=5e-8)
-    np.testing.assert_allclose(EDGE_VERTEX, -0.0505103, rtol=0, atol=5e-8)
+    # The core's boundary, not the test's own constants: its discriminant changes sign,
+    # and its classifier changes region, inside each decimal's rounding interval, and
+    # the vertices the core's geometry draws round to the same decimals.
+    lo, hi = PHYSICS_MD_DIAGONAL - HALF_ULP_7, PHYSICS_MD_DIAGONAL + HALF_ULP_7
+    assert _disc_on_diagonal(hi) > 0.0 > _disc_on_diagonal(lo)
+    assert classify(lo, lo) != classify(hi, hi)
+    lo, hi = PHYSICS_MD_EDGE - HALF_ULP_7, PHYSICS_MD_EDGE + HALF_ULP_7
+    assert _disc_on_edge(hi) > 0.0 > _disc_on_edge(lo)
+    assert classify(-1.0 + 1e-12, lo) != classify(-1.0 + 1e-12, hi)
+    assert round(DEBRA_DELP_DIAGONAL_VERTEX, 7) == PHYSICS_MD_DIAGONAL
+    assert round(DEBRA_DELP_EDGE_VERTEX, 7) == PHYSICS_MD_EDGE
 
 
 def test_diagonal_vertex_is_a_zero_of_the_discriminant():

@@ -71,9 +71,34 @@ def test_a_circular_config_has_no_eccentric_record_and_a_zero_start_is_still_ref
     assert refused.code == 2 and "nothing to simulate" in refused.err
 
 
+def _linear_lines(fig: object) -> list[object]:
+    """Return the dashed linear-theory lines drawn in a figure's panels."""
+    from matplotlib.colors import same_color
+
+    from ggstab.output.figures.trajectory import LINEAR_COLOUR
+
+    return [
+        line
+        for ax in fig.axes  # type: ignore[attr-defined]
+        for line in ax.get_lines()
+        if same_color(line.get_color(), LINEAR_COLOUR) and line.get_linestyle() == "--"
+    ]
+
+
 def test_the_figure_of_an_elliptic_run_has_no_linear_line(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
+    from ggstab.config import load_case
+    from ggstab.domain import SimulationSettings
+    from ggstab.output.figures.trajectory import trajectory_figure
+    from ggstab.simulate.run import simulate_cases
+
+    settings = SimulationSettings(orbits=5.0)
+    (band,) = simulate_cases([load_case(str(BAND))], settings)
+    assert not _linear_lines(trajectory_figure([band]))
+    # The same look finds the line where there is one: a circular orbit's run.
+    (circular,) = simulate_cases([load_case(str(REPO / "configs" / "psiaki.toml"))], settings)
+    assert len(_linear_lines(trajectory_figure([circular]))) == 3  # yaw, pitch, roll
     out = tmp_path / "band.png"
     r = cli(capsys, "simulate", BAND, "--orbits", "5", "--plot", out, "-q")
     assert r.code in (0, 1) and out.stat().st_size > 10_000
