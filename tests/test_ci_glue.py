@@ -84,45 +84,45 @@ def test_hook_entry_as_pre_commit_runs_it(tmp_path: Path) -> None:
     assert run(["pyproject.toml"]).returncode == 0  # nothing to check
 
 
-@pytest.mark.slow
 @pytest.mark.skipif(shutil.which("git") is None, reason="pre-commit needs git")
-def test_pre_commit_try_repo(tmp_path: Path) -> None:
-    """pre-commit itself installs the hook from this repository and runs it.
+def test_pre_commit_runs_the_hook_definition_offline(tmp_path: Path) -> None:
+    """pre-commit itself runs the shipped hook definition on a project, offline.
 
-    pip installs ggstab into the hook's environment from the configured index (as
-    for this environment): no network beyond what installing the tests needed.
+    The manifest's hook (id, entry, args, file types, everything pre-commit reads) is
+    configured as a ``local`` repository with ``language: system``, so pre-commit
+    selects the files, builds the command line and judges the exit code as it does for
+    users, but installs nothing: the ``ggstab`` it runs is this environment's (its
+    directory first on PATH). ``language: python`` would pip-install ggstab from the
+    package index into a fresh environment, and no test reaches the network.
     """
-    if subprocess.run(
-        ["git", "-C", str(REPO), "rev-parse"], capture_output=True, check=False
-    ).returncode:
-        pytest.skip("not a git checkout (try-repo clones the repository)")
+    hook = {k: v for k, v in _hook().items() if v not in (None, [], "")}
+    hook["language"] = "system"
     proj = _project(tmp_path)
+    config = {"repos": [{"repo": "local", "hooks": [hook]}]}
+    write(proj, ".pre-commit-config.yaml", yaml.safe_dump(config, sort_keys=False))
     git = ["git", "-c", "user.name=t", "-c", "user.email=t@example.com"]
     subprocess.run([*git, "init", "-q"], cwd=proj, check=True)
+    write(proj, "bad.toml", PITCH_UNSTABLE)
     subprocess.run([*git, "add", "."], cwd=proj, check=True)
     env = _env(PRE_COMMIT_HOME=str(tmp_path / "cache"), PRE_COMMIT_COLOR="never")
 
-    def try_repo(*files: str) -> subprocess.CompletedProcess[str]:
-        argv = [sys.executable, "-m", "pre_commit", "try-repo", str(REPO), "ggstab-check"]
+    def run(*files: str) -> subprocess.CompletedProcess[str]:
+        argv = [sys.executable, "-m", "pre_commit", "run", hook["id"], "--files", *files]
         return subprocess.run(
-            [*argv, "--files", *files],
-            cwd=proj,
-            env=env,
-            capture_output=True,
-            text=True,
-            check=False,
-            timeout=900,
+            argv, cwd=proj, env=env, capture_output=True, text=True, check=False, timeout=300
         )
 
-    # One run (each try-repo of a changed tree installs the hook afresh): the
-    # unstable config fails it, the TOML files without [spacecraft] are skipped.
-    write(proj, "bad.toml", PITCH_UNSTABLE)
-    subprocess.run([*git, "add", "bad.toml"], cwd=proj, check=True)
-    r = try_repo("good.toml", "pyproject.toml", "sweep.toml", "bad.toml")
+    # The unstable config fails the hook; the TOML files without [spacecraft] are
+    # handed to it and skipped; a file that is not TOML is not handed to it at all.
+    r = run("good.toml", "pyproject.toml", "sweep.toml", "notes.md", "bad.toml")
     assert r.returncode == 1, r.stdout + r.stderr
     assert re.search(r"ggstab check .*Failed", r.stdout) and "exit code: 1" in r.stdout
     assert "bad.toml" in r.stdout and "good.toml" in r.stdout
     assert "pyproject" not in r.stdout.split("Failed", 1)[1]
+    assert "notes.md" not in r.stdout
+    r = run("good.toml", "pyproject.toml")
+    assert r.returncode == 0 and "Passed" in r.stdout, r.stdout + r.stderr
+    assert not list((tmp_path / "cache").glob("**/py_env-*"))  # nothing was installed
 
 
 # --- the GitHub Action -------------------------------------------------------------------
