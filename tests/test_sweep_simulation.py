@@ -177,9 +177,15 @@ rates_deg_s = [0.0, 0.5, 0.0]
             "interval; simulate longer or sample more often",
         ),
         (
-            "[simulation]\norbits = 1e6\n",
-            "simulation: 100000001 samples per case (1e+06 orbits, 100 per orbit); at most "
+            "[simulation]\norbits = 3000\nsamples_per_orbit = 1000\n",
+            "simulation: 3000001 samples per case (3000 orbits, 1000 per orbit); at most "
             f"{MAX_SAMPLE_POINTS}: use fewer orbits or a longer sample interval",
+        ),
+        (
+            "[simulation]\norbits = 1e5\nsamples_per_orbit = 1\n",
+            "simulation.orbits: each case needs about 5.33e+06 integrator steps (100000 "
+            "orbits at about 53.3 steps per orbit, rtol 1e-10); the limit is 1,000,000 "
+            "steps per case: use fewer orbits or a looser rtol",
         ),
         (
             "[simulation]\nsamples_per_orbit = 10000000000\n",
