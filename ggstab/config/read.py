@@ -213,6 +213,31 @@ def read_toml(source: str) -> dict[str, Any]:
             f"not UTF-8 text (at line {line}, column {column}, byte {exc.start}); "
             "TOML files must be UTF-8",
         ) from None
+    return parse_toml(text, source)
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """Parse TOML text with the checks of :func:`read_toml` (size, nesting, messages).
+
+    Parameters
+    ----------
+    text : str
+        The document.
+    source : str
+        What to call it in messages (a path, or e.g. ``<string>``).
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    ConfigError
+        For text longer than :data:`MAX_CONFIG_BYTES` (UTF-8), invalid TOML or absurd
+        nesting.
+    """
+    if len(text) > MAX_CONFIG_BYTES or len(text.encode("utf-8")) > MAX_CONFIG_BYTES:
+        raise _refuse(source, f"more than {MAX_CONFIG_BYTES} bytes; no config needs that")
     deep_line = _deep_line(text)
     if deep_line is not None:
         raise _refuse(source, f"line {deep_line}: {_too_deep()}")

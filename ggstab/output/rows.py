@@ -20,9 +20,14 @@ _IDENTIFIERS = np.array([REGIONS[Region(c)].identifier for c in range(len(Region
 _STABILITY = np.array([Stability(c).identifier for c in range(len(Stability))])
 
 
-def _table(
+def row_table(
     start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
 ) -> dict[str, np.ndarray]:
+    """Return a chunk of sweep rows as named columns, as every row format writes them.
+
+    ``case`` (from ``start``), the parameter values, the evaluated columns, and beside
+    ``region_code`` and ``stability_code`` their identifiers.
+    """
     n = len(cols["region_code"])
     table: dict[str, np.ndarray] = {"case": np.arange(start, start + n), **values}
     for name, col in cols.items():
@@ -67,7 +72,7 @@ class CsvRows:
         self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
     ) -> None:
         """Write one chunk of sweep cases (the header before the first)."""
-        self.write_table(_table(start, values, cols))
+        self.write_table(row_table(start, values, cols))
 
     def write_table(self, table: dict[str, np.ndarray]) -> None:
         """Write rows given as equal-length columns (the header before the first)."""
@@ -233,7 +238,7 @@ class ParquetRows:
         self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
     ) -> None:
         """Write one chunk of sweep cases as a row group."""
-        self.write_table(_table(start, values, cols))
+        self.write_table(row_table(start, values, cols))
 
     def write_table(self, table: dict[str, np.ndarray]) -> None:
         """Write rows given as equal-length columns, as one row group (masked: nulls)."""
