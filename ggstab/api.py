@@ -217,7 +217,7 @@ def sweep(spec: str | os.PathLike[str], *, chunk_size: int | None = None) -> Swe
     >>> len(result) == result.summary["cases"] == len(result.rows["stable"])
     True
     """
-    from ggstab.output.sweep_json import summary_record
+    from ggstab.output.sweep.sweep_json import summary_record
     from ggstab.sweep.load import load_spec
     from ggstab.sweep.run import run_sweep
 
@@ -235,7 +235,7 @@ class _Rows:
     def write(
         self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
     ) -> None:
-        from ggstab.output.rows import row_table
+        from ggstab.output.io.rows import row_table
 
         self.chunks.append(row_table(start, values, cols))
 

@@ -130,7 +130,7 @@ def test_psiaki_pitch_capture_is_not_an_interval(
 def test_the_table_gives_the_bounded_set_beside_the_first_transition() -> None:
     from rich.console import Console
 
-    from ggstab.output.simulation_report import render_capture
+    from ggstab.output.simulate.simulation_report import render_capture
     from ggstab.simulate.capture import Capture
 
     console = Console(record=True, width=200)

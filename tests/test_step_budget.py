@@ -23,9 +23,9 @@ from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
 from ggstab.config.load import load_case
 from ggstab.domain import SimulationSettings
 from ggstab.exitcodes import ExitStatus
+from ggstab.numerics.dop853 import Status, integrate
 from ggstab.simulate import budget
 from ggstab.simulate.budget import BUDGET_FACTOR, MAX_ESTIMATED_STEPS, step_estimate
-from ggstab.simulate.integrate import Status, integrate
 from ggstab.simulate.run import plan, simulate
 
 REPO = Path(__file__).resolve().parents[1]

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ggstab.core.gyrostat.verdict import gyrostat_growth
 from ggstab.core.motion.attitude import (
     dcm_from_quaternion,
     euler321_from_dcm,
@@ -41,11 +42,10 @@ from ggstab.core.motion.equations import (
     jacobi_integral,
     relative_rates,
 )
-from ggstab.core.motion.gyrostat import gyrostat_growth
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
 from ggstab.core.rigid.roots import mode_summary
 from ggstab.core.types import BoolArray, FloatArray
-from ggstab.simulate.integrate import DEFAULT_MAX_STEPS, Status, integrate
+from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status, integrate
 from ggstab.simulate.linear import envelope, excited_growth, linear_response
 
 #: Bounded means staying within this multiple of the linear envelope: room for the
@@ -101,7 +101,7 @@ class BatchResult:
     n_steps : ndarray of int, shape (B,)
         Integrator steps taken.
     status : ndarray of int, shape (B,)
-        The integrator's :class:`~ggstab.simulate.integrate.Status` of each case.
+        The integrator's :class:`~ggstab.numerics.dop853.Status` of each case.
     undecided : ndarray of bool, shape (B,)
         The integrator stopped on its step budget (``max_steps``) before the motion
         left the limit: a resource limit, so neither bounded nor not bounded. A run
