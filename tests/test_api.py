@@ -13,14 +13,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import cli
+from helpers import CONFIGS, REPO, cli
 
 import ggstab
 from ggstab.errors import ConfigError, UsageError
 from ggstab.simulate.run import SimulationError
-
-REPO = Path(__file__).resolve().parents[1]
-CONFIGS = REPO / "configs"
 
 
 @pytest.mark.parametrize("name", sorted(p.name for p in CONFIGS.glob("*.toml")))

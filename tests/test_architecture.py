@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parents[1] / "ggstab"
+from helpers import REPO
+
+PACKAGE = REPO / "ggstab"
 
 
 def test_import_contracts_are_kept() -> None:
@@ -18,7 +21,7 @@ def test_import_contracts_are_kept() -> None:
         check=False,
         cwd=PACKAGE.parent,
     )
-    assert done.returncode == 0, done.stdout + done.stderr
+    assert done.returncode == os.EX_OK, done.stdout + done.stderr
     assert "0 broken" in done.stdout
 
 
