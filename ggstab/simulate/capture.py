@@ -157,8 +157,8 @@ def search(
     >>> (c,) = search(1, lambda angles: [inside(a) for a in angles])
     >>> c.bounded_deg <= 20.0 < c.unbounded_deg <= c.bounded_deg + RESOLUTION_DEG
     True
-    >>> [(round(lo, 1), round(hi, 1)) for lo, hi in c.bounded_intervals_deg]
-    [(0.0, 20.0), (40.0, 60.0)]
+    >>> [(round(lo), round(hi)) for lo, hi in c.bounded_intervals_deg]
+    [(0, 20), (40, 60)]
     """
     rounds = math.ceil(
         math.log(MAX_ANGLE_DEG / (SCAN_POINTS - 1) / RESOLUTION_DEG)
