@@ -363,3 +363,110 @@ def test_workers_with_other_versions_are_refused() -> None:
     missing = ModuleNotFoundError("No module named 'ggstab'")
     with pytest.raises(ClusterError, match=r"the workers cannot run ggstab .*install ggstab"):
         check_workers(FakeClient(missing))
+
+
+class HostilePeer:
+    """A TCP server on 127.0.0.1 that accepts and then stays silent, or sends one frame.
+
+    It serves on a thread of its own and stops by itself: when the ``with`` block
+    ends, or after ``lifetime`` seconds, whichever comes first.
+    """
+
+    def __init__(self, payload: bytes | None = None, lifetime: float = 30.0) -> None:
+        import socket
+        import threading
+
+        self.payload = payload
+        self.lifetime = lifetime
+        self.server = socket.create_server(("127.0.0.1", 0))
+        self.server.settimeout(0.2)
+        self.address = f"tcp://127.0.0.1:{self.server.getsockname()[1]}"
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._serve, daemon=True)
+
+    def _serve(self) -> None:
+        import time
+
+        held = []
+        end = time.monotonic() + self.lifetime
+        while not self.stop.is_set() and time.monotonic() < end:
+            try:
+                conn, _ = self.server.accept()
+            except TimeoutError:
+                continue
+            held.append(conn)
+            if self.payload is not None:
+                conn.sendall(self.payload)
+        for conn in held:
+            conn.close()
+        self.server.close()
+
+    def __enter__(self) -> HostilePeer:
+        self.thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.stop.set()
+        self.thread.join(timeout=5)
+
+
+def _dask_frame(message: object) -> bytes:
+    """One message framed as Dask's TCP comm sends it (a length, then its frames)."""
+    import struct
+
+    from distributed.protocol.core import dumps
+    from distributed.protocol.utils import pack_frames
+
+    body = pack_frames(dumps(message))
+    return struct.pack("Q", len(body)) + body
+
+
+def test_a_scheduler_that_never_answers_is_exit_2_after_the_timeout(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import time
+
+    pytest.importorskip("distributed")
+    import ggstab.sweep.distributed as dist
+
+    monkeypatch.setattr(dist, "CONNECT_TIMEOUT_S", 1)
+    out = tmp_path / "rows.csv"
+    with HostilePeer() as peer:  # accepts TCP, never sends Dask's handshake
+        began = time.monotonic()
+        r = cli(capsys, "sweep", rod(tmp_path), "--scheduler", peer.address, "-o", out)
+        took = time.monotonic() - began
+    assert r.code == ExitStatus.USAGE, r.err
+    assert r.err.startswith(f"error: --scheduler {peer.address}: cannot reach the scheduler: ")
+    assert "no answer in 1 s" in r.err and "Traceback" not in r.err
+    assert took < 10  # the timeout, not the peer's lifetime of 30 s
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("message", [5, "hello", [1, 2], {"op": "nonsense"}])
+def test_a_malformed_frame_from_the_scheduler_is_exit_2(
+    capsys: pytest.CaptureFixture[str],
+    tmp_path: Path,
+    monkeypatch: pytest.MonkeyPatch,
+    message: object,
+) -> None:
+    pytest.importorskip("distributed")
+    import ggstab.sweep.distributed as dist
+
+    monkeypatch.setattr(dist, "CONNECT_TIMEOUT_S", 1)
+    with HostilePeer(_dask_frame(message)) as peer:  # a well-framed handshake of junk
+        r = cli(capsys, "sweep", rod(tmp_path), "--scheduler", peer.address)
+    assert r.code == ExitStatus.USAGE, r.err  # was 70: TypeError from Dask's handshake
+    assert r.err.startswith(f"error: --scheduler {peer.address}: cannot reach the scheduler")
+    assert "internal error" not in r.err and "Traceback" not in r.err
+
+
+def test_a_real_scheduler_passes_the_probe() -> None:
+    pytest.importorskip("distributed")
+    from distributed import LocalCluster
+
+    from ggstab.sweep.distributed import probe_scheduler
+
+    with LocalCluster(
+        n_workers=0, processes=False, protocol="tcp", host="127.0.0.1", dashboard_address=None
+    ) as cluster:
+        probe_scheduler(cluster.scheduler_address, 5)

@@ -21,7 +21,9 @@ from ggstab.errors import GgstabError, UsageError
 from ggstab.sweep.chunks import ChunkResult, run_chunk
 from ggstab.sweep.spec import SweepSpec
 
-#: Seconds to wait for a scheduler to answer.
+#: Seconds to wait for a scheduler to answer: to connect, and again for its handshake
+#: and identity (Dask bounds only the connection: a peer that accepts TCP and never
+#: answers would hold the client forever).
 CONNECT_TIMEOUT_S = 10
 #: Seconds to wait for a first worker to join a scheduler that has none.
 WORKER_TIMEOUT_S = 60
@@ -230,13 +232,24 @@ def dask_executor(scheduler: str) -> Iterator[DaskExecutor]:
                 client = stack.enter_context(distributed.Client(cluster))
                 label = f"local:{count}"
             else:
+                probe_scheduler(address, CONNECT_TIMEOUT_S)
                 client = stack.enter_context(
                     distributed.Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
                 )
                 label = address
+        except ClusterError:
+            raise
         except (OSError, TimeoutError, ValueError, RuntimeError) as exc:
             what = "start a local Dask cluster" if count is not None else "reach the scheduler"
             raise ClusterError(f"cannot {what}: {type(exc).__name__}: {exc}") from None
+        except Exception as exc:
+            if count is not None:
+                raise
+            # What a peer sends is data: a frame Dask cannot take is the peer's fault.
+            raise ClusterError(
+                f"cannot reach the scheduler: it answered, but not as a Dask scheduler "
+                f"({type(exc).__name__}: {exc})"
+            ) from None
         try:
             client.wait_for_workers(1, timeout=WORKER_TIMEOUT_S)
         except TimeoutError:
@@ -245,6 +258,62 @@ def dask_executor(scheduler: str) -> Iterator[DaskExecutor]:
             ) from None
         check_workers(client)
         yield DaskExecutor(client, label)
+
+
+def probe_scheduler(address: str, timeout: float) -> None:
+    """Refuse a scheduler address that does not answer as a Dask scheduler in time.
+
+    Connects, reads Dask's handshake and asks for the scheduler's identity, all within
+    ``timeout`` seconds, on a connection of its own that is closed afterwards.
+    ``distributed.Client`` bounds only the TCP connection: a peer that accepts it and
+    never sends the handshake would hold the client (and the sweep) forever.
+
+    Parameters
+    ----------
+    address : str
+        The scheduler's address (``tcp://host:port``).
+    timeout : float
+        Seconds for the whole exchange.
+
+    Raises
+    ------
+    ClusterError
+        When the exchange does not finish in time, the connection fails, or what comes
+        back is not a Dask scheduler's answer.
+    """
+    import asyncio
+    import concurrent.futures
+
+    distributed = _distributed()
+
+    async def exchange() -> object:
+        comm = await distributed.comm.connect(address, timeout=timeout)
+        try:
+            await comm.write({"op": "identity", "reply": True})
+            return await comm.read()
+        finally:
+            comm.abort()
+
+    async def bounded() -> object:
+        return await asyncio.wait_for(exchange(), timeout)
+
+    # A loop of its own, in a thread of its own: the caller may be running a loop.
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        try:
+            answer = pool.submit(asyncio.run, bounded()).result()
+        except TimeoutError:
+            raise ClusterError(
+                f"cannot reach the scheduler: no answer in {timeout:g} s (is it a Dask "
+                "scheduler's address?)"
+            ) from None
+        except Exception as exc:  # what a peer sends is data, not a bug of ggstab
+            raise ClusterError(
+                f"cannot reach the scheduler: {type(exc).__name__}: {exc}"
+            ) from None
+    if not (isinstance(answer, dict) and answer.get("type") == "Scheduler"):
+        raise ClusterError(
+            "cannot reach the scheduler: the peer answered, but not as a Dask scheduler"
+        )
 
 
 def check_workers(client: Any) -> None:
