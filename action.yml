@@ -83,6 +83,7 @@ runs:
         fail() { echo "::error title=ggstab action::$(esc "$1")"; exit 2; }
 
         # Split on whitespace, then expand each pattern; no match is an error, not nothing.
+        # The file names go after "--" below: a file named --output=x.toml is a file.
         files=()
         set -f
         for pattern in $GGSTAB_FILES; do
@@ -119,16 +120,16 @@ runs:
             [ -z "$GGSTAB_MIN_MARGIN" ] || gates+=(--min-margin "$GGSTAB_MIN_MARGIN")
             if [ -n "$GGSTAB_JSON" ]; then
               # The document for the next run's baseline; findings are reported below.
-              GITHUB_STEP_SUMMARY= ggstab check "${files[@]}" "${gates[@]}" "${extra[@]}" \
-                --format json --output "$GGSTAB_JSON" --exit-zero || [ "$?" -eq 2 ]
+              GITHUB_STEP_SUMMARY= ggstab check "${gates[@]}" "${extra[@]}" \
+                --format json --output "$GGSTAB_JSON" --exit-zero -- "${files[@]}" || [ "$?" -eq 2 ]
             fi
-            exec ggstab check "${files[@]}" --format "$GGSTAB_FORMAT" "${gates[@]}" "${extra[@]}"
+            exec ggstab check --format "$GGSTAB_FORMAT" "${gates[@]}" "${extra[@]}" -- "${files[@]}"
             ;;
           sweep)
             [ "${#files[@]}" -eq 1 ] || fail "sweep takes one spec; files gave ${#files[@]}"
             [ -z "$GGSTAB_MIN_MARGIN" ] || fail "min-margin is for check; a sweep states its requirement"
             [ -z "$GGSTAB_JSON" ] || gates+=(--summary "$GGSTAB_JSON")
-            exec ggstab sweep "${files[0]}" --quiet --format "$GGSTAB_FORMAT" "${gates[@]}" "${extra[@]}"
+            exec ggstab sweep --quiet --format "$GGSTAB_FORMAT" "${gates[@]}" "${extra[@]}" -- "${files[0]}"
             ;;
           *)
             fail "command must be check or sweep, got $GGSTAB_COMMAND"

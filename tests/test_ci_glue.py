@@ -84,6 +84,34 @@ def test_hook_entry_as_pre_commit_runs_it(tmp_path: Path) -> None:
     assert run(["pyproject.toml"]).returncode == 0  # nothing to check
 
 
+def test_hook_file_names_are_never_options(tmp_path: Path) -> None:
+    # A file named like an option was one: the hook wrote its report over victim.toml.
+    hook = _hook()
+    proj = _project(tmp_path)
+    victim = write(proj, "victim.toml", PSIAKI)
+    before = victim.read_bytes()
+    write(proj, "--output=victim.toml", PITCH_UNSTABLE)
+    write(proj, "--junit=j.xml.toml", '[project]\nname = "x"\n')
+    files = _selected(hook, proj, sorted(p.name for p in proj.iterdir()))
+    assert "--output=victim.toml" in files and "--junit=j.xml.toml" in files
+    argv = [*shlex.split(hook["entry"]), *hook["args"], *files]  # as pre-commit builds it
+    r = subprocess.run(argv, cwd=proj, env=_env(), capture_output=True, text=True, check=False)
+    assert r.returncode == 1, r.stdout + r.stderr  # the unstable body in "--output=..."
+    assert "--output=victim.toml" in r.stdout and "j.xml" not in r.stdout
+    assert victim.read_bytes() == before
+    assert not (proj / "j.xml.toml").exists() and not (proj / "j.xml").exists()
+    # Options put in args land after the entry's "--": refused loudly, not run as options.
+    r = subprocess.run(
+        [*shlex.split(hook["entry"]), "--min-margin", "0.05", "good.toml"],
+        cwd=proj,
+        env=_env(),
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 2 and "--min-margin: no such file (a file name: options go" in r.stderr
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(shutil.which("git") is None, reason="pre-commit needs git")
 def test_pre_commit_try_repo(tmp_path: Path) -> None:
@@ -255,6 +283,30 @@ def test_action_refuses_bad_inputs(tmp_path: Path) -> None:
     inputs = {"files": "spec.toml", "baseline": "out.json", "json": "./out.json"}
     _, run = _run_action(tmp_path, proj, inputs)
     assert run.returncode == 2 and "names an input or the baseline" in run.stdout
+
+
+@pytest.mark.skipif(shutil.which("bash") is None, reason="composite steps run in bash")
+def test_action_file_names_are_never_options(tmp_path: Path) -> None:
+    proj = tmp_path / "repo"
+    proj.mkdir()
+    victim = write(proj, "victim.toml", PSIAKI)
+    before = victim.read_bytes()
+    write(proj, "--output=victim.toml", PSIAKI)
+    _, run = _run_action(tmp_path, proj, {"files": "*.toml", "format": "table"})
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "--output=victim.toml" in run.stdout and victim.read_bytes() == before
+    _, run = _run_action(tmp_path, proj, {"files": "*.toml", "json": "out.json"})
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert victim.read_bytes() == before
+    assert "--output=victim.toml" in (proj / "out.json").read_text()
+    spec = '[sweep]\nname = "s"\nbase = "victim.toml"\n[[sweep.parameters]]\n'
+    spec += 'path = "spacecraft.inertia_kg_m2[1]"\nvalues = [100.0]\n'
+    write(proj, "--summary=victim.toml", spec)
+    _, run = _run_action(
+        tmp_path, proj, {"files": "--summary=victim.toml", "command": "sweep", "format": "json"}
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert victim.read_bytes() == before
 
 
 @pytest.mark.skipif(shutil.which("bash") is None, reason="composite steps run in bash")

@@ -100,7 +100,10 @@ def open_input(
     try:
         fd = os.open(source, flags)
     except FileNotFoundError:
-        raise _refuse(source, "no such file") from None
+        # Only a name after "--" reaches here with a leading "-" (before it, it is an
+        # option): say so, for a hook whose options were put after its "--".
+        hint = " (a file name: options go before '--')" if source.startswith("-") else ""
+        raise _refuse(source, f"no such file{hint}") from None
     except IsADirectoryError:
         raise _refuse(source, f"is a directory, expected {expected}") from None
     except OSError as exc:
