@@ -519,3 +519,37 @@ def test_non_utf8_is_located_by_line_and_column(tmp_path: Path) -> None:
     path.write_bytes(b'[spacecraft]\nname = "caf\xe9"\n')
     with pytest.raises(ConfigError, match=r"not UTF-8 text \(at line 2, column 12, byte 24\)"):
         load_case(path)
+
+
+# --- counts ----------------------------------------------------------------------
+
+
+def _rings(count: int) -> str:
+    text = "[spacecraft]\ninertia_kg_m2 = [150.0, 99.0, 102.0]\n[orbit]\naltitude_km = 800.0\n"
+    for n in range(count):
+        text += (
+            f'[[damper]]\nkind = "ring"\nname = "ring-{n}"\naxis = "b{n % 3 + 1}"\n'
+            "inertia_kg_m2 = 0.01\ndamping_N_m_s = 0.005\n"
+        )
+    return text
+
+
+def test_thousands_of_ring_dampers_are_refused_before_any_work(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    from ggstab.config.schema import MAX_RING_DAMPERS
+
+    assert MAX_RING_DAMPERS == 16
+    # 5000 rings (a 385 kB file) ran 135 s and took 1.6 GB: the roots of a 10006-state
+    # system. Refused by count, with the file, the key, the count and the limit.
+    many = write(tmp_path, "many.toml", _rings(5000))
+    message = "damper: expected at most 16 [[damper]] tables (ggstab's limit; a spacecraft"
+    [issue] = issues_of(many)
+    assert issue.startswith(message) and issue.endswith("got 5000")
+    [issue] = issues_of(write(tmp_path, "seventeen.toml", _rings(17)))
+    assert issue.endswith("got 17")
+    load_case(write(tmp_path, "sixteen.toml", _rings(16)))  # the limit itself is allowed
+    r = cli(capsys, "check", many, write(tmp_path, "ok.toml", PSIAKI))
+    assert r.code == ExitStatus.USAGE and "Traceback" not in r.err
+    assert f"{many}: {message}" in r.err.replace("\n", " ")
+    assert "ok.toml" in r.out  # the batch's other file is still checked

@@ -219,6 +219,14 @@ class RingDamperModel(_Strict):
     damping_N_m_s: NonNegativeFinite
 
 
+#: Most ``[[damper]]`` tables a config may have. A spacecraft flies one to three ring
+#: dampers (one per axis at most, e.g. DeBra and Delp's yaw ring); every ring adds
+#: two states to the linear system, whose roots cost the cube of its size, and a row
+#: to every report, so a file of thousands (5000 rings: 135 s and 1.6 GB) is refused
+#: before any of that work.
+MAX_RING_DAMPERS = 16
+
+
 class ConfigModel(_Strict):
     """A whole spacecraft config file."""
 
@@ -227,7 +235,7 @@ class ConfigModel(_Strict):
     attitude: AttitudeModel = AttitudeModel()
     orbit: OrbitModel | None = None
     wheel: WheelModel | None = None
-    damper: list[RingDamperModel] | None = None
+    damper: Annotated[list[RingDamperModel], Field(max_length=MAX_RING_DAMPERS)] | None = None
 
 
 #: Keys of ``[orbit]`` that fix the orbit's size (exactly one must be given), each
