@@ -182,6 +182,24 @@ def test_symlink_target_is_replaced_and_link_kept(tmp_path: Path) -> None:
     assert dangling.is_symlink() and (tmp_path / "real" / "created.txt").read_text() == "made"
 
 
+@pytest.mark.parametrize("name", ["r" * 245 + ".json", "é" * 122 + "x.json", "a" * 255])
+def test_a_legal_long_output_name_is_written(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, name: str
+) -> None:
+    # The temporary file ".NAME.XXXXXXXX.tmp" is 14 bytes longer than NAME: for a
+    # legal 250-byte name it was illegal (ENAMETOOLONG) and the write failed.
+    assert len(os.fsencode(name)) in (250, 255)
+    target = tmp_path / name
+    with atomic_open(target) as handle:
+        handle.write("x")
+    assert target.read_text() == "x"
+    target.unlink()
+    r = cli(capsys, "check", config(tmp_path, "good"), "-f", "json", "-o", target)
+    assert r.code == ExitStatus.OK, r.err
+    assert json.loads(target.read_text())
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([name, "sat.toml"])
+
+
 def test_existing_mode_is_kept_and_new_files_follow_umask(tmp_path: Path) -> None:
     existing = tmp_path / "private.xml"
     existing.write_text("old")

@@ -71,7 +71,9 @@ def atomic_open(path: str | Path, *, binary: bool = False) -> Iterator[IO[Any]]:
     target = Path(os.path.realpath(dest)) if dest.is_symlink() else dest
     directory = target.parent
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+        fd, tmp = tempfile.mkstemp(
+            prefix=_temporary_prefix(target.name), suffix=".tmp", dir=directory
+        )
     except OSError as exc:
         if not directory.is_dir():
             raise OutputError(f"{dest}: directory {directory} does not exist") from None
@@ -92,6 +94,32 @@ def atomic_open(path: str | Path, *, binary: bool = False) -> Iterator[IO[Any]]:
     except BaseException:
         _discard(tmp)
         raise
+
+
+#: Longest file name in bytes (POSIX NAME_MAX on Linux, macOS and the BSDs).
+NAME_MAX = 255
+#: Bytes of a temporary name that are not the target's: ".", ".", mkstemp's 8 random
+#: characters, ".tmp".
+_TEMPORARY_EXTRA = 1 + 1 + 8 + len(".tmp")
+
+
+def _temporary_prefix(name: str) -> str:
+    """Return mkstemp's prefix for a temporary file beside ``name``, within NAME_MAX.
+
+    ``.NAME.XXXXXXXX.tmp`` is 14 bytes longer than the target: a legal name of 242
+    bytes or more would give an illegal temporary name (ENAMETOOLONG). The target's
+    name is cut, at a character, to fit; the temporary name needs only to be unique
+    (mkstemp's part) and recognisable.
+    """
+    budget = NAME_MAX - _TEMPORARY_EXTRA
+    kept, size = [], 0
+    for char in name:
+        width = len(os.fsencode(char))
+        if size + width > budget:
+            break
+        kept.append(char)
+        size += width
+    return "." + "".join(kept) + "."
 
 
 def is_stream(path: str | Path) -> bool:
