@@ -143,6 +143,50 @@ def test_a_failed_second_output_leaves_neither(
     assert sorted(p.name for p in tmp_path.iterdir()) == ["full", "sat.toml"]
 
 
+def _run_to_full_stdout(tmp_path: Path, *args: str | Path) -> subprocess.CompletedProcess[str]:
+    """Run ggstab with standard output on a full device (ENOSPC on every write)."""
+    full = tmp_path / "full"
+    if not full.exists():
+        char_device(tmp_path, "full", 7)  # /dev/full's numbers, made here
+    with open(full, "w") as stdout:
+        return subprocess.run(
+            [sys.executable, "-m", "ggstab", *map(str, args)],
+            stdout=stdout,
+            stderr=subprocess.PIPE,
+            text=True,
+            check=False,
+            timeout=300,
+        )
+
+
+def test_a_failed_stdout_leaves_no_output_file(tmp_path: Path) -> None:
+    """stdout is one of the outputs: when it fails, no file of the set is committed.
+
+    ``simulate -o - --junit j.xml > /dev/full`` exited 2 but left j.xml and the plot.
+    """
+    good = config(tmp_path, "good")
+    out = tmp_path / "out"
+    out.mkdir()
+    runs = {
+        "simulate rows": ("simulate", good, "--orbits", "2", "-o", "-",
+                          "--junit", out / "j.xml", "--plot", out / "p.png"),
+        "simulate json": ("simulate", good, "--orbits", "2", "-f", "json",
+                          "--junit", out / "j.xml", "-o", out / "rows.csv"),
+        "check table": ("check", good, "--junit", out / "j.xml"),
+        "check json": ("check", good, "-f", "json", "--junit", out / "j.xml"),
+        "sweep": ("sweep", sweep_spec(tmp_path), "-f", "json", "-o", out / "rows.csv",
+                  "--summary", out / "s.json", "--junit", out / "j.xml"),
+        "map wheel": ("map", "--plane", "wheel", "--spacecraft", good, "--out", out / "w.png"),
+    }  # fmt: skip
+    before = {p.name for p in tmp_path.iterdir()} | {"full"}
+    for what, args in runs.items():
+        r = _run_to_full_stdout(tmp_path, *args)
+        assert r.returncode == ExitStatus.USAGE, (what, r.stderr)
+        assert "No space left" in r.stderr and "Traceback" not in r.stderr, what
+        assert list(out.iterdir()) == [], what  # nothing committed, no temporary file
+    assert {p.name for p in tmp_path.iterdir()} == before
+
+
 def test_fifo_is_written_through(tmp_path: Path) -> None:
     fifo = tmp_path / "pipe"
     os.mkfifo(fifo)
@@ -475,7 +519,7 @@ def test_one_case_is_singular(capsys: pytest.CaptureFixture[str], tmp_path: Path
     assert r.code == ExitStatus.OK and "1 case (0 invalid)" in r.out
 
 
-def test_closed_stdout_still_writes_junit(tmp_path: Path) -> None:
+def test_closed_stdout_writes_no_junit(tmp_path: Path) -> None:
     good = config(tmp_path, "good")
     junit = tmp_path / "r.xml"
     read_end, write_end = os.pipe()
@@ -493,7 +537,7 @@ def test_closed_stdout_still_writes_junit(tmp_path: Path) -> None:
         os.close(write_end)
     assert done.returncode == ExitStatus.USAGE, done.stderr
     assert "standard output was closed" in done.stderr
-    assert ET.parse(junit).getroot().find("testsuite/testcase") is not None
+    assert not junit.exists()  # the outputs are complete together, stdout included
 
 
 def _ggstab(*args: str | Path, **kwargs: object) -> subprocess.Popen[bytes]:

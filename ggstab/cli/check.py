@@ -172,18 +172,19 @@ def check(
         records.append(analysis_record(analysis))
     report = check_report(records, min_margin, previous, max_margin_drop)
 
-    # Files first, complete together: a reader closing stdout early (| head) must not
-    # cost the JUnit file, and a failure writing one file leaves neither.
+    # Every output, stdout included, is complete together or not written: the files are
+    # staged, then stdout is written and flushed, then the files are committed; a full
+    # disk or a reader closing stdout early (| head) leaves none of them.
     with OutputSet() as outputs:
         if output is not None:
             outputs.write_text(output, _format(fmt, report, analyses, to_file=True))
         if junit is not None:
             outputs.write_text(junit, to_junit(report.records))
+        if output is None:
+            text = _format(fmt, report, analyses, to_file=False)
+            if text:
+                write_stdout(text)
     _step_summary(report, err)
-    if output is None:
-        text = _format(fmt, report, analyses, to_file=False)
-        if text:
-            write_stdout(text)
 
     if failed:
         return Outcome.BAD_INPUT

@@ -544,7 +544,7 @@ def _wheel_plane(
     from ggstab.assess.analysis import analyze
     from ggstab.config import load_case
     from ggstab.core.rigid.wheel import stable_intervals
-    from ggstab.output.atomic import atomic_open
+    from ggstab.output.commit import OutputSet, stage
     from ggstab.output.figures.region_map import save
     from ggstab.output.figures.wheel_chart import wheel_chart
 
@@ -564,9 +564,13 @@ def _wheel_plane(
         configured_H=configured,
         title=title,
     )
-    with atomic_open(out, binary=True) as handle:
+    # The chart and the table on stdout are complete together: the chart is committed
+    # only once the table has been written and flushed.
+    with OutputSet() as outputs:
+        handle = outputs.open(out, binary=True)
         save(fig, handle, kind.value, dpi)
-    _print_intervals(a.case.spacecraft.name, intervals, scale, (lo, hi))
+        stage(handle)
+        _print_intervals(a.case.spacecraft.name, intervals, scale, (lo, hi))
     return Outcome.DONE
 
 
@@ -577,6 +581,7 @@ def _print_intervals(
     from rich.table import Table
 
     from ggstab.core.rigid.regions import Region
+    from ggstab.output.atomic import stdout_closed, stdout_guard
     from ggstab.output.text import rich_text
 
     table = Table(
@@ -607,8 +612,10 @@ def _print_intervals(
         )
         row += [end(i.low, i.clipped_low, 1.0), end(i.high, i.clipped_high, 1.0)]
         table.add_row(*row, kind)
-    out = Console(highlight=False, soft_wrap=True)
-    if intervals:
-        out.print(table)
-    else:
-        out.print(rich_text(f"{name}: no stable wheel momentum in the range"))
+    with stdout_guard():
+        out = Console(highlight=False, soft_wrap=True)
+        out.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
+        if intervals:
+            out.print(table)
+        else:
+            out.print(rich_text(f"{name}: no stable wheel momentum in the range"))

@@ -343,7 +343,9 @@ def _write(
     from ggstab.output.trajectory_rows import trajectory_table
 
     several = len(sims) > 1
-    # Files first, complete together (rows, figure, JUnit); then stdout.
+    # Every output, stdout included, is complete together or not written: the files
+    # (rows, figure, JUnit) are staged, then stdout is written and flushed, then the
+    # files are committed; a full disk or a closed pipe on stdout leaves none of them.
     with OutputSet() as outputs:
         if out is not None and out != "-":
             if row_format(out) == "csv":
@@ -372,18 +374,17 @@ def _write(
             stage(handle)
         if junit is not None:
             outputs.write_text(junit, simulations_junit(records))
-    if out == "-":
-        with stdout_guard():
-            rows = CsvRows(ChunkedStdout())
-            for s in sims:
-                rows.write_table(trajectory_table(s, source=several, for_csv=True))
-        return
-    if fmt is SimulateFormat.json:
-        write_stdout(simulations_json(records))
-    elif fmt is SimulateFormat.markdown:
-        write_stdout(simulations_markdown(records))
-    else:
-        _table(sims, captures)
+        if out == "-":
+            with stdout_guard():
+                rows = CsvRows(ChunkedStdout())
+                for s in sims:
+                    rows.write_table(trajectory_table(s, source=several, for_csv=True))
+        elif fmt is SimulateFormat.json:
+            write_stdout(simulations_json(records))
+        elif fmt is SimulateFormat.markdown:
+            write_stdout(simulations_markdown(records))
+        else:
+            _table(sims, captures)
 
 
 def _table(sims: list[Simulation], captures: list[list[Capture] | None]) -> None:

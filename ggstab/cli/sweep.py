@@ -244,38 +244,41 @@ def sweep_command(
     err = Console(stderr=True, highlight=False)
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
-    # A cluster is started (or reached) once the inputs are known to be usable.
-    with (
-        _executor(scheduler) as executor,
-        Progress(
-            "[progress.description]{task.description}",
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeRemainingColumn(),
-            console=err,
-            transient=True,
-            disable=quiet or not err.is_terminal,
-        ) as bar,
-    ):
-        doing = "simulating" if spec.simulation is not None else "evaluating"
-        task = bar.add_task(f"{doing} cases", total=spec.n_cases)
+    # Every output, stdout included, is complete together or not written: the files
+    # are staged while the sweep runs and committed only after stdout has been
+    # written and flushed (a full disk or a closed pipe there discards them).
+    with OutputSet() as outputs:
+        # A cluster is started (or reached) once the inputs are known to be usable.
+        with (
+            _executor(scheduler) as executor,
+            Progress(
+                "[progress.description]{task.description}",
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeRemainingColumn(),
+                console=err,
+                transient=True,
+                disable=quiet or not err.is_terminal,
+            ) as bar,
+        ):
+            doing = "simulating" if spec.simulation is not None else "evaluating"
+            task = bar.add_task(f"{doing} cases", total=spec.n_cases)
 
-        def advance(done: float) -> None:
-            bar.advance(task, done)
+            def advance(done: float) -> None:
+                bar.advance(task, done)
 
-        if scheduler is not None:
-            chunk = cluster_chunk(spec, executor.workers, chunk_size)
-            dashboard = getattr(executor, "dashboard", None)
-            if dashboard and not quiet:
-                from ggstab.output.text import rich_text
+            if scheduler is not None:
+                chunk = cluster_chunk(spec, executor.workers, chunk_size)
+                dashboard = getattr(executor, "dashboard", None)
+                if dashboard and not quiet:
+                    from ggstab.output.text import rich_text
 
-                err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
-        run = functools.partial(run_sweep, executor=executor, only=only)
+                    err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
+            run = functools.partial(run_sweep, executor=executor, only=only)
 
-        # Every output is built while the rows are still in their temporary file, and
-        # the files are committed together: rows, sidecar, --summary and --junit are
-        # complete together or not written (the previous files stay as they were).
-        with OutputSet() as outputs:
+            # Every output is built while the rows are still in their temporary file, and
+            # the files are committed together: rows, sidecar, --summary and --junit are
+            # complete together or not written (the previous files stay as they were).
             try:
                 if out is None:
                     summary = run(spec, chunk, None, advance)
@@ -328,28 +331,28 @@ def sweep_command(
                 outputs.write_text(summary_path, text)
             if junit is not None:
                 outputs.write_text(junit, summary_junit(result))
+        if out != "-":
+            if fmt is SummaryFormat.json:
+                write_stdout(text)
+            elif fmt is SummaryFormat.markdown:
+                write_stdout(summary_markdown(result))
+            elif fmt is SummaryFormat.github:
+                import os
+
+                from ggstab.config.locate import locate_file
+                from ggstab.output.github import sweep_annotations
+
+                annotations = sweep_annotations(
+                    result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
+                )
+                if annotations:
+                    write_stdout(annotations)
+            else:
+                with stdout_guard():
+                    console = Console()
+                    console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
+                    render_summary(result, console)
     _step_summary(summary_markdown(result), err)
-    if out != "-":
-        if fmt is SummaryFormat.json:
-            write_stdout(text)
-        elif fmt is SummaryFormat.markdown:
-            write_stdout(summary_markdown(result))
-        elif fmt is SummaryFormat.github:
-            import os
-
-            from ggstab.config.locate import locate_file
-            from ggstab.output.github import sweep_annotations
-
-            annotations = sweep_annotations(
-                result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
-            )
-            if annotations:
-                write_stdout(annotations)
-        else:
-            with stdout_guard():
-                console = Console()
-                console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
-                render_summary(result, console)
     met = result["requirement"]["met"]
     worse = bool(result.get("baseline", {}).get("failures"))
     return Outcome.FINDING if met is False or worse else Outcome.DONE
