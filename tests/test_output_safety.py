@@ -177,6 +177,8 @@ def test_a_failed_stdout_leaves_no_output_file(tmp_path: Path) -> None:
         "sweep": ("sweep", sweep_spec(tmp_path), "-f", "json", "-o", out / "rows.csv",
                   "--summary", out / "s.json", "--junit", out / "j.xml"),
         "map wheel": ("map", "--plane", "wheel", "--spacecraft", good, "--out", out / "w.png"),
+        "sweep error": ("sweep", write(tmp_path, "bad.toml", "[sweep]\nname = 1\n"),
+                        "-f", "github", "--junit", out / "j.xml"),
     }  # fmt: skip
     before = {p.name for p in tmp_path.iterdir()} | {"full"}
     for what, args in runs.items():

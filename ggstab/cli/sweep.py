@@ -165,7 +165,6 @@ def sweep_command(
         stdout_closed,
         stdout_guard,
         write_stdout,
-        write_text,
     )
     from ggstab.output.commit import OutputSet, stage
     from ggstab.output.rows import CsvRows, ParquetRows, row_format
@@ -189,11 +188,12 @@ def sweep_command(
     try:
         spec = load_spec(spec_path)
     except ConfigError as exc:
-        if junit is not None:  # CI still gets a report that says why nothing ran
-            guard_outputs({"--junit": junit}, [spec_path])
-            write_text(junit, junit_error(str(spec_path), str(exc)))
-        if fmt is SummaryFormat.github:
-            _annotate_error(exc)
+        with OutputSet() as outputs:  # the JUnit file and the annotations, together
+            if junit is not None:  # CI still gets a report that says why nothing ran
+                guard_outputs({"--junit": junit}, [spec_path])
+                outputs.write_text(junit, junit_error(str(spec_path), str(exc)))
+            if fmt is SummaryFormat.github:
+                _annotate_error(exc)
         raise
     previous = None
     if baseline is not None:
