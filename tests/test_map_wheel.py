@@ -27,6 +27,7 @@ from ggstab.core.rigid.wheel import (
     wheel_conditions,
     wheel_max_real,
 )
+from ggstab.exitcodes import ExitStatus
 
 STABLE = (Region.LAGRANGE, Region.DEBRA_DELP)
 
@@ -276,6 +277,39 @@ def test_wheel_usage_errors(
     monkeypatch.chdir(tmp_path)
     r = cli(capsys, "map", *args)
     assert r.code == 2, (r.code, r.err)
+    assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        # --h-range only steers --plane wheel; the k-plane ignored it, even at its default.
+        (["-o", "m.png", "--h-range", "-1", "1"], "--h-range: does nothing here; only with "),
+        (["-o", "m.png", "--h-range", "-3", "3"], "--h-range: does nothing here; only with "),
+        # The wheel chart spans H itself: a single H (even 0), a grid or a zoom did nothing.
+        (["--plane", "wheel", "-o", "c.png", "-s", str(DEBRA), "--wheel-momentum-ratio", "0.5"],
+         "--wheel-momentum-ratio: does nothing here; --plane wheel charts H over --h-range"),
+        (["--plane", "wheel", "-o", "c.png", "-s", str(DEBRA), "--wheel-momentum-ratio", "0"],
+         "--wheel-momentum-ratio: does nothing here"),
+        (["--plane", "wheel", "-o", "c.png", "-s", str(DEBRA), "-n", "50", "--k-y-range",
+          "-1", "0", "--k-r-range", "-1", "0", "--damping-robust"],
+         "--resolution, --k-y-range, --k-r-range, --damping-robust: do nothing here"),
+        # A CSV map has no figure to title or to rasterize at a dpi.
+        (["-o", "m.csv", "--title", "T", "--dpi", "200"], "--title, --dpi: do nothing here; a"),
+        (["--plane", "eccentricity", "-n", "3", "-o", "m.csv", "--dpi", "100"], "--dpi: does"),
+    ],
+)  # fmt: skip
+def test_options_that_would_do_nothing_are_refused(
+    tmp_path: Path,
+    capsys: pytest.CaptureFixture[str],
+    args: list[str],
+    message: str,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    monkeypatch.chdir(tmp_path)
+    r = cli(capsys, "map", *args)
+    assert r.code == ExitStatus.USAGE, (r.code, r.err)
+    assert r.err.replace("\n", " ").startswith(f"error: {message}"), r.err
     assert not list(tmp_path.iterdir())
 
 

@@ -69,6 +69,7 @@ class MapFormat(StrEnum):
 
 
 def map_command(
+    ctx: typer.Context,
     out: Annotated[
         str,
         typer.Option(
@@ -234,10 +235,22 @@ def map_command(
             f"got {wheel_ratio}"
         )
     kind = _format(out, fmt)
+    # An option that does nothing in the map asked for is refused, not ignored: given on
+    # the command line (even at its default value) or away from its default.
+    typed = _on_command_line(ctx)
+
+    def given(name: str, differs: bool) -> bool:
+        return differs or name in typed
+
+    if kind is MapFormat.csv:
+        _refuse(
+            {"--title": given("title", title is not None), "--dpi": given("dpi", dpi != 200)},
+            "a CSV map is cells, not a figure",
+        )
     eccentric_only = {
-        "--about": about is not PitchAbout.periodic,
-        "--k-p-range": k_p_range != FULL_RANGE,
-        "--e-range": e_range != E_RANGE,
+        "--about": given("about", about is not PitchAbout.periodic),
+        "--k-p-range": given("k_p_range", k_p_range != FULL_RANGE),
+        "--e-range": given("e_range", e_range != E_RANGE),
     }
     if plane is not Plane.eccentricity and any(eccentric_only.values()):
         used = ", ".join(k for k, v in eccentric_only.items() if v)
@@ -264,17 +277,33 @@ def map_command(
                     "--spacecraft": bool(spacecraft),
                     "--overlay": bool(overlay),
                     "--orientations": orientations,
-                    "--wheel-momentum-ratio": wheel_ratio != 0.0,
-                    "--damping-robust": damping_robust,
+                    "--wheel-momentum-ratio": given("wheel_ratio", wheel_ratio != 0.0),
+                    "--damping-robust": given("damping_robust", damping_robust),
                     "--plane": plane is Plane.wheel,
                     # The (k_P, e) chart has its own ranges: a k-plane zoom was ignored.
-                    "--k-y-range": plane is Plane.eccentricity and k_y_range != FULL_RANGE,
-                    "--k-r-range": plane is Plane.eccentricity and k_r_range != FULL_RANGE,
-                    "--h-range": h_range != WHEEL_RANGE,
+                    "--k-y-range": plane is Plane.eccentricity
+                    and given("k_y_range", k_y_range != FULL_RANGE),
+                    "--k-r-range": plane is Plane.eccentricity
+                    and given("k_r_range", k_r_range != FULL_RANGE),
+                    "--h-range": given("h_range", h_range != WHEEL_RANGE),
                 },
             ),
             err,
         )
+    if plane is Plane.wheel:
+        _refuse(
+            {
+                "--wheel-momentum-ratio": given("wheel_ratio", wheel_ratio != 0.0),
+                "--resolution": given("resolution", resolution is not None),
+                "--k-y-range": given("k_y_range", k_y_range != FULL_RANGE),
+                "--k-r-range": given("k_r_range", k_r_range != FULL_RANGE),
+                "--damping-robust": given("damping_robust", damping_robust),
+            },
+            "--plane wheel charts H over --h-range and marks each interval stiffness or "
+            "gyroscopic",
+        )
+    else:
+        _refuse({"--h-range": given("h_range", h_range != WHEEL_RANGE)}, "only with --plane wheel")
     resolution = 1001 if resolution is None else resolution
     if plane is Plane.wheel:
         return _wheel_plane(out, kind, spacecraft, overlay, orientations, h_range, title, dpi)
@@ -317,6 +346,23 @@ def map_command(
 
         err.print(rich_text(f"wrote {out} ({kind.value}, {grid.n_y} × {grid.n_r} cells)"))
     return Outcome.DONE
+
+
+def _on_command_line(ctx: typer.Context) -> set[str]:
+    """Return the parameters (Python names) given on the command line, defaults or not."""
+    return {
+        name
+        for name in ctx.params
+        if getattr(ctx.get_parameter_source(name), "name", None) in ("COMMANDLINE", "ENVIRONMENT")
+    }
+
+
+def _refuse(options: dict[str, bool], why: str) -> None:
+    """Refuse the options that are given (True) but do nothing here, all named at once."""
+    used = [option for option, given in options.items() if given]
+    if used:
+        verb = "does" if len(used) == 1 else "do"
+        raise UsageError(f"{', '.join(used)}: {verb} nothing here; {why}")
 
 
 def _format(out: str, fmt: MapFormat | None) -> MapFormat:
