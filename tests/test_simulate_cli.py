@@ -10,6 +10,8 @@ from pathlib import Path
 import pytest
 from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
 
+from ggstab.exitcodes import ExitStatus
+
 SHORT = ("--orbits", "2", "--samples-per-orbit", "40")
 
 DEBRA_DELP = """
@@ -162,6 +164,17 @@ def test_single_file_rows_have_no_source_column(
     assert r.code == 0
     header = r.out.splitlines()[0]
     assert header.startswith("t_s,t_orbits,yaw_deg")
+
+
+def test_a_report_format_with_rows_on_stdout_is_refused(
+    capsys: pytest.CaptureFixture[str], psiaki: Path
+) -> None:
+    # With --out - the rows are stdout and no report is printed: -f table did nothing.
+    r = cli(capsys, "simulate", psiaki, *SHORT, "--out", "-", "-f", "table")
+    assert r.code == ExitStatus.USAGE and r.out == ""
+    assert r.err.replace("\n", " ").startswith(
+        "error: --format: does nothing here; --out - puts the rows on stdout"
+    ), r.err
 
 
 def test_outputs_complete_together(

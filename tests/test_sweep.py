@@ -289,6 +289,23 @@ def test_rows_to_stdout_and_parquet(capsys: pytest.CaptureFixture[str], tmp_path
     assert table["region"][-1] == "lagrange"
 
 
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        # With the rows on stdout no summary is printed: a table format asked for did nothing.
+        (("-o", "-", "-f", "table"), "--format: does nothing here; --out - puts the rows"),
+        # --only runs one case in a chunk of its own: a chunk size did nothing.
+        (("--only", "3", "--chunk-size", "10"), "--chunk-size: does nothing here; --only"),
+    ],
+)
+def test_options_that_would_do_nothing_are_refused(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: tuple[str, ...], message: str
+) -> None:
+    r = cli(capsys, "sweep", rod_spec(tmp_path), *args)
+    assert r.code == ExitStatus.USAGE and r.out == ""
+    assert r.err.replace("\n", " ").startswith(f"error: {message}"), r.err
+
+
 def test_overlay_on_the_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     rows = tmp_path / "rows.csv"
     assert cli(capsys, "sweep", rod_spec(tmp_path), "-o", rows).code == 0

@@ -222,6 +222,7 @@ def map_command(
     """
     from rich.console import Console
 
+    from ggstab.cli.options import on_command_line, refuse_unused
     from ggstab.core.plane import Grid, GridRangeError
     from ggstab.output.atomic import guard_outputs, is_stream
 
@@ -237,13 +238,13 @@ def map_command(
     kind = _format(out, fmt)
     # An option that does nothing in the map asked for is refused, not ignored: given on
     # the command line (even at its default value) or away from its default.
-    typed = _on_command_line(ctx)
+    typed = on_command_line(ctx)
 
     def given(name: str, differs: bool) -> bool:
         return differs or name in typed
 
     if kind is MapFormat.csv:
-        _refuse(
+        refuse_unused(
             {"--title": given("title", title is not None), "--dpi": given("dpi", dpi != 200)},
             "a CSV map is cells, not a figure",
         )
@@ -291,7 +292,7 @@ def map_command(
             err,
         )
     if plane is Plane.wheel:
-        _refuse(
+        refuse_unused(
             {
                 "--wheel-momentum-ratio": given("wheel_ratio", wheel_ratio != 0.0),
                 "--resolution": given("resolution", resolution is not None),
@@ -303,7 +304,9 @@ def map_command(
             "gyroscopic",
         )
     else:
-        _refuse({"--h-range": given("h_range", h_range != WHEEL_RANGE)}, "only with --plane wheel")
+        refuse_unused(
+            {"--h-range": given("h_range", h_range != WHEEL_RANGE)}, "only with --plane wheel"
+        )
     resolution = 1001 if resolution is None else resolution
     if plane is Plane.wheel:
         return _wheel_plane(out, kind, spacecraft, overlay, orientations, h_range, title, dpi)
@@ -346,23 +349,6 @@ def map_command(
 
         err.print(rich_text(f"wrote {out} ({kind.value}, {grid.n_y} × {grid.n_r} cells)"))
     return Outcome.DONE
-
-
-def _on_command_line(ctx: typer.Context) -> set[str]:
-    """Return the parameters (Python names) given on the command line, defaults or not."""
-    return {
-        name
-        for name in ctx.params
-        if getattr(ctx.get_parameter_source(name), "name", None) in ("COMMANDLINE", "ENVIRONMENT")
-    }
-
-
-def _refuse(options: dict[str, bool], why: str) -> None:
-    """Refuse the options that are given (True) but do nothing here, all named at once."""
-    used = [option for option, given in options.items() if given]
-    if used:
-        verb = "does" if len(used) == 1 else "do"
-        raise UsageError(f"{', '.join(used)}: {verb} nothing here; {why}")
 
 
 def _format(out: str, fmt: MapFormat | None) -> MapFormat:

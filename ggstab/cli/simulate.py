@@ -43,6 +43,7 @@ class CaptureAxis(StrEnum):
 
 
 def simulate_command(
+    ctx: typer.Context,
     files: Annotated[
         list[str],  # not Path: Path("") would become "." (a directory)
         typer.Argument(
@@ -142,6 +143,7 @@ def simulate_command(
     """
     from rich.console import Console
 
+    from ggstab.cli.options import on_command_line, refuse_unused
     from ggstab.config import load_case
     from ggstab.domain import SimulationSettings
     from ggstab.errors import ConfigError
@@ -151,6 +153,10 @@ def simulate_command(
     from ggstab.output.text import rich_text
     from ggstab.simulate.run import SimulationError, plan
 
+    refuse_unused(
+        {"--format": out == "-" and fmt is SimulateFormat.table and "fmt" in on_command_line(ctx)},
+        "--out - puts the rows on stdout, without a report (write it with --junit)",
+    )
     settings = SimulationSettings(
         orbits=_checked("--orbits", orbits, low=0.0, high=MAX_ORBITS, open_low=True),
         angles_rad=_angles(angles_deg),

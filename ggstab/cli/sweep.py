@@ -31,6 +31,7 @@ class SummaryFormat(StrEnum):
 
 
 def sweep_command(
+    ctx: typer.Context,
     spec_path: Annotated[
         # str, not Path: Typer would turn "" into Path("."), a directory.
         str, typer.Argument(metavar="SPEC", help="Sweep spec (TOML).", show_default=False)
@@ -158,6 +159,7 @@ def sweep_command(
     Exit 0 when the requirement is met (or none is set), 1 when it is not, 2 on
     bad input.
     """
+    from ggstab.cli.options import on_command_line, refuse_unused
     from ggstab.output.atomic import (
         ChunkedStdout,
         guard_outputs,
@@ -181,6 +183,15 @@ def sweep_command(
     from ggstab.sweep.run import chunk_cases, cluster_chunk, plan_chunks, run_sweep
     from ggstab.sweep.spec import MAX_CASES, Requirement
 
+    typed = on_command_line(ctx)
+    refuse_unused(
+        {"--format": out == "-" and fmt is SummaryFormat.table and "fmt" in typed},
+        "--out - puts the rows on stdout, without a summary (write it with --summary)",
+    )
+    refuse_unused(
+        {"--chunk-size": only is not None and chunk_size is not None},
+        "--only runs one case, in a chunk of its own",
+    )
     if require_all_stable and min_stable_fraction is not None:
         raise UsageError("give --require-all-stable or --min-stable-fraction, not both")
     if max_margin_drop is not None and baseline is None:
