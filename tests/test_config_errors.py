@@ -11,6 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 from helpers import write
+from hypothesis import given
+from hypothesis import strategies as st
 
 from ggstab.config import MAX_CONFIG_BYTES, load_case
 from ggstab.errors import ConfigError
@@ -451,3 +453,36 @@ def test_a_component_of_unknown_shape_still_gets_its_other_keys_checked(tmp_path
         "spacecraft.components[0].mass_kg: expected a number > 0 (kg), got -1",
         'spacecraft.components[0].position_m[1]: expected a number (m), got "x" (a string)',
     ]
+
+
+# --- refused numbers are echoed exactly -------------------------------------------------
+
+
+def test_a_refused_number_is_shown_with_the_digits_that_refuse_it(tmp_path: Path) -> None:
+    # 0.9900001 against a limit of 0.99 was printed "got 0.99" (%g keeps 6 digits).
+    orbit = "[orbit]\nsemi_major_axis_km = 8000.0\neccentricity = {e}\n"
+    body = "[spacecraft]\ninertia_kg_m2 = [150.0, 99.0, 102.0]\n"
+    [issue] = issues_of(tmp_path, body + orbit.format(e="0.9900001"))
+    assert issue.startswith("orbit.eccentricity: expected at most 0.99, got 0.9900001: ")
+    [issue] = issues_of(tmp_path, body + orbit.format(e="1.0000000000000002"))
+    assert "got 1.0000000000000002" in issue
+    [issue] = issues_of(tmp_path, body + "[orbit]\naltitude_km = -1e-7\n")
+    assert issue.endswith("got -1e-7")
+
+
+@pytest.mark.parametrize(
+    ("x", "text"),
+    [(0.9900001, "0.9900001"), (1e30, "1e30"), (1e-30, "1e-30"), (2.0, "2"), (-0.5, "-0.5"),
+     (1e16, "1e16"), (123456789.125, "123456789.125"), (0.1 + 0.2, "0.30000000000000004")],
+)  # fmt: skip
+def test_message_numbers_are_short_and_exact(x: float, text: str) -> None:
+    from ggstab.config.messages import number
+
+    assert number(x) == text
+
+
+@given(st.floats(allow_nan=False, allow_infinity=False))
+def test_message_numbers_read_back_as_the_same_float(x: float) -> None:
+    from ggstab.config.messages import number
+
+    assert float(number(x)) == x

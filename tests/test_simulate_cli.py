@@ -166,6 +166,17 @@ def test_single_file_rows_have_no_source_column(
     assert header.startswith("t_s,t_orbits,yaw_deg")
 
 
+def test_a_sample_interval_without_an_orbit_needs_one(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    path = write(tmp_path, "no-orbit.toml", "[spacecraft]\ninertia_kg_m2 = [80.0, 100.0, 50.0]\n")
+    r = cli(capsys, "simulate", path, "--sample-s", "10")
+    assert r.code == ExitStatus.USAGE
+    assert "a sample interval in s needs the orbit rate, but the config has no [orbit]" in (
+        r.err.replace("\n", " ")
+    )
+
+
 def test_a_report_format_with_rows_on_stdout_is_refused(
     capsys: pytest.CaptureFixture[str], psiaki: Path
 ) -> None:

@@ -334,6 +334,19 @@ def spec_issues(tmp_path: Path, body: str, base: str = ROD_BASE) -> list[str]:
     return [str(i) for i in info.value.issues]
 
 
+def test_refused_spec_numbers_are_shown_exactly(tmp_path: Path) -> None:
+    # low and high one part in 1e9 apart were "got 1 and 1" (%g keeps 6 digits).
+    body = (
+        '[sweep]\nmode = "monte-carlo"\nsamples = 10\nbase = "base.toml"\n'
+        '[[sweep.parameters]]\npath = "spacecraft.components.boom.length_m"\n'
+        'distribution = "uniform"\nlow = 1.000000002\nhigh = 1.000000001\n'
+    )
+    [issue] = spec_issues(tmp_path, body)
+    assert issue == (
+        "sweep.parameters[0]: uniform needs low < high, got 1.000000002 and 1.000000001"
+    )
+
+
 def test_bad_paths_suggest_valid_ones(tmp_path: Path) -> None:
     (issue,) = spec_issues(
         tmp_path,

@@ -375,17 +375,17 @@ def test_every_stray_key_is_named(tmp_path: Path) -> None:
     [
         (
             'distribution = "uniform"\nlow = -1.7e308\nhigh = 1.7e308',
-            "sweep.parameters[0]: uniform from -1.7e+308 to 1.7e+308 spans more than the "
+            "sweep.parameters[0]: uniform from -1.7e308 to 1.7e308 spans more than the "
             "largest float; narrow it",
         ),
         (
             'distribution = "uniform"\nrel_half_width = 1e308',
-            "sweep.parameters[0].rel_half_width: rel_half_width = 1e+308 of the base value "
+            "sweep.parameters[0].rel_half_width: rel_half_width = 1e308 of the base value "
             "104 gives too wide a window; give low and high",
         ),
         (
             'distribution = "normal"\nmean = 1e308\nrel_std = 10.0',
-            "sweep.parameters[0].rel_std: rel_std = 10 of the mean 1e+308 gives a spread of "
+            "sweep.parameters[0].rel_std: rel_std = 10 of the mean 1e308 gives a spread of "
             "inf; give std",
         ),
         (
@@ -463,7 +463,7 @@ def test_a_seed_beyond_64_bits_is_used_as_given(
         ),
         (
             "range = { start = -1.7e308, stop = 1.7e308, num = 3 }",
-            "sweep.parameters[0].range: start = -1.7e+308 to stop = 1.7e+308 spans more than "
+            "sweep.parameters[0].range: start = -1.7e308 to stop = 1.7e308 spans more than "
             "the largest float; narrow the range",
         ),
         (

@@ -178,7 +178,7 @@ rates_deg_s = [0.0, 0.5, 0.0]
         ),
         (
             "[simulation]\norbits = 1e6\n",
-            "simulation: 100000001 samples per case (1e+06 orbits, 100 per orbit); at most "
+            "simulation: 100000001 samples per case (1000000 orbits, 100 per orbit); at most "
             f"{MAX_SAMPLE_POINTS}: use fewer orbits or a longer sample interval",
         ),
         (

@@ -34,10 +34,13 @@ class EccentricRequest:
 
 
 def _range(option: str, value: tuple[float, float], lo: float, hi: float) -> tuple[float, float]:
+    from ggstab.config.messages import number
+
     a, b = value
     if not (math.isfinite(a) and math.isfinite(b) and lo <= a < b <= hi):
         raise UsageError(
-            f"{option}: expected LOW < HIGH within [{lo:g}, {hi:g}], got {a:g}, {b:g}"
+            f"{option}: expected LOW < HIGH within [{number(lo)}, {number(hi)}], "
+            f"got {number(a)}, {number(b)}"
         )
     return a, b
 
@@ -52,6 +55,7 @@ def eccentric_map(req: EccentricRequest, err: Console) -> Outcome:
         resolution beyond :data:`~ggstab.cli.map.MAX_ECCENTRIC_RESOLUTION`.
     """
     from ggstab.cli.map import ECCENTRIC_RESOLUTION, MAX_ECCENTRIC_RESOLUTION
+    from ggstab.config.messages import number
     from ggstab.core.eccentric.stepper import MAX_ECCENTRICITY
 
     what = "--plane eccentricity" if req.chart else "--eccentricity"
@@ -62,7 +66,8 @@ def eccentric_map(req: EccentricRequest, err: Console) -> Outcome:
         raise UsageError("--eccentricity: not with --plane eccentricity (use --e-range)")
     if not req.chart and not (0.0 < req.eccentricity <= MAX_ECCENTRICITY):
         raise UsageError(
-            f"--eccentricity: expected 0 < E <= {MAX_ECCENTRICITY:g}, got {req.eccentricity}"
+            f"--eccentricity: expected 0 < E <= {number(MAX_ECCENTRICITY)}, "
+            f"got {number(req.eccentricity)}"
         )
     n = ECCENTRIC_RESOLUTION if req.resolution is None else req.resolution
     if n > MAX_ECCENTRIC_RESOLUTION:

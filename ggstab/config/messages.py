@@ -80,9 +80,28 @@ def _clip(text: str) -> str:
     return f"{text[:MAX_SHOWN]}... ({len(text)} characters)"
 
 
+def number(x: float) -> str:
+    """Write a number for a message exactly: the shortest text that reads back as it.
+
+    A refused value must show why it is refused: ``0.9900001`` against a limit of
+    0.99 printed as ``%g`` was "got 0.99". Whole numbers lose their ``.0`` and
+    exponents their ``+`` and leading zeros.
+
+    Examples
+    --------
+    >>> number(0.9900001), number(1e30), number(-1e-7), number(2.0), number(0.1 + 0.2)
+    ('0.9900001', '1e30', '-1e-7', '2', '0.30000000000000004')
+    """
+    x = float(x)
+    if x.is_integer() and abs(x) < 1e16:
+        return str(int(x))
+    mantissa, _, exponent = repr(x).partition("e")  # repr: the shortest exact text
+    return f"{mantissa}e{int(exponent)}" if exponent else mantissa
+
+
 def _bound(x: float) -> str:
     """Write a bound as one would type it: 1e30, 1e-30, 0, 1."""
-    return f"{x:g}".replace("e+", "e")
+    return number(x)
 
 
 def _model_at(loc: Sequence[int | str], root: type[BaseModel]) -> type[BaseModel] | None:

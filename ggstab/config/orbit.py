@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import difflib
 
+from ggstab.config.messages import number
 from ggstab.config.schema import (
     ECCENTRIC_SIZE_KEYS,
     KM,
@@ -116,14 +117,15 @@ def build_orbit(model: OrbitModel | None) -> tuple[Orbit | None, list[ConfigIssu
             return None, [
                 ConfigIssue(
                     "orbit.altitude_km",
-                    f"expected a number > 0 (km, above the surface of {label}), got {value:g}",
+                    f"expected a number > 0 (km, above the surface of {label}), "
+                    f"got {number(value)}",
                 )
             ]
     size_value = value * factor
     orbit = circular_orbit(mu, size, size_value, radius_body)
     radius = float(orbit.radius_m)
     if not bool(orbit.valid):
-        where = "" if size_key == "radius_km" else f" (from {size_key} = {value:g})"
+        where = "" if size_key == "radius_km" else f" (from {size_key} = {number(value)})"
         surface = (
             f" is below the surface of {label} (radius {radius_body / KM:.1f} km)"
             if radius_body is not None and radius <= radius_body
@@ -150,14 +152,15 @@ def _eccentric_shape_issues(e: float, given: list[str], eccentric: list[str]) ->
         issues.append(
             ConfigIssue(
                 "orbit.eccentricity",
-                f"expected a number in [0, 1) (0 circular, below 1 an ellipse), got {e:g}",
+                f"expected a number in [0, 1) (0 circular, below 1 an ellipse), got {number(e)}",
             )
         )
     elif e > MAX_ECCENTRICITY:
         issues.append(
             ConfigIssue(
                 "orbit.eccentricity",
-                f"expected at most {MAX_ECCENTRICITY:g}, got {e:g}: beyond, the orbit rate "
+                f"expected at most {number(MAX_ECCENTRICITY)}, got {number(e)}: beyond, the "
+                "orbit rate "
                 "varies too sharply at apogee for the one-orbit Floquet analysis",
             )
         )
@@ -205,7 +208,8 @@ def _eccentric_orbit(
             return None, [
                 ConfigIssue(
                     "orbit.perigee_altitude_km",
-                    f"expected a number > 0 (km, above the surface of {label}), got {value:g}",
+                    f"expected a number > 0 (km, above the surface of {label}), "
+                    f"got {number(value)}",
                 )
             ]
         a = float(semi_major_axis_from_perigee(radius_body + value * KM, e))
@@ -216,14 +220,16 @@ def _eccentric_orbit(
         return None, [
             ConfigIssue(
                 f"orbit.{size_key}",
-                f"perigee radius {perigee / KM:.1f} km (from {size_key} = {value:g} and "
-                f"eccentricity = {e:g}) is below the surface of {label} "
+                f"perigee radius {perigee / KM:.1f} km (from {size_key} = {number(value)} and "
+                f"eccentricity = {number(e)}) is below the surface of {label} "
                 f"(radius {radius_body / KM:.1f} km)",
             )
         ]
     n = float(mean_motion(mu, a))
     if not (n > 0.0 and n < float("inf")):
-        return None, [ConfigIssue(f"orbit.{size_key}", f"{value:g} km is not a usable orbit")]
+        return None, [
+            ConfigIssue(f"orbit.{size_key}", f"{number(value)} km is not a usable orbit")
+        ]
     orbit = Orbit(
         omega_rad_s=n,
         radius_m=a,
@@ -254,7 +260,7 @@ def eccentric_rigid_issues(model: ConfigModel) -> list[ConfigIssue]:
     return [
         ConfigIssue(
             "orbit.eccentricity",
-            f"{orbit.eccentricity:g} with {what}: the eccentric-orbit analysis is for a "
+            f"{number(orbit.eccentricity)} with {what}: the eccentric-orbit analysis is for a "
             "rigid body only (give eccentricity = 0, or remove the wheel and dampers)",
         )
     ]

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ggstab.config.messages import number
 from ggstab.config.schema import ConfigModel, SpacecraftModel
 from ggstab.core.body.physical import (
     MIN_MOMENT_RATIO,
@@ -243,7 +244,7 @@ def locked_ring_issues(model: ConfigModel, omega_rad_s: float | None) -> list[Co
             issues.append(
                 ConfigIssue(
                     f"damper[{n}].damping_N_m_s",
-                    f"{d.damping_N_m_s:.6g} N m s makes the ring relax at c/(J Ω) = "
+                    f"{number(d.damping_N_m_s)} N m s makes the ring relax at c/(J Ω) = "
                     f"{rate:.3g} times the orbit rate; expected at most "
                     f"{MAX_RING_RATE_OVER_OMEGA:g} ({most:.3g} N m s here): a ring this "
                     "stiff is locked to the body and damps nothing (leave it out)",

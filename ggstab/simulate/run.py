@@ -324,9 +324,13 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
     omega = analysis.omega_rad_s
     rates = np.asarray(settings.rates_rad_s, dtype=np.float64)
     if omega is None and (np.any(rates != 0.0) or settings.sample_s is not None):
-        asked = "initial rates in deg/s" if np.any(rates != 0.0) else "a sample interval in s"
+        asked = (
+            "initial rates in deg/s need"
+            if np.any(rates != 0.0)
+            else "a sample interval in s needs"
+        )
         raise SimulationError(
-            f"{case.source}: {asked} need the orbit rate, but the config has no [orbit] "
+            f"{case.source}: {asked} the orbit rate, but the config has no [orbit] "
             "table (add one, e.g. [orbit] altitude_km = 700)"
         )
     wheel, axes, inertia, damping = _wheel_and_dampers(case, analysis)

@@ -34,7 +34,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from ggstab.config import case_from_dict, read_toml
-from ggstab.config.messages import issues_from_pydantic, quoted
+from ggstab.config.messages import issues_from_pydantic, number, quoted
 from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.sweep.paths import NumericPath, resolve
@@ -277,12 +277,15 @@ def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, li
         )
     elif per_orbit is not None or omega is not None:
         spacing, n_samples = sample_grid(settings, omega)
-        every = f"every {table.sample_s:g} s" if per_orbit is None else f"{per_orbit} per orbit"
+        every = (
+            f"every {number(table.sample_s)} s" if per_orbit is None else f"{per_orbit} per orbit"
+        )
         if n_samples > MAX_SAMPLE_POINTS:
             issues.append(
                 ConfigIssue(
                     "simulation",
-                    f"{n_samples} samples per case ({table.orbits:g} orbits, {every}); at most "
+                    f"{n_samples} samples per case ({number(table.orbits)} orbits, {every}); "
+                    "at most "
                     f"{MAX_SAMPLE_POINTS}: use fewer orbits or a longer sample interval",
                 )
             )
@@ -290,7 +293,7 @@ def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, li
             issues.append(
                 ConfigIssue(
                     "simulation.orbits",
-                    f"{table.orbits:g} orbits, sampled {every}, is shorter than one sample "
+                    f"{number(table.orbits)} orbits, sampled {every}, is shorter than one sample "
                     "interval; simulate longer or sample more often",
                 )
             )
@@ -303,7 +306,7 @@ def _triple(values: list[float]) -> tuple[float, float, float]:
 
 
 def _listed(values: list[float]) -> str:
-    return "[" + ", ".join(f"{v:g}" for v in values) + "]"
+    return "[" + ", ".join(f"{number(v)}" for v in values) + "]"
 
 
 def _prefixed(build: Any, prefix: str) -> Case:
@@ -382,21 +385,25 @@ def _parameter(
                 ConfigIssue(
                     f"{key}.range",
                     (
-                        f"empty or reversed: start = {r.start:g}, stop = {r.stop:g}; expected "
+                        f"empty or reversed: start = {number(r.start)}, "
+                        f"stop = {number(r.stop)}; expected "
                         "start < stop"
                     ),
                 )
             ]
         if r.scale == "log" and r.start <= 0.0:
             return None, [
-                ConfigIssue(f"{key}.range.start", f"a log range needs start > 0, got {r.start:g}")
+                ConfigIssue(
+                    f"{key}.range.start", f"a log range needs start > 0, got {number(r.start)}"
+                )
             ]
         if not math.isfinite(r.stop - r.start):
             return None, [
                 ConfigIssue(
                     f"{key}.range",
                     (
-                        f"start = {r.start:g} to stop = {r.stop:g} spans more than the largest "
+                        f"start = {number(r.start)} to stop = {number(r.stop)} spans more "
+                        "than the largest "
                         "float; narrow the range"
                     ),
                 )
@@ -407,13 +414,13 @@ def _parameter(
     if numeric.positive and values.min() <= 0.0:
         return None, [
             ConfigIssue(
-                key, (f"{numeric.text} must be > 0, but the values reach {values.min():g}")
+                key, (f"{numeric.text} must be > 0, but the values reach {number(values.min())}")
             )
         ]
     if numeric.nonnegative and values.min() < 0.0:
         return None, [
             ConfigIssue(
-                key, (f"{numeric.text} must be >= 0, but the values reach {values.min():g}")
+                key, (f"{numeric.text} must be >= 0, but the values reach {number(values.min())}")
             )
         ]
     return Parameter(numeric, values=values), []
@@ -448,7 +455,9 @@ def _distribution(
                 return None, [ConfigIssue(key, "give low and high, or rel_half_width, not both")]
             rel = p.rel_half_width
             if not rel > 0:
-                return None, [ConfigIssue(f"{key}.rel_half_width", f"expected > 0, got {rel:g}")]
+                return None, [
+                    ConfigIssue(f"{key}.rel_half_width", f"expected > 0, got {number(rel)}")
+                ]
             half = abs(base) * rel
             low, high = base - half, base + half
             if not half > 0 or not math.isfinite(high - low):
@@ -456,7 +465,8 @@ def _distribution(
                     ConfigIssue(
                         f"{key}.rel_half_width",
                         (
-                            f"rel_half_width = {rel:g} of the base value {base:g} gives "
+                            f"rel_half_width = {number(rel)} of the base value "
+                            f"{number(base)} gives "
                             f"{'no' if not half > 0 else 'too wide a'} window; give low and high"
                         ),
                     )
@@ -466,13 +476,16 @@ def _distribution(
         else:
             return None, [ConfigIssue(key, "uniform needs low and high, or rel_half_width")]
         if not low < high:
-            issues.append(ConfigIssue(key, f"uniform needs low < high, got {low:g} and {high:g}"))
+            issues.append(
+                ConfigIssue(key, f"uniform needs low < high, got {number(low)} and {number(high)}")
+            )
         elif not math.isfinite(high - low):
             issues.append(
                 ConfigIssue(
                     key,
                     (
-                        f"uniform from {low:g} to {high:g} spans more than the largest float; "
+                        f"uniform from {number(low)} to {number(high)} spans more than the "
+                        "largest float; "
                         "narrow it"
                     ),
                 )
@@ -485,7 +498,9 @@ def _distribution(
         if p.std is not None:
             std = p.std
             if not std > 0:
-                issues.append(ConfigIssue(f"{key}.std", f"expected a spread > 0, got {std:g}"))
+                issues.append(
+                    ConfigIssue(f"{key}.std", f"expected a spread > 0, got {number(std)}")
+                )
         else:
             # Report what the user wrote (rel_std), not the spread derived from it.
             rel_std = p.rel_std
@@ -493,15 +508,16 @@ def _distribution(
             std = abs(mean) * rel_std
             if not rel_std > 0:
                 issues.append(
-                    ConfigIssue(f"{key}.rel_std", f"expected a spread > 0, got {rel_std:g}")
+                    ConfigIssue(f"{key}.rel_std", f"expected a spread > 0, got {number(rel_std)}")
                 )
             elif not (std > 0 and math.isfinite(std)):
                 issues.append(
                     ConfigIssue(
                         f"{key}.rel_std",
                         (
-                            f"rel_std = {rel_std:g} of the mean {mean:g} gives a spread of "
-                            f"{std:g}; give std"
+                            f"rel_std = {number(rel_std)} of the mean {number(mean)} gives a "
+                            "spread of "
+                            f"{number(std)}; give std"
                         ),
                     )
                 )
@@ -520,7 +536,9 @@ def _distribution(
                 )
             elif not low < high:
                 issues.append(
-                    ConfigIssue(key, f"truncnormal needs low < high, got {low:g} and {high:g}")
+                    ConfigIssue(
+                        key, f"truncnormal needs low < high, got {number(low)} and {number(high)}"
+                    )
                 )
         dist = Distribution(kind, mean=mean, std=std, low=low, high=high)
         if kind == "truncnormal" and not issues:
@@ -532,8 +550,9 @@ def _distribution(
                     ConfigIssue(
                         key,
                         (
-                            f"truncnormal window [{low:g}, {high:g}] has probability "
-                            f"{p_window:.3g} under normal(mean = {mean:g}, std = {std:g}); "
+                            f"truncnormal window [{number(low)}, {number(high)}] has probability "
+                            f"{p_window:.3g} under normal(mean = {number(mean)}, "
+                            f"std = {number(std)}); "
                             "check the bounds"
                         ),
                     )
