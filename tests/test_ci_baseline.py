@@ -183,6 +183,16 @@ def test_junit_failure_for_a_worse_baseline(
             "results[0].stable: expected true or false in a result without an error",
         ),
         (b"\xff\xfe", "not UTF-8"),
+        # json keeps the last of two equal keys silently: which was meant is unknown.
+        (
+            b'{"schema": "ggstab.check/1", "results": [], "results": [{"source": "a"}]}',
+            "results: the key appears twice in one JSON object",
+        ),
+        (
+            b'{"schema": "ggstab.check/1", "results": [{"source": "a", "margin": 0.1, '
+            b'"stable": true, "margin": -5}]}',
+            "margin: the key appears twice in one JSON object",
+        ),
     ],
 )
 def test_bad_baselines_are_refused(
@@ -385,6 +395,31 @@ def test_sweep_baseline_needs_a_stable_fraction(
     base.write_text('{"schema": "ggstab.sweep/1", "stable_fraction": 1, "crossings": [1]}')
     r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
     assert r.code == 2 and "crossings[0]: expected an object with from, to and at" in r.err
+
+
+@pytest.mark.parametrize(
+    ("document", "message"),
+    [
+        ('"stable_fraction": 2.0', "stable_fraction: expected a fraction from 0 to 1, got 2"),
+        ('"stable_fraction": -1e-9', "stable_fraction: expected a fraction from 0 to 1, got -1e"),
+        ('"stable_fraction": 0.5, "stable_fraction_ci95": [0.2, 1.5]',
+         "stable_fraction_ci95[1]: expected a fraction from 0 to 1, got 1.5"),
+        ('"stable_fraction": 0.5, "stable_fraction_ci95": [0.7, 0.3]',
+         "stable_fraction_ci95: expected LOW <= HIGH, got 0.7, 0.3"),
+        ('"stable_fraction": 0.5, "cases": 2.5', "cases: expected a whole number >= 0, got 2.5"),
+        ('"stable_fraction": 0.5, "stable_fraction": 0.9',
+         "stable_fraction: the key appears twice in one JSON object"),
+    ],
+)  # fmt: skip
+def test_sweep_baseline_values_out_of_range_are_refused(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, document: str, message: str
+) -> None:
+    spec = write(tmp_path, "spec.toml", SPEC.format(start=100.0))
+    base = tmp_path / "b.json"
+    base.write_text(f'{{"schema": "ggstab.sweep/1", {document}}}', encoding="utf-8")
+    r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
+    assert r.code == ExitStatus.USAGE and r.out == ""
+    assert r.err.replace("\n", " ").startswith(f"error: {base}: {message}"), r.err
 
 
 def test_a_file_given_twice_in_the_baseline_has_not_vanished(

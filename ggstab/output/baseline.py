@@ -20,7 +20,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from ggstab.config.messages import quoted
+from ggstab.config.messages import number, quoted
 from ggstab.config.read import read_bounded
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.output.records import CHECK_SCHEMA, Record
@@ -57,6 +57,24 @@ def _issue(path: str, key: str, message: str) -> ConfigError:
 
 def _reject_constant(name: str) -> float:
     raise ValueError(f"{name} is not JSON (ggstab never writes it)")
+
+
+class _DuplicateKey(ValueError):
+    """A JSON object with a key twice (json keeps the last silently)."""
+
+    def __init__(self, key: str) -> None:
+        super().__init__(key)
+        self.key = key
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    """``object_pairs_hook`` refusing duplicate keys: which value was meant is unknown."""
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _DuplicateKey(key)
+        out[key] = value
+    return out
 
 
 def _kind(value: Any) -> str:
@@ -126,10 +144,29 @@ def _check_modes(path: str, where: str, modes: list[Any]) -> None:
             )
 
 
+def _fraction(path: str, key: str, value: Any) -> None:
+    """Refuse a fraction outside [0, 1] (a number already: checked by type first)."""
+    if value is not None and not 0.0 <= float(value) <= 1.0:
+        raise _issue(path, key, f"expected a fraction from 0 to 1, got {number(float(value))}")
+
+
 def _check_sweep(path: str, record: dict[str, Any]) -> None:
+    cases = record.get("cases")
+    if cases is not None and not (float(cases).is_integer() and cases >= 0):
+        raise _issue(path, "cases", f"expected a whole number >= 0, got {number(float(cases))}")
+    _fraction(path, "stable_fraction", record.get("stable_fraction"))
     ci = record.get("stable_fraction_ci95")
     if ci is not None and (len(ci) != 2 or not all(_NUMBER[0](v) for v in ci)):
         raise _issue(path, "stable_fraction_ci95", "expected null or two numbers")
+    if ci is not None:
+        for n, end in enumerate(ci):
+            _fraction(path, f"stable_fraction_ci95[{n}]", end)
+        if None not in ci and not ci[0] <= ci[1]:
+            raise _issue(
+                path,
+                "stable_fraction_ci95",
+                f"expected LOW <= HIGH, got {number(float(ci[0]))}, {number(float(ci[1]))}",
+            )
     worst = record.get("worst_case")
     if worst is not None and not _NUMBER[0](worst.get("margin")):
         got = _kind(worst.get("margin"))
@@ -175,7 +212,18 @@ def read_baseline(path: str, schema: str) -> Baseline:
     """
     raw = read_bounded(path, MAX_BASELINE_BYTES, kind="baseline files", expected="a JSON file")
     try:
-        document = json.loads(raw.decode("utf-8-sig"), parse_constant=_reject_constant)
+        document = json.loads(
+            raw.decode("utf-8-sig"),
+            parse_constant=_reject_constant,
+            object_pairs_hook=_unique_keys,
+        )
+    except _DuplicateKey as exc:
+        raise _issue(
+            path,
+            exc.key,
+            "the key appears twice in one JSON object; expected each once (which value "
+            "was meant?)",
+        ) from None
     except UnicodeDecodeError as exc:
         raise _issue(
             path, "", f"not UTF-8 text (byte {exc.start}); expected a JSON file"
