@@ -84,6 +84,22 @@ def test_hook_entry_as_pre_commit_runs_it(tmp_path: Path) -> None:
     assert run(["pyproject.toml"]).returncode == 0  # nothing to check
 
 
+def test_hook_checks_a_config_whose_table_is_misspelt(tmp_path: Path) -> None:
+    # [Spacecraft] was skipped as "not a spacecraft config": the hook passed unchecked.
+    hook = _hook()
+    proj = _project(tmp_path)
+    write(proj, "capital.toml", PSIAKI.replace("[spacecraft]", "[Spacecraft]"))
+    write(proj, "typo.toml", PSIAKI.replace("[spacecraft]", "[spacecarft]"))
+    files = _selected(hook, proj, sorted(p.name for p in proj.iterdir()))
+    argv = [*shlex.split(hook["entry"]), *hook["args"], *files]
+    r = subprocess.run(argv, cwd=proj, env=_env(), capture_output=True, text=True, check=False)
+    assert r.returncode == 2, r.stdout + r.stderr
+    err = r.stderr.replace("\n", " ")
+    assert "capital.toml" in err and "Spacecraft: unknown key; did you mean [spacecraft]?" in err
+    assert "spacecarft: unknown key; did you mean [spacecraft]?" in err
+    assert "good.toml" in r.stdout and "pyproject" not in r.stdout + r.stderr  # still skipped
+
+
 def test_hook_file_names_are_never_options(tmp_path: Path) -> None:
     # A file named like an option was one: the hook wrote its report over victim.toml.
     hook = _hook()

@@ -128,9 +128,22 @@ altitude_kn = 500
 def test_unknown_top_level_table(tmp_path: Path) -> None:
     issues = issues_of(tmp_path, "[spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n[orbitt]\n")
     assert issues == [
-        "orbitt: unknown key; did you mean 'orbit'? "
+        "orbitt: unknown key; did you mean [orbit]? "
         "(allowed here: schema_version, spacecraft, attitude, orbit, wheel, damper)"
     ]
+    # Case-insensitive: a capital is a near miss too, named as the table is written.
+    issues = issues_of(tmp_path, "[Spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n")
+    assert issues == [
+        "spacecraft: required table is missing",
+        "Spacecraft: unknown key; did you mean [spacecraft]? "
+        "(allowed here: schema_version, spacecraft, attitude, orbit, wheel, damper)",
+    ]
+    issues = issues_of(
+        tmp_path, "[spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n[orbit]\nAltitude_km = 700.0\n"
+    )
+    assert any(
+        i.startswith("orbit.Altitude_km: unknown key; did you mean 'altitude_km'?") for i in issues
+    ), issues
 
 
 def test_wrong_types_and_values_all_at_once(tmp_path: Path) -> None:

@@ -719,7 +719,7 @@ all_stable = true
     assert issues == [
         "sweep.mdoe: unknown key; did you mean 'mode'? (allowed here: name, base, mode, "
         "samples, seed, parameters)",
-        "requirment: unknown key; did you mean 'requirement'? (allowed here: "
+        "requirment: unknown key; did you mean [requirement]? (allowed here: "
         "schema_version, sweep, base, requirement, simulation)",
     ]
     write(tmp_path, "cfg.toml", ROD_BASE)

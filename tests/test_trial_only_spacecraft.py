@@ -38,3 +38,22 @@ def test_key_lines_do_not_build_a_path_per_part_of_a_long_key() -> None:
     assert max((len(p) for p in lines.lines), default=0) <= MAX_NESTING + 1
     lines = key_lines("[" + LONG_KEY.split(" ")[0] + "]\nx = 1\n")
     assert max((len(p) for p in lines.lines), default=0) <= MAX_NESTING + 1
+
+
+@pytest.mark.parametrize(
+    ("text", "kept"),
+    [
+        ("[Spacecraft]\ninertia_kg_m2 = [1.0, 2.0, 3.0]\n", True),
+        ("[SPACECRAFT]\nname = 'x'\n", True),
+        ("[spacecarft]\nname = 'x'\n", True),
+        ("Spacecraft.name = 'x'\n", True),
+        ("[Spacecraft]\nbroken = \n", True),  # not TOML: the line decides, in any case
+        ('[project]\nname = "mission"\n', False),
+        ('[sweep]\nname = "s"\n[base.spacecraft]\nname = "x"\n', False),
+        ("[tool.ruff]\nline-length = 99\n", False),
+    ],
+)
+def test_only_spacecraft_keeps_near_misses_of_the_table(
+    tmp_path: Path, text: str, kept: bool
+) -> None:
+    assert has_spacecraft_table(str(write(tmp_path, "c.toml", text))) is kept

@@ -103,7 +103,7 @@ def check(
             "--only-spacecraft",
             metavar="",
             help="Skip the files that have no \\[spacecraft] table (for hooks given every "
-            "changed TOML file).",
+            "changed TOML file); a near miss such as \\[Spacecraft] is checked and fails.",
         ),
     ] = False,
     exit_zero: Annotated[

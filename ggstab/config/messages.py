@@ -178,9 +178,18 @@ def issue_from_pydantic(
     if kind == "extra_forbidden":
         parent = _model_at(loc[:-1], root)
         allowed = list(parent.model_fields) if parent else []
-        hint = difflib.get_close_matches(str(loc[-1]), allowed, n=1, cutoff=0.6)
+        # Case-insensitive: [Spacecraft] is [spacecraft] typed with a capital.
+        folded = {name.casefold(): name for name in allowed}
+        near = difflib.get_close_matches(str(loc[-1]).casefold(), list(folded), n=1, cutoff=0.6)
+        hint = [folded[near[0]]] if near else []
         msg = "unknown key"
-        msg += f"; did you mean '{hint[0]}'?" if hint else ""
+        if hint:
+            # A table for a table is named as it is written: [spacecraft].
+            field = parent.model_fields[hint[0]] if parent else None
+            table = isinstance(value, dict) and field and _find_model(field.annotation)
+            where = ".".join(str(p) for p in _strip_tags(loc[:-1]) if isinstance(p, str))
+            name = f"{where}.{hint[0]}" if where else hint[0]
+            msg += f"; did you mean [{name}]?" if table else f"; did you mean '{hint[0]}'?"
         if allowed and list_allowed:
             msg += f" (allowed here: {', '.join(allowed)})"
         return ConfigIssue(key, msg)

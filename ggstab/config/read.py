@@ -344,7 +344,7 @@ def _toml_message(text: str, document: str = "") -> str:
 _SPACECRAFT = re.compile(
     r"""^[ \t]*(?:\[\[?[ \t]*(?:spacecraft|"spacecraft"|'spacecraft')[ \t]*[\].]"""
     r"""|(?:spacecraft|"spacecraft"|'spacecraft')[ \t]*[.=])""",
-    re.M,
+    re.M | re.IGNORECASE,  # [Spacecraft] is a near miss: kept, so check names it
 )
 
 
@@ -354,7 +354,9 @@ def has_spacecraft_table(source: str) -> bool:
     For hooks handed every changed ``*.toml`` (``pyproject.toml``, sweep specs): those
     without the table are skipped. A file that cannot be told apart is kept, so that
     checking it reports the problem: one that cannot be read, is too large or is not a
-    regular file, or TOML that does not parse but has a ``[spacecraft]`` line.
+    regular file, TOML that does not parse but has a ``[spacecraft]`` line, or a
+    top-level table that is a near miss of it (``[Spacecraft]``, ``[spacecarft]``:
+    checking it says "did you mean [spacecraft]?").
 
     Parameters
     ----------
@@ -376,6 +378,18 @@ def has_spacecraft_table(source: str) -> bool:
     if _deep_line(text) is not None:  # refused by check before parsing; parsing could take minutes
         return True
     try:
-        return "spacecraft" in tomllib.loads(text)
+        return any(is_near_spacecraft(key) for key in tomllib.loads(text))
     except (tomllib.TOMLDecodeError, RecursionError, ValueError):
         return _SPACECRAFT.search(text) is not None
+
+
+def is_near_spacecraft(key: str) -> bool:
+    """Whether a top-level key is ``spacecraft`` or a near miss of it (``Spacecraft``).
+
+    A hook skipping the files without a spacecraft table must not skip a config whose
+    table is misspelt: it would pass unchecked. Such a file is checked, and the check
+    reports the unknown table with "did you mean [spacecraft]?".
+    """
+    import difflib
+
+    return difflib.SequenceMatcher(None, key.casefold(), "spacecraft").ratio() >= 0.8
