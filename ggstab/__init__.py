@@ -1,4 +1,4 @@
-"""ggstab: gravity-gradient attitude stability of rigid spacecraft in circular orbits.
+"""ggstab: gravity-gradient attitude stability: circular and eccentric orbits, wheels, dampers.
 
 The public API for notebooks and scripts::
 

@@ -56,7 +56,7 @@ def _main(
         ),
     ] = False,
 ) -> None:
-    """Gravity-gradient attitude stability of rigid spacecraft in circular orbits.
+    """Gravity-gradient attitude stability: circular and eccentric orbits, wheels, dampers.
 
     Exit codes: 0 all stable (or output written), 1 unstable or critical found,
     2 usage, config or I/O error, 70 internal error, 130 interrupted.

@@ -91,7 +91,7 @@ def map_command(
             "--resolution",
             "-n",
             metavar="N",
-            help=f"Cells per axis [default: 1001; {ECCENTRIC_RESOLUTION} for the "
+            help=f"Cells per axis \\[default: 1001; {ECCENTRIC_RESOLUTION} for the "
             "eccentric-orbit charts].",
             min=2,
             max=MAX_RESOLUTION,

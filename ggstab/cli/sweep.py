@@ -98,7 +98,7 @@ def sweep_command(
             metavar="N",
             min=1,
             help="Cases per chunk: bounds memory; results do not depend on it. Default "
-            "100,000, or with [simulation] as many as keep 2,000,000 samples in a chunk.",
+            "100,000, or with \\[simulation] as many as keep 2,000,000 samples in a chunk.",
             show_default=False,
         ),
     ] = None,
@@ -136,7 +136,7 @@ def sweep_command(
             "--scheduler",
             metavar="ADDRESS",
             help="Run the chunks on a Dask cluster: a scheduler's address (tcp://host:8786), "
-            "or local[:N] to start N worker processes here (needs ggstab[dask]). Rows are "
+            "or local[:N] to start N worker processes here (needs ggstab\\[dask]). Rows are "
             "the same as without it; chunks default to 262,144 cases (simulated: 4 per "
             "worker, at least 1,000 cases each).",
             show_default=False,
