@@ -553,3 +553,31 @@ def test_thousands_of_ring_dampers_are_refused_before_any_work(
     assert r.code == ExitStatus.USAGE and "Traceback" not in r.err
     assert f"{many}: {message}" in r.err.replace("\n", " ")
     assert "ok.toml" in r.out  # the batch's other file is still checked
+
+
+# --- file names that look like options ------------------------------------------------
+
+
+def test_names_after_a_double_dash_are_files_in_every_command(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Tools hand ggstab file names after "--" (pre-commit, the GitHub Action): a name
+    # like an option must be read as a file, never act as one.
+    monkeypatch.chdir(tmp_path)
+    victim = write(tmp_path, "victim.toml", PSIAKI)
+    before = victim.read_bytes()
+    write(tmp_path, "--output=victim.toml", PSIAKI)
+    r = cli(capsys, "check", "-f", "json", "--", "--output=victim.toml")
+    assert r.code == ExitStatus.OK, r.err
+    assert json.loads(r.out)["results"][0]["source"] == "--output=victim.toml"
+    r = cli(capsys, "simulate", "--orbits", "1", "-f", "json", "--", "--output=victim.toml")
+    assert r.code == ExitStatus.OK, r.err
+    spec = '[sweep]\nbase = "victim.toml"\n[[sweep.parameters]]\n'
+    spec += 'path = "spacecraft.inertia_kg_m2[1]"\nvalues = [110.0]\n'
+    write(tmp_path, "--summary=victim.toml", spec)
+    r = cli(capsys, "sweep", "-q", "-f", "json", "--", "--summary=victim.toml")
+    assert r.code == ExitStatus.OK, r.err
+    assert victim.read_bytes() == before
+    r = cli(capsys, "check", "--", "--traceback")  # not the global flag after "--"
+    assert r.code == ExitStatus.USAGE
+    assert "--traceback: no such file (a file name: options go before '--')" in r.err
