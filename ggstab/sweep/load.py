@@ -278,7 +278,9 @@ def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, li
     elif per_orbit is not None or omega is not None:
         spacing, n_samples = sample_grid(settings, omega)
         every = (
-            f"every {number(table.sample_s)} s" if per_orbit is None else f"{per_orbit} per orbit"
+            f"{per_orbit} per orbit"
+            if per_orbit is not None or table.sample_s is None
+            else f"every {number(table.sample_s)} s"
         )
         if n_samples > MAX_SAMPLE_POINTS:
             issues.append(
