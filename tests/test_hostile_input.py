@@ -552,7 +552,7 @@ def test_thousands_of_ring_dampers_are_refused_before_any_work(
     r = cli(capsys, "check", many, write(tmp_path, "ok.toml", PSIAKI))
     assert r.code == ExitStatus.USAGE and "Traceback" not in r.err
     assert f"{many}: {message}" in r.err.replace("\n", " ")
-    assert "ok.toml" in r.out  # the batch's other file is still checked
+    assert "STABLE" in r.out  # the batch's other file (Psiaki) is still checked
 
 
 # --- file names that look like options ------------------------------------------------
