@@ -324,9 +324,10 @@ def wheel_breakpoints(moments: ArrayLike) -> FloatArray:
     disc = b1 * b1 - 16.0 * a * c
     roots: list[float] = []
     for poly in (a, c, b1, disc):
-        for r in poly.trim().roots():
+        # numpy's stubs type Polynomial.roots() loosely (object_); the roots are complex
+        for r in np.asarray(poly.trim().roots(), dtype=np.complex128).tolist():
             if abs(r.imag) <= 1e-9 * max(1.0, abs(r.real)):
-                roots.append(float(r.real))
+                roots.append(r.real)
     return np.unique(np.asarray(roots, dtype=np.float64))
 
 
