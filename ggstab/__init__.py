@@ -1,4 +1,4 @@
-"""ggstab: gravity-gradient attitude stability of spacecraft (wheels, dampers, eccentric orbits).
+"""ggstab: gravity-gradient attitude stability: circular and eccentric orbits, wheels, dampers.
 
 The public API for notebooks and scripts, a façade over the commands
 (:mod:`ggstab.api`)::

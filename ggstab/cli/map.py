@@ -69,6 +69,7 @@ class MapFormat(StrEnum):
 
 
 def map_command(
+    ctx: typer.Context,
     out: Annotated[
         str,
         typer.Option(
@@ -90,7 +91,7 @@ def map_command(
             "--resolution",
             "-n",
             metavar="N",
-            help=f"Cells per axis [default: 1001; {ECCENTRIC_RESOLUTION} for the "
+            help=f"Cells per axis \\[default: 1001; {ECCENTRIC_RESOLUTION} for the "
             "eccentric-orbit charts].",
             min=2,
             max=MAX_RESOLUTION,
@@ -221,6 +222,7 @@ def map_command(
     """
     from rich.console import Console
 
+    from ggstab.cli.options import on_command_line, refuse_unused
     from ggstab.core.plane import Grid, GridRangeError
     from ggstab.output.io.atomic import guard_outputs, is_stream
 
@@ -234,10 +236,22 @@ def map_command(
             f"got {wheel_ratio}"
         )
     kind = _format(out, fmt)
+    # An option that does nothing in the map asked for is refused, not ignored: given on
+    # the command line (even at its default value) or away from its default.
+    typed = on_command_line(ctx)
+
+    def given(name: str, differs: bool) -> bool:
+        return differs or name in typed
+
+    if kind is MapFormat.csv:
+        refuse_unused(
+            {"--title": given("title", title is not None), "--dpi": given("dpi", dpi != 200)},
+            "a CSV map is cells, not a figure",
+        )
     eccentric_only = {
-        "--about": about is not PitchAbout.periodic,
-        "--k-p-range": k_p_range != FULL_RANGE,
-        "--e-range": e_range != E_RANGE,
+        "--about": given("about", about is not PitchAbout.periodic),
+        "--k-p-range": given("k_p_range", k_p_range != FULL_RANGE),
+        "--e-range": given("e_range", e_range != E_RANGE),
     }
     if plane is not Plane.eccentricity and any(eccentric_only.values()):
         used = ", ".join(k for k, v in eccentric_only.items() if v)
@@ -264,16 +278,34 @@ def map_command(
                     "--spacecraft": bool(spacecraft),
                     "--overlay": bool(overlay),
                     "--orientations": orientations,
-                    "--wheel-momentum-ratio": wheel_ratio != 0.0,
-                    "--damping-robust": damping_robust,
+                    "--wheel-momentum-ratio": given("wheel_ratio", wheel_ratio != 0.0),
+                    "--damping-robust": given("damping_robust", damping_robust),
                     "--plane": plane is Plane.wheel,
                     # The (k_P, e) chart has its own ranges: a k-plane zoom was ignored.
-                    "--k-y-range": plane is Plane.eccentricity and k_y_range != FULL_RANGE,
-                    "--k-r-range": plane is Plane.eccentricity and k_r_range != FULL_RANGE,
-                    "--h-range": h_range != WHEEL_RANGE,
+                    "--k-y-range": plane is Plane.eccentricity
+                    and given("k_y_range", k_y_range != FULL_RANGE),
+                    "--k-r-range": plane is Plane.eccentricity
+                    and given("k_r_range", k_r_range != FULL_RANGE),
+                    "--h-range": given("h_range", h_range != WHEEL_RANGE),
                 },
             ),
             err,
+        )
+    if plane is Plane.wheel:
+        refuse_unused(
+            {
+                "--wheel-momentum-ratio": given("wheel_ratio", wheel_ratio != 0.0),
+                "--resolution": given("resolution", resolution is not None),
+                "--k-y-range": given("k_y_range", k_y_range != FULL_RANGE),
+                "--k-r-range": given("k_r_range", k_r_range != FULL_RANGE),
+                "--damping-robust": given("damping_robust", damping_robust),
+            },
+            "--plane wheel charts H over --h-range and marks each interval stiffness or "
+            "gyroscopic",
+        )
+    else:
+        refuse_unused(
+            {"--h-range": given("h_range", h_range != WHEEL_RANGE)}, "only with --plane wheel"
         )
     resolution = 1001 if resolution is None else resolution
     if plane is Plane.wheel:
@@ -546,7 +578,7 @@ def _wheel_plane(
     from ggstab.core.gyrostat.wheel import stable_intervals
     from ggstab.output.figures.region_map import save
     from ggstab.output.figures.wheel_chart import wheel_chart
-    from ggstab.output.io.atomic import atomic_open
+    from ggstab.output.io.commit import OutputSet, stage
 
     a = analyze(load_case(spacecraft[0]))
     moments = a.moments_kg_m2
@@ -564,9 +596,13 @@ def _wheel_plane(
         configured_H=configured,
         title=title,
     )
-    with atomic_open(out, binary=True) as handle:
+    # The chart and the table on stdout are complete together: the chart is committed
+    # only once the table has been written and flushed.
+    with OutputSet() as outputs:
+        handle = outputs.open(out, binary=True)
         save(fig, handle, kind.value, dpi)
-    _print_intervals(a.case.spacecraft.name, intervals, scale, (lo, hi))
+        stage(handle)
+        _print_intervals(a.case.spacecraft.name, intervals, scale, (lo, hi))
     return Outcome.DONE
 
 
@@ -577,6 +613,7 @@ def _print_intervals(
     from rich.table import Table
 
     from ggstab.core.rigid.regions import Region
+    from ggstab.output.io.atomic import stdout_closed, stdout_guard
     from ggstab.output.io.text import rich_text
 
     table = Table(
@@ -607,8 +644,10 @@ def _print_intervals(
         )
         row += [end(i.low, i.clipped_low, 1.0), end(i.high, i.clipped_high, 1.0)]
         table.add_row(*row, kind)
-    out = Console(highlight=False, soft_wrap=True)
-    if intervals:
-        out.print(table)
-    else:
-        out.print(rich_text(f"{name}: no stable wheel momentum in the range"))
+    with stdout_guard():
+        out = Console(highlight=False, soft_wrap=True)
+        out.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
+        if intervals:
+            out.print(table)
+        else:
+            out.print(rich_text(f"{name}: no stable wheel momentum in the range"))

@@ -31,6 +31,7 @@ class SummaryFormat(StrEnum):
 
 
 def sweep_command(
+    ctx: typer.Context,
     spec_path: Annotated[
         # str, not Path: Typer would turn "" into Path("."), a directory.
         str, typer.Argument(metavar="SPEC", help="Sweep spec (TOML).", show_default=False)
@@ -97,7 +98,7 @@ def sweep_command(
             metavar="N",
             min=1,
             help="Cases per chunk: bounds memory; results do not depend on it. Default "
-            "100,000, or with [simulation] as many as keep 2,000,000 samples in a chunk.",
+            "100,000, or with \\[simulation] as many as keep 2,000,000 samples in a chunk.",
             show_default=False,
         ),
     ] = None,
@@ -135,7 +136,7 @@ def sweep_command(
             "--scheduler",
             metavar="ADDRESS",
             help="Run the chunks on a Dask cluster: a scheduler's address (tcp://host:8786), "
-            "or local[:N] to start N worker processes here (needs ggstab[dask]). Rows are "
+            "or local[:N] to start N worker processes here (needs ggstab\\[dask]). Rows are "
             "the same as without it; chunks default to 262,144 cases (simulated: 4 per "
             "worker, at least 1,000 cases each).",
             show_default=False,
@@ -158,6 +159,7 @@ def sweep_command(
     Exit 0 when the requirement is met (or none is set), 1 when it is not, 2 on
     bad input.
     """
+    from ggstab.cli.options import on_command_line, refuse_unused
     from ggstab.output.io.atomic import (
         ChunkedStdout,
         guard_outputs,
@@ -165,7 +167,6 @@ def sweep_command(
         stdout_closed,
         stdout_guard,
         write_stdout,
-        write_text,
     )
     from ggstab.output.io.commit import OutputSet, stage
     from ggstab.output.io.rows import CsvRows, ParquetRows, row_format
@@ -182,6 +183,15 @@ def sweep_command(
     from ggstab.sweep.run import chunk_cases, cluster_chunk, plan_chunks, run_sweep
     from ggstab.sweep.spec import MAX_CASES, Requirement
 
+    typed = on_command_line(ctx)
+    refuse_unused(
+        {"--format": out == "-" and fmt is SummaryFormat.table and "fmt" in typed},
+        "--out - puts the rows on stdout, without a summary (write it with --summary)",
+    )
+    refuse_unused(
+        {"--chunk-size": only is not None and chunk_size is not None},
+        "--only runs one case, in a chunk of its own",
+    )
     if require_all_stable and min_stable_fraction is not None:
         raise UsageError("give --require-all-stable or --min-stable-fraction, not both")
     if max_margin_drop is not None and baseline is None:
@@ -189,11 +199,12 @@ def sweep_command(
     try:
         spec = load_spec(spec_path)
     except ConfigError as exc:
-        if junit is not None:  # CI still gets a report that says why nothing ran
-            guard_outputs({"--junit": junit}, [spec_path])
-            write_text(junit, junit_error(str(spec_path), str(exc)))
-        if fmt is SummaryFormat.github:
-            _annotate_error(exc)
+        with OutputSet() as outputs:  # the JUnit file and the annotations, together
+            if junit is not None:  # CI still gets a report that says why nothing ran
+                guard_outputs({"--junit": junit}, [spec_path])
+                outputs.write_text(junit, junit_error(str(spec_path), str(exc)))
+            if fmt is SummaryFormat.github:
+                _annotate_error(exc)
         raise
     previous = None
     if baseline is not None:
@@ -243,38 +254,41 @@ def sweep_command(
     err = Console(stderr=True, highlight=False)
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
-    # A cluster is started (or reached) once the inputs are known to be usable.
-    with (
-        _executor(scheduler) as executor,
-        Progress(
-            "[progress.description]{task.description}",
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeRemainingColumn(),
-            console=err,
-            transient=True,
-            disable=quiet or not err.is_terminal,
-        ) as bar,
-    ):
-        doing = "simulating" if spec.simulation is not None else "evaluating"
-        task = bar.add_task(f"{doing} cases", total=spec.n_cases)
+    # Every output, stdout included, is complete together or not written: the files
+    # are staged while the sweep runs and committed only after stdout has been
+    # written and flushed (a full disk or a closed pipe there discards them).
+    with OutputSet() as outputs:
+        # A cluster is started (or reached) once the inputs are known to be usable.
+        with (
+            _executor(scheduler) as executor,
+            Progress(
+                "[progress.description]{task.description}",
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeRemainingColumn(),
+                console=err,
+                transient=True,
+                disable=quiet or not err.is_terminal,
+            ) as bar,
+        ):
+            doing = "simulating" if spec.simulation is not None else "evaluating"
+            task = bar.add_task(f"{doing} cases", total=spec.n_cases)
 
-        def advance(done: float) -> None:
-            bar.advance(task, done)
+            def advance(done: float) -> None:
+                bar.advance(task, done)
 
-        if scheduler is not None:
-            chunk = cluster_chunk(spec, executor.workers, chunk_size)
-            dashboard = getattr(executor, "dashboard", None)
-            if dashboard and not quiet:
-                from ggstab.output.io.text import rich_text
+            if scheduler is not None:
+                chunk = cluster_chunk(spec, executor.workers, chunk_size)
+                dashboard = getattr(executor, "dashboard", None)
+                if dashboard and not quiet:
+                    from ggstab.output.io.text import rich_text
 
-                err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
-        run = functools.partial(run_sweep, executor=executor, only=only)
+                    err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
+            run = functools.partial(run_sweep, executor=executor, only=only)
 
-        # Every output is built while the rows are still in their temporary file, and
-        # the files are committed together: rows, sidecar, --summary and --junit are
-        # complete together or not written (the previous files stay as they were).
-        with OutputSet() as outputs:
+            # Every output is built while the rows are still in their temporary file, and
+            # the files are committed together: rows, sidecar, --summary and --junit are
+            # complete together or not written (the previous files stay as they were).
             try:
                 if out is None:
                     summary = run(spec, chunk, None, advance)
@@ -327,28 +341,28 @@ def sweep_command(
                 outputs.write_text(summary_path, text)
             if junit is not None:
                 outputs.write_text(junit, summary_junit(result))
+        if out != "-":
+            if fmt is SummaryFormat.json:
+                write_stdout(text)
+            elif fmt is SummaryFormat.markdown:
+                write_stdout(summary_markdown(result))
+            elif fmt is SummaryFormat.github:
+                import os
+
+                from ggstab.config.locate import locate_file
+                from ggstab.output.ci.github import sweep_annotations
+
+                annotations = sweep_annotations(
+                    result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
+                )
+                if annotations:
+                    write_stdout(annotations)
+            else:
+                with stdout_guard():
+                    console = Console()
+                    console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
+                    render_summary(result, console)
     _step_summary(summary_markdown(result), err)
-    if out != "-":
-        if fmt is SummaryFormat.json:
-            write_stdout(text)
-        elif fmt is SummaryFormat.markdown:
-            write_stdout(summary_markdown(result))
-        elif fmt is SummaryFormat.github:
-            import os
-
-            from ggstab.config.locate import locate_file
-            from ggstab.output.ci.github import sweep_annotations
-
-            annotations = sweep_annotations(
-                result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
-            )
-            if annotations:
-                write_stdout(annotations)
-        else:
-            with stdout_guard():
-                console = Console()
-                console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
-                render_summary(result, console)
     met = result["requirement"]["met"]
     worse = bool(result.get("baseline", {}).get("failures"))
     return Outcome.FINDING if met is False or worse else Outcome.DONE

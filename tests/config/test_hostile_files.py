@@ -541,3 +541,84 @@ def test_only_spacecraft_keeps_a_long_dotted_key_without_parsing_it(
     monkeypatch.setattr(read, "tomllib", NoParse)
     # kept, so that checking it reports why it is refused
     assert has_spacecraft_table(str(f)) is True
+
+
+# --- counts ----------------------------------------------------------------------
+
+
+def _rings(count: int) -> str:
+    text = "[spacecraft]\ninertia_kg_m2 = [150.0, 99.0, 102.0]\n[orbit]\naltitude_km = 800.0\n"
+    for n in range(count):
+        text += (
+            f'[[damper]]\nkind = "ring"\nname = "ring-{n}"\naxis = "b{n % 3 + 1}"\n'
+            "inertia_kg_m2 = 0.01\ndamping_N_m_s = 0.005\n"
+        )
+    return text
+
+
+def test_thousands_of_ring_dampers_are_refused_before_any_work(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    from ggstab.config.schema import MAX_RING_DAMPERS
+
+    assert MAX_RING_DAMPERS == 16
+    # 5000 rings (a 385 kB file) ran 135 s and took 1.6 GB: the roots of a 10006-state
+    # system. Refused by count, with the file, the key, the count and the limit.
+    many = write(tmp_path, "many.toml", _rings(5000))
+    message = "damper: expected at most 16 [[damper]] tables (ggstab's limit; a spacecraft"
+    [issue] = issues_of(many)
+    assert issue.startswith(message) and issue.endswith("got 5000")
+    [issue] = issues_of(write(tmp_path, "seventeen.toml", _rings(17)))
+    assert issue.endswith("got 17")
+    load_case(write(tmp_path, "sixteen.toml", _rings(16)))  # the limit itself is allowed
+    r = cli(capsys, "check", many, write(tmp_path, "ok.toml", PSIAKI))
+    assert r.code == ExitStatus.USAGE and "Traceback" not in r.err
+    assert f"{many}: {message}" in r.err.replace("\n", " ")
+    assert "STABLE" in r.out  # the batch's other file (Psiaki) is still checked
+
+
+# --- file names that look like options ------------------------------------------------
+
+
+def test_names_after_a_double_dash_are_files_in_every_command(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # Tools hand ggstab file names after "--" (pre-commit, the GitHub Action): a name
+    # like an option must be read as a file, never act as one.
+    monkeypatch.chdir(tmp_path)
+    victim = write(tmp_path, "victim.toml", PSIAKI)
+    before = victim.read_bytes()
+    write(tmp_path, "--output=victim.toml", PSIAKI)
+    r = cli(capsys, "check", "-f", "json", "--", "--output=victim.toml")
+    assert r.code == ExitStatus.OK, r.err
+    assert json.loads(r.out)["results"][0]["source"] == "--output=victim.toml"
+    r = cli(capsys, "simulate", "--orbits", "1", "-f", "json", "--", "--output=victim.toml")
+    assert r.code == ExitStatus.OK, r.err
+    spec = '[sweep]\nbase = "victim.toml"\n[[sweep.parameters]]\n'
+    spec += 'path = "spacecraft.inertia_kg_m2[1]"\nvalues = [110.0]\n'
+    write(tmp_path, "--summary=victim.toml", spec)
+    r = cli(capsys, "sweep", "-q", "-f", "json", "--", "--summary=victim.toml")
+    assert r.code == ExitStatus.OK, r.err
+    assert victim.read_bytes() == before
+    r = cli(capsys, "check", "--", "--traceback")  # not the global flag after "--"
+    assert r.code == ExitStatus.USAGE
+    assert "--traceback: no such file (a file name: options go before '--')" in r.err
+
+
+@pytest.mark.parametrize(
+    ("text", "kept"),
+    [
+        ("[Spacecraft]\ninertia_kg_m2 = [1.0, 2.0, 3.0]\n", True),
+        ("[SPACECRAFT]\nname = 'x'\n", True),
+        ("[spacecarft]\nname = 'x'\n", True),
+        ("Spacecraft.name = 'x'\n", True),
+        ("[Spacecraft]\nbroken = \n", True),  # not TOML: the line decides, in any case
+        ('[project]\nname = "mission"\n', False),
+        ('[sweep]\nname = "s"\n[base.spacecraft]\nname = "x"\n', False),
+        ("[tool.ruff]\nline-length = 99\n", False),
+    ],
+)
+def test_only_spacecraft_keeps_near_misses_of_the_table(
+    tmp_path: Path, text: str, kept: bool
+) -> None:
+    assert has_spacecraft_table(str(write(tmp_path, "c.toml", text))) is kept
