@@ -16,12 +16,11 @@ import numpy as np
 from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.motion.equations import RingDampers
+from ggstab.core.gyrostat.modes import system_modes
 from ggstab.core.motion.gyrostat import (
     GROWTH_TOLERANCE,
     Stability,
-    damping_robust,
-    gyrostat_growth,
-    snap_growth,
+    gyrostat_stability,
 )
 from ggstab.core.motion.linear import KreinModes, krein_modes, linear_system_from_moments
 from ggstab.core.rigid.classifier import condition_signs
@@ -52,6 +51,7 @@ LOW_ALTITUDE_M = 300e3
 DAMPING_ROBUST = Stability.DAMPING_ROBUST.identifier
 GYROSCOPIC = Stability.GYROSCOPIC.identifier
 UNSTABLE = Stability.UNSTABLE.identifier
+CRITICAL = Stability.CRITICAL.identifier
 
 
 @dataclass(frozen=True)
@@ -150,15 +150,18 @@ class Analysis:
     krein: KreinModes | None = None
     damped_failure_modes: tuple[str, ...] = ()
     eccentric: EccentricVerdict | None = None
+    #: :class:`~ggstab.core.motion.gyrostat.Stability` code with the wheel and dampers.
+    stability_code: int = int(Stability.NONPHYSICAL)
 
     @property
     def augmented(self) -> bool:
-        """Whether a wheel momentum or a damping acts (the verdict is then the damped one).
+        """Whether a wheel momentum or a ring acts (the verdict is then the gyrostat's).
 
-        Rings of zero damping only add free ring spins: the verdict stays the rigid body's.
+        A ring of zero damping is not the rigid body: it spins freely, and the platform
+        no longer carries its axial inertia.
         """
         sc = self.case.spacecraft
-        return sc.wheel_momentum_N_m_s != 0.0 or any(d.damping_N_m_s > 0.0 for d in sc.dampers)
+        return sc.wheel_momentum_N_m_s != 0.0 or bool(sc.dampers)
 
     @property
     def stable(self) -> bool:
@@ -171,13 +174,18 @@ class Analysis:
             return self.region.code != Region.NONPHYSICAL and self.eccentric.stable
         if not self.augmented:
             return self.region.stable
-        return self.region.code != Region.NONPHYSICAL and self.growth_over_omega <= 0.0
+        return self.region.code != Region.NONPHYSICAL and self.stability_code in (
+            Stability.GYROSCOPIC,
+            Stability.DAMPING_ROBUST,
+        )
 
     @property
     def stability(self) -> str:
-        """``damping_robust``, ``gyroscopic`` (any dissipation destabilizes) or ``unstable``."""
+        """``damping_robust``, ``gyroscopic`` (any dissipation destabilizes), ``critical``
+        (on a boundary of the stable set with the wheel and dampers) or ``unstable``."""
         if not self.stable:
-            return UNSTABLE
+            critical = self.eccentric is None and self.augmented
+            return CRITICAL if critical and self.stability_code == Stability.CRITICAL else UNSTABLE
         return DAMPING_ROBUST if self.damping_robust else GYROSCOPIC
 
     @property
@@ -292,22 +300,30 @@ def _damped(
         dampers = RingDampers(
             np.array(axes), np.array(inertia)[:, None], np.array(damping)[:, None]
         )
-    robust = info.code != Region.NONPHYSICAL and bool(damping_robust(moments, h))
     failure: tuple[str, ...] = ()
+    physical = info.code != Region.NONPHYSICAL
     if h == 0.0 and dampers is None:
         roots = np.asarray(rigid_roots, dtype=np.complex128)
-        growth = float(np.max(roots.real)) if info.code != Region.NONPHYSICAL else math.nan
+        growth = float(np.max(roots.real)) if physical else math.nan
+        code = int(Stability.NONPHYSICAL)
+        robust = False
     else:
-        a = linear_system_from_moments(moments, h, dampers)
-        values, vectors = np.linalg.eig(a)
-        order = np.lexsort((-values.imag, -values.real))
-        roots, vectors = values[order], vectors[:, order]
-        rigid = float(np.max(np.asarray(rigid_roots).real))
-        growth = float(gyrostat_growth(moments, h, dampers, rigid_growth=rigid))
-        if growth > 0.0:
-            failure = _failing(roots, vectors)
-    growth = float(snap_growth(growth))
-    krein = krein_modes(moments, h) if info.code != Region.NONPHYSICAL else None
+        # The system's own roots (rings included: a free ring is not the rigid body).
+        roots = system_modes(moments, h, dampers).roots
+        g, c = gyrostat_stability(moments, h, dampers, valid=physical)
+        growth, code = float(g), int(c)
+        robust = code == Stability.DAMPING_ROBUST
+        if code == Stability.UNSTABLE:
+            a = linear_system_from_moments(moments, h, dampers)
+            values, vectors = np.linalg.eig(a)
+            order = np.lexsort((-values.imag, -values.real))
+            failure = _failing(values[order], vectors[:, order])
+            if not failure:  # unstable by a closed form at a growth below the tolerance
+                failure = tuple(info.failure_modes) or (ROLL_YAW_DIVERGENT,)
+        roots = np.asarray(roots, dtype=np.complex128)[
+            np.lexsort((-roots.imag, -roots.real))
+        ]
+    krein = krein_modes(moments, h) if physical else None
     return {
         "wheel_over_omega": h,
         "damped_roots_over_omega": roots,
@@ -315,6 +331,7 @@ def _damped(
         "damping_robust": bool(robust),
         "krein": krein,
         "damped_failure_modes": failure,
+        "stability_code": code,
     }
 
 
@@ -347,12 +364,18 @@ def _explain_damped(a: Analysis) -> str:
     with_ = " and ".join(parts)
     if a.region.code == Region.NONPHYSICAL:
         return "No real body has these inertia ratios."
+    if a.stability == CRITICAL:
+        return (
+            f"Critical with {with_}: the design sits on a boundary of the stable set (a "
+            "stiffness of zero, or a zero or repeated root), so it is not stable: a rate "
+            "error drifts and any change of inertia or wheel momentum decides the verdict."
+        )
     if not a.stable:
         e = a.e_folding_orbits
         modes = ", ".join(a.failure_modes)
         negative = (
             " (a mode of negative energy, which dissipation makes grow)"
-            if a.krein is not None and np.any(a.krein.energy_sign < 0) and sc.dampers
+            if a.krein is not None and np.any(a.krein.energy_sign < 0) and any(d.damping_N_m_s > 0.0 for d in sc.dampers)
             else ""
         )
         return (

@@ -243,7 +243,8 @@ def verdict(r: Record) -> str:
     if r.get("error") is not None:
         return "error"
     if not r.get("stable"):
-        return "critical" if r.get("region") == "critical" else "unstable"
+        critical = r.get("region") == "critical" or r.get("stability") == "critical"
+        return "critical" if critical else "unstable"
     return "stable (gyroscopic only)" if r.get("stability") == "gyroscopic" else "stable"
 
 

@@ -11,7 +11,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from ggstab.assess.analysis import DAMPING_ROBUST, GYROSCOPIC, UNSTABLE, Analysis
+from ggstab.assess.analysis import CRITICAL, DAMPING_ROBUST, GYROSCOPIC, UNSTABLE, Analysis
 from ggstab.core.rigid.regions import Region
 from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
 from ggstab.output.text import rich_text, visible
@@ -29,6 +29,7 @@ _DAMPED_LABEL = {
     DAMPING_ROBUST: "damping-robust (K positive definite, pitch stable)",
     GYROSCOPIC: "gyroscopically stable only (any dissipation destabilizes)",
     UNSTABLE: "unstable with the wheel and dampers",
+    CRITICAL: "critical with the wheel and dampers (on a boundary of the stable set)",
 }
 
 
@@ -37,9 +38,12 @@ def _style(a: Analysis) -> str:
         return "bold green" if a.stable else "bold yellow" if a.eccentric.critical else "bold red"
     if not a.augmented or a.region.code == Region.NONPHYSICAL:
         return _STYLE[a.region.verdict]
-    return {DAMPING_ROBUST: "bold green", GYROSCOPIC: "bold blue", UNSTABLE: "bold red"}[
-        a.stability
-    ]
+    return {
+        DAMPING_ROBUST: "bold green",
+        GYROSCOPIC: "bold blue",
+        UNSTABLE: "bold red",
+        CRITICAL: "bold yellow",
+    }[a.stability]
 
 
 def _verdict(a: Analysis) -> Text:
@@ -57,7 +61,8 @@ def _verdict(a: Analysis) -> Text:
         text.append("\n" + visible(a.explanation))
         return text
     if a.augmented and a.region.code != Region.NONPHYSICAL:
-        text = Text("STABLE" if a.stable else "UNSTABLE", style=style)
+        word = "STABLE" if a.stable else "CRITICAL" if a.stability == CRITICAL else "UNSTABLE"
+        text = Text(word, style=style)
         text.append(f"  {_DAMPED_LABEL[a.stability]}", style=style.replace("bold ", ""))
         text.append(f"\nRigid body alone: {a.region.label}", style="dim")
     else:

@@ -8,9 +8,9 @@ damping or a ring inertia outside the limits a config has) are data, not errors:
 they get ``valid = False`` and region ``nonphysical``.
 
 With a pitch wheel or a damping (in the base, or swept), the verdict is the damped
-one, as ``check`` gives it: ``stable`` is ``growth_over_omega <= 0``
-(:func:`~ggstab.core.motion.gyrostat.gyrostat_growth`), and ``region_code`` stays the
-rigid body's region.
+one, as ``check`` gives it (:func:`~ggstab.core.motion.gyrostat.gyrostat_stability`:
+stable, critical or unstable with the wheel and the rings, free ones included), and
+``region_code`` stays the rigid body's region.
 """
 
 from __future__ import annotations
@@ -25,11 +25,10 @@ from ggstab.core.body.tensor import principal_axes
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.gyrostat import (
     MAX_RING_RATE_OVER_OMEGA,
-    damping_robust,
-    gyrostat_growth,
+    Stability,
+    gyrostat_stability,
     ring_rate_over_omega,
     rings_fit,
-    stability_codes,
 )
 from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.classifier import classify
@@ -115,17 +114,13 @@ def _omega(
 
 
 def gyrostat(spec: SweepSpec) -> bool:
-    """Whether a wheel momentum or a damping acts in the sweep (in the base, or swept).
+    """Whether a wheel momentum or a ring acts in the sweep (in the base, or swept).
 
-    Rings of zero damping only add free ring spins: the verdict stays the rigid
-    body's, as in ``check``.
+    A ring of zero damping is not the rigid body (it spins freely), as in ``check``.
     """
     sc = spec.base.spacecraft
-    swept = any(
-        p.path.target[0] == "wheel" or p.path.target[-1] == "damping" for p in spec.parameters
-    )
-    damped = any(d.damping_N_m_s > 0.0 for d in sc.dampers)
-    return swept or damped or sc.wheel_momentum_N_m_s != 0.0
+    swept = any(p.path.target[0] == "wheel" for p in spec.parameters)
+    return swept or bool(sc.dampers) or sc.wheel_momentum_N_m_s != 0.0
 
 
 def wheel_and_rings(
@@ -163,12 +158,11 @@ def _damped(
     body: FloatArray,
     omega: FloatArray,
     gyro: tuple[FloatArray, FloatArray, FloatArray],
-    rigid_growth: FloatArray,
     valid: np.ndarray,
 ) -> tuple[FloatArray, np.ndarray]:
-    """Return the damped growth over Ω and the damping-robustness of the valid cases.
+    """Return the damped growth over Ω and the Stability code of the cases.
 
-    NaN and False for the others (they are not bodies, or have no valid rings).
+    NaN and :attr:`Stability.NONPHYSICAL` for invalid cases (not bodies, or no valid rings).
     """
     sc = spec.base.spacecraft
     wheel, ring_inertia, ring_damping = (x[..., valid] for x in gyro)
@@ -180,11 +174,10 @@ def _damped(
         axes = np.array(sc.flight_damper_axes())
         dampers = RingDampers(axes, ring_inertia, ring_damping / omega[run])
     growth = np.full(valid.size, np.nan)
-    robust = np.zeros(valid.size, dtype=bool)
+    code = np.full(valid.size, int(Stability.NONPHYSICAL), dtype=np.int8)
     if run.size:
-        growth[run] = gyrostat_growth(moments, h, dampers, rigid_growth=rigid_growth[run])
-        robust[run] = damping_robust(moments, h)
-    return growth, robust
+        growth[run], code[run] = gyrostat_stability(moments, h, dampers)
+    return growth, code
 
 
 def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -203,7 +196,7 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
         ``k_Y``, ``k_P``, ``region_code``, ``stable``, ``margin``, the frequency
         (and, with an orbit, the period) of each mode, ``max_growth_rate_over_omega``
         (the rigid body's) and ``omega_rad_s`` when the orbit is known. With a wheel or
-        a damping (:func:`gyrostat`) also ``growth_over_omega`` (the largest real part
+        a ring (:func:`gyrostat`) also ``growth_over_omega`` (the largest real part
         of all roots over Ω, the rings' included), ``damping_robust`` and
         ``stability_code`` (:class:`~ggstab.core.motion.gyrostat.Stability`); ``stable``
         is then the damped verdict.
@@ -254,14 +247,13 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
     cols["max_growth_rate_over_omega"] = modes.growth_rate.max(axis=-1)
     if gyrostat(spec):
         assert omega is not None  # a wheel or a damping needs an orbit (config, paths)
-        growth, robust = _damped(
-            spec, body, omega, gyro, cols["max_growth_rate_over_omega"], valid
-        )
+        growth, code = _damped(spec, body, omega, gyro, valid)
         cols["growth_over_omega"] = growth
-        cols["damping_robust"] = robust
-        cols["stability_code"] = stability_codes(growth, robust, valid)
-        with np.errstate(invalid="ignore"):
-            cols["stable"] = valid & (growth <= 0.0)
+        cols["damping_robust"] = code == Stability.DAMPING_ROBUST
+        cols["stability_code"] = code
+        cols["stable"] = valid & (
+            (code == Stability.DAMPING_ROBUST) | (code == Stability.GYROSCOPIC)
+        )
     if omega is not None:
         cols["omega_rad_s"] = np.where(valid, omega, np.nan)
         for m, name in enumerate(MODES):

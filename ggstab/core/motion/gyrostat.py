@@ -4,9 +4,13 @@ One rule, used by ``check``, by sweeps and by ``simulate``'s linear prediction:
 
 - **growth**: the largest real part of the roots of
   :func:`~ggstab.core.motion.linear.linear_system_from_moments` (over Ω), the wheel
-  and the ring spins included. With damping there is no closed form, so the roots
-  are LAPACK's (a batched ``eigvals``). A root within :data:`GROWTH_TOLERANCE` of
-  the imaginary axis counts as on it: stable means ``growth <= 0`` after that.
+  and the ring spins included (:func:`~ggstab.core.gyrostat.modes.system_modes`: a
+  frictionless ring spins freely and is not the rigid body; closed forms where no
+  damping acts, LAPACK's roots where it does). A root within :data:`GROWTH_TOLERANCE`
+  of the imaginary axis counts as on it.
+- **critical**: on a boundary of the stable set (a zero stiffness, a zero or repeated
+  root with a Jordan block), decided from closed forms (:func:`gyrostat_critical`):
+  not stable.
 - **damping-robust**: the stiffness of ``M q'' + G q' + K q = 0`` is positive
   definite (``K11 = 4 (I2 − I3) + h > 0``, ``K33 = I2 − I1 + h > 0``) and pitch
   is restoring (``I1 > I3``). Then the undamped body is stable by its energy alone,
@@ -22,8 +26,9 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ggstab.core.gyrostat.modes import system_conditions, system_modes
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.linear import linear_system_from_moments
+from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.types import FloatArray
 
 #: A root whose real part is within this of zero (over Ω) counts as on the imaginary
@@ -95,6 +100,9 @@ class Stability(IntEnum):
     DAMPING_ROBUST = 2
     #: Not a body (a sweep's invalid variant).
     NONPHYSICAL = 3
+    #: On a boundary of the stable set (a zero stiffness, a zero or repeated root with a
+    #: Jordan block): not stable.
+    CRITICAL = 4
 
     @property
     def identifier(self) -> str:
@@ -103,14 +111,15 @@ class Stability(IntEnum):
 
 
 def stability_codes(
-    growth: ArrayLike, robust: ArrayLike, valid: ArrayLike = True
+    growth: ArrayLike, robust: ArrayLike, valid: ArrayLike = True, critical: ArrayLike = False
 ) -> NDArray[np.int8]:
-    """Return :class:`Stability` codes from the growth, robustness and validity of cases.
+    """Return :class:`Stability` codes from the growth, robustness, validity and criticality.
 
     Examples
     --------
-    >>> stability_codes([0.0, 0.0, 0.1, np.nan], [True, False, False, False]).tolist()
-    [2, 1, 0, 3]
+    >>> stability_codes([0.0, 0.0, 0.1, np.nan, 0.0], [True, False, False, False, False],
+    ...                 critical=[False, False, False, False, True]).tolist()
+    [2, 1, 0, 3, 4]
     """
     g = np.asarray(growth, dtype=np.float64)
     with np.errstate(invalid="ignore"):
@@ -120,6 +129,7 @@ def stability_codes(
         np.where(np.asarray(robust, dtype=bool), Stability.DAMPING_ROBUST, Stability.GYROSCOPIC),
         Stability.UNSTABLE,
     )
+    code = np.where(stable & np.asarray(critical, dtype=bool), Stability.CRITICAL, code)
     ok = np.asarray(valid, dtype=bool) & ~np.isnan(g)
     return np.asarray(np.where(ok, code, Stability.NONPHYSICAL), dtype=np.int8)
 
@@ -140,14 +150,12 @@ def gyrostat_growth(
     moments: ArrayLike,
     wheel_momentum: ArrayLike = 0.0,
     dampers: RingDampers | None = None,
-    rigid_growth: ArrayLike | None = None,
 ) -> FloatArray:
     """Largest real part over Ω of the linear roots with a wheel and ring dampers.
 
-    Where no wheel momentum and no damping acts (h = 0 and every c = 0), the body is
-    rigid with free rings: ``rigid_growth``, when given, is returned there. The rigid
-    body's roots are exact in closed form, whereas the rings' zero roots and a critical
-    body's repeated roots would leave ``eigvals`` round-off of order √ε on the axis.
+    The roots of :func:`~ggstab.core.gyrostat.modes.system_modes`: the rings' states
+    included (a frictionless ring spins freely, its root exactly 0), closed-form where
+    no damping acts, so no round-off of order √ε at zero or repeated roots.
 
     Parameters
     ----------
@@ -157,15 +165,11 @@ def gyrostat_growth(
         h/Ω (unit of the moments), broadcast against the batch shape.
     dampers : RingDampers, optional
         As :func:`~ggstab.core.motion.linear.linear_system_from_moments` takes them.
-    rigid_growth : array_like, optional
-        The rigid body's largest real root part over Ω (e.g. from
-        :func:`~ggstab.core.rigid.roots.mode_summary`), broadcast against the batch.
 
     Returns
     -------
     ndarray
-        Snapped by :func:`snap_growth`; NaN where the state matrix is not finite
-        (not a body).
+        Snapped by :func:`snap_growth`; NaN where the moments are not a body.
 
     Examples
     --------
@@ -174,20 +178,88 @@ def gyrostat_growth(
     >>> float(gyrostat_growth([95.0, 110.0, 20.0]))
     0.0
     """
-    a = linear_system_from_moments(moments, wheel_momentum, dampers)
-    finite = np.all(np.isfinite(a), axis=(-1, -2))
-    growth = np.full(a.shape[:-2], np.nan)
-    if np.any(finite):
-        growth[finite] = np.max(np.linalg.eigvals(a[finite]).real, axis=-1)
-    if rigid_growth is not None:
-        h = np.asarray(wheel_momentum, dtype=np.float64)
-        rigid = h == 0.0
-        if dampers is not None:
-            undamped = np.all(np.asarray(dampers.damping) == 0.0, axis=0)
-            # One case (B = 1) applies to every body, as in the state matrix.
-            rigid = rigid & (undamped.reshape(()) if undamped.size == 1 else undamped)
-        growth = np.where(rigid, rigid_growth, growth)
-    return snap_growth(growth)
+    return snap_growth(system_modes(moments, wheel_momentum, dampers).max_growth)
+
+
+def gyrostat_critical(
+    moments: ArrayLike,
+    wheel_momentum: ArrayLike = 0.0,
+    dampers: RingDampers | None = None,
+    growth: ArrayLike | None = None,
+    *,
+    atol: float = CRITICAL_ATOL,
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Return (unstable, critical) masks of gyrostats, from the closed forms where they exist.
+
+    The tolerance is the wheel map's and the rigid classifier's, ``atol`` (default
+    :data:`~ggstab.core.rigid.classifier.CRITICAL_ATOL`) on the dimensionless condition
+    values of :func:`~ggstab.core.gyrostat.modes.system_conditions`, so that a body and
+    its cell of :func:`~ggstab.core.rigid.wheel.classify_wheel` agree on a boundary:
+
+    - pitch (any rings on b2): divergent if ``k_P < −atol``, critical if ``|k_P| <= atol``;
+    - roll–yaw with no damped ring on b1 or b3 (the biquadratic): exactly the rules of
+      ``classify_wheel`` on ``A``, ``C``, ``b1``, ``Δ`` (critical: a zero or repeated
+      root, with its Jordan block);
+    - roll–yaw with a damped ring: divergent if ``A C < 0`` (``det K < 0``: a real
+      positive root) or if ``growth`` (the roots') exceeds :data:`GROWTH_TOLERANCE`;
+      critical if ``|A|`` or ``|C| <= atol`` (a zero root: the static stiffness vanishes).
+
+    A critical body is not stable. ``growth`` defaults to :func:`gyrostat_growth`.
+    """
+    c = system_conditions(moments, wheel_momentum, dampers)
+    g = gyrostat_growth(moments, wheel_momentum, dampers) if growth is None else growth
+    g = np.asarray(g, dtype=np.float64)
+
+    def sign(x: FloatArray) -> NDArray[np.int8]:
+        with np.errstate(invalid="ignore"):
+            return np.asarray((x > atol).astype(np.int8) - (x < -atol).astype(np.int8))
+
+    s_p, s_a, s_c = sign(c.pitch), sign(c.roll_stiffness), sign(c.yaw_stiffness)
+    s_b0, s_b1, s_d = s_a * s_c, sign(c.b1), sign(c.discriminant)
+    undamped = ~c.roll_yaw_damped
+    ry_unstable = np.where(
+        undamped,
+        (s_b0 < 0) | ((s_d >= 0) & (s_b1 < 0)) | ((s_d < 0) & (s_b0 >= 0)),
+        (s_b0 < 0) | (g > GROWTH_TOLERANCE),
+    )
+    ry_zero = np.where(undamped, (s_b0 == 0) | (s_d == 0) | (s_b1 == 0), s_b0 == 0)
+    with np.errstate(invalid="ignore"):
+        unstable = (s_p < 0) | ry_unstable | (g > GROWTH_TOLERANCE)
+    critical = ~unstable & ((s_p == 0) | ry_zero)
+    bad = np.isnan(c.pitch)
+    return np.asarray(unstable & ~bad), np.asarray(critical & ~bad)
+
+
+def gyrostat_stability(
+    moments: ArrayLike,
+    wheel_momentum: ArrayLike = 0.0,
+    dampers: RingDampers | None = None,
+    valid: ArrayLike = True,
+) -> tuple[FloatArray, NDArray[np.int8]]:
+    """Return the growth over Ω and the :class:`Stability` code of gyrostats.
+
+    Unstable, critical (:func:`gyrostat_critical`), damping-robust
+    (:func:`damping_robust`) or gyroscopic; :attr:`Stability.NONPHYSICAL` where
+    ``valid`` is False or the moments are not a body.
+
+    Examples
+    --------
+    The issue's body with a free 60 kg m² ring on yaw is unstable; with
+    h/Ω = 51 kg m² and no ring its yaw stiffness is exactly zero (critical):
+
+    >>> d = RingDampers([2], [60.0], [0.0])
+    >>> int(gyrostat_stability([150.0, 99.0, 102.0], 0.0, d)[1])
+    0
+    >>> int(gyrostat_stability([150.0, 99.0, 102.0], 51.0)[1])
+    4
+    """
+    growth = gyrostat_growth(moments, wheel_momentum, dampers)
+    unstable, critical = gyrostat_critical(moments, wheel_momentum, dampers, growth)
+    robust = damping_robust(moments, wheel_momentum)
+    # Unstable by a closed form (e.g. A C < 0 by less than the growth tolerance shows):
+    # the code says so whatever the roots' snapped growth.
+    code = stability_codes(np.where(unstable, np.inf, growth), robust, valid, critical)
+    return growth, code
 
 
 def damping_robust(moments: ArrayLike, wheel_momentum: ArrayLike = 0.0) -> NDArray[np.bool_]:

@@ -55,14 +55,27 @@ def roll_yaw_lambda_squared(k_R: ArrayLike, k_Y: ArrayLike) -> tuple[ComplexArra
     in Press et al., *Numerical Recipes*, section 5.6.
     """
     c = conditions(k_R, k_Y)
-    sq = np.sqrt(c.discriminant.astype(np.complex128))
-    sign = np.where(c.b1 >= 0.0, 1.0, -1.0)
-    q = -(c.b1 + sign * sq) / 2.0
+    return biquadratic_lambda_squared(c.b1, c.b0, c.discriminant)
+
+
+def biquadratic_lambda_squared(
+    b1: ArrayLike, b0: ArrayLike, discriminant: ArrayLike
+) -> tuple[ComplexArray, ComplexArray]:
+    """Return the two ``lambda**2`` roots of ``x**2 + b1 x + b0`` given ``b1**2 - 4 b0``.
+
+    ``(-b1 + sqrt(d)) / 2`` and ``(-b1 - sqrt(d)) / 2``, without cancellation (see
+    :func:`roll_yaw_lambda_squared`); also the roots of a body with a wheel or free rings.
+    """
+    b1 = np.asarray(b1, dtype=np.float64)
+    b0 = np.asarray(b0, dtype=np.float64)
+    sq = np.sqrt(np.asarray(discriminant, dtype=np.float64).astype(np.complex128))
+    sign = np.where(b1 >= 0.0, 1.0, -1.0)
+    q = -(b1 + sign * sq) / 2.0
     with np.errstate(divide="ignore", invalid="ignore"):
-        other = np.where(q != 0.0, c.b0 / np.where(q != 0.0, q, 1.0), 0.0)
+        other = np.where(q != 0.0, b0 / np.where(q != 0.0, q, 1.0), 0.0)
     # q is the -sqrt branch when b1 >= 0 and the +sqrt branch when b1 < 0.
-    plus = np.where(c.b1 >= 0.0, other, q)
-    minus = np.where(c.b1 >= 0.0, q, other)
+    plus = np.where(b1 >= 0.0, other, q)
+    minus = np.where(b1 >= 0.0, q, other)
     return plus.astype(np.complex128), minus.astype(np.complex128)
 
 
