@@ -181,23 +181,15 @@ def test_every_shipped_config_has_the_new_keys(capsys: pytest.CaptureFixture[str
         assert rec.keys() >= NEW_KEYS, path
 
 
-# --- h = 0, c = 0 is the body without the tables ------------------------------------
+# --- h = 0 is the body without the tables (a free ring is not: test_gyrostat_free_ring)
 
 
 @pytest.mark.parametrize("config", ["debra-delp.toml", "psiaki.toml", "pitch-unstable.toml"])
-def test_zero_wheel_and_damping_change_nothing(tmp_path: Path, config: str) -> None:
+def test_zero_wheel_changes_nothing(tmp_path: Path, config: str) -> None:
     base = (CONFIGS / config).read_text(encoding="utf-8")
     plain = analysis_record(analyze(load_case(write(tmp_path, "c.toml", base))))
     zero = analysis_record(
-        analyze(
-            load_case(
-                write(
-                    tmp_path, "c.toml", base + "\n[wheel]\nmomentum_N_m_s = 0.0\n" + _ring(c=0.0)
-                )
-            )
-        )
+        analyze(load_case(write(tmp_path, "c.toml", base + "\n[wheel]\nmomentum_N_m_s = 0.0\n")))
     )
-    # Only the new keys describing the tables differ; the verdict and roots do not.
-    for key in plain.keys() - {"dampers", "roots_with_dampers_over_omega"}:
+    for key in plain.keys() - {"wheel"}:
         assert zero[key] == plain[key], key
-    assert zero["dampers"][0]["damping_N_m_s"] == 0.0

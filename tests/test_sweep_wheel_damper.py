@@ -216,6 +216,7 @@ def test_the_shipped_wheel_rescue_spec(capsys: pytest.CaptureFixture[str]) -> No
         "gyroscopic": 0,
         "damping_robust": 30,
         "nonphysical": 0,
+        "critical": 0,
     }
     assert s["counts"]["debra-delp"] == 41  # the rigid body's region, unchanged
     (crossing,) = s["crossings"]

@@ -15,8 +15,8 @@ import numpy as np
 
 from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
 from ggstab.core.body.tensor import principal_axes
-from ggstab.core.motion.equations import RingDampers
 from ggstab.core.gyrostat.modes import system_modes
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.gyrostat import (
     GROWTH_TOLERANCE,
     Stability,
@@ -181,8 +181,11 @@ class Analysis:
 
     @property
     def stability(self) -> str:
-        """``damping_robust``, ``gyroscopic`` (any dissipation destabilizes), ``critical``
-        (on a boundary of the stable set with the wheel and dampers) or ``unstable``."""
+        """``damping_robust``, ``gyroscopic``, ``critical`` or ``unstable``.
+
+        ``gyroscopic``: any dissipation destabilizes it; ``critical``: on a boundary of
+        the stable set with the wheel and dampers (not stable).
+        """
         if not self.stable:
             critical = self.eccentric is None and self.augmented
             return CRITICAL if critical and self.stability_code == Stability.CRITICAL else UNSTABLE
@@ -320,9 +323,7 @@ def _damped(
             failure = _failing(values[order], vectors[:, order])
             if not failure:  # unstable by a closed form at a growth below the tolerance
                 failure = tuple(info.failure_modes) or (ROLL_YAW_DIVERGENT,)
-        roots = np.asarray(roots, dtype=np.complex128)[
-            np.lexsort((-roots.imag, -roots.real))
-        ]
+        roots = np.asarray(roots, dtype=np.complex128)[np.lexsort((-roots.imag, -roots.real))]
     krein = krein_modes(moments, h) if physical else None
     return {
         "wheel_over_omega": h,
@@ -375,12 +376,15 @@ def _explain_damped(a: Analysis) -> str:
         modes = ", ".join(a.failure_modes)
         negative = (
             " (a mode of negative energy, which dissipation makes grow)"
-            if a.krein is not None and np.any(a.krein.energy_sign < 0) and any(d.damping_N_m_s > 0.0 for d in sc.dampers)
+            if a.krein is not None
+            and np.any(a.krein.energy_sign < 0)
+            and any(d.damping_N_m_s > 0.0 for d in sc.dampers)
             else ""
         )
+        fold = f", an e-fold in {e:.3g} orbits" if e is not None else ""
         return (
             f"Unstable with {with_}: {modes} grows{negative}, largest Re λ = "
-            f"{a.growth_over_omega:.3g} Ω, an e-fold in {e:.3g} orbits."
+            f"{a.growth_over_omega:.3g} Ω{fold}."
         )
     if a.damping_robust:
         tail = (

@@ -41,9 +41,8 @@ from ggstab.core.motion.equations import (
     jacobi_integral,
     relative_rates,
 )
-from ggstab.core.motion.gyrostat import gyrostat_growth
+from ggstab.core.motion.gyrostat import Stability, gyrostat_stability
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
-from ggstab.core.rigid.roots import mode_summary
 from ggstab.core.types import BoolArray, FloatArray
 from ggstab.simulate.integrate import integrate
 from ggstab.simulate.linear import envelope, excited_growth, linear_response
@@ -259,9 +258,8 @@ def simulate_batch(
             x0 = np.concatenate([x0, np.zeros((n_rings, n_cases))])
         axes = () if model.dampers is None else tuple(int(k) for k in model.dampers.axis)
         growth, from_pitch = excited_growth(a, x0, axes)
-        rigid = mode_summary(*ratios[:2], k_P=ratios[2]).growth_rate.max(axis=-1)
-        with np.errstate(invalid="ignore"):
-            stable = gyrostat_growth(moments, wheel, model.dampers, rigid_growth=rigid) <= 0.0
+        code = gyrostat_stability(moments, wheel, model.dampers)[1]
+        stable = (code == Stability.GYROSCOPIC) | (code == Stability.DAMPING_ROBUST)
     else:
         a = linear_system(*ratios)
     with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows

@@ -629,6 +629,8 @@ def _simulation(
 
 
 def _critical(analysis: Analysis) -> bool:
+    if analysis.augmented and analysis.eccentric is None:
+        return analysis.stability == "critical"
     return analysis.region.code == Region.CRITICAL
 
 

@@ -119,9 +119,8 @@ def _merge_critical_bands(
 ) -> list[Crossing]:
     """Fold the ``band`` code's sliver around a boundary (width ~atol) into one crossing.
 
-    Rigid bodies: the critical band. With a wheel or a damping: the gyroscopic sliver
-    where a stiffness passes through zero (within the growth tolerance, no longer
-    robust and not yet growing).
+    Rigid bodies: the critical band; with a wheel or rings, the critical band of the
+    gyrostat's verdict (a stiffness within the tolerance of zero).
     """
     out: list[tuple[float, Crossing]] = []
     for t, c in found:
@@ -334,7 +333,7 @@ class Summary:
                 if after == c.to_code:
                     break
                 start, code = hi, after
-            band = Stability.GYROSCOPIC if self.gyrostat else Region.CRITICAL
+            band = Stability.CRITICAL if self.gyrostat else Region.CRITICAL
             located += _merge_critical_bands(found, band)
         self.crossings = located
 

@@ -105,6 +105,10 @@ class SystemConditions(NamedTuple):
         Of the roll–yaw biquadratic; NaN where a damped ring acts on roll or yaw.
     roll_yaw_damped, pitch_damped : ndarray of bool
         Whether a ring of positive damping is on b1 or b3, or on b2.
+    locked_roll_stiffness, locked_yaw_stiffness : ndarray
+        ``A`` and ``C`` with every ring locked (no ring's J added): K of the energy
+        that any added dissipation leaves, so ``A, C > 0`` and ``k_P > 0`` make the
+        body damping-robust (Kelvin–Tait–Chetaev). Equal to A and C without free rings.
     """
 
     pitch: FloatArray
@@ -115,6 +119,8 @@ class SystemConditions(NamedTuple):
     discriminant: FloatArray
     roll_yaw_damped: NDArray[np.bool_]
     pitch_damped: NDArray[np.bool_]
+    locked_roll_stiffness: FloatArray
+    locked_yaw_stiffness: FloatArray
 
 
 class _Batch(NamedTuple):
@@ -197,11 +203,14 @@ def _conditions(b: _Batch) -> SystemConditions:
             disc[no_rings] = w.discriminant
         nan = np.where(ry_damped, np.nan, 1.0)
         kp = k_pitch(i1, i2, i3)
+        a_locked = a - j_free[2] / (4.0 * red1)
+        c_locked = c - j_free[0] / red3
     bad = ~b.valid
-    out = [np.asarray(x, dtype=np.float64) for x in (kp, a, c, b1 * nan, b0 * nan, disc * nan)]
-    for x in out:
-        x[bad] = np.nan
-    return SystemConditions(*out, ry_damped, damped[1])
+    p, a, c, b1, b0, disc, a_locked, c_locked = (
+        np.where(bad, np.nan, x)
+        for x in (kp, a, c, b1 * nan, b0 * nan, disc * nan, a_locked, c_locked)
+    )
+    return SystemConditions(p, a, c, b1, b0, disc, ry_damped, damped[1], a_locked, c_locked)
 
 
 def system_conditions(
@@ -230,9 +239,7 @@ def system_conditions(
     (0.08, -1.214286)
     """
     b = _batch(moments, wheel_momentum, dampers)
-    return SystemConditions(
-        *(np.asarray(x).reshape(b.shape) for x in _conditions(b))  # type: ignore[arg-type]
-    )
+    return SystemConditions._make(np.asarray(x).reshape(b.shape) for x in _conditions(b))
 
 
 def _principal_root(lam2: ComplexArray) -> ComplexArray:
@@ -310,9 +317,7 @@ def _roll_yaw_matrix(
     return a
 
 
-def _labelled(
-    a: FloatArray, body: int, coupling: FloatArray
-) -> tuple[ComplexArray, ComplexArray]:
+def _labelled(a: FloatArray, body: int, coupling: FloatArray) -> tuple[ComplexArray, ComplexArray]:
     """Roots of a damped subsystem: (body roots (G, body), ring roots (G, s − body)).
 
     A root belongs to a ring when its ring states' participation is among the largest:
@@ -366,7 +371,11 @@ def _coupling(b: _Batch, cases: NDArray[np.intp], rings: list[int], body: int) -
 
 
 def system_modes(
-    moments: ArrayLike, wheel_momentum: ArrayLike = 0.0, dampers: RingDampers | None = None
+    moments: ArrayLike,
+    wheel_momentum: ArrayLike = 0.0,
+    dampers: RingDampers | None = None,
+    *,
+    labelled: bool = True,
 ) -> SystemModes:
     """Return every root of gyrostats' linear systems, over Ω, labelled by mode.
 
@@ -380,6 +389,11 @@ def system_modes(
         Rings (J and c/Ω, shape (n, B)), as
         :func:`~ggstab.core.motion.linear.linear_system_from_moments` takes them:
         B = 1 applies to every case, else B broadcasts against the batch's last axis.
+
+    labelled : bool
+        False skips the eigenvectors that label a damped subsystem's roots: the roots
+        are then right but the body's and rings' roots of a damped subsystem are not
+        told apart (enough for :attr:`SystemModes.max_growth`, and faster).
 
     Returns
     -------
@@ -411,7 +425,7 @@ def system_modes(
     n = b.axis.size
     size = b.moments.shape[0]
     cond = _conditions(b)
-    j_all, j_free, damped = _totals(b)
+    j_all, j_free, _ = _totals(b)
     red = b.moments - j_all.T  # (N, 3) the platform
     roots = np.full((size, 6 + n), np.nan + 0j, dtype=np.complex128)
     ok = b.valid
@@ -421,7 +435,9 @@ def system_modes(
         lam2 = (-3.0 * ((b.moments[:, 0] - b.moments[:, 2]) / red[:, 1])).astype(np.complex128)
         roots[p_cf, 0:2] = _pair(lam2[p_cf])
         ry_cf = ok & ~cond.roll_yaw_damped
-        plus, minus = biquadratic_lambda_squared(cond.b1[ry_cf], cond.b0[ry_cf], cond.discriminant[ry_cf])
+        plus, minus = biquadratic_lambda_squared(
+            cond.b1[ry_cf], cond.b0[ry_cf], cond.discriminant[ry_cf]
+        )
         roots[ry_cf, 2:4] = _pair(plus)
         roots[ry_cf, 4:6] = _pair(minus)
     ring_roots = np.zeros((size, n), dtype=np.complex128)  # a free ring's root is 0
@@ -449,7 +465,11 @@ def system_modes(
             cases, a = cases[finite], a[finite]
             if not cases.size:
                 continue
-            body_roots, own = _labelled(a, body, _coupling(b, cases, rings, body))
+            if labelled:
+                body_roots, own = _labelled(a, body, _coupling(b, cases, rings, body))
+            else:
+                values = np.linalg.eigvals(a)
+                body_roots, own = values[:, :body], values[:, body:]
             ring_roots[cases[:, None], np.array(rings)[None, :]] = own
             if sub == "pitch":
                 roots[cases, 0:2] = _order(body_roots)

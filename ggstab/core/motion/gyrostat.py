@@ -178,7 +178,7 @@ def gyrostat_growth(
     >>> float(gyrostat_growth([95.0, 110.0, 20.0]))
     0.0
     """
-    return snap_growth(system_modes(moments, wheel_momentum, dampers).max_growth)
+    return snap_growth(system_modes(moments, wheel_momentum, dampers, labelled=False).max_growth)
 
 
 def gyrostat_critical(
@@ -188,8 +188,8 @@ def gyrostat_critical(
     growth: ArrayLike | None = None,
     *,
     atol: float = CRITICAL_ATOL,
-) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
-    """Return (unstable, critical) masks of gyrostats, from the closed forms where they exist.
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
+    """Return (unstable, critical, robust) masks of gyrostats, from closed forms where they exist.
 
     The tolerance is the wheel map's and the rigid classifier's, ``atol`` (default
     :data:`~ggstab.core.rigid.classifier.CRITICAL_ATOL`) on the dimensionless condition
@@ -204,7 +204,10 @@ def gyrostat_critical(
       positive root) or if ``growth`` (the roots') exceeds :data:`GROWTH_TOLERANCE`;
       critical if ``|A|`` or ``|C| <= atol`` (a zero root: the static stiffness vanishes).
 
-    A critical body is not stable. ``growth`` defaults to :func:`gyrostat_growth`.
+    A critical body is not stable. Robust (neither unstable nor critical): ``k_P`` and
+    the locked stiffnesses (every ring locked) are above ``atol``: the same tolerance,
+    so no sliver of another class lies between critical and robust.
+    ``growth`` defaults to :func:`gyrostat_growth`.
     """
     c = system_conditions(moments, wheel_momentum, dampers)
     g = gyrostat_growth(moments, wheel_momentum, dampers) if growth is None else growth
@@ -223,11 +226,19 @@ def gyrostat_critical(
         (s_b0 < 0) | (g > GROWTH_TOLERANCE),
     )
     ry_zero = np.where(undamped, (s_b0 == 0) | (s_d == 0) | (s_b1 == 0), s_b0 == 0)
-    with np.errstate(invalid="ignore"):
-        unstable = (s_p < 0) | ry_unstable | (g > GROWTH_TOLERANCE)
+    # Only a damped roll–yaw system has no closed form: elsewhere the signs decide (the
+    # closed-form roots of a critical body carry ~√ε real parts, not a growth).
+    unstable = (s_p < 0) | ry_unstable
     critical = ~unstable & ((s_p == 0) | ry_zero)
+    robust = (
+        ~unstable
+        & ~critical
+        & (s_p > 0)
+        & (sign(c.locked_roll_stiffness) > 0)
+        & (sign(c.locked_yaw_stiffness) > 0)
+    )
     bad = np.isnan(c.pitch)
-    return np.asarray(unstable & ~bad), np.asarray(critical & ~bad)
+    return np.asarray(unstable & ~bad), np.asarray(critical & ~bad), np.asarray(robust & ~bad)
 
 
 def gyrostat_stability(
@@ -238,8 +249,11 @@ def gyrostat_stability(
 ) -> tuple[FloatArray, NDArray[np.int8]]:
     """Return the growth over Ω and the :class:`Stability` code of gyrostats.
 
-    Unstable, critical (:func:`gyrostat_critical`), damping-robust
-    (:func:`damping_robust`) or gyroscopic; :attr:`Stability.NONPHYSICAL` where
+    The growth is :func:`gyrostat_growth`'s, 0 for a critical body (whose closed-form
+    roots carry a real part of order √ε where a root is double).
+
+    Unstable, critical, damping-robust (all three from :func:`gyrostat_critical`) or
+    gyroscopic; :attr:`Stability.NONPHYSICAL` where
     ``valid`` is False or the moments are not a body.
 
     Examples
@@ -254,12 +268,13 @@ def gyrostat_stability(
     4
     """
     growth = gyrostat_growth(moments, wheel_momentum, dampers)
-    unstable, critical = gyrostat_critical(moments, wheel_momentum, dampers, growth)
-    robust = damping_robust(moments, wheel_momentum)
-    # Unstable by a closed form (e.g. A C < 0 by less than the growth tolerance shows):
-    # the code says so whatever the roots' snapped growth.
-    code = stability_codes(np.where(unstable, np.inf, growth), robust, valid, critical)
-    return growth, code
+    unstable, critical, robust = gyrostat_critical(moments, wheel_momentum, dampers, growth)
+    # The masks decide (closed forms, and the roots only for a damped roll–yaw system):
+    # the growth of a critical body's closed-form roots is ~√ε, not a verdict.
+    decided = np.where(np.isnan(growth), np.nan, np.where(unstable, np.inf, 0.0))
+    code = stability_codes(decided, robust, valid, critical)
+    # On the boundary a root is on the axis and none is right of it: exactly 0.
+    return np.where(critical, 0.0, growth), code
 
 
 def damping_robust(moments: ArrayLike, wheel_momentum: ArrayLike = 0.0) -> NDArray[np.bool_]:
