@@ -468,7 +468,7 @@ def system_modes(
             if labelled:
                 body_roots, own = _labelled(a, body, _coupling(b, cases, rings, body))
             else:
-                values = np.linalg.eigvals(a)
+                values = np.asarray(np.linalg.eigvals(a), dtype=np.complex128)
                 body_roots, own = values[:, :body], values[:, body:]
             ring_roots[cases[:, None], np.array(rings)[None, :]] = own
             if sub == "pitch":
