@@ -15,6 +15,7 @@ import numpy as np
 
 from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
 from ggstab.core.body.tensor import principal_axes
+from ggstab.core.gyrostat.margin import gyrostat_margin
 from ggstab.core.gyrostat.modes import system_modes
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.gyrostat import (
@@ -152,6 +153,9 @@ class Analysis:
     eccentric: EccentricVerdict | None = None
     #: :class:`~ggstab.core.motion.gyrostat.Stability` code with the wheel and dampers.
     stability_code: int = int(Stability.NONPHYSICAL)
+    #: With a wheel or rings ``margin`` is theirs (:func:`~ggstab.core.gyrostat.margin.
+    #: gyrostat_margin`); this is the rigid body's, for comparison (None without them).
+    rigid_margin: float | None = None
 
     @property
     def augmented(self) -> bool:
@@ -278,7 +282,12 @@ def analyze(case: Case) -> Analysis:
         **damped,
     )
     if analysis.augmented:
-        analysis = replace(analysis, explanation=_explain_damped(analysis))
+        analysis = replace(
+            analysis,
+            explanation=_explain_damped(analysis),
+            margin=_gyrostat_margin(case, analysis),
+            rigid_margin=margin,
+        )
     orbit = case.orbit
     if orbit is not None and orbit.eccentricity > 0.0 and info.code != Region.NONPHYSICAL:
         verdict = eccentric_verdict(kr, ky, kp, orbit.eccentricity)
@@ -334,6 +343,22 @@ def _damped(
         "damped_failure_modes": failure,
         "stability_code": code,
     }
+
+
+def _gyrostat_margin(case: Case, a: Analysis) -> float:
+    """The k-plane margin at the same wheel ratio and dampers (the wheel map's stable set)."""
+    if a.region.code == Region.NONPHYSICAL:
+        return math.nan
+    sc = case.spacecraft
+    omega = case.orbit.omega_rad_s if case.orbit is not None else None
+    h, axes, inertia, damping = sc.gyrostat_over_omega(omega)
+    i2 = float(a.moments_kg_m2[1])
+    dampers = None
+    if sc.dampers:
+        dampers = RingDampers(
+            np.array(axes), np.array(inertia)[:, None], np.array(damping)[:, None]
+        )
+    return float(gyrostat_margin(a.k_R, a.k_Y, h / i2, dampers, i2))
 
 
 def _failing(roots: np.ndarray, vectors: np.ndarray) -> tuple[str, ...]:
@@ -485,7 +510,7 @@ def _with_cautions(a: Analysis) -> Analysis:
                 "Pitch resonance (k_P near 1/3): the eccentricity forces pitch at its own "
                 "frequency; the libration is large and the linear theory is not reliable."
             )
-    if a.region.stable and not a.augmented and a.margin < SMALL_MARGIN:
+    if (a.stable if a.augmented else a.region.stable) and a.margin < SMALL_MARGIN:
         cautions.append(
             f"Small margin: the design is {a.margin if a.margin > 1e-12 else 0.0:.3g} "
             "from a stability boundary in the "

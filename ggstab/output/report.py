@@ -6,6 +6,8 @@ paths and values show literally (:mod:`ggstab.output.text`).
 
 from __future__ import annotations
 
+import math
+
 from rich import box
 from rich.console import Console
 from rich.table import Table
@@ -74,6 +76,13 @@ def _verdict(a: Analysis) -> Text:
         text.append(
             f"\nStability margin: {_signed(a.margin)} (distance in the k-plane to the "
             f"{'nearest boundary' if a.stable else 'nearest stable region'})"
+        )
+    elif a.augmented and a.region.code != Region.NONPHYSICAL and a.eccentric is None:
+        text.append(
+            f"\nStability margin with the wheel and dampers: {_signed(a.margin)} (distance "
+            "in the k-plane, at the same wheel ratio and dampers, to the "
+            f"{'nearest boundary' if a.stable else 'nearest stable point'}; rigid body "
+            f"alone: {_signed(a.rigid_margin if a.rigid_margin is not None else math.nan)})"
         )
     return text
 
