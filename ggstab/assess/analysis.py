@@ -346,7 +346,7 @@ def _damped(
 
 
 def _gyrostat_margin(case: Case, a: Analysis) -> float:
-    """The k-plane margin at the same wheel ratio and dampers (the wheel map's stable set)."""
+    """Return the k-plane margin at the same wheel ratio and dampers (the wheel map's set)."""
     if a.region.code == Region.NONPHYSICAL:
         return math.nan
     sc = case.spacecraft

@@ -548,7 +548,9 @@ def _wheel_plane(
     from ggstab.output.figures.region_map import save
     from ggstab.output.figures.wheel_chart import wheel_chart
 
-    a = analyze(load_case(spacecraft[0]))
+    case = load_case(spacecraft[0])
+    _refuse_wheel_chart(spacecraft[0], case)
+    a = analyze(case)
     moments = a.moments_kg_m2
     omega = a.omega_rad_s
     scale = float(moments[1]) * omega if omega else None  # h = H I2 Omega (N m s)
@@ -568,6 +570,32 @@ def _wheel_plane(
         save(fig, handle, kind.value, dpi)
     _print_intervals(a.case.spacecraft.name, intervals, scale, (lo, hi))
     return Outcome.DONE
+
+
+def _refuse_wheel_chart(source: str, case: Any) -> None:
+    """Refuse what the wheel chart cannot draw: rings, and an eccentric orbit.
+
+    The chart's stable intervals are the wheel's closed forms for a body without rings
+    in a circular orbit. Rings (damped or free: a free ring is not the rigid body) move
+    the stable set, and ``check`` refuses a wheel in an eccentric orbit (its Floquet
+    analysis is the rigid body's), so drawing either would silently be another body's.
+    """
+    sc = case.spacecraft
+    if sc.dampers:
+        n = len(sc.dampers)
+        raise UsageError(
+            f"--plane wheel: {source} has {n} [[damper]] ring{'s' if n > 1 else ''}; the "
+            "wheel chart is the wheel's closed form for the body without rings, and rings "
+            "(damped or free) change the stable set. Remove the [[damper]] tables to chart "
+            "the wheel alone, or judge the configured wheel and rings with `ggstab check`"
+        )
+    orbit = case.orbit
+    if orbit is not None and orbit.eccentricity > 0.0:
+        raise UsageError(
+            f"--plane wheel: {source} has orbit.eccentricity = {orbit.eccentricity!r}; the "
+            "wheel chart is for circular orbits (check refuses a wheel in an eccentric "
+            "orbit: that analysis is the rigid body's). Give eccentricity = 0"
+        )
 
 
 def _print_intervals(

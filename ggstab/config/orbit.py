@@ -238,19 +238,20 @@ def _eccentric_orbit(
 
 
 def eccentric_rigid_issues(model: ConfigModel) -> list[ConfigIssue]:
-    """Refuse a wheel momentum or a damping in an eccentric orbit (e > 0).
+    """Refuse a wheel momentum or a ring damper in an eccentric orbit (e > 0).
 
     The eccentric-orbit Floquet analysis is the rigid body's; a gyrostat's verdict
-    there would silently be the rigid one.
+    there would silently be the rigid one. A ring of zero damping counts: it spins
+    freely, so the body is not the rigid one either.
     """
     orbit = model.orbit
     if orbit is None or orbit.eccentricity is None or orbit.eccentricity <= 0.0:
         return []
     wheel = model.wheel is not None and model.wheel.momentum_N_m_s != 0.0
-    damped = any(d.damping_N_m_s > 0.0 for d in model.damper or [])
-    if not (wheel or damped):
+    rings = bool(model.damper)
+    if not (wheel or rings):
         return []
-    what = "a [wheel] momentum" if wheel else "a damping [[damper]]"
+    what = "a [wheel] momentum" if wheel else "a [[damper]] ring"
     return [
         ConfigIssue(
             "orbit.eccentricity",
