@@ -17,11 +17,11 @@ from helpers import cli, write
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from ggstab.core.gyrostat.verdict import Stability, gyrostat_stability
+from ggstab.core.gyrostat.wheel import classify_wheel
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import Stability, gyrostat_stability
 from ggstab.core.rigid.ratios import k_ratios
 from ggstab.core.rigid.regions import Region
-from ggstab.core.rigid.wheel import classify_wheel
 from ggstab.exitcodes import ExitStatus
 
 BODY = [150.0, 99.0, 102.0]
@@ -94,7 +94,7 @@ def _agree(k_R: np.ndarray, k_Y: np.ndarray, H: float) -> tuple[np.ndarray, np.n
 def test_cells_exactly_on_a_stiffness_boundary_agree_with_the_wheel_map(k_Y, H, roll):
     k_Y, H = np.float64(k_Y), np.float64(H)
     # On A = 0: k_R = (4 k_Y + H) / (k_Y (4 + H)); on C = 0: k_R = −H / (1 − k_Y (1 + H)).
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         k_R = (4 * k_Y + H) / (k_Y * (4 + H)) if roll else -H / (1 - k_Y * (1 + H))
     if not (np.isfinite(k_R) and abs(k_R) < 0.999):
         return

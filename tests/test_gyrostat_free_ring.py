@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 from ggstab.core.gyrostat.modes import MODE_NAMES, RING_MODE, system_modes
+from ggstab.core.gyrostat.verdict import Stability, gyrostat_growth, gyrostat_stability
 from ggstab.core.motion.equations import AttitudeModel, RingDampers
-from ggstab.core.motion.gyrostat import Stability, gyrostat_growth, gyrostat_stability
 from ggstab.core.rigid.ratios import k_pitch, k_ratios
 from ggstab.core.rigid.roots import characteristic_roots
 from ggstab.exitcodes import ExitStatus
@@ -171,7 +171,8 @@ def test_without_rings_and_wheel_the_roots_are_the_rigid_bodys_bit_for_bit():
 
 
 def test_a_damping_sweep_has_no_crossing_at_vanishing_damping(tmp_path: Path) -> None:
-    from ggstab.output.sweep_json import summary_record
+    from ggstab.output.sweep.sweep_json import summary_record
+
     from ggstab.sweep.load import load_spec
     from ggstab.sweep.run import run_sweep
 

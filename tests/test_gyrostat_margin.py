@@ -16,11 +16,11 @@ from helpers import cli, write
 from scipy.optimize import minimize_scalar
 
 from ggstab.core.gyrostat.margin import gyrostat_margin
+from ggstab.core.gyrostat.verdict import Stability, gyrostat_stability
+from ggstab.core.gyrostat.wheel import classify_wheel
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import Stability, gyrostat_stability
 from ggstab.core.rigid.margin import stability_margin
 from ggstab.core.rigid.regions import Region
-from ggstab.core.rigid.wheel import classify_wheel
 from ggstab.exitcodes import ExitStatus
 
 GRID = np.linspace(-0.9995, 0.9995, 1000)  # cell centres 0.002 apart

@@ -17,12 +17,12 @@ from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.gyrostat.margin import gyrostat_margin
 from ggstab.core.gyrostat.modes import system_modes
-from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import (
+from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
     gyrostat_stability,
 )
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.linear import KreinModes, krein_modes, linear_system_from_moments
 from ggstab.core.rigid.classifier import condition_signs
 from ggstab.core.rigid.conditions import conditions
@@ -151,7 +151,7 @@ class Analysis:
     krein: KreinModes | None = None
     damped_failure_modes: tuple[str, ...] = ()
     eccentric: EccentricVerdict | None = None
-    #: :class:`~ggstab.core.motion.gyrostat.Stability` code with the wheel and dampers.
+    #: :class:`~ggstab.core.gyrostat.verdict.Stability` code with the wheel and dampers.
     stability_code: int = int(Stability.NONPHYSICAL)
     #: With a wheel or rings ``margin`` is theirs (:func:`~ggstab.core.gyrostat.margin.
     #: gyrostat_margin`); this is the rigid body's, for comparison (None without them).

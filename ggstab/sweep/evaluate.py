@@ -8,7 +8,7 @@ damping or a ring inertia outside the limits a config has) are data, not errors:
 they get ``valid = False`` and region ``nonphysical``.
 
 With a pitch wheel or a damping (in the base, or swept), the verdict is the damped
-one, as ``check`` gives it (:func:`~ggstab.core.motion.gyrostat.gyrostat_stability`:
+one, as ``check`` gives it (:func:`~ggstab.core.gyrostat.verdict.gyrostat_stability`:
 stable, critical or unstable with the wheel and the rings, free ones included), and
 ``region_code`` stays the rigid body's region.
 """
@@ -22,14 +22,14 @@ import numpy as np
 from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.body.tensor import principal_axes
-from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import (
+from ggstab.core.gyrostat.verdict import (
     MAX_RING_RATE_OVER_OMEGA,
     Stability,
     gyrostat_stability,
     ring_rate_over_omega,
     rings_fit,
 )
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.classifier import classify
 from ggstab.core.rigid.margin import stability_margin
@@ -198,7 +198,7 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
         (the rigid body's) and ``omega_rad_s`` when the orbit is known. With a wheel or
         a ring (:func:`gyrostat`) also ``growth_over_omega`` (the largest real part
         of all roots over Ω, the rings' included), ``damping_robust`` and
-        ``stability_code`` (:class:`~ggstab.core.motion.gyrostat.Stability`); ``stable``
+        ``stability_code`` (:class:`~ggstab.core.gyrostat.verdict.Stability`); ``stable``
         is then the damped verdict.
     """
     n = len(next(iter(values.values())))

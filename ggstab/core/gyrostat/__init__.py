@@ -1,1 +1,1 @@
-"""A body with a pitch wheel and ring dampers (a gyrostat): its roots, modes and margin."""
+"""A body with a pitch wheel and ring dampers (a gyrostat): verdict, roots, modes, margin."""

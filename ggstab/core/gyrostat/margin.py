@@ -19,9 +19,9 @@ body). Signed as the rigid margin:
 * unstable: ``−`` the distance to the nearest stable point;
 * not a body: ``nan``.
 
-Without rings a point is classified by :func:`~ggstab.core.rigid.wheel.classify_wheel`
+Without rings a point is classified by :func:`~ggstab.core.gyrostat.wheel.classify_wheel`
 (the wheel map's own closed forms), with rings by
-:func:`~ggstab.core.motion.gyrostat.gyrostat_stability` (closed forms where no damping
+:func:`~ggstab.core.gyrostat.verdict.gyrostat_stability` (closed forms where no damping
 acts, the roots where it does).
 
 **Accuracy.** The nearest boundary point Q of a point P is seen from P along a
@@ -46,12 +46,12 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ggstab.core.gyrostat.verdict import Stability, gyrostat_stability
+from ggstab.core.gyrostat.wheel import classify_wheel
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.gyrostat import Stability, gyrostat_stability
 from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.rigid.ratios import is_physical
 from ggstab.core.rigid.regions import Region
-from ggstab.core.rigid.wheel import classify_wheel
 from ggstab.core.types import FloatArray
 
 #: Directions of the rays from each point.

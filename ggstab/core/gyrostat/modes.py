@@ -32,7 +32,7 @@ has closed-form roots, the biquadratic
           \quad b_0 = 4 A C,\quad b_1 = 4A + C + \frac{g^2}{Ĩ_1 Ĩ_3},
 
 with no rounding at its zero or repeated roots; without rings on b1 and b3 these are
-exactly :func:`~ggstab.core.rigid.wheel.wheel_conditions` (``H = h / I2``), and with
+exactly :func:`~ggstab.core.gyrostat.wheel.wheel_conditions` (``H = h / I2``), and with
 no wheel either exactly the rigid body's conditions. This is also the limit c → 0⁺:
 the state matrix is continuous in c and at c = 0 its roots are these and the free
 rings' zeros, so the verdict is continuous there.
@@ -50,10 +50,10 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ggstab.core.gyrostat.wheel import wheel_conditions
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.ratios import k_pitch, k_ratios
 from ggstab.core.rigid.roots import biquadratic_lambda_squared
-from ggstab.core.rigid.wheel import wheel_conditions
 from ggstab.core.types import ComplexArray, FloatArray
 
 #: Mode names of :attr:`SystemModes.names` codes 0..3.

@@ -1,0 +1,387 @@
+"""The human report of ``ggstab check``: rich tables on a console.
+
+Every cell and line is a :class:`~rich.text.Text`, never a markup string: names,
+paths and values show literally (:mod:`ggstab.output.io.text`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from rich import box
+from rich.console import Console
+from rich.table import Table
+from rich.text import Text
+
+from ggstab.assess.analysis import CRITICAL, DAMPING_ROBUST, GYROSCOPIC, UNSTABLE, Analysis
+from ggstab.core.rigid.regions import Region
+from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
+from ggstab.output.io.text import rich_text, visible
+
+_STYLE = {
+    "lagrange": "bold green",
+    "debra-delp": "bold blue",
+    "critical": "bold yellow",
+    "unstable": "bold red",
+    "nonphysical": "bold magenta",
+}
+
+
+_DAMPED_LABEL = {
+    DAMPING_ROBUST: "damping-robust (K positive definite, pitch stable)",
+    GYROSCOPIC: "gyroscopically stable only (any dissipation destabilizes)",
+    UNSTABLE: "unstable with the wheel and dampers",
+    CRITICAL: "critical with the wheel and dampers (on a boundary of the stable set)",
+}
+
+
+def _style(a: Analysis) -> str:
+    if a.eccentric is not None and a.region.code != Region.NONPHYSICAL:
+        return "bold green" if a.stable else "bold yellow" if a.eccentric.critical else "bold red"
+    if not a.augmented or a.region.code == Region.NONPHYSICAL:
+        return _STYLE[a.region.verdict]
+    return {
+        DAMPING_ROBUST: "bold green",
+        GYROSCOPIC: "bold blue",
+        UNSTABLE: "bold red",
+        CRITICAL: "bold yellow",
+    }[a.stability]
+
+
+def _verdict(a: Analysis) -> Text:
+    style = _style(a)
+    if a.eccentric is not None and a.region.code != Region.NONPHYSICAL:
+        word = "STABLE" if a.stable else "CRITICAL" if a.eccentric.critical else "UNSTABLE"
+        text = Text(word, style=style)
+        label = (
+            f"  in an eccentric orbit (e = {a.eccentric.eccentricity:g}), Floquet over one orbit"
+        )
+        if a.eccentric.resonance:
+            label += "; pitch resonance"
+        text.append(label, style=style.replace("bold ", ""))
+        text.append(f"\nCircular orbit of the same mean motion: {a.region.label}", style="dim")
+        text.append("\n" + visible(a.explanation))
+        return text
+    if a.augmented and a.region.code != Region.NONPHYSICAL:
+        word = "STABLE" if a.stable else "CRITICAL" if a.stability == CRITICAL else "UNSTABLE"
+        text = Text(word, style=style)
+        text.append(f"  {_DAMPED_LABEL[a.stability]}", style=style.replace("bold ", ""))
+        text.append(f"\nRigid body alone: {a.region.label}", style="dim")
+    else:
+        head = "STABLE" if a.stable else a.region.verdict.upper()
+        text = Text(f"{head}", style=style)
+        text.append(f"  {a.region.label}", style=style.replace("bold ", ""))
+    text.append("\n" + visible(a.explanation))
+    if a.region.code != Region.CRITICAL and not a.augmented:
+        text.append(
+            f"\nStability margin: {_signed(a.margin)} (distance in the k-plane to the "
+            f"{'nearest boundary' if a.stable else 'nearest stable region'})"
+        )
+    elif a.augmented and a.region.code != Region.NONPHYSICAL and a.eccentric is None:
+        text.append(
+            f"\nStability margin with the wheel and dampers: {_signed(a.margin)} (distance "
+            "in the k-plane, at the same wheel ratio and dampers, to the "
+            f"{'nearest boundary' if a.stable else 'nearest stable point'}; rigid body "
+            f"alone: {_signed(a.rigid_margin if a.rigid_margin is not None else math.nan)})"
+        )
+    return text
+
+
+def _inputs(a: Analysis) -> Table:
+    t = Table(title="Inputs", title_justify="left", show_header=False, box=None, pad_edge=False)
+    t.add_column(style="dim")
+    t.add_column()
+    sc = a.case.spacecraft
+    for n, axis in enumerate(ORBIT_AXES):
+        body = BODY_AXES[sc.attitude[n]]
+        extra = f"  ({a.misalignment_deg[n]:.2f}° from principal axis)" if sc.full_tensor else ""
+        t.add_row(
+            rich_text(f"I{n + 1} ({ORBIT_AXIS_ROLE[axis]}, {axis.replace('_', ' ')})"),
+            # 12 digits: near-equal moments (a rod's) differ where the verdict lives.
+            rich_text(f"{a.moments_kg_m2[n]:.12g} kg m²  on {body}{extra}"),
+        )
+    orbit = a.case.orbit
+    if orbit is None:
+        t.add_row(
+            rich_text("orbit"),
+            rich_text("not given: frequencies are in units of the orbit rate Ω"),
+        )
+    elif orbit.eccentricity > 0.0:
+        where = orbit.body or "custom body"
+        where += f", e = {orbit.eccentricity:g}, a = {orbit.radius_m / 1e3:.1f} km"
+        if orbit.perigee_altitude_m is not None:
+            apogee = orbit.apogee_radius_m - (orbit.body_radius_m or 0.0)
+            where += (
+                f", perigee altitude {orbit.perigee_altitude_m / 1e3:.1f} km, "
+                f"apogee altitude {apogee / 1e3:.1f} km"
+            )
+        t.add_row(
+            rich_text("orbit"),
+            rich_text(
+                f"{where}; mean motion n = {orbit.omega_rad_s:.6g} rad/s (replaces Ω), "
+                f"period {orbit.period_s / 60:.2f} min"
+            ),
+        )
+    else:
+        where = orbit.body or "custom body"
+        if orbit.altitude_m is not None:
+            where += f", altitude {orbit.altitude_m / 1e3:.1f} km"
+        elif orbit.radius_m is not None:
+            where += f", radius {orbit.radius_m / 1e3:.1f} km"
+        t.add_row(
+            rich_text("orbit"),
+            rich_text(
+                f"{where}; Ω = {orbit.omega_rad_s:.6g} rad/s, period {orbit.period_s / 60:.2f} min"
+            ),
+        )
+    return t
+
+
+def _conditions(a: Analysis) -> Table:
+    t = Table(
+        title="Ratios and conditions", title_justify="left", box=box.SIMPLE_HEAD, pad_edge=False
+    )
+    t.add_column("quantity")
+    t.add_column("value", justify="right")
+    t.add_column("condition")
+    t.add_column("result")
+    t.add_row("k_R = (I2 − I1)/I3", f"{a.k_R:+.6f}", "yaw stiffness ratio", "")
+    t.add_row("k_Y = (I2 − I3)/I1", f"{a.k_Y:+.6f}", "roll stiffness ratio", "")
+    t.add_row("k_P = (I1 − I3)/I2", f"{a.k_P:+.6f}", "pitch stiffness ratio", "")
+    for c in a.conditions:
+        result = (
+            rich_text("pass", "green")
+            if c.passed
+            else rich_text("zero (critical)", "yellow")
+            if c.on_boundary
+            else rich_text("FAIL", "red")
+        )
+        t.add_row(rich_text(c.name), f"{c.value:+.6f}", rich_text(c.expression), result)
+    return t
+
+
+def _signed(x: float) -> str:
+    """Four decimals with a sign; a value that rounds to zero is ``+0.0000``, never ``-0.0000``.
+
+    >>> _signed(-0.00001), _signed(-0.5)
+    ('+0.0000', '-0.5000')
+    """
+    text = f"{x:+.4f}"
+    return "+0.0000" if text == "-0.0000" else text
+
+
+def _root(r: complex) -> str:
+    if abs(r.real) < 1e-12:
+        return f"±{r.imag:.6f}i"
+    if abs(r.imag) < 1e-12:
+        return f"±{r.real:.6f}"
+    return f"±({r.real:.4f}{r.imag:+.4f}i)"
+
+
+def _modes(a: Analysis) -> Table:
+    omega = a.omega_rad_s
+    t = Table(
+        title="Characteristic roots λ and modes",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("mode", no_wrap=True)
+    t.add_column("λ/Ω", justify="right", no_wrap=True)
+    t.add_column("ω/Ω", justify="right", no_wrap=True)
+    t.add_column("growth/Ω", justify="right", no_wrap=True)
+    if omega is not None:
+        t.add_column("period", justify="right", no_wrap=True)
+        t.add_column("e-folding", justify="right", no_wrap=True)
+    for m in a.modes:
+        row: list[str | Text] = [
+            rich_text(m.name),
+            _root(m.root_over_omega),
+            f"{m.frequency_over_omega:.6f}",
+            f"{m.growth_rate_over_omega:.6f}",
+        ]
+        if omega is not None:
+            period = m.period_s(omega)
+            fold = m.e_folding_time_s(omega)
+            row += [
+                "—" if period is None else f"{period / 60:.2f} min",
+                "—" if fold is None else f"{fold / 60:.2f} min",
+            ]
+        t.add_row(*row)
+    return t
+
+
+def _damped_roots(a: Analysis) -> Table:
+    omega = a.omega_rad_s
+    n = len(a.case.spacecraft.dampers)
+    t = Table(
+        title=f"All roots λ with the wheel{' and the damper states' if n else ''}",
+        caption=_growth_caption(a, omega),
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+        min_width=72,
+    )
+    t.add_column("Re λ/Ω", justify="right", no_wrap=True)
+    t.add_column("Im λ/Ω", justify="right", no_wrap=True)
+    roots = a.damped_roots_over_omega
+    for r in [] if roots is None else roots:
+        t.add_row(f"{r.real:+.6f}", f"{r.imag:+.6f}")
+    return t
+
+
+def _growth_caption(a: Analysis, omega: float | None) -> str:
+    g = a.growth_over_omega
+    e = a.e_folding_orbits
+    if e is None:
+        return f"Largest growth rate Re λ/Ω = {g:+.3g}: nothing grows."
+    per_s = "" if omega is None else f" ({g * omega:.3g} /s)"
+    return f"Largest growth rate Re λ/Ω = {g:.3g}{per_s}: an e-fold in {e:.3g} orbits."
+
+
+def _krein(a: Analysis) -> Table | None:
+    k = a.krein
+    if k is None or not k.frequency.size:
+        return None
+    t = Table(
+        title="Roll–yaw oscillatory modes (undamped, with the wheel): energy (Krein) sign",
+        caption="A mode of negative energy grows under dissipation (a damper destabilizes it).",
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+        min_width=72,
+    )
+    t.add_column("ω/Ω", justify="right", no_wrap=True)
+    t.add_column("energy", no_wrap=True)
+    for f, e in zip(k.frequency, k.energy_sign, strict=True):
+        t.add_row(
+            f"{f:.6f}", rich_text("positive" if e > 0 else "negative", None if e > 0 else "red")
+        )
+    return t
+
+
+def _orientations(a: Analysis) -> Table:
+    t = Table(
+        title="All six axis assignments (o1 along-track, o2 orbit normal, o3 radial)",
+        caption="Sign flips of an axis do not change stability. RY = roll–yaw.",
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("o1 o2 o3", no_wrap=True)
+    t.add_column("k_R", justify="right", no_wrap=True)
+    t.add_column("k_Y", justify="right", no_wrap=True)
+    t.add_column("region", no_wrap=True)
+    t.add_column("margin", justify="right", no_wrap=True)
+    t.add_column("", no_wrap=True)
+    for o in a.orientations:
+        note = ", ".join(
+            m for m, on in (("◀ fly", o.recommended), ("configured", o.configured)) if on
+        )
+        style = _STYLE[o.region.verdict].replace("bold ", "")
+        t.add_row(
+            " ".join(BODY_AXES[i] for i in o.axes),
+            _signed(o.k_R),
+            _signed(o.k_Y),
+            rich_text(o.region.short, style),
+            _signed(o.margin),
+            rich_text(note),
+            style="bold" if o.recommended else None,
+        )
+    return t
+
+
+def _eccentric(a: Analysis) -> Table | None:
+    v = a.eccentric
+    if v is None:
+        return None
+    t = Table(
+        title=f"Eccentric orbit (e = {v.eccentricity:g}): Floquet over one orbit",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("question")
+    t.add_column("value", justify="right")
+    t.add_column("result")
+
+    def verdict(ok: bool | None) -> Text:
+        if ok is None:
+            return rich_text("no verdict", "yellow")
+        return rich_text("stable", "green") if ok else rich_text("UNSTABLE", "red")
+
+    first = v.pitch_forced_amplitude_deg
+    t.add_row(
+        "pitch forced libration, first order 2e/|3k_P − 1|",
+        "unbounded (resonance)" if first == float("inf") else f"{first:.4g}°",
+        rich_text("resonance (k_P ≈ 1/3)", "yellow") if v.resonance else Text(""),
+    )
+    if v.pitch_periodic_amplitude_deg is not None:
+        amp, note = f"{v.pitch_periodic_amplitude_deg:.4g}°", Text("")
+    else:
+        amp = "—"
+        note = rich_text("not found" if not v.periodic_found else "not unique", "yellow")
+    t.add_row("pitch periodic libration (shooting), amplitude", amp, note)
+    t.add_row(
+        "pitch about θ = 0, monodromy trace",
+        f"{v.pitch_linear_trace:+.6f}",
+        verdict(v.pitch_linear_stable),
+    )
+    t.add_row(
+        "pitch about the periodic libration, trace",
+        "—" if v.pitch_periodic_trace is None else f"{v.pitch_periodic_trace:+.6f}",
+        verdict(v.pitch_periodic_stable),
+    )
+    t.add_row(
+        "roll–yaw, largest |Floquet multiplier|",
+        f"{v.roll_yaw_max_multiplier_abs:.6f}",
+        verdict(v.roll_yaw_stable),
+    )
+    t.caption = "Stable: |trace| ≤ 2 (pitch), every |multiplier| ≤ 1 (roll–yaw)."
+    t.caption_justify = "left"
+    return t
+
+
+def render(a: Analysis, console: Console) -> None:
+    """Print the full report of one analysis.
+
+    Parameters
+    ----------
+    a : Analysis
+    console : rich.console.Console
+        Where to print (stdout in the CLI).
+    """
+    style = _style(a).replace("bold ", "")
+    title = Text.assemble((visible(a.case.spacecraft.name), "bold"), " — ", visible(a.case.source))
+    console.rule(title, align="left", style=style)
+    console.print(_verdict(a))
+    tables = [_inputs(a), _conditions(a), _modes(a)]
+    eccentric = _eccentric(a)
+    if eccentric is not None:
+        tables.append(eccentric)
+    if a.augmented:
+        tables.append(_damped_roots(a))
+    krein = _krein(a)
+    if krein is not None:
+        tables.append(krein)
+    for table in (*tables, _orientations(a)):
+        console.print()
+        console.print(table)
+    best = a.recommended
+    if best is not None:
+        if best.configured:
+            console.print(rich_text(f"Fly as configured: {best.describe()}.", "bold green"))
+        else:
+            console.print(
+                rich_text(
+                    f"Fly instead: {best.describe()} ({best.region.short}, "
+                    f"margin {best.margin:.3g}).",
+                    "bold",
+                )
+            )
+    for caution in a.cautions:
+        console.print(rich_text(f"⚠ {caution}", "yellow"))
+    console.print()
