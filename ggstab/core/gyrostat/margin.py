@@ -251,10 +251,10 @@ def gyrostat_margin(
     Examples
     --------
     Psiaki's body with a small wheel: its nearest boundary stays the pitch diagonal,
-    ``(k_Y − k_R) / √2``:
+    ``(k_Y − k_R) / √2`` (less the critical band's width, ~1e-9):
 
     >>> kr, ky = 0.75, 90.0 / 95.0
-    >>> round(float(gyrostat_margin(kr, ky, 0.01)), 9) == round((ky - kr) / 2**0.5, 9)
+    >>> abs(float(gyrostat_margin(kr, ky, 0.01)) - (ky - kr) / 2**0.5) < 2e-9
     True
     """
     kr, ky, h, i2 = np.broadcast_arrays(

@@ -12,8 +12,9 @@ One rule, used by ``check``, by sweeps and by ``simulate``'s linear prediction:
   root with a Jordan block), decided from closed forms (:func:`gyrostat_critical`):
   not stable.
 - **damping-robust**: the stiffness of ``M q'' + G q' + K q = 0`` is positive
-  definite (``K11 = 4 (I2 − I3) + h > 0``, ``K33 = I2 − I1 + h > 0``) and pitch
-  is restoring (``I1 > I3``). Then the undamped body is stable by its energy alone,
+  definite (``K11 = 4 (I2 − I3) + h > 0``, ``K33 = I2 − I1 + h > 0``, every ring
+  locked) and pitch is restoring (``I1 > I3``), each above the critical tolerance
+  (:func:`gyrostat_critical`). Then the undamped body is stable by its energy alone,
   and any damping that reaches every mode makes it asymptotically stable. Without
   it, a stable body is stable only gyroscopically: complete dissipation destroys it
   (Kelvin–Tait–Chetaev theorem; Hughes, *Spacecraft Attitude Dynamics*, 1986, §9.3).
@@ -275,39 +276,3 @@ def gyrostat_stability(
     code = stability_codes(decided, robust, valid, critical)
     # On the boundary a root is on the axis and none is right of it: exactly 0.
     return np.where(critical, 0.0, growth), code
-
-
-def damping_robust(moments: ArrayLike, wheel_momentum: ArrayLike = 0.0) -> NDArray[np.bool_]:
-    """Whether the stiffness is positive definite, so that damping cannot destabilize.
-
-    ``I1 − I3 > 0``, ``4 (I2 − I3) + h > 0`` and ``I2 − I1 + h > 0``, each by more than
-    :data:`GROWTH_TOLERANCE` times the largest moment (a body on the boundary is not
-    robust).
-
-    Parameters
-    ----------
-    moments : array_like, shape (..., 3)
-        Principal moments (I1, I2, I3) on (o1, o2, o3).
-    wheel_momentum : array_like
-        h/Ω (unit of the moments).
-
-    Returns
-    -------
-    ndarray of bool
-        False where any moment is not finite.
-
-    Examples
-    --------
-    A DeBra–Delp body is stable only gyroscopically; a pitch wheel of h/Ω above
-    4 (I3 − I2) (and so above I1 − I2) makes its stiffness positive definite:
-
-    >>> damping_robust([10.0, 8.0, 9.5], [0.0, 6.5]).tolist()
-    [False, True]
-    """
-    m = np.asarray(moments, dtype=np.float64)
-    i1, i2, i3 = m[..., 0], m[..., 1], m[..., 2]
-    h = np.asarray(wheel_momentum, dtype=np.float64)
-    with np.errstate(invalid="ignore"):
-        tol = GROWTH_TOLERANCE * np.max(m, axis=-1)
-        robust = (i1 - i3 > tol) & (4.0 * (i2 - i3) + h > tol) & (i2 - i1 + h > tol)
-    return np.asarray(robust, dtype=np.bool_)
