@@ -317,8 +317,9 @@ def _damped(
     if h == 0.0 and dampers is None:
         roots = np.asarray(rigid_roots, dtype=np.complex128)
         growth = float(np.max(roots.real)) if physical else math.nan
-        code = int(Stability.NONPHYSICAL)
-        robust = False
+        # The rigid body's class (robust or gyroscopic) by the same closed forms.
+        code = int(gyrostat_stability(moments, 0.0, None, valid=physical)[1])
+        robust = code == Stability.DAMPING_ROBUST
     else:
         # The system's own roots (rings included: a free ring is not the rigid body).
         roots = system_modes(moments, h, dampers).roots
