@@ -43,6 +43,7 @@ class CaptureAxis(StrEnum):
 
 
 def simulate_command(
+    ctx: typer.Context,
     files: Annotated[
         list[str],  # not Path: Path("") would become "." (a directory)
         typer.Argument(
@@ -142,6 +143,7 @@ def simulate_command(
     """
     from rich.console import Console
 
+    from ggstab.cli.options import on_command_line, refuse_unused
     from ggstab.config import load_case
     from ggstab.domain import SimulationSettings
     from ggstab.errors import ConfigError
@@ -151,6 +153,10 @@ def simulate_command(
     from ggstab.output.simulate.simulation_records import simulation_error_record
     from ggstab.simulate.run import SimulationError, plan
 
+    refuse_unused(
+        {"--format": out == "-" and fmt is SimulateFormat.table and "fmt" in on_command_line(ctx)},
+        "--out - puts the rows on stdout, without a report (write it with --junit)",
+    )
     settings = SimulationSettings(
         orbits=_checked("--orbits", orbits, low=0.0, high=MAX_ORBITS, open_low=True),
         angles_rad=_angles(angles_deg),
@@ -343,7 +349,9 @@ def _write(
     from ggstab.output.simulate.trajectory_rows import trajectory_table
 
     several = len(sims) > 1
-    # Files first, complete together (rows, figure, JUnit); then stdout.
+    # Every output, stdout included, is complete together or not written: the files
+    # (rows, figure, JUnit) are staged, then stdout is written and flushed, then the
+    # files are committed; a full disk or a closed pipe on stdout leaves none of them.
     with OutputSet() as outputs:
         if out is not None and out != "-":
             if row_format(out) == "csv":
@@ -372,18 +380,17 @@ def _write(
             stage(handle)
         if junit is not None:
             outputs.write_text(junit, simulations_junit(records))
-    if out == "-":
-        with stdout_guard():
-            rows = CsvRows(ChunkedStdout())
-            for s in sims:
-                rows.write_table(trajectory_table(s, source=several, for_csv=True))
-        return
-    if fmt is SimulateFormat.json:
-        write_stdout(simulations_json(records))
-    elif fmt is SimulateFormat.markdown:
-        write_stdout(simulations_markdown(records))
-    else:
-        _table(sims, captures)
+        if out == "-":
+            with stdout_guard():
+                rows = CsvRows(ChunkedStdout())
+                for s in sims:
+                    rows.write_table(trajectory_table(s, source=several, for_csv=True))
+        elif fmt is SimulateFormat.json:
+            write_stdout(simulations_json(records))
+        elif fmt is SimulateFormat.markdown:
+            write_stdout(simulations_markdown(records))
+        else:
+            _table(sims, captures)
 
 
 def _table(sims: list[Simulation], captures: list[list[Capture] | None]) -> None:

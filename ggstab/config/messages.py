@@ -80,9 +80,28 @@ def _clip(text: str) -> str:
     return f"{text[:MAX_SHOWN]}... ({len(text)} characters)"
 
 
+def number(x: float) -> str:
+    """Write a number for a message exactly: the shortest text that reads back as it.
+
+    A refused value must show why it is refused: ``0.9900001`` against a limit of
+    0.99 printed as ``%g`` was "got 0.99". Whole numbers lose their ``.0`` and
+    exponents their ``+`` and leading zeros.
+
+    Examples
+    --------
+    >>> number(0.9900001), number(1e30), number(-1e-7), number(2.0), number(0.1 + 0.2)
+    ('0.9900001', '1e30', '-1e-7', '2', '0.30000000000000004')
+    """
+    x = float(x)
+    if x.is_integer() and abs(x) < 1e16:
+        return str(int(x))
+    mantissa, _, exponent = repr(x).partition("e")  # repr: the shortest exact text
+    return f"{mantissa}e{int(exponent)}" if exponent else mantissa
+
+
 def _bound(x: float) -> str:
     """Write a bound as one would type it: 1e30, 1e-30, 0, 1."""
-    return f"{x:g}".replace("e+", "e")
+    return number(x)
 
 
 def _model_at(loc: Sequence[int | str], root: type[BaseModel]) -> type[BaseModel] | None:
@@ -159,9 +178,18 @@ def issue_from_pydantic(
     if kind == "extra_forbidden":
         parent = _model_at(loc[:-1], root)
         allowed = list(parent.model_fields) if parent else []
-        hint = difflib.get_close_matches(str(loc[-1]), allowed, n=1, cutoff=0.6)
+        # Case-insensitive: [Spacecraft] is [spacecraft] typed with a capital.
+        folded = {name.casefold(): name for name in allowed}
+        near = difflib.get_close_matches(str(loc[-1]).casefold(), list(folded), n=1, cutoff=0.6)
+        hint = [folded[near[0]]] if near else []
         msg = "unknown key"
-        msg += f"; did you mean '{hint[0]}'?" if hint else ""
+        if hint:
+            # A table for a table is named as it is written: [spacecraft].
+            field = parent.model_fields[hint[0]] if parent else None
+            table = isinstance(value, dict) and field and _find_model(field.annotation)
+            where = ".".join(str(p) for p in _strip_tags(loc[:-1]) if isinstance(p, str))
+            name = f"{where}.{hint[0]}" if where else hint[0]
+            msg += f"; did you mean [{name}]?" if table else f"; did you mean '{hint[0]}'?"
         if allowed and list_allowed:
             msg += f" (allowed here: {', '.join(allowed)})"
         return ConfigIssue(key, msg)
@@ -216,6 +244,12 @@ def issue_from_pydantic(
     if kind == "greater_than":
         return ConfigIssue(
             key, f"expected a number > {_bound(ctx.get('gt', 0))}{unit}, got {_show(value)}"
+        )
+    if kind == "too_long" and loc == ("damper",):
+        return ConfigIssue(
+            key,
+            f"expected at most {ctx.get('max_length')} [[damper]] tables (ggstab's limit; "
+            f"a spacecraft flies a few), got {ctx.get('actual_length', '?')}",
         )
     if kind in ("too_short", "too_long"):
         want = ctx.get("min_length") if kind == "too_short" else ctx.get("max_length")
