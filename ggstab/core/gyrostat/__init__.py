@@ -1,1 +1,1 @@
-"""Gyrostat physics: a rigid bus with a constant-momentum wheel (and the rings' verdict)."""
+"""A body with a pitch wheel and ring dampers (a gyrostat): verdict, roots, modes, margin."""

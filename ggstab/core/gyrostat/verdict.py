@@ -4,12 +4,17 @@ One rule, used by ``check``, by sweeps and by ``simulate``'s linear prediction:
 
 - **growth**: the largest real part of the roots of
   :func:`~ggstab.core.motion.linear.linear_system_from_moments` (over Ω), the wheel
-  and the ring spins included. With damping there is no closed form, so the roots
-  are LAPACK's (a batched ``eigvals``). A root within :data:`GROWTH_TOLERANCE` of
-  the imaginary axis counts as on it: stable means ``growth <= 0`` after that.
+  and the ring spins included (:func:`~ggstab.core.gyrostat.modes.system_modes`: a
+  frictionless ring spins freely and is not the rigid body; closed forms where no
+  damping acts, LAPACK's roots where it does). A root within :data:`GROWTH_TOLERANCE`
+  of the imaginary axis counts as on it.
+- **critical**: on a boundary of the stable set (a zero stiffness, a zero or repeated
+  root with a Jordan block), decided from closed forms (:func:`gyrostat_critical`):
+  not stable.
 - **damping-robust**: the stiffness of ``M q'' + G q' + K q = 0`` is positive
-  definite (``K11 = 4 (I2 − I3) + h > 0``, ``K33 = I2 − I1 + h > 0``) and pitch
-  is restoring (``I1 > I3``). Then the undamped body is stable by its energy alone,
+  definite (``K11 = 4 (I2 − I3) + h > 0``, ``K33 = I2 − I1 + h > 0``, every ring
+  locked) and pitch is restoring (``I1 > I3``), each above the critical tolerance
+  (:func:`gyrostat_critical`). Then the undamped body is stable by its energy alone,
   and any damping that reaches every mode makes it asymptotically stable. Without
   it, a stable body is stable only gyroscopically: complete dissipation destroys it
   (Kelvin–Tait–Chetaev theorem; Hughes, *Spacecraft Attitude Dynamics*, 1986, §9.3).
@@ -22,8 +27,9 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ggstab.core.gyrostat.modes import system_conditions, system_modes
 from ggstab.core.motion.equations import RingDampers
-from ggstab.core.motion.linear import linear_system_from_moments
+from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.types import FloatArray
 
 #: A root whose real part is within this of zero (over Ω) counts as on the imaginary
@@ -95,6 +101,9 @@ class Stability(IntEnum):
     DAMPING_ROBUST = 2
     #: Not a body (a sweep's invalid variant).
     NONPHYSICAL = 3
+    #: On a boundary of the stable set (a zero stiffness, a zero or repeated root with a
+    #: Jordan block): not stable.
+    CRITICAL = 4
 
     @property
     def identifier(self) -> str:
@@ -103,14 +112,15 @@ class Stability(IntEnum):
 
 
 def stability_codes(
-    growth: ArrayLike, robust: ArrayLike, valid: ArrayLike = True
+    growth: ArrayLike, robust: ArrayLike, valid: ArrayLike = True, critical: ArrayLike = False
 ) -> NDArray[np.int8]:
-    """Return :class:`Stability` codes from the growth, robustness and validity of cases.
+    """Return :class:`Stability` codes from the growth, robustness, validity and criticality.
 
     Examples
     --------
-    >>> stability_codes([0.0, 0.0, 0.1, np.nan], [True, False, False, False]).tolist()
-    [2, 1, 0, 3]
+    >>> stability_codes([0.0, 0.0, 0.1, np.nan, 0.0], [True, False, False, False, False],
+    ...                 critical=[False, False, False, False, True]).tolist()
+    [2, 1, 0, 3, 4]
     """
     g = np.asarray(growth, dtype=np.float64)
     with np.errstate(invalid="ignore"):
@@ -120,6 +130,7 @@ def stability_codes(
         np.where(np.asarray(robust, dtype=bool), Stability.DAMPING_ROBUST, Stability.GYROSCOPIC),
         Stability.UNSTABLE,
     )
+    code = np.where(stable & np.asarray(critical, dtype=bool), Stability.CRITICAL, code)
     ok = np.asarray(valid, dtype=bool) & ~np.isnan(g)
     return np.asarray(np.where(ok, code, Stability.NONPHYSICAL), dtype=np.int8)
 
@@ -140,14 +151,12 @@ def gyrostat_growth(
     moments: ArrayLike,
     wheel_momentum: ArrayLike = 0.0,
     dampers: RingDampers | None = None,
-    rigid_growth: ArrayLike | None = None,
 ) -> FloatArray:
     """Largest real part over Ω of the linear roots with a wheel and ring dampers.
 
-    Where no wheel momentum and no damping acts (h = 0 and every c = 0), the body is
-    rigid with free rings: ``rigid_growth``, when given, is returned there. The rigid
-    body's roots are exact in closed form, whereas the rings' zero roots and a critical
-    body's repeated roots would leave ``eigvals`` round-off of order √ε on the axis.
+    The roots of :func:`~ggstab.core.gyrostat.modes.system_modes`: the rings' states
+    included (a frictionless ring spins freely, its root exactly 0), closed-form where
+    no damping acts, so no round-off of order √ε at zero or repeated roots.
 
     Parameters
     ----------
@@ -157,15 +166,11 @@ def gyrostat_growth(
         h/Ω (unit of the moments), broadcast against the batch shape.
     dampers : RingDampers, optional
         As :func:`~ggstab.core.motion.linear.linear_system_from_moments` takes them.
-    rigid_growth : array_like, optional
-        The rigid body's largest real root part over Ω (e.g. from
-        :func:`~ggstab.core.rigid.roots.mode_summary`), broadcast against the batch.
 
     Returns
     -------
     ndarray
-        Snapped by :func:`snap_growth`; NaN where the state matrix is not finite
-        (not a body).
+        Snapped by :func:`snap_growth`; NaN where the moments are not a body.
 
     Examples
     --------
@@ -174,53 +179,100 @@ def gyrostat_growth(
     >>> float(gyrostat_growth([95.0, 110.0, 20.0]))
     0.0
     """
-    a = linear_system_from_moments(moments, wheel_momentum, dampers)
-    finite = np.all(np.isfinite(a), axis=(-1, -2))
-    growth = np.full(a.shape[:-2], np.nan)
-    if np.any(finite):
-        growth[finite] = np.max(np.linalg.eigvals(a[finite]).real, axis=-1)
-    if rigid_growth is not None:
-        h = np.asarray(wheel_momentum, dtype=np.float64)
-        rigid = h == 0.0
-        if dampers is not None:
-            undamped = np.all(np.asarray(dampers.damping) == 0.0, axis=0)
-            # One case (B = 1) applies to every body, as in the state matrix.
-            rigid = rigid & (undamped.reshape(()) if undamped.size == 1 else undamped)
-        growth = np.where(rigid, rigid_growth, growth)
-    return snap_growth(growth)
+    return snap_growth(system_modes(moments, wheel_momentum, dampers, labelled=False).max_growth)
 
 
-def damping_robust(moments: ArrayLike, wheel_momentum: ArrayLike = 0.0) -> NDArray[np.bool_]:
-    """Whether the stiffness is positive definite, so that damping cannot destabilize.
+def gyrostat_critical(
+    moments: ArrayLike,
+    wheel_momentum: ArrayLike = 0.0,
+    dampers: RingDampers | None = None,
+    growth: ArrayLike | None = None,
+    *,
+    atol: float = CRITICAL_ATOL,
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
+    """Return (unstable, critical, robust) masks of gyrostats, from closed forms where they exist.
 
-    ``I1 − I3 > 0``, ``4 (I2 − I3) + h > 0`` and ``I2 − I1 + h > 0``, each by more than
-    :data:`GROWTH_TOLERANCE` times the largest moment (a body on the boundary is not
-    robust).
+    The tolerance is the wheel map's and the rigid classifier's, ``atol`` (default
+    :data:`~ggstab.core.rigid.classifier.CRITICAL_ATOL`) on the dimensionless condition
+    values of :func:`~ggstab.core.gyrostat.modes.system_conditions`, so that a body and
+    its cell of :func:`~ggstab.core.gyrostat.wheel.classify_wheel` agree on a boundary:
 
-    Parameters
-    ----------
-    moments : array_like, shape (..., 3)
-        Principal moments (I1, I2, I3) on (o1, o2, o3).
-    wheel_momentum : array_like
-        h/Ω (unit of the moments).
+    - pitch (any rings on b2): divergent if ``k_P < −atol``, critical if ``|k_P| <= atol``;
+    - roll–yaw with no damped ring on b1 or b3 (the biquadratic): exactly the rules of
+      ``classify_wheel`` on ``A``, ``C``, ``b1``, ``Δ`` (critical: a zero or repeated
+      root, with its Jordan block);
+    - roll–yaw with a damped ring: divergent if ``A C < 0`` (``det K < 0``: a real
+      positive root) or if ``growth`` (the roots') exceeds :data:`GROWTH_TOLERANCE`;
+      critical if ``|A|`` or ``|C| <= atol`` (a zero root: the static stiffness vanishes).
 
-    Returns
-    -------
-    ndarray of bool
-        False where any moment is not finite.
+    A critical body is not stable. Robust (neither unstable nor critical): ``k_P`` and
+    the locked stiffnesses (every ring locked) are above ``atol``: the same tolerance,
+    so no sliver of another class lies between critical and robust.
+    ``growth`` defaults to :func:`gyrostat_growth`.
+    """
+    c = system_conditions(moments, wheel_momentum, dampers)
+    g = gyrostat_growth(moments, wheel_momentum, dampers) if growth is None else growth
+    g = np.asarray(g, dtype=np.float64)
+
+    def sign(x: FloatArray) -> NDArray[np.int8]:
+        with np.errstate(invalid="ignore"):
+            return np.asarray((x > atol).astype(np.int8) - (x < -atol).astype(np.int8))
+
+    s_p, s_a, s_c = sign(c.pitch), sign(c.roll_stiffness), sign(c.yaw_stiffness)
+    s_b0, s_b1, s_d = s_a * s_c, sign(c.b1), sign(c.discriminant)
+    undamped = ~c.roll_yaw_damped
+    ry_unstable = np.where(
+        undamped,
+        (s_b0 < 0) | ((s_d >= 0) & (s_b1 < 0)) | ((s_d < 0) & (s_b0 >= 0)),
+        (s_b0 < 0) | (g > GROWTH_TOLERANCE),
+    )
+    ry_zero = np.where(undamped, (s_b0 == 0) | (s_d == 0) | (s_b1 == 0), s_b0 == 0)
+    # Only a damped roll–yaw system has no closed form: elsewhere the signs decide (the
+    # closed-form roots of a critical body carry ~√ε real parts, not a growth).
+    unstable = (s_p < 0) | ry_unstable
+    critical = ~unstable & ((s_p == 0) | ry_zero)
+    robust = (
+        ~unstable
+        & ~critical
+        & (s_p > 0)
+        & (sign(c.locked_roll_stiffness) > 0)
+        & (sign(c.locked_yaw_stiffness) > 0)
+    )
+    bad = np.isnan(c.pitch)
+    return np.asarray(unstable & ~bad), np.asarray(critical & ~bad), np.asarray(robust & ~bad)
+
+
+def gyrostat_stability(
+    moments: ArrayLike,
+    wheel_momentum: ArrayLike = 0.0,
+    dampers: RingDampers | None = None,
+    valid: ArrayLike = True,
+) -> tuple[FloatArray, NDArray[np.int8]]:
+    """Return the growth over Ω and the :class:`Stability` code of gyrostats.
+
+    The growth is :func:`gyrostat_growth`'s, 0 for a critical body (whose closed-form
+    roots carry a real part of order √ε where a root is double).
+
+    Unstable, critical, damping-robust (all three from :func:`gyrostat_critical`) or
+    gyroscopic; :attr:`Stability.NONPHYSICAL` where
+    ``valid`` is False or the moments are not a body.
 
     Examples
     --------
-    A DeBra–Delp body is stable only gyroscopically; a pitch wheel of h/Ω above
-    4 (I3 − I2) (and so above I1 − I2) makes its stiffness positive definite:
+    The issue's body with a free 60 kg m² ring on yaw is unstable; with
+    h/Ω = 51 kg m² and no ring its yaw stiffness is exactly zero (critical):
 
-    >>> damping_robust([10.0, 8.0, 9.5], [0.0, 6.5]).tolist()
-    [False, True]
+    >>> d = RingDampers([2], [60.0], [0.0])
+    >>> int(gyrostat_stability([150.0, 99.0, 102.0], 0.0, d)[1])
+    0
+    >>> int(gyrostat_stability([150.0, 99.0, 102.0], 51.0)[1])
+    4
     """
-    m = np.asarray(moments, dtype=np.float64)
-    i1, i2, i3 = m[..., 0], m[..., 1], m[..., 2]
-    h = np.asarray(wheel_momentum, dtype=np.float64)
-    with np.errstate(invalid="ignore"):
-        tol = GROWTH_TOLERANCE * np.max(m, axis=-1)
-        robust = (i1 - i3 > tol) & (4.0 * (i2 - i3) + h > tol) & (i2 - i1 + h > tol)
-    return np.asarray(robust, dtype=np.bool_)
+    growth = gyrostat_growth(moments, wheel_momentum, dampers)
+    unstable, critical, robust = gyrostat_critical(moments, wheel_momentum, dampers, growth)
+    # The masks decide (closed forms, and the roots only for a damped roll–yaw system):
+    # the growth of a critical body's closed-form roots is ~√ε, not a verdict.
+    decided = np.where(np.isnan(growth), np.nan, np.where(unstable, np.inf, 0.0))
+    code = stability_codes(decided, robust, valid, critical)
+    # On the boundary a root is on the axis and none is right of it: exactly 0.
+    return np.where(critical, 0.0, growth), code
