@@ -48,6 +48,7 @@ LOW_ALTITUDE_M = 300e3
 DAMPING_ROBUST = Stability.DAMPING_ROBUST.identifier
 GYROSCOPIC = Stability.GYROSCOPIC.identifier
 UNSTABLE = Stability.UNSTABLE.identifier
+CRITICAL = Stability.CRITICAL.identifier
 
 
 @dataclass(frozen=True)
@@ -150,17 +151,23 @@ class Analysis:
     rigid_modes: tuple[Mode, ...] = ()
     verdict_stable: bool | None = None
     verdict_augmented: bool | None = None
+    #: :class:`~ggstab.core.gyrostat.verdict.Stability` code with the wheel and dampers.
+    stability_code: int = int(Stability.NONPHYSICAL)
+    #: With a wheel or rings ``margin`` is theirs (:func:`~ggstab.core.gyrostat.margin.
+    #: gyrostat_margin`); this is the rigid body's, for comparison (None without them).
+    rigid_margin: float | None = None
 
     @property
     def augmented(self) -> bool:
-        """Whether a wheel momentum or a damping acts (the verdict is then the damped one).
+        """Whether a wheel momentum or a ring acts (the verdict is then the gyrostat's).
 
-        Rings of zero damping only add free ring spins: the verdict stays the rigid body's.
+        A ring of zero damping is not the rigid body: it spins freely, and the platform
+        no longer carries its axial inertia.
         """
         if self.verdict_augmented is not None:  # the batch's rule (assess.batch)
             return self.verdict_augmented
         sc = self.case.spacecraft
-        return sc.wheel_momentum_N_m_s != 0.0 or any(d.damping_N_m_s > 0.0 for d in sc.dampers)
+        return sc.wheel_momentum_N_m_s != 0.0 or bool(sc.dampers)
 
     @property
     def stable(self) -> bool:
@@ -175,13 +182,21 @@ class Analysis:
             return self.region.code != Region.NONPHYSICAL and self.eccentric.stable
         if not self.augmented:
             return self.region.stable
-        return self.region.code != Region.NONPHYSICAL and self.growth_over_omega <= 0.0
+        return self.region.code != Region.NONPHYSICAL and self.stability_code in (
+            Stability.GYROSCOPIC,
+            Stability.DAMPING_ROBUST,
+        )
 
     @property
     def stability(self) -> str:
-        """``damping_robust``, ``gyroscopic`` (any dissipation destabilizes) or ``unstable``."""
+        """``damping_robust``, ``gyroscopic``, ``critical`` or ``unstable``.
+
+        ``gyroscopic``: any dissipation destabilizes it; ``critical``: on a boundary of
+        the stable set with the wheel and dampers (not stable).
+        """
         if not self.stable:
-            return UNSTABLE
+            critical = self.eccentric is None and self.augmented
+            return CRITICAL if critical and self.stability_code == Stability.CRITICAL else UNSTABLE
         return DAMPING_ROBUST if self.damping_robust else GYROSCOPIC
 
     @property
@@ -294,6 +309,8 @@ def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
         rigid_modes=rigid_modes,
         verdict_stable=bool(batch.stable[i]),
         verdict_augmented=augmented,
+        stability_code=int(batch.stability[i]),
+        rigid_margin=float(batch.rigid_margin[i]) if augmented else None,
     )
     if analysis.augmented:
         analysis = replace(analysis, explanation=_explain_damped(analysis))
@@ -320,17 +337,26 @@ def _explain_damped(a: Analysis) -> str:
     with_ = " and ".join(parts)
     if a.region.code == Region.NONPHYSICAL:
         return "No real body has these inertia ratios."
+    if a.stability == CRITICAL:
+        return (
+            f"Critical with {with_}: the design sits on a boundary of the stable set (a "
+            "stiffness of zero, or a zero or repeated root), so it is not stable: a rate "
+            "error drifts and any change of inertia or wheel momentum decides the verdict."
+        )
     if not a.stable:
         e = a.e_folding_orbits
         modes = ", ".join(a.failure_modes)
         negative = (
             " (a mode of negative energy, which dissipation makes grow)"
-            if a.krein is not None and np.any(a.krein.energy_sign < 0) and sc.dampers
+            if a.krein is not None
+            and np.any(a.krein.energy_sign < 0)
+            and any(d.damping_N_m_s > 0.0 for d in sc.dampers)
             else ""
         )
+        fold = f", an e-fold in {e:.3g} orbits" if e is not None else ""
         return (
             f"Unstable with {with_}: {modes} grows{negative}, largest Re λ = "
-            f"{a.growth_over_omega:.3g} Ω, an e-fold in {e:.3g} orbits."
+            f"{a.growth_over_omega:.3g} Ω{fold}."
         )
     if a.damping_robust:
         tail = (
@@ -430,7 +456,7 @@ def _with_cautions(a: Analysis) -> Analysis:
                 "Pitch resonance (k_P near 1/3): the eccentricity forces pitch at its own "
                 "frequency; the libration is large and the linear theory is not reliable."
             )
-    if a.region.stable and not a.augmented and a.margin < SMALL_MARGIN:
+    if (a.stable if a.augmented else a.region.stable) and a.margin < SMALL_MARGIN:
         cautions.append(
             f"Small margin: the design is {a.margin if a.margin > 1e-12 else 0.0:.3g} "
             "from a stability boundary in the "

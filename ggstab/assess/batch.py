@@ -37,11 +37,11 @@ import numpy as np
 from ggstab.assess.eccentric import EccentricColumns, eccentric_columns
 from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.tensor import principal_axes
+from ggstab.core.gyrostat.margin import gyrostat_margin
 from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
-    damping_robust,
-    gyrostat_growth,
+    gyrostat_stability,
     snap_growth,
 )
 from ggstab.core.limits import eccentricity_valid, rigid_if_eccentric, rings_valid, wheel_valid
@@ -223,6 +223,7 @@ class Assessment:
     eccentric: EccentricColumns | None
     orientations: Orientations | None
     omega_rad_s: FloatArray | None
+    rigid_margin: FloatArray
 
     @property
     def rigid_roots(self) -> ComplexArray:
@@ -302,9 +303,12 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
         scale = np.zeros(n) if omega is None else 1.0 / omega
         h = wheel * scale
         damping = c * scale
-        augmented = (wheel != 0.0) | np.any(c > 0.0, axis=0)
+        # A ring of zero damping is not the rigid body: it spins freely.
+        augmented = (wheel != 0.0) | (len(batch.ring_axes) > 0)
         physical = region != Region.NONPHYSICAL
-        robust = physical & damping_robust(moments, h)
+        # The rigid body's class (robust or gyroscopic) by the gyrostat's closed forms.
+        code = np.asarray(gyrostat_stability(moments, 0.0, None, valid=physical)[1], dtype=np.int8)
+        rigid_margin = margin.copy()
         rigid_growth = _rigid_growth(rigid_modes)
         growth = np.where(physical, rigid_growth, np.nan)
         system_roots = None
@@ -317,15 +321,17 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
             dampers = None
             if batch.ring_axes:
                 dampers = RingDampers(np.array(batch.flight_ring_axes), j[:, run], damping[:, run])
-            growth[run] = _system_growth(moments[run], h[run], dampers, rigid_growth[run])
-            margin[run] = _system_margin(moments[run], h[run], dampers, margin[run])
+            growth[run], code[run] = _system_growth(moments[run], h[run], dampers)
+            margin[run] = _system_margin(k_R[run], k_Y[run], moments[run], h[run], dampers)
             roots, mode, fail = _system_modes(moments[run], h[run], dampers)
             system_roots[run] = roots
             modes[run] = mode
             failure[run] = fail
         growth = np.asarray(snap_growth(growth), dtype=np.float64)
         failure[~(growth > 0.0)] = 0  # what grows is named only where the verdict grows
-        stable = np.where(augmented, physical & (growth <= 0.0), is_stable(region))
+        robust = code == Stability.DAMPING_ROBUST
+        held = (code == Stability.GYROSCOPIC) | robust
+        stable = np.where(augmented, physical & held, is_stable(region))
         # eccentric
         eccentric = None
         elliptic = valid & (e > 0.0) & physical
@@ -339,6 +345,8 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
         np.where(robust, Stability.DAMPING_ROBUST, Stability.GYROSCOPIC),
         Stability.UNSTABLE,
     )
+    critical = augmented & (code == Stability.CRITICAL) & ~(valid & (e > 0.0))
+    stability = np.where(critical & ~stable, Stability.CRITICAL, stability)
     stability = np.where(valid, stability, Stability.NONPHYSICAL).astype(np.int8)
     table = None
     if orientations:
@@ -371,6 +379,7 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
         eccentric=eccentric,
         orientations=table,
         omega_rad_s=None if omega is None else np.where(valid, omega, np.nan),
+        rigid_margin=rigid_margin,
     )
 
 
@@ -383,22 +392,23 @@ def _margin(k_R: FloatArray, k_Y: FloatArray, k_P: FloatArray) -> FloatArray:
 
 
 def _system_margin(
-    moments: FloatArray, h: FloatArray, dampers: RingDampers | None, rigid: FloatArray
+    k_R: FloatArray,
+    k_Y: FloatArray,
+    moments: FloatArray,
+    h: FloatArray,
+    dampers: RingDampers | None,
 ) -> FloatArray:
-    """Return the margin of a body with its wheel and rings.
-
-    The k-plane distance to the nearest boundary of the stable set at the same wheel
-    ratio and dampers (issue 18) is the core's to give (``core/gyrostat/margin.py``);
-    until it is there, the rigid body's margin stands here.
-    """
-    return rigid
+    """Return the k-plane margin at the same wheel ratio and dampers (the wheel map's set)."""
+    i2 = moments[:, 1]
+    return np.asarray(gyrostat_margin(k_R, k_Y, h / i2, dampers, i2), dtype=np.float64)
 
 
 def _system_growth(
-    moments: FloatArray, h: FloatArray, dampers: RingDampers | None, rigid: FloatArray
-) -> FloatArray:
-    """Return the largest real root part over Ω of the system with its wheel and rings."""
-    return np.asarray(gyrostat_growth(moments, h, dampers, rigid_growth=rigid), dtype=np.float64)
+    moments: FloatArray, h: FloatArray, dampers: RingDampers | None
+) -> tuple[FloatArray, np.ndarray]:
+    """Return the growth over Ω and the Stability code of the system with its wheel and rings."""
+    growth, code = gyrostat_stability(moments, h, dampers)
+    return np.asarray(growth, dtype=np.float64), np.asarray(code, dtype=np.int8)
 
 
 def _rigid_growth(modes: ComplexArray) -> FloatArray:

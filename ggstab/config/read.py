@@ -103,7 +103,10 @@ def open_input(
     try:
         fd = os.open(source, flags)
     except FileNotFoundError:
-        raise _refuse(source, "no such file") from None
+        # Only a name after "--" reaches here with a leading "-" (before it, it is an
+        # option): say so, for a hook whose options were put after its "--".
+        hint = " (a file name: options go before '--')" if source.startswith("-") else ""
+        raise _refuse(source, f"no such file{hint}") from None
     except IsADirectoryError:
         raise _refuse(source, f"is a directory, expected {expected}") from None
     except OSError as exc:
@@ -216,6 +219,31 @@ def read_toml(source: str) -> dict[str, Any]:
             f"not UTF-8 text (at line {line}, column {column}, byte {exc.start}); "
             "TOML files must be UTF-8",
         ) from None
+    return parse_toml(text, source)
+
+
+def parse_toml(text: str, source: str) -> dict[str, Any]:
+    """Parse TOML text with the checks of :func:`read_toml` (size, nesting, messages).
+
+    Parameters
+    ----------
+    text : str
+        The document.
+    source : str
+        What to call it in messages (a path, or e.g. ``<string>``).
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    ConfigError
+        For text longer than :data:`MAX_CONFIG_BYTES` (UTF-8), invalid TOML or absurd
+        nesting.
+    """
+    if len(text) > MAX_CONFIG_BYTES or len(text.encode("utf-8")) > MAX_CONFIG_BYTES:
+        raise _refuse(source, f"more than {MAX_CONFIG_BYTES} bytes; no config needs that")
     deep_line = _deep_line(text)
     if deep_line is not None:
         raise _refuse(source, f"line {deep_line}: {_too_deep()}")
@@ -344,7 +372,7 @@ def _toml_message(text: str, document: str = "") -> str:
 _SPACECRAFT = re.compile(
     r"""^[ \t]*(?:\[\[?[ \t]*(?:spacecraft|"spacecraft"|'spacecraft')[ \t]*[\].]"""
     r"""|(?:spacecraft|"spacecraft"|'spacecraft')[ \t]*[.=])""",
-    re.M,
+    re.M | re.IGNORECASE,  # [Spacecraft] is a near miss: kept, so check names it
 )
 
 
@@ -354,7 +382,9 @@ def has_spacecraft_table(source: str) -> bool:
     For hooks handed every changed ``*.toml`` (``pyproject.toml``, sweep specs): those
     without the table are skipped. A file that cannot be told apart is kept, so that
     checking it reports the problem: one that cannot be read, is too large or is not a
-    regular file, or TOML that does not parse but has a ``[spacecraft]`` line.
+    regular file, TOML that does not parse but has a ``[spacecraft]`` line, or a
+    top-level table that is a near miss of it (``[Spacecraft]``, ``[spacecarft]``:
+    checking it says "did you mean [spacecraft]?").
 
     Parameters
     ----------
@@ -376,9 +406,21 @@ def has_spacecraft_table(source: str) -> bool:
     if _deep_line(text) is not None:  # refused by check before parsing; parsing could take minutes
         return True
     try:
-        return "spacecraft" in tomllib.loads(text)
+        return any(is_near_spacecraft(key) for key in tomllib.loads(text))
     except (tomllib.TOMLDecodeError, RecursionError, ValueError):
         return _SPACECRAFT.search(text) is not None
+
+
+def is_near_spacecraft(key: str) -> bool:
+    """Whether a top-level key is ``spacecraft`` or a near miss of it (``Spacecraft``).
+
+    A hook skipping the files without a spacecraft table must not skip a config whose
+    table is misspelt: it would pass unchecked. Such a file is checked, and the check
+    reports the unknown table with "did you mean [spacecraft]?".
+    """
+    import difflib
+
+    return difflib.SequenceMatcher(None, key.casefold(), "spacecraft").ratio() >= 0.8
 
 
 def is_stream(path: str | Path) -> bool:

@@ -131,6 +131,6 @@ def rigid_if_eccentric(e: ArrayLike, wheel: ArrayLike, damping: ArrayLike) -> Bo
     x = np.asarray(e, dtype=np.float64)
     h = np.asarray(wheel, dtype=np.float64)
     c = np.asarray(damping, dtype=np.float64).reshape(-1, x.size)
-    augmented = (h != 0.0) | np.any(c > 0.0, axis=0)
+    augmented = (h != 0.0) | (c.shape[0] > 0)  # any ring: a free one is not rigid
     with np.errstate(invalid="ignore"):
         return np.asarray(~((x > 0.0) & augmented), dtype=np.bool_)

@@ -27,10 +27,11 @@ from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import GgstabError
-from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status
+from ggstab.numerics.dop853 import Status
 from ggstab.numerics.growth import growth_rate
 from ggstab.numerics.tones import tones
 from ggstab.simulate.batch import BatchResult, agrees_with_linear, sample_times, simulate_batch
+from ggstab.simulate.budget import MAX_ESTIMATED_STEPS, step_budget, step_estimate
 from ggstab.simulate.inputs import MAX_RATE_OVER_OMEGA as MAX_RATE_OVER_OMEGA
 from ggstab.simulate.inputs import (
     SimulationInputs,
@@ -54,6 +55,10 @@ MIN_FIT_SAMPLES = 12
 MAX_FIT_SAMPLES = 8192
 #: ... keeping at least this many per orbit.
 MIN_FIT_PER_ORBIT = 32
+
+
+#: The motion of a run the integrator stopped on its step budget, undecided.
+UNDECIDED = "undecided"
 
 
 class SimulationError(GgstabError):
@@ -82,8 +87,11 @@ class Simulation:
     bounded : bool
         The motion stayed within the limit over the run.
     motion : str
-        ``bounded``; ``growing`` (beyond the linear envelope, within 90°); or
-        ``tumbling`` (beyond 90° from the equilibrium, or the integration failed).
+        ``bounded``; ``growing`` (beyond the linear envelope, within 90°);
+        ``tumbling`` (beyond 90° from the equilibrium, or the integration failed); or
+        ``undecided``: the integrator stopped on its step budget before the motion
+        left the limit (a resource limit, not a verdict; ``bounded`` is then False and
+        :attr:`decided` False).
     integrated : bool
         The integrator reached the end of the run.
     agrees_with_linear : bool or None
@@ -114,6 +122,10 @@ class Simulation:
     gyrostat_linear_stable : bool or None
         With a wheel or ring dampers: no root of that linear system grows; None for a
         rigid body (then ``analysis.stable`` is the linear verdict).
+    max_steps : int
+        The integrator's step budget for this run.
+    estimated_steps : float
+        The steps it was expected to take (:mod:`ggstab.simulate.budget`).
     """
 
     analysis: Analysis
@@ -138,6 +150,8 @@ class Simulation:
     explanation: str
     gyrostat_linear_growth_over_omega: float | None = None
     gyrostat_linear_stable: bool | None = None
+    max_steps: int = 0
+    estimated_steps: float = 0.0
 
     @property
     def case(self) -> Case:
@@ -164,6 +178,11 @@ class Simulation:
     def gyrostat(self) -> bool:
         """The spacecraft has a pitch wheel or ring dampers (simulated with them)."""
         return self.gyrostat_linear_stable is not None
+
+    @property
+    def decided(self) -> bool:
+        """The run has a verdict: it did not stop on its step budget undecided."""
+        return self.motion != UNDECIDED
 
     @property
     def eccentricity(self) -> float:
@@ -231,6 +250,10 @@ class Plan:
     forced_amplitude_rad: float = 0.0
     forced_pitch_rate: float = 0.0
     linear_stable: bool | None = None
+    #: Integrator steps expected (:func:`~ggstab.simulate.budget.step_estimate`) and
+    #: the budget the case may spend (:func:`~ggstab.simulate.budget.step_budget`).
+    estimated_steps: float = 0.0
+    max_steps: int = 1000
 
     @property
     def gyrostat(self) -> bool:
@@ -295,9 +318,13 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
     omega = analysis.omega_rad_s
     rates = np.asarray(settings.rates_rad_s, dtype=np.float64)
     if omega is None and (np.any(rates != 0.0) or settings.sample_s is not None):
-        asked = "initial rates in deg/s" if np.any(rates != 0.0) else "a sample interval in s"
+        asked = (
+            "initial rates in deg/s need"
+            if np.any(rates != 0.0)
+            else "a sample interval in s needs"
+        )
         raise SimulationError(
-            f"{case.source}: {asked} need the orbit rate, but the config has no [orbit] "
+            f"{case.source}: {asked} the orbit rate, but the config has no [orbit] "
             "table (add one, e.g. [orbit] altitude_km = 700)"
         )
     _needs_orbit(case, omega)
@@ -316,11 +343,39 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
             f"{case.source}: {settings.orbits:g} orbits give a single sample; run at least "
             "one sample interval (more orbits, or more samples per orbit)"
         )
-    return _plan(analysis, inputs, angles, spacing, n_samples)
+    estimate = _estimate(case, settings, inputs)
+    return _plan(analysis, inputs, angles, spacing, n_samples, estimate)
+
+
+def _estimate(case: Case, settings: SimulationSettings, inputs: SimulationInputs) -> float:
+    """Return the run's integrator steps expected, refusing a run beyond the limit."""
+    speed = float(np.sqrt(np.sum(np.square(inputs.rates_over_omega[:, 0]))))
+    if inputs.wheel_over_omega is not None:
+        speed = max(
+            speed, float(nutation_over_omega(inputs.wheel_over_omega, inputs.moments.T)[0])
+        )
+    if inputs.dampers is not None:
+        rings = ring_rate_over_omega(inputs.dampers.damping[:, 0], inputs.dampers.inertia[:, 0])
+        speed = max(speed, *np.asarray(rings).tolist())
+    e = 0.0 if inputs.eccentricity is None else float(inputs.eccentricity[0])
+    estimate = float(step_estimate(settings.orbits, settings.rtol, speed, e))
+    if estimate > MAX_ESTIMATED_STEPS:
+        raise SimulationError(
+            f"{case.source}: this run needs about {estimate:.3g} integrator steps "
+            f"({settings.orbits:g} orbits at about {estimate / settings.orbits:.3g} steps "
+            f"per orbit, rtol {settings.rtol:g}); the limit is {MAX_ESTIMATED_STEPS:,} "
+            "steps per run: use fewer orbits or a looser --rtol"
+        )
+    return estimate
 
 
 def _plan(
-    analysis: Analysis, inputs: SimulationInputs, angles: FloatArray, spacing: float, n: int
+    analysis: Analysis,
+    inputs: SimulationInputs,
+    angles: FloatArray,
+    spacing: float,
+    n: int,
+    estimate: float,
 ) -> Plan:
     """Return the plan of a case from its (batch of one) simulation inputs."""
     wheel, dampers = inputs.wheel_over_omega, inputs.dampers
@@ -345,6 +400,8 @@ def _plan(
         forced_amplitude_rad=0.0 if amplitude is None else float(amplitude[0]),
         forced_pitch_rate=0.0 if forced is None else float(forced[0]),
         linear_stable=bool(inputs.linear_stable[0]),
+        estimated_steps=estimate,
+        max_steps=int(step_budget(estimate)),
     )
 
 
@@ -483,7 +540,7 @@ def simulate(
 
         batch = run_batch([plans[i] for i in members], n_samples, settings.rtol, report)
         for column, i in enumerate(members):
-            results[i] = _simulation(plans[i].analysis, settings, batch, column)
+            results[i] = _simulation(plans[i], settings, batch, column)
         done += share
     return [results[i] for i in range(len(plans))]
 
@@ -522,6 +579,7 @@ def run_batch(
         wheel_over_omega=wheel,
         dampers=dampers,
         linear_stable=_linear_stable(plans) if wheel is not None or dampers is not None else None,
+        max_steps=np.array([p.max_steps for p in plans], dtype=np.intp),
         **_elliptic(plans),
     )
 
@@ -545,12 +603,14 @@ def _elliptic(plans: Sequence[Plan]) -> dict[str, FloatArray]:
 
 
 def _simulation(
-    analysis: Analysis, settings: SimulationSettings, batch: BatchResult, b: int
+    plan: Plan, settings: SimulationSettings, batch: BatchResult, b: int
 ) -> Simulation:
+    analysis = plan.analysis
     tau = batch.tau[:, b]
     angles = batch.angles_rad[:, :, b].T
     rotation = batch.rotation_rad[:, b]
     bounded = bool(batch.bounded[b])
+    undecided = bool(batch.undecided[b])
     integrated = bool(batch.success[b])
     gyrostat = batch.linear_stable is not None
     stable = bool(batch.linear_stable[b]) if batch.linear_stable is not None else analysis.stable
@@ -595,9 +655,17 @@ def _simulation(
         envelope_rad=batch.envelope_rad[:, b],
         limit_rad=float(batch.limit_rad[b]),
         bounded=bounded,
-        motion="bounded" if bounded else "tumbling" if batch.tumbling[b] else "growing",
+        motion=(
+            "bounded"
+            if bounded
+            else UNDECIDED
+            if undecided
+            else "tumbling"
+            if batch.tumbling[b]
+            else "growing"
+        ),
         integrated=integrated,
-        agrees_with_linear=bool(agrees) if predicted else None,
+        agrees_with_linear=bool(agrees) if predicted and not undecided else None,
         max_abs_rad=batch.max_abs_rad[:, b],
         frequencies_over_omega=frequencies,
         growth_over_omega=growth,
@@ -607,11 +675,15 @@ def _simulation(
         explanation="",
         gyrostat_linear_growth_over_omega=linear_growth,
         gyrostat_linear_stable=stable if gyrostat else None,
+        max_steps=plan.max_steps,
+        estimated_steps=plan.estimated_steps,
     )
     return replace(sim, explanation=_explain(sim))
 
 
 def _critical(analysis: Analysis) -> bool:
+    if analysis.augmented and analysis.eccentric is None:
+        return analysis.stability == "critical"
     return analysis.region.code == Region.CRITICAL
 
 
@@ -737,12 +809,26 @@ def _explain_motion(s: Simulation) -> str:
     orbits = s.settings.orbits
     lin = s.analysis
     label = _linear_label(s)
+    peak = math.degrees(float(np.nanmax(s.rotation_rad)))
+    if not s.decided:
+        return (
+            f"Not decided (step budget): the integrator stopped after {s.n_steps} steps, "
+            f"its budget for this run ({s.max_steps}, four times the {s.estimated_steps:.3g} "
+            f"expected), with the rotation from the equilibrium at most {peak:.3g}° so far "
+            f"(limit {math.degrees(s.limit_rad):.3g}°). That is a resource limit, not a "
+            "verdict: the motion is faster than its start suggests; simulate fewer orbits "
+            "or loosen --rtol to see it to the end."
+        )
+    if s.integrator_status is Status.MAX_STEPS:
+        where = "beyond 90°" if s.motion == "tumbling" else "beyond the limit"
+        return (
+            f"{s.motion.capitalize()}: the rotation from the equilibrium reached {peak:.3g}° "
+            f"({where}) before the integrator stopped on its step budget of "
+            f"{s.max_steps} steps."
+        )
     if not s.integrated:
         why = (
-            f"it took more than {DEFAULT_MAX_STEPS} steps (the motion is too fast for "
-            "this run length: a spin, not a libration)"
-            if s.integrator_status is Status.MAX_STEPS
-            else "the step size collapsed or the state became non-finite (the motion "
+            "the step size collapsed or the state became non-finite (the motion "
             "became too fast to follow at this tolerance)"
         )
         return f"Tumbling: the integration stopped before the end of the run: {why}."

@@ -10,9 +10,9 @@ axis, a wheel momentum, a damping or a ring inertia outside the limits a config 
 are data, not errors: they get ``valid = False`` and region ``nonphysical``.
 
 With a pitch wheel or a damping (in the base, or swept), the verdict is the damped
-one, as ``check`` gives it: ``stable`` is ``growth_over_omega <= 0``
-(:func:`~ggstab.core.gyrostat.verdict.gyrostat_growth`), and ``region_code`` stays the
-rigid body's region.
+one, as ``check`` gives it (:func:`~ggstab.core.gyrostat.verdict.gyrostat_stability`:
+stable, critical or unstable with the wheel and the rings, free ones included), and
+``region_code`` stays the rigid body's region.
 """
 
 from __future__ import annotations
@@ -111,17 +111,13 @@ def _omega(
 
 
 def gyrostat(spec: SweepSpec) -> bool:
-    """Whether a wheel momentum or a damping acts in the sweep (in the base, or swept).
+    """Whether a wheel momentum or a ring acts in the sweep (in the base, or swept).
 
-    Rings of zero damping only add free ring spins: the verdict stays the rigid
-    body's, as in ``check``.
+    A ring of zero damping is not the rigid body (it spins freely), as in ``check``.
     """
     sc = spec.base.spacecraft
-    swept = any(
-        p.path.target[0] == "wheel" or p.path.target[-1] == "damping" for p in spec.parameters
-    )
-    damped = any(d.damping_N_m_s > 0.0 for d in sc.dampers)
-    return swept or damped or sc.wheel_momentum_N_m_s != 0.0
+    swept = any(p.path.target[0] == "wheel" for p in spec.parameters)
+    return swept or bool(sc.dampers) or sc.wheel_momentum_N_m_s != 0.0
 
 
 def wheel_and_rings(

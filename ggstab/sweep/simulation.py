@@ -25,6 +25,7 @@ from collections.abc import Callable
 import numpy as np
 
 from ggstab.assess.batch import Assessment, CaseBatch
+from ggstab.core.gyrostat.verdict import ring_rate_over_omega
 from ggstab.sweep.evaluate import evaluate_chunk, parameter_si
 from ggstab.sweep.spec import SweepSpec
 
@@ -70,13 +71,16 @@ def simulate_chunk(
         :data:`COLUMNS`. ``sim_bounded`` and ``sim_agrees_with_linear`` are masked
         boolean arrays: masked (an empty cell) for a case that is not a body, and
         ``sim_agrees_with_linear`` also where linear theory is critical and so makes
-        no prediction. The angles (largest |yaw|, |pitch|, |roll| and rotation from
+        no prediction, and both where the integrator stopped on the case's step budget
+        (:mod:`ggstab.simulate.budget`) before the motion left its limit: a resource
+        limit, not a verdict. The angles (largest |yaw|, |pitch|, |roll| and rotation from
         the equilibrium over the run, degrees) and the Jacobi drift are NaN where
         not simulated (and NaN too where the integrator gave no trajectory).
     """
     # Imported here: a sweep without [simulation] never loads the integrator.
     from ggstab.simulate.batch import agrees_with_linear, sample_times, simulate_batch
-    from ggstab.simulate.inputs import StartDefect, simulation_inputs
+    from ggstab.simulate.budget import step_budget, step_estimate
+    from ggstab.simulate.inputs import StartDefect, nutation_over_omega, simulation_inputs
 
     sim = spec.simulation
     assert sim is not None
@@ -106,18 +110,29 @@ def simulate_chunk(
     run, inputs = run[keep], inputs.take(keep)
     if not run.size:
         return out
+    # Each case's step budget from its own speed (so a row does not depend on its chunk).
+    speed = np.sqrt(np.sum(np.square(inputs.rates_over_omega), axis=0))
+    if inputs.wheel_over_omega is not None:
+        speed = np.fmax(speed, nutation_over_omega(inputs.wheel_over_omega, inputs.moments.T))
+    if inputs.dampers is not None:
+        rings = ring_rate_over_omega(inputs.dampers.damping, inputs.dampers.inertia)
+        speed = np.fmax(speed, np.max(rings, axis=0))
+    budget = step_budget(step_estimate(sim.settings.orbits, sim.settings.rtol, speed))
     result = simulate_batch(
         tau=sample_times(np.full(run.size, sim.spacing_over_omega), sim.n_samples),
         rtol=sim.settings.rtol,
         progress=progress,
         **inputs.batch_arguments(),
+        max_steps=budget,
     )
     bounded = np.asarray(result.bounded, dtype=bool)
-    out["sim_bounded"][run] = bounded
+    # A case stopped on its step budget has no verdict: its cells stay empty.
+    decided = ~np.asarray(result.undecided, dtype=bool)
+    out["sim_bounded"][run[decided]] = bounded[decided]
     agrees, predicted = agrees_with_linear(
         bounded, inputs.linear_stable, inputs.critical, result.envelope_rad
     )
-    out["sim_agrees_with_linear"][run[predicted]] = agrees[predicted]
+    out["sim_agrees_with_linear"][run[predicted & decided]] = agrees[predicted & decided]
     with np.errstate(invalid="ignore"):
         for k, name in enumerate(ANGLE_COLUMNS):
             out[name][run] = np.degrees(result.max_abs_rad[k])

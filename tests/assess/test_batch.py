@@ -315,7 +315,7 @@ def test_check_outputs_give_the_damped_bodys_own_numbers(
 
     from helpers import cli
 
-    path = Path(__file__).resolve().parents[1] / "configs" / "debra-delp-damped.toml"
+    path = Path(__file__).resolve().parents[2] / "configs" / "debra-delp-damped.toml"
     a = analyze(load_case(path))
     assert not a.stable and a.growth_over_omega > 0.007
     md = cli(capsys, "check", path, "-f", "markdown")

@@ -183,6 +183,16 @@ def test_junit_failure_for_a_worse_baseline(
             "results[0].stable: expected true or false in a result without an error",
         ),
         (b"\xff\xfe", "not UTF-8"),
+        # json keeps the last of two equal keys silently: which was meant is unknown.
+        (
+            b'{"schema": "ggstab.check/1", "results": [], "results": [{"source": "a"}]}',
+            "results: the key appears twice in one JSON object",
+        ),
+        (
+            b'{"schema": "ggstab.check/1", "results": [{"source": "a", "margin": 0.1, '
+            b'"stable": true, "margin": -5}]}',
+            "margin: the key appears twice in one JSON object",
+        ),
     ],
 )
 def test_bad_baselines_are_refused(
@@ -392,6 +402,31 @@ def test_sweep_baseline_needs_a_stable_fraction(
     )
 
 
+@pytest.mark.parametrize(
+    ("document", "message"),
+    [
+        ('"stable_fraction": 2.0', "stable_fraction: expected a fraction from 0 to 1, got 2"),
+        ('"stable_fraction": -1e-9', "stable_fraction: expected a fraction from 0 to 1, got -1e"),
+        ('"stable_fraction": 0.5, "stable_fraction_ci95": [0.2, 1.5]',
+         "stable_fraction_ci95[1]: expected a fraction from 0 to 1, got 1.5"),
+        ('"stable_fraction": 0.5, "stable_fraction_ci95": [0.7, 0.3]',
+         "stable_fraction_ci95: expected LOW <= HIGH, got 0.7, 0.3"),
+        ('"stable_fraction": 0.5, "cases": 2.5', "cases: expected a whole number >= 0, got 2.5"),
+        ('"stable_fraction": 0.5, "stable_fraction": 0.9',
+         "stable_fraction: the key appears twice in one JSON object"),
+    ],
+)  # fmt: skip
+def test_sweep_baseline_values_out_of_range_are_refused(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, document: str, message: str
+) -> None:
+    spec = write(tmp_path, "spec.toml", SPEC.format(start=100.0))
+    base = tmp_path / "b.json"
+    base.write_text(f'{{"schema": "ggstab.sweep/1", {document}}}', encoding="utf-8")
+    r = cli(capsys, "sweep", spec, "-q", "--baseline", base)
+    assert r.code == ExitStatus.USAGE and r.out == ""
+    assert r.err.replace("\n", " ").startswith(f"error: {base}: {message}"), r.err
+
+
 def test_a_file_given_twice_in_the_baseline_has_not_vanished(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
@@ -401,6 +436,36 @@ def test_a_file_given_twice_in_the_baseline_has_not_vanished(
     assert code == ExitStatus.OK
     assert doc["results"][0]["baseline"]["status"] == "unchanged"
     assert doc["baseline"]["vanished"] == []
+
+
+def test_sweep_github_annotates_a_moved_crossing_as_the_table_reports_it(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # The roll moment grows: the pitch moment where the body leaves the Lagrange region
+    # (I2 = I1) moves with it, and -f github says so (it annotated only failures, so a
+    # moved crossing left no trace in a pull request).
+    spec = write(tmp_path, "spec.toml", SPEC.format(start=80.0))
+    _, first = sweep_json(capsys, spec)
+    assert first["crossings"]
+    base = write(tmp_path, "base.json", json.dumps(first))
+    write(tmp_path, "spec.toml", SPEC.format(start=80.0).replace("[95.0,", "[97.0,"))
+    _, now = sweep_json(capsys, spec, "--baseline", base)
+    assert [c["status"] for c in now["baseline"]["crossings"]] == ["moved"] * len(
+        first["crossings"]
+    )
+    from ggstab.output.ci.compare import sweep_lines
+
+    moved = [line for line in sweep_lines(now) if " moved: " in line]  # the table's lines
+    assert moved
+    table = cli(capsys, "sweep", spec, "-q", "--baseline", base)
+    assert all(" ".join(line.split()) in " ".join(table.out.split()) for line in moved)
+    r = cli(capsys, "sweep", spec, "-q", "-f", "github", "--baseline", base)
+    assert r.code == ExitStatus.OK
+    notices = [line for line in r.out.splitlines() if line.startswith("::notice")]
+    assert len(notices) == len(moved)
+    for text, notice in zip(moved, notices, strict=True):
+        assert "crossing moved since the baseline" in notice
+        assert notice.endswith("since the baseline: " + text)
 
 
 # A wheel sweep of a damped body: one crossing.
