@@ -38,6 +38,7 @@ from ggstab.assess.eccentric import EccentricColumns, eccentric_columns
 from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.gyrostat.margin import gyrostat_margin
+from ggstab.core.gyrostat.modes import system_modes
 from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
@@ -453,6 +454,10 @@ def _system_modes(
     # Roots by decreasing real part (then imaginary part), as reported.
     order = np.lexsort((-values.imag, -values.real), axis=-1)
     roots = np.take_along_axis(values, order, axis=-1)
+    # The reported roots are the core's (system_modes): its growth is theirs.
+    own = np.asarray(system_modes(moments, h, dampers).roots, dtype=np.complex128)
+    own = own.reshape(roots.shape)
+    reported = np.take_along_axis(own, np.lexsort((-own.imag, -own.real), axis=-1), axis=-1)
     # Modes: sort by (kind, |Im|, -Re); rows with two pitch and four roll–yaw roots
     # then hold pitch in 0:2, roll–yaw-1 in 2:4, roll–yaw-2 in 4:6.
     by_mode = np.lexsort((-values.real, np.abs(values.imag), kind), axis=-1)
@@ -493,4 +498,4 @@ def _system_modes(
     fail = np.where(
         np.take_along_axis(first, rank, axis=-1) < size, np.array(FAILURES)[rank], 0
     ).astype(np.int8)
-    return roots, mode, fail
+    return reported, mode, fail

@@ -39,7 +39,7 @@ def _row(a: Assessment | EccentricColumns, i: int) -> dict[str, bytes]:
     return out
 
 
-def _batch(rng: np.random.Generator, n: int, e: np.ndarray) -> CaseBatch:
+def _batch(rng: np.random.Generator, n: int, e: np.ndarray, rings: bool = True) -> CaseBatch:
     abc = rng.uniform(0.5, 500.0, (n, 3))
     moments = np.stack([abc[:, 1] + abc[:, 2], abc[:, 0] + abc[:, 2], abc[:, 0] + abc[:, 1]], -1)
     tensor = np.zeros((n, 3, 3))
@@ -53,9 +53,13 @@ def _batch(rng: np.random.Generator, n: int, e: np.ndarray) -> CaseBatch:
         omega_rad_s=np.full(n, 1.0e-3),
         eccentricity=e,
         wheel_N_m_s=wheel,
-        ring_axes=(2,),
-        ring_inertia_kg_m2=(0.05 * moments[:, 2])[None],
-        ring_damping_N_m_s=np.where(rigid, 0.0, rng.choice([0.0, 2e-6, 1e-5], n))[None],
+        ring_axes=(2,) if rings else (),
+        ring_inertia_kg_m2=(0.05 * moments[:, 2])[None] if rings else np.zeros((0, n)),
+        ring_damping_N_m_s=(
+            np.where(rigid, 0.0, rng.choice([0.0, 2e-6, 1e-5], n))[None]
+            if rings
+            else np.zeros((0, n))
+        ),
         valid=np.ones(n, dtype=bool),
     )
 
@@ -76,14 +80,18 @@ def _one(batch: CaseBatch, i: int) -> CaseBatch:
     )
 
 
-def test_a_cases_row_is_the_same_bits_alone_and_in_a_batch() -> None:
+@pytest.mark.parametrize("rings", [True, False])
+def test_a_cases_row_is_the_same_bits_alone_and_in_a_batch(rings: bool) -> None:
     """Every column of every case, wheel, rings and eccentric orbits included."""
     rng = np.random.default_rng(18)
     e = np.array([0.0, 0.0, 0.0, 0.0, 0.03, 0.2, 0.0, 0.6, 0.0, 0.0])
-    batch = _batch(rng, e.size, e)
+    if rings:  # an eccentric orbit takes no ring (its analysis is the rigid body's)
+        e = np.zeros(e.size)
+    batch = _batch(rng, e.size, e, rings)
     together = assess(batch, orientations=True)
-    assert together.eccentric is not None
-    assert np.any(together.augmented) and np.any(~together.augmented)
+    assert together.valid.all()
+    assert rings or together.eccentric is not None
+    assert np.any(together.augmented) and (rings or np.any(~together.augmented))
     for i in range(batch.n):
         alone = assess(_one(batch, i), orientations=True)
         mine, theirs = _row(together, i), _row(alone, 0)
@@ -95,11 +103,15 @@ def test_a_cases_row_is_the_same_bits_alone_and_in_a_batch() -> None:
 
 
 def test_a_wheel_in_an_eccentric_orbit_is_invalid_as_check_refuses_it() -> None:
-    batch = _batch(np.random.default_rng(1), 2, np.zeros(2))
+    batch = _batch(np.random.default_rng(1), 2, np.zeros(2), rings=False)
     batch = replace(batch, eccentricity=np.array([0.1, 0.1]), wheel_N_m_s=np.array([0.0, 1e-3]))
-    batch = replace(batch, ring_damping_N_m_s=np.zeros((1, 2)))
     a = assess(batch)
     assert a.valid.tolist() == [True, False]
+    # Any ring, a free one too, is refused in an eccentric orbit (check refuses it).
+    ringed = _batch(np.random.default_rng(1), 1, np.zeros(1))
+    ringed = replace(ringed, eccentricity=np.array([0.1]), wheel_N_m_s=np.zeros(1))
+    ringed = replace(ringed, ring_damping_N_m_s=np.zeros((1, 1)))
+    assert assess(ringed).valid.tolist() == [False]
     assert int(a.stability[1]) == Stability.NONPHYSICAL
 
 
