@@ -14,8 +14,9 @@ Differential Equations I*, 2nd ed., Springer, 1993, sec. II.10): 12 stages, the 
 same as last, an error estimate combining the 5th- and 3rd-order embedded estimators,
 and a 7th-order continuous extension from 3 extra stages. Samples at ``t_eval`` come
 from that extension, so they never shorten a step; the step sequence of a case does not
-depend on its sample times. The coefficients are Hairer's published tableau, read from
-:mod:`scipy.integrate._ivp.dop853_coefficients`.
+depend on its sample times. The coefficients are Hairer's published tableau, kept with
+its citation in :mod:`ggstab.numerics.dop853_tableau` (and checked against the order
+conditions by the tests).
 
 Determinism. Every operation is elementwise along the case axis, so column ``b`` of
 every array depends on case ``b`` only:
@@ -48,8 +49,8 @@ from typing import Final, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.integrate._ivp import dop853_coefficients as _dop853
 
+from ggstab.numerics import dop853_tableau as tableau
 from ggstab.numerics.arrays import BoolArray, FloatArray
 
 IntArray = NDArray[np.intp]
@@ -175,18 +176,23 @@ PROGRESS_INTERVAL = 0.1
 # nonzero coefficients form as few contiguous runs as possible (fewer numpy calls).
 
 _N_EXT: Final = 16
-_C: Final[FloatArray] = np.asarray(_dop853.C, dtype=np.float64)
+_C: Final[FloatArray] = np.asarray(tableau.C, dtype=np.float64)
 _C_COLUMN: Final = _C[:, None].copy()
 
 
-def _padded(v: FloatArray) -> FloatArray:
-    return np.concatenate([np.asarray(v, dtype=np.float64), np.zeros(_N_EXT - len(v))])
+def _row(pairs: tuple[tuple[int, float], ...]) -> FloatArray:
+    v = np.zeros(_N_EXT)
+    for j, coef in pairs:
+        v[j] = coef
+    return v
 
 
 def _combination_rows() -> FloatArray:
-    a = np.asarray(_dop853.A, dtype=np.float64)
-    d = np.asarray(_dop853.D, dtype=np.float64)
-    main = [*a[1:12], _padded(_dop853.B), _padded(_dop853.E5), _padded(_dop853.E3)]
+    a = [_row(tableau.A.get(i, ())) for i in range(_N_EXT)]
+    b = a[tableau.N_STAGES]  # the solution weights: stage 12 is f(t + h, y_new)
+    e3 = b - _row(tableau.BH)  # 8th-order solution less the embedded 3rd-order one
+    d = [_row(r) for r in tableau.D]
+    main = [*a[1:12], b, _row(tableau.ER), e3]
     dense = [a[13], a[14], d[0], d[1], d[2], d[3], a[15]]
     return np.vstack(main + dense)
 
