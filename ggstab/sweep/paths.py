@@ -21,7 +21,7 @@ import difflib
 import math
 import re
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from ggstab.config.schema import KM, KM3, ORBIT_SIZE_KEYS, SHAPE_MODELS
 
@@ -33,8 +33,24 @@ from ggstab.config.schema import SIGNED_MAX as SIGNED_MAX
 from ggstab.config.spacecraft import damper_name
 from ggstab.domain import Case
 
-if TYPE_CHECKING:
-    from ggstab.sweep.spec import SweepSimulation
+
+class SimulationStart(Protocol):
+    """The start of a sweep's ``[simulation]`` (a :class:`~ggstab.sweep.spec.SweepSimulation`).
+
+    Only the start is needed here, and naming the spec's class would close an import
+    circle (the spec's parameters are paths of this module).
+    """
+
+    @property
+    def angles_deg(self) -> tuple[float, float, float]:
+        """Start angles as written, degrees."""
+        ...
+
+    @property
+    def rates_deg_s(self) -> tuple[float, float, float]:
+        """Start rates as written, degrees per second."""
+        ...
+
 
 _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_-]*)|\[(\d+)\]")
 #: Factor from degrees (and deg/s) to radians (rad/s): ``math.radians`` to the bit.
@@ -81,7 +97,7 @@ class NumericPath:
     nonnegative: bool = False
 
 
-def sweepable(case: Case, simulation: SweepSimulation | None = None) -> dict[str, NumericPath]:
+def sweepable(case: Case, simulation: SimulationStart | None = None) -> dict[str, NumericPath]:
     """Return every path a sweep may vary in a validated base, by canonical text."""
     out: dict[str, NumericPath] = {}
 
@@ -174,7 +190,7 @@ def _canonical(case: Case, text: str) -> str:
     return rebuilt
 
 
-def resolve(case: Case, text: str, simulation: SweepSimulation | None = None) -> NumericPath:
+def resolve(case: Case, text: str, simulation: SimulationStart | None = None) -> NumericPath:
     """Resolve a path in a validated base.
 
     Parameters
@@ -183,7 +199,7 @@ def resolve(case: Case, text: str, simulation: SweepSimulation | None = None) ->
         The base spacecraft and orbit.
     text : str
         The dotted path.
-    simulation : SweepSimulation, optional
+    simulation : SimulationStart, optional
         The spec's ``[simulation]``, whose start may be swept.
 
     Returns
