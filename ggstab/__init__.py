@@ -1,4 +1,7 @@
-"""ggstab: gravity-gradient attitude stability of rigid spacecraft in circular orbits.
+"""ggstab: gravity-gradient attitude stability of spacecraft in circular and eccentric orbits.
+
+A rigid body, a body with a constant-momentum pitch wheel or with ring dampers; linear
+verdicts from closed forms and Floquet theory, and nonlinear simulation.
 
 The public API for notebooks and scripts::
 

@@ -46,7 +46,7 @@ class RingDamper:
 
 @dataclass(frozen=True)
 class Spacecraft:
-    """A rigid spacecraft's mass properties in its body axes.
+    """A spacecraft's mass properties in its body axes (and its wheel and ring dampers).
 
     Attributes
     ----------

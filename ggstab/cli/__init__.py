@@ -56,7 +56,10 @@ def _main(
         ),
     ] = False,
 ) -> None:
-    """Gravity-gradient attitude stability of rigid spacecraft in circular orbits.
+    """Gravity-gradient attitude stability of spacecraft in circular and eccentric orbits.
+
+    Rigid bodies, pitch wheels and ring dampers: check configs, map the stability
+    regions, sweep parameters, simulate the nonlinear motion.
 
     Exit codes: 0 all stable (or output written), 1 unstable or critical found,
     2 usage, config or I/O error, 70 internal error, 130 interrupted.

@@ -1,4 +1,4 @@
-"""Nonlinear attitude equations of motion of a batch of rigid spacecraft in circular orbits.
+"""Nonlinear attitude equations of motion of a batch of spacecraft (wheel and rings too).
 
 Model (README, Conventions and "Simulation"; Schaub and Junkins, *Analytical Mechanics
 of Space Systems*, 4th ed., eqs. 4.34 and 3.104; Hughes, *Spacecraft Attitude
@@ -135,7 +135,7 @@ class RingDampers:
 
 @dataclass(frozen=True)
 class AttitudeModel:
-    """Rigid spacecraft in circular orbits, one per batch column.
+    """Spacecraft (rigid bus, optional pitch wheel and ring dampers) in orbit, one per column.
 
     Parameters
     ----------
