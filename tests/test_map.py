@@ -209,7 +209,7 @@ def test_csv_to_stdout(capsys: pytest.CaptureFixture[str]) -> None:
 
 def test_overlays_land_on_their_cells(tmp_path: Path) -> None:
     from ggstab.assess.analysis import analyze
-    from ggstab.cli.map import _markers
+    from ggstab.cli.map.k_plane import _markers
     from ggstab.config import load_case
     from ggstab.output.figures.region_map import region_map
 
@@ -287,17 +287,19 @@ def test_unknown_extension_and_stdout_formats(
 def test_grid_too_large_for_memory(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import ggstab.cli.map as map_module
+    from ggstab.cli.map import k_plane
+    from ggstab.cli.map.defaults import MAX_RESOLUTION, MapFormat
+    from ggstab.output.map import memory
 
-    monkeypatch.setattr(map_module, "_available_bytes", lambda: 100_000_000)
+    monkeypatch.setattr(memory, "available_bytes", lambda: 100_000_000)
     r = cli(capsys, "map", "-o", tmp_path / "m.png", "-n", "5000")
     assert r.code == ExitStatus.USAGE
     # 0.3 GB base + 5000^2 bytes of codes + 4096^2 drawn cells x 80 bytes = 1.7 GB
     assert "needs about 1.7 GB of memory, and 0.1 GB is available" in r.err
     assert list(tmp_path.iterdir()) == []
     # The largest resolution fits this machine (24 GB): only MAX_DRAWN^2 cells are drawn.
-    monkeypatch.setattr(map_module, "_available_bytes", lambda: 24_000_000_000)
-    map_module._check_memory(Grid.square(map_module.MAX_RESOLUTION), map_module.MapFormat.png)
+    monkeypatch.setattr(memory, "available_bytes", lambda: 24_000_000_000)
+    k_plane._check_memory(Grid.square(MAX_RESOLUTION), MapFormat.png)
 
 
 def test_unwritable_destination(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
@@ -347,7 +349,7 @@ def test_raster_cell_lookup() -> None:
 
 def test_cli_default_view_is_the_core_square() -> None:
     """The CLI keeps its default as a literal (help must not import numpy): it is the core's."""
-    from ggstab.cli.map import FULL_RANGE as CLI_RANGE
+    from ggstab.cli.map.defaults import FULL_RANGE as CLI_RANGE
     from ggstab.core.plane import FULL_RANGE
 
     assert CLI_RANGE == FULL_RANGE
@@ -357,15 +359,17 @@ def test_an_address_space_limit_counts_as_memory(monkeypatch: pytest.MonkeyPatch
     """`ulimit -v` bounds what the map may allocate, whatever the machine has free."""
     import resource
 
-    import ggstab.cli.map as map_module
+    from ggstab.cli.map import k_plane
+    from ggstab.cli.map.defaults import MapFormat
+    from ggstab.output.map import memory
 
     monkeypatch.setattr(
         resource, "getrlimit", lambda which: (1_000_000_000, resource.RLIM_INFINITY)
     )
-    have = map_module._available_bytes()
-    assert have is not None and have <= 1_000_000_000 + map_module.IMAGE_BASE_BYTES
+    have = memory.available_bytes()
+    assert have is not None and have <= 1_000_000_000 + memory.IMAGE_BASE_BYTES
     with pytest.raises(UsageError, match=r"needs about 2\.0 GB of memory"):
-        map_module._check_memory(Grid.square(20000), map_module.MapFormat.png)
+        k_plane._check_memory(Grid.square(20000), MapFormat.png)
 
 
 def test_running_out_of_memory_anywhere_is_exit_2(

@@ -295,7 +295,7 @@ def test_overlay_on_the_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) 
     mc = tmp_path / "mc.csv"
     write(tmp_path, "mc.toml", MC_SPEC.format(samples=300, seed=1))
     cli(capsys, "sweep", tmp_path / "mc.toml", "-o", mc)
-    from ggstab.cli.map import _tracks
+    from ggstab.cli.map.k_plane import _tracks
 
     curve, cloud = _tracks([str(rows), str(mc)], [])
     assert curve.curve and not cloud.curve

@@ -1,4 +1,4 @@
-"""``ggstab map``: one module per chart (k-plane, wheel, eccentric), the command in :mod:`.command`."""
+"""``ggstab map``: the command (:mod:`.command`) and one module per chart it draws."""
 
 from ggstab.cli.map.command import map_command
 

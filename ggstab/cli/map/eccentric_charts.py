@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from ggstab.cli.map.defaults import ECCENTRIC_RESOLUTION, MAX_ECCENTRIC_RESOLUTION
 from ggstab.errors import UsageError
 from ggstab.exitcodes import Outcome
 
@@ -49,9 +50,8 @@ def eccentric_map(req: EccentricRequest, err: Console) -> Outcome:
     ------
     UsageError
         An option that does not apply, a range or eccentricity out of bounds, a
-        resolution beyond :data:`~ggstab.cli.map.MAX_ECCENTRIC_RESOLUTION`.
+        resolution beyond :data:`~ggstab.cli.map.defaults.MAX_ECCENTRIC_RESOLUTION`.
     """
-    from ggstab.cli.map import ECCENTRIC_RESOLUTION, MAX_ECCENTRIC_RESOLUTION
     from ggstab.core.eccentric.steps import MAX_ECCENTRICITY
 
     what = "--plane eccentricity" if req.chart else "--eccentricity"

@@ -1,0 +1,115 @@
+"""``map --plane wheel``: the stable pitch-wheel momenta of one spacecraft, charted and listed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ggstab.cli.map.defaults import MAX_WHEEL_RATIO, MapFormat
+from ggstab.errors import UsageError
+from ggstab.exitcodes import Outcome
+
+
+def wheel_plane(
+    out: str,
+    kind: MapFormat,
+    spacecraft: list[str] | None,
+    overlay: list[str] | None,
+    orientations: bool,
+    h_range: tuple[float, float],
+    title: str | None,
+    dpi: int,
+) -> Outcome:
+    """Validate, compute and write the wheel chart of one spacecraft; print its intervals.
+
+    Raises
+    ------
+    UsageError
+        A CSV output, options that do not apply, not exactly one spacecraft, an
+        H range that is not finite and increasing within ±MAX_WHEEL_RATIO.
+    """
+    import math
+
+    from ggstab.output.io.atomic import guard_outputs
+
+    if kind is MapFormat.csv:
+        raise UsageError("--plane wheel draws a chart: --out must be .png, .svg or .pdf")
+    if overlay or orientations:
+        raise UsageError("--plane wheel takes one --spacecraft, not --overlay or --orientations")
+    if not spacecraft or len(spacecraft) != 1:
+        raise UsageError("--plane wheel charts one spacecraft: give exactly one --spacecraft")
+    lo, hi = h_range
+    if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi) or max(-lo, hi) > MAX_WHEEL_RATIO:
+        raise UsageError(
+            f"--h-range: expected finite LOW < HIGH within ±{MAX_WHEEL_RATIO:g}, got {lo}, {hi}"
+        )
+    guard_outputs({"--out": out}, list[str | Path](spacecraft))
+
+    from ggstab.assess.analysis import analyze
+    from ggstab.assess.markers import wheel_axis
+    from ggstab.config import load_case
+    from ggstab.core.gyrostat.wheel import stable_intervals
+    from ggstab.output.figures.region_map import save
+    from ggstab.output.figures.wheel_chart import wheel_chart
+    from ggstab.output.io.atomic import atomic_open
+
+    a = analyze(load_case(spacecraft[0]))
+    axis = wheel_axis(a)  # h = H I2 Omega (N m s)
+    intervals = stable_intervals(a.moments_kg_m2, (lo, hi))
+    fig = wheel_chart(
+        a.moments_kg_m2,
+        intervals,
+        (lo, hi),
+        name=a.case.spacecraft.name,
+        scale=axis.scale,
+        configured_H=axis.configured,
+        title=title,
+    )
+    with atomic_open(out, binary=True) as handle:
+        save(fig, handle, kind.value, dpi)
+    _print_intervals(a.case.spacecraft.name, intervals, axis.scale, (lo, hi))
+    return Outcome.DONE
+
+
+def _print_intervals(
+    name: str, intervals: list[Any], scale: float | None, h_range: tuple[float, float]
+) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    from ggstab.core.rigid.regions import Region
+    from ggstab.output.io.text import rich_text
+
+    table = Table(
+        title=rich_text(
+            f"{name}: stable pitch wheel momentum, H = h/(I2 Ω) in "
+            f"[{h_range[0]:g}, {h_range[1]:g}]"
+        ),
+        caption="Ends are critical (open intervals); (edge): the range searched ends there. "
+        "stiffness: K positive definite; gyroscopic: stable, but K is not positive "
+        "definite, so dissipation destroys it.",
+        title_justify="left",
+        caption_justify="left",
+    )
+    if scale:
+        table.add_column("h from (N m s)", justify="right")
+        table.add_column("h to (N m s)", justify="right")
+    table.add_column("H from", justify="right")
+    table.add_column("H to", justify="right")
+    table.add_column("stability")
+
+    def end(value: float, clipped: bool, k: float) -> str:
+        return f"{value * k:.6g}" + (" (edge)" if clipped else "")
+
+    for i in intervals:
+        kind = "stiffness" if i.code == Region.LAGRANGE else "gyroscopic"
+        row = (
+            [end(i.low, i.clipped_low, scale), end(i.high, i.clipped_high, scale)] if scale else []
+        )
+        row += [end(i.low, i.clipped_low, 1.0), end(i.high, i.clipped_high, 1.0)]
+        table.add_row(*row, kind)
+    out = Console(highlight=False, soft_wrap=True)
+    if intervals:
+        out.print(table)
+    else:
+        out.print(rich_text(f"{name}: no stable wheel momentum in the range"))
