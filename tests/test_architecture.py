@@ -72,3 +72,119 @@ def test_default_map_does_not_load_configs_sweeps_or_scipy() -> None:
 def test_public_api_is_light() -> None:
     assert loaded_after("import ggstab") == set()
     assert loaded_after("import ggstab; ggstab.classify(k_R=0.5, k_Y=0.7)") == {"numpy"}
+
+
+def _import_graph() -> dict[str, set[str]]:
+    """Every ggstab module and the ggstab modules it imports (lazy and typing-only too)."""
+    import grimp
+
+    graph = grimp.build_graph("ggstab")
+    return {m: set(graph.find_modules_directly_imported_by(m)) for m in graph.modules}
+
+
+def _cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """Strongly connected components of more than one module (Tarjan, iteratively)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found: list[list[str]] = []
+    for root in sorted(graph):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(graph[root])))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, children = work[-1]
+            child = next(children, None)
+            if child is not None:
+                if child not in index:
+                    index[child] = low[child] = len(index)
+                    stack.append(child)
+                    on_stack.add(child)
+                    work.append((child, iter(sorted(graph[child]))))
+                elif child in on_stack:
+                    low[node] = min(low[node], index[child])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                component = []
+                while True:
+                    member = stack.pop()
+                    on_stack.discard(member)
+                    component.append(member)
+                    if member == node:
+                        break
+                if len(component) > 1:
+                    found.append(sorted(component))
+    return found
+
+
+def test_cycle_finder_finds_a_circle() -> None:
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}, "e": set()}
+    assert _cycles(graph) == [["a", "b", "c"]]
+    assert _cycles({"a": {"b"}, "b": set()}) == []
+
+
+def test_no_import_circles_inside_the_package() -> None:
+    """No two modules import each other, even lazily or for typing (cli/map <-> map_eccentric,
+    sweep/paths <-> sweep/spec were such circles)."""
+    assert _cycles(_import_graph()) == []
+
+
+def test_numerics_is_the_lowest_floor() -> None:
+    """numerics imports nothing of ggstab; the physics core may use it (core/eccentric's RK4)."""
+    graph = _import_graph()
+    numerics = {m for m in graph if m.startswith("ggstab.numerics")}
+    assert numerics >= {
+        "ggstab.numerics.dop853",
+        "ggstab.numerics.dop853_tableau",
+        "ggstab.numerics.rk4",
+        "ggstab.numerics.tones",
+        "ggstab.numerics.growth",
+    }
+    for m in numerics:
+        assert graph[m] <= numerics, (m, graph[m] - numerics)
+    assert "ggstab.numerics.rk4" in graph["ggstab.core.eccentric.pitch"]
+
+
+def test_no_module_imports_scipy_integrate() -> None:
+    """DOP853 keeps its own cited table (numerics/dop853_tableau.py), not scipy's private one."""
+    import ast
+
+    offenders = []
+    for path in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = (
+                [a.name for a in node.names]
+                if isinstance(node, ast.Import)
+                else [node.module or ""]
+                if isinstance(node, ast.ImportFrom)
+                else []
+            )
+            if any(n == "scipy.integrate" or n.startswith("scipy.integrate.") for n in names):
+                offenders.append(str(path.relative_to(PACKAGE)))
+    assert offenders == []
+
+
+#: Module names used twice in the package (config/load, sweep/load...), counted by the
+#: architecture review; no new ones: a name should say which module it is.
+KNOWN_DUPLICATE_NAMES = {"linear.py", "load.py", "orbit.py", "run.py", "schema.py"}
+
+
+def test_no_new_duplicate_module_names() -> None:
+    names = [p.name for p in PACKAGE.rglob("*.py") if p.name != "__init__.py"]
+    duplicates = {n for n in names if names.count(n) > 1}
+    assert duplicates <= KNOWN_DUPLICATE_NAMES, duplicates - KNOWN_DUPLICATE_NAMES
+
+
+def test_cli_holds_no_physics_or_resource_probing() -> None:
+    """cli/ parses, calls and formats: no /proc, no resource limits, no numpy."""
+    for path in (PACKAGE / "cli").rglob("*.py"):
+        text = path.read_text(encoding="utf-8")
+        assert "/proc/" not in text and "import resource" not in text, path
+        assert "import numpy" not in text, path
