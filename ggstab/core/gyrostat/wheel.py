@@ -324,7 +324,7 @@ def wheel_breakpoints(moments: ArrayLike) -> FloatArray:
     disc = b1 * b1 - 16.0 * a * c
     roots: list[float] = []
     for poly in (a, c, b1, disc):
-        for r in poly.trim().roots():
+        for r in np.asarray(poly.trim().roots(), dtype=np.complex128):
             if abs(r.imag) <= 1e-9 * max(1.0, abs(r.real)):
                 roots.append(float(r.real))
     return np.unique(np.asarray(roots, dtype=np.float64))
