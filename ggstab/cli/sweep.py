@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import functools
 import shlex
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from enum import StrEnum
 from typing import TYPE_CHECKING, Annotated
 
@@ -18,7 +18,12 @@ from ggstab.exitcodes import Outcome
 if TYPE_CHECKING:
     from rich.console import Console
 
+    from ggstab.config.baseline import Baseline, Record
+    from ggstab.output.io.commit import OutputSet
+    from ggstab.sweep.provenance import Provenance
     from ggstab.sweep.run import Executor
+    from ggstab.sweep.spec import SweepSpec
+    from ggstab.sweep.summary import Summary
 
 
 class SummaryFormat(StrEnum):
@@ -158,43 +163,87 @@ def sweep_command(
     Exit 0 when the requirement is met (or none is set), 1 when it is not, 2 on
     bad input.
     """
-    from ggstab.output.io.atomic import (
-        ChunkedStdout,
-        guard_outputs,
-        is_stream,
-        stdout_closed,
-        stdout_guard,
-        write_stdout,
-        write_text,
-    )
-    from ggstab.output.io.commit import OutputSet, stage
-    from ggstab.output.io.rows import CsvRows, ParquetRows, row_format
-    from ggstab.output.sweep.sweep_json import summary_record, summary_text
-    from ggstab.output.sweep.sweep_report import (
-        junit_error,
-        render_summary,
-        summary_junit,
-        summary_markdown,
-    )
-    from ggstab.sweep.chunks import CaseFailed
-    from ggstab.sweep.load import load_spec
-    from ggstab.sweep.provenance import Provenance, spec_digest
-    from ggstab.sweep.run import chunk_cases, cluster_chunk, plan_chunks, run_sweep
-    from ggstab.sweep.spec import MAX_CASES, Requirement
-
     if require_all_stable and min_stable_fraction is not None:
         raise UsageError("give --require-all-stable or --min-stable-fraction, not both")
     if max_margin_drop is not None and baseline is None:
         raise UsageError("--max-margin-drop compares with a baseline: give --baseline")
+    spec = _load_spec(spec_path, junit, fmt)
+    if require_all_stable or min_stable_fraction is not None:
+        from ggstab.sweep.spec import Requirement
+
+        # The flags replace the linear requirement; all_bounded is a gate of its own.
+        bounded = spec.requirement.all_bounded
+        spec = replace(
+            spec, requirement=Requirement(require_all_stable, min_stable_fraction, bounded)
+        )
+    plan = _plan(spec_path, spec, out, fmt, summary_path, junit, baseline, chunk_size, only, force)
+
+    from rich.console import Console
+
+    err = Console(stderr=True, highlight=False)
+    result, text = _run(plan, scheduler, max_margin_drop, quiet, err)
+    from ggstab.output.sweep.sweep_report import summary_markdown
+
+    _step_summary(summary_markdown(result), err)
+    if out != "-":
+        _print_summary(result, text, fmt, spec_path)
+    met = result["requirement"]["met"]
+    worse = bool(result.get("baseline", {}).get("failures"))
+    return Outcome.FINDING if met is False or worse else Outcome.DONE
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """A sweep whose inputs and outputs have been checked: what :func:`_run` runs."""
+
+    spec_path: str
+    spec: SweepSpec
+    out: str | None
+    kind: str | None  # csv | parquet, None without rows
+    sidecar: str | None
+    summary_path: str | None
+    junit: str | None
+    previous: Baseline | None
+    chunk: int
+    chunk_size: int | None
+    only: int | None
+
+
+def _load_spec(spec_path: str, junit: str | None, fmt: SummaryFormat) -> SweepSpec:
+    """Load the spec; if it cannot be, CI still gets a report that says why nothing ran."""
+    from ggstab.output.io.atomic import guard_outputs, write_text
+    from ggstab.output.sweep.sweep_report import junit_error
+    from ggstab.sweep.load import load_spec
+
     try:
-        spec = load_spec(spec_path)
+        return load_spec(spec_path)
     except ConfigError as exc:
-        if junit is not None:  # CI still gets a report that says why nothing ran
+        if junit is not None:
             guard_outputs({"--junit": junit}, [spec_path])
             write_text(junit, junit_error(str(spec_path), str(exc)))
         if fmt is SummaryFormat.github:
             _annotate_error(exc)
         raise
+
+
+def _plan(
+    spec_path: str,
+    spec: SweepSpec,
+    out: str | None,
+    fmt: SummaryFormat,
+    summary_path: str | None,
+    junit: str | None,
+    baseline: str | None,
+    chunk_size: int | None,
+    only: int | None,
+    force: bool,
+) -> _Plan:
+    """Check the outputs, the baseline, the case count and the chunking before any work."""
+    from ggstab.output.io.atomic import guard_outputs, is_stream
+    from ggstab.output.io.rows import row_format
+    from ggstab.sweep.run import chunk_cases, plan_chunks
+    from ggstab.sweep.spec import MAX_CASES
+
     previous = None
     if baseline is not None:
         from ggstab.config.baseline import SWEEP_SCHEMA, read_baseline
@@ -215,12 +264,6 @@ def sweep_command(
             *([baseline] if baseline is not None else []),
         ],
     )
-    if require_all_stable or min_stable_fraction is not None:
-        # The flags replace the linear requirement; all_bounded is a gate of its own.
-        bounded = spec.requirement.all_bounded
-        spec = replace(
-            spec, requirement=Requirement(require_all_stable, min_stable_fraction, bounded)
-        )
     if spec.n_cases > MAX_CASES and not force:
         raise UsageError(
             f"{spec_path}: {spec.n_cases} cases exceed the limit of {MAX_CASES}; "
@@ -237,12 +280,23 @@ def sweep_command(
         raise UsageError(f"--out {exc}") from None
     if out == "-" and fmt is not SummaryFormat.table:
         raise UsageError("--out - puts rows on stdout: write the summary with --summary")
+    return _Plan(
+        spec_path, spec, out, kind, sidecar, summary_path, junit, previous, chunk, chunk_size, only
+    )
 
-    from rich.console import Console
 
-    err = Console(stderr=True, highlight=False)
+def _run(
+    plan: _Plan, scheduler: str | None, max_margin_drop: float | None, quiet: bool, err: Console
+) -> tuple[Record, str]:
+    """Run the sweep and commit its files together; return the summary record and its JSON."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
+    from ggstab.output.io.commit import OutputSet
+    from ggstab.output.sweep.sweep_json import summary_record, summary_text
+    from ggstab.output.sweep.sweep_report import summary_junit
+    from ggstab.sweep.run import cluster_chunk
+
+    spec, chunk = plan.spec, plan.chunk
     # A cluster is started (or reached) once the inputs are known to be usable.
     with (
         _executor(scheduler) as executor,
@@ -263,95 +317,129 @@ def sweep_command(
             bar.advance(task, done)
 
         if scheduler is not None:
-            chunk = cluster_chunk(spec, executor.workers, chunk_size)
+            chunk = cluster_chunk(spec, executor.workers, plan.chunk_size)
             dashboard = getattr(executor, "dashboard", None)
             if dashboard and not quiet:
                 from ggstab.output.io.text import rich_text
 
                 err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
-        run = functools.partial(run_sweep, executor=executor, only=only)
 
         # Every output is built while the rows are still in their temporary file, and
         # the files are committed together: rows, sidecar, --summary and --junit are
         # complete together or not written (the previous files stay as they were).
         with OutputSet() as outputs:
-            try:
-                if out is None:
-                    summary = run(spec, chunk, None, advance)
-                elif out == "-":
-                    with stdout_guard():
-                        summary = run(spec, chunk, CsvRows(ChunkedStdout()), advance)
-                elif kind == "csv":
-                    handle = outputs.open(out)
-                    summary = run(spec, chunk, CsvRows(handle), advance)
-                    stage(handle)
-                else:
-                    handle = outputs.open(out, binary=True)
-                    rows = ParquetRows(handle)
-                    try:
-                        summary = run(spec, chunk, rows, advance)
-                    except BaseException:
-                        rows.abandon()
-                        raise
-                    rows.close()
-                    stage(handle)
-            except MemoryError:
-                raise UsageError(
-                    f"{spec_path}: not enough memory for chunks of {chunk} cases; "
-                    "pass a smaller --chunk-size"
-                ) from None
-            except CaseFailed as exc:  # a bug: say how to reproduce it alone
-                exc.rerun = f"ggstab sweep {shlex.quote(spec_path)} --only {exc.case}"
-                raise
-            from ggstab import __version__
-
-            provenance = Provenance(
-                spec_sha256=spec_digest(spec),
-                seed=spec.seed if spec.mode == "monte-carlo" else None,
-                version=__version__,
-                cases_per_chunk=chunk,
-                chunks=len(plan_chunks(spec, chunk, only)),
-                scheduler=executor.scheduler,
-                workers=executor.workers,
-                only=only,
-            )
-            result = summary_record(summary, provenance)
-            if previous is not None:
+            summary = _rows(plan, chunk, executor, outputs, advance)
+            result = summary_record(summary, _provenance(plan, chunk, executor))
+            if plan.previous is not None:
                 from ggstab.output.ci.compare import compare_sweep
 
-                result = compare_sweep(previous, result, max_margin_drop)
+                result = compare_sweep(plan.previous, result, max_margin_drop)
             text = summary_text(result)
-            if sidecar is not None:
-                outputs.write_text(sidecar, text)
-            if summary_path is not None:
-                outputs.write_text(summary_path, text)
-            if junit is not None:
-                outputs.write_text(junit, summary_junit(result))
-    _step_summary(summary_markdown(result), err)
-    if out != "-":
-        if fmt is SummaryFormat.json:
-            write_stdout(text)
-        elif fmt is SummaryFormat.markdown:
-            write_stdout(summary_markdown(result))
-        elif fmt is SummaryFormat.github:
-            import os
+            if plan.sidecar is not None:
+                outputs.write_text(plan.sidecar, text)
+            if plan.summary_path is not None:
+                outputs.write_text(plan.summary_path, text)
+            if plan.junit is not None:
+                outputs.write_text(plan.junit, summary_junit(result))
+    return result, text
 
-            from ggstab.config.locate import locate_file
-            from ggstab.output.ci.github import sweep_annotations
 
-            annotations = sweep_annotations(
-                result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
-            )
-            if annotations:
-                write_stdout(annotations)
-        else:
+def _rows(
+    plan: _Plan,
+    chunk: int,
+    executor: Executor,
+    outputs: OutputSet,
+    advance: Callable[[float], None],
+) -> Summary:
+    """Evaluate (and simulate) the cases chunk by chunk, streaming rows to ``--out``."""
+    from ggstab.output.io.atomic import ChunkedStdout, stdout_guard
+    from ggstab.output.io.commit import stage
+    from ggstab.output.io.rows import CsvRows, ParquetRows
+    from ggstab.sweep.chunks import CaseFailed
+    from ggstab.sweep.run import run_sweep
+
+    run = functools.partial(run_sweep, executor=executor, only=plan.only)
+    spec, out = plan.spec, plan.out
+    try:
+        if out is None:
+            return run(spec, chunk, None, advance)
+        if out == "-":
             with stdout_guard():
-                console = Console()
-                console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
-                render_summary(result, console)
-    met = result["requirement"]["met"]
-    worse = bool(result.get("baseline", {}).get("failures"))
-    return Outcome.FINDING if met is False or worse else Outcome.DONE
+                return run(spec, chunk, CsvRows(ChunkedStdout()), advance)
+        if plan.kind == "csv":
+            handle = outputs.open(out)
+            summary = run(spec, chunk, CsvRows(handle), advance)
+            stage(handle)
+            return summary
+        handle = outputs.open(out, binary=True)
+        rows = ParquetRows(handle)
+        try:
+            summary = run(spec, chunk, rows, advance)
+        except BaseException:
+            rows.abandon()
+            raise
+        rows.close()
+        stage(handle)
+        return summary
+    except MemoryError:
+        raise UsageError(
+            f"{plan.spec_path}: not enough memory for chunks of {chunk} cases; "
+            "pass a smaller --chunk-size"
+        ) from None
+    except CaseFailed as exc:  # a bug: say how to reproduce it alone
+        exc.rerun = f"ggstab sweep {shlex.quote(plan.spec_path)} --only {exc.case}"
+        raise
+
+
+def _provenance(plan: _Plan, chunk: int, executor: Executor) -> Provenance:
+    """Return how the summary was computed: spec digest, seed, version, chunking, executor."""
+    from ggstab import __version__
+    from ggstab.sweep.provenance import Provenance, spec_digest
+    from ggstab.sweep.run import plan_chunks
+
+    spec = plan.spec
+    return Provenance(
+        spec_sha256=spec_digest(spec),
+        seed=spec.seed if spec.mode == "monte-carlo" else None,
+        version=__version__,
+        cases_per_chunk=chunk,
+        chunks=len(plan_chunks(spec, chunk, plan.only)),
+        scheduler=executor.scheduler,
+        workers=executor.workers,
+        only=plan.only,
+    )
+
+
+def _print_summary(result: Record, text: str, fmt: SummaryFormat, spec_path: str) -> None:
+    """Write the summary to stdout in the format asked for."""
+    from ggstab.output.io.atomic import stdout_closed, stdout_guard, write_stdout
+
+    if fmt is SummaryFormat.json:
+        write_stdout(text)
+    elif fmt is SummaryFormat.markdown:
+        from ggstab.output.sweep.sweep_report import summary_markdown
+
+        write_stdout(summary_markdown(result))
+    elif fmt is SummaryFormat.github:
+        import os
+
+        from ggstab.config.locate import locate_file
+        from ggstab.output.ci.github import sweep_annotations
+
+        annotations = sweep_annotations(
+            result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
+        )
+        if annotations:
+            write_stdout(annotations)
+    else:
+        from rich.console import Console
+
+        from ggstab.output.sweep.sweep_report import render_summary
+
+        with stdout_guard():
+            console = Console()
+            console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
+            render_summary(result, console)
 
 
 def _annotate_error(exc: ConfigError) -> None:
