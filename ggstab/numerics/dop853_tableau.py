@@ -9,11 +9,11 @@ error estimators of order 5 and 3), digit for digit: the same 30-digit decimals 
 ``er1 … er12`` and ``d41 … d716``. Stages are numbered from 0 here (Fortran's ``k1`` is
 stage 0).
 
-That these are the published numbers is not taken on trust: ``tests/numerics``
-checks the Runge–Kutta order conditions numerically (the quadrature conditions to
-order 8, convergence of order 8 on nonlinear problems, local errors of order 6 and
-4 for the two estimators, order 7 for the continuous extension) and compares the
-table with SciPy's independent transcription.
+That these are the published numbers is not taken on trust: the tests
+(``tests/numerics/test_dop853_tableau.py``) check the Runge–Kutta order conditions
+numerically (the quadrature conditions to order 8, 5 and 3, convergence of order 8 on
+the Kepler problem, estimators scaling like h⁶ and h⁴, a continuous extension of order
+7) and compare the table with SciPy's independent transcription.
 """
 
 from __future__ import annotations
