@@ -43,6 +43,7 @@ class CaptureAxis(StrEnum):
 
 
 def simulate_command(
+    ctx: typer.Context,
     files: Annotated[
         list[str],  # not Path: Path("") would become "." (a directory)
         typer.Argument(
@@ -137,11 +138,13 @@ def simulate_command(
     """Simulate the nonlinear attitude motion and compare it with linear theory.
 
     Exit 0 if every motion stays bounded and agrees with linear theory, 1 if any
-    is not bounded or disagrees, 2 if a file could not be read or simulated (the others
+    is not bounded or disagrees, 2 if a file could not be read or simulated, or a run
+    stopped on its integrator step budget undecided (the others
     are still reported), 70 on an internal error.
     """
     from rich.console import Console
 
+    from ggstab.cli.options import on_command_line, refuse_unused
     from ggstab.config import load_case
     from ggstab.domain import SimulationSettings
     from ggstab.errors import ConfigError
@@ -151,6 +154,10 @@ def simulate_command(
     from ggstab.output.simulate.simulation_records import simulation_error_record
     from ggstab.simulate.run import SimulationError, plan
 
+    refuse_unused(
+        {"--format": out == "-" and fmt is SimulateFormat.table and "fmt" in on_command_line(ctx)},
+        "--out - puts the rows on stdout, without a report (write it with --junit)",
+    )
     settings = SimulationSettings(
         orbits=_checked("--orbits", orbits, low=0.0, high=MAX_ORBITS, open_low=True),
         angles_rad=_angles(angles_deg),
@@ -218,6 +225,19 @@ def simulate_command(
         final.append(record)
 
     _write(final, sims, captures, fmt, out, plot, plot_kind, junit)
+    # A run stopped on its step budget has no verdict: a resource limit, not physics.
+    for s in sims:
+        if not s.decided:
+            failed = True
+            err.print(
+                rich_text(
+                    f"error: {s.case.source}: not decided (step budget): the integrator "
+                    f"stopped after {s.n_steps} steps, this run's budget; simulate fewer "
+                    "orbits or loosen --rtol",
+                    "red",
+                ),
+                soft_wrap=True,
+            )
     if failed:
         return Outcome.BAD_INPUT
     if not exit_zero and any(not s.passed for s in sims):
@@ -318,6 +338,8 @@ def _capture_record(c: Capture) -> Record:
         "axis": c.axis,
         "bounded_deg": num(c.bounded_deg),
         "unbounded_deg": num(c.unbounded_deg),
+        "bounded_intervals_deg": [[num(lo), num(hi)] for lo, hi in c.bounded_intervals_deg],
+        "undecided_deg": [num(a) for a in c.undecided_deg],
         "simulations": c.simulations,
     }
 
@@ -343,7 +365,9 @@ def _write(
     from ggstab.output.simulate.trajectory_rows import trajectory_table
 
     several = len(sims) > 1
-    # Files first, complete together (rows, figure, JUnit); then stdout.
+    # Every output, stdout included, is complete together or not written: the files
+    # (rows, figure, JUnit) are staged, then stdout is written and flushed, then the
+    # files are committed; a full disk or a closed pipe on stdout leaves none of them.
     with OutputSet() as outputs:
         if out is not None and out != "-":
             if row_format(out) == "csv":
@@ -372,18 +396,17 @@ def _write(
             stage(handle)
         if junit is not None:
             outputs.write_text(junit, simulations_junit(records))
-    if out == "-":
-        with stdout_guard():
-            rows = CsvRows(ChunkedStdout())
-            for s in sims:
-                rows.write_table(trajectory_table(s, source=several, for_csv=True))
-        return
-    if fmt is SimulateFormat.json:
-        write_stdout(simulations_json(records))
-    elif fmt is SimulateFormat.markdown:
-        write_stdout(simulations_markdown(records))
-    else:
-        _table(sims, captures)
+        if out == "-":
+            with stdout_guard():
+                rows = CsvRows(ChunkedStdout())
+                for s in sims:
+                    rows.write_table(trajectory_table(s, source=several, for_csv=True))
+        elif fmt is SimulateFormat.json:
+            write_stdout(simulations_json(records))
+        elif fmt is SimulateFormat.markdown:
+            write_stdout(simulations_markdown(records))
+        else:
+            _table(sims, captures)
 
 
 def _table(sims: list[Simulation], captures: list[list[Capture] | None]) -> None:

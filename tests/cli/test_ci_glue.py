@@ -87,46 +87,90 @@ def test_hook_entry_as_pre_commit_runs_it(tmp_path: Path) -> None:
     assert run(["pyproject.toml"]).returncode == ExitStatus.OK  # nothing to check
 
 
-@pytest.mark.slow
-@pytest.mark.skipif(shutil.which("git") is None, reason="pre-commit needs git")
-def test_pre_commit_try_repo(tmp_path: Path) -> None:
-    """pre-commit itself installs the hook from this repository and runs it.
-
-    pip installs ggstab into the hook's environment from the configured index (as
-    for this environment): no network beyond what installing the tests needed.
-    """
-    if subprocess.run(
-        ["git", "-C", str(REPO), "rev-parse"], capture_output=True, check=False
-    ).returncode:
-        pytest.skip("not a git checkout (try-repo clones the repository)")
+def test_hook_checks_a_config_whose_table_is_misspelt(tmp_path: Path) -> None:
+    # [Spacecraft] was skipped as "not a spacecraft config": the hook passed unchecked.
+    hook = _hook()
     proj = _project(tmp_path)
+    write(proj, "capital.toml", PSIAKI.replace("[spacecraft]", "[Spacecraft]"))
+    write(proj, "typo.toml", PSIAKI.replace("[spacecraft]", "[spacecarft]"))
+    files = _selected(hook, proj, sorted(p.name for p in proj.iterdir()))
+    argv = [*shlex.split(hook["entry"]), *hook["args"], *files]
+    r = subprocess.run(argv, cwd=proj, env=_env(), capture_output=True, text=True, check=False)
+    assert r.returncode == 2, r.stdout + r.stderr
+    err = r.stderr.replace("\n", " ")
+    assert "capital.toml" in err and "Spacecraft: unknown key; did you mean [spacecraft]?" in err
+    assert "spacecarft: unknown key; did you mean [spacecraft]?" in err
+    assert "good.toml" in r.stdout and "pyproject" not in r.stdout + r.stderr  # still skipped
+
+
+def test_hook_file_names_are_never_options(tmp_path: Path) -> None:
+    # A file named like an option was one: the hook wrote its report over victim.toml.
+    hook = _hook()
+    proj = _project(tmp_path)
+    victim = write(proj, "victim.toml", PSIAKI)
+    before = victim.read_bytes()
+    write(proj, "--output=victim.toml", PITCH_UNSTABLE)
+    write(proj, "--junit=j.xml.toml", '[project]\nname = "x"\n')
+    files = _selected(hook, proj, sorted(p.name for p in proj.iterdir()))
+    assert "--output=victim.toml" in files and "--junit=j.xml.toml" in files
+    argv = [*shlex.split(hook["entry"]), *hook["args"], *files]  # as pre-commit builds it
+    r = subprocess.run(argv, cwd=proj, env=_env(), capture_output=True, text=True, check=False)
+    assert r.returncode == 1, r.stdout + r.stderr  # the unstable body in "--output=..."
+    assert "--output=victim.toml" in r.stdout and "j.xml" not in r.stdout
+    assert victim.read_bytes() == before
+    assert not (proj / "j.xml.toml").exists() and not (proj / "j.xml").exists()
+    # Options put in args land after the entry's "--": refused loudly, not run as options.
+    r = subprocess.run(
+        [*shlex.split(hook["entry"]), "--min-margin", "0.05", "good.toml"],
+        cwd=proj,
+        env=_env(),
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert r.returncode == 2 and "--min-margin: no such file (a file name: options go" in r.stderr
+
+
+@pytest.mark.skipif(shutil.which("git") is None, reason="pre-commit needs git")
+def test_pre_commit_runs_the_hook_definition_offline(tmp_path: Path) -> None:
+    """pre-commit itself runs the shipped hook definition on a project, offline.
+
+    The manifest's hook (id, entry, args, file types, everything pre-commit reads) is
+    configured as a ``local`` repository with ``language: system``, so pre-commit
+    selects the files, builds the command line and judges the exit code as it does for
+    users, but installs nothing: the ``ggstab`` it runs is this environment's (its
+    directory first on PATH). ``language: python`` would pip-install ggstab from the
+    package index into a fresh environment, and no test reaches the network.
+    """
+    hook = {k: v for k, v in _hook().items() if v not in (None, [], "")}
+    hook["language"] = "system"
+    proj = _project(tmp_path)
+    config = {"repos": [{"repo": "local", "hooks": [hook]}]}
+    write(proj, ".pre-commit-config.yaml", yaml.safe_dump(config, sort_keys=False))
     git = ["git", "-c", "user.name=t", "-c", "user.email=t@example.com"]
     subprocess.run([*git, "init", "-q"], cwd=proj, check=True)
+    write(proj, "bad.toml", PITCH_UNSTABLE)
     subprocess.run([*git, "add", "."], cwd=proj, check=True)
     env = _env(PRE_COMMIT_HOME=str(tmp_path / "cache"), PRE_COMMIT_COLOR="never")
 
-    def try_repo(*files: str) -> subprocess.CompletedProcess[str]:
-        argv = [sys.executable, "-m", "pre_commit", "try-repo", str(REPO), "ggstab-check"]
+    def run(*files: str) -> subprocess.CompletedProcess[str]:
+        argv = [sys.executable, "-m", "pre_commit", "run", hook["id"], "--files", *files]
         return subprocess.run(
-            [*argv, "--files", *files],
-            cwd=proj,
-            env=env,
-            capture_output=True,
-            text=True,
-            check=False,
-            timeout=900,
+            argv, cwd=proj, env=env, capture_output=True, text=True, check=False, timeout=300
         )
 
-    # One run (each try-repo of a changed tree installs the hook afresh): the
-    # unstable config fails it, the TOML files without [spacecraft] are skipped.
-    write(proj, "bad.toml", PITCH_UNSTABLE)
-    subprocess.run([*git, "add", "bad.toml"], cwd=proj, check=True)
-    r = try_repo("good.toml", "pyproject.toml", "sweep.toml", "bad.toml")
+    # The unstable config fails the hook; the TOML files without [spacecraft] are
+    # handed to it and skipped; a file that is not TOML is not handed to it at all.
+    r = run("good.toml", "pyproject.toml", "sweep.toml", "notes.md", "bad.toml")
     assert r.returncode == PRE_COMMIT_HOOK_FAILED, r.stdout + r.stderr
     assert re.search(r"ggstab check .*Failed", r.stdout)
     assert f"exit code: {ExitStatus.UNSTABLE:d}" in r.stdout
     assert "bad.toml" in r.stdout and "good.toml" in r.stdout
     assert "pyproject" not in r.stdout.split("Failed", 1)[1]
+    assert "notes.md" not in r.stdout
+    r = run("good.toml", "pyproject.toml")
+    assert r.returncode == 0 and "Passed" in r.stdout, r.stdout + r.stderr  # pre-commit's 0
+    assert not list((tmp_path / "cache").glob("**/py_env-*"))  # nothing was installed
 
 
 # --- the GitHub Action -------------------------------------------------------------------
@@ -259,6 +303,30 @@ def test_action_refuses_bad_inputs(tmp_path: Path) -> None:
     inputs = {"files": "spec.toml", "baseline": "out.json", "json": "./out.json"}
     _, run = _run_action(tmp_path, proj, inputs)
     assert run.returncode == ExitStatus.USAGE and "names an input or the baseline" in run.stdout
+
+
+@pytest.mark.skipif(shutil.which("bash") is None, reason="composite steps run in bash")
+def test_action_file_names_are_never_options(tmp_path: Path) -> None:
+    proj = tmp_path / "repo"
+    proj.mkdir()
+    victim = write(proj, "victim.toml", PSIAKI)
+    before = victim.read_bytes()
+    write(proj, "--output=victim.toml", PSIAKI)
+    _, run = _run_action(tmp_path, proj, {"files": "*.toml", "format": "table"})
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "--output=victim.toml" in run.stdout and victim.read_bytes() == before
+    _, run = _run_action(tmp_path, proj, {"files": "*.toml", "json": "out.json"})
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert victim.read_bytes() == before
+    assert "--output=victim.toml" in (proj / "out.json").read_text()
+    spec = '[sweep]\nname = "s"\nbase = "victim.toml"\n[[sweep.parameters]]\n'
+    spec += 'path = "spacecraft.inertia_kg_m2[1]"\nvalues = [100.0]\n'
+    write(proj, "--summary=victim.toml", spec)
+    _, run = _run_action(
+        tmp_path, proj, {"files": "--summary=victim.toml", "command": "sweep", "format": "json"}
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert victim.read_bytes() == before
 
 
 @pytest.mark.skipif(shutil.which("bash") is None, reason="composite steps run in bash")

@@ -288,6 +288,23 @@ def test_rows_to_stdout_and_parquet(capsys: pytest.CaptureFixture[str], tmp_path
     assert table["region"][-1] == "lagrange"
 
 
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        # With the rows on stdout no summary is printed: a table format asked for did nothing.
+        (("-o", "-", "-f", "table"), "--format: does nothing here; --out - puts the rows"),
+        # --only runs one case in a chunk of its own: a chunk size did nothing.
+        (("--only", "3", "--chunk-size", "10"), "--chunk-size: does nothing here; --only"),
+    ],
+)
+def test_options_that_would_do_nothing_are_refused(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, args: tuple[str, ...], message: str
+) -> None:
+    r = cli(capsys, "sweep", rod_spec(tmp_path), *args)
+    assert r.code == ExitStatus.USAGE and r.out == ""
+    assert r.err.replace("\n", " ").startswith(f"error: {message}"), r.err
+
+
 def test_overlay_on_the_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
     rows = tmp_path / "rows.csv"
     assert cli(capsys, "sweep", rod_spec(tmp_path), "-o", rows).code == ExitStatus.OK
@@ -317,6 +334,19 @@ def spec_issues(tmp_path: Path, body: str, base: str = ROD_BASE) -> list[str]:
     with pytest.raises(ConfigError) as info:
         load_spec(path)
     return [str(i) for i in info.value.issues]
+
+
+def test_refused_spec_numbers_are_shown_exactly(tmp_path: Path) -> None:
+    # low and high one part in 1e9 apart were "got 1 and 1" (%g keeps 6 digits).
+    body = (
+        '[sweep]\nmode = "monte-carlo"\nsamples = 10\nbase = "base.toml"\n'
+        '[[sweep.parameters]]\npath = "spacecraft.components.boom.length_m"\n'
+        'distribution = "uniform"\nlow = 1.000000002\nhigh = 1.000000001\n'
+    )
+    [issue] = spec_issues(tmp_path, body)
+    assert issue == (
+        "sweep.parameters[0]: uniform needs low < high, got 1.000000002 and 1.000000001"
+    )
 
 
 def test_bad_paths_suggest_valid_ones(tmp_path: Path) -> None:
@@ -694,7 +724,7 @@ all_stable = true
     assert issues == [
         "sweep.mdoe: unknown key; did you mean 'mode'? (allowed here: name, base, mode, "
         "samples, seed, parameters)",
-        "requirment: unknown key; did you mean 'requirement'? (allowed here: "
+        "requirment: unknown key; did you mean [requirement]? (allowed here: "
         "schema_version, sweep, base, requirement, simulation)",
     ]
     write(tmp_path, "cfg.toml", ROD_BASE)

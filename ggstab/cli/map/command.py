@@ -30,6 +30,7 @@ from ggstab.exitcodes import Outcome
 
 
 def map_command(
+    ctx: typer.Context,
     out: Annotated[
         str,
         typer.Option(
@@ -51,7 +52,7 @@ def map_command(
             "--resolution",
             "-n",
             metavar="N",
-            help=f"Cells per axis [default: 1001; {ECCENTRIC_RESOLUTION} for the "
+            help=f"Cells per axis \\[default: 1001; {ECCENTRIC_RESOLUTION} for the "
             "eccentric-orbit charts].",
             min=2,
             max=MAX_RESOLUTION,
@@ -182,6 +183,8 @@ def map_command(
     """
     from rich.console import Console
 
+    from ggstab.cli.options import on_command_line, refuse_unused
+
     err = Console(stderr=True, highlight=False)
 
     import math
@@ -192,10 +195,22 @@ def map_command(
             f"got {wheel_ratio}"
         )
     kind = _format(out, fmt)
+    # An option that does nothing in the map asked for is refused, not ignored: given on
+    # the command line (even at its default value) or away from its default.
+    typed = on_command_line(ctx)
+
+    def given(name: str, differs: bool) -> bool:
+        return differs or name in typed
+
+    if kind is MapFormat.csv:
+        refuse_unused(
+            {"--title": given("title", title is not None), "--dpi": given("dpi", dpi != 200)},
+            "a CSV map is cells, not a figure",
+        )
     eccentric_only = {
-        "--about": about is not PitchAbout.periodic,
-        "--k-p-range": k_p_range != FULL_RANGE,
-        "--e-range": e_range != E_RANGE,
+        "--about": given("about", about is not PitchAbout.periodic),
+        "--k-p-range": given("k_p_range", k_p_range != FULL_RANGE),
+        "--e-range": given("e_range", e_range != E_RANGE),
     }
     if plane is not Plane.eccentricity and any(eccentric_only.values()):
         used = ", ".join(k for k, v in eccentric_only.items() if v)
@@ -222,16 +237,34 @@ def map_command(
                     "--spacecraft": bool(spacecraft),
                     "--overlay": bool(overlay),
                     "--orientations": orientations,
-                    "--wheel-momentum-ratio": wheel_ratio != 0.0,
-                    "--damping-robust": damping_robust,
+                    "--wheel-momentum-ratio": given("wheel_ratio", wheel_ratio != 0.0),
+                    "--damping-robust": given("damping_robust", damping_robust),
                     "--plane": plane is Plane.wheel,
                     # The (k_P, e) chart has its own ranges: a k-plane zoom was ignored.
-                    "--k-y-range": plane is Plane.eccentricity and k_y_range != FULL_RANGE,
-                    "--k-r-range": plane is Plane.eccentricity and k_r_range != FULL_RANGE,
-                    "--h-range": h_range != WHEEL_RANGE,
+                    "--k-y-range": plane is Plane.eccentricity
+                    and given("k_y_range", k_y_range != FULL_RANGE),
+                    "--k-r-range": plane is Plane.eccentricity
+                    and given("k_r_range", k_r_range != FULL_RANGE),
+                    "--h-range": given("h_range", h_range != WHEEL_RANGE),
                 },
             ),
             err,
+        )
+    if plane is Plane.wheel:
+        refuse_unused(
+            {
+                "--wheel-momentum-ratio": given("wheel_ratio", wheel_ratio != 0.0),
+                "--resolution": given("resolution", resolution is not None),
+                "--k-y-range": given("k_y_range", k_y_range != FULL_RANGE),
+                "--k-r-range": given("k_r_range", k_r_range != FULL_RANGE),
+                "--damping-robust": given("damping_robust", damping_robust),
+            },
+            "--plane wheel charts H over --h-range and marks each interval stiffness or "
+            "gyroscopic",
+        )
+    else:
+        refuse_unused(
+            {"--h-range": given("h_range", h_range != WHEEL_RANGE)}, "only with --plane wheel"
         )
     if plane is Plane.wheel:
         from ggstab.cli.map.wheel_plane import wheel_plane
