@@ -15,12 +15,12 @@ import numpy as np
 
 from ggstab.assess.eccentric import EccentricVerdict, eccentric_verdict
 from ggstab.core.body.tensor import principal_axes
+from ggstab.core.gyrostat.margin import gyrostat_margin
+from ggstab.core.gyrostat.modes import system_modes
 from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
-    damping_robust,
-    gyrostat_growth,
-    snap_growth,
+    gyrostat_stability,
 )
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.linear import KreinModes, krein_modes, linear_system_from_moments
@@ -52,6 +52,7 @@ LOW_ALTITUDE_M = 300e3
 DAMPING_ROBUST = Stability.DAMPING_ROBUST.identifier
 GYROSCOPIC = Stability.GYROSCOPIC.identifier
 UNSTABLE = Stability.UNSTABLE.identifier
+CRITICAL = Stability.CRITICAL.identifier
 
 
 @dataclass(frozen=True)
@@ -150,15 +151,21 @@ class Analysis:
     krein: KreinModes | None = None
     damped_failure_modes: tuple[str, ...] = ()
     eccentric: EccentricVerdict | None = None
+    #: :class:`~ggstab.core.gyrostat.verdict.Stability` code with the wheel and dampers.
+    stability_code: int = int(Stability.NONPHYSICAL)
+    #: With a wheel or rings ``margin`` is theirs (:func:`~ggstab.core.gyrostat.margin.
+    #: gyrostat_margin`); this is the rigid body's, for comparison (None without them).
+    rigid_margin: float | None = None
 
     @property
     def augmented(self) -> bool:
-        """Whether a wheel momentum or a damping acts (the verdict is then the damped one).
+        """Whether a wheel momentum or a ring acts (the verdict is then the gyrostat's).
 
-        Rings of zero damping only add free ring spins: the verdict stays the rigid body's.
+        A ring of zero damping is not the rigid body: it spins freely, and the platform
+        no longer carries its axial inertia.
         """
         sc = self.case.spacecraft
-        return sc.wheel_momentum_N_m_s != 0.0 or any(d.damping_N_m_s > 0.0 for d in sc.dampers)
+        return sc.wheel_momentum_N_m_s != 0.0 or bool(sc.dampers)
 
     @property
     def stable(self) -> bool:
@@ -171,13 +178,21 @@ class Analysis:
             return self.region.code != Region.NONPHYSICAL and self.eccentric.stable
         if not self.augmented:
             return self.region.stable
-        return self.region.code != Region.NONPHYSICAL and self.growth_over_omega <= 0.0
+        return self.region.code != Region.NONPHYSICAL and self.stability_code in (
+            Stability.GYROSCOPIC,
+            Stability.DAMPING_ROBUST,
+        )
 
     @property
     def stability(self) -> str:
-        """``damping_robust``, ``gyroscopic`` (any dissipation destabilizes) or ``unstable``."""
+        """``damping_robust``, ``gyroscopic``, ``critical`` or ``unstable``.
+
+        ``gyroscopic``: any dissipation destabilizes it; ``critical``: on a boundary of
+        the stable set with the wheel and dampers (not stable).
+        """
         if not self.stable:
-            return UNSTABLE
+            critical = self.eccentric is None and self.augmented
+            return CRITICAL if critical and self.stability_code == Stability.CRITICAL else UNSTABLE
         return DAMPING_ROBUST if self.damping_robust else GYROSCOPIC
 
     @property
@@ -267,7 +282,12 @@ def analyze(case: Case) -> Analysis:
         **damped,
     )
     if analysis.augmented:
-        analysis = replace(analysis, explanation=_explain_damped(analysis))
+        analysis = replace(
+            analysis,
+            explanation=_explain_damped(analysis),
+            margin=_gyrostat_margin(case, analysis),
+            rigid_margin=margin,
+        )
     orbit = case.orbit
     if orbit is not None and orbit.eccentricity > 0.0 and info.code != Region.NONPHYSICAL:
         verdict = eccentric_verdict(kr, ky, kp, orbit.eccentricity)
@@ -292,22 +312,29 @@ def _damped(
         dampers = RingDampers(
             np.array(axes), np.array(inertia)[:, None], np.array(damping)[:, None]
         )
-    robust = info.code != Region.NONPHYSICAL and bool(damping_robust(moments, h))
     failure: tuple[str, ...] = ()
+    physical = info.code != Region.NONPHYSICAL
     if h == 0.0 and dampers is None:
         roots = np.asarray(rigid_roots, dtype=np.complex128)
-        growth = float(np.max(roots.real)) if info.code != Region.NONPHYSICAL else math.nan
+        growth = float(np.max(roots.real)) if physical else math.nan
+        # The rigid body's class (robust or gyroscopic) by the same closed forms.
+        code = int(gyrostat_stability(moments, 0.0, None, valid=physical)[1])
+        robust = code == Stability.DAMPING_ROBUST
     else:
-        a = linear_system_from_moments(moments, h, dampers)
-        values, vectors = np.linalg.eig(a)
-        order = np.lexsort((-values.imag, -values.real))
-        roots, vectors = values[order], vectors[:, order]
-        rigid = float(np.max(np.asarray(rigid_roots).real))
-        growth = float(gyrostat_growth(moments, h, dampers, rigid_growth=rigid))
-        if growth > 0.0:
-            failure = _failing(roots, vectors)
-    growth = float(snap_growth(growth))
-    krein = krein_modes(moments, h) if info.code != Region.NONPHYSICAL else None
+        # The system's own roots (rings included: a free ring is not the rigid body).
+        roots = system_modes(moments, h, dampers).roots
+        g, c = gyrostat_stability(moments, h, dampers, valid=physical)
+        growth, code = float(g), int(c)
+        robust = code == Stability.DAMPING_ROBUST
+        if code == Stability.UNSTABLE:
+            a = linear_system_from_moments(moments, h, dampers)
+            values, vectors = np.linalg.eig(a)
+            order = np.lexsort((-values.imag, -values.real))
+            failure = _failing(values[order], vectors[:, order])
+            if not failure:  # unstable by a closed form at a growth below the tolerance
+                failure = tuple(info.failure_modes) or (ROLL_YAW_DIVERGENT,)
+        roots = np.asarray(roots, dtype=np.complex128)[np.lexsort((-roots.imag, -roots.real))]
+    krein = krein_modes(moments, h) if physical else None
     return {
         "wheel_over_omega": h,
         "damped_roots_over_omega": roots,
@@ -315,7 +342,24 @@ def _damped(
         "damping_robust": bool(robust),
         "krein": krein,
         "damped_failure_modes": failure,
+        "stability_code": code,
     }
+
+
+def _gyrostat_margin(case: Case, a: Analysis) -> float:
+    """Return the k-plane margin at the same wheel ratio and dampers (the wheel map's set)."""
+    if a.region.code == Region.NONPHYSICAL:
+        return math.nan
+    sc = case.spacecraft
+    omega = case.orbit.omega_rad_s if case.orbit is not None else None
+    h, axes, inertia, damping = sc.gyrostat_over_omega(omega)
+    i2 = float(a.moments_kg_m2[1])
+    dampers = None
+    if sc.dampers:
+        dampers = RingDampers(
+            np.array(axes), np.array(inertia)[:, None], np.array(damping)[:, None]
+        )
+    return float(gyrostat_margin(a.k_R, a.k_Y, h / i2, dampers, i2))
 
 
 def _failing(roots: np.ndarray, vectors: np.ndarray) -> tuple[str, ...]:
@@ -347,17 +391,26 @@ def _explain_damped(a: Analysis) -> str:
     with_ = " and ".join(parts)
     if a.region.code == Region.NONPHYSICAL:
         return "No real body has these inertia ratios."
+    if a.stability == CRITICAL:
+        return (
+            f"Critical with {with_}: the design sits on a boundary of the stable set (a "
+            "stiffness of zero, or a zero or repeated root), so it is not stable: a rate "
+            "error drifts and any change of inertia or wheel momentum decides the verdict."
+        )
     if not a.stable:
         e = a.e_folding_orbits
         modes = ", ".join(a.failure_modes)
         negative = (
             " (a mode of negative energy, which dissipation makes grow)"
-            if a.krein is not None and np.any(a.krein.energy_sign < 0) and sc.dampers
+            if a.krein is not None
+            and np.any(a.krein.energy_sign < 0)
+            and any(d.damping_N_m_s > 0.0 for d in sc.dampers)
             else ""
         )
+        fold = f", an e-fold in {e:.3g} orbits" if e is not None else ""
         return (
             f"Unstable with {with_}: {modes} grows{negative}, largest Re λ = "
-            f"{a.growth_over_omega:.3g} Ω, an e-fold in {e:.3g} orbits."
+            f"{a.growth_over_omega:.3g} Ω{fold}."
         )
     if a.damping_robust:
         tail = (
@@ -458,7 +511,7 @@ def _with_cautions(a: Analysis) -> Analysis:
                 "Pitch resonance (k_P near 1/3): the eccentricity forces pitch at its own "
                 "frequency; the libration is large and the linear theory is not reliable."
             )
-    if a.region.stable and not a.augmented and a.margin < SMALL_MARGIN:
+    if (a.stable if a.augmented else a.region.stable) and a.margin < SMALL_MARGIN:
         cautions.append(
             f"Small margin: the design is {a.margin if a.margin > 1e-12 else 0.0:.3g} "
             "from a stability boundary in the "
