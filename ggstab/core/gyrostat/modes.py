@@ -191,16 +191,19 @@ def _conditions(b: _Batch) -> SystemConditions:
         b1 = 4.0 * a + c + g * g / (red1 * red3)
         b0 = 4.0 * a * c
         no_rings = (j_all[0] == 0.0) & (j_all[2] == 0.0)
+        disc = b1 * b1 - 4.0 * b0
         if np.any(no_rings):
             # Without rings on b1 and b3: the wheel map's own conditions, so that the
             # verdict and the map agree cell for cell (and the rigid ones at h = 0).
+            # The plane's form is 0/0 at the corner k_R = k_Y = 1 with a wheel (a flat
+            # plate, I2 = I1 + I3, whose moments the ratios do not fix): there the
+            # moments' form above stands.
             kr, ky = k_ratios(i1[no_rings], i2[no_rings], i3[no_rings])
             w = wheel_conditions(kr, ky, b.h[no_rings] / i2[no_rings])
-            for target, value in zip((a, c, b1, b0), w[:4], strict=True):
-                target[no_rings] = value
-        disc = b1 * b1 - 4.0 * b0
-        if np.any(no_rings):
-            disc[no_rings] = w.discriminant
+            keep = np.all(np.isfinite(np.stack(w)), axis=0)
+            plane = np.flatnonzero(no_rings)[keep]
+            for target, value in zip((a, c, b1, b0, disc), w, strict=True):
+                target[plane] = value[keep]
         nan = np.where(ry_damped, np.nan, 1.0)
         kp = k_pitch(i1, i2, i3)
         a_locked = a - j_free[2] / (4.0 * red1)

@@ -19,6 +19,7 @@ from scipy.integrate import solve_ivp
 from ggstab.core.gyrostat.modes import MODE_NAMES, RING_MODE, system_modes
 from ggstab.core.gyrostat.verdict import Stability, gyrostat_growth, gyrostat_stability
 from ggstab.core.motion.equations import AttitudeModel, RingDampers
+from ggstab.core.motion.linear import linear_system_from_moments
 from ggstab.core.rigid.ratios import k_pitch, k_ratios
 from ggstab.core.rigid.roots import characteristic_roots
 from ggstab.exitcodes import ExitStatus
@@ -185,3 +186,15 @@ def test_a_damping_sweep_has_no_crossing_at_vanishing_damping(tmp_path: Path) ->
     s = summary_record(run_sweep(load_spec(spec)))
     assert s["crossings"] == []
     assert s["stable_fraction"] == 0.0
+
+
+@pytest.mark.parametrize("h", [1.0, -100.0, 25.0])
+@pytest.mark.parametrize("moments", [[10.0, 30.0, 20.0], [1.0, 2.0, 1.0], [20.0, 30.0, 10.0]])
+def test_a_flat_plate_on_the_orbit_normal_with_a_wheel_has_the_state_matrix_roots(moments, h):
+    # I2 = I1 + I3 puts the plate on the plane's corner k_R = k_Y = 1, where the plane's
+    # wheel conditions are 0/0: the verdict must come from the moments, and agree with
+    # LAPACK's roots of the state matrix (written separately in core.motion.linear).
+    lapack = float(np.max(np.linalg.eigvals(linear_system_from_moments(moments, h)).real))
+    assert float(gyrostat_growth(moments, h)) == pytest.approx(lapack, abs=1e-6)
+    ring = RingDampers([1], [0.5 * moments[1]], [0.0])
+    assert np.isfinite(gyrostat_growth(moments, h, ring))
