@@ -247,7 +247,7 @@ class Assessment:
         return np.asarray(self.mode_roots.real, dtype=np.float64)
 
 
-def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
+def assess(batch: CaseBatch, *, orientations: bool = False, margins: bool = True) -> Assessment:
     """Assess N cases at once.
 
     Parameters
@@ -255,6 +255,10 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
     batch : CaseBatch
     orientations : bool, optional
         Also classify all six axis assignments of each case (``check``'s table).
+    margins : bool, optional
+        Measure the margin of cases with a wheel or rings (:func:`_system_margin`, a
+        march over the k-plane, by far the dearest column). False leaves it NaN for
+        them: for a caller that needs the verdict alone, such as a crossing's bisection.
 
     Returns
     -------
@@ -323,7 +327,11 @@ def assess(batch: CaseBatch, *, orientations: bool = False) -> Assessment:
             if batch.ring_axes:
                 dampers = RingDampers(np.array(batch.flight_ring_axes), j[:, run], damping[:, run])
             growth[run], code[run] = _system_growth(moments[run], h[run], dampers)
-            margin[run] = _system_margin(k_R[run], k_Y[run], moments[run], h[run], dampers)
+            margin[run] = (
+                _system_margin(k_R[run], k_Y[run], moments[run], h[run], dampers)
+                if margins
+                else np.nan
+            )
             roots, mode, fail = _system_modes(moments[run], h[run], dampers)
             system_roots[run] = roots
             modes[run] = mode

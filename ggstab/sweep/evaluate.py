@@ -189,7 +189,9 @@ ECCENTRIC_COLUMNS = (
 )
 
 
-def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+def evaluate(
+    spec: SweepSpec, values: dict[str, np.ndarray], *, margins: bool = True
+) -> dict[str, np.ndarray]:
     """Analyse a chunk of cases: :func:`~ggstab.assess.batch.assess` of its batch, as columns.
 
     Parameters
@@ -197,6 +199,9 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
     spec : SweepSpec
     values : dict
         Parameter path -> values, all of one length n.
+    margins : bool, optional
+        As :func:`~ggstab.assess.batch.assess` takes it (False: no ``margin`` for cases
+        with a wheel or rings, NaN instead).
 
     Returns
     -------
@@ -213,15 +218,15 @@ def evaluate(spec: SweepSpec, values: dict[str, np.ndarray]) -> dict[str, np.nda
         (:class:`~ggstab.core.gyrostat.verdict.Stability`); with an eccentric orbit the
         :data:`ECCENTRIC_COLUMNS` too.
     """
-    return evaluate_chunk(spec, values)[2]
+    return evaluate_chunk(spec, values, margins=margins)[2]
 
 
 def evaluate_chunk(
-    spec: SweepSpec, values: dict[str, np.ndarray]
+    spec: SweepSpec, values: dict[str, np.ndarray], *, margins: bool = True
 ) -> tuple[CaseBatch, Assessment, dict[str, np.ndarray]]:
     """Return a chunk's batch, its assessment and :func:`evaluate`'s columns of it."""
     batch = case_batch(spec, values)
-    a = assess(batch)
+    a = assess(batch, margins=margins)
     valid = a.valid
     i1, i2, i3 = (a.moments[:, k] for k in range(3))
     cols: dict[str, np.ndarray] = {

@@ -252,7 +252,8 @@ def run_sweep(
         return {k: float(v[0]) for k, v in case_values(spec, i, i + 1).items()}
 
     def region_at(point: dict[str, float]) -> int:
-        cols = evaluate(spec, {k: np.array([v]) for k, v in point.items()})
+        # A crossing is located by the verdict alone: no margin march per step.
+        cols = evaluate(spec, {k: np.array([v]) for k, v in point.items()}, margins=False)
         return int(cols[summary.code_column][0])
 
     summary.locate(value_at, region_at)
