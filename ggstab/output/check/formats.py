@@ -199,7 +199,9 @@ def _status(r: Record) -> str:
     if r.get("eccentric") is not None:  # its verdict; the region is the circular orbit's
         return "CRITICAL" if r["eccentric"]["critical"] else "UNSTABLE"
     if r.get("augmented") and r.get("region_code") != Region.NONPHYSICAL:
-        return "UNSTABLE"  # the wheel and dampers' verdict; the region is the rigid body's
+        # the wheel and dampers' verdict (the region is the rigid body's), worded as
+        # the table's headline words it
+        return "CRITICAL" if r.get("stability") == "critical" else "UNSTABLE"
     return str(r["region"]).upper()
 
 

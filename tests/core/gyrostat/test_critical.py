@@ -47,6 +47,8 @@ def test_a_wheel_on_a_stiffness_boundary_is_critical_in_check(
     assert rec["stable"] is False and rec["stability"] == "critical"
     text = cli(capsys, "check", tmp_path / "c.toml")
     assert text.code == ExitStatus.UNSTABLE and "CRITICAL" in text.out
+    md = cli(capsys, "check", tmp_path / "c.toml", "-f", "markdown")
+    assert md.code == ExitStatus.UNSTABLE and "| CRITICAL |" in md.out
 
 
 @pytest.mark.parametrize("h", [51.0, 12.0])
