@@ -256,8 +256,9 @@ def _krein(a: Analysis) -> Table | None:
     k = a.krein
     if k is None or not k.frequency.size:
         return None
+    which = "undamped, with the wheel" if a.wheel_over_omega != 0.0 else "undamped"
     t = Table(
-        title="Roll–yaw oscillatory modes (undamped, with the wheel): energy (Krein) sign",
+        title=f"Roll–yaw oscillatory modes ({which}): energy (Krein) sign",
         caption="A mode of negative energy grows under dissipation (a damper destabilizes it).",
         caption_justify="left",
         title_justify="left",
