@@ -12,7 +12,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ggstab.assess.batch import (
+from ggstab.assess.cases import (
     FAIL_PITCH,
     FAIL_ROLL_YAW_DIVERGENT,
     FAIL_ROLL_YAW_OSCILLATORY,
@@ -164,7 +164,7 @@ class Analysis:
         A ring of zero damping is not the rigid body: it spins freely, and the platform
         no longer carries its axial inertia.
         """
-        if self.verdict_augmented is not None:  # the batch's rule (assess.batch)
+        if self.verdict_augmented is not None:  # the batch's rule (assess.cases)
             return self.verdict_augmented
         sc = self.case.spacecraft
         return sc.wheel_momentum_N_m_s != 0.0 or bool(sc.dampers)
@@ -176,7 +176,7 @@ class Analysis:
         In an eccentric orbit: the Floquet verdicts of pitch about its periodic
         libration and of roll–yaw (:class:`~ggstab.assess.eccentric.EccentricVerdict`).
         """
-        if self.verdict_stable is not None:  # the batch's verdict (assess.batch)
+        if self.verdict_stable is not None:  # the batch's verdict (assess.cases)
             return self.verdict_stable
         if self.eccentric is not None:
             return self.region.code != Region.NONPHYSICAL and self.eccentric.stable
@@ -249,7 +249,7 @@ def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
     case : Case
         The case that row ``i`` describes (for the prose).
     batch : Assessment
-        With ``orientations`` (:func:`~ggstab.assess.batch.assess`).
+        With ``orientations`` (:func:`~ggstab.assess.cases.assess`).
     i : int
     """
     sc = case.spacecraft
@@ -319,7 +319,7 @@ def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
     return _with_cautions(analysis)
 
 
-#: Names of :data:`~ggstab.assess.batch.FAILURES` codes.
+#: Names of :data:`~ggstab.assess.cases.FAILURES` codes.
 _FAILURE_NAMES = {
     FAIL_PITCH: PITCH,
     FAIL_ROLL_YAW_OSCILLATORY: ROLL_YAW_OSCILLATORY,

@@ -2,7 +2,7 @@
 
 A config is refused (with a message naming the key) exactly where a sweep's case is
 invalid (``valid = False``, region ``nonphysical``): :mod:`ggstab.config` words the
-cases these masks reject, and :func:`ggstab.assess.batch.assess` applies them to every
+cases these masks reject, and :func:`ggstab.assess.cases.assess` applies them to every
 batch. The body's own rule (positive moments, the triangle inequality) is
 :mod:`ggstab.core.body.physical`; the orbit's (above the surface, finite rate) is
 :func:`ggstab.core.orbit.circular_orbit`.

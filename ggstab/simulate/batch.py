@@ -208,7 +208,7 @@ def simulate_batch(
         Elliptic orbits: τ is then the mean anomaly from perigee and Ω the mean motion.
     linear_stable : ndarray of bool, shape (B,), optional
         With a wheel or rings: the linear verdict of each case, from the one assessment
-        (:func:`ggstab.assess.batch.assess`, through
+        (:func:`ggstab.assess.cases.assess`, through
         :func:`~ggstab.simulate.inputs.simulation_inputs`); without it, the largest
         real part of the linear system's roots (:func:`gyrostat_growth`) decides.
     forced_amplitude_rad, forced_pitch_rate : ndarray, shape (B,), optional

@@ -1,6 +1,6 @@
 """ONE builder of simulation inputs, for ``simulate`` and for sweeps with ``[simulation]``.
 
-From an assessed batch (:func:`ggstab.assess.batch.assess`) and each case's start,
+From an assessed batch (:func:`ggstab.assess.cases.assess`) and each case's start,
 :func:`simulation_inputs` builds what :func:`~ggstab.simulate.batch.simulate_batch`
 takes: the principal moments and ratios as flown, the linear verdict (the
 assessment's, so ``simulate`` judges a motion against the verdict ``check`` gives),
@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.assess.batch import Assessment, CaseBatch
+from ggstab.assess.cases import Assessment, CaseBatch
 from ggstab.core.gyrostat.verdict import ring_rate_over_omega
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.regions import Region

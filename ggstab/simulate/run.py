@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from ggstab.assess.analysis import Analysis, analysis_row
-from ggstab.assess.batch import CaseBatch, assess
+from ggstab.assess.cases import CaseBatch, assess
 from ggstab.core.gyrostat.verdict import ring_rate_over_omega, rings_fit
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.regions import Region

@@ -1,8 +1,8 @@
 """Evaluate many variants of a base spacecraft at once: a thin adapter to the one assessment.
 
 A chunk of cases is a dict of parameter arrays; the base config supplies every
-other number. :func:`case_batch` makes it a :class:`~ggstab.assess.batch.CaseBatch`,
-:func:`~ggstab.assess.batch.assess` gives the verdict ``check`` gives, and
+other number. :func:`case_batch` makes it a :class:`~ggstab.assess.cases.CaseBatch`,
+:func:`~ggstab.assess.cases.assess` gives the verdict ``check`` gives, and
 :func:`evaluate` names its columns. Invalid variants (a non-positive size or
 mass, moments breaking the triangle inequality, a non-positive-definite tensor, an
 orbit below the surface, a negative damping, rings as heavy as the body about their
@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from ggstab.assess.batch import Assessment, CaseBatch, assess
+from ggstab.assess.cases import Assessment, CaseBatch, assess
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.roots import MODES
@@ -147,7 +147,7 @@ def eccentric(spec: SweepSpec) -> bool:
 
 
 def case_batch(spec: SweepSpec, values: dict[str, np.ndarray]) -> CaseBatch:
-    """Return a chunk's cases as the batch :func:`~ggstab.assess.batch.assess` takes."""
+    """Return a chunk's cases as the batch :func:`~ggstab.assess.cases.assess` takes."""
     n = len(next(iter(values.values())))
     sc = spec.base.spacecraft
     tensor, valid = _tensors(spec, values, n)
@@ -192,7 +192,7 @@ ECCENTRIC_COLUMNS = (
 def evaluate(
     spec: SweepSpec, values: dict[str, np.ndarray], *, margins: bool = True
 ) -> dict[str, np.ndarray]:
-    """Analyse a chunk of cases: :func:`~ggstab.assess.batch.assess` of its batch, as columns.
+    """Analyse a chunk of cases: :func:`~ggstab.assess.cases.assess` of its batch, as columns.
 
     Parameters
     ----------
@@ -200,7 +200,7 @@ def evaluate(
     values : dict
         Parameter path -> values, all of one length n.
     margins : bool, optional
-        As :func:`~ggstab.assess.batch.assess` takes it (False: no ``margin`` for cases
+        As :func:`~ggstab.assess.cases.assess` takes it (False: no ``margin`` for cases
         with a wheel or rings, NaN instead).
 
     Returns

@@ -24,7 +24,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ggstab.assess.batch import Assessment, CaseBatch
+from ggstab.assess.cases import Assessment, CaseBatch
 from ggstab.core.gyrostat.verdict import ring_rate_over_omega
 from ggstab.sweep.evaluate import evaluate_chunk, parameter_si
 from ggstab.sweep.spec import SweepSpec

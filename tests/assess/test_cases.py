@@ -11,7 +11,7 @@ import pytest
 from helpers import write
 
 from ggstab.assess.analysis import analyze
-from ggstab.assess.batch import Assessment, CaseBatch, assess
+from ggstab.assess.cases import Assessment, CaseBatch, assess
 from ggstab.assess.eccentric import EccentricColumns
 from ggstab.config import load_case
 from ggstab.core.gyrostat.verdict import Stability
