@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import functools
 import shlex
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import ExitStack, contextmanager
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from enum import StrEnum
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -17,8 +17,13 @@ from ggstab.exitcodes import Outcome
 
 if TYPE_CHECKING:
     from rich.console import Console
+    from rich.progress import Progress
 
+    from ggstab.config.baseline import Baseline
+    from ggstab.output.io.commit import OutputSet
     from ggstab.sweep.run import Executor
+    from ggstab.sweep.spec import SweepSpec
+    from ggstab.sweep.summary import Summary
 
 
 class SummaryFormat(StrEnum):
@@ -159,29 +164,100 @@ def sweep_command(
     Exit 0 when the requirement is met (or none is set), 1 when it is not, 2 on
     bad input.
     """
+    from ggstab.output.io.commit import OutputSet
+    from ggstab.output.sweep.sweep_json import summary_text
+    from ggstab.output.sweep.sweep_report import summary_junit, summary_markdown
+
+    _check_options(
+        ctx,
+        out=out,
+        fmt=fmt,
+        chunk_size=chunk_size,
+        only=only,
+        require_all_stable=require_all_stable,
+        min_stable_fraction=min_stable_fraction,
+        baseline=baseline,
+        max_margin_drop=max_margin_drop,
+    )
+    prep = _prepare(
+        spec_path,
+        out=out,
+        fmt=fmt,
+        summary_path=summary_path,
+        junit=junit,
+        baseline=baseline,
+        require_all_stable=require_all_stable,
+        min_stable_fraction=min_stable_fraction,
+        chunk_size=chunk_size,
+        force=force,
+        only=only,
+    )
+
+    from rich.console import Console
+
+    err = Console(stderr=True, highlight=False)
+    # Every output, stdout included, is complete together or not written: the files
+    # are staged while the sweep runs and committed only after stdout has been
+    # written and flushed (a full disk or a closed pipe there discards them).
+    with OutputSet() as outputs:
+        # A cluster is started (or reached) once the inputs are known to be usable.
+        with _executor(scheduler) as executor, _progress(err, quiet) as bar:
+            doing = "simulating" if prep.spec.simulation is not None else "evaluating"
+            task = bar.add_task(f"{doing} cases", total=prep.spec.n_cases)
+
+            def advance(done: float) -> None:
+                bar.advance(task, done)
+
+            chunk = prep.chunk
+            if scheduler is not None:
+                chunk = _on_cluster(prep.spec, executor, chunk_size, err, quiet)
+            summary = _run_with_rows(prep, spec_path, out, outputs, executor, chunk, only, advance)
+            result = _result_record(summary, prep, executor, chunk, only, max_margin_drop)
+            text = summary_text(result)
+            if prep.sidecar is not None:
+                outputs.write_text(prep.sidecar, text)
+            if summary_path is not None:
+                outputs.write_text(summary_path, text)
+            if junit is not None:
+                outputs.write_text(junit, summary_junit(result))
+        if out != "-":
+            _write_summary(result, text, fmt, spec_path)
+    _step_summary(summary_markdown(result), err)
+    met = result["requirement"]["met"]
+    worse = bool(result.get("baseline", {}).get("failures"))
+    return Outcome.FINDING if met is False or worse else Outcome.DONE
+
+
+@dataclass(frozen=True)
+class _PreparedRun:
+    """A sweep whose inputs are loaded and checked, before anything is allocated."""
+
+    #: The spec, with the command line's requirement (if any) in place of its own.
+    spec: SweepSpec
+    #: The ``--baseline`` summary, or None.
+    previous: Baseline | None
+    #: The JSON summary beside a rows file, or None (no file, or a stream).
+    sidecar: str | None
+    #: Cases per chunk (a cluster may choose its own once its workers are known).
+    chunk: int
+    #: ``csv`` or ``parquet`` for a rows file (``-`` is CSV), None without --out.
+    kind: str | None
+
+
+def _check_options(
+    ctx: typer.Context,
+    *,
+    out: str | None,
+    fmt: SummaryFormat,
+    chunk_size: int | None,
+    only: int | None,
+    require_all_stable: bool,
+    min_stable_fraction: float | None,
+    baseline: str | None,
+    max_margin_drop: float | None,
+) -> None:
+    """Refuse options that contradict each other, before any file is read."""
     from ggstab.cli.options import on_command_line, refuse_unused
-    from ggstab.output.io.atomic import (
-        ChunkedStdout,
-        guard_outputs,
-        is_stream,
-        stdout_closed,
-        stdout_guard,
-        write_stdout,
-    )
-    from ggstab.output.io.commit import OutputSet, stage
-    from ggstab.output.io.rows import CsvRows, ParquetRows, row_format
-    from ggstab.output.sweep.sweep_json import summary_record, summary_text
-    from ggstab.output.sweep.sweep_report import (
-        junit_error,
-        render_summary,
-        summary_junit,
-        summary_markdown,
-    )
-    from ggstab.sweep.chunks import CaseFailed
-    from ggstab.sweep.load import load_spec
-    from ggstab.sweep.provenance import Provenance, spec_digest
-    from ggstab.sweep.run import chunk_cases, cluster_chunk, plan_chunks, run_sweep
-    from ggstab.sweep.spec import MAX_CASES, Requirement
 
     typed = on_command_line(ctx)
     refuse_unused(
@@ -196,16 +272,33 @@ def sweep_command(
         raise UsageError("give --require-all-stable or --min-stable-fraction, not both")
     if max_margin_drop is not None and baseline is None:
         raise UsageError("--max-margin-drop compares with a baseline: give --baseline")
-    try:
-        spec = load_spec(spec_path)
-    except ConfigError as exc:
-        with OutputSet() as outputs:  # the JUnit file and the annotations, together
-            if junit is not None:  # CI still gets a report that says why nothing ran
-                guard_outputs({"--junit": junit}, [spec_path])
-                outputs.write_text(junit, junit_error(str(spec_path), str(exc)))
-            if fmt is SummaryFormat.github:
-                _annotate_error(exc)
-        raise
+
+
+def _prepare(
+    spec_path: str,
+    *,
+    out: str | None,
+    fmt: SummaryFormat,
+    summary_path: str | None,
+    junit: str | None,
+    baseline: str | None,
+    require_all_stable: bool,
+    min_stable_fraction: float | None,
+    chunk_size: int | None,
+    force: bool,
+    only: int | None,
+) -> _PreparedRun:
+    """Load the spec and baseline, guard the outputs and plan the chunks.
+
+    Every check that can fail on the user's input is made here, before a cluster is
+    started, a row is allocated or an output is opened.
+    """
+    from ggstab.output.io.atomic import guard_outputs, is_stream
+    from ggstab.output.io.rows import row_format
+    from ggstab.sweep.run import chunk_cases, plan_chunks
+    from ggstab.sweep.spec import MAX_CASES, Requirement
+
+    spec = _load_spec(spec_path, junit, fmt)
     previous = None
     if baseline is not None:
         from ggstab.config.baseline import SWEEP_SCHEMA, read_baseline
@@ -248,124 +341,173 @@ def sweep_command(
         raise UsageError(f"--out {exc}") from None
     if out == "-" and fmt is not SummaryFormat.table:
         raise UsageError("--out - puts rows on stdout: write the summary with --summary")
+    return _PreparedRun(spec, previous, sidecar, chunk, kind)
 
-    from rich.console import Console
 
-    err = Console(stderr=True, highlight=False)
+def _load_spec(spec_path: str, junit: str | None, fmt: SummaryFormat) -> SweepSpec:
+    """Load the spec; when it is bad, still write --junit and the annotations, then raise."""
+    from ggstab.output.io.atomic import guard_outputs
+    from ggstab.output.io.commit import OutputSet
+    from ggstab.output.sweep.sweep_report import junit_error
+    from ggstab.sweep.load import load_spec
+
+    try:
+        return load_spec(spec_path)
+    except ConfigError as exc:
+        with OutputSet() as outputs:  # the JUnit file and the annotations, together
+            if junit is not None:  # CI still gets a report that says why nothing ran
+                guard_outputs({"--junit": junit}, [spec_path])
+                outputs.write_text(junit, junit_error(str(spec_path), str(exc)))
+            if fmt is SummaryFormat.github:
+                _annotate_error(exc)
+        raise
+
+
+def _progress(err: Console, quiet: bool) -> Progress:
+    """Make the progress bar on stderr: off with --quiet or when stderr is not a terminal."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
 
-    # Every output, stdout included, is complete together or not written: the files
-    # are staged while the sweep runs and committed only after stdout has been
-    # written and flushed (a full disk or a closed pipe there discards them).
-    with OutputSet() as outputs:
-        # A cluster is started (or reached) once the inputs are known to be usable.
-        with (
-            _executor(scheduler) as executor,
-            Progress(
-                "[progress.description]{task.description}",
-                BarColumn(),
-                MofNCompleteColumn(),
-                TimeRemainingColumn(),
-                console=err,
-                transient=True,
-                disable=quiet or not err.is_terminal,
-            ) as bar,
-        ):
-            doing = "simulating" if spec.simulation is not None else "evaluating"
-            task = bar.add_task(f"{doing} cases", total=spec.n_cases)
+    return Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeRemainingColumn(),
+        console=err,
+        transient=True,
+        disable=quiet or not err.is_terminal,
+    )
 
-            def advance(done: float) -> None:
-                bar.advance(task, done)
 
-            if scheduler is not None:
-                chunk = cluster_chunk(spec, executor.workers, chunk_size)
-                dashboard = getattr(executor, "dashboard", None)
-                if dashboard and not quiet:
-                    from ggstab.output.io.text import rich_text
+def _on_cluster(
+    spec: SweepSpec, executor: Executor, chunk_size: int | None, err: Console, quiet: bool
+) -> int:
+    """Return the cases per chunk for the cluster's workers; name its dashboard, if any."""
+    from ggstab.sweep.run import cluster_chunk
 
-                    err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
-            run = functools.partial(run_sweep, executor=executor, only=only)
+    chunk = cluster_chunk(spec, executor.workers, chunk_size)
+    dashboard = getattr(executor, "dashboard", None)
+    if dashboard and not quiet:
+        from ggstab.output.io.text import rich_text
 
-            # Every output is built while the rows are still in their temporary file, and
-            # the files are committed together: rows, sidecar, --summary and --junit are
-            # complete together or not written (the previous files stay as they were).
-            try:
-                if out is None:
-                    summary = run(spec, chunk, None, advance)
-                elif out == "-":
-                    with stdout_guard():
-                        summary = run(spec, chunk, CsvRows(ChunkedStdout()), advance)
-                elif kind == "csv":
-                    handle = outputs.open(out)
-                    summary = run(spec, chunk, CsvRows(handle), advance)
-                    stage(handle)
-                else:
-                    handle = outputs.open(out, binary=True)
-                    rows = ParquetRows(handle)
-                    try:
-                        summary = run(spec, chunk, rows, advance)
-                    except BaseException:
-                        rows.abandon()
-                        raise
-                    rows.close()
-                    stage(handle)
-            except MemoryError:
-                raise UsageError(
-                    f"{spec_path}: not enough memory for chunks of {chunk} cases; "
-                    "pass a smaller --chunk-size"
-                ) from None
-            except CaseFailed as exc:  # a bug: say how to reproduce it alone
-                exc.rerun = f"ggstab sweep {shlex.quote(spec_path)} --only {exc.case}"
-                raise
-            from ggstab import __version__
+        err.print(rich_text(f"Dask dashboard: {dashboard}"), soft_wrap=True)
+    return chunk
 
-            provenance = Provenance(
-                spec_sha256=spec_digest(spec),
-                seed=spec.seed if spec.mode == "monte-carlo" else None,
-                version=__version__,
-                cases_per_chunk=chunk,
-                chunks=len(plan_chunks(spec, chunk, only)),
-                scheduler=executor.scheduler,
-                workers=executor.workers,
-                only=only,
-            )
-            result = summary_record(summary, provenance)
-            if previous is not None:
-                from ggstab.output.ci.compare import compare_sweep
 
-                result = compare_sweep(previous, result, max_margin_drop)
-            text = summary_text(result)
-            if sidecar is not None:
-                outputs.write_text(sidecar, text)
-            if summary_path is not None:
-                outputs.write_text(summary_path, text)
-            if junit is not None:
-                outputs.write_text(junit, summary_junit(result))
-        if out != "-":
-            if fmt is SummaryFormat.json:
-                write_stdout(text)
-            elif fmt is SummaryFormat.markdown:
-                write_stdout(summary_markdown(result))
-            elif fmt is SummaryFormat.github:
-                import os
+def _run_with_rows(
+    prep: _PreparedRun,
+    spec_path: str,
+    out: str | None,
+    outputs: OutputSet,
+    executor: Executor,
+    chunk: int,
+    only: int | None,
+    advance: Callable[[float], None],
+) -> Summary:
+    """Run the sweep, its rows going to no sink, stdout, or a staged CSV or Parquet file.
 
-                from ggstab.config.locate import locate_file
-                from ggstab.output.ci.github import sweep_annotations
+    A rows file is staged in ``outputs`` and committed with the other outputs, so
+    rows, sidecar, --summary and --junit are complete together or not written (the
+    previous files stay as they were).
+    """
+    from ggstab.output.io.atomic import ChunkedStdout, stdout_guard
+    from ggstab.output.io.commit import stage
+    from ggstab.output.io.rows import CsvRows, ParquetRows
+    from ggstab.sweep.chunks import CaseFailed
+    from ggstab.sweep.run import run_sweep
 
-                annotations = sweep_annotations(
-                    result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
-                )
-                if annotations:
-                    write_stdout(annotations)
-            else:
-                with stdout_guard():
-                    console = Console()
-                    console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
-                    render_summary(result, console)
-    _step_summary(summary_markdown(result), err)
-    met = result["requirement"]["met"]
-    worse = bool(result.get("baseline", {}).get("failures"))
-    return Outcome.FINDING if met is False or worse else Outcome.DONE
+    spec = prep.spec
+    run = functools.partial(run_sweep, executor=executor, only=only)
+    try:
+        if out is None:
+            return run(spec, chunk, None, advance)
+        if out == "-":
+            with stdout_guard():
+                return run(spec, chunk, CsvRows(ChunkedStdout()), advance)
+        if prep.kind == "csv":
+            handle = outputs.open(out)
+            summary = run(spec, chunk, CsvRows(handle), advance)
+            stage(handle)
+            return summary
+        handle = outputs.open(out, binary=True)
+        rows = ParquetRows(handle)
+        try:
+            summary = run(spec, chunk, rows, advance)
+        except BaseException:
+            rows.abandon()
+            raise
+        rows.close()
+        stage(handle)
+        return summary
+    except MemoryError:
+        raise UsageError(
+            f"{spec_path}: not enough memory for chunks of {chunk} cases; "
+            "pass a smaller --chunk-size"
+        ) from None
+    except CaseFailed as exc:  # a bug: say how to reproduce it alone
+        exc.rerun = f"ggstab sweep {shlex.quote(spec_path)} --only {exc.case}"
+        raise
+
+
+def _result_record(
+    summary: Summary,
+    prep: _PreparedRun,
+    executor: Executor,
+    chunk: int,
+    only: int | None,
+    max_margin_drop: float | None,
+) -> dict[str, Any]:
+    """Build the summary record: the results, how they were run, the baseline comparison."""
+    from ggstab import __version__
+    from ggstab.output.sweep.sweep_json import summary_record
+    from ggstab.sweep.provenance import Provenance, spec_digest
+    from ggstab.sweep.run import plan_chunks
+
+    spec = prep.spec
+    provenance = Provenance(
+        spec_sha256=spec_digest(spec),
+        seed=spec.seed if spec.mode == "monte-carlo" else None,
+        version=__version__,
+        cases_per_chunk=chunk,
+        chunks=len(plan_chunks(spec, chunk, only)),
+        scheduler=executor.scheduler,
+        workers=executor.workers,
+        only=only,
+    )
+    result = summary_record(summary, provenance)
+    if prep.previous is not None:
+        from ggstab.output.ci.compare import compare_sweep
+
+        result = compare_sweep(prep.previous, result, max_margin_drop)
+    return result
+
+
+def _write_summary(result: dict[str, Any], text: str, fmt: SummaryFormat, spec_path: str) -> None:
+    """Write the summary to stdout as JSON (``text``), Markdown, annotations or a table."""
+    from ggstab.output.io.atomic import stdout_closed, stdout_guard, write_stdout
+    from ggstab.output.sweep.sweep_report import render_summary, summary_markdown
+
+    if fmt is SummaryFormat.json:
+        write_stdout(text)
+    elif fmt is SummaryFormat.markdown:
+        write_stdout(summary_markdown(result))
+    elif fmt is SummaryFormat.github:
+        import os
+
+        from ggstab.config.locate import locate_file
+        from ggstab.output.ci.github import sweep_annotations
+
+        annotations = sweep_annotations(
+            result, locate_file(spec_path), workspace=os.environ.get("GITHUB_WORKSPACE")
+        )
+        if annotations:
+            write_stdout(annotations)
+    else:
+        from rich.console import Console
+
+        with stdout_guard():
+            console = Console()
+            console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
+            render_summary(result, console)
 
 
 def _annotate_error(exc: ConfigError) -> None:
