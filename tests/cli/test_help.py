@@ -21,6 +21,9 @@ from ggstab.cli import app
 
 COMMANDS = ["", "check", "map", "sweep", "simulate"]
 
+# One worker renders the help once (five subprocesses) for the whole module.
+pytestmark = pytest.mark.xdist_group("help")
+
 
 def _rendered(command: str) -> str:
     env = {**os.environ, "COLUMNS": "2000", "TERMINAL_WIDTH": "2000", "NO_COLOR": "1"}

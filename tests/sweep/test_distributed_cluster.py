@@ -31,6 +31,10 @@ from ggstab.sweep.summary import Summary
 
 distributed = pytest.importorskip("distributed")
 
+# Under pytest-xdist (--dist loadgroup) the module runs on one worker: one cluster, not
+# one per worker competing for the same cores.
+pytestmark = pytest.mark.xdist_group("dask-cluster")
+
 from ggstab.sweep.distributed import DaskExecutor, dask_executor  # noqa: E402
 
 SHIPPED = sorted(REPO.glob("configs/sweeps/*.toml"))
