@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from helpers import PSIAKI, write
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from ggstab.assess import analyze
@@ -187,6 +187,9 @@ def test_check_and_sweep_agree_on_full_tensors(tmp_path_factory, abc, angles) ->
     _compare(a, cols)
 
 
+# 30 examples, not the profile's 100 (200 in CI): each builds a damped gyrostat's margin
+# twice (check and sweep), about 0.4 s; 30 still draw most of the 16 wheel-ring pairs.
+@settings(max_examples=30)
 @given(
     abc=second_moments,
     att=attitudes,

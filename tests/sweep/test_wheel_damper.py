@@ -107,9 +107,11 @@ def test_a_swept_damping_reaches_the_verdict_and_zero_damping_is_the_rigid_one(
 
 
 def test_rows_are_identical_for_any_chunk_size(tmp_path: Path) -> None:
+    # 4 x 4 = 16 cases, on both sides of the wheel's threshold (h = 0.053 N m s) and with
+    # an invalid ring (102 kg m^2): chunks of 1, and of 5 with a last chunk of one case.
     spec = _spec(
         tmp_path,
-        _param("wheel.momentum_N_m_s", "range = { start = -0.2, stop = 0.3, num = 9 }")
+        _param("wheel.momentum_N_m_s", "range = { start = -0.2, stop = 0.3, num = 4 }")
         + _param("damper.yaw-ring.inertia_kg_m2", "values = [1.0, 5.0, 101.0, 102.0]"),
     )
     rows = _rows(spec)
@@ -133,7 +135,9 @@ def test_invalid_variants_are_data_not_errors(tmp_path: Path) -> None:
         'distribution = "normal"\nmean = 0.001\nstd = 0.002\n',
     )
     text = mc.read_text(encoding="utf-8")
-    text = text.replace('mode = "grid"', 'mode = "monte-carlo"\nsamples = 400\nseed = 3')
+    # 40 draws (each a damped gyrostat's margin search, the sweep's dearest case): about
+    # 12 negative and 28 not, each row's valid flag checked against its own draw.
+    text = text.replace('mode = "grid"', 'mode = "monte-carlo"\nsamples = 40\nseed = 3')
     mc.write_text(text, encoding="utf-8")
     rows = list(csv_rows(_rows(mc)))
     negative = [float(r["damper.yaw-ring.damping_N_m_s"]) < 0.0 for r in rows]
