@@ -187,6 +187,7 @@ def test_check_and_sweep_agree_on_full_tensors(tmp_path_factory, abc, angles) ->
     _compare(a, cols)
 
 
+@pytest.mark.slow
 # 30 examples, not the profile's 100 (200 in CI): each builds a damped gyrostat's margin
 # twice (check and sweep), about 0.4 s; 30 still draw most of the 16 wheel-ring pairs.
 @settings(max_examples=30)

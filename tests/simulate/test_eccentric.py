@@ -40,6 +40,7 @@ def test_a_start_on_the_forced_libration_reproduces_checks_amplitude(
     assert r["frequencies_over_omega"] is None  # forced, not a free libration
 
 
+@pytest.mark.slow
 def test_a_body_in_the_parametric_band_grows_as_floquet_says(
     capsys: pytest.CaptureFixture[str],
 ) -> None:

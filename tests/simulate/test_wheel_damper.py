@@ -85,6 +85,7 @@ def _linear_growth(moments, ring, wheel_over_omega: float) -> float:
     return float(np.max(np.linalg.eigvals(a[np.ix_(keep, keep)]).real))
 
 
+@pytest.mark.slow  # the growth fit of a 2000-sample record: 10-25 s
 def test_a_damped_debra_delp_body_grows_at_the_linear_rate() -> None:
     linear = _linear_growth(DEBRA_DELP, YAW_RING, 0.0)
     assert linear > 0.005
@@ -103,6 +104,7 @@ def test_a_damped_debra_delp_body_grows_at_the_linear_rate() -> None:
     assert "Measured growth rate" in sim.explanation
 
 
+@pytest.mark.slow  # the growth fit of a 2000-sample record: 10-25 s
 def test_a_pitch_wheel_above_the_threshold_makes_it_decay() -> None:
     i1, i2, i3 = DEBRA_DELP
     threshold = max(4 * (i3 - i2), i1 - i2)
@@ -144,6 +146,7 @@ def test_pitch_excited_keeps_the_undamped_pitch_mode_in_the_rate() -> None:
     assert sim.growth_over_omega is not None and abs(sim.growth_over_omega) < 1e-3
 
 
+@pytest.mark.slow  # the growth fit of a 2000-sample record: 10-25 s
 def test_without_wheel_or_dampers_the_simulation_is_bit_for_bit_the_rigid_one() -> None:
     settings = _settings(orbits=5, angles=(0.01, 0.02, 0.015))
     rigid = _case(DEBRA_DELP)
@@ -202,6 +205,7 @@ def test_a_ring_heavier_than_its_axis_is_refused() -> None:
         plan(_case(DEBRA_DELP, (2, 200.0, 1.0)), SimulationSettings(orbits=1))
 
 
+@pytest.mark.slow  # the growth fit of a 2000-sample record: 10-25 s
 def test_dampers_on_several_axes_batch_by_axes() -> None:
     settings = _settings(orbits=2)
     cases = [_case(DEBRA_DELP, YAW_RING), _case(LAGRANGE, ROLL_RING), _case(DEBRA_DELP, YAW_RING)]

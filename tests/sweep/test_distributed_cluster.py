@@ -33,7 +33,7 @@ distributed = pytest.importorskip("distributed")
 
 # Under pytest-xdist (--dist loadgroup) the module runs on one worker: one cluster, not
 # one per worker competing for the same cores.
-pytestmark = pytest.mark.xdist_group("dask-cluster")
+pytestmark = [pytest.mark.xdist_group("dask-cluster"), pytest.mark.slow]
 
 from ggstab.sweep.distributed import DaskExecutor, dask_executor  # noqa: E402
 

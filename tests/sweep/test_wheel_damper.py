@@ -106,6 +106,7 @@ def test_a_swept_damping_reaches_the_verdict_and_zero_damping_is_the_rigid_one(
     )
 
 
+@pytest.mark.slow
 def test_rows_are_identical_for_any_chunk_size(tmp_path: Path) -> None:
     # 4 x 4 = 16 cases, on both sides of the wheel's threshold (h = 0.053 N m s) and with
     # an invalid ring (102 kg m^2): chunks of 1, and of 5 with a last chunk of one case.
@@ -118,6 +119,7 @@ def test_rows_are_identical_for_any_chunk_size(tmp_path: Path) -> None:
     assert _rows(spec, chunk=1) == rows == _rows(spec, chunk=5)
 
 
+@pytest.mark.slow
 def test_invalid_variants_are_data_not_errors(tmp_path: Path) -> None:
     # A ring of 102 kg m^2 about b3 leaves the platform nothing of I3 = 102: not a body.
     spec = _spec(tmp_path, _param("damper.yaw-ring.inertia_kg_m2", "values = [101.0, 102.0]"))
@@ -167,6 +169,7 @@ def test_bad_wheel_and_damper_parameters(
     assert any(message in i.message for i in info.value.issues), info.value.issues
 
 
+@pytest.mark.slow
 def test_a_simulated_wheel_sweep_agrees_with_simulate_of_the_same_config(
     tmp_path: Path,
 ) -> None:
@@ -210,6 +213,7 @@ def csv_rows(text: str) -> list[dict[str, str]]:
     return list(csv.DictReader(io.StringIO(text)))
 
 
+@pytest.mark.slow
 def test_the_shipped_wheel_rescue_spec(capsys: pytest.CaptureFixture[str]) -> None:
     spec = REPO / "configs" / "sweeps" / "wheel-rescue.toml"
     r = cli(capsys, "sweep", spec, "--format", "json")
