@@ -14,6 +14,7 @@ import argparse
 import time
 
 import numpy as np
+import recording
 
 from ggstab import classify, stability_margin
 from ggstab.core.rigid.ratios import k_pitch_from_ratios
@@ -90,4 +91,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    recording.run(main, __file__)

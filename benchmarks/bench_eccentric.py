@@ -18,6 +18,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import recording
 
 from ggstab.core.eccentric import linear_pitch, periodic_pitch, roll_yaw_floquet, steps_for
 from ggstab.core.eccentric.chart import centres
@@ -48,4 +49,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    recording.run(main, __file__)

@@ -16,6 +16,7 @@ import argparse
 import time
 
 import numpy as np
+import recording
 from scipy.integrate import solve_ivp
 
 from ggstab.numerics.dop853 import integrate
@@ -126,4 +127,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    recording.run(main, __file__)

@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import recording
 
 from ggstab import classify
 from ggstab.core.gyrostat.wheel import classify_wheel
@@ -97,4 +98,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    recording.run(main, __file__)

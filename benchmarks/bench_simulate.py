@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import os
 
+import recording
+
 # As the CLI does (ggstab.cli.run): small linear algebra, one BLAS thread.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
@@ -167,8 +169,12 @@ def accuracy() -> None:
     print(f"100 orbits at rtol {RTOL:g}: largest Jacobi drift {drift:.1e} (target 1e-9)")
 
 
-if __name__ == "__main__":
+def main() -> None:
     one_spacecraft()
     against_scipy()
     batches()
     accuracy()
+
+
+if __name__ == "__main__":
+    recording.run(main, __file__)

@@ -23,6 +23,8 @@ import tempfile
 import time
 from pathlib import Path
 
+import recording
+
 ROOT = Path(__file__).resolve().parents[1]
 GGSTAB = [
     sys.executable,
@@ -144,4 +146,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    recording.run(main, __file__)

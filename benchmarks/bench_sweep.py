@@ -18,6 +18,8 @@ import time
 from importlib.util import find_spec
 from pathlib import Path
 
+import recording
+
 from ggstab.output.io.rows import CsvRows, ParquetRows
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
@@ -200,4 +202,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    recording.run(main, __file__)
