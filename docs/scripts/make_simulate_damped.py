@@ -1,6 +1,6 @@
-"""Draw docs/simulate-damped.png: a damped DeBra–Delp body, without and with a pitch wheel.
+"""Draw docs/images/simulate-damped.png: a damped DeBra–Delp body, without and with a pitch wheel.
 
-Run from the repository root: ``python docs/make_simulate_damped.py``. The cases are
+Run from the repository root: ``python docs/scripts/make_simulate_damped.py``. The cases are
 built from the domain dataclasses (no config file), as in
 ``tests/simulate/test_wheel_damper.py``: the body (150, 99, 102) kg m² at 800 km with a
 yaw ring of J = 5 kg m², c = 5 Ω kg m²; with no wheel its libration grows, with a wheel of
@@ -50,7 +50,7 @@ def main() -> None:
     fig = trajectory_figure(
         sims, title="Ring damper on a DeBra–Delp body: grows; with a wheel: decays"
     )
-    out = Path(__file__).with_name("simulate-damped.png")
+    out = Path(__file__).resolve().parent.parent / "images" / "simulate-damped.png"
     fig.savefig(out, dpi=90)
     print(out, [s.growth_over_omega for s in sims], [s.linear_growth_over_omega for s in sims])
 
