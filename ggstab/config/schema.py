@@ -15,6 +15,7 @@ from typing import Annotated, ClassVar, Literal
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Field
 from pydantic_core import PydanticCustomError
 
+from ggstab.core.eccentric.steps import MAX_ECCENTRICITY
 from ggstab.core.limits import POSITIVE_RANGE as POSITIVE_RANGE  # the core's limits
 from ggstab.core.limits import SIGNED_MAX as SIGNED_MAX
 
@@ -85,10 +86,20 @@ class _Component(_Strict):
     #: :attr:`~ggstab.core.body.shapes.Shape.dimensions` (``size_m[1]``: an entry).
     DIMENSION_KEYS: ClassVar[tuple[str, ...]] = ()
 
-    name: Name | None = None
-    mass_kg: PositiveFinite
-    position_m: Vector3 = [0.0, 0.0, 0.0]
-    orientation_deg: Vector3 = [0.0, 0.0, 0.0]
+    name: Name | None = Field(
+        None,
+        description="The component's name, unique in the spacecraft (sweep paths use it); "
+        "default component-N",
+    )
+    mass_kg: PositiveFinite = Field(description="The component's mass")
+    position_m: Vector3 = Field(
+        [0.0, 0.0, 0.0], description="Its centre of mass in body axes b1, b2, b3"
+    )
+    orientation_deg: Vector3 = Field(
+        [0.0, 0.0, 0.0],
+        description="3-2-1 Euler angles (yaw about z, pitch about y, roll about x) of its "
+        "local frame from the body axes",
+    )
 
     def dimensions(self) -> list[float]:
         """Return the dimension values in the core's order."""
@@ -103,40 +114,40 @@ class _Component(_Strict):
 class PointComponent(_Component):
     """A point mass."""
 
-    shape: Literal["point"]
+    shape: Literal["point"] = Field(description="A point mass: no dimensions")
 
 
 class BoxComponent(_Component):
     """A solid box; ``size_m`` are its edges along its local x, y, z."""
 
     DIMENSION_KEYS = ("size_m[0]", "size_m[1]", "size_m[2]")
-    shape: Literal["box"]
-    size_m: Positive3
+    shape: Literal["box"] = Field(description="A solid box")
+    size_m: Positive3 = Field(description="Edges along its local x, y, z")
 
 
 class CylinderComponent(_Component):
     """A solid cylinder; its axis is the local z."""
 
     DIMENSION_KEYS = ("radius_m", "length_m")
-    shape: Literal["cylinder"]
-    radius_m: PositiveFinite
-    length_m: PositiveFinite
+    shape: Literal["cylinder"] = Field(description="A solid cylinder, axis along local z")
+    radius_m: PositiveFinite = Field(description="Radius")
+    length_m: PositiveFinite = Field(description="Length along its local z")
 
 
 class RodComponent(_Component):
     """A thin rod (a boom) along its local z."""
 
     DIMENSION_KEYS = ("length_m",)
-    shape: Literal["rod"]
-    length_m: PositiveFinite
+    shape: Literal["rod"] = Field(description="A thin rod (a boom) along local z")
+    length_m: PositiveFinite = Field(description="Length along its local z")
 
 
 class PlateComponent(_Component):
     """A thin rectangular plate; ``size_m`` are its edges along local x, y (normal z)."""
 
     DIMENSION_KEYS = ("size_m[0]", "size_m[1]")
-    shape: Literal["plate"]
-    size_m: Positive2
+    shape: Literal["plate"] = Field(description="A thin rectangular plate, normal local z")
+    size_m: Positive2 = Field(description="Edges along its local x, y")
 
 
 _ComponentUnion = PointComponent | BoxComponent | CylinderComponent | RodComponent | PlateComponent
@@ -159,18 +170,29 @@ SHAPE_MODELS: dict[str, type[_Component]] = {
 class SpacecraftModel(_Strict):
     """``[spacecraft]``: name and mass properties in body axes b1, b2, b3."""
 
-    name: Name | None = None
-    inertia_kg_m2: Positive3 | None = None
-    inertia_tensor_kg_m2: Annotated[list[Row3], Field(min_length=3, max_length=3)] | None = None
-    components: Annotated[list[Component], Field(min_length=1)] | None = None
+    name: Name | None = Field(None, description="Shown in reports; default the file name")
+    inertia_kg_m2: Positive3 | None = Field(
+        None,
+        description="Principal moments about b1, b2, b3; each at most the sum of the other "
+        "two (triangle inequality)",
+    )
+    inertia_tensor_kg_m2: Annotated[list[Row3], Field(min_length=3, max_length=3)] | None = Field(
+        None,
+        description="Instead: the full tensor in body axes (products of inertia with their "
+        "sign); symmetric, positive definite",
+    )
+    components: Annotated[list[Component], Field(min_length=1)] | None = Field(
+        None,
+        description="Instead: a mass model, [[spacecraft.components]] tables (below)",
+    )
 
 
 class AttitudeModel(_Strict):
     """``[attitude]``: which body axis is flown along each orbit axis."""
 
-    along_track: BodyAxis = "b1"
-    orbit_normal: BodyAxis = "b2"
-    radial: BodyAxis = "b3"
+    along_track: BodyAxis = Field("b1", description="Body axis along the velocity (roll axis)")
+    orbit_normal: BodyAxis = Field("b2", description="Body axis on the orbit normal (pitch axis)")
+    radial: BodyAxis = Field("b3", description="Body axis along the zenith (yaw axis)")
 
 
 class OrbitModel(_Strict):
@@ -180,23 +202,45 @@ class OrbitModel(_Strict):
     :data:`ECCENTRIC_SIZE_KEYS` instead of a circular size key.
     """
 
-    body: str | None = None
-    mu_km3_s2: PositiveFinite | None = None
-    body_radius_km: PositiveFinite | None = None
-    altitude_km: Finite | None = None
-    radius_km: PositiveFinite | None = None
-    period_min: PositiveFinite | None = None
-    mean_motion_rev_per_day: PositiveFinite | None = None
-    eccentricity: Finite | None = None
-    semi_major_axis_km: PositiveFinite | None = None
-    perigee_altitude_km: Finite | None = None
+    body: str | None = Field(
+        None, description="Central body: earth (the default), moon or mars, any case"
+    )
+    mu_km3_s2: PositiveFinite | None = Field(
+        None, description="Instead of body: a custom body's gravitational parameter"
+    )
+    body_radius_km: PositiveFinite | None = Field(
+        None, description="The custom body's radius (needed with an altitude)"
+    )
+    altitude_km: Finite | None = Field(
+        None, description="Circular orbit: height above the body's reference radius"
+    )
+    radius_km: PositiveFinite | None = Field(
+        None, description="Circular orbit: radius from the body's centre"
+    )
+    period_min: PositiveFinite | None = Field(None, description="Circular orbit: period")
+    mean_motion_rev_per_day: PositiveFinite | None = Field(
+        None, description="Circular orbit: mean motion (TLE units)"
+    )
+    eccentricity: Finite | None = Field(
+        None,
+        description=f"An eccentric orbit: from 0 (circular) to {MAX_ECCENTRICITY:g}, with one "
+        "of the two keys below",
+    )
+    semi_major_axis_km: PositiveFinite | None = Field(
+        None, description="Eccentric orbit: semi-major axis"
+    )
+    perigee_altitude_km: Finite | None = Field(
+        None, description="Eccentric orbit: perigee height above the body's reference radius"
+    )
 
 
 class WheelModel(_Strict):
     """``[wheel]``: a constant-momentum wheel on the body axis flown on the orbit normal."""
 
-    #: Momentum along the orbit normal, positive along the orbital angular momentum.
-    momentum_N_m_s: Finite
+    momentum_N_m_s: Finite = Field(
+        description="Constant momentum along the orbit normal, positive along the orbital "
+        "angular momentum"
+    )
 
 
 NonNegativeFinite = Annotated[
@@ -209,11 +253,15 @@ NonNegativeFinite = Annotated[
 class RingDamperModel(_Strict):
     """``[[damper]]`` with ``kind = "ring"``: a ring about a body axis, viscously coupled."""
 
-    kind: Literal["ring"]
-    name: Name | None = None
-    axis: BodyAxis
-    inertia_kg_m2: PositiveFinite
-    damping_N_m_s: NonNegativeFinite
+    kind: Literal["ring"] = Field(description="The damper's kind (a ring is the only one)")
+    name: Name | None = Field(None, description="Shown in reports; sweep paths use it")
+    axis: BodyAxis = Field(description="Body axis the ring turns about")
+    inertia_kg_m2: PositiveFinite = Field(
+        description="Axial moment of the ring, already included in the body's inertia"
+    )
+    damping_N_m_s: NonNegativeFinite = Field(
+        description="Viscous coefficient c: torque -c times the ring's spin relative to the body"
+    )
 
 
 #: Most ``[[damper]]`` tables a config may have. A spacecraft flies one to three ring
@@ -227,12 +275,18 @@ MAX_RING_DAMPERS = 16
 class ConfigModel(_Strict):
     """A whole spacecraft config file."""
 
-    schema_version: SchemaVersion = 1
-    spacecraft: SpacecraftModel
-    attitude: AttitudeModel = AttitudeModel()
-    orbit: OrbitModel | None = None
-    wheel: WheelModel | None = None
-    damper: Annotated[list[RingDamperModel], Field(max_length=MAX_RING_DAMPERS)] | None = None
+    schema_version: SchemaVersion = Field(1, description="The file format's version")
+    spacecraft: SpacecraftModel = Field(description="The spacecraft's mass properties")
+    attitude: AttitudeModel = Field(
+        AttitudeModel(), description="Which body axis is flown along each orbit axis"
+    )
+    orbit: OrbitModel | None = Field(
+        None, description="The orbit; without it, results are in units of the orbit rate"
+    )
+    wheel: WheelModel | None = Field(None, description="A constant-momentum pitch wheel")
+    damper: Annotated[list[RingDamperModel], Field(max_length=MAX_RING_DAMPERS)] | None = Field(
+        None, description="Ring dampers, [[damper]] tables"
+    )
 
 
 #: Keys of ``[orbit]`` that fix the orbit's size (exactly one must be given), each

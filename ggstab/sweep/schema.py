@@ -41,44 +41,76 @@ class _Strict(BaseModel):
 class RangeModel(_Strict):
     """``range = {start, stop, num, scale}``: evenly spaced values, both ends included."""
 
-    start: Finite
-    stop: Finite
-    num: int
-    scale: Literal["linear", "log"] = "linear"
+    start: Finite = Field(description="First value")
+    stop: Finite = Field(description="Last value (included)")
+    num: int = Field(description="How many values")
+    scale: Literal["linear", "log"] = Field(
+        "linear", description="Spacing: even steps, or even ratios (log)"
+    )
 
 
 class ParameterModel(_Strict):
     """One ``[[sweep.parameters]]`` entry."""
 
-    path: str
-    values: list[Finite] | None = None
-    range: RangeModel | None = None
-    distribution: Literal["normal", "uniform", "truncnormal"] | None = None
-    mean: Finite | None = None
-    std: Finite | None = None
-    rel_std: Finite | None = None
-    low: Finite | None = None
-    high: Finite | None = None
-    rel_half_width: Finite | None = None
+    path: str = Field(
+        description="The number of the base config it varies, e.g. "
+        "spacecraft.components.boom.length_m or spacecraft.inertia_kg_m2[0]"
+    )
+    values: list[Finite] | None = Field(None, description="grid, zip: the values, listed")
+    range: RangeModel | None = Field(
+        None, description="grid, zip: instead of values, {start, stop, num, scale}"
+    )
+    distribution: Literal["normal", "uniform", "truncnormal"] | None = Field(
+        None, description="monte-carlo: the distribution drawn from"
+    )
+    mean: Finite | None = Field(
+        None, description="normal, truncnormal: the mean; default the base value"
+    )
+    std: Finite | None = Field(None, description="normal, truncnormal: standard deviation")
+    rel_std: Finite | None = Field(
+        None, description="normal, truncnormal: instead of std, a fraction of the base value"
+    )
+    low: Finite | None = Field(
+        None, description="uniform: lower end; truncnormal: lower bound (default open)"
+    )
+    high: Finite | None = Field(
+        None, description="uniform: upper end; truncnormal: upper bound (default open)"
+    )
+    rel_half_width: Finite | None = Field(
+        None, description="uniform: instead of low and high, a fraction of the base value"
+    )
 
 
 class SweepTable(_Strict):
-    """``[sweep]``."""
+    """``[sweep]``: what is varied (the parameters) and how (the mode)."""
 
-    name: str | None = None
-    base: str | None = None
-    mode: Literal["grid", "zip", "monte-carlo"] = "grid"
-    samples: int | None = None
-    seed: int | None = None
-    parameters: Annotated[list[ParameterModel], Field(min_length=1)]
+    name: str | None = Field(None, description="Shown in reports")
+    base: str | None = Field(
+        None,
+        description="The base spacecraft config, relative to this spec (or an inline [base] "
+        "table instead)",
+    )
+    mode: Literal["grid", "zip", "monte-carlo"] = Field(
+        "grid",
+        description="Every combination (grid), the i-th value of each (zip), or random draws",
+    )
+    samples: int | None = Field(None, description="monte-carlo: the number of cases")
+    seed: int | None = Field(None, description="monte-carlo: the draws' seed; default 0")
+    parameters: Annotated[list[ParameterModel], Field(min_length=1)] = Field(
+        description="The numbers varied, [[sweep.parameters]] tables"
+    )
 
 
 class RequirementModel(_Strict):
     """``[requirement]``: what a CI run must meet."""
 
-    all_stable: bool | None = None
-    min_stable_fraction: Annotated[float, Field(ge=0.0, le=1.0)] | None = None
-    all_bounded: bool | None = None
+    all_stable: bool | None = Field(None, description="Every case must be stable")
+    min_stable_fraction: Annotated[float, Field(ge=0.0, le=1.0)] | None = Field(
+        None, description="At least this fraction of the cases must be stable"
+    )
+    all_bounded: bool | None = Field(
+        None, description="Every simulated case must stay bounded (needs [simulation])"
+    )
 
 
 class SimulationModel(_Strict):
@@ -89,19 +121,37 @@ class SimulationModel(_Strict):
     imports the simulation only for a spec that has this table.
     """
 
-    orbits: PositiveFinite = 20.0
-    angles_deg: Vector3 = [1.0, 1.0, 1.0]
-    rates_deg_s: Vector3 = [0.0, 0.0, 0.0]
-    samples_per_orbit: Annotated[int, Field(ge=1)] | None = None
-    sample_s: PositiveFinite | None = None
-    rtol: Tolerance = 1e-10
+    orbits: PositiveFinite = Field(20.0, description="Length of each run, in orbits")
+    angles_deg: Vector3 = Field(
+        [1.0, 1.0, 1.0],
+        description="Initial 3-2-1 Euler angles (yaw, pitch, roll) from the equilibrium",
+    )
+    rates_deg_s: Vector3 = Field(
+        [0.0, 0.0, 0.0],
+        description="Initial body rate relative to the orbit frame, in body components",
+    )
+    samples_per_orbit: Annotated[int, Field(ge=1)] | None = Field(
+        None, description="Output samples per orbit; default 100 (not with sample_s)"
+    )
+    sample_s: PositiveFinite | None = Field(
+        None, description="Instead: the time between output samples"
+    )
+    rtol: Tolerance = Field(1e-10, description="The integrator's relative tolerance")
 
 
 class SpecModel(_Strict):
     """A whole sweep spec file."""
 
-    schema_version: SchemaVersion = 1
-    sweep: SweepTable
-    base: dict[str, Any] | None = None
-    requirement: RequirementModel | None = None
-    simulation: SimulationModel | None = None
+    schema_version: SchemaVersion = Field(1, description="The file format's version")
+    sweep: SweepTable = Field(description="What is varied, and how")
+    base: dict[str, Any] | None = Field(
+        None,
+        description="Instead of sweep.base: the base spacecraft inline, a whole config's "
+        "tables under [base]",
+    )
+    requirement: RequirementModel | None = Field(
+        None, description="What a CI run must meet (command-line options override it)"
+    )
+    simulation: SimulationModel | None = Field(
+        None, description="Also simulate every valid case, from this start"
+    )
