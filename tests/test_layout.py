@@ -3,6 +3,8 @@
 A test module sits in the folder of the module it mainly exercises (``tests/core/rigid/``
 for ``ggstab/core/rigid/``); authorities are named ``test_against_<authority>.py``. A
 test is named after what it checks, never after the trial or review that found a bug.
+The one folder that mirrors no package is ``tests/docs/``: it tests the documentation
+(``docs/``, whose folder it mirrors, and the README and CONTRIBUTING pages).
 """
 
 from __future__ import annotations
@@ -16,6 +18,8 @@ from helpers import REPO, TESTS
 PACKAGE = REPO / "ggstab"
 #: Folders of test data, not of test modules.
 DATA = {"golden"}
+#: Folders testing a folder of the repository that is not a package (the docs site).
+NOT_PACKAGES = {"docs"}
 
 
 def _test_folders() -> list[Path]:
@@ -35,7 +39,11 @@ def test_the_test_tree_is_found() -> None:
 
 @pytest.mark.parametrize("folder", _test_folders(), ids=lambda p: str(p.relative_to(TESTS)))
 def test_every_test_folder_is_a_package_of_ggstab(folder: Path) -> None:
-    mirrored = PACKAGE / folder.relative_to(TESTS)
+    relative = folder.relative_to(TESTS)
+    if relative.parts[0] in NOT_PACKAGES:
+        assert (REPO / relative).is_dir(), f"{folder} mirrors no folder {REPO / relative}"
+        return
+    mirrored = PACKAGE / relative
     assert (mirrored / "__init__.py").is_file(), f"{folder} mirrors no package {mirrored}"
 
 
