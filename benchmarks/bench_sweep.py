@@ -1,6 +1,6 @@
 """Speed and memory of sweeps.
 
-Prints the time to evaluate 10^6 Monte Carlo cases of a principal-inertia body, of a
+Prints the time to evaluate 10^6 Monte Carlo cases (``--cases``) of a principal-inertia body, of a
 five-component mass model (bus, boom, tip mass, two solar panels) and of a body with
 a pitch wheel and a ring damper (the damped verdict: batched eigenvalues), then the
 time that writing rows adds (CSV through pyarrow's writer and through the numpy
@@ -11,6 +11,7 @@ Run: ``python benchmarks/bench_sweep.py``.
 
 from __future__ import annotations
 
+import argparse
 import subprocess
 import sys
 import tempfile
@@ -173,7 +174,9 @@ TARGET_RATIO = 2.0
 
 
 def main() -> None:
-    n = 1_000_000
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=1_000_000, help="Monte Carlo cases")
+    n = parser.parse_args().cases
     arrow = find_spec("pyarrow") is not None
     print(f"{n:.0e} Monte Carlo cases (2-core machine); rows cost = time with rows - without")
     for label, text in (

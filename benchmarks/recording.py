@@ -6,8 +6,8 @@ usual it only prints; with ``--record`` it also writes what it printed to
 its source, so a recording made by an older version of the script is detected by
 ``tests/docs/test_benchmarks.py``), its arguments, the machine, the date and the
 load average before and after, since the machine may be shared. Other arguments are
-the script's own (a smaller size for a quick recording is one of them, and shows in
-the header).
+the script's own (a smaller size for a quick recording, when the defaults take more
+than a few minutes on a shared machine): the header lists them as not the defaults.
 """
 
 from __future__ import annotations
@@ -87,11 +87,13 @@ def run(main: Callable[[], object], script_file: str) -> None:
         main()
     wall = time.perf_counter() - t
     cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+    given = " ".join(sys.argv[1:])
+    arguments = f"{given} (not the defaults)" if given else "(defaults)"
     header = [
         HEADER,
         f"script: {script.name}",
         f"script sha256: {digest(script)}",
-        f"arguments: {' '.join(sys.argv[1:]) or '(defaults)'}",
+        f"arguments: {arguments}",
         f"date: {started:%Y-%m-%d %H:%M} UTC",
         f"machine: {_cpu()}, {cpus} CPUs available, {platform.system()} {platform.machine()}",
         f"software: Python {platform.python_version()}, numpy {np.__version__}, "

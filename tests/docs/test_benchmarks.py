@@ -30,7 +30,7 @@ HEADER_LINES = [
     re.escape(recording.HEADER),
     r"script: (?P<script>bench_\w+\.py)",
     r"script sha256: (?P<sha>[0-9a-f]{64})",
-    r"arguments: .+",
+    r"arguments: (\(defaults\)|.+ \(not the defaults\))",
     r"date: \d{4}-\d\d-\d\d \d\d:\d\d UTC",
     r"machine: .+, \d+ CPUs available, .+",
     r"software: Python .+, numpy .+, ggstab .+",
@@ -88,7 +88,7 @@ def test_the_helper_records_what_the_script_prints(
     recording.run(lambda: print("figure 1.0 s\n  second line"), str(script))
     text = (tmp_path / "out" / "bench_fake.txt").read_text(encoding="utf-8")
     _check(text, script)
-    assert "arguments: --small\n" in text
+    assert "arguments: --small (not the defaults)\n" in text
     assert text.endswith("\n\nfigure 1.0 s\n  second line\n")
     assert capsys.readouterr().out.count("figure 1.0 s") == 2  # still printed
     assert sys.argv == [str(script), "--small"]  # the script's parser never sees --record
