@@ -13,11 +13,12 @@ Prints, on this machine:
 * accuracy at the default tolerance: measured frequencies at 0.1° against linear theory
   (target 1e-4 relative) and the Jacobi integral's drift over 100 orbits (target 1e-9).
 
-Run: ``python benchmarks/bench_simulate.py``.
+Run: ``python benchmarks/bench_simulate.py [--batch N]`` (the largest batch, default 10⁴).
 """
 
 from __future__ import annotations
 
+import argparse
 import os
 
 import recording
@@ -115,8 +116,8 @@ def against_scipy() -> None:
         )
 
 
-def batches() -> None:
-    for n in (1, 100, 10_000):
+def batches(largest: int) -> None:
+    for n in (1, 100, largest):
         model = AttitudeModel.from_principal(_bodies(n))
         y0, tau = _start(n), _tau(n)
         t = _best(lambda m=model, y=y0, s=tau: integrate(m, y, s, rtol=RTOL, atol=RTOL), 1)
@@ -124,7 +125,7 @@ def batches() -> None:
             f"batch of {n:>6}: integration {t:7.2f} s, "
             f"{t / (n * ORBITS) * 1e3:.4f} ms per spacecraft-orbit"
         )
-    n = 10_000
+    n = largest
     bodies = _bodies(n)
     i1, i2, i3 = bodies.T
     chunk = MAX_SAMPLE_POINTS // (ORBITS * SAMPLES + 1)
@@ -144,8 +145,8 @@ def batches() -> None:
         )
     total = time.perf_counter() - t0
     print(
-        f"10^4 spacecraft x {ORBITS} orbits through simulate_batch in chunks of {chunk}: "
-        f"{total:.1f} s (target: within 60 s)"
+        f"{n} spacecraft x {ORBITS} orbits through simulate_batch in chunks of {chunk}: "
+        f"{total:.1f} s (target: within {60 * n / 10_000:g} s, 60 s per 10^4)"
     )
 
 
@@ -170,9 +171,12 @@ def accuracy() -> None:
 
 
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--batch", type=int, default=10_000, help="the largest batch")
+    largest = parser.parse_args().batch
     one_spacecraft()
     against_scipy()
-    batches()
+    batches(largest)
     accuracy()
 
 
