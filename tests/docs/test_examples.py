@@ -20,8 +20,9 @@ The format (also in docs/development.md):
   ggstab's loader: it must be valid. Comment lines at its top may say ``# fragment``
   (a partial table shown for explanation: not loaded), ``# invalid`` (must be refused
   by the loader) or ``# file: NAME`` (also written as NAME into the folder of every
-  console and pycon block after it on the same page; a spec's relative ``base`` is
-  resolved from there).
+  console and pycon block after it on the same page). It is loaded from NAME, or else
+  from ``configs/sweeps/example.toml`` for a spec (a relative ``base`` is found as from
+  a shipped spec: ``"../cubesat-boom.toml"``) and ``example.toml`` for a config.
 * Other fences (``bash``, ``text``, ``yaml``, ...) are not run.
 
 Each example is a test with the id ``page:line`` (the line of its opening fence). The
@@ -56,6 +57,10 @@ FENCE = re.compile(r"^(?P<indent>[ \t]*)(?P<fence>`{3,}|~{3,})[ \t]*\{?\.?(?P<la
 EXIT = re.compile(r"#\s*exit\s+(\d+)\s*$")
 SHELL = re.compile(r"[|<>;&`]|\$\(")
 RUN = {"console", "pycon", "toml"}
+#: Where a TOML block without ``# file:`` is written: a spec beside the shipped ones
+#: (so ``base = "../cubesat-boom.toml"`` is found), a config at the top.
+SPEC_FILE = "configs/sweeps/example.toml"
+CONFIG_FILE = "example.toml"
 
 
 @dataclass
@@ -295,7 +300,7 @@ def run_pycon(block: Block, tmp: Path, monkeypatch: pytest.MonkeyPatch) -> None:
         pytest.fail(f"{block.id}: doctest failed\n{report.getvalue()}", pytrace=False)
 
 
-def run_toml(block: Block, tmp: Path) -> None:
+def run_toml(block: Block, tmp: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Load a TOML block with ggstab's config or spec loader."""
     from ggstab.config.load import load_case
     from ggstab.errors import GgstabError
@@ -305,17 +310,20 @@ def run_toml(block: Block, tmp: Path) -> None:
     if "fragment" in marks:
         return
     cwd = _folder(tmp, block)
+    monkeypatch.chdir(cwd)  # messages name the file as the page would
     data = tomllib.loads(block.text)
-    path = cwd / marks.get("file", "spec.toml" if "sweep" in data else "example.toml")
+    spec = "sweep" in data
+    path = Path(marks.get("file", SPEC_FILE if spec else CONFIG_FILE))
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(block.text, encoding="utf-8")
+    refused = None
     try:
-        (load_spec if "sweep" in data else load_case)(path)
+        (load_spec if spec else load_case)(path)
     except GgstabError as exc:
-        if "invalid" not in marks:
-            pytest.fail(f"{block.id}: not a valid config or spec:\n{exc}", pytrace=False)
-        return
-    if "invalid" in marks:
+        refused = str(exc)
+    if refused is not None and "invalid" not in marks:
+        pytest.fail(f"{block.id}: not a valid config or spec:\n{refused}", pytrace=False)
+    if refused is None and "invalid" in marks:
         pytest.fail(f"{block.id}: marked '# invalid' but loads", pytrace=False)
 
 
@@ -326,7 +334,7 @@ def run_block(block: Block, tmp: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     elif block.lang == "pycon":
         run_pycon(block, tmp, monkeypatch)
     else:
-        run_toml(block, tmp)
+        run_toml(block, tmp, monkeypatch)
 
 
 # ---------------------------------------------------------------- the tests
