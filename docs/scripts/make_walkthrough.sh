@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Draws the README's and the tutorial's walk-through pictures (the boom CubeSat) into
+# docs/images/, with the same commands the walk-through shows. Run from the repo root.
+set -euo pipefail
+out=docs/images
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+ggstab map -o "$out/cubesat-boom-map.png" -s configs/cubesat-boom.toml --orientations -q
+ggstab sweep configs/sweeps/boom-length.toml -o "$tmp/boom.csv" -q > /dev/null
+ggstab map -o "$out/cubesat-boom-sweep.png" --overlay "$tmp/boom.csv" -s configs/cubesat-boom.toml -q
+ggstab simulate configs/cubesat-boom.toml --plot "$out/cubesat-boom-simulate.png" -q > /dev/null
