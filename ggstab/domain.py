@@ -2,7 +2,7 @@
 
 Built by :mod:`ggstab.config` after validation; frozen dataclasses of numbers and
 arrays, so nothing past the input edge reads a validation model or a raw mapping.
-Axis conventions are the README's Conventions: orbit axes o1 along-track, o2 orbit
+Axis conventions are docs/theory.md, Conventions: orbit axes o1 along-track, o2 orbit
 normal, o3 radial; body axes b1, b2, b3.
 """
 

@@ -14,7 +14,7 @@ adds the prose); a sweep builds one batch per chunk. Every case of a batch is co
 elementwise (the RK4 Floquet integrations in lock-step, LAPACK per matrix), so a case's
 row is the same bits whatever batch it is in.
 
-The rules (README, Conventions; Hughes, *Spacecraft Attitude Dynamics*, 1986, §9.3):
+The rules (docs/theory.md, Conventions; Hughes, *Spacecraft Attitude Dynamics*, 1986, §9.3):
 
 - a body that is not a rigid body (:func:`~ggstab.core.body.physical.is_rigid_body`),
   an orbit that is not usable, rings that do not fit or are locked, and a wheel or

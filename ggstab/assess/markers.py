@@ -4,7 +4,7 @@ A marker is a spacecraft's point on the (k_Y, k_R) plane and its verdict; with a
 map (``--wheel-momentum-ratio H``) every cell is classified with that wheel, so a point
 is judged with the map's wheel too (k_R and k_Y fix I1 : I2 : I3, hence the cell's
 body is the point's body), not with its own configuration. The wheel chart
-(``--plane wheel``) draws the wheel momentum ratio H = h / (I2 Ω) (README, "Pitch
+(``--plane wheel``) draws the wheel momentum ratio H = h / (I2 Ω) (docs/commands/map.md, "Pitch
 wheels and dampers"), whose scale to the momentum h is I2 Ω.
 """
 

@@ -9,7 +9,7 @@ SI inside: metres, seconds, radians. The orbit rate is
 .. math:: \Omega = \sqrt{\mu / R^3}
 
 (Kepler's third law for a circular orbit of radius R about a body of
-gravitational parameter mu). Constants are those of the README's Conventions.
+gravitational parameter mu). Constants are those of docs/theory.md, Conventions.
 :func:`circular_orbit` is the one resolver: ``check`` calls it for one orbit,
 ``sweep`` for a batch.
 """

@@ -1,6 +1,6 @@
 """Rasterize the k-plane: region codes and condition values on a grid of cells.
 
-The grid follows the textbook picture (the README's map section): k_Y horizontal
+The grid follows the textbook picture (docs/commands/map.md): k_Y horizontal
 (columns), k_R vertical (rows, increasing upward when drawn with ``origin="lower"``). Each cell is
 classified at its centre by the closed-form classifier, so a raster is exactly
 reproducible and cells never blend.

@@ -5,7 +5,7 @@ how large may it be? Boundedness is not monotone in the initial angle: near a
 separatrix, or where a large libration's amplitude-dependent frequency meets a
 resonance, the motion can tumble from one angle and stay bounded from a larger one
 (Psiaki's body tumbles from about 15° of pitch and is bounded again from about 27°;
-README, "Capture analysis"). So the search does not bisect one bracket:
+docs/commands/simulate.md, Capture). So the search does not bisect one bracket:
 
 1. **Scan.** :data:`SCAN_POINTS` angles evenly over [0°, :data:`MAX_ANGLE_DEG`] are
    simulated as one vectorized batch (with the other angles and the rates as started).
@@ -17,7 +17,7 @@ README, "Capture analysis"). So the search does not bisect one bracket:
 
 The result is the bounded set as intervals of sampled angles, each end within
 :data:`RESOLUTION_DEG` of the sampled angle beyond it, and the first transition from
-0°, which is the capture angle the README reports. Features of the bounded set
+0°, which is the capture angle simulate reports. Features of the bounded set
 narrower than the scan's spacing (0.9°) can be missed: a scan is a sample, not a proof.
 
 A run the integrator stopped on its step budget decides nothing (a resource limit,

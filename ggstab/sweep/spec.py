@@ -1,7 +1,7 @@
 """A sweep, validated: a base spacecraft, the parameters to vary, and a requirement.
 
 Frozen domain objects built by :mod:`ggstab.sweep.load`; evaluation reads these only.
-The spec file's format is in :mod:`ggstab.sweep.schema` and the README.
+The spec file's format is in :mod:`ggstab.sweep.schema` and docs/commands/sweep.md.
 """
 
 from __future__ import annotations

@@ -99,7 +99,7 @@ def test_json_is_one_valid_document(capsys: pytest.CaptureFixture[str], tmp_path
     assert len(first["roots_over_omega"]) == 6
     assert all(len(pair) == 2 for pair in first["roots_over_omega"])
     assert first["omega_rad_s"] == pytest.approx(1e-3, rel=1e-12)
-    # Psiaki's published pitch eigenvalue [rad/s] (the README's Conventions)
+    # Psiaki's published pitch eigenvalue [rad/s] (docs/theory.md, Conventions)
     assert first["roots_rad_s"][0][1] == pytest.approx(0.001430193883868, rel=1e-12)
     assert first["modes"][0]["period_s"] == pytest.approx(2 * math.pi / 0.001430193883868)
     assert first["recommended_orientation"]["orbit_normal"] == "b2"
@@ -144,7 +144,7 @@ def test_every_shipped_config(capsys: pytest.CaptureFixture[str]) -> None:
         "shuttle": "unstable-pitch-roll-yaw-divergent",
     }
     assert {k: by_name[k]["region_detail"] for k in expected} == expected
-    # The textbook Shuttle answer (the README's check example): cargo bay (b3) on the
+    # The textbook Shuttle answer (docs/commands/check.md's example): cargo bay (b3) on the
     # orbit normal, wings (b2) along-track, nose (b1) radial.
     best = by_name["shuttle"]["recommended_orientation"]
     assert (best["along_track"], best["orbit_normal"], best["radial"]) == ("b2", "b3", "b1")

@@ -44,7 +44,7 @@ altitude_km = 500
     assert case.spacecraft.attitude == (0, 1, 2)
     assert case.orbit is not None
     assert case.orbit.body == "Earth"
-    # [m], from R_Earth = 6378.1363 km (the README's Conventions) plus 500 km
+    # [m], from R_Earth = 6378.1363 km (docs/theory.md, Conventions) plus 500 km
     assert case.orbit.radius_m == pytest.approx(6878.1363e3, rel=1e-15)
     assert case.orbit.altitude_m == pytest.approx(500e3, rel=1e-12)
     mu = 398600.4418e9  # [m^3/s^2]

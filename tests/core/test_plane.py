@@ -17,7 +17,7 @@ from ggstab.core.rigid.geometry import (
     boundary_curves,
 )
 
-# The README's Conventions: DeBra–Delp area ≈ 0.079465 (6 significant digits).
+# The Conventions of docs/theory.md: DeBra–Delp area ≈ 0.079465 (6 significant digits).
 DEBRA_DELP_AREA = 0.079465
 
 
@@ -34,7 +34,7 @@ def test_region_areas_match_exact_values() -> None:
     assert region_area(grid, codes, Region.DEBRA_DELP) == pytest.approx(
         DEBRA_DELP_AREA, abs=2.5e-3
     )
-    # A zoom on the sliver gives the area to the 6 digits the README's Conventions quote: cells of
+    # A zoom on the sliver gives the area to the 6 digits docs/theory.md quotes: cells of
     # 5e-5 x 3e-4 along a 2.3-long boundary err by < 1e-4 (and cancel on average).
     zoom = Grid((-0.15, 0.0), (-1.0, 0.0), 3000, 3000)
     assert region_area(zoom, rasterize(zoom), Region.DEBRA_DELP) == pytest.approx(

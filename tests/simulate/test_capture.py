@@ -105,7 +105,7 @@ def test_psiaki_pitch_capture_is_not_an_interval(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     # Psiaki's body tumbles from about 15° of pitch (a combination resonance of its
-    # roll-yaw and pitch frequencies: README, "Capture analysis") and is bounded
+    # roll-yaw and pitch frequencies: docs/commands/simulate.md, Capture) and is bounded
     # again at 89°: trying 0° and 89° first and stopping said "bounded up to 89°".
     path = write(tmp_path, "psiaki.toml", PSIAKI)
     r = cli(capsys, "simulate", path, "--capture", "pitch", "-f", "json")

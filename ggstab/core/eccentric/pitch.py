@@ -2,7 +2,7 @@ r"""Planar pitch in an eccentric orbit: the linear equation about θ = 0.
 
 With the true anomaly ν as the independent variable, the planar pitch angle θ of
 a rigid body whose principal axes are on the orbit axes obeys (Beletskii 1966;
-Modi and Brereton 1969, AIAA J. 7(7); the README's eccentric-orbit section)
+Modi and Brereton 1969, AIAA J. 7(7); docs/eccentric.md)
 
 .. math::
 

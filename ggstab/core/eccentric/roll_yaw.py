@@ -26,7 +26,7 @@ multiplied by ρ:
     \rho\psi'' - 2e\sin\nu\,\psi' - (1-k_R)\rho\,\phi' + 2e\sin\nu\,\phi
         + k_R\,\rho\,\psi = 0
 
-At e = 0 these are the circular-orbit equations of the README's Conventions. The
+At e = 0 these are the circular-orbit equations of docs/theory.md, Conventions. The
 monodromy over ν ∈ [0, 2π] is 4×4 with determinant 1 (the system's trace is
 −4ρ'/ρ, which integrates to zero over an orbit); the motion is stable when every
 multiplier has |λ| <= 1 + ``MULTIPLIER_TOL`` and no two coincide (a double

@@ -1,6 +1,6 @@
 """Attitude of the body frame B relative to the orbit frame O: Euler parameters and angles.
 
-Conventions (README, Conventions; Schaub and Junkins, *Analytical Mechanics of Space
+Conventions (docs/theory.md, Conventions; Schaub and Junkins, *Analytical Mechanics of Space
 Systems*, 4th ed., ch. 3):
 
 * Euler parameters (a quaternion, scalar first) ``q = (q0, q1, q2, q3)`` of B relative

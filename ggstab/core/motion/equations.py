@@ -1,6 +1,6 @@
 """Nonlinear attitude equations of motion of a batch of spacecraft (wheel and rings too).
 
-Model (README, Conventions and "Simulation"; Schaub and Junkins, *Analytical Mechanics
+Model (docs/theory.md, Conventions and Nonlinear motion; Schaub and Junkins, *Analytical Mechanics
 of Space Systems*, 4th ed., eqs. 4.34 and 3.104; Hughes, *Spacecraft Attitude
 Dynamics*, ch. 8):
 

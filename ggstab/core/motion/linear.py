@@ -2,7 +2,7 @@
 
 With angles in the order of the 3-2-1 set as reported, ``x = (ψ, θ, φ, ψ', θ', φ')``
 (yaw, pitch, roll and their rates; τ = Ω t, so rates are over Ω), the inertia-form
-equations of the README's Conventions divided by the moment of each axis give
+equations of docs/theory.md, Conventions divided by the moment of each axis give
 
     ψ'' = (1 − k_R) φ' − k_R ψ
     θ'' = −3 k_P θ

@@ -1,6 +1,6 @@
 r"""The closed-form linear stability conditions of the gravity-gradient equilibrium.
 
-Linearized about the orbit frame (the README's Conventions), pitch decouples,
+Linearized about the orbit frame (docs/theory.md, Conventions), pitch decouples,
 
 .. math:: \ddot\theta + 3\Omega^2 k_P\,\theta = 0,
 

@@ -1,7 +1,7 @@
 """Exact geometry of the two stable regions in the (k_Y, k_R) plane.
 
 Coordinates are ``(x, y) = (k_Y, k_R)``: k_Y horizontal, k_R vertical, as on the
-classic picture. Vertices are the exact algebraic values of the README's Conventions.
+classic picture. Vertices are the exact algebraic values of docs/theory.md, Conventions.
 
 Lagrange: ``0 < k_R < k_Y < 1``, the triangle (0, 0), (1, 0), (1, 1) of area 1/2.
 

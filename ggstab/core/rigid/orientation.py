@@ -3,7 +3,7 @@
 Every relative equilibrium has the principal axes on the orbit axes; there are six
 ways to assign three principal axes to (roll, pitch, yaw) = (along-track, orbit
 normal, radial). Sign flips do not change stability. This module classifies all
-six and picks the one to fly (the README's ``check`` section works the Shuttle example).
+six and picks the one to fly (docs/commands/check.md works the Shuttle example).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 r"""Inertia ratios k_R, k_Y, k_P and the bodies they describe.
 
-Convention (Schaub and Junkins' naming, the README's Conventions): I1, I2, I3 are
+Convention (Schaub and Junkins' naming, docs/theory.md, Conventions): I1, I2, I3 are
 the principal moments about the body axes that point along-track (roll axis, o1),
 along the orbit normal (pitch axis, o2) and along the local vertical (yaw axis, o3).
 
@@ -41,7 +41,7 @@ def k_ratios(i1: ArrayLike, i2: ArrayLike, i3: ArrayLike) -> tuple[FloatArray, F
     Notes
     -----
     Schaub and Junkins, *Analytical Mechanics of Space Systems* (4th ed., AIAA,
-    2018), gravity-gradient stabilization; the README's Conventions.
+    2018), gravity-gradient stabilization; docs/theory.md, Conventions.
 
     Examples
     --------

@@ -1,7 +1,7 @@
 """Characteristic roots of the linearized attitude motion, and what they mean.
 
 All roots are in units of the orbit rate Omega (multiply by Omega in rad/s for
-dimensional values). From the README's Conventions:
+dimensional values). From docs/theory.md, Conventions:
 
 * pitch: ``lambda**2 = -3 k_P``;
 * roll–yaw: ``lambda**2 = (-b1 ± sqrt(b1**2 - 4 b0)) / 2``.
@@ -169,7 +169,7 @@ def mode_summary(k_R: ArrayLike, k_Y: ArrayLike, *, k_P: ArrayLike | None = None
     Notes
     -----
     For a stable body, pitch ``omega_p = Omega sqrt(3 k_P)`` and roll–yaw
-    ``omega**2 = Omega**2 (b1 ∓ sqrt(b1**2 - 4 b0)) / 2`` (the README's Conventions).
+    ``omega**2 = Omega**2 (b1 ∓ sqrt(b1**2 - 4 b0)) / 2`` (docs/theory.md, Conventions).
     """
     m = mode_roots(k_R, k_Y, k_P=k_P)
     return ModeSummary(frequency=np.abs(m.imag), growth_rate=np.abs(m.real))

@@ -50,7 +50,7 @@ def analysis_record(a: Analysis) -> Record:
     dict
         Fixed keys ``source``, ``name``, ``error`` (None), ``principal_inertia_kg_m2``,
         ``k_R``, ``k_Y``, ``k_P``, ``stable``, ``region``, ``failure_modes``,
-        ``roots_over_omega``, ``omega_rad_s``; and more (see the README).
+        ``roots_over_omega``, ``omega_rad_s``; and more (see docs/commands/check.md, JSON).
     """
     omega = a.omega_rad_s
     orbit = a.case.orbit

@@ -57,7 +57,7 @@ TWO_PI = 2.0 * math.pi
 LEO_OMEGA = 0.0011  # rad/s, a LEO-like orbit rate for the oracle in seconds
 
 # Test bodies (I1, I2, I3) on (roll, pitch, yaw): no zero and no equal pair.
-PSIAKI = (95.0, 110.0, 20.0)  # Lagrange; the README's published example
+PSIAKI = (95.0, 110.0, 20.0)  # Lagrange; Psiaki's published example (docs/theory.md)
 LAGRANGE = [PSIAKI, (300.0, 410.0, 170.0), (200.0, 250.0, 100.0)]
 DEBRA_DELP = [(150.0, 99.0, 102.0), (120.0, 98.0, 110.0)]
 PITCH_UNSTABLE = (40.0, 82.0, 70.0)  # I1 < I3; roll-yaw stable

@@ -160,7 +160,7 @@ def test_classification_matches_oracle(label, moments, region):
     if REGIONS[code].stable:
         assert max_re < GROWTH_TOL
         i1, i2, i3 = moments
-        # The README's Conventions: Lagrange iff I2 > I1 > I3; DeBra-Delp iff I1 > I3 > I2.
+        # docs/theory.md, Conventions: Lagrange iff I2 > I1 > I3; DeBra-Delp iff I1 > I3 > I2.
         lagrange = i2 > i1 > i3
         assert (code == Region.LAGRANGE) == lagrange
         assert (code == Region.DEBRA_DELP) == (i1 > i3 > i2)

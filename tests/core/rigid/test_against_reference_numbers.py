@@ -1,4 +1,4 @@
-"""Published and exact reference numbers (the README's Conventions), checked against the core."""
+"""Published and exact reference numbers (docs/theory.md, Conventions), checked in the core."""
 
 from __future__ import annotations
 
@@ -72,8 +72,8 @@ def test_psiaki_all_six_roots_and_oracle():
 
 # ------------------------------------------------------------- DeBra-Delp vertices
 
-DIAGONAL_VERTEX = (3.0 * math.sqrt(5.0) - 7.0) / 2.0  # the README's Conventions, k_Y = k_R
-EDGE_VERTEX = math.sqrt(6.0) - 2.5  # the README's Conventions, k_Y at k_R = -1
+DIAGONAL_VERTEX = (3.0 * math.sqrt(5.0) - 7.0) / 2.0  # docs/theory.md, Conventions, k_Y = k_R
+EDGE_VERTEX = math.sqrt(6.0) - 2.5  # docs/theory.md, Conventions, k_Y at k_R = -1
 # A condition function evaluated at an exact root in double precision: the terms are
 # O(1) (b1^2 ~ 0.34, 16 k_R k_Y ~ 0.34 here), so rounding leaves a few eps of them.
 ZERO_ATOL = 32 * EPS
@@ -191,11 +191,11 @@ def test_discriminant_curve_separates_stable_from_oscillatory():
 
 # ------------------------------------------------------------------ region areas
 
-DEBRA_DELP_AREA_PUBLISHED = 0.079465  # the README's Conventions, 6 decimals: +-5e-7
+DEBRA_DELP_AREA_PUBLISHED = 0.079465  # docs/theory.md, Conventions, 6 decimals: +-5e-7
 
 
 def _curve(k_y: float) -> float:
-    # the README's arc, written out here (not the core's function).
+    # the arc of docs/theory.md, written out here (not the core's function).
     return (2.0 - math.sqrt(3.0 * (1.0 - k_y))) ** 2 / k_y
 
 
@@ -291,7 +291,7 @@ def test_dumbbell_body_is_critical_with_sqrt3_and_2():
 
 # --------------------------------------------------------------------- orbits
 
-MU_EARTH = 398600.4418e9  # m^3/s^2, the README's Conventions
+MU_EARTH = 398600.4418e9  # m^3/s^2, docs/theory.md, Conventions
 R_EARTH = 6378.1363e3  # m
 # A few ulps of the result: sqrt, power and division each round once.
 ORBIT_RTOL = 1e-14

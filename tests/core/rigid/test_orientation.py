@@ -34,7 +34,7 @@ SHUTTLE = (1.3e6, 9.0e6, 9.4e6)
 
 
 def _lagrange_assignment(moments) -> tuple[int, int, int]:
-    # The README's Conventions: Lagrange needs I2 > I1 > I3: largest moment on pitch
+    # The Conventions of docs/theory.md: Lagrange needs I2 > I1 > I3: largest moment on pitch
     # (orbit normal), intermediate on roll (along-track), smallest on yaw (radial).
     smallest, middle, largest = (int(i) for i in np.argsort(moments))
     return (middle, largest, smallest)
@@ -125,7 +125,7 @@ def test_every_distinct_body_has_exactly_one_lagrange_assignment(m):
 def test_flat_plate_flies_normal_on_the_orbit_normal():
     # A flat plate (I2 = I1 + I3, a real body on the closed square) with its normal
     # on the orbit normal and the larger in-plane moment along-track satisfies
-    # I2 > I1 > I3 strictly: Lagrange by the README's Conventions, and the nonlinear oracle's
+    # I2 > I1 > I3 strictly: Lagrange by docs/theory.md, Conventions, and the nonlinear oracle's
     # linearization has distinct imaginary roots +-1.2247i, +-i, +-2i
     # (test_against_linearization). Its identity assignment should be recommended.
     body = (3.0, 4.0, 1.0)

@@ -101,7 +101,7 @@ def test_real_bodies_have_ratios_in_the_unit_square(m):
 
 @given(m=impossible_moments)
 def test_impossible_bodies_are_nonphysical(m):
-    # The README's Conventions: a body violating the triangle inequality does not exist. If
+    # docs/theory.md: a body violating the triangle inequality does not exist. If
     # I1 > I2 + I3 then |k_R| > 1; if I3 > I1 + I2 then |k_Y| > 1; if I2 > I1 + I3
     # both: the square |k| <= 1 catches every such body.
     k_R, k_Y = k_ratios(*m)
@@ -143,7 +143,7 @@ def test_moments_from_ratios_recovers_the_body_up_to_scale(m):
 @given(m=valid_moments)
 def test_k_pitch_identity(m):
     # k_P = (I1 - I3) / I2 from the moments must equal (k_Y - k_R) / (1 - k_R k_Y)
-    # from the ratios (the README's Conventions). 1 - k_R k_Y >= ~1/1000 here, so the ratio form
+    # from the ratios (docs/theory.md, Conventions). 1 - k_R k_Y >= ~1/1000 here, so the ratio form
     # amplifies the ratios' rounding by at most ~that.
     k_R, k_Y = k_ratios(*m)
     atol = 4.0 * _ratio_atol(m) / (1.0 - k_R * k_Y)
@@ -230,7 +230,7 @@ def test_broadcasting_mixed_shapes():
 
 # -------------------------------------------------------- critical boundaries
 
-DIAGONAL_VERTEX = (3.0 * math.sqrt(5.0) - 7.0) / 2.0  # the README's Conventions
+DIAGONAL_VERTEX = (3.0 * math.sqrt(5.0) - 7.0) / 2.0  # docs/theory.md, Conventions
 EDGE_VERTEX = math.sqrt(6.0) - 2.5
 
 ON_BOUNDARY = (
@@ -327,7 +327,7 @@ def test_margin_is_zero_on_the_boundary(k, which):
     assert stability_margin(k_R, k_Y) == 0.0
 
 
-# Brute-force distance to the region boundaries, written from the README's vertex and
+# Brute-force distance to the region boundaries, written from the vertex and
 # curve description (not from ggstab.core.rigid.geometry): each piece is sampled densely
 # and every sampled local minimum is polished by golden-section search.
 
