@@ -71,7 +71,6 @@ markdown_extensions:
   - pymdownx.arithmatex:
       generic: true
 
-# The whole plan (docs-plan.md); a page not written yet is left out by the hook.
 nav:
   - Home: index.md
   - Tutorial: tutorial.md
@@ -82,8 +81,7 @@ nav:
       - sweep: commands/sweep.md
       - simulate: commands/simulate.md
   - Eccentric orbits: eccentric.md
-  - Config files: config.md
-  - Sweep specs: sweep-spec.md
+  - Config and sweep spec files: config.md
   - Use in CI: ci.md
   - Clusters: clusters.md
   - Python API: api.md

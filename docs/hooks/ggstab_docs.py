@@ -3,18 +3,15 @@
 * The config and sweep spec references are generated from the pydantic schema
   (:mod:`reference`) into the page holding the marker ``<!-- config-reference -->`` or
   ``<!-- sweep-spec-reference -->``; without a marker anywhere, the reference is added at
-  the end of ``config.md`` (the spec's: of ``sweep-spec.md`` if it exists), and the page
-  is made if it does not exist, so a reference can never be left out.
+  the end of ``config.md`` (the spec's: of ``sweep-spec.md`` if it exists), so a
+  reference can never be left out.
 * The benchmark recordings (``docs/benchmarks/*.txt``, written by
   ``python benchmarks/bench_x.py --record``) are put into the page holding
   ``<!-- benchmark-recordings -->``, one section per script.
-* Pages named in the nav but not (yet) written are left out of it, at info level, so
-  the nav can list the whole plan while pages are written in parallel.
 """
 
 from __future__ import annotations
 
-import logging
 import sys
 from pathlib import Path
 from typing import Any
@@ -22,8 +19,6 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import reference
-
-log = logging.getLogger("mkdocs.hooks.ggstab")
 
 DOCS = Path(__file__).resolve().parent.parent
 ROOT = DOCS.parent
@@ -42,33 +37,6 @@ GENERATED = {
 }
 
 
-def _prune(items: list[Any], docs_dir: Path) -> list[Any]:
-    kept: list[Any] = []
-    for item in items:
-        title, value = next(iter(item.items())) if isinstance(item, dict) else (None, item)
-        if isinstance(value, list):
-            value = _prune(value, docs_dir)
-            if not value:
-                continue
-        elif (
-            isinstance(value, str)
-            and "://" not in value
-            and value != GENERATED[CONFIG_MARKER][1]  # made by on_files if not written
-            and not (docs_dir / value).is_file()
-        ):
-            log.info("nav: %s is not written yet; left out of the nav", value)
-            continue
-        kept.append(value if title is None else {title: value})
-    return kept
-
-
-def on_config(config: Any) -> Any:
-    """Leave pages that do not exist out of the nav."""
-    if config["nav"]:
-        config["nav"] = _prune(config["nav"], Path(config["docs_dir"]))
-    return config
-
-
 def _holder(marker: str, docs_dir: Path) -> str:
     """Return the page (relative to docs/) that holds a marker, or its default page."""
     for page in sorted(docs_dir.rglob("*.md")):
@@ -78,18 +46,6 @@ def _holder(marker: str, docs_dir: Path) -> str:
     if marker == SPEC_MARKER and not (docs_dir / default).is_file():
         return GENERATED[CONFIG_MARKER][1]
     return default
-
-
-def on_files(files: Any, config: Any) -> Any:
-    """Make the page of a generated reference whose page is not written."""
-    from mkdocs.structure.files import File
-
-    docs_dir = Path(config["docs_dir"])
-    for marker in GENERATED:
-        page = _holder(marker, docs_dir)
-        if files.get_file_from_path(page) is None:
-            files.append(File.generated(config, page, content=f"# Config files\n\n{marker}\n"))
-    return files
 
 
 def recordings() -> str:

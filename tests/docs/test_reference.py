@@ -141,23 +141,3 @@ def test_without_a_marker_the_references_are_added_to_the_config_page(tmp_path: 
     assert "## Config reference\n\n### Top level of a config" in text
     assert "## Sweep spec reference\n\n### Top level of a sweep spec" in text
     assert hook.on_page_markdown("# Other\n", _page("other.md"), config, None) == "# Other\n"
-
-
-def test_the_nav_leaves_out_pages_not_written(tmp_path: Path) -> None:
-    (tmp_path / "a.md").write_text("# A\n")
-    (tmp_path / "c").mkdir()
-    (tmp_path / "c" / "x.md").write_text("# X\n")
-    nav = [
-        {"A": "a.md"},
-        {"B": "b.md"},
-        {"C": [{"X": "c/x.md"}, {"Y": "c/y.md"}]},
-        {"D": [{"Z": "d/z.md"}]},
-        {"Config": "config.md"},  # made by the hook if not written
-        {"Site": "https://example.org"},
-    ]
-    assert hook._prune(nav, tmp_path) == [
-        {"A": "a.md"},
-        {"C": [{"X": "c/x.md"}]},
-        {"Config": "config.md"},
-        {"Site": "https://example.org"},
-    ]
