@@ -176,22 +176,32 @@ TARGET_RATIO = 2.0
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=1_000_000, help="Monte Carlo cases")
-    n = parser.parse_args().cases
+    # A damped case took about 70 ms of CPU when this was written (1000 cases of DAMPED:
+    # 67 s; its margin is a march over the k-plane): 10^6 of them take hours, so a quick
+    # run gives the damped body fewer.
+    parser.add_argument("--damped-cases", type=int, help="cases of the damped body (--cases)")
+    args = parser.parse_args()
+    n = args.cases
+    n_damped = args.damped_cases or n
     arrow = find_spec("pyarrow") is not None
     print(f"{n:.0e} Monte Carlo cases (2-core machine); rows cost = time with rows - without")
-    for label, text in (
-        ("principal moments (3 parameters)", PRINCIPAL),
-        ("5-component mass model (6 parameters)", MASS_MODEL),
-        ("wheel and ring damper (damped verdict, 2 parameters)", DAMPED),
+    for label, text, cases in (
+        ("principal moments (3 parameters)", PRINCIPAL, n),
+        ("5-component mass model (6 parameters)", MASS_MODEL, n),
+        (
+            f"wheel and ring damper (damped verdict, 2 parameters; {n_damped:.0e} cases)",
+            DAMPED,
+            n_damped,
+        ),
     ):
-        t = timed(text, n, "none")
+        t = timed(text, cases, "none")
         print(f"  {label}: {t:5.2f} s evaluated")
         for rows, name in (
             *((("csv", "CSV rows (pyarrow writer)"),) if arrow else ()),
             ("csv-numpy", "CSV rows (numpy fallback)"),
             *((("parquet", "Parquet rows"),) if arrow else ()),
         ):
-            cost = timed(text, n, rows) - t
+            cost = timed(text, cases, rows) - t
             print(
                 f"    {name:27s} {cost:6.2f} s to write, {cost / t:5.2f}x the evaluation "
                 f"(target <= {TARGET_RATIO:g}x)"
