@@ -121,7 +121,12 @@ def pitch_chart_figure(
             amp = np.degrees(2.0 * ee / np.abs(3.0 * kk - 1.0))
         style = "dashed"
         amp_label = "amplitude, first order 2e/|3k_P − 1|"
-    levels = [v for v in AMPLITUDE_LEVELS_DEG if np.nanmin(amp) < v < np.nanmax(amp)]
+    # No libration contours where k_P < 0: there the orbit is unstable whatever e
+    # (the circular orbit's pitch condition k_P > 0), so an amplitude is no design
+    # figure, and its lines would read as if that region held stable librations.
+    amp = np.where(k[np.newaxis, :] < 0.0, np.nan, amp)
+    drawn = amp[~np.isnan(amp)]
+    levels = [v for v in AMPLITUDE_LEVELS_DEG if drawn.size and drawn.min() < v < drawn.max()]
     handles: list[Any] = [
         Patch(facecolor=_STABLE, edgecolor="0.3", linewidth=0.5, label="stable (|trace| ≤ 2)"),
         Patch(facecolor=_UNSTABLE, edgecolor="0.3", linewidth=0.5, label="unstable (|trace| > 2)"),
