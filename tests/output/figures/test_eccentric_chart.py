@@ -14,7 +14,9 @@ from ggstab.output.figures.eccentric_chart import pitch_chart_figure
 def _contour_vertices(fig: Figure) -> np.ndarray:
     sets = [c for c in fig.axes[0].collections if isinstance(c, ContourSet)]
     assert sets, "no amplitude contours drawn"
-    return np.concatenate([p.vertices for c in sets for p in c.get_paths() if len(p.vertices)])
+    return np.concatenate(
+        [np.asarray(p.vertices).reshape(-1, 2) for c in sets for p in c.get_paths()]
+    )
 
 
 @pytest.fixture(scope="module")
