@@ -44,7 +44,7 @@ PITCH_CONVENTION = (
 PLANE_CONVENTION = (
     "Each cell is the body I1 : I2 : I3 = (1 − k_R) : (1 − k_R k_Y) : (1 − k_Y). Pitch about its "
     "forced periodic libration,\nroll–yaw by the Floquet multipliers of the linear "
-    "periodic-coefficient equations (README, eccentric orbits). Black: circular-orbit boundaries."
+    "periodic-coefficient equations (docs: commands/map). Black: circular-orbit boundaries."
 )
 
 _PLANE_COLOURS = {

@@ -42,7 +42,7 @@ WHEEL_CONVENTION = (
     "Cell = body I1 : I2 : I3 = (1 − k_R) : (1 − k_R k_Y) : (1 − k_Y) with a pitch wheel "
     "h = {0:g} I2 Ω (along the orbit normal).\nStable iff k_Y > k_R and "
     "b0 = K11 K33/(I1 I3) > 0, b1 = (I1 K33 + I3 K11 + g²)/(I1 I3) > 0, b1² > 4 b0 "
-    "(README, map)."
+    "(docs: commands/map)."
 )
 
 

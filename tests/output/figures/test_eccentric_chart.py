@@ -52,3 +52,17 @@ def test_the_masked_chart_keeps_its_cells(linear_chart: PitchChart) -> None:
     assert rgba.shape[:2] == (linear_chart.e.size, linear_chart.k_P.size)
     negative = linear_chart.k_P < 0
     assert np.all(rgba[:, negative] == rgba[0, 0])  # one colour: unstable everywhere there
+
+
+def test_the_eccentric_plane_footnote_cites_the_docs_page() -> None:
+    from ggstab.core.eccentric import PlaneCode
+    from ggstab.output.figures.eccentric_chart import eccentric_plane_figure
+
+    centres = np.linspace(-0.9, 0.9, 4)
+    codes = np.full((4, 4), PlaneCode.STABLE, dtype=np.int8)
+    fig = eccentric_plane_figure(
+        centres, centres, codes, 0.1, k_y_range=(-1.0, 1.0), k_r_range=(-1.0, 1.0)
+    )
+    (note,) = fig.texts
+    assert "(docs: commands/map)" in note.get_text()
+    assert "README" not in note.get_text()
