@@ -9,6 +9,7 @@ matplotlib is imported here only, and this module is imported only by ``map``.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -215,8 +216,8 @@ def region_map(
         handles += [
             Line2D([], [], linestyle="none", label=label, **style)
             for label, style in (
-                ("sweep case: stable", _TRACK_STABLE),
-                ("sweep case: not stable", _TRACK_UNSTABLE),
+                ("sweep case: stable (hollow)", _TRACK_STABLE),
+                ("sweep case: not stable (filled)", _TRACK_UNSTABLE),
             )
         ]
     legend_title = f"pitch wheel H = h/(I₂Ω) = {wheel_ratio:g}" if wheel else None
@@ -297,51 +298,104 @@ def _label_regions(ax: Any, grid: Grid, drawn: NDArray[np.int8]) -> None:
         )
 
 
+#: One style per sweep, so overlaid sweeps are told apart: a marker shape and a dark
+#: colour (Paul Tol's muted dark tones and black, legible on every region colour).
+#: Stable cases are hollow (white inside), the others filled, in the sweep's colour.
+SWEEP_COLOURS = ("black", "#332288", "#882255", "#5A3A1A", "#1F4E79")
+SWEEP_MARKERS = ("o", "s", "^", "D", "v", "P")
+#: Legend text is wrapped to this many characters a line (the legend column's width
+#: at its font size) and to at most this many lines (a pathological name is cut).
+LEGEND_WRAP = 38
+LEGEND_LINES = 3
+
+
+def sweep_style(index: int) -> tuple[str, str]:
+    """Return the (colour, marker) of the ``index``-th overlaid sweep.
+
+    The colours and markers cycle with coprime periods (5 and 6), so the first 30
+    sweeps all differ in colour or marker, and neighbours in both.
+    """
+    return SWEEP_COLOURS[index % len(SWEEP_COLOURS)], SWEEP_MARKERS[index % len(SWEEP_MARKERS)]
+
+
+def legend_text(text: str) -> str:
+    """Return user text for a legend entry: shown literally and wrapped, not cut short."""
+    lines = textwrap.wrap(
+        visible(text),
+        LEGEND_WRAP,
+        max_lines=LEGEND_LINES,
+        placeholder=" …",
+        break_on_hyphens=False,
+    )
+    return "\n".join(line.replace("$", r"\$") for line in lines)
+
+
+def _cloud_size(n: int) -> tuple[float, float]:
+    # Marker area (pt²) and opacity by the number of cases: a few hundred cases are
+    # drawn large and opaque enough to be seen, 10⁴ small and translucent so the
+    # density shows.
+    size = float(np.clip(600.0 / np.sqrt(max(n, 1)), 3.0, 14.0))
+    alpha = float(np.clip(8.0 / np.sqrt(max(n, 1)) + 0.35, 0.35, 0.9))
+    return size, alpha
+
+
 def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
     handles: list[Any] = []
-    for t in tracks:
-        name = mathtext(t.label if len(t.label) <= 20 else t.label[:19] + "…")
+    for index, t in enumerate(tracks):
+        colour, marker = sweep_style(index)
         # Over all cases of the sweep, invalid ones (not drawn) counted as not stable.
         cases = t.cases or len(t.k_y)
         stable = t.stable_cases if t.cases else int(t.stable.sum())
-        share = f"{100 * stable / cases:.0f} % of {cases} stable"
+        label = legend_text(f"{t.label}: {100 * stable / cases:.0f} % of {cases} stable")
+        faces = np.where(t.stable, "white", colour)
         if t.curve:
-            (line,) = ax.plot(
-                t.k_y, t.k_r, color="black", linewidth=1.3, zorder=4, label=f"{name}: {share}"
+            # A curve lies under every cloud (zorder 4 < 4.6): a Monte Carlo cloud
+            # is never hidden by a sweep's line drawn across it.
+            ax.plot(t.k_y, t.k_r, color=colour, linewidth=1.2, zorder=4)
+            ax.scatter(
+                t.k_y,
+                t.k_r,
+                s=16,
+                c=faces,
+                marker=marker,
+                edgecolors=colour,
+                linewidths=0.7,
+                zorder=4.2,
+                rasterized=True,
             )
-            handles.append(line)
-        colours = np.where(t.stable, "white", "black")
-        size = 9 if t.curve else 2
-        ax.scatter(
-            t.k_y,
-            t.k_r,
-            s=size,
-            c=colours,
-            edgecolors="black" if t.curve else "none",
-            linewidths=0.5,
-            zorder=4.5,
-            alpha=1.0 if t.curve else 0.5,
-            rasterized=True,
+        else:
+            size, alpha = _cloud_size(len(t.k_y))
+            ax.scatter(
+                t.k_y,
+                t.k_r,
+                s=size,
+                c=faces,
+                marker=marker,
+                edgecolors=colour,
+                linewidths=0.3,
+                zorder=4.6,
+                alpha=alpha,
+                rasterized=True,
+            )
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=colour,
+                linewidth=1.2,
+                linestyle="-" if t.curve else "none",
+                marker=marker,
+                markersize=5,
+                markerfacecolor="white",
+                markeredgecolor=colour,
+                markeredgewidth=0.8,
+                label=label,
+            )
         )
-        if not t.curve:
-            handles.append(
-                Line2D(
-                    [],
-                    [],
-                    marker="o",
-                    linestyle="none",
-                    markersize=4,
-                    # Grey: the cloud holds both the white and the black dots.
-                    markerfacecolor="0.6",
-                    markeredgecolor="black",
-                    markeredgewidth=0.5,
-                    label=f"{name}: {share}",
-                )
-            )
     return handles
 
 
-# Sweep cases: the legend entries match the drawn dots (white stable, black not).
+# Sweep cases: the legend's key to hollow (stable) and filled (not stable) cases.
 _TRACK_STABLE: dict[str, Any] = {
     "marker": "o",
     "markersize": 4,

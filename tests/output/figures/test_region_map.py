@@ -2,10 +2,18 @@
 
 from __future__ import annotations
 
+from typing import Any
+
+import numpy as np
+import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.collections import PathCollection
 from matplotlib.figure import Figure
 
 from ggstab.core.plane import Grid, rasterize
-from ggstab.output.figures.region_map import region_map
+from ggstab.output.figures.region_map import Track, region_map, sweep_style
+
+GRID = Grid.square(41)
 
 
 def _footnote(fig: Figure) -> str:
@@ -26,3 +34,86 @@ def test_the_rigid_map_footnote_states_the_convention() -> None:
     grid = Grid.square(21)
     note = _footnote(region_map(grid, rasterize(grid)))
     assert "k_R = (I2 − I1)/I3" in note and "README" not in note
+
+
+def _rendered(fig: Figure) -> Any:
+    # The Agg canvas lays the figure out as a PNG would; extents are then in pixels.
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    return fig.canvas.get_renderer()  # type: ignore[attr-defined]
+
+
+def _track(name: str, k_y: Any, k_r: Any, curve: bool) -> Track:
+    k_y, k_r = np.asarray(k_y, float), np.asarray(k_r, float)
+    stable = (k_y > k_r) & (k_r > 0)
+    return Track(k_y, k_r, stable, name, curve=curve)
+
+
+@pytest.fixture(scope="module")
+def sweeps() -> list[Track]:
+    rng = np.random.default_rng(5)
+    boom = np.linspace(-0.4, 1.0, 40)
+    return [
+        _track("boom length study", boom, np.full_like(boom, 0.39), curve=True),
+        _track(
+            "inertia uncertainty, 5 % 1-sigma (a long name a legend must not cut)",
+            rng.normal(0.45, 0.1, 3000),
+            rng.normal(0.4, 0.1, 3000),
+            curve=False,
+        ),
+        _track(
+            "deployment errors and 5 % inertia, simulated",
+            rng.normal(0.6, 0.03, 300),
+            rng.normal(0.39, 0.03, 300),
+            curve=False,
+        ),
+        _track("a second curve", boom, boom / 3, curve=True),
+    ]
+
+
+def _scatters(fig: Figure) -> list[PathCollection]:
+    return [c for c in fig.axes[0].collections if isinstance(c, PathCollection)]
+
+
+def test_each_sweep_has_its_own_colour_and_marker(sweeps: list[Track]) -> None:
+    fig = region_map(GRID, rasterize(GRID), tracks=sweeps)
+    drawn = _scatters(fig)
+    assert len(drawn) == len(sweeps)
+    colours = {tuple(np.round(c.get_edgecolor()[0], 3)) for c in drawn}
+    shapes = {c.get_paths()[0].vertices.tobytes() for c in drawn}
+    assert len(colours) == len(sweeps) and len(shapes) == len(sweeps)
+    # Within a sweep, stable cases are hollow (white) and the others filled.
+    for c, t in zip(drawn, sweeps, strict=True):
+        faces = c.get_facecolor()[:, :3]
+        assert np.all(faces[t.stable] == 1.0)
+        assert not np.any(np.all(faces[~t.stable] == 1.0, axis=1))
+    assert len({sweep_style(i) for i in range(30)}) == 30
+
+
+def test_every_sweep_has_a_legend_entry_with_its_whole_name_inside_the_figure(
+    sweeps: list[Track],
+) -> None:
+    fig = region_map(GRID, rasterize(GRID), tracks=sweeps)
+    renderer = _rendered(fig)
+    (legend,) = fig.legends
+    frame = fig.bbox
+    texts = {t.get_text().replace("\n", " "): t for t in legend.get_texts()}
+    for t in sweeps:
+        share = f"{100 * t.stable.sum() / len(t.k_y):.0f} % of {len(t.k_y)} stable"
+        entry = texts[f"{t.label}: {share}"]  # the full name, not cut with an ellipsis
+        box = entry.get_window_extent(renderer)
+        assert frame.x0 <= box.x0 and box.x1 <= frame.x1, t.label
+        assert frame.y0 <= box.y0 and box.y1 <= frame.y1, t.label
+
+
+def test_a_monte_carlo_cloud_lies_over_every_curve(sweeps: list[Track]) -> None:
+    fig = region_map(GRID, rasterize(GRID), tracks=sweeps)
+    ax = fig.axes[0]
+    clouds = [c for c, t in zip(_scatters(fig), sweeps, strict=True) if not t.curve]
+    curves = [c for c, t in zip(_scatters(fig), sweeps, strict=True) if t.curve]
+    curve_lines = [line for line in ax.lines if len(line.get_xdata()) > 1]
+    below = [a.get_zorder() for a in [*curves, *curve_lines]]
+    assert clouds and below
+    assert min(c.get_zorder() for c in clouds) > max(below)
+    # Translucent but present: a dense cloud lets the region colours through.
+    assert all(0.3 <= (c.get_alpha() or 1.0) <= 0.9 for c in clouds)
