@@ -339,35 +339,48 @@ def _cloud_size(n: int) -> tuple[float, float]:
     return size, alpha
 
 
+def _in_view(ax: Any, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Return which points lie in the view, its edges included.
+
+    Points in the view are drawn unclipped (``clip_on=False``): a design on the frame,
+    such as a boom at k_Y ≈ 1, shows its whole marker instead of half of it. Points
+    outside a zoom are not drawn at all, so nothing spills over the frame.
+    """
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    return np.asarray((x0 <= x) & (x <= x1) & (y0 <= y) & (y <= y1), dtype=np.bool_)
+
+
 def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
     handles: list[Any] = []
     for index, t in enumerate(tracks):
         colour, marker = sweep_style(index)
+        seen = _in_view(ax, t.k_y, t.k_r)
         # Over all cases of the sweep, invalid ones (not drawn) counted as not stable.
         cases = t.cases or len(t.k_y)
         stable = t.stable_cases if t.cases else int(t.stable.sum())
         label = legend_text(f"{t.label}: {100 * stable / cases:.0f} % of {cases} stable")
-        faces = np.where(t.stable, "white", colour)
+        faces = np.where(t.stable[seen], "white", colour)
         if t.curve:
             # A curve lies under every cloud (zorder 4 < 4.6): a Monte Carlo cloud
             # is never hidden by a sweep's line drawn across it.
             ax.plot(t.k_y, t.k_r, color=colour, linewidth=1.2, zorder=4)
             ax.scatter(
-                t.k_y,
-                t.k_r,
+                t.k_y[seen],
+                t.k_r[seen],
                 s=16,
                 c=faces,
                 marker=marker,
                 edgecolors=colour,
                 linewidths=0.7,
                 zorder=4.2,
+                clip_on=False,
                 rasterized=True,
             )
         else:
             size, alpha = _cloud_size(len(t.k_y))
             ax.scatter(
-                t.k_y,
-                t.k_r,
+                t.k_y[seen],
+                t.k_r[seen],
                 s=size,
                 c=faces,
                 marker=marker,
@@ -375,6 +388,7 @@ def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
                 linewidths=0.3,
                 zorder=4.6,
                 alpha=alpha,
+                clip_on=False,
                 rasterized=True,
             )
         handles.append(
@@ -422,11 +436,13 @@ _UNSTABLE_MARKER: dict[str, Any] = {
 def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
     x0, x1 = ax.get_xlim()
     for m in markers:
+        if not _in_view(ax, np.array([m.k_y]), np.array([m.k_r]))[0]:
+            continue
         # Labels of points in the right third go to their left, away from the legend.
         right = m.k_y > x0 + 0.65 * (x1 - x0)
         size = 9 if m.primary else 6
         style = _STABLE_MARKER if m.stable else _UNSTABLE_MARKER
-        ax.plot(m.k_y, m.k_r, markersize=size, linestyle="none", zorder=5, **style)
+        ax.plot(m.k_y, m.k_r, markersize=size, linestyle="none", zorder=5, clip_on=False, **style)
         ax.annotate(
             mathtext(m.label),
             (m.k_y, m.k_r),

@@ -11,7 +11,7 @@ from matplotlib.collections import PathCollection
 from matplotlib.figure import Figure
 
 from ggstab.core.plane import Grid, rasterize
-from ggstab.output.figures.region_map import Track, region_map, sweep_style
+from ggstab.output.figures.region_map import Marker, Track, region_map, sweep_style
 
 GRID = Grid.square(41)
 
@@ -117,3 +117,48 @@ def test_a_monte_carlo_cloud_lies_over_every_curve(sweeps: list[Track]) -> None:
     assert min(c.get_zorder() for c in clouds) > max(below)
     # Translucent but present: a dense cloud lets the region colours through.
     assert all(0.3 <= (c.get_alpha() or 1.0) <= 0.9 for c in clouds)
+
+
+def _marker_lines(fig: Figure) -> list[Any]:
+    return [line for line in fig.axes[0].lines if len(line.get_xdata()) == 1]
+
+
+def test_markers_on_the_frame_are_drawn_whole_inside_the_figure() -> None:
+    # Boom designs sit near k_Y = 1; a corner and an edge, as far out as a body goes.
+    on_frame = [
+        Marker(1.0, 0.385, "boom at the edge", True),
+        Marker(0.999, -1.0, "corner", False),
+        Marker(-1.0, 1.0, "other corner", False, primary=False),
+    ]
+    boom = np.linspace(0.5, 1.0, 6)
+    curve = _track("boom", boom, np.full_like(boom, 0.385), curve=True)
+    fig = region_map(GRID, rasterize(GRID), markers=on_frame, tracks=[curve])
+    _rendered(fig)
+    frame = fig.bbox
+    lines = _marker_lines(fig)
+    assert len(lines) == len(on_frame)
+    for line in lines:
+        assert not line.get_clip_on()  # the frame does not cut it in half
+        x, y = line.get_transform().transform((line.get_xdata()[0], line.get_ydata()[0]))
+        radius = line.get_markersize() / 2 * fig.dpi / 72
+        assert frame.x0 < x - radius and x + radius < frame.x1
+        assert frame.y0 < y - radius and y + radius < frame.y1
+    (dots,) = _scatters(fig)
+    assert not dots.get_clip_on()
+    assert np.isclose(dots.get_offsets()[:, 0].max(), 1.0)  # the last case is drawn
+
+
+def test_a_zoom_draws_no_marker_outside_its_view() -> None:
+    zoom = Grid.square(21, (0.5, 0.9), (0.2, 0.6))
+    outside = [Marker(0.95, 0.75, "out", True), Marker(0.7, 0.4, "in", True)]
+    boom = np.linspace(0.0, 1.0, 11)
+    curve = _track("boom", boom, np.full_like(boom, 0.385), curve=True)
+    fig = region_map(zoom, rasterize(zoom), markers=outside, tracks=[curve])
+    assert [(line.get_xdata()[0], line.get_ydata()[0]) for line in _marker_lines(fig)] == [
+        (0.7, 0.4)
+    ]
+    (dots,) = _scatters(fig)
+    assert np.all((dots.get_offsets()[:, 0] >= 0.5) & (dots.get_offsets()[:, 0] <= 0.9))
+    # The curve itself is whole, and clipped to the view as before.
+    (line,) = [ln for ln in fig.axes[0].lines if np.array_equal(ln.get_xdata(), boom)]
+    assert line.get_clip_on()
