@@ -501,10 +501,12 @@ def test_track_legend_says_which_dots_are_stable() -> None:
 def test_stretched_zoom_says_it_is_not_to_scale() -> None:
     grid = Grid.square(30, (-0.2, 0.02), (-1.0, 0.02))
     fig = region_map(grid, rasterize(grid))
-    notes = [t.get_text() for t in fig.axes[0].texts if "not to scale" in t.get_text()]
+    texts = [*fig.texts, *fig.axes[0].texts]
+    notes = [t.get_text() for t in texts if "not to scale" in t.get_text()]
     assert len(notes) == 1 and notes[0].startswith("axes not to scale: k_Y stretched ")
     square = Grid.square(30)
-    texts = [t.get_text() for t in region_map(square, rasterize(square)).axes[0].texts]
+    plain = region_map(square, rasterize(square))
+    texts = [t.get_text() for t in [*plain.texts, *plain.axes[0].texts]]
     assert not [t for t in texts if "not to scale" in t]
 
 

@@ -216,8 +216,8 @@ def region_map(
         handles += [
             Line2D([], [], linestyle="none", label=label, **style)
             for label, style in (
-                ("sweep case: stable (hollow)", _TRACK_STABLE),
-                ("sweep case: not stable (filled)", _TRACK_UNSTABLE),
+                ("sweep case: stable", _TRACK_STABLE),
+                ("sweep case: not stable", _TRACK_UNSTABLE),
             )
         ]
     legend_title = f"pitch wheel H = h/(I₂Ω) = {wheel_ratio:g}" if wheel else None
@@ -250,16 +250,16 @@ def _note_stretch(fig: Figure, ax: Any, span_ratio: float) -> None:
     width, height = fig.get_size_inches()
     stretch = (pos.height * height) / (pos.width * width) / span_ratio
     axis, factor = ("k_R", stretch) if stretch >= 1 else ("k_Y", 1 / stretch)
-    ax.text(
-        0.99,
-        0.01,
+    # Outside the axes, in the legend's column level with the axes' bottom edge: a
+    # note inside the frame would cover whatever marker sits in its corner.
+    fig.text(
+        0.675,
+        pos.y0,
         f"axes not to scale: {axis} stretched {factor:.3g}×",
-        transform=ax.transAxes,
-        ha="right",
+        ha="left",
         va="bottom",
         fontsize=7.5,
-        zorder=7,
-        bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.8, "linewidth": 0},
+        color="0.15",
     )
 
 

@@ -162,3 +162,35 @@ def test_a_zoom_draws_no_marker_outside_its_view() -> None:
     # The curve itself is whole, and clipped to the view as before.
     (line,) = [ln for ln in fig.axes[0].lines if np.array_equal(ln.get_xdata(), boom)]
     assert line.get_clip_on()
+
+
+def _display(fig: Figure, line: Any) -> tuple[float, float]:
+    x, y = line.get_transform().transform((line.get_xdata()[0], line.get_ydata()[0]))
+    return float(x), float(y)
+
+
+@pytest.mark.parametrize(
+    ("k_y_range", "k_r_range"), [((-0.2, 0.02), (-1.0, 0.02)), ((-1.0, 1.0), (0.3, 0.4))]
+)
+def test_the_not_to_scale_note_covers_no_marker(
+    k_y_range: tuple[float, float], k_r_range: tuple[float, float]
+) -> None:
+    # Markers in every corner and along every edge of a stretched zoom.
+    grid = Grid.square(31, k_y_range, k_r_range)
+    xs = np.linspace(*k_y_range, 5)
+    ys = np.linspace(*k_r_range, 5)
+    around = [Marker(float(x), float(y), f"m{x:.2f},{y:.2f}", True) for x in xs for y in ys]
+    fig = region_map(grid, rasterize(grid), markers=around)
+    _rendered(fig)
+    (note,) = [t for t in fig.texts if "not to scale" in t.get_text()]
+    box = note.get_window_extent()
+    assert not box.overlaps(fig.axes[0].bbox)  # outside the frame, whatever is in it
+    assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1
+    for line in _marker_lines(fig):
+        x, y = _display(fig, line)
+        radius = line.get_markersize() / 2 * fig.dpi / 72
+        assert not (
+            box.x0 - radius < x < box.x1 + radius and box.y0 - radius < y < box.y1 + radius
+        )
+    (legend,) = fig.legends
+    assert not box.overlaps(legend.get_window_extent())
