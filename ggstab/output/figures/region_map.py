@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 from ggstab.core.plane import Grid
 from ggstab.core.rigid.geometry import boundary_curves
 from ggstab.core.rigid.regions import REGIONS, Region
+from ggstab.output.figures.labels import Label, place_labels
 from ggstab.output.figures.saving import save as save  # the map command saves through here
 from ggstab.output.io.text import mathtext, visible
 
@@ -169,9 +170,9 @@ def region_map(
     ax.xaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
     if not wheel:  # the named regions are the rigid body's
-        _label_regions(ax, grid, drawn)
+        _label_regions(ax, grid, drawn, _overlaid(markers, tracks))
     track_handles = _draw_tracks(ax, tracks)
-    _draw_markers(ax, markers)
+    _draw_markers(ax, markers, tracks)
     ax.set_xlabel(r"$k_Y = (I_2 - I_3)\,/\,I_1$  (roll stiffness ratio)")
     ax.set_ylabel(r"$k_R = (I_2 - I_1)\,/\,I_3$  (yaw stiffness ratio)")
     # The title may hold $...$ math (on purpose), but no control character.
@@ -263,7 +264,21 @@ def _note_stretch(fig: Figure, ax: Any, span_ratio: float) -> None:
     )
 
 
-def _label_regions(ax: Any, grid: Grid, drawn: NDArray[np.int8]) -> None:
+def _overlaid(markers: Sequence[Marker], tracks: Sequence[Track]) -> NDArray[np.float64]:
+    # Every overlaid point (k_Y, k_R): spacecraft and sweep cases.
+    xs = [np.array([m.k_y for m in markers]), *(t.k_y for t in tracks)]
+    ys = [np.array([m.k_r for m in markers]), *(t.k_r for t in tracks)]
+    return np.column_stack([np.concatenate(xs), np.concatenate(ys)]).astype(np.float64)
+
+
+#: Where the Lagrange triangle (0 < k_R < k_Y < 1) is named, in order of preference:
+#: its centroid first, then spots away from it, for when overlays crowd the centroid.
+LAGRANGE_SPOTS = ((2 / 3, 1 / 3), (0.8, 0.12), (0.5, 0.1), (0.88, 0.62), (0.35, 0.2))
+
+
+def _label_regions(
+    ax: Any, grid: Grid, drawn: NDArray[np.int8], overlaid: NDArray[np.float64]
+) -> None:
     (x0, x1), (y0, y1) = grid.k_y_range, grid.k_r_range
     n_r, n_y = drawn.shape
 
@@ -277,8 +292,16 @@ def _label_regions(ax: Any, grid: Grid, drawn: NDArray[np.int8]) -> None:
         return bool(drawn[row, col] == region)
 
     box = {"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.75, "linewidth": 0}
-    if visible(2 / 3, 1 / 3, Region.LAGRANGE):  # centroid of the Lagrange triangle
-        ax.text(2 / 3, 1 / 3, "Lagrange", ha="center", va="center", fontsize=10, bbox=box)
+    # The name goes where it covers fewest overlaid points (a Monte Carlo cloud often
+    # sits on the centroid): count them in a box about the label's size.
+    half = np.array([0.09 * (x1 - x0), 0.035 * (y1 - y0)])
+    spots = [s for s in LAGRANGE_SPOTS if visible(*s, Region.LAGRANGE)]
+    if spots:
+        covered = [
+            int(np.sum(np.all(np.abs(overlaid - np.array(s)) <= half, axis=1))) for s in spots
+        ]
+        x, y = spots[int(np.argmin(covered))]  # the first of the least covered
+        ax.text(x, y, "Lagrange", ha="center", va="center", fontsize=10, bbox=box)
     # The DeBra–Delp sliver is ~0.05-0.15 wide: label it with an arrow unless it fills
     # enough of the view to hold the text.
     # Low in the sliver, where it is widest and designs rarely sit.
@@ -433,29 +456,31 @@ _UNSTABLE_MARKER: dict[str, Any] = {
 }
 
 
-def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
-    x0, x1 = ax.get_xlim()
+def _draw_markers(ax: Any, markers: Sequence[Marker], tracks: Sequence[Track] = ()) -> None:
+    # Labels are placed after every marker is drawn, primary ones first, away from
+    # each other, from all markers, from the region names and from the sweep cases.
+    labels: list[Label] = []
     for m in markers:
         if not _in_view(ax, np.array([m.k_y]), np.array([m.k_r]))[0]:
             continue
-        # Labels of points in the right third go to their left, away from the legend.
-        right = m.k_y > x0 + 0.65 * (x1 - x0)
         size = 9 if m.primary else 6
         style = _STABLE_MARKER if m.stable else _UNSTABLE_MARKER
         ax.plot(m.k_y, m.k_r, markersize=size, linestyle="none", zorder=5, clip_on=False, **style)
-        ax.annotate(
-            mathtext(m.label),
-            (m.k_y, m.k_r),
-            xytext=(-6 if right else 6, 4),
-            textcoords="offset points",
-            ha="right" if right else "left",
-            fontsize=8 if m.primary else 6.5,
-            zorder=6,
-            clip_on=True,
-            bbox={
-                "boxstyle": "round,pad=0.15",
-                "facecolor": "white",
-                "alpha": 0.7,
-                "linewidth": 0,
-            },
+        labels.append(
+            Label(
+                m.k_y,
+                m.k_r,
+                mathtext(m.label),
+                fontsize=8 if m.primary else 6.5,
+                radius_pt=size / 2 + float(style["markeredgewidth"]) / 2,
+            )
         )
+    labels.sort(key=lambda lab: lab.fontsize, reverse=True)  # stable: primary first
+    soft = (
+        np.column_stack(
+            [np.concatenate([t.k_y for t in tracks]), np.concatenate([t.k_r for t in tracks])]
+        )
+        if tracks
+        else None
+    )
+    place_labels(ax, labels, soft)
