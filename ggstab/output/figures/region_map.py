@@ -460,17 +460,33 @@ def _draw_markers(ax: Any, markers: Sequence[Marker], tracks: Sequence[Track] = 
     # Labels are placed after every marker is drawn, primary ones first, away from
     # each other, from all markers, from the region names and from the sweep cases.
     labels: list[Label] = []
+    # Spacecraft on one point with different verdicts (a body with and without its
+    # damper) hide each other's marker: their labels then say the verdict, and a
+    # cross is drawn over a circle.
+    verdicts: dict[tuple[float, float], set[bool]] = {}
+    for m in markers:
+        verdicts.setdefault((m.k_y, m.k_r), set()).add(m.stable)
     for m in markers:
         if not _in_view(ax, np.array([m.k_y]), np.array([m.k_r]))[0]:
             continue
         size = 9 if m.primary else 6
         style = _STABLE_MARKER if m.stable else _UNSTABLE_MARKER
-        ax.plot(m.k_y, m.k_r, markersize=size, linestyle="none", zorder=5, clip_on=False, **style)
+        ax.plot(
+            m.k_y,
+            m.k_r,
+            markersize=size,
+            linestyle="none",
+            zorder=5 if m.stable else 5.1,
+            clip_on=False,
+            **style,
+        )
+        mixed = len(verdicts[m.k_y, m.k_r]) > 1
+        verdict = (" (stable)" if m.stable else " (not stable)") if mixed else ""
         labels.append(
             Label(
                 m.k_y,
                 m.k_r,
-                mathtext(m.label),
+                mathtext(m.label) + verdict,
                 fontsize=8 if m.primary else 6.5,
                 radius_pt=size / 2 + float(style["markeredgewidth"]) / 2,
             )

@@ -49,7 +49,13 @@ def _draw(fig: Figure) -> Any:
 
 def _labels(fig: Figure) -> list[Annotation]:
     names = {m.label for m in [*SHIPPED, *CLUSTER]}
-    return [t for t in fig.axes[0].texts if isinstance(t, Annotation) and t.get_text() in names]
+
+    def name(text: str) -> str:
+        return text.removesuffix(" (stable)").removesuffix(" (not stable)")
+
+    return [
+        t for t in fig.axes[0].texts if isinstance(t, Annotation) and name(t.get_text()) in names
+    ]
 
 
 def _boxes(fig: Figure, renderer: Any) -> list[Any]:
@@ -145,3 +151,17 @@ def test_place_labels_gives_offsets_in_points_independent_of_dpi() -> None:
         (a,) = place_labels(ax, [Label(0.5, 0.5, "a label", fontsize=8, radius_pt=4.5)])
         offsets.append(np.array(a.xyann))
     assert np.allclose(offsets[0], offsets[1], atol=0.5)
+
+
+def test_spacecraft_on_one_point_with_different_verdicts_say_which_is_which() -> None:
+    same = [m for m in SHIPPED if m.label.startswith("DeBra-Delp")]
+    fig = region_map(GRID, rasterize(GRID), markers=[*same, SHIPPED[0]])
+    texts = {t.get_text() for t in fig.axes[0].texts}
+    assert "DeBra-Delp with a yaw ring damper (not stable)" in texts
+    assert "DeBra-Delp example (stable)" in texts
+    assert "Psiaki example" in texts  # alone on its point: no verdict added
+    # The cross is drawn over the circles it shares a point with.
+    lines = [ln for ln in fig.axes[0].lines if len(ln.get_xdata()) == 1]
+    crosses = [ln.get_zorder() for ln in lines if ln.get_marker() == "X"]
+    circles = [ln.get_zorder() for ln in lines if ln.get_marker() == "o"]
+    assert min(crosses) > max(circles)
