@@ -99,6 +99,25 @@ def number(x: float) -> str:
     return f"{mantissa}e{int(exponent)}" if exponent else mantissa
 
 
+def significant(x: float, digits: int = 4) -> str:
+    """Write a number for people: rounded to ``digits`` significant figures, then :func:`number`.
+
+    One rule for the numbers people read: the same text as :func:`number` (no ``+``
+    or leading zeros in an exponent, no ``.0``), of the value rounded, so
+    ``1.2e6`` is ``1200000``, never ``1.2e+06``, and a computed ``0.08666666666666667``
+    is ``0.08667``. Machine outputs (JSON, CSV) keep the full value.
+
+    Examples
+    --------
+    >>> significant(1.2e6), significant(0.08666666666666667), significant(8.7)
+    ('1200000', '0.08667', '8.7')
+    >>> significant(1.23456e-7), significant(2e30), significant(-0.0), significant(123456.7)
+    ('1.235e-7', '2e30', '0', '123500')
+    """
+    x = float(x) + 0.0  # no -0
+    return number(float(f"{x:.{digits}g}")) if x == x and abs(x) != float("inf") else str(x)
+
+
 def _bound(x: float) -> str:
     """Write a bound as one would type it: 1e30, 1e-30, 0, 1."""
     return number(x)

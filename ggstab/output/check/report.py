@@ -7,6 +7,7 @@ paths and values show literally (:mod:`ggstab.output.io.text`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 from rich import box
 from rich.console import Console
@@ -14,7 +15,9 @@ from rich.table import Table
 from rich.text import Text
 
 from ggstab.assess.analysis import CRITICAL, DAMPING_ROBUST, GYROSCOPIC, UNSTABLE, Analysis
+from ggstab.config.messages import number, significant
 from ggstab.core.rigid.regions import Region
+from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
 from ggstab.output.io.text import rich_text, visible
 
@@ -92,13 +95,13 @@ def _inputs(a: Analysis) -> Table:
     t.add_column(style="dim")
     t.add_column()
     sc = a.case.spacecraft
+    moments = moment_texts(a.moments_kg_m2)
     for n, axis in enumerate(ORBIT_AXES):
         body = BODY_AXES[sc.attitude[n]]
         extra = f"  ({a.misalignment_deg[n]:.2f}° from principal axis)" if sc.full_tensor else ""
         t.add_row(
             rich_text(f"I{n + 1} ({ORBIT_AXIS_ROLE[axis]}, {axis.replace('_', ' ')})"),
-            # 12 digits: near-equal moments (a rod's) differ where the verdict lives.
-            rich_text(f"{a.moments_kg_m2[n]:.12g} kg m²  on {body}{extra}"),
+            rich_text(f"{moments[n]} kg m²  on {body}{extra}"),
         )
     orbit = a.case.orbit
     if orbit is None:
@@ -135,6 +138,30 @@ def _inputs(a: Analysis) -> Table:
             ),
         )
     return t
+
+
+def moment_texts(moments: Sequence[float] | FloatArray, digits: int = 4) -> list[str]:
+    """Write moments of inertia at ``digits`` significant figures, more to tell them apart.
+
+    Four figures read well (``0.6154``, not ``0.615402298851``; ``1200000``, not
+    ``1.2e+06``), but near-equal moments (a rod's, a near-symmetric body's) differ
+    where the verdict lives: figures are added until moments that differ are written
+    differently (at most the exact value, :func:`~ggstab.config.messages.number`).
+
+    Examples
+    --------
+    >>> moment_texts([0.6154022988505747, 0.6487356321839082, 0.08666666666666667])
+    ['0.6154', '0.6487', '0.08667']
+    >>> moment_texts([100.00001, 100.0, 1.0])
+    ['100.00001', '100', '1']
+    """
+    values = [float(m) for m in moments]
+    distinct = len(set(values))
+    for n in range(digits, 17):
+        texts = [significant(v, n) for v in values]
+        if len(set(texts)) == distinct:
+            return texts
+    return [number(v) for v in values]
 
 
 def _conditions(a: Analysis) -> Table:
