@@ -9,8 +9,9 @@ from collections.abc import Sequence
 from typing import Any
 
 from ggstab.config.baseline import CHECK_SCHEMA
+from ggstab.config.messages import significant
 from ggstab.core.rigid.regions import Region
-from ggstab.domain import ORBIT_AXES
+from ggstab.domain import BODY_AXES, ORBIT_AXES
 from ggstab.output.check.records import Record
 from ggstab.output.ci.junit import TestCase, junit_xml
 from ggstab.output.io.text import csv_text, json_text, markdown
@@ -36,6 +37,15 @@ def to_json(
     return json_text(document) + "\n"
 
 
+#: CSV columns of an eccentric orbit (issue 10), keys of the record's ``eccentric``;
+#: empty for a circular one.
+ECCENTRIC_COLUMNS = (
+    "eccentricity",
+    "pitch_periodic_amplitude_deg",
+    "pitch_periodic_stable",
+    "roll_yaw_max_multiplier_abs",
+)
+
 #: CSV columns, one row per config file.
 CSV_COLUMNS = (
     "source",
@@ -44,6 +54,12 @@ CSV_COLUMNS = (
     "I1_kg_m2",
     "I2_kg_m2",
     "I3_kg_m2",
+    # A mass model's total mass and centre of mass in body axes; empty for a config
+    # that gives the inertia directly.
+    "mass_kg",
+    "center_of_mass_b1_m",
+    "center_of_mass_b2_m",
+    "center_of_mass_b3_m",
     "k_R",
     "k_Y",
     "k_P",
@@ -67,11 +83,7 @@ CSV_COLUMNS = (
     "recommended_orbit_normal",
     "recommended_radial",
     "recommended_region",
-    # Eccentric orbits (issue 10); empty for a circular one.
-    "eccentricity",
-    "pitch_periodic_amplitude_deg",
-    "pitch_periodic_stable",
-    "roll_yaw_max_multiplier_abs",
+    *ECCENTRIC_COLUMNS,
 )
 
 
@@ -129,6 +141,9 @@ def _csv_row(r: Record) -> dict[str, Any]:
         return row
     for n, value in enumerate(r["principal_inertia_kg_m2"], start=1):
         row[f"I{n}_kg_m2"] = value
+    row["mass_kg"] = r.get("mass_kg")
+    for axis, value in zip(BODY_AXES, r.get("center_of_mass_m") or (), strict=False):
+        row[f"center_of_mass_{axis}_m"] = value
     row["failure_modes"] = ";".join(r["failure_modes"])
     for mode in r["modes"]:
         stem = mode["name"].replace("-", "_")
@@ -144,7 +159,7 @@ def _csv_row(r: Record) -> dict[str, Any]:
         row["recommended_region"] = best["region"]
     eccentric = r.get("eccentric")
     if eccentric is not None:
-        for key in CSV_COLUMNS[-4:]:
+        for key in ECCENTRIC_COLUMNS:
             row[key] = eccentric[key]
     return row
 
@@ -223,6 +238,18 @@ def _eccentric_note(r: Record) -> str:
     return f" (circular); e = {v['eccentricity']:g}: {pitch}, roll–yaw {roll_yaw}{growth}"
 
 
+def _mass_cells(r: Record) -> str:
+    """``8.7 | (0, 0, 0.07299)``: a mass model's mass and centre of mass; empty cells without."""
+    mass = r.get("mass_kg")
+    com = r.get("center_of_mass_m")
+    where = "" if com is None else "(" + ", ".join(_figures(x) for x in com) + ")"
+    return f"{'' if mass is None else _figures(mass)} | {where}"
+
+
+def _figures(x: float | None) -> str:
+    return "" if x is None else significant(x)
+
+
 def to_markdown(records: Sequence[Record]) -> str:
     """Return a Markdown table, one row per file, for CI job summaries.
 
@@ -230,14 +257,15 @@ def to_markdown(records: Sequence[Record]) -> str:
     they show literally, never as Markdown.
     """
     lines = [
-        "| File | Spacecraft | Verdict | Region | k_R | k_Y | Margin | Recommended attitude |",
-        "|---|---|---|---|---:|---:|---:|---|",
+        "| File | Spacecraft | Verdict | Region | k_R | k_Y | Margin | Recommended attitude "
+        "| Mass (kg) | Centre of mass (m) |",
+        "|---|---|---|---|---:|---:|---:|---|---:|---|",
     ]
     for r in records:
         if r["error"] is not None:
             # A message of several lines reads as one in a cell.
             error = " ".join(r["error"].splitlines())
-            lines.append(f"| {markdown(r['source'])} | | ERROR | {markdown(error)} | | | | |")
+            lines.append(f"| {markdown(r['source'])} | | ERROR | {markdown(error)} | | | | | | |")
             continue
         best = r["recommended_orientation"]
         fly = (
@@ -254,7 +282,7 @@ def to_markdown(records: Sequence[Record]) -> str:
         lines.append(
             f"| {markdown(r['source'])} | {markdown(r['name'])} | {_status(r)} "
             f"| {region} "
-            f"| {r['k_R']:.4f} | {r['k_Y']:.4f} | {margin} | {fly} |"
+            f"| {r['k_R']:.4f} | {r['k_Y']:.4f} | {margin} | {fly} | {_mass_cells(r)} |"
         )
     return "\n".join(lines) + "\n"
 

@@ -103,6 +103,14 @@ def _inputs(a: Analysis) -> Table:
             rich_text(f"I{n + 1} ({ORBIT_AXIS_ROLE[axis]}, {axis.replace('_', ' ')})"),
             rich_text(f"{moments[n]} kg m²  on {body}{extra}"),
         )
+    if sc.mass_kg is not None:  # a mass model: what it adds up to
+        t.add_row(rich_text("mass"), rich_text(f"{significant(sc.mass_kg)} kg"))
+    if sc.center_of_mass_m is not None:
+        where = ", ".join(significant(x) for x in sc.center_of_mass_m)
+        t.add_row(
+            rich_text("centre of mass"),
+            rich_text(f"({where}) m  in body axes (b1, b2, b3)"),
+        )
     orbit = a.case.orbit
     if orbit is None:
         t.add_row(

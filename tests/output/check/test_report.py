@@ -29,6 +29,19 @@ def _row(text: str, label: str) -> str:
     return line[len(label) :].strip()
 
 
+def test_a_mass_model_shows_its_mass_and_centre_of_mass() -> None:
+    a = _analysis("cubesat-boom.toml")
+    text = _report(a)
+    # 8 + 0.2 + 0.5 kg; centre of mass (0.2 * 0.55 + 0.5 * 1.05) / 8.7 = 0.0729885 m on b3
+    assert _row(text, "mass") == "8.7 kg"
+    assert _row(text, "centre of mass") == "(0, 0, 0.07299) m  in body axes (b1, b2, b3)"
+
+
+def test_a_body_given_by_its_inertia_has_no_mass_rows() -> None:
+    text = _report(_analysis("shuttle.toml"))
+    assert not [ln for ln in text.splitlines() if ln.startswith(("mass ", "centre of mass "))]
+
+
 @pytest.mark.parametrize(
     ("config", "expected"),
     [
