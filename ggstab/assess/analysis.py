@@ -21,6 +21,7 @@ from ggstab.assess.cases import (
     assess,
 )
 from ggstab.assess.eccentric import EccentricVerdict
+from ggstab.core.gyrostat.modes import MODE_NAMES
 from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.motion.linear import KreinModes, krein_modes
 from ggstab.core.rigid.orientation import PERMUTATIONS
@@ -156,6 +157,9 @@ class Analysis:
     #: With a wheel or rings ``margin`` is theirs (:func:`~ggstab.core.gyrostat.margin.
     #: gyrostat_margin`); this is the rigid body's, for comparison (None without them).
     rigid_margin: float | None = None
+    #: The mode of each of ``damped_roots_over_omega``: pitch, roll-yaw-1, roll-yaw-2 or
+    #: ring (:data:`~ggstab.core.gyrostat.modes.MODE_NAMES`); empty without them.
+    damped_root_modes: tuple[str, ...] = ()
 
     @property
     def augmented(self) -> bool:
@@ -311,6 +315,11 @@ def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
         verdict_augmented=augmented,
         stability_code=int(batch.stability[i]),
         rigid_margin=float(batch.rigid_margin[i]) if augmented else None,
+        damped_root_modes=(
+            tuple(MODE_NAMES[int(k)] for k in batch.system_root_modes[i])
+            if augmented and batch.system_root_modes is not None
+            else ()
+        ),
     )
     if analysis.augmented:
         analysis = replace(analysis, explanation=_explain_damped(analysis))

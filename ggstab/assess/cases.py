@@ -38,7 +38,7 @@ from ggstab.assess.eccentric import EccentricColumns, eccentric_columns
 from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.gyrostat.margin import gyrostat_margin
-from ggstab.core.gyrostat.modes import system_modes
+from ggstab.core.gyrostat.modes import RING_MODE, system_modes
 from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
@@ -182,6 +182,10 @@ class Assessment:
         zero per ring, in the others); None when no case is augmented.
     mode_roots : ndarray of complex, shape (N, 3)
         One root per mode (pitch, roll–yaw-1, roll–yaw-2) of the system as configured.
+    system_root_modes : ndarray of int8, shape (N, 6 + n_rings), or None
+        The mode of each of :attr:`system_roots`, an index into
+        :data:`~ggstab.core.gyrostat.modes.MODE_NAMES` (pitch, roll-yaw-1,
+        roll-yaw-2, ring); None with them.
     growth : ndarray, shape (N,)
         Largest real part of the verdict's roots over Ω (the Floquet exponent in an
         eccentric orbit), snapped to 0 within the growth tolerance; NaN when invalid.
@@ -225,6 +229,7 @@ class Assessment:
     orientations: Orientations | None
     omega_rad_s: FloatArray | None
     rigid_margin: FloatArray
+    system_root_modes: np.ndarray | None = None
 
     @property
     def rigid_roots(self) -> ComplexArray:
@@ -316,12 +321,16 @@ def assess(batch: CaseBatch, *, orientations: bool = False, margins: bool = True
         rigid_margin = margin.copy()
         rigid_growth = _rigid_growth(rigid_modes)
         growth = np.where(physical, rigid_growth, np.nan)
-        system_roots = None
+        system_roots = root_modes = None
         modes = rigid_modes
         failure = np.zeros((n, 3), dtype=np.int8)
         run = np.flatnonzero(augmented & valid)
         if run.size:
             system_roots = _pad(_pairs(rigid_modes), len(batch.ring_axes))
+            root_modes = np.tile(  # _pad's order: the rigid pairs, then a zero per ring
+                np.array([0, 0, 1, 1, 2, 2] + [RING_MODE] * len(batch.ring_axes), np.int8),
+                (n, 1),
+            )
             modes = rigid_modes.copy()
             dampers = None
             if batch.ring_axes:
@@ -332,8 +341,9 @@ def assess(batch: CaseBatch, *, orientations: bool = False, margins: bool = True
                 if margins
                 else np.nan
             )
-            roots, mode, fail = _system_modes(moments[run], h[run], dampers)
+            roots, names, mode, fail = _system_modes(moments[run], h[run], dampers)
             system_roots[run] = roots
+            root_modes[run] = names
             modes[run] = mode
             failure[run] = fail
         growth = np.asarray(snap_growth(growth), dtype=np.float64)
@@ -389,6 +399,7 @@ def assess(batch: CaseBatch, *, orientations: bool = False, margins: bool = True
         orientations=table,
         omega_rad_s=None if omega is None else np.where(valid, omega, np.nan),
         rigid_margin=rigid_margin,
+        system_root_modes=root_modes,
     )
 
 
@@ -440,8 +451,8 @@ def _pad(roots: ComplexArray, rings: int) -> ComplexArray:
 
 def _system_modes(
     moments: FloatArray, h: FloatArray, dampers: RingDampers | None
-) -> tuple[ComplexArray, ComplexArray, np.ndarray]:
-    """Return the system's roots, one root per mode, and the failing modes' bits.
+) -> tuple[ComplexArray, np.ndarray, ComplexArray, np.ndarray]:
+    """Return the system's roots, the mode of each, one root per mode, and the failing modes' bits.
 
     Each root is labelled by where its eigenvector lives: pitch (θ, θ'), roll–yaw
     (ψ, φ and their rates) or a ring spin. The two roll–yaw modes are the pairs of
@@ -463,9 +474,13 @@ def _system_modes(
     order = np.lexsort((-values.imag, -values.real), axis=-1)
     roots = np.take_along_axis(values, order, axis=-1)
     # The reported roots are the core's (system_modes): its growth is theirs.
-    own = np.asarray(system_modes(moments, h, dampers).roots, dtype=np.complex128)
-    own = own.reshape(roots.shape)
-    reported = np.take_along_axis(own, np.lexsort((-own.imag, -own.real), axis=-1), axis=-1)
+    core = system_modes(moments, h, dampers)
+    own = np.asarray(core.roots, dtype=np.complex128).reshape(roots.shape)
+    by_real = np.lexsort((-own.imag, -own.real), axis=-1)
+    reported = np.take_along_axis(own, by_real, axis=-1)
+    names = np.take_along_axis(
+        np.broadcast_to(np.asarray(core.names), own.shape), by_real, axis=-1
+    ).astype(np.int8)
     # Modes: sort by (kind, |Im|, -Re); rows with two pitch and four roll–yaw roots
     # then hold pitch in 0:2, roll–yaw-1 in 2:4, roll–yaw-2 in 4:6.
     by_mode = np.lexsort((-values.real, np.abs(values.imag), kind), axis=-1)
@@ -506,4 +521,4 @@ def _system_modes(
     fail = np.where(
         np.take_along_axis(first, rank, axis=-1) < size, np.array(FAILURES)[rank], 0
     ).astype(np.int8)
-    return reported, mode, fail
+    return reported, names, mode, fail

@@ -99,6 +99,7 @@ def test_a_cases_row_is_the_same_bits_alone_and_in_a_batch(rings: bool) -> None:
             mine = {k: v for k, v in mine.items() if not k.startswith("eccentric.")}
         if not alone.augmented[0]:  # a rigid case alone has no system roots
             mine.pop("system_roots", None)
+            mine.pop("system_root_modes", None)
         assert mine == theirs, i
 
 
@@ -333,7 +334,7 @@ def test_check_outputs_give_the_damped_bodys_own_numbers(
     md = cli(capsys, "check", path, "-f", "markdown")
     row = md.out.splitlines()[2].split("|")
     assert row[3].strip() == "UNSTABLE"
-    assert "unstable with the wheel and dampers (rigid: debra-delp)" in row[4]
+    assert "unstable with the damper (rigid: debra-delp)" in row[4]
     out = cli(capsys, "check", path, "-f", "csv").out
     (record,) = list(csv.DictReader(io.StringIO(out)))
     assert record["stability"] == "unstable"

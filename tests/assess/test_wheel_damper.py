@@ -76,7 +76,7 @@ def test_wheel_makes_debra_delp_damping_robust(capsys: pytest.CaptureFixture[str
 def test_report_shows_roots_growth_and_krein(capsys: pytest.CaptureFixture[str]) -> None:
     r = cli(capsys, "check", CONFIGS / "debra-delp-damped.toml")
     assert r.code == ExitStatus.UNSTABLE
-    assert "UNSTABLE" in r.out and "damper states" in r.out
+    assert "UNSTABLE" in r.out and "All roots λ with the damper's state" in r.out
     assert "e-fold in 20" in r.out and "negative" in r.out
 
 

@@ -68,7 +68,7 @@ def test_stable_table_report(capsys: pytest.CaptureFixture[str], tmp_path: Path)
         "104.72 min",
     ):
         assert text in r.out, text
-    assert "Roll–yaw oscillatory modes (undamped)" in r.out
+    assert "Roll–yaw oscillatory modes (rigid body): energy (Krein) sign" in r.out
     assert "with the wheel" not in r.out  # Psiaki's body has none
     assert r.err == ""
 

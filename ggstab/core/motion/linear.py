@@ -197,11 +197,17 @@ class KreinModes:
     growth : ndarray, shape (m,)
         First-order shift of Re λ by the damping D: ``−ω² u*Du / (2E)``; a mode of
         negative energy grows under a positive damping.
+    mode : ndarray of int, shape (m,)
+        Which roll–yaw mode each is: 1 for roll-yaw-1, the pair of roots of lower
+        ``|Im λ|``, 2 for roll-yaw-2 (the naming of
+        :func:`~ggstab.core.gyrostat.modes.system_modes`), also when the other pair is
+        off the imaginary axis and left out.
     """
 
     frequency: FloatArray
     energy_sign: NDArray[np.int64]
     growth: FloatArray
+    mode: NDArray[np.int64]
 
 
 def krein_modes(
@@ -246,9 +252,18 @@ def krein_modes(
         frequency.append(w)
         sign.append(1 if energy > 0.0 else -1)
         growth.append(-w * w * dissipation / (2.0 * energy))
-    order = np.argsort(frequency)
+    order = np.argsort(frequency, kind="stable")
+    # Kept in ascending frequency, two are roll-yaw-1 then roll-yaw-2; one alone is the
+    # pair of the higher |Im λ| (roll-yaw-2) when the pair left out is not above it.
+    others = np.abs(values[~keep].imag)
+    if len(frequency) == 1:
+        alone = 2 if frequency[0] >= float(np.max(others, initial=0.0)) else 1
+        mode = [alone]
+    else:
+        mode = list(range(1, len(frequency) + 1))
     return KreinModes(
         np.asarray(frequency, dtype=np.float64)[order],
         np.asarray(sign, dtype=np.int64)[order],
         np.asarray(growth, dtype=np.float64)[order],
+        np.asarray(mode, dtype=np.int64),
     )

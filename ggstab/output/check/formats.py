@@ -12,7 +12,7 @@ from ggstab.config.baseline import CHECK_SCHEMA
 from ggstab.config.messages import significant
 from ggstab.core.rigid.regions import Region
 from ggstab.domain import BODY_AXES, ORBIT_AXES
-from ggstab.output.check.records import Record
+from ggstab.output.check.records import Record, augmentation
 from ggstab.output.ci.junit import TestCase, junit_xml
 from ggstab.output.io.text import csv_text, json_text, markdown
 
@@ -278,7 +278,8 @@ def to_markdown(records: Sequence[Record]) -> str:
         region = markdown(r["region_detail"]) + _eccentric_note(r)
         if r.get("augmented") and r.get("region_code") != Region.NONPHYSICAL:
             stability = markdown(str(r["stability"]))
-            region = f"{stability} with the wheel and dampers (rigid: {region})"
+            what = augmentation(r["wheel"]["momentum_N_m_s"] != 0.0, len(r["dampers"]))
+            region = f"{stability} with {what} (rigid: {region})"
         lines.append(
             f"| {markdown(r['source'])} | {markdown(r['name'])} | {_status(r)} "
             f"| {region} "

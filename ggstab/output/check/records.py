@@ -13,6 +13,7 @@ from typing import Any
 from ggstab.assess.analysis import Analysis, Orientation
 from ggstab.config.baseline import CHECK_SCHEMA as CHECK_SCHEMA
 from ggstab.config.baseline import Record as Record
+from ggstab.core.gyrostat.modes import MODE_NAMES
 from ggstab.domain import BODY_AXES, ORBIT_AXES
 
 
@@ -22,6 +23,18 @@ def num(x: float | None) -> float | None:
         return None
     x = float(x) + 0.0  # no -0.0 in outputs
     return x if math.isfinite(x) else None
+
+
+def augmentation(wheel: bool, dampers: int) -> str:
+    """Name what acts besides the rigid body, as every check format words it.
+
+    Examples
+    --------
+    >>> augmentation(True, 1), augmentation(False, 2), augmentation(True, 0)
+    ('the wheel and the damper', 'the dampers', 'the wheel')
+    """
+    ring = "" if not dampers else "the damper" if dampers == 1 else "the dampers"
+    return " and ".join(part for part in ("the wheel" if wheel else "", ring) if part)
 
 
 def _orientation(o: Orientation) -> Record:
@@ -200,11 +213,13 @@ def _damped(a: Analysis) -> Record:
         "growth_rate_per_s": None if omega is None else num(a.growth_over_omega * omega),
         "e_folding_orbits": num(e_fold),
         "roots_with_dampers_over_omega": [[num(r.real), num(r.imag)] for r in roots],
+        # The mode of each root above (pitch, roll-yaw-1, roll-yaw-2, ring).
+        "roots_with_dampers_modes": list(a.damped_root_modes),
         "krein": []
         if krein is None
         else [
-            {"frequency_over_omega": num(f), "energy_sign": int(e)}
-            for f, e in zip(krein.frequency, krein.energy_sign, strict=True)
+            {"mode": MODE_NAMES[int(m)], "frequency_over_omega": num(f), "energy_sign": int(e)}
+            for f, e, m in zip(krein.frequency, krein.energy_sign, krein.mode, strict=True)
         ],
         "wheel": {
             "momentum_N_m_s": num(sc.wheel_momentum_N_m_s),

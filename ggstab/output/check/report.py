@@ -16,9 +16,11 @@ from rich.text import Text
 
 from ggstab.assess.analysis import CRITICAL, DAMPING_ROBUST, GYROSCOPIC, UNSTABLE, Analysis
 from ggstab.config.messages import number, significant
+from ggstab.core.gyrostat.modes import MODE_NAMES
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
+from ggstab.output.check.records import augmentation
 from ggstab.output.io.text import rich_text, visible
 
 _STYLE = {
@@ -33,9 +35,15 @@ _STYLE = {
 _DAMPED_LABEL = {
     DAMPING_ROBUST: "damping-robust (K positive definite, pitch stable)",
     GYROSCOPIC: "gyroscopically stable only (any dissipation destabilizes)",
-    UNSTABLE: "unstable with the wheel and dampers",
-    CRITICAL: "critical with the wheel and dampers (on a boundary of the stable set)",
+    UNSTABLE: "unstable with {what}",
+    CRITICAL: "critical with {what} (on a boundary of the stable set)",
 }
+
+
+def _what(a: Analysis) -> str:
+    """Name what acts besides the rigid body: ``the wheel and the damper``, ``the dampers``."""
+    sc = a.case.spacecraft
+    return augmentation(sc.wheel_momentum_N_m_s != 0.0, len(sc.dampers))
 
 
 def _style(a: Analysis) -> str:
@@ -68,7 +76,8 @@ def _verdict(a: Analysis) -> Text:
     if a.augmented and a.region.code != Region.NONPHYSICAL:
         word = "STABLE" if a.stable else "CRITICAL" if a.stability == CRITICAL else "UNSTABLE"
         text = Text(word, style=style)
-        text.append(f"  {_DAMPED_LABEL[a.stability]}", style=style.replace("bold ", ""))
+        label = _DAMPED_LABEL[a.stability].format(what=_what(a))
+        text.append(f"  {label}", style=style.replace("bold ", ""))
         text.append(f"\nRigid body alone: {a.region.label}", style="dim")
     else:
         head = "STABLE" if a.stable else a.region.verdict.upper()
@@ -82,8 +91,8 @@ def _verdict(a: Analysis) -> Text:
         )
     elif a.augmented and a.region.code != Region.NONPHYSICAL and a.eccentric is None:
         text.append(
-            f"\nStability margin with the wheel and dampers: {_signed(a.margin)} (distance "
-            "in the k-plane, at the same wheel ratio and dampers, to the "
+            f"\nStability margin with {_what(a)}: {_signed(a.margin)} (distance "
+            f"in the k-plane, keeping {_what(a)}, to the "
             f"{'nearest boundary' if a.stable else 'nearest stable point'}; rigid body "
             f"alone: {_signed(a.rigid_margin if a.rigid_margin is not None else math.nan)})"
         )
@@ -220,7 +229,7 @@ def _modes(a: Analysis) -> Table:
     system = a.augmented and a.region.code != Region.NONPHYSICAL
     t = Table(
         title=(
-            "Characteristic roots λ and modes, with the wheel and dampers (rigid body beside)"
+            f"Characteristic roots λ and modes, with {_what(a)} (rigid body beside)"
             if system
             else "Characteristic roots λ and modes"
         ),
@@ -260,9 +269,14 @@ def _modes(a: Analysis) -> Table:
 
 def _damped_roots(a: Analysis) -> Table:
     omega = a.omega_rad_s
-    n = len(a.case.spacecraft.dampers)
+    sc = a.case.spacecraft
+    n = len(sc.dampers)
+    states = "the damper's state" if n == 1 else "the dampers' states" if n else ""
+    with_ = " and ".join(
+        w for w in ("the wheel" if a.wheel_over_omega != 0.0 else "", states) if w
+    )
     t = Table(
-        title=f"All roots λ with the wheel{' and the damper states' if n else ''}",
+        title=f"All roots λ with {with_}",
         caption=_growth_caption(a, omega),
         caption_justify="left",
         title_justify="left",
@@ -270,11 +284,12 @@ def _damped_roots(a: Analysis) -> Table:
         pad_edge=False,
         min_width=72,
     )
+    t.add_column("mode", no_wrap=True)
     t.add_column("Re λ/Ω", justify="right", no_wrap=True)
     t.add_column("Im λ/Ω", justify="right", no_wrap=True)
-    roots = a.damped_roots_over_omega
-    for r in [] if roots is None else roots:
-        t.add_row(f"{r.real:+.6f}", f"{r.imag:+.6f}")
+    roots = [] if a.damped_roots_over_omega is None else list(a.damped_roots_over_omega)
+    for r, mode in zip(roots, a.damped_root_modes, strict=True):
+        t.add_row(rich_text(mode), f"{r.real:+.6f}", f"{r.imag:+.6f}")
     return t
 
 
@@ -291,23 +306,42 @@ def _krein(a: Analysis) -> Table | None:
     k = a.krein
     if k is None or not k.frequency.size:
         return None
-    which = "undamped, with the wheel" if a.wheel_over_omega != 0.0 else "undamped"
+    title = f"Roll–yaw oscillatory modes ({_krein_system(a)}): energy (Krein) sign"
+    caption = "A mode of negative energy grows under dissipation (a damper destabilizes it)."
     t = Table(
-        title=f"Roll–yaw oscillatory modes ({which}): energy (Krein) sign",
-        caption="A mode of negative energy grows under dissipation (a damper destabilizes it).",
+        title=title,
+        caption=caption,
         caption_justify="left",
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
-        min_width=72,
+        min_width=max(len(title), len(caption)),  # one line each where the console allows
     )
+    t.add_column("mode", no_wrap=True)
     t.add_column("ω/Ω", justify="right", no_wrap=True)
     t.add_column("energy", no_wrap=True)
-    for f, e in zip(k.frequency, k.energy_sign, strict=True):
+    for f, e, mode in zip(k.frequency, k.energy_sign, k.mode, strict=True):
         t.add_row(
-            f"{f:.6f}", rich_text("positive" if e > 0 else "negative", None if e > 0 else "red")
+            rich_text(MODE_NAMES[int(mode)]),
+            f"{f:.6f}",
+            rich_text("positive" if e > 0 else "negative", None if e > 0 else "red"),
         )
     return t
+
+
+def _krein_system(a: Analysis) -> str:
+    """Name the system whose energy signs the Krein table gives, in the body's own terms.
+
+    :func:`~ggstab.core.motion.linear.krein_modes` takes the moments (rings included,
+    so a ring turns with the body) and the wheel, without damping: the conservative
+    system a damper's dissipation then acts on (a locked ring dissipates nothing).
+    """
+    sc = a.case.spacecraft
+    wheel = a.wheel_over_omega != 0.0
+    if sc.dampers:
+        dampers = f"{augmentation(False, len(sc.dampers))} locked"
+        return f"with the wheel, {dampers}" if wheel else dampers
+    return "with the wheel" if wheel else "rigid body"
 
 
 def _orientations(a: Analysis) -> Table:

@@ -419,3 +419,41 @@ def test_batch_integrator_runs_the_gyrostat_independently_of_its_batch():
         one = model.subset(np.array([k]))
         reference = _trajectory(one, y0[:, k], tau)
         np.testing.assert_allclose(batch.y[:, :, k], reference.T, atol=1e-8)
+
+
+@pytest.mark.parametrize(
+    "moments",
+    [
+        DEBRA_DELP,
+        LAGRANGE,
+        (130.0, 115.0, 50.0),  # roll–yaw divergent: one pair real, left out
+        (40.0, 82.0, 70.0),  # pitch unstable, roll–yaw oscillatory in pairs
+    ],
+)
+def test_each_krein_mode_is_named_as_the_closed_form_names_it(moments):
+    """roll-yaw-1 is the biquadratic's +√Δ branch (core.rigid.roots), -2 the other."""
+    from ggstab.core.rigid.ratios import k_ratios
+    from ggstab.core.rigid.roots import mode_roots
+
+    k_r, k_y = k_ratios(*moments)
+    named = mode_roots(k_r, k_y)  # pitch, roll-yaw-1, roll-yaw-2
+    modes = krein_modes(moments)
+    assert modes.frequency.size >= 1
+    for f, m in zip(modes.frequency, modes.mode, strict=True):
+        root = named[int(m)]
+        assert root.real == pytest.approx(0.0, abs=1e-9)
+        assert f == pytest.approx(abs(root.imag), rel=1e-9)
+
+
+@pytest.mark.parametrize("h", [96.3271, -40.0, 300.0])
+def test_each_krein_mode_with_a_wheel_is_named_as_the_system_modes(h):
+    from ggstab.core.gyrostat.modes import MODE_NAMES, ROLL_YAW_1, system_modes
+
+    modes = krein_modes(DEBRA_DELP, h)
+    system = system_modes(DEBRA_DELP, h)
+    assert modes.frequency.size >= 1
+    for f, m in zip(modes.frequency, modes.mode, strict=True):
+        [at] = [n for n in range(6) if system.names[n] == m and system.roots[n].imag > 0]
+        assert MODE_NAMES[int(system.names[at])] == f"roll-yaw-{m}"
+        assert system.names[at] in (ROLL_YAW_1, ROLL_YAW_1 + 1)
+        assert f == pytest.approx(system.frequency[at], rel=1e-9)

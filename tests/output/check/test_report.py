@@ -64,3 +64,88 @@ def test_moments_that_differ_are_written_differently() -> None:
     assert moment_texts([100.0001, 100.0, 1.0]) == ["100.0001", "100", "1"]
     assert moment_texts([1.0 + 2**-52, 1.0, 0.5]) == ["1.0000000000000002", "1", "0.5"]
     assert moment_texts([2.0, 2.0, 1.0]) == ["2", "2", "1"]  # equal moments stay equal
+
+
+def _table(text: str, title: str) -> list[list[str]]:
+    """The body rows of the table under ``title``: cells split on runs of spaces."""
+    lines = text.split(title, 1)[1].splitlines()
+    rule = next(n for n, ln in enumerate(lines) if ln.strip().startswith("─"))
+    rows = []
+    for ln in lines[rule + 1 :]:
+        if not ln.strip():
+            break
+        rows.append(ln.split())
+    return rows
+
+
+MODE_WORDS = {"pitch", "roll-yaw-1", "roll-yaw-2", "ring"}
+
+
+@pytest.mark.parametrize("config", ["debra-delp-wheel.toml", "debra-delp-damped.toml"])
+def test_every_root_with_the_wheel_and_dampers_names_its_mode(config: str) -> None:
+    a = _analysis(config)
+    text = _report(a)
+    rows = _table(text, "All roots λ with")
+    assert [r[0] for r in rows if r[0] not in MODE_WORDS] == []
+    names = [r[0] for r in rows]
+    rings = len(a.case.spacecraft.dampers)
+    assert sorted(names) == sorted(
+        ["pitch"] * 2 + ["roll-yaw-1"] * 2 + ["roll-yaw-2"] * 2 + ["ring"] * rings
+    )
+    # The labels agree with the modes table above, whose roots are labelled apart (by
+    # their eigenvectors): each mode's frequency is that of its two rows.
+    modes = {r[0]: float(r[2]) for r in _table(text, "Characteristic roots λ and modes")}
+    for name, re, im in rows:
+        if name != "ring":
+            assert abs(float(im)) == pytest.approx(modes[name], abs=1.5e-6), name
+        else:  # the ring's own root: real, damped
+            assert float(im) == 0.0 and float(re) < 0.0
+
+
+@pytest.mark.parametrize(
+    "config", ["debra-delp-wheel.toml", "debra-delp-damped.toml", "psiaki.toml"]
+)
+def test_every_krein_row_names_its_mode(config: str) -> None:
+    a = _analysis(config)
+    text = _report(a)
+    rows = _table(text, "energy (Krein) sign")
+    assert [r[0] for r in rows] == ["roll-yaw-1", "roll-yaw-2"]
+    if not a.augmented or not a.case.spacecraft.dampers:
+        # No ring: the Krein system is the body's own, so its frequencies are the
+        # modes table's, mode by mode.
+        modes = {r[0]: r[2] for r in _table(text, "Characteristic roots λ and modes")}
+        assert {r[0]: r[1] for r in rows} == {k: modes[k] for k in ("roll-yaw-1", "roll-yaw-2")}
+
+
+def test_the_rigid_debra_delp_negative_energy_mode_is_roll_yaw_1() -> None:
+    # Its rings locked, the damped DeBra–Delp body is the rigid one: the mode the damper
+    # destabilizes is its slow roll–yaw mode, at the rigid body's roll-yaw-1 frequency.
+    a = _analysis("debra-delp-damped.toml")
+    rows = _table(_report(a), "energy (Krein) sign")
+    assert rows[0] == ["roll-yaw-1", f"{a.rigid_modes[1].frequency_over_omega:.6f}", "negative"]
+    assert rows[1][0::2] == ["roll-yaw-2", "positive"]
+
+
+@pytest.mark.parametrize(
+    ("config", "wheel", "system"),
+    [
+        ("debra-delp-wheel.toml", True, "with the wheel, the damper locked"),
+        ("debra-delp-damped.toml", False, "the damper locked"),
+        ("psiaki.toml", False, "rigid body"),
+    ],
+)
+def test_titles_name_the_wheel_only_when_there_is_one(
+    config: str, wheel: bool, system: str
+) -> None:
+    a = _analysis(config)
+    report = _report(a)
+    text = " ".join(report.split())
+    assert ("wheel" in text) == wheel
+    lines = [ln.rstrip() for ln in report.splitlines()]
+    assert f"Roll–yaw oscillatory modes ({system}): energy (Krein) sign" in lines  # one line
+    if a.augmented:
+        what = "the wheel and the damper" if wheel else "the damper"
+        assert f"Characteristic roots λ and modes, with {what} (rigid body beside)" in text
+        states = "the wheel and the damper's state" if wheel else "the damper's state"
+        assert f"All roots λ with {states}" in text
+        assert f"Stability margin with {what}:" in text
