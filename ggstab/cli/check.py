@@ -114,6 +114,15 @@ def check(
             help="Exit 0 even when a spacecraft is unstable (errors still exit 2).",
         ),
     ] = False,
+    brief: Annotated[
+        bool,
+        typer.Option(
+            "--brief",
+            metavar="",
+            help="One line per file (FILE: verdict, margin), then the full report of each "
+            "file that fails (for hooks); table format only. Exit codes are unchanged.",
+        ),
+    ] = False,
 ) -> Outcome:
     """Check the gravity-gradient stability of spacecraft configs.
 
@@ -138,6 +147,8 @@ def check(
         output = None
     if max_margin_drop is not None and baseline is None:
         raise UsageError("--max-margin-drop compares with a baseline: give --baseline")
+    if brief and fmt is not CheckFormat.table:
+        raise UsageError(f"--brief shortens the table report: not with --format {fmt.value}")
     guard_outputs(
         {"--output": output, "--junit": junit},
         [*files, *([baseline] if baseline is not None else [])],
@@ -176,11 +187,11 @@ def check(
     # disk or a reader closing stdout early (| head) leaves none of them.
     with OutputSet() as outputs:
         if output is not None:
-            outputs.write_text(output, _format(fmt, report, analyses, to_file=True))
+            outputs.write_text(output, _format(fmt, report, analyses, to_file=True, brief=brief))
         if junit is not None:
             outputs.write_text(junit, to_junit(report.records))
         if output is None:
-            text = _format(fmt, report, analyses, to_file=False)
+            text = _format(fmt, report, analyses, to_file=False, brief=brief)
             if text:
                 write_stdout(text)
     _step_summary(report, err)
@@ -204,7 +215,13 @@ def _step_summary(report: CheckReport, err: Console) -> None:
         err.print(rich_text(f"warning: {exc}", "yellow"), soft_wrap=True)
 
 
-def _format(fmt: CheckFormat, report: CheckReport, analyses: list[Analysis], to_file: bool) -> str:
+def _format(
+    fmt: CheckFormat,
+    report: CheckReport,
+    analyses: list[Analysis],
+    to_file: bool,
+    brief: bool = False,
+) -> str:
     import io
     import os
 
@@ -230,20 +247,37 @@ def _format(fmt: CheckFormat, report: CheckReport, analyses: list[Analysis], to_
             comparison=comparison,
             workspace=os.environ.get("GITHUB_WORKSPACE"),
         )
-    from ggstab.output.check.report import render
-    from ggstab.output.ci.gates import render_gates
-
     if not to_file:
         console = Console()
         console.on_broken_pipe = stdout_closed  # type: ignore[method-assign]
         with stdout_guard():
-            for a in analyses:
-                render(a, console)
-            render_gates(records, comparison, console)
+            _table(report, analyses, console, brief)
         return ""
     buffer = io.StringIO()
     console = Console(file=buffer, width=120, no_color=True, force_terminal=False)
-    for a in analyses:
-        render(a, console)
-    render_gates(records, comparison, console)
+    _table(report, analyses, console, brief)
     return "".join(line.rstrip() + "\n" for line in buffer.getvalue().splitlines())
+
+
+def _table(report: CheckReport, analyses: list[Analysis], console: Console, brief: bool) -> None:
+    """Print the table report: every file's, or with ``brief`` a line each and the failures'."""
+    from ggstab.output.check.formats import to_line
+    from ggstab.output.check.report import render
+    from ggstab.output.ci.gates import fails, render_gates
+    from ggstab.output.io.text import rich_text
+
+    records = report.records
+    # The analyses are the records that are not errors, in order.
+    read = [r for r in records if r["error"] is None]
+    if not brief:
+        for a in analyses:
+            render(a, console)
+    else:
+        for r in records:
+            console.print(rich_text(to_line(r)), soft_wrap=True)
+        failing = [a for a, r in zip(analyses, read, strict=True) if fails(r)]
+        if failing:
+            console.print()
+        for a in failing:
+            render(a, console)
+    render_gates(records, report.comparison, console)

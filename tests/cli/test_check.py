@@ -280,3 +280,73 @@ def test_console_script_and_module_entry_points(tmp_path: Path) -> None:
         )
         assert done.returncode == ExitStatus.OK, done.stderr
         assert json.loads(done.stdout)["results"][0]["region"] == "lagrange"
+
+
+# --- --brief: a line per file, the full report of each file that fails (the hook's) -----
+
+
+def test_brief_prints_one_line_per_file_when_all_pass(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    a = write(tmp_path, "a.toml", PSIAKI)
+    boom = CONFIGS / "cubesat-boom.toml"
+    wheel = CONFIGS / "debra-delp-wheel.toml"
+    r = cli(capsys, "check", "--brief", a, boom, wheel)
+    assert r.code == ExitStatus.OK and r.err == ""
+    assert r.out.splitlines() == [
+        f"{a}: stable (lagrange), margin +0.1396",
+        f"{boom}: stable (lagrange), margin +0.3739",
+        f"{wheel}: stable (damping-robust, with the wheel and the damper), margin +0.1292",
+    ]
+
+
+def test_brief_gives_the_full_report_of_a_failing_file_only(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    good = write(tmp_path, "good.toml", PSIAKI)
+    bad = write(tmp_path, "bad.toml", PITCH_UNSTABLE)
+    full = cli(capsys, "check", bad).out
+    r = cli(capsys, "check", "--brief", good, bad)
+    assert r.code == ExitStatus.UNSTABLE
+    lines = r.out.splitlines()
+    assert lines[0] == f"{good}: stable (lagrange), margin +0.1396"
+    assert lines[1].startswith(f"{bad}: UNSTABLE (unstable-pitch), margin -")
+    assert r.out == "\n".join(lines[:2]) + "\n\n" + full  # bad.toml's report, as without it
+    assert "Psiaki" not in r.out  # the passing file has its line only
+    # A margin below --min-margin fails the file: its report is shown; exit 1 still.
+    r = cli(capsys, "check", "--brief", good, "--min-margin", "0.2")
+    assert r.code == ExitStatus.UNSTABLE
+    assert r.out.splitlines()[0] == f"{good}: MARGIN BELOW 0.2 (lagrange), margin +0.1396"
+    assert "Psiaki" in r.out and "FAILED:" in r.out
+
+
+def test_brief_keeps_the_exit_codes_and_error_messages(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    good = write(tmp_path, "good.toml", PSIAKI)
+    broken = write(tmp_path, "broken.toml", "[spacecraft\n")
+    r = cli(capsys, "check", "--brief", good, broken)
+    assert r.code == ExitStatus.USAGE
+    assert r.out.splitlines() == [f"{good}: stable (lagrange), margin +0.1396", f"{broken}: ERROR"]
+    assert r.err.startswith(f"error: {broken}: invalid TOML:")
+    bad = write(tmp_path, "bad.toml", PITCH_UNSTABLE)
+    assert cli(capsys, "check", "--brief", "--exit-zero", bad).code == ExitStatus.OK
+    r = cli(capsys, "check", "--brief", "-f", "json", good)
+    assert r.code == ExitStatus.USAGE and "--brief" in r.err and r.out == ""
+
+
+def test_brief_prints_file_names_as_data(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    markup = write(tmp_path, "[bold red]x :smile:.toml", PSIAKI)
+    broken = write(tmp_path, "a\nb\x1b[2J.toml", PITCH_UNSTABLE)
+    r = cli(capsys, "check", "--brief", markup, broken)
+    assert r.code == ExitStatus.UNSTABLE
+    lines = r.out.splitlines()
+    assert lines[0] == f"{markup}: stable (lagrange), margin +0.1396"
+    escaped = str(broken).replace("\n", "\\n").replace("\x1b", "\\x1b")
+    assert lines[1].startswith(f"{escaped}: UNSTABLE (unstable-pitch), margin -")
+    assert "\x1b" not in r.out
+    # The failing file's report follows, under its heading (cut to the 80 columns).
+    assert lines[2] == "" and lines[3].startswith("pitchy — ")
+    assert "UNSTABLE  unstable: pitch" in lines[4]

@@ -78,12 +78,21 @@ def test_hook_entry_as_pre_commit_runs_it(tmp_path: Path) -> None:
 
     r = run(files)
     assert r.returncode == ExitStatus.OK, r.stdout + r.stderr  # only good.toml is checked
-    assert "good.toml" in r.stdout and "pyproject" not in r.stdout + r.stderr
+    # A line per file that passes, nothing more.
+    assert r.stdout == "good.toml: stable (lagrange), margin +0.1396\n" and r.stderr == ""
     write(proj, "bad.toml", PITCH_UNSTABLE)
-    assert run([*files, "bad.toml"]).returncode == ExitStatus.UNSTABLE
+    r = run([*files, "bad.toml"])
+    assert r.returncode == ExitStatus.UNSTABLE
+    lines = r.stdout.splitlines()
+    assert lines[0] == "good.toml: stable (lagrange), margin +0.1396"
+    assert lines[1].startswith("bad.toml: UNSTABLE (unstable-pitch), margin -")
+    # The full report of the failing file only.
+    assert lines[3].startswith("pitchy — bad.toml") and "Fly instead:" in r.stdout
+    assert "Psiaki" not in r.stdout
     write(proj, "broken.toml", "[spacecraft]\ninertia_kg_m2 = [1.0,\n")
     r = run(["broken.toml", "pyproject.toml"])
     assert r.returncode == ExitStatus.USAGE and "broken.toml" in r.stderr
+    assert r.stdout == "broken.toml: ERROR\n"
     assert run(["pyproject.toml"]).returncode == ExitStatus.OK  # nothing to check
 
 

@@ -12,9 +12,9 @@ from ggstab.config.baseline import CHECK_SCHEMA
 from ggstab.config.messages import significant
 from ggstab.core.rigid.regions import Region
 from ggstab.domain import BODY_AXES, ORBIT_AXES
-from ggstab.output.check.records import Record, augmentation
+from ggstab.output.check.records import Record, augmentation, signed
 from ggstab.output.ci.junit import TestCase, junit_xml
-from ggstab.output.io.text import csv_text, json_text, markdown
+from ggstab.output.io.text import csv_text, json_text, markdown, visible
 
 
 def to_json(
@@ -286,6 +286,35 @@ def to_markdown(records: Sequence[Record]) -> str:
             f"| {r['k_R']:.4f} | {r['k_Y']:.4f} | {margin} | {fly} | {_mass_cells(r)} |"
         )
     return "\n".join(lines) + "\n"
+
+
+def to_line(r: Record) -> str:
+    r"""Return one line for a check record: ``FILE: verdict, margin`` (``--brief``).
+
+    The file name is data: control characters and line breaks are escaped
+    (:func:`~ggstab.output.io.text.visible`), so each file is one line.
+
+    Examples
+    --------
+    >>> to_line({"source": "a\nb.toml", "error": "no such file"})
+    'a\\nb.toml: ERROR'
+    """
+    source = visible(r["source"])
+    if r["error"] is not None:
+        return f"{source}: ERROR"
+    status = _status(r)
+    if r.get("eccentric") is not None and r.get("region_code") != Region.NONPHYSICAL:
+        detail = f" (eccentric orbit, e = {r['eccentric']['eccentricity']:g})"
+    elif r.get("augmented") and r.get("region_code") != Region.NONPHYSICAL:
+        what = augmentation(r["wheel"]["momentum_N_m_s"] != 0.0, len(r["dampers"]))
+        kind = str(r["stability"]).replace("_", "-")
+        detail = f" ({kind}, with {what})" if r["stable"] else f" with {what}"
+    else:
+        detail = f" ({r['region_detail']})"
+    margin = "" if r["margin"] is None else f", margin {signed(r['margin'])}"
+    b = r.get("baseline")
+    worse = "; worse than the baseline" if b is not None and b["failures"] else ""
+    return f"{source}: {status}{detail}{margin}{worse}"
 
 
 def _gate_failures(r: Record) -> list[str]:

@@ -25,6 +25,16 @@ def num(x: float | None) -> float | None:
     return x if math.isfinite(x) else None
 
 
+def signed(x: float) -> str:
+    """Write a margin: four decimals with a sign; one that rounds to zero is ``+0.0000``.
+
+    >>> signed(-0.00001), signed(-0.5)
+    ('+0.0000', '-0.5000')
+    """
+    text = f"{x:+.4f}"
+    return "+0.0000" if text == "-0.0000" else text
+
+
 def augmentation(wheel: bool, dampers: int) -> str:
     """Name what acts besides the rigid body, as every check format words it.
 

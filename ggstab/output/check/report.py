@@ -21,6 +21,7 @@ from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
 from ggstab.output.check.records import augmentation
+from ggstab.output.check.records import signed as _signed
 from ggstab.output.io.text import rich_text, visible
 
 _STYLE = {
@@ -202,16 +203,6 @@ def _conditions(a: Analysis) -> Table:
         )
         t.add_row(rich_text(c.name), f"{c.value:+.6f}", rich_text(c.expression), result)
     return t
-
-
-def _signed(x: float) -> str:
-    """Four decimals with a sign; a value that rounds to zero is ``+0.0000``, never ``-0.0000``.
-
-    >>> _signed(-0.00001), _signed(-0.5)
-    ('+0.0000', '-0.5000')
-    """
-    text = f"{x:+.4f}"
-    return "+0.0000" if text == "-0.0000" else text
 
 
 def _root(r: complex) -> str:

@@ -61,6 +61,13 @@ def failed(records: Sequence[Record]) -> bool:
     )
 
 
+def fails(r: Record) -> bool:
+    """Whether check fails this file: unreadable, not stable, or failing a requirement."""
+    if r.get("error") is not None or not r.get("stable"):
+        return True
+    return bool(r.get("below_min_margin") or (r.get("baseline") or {}).get("failures"))
+
+
 def render_gates(
     records: Sequence[Record], comparison: CheckComparison | None, console: Console
 ) -> None:
