@@ -350,3 +350,20 @@ def test_brief_prints_file_names_as_data(
     # The failing file's report follows, under its heading (cut to the 80 columns).
     assert lines[2] == "" and lines[3].startswith("pitchy — ")
     assert "UNSTABLE  unstable: pitch" in lines[4]
+
+
+def test_the_required_margin_is_shown_as_given(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # Psiaki's margin 0.1396 is below 0.1500001, which ':g' wrote as 0.15: a reader
+    # could not tell why a margin of 0.15 would fail.
+    good = write(tmp_path, "good.toml", PSIAKI)
+    args = ("check", good, "--min-margin", "0.1500001")
+    table = cli(capsys, *args).out
+    assert "below the required 0.1500001" in " ".join(table.split())
+    assert "| MARGIN BELOW 0.1500001 |" in cli(capsys, *args, "-f", "markdown").out
+    junit = tmp_path / "j.xml"
+    assert cli(capsys, *args, "--junit", junit, "-f", "json").code == ExitStatus.UNSTABLE
+    assert "the required 0.1500001" in junit.read_text()
+    gh = cli(capsys, *args, "-f", "github").out
+    assert "below the required 0.1500001" in gh and "0.15," not in gh

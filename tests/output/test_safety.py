@@ -331,7 +331,7 @@ def test_markdown_table_cells_hold_names(
     assert r.code == ExitStatus.OK
     html_table = MarkdownIt("commonmark").enable("table").render(r.out)
     cells = ET.fromstring(f"<r>{html_table}</r>").findall(".//tbody/tr/td")
-    assert len(cells) == 8
+    assert len(cells) == 10  # the last two: mass and centre of mass
     assert str(cells[0].text).endswith("/a|b.toml") and cells[1].text == name
 
 

@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from ggstab.config.baseline import CHECK_SCHEMA
-from ggstab.config.messages import significant
+from ggstab.config.messages import number, significant
 from ggstab.core.rigid.regions import Region
 from ggstab.domain import BODY_AXES, ORBIT_AXES
 from ggstab.output.check.records import Record, augmentation, signed
@@ -208,7 +208,7 @@ def _status(r: Record) -> str:
     if r["error"] is not None:
         return "ERROR"
     if r.get("below_min_margin"):
-        return f"MARGIN BELOW {r['min_margin']:g}"
+        return f"MARGIN BELOW {number(r['min_margin'])}"
     if r["stable"]:
         return "stable"
     if r.get("eccentric") is not None:  # its verdict; the region is the circular orbit's
@@ -229,13 +229,13 @@ def _eccentric_note(r: Record) -> str:
     pitch = (
         "no unique periodic pitch libration"
         if amp is None
-        else f"pitch libration {amp:.3g}° "
+        else f"pitch libration {significant(amp, 3)}° "
         + ("stable" if v["pitch_periodic_stable"] else "unstable")
     )
     roll_yaw = "stable" if v["roll_yaw_stable"] else "unstable"
     mult = v["roll_yaw_max_multiplier_abs"]
-    growth = "" if mult is None else f" (max abs multiplier {mult:.4g})"
-    return f" (circular); e = {v['eccentricity']:g}: {pitch}, roll–yaw {roll_yaw}{growth}"
+    growth = "" if mult is None else f" (max abs multiplier {significant(mult)})"
+    return f" (circular); e = {number(v['eccentricity'])}: {pitch}, roll–yaw {roll_yaw}{growth}"
 
 
 def _mass_cells(r: Record) -> str:
@@ -304,7 +304,7 @@ def to_line(r: Record) -> str:
         return f"{source}: ERROR"
     status = _status(r)
     if r.get("eccentric") is not None and r.get("region_code") != Region.NONPHYSICAL:
-        detail = f" (eccentric orbit, e = {r['eccentric']['eccentricity']:g})"
+        detail = f" (eccentric orbit, e = {number(r['eccentric']['eccentricity'])})"
     elif r.get("augmented") and r.get("region_code") != Region.NONPHYSICAL:
         what = augmentation(r["wheel"]["momentum_N_m_s"] != 0.0, len(r["dampers"]))
         kind = str(r["stability"]).replace("_", "-")
@@ -322,8 +322,8 @@ def _gate_failures(r: Record) -> list[str]:
     out = []
     if r.get("below_min_margin"):
         out.append(
-            f"stable ({r['region_detail']}) but the margin {r['margin']:.4g} is below the "
-            f"required {r['min_margin']:g}"
+            f"stable ({r['region_detail']}) but the margin {significant(r['margin'])} is below "
+            f"the required {number(r['min_margin'])}"
         )
     b = r.get("baseline")
     return out + ([] if b is None else list(b["failures"]))

@@ -66,7 +66,8 @@ def _verdict(a: Analysis) -> Text:
         word = "STABLE" if a.stable else "CRITICAL" if a.eccentric.critical else "UNSTABLE"
         text = Text(word, style=style)
         label = (
-            f"  in an eccentric orbit (e = {a.eccentric.eccentricity:g}), Floquet over one orbit"
+            f"  in an eccentric orbit (e = {number(a.eccentric.eccentricity)}), "
+            "Floquet over one orbit"
         )
         if a.eccentric.resonance:
             label += "; pitch resonance"
@@ -129,7 +130,7 @@ def _inputs(a: Analysis) -> Table:
         )
     elif orbit.eccentricity > 0.0:
         where = orbit.body or "custom body"
-        where += f", e = {orbit.eccentricity:g}, a = {orbit.radius_m / 1e3:.1f} km"
+        where += f", e = {number(orbit.eccentricity)}, a = {orbit.radius_m / 1e3:.1f} km"
         if orbit.perigee_altitude_m is not None:
             apogee = orbit.apogee_radius_m - (orbit.body_radius_m or 0.0)
             where += (
@@ -139,7 +140,8 @@ def _inputs(a: Analysis) -> Table:
         t.add_row(
             rich_text("orbit"),
             rich_text(
-                f"{where}; mean motion n = {orbit.omega_rad_s:.6g} rad/s (replaces Ω), "
+                f"{where}; mean motion n = {significant(orbit.omega_rad_s, 6)} rad/s "
+                "(replaces Ω), "
                 f"period {orbit.period_s / 60:.2f} min"
             ),
         )
@@ -152,7 +154,8 @@ def _inputs(a: Analysis) -> Table:
         t.add_row(
             rich_text("orbit"),
             rich_text(
-                f"{where}; Ω = {orbit.omega_rad_s:.6g} rad/s, period {orbit.period_s / 60:.2f} min"
+                f"{where}; Ω = {significant(orbit.omega_rad_s, 6)} rad/s, "
+                f"period {orbit.period_s / 60:.2f} min"
             ),
         )
     return t
@@ -289,8 +292,11 @@ def _growth_caption(a: Analysis, omega: float | None) -> str:
     e = a.e_folding_orbits
     if e is None:
         return f"Largest growth rate Re λ/Ω = {g:+.3g}: nothing grows."
-    per_s = "" if omega is None else f" ({g * omega:.3g} /s)"
-    return f"Largest growth rate Re λ/Ω = {g:.3g}{per_s}: an e-fold in {e:.3g} orbits."
+    per_s = "" if omega is None else f" ({significant(g * omega, 3)} /s)"
+    return (
+        f"Largest growth rate Re λ/Ω = {significant(g, 3)}{per_s}: an e-fold in "
+        f"{significant(e, 3)} orbits."
+    )
 
 
 def _krein(a: Analysis) -> Table | None:
@@ -372,7 +378,7 @@ def _eccentric(a: Analysis) -> Table | None:
     if v is None:
         return None
     t = Table(
-        title=f"Eccentric orbit (e = {v.eccentricity:g}): Floquet over one orbit",
+        title=f"Eccentric orbit (e = {number(v.eccentricity)}): Floquet over one orbit",
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
@@ -389,11 +395,11 @@ def _eccentric(a: Analysis) -> Table | None:
     first = v.pitch_forced_amplitude_deg
     t.add_row(
         "pitch forced libration, first order 2e/|3k_P − 1|",
-        "unbounded (resonance)" if first == float("inf") else f"{first:.4g}°",
+        "unbounded (resonance)" if first == float("inf") else f"{significant(first)}°",
         rich_text("resonance (k_P ≈ 1/3)", "yellow") if v.resonance else Text(""),
     )
     if v.pitch_periodic_amplitude_deg is not None:
-        amp, note = f"{v.pitch_periodic_amplitude_deg:.4g}°", Text("")
+        amp, note = f"{significant(v.pitch_periodic_amplitude_deg)}°", Text("")
     else:
         amp = "—"
         note = rich_text("not found" if not v.periodic_found else "not unique", "yellow")
@@ -451,7 +457,7 @@ def render(a: Analysis, console: Console) -> None:
             console.print(
                 rich_text(
                     f"Fly instead: {best.describe()} ({best.region.short}, "
-                    f"margin {best.margin:.3g}).",
+                    f"margin {significant(best.margin, 3)}).",
                     "bold",
                 )
             )

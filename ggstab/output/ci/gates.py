@@ -9,6 +9,7 @@ from typing import Any
 from rich.console import Console
 
 from ggstab.config.baseline import Baseline
+from ggstab.config.messages import number, significant
 from ggstab.output.check.formats import to_markdown
 from ggstab.output.check.records import Record
 from ggstab.output.ci.compare import (
@@ -77,8 +78,8 @@ def render_gates(
             name = r["source"] if r.get("name") is None else f"{r['name']} ({r['source']})"
             console.print(
                 rich_text(
-                    f"FAILED: {name}: the margin {r['margin']:.4g} is below the required "
-                    f"{r['min_margin']:g}",
+                    f"FAILED: {name}: the margin {significant(r['margin'])} is below the required "
+                    f"{number(r['min_margin'])}",
                     "bold red",
                 ),
                 soft_wrap=True,

@@ -27,6 +27,7 @@ from typing import Any
 
 from ggstab.assess.analysis import SMALL_MARGIN
 from ggstab.config.locate import MASS_KEYS, KeyLines
+from ggstab.config.messages import number
 from ggstab.errors import ConfigIssue, OutputError
 from ggstab.output.check.records import Record
 from ggstab.output.ci.compare import CheckComparison, change_line, crossing_lines, verdict
@@ -230,10 +231,10 @@ def check_annotations(
                 command(
                     "error",
                     f"{_body(r)}: stable ({r['region_detail']}) but the margin {margin_text} "
-                    f"is below the required {r['min_margin']:g}",
+                    f"is below the required {number(r['min_margin'])}",
                     file=file,
                     line=line,
-                    title=f"{TITLE}: margin below {r['min_margin']:g}",
+                    title=f"{TITLE}: margin below {number(r['min_margin'])}",
                 )
             )
         elif r.get("stability") == "gyroscopic":

@@ -149,3 +149,8 @@ def test_titles_name_the_wheel_only_when_there_is_one(
         states = "the wheel and the damper's state" if wheel else "the damper's state"
         assert f"All roots λ with {states}" in text
         assert f"Stability margin with {what}:" in text
+
+
+def test_growth_is_written_at_three_figures_without_a_padded_exponent() -> None:
+    text = " ".join(_report(_analysis("debra-delp-damped.toml")).split())
+    assert "Largest growth rate Re λ/Ω = 0.00797 (8.27e-6 /s): an e-fold in 20 orbits." in text
