@@ -68,7 +68,7 @@ def test_stable_table_report(capsys: pytest.CaptureFixture[str], tmp_path: Path)
         "104.72 min",
     ):
         assert text in r.out, text
-    assert "Roll–yaw oscillatory modes (undamped)" in r.out
+    assert "Roll–yaw oscillatory modes (rigid body): energy (Krein) sign" in r.out
     assert "with the wheel" not in r.out  # Psiaki's body has none
     assert r.err == ""
 
@@ -99,7 +99,7 @@ def test_json_is_one_valid_document(capsys: pytest.CaptureFixture[str], tmp_path
     assert len(first["roots_over_omega"]) == 6
     assert all(len(pair) == 2 for pair in first["roots_over_omega"])
     assert first["omega_rad_s"] == pytest.approx(1e-3, rel=1e-12)
-    # Psiaki's published pitch eigenvalue [rad/s] (the README's Conventions)
+    # Psiaki's published pitch eigenvalue [rad/s] (docs/theory.md, Conventions)
     assert first["roots_rad_s"][0][1] == pytest.approx(0.001430193883868, rel=1e-12)
     assert first["modes"][0]["period_s"] == pytest.approx(2 * math.pi / 0.001430193883868)
     assert first["recommended_orientation"]["orbit_normal"] == "b2"
@@ -144,7 +144,7 @@ def test_every_shipped_config(capsys: pytest.CaptureFixture[str]) -> None:
         "shuttle": "unstable-pitch-roll-yaw-divergent",
     }
     assert {k: by_name[k]["region_detail"] for k in expected} == expected
-    # The textbook Shuttle answer (the README's check example): cargo bay (b3) on the
+    # The textbook Shuttle answer (docs/commands/check.md's example): cargo bay (b3) on the
     # orbit normal, wings (b2) along-track, nose (b1) radial.
     best = by_name["shuttle"]["recommended_orientation"]
     assert (best["along_track"], best["orbit_normal"], best["radial"]) == ("b2", "b3", "b1")
@@ -280,3 +280,90 @@ def test_console_script_and_module_entry_points(tmp_path: Path) -> None:
         )
         assert done.returncode == ExitStatus.OK, done.stderr
         assert json.loads(done.stdout)["results"][0]["region"] == "lagrange"
+
+
+# --- --brief: a line per file, the full report of each file that fails (the hook's) -----
+
+
+def test_brief_prints_one_line_per_file_when_all_pass(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    a = write(tmp_path, "a.toml", PSIAKI)
+    boom = CONFIGS / "cubesat-boom.toml"
+    wheel = CONFIGS / "debra-delp-wheel.toml"
+    r = cli(capsys, "check", "--brief", a, boom, wheel)
+    assert r.code == ExitStatus.OK and r.err == ""
+    assert r.out.splitlines() == [
+        f"{a}: stable (lagrange), margin +0.1396",
+        f"{boom}: stable (lagrange), margin +0.3739",
+        f"{wheel}: stable (damping-robust, with the wheel and the damper), margin +0.1292",
+    ]
+
+
+def test_brief_gives_the_full_report_of_a_failing_file_only(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    good = write(tmp_path, "good.toml", PSIAKI)
+    bad = write(tmp_path, "bad.toml", PITCH_UNSTABLE)
+    full = cli(capsys, "check", bad).out
+    r = cli(capsys, "check", "--brief", good, bad)
+    assert r.code == ExitStatus.UNSTABLE
+    lines = r.out.splitlines()
+    assert lines[0] == f"{good}: stable (lagrange), margin +0.1396"
+    assert lines[1].startswith(f"{bad}: UNSTABLE (unstable-pitch), margin -")
+    assert r.out == "\n".join(lines[:2]) + "\n\n" + full  # bad.toml's report, as without it
+    assert "Psiaki" not in r.out  # the passing file has its line only
+    # A margin below --min-margin fails the file: its report is shown; exit 1 still.
+    r = cli(capsys, "check", "--brief", good, "--min-margin", "0.2")
+    assert r.code == ExitStatus.UNSTABLE
+    assert r.out.splitlines()[0] == f"{good}: MARGIN BELOW 0.2 (lagrange), margin +0.1396"
+    assert "Psiaki" in r.out and "FAILED:" in r.out
+
+
+def test_brief_keeps_the_exit_codes_and_error_messages(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    good = write(tmp_path, "good.toml", PSIAKI)
+    broken = write(tmp_path, "broken.toml", "[spacecraft\n")
+    r = cli(capsys, "check", "--brief", good, broken)
+    assert r.code == ExitStatus.USAGE
+    assert r.out.splitlines() == [f"{good}: stable (lagrange), margin +0.1396", f"{broken}: ERROR"]
+    assert r.err.startswith(f"error: {broken}: invalid TOML:")
+    bad = write(tmp_path, "bad.toml", PITCH_UNSTABLE)
+    assert cli(capsys, "check", "--brief", "--exit-zero", bad).code == ExitStatus.OK
+    r = cli(capsys, "check", "--brief", "-f", "json", good)
+    assert r.code == ExitStatus.USAGE and "--brief" in r.err and r.out == ""
+
+
+def test_brief_prints_file_names_as_data(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    markup = write(tmp_path, "[bold red]x :smile:.toml", PSIAKI)
+    broken = write(tmp_path, "a\nb\x1b[2J.toml", PITCH_UNSTABLE)
+    r = cli(capsys, "check", "--brief", markup, broken)
+    assert r.code == ExitStatus.UNSTABLE
+    lines = r.out.splitlines()
+    assert lines[0] == f"{markup}: stable (lagrange), margin +0.1396"
+    escaped = str(broken).replace("\n", "\\n").replace("\x1b", "\\x1b")
+    assert lines[1].startswith(f"{escaped}: UNSTABLE (unstable-pitch), margin -")
+    assert "\x1b" not in r.out
+    # The failing file's report follows, under its heading (cut to the 80 columns).
+    assert lines[2] == "" and lines[3].startswith("pitchy — ")
+    assert "UNSTABLE  unstable: pitch" in lines[4]
+
+
+def test_the_required_margin_is_shown_as_given(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # Psiaki's margin 0.1396 is below 0.1500001, which ':g' wrote as 0.15: a reader
+    # could not tell why a margin of 0.15 would fail.
+    good = write(tmp_path, "good.toml", PSIAKI)
+    args = ("check", good, "--min-margin", "0.1500001")
+    table = cli(capsys, *args).out
+    assert "below the required 0.1500001" in " ".join(table.split())
+    assert "| MARGIN BELOW 0.1500001 |" in cli(capsys, *args, "-f", "markdown").out
+    junit = tmp_path / "j.xml"
+    assert cli(capsys, *args, "--junit", junit, "-f", "json").code == ExitStatus.UNSTABLE
+    assert "the required 0.1500001" in junit.read_text()
+    gh = cli(capsys, *args, "-f", "github").out
+    assert "below the required 0.1500001" in gh and "0.15," not in gh
