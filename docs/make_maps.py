@@ -1,6 +1,7 @@
 """Draw the k-plane pictures of the docs with ``ggstab map`` (and the sweeps they overlay).
 
-Run from the repository root: ``python docs/make_maps.py``. Writes
+Run from the repository root: ``python docs/make_maps.py``. Writes, into
+``docs/images/`` (or ``docs/`` while the pictures are still there),
 
 * ``regions.png``: the default map (``ggstab map --out regions.png``);
 * ``debra-delp-zoom.png``: the zoom on the DeBra–Delp sliver with its example;
@@ -22,6 +23,8 @@ from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
 ROOT = DOCS.parent
+# The pictures live in docs/images/ once they are moved there, in docs/ until then.
+OUT = DOCS / "images" if (DOCS / "images" / "regions.png").exists() else DOCS
 CONFIGS = ROOT / "configs"
 
 
@@ -42,20 +45,20 @@ def main() -> None:
         ggstab("sweep", CONFIGS / "sweeps" / "boom-length.toml", "-o", boom, "-q")
         ggstab("sweep", CONFIGS / "sweeps" / "mc-inertia-5pct.toml", "-o", mc, "-q")
         runs: list[list[object]] = [
-            ["--out", DOCS / "regions.png"],
+            ["--out", OUT / "regions.png"],
             [
-                "--out", DOCS / "debra-delp-zoom.png", "--k-y-range", "-0.2", "0.02",
+                "--out", OUT / "debra-delp-zoom.png", "--k-y-range", "-0.2", "0.02",
                 "--k-r-range", "-1", "0.02", "-s", CONFIGS / "debra-delp.toml",
             ],
-            ["-o", DOCS / "shipped-configs.png", "--title", "Shipped example configs", *shipped],
-            ["-o", DOCS / "sweeps.png", "--overlay", boom, "--overlay", mc],
+            ["-o", OUT / "shipped-configs.png", "--title", "Shipped example configs", *shipped],
+            ["-o", OUT / "sweeps.png", "--overlay", boom, "--overlay", mc],
             [
-                "-o", DOCS / "wheel-map.png", "--wheel-momentum-ratio", "0.5",
+                "-o", OUT / "wheel-map.png", "--wheel-momentum-ratio", "0.5",
                 "--damping-robust", "-s", CONFIGS / "debra-delp.toml", "--dpi", "110",
             ],
             [
                 "-s", CONFIGS / "debra-delp.toml", "--plane", "wheel",
-                "-o", DOCS / "wheel-chart.png", "--dpi", "110",
+                "-o", OUT / "wheel-chart.png", "--dpi", "110",
             ],
         ]  # fmt: skip
         for args in runs:
