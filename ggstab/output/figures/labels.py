@@ -32,6 +32,12 @@ RINGS_PT = (2.0, 12.0, 24.0, 40.0, 60.0, 85.0)
 #: far worse than covering sweep cases (each counts, up to a cap: a label may sit on
 #: a dense cloud rather than far from its point), then a longer leader.
 _OVERLAP, _COVERED, _MAX_COVERED, _DISTANCE, _ORDER = 1000.0, 0.2, 12.0, 0.2, 0.5
+#: A leader line crossing a label or a marker, per sample (of 12) inside one.
+_CROSSED = 20.0
+#: Any overlap at all with a label or marker costs more than the worst crossing.
+_ANY_OVERLAP = 1000.0
+#: Half-size (display units) of the boxes a placed leader line is kept clear with.
+_LEADER_PX = 2.5
 #: Sweep cases considered when scoring (a dense cloud is subsampled).
 _MAX_SOFT = 3000
 
@@ -102,12 +108,25 @@ def place_labels(
         soft_px = ax.transData.transform(np.asarray(soft, dtype=np.float64)[::step])
     else:
         soft_px = np.empty((0, 2))
+    leaders: list[tuple[float, float, float, float]] = []  # boxes along leader lines
     out = []
     for lab, (px, py), r in zip(labels, points, radii, strict=True):
         w, h = _size(ax, lab, renderer)
-        best = _best(px, py, r, w, h, frame, np.array(boxes, dtype=np.float64), soft_px, to_px)
-        cx, cy, ring = best
+        cx, cy, ring = _best(
+            (px, py, r, w, h),
+            frame,
+            np.array(boxes, dtype=np.float64),
+            np.array(leaders, dtype=np.float64).reshape(-1, 4),
+            soft_px,
+            to_px,
+        )
         boxes.append((cx - w / 2, cy - h / 2, cx + w / 2, cy + h / 2))
+        if ring > 0:  # later labels keep off this leader line: small boxes along it
+            for f in np.linspace(0.0, 1.0, 16):
+                lx, ly = px + (cx - px) * f, py + (cy - py) * f
+                leaders.append(
+                    (lx - _LEADER_PX, ly - _LEADER_PX, lx + _LEADER_PX, ly + _LEADER_PX)
+                )
         arrow = (
             None
             if ring == 0
@@ -151,18 +170,53 @@ def _size(ax: Any, lab: Label, renderer: Any) -> tuple[float, float]:
     return box.width + pad, box.height + pad
 
 
+def _inside(
+    x: NDArray[np.float64], y: NDArray[np.float64], boxes: NDArray[np.float64]
+) -> NDArray[np.bool_]:
+    # Whether each point (any shape) lies in any of the boxes (n, 4).
+    return np.asarray(
+        (
+            (x[..., None] >= boxes[:, 0])
+            & (x[..., None] <= boxes[:, 2])
+            & (y[..., None] >= boxes[:, 1])
+            & (y[..., None] <= boxes[:, 3])
+        ).any(axis=-1),
+        dtype=np.bool_,
+    )
+
+
+def _touching(
+    x0: NDArray[np.float64],
+    y0: NDArray[np.float64],
+    x1: NDArray[np.float64],
+    y1: NDArray[np.float64],
+    boxes: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    # Overlap area with the boxes, and how many boxes overlap, per candidate box.
+    ox = np.clip(
+        np.minimum(x1[:, None], boxes[:, 2]) - np.maximum(x0[:, None], boxes[:, 0]), 0, None
+    )
+    oy = np.clip(
+        np.minimum(y1[:, None], boxes[:, 3]) - np.maximum(y0[:, None], boxes[:, 1]), 0, None
+    )
+    area = ox * oy
+    return area.sum(axis=1), (area > 0).sum(axis=1).astype(np.float64)
+
+
 def _best(
-    px: float,
-    py: float,
-    r: float,
-    w: float,
-    h: float,
+    label: tuple[float, float, float, float, float],
     frame: Any,
     boxes: NDArray[np.float64],
+    leaders: NDArray[np.float64],
     soft: NDArray[np.float64],
     to_px: float,
 ) -> tuple[float, float, int]:
-    """Return the centre (display units) and ring of the best candidate box."""
+    """Return the centre (display units) and ring of the best candidate box.
+
+    ``label`` is the point (px, py), the marker's radius and the label's width and
+    height, all in display units.
+    """
+    px, py, r, w, h = label
     cands = []
     for ring, gap in enumerate(RINGS_PT):
         d = r + gap * to_px
@@ -175,13 +229,9 @@ def _best(
     x0, y0 = c[:, 0] - w / 2, c[:, 1] - h / 2
     x1, y1 = c[:, 0] + w / 2, c[:, 1] + h / 2
     inside = (x0 >= frame.x0) & (x1 <= frame.x1) & (y0 >= frame.y0) & (y1 <= frame.y1)
-    ox = np.clip(
-        np.minimum(x1[:, None], boxes[:, 2]) - np.maximum(x0[:, None], boxes[:, 0]), 0, None
-    )
-    oy = np.clip(
-        np.minimum(y1[:, None], boxes[:, 3]) - np.maximum(y0[:, None], boxes[:, 1]), 0, None
-    )
-    overlap = (ox * oy).sum(axis=1) / (w * h)
+    area, _ = _touching(x0, y0, x1, y1, boxes)
+    overlap = area / (w * h)
+    _, on_leaders = _touching(x0, y0, x1, y1, leaders)
     if len(soft):
         covered = (
             (soft[:, 0] >= x0[:, None])
@@ -191,8 +241,22 @@ def _best(
         ).sum(axis=1)
     else:
         covered = np.zeros(len(c))
+    # A leader line (any ring but the first) should not run through another label or
+    # marker: sample it from the marker's edge to the box's centre.
+    t = np.linspace(0.0, 1.0, 12)[None, :]
+    dist = np.hypot(c[:, 0] - px, c[:, 1] - py)[:, None]
+    start = np.minimum(r * 1.5 / np.maximum(dist, 1e-9), 1.0)
+    frac = start + (1.0 - start) * t
+    sx = px + (c[:, 0:1] - px) * frac
+    sy = py + (c[:, 1:2] - py) * frac
+    # Samples inside the candidate's own box are its text, not a crossing.
+    own = (sx >= x0[:, None]) & (sx <= x1[:, None]) & (sy >= y0[:, None]) & (sy <= y1[:, None])
+    hit = _inside(sx, sy, boxes) & ~own
+    crossed = np.where(c[:, 2] > 0, hit.sum(axis=1), 0)
     score = (
         _OVERLAP * overlap
+        + np.where(overlap > 0, _ANY_OVERLAP, 0.0)
+        + _CROSSED * (crossed + on_leaders)
         + np.minimum(_COVERED * covered, _MAX_COVERED)
         + _DISTANCE * c[:, 4] / to_px
         + _ORDER * c[:, 3]
