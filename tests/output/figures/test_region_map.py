@@ -194,3 +194,14 @@ def test_the_not_to_scale_note_covers_no_marker(
         )
     (legend,) = fig.legends
     assert not box.overlaps(legend.get_window_extent())
+
+
+def test_legend_text_wraps_names_shows_dollars_and_cuts_only_a_pathological_name() -> None:
+    from ggstab.output.figures.region_map import LEGEND_LINES, legend_text
+
+    assert legend_text("boom length study: 92 % of 60 stable") == (
+        "boom length study: 92 % of 60 stable"
+    )
+    assert legend_text("cost $5 sweep") == r"cost \$5 sweep"
+    huge = legend_text("word " * 200)
+    assert huge.count("\n") == LEGEND_LINES - 1 and huge.endswith("…")
