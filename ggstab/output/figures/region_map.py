@@ -9,6 +9,7 @@ matplotlib is imported here only, and this module is imported only by ``map``.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -24,6 +25,7 @@ from numpy.typing import NDArray
 from ggstab.core.plane import Grid
 from ggstab.core.rigid.geometry import boundary_curves
 from ggstab.core.rigid.regions import REGIONS, Region
+from ggstab.output.figures.labels import Label, place_labels
 from ggstab.output.figures.saving import save as save  # the map command saves through here
 from ggstab.output.io.text import mathtext, visible
 
@@ -42,7 +44,7 @@ WHEEL_CONVENTION = (
     "Cell = body I1 : I2 : I3 = (1 − k_R) : (1 − k_R k_Y) : (1 − k_Y) with a pitch wheel "
     "h = {0:g} I2 Ω (along the orbit normal).\nStable iff k_Y > k_R and "
     "b0 = K11 K33/(I1 I3) > 0, b1 = (I1 K33 + I3 K11 + g²)/(I1 I3) > 0, b1² > 4 b0 "
-    "(README, map)."
+    "(docs: commands/map)."
 )
 
 
@@ -168,9 +170,9 @@ def region_map(
     ax.xaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
     if not wheel:  # the named regions are the rigid body's
-        _label_regions(ax, grid, drawn)
+        _label_regions(ax, grid, drawn, _overlaid(markers, tracks))
     track_handles = _draw_tracks(ax, tracks)
-    _draw_markers(ax, markers)
+    _draw_markers(ax, markers, tracks)
     ax.set_xlabel(r"$k_Y = (I_2 - I_3)\,/\,I_1$  (roll stiffness ratio)")
     ax.set_ylabel(r"$k_R = (I_2 - I_1)\,/\,I_3$  (yaw stiffness ratio)")
     # The title may hold $...$ math (on purpose), but no control character.
@@ -249,20 +251,34 @@ def _note_stretch(fig: Figure, ax: Any, span_ratio: float) -> None:
     width, height = fig.get_size_inches()
     stretch = (pos.height * height) / (pos.width * width) / span_ratio
     axis, factor = ("k_R", stretch) if stretch >= 1 else ("k_Y", 1 / stretch)
-    ax.text(
-        0.99,
-        0.01,
+    # Outside the axes, in the legend's column level with the axes' bottom edge: a
+    # note inside the frame would cover whatever marker sits in its corner.
+    fig.text(
+        0.675,
+        pos.y0,
         f"axes not to scale: {axis} stretched {factor:.3g}×",
-        transform=ax.transAxes,
-        ha="right",
+        ha="left",
         va="bottom",
         fontsize=7.5,
-        zorder=7,
-        bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.8, "linewidth": 0},
+        color="0.15",
     )
 
 
-def _label_regions(ax: Any, grid: Grid, drawn: NDArray[np.int8]) -> None:
+def _overlaid(markers: Sequence[Marker], tracks: Sequence[Track]) -> NDArray[np.float64]:
+    # Every overlaid point (k_Y, k_R): spacecraft and sweep cases.
+    xs = [np.array([m.k_y for m in markers]), *(t.k_y for t in tracks)]
+    ys = [np.array([m.k_r for m in markers]), *(t.k_r for t in tracks)]
+    return np.column_stack([np.concatenate(xs), np.concatenate(ys)]).astype(np.float64)
+
+
+#: Where the Lagrange triangle (0 < k_R < k_Y < 1) is named, in order of preference:
+#: its centroid first, then spots away from it, for when overlays crowd the centroid.
+LAGRANGE_SPOTS = ((2 / 3, 1 / 3), (0.8, 0.12), (0.5, 0.1), (0.88, 0.62), (0.35, 0.2))
+
+
+def _label_regions(
+    ax: Any, grid: Grid, drawn: NDArray[np.int8], overlaid: NDArray[np.float64]
+) -> None:
     (x0, x1), (y0, y1) = grid.k_y_range, grid.k_r_range
     n_r, n_y = drawn.shape
 
@@ -276,8 +292,16 @@ def _label_regions(ax: Any, grid: Grid, drawn: NDArray[np.int8]) -> None:
         return bool(drawn[row, col] == region)
 
     box = {"boxstyle": "round,pad=0.2", "facecolor": "white", "alpha": 0.75, "linewidth": 0}
-    if visible(2 / 3, 1 / 3, Region.LAGRANGE):  # centroid of the Lagrange triangle
-        ax.text(2 / 3, 1 / 3, "Lagrange", ha="center", va="center", fontsize=10, bbox=box)
+    # The name goes where it covers fewest overlaid points (a Monte Carlo cloud often
+    # sits on the centroid): count them in a box about the label's size.
+    half = np.array([0.09 * (x1 - x0), 0.035 * (y1 - y0)])
+    spots = [s for s in LAGRANGE_SPOTS if visible(*s, Region.LAGRANGE)]
+    if spots:
+        covered = [
+            int(np.sum(np.all(np.abs(overlaid - np.array(s)) <= half, axis=1))) for s in spots
+        ]
+        x, y = spots[int(np.argmin(covered))]  # the first of the least covered
+        ax.text(x, y, "Lagrange", ha="center", va="center", fontsize=10, bbox=box)
     # The DeBra–Delp sliver is ~0.05-0.15 wide: label it with an arrow unless it fills
     # enough of the view to hold the text.
     # Low in the sliver, where it is widest and designs rarely sit.
@@ -297,51 +321,118 @@ def _label_regions(ax: Any, grid: Grid, drawn: NDArray[np.int8]) -> None:
         )
 
 
+#: One style per sweep, so overlaid sweeps are told apart: a marker shape and a dark
+#: colour (Paul Tol's muted dark tones and black, legible on every region colour).
+#: Stable cases are hollow (white inside), the others filled, in the sweep's colour.
+SWEEP_COLOURS = ("black", "#332288", "#882255", "#5A3A1A", "#1F4E79")
+SWEEP_MARKERS = ("o", "s", "^", "D", "v", "P")
+#: Legend text is wrapped to this many characters a line (the legend column's width
+#: at its font size) and to at most this many lines (a pathological name is cut).
+LEGEND_WRAP = 38
+LEGEND_LINES = 3
+
+
+def sweep_style(index: int) -> tuple[str, str]:
+    """Return the (colour, marker) of the ``index``-th overlaid sweep.
+
+    The colours and markers cycle with coprime periods (5 and 6), so the first 30
+    sweeps all differ in colour or marker, and neighbours in both.
+    """
+    return SWEEP_COLOURS[index % len(SWEEP_COLOURS)], SWEEP_MARKERS[index % len(SWEEP_MARKERS)]
+
+
+def legend_text(text: str) -> str:
+    """Return user text for a legend entry: shown literally and wrapped, not cut short."""
+    lines = textwrap.wrap(
+        visible(text),
+        LEGEND_WRAP,
+        max_lines=LEGEND_LINES,
+        placeholder=" …",
+        break_on_hyphens=False,
+    )
+    return "\n".join(line.replace("$", r"\$") for line in lines)
+
+
+def _cloud_size(n: int) -> tuple[float, float]:
+    # Marker area (pt²) and opacity by the number of cases: a few hundred cases are
+    # drawn large and opaque enough to be seen, 10⁴ small and translucent so the
+    # density shows.
+    size = float(np.clip(600.0 / np.sqrt(max(n, 1)), 3.0, 14.0))
+    alpha = float(np.clip(8.0 / np.sqrt(max(n, 1)) + 0.35, 0.35, 0.9))
+    return size, alpha
+
+
+def _in_view(ax: Any, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Return which points lie in the view, its edges included.
+
+    Points in the view are drawn unclipped (``clip_on=False``): a design on the frame,
+    such as a boom at k_Y ≈ 1, shows its whole marker instead of half of it. Points
+    outside a zoom are not drawn at all, so nothing spills over the frame.
+    """
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    return np.asarray((x0 <= x) & (x <= x1) & (y0 <= y) & (y <= y1), dtype=np.bool_)
+
+
 def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
     handles: list[Any] = []
-    for t in tracks:
-        name = mathtext(t.label if len(t.label) <= 20 else t.label[:19] + "…")
+    for index, t in enumerate(tracks):
+        colour, marker = sweep_style(index)
+        seen = _in_view(ax, t.k_y, t.k_r)
         # Over all cases of the sweep, invalid ones (not drawn) counted as not stable.
         cases = t.cases or len(t.k_y)
         stable = t.stable_cases if t.cases else int(t.stable.sum())
-        share = f"{100 * stable / cases:.0f} % of {cases} stable"
+        label = legend_text(f"{t.label}: {100 * stable / cases:.0f} % of {cases} stable")
+        faces = np.where(t.stable[seen], "white", colour)
         if t.curve:
-            (line,) = ax.plot(
-                t.k_y, t.k_r, color="black", linewidth=1.3, zorder=4, label=f"{name}: {share}"
+            # A curve lies under every cloud (zorder 4 < 4.6): a Monte Carlo cloud
+            # is never hidden by a sweep's line drawn across it.
+            ax.plot(t.k_y, t.k_r, color=colour, linewidth=1.2, zorder=4)
+            ax.scatter(
+                t.k_y[seen],
+                t.k_r[seen],
+                s=16,
+                c=faces,
+                marker=marker,
+                edgecolors=colour,
+                linewidths=0.7,
+                zorder=4.2,
+                clip_on=False,
+                rasterized=True,
             )
-            handles.append(line)
-        colours = np.where(t.stable, "white", "black")
-        size = 9 if t.curve else 2
-        ax.scatter(
-            t.k_y,
-            t.k_r,
-            s=size,
-            c=colours,
-            edgecolors="black" if t.curve else "none",
-            linewidths=0.5,
-            zorder=4.5,
-            alpha=1.0 if t.curve else 0.5,
-            rasterized=True,
+        else:
+            size, alpha = _cloud_size(len(t.k_y))
+            ax.scatter(
+                t.k_y[seen],
+                t.k_r[seen],
+                s=size,
+                c=faces,
+                marker=marker,
+                edgecolors=colour,
+                linewidths=0.3,
+                zorder=4.6,
+                alpha=alpha,
+                clip_on=False,
+                rasterized=True,
+            )
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=colour,
+                linewidth=1.2,
+                linestyle="-" if t.curve else "none",
+                marker=marker,
+                markersize=5,
+                markerfacecolor="white",
+                markeredgecolor=colour,
+                markeredgewidth=0.8,
+                label=label,
+            )
         )
-        if not t.curve:
-            handles.append(
-                Line2D(
-                    [],
-                    [],
-                    marker="o",
-                    linestyle="none",
-                    markersize=4,
-                    # Grey: the cloud holds both the white and the black dots.
-                    markerfacecolor="0.6",
-                    markeredgecolor="black",
-                    markeredgewidth=0.5,
-                    label=f"{name}: {share}",
-                )
-            )
     return handles
 
 
-# Sweep cases: the legend entries match the drawn dots (white stable, black not).
+# Sweep cases: the legend's key to hollow (stable) and filled (not stable) cases.
 _TRACK_STABLE: dict[str, Any] = {
     "marker": "o",
     "markersize": 4,
@@ -365,27 +456,47 @@ _UNSTABLE_MARKER: dict[str, Any] = {
 }
 
 
-def _draw_markers(ax: Any, markers: Sequence[Marker]) -> None:
-    x0, x1 = ax.get_xlim()
+def _draw_markers(ax: Any, markers: Sequence[Marker], tracks: Sequence[Track] = ()) -> None:
+    # Labels are placed after every marker is drawn, primary ones first, away from
+    # each other, from all markers, from the region names and from the sweep cases.
+    labels: list[Label] = []
+    # Spacecraft on one point with different verdicts (a body with and without its
+    # damper) hide each other's marker: their labels then say the verdict, and a
+    # cross is drawn over a circle.
+    verdicts: dict[tuple[float, float], set[bool]] = {}
     for m in markers:
-        # Labels of points in the right third go to their left, away from the legend.
-        right = m.k_y > x0 + 0.65 * (x1 - x0)
+        verdicts.setdefault((m.k_y, m.k_r), set()).add(m.stable)
+    for m in markers:
+        if not _in_view(ax, np.array([m.k_y]), np.array([m.k_r]))[0]:
+            continue
         size = 9 if m.primary else 6
         style = _STABLE_MARKER if m.stable else _UNSTABLE_MARKER
-        ax.plot(m.k_y, m.k_r, markersize=size, linestyle="none", zorder=5, **style)
-        ax.annotate(
-            mathtext(m.label),
-            (m.k_y, m.k_r),
-            xytext=(-6 if right else 6, 4),
-            textcoords="offset points",
-            ha="right" if right else "left",
-            fontsize=8 if m.primary else 6.5,
-            zorder=6,
-            clip_on=True,
-            bbox={
-                "boxstyle": "round,pad=0.15",
-                "facecolor": "white",
-                "alpha": 0.7,
-                "linewidth": 0,
-            },
+        ax.plot(
+            m.k_y,
+            m.k_r,
+            markersize=size,
+            linestyle="none",
+            zorder=5 if m.stable else 5.1,
+            clip_on=False,
+            **style,
         )
+        mixed = len(verdicts[m.k_y, m.k_r]) > 1
+        verdict = (" (stable)" if m.stable else " (not stable)") if mixed else ""
+        labels.append(
+            Label(
+                m.k_y,
+                m.k_r,
+                mathtext(m.label) + verdict,
+                fontsize=8 if m.primary else 6.5,
+                radius_pt=size / 2 + float(style["markeredgewidth"]) / 2,
+            )
+        )
+    labels.sort(key=lambda lab: lab.fontsize, reverse=True)  # stable: primary first
+    soft = (
+        np.column_stack(
+            [np.concatenate([t.k_y for t in tracks]), np.concatenate([t.k_r for t in tracks])]
+        )
+        if tracks
+        else None
+    )
+    place_labels(ax, labels, soft)
