@@ -7,6 +7,7 @@ paths and values show literally (:mod:`ggstab.output.io.text`).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 from rich import box
 from rich.console import Console
@@ -14,8 +15,13 @@ from rich.table import Table
 from rich.text import Text
 
 from ggstab.assess.analysis import CRITICAL, DAMPING_ROBUST, GYROSCOPIC, UNSTABLE, Analysis
+from ggstab.config.messages import number, significant
+from ggstab.core.gyrostat.modes import MODE_NAMES
 from ggstab.core.rigid.regions import Region
+from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
+from ggstab.output.check.records import augmentation
+from ggstab.output.check.records import signed as _signed
 from ggstab.output.io.text import rich_text, visible
 
 _STYLE = {
@@ -30,9 +36,15 @@ _STYLE = {
 _DAMPED_LABEL = {
     DAMPING_ROBUST: "damping-robust (K positive definite, pitch stable)",
     GYROSCOPIC: "gyroscopically stable only (any dissipation destabilizes)",
-    UNSTABLE: "unstable with the wheel and dampers",
-    CRITICAL: "critical with the wheel and dampers (on a boundary of the stable set)",
+    UNSTABLE: "unstable with {what}",
+    CRITICAL: "critical with {what} (on a boundary of the stable set)",
 }
+
+
+def _what(a: Analysis) -> str:
+    """Name what acts besides the rigid body: ``the wheel and the damper``, ``the dampers``."""
+    sc = a.case.spacecraft
+    return augmentation(sc.wheel_momentum_N_m_s != 0.0, len(sc.dampers))
 
 
 def _style(a: Analysis) -> str:
@@ -54,7 +66,8 @@ def _verdict(a: Analysis) -> Text:
         word = "STABLE" if a.stable else "CRITICAL" if a.eccentric.critical else "UNSTABLE"
         text = Text(word, style=style)
         label = (
-            f"  in an eccentric orbit (e = {a.eccentric.eccentricity:g}), Floquet over one orbit"
+            f"  in an eccentric orbit (e = {number(a.eccentric.eccentricity)}), "
+            "Floquet over one orbit"
         )
         if a.eccentric.resonance:
             label += "; pitch resonance"
@@ -65,7 +78,8 @@ def _verdict(a: Analysis) -> Text:
     if a.augmented and a.region.code != Region.NONPHYSICAL:
         word = "STABLE" if a.stable else "CRITICAL" if a.stability == CRITICAL else "UNSTABLE"
         text = Text(word, style=style)
-        text.append(f"  {_DAMPED_LABEL[a.stability]}", style=style.replace("bold ", ""))
+        label = _DAMPED_LABEL[a.stability].format(what=_what(a))
+        text.append(f"  {label}", style=style.replace("bold ", ""))
         text.append(f"\nRigid body alone: {a.region.label}", style="dim")
     else:
         head = "STABLE" if a.stable else a.region.verdict.upper()
@@ -79,8 +93,8 @@ def _verdict(a: Analysis) -> Text:
         )
     elif a.augmented and a.region.code != Region.NONPHYSICAL and a.eccentric is None:
         text.append(
-            f"\nStability margin with the wheel and dampers: {_signed(a.margin)} (distance "
-            "in the k-plane, at the same wheel ratio and dampers, to the "
+            f"\nStability margin with {_what(a)}: {_signed(a.margin)} (distance "
+            f"in the k-plane, keeping {_what(a)}, to the "
             f"{'nearest boundary' if a.stable else 'nearest stable point'}; rigid body "
             f"alone: {_signed(a.rigid_margin if a.rigid_margin is not None else math.nan)})"
         )
@@ -92,13 +106,21 @@ def _inputs(a: Analysis) -> Table:
     t.add_column(style="dim")
     t.add_column()
     sc = a.case.spacecraft
+    moments = moment_texts(a.moments_kg_m2)
     for n, axis in enumerate(ORBIT_AXES):
         body = BODY_AXES[sc.attitude[n]]
         extra = f"  ({a.misalignment_deg[n]:.2f}° from principal axis)" if sc.full_tensor else ""
         t.add_row(
             rich_text(f"I{n + 1} ({ORBIT_AXIS_ROLE[axis]}, {axis.replace('_', ' ')})"),
-            # 12 digits: near-equal moments (a rod's) differ where the verdict lives.
-            rich_text(f"{a.moments_kg_m2[n]:.12g} kg m²  on {body}{extra}"),
+            rich_text(f"{moments[n]} kg m²  on {body}{extra}"),
+        )
+    if sc.mass_kg is not None:  # a mass model: what it adds up to
+        t.add_row(rich_text("mass"), rich_text(f"{significant(sc.mass_kg)} kg"))
+    if sc.center_of_mass_m is not None:
+        where = ", ".join(significant(x) for x in sc.center_of_mass_m)
+        t.add_row(
+            rich_text("centre of mass"),
+            rich_text(f"({where}) m  in body axes (b1, b2, b3)"),
         )
     orbit = a.case.orbit
     if orbit is None:
@@ -108,7 +130,7 @@ def _inputs(a: Analysis) -> Table:
         )
     elif orbit.eccentricity > 0.0:
         where = orbit.body or "custom body"
-        where += f", e = {orbit.eccentricity:g}, a = {orbit.radius_m / 1e3:.1f} km"
+        where += f", e = {number(orbit.eccentricity)}, a = {orbit.radius_m / 1e3:.1f} km"
         if orbit.perigee_altitude_m is not None:
             apogee = orbit.apogee_radius_m - (orbit.body_radius_m or 0.0)
             where += (
@@ -118,7 +140,8 @@ def _inputs(a: Analysis) -> Table:
         t.add_row(
             rich_text("orbit"),
             rich_text(
-                f"{where}; mean motion n = {orbit.omega_rad_s:.6g} rad/s (replaces Ω), "
+                f"{where}; mean motion n = {significant(orbit.omega_rad_s, 6)} rad/s "
+                "(replaces Ω), "
                 f"period {orbit.period_s / 60:.2f} min"
             ),
         )
@@ -131,10 +154,35 @@ def _inputs(a: Analysis) -> Table:
         t.add_row(
             rich_text("orbit"),
             rich_text(
-                f"{where}; Ω = {orbit.omega_rad_s:.6g} rad/s, period {orbit.period_s / 60:.2f} min"
+                f"{where}; Ω = {significant(orbit.omega_rad_s, 6)} rad/s, "
+                f"period {orbit.period_s / 60:.2f} min"
             ),
         )
     return t
+
+
+def moment_texts(moments: Sequence[float] | FloatArray, digits: int = 4) -> list[str]:
+    """Write moments of inertia at ``digits`` significant figures, more to tell them apart.
+
+    Four figures read well (``0.6154``, not ``0.615402298851``; ``1200000``, not
+    ``1.2e+06``), but near-equal moments (a rod's, a near-symmetric body's) differ
+    where the verdict lives: figures are added until moments that differ are written
+    differently (at most the exact value, :func:`~ggstab.config.messages.number`).
+
+    Examples
+    --------
+    >>> moment_texts([0.6154022988505747, 0.6487356321839082, 0.08666666666666667])
+    ['0.6154', '0.6487', '0.08667']
+    >>> moment_texts([100.00001, 100.0, 1.0])
+    ['100.00001', '100', '1']
+    """
+    values = [float(m) for m in moments]
+    distinct = len(set(values))
+    for n in range(digits, 17):
+        texts = [significant(v, n) for v in values]
+        if len(set(texts)) == distinct:
+            return texts
+    return [number(v) for v in values]
 
 
 def _conditions(a: Analysis) -> Table:
@@ -160,16 +208,6 @@ def _conditions(a: Analysis) -> Table:
     return t
 
 
-def _signed(x: float) -> str:
-    """Four decimals with a sign; a value that rounds to zero is ``+0.0000``, never ``-0.0000``.
-
-    >>> _signed(-0.00001), _signed(-0.5)
-    ('+0.0000', '-0.5000')
-    """
-    text = f"{x:+.4f}"
-    return "+0.0000" if text == "-0.0000" else text
-
-
 def _root(r: complex) -> str:
     if r.real < -1e-12:  # a damped mode: its pair is conjugate, not of opposite sign
         return f"{r.real:.4f}±{abs(r.imag):.4f}i" if abs(r.imag) >= 1e-12 else f"{r.real:.6f}"
@@ -185,7 +223,7 @@ def _modes(a: Analysis) -> Table:
     system = a.augmented and a.region.code != Region.NONPHYSICAL
     t = Table(
         title=(
-            "Characteristic roots λ and modes, with the wheel and dampers (rigid body beside)"
+            f"Characteristic roots λ and modes, with {_what(a)} (rigid body beside)"
             if system
             else "Characteristic roots λ and modes"
         ),
@@ -225,9 +263,14 @@ def _modes(a: Analysis) -> Table:
 
 def _damped_roots(a: Analysis) -> Table:
     omega = a.omega_rad_s
-    n = len(a.case.spacecraft.dampers)
+    sc = a.case.spacecraft
+    n = len(sc.dampers)
+    states = "the damper's state" if n == 1 else "the dampers' states" if n else ""
+    with_ = " and ".join(
+        w for w in ("the wheel" if a.wheel_over_omega != 0.0 else "", states) if w
+    )
     t = Table(
-        title=f"All roots λ with the wheel{' and the damper states' if n else ''}",
+        title=f"All roots λ with {with_}",
         caption=_growth_caption(a, omega),
         caption_justify="left",
         title_justify="left",
@@ -235,11 +278,12 @@ def _damped_roots(a: Analysis) -> Table:
         pad_edge=False,
         min_width=72,
     )
+    t.add_column("mode", no_wrap=True)
     t.add_column("Re λ/Ω", justify="right", no_wrap=True)
     t.add_column("Im λ/Ω", justify="right", no_wrap=True)
-    roots = a.damped_roots_over_omega
-    for r in [] if roots is None else roots:
-        t.add_row(f"{r.real:+.6f}", f"{r.imag:+.6f}")
+    roots = [] if a.damped_roots_over_omega is None else list(a.damped_roots_over_omega)
+    for r, mode in zip(roots, a.damped_root_modes, strict=True):
+        t.add_row(rich_text(mode), f"{r.real:+.6f}", f"{r.imag:+.6f}")
     return t
 
 
@@ -248,31 +292,53 @@ def _growth_caption(a: Analysis, omega: float | None) -> str:
     e = a.e_folding_orbits
     if e is None:
         return f"Largest growth rate Re λ/Ω = {g:+.3g}: nothing grows."
-    per_s = "" if omega is None else f" ({g * omega:.3g} /s)"
-    return f"Largest growth rate Re λ/Ω = {g:.3g}{per_s}: an e-fold in {e:.3g} orbits."
+    per_s = "" if omega is None else f" ({significant(g * omega, 3)} /s)"
+    return (
+        f"Largest growth rate Re λ/Ω = {significant(g, 3)}{per_s}: an e-fold in "
+        f"{significant(e, 3)} orbits."
+    )
 
 
 def _krein(a: Analysis) -> Table | None:
     k = a.krein
     if k is None or not k.frequency.size:
         return None
-    which = "undamped, with the wheel" if a.wheel_over_omega != 0.0 else "undamped"
+    title = f"Roll–yaw oscillatory modes ({_krein_system(a)}): energy (Krein) sign"
+    caption = "A mode of negative energy grows under dissipation (a damper destabilizes it)."
     t = Table(
-        title=f"Roll–yaw oscillatory modes ({which}): energy (Krein) sign",
-        caption="A mode of negative energy grows under dissipation (a damper destabilizes it).",
+        title=title,
+        caption=caption,
         caption_justify="left",
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
-        min_width=72,
+        min_width=max(len(title), len(caption)),  # one line each where the console allows
     )
+    t.add_column("mode", no_wrap=True)
     t.add_column("ω/Ω", justify="right", no_wrap=True)
     t.add_column("energy", no_wrap=True)
-    for f, e in zip(k.frequency, k.energy_sign, strict=True):
+    for f, e, mode in zip(k.frequency, k.energy_sign, k.mode, strict=True):
         t.add_row(
-            f"{f:.6f}", rich_text("positive" if e > 0 else "negative", None if e > 0 else "red")
+            rich_text(MODE_NAMES[int(mode)]),
+            f"{f:.6f}",
+            rich_text("positive" if e > 0 else "negative", None if e > 0 else "red"),
         )
     return t
+
+
+def _krein_system(a: Analysis) -> str:
+    """Name the system whose energy signs the Krein table gives, in the body's own terms.
+
+    :func:`~ggstab.core.motion.linear.krein_modes` takes the moments (rings included,
+    so a ring turns with the body) and the wheel, without damping: the conservative
+    system a damper's dissipation then acts on (a locked ring dissipates nothing).
+    """
+    sc = a.case.spacecraft
+    wheel = a.wheel_over_omega != 0.0
+    if sc.dampers:
+        dampers = f"{augmentation(False, len(sc.dampers))} locked"
+        return f"with the wheel, {dampers}" if wheel else dampers
+    return "with the wheel" if wheel else "rigid body"
 
 
 def _orientations(a: Analysis) -> Table:
@@ -312,7 +378,7 @@ def _eccentric(a: Analysis) -> Table | None:
     if v is None:
         return None
     t = Table(
-        title=f"Eccentric orbit (e = {v.eccentricity:g}): Floquet over one orbit",
+        title=f"Eccentric orbit (e = {number(v.eccentricity)}): Floquet over one orbit",
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
@@ -329,11 +395,11 @@ def _eccentric(a: Analysis) -> Table | None:
     first = v.pitch_forced_amplitude_deg
     t.add_row(
         "pitch forced libration, first order 2e/|3k_P − 1|",
-        "unbounded (resonance)" if first == float("inf") else f"{first:.4g}°",
+        "unbounded (resonance)" if first == float("inf") else f"{significant(first)}°",
         rich_text("resonance (k_P ≈ 1/3)", "yellow") if v.resonance else Text(""),
     )
     if v.pitch_periodic_amplitude_deg is not None:
-        amp, note = f"{v.pitch_periodic_amplitude_deg:.4g}°", Text("")
+        amp, note = f"{significant(v.pitch_periodic_amplitude_deg)}°", Text("")
     else:
         amp = "—"
         note = rich_text("not found" if not v.periodic_found else "not unique", "yellow")
@@ -391,7 +457,7 @@ def render(a: Analysis, console: Console) -> None:
             console.print(
                 rich_text(
                     f"Fly instead: {best.describe()} ({best.region.short}, "
-                    f"margin {best.margin:.3g}).",
+                    f"margin {significant(best.margin, 3)}).",
                     "bold",
                 )
             )
