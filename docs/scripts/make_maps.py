@@ -1,7 +1,7 @@
 """Draw the k-plane pictures of the docs with ``ggstab map`` (and the sweeps they overlay).
 
-Run from the repository root: ``python docs/make_maps.py``. Writes, into
-``docs/images/`` (or ``docs/`` while the pictures are still there),
+Run from the repository root: ``python docs/scripts/make_maps.py``. Writes, into
+``docs/images/``,
 
 * ``regions.png``: the default map (``ggstab map --out regions.png``);
 * ``debra-delp-zoom.png``: the zoom on the DeBra–Delp sliver with its example;
@@ -21,10 +21,9 @@ import sys
 import tempfile
 from pathlib import Path
 
-DOCS = Path(__file__).resolve().parent
+DOCS = Path(__file__).resolve().parent.parent
 ROOT = DOCS.parent
-# The pictures live in docs/images/ once they are moved there, in docs/ until then.
-OUT = DOCS / "images" if (DOCS / "images" / "regions.png").exists() else DOCS
+OUT = DOCS / "images"
 CONFIGS = ROOT / "configs"
 
 

@@ -92,7 +92,7 @@ def load_spec(path: str | Path) -> SweepSpec:
                     "",
                     (
                         "this is a spacecraft config, not a sweep spec: a spec has a [sweep] "
-                        "table naming it as base (see the README, ggstab sweep)"
+                        "table naming it as base (see the docs: commands/sweep)"
                     ),
                 )
             ],

@@ -157,7 +157,7 @@ def sidecar(
             "stable": "k_Y > k_R and b0 > 0 and b1 > 0 and discriminant > 0 (all strict)",
             "critical_atol": CRITICAL_ATOL,
             "source": "Schaub and Junkins, Analytical Mechanics of Space Systems; "
-            "see the ggstab README, Conventions",
+            "see the ggstab docs: theory, Conventions",
         },
         "columns": cols,
         "regions": [
