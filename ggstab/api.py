@@ -105,7 +105,7 @@ def simulate(
     orbits: float = 20.0,
     angles_deg: Sequence[float] = (1.0, 1.0, 1.0),
     rates_deg_s: Sequence[float] = (0.0, 0.0, 0.0),
-    samples_per_orbit: int | None = 100,
+    samples_per_orbit: int | None = None,
     sample_s: float | None = None,
     rtol: float = 1e-10,
 ) -> Simulation:
@@ -124,7 +124,9 @@ def simulate(
     rates_deg_s : sequence of 3 float
         Initial body rate relative to the orbit frame (deg/s; needs an orbit).
     samples_per_orbit : int or None
-        Output samples per orbit (None with ``sample_s``).
+        Output samples per orbit; by default (with no ``sample_s`` either) 20 a period
+        of the fastest linear mode, at least 100. A value or ``sample_s`` that gives
+        fewer is kept, with a :class:`UserWarning`.
     sample_s : float, optional
         Output sample interval (s), instead of ``samples_per_orbit``.
     rtol : float
@@ -163,6 +165,10 @@ def simulate(
             "angles_deg and rates_deg_s are all zero: a start at the equilibrium stays "
             "there, so there is nothing to simulate"
         )
+    if p.sampling_warning is not None:
+        import warnings
+
+        warnings.warn(p.sampling_warning, UserWarning, stacklevel=2)
     (result,) = run([p], settings)
     return result
 
@@ -276,8 +282,8 @@ def _settings(
         issues.append(f"orbits: got {orbits!r}, expected a finite number > 0")
     if not (math.isfinite(rtol) and 1e-14 <= rtol <= 1e-3):
         issues.append(f"rtol: got {rtol!r}, expected a number from 1e-14 to 1e-3")
-    if (samples_per_orbit is None) == (sample_s is None):
-        issues.append("give samples_per_orbit or sample_s, one of them")
+    if samples_per_orbit is not None and sample_s is not None:
+        issues.append("give samples_per_orbit or sample_s, not both")
     elif samples_per_orbit is not None and not (
         isinstance(samples_per_orbit, int) and samples_per_orbit >= 1
     ):

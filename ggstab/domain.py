@@ -207,7 +207,9 @@ class SimulationSettings:
     rates_rad_s : tuple of float
         Initial body rate relative to the orbit frame, ω_B/O, in body components (rad/s).
     samples_per_orbit : int or None
-        Output samples per orbit; or None when ``sample_s`` sets the interval.
+        Output samples per orbit; or None when ``sample_s`` sets the interval. With
+        both None (the default) the spacecraft's fastest linear mode sets it, at least
+        100 (:func:`ggstab.simulate.sampling.default_samples_per_orbit`).
     sample_s : float or None
         Output sample interval (s), when set instead of ``samples_per_orbit``.
     rtol : float
@@ -221,6 +223,6 @@ class SimulationSettings:
         math.radians(1.0),
     )
     rates_rad_s: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    samples_per_orbit: int | None = 100
+    samples_per_orbit: int | None = None
     sample_s: float | None = None
     rtol: float = 1e-10

@@ -79,7 +79,8 @@ def simulate_command(
             "--samples-per-orbit",
             metavar="N",
             min=2,
-            help="Output samples per orbit (default 100).",
+            help="Output samples per orbit (default: 20 a period of the fastest linear "
+            "mode, at least 100).",
         ),
     ] = None,
     sample_s: Annotated[
@@ -164,7 +165,8 @@ def simulate_command(
         rates_rad_s=tuple(  # type: ignore[arg-type]
             math.radians(_checked("--rates-deg-s", w, low=-1e6, high=1e6)) for w in rates_deg_s
         ),
-        samples_per_orbit=None if sample_s is not None else (samples_per_orbit or 100),
+        # None and None: the fastest mode of each spacecraft sets it (simulate.sampling).
+        samples_per_orbit=None if sample_s is not None else samples_per_orbit,
         sample_s=None
         if sample_s is None
         else _checked("--sample-s", sample_s, low=0.0, high=1e12, open_low=True),
@@ -193,6 +195,9 @@ def simulate_command(
         try:
             plans.append(plan(load_case(path), settings))
             records.append(None)
+            if plans[-1].sampling_warning is not None:  # kept as given: said, not changed
+                warning = rich_text(f"warning: {plans[-1].sampling_warning}", "yellow")
+                err.print(warning, soft_wrap=True)
         except ConfigError as exc:
             failed = True
             err.print(rich_text(f"error: {exc}", "red", keep="\n"), soft_wrap=True)

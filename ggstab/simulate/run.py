@@ -40,6 +40,7 @@ from ggstab.simulate.inputs import (
     simulation_inputs,
     start_defects,
 )
+from ggstab.simulate.sampling import default_samples_per_orbit, fastest_mode, sampling_warning
 
 #: Samples of one run times spacecraft simulated together, at most: about 280 bytes
 #: are kept per sample and spacecraft (states, angles, rates, linear prediction).
@@ -254,6 +255,9 @@ class Plan:
     #: the budget the case may spend (:func:`~ggstab.simulate.budget.step_budget`).
     estimated_steps: float = 0.0
     max_steps: int = 1000
+    #: One line when the samples do not resolve the fastest linear mode
+    #: (:func:`~ggstab.simulate.sampling.sampling_warning`), else None.
+    sampling_warning: str | None = None
 
     @property
     def gyrostat(self) -> bool:
@@ -332,7 +336,7 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
     angles = np.asarray(settings.angles_rad, dtype=np.float64)
     inputs = simulation_inputs(batch, assessment, [0], angles[:, None], rates[:, None])
     _refuse(case, inputs, settings)
-    spacing, n_samples = sample_grid(settings, omega)
+    spacing, n_samples, warning = _sampling(case, settings, inputs, omega)
     if n_samples > MAX_SAMPLE_POINTS:
         raise SimulationError(
             f"{case.source}: {n_samples} samples asked for (at most {MAX_SAMPLE_POINTS}); "
@@ -344,7 +348,36 @@ def plan(case: Case, settings: SimulationSettings) -> Plan:
             "one sample interval (more orbits, or more samples per orbit)"
         )
     estimate = _estimate(case, settings, inputs)
-    return _plan(analysis, inputs, angles, spacing, n_samples, estimate)
+    return replace(
+        _plan(analysis, inputs, angles, spacing, n_samples, estimate), sampling_warning=warning
+    )
+
+
+def _sampling(
+    case: Case, settings: SimulationSettings, inputs: SimulationInputs, omega: float | None
+) -> tuple[float, int, str | None]:
+    """Return the sample spacing (τ), count and a warning if the fastest mode is not resolved.
+
+    Without ``samples_per_orbit`` and ``sample_s`` the fastest mode of the linear system
+    as simulated sets the samples per orbit (:mod:`ggstab.simulate.sampling`); numbers
+    the user gave are kept as given, and only warned about.
+    """
+    wheel = 0.0 if inputs.wheel_over_omega is None else float(inputs.wheel_over_omega[0])
+    mode = fastest_mode(inputs.moments[0], wheel, inputs.dampers)
+    capped = False
+    if settings.samples_per_orbit is None and settings.sample_s is None:
+        auto = default_samples_per_orbit(mode, settings.orbits, MAX_SAMPLE_POINTS)
+        settings = replace(settings, samples_per_orbit=auto.samples_per_orbit)
+        # Uncapped, the default resolves the mode by construction: no warning then.
+        given = f"the default, {auto.samples_per_orbit} samples per orbit (capped),"
+        capped = auto.capped
+    elif settings.sample_s is not None:
+        given = f"a sample every {settings.sample_s:g} s"
+    else:
+        given = f"{settings.samples_per_orbit} samples per orbit"
+    spacing, n_samples = sample_grid(settings, omega)
+    warning = sampling_warning(str(case.source), mode, spacing, given=given, capped=capped)
+    return spacing, n_samples, warning
 
 
 def _estimate(case: Case, settings: SimulationSettings, inputs: SimulationInputs) -> float:
