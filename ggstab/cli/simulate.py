@@ -397,7 +397,7 @@ def _write(
             from ggstab.output.figures.trajectory import trajectory_figure
 
             handle = outputs.open(plot, binary=True)
-            save(trajectory_figure(sims), handle, plot_kind, PLOT_DPI)
+            save(trajectory_figure(sims, dpi=PLOT_DPI), handle, plot_kind, PLOT_DPI)
             stage(handle)
         if junit is not None:
             outputs.write_text(junit, simulations_junit(records))

@@ -13,14 +13,15 @@ it stays within one more span of that motion; beyond, it is clipped at the panel
 and a diverging prediction (1e30 while the body tumbles through ±180°) is drawn only
 until it leaves the panel, which tells when and how far it went; the legend says so.
 Nothing outside an angle's domain is shown (±180° yaw and roll, ±90° pitch), and NaN or
-infinite samples break a line. Yaw and roll wrap at ±180°: a tumbling line is drawn to
-the edge and resumed at the other, never joined across the panel.
+infinite samples break a line. A yaw or roll that crosses ±180° (a tumble) is drawn
+unwrapped, continuous through the turns, and its axis says "unwrapped": wrapped, every
+turn was a stroke across the panel and a long tumble a solid wall.
 
-Long runs are thinned per line to the first, lowest, highest and last sample of each
-of at most :data:`THIN_BINS` time bins (finer than a pixel, so the drawn line looks
-the same): drawing time and file size stay bounded at 10⁵ samples and more. Lines are
-not rasterized in SVG and PDF: thinned, they drew faster and smaller as vectors (nine
-spacecraft of 10⁵ samples: a 0.3 MB PDF against 0.7 MB rasterized).
+Every line is thinned to the lowest and highest sample of each pixel column of its
+panel at the figure's ``dpi`` (a min/max envelope: peaks and one-sample spikes
+survive, and the drawn line is the same): at most two points a column, so drawing time
+and file size stay bounded at 10⁶ samples. Lines are not rasterized in SVG and PDF:
+thinned, they draw faster and smaller as vectors.
 
 matplotlib is imported only by the functions that draw. Write the figure as the map
 is written, e.g. through an :class:`~ggstab.output.io.commit.OutputSet`::
@@ -34,7 +35,7 @@ is written, e.g. through an :class:`~ggstab.output.io.commit.OutputSet`::
 from __future__ import annotations
 
 import math
-import textwrap
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -55,8 +56,8 @@ if TYPE_CHECKING:
 MAX_COLUMNS = 4
 #: Spacecraft one figure shows at most (six rows of four blocks).
 MAX_SPACECRAFT = 24
-#: A line of more samples than ``4 * THIN_BINS`` is thinned to four per bin.
-THIN_BINS = 2000
+#: Resolution a figure is drawn for, unless told (``simulate --plot`` saves at this).
+DPI = 150.0
 DEFAULT_TITLE = "Attitude motion: nonlinear simulation and linear theory from the same start"
 #: The default title when every run is in an elliptic orbit (no linear trajectory).
 ELLIPTIC_TITLE = "Attitude motion in an elliptic orbit: nonlinear simulation"
@@ -69,11 +70,16 @@ ANGLES = (("yaw", 180.0, True), ("pitch", 90.0, False), ("roll", 180.0, True))
 MIN_HALF_RANGE_DEG = 1e-3
 
 # Block geometry in inches: left margin (tick labels, axis label), panel width, right
-# gap; title area, panel height, gap between panels, bottom margin (time axis).
+# gap; panel height, gap between panels, bottom margin (time axis). The title area
+# above the panels holds the block's title lines, wrapped to the block (_block_title).
 _LEFT, _WIDTH, _RIGHT = 0.72, 3.6, 0.28
-_TITLE, _HEIGHT, _GAP, _BOTTOM = 0.84, 0.95, 0.14, 0.48
+_HEIGHT, _GAP, _BOTTOM = 0.95, 0.14, 0.48
 _BLOCK_W = _LEFT + _WIDTH + _RIGHT
-_BLOCK_H = _TITLE + 3 * _HEIGHT + 2 * _GAP + _BOTTOM
+_PANELS_H = 3 * _HEIGHT + 2 * _GAP + _BOTTOM
+#: Room of a block's title lines (points): from the panel's left edge to the block's.
+_TITLE_ROOM = (_WIDTH + _RIGHT - 0.06) * 72.0
+#: Points below the first title line and above the last; line pitch over font size.
+_TITLE_BELOW, _TITLE_ABOVE, _TITLE_PITCH = 3.0, 8.0, 1.3
 
 
 def grid_shape(n: int) -> tuple[int, int]:
@@ -90,7 +96,9 @@ def grid_shape(n: int) -> tuple[int, int]:
     return rows, -(-n // rows)
 
 
-def trajectory_figure(simulations: Sequence[Simulation], *, title: str | None = None) -> Figure:
+def trajectory_figure(
+    simulations: Sequence[Simulation], *, title: str | None = None, dpi: float = DPI
+) -> Figure:
     """Draw every simulated spacecraft's angles beside their linear prediction.
 
     Parameters
@@ -99,6 +107,8 @@ def trajectory_figure(simulations: Sequence[Simulation], *, title: str | None = 
         From :func:`ggstab.simulate.run.simulate_cases`, drawn in this order (row by row).
     title : str, optional
         Figure title (default :data:`DEFAULT_TITLE`); it may hold ``$...$`` math.
+    dpi : float
+        Resolution the figure will be saved at: lines are thinned to its pixel columns.
 
     Returns
     -------
@@ -123,21 +133,26 @@ def trajectory_figure(simulations: Sequence[Simulation], *, title: str | None = 
     rows, cols = grid_shape(n)
     width = cols * _BLOCK_W
     header = _header(simulations, title, width)
-    height = header.height + rows * _BLOCK_H
+    titles = [_block_title(sim) for sim in simulations]
+    # Every block has the room of the tallest title: the panels of a row line up.
+    title_h = max(_title_height(t) for t in titles)
+    block_h = title_h + _PANELS_H
+    height = header.height + rows * block_h
     # A fixed layout in inches (not "constrained"): every block has the same room at
     # any count, and laying out dozens of axes costs nothing.
-    fig = Figure(figsize=(width, height))
+    fig = Figure(figsize=(width, height), dpi=dpi)
     clipped = tumbling = False
     for i, sim in enumerate(simulations):
         row, col = divmod(i, cols)
         left = col * _BLOCK_W + _LEFT
-        top = height - header.height - row * _BLOCK_H - _TITLE
+        top = height - header.height - row * block_h - title_h
         axes: list[Axes] = []
         for j in range(3):
             bottom = top - (j + 1) * _HEIGHT - j * _GAP
             rect = (left / width, bottom / height, _WIDTH / width, _HEIGHT / height)
             axes.append(fig.add_axes(rect, sharex=axes[0] if axes else None))
-        block_clipped, block_tumbling = _draw_block(axes, sim)
+        columns = (left * dpi, _WIDTH * dpi)
+        block_clipped, block_tumbling = _draw_block(axes, sim, titles[i], columns)
         clipped |= block_clipped
         tumbling |= block_tumbling
     # Elliptic orbits have no linear trajectory: no legend entry when none is drawn.
@@ -170,11 +185,11 @@ class _Header:
         )
 
 
-# Header text sizes (points) and line heights (inches); a character is taken to be
-# 0.6 em wide on average (DejaVu Sans), to wrap lines before they overflow the figure.
+# Header text sizes (points) and line heights (inches); lines are wrapped to the
+# figure's width as measured in the font (wrapped()), so none overflows it.
 _SIZE_TITLE, _SIZE_TEXT = 11.0, 8.0
 _LINE_TITLE, _LINE_TEXT, _LINE_LEGEND, _PAD = 0.2, 0.15, 0.2, 0.1
-_EM = 0.6
+_EM = 0.6  # a legend label's width per character, over its size (DejaVu Sans, generous)
 _MARGIN = 0.12  # left edge of the header text (inches)
 _LINEAR_LABEL = "linear theory, same start"
 _LINEAR_CLIPPED = " (shown while on scale)"
@@ -188,14 +203,13 @@ _LEGEND_LABELS = (
 def _header(simulations: Sequence[Simulation], title: str | None, width: float) -> _Header:
     room = (width - 2 * _MARGIN) * 72.0  # points
     if title is None:
-        # The default title wraps to the width; a given one may hold $...$ math, which
-        # a line break must not split, so it is kept on one line.
         elliptic = all(not np.any(np.isfinite(s.linear_rad)) for s in simulations)
-        default = ELLIPTIC_TITLE if elliptic else DEFAULT_TITLE
-        title = "\n".join(textwrap.wrap(default, int(room / (_EM * _SIZE_TITLE))))
+        title = ELLIPTIC_TITLE if elliptic else DEFAULT_TITLE
     else:
         title = visible(title)
-    start = "\n".join(textwrap.wrap(_start_text(simulations), int(room / (_EM * _SIZE_TEXT))))
+    # A given title may hold $...$ math: wrapped() never breaks inside it.
+    title = "\n".join(wrapped(title, _SIZE_TITLE, room))
+    start = "\n".join(wrapped(_start_text(simulations), _SIZE_TEXT, room))
     # One row when the longest labels fit side by side, else one entry a row.
     entry = (2.6 + 0.8 + 1.5) * _SIZE_TEXT  # handle, its pad, column spacing (points)
     row = sum(entry + len(label) * _EM * _SIZE_TEXT for label in _LEGEND_LABELS)
@@ -283,8 +297,13 @@ def _start_text(simulations: Sequence[Simulation]) -> str:
     )
 
 
-def _draw_block(axes: list[Axes], sim: Simulation) -> tuple[bool, bool]:
-    """Draw one spacecraft's panels; return (a linear line was clipped, tumbling marked)."""
+def _draw_block(
+    axes: list[Axes], sim: Simulation, title: _TitleLines, columns: tuple[float, float]
+) -> tuple[bool, bool]:
+    """Draw one spacecraft's panels; return (a linear line was clipped, tumbling marked).
+
+    ``columns`` is the panels' left edge and width in pixels (lines are thinned to them).
+    """
     orbits = sim.orbits
     # Degrees of a diverging prediction overflow: infinities are handled as non-finite.
     with np.errstate(over="ignore", invalid="ignore"):
@@ -295,8 +314,14 @@ def _draw_block(axes: list[Axes], sim: Simulation) -> tuple[bool, bool]:
     # An elliptic orbit has no linear trajectory (the motion is forced): none is drawn.
     has_linear = bool(np.any(np.isfinite(linear)))
     for ax, (name, domain, wraps), y_n, y_l in zip(axes, ANGLES, nonlinear, linear, strict=True):
+        if wraps and _crosses_180(y_n):
+            # A tumbling yaw or roll is drawn continuous (unwrapped), and labelled so:
+            # wrapped, each turn was a stroke across the panel and a run a solid wall.
+            y_n, domain, name = _unwrapped(y_n), math.inf, f"{name} (°, unwrapped)"
+        else:
+            name = f"{name} (°)"
         lo, hi, off_scale = _limits(y_n, y_l if has_linear else y_n, domain)
-        drawn = [_nonlinear_line(orbits, y_n, wraps)]
+        drawn = [_thin(orbits, y_n, columns)]
         ax.plot(*drawn[0], color=NONLINEAR_COLOUR, linewidth=1.0, zorder=2)
         if not has_linear:
             off_scale = False
@@ -312,7 +337,7 @@ def _draw_block(axes: list[Axes], sim: Simulation) -> tuple[bool, bool]:
             # A diverging prediction is drawn until it leaves: after that it only
             # crosses the panel in ever steeper strokes (an oscillatory divergence).
             shown[leaves + 1 :] = np.nan
-        drawn.append(_thin(orbits, shown))
+        drawn.append(_thin(orbits, shown, columns))
         ax.plot(*drawn[1], color=LINEAR_COLOUR, linewidth=1.0, linestyle="--", zorder=3)
         if off_scale:
             clipped = True
@@ -323,20 +348,8 @@ def _draw_block(axes: list[Axes], sim: Simulation) -> tuple[bool, bool]:
         ax.tick_params(labelbottom=False)
     axes[-1].set_xlim(0.0, float(orbits[-1]))
     axes[-1].set_xlabel("time (orbits)", fontsize=8.5)
-    _draw_title(axes[0], sim)
+    _draw_title(axes[0], title)
     return clipped, exit_orbit is not None
-
-
-def _nonlinear_line(x: FloatArray, deg: FloatArray, wraps: bool) -> tuple[FloatArray, FloatArray]:
-    """Return the points to draw of a nonlinear angle: thinned, broken at its wraps."""
-    if not wraps:
-        return _thin(x, deg)
-    if deg.size > 4 * THIN_BINS:
-        # Thinned as the continuous angle, so no bin's lowest and highest are the
-        # two sides of a wrap (a bar across the panel), then wrapped again.
-        x, deg = _thin(x, _unwrapped(deg))
-        deg = _wrapped(deg)
-    return _broken_at_wraps(x, deg)
 
 
 def _note(
@@ -389,11 +402,14 @@ def _axis_style(ax: Axes, name: str, lo: float, hi: float, exit_orbit: float | N
     if exit_orbit is not None:
         ax.axvline(exit_orbit, color="0.35", linewidth=0.8, linestyle=":", zorder=1)
     ax.set_ylim(lo, hi)
-    if hi - lo >= 150:
-        ax.yaxis.set_major_locator(MultipleLocator(90 if hi - lo > 200 else 45))
+    span = hi - lo
+    if span >= 150:
+        # Multiples of 45° and 90°, then of 180° · 2^n: a few ticks at any number of turns.
+        base = 45.0 if span <= 200 else 90.0 * 2.0 ** max(0, math.ceil(math.log2(span / 450)))
+        ax.yaxis.set_major_locator(MultipleLocator(base))
     else:
         ax.yaxis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
-    ax.set_ylabel(f"{name} (°)", fontsize=8.5)
+    ax.set_ylabel(name, fontsize=8.5)
     ax.tick_params(labelsize=7.5)
     ax.grid(True, color="0.88", linewidth=0.5)
 
@@ -432,59 +448,37 @@ def _unwrapped(deg: FloatArray) -> FloatArray:
     return np.asarray(deg + 360.0 * shift)
 
 
-def _wrapped(deg: FloatArray) -> FloatArray:
-    """Return angles (degrees) wrapped to (−180°, 180°], as the 3-2-1 angles are."""
-    return np.asarray(180.0 - (180.0 - deg) % 360.0)
+def _thin(
+    x: FloatArray, y: FloatArray, columns: tuple[float, float]
+) -> tuple[FloatArray, FloatArray]:
+    """Return the lowest and highest point of ``y`` in each pixel column, in time order.
 
-
-def _thin(x: FloatArray, y: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Return the first, lowest, highest and last point of each of ``THIN_BINS`` bins.
-
-    Kept in time order, these draw the same line as all the samples at any resolution
-    coarser than a bin; a line of up to ``4 * THIN_BINS`` samples is returned whole.
-    NaN samples are never the lowest or highest, and a bin of NaN alone stays NaN.
+    ``columns`` is the panel's left edge and width in pixels; ``x`` runs from 0 to the
+    panel's right edge, ``x[-1]``. Drawn in time order, these points make the same
+    picture as every sample (the min/max envelope of each column: peaks survive), with
+    at most two points a column. NaN samples are never the lowest or highest; a column
+    of NaN alone keeps one, which breaks the line.
     """
     k = y.size
-    if k <= 4 * THIN_BINS:
+    if k <= 2:
         return x, y
-    per_bin = -(-k // THIN_BINS)
-    bins = -(-k // per_bin)
-    # The last bin is padded with the last sample (drawn twice: invisible).
-    index = np.minimum(np.arange(bins * per_bin).reshape(bins, per_bin), k - 1)
-    values = y[index]
-    finite = np.isfinite(values)
-    lowest = np.argmin(np.where(finite, values, np.inf), axis=1)
-    highest = np.argmax(np.where(finite, values, -np.inf), axis=1)
-    first = np.zeros(bins, dtype=np.intp)
-    last = np.full(bins, per_bin - 1, dtype=np.intp)
-    picks = np.sort(np.stack([first, lowest, highest, last], axis=1), axis=1)
-    kept = np.take_along_axis(index, picks, axis=1).ravel()
+    left, width = columns
+    column = np.floor(left + np.asarray(x) / float(x[-1]) * width)
+    column = np.minimum(column, np.floor(left + width))  # the last sample: the right edge
+    first = np.flatnonzero(np.r_[True, column[1:] != column[:-1]])
+    finite = np.isfinite(y)
+    # Sorted by column, then value: each column's block starts where it did (at
+    # ``first``), its lowest (highest) value first.
+    lowest = np.lexsort((np.where(finite, y, np.inf), column))[first]
+    highest = np.lexsort((np.where(finite, -y, np.inf), column))[first]
+    kept = np.unique(np.concatenate([lowest, highest]))
     return x[kept], y[kept]
 
 
-def _broken_at_wraps(x: FloatArray, deg: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Break a wrapped angle's line where it jumps by more than 180° between samples.
-
-    The line is drawn to the edge it crosses (±180°, at the time of the crossing
-    interpolated on the continuous angle), broken, and resumed from the other edge.
-    """
-    step = np.diff(deg)
-    wraps = np.flatnonzero(np.abs(step) > 180.0)
-    if wraps.size == 0:
-        return x, deg
-    through = step[wraps] - 360.0 * np.sign(step[wraps])  # the continuous change
-    edge = np.where(through > 0, 180.0, -180.0)
-    share = np.clip((edge - deg[wraps]) / through, 0.0, 1.0)
-    at = x[wraps] + share * (x[wraps + 1] - x[wraps])
-    n = deg.size + 3 * wraps.size
-    out_x, out_y = np.empty(n), np.empty(n)
-    # Sample j moves 3 places per wrap before it; each wrap adds edge, gap, other edge.
-    moved = np.arange(deg.size) + 3 * np.searchsorted(wraps, np.arange(deg.size))
-    out_x[moved], out_y[moved] = x, deg
-    slots = wraps + 1 + 3 * np.arange(wraps.size)
-    for offset, ys in enumerate((edge, np.full(wraps.size, np.nan), -edge)):
-        out_x[slots + offset], out_y[slots + offset] = at, ys
-    return out_x, out_y
+def _crosses_180(deg: FloatArray) -> bool:
+    """Whether a wrapped angle (degrees) jumps across ±180° between two samples."""
+    finite = deg[np.isfinite(deg)]
+    return bool(finite.size > 1 and np.any(np.abs(np.diff(finite)) > 180.0))
 
 
 def _tumble_orbit(sim: Simulation) -> float | None:
@@ -549,29 +543,102 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
             f"(linear {_number(sim.linear_growth_over_omega)})"
         )
     return (
-        _shorten(sim.case.spacecraft.name, 48),
-        _shorten(str(sim.case.source), 64, keep_end=True),
-        # A wheel's or damper's verdict comes with the rigid region's: keep it in its panel.
-        _shorten(f"linear theory: {sim.linear_label}", 64)
-        if sim.gyrostat
-        else f"linear theory: {sim.linear_label}",
+        # Only an absurd name or path is shortened; the rest wraps to the block.
+        _shorten(sim.case.spacecraft.name, MAX_NAME),
+        _shorten(str(sim.case.source), MAX_NAME, keep_end=True),
+        f"linear theory: {sim.linear_label}",
         f"simulated: {motion}; {agreement}",
         numbers,
     )
 
 
-def _draw_title(ax: Axes, sim: Simulation) -> None:
+#: Characters of a name or path a block's title shows at most (then "…").
+MAX_NAME = 120
+
+#: A block's title: one (text, size in points, style) per drawn line, top down.
+_TitleLines = tuple[tuple[str, float, dict[str, Any]], ...]
+
+
+def _block_title(sim: Simulation) -> _TitleLines:
+    """Return a block's title lines, each wrapped to the block's width in its font."""
     name, source, linear, simulated, numbers = title_lines(sim)
     disagrees = sim.agrees_with_linear is False
-    lines: tuple[tuple[str, float, dict[str, Any]], ...] = (
+    parts: tuple[tuple[str, float, dict[str, Any]], ...] = (
         (mathtext(name), 9.0, {"fontweight": "bold"}),
         (mathtext(source), 7.0, {"color": "0.35"}),
         (linear, 7.5, {}),
         (simulated, 7.5, {"color": "#B00000" if disagrees else "black"}),
         (numbers, 7.5, {}),
     )
+    return tuple(
+        (line, size, style)
+        for text, size, style in parts
+        for line in wrapped(text, size, _TITLE_ROOM, bold="fontweight" in style)
+    )
+
+
+def _title_height(lines: _TitleLines) -> float:
+    """Inches a block's title needs above its panels."""
+    return (_TITLE_BELOW + sum(_TITLE_PITCH * size for _, size, _ in lines) + _TITLE_ABOVE) / 72
+
+
+def text_width(text: str, size: float, *, bold: bool = False) -> float:
+    r"""Return the width (points) matplotlib draws ``text`` at ``size`` points.
+
+    ``\$`` (a dollar shown, :func:`~ggstab.output.io.text.mathtext`) is one character
+    drawn; text with a ``$...$`` pair is measured as math, as it is drawn.
+    """
+    from matplotlib.font_manager import FontProperties
+    from matplotlib.textpath import TextToPath
+
+    prop = FontProperties(size=size, weight="bold" if bold else "normal")
+    math_pairs = len(re.findall(r"(?<!\\)\$", text)) >= 2
+    shown = text if math_pairs else text.replace(r"\$", "$")
+    width, _, _ = TextToPath().get_text_width_height_descent(shown, prop, ismath=math_pairs)
+    return float(width)
+
+
+_HINTING = 1.04
+
+
+def wrapped(text: str, size: float, room: float, *, bold: bool = False) -> list[str]:
+    """Return ``text`` broken at spaces into lines at most ``room`` points wide.
+
+    A ``$...$`` span is never broken. A word wider than ``room`` alone (a long path)
+    is shortened from its start with "…", keeping its end (the file name).
+
+    Examples
+    --------
+    >>> wrapped("linear theory: stable with wheel and dampers; rigid: DeBra–Delp "
+    ...         "(gyroscopically stable)", 7.5, 270.0)
+    ['linear theory: stable with wheel and dampers; rigid: DeBra–Delp', '(gyroscopically stable)']
+    """
+    # Rendered (hinted) glyphs come out up to a few % wider than their outlines.
+    room = room / _HINTING
+    words: list[str] = []
+    for word in text.split(" "):
+        # Rejoin words inside an open $...$ (an odd count of unescaped dollars).
+        if words and len(re.findall(r"(?<!\\)\$", words[-1])) % 2:
+            words[-1] += " " + word
+        else:
+            words.append(word)
+    lines: list[str] = []
+    for word in words:
+        if text_width(word, size, bold=bold) > room:
+            while len(word) > 2 and text_width("…" + word, size, bold=bold) > room:
+                word = word[1:]
+            word = "…" + word
+        candidate = f"{lines[-1]} {word}" if lines else word
+        if lines and text_width(candidate, size, bold=bold) <= room:
+            lines[-1] = candidate
+        else:
+            lines.append(word)
+    return lines or [""]
+
+
+def _draw_title(ax: Axes, lines: _TitleLines) -> None:
     # Bottom up from the panel's top edge, in points: the block keeps its look at any size.
-    offset = 3.0
+    offset = _TITLE_BELOW
     for text, size, style in reversed(lines):
         ax.annotate(
             text,
@@ -585,4 +652,4 @@ def _draw_title(ax: Axes, sim: Simulation) -> None:
             annotation_clip=False,
             **style,
         )
-        offset += 1.3 * size
+        offset += _TITLE_PITCH * size

@@ -21,8 +21,9 @@ from ggstab.errors import UsageError
 from ggstab.output.figures import trajectory
 from ggstab.output.figures.saving import save
 from ggstab.output.figures.trajectory import (
+    DPI,
+    MAX_NAME,
     MAX_SPACECRAFT,
-    THIN_BINS,
     grid_shape,
     title_lines,
     trajectory_figure,
@@ -38,6 +39,12 @@ def sims() -> list[Simulation]:
     """A stable body, a gyroscopically stable one and a tumbling one (short runs)."""
     names = ("psiaki", "debra-delp", "roll-yaw-oscillatory")
     return simulate_cases([load_case(CONFIGS / f"{n}.toml") for n in names], SHORT)
+
+
+@pytest.fixture(scope="module")
+def damped() -> Simulation:
+    """A body with a ring damper: its title carries the rigid region beside the verdict."""
+    return simulate_cases([load_case(CONFIGS / "debra-delp-damped.toml")], SHORT)[0]
 
 
 def saved(fig: Figure, fmt: str) -> bytes:
@@ -109,11 +116,53 @@ def test_hostile_names_and_paths_are_shown_literally(
     saved(fig, "pdf")
 
 
-def test_a_long_name_is_shortened(sims: list[Simulation]) -> None:
+def test_only_an_absurd_name_is_shortened(sims: list[Simulation]) -> None:
     sim = sims[0]
     long = replace(sim.case, spacecraft=replace(sim.case.spacecraft, name="x" * 200))
     name, *_ = title_lines(replace(sim, analysis=replace(sim.analysis, case=long)))
-    assert len(name) <= 48 and name.endswith("…")
+    assert len(name) <= MAX_NAME and name.endswith("…")
+
+
+def _texts_inside(fig: Figure) -> list[str]:
+    """Draw ``fig``; assert every text lies inside it and a block's title inside its block."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.text import Text
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()  # type: ignore[no-untyped-call]
+    renderer = canvas.get_renderer()  # type: ignore[no-untyped-call]
+    width, height = fig.bbox.width, fig.bbox.height
+    cols = grid_shape(len(fig.axes) // 3)[1]
+    shown = []
+    for text in fig.findobj(Text):
+        if not text.get_visible() or not text.get_text():
+            continue
+        box = text.get_window_extent(renderer)
+        assert box.x0 >= -0.5 and box.y0 >= -0.5, text.get_text()
+        assert box.x1 <= width + 0.5 and box.y1 <= height + 0.5, text.get_text()
+        shown.append(text.get_text())
+    for i, ax in enumerate(fig.axes[::3]):
+        right = (i % cols + 1) * width / cols  # the block's right edge
+        for t in ax.texts:  # the title lines and notes
+            assert t.get_window_extent(renderer).x1 <= right + 0.5, t.get_text()
+    return shown
+
+
+def test_every_text_lies_inside_the_figure_and_titles_are_whole(
+    sims: list[Simulation], damped: Simulation
+) -> None:
+    # The damped body's verdict was cut to "...rigid: DeBra–Delp (gyrosc…".
+    for fig in (trajectory_figure([damped]), trajectory_figure([damped, *sims])):
+        shown = " ".join(_texts_inside(fig))
+        assert "…" not in shown
+        words = shown.split()
+        assert all(w in words for w in f"linear theory: {damped.linear_label}".split())
+    title = "A long given title with $\\alpha$ math that must wrap inside one block " * 2
+    _texts_inside(trajectory_figure([damped], title=title))
+    long = replace(damped.case, spacecraft=replace(damped.case.spacecraft, name="wide " * 30))
+    _texts_inside(
+        trajectory_figure([replace(damped, analysis=replace(damped.analysis, case=long))])
+    )
 
 
 def test_titles_give_both_verdicts_and_the_numbers(sims: list[Simulation]) -> None:
@@ -171,44 +220,71 @@ def test_overflow_nan_and_a_failed_integration_draw_without_warnings(
     assert any(n.endswith("(overflows)") for n in notes)
 
 
-def test_tumbling_lines_break_at_the_wraps(sims: list[Simulation]) -> None:
-    fig = trajectory_figure([sims[2]])
-    for ax in (fig.axes[0], fig.axes[2]):  # yaw and roll wrap at ±180°
-        ys = ydata(ax, 0)
-        steps = np.abs(np.diff(ys))
-        assert np.all(steps[np.isfinite(steps)] <= 180.0)
-    x = np.array([0.0, 1.0, 2.0, 3.0])
-    xs, ys = trajectory._broken_at_wraps(x, np.array([170.0, 178.0, -178.0, -170.0]))
-    # Drawn to +180° where the continuous angle crosses it (halfway), resumed at -180°.
-    assert xs.tolist() == [0.0, 1.0, 1.5, 1.5, 1.5, 2.0, 3.0]
-    np.testing.assert_array_equal(ys, [170.0, 178.0, 180.0, np.nan, -180.0, -178.0, -170.0])
-
-
-def test_long_runs_are_thinned_to_the_same_line(sims: list[Simulation]) -> None:
-    k = 40 * THIN_BINS + 7
-    tau = np.linspace(0.0, 2 * math.pi * 40, k)
-    # Yaw spinning at 3Ω (wrapping 120 times), a slow pitch wobble, a spike in roll.
+def _spinning(sim: Simulation, k: int, orbits: float) -> tuple[Simulation, NDArray[np.float64]]:
+    """``sim`` with yaw spinning at 3Ω (wrapped), a slow pitch wobble, a spike in roll."""
+    tau = np.linspace(0.0, 2 * math.pi * orbits, k)
     yaw = np.radians(180.0 - (180.0 - np.degrees(3.0 * tau)) % 360.0)
     pitch = 0.3 * np.sin(0.7 * tau)
     roll = np.zeros(k)
     roll[k // 3] = 0.5
     angles = np.stack([yaw, pitch, roll])
     long = replace(
-        sims[2],
+        sim,
         tau=tau,
         angles_rad=angles,
         linear_rad=np.exp(0.05 * tau) * 1e-3 * np.ones((3, 1)),
         rotation_rad=np.full(k, 3.0),
     )
-    fig = trajectory_figure([long])
-    for ax, row in zip(fig.axes, np.degrees(angles), strict=True):
+    return long, angles
+
+
+def test_a_tumbling_yaw_is_drawn_unwrapped_and_says_so(sims: list[Simulation]) -> None:
+    spin, _ = _spinning(sims[2], 4001, 2.0)
+    fig = trajectory_figure([spin])
+    yaw = ydata(fig.axes[0], 0)
+    # Continuous through the turns: 3 turns an orbit for 2 orbits, 2160° in all.
+    assert np.all(np.abs(np.diff(yaw)) < 180.0)
+    assert yaw[-1] - yaw[0] == pytest.approx(2160.0, abs=1.0)
+    assert fig.axes[0].get_ylabel() == "yaw (°, unwrapped)"
+    # Angles that never cross ±180° stay as they are, and say nothing.
+    assert [ax.get_ylabel() for ax in fig.axes[1:]] == ["pitch (°)", "roll (°)"]
+    assert trajectory_figure(sims[:1]).axes[0].get_ylabel() == "yaw (°)"
+
+
+@pytest.mark.parametrize("dpi", [90.0, DPI])
+def test_long_runs_keep_two_points_a_pixel_column_and_their_extremes(
+    sims: list[Simulation], dpi: float
+) -> None:
+    k = 400_007  # 10⁴ samples an orbit over 40 orbits: hundreds a pixel column
+    long, angles = _spinning(sims[2], k, 40.0)
+    fig = trajectory_figure([long], dpi=dpi)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(fig).draw()  # type: ignore[no-untyped-call]
+    _, pitch, roll = np.degrees(angles)
+    truth = (np.degrees(np.unwrap(angles[0])), pitch, roll)  # yaw is drawn unwrapped
+    for ax, row in zip(fig.axes, truth, strict=True):
+        for line in ax.lines[:2]:
+            xy = np.column_stack([line.get_xdata(), line.get_ydata()]).astype(np.float64)
+            # Pixel columns as the figure draws them: at most two points in each.
+            px = np.floor(ax.transData.transform(np.nan_to_num(xy))[:, 0])
+            assert np.unique(px, return_counts=True)[1].max() <= 2
+            assert len(xy) <= 2 * ax.bbox.width + 4
         ys = ydata(ax, 0)
-        assert ys.size <= 4 * THIN_BINS + 3 * 121  # four a bin, three a wrap
-        assert ydata(ax, 1).size <= 4 * THIN_BINS
-        finite = ys[np.isfinite(ys)]
-        # The extremes are kept: the wobble's peaks, the one-sample spike, the wraps.
-        assert (finite.min(), finite.max()) == pytest.approx((row.min(), row.max()), abs=0.01)
+        # The envelope keeps the true extremes exactly: the wobble's peaks, the
+        # one-sample spike, the spin's last turn.
+        assert (ys.min(), ys.max()) == pytest.approx((row.min(), row.max()), abs=1e-9)
     assert saved(fig, "svg")
+
+
+def test_thinning_keeps_every_sample_of_a_short_line() -> None:
+    x = np.linspace(0.0, 1.0, 50)
+    y = np.sin(7 * x)
+    xs, ys = trajectory._thin(x, y, (10.0, 540.0))  # 50 samples over 540 columns
+    np.testing.assert_array_equal(xs, x)
+    np.testing.assert_array_equal(ys, y)
+    y[20:25] = np.nan  # a gap over whole columns stays a gap
+    assert np.isnan(trajectory._thin(x, y, (0.0, 20.0))[1]).any()
 
 
 def test_vector_files_are_reproducible(sims: list[Simulation]) -> None:
