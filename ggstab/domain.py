@@ -209,7 +209,7 @@ class SimulationSettings:
     samples_per_orbit : int or None
         Output samples per orbit; or None when ``sample_s`` sets the interval. With
         both None (the default) the spacecraft's fastest linear mode sets it, at least
-        100 (:func:`ggstab.simulate.sampling.default_samples_per_orbit`).
+        100 (:func:`ggstab.simulate.resolution.default_samples_per_orbit`).
     sample_s : float or None
         Output sample interval (s), when set instead of ``samples_per_orbit``.
     rtol : float

@@ -165,7 +165,7 @@ def simulate_command(
         rates_rad_s=tuple(  # type: ignore[arg-type]
             math.radians(_checked("--rates-deg-s", w, low=-1e6, high=1e6)) for w in rates_deg_s
         ),
-        # None and None: the fastest mode of each spacecraft sets it (simulate.sampling).
+        # None and None: the fastest mode of each spacecraft sets it (simulate.resolution).
         samples_per_orbit=None if sample_s is not None else samples_per_orbit,
         sample_s=None
         if sample_s is None

@@ -40,7 +40,7 @@ from ggstab.simulate.inputs import (
     simulation_inputs,
     start_defects,
 )
-from ggstab.simulate.sampling import default_samples_per_orbit, fastest_mode, sampling_warning
+from ggstab.simulate.resolution import default_samples_per_orbit, fastest_mode, sampling_warning
 
 #: Samples of one run times spacecraft simulated together, at most: about 280 bytes
 #: are kept per sample and spacecraft (states, angles, rates, linear prediction).
@@ -256,7 +256,7 @@ class Plan:
     estimated_steps: float = 0.0
     max_steps: int = 1000
     #: One line when the samples do not resolve the fastest linear mode
-    #: (:func:`~ggstab.simulate.sampling.sampling_warning`), else None.
+    #: (:func:`~ggstab.simulate.resolution.sampling_warning`), else None.
     sampling_warning: str | None = None
 
     @property
@@ -359,7 +359,7 @@ def _sampling(
     """Return the sample spacing (τ), count and a warning if the fastest mode is not resolved.
 
     Without ``samples_per_orbit`` and ``sample_s`` the fastest mode of the linear system
-    as simulated sets the samples per orbit (:mod:`ggstab.simulate.sampling`); numbers
+    as simulated sets the samples per orbit (:mod:`ggstab.simulate.resolution`); numbers
     the user gave are kept as given, and only warned about.
     """
     wheel = 0.0 if inputs.wheel_over_omega is None else float(inputs.wheel_over_omega[0])

@@ -17,8 +17,7 @@ import pytest
 from ggstab.config import load_case
 from ggstab.domain import SimulationSettings
 from ggstab.simulate import run
-from ggstab.simulate.run import plan
-from ggstab.simulate.sampling import (
+from ggstab.simulate.resolution import (
     FLOOR_SAMPLES_PER_ORBIT,
     SAMPLES_PER_PERIOD,
     FastestMode,
@@ -27,6 +26,7 @@ from ggstab.simulate.sampling import (
     needed_samples_per_orbit,
     samples_per_period,
 )
+from ggstab.simulate.run import plan
 from tests.helpers import CONFIGS, cli, write
 
 MOMENTS = (150.0, 99.0, 102.0)  # DeBra–Delp (configs/debra-delp.toml)
