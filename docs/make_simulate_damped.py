@@ -47,11 +47,12 @@ def main() -> None:
         orbits=50.0, angles_rad=(math.radians(0.1), 0.0, math.radians(0.1)), samples_per_orbit=40
     )
     sims = simulate_cases(cases, settings)
+    dpi = 90
     fig = trajectory_figure(
-        sims, title="Ring damper on a DeBra–Delp body: grows; with a wheel: decays"
+        sims, title="Ring damper on a DeBra–Delp body: grows; with a wheel: decays", dpi=dpi
     )
     out = Path(__file__).with_name("simulate-damped.png")
-    fig.savefig(out, dpi=90)
+    fig.savefig(out, dpi=dpi)
     print(out, [s.growth_over_omega for s in sims], [s.linear_growth_over_omega for s in sims])
 
 
