@@ -165,3 +165,11 @@ def test_cli_warns_once_on_stderr_for_a_coarse_given_sampling(
     assert len(lines) == 1 and "18.7 Ω" in lines[0] and "samples per orbit" in lines[0], r.err
     quiet = cli(capsys, *args)
     assert "warning" not in quiet.err, quiet.err
+
+
+def test_the_api_keeps_a_coarse_sampling_and_warns(fast_wheel: Path) -> None:
+    import ggstab
+
+    with pytest.warns(UserWarning, match="18.7 Ω"):
+        s = ggstab.run_simulation(fast_wheel, orbits=0.5, samples_per_orbit=100)
+    assert s.tau.size == 51  # as given
