@@ -1,6 +1,6 @@
-"""Draw docs/simulate-damped.png: a damped DeBra–Delp body, without and with a pitch wheel.
+"""Draw docs/images/simulate-damped.png: a damped DeBra–Delp body, without and with a pitch wheel.
 
-Run from the repository root: ``python docs/make_simulate_damped.py``. The cases are
+Run from the repository root: ``python docs/scripts/make_simulate_damped.py``. The cases are
 built from the domain dataclasses (no config file), as in
 ``tests/simulate/test_wheel_damper.py``: the body (150, 99, 102) kg m² at 800 km with a
 yaw ring of J = 5 kg m², c = 5 Ω kg m²; with no wheel its libration grows, with a wheel of
@@ -47,11 +47,12 @@ def main() -> None:
         orbits=50.0, angles_rad=(math.radians(0.1), 0.0, math.radians(0.1)), samples_per_orbit=40
     )
     sims = simulate_cases(cases, settings)
+    dpi = 90
     fig = trajectory_figure(
-        sims, title="Ring damper on a DeBra–Delp body: grows; with a wheel: decays"
+        sims, title="Ring damper on a DeBra–Delp body: grows; with a wheel: decays", dpi=dpi
     )
-    out = Path(__file__).with_name("simulate-damped.png")
-    fig.savefig(out, dpi=90)
+    out = Path(__file__).resolve().parent.parent / "images" / "simulate-damped.png"
+    fig.savefig(out, dpi=dpi)
     print(out, [s.growth_over_omega for s in sims], [s.linear_growth_over_omega for s in sims])
 
 
