@@ -122,7 +122,7 @@ def test_a_pitch_wheel_above_the_threshold_makes_it_decay() -> None:
     assert record["linear_growth_over_omega"] == pytest.approx(linear, rel=1e-9)
     assert record["jacobi_relative_drift"] is None
     assert "decay" in sim.explanation
-    assert "growth σ/Ω" in title_lines(sim)[-1]
+    assert "growth σ/Ω measured" in title_lines(sim)[-1]
 
 
 def test_a_damped_lagrange_body_decays() -> None:

@@ -532,14 +532,14 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
             sim.linear_frequencies_over_omega,
         )
         numbers = (
-            f"ω/Ω (linear): pitch {_number(pitch)} ({_number(lin_p)}), roll–yaw "
+            f"ω/Ω measured (linear): pitch {_number(pitch)} ({_number(lin_p)}), roll–yaw "
             f"{_number(ry1)} ({_number(lin1)}), {_number(ry2)} ({_number(lin2)})"
         )
     else:
         # Also a wheel's or damper's body, bounded or not: its growth or decay rate is
         # the evidence (the rigid body's linear frequencies are not its own).
         numbers = (
-            f"growth σ/Ω {_number(sim.growth_over_omega)} "
+            f"growth σ/Ω measured {_number(sim.growth_over_omega)} "
             f"(linear {_number(sim.linear_growth_over_omega)})"
         )
     return (
