@@ -175,7 +175,9 @@ def test_titles_give_both_verdicts_and_the_numbers(sims: list[Simulation]) -> No
     assert tumbling[4].startswith("growth σ/Ω measured ") and "(linear 0.595)" in tumbling[4]
     # A frequency that could not be measured is a dash, not "nan".
     unmeasured = replace(sims[0], frequencies_over_omega=(math.nan, (math.nan, 0.9)))
-    assert title_lines(unmeasured)[4].startswith("ω/Ω measured (linear): pitch – (1.43), roll–yaw – (")
+    assert title_lines(unmeasured)[4].startswith(
+        "ω/Ω measured (linear): pitch – (1.43), roll–yaw – ("
+    )
 
 
 def test_a_diverging_prediction_is_cut_at_the_panel_edge(sims: list[Simulation]) -> None:
