@@ -23,6 +23,8 @@ import numpy as np
 
 from ggstab.config.messages import quoted
 from ggstab.config.read import open_input, read_bounded, require_pyarrow, row_format
+from ggstab.core.gyrostat.verdict import Stability
+from ggstab.core.rigid.regions import REGIONS
 from ggstab.errors import MAX_KEPT_ISSUES, ConfigError, ConfigIssue, UsageError
 
 #: Most rows (cases) an overlay may have: a million dots is already a solid cloud.
@@ -31,8 +33,10 @@ MAX_OVERLAY_ROWS = 1_000_000
 MAX_OVERLAY_BYTES = 1 << 30
 #: Longest line of a rows CSV, in bytes (a header of hundreds of parameter paths fits).
 MAX_LINE_BYTES = 1 << 20
-#: Largest JSON sidecar read (``PATH.json``); a larger one is ignored like a missing one.
+#: Largest JSON sidecar read (``PATH.json``); a larger one is refused.
 MAX_SIDECAR_BYTES = 1 << 20
+#: Crossings a sidecar may list (a sweep locates at most one per pair of cases).
+MAX_SIDECAR_CROSSINGS = 10_000
 #: The columns an overlay needs.
 NEEDED = ("k_Y", "k_R", "stable")
 _EXPECTED = "expected rows written by ggstab sweep --out"
@@ -40,8 +44,47 @@ _NOT_UTF8 = re.compile("[\udc80-\udcff]")  # bytes that were not UTF-8 (surrogat
 
 
 @dataclass(frozen=True)
+class SweepCrossing:
+    """A change of stability the sweep located between cases ``case`` and ``case + 1``.
+
+    Attributes
+    ----------
+    case : int
+        The lower of the two bracketing cases (sidecar ``between_cases[0]``).
+    value : float or None
+        The swept (first) parameter's value at the crossing, found by bisection, if
+        the sidecar's ``at`` names it.
+    to_stable : bool
+        Whether the later case is the stable one.
+    k_y, k_r : float or None
+        The crossing's point, if the sidecar gives it (else interpolated when drawn).
+    """
+
+    case: int
+    value: float | None
+    to_stable: bool
+    k_y: float | None = None
+    k_r: float | None = None
+
+
+@dataclass(frozen=True)
+class _Meta:
+    """What the sidecar says about the sweep."""
+
+    name: str
+    one_dimensional: bool = False
+    parameter: str | None = None
+    crossings: tuple[SweepCrossing, ...] = ()
+
+
+@dataclass(frozen=True)
 class Overlay:
-    """A sweep's rows as ``map --overlay`` draws them."""
+    """A sweep's rows as ``map --overlay`` draws them.
+
+    ``case`` and ``values`` (the swept parameter's value, NaN where the rows lack its
+    column) are per drawn case; ``parameter`` is the swept (first) parameter's path
+    and ``crossings`` the stability crossings, both from the sidecar.
+    """
 
     k_y: np.ndarray
     k_r: np.ndarray
@@ -50,6 +93,10 @@ class Overlay:
     one_dimensional: bool
     cases: int
     stable_cases: int
+    case: np.ndarray | None = None
+    values: np.ndarray | None = None
+    parameter: str | None = None
+    crossings: tuple[SweepCrossing, ...] = ()
 
 
 def read_overlay(path: str) -> Overlay:
@@ -66,20 +113,23 @@ def read_overlay(path: str) -> Overlay:
     -------
     Overlay
         Valid cases in case order; ``one_dimensional`` (draw a curve) for a zip sweep
-        or a grid of one parameter, from the sidecar; counts over all cases.
+        or a grid of one parameter, the swept parameter and the stability crossings,
+        from the sidecar; counts over all cases.
 
     Raises
     ------
     ConfigError
         If the file cannot be read, lacks the k_Y, k_R and stable columns, has any
-        malformed row (every one is reported) or no valid case.
+        malformed row (every one is reported) or no valid case; or if its sidecar
+        exists but is not a sweep summary (too large, not strict JSON, a duplicate key,
+        a value of the wrong type: every problem is reported, naming the sidecar).
     UsageError
         If the extension is neither .csv nor .parquet, or Parquet needs pyarrow.
     """
     if path == "":
         raise _refuse('""', "empty path, expected a rows file")
-    name, one_d = _sidecar(path)
-    rows = _Rows(path)
+    meta = _sidecar(path)
+    rows = _Rows(path, meta.parameter)
     try:
         kind = row_format(path)
     except UsageError:
@@ -98,10 +148,14 @@ def read_overlay(path: str) -> Overlay:
         np.array(rows.k_y, dtype=float),
         np.array(rows.k_r, dtype=float),
         np.array(rows.stable, dtype=bool),
-        name,
-        one_d,
+        meta.name,
+        meta.one_dimensional,
         rows.cases,
         rows.stable_cases,
+        case=np.array(rows.case_no, dtype=np.int64),
+        values=np.array(rows.values, dtype=float),
+        parameter=meta.parameter,
+        crossings=meta.crossings,
     )
 
 
@@ -109,33 +163,181 @@ def _refuse(path: str, message: str) -> ConfigError:
     return ConfigError(path, [ConfigIssue("", message)])
 
 
-def _sidecar(path: str) -> tuple[str, bool]:
-    """Name and shape of the sweep from ``PATH.json``; defaults if it is absent or unusable."""
-    name, one_d = Path(path).stem, False
+def _sidecar(path: str) -> _Meta:
+    """What the sweep's ``PATH.json`` summary says; defaults if there is none.
+
+    The sidecar is input like the rows: bounded in size, strict JSON (no NaN, no
+    duplicate key), each key of the expected type, or every problem is reported.
+    """
     side = f"{path}.json"
     try:
-        if not stat.S_ISREG(os.stat(side).st_mode):
-            return name, one_d
-        meta = json.loads(read_bounded(side, MAX_SIDECAR_BYTES, "sidecars"))
-    except (OSError, ConfigError, ValueError, RecursionError):
-        return name, one_d  # the sidecar only improves the drawing
-    if not isinstance(meta, dict):
-        return name, one_d
-    if isinstance(meta.get("name"), str):
-        name = meta["name"]
-    parameters = meta.get("parameters")
-    mode = meta.get("mode")
-    one_d = mode == "zip" or (
-        mode == "grid" and isinstance(parameters, list) and len(parameters) == 1
-    )
-    return name, one_d
+        os.stat(side)
+    except FileNotFoundError:
+        return _Meta(Path(path).stem)  # rows alone are still drawn
+    except OSError:
+        pass  # read_bounded names the problem
+    data = read_bounded(side, MAX_SIDECAR_BYTES, "sidecars", "a sweep summary (JSON)")
+    try:
+        meta = json.loads(
+            data.decode("utf-8"), object_pairs_hook=_unique, parse_constant=_no_constant
+        )
+    except UnicodeDecodeError as exc:
+        raise _refuse(side, f"byte {exc.start}: not UTF-8 text; {_SUMMARY}") from None
+    except _Duplicate as exc:
+        raise _refuse(side, f"key {quoted(exc.key, 60)} appears twice; {_SUMMARY}") from None
+    except ValueError as exc:
+        raise _refuse(side, f"not valid JSON ({exc}); {_SUMMARY}") from None
+    except RecursionError:
+        raise _refuse(side, f"nested too deeply; {_SUMMARY}") from None
+    return _Summary(side, meta).read(Path(path).stem)
+
+
+_SUMMARY = "expected the JSON summary written by ggstab sweep --out"
+
+
+class _Duplicate(ValueError):
+    def __init__(self, key: str) -> None:
+        super().__init__(key)
+        self.key = key
+
+
+def _unique(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    # A key given twice would silently mean its last value: refuse it.
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise _Duplicate(key)
+        out[key] = value
+    return out
+
+
+def _no_constant(name: str) -> None:
+    raise ValueError(f"{name} is not JSON")
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+class _Summary:
+    """Checks of a parsed sidecar, collecting every problem."""
+
+    def __init__(self, side: str, meta: Any) -> None:
+        self.side = side
+        self.meta = meta
+        self.issues: list[ConfigIssue] = []
+
+    def bad(self, key: str, expected: str, value: Any) -> None:
+        if len(self.issues) < MAX_KEPT_ISSUES:
+            self.issues.append(
+                ConfigIssue(key, f"expected {expected}, got {quoted(json.dumps(value), 40)}")
+            )
+
+    def text(self, key: str, default: str | None = None) -> str | None:
+        value = self.meta.get(key, default)
+        if value is not None and not isinstance(value, str):
+            self.bad(key, "a string", value)
+            return default
+        return value
+
+    def read(self, stem: str) -> _Meta:
+        meta = self.meta
+        if not isinstance(meta, dict):
+            raise _refuse(self.side, f"expected a JSON object; {_SUMMARY}")
+        name = self.text("name", stem) or stem
+        mode = self.text("mode")
+        parameters = meta.get("parameters", [])
+        paths: list[str] = []
+        if not isinstance(parameters, list):
+            self.bad("parameters", "a list of parameters", parameters)
+        else:
+            for i, p in enumerate(parameters[:MAX_SIDECAR_CROSSINGS]):
+                path = p.get("path") if isinstance(p, dict) else None
+                if not isinstance(path, str):
+                    self.bad(f"parameters[{i}].path", "a parameter path (string)", path)
+                else:
+                    paths.append(path)
+        one_d = mode == "zip" or (mode == "grid" and len(paths) == 1)
+        parameter = paths[0] if one_d and paths else None
+        kind = self.text("crossings_of", "region")
+        if kind not in ("region", "stability"):
+            self.bad("crossings_of", '"region" or "stability"', kind)
+            kind = None
+        crossings = self.crossings(meta.get("crossings", []), kind, parameter)
+        if self.issues:
+            raise ConfigError(self.side, self.issues)
+        return _Meta(name, one_d, parameter, crossings if one_d else ())
+
+    def crossings(
+        self, items: Any, kind: str | None, parameter: str | None
+    ) -> tuple[SweepCrossing, ...]:
+        if not isinstance(items, list) or len(items) > MAX_SIDECAR_CROSSINGS:
+            self.bad("crossings", f"a list of at most {MAX_SIDECAR_CROSSINGS} crossings", items)
+            return ()
+        out = []
+        for i, c in enumerate(items):
+            key = f"crossings[{i}]"
+            if not isinstance(c, dict):
+                self.bad(key, "an object", c)
+                continue
+            cases = c.get("between_cases")
+            if not (
+                isinstance(cases, list)
+                and len(cases) == 2
+                and all(isinstance(n, int) and not isinstance(n, bool) for n in cases)
+                and 0 <= cases[0]
+                and cases[1] == cases[0] + 1
+            ):
+                self.bad(f"{key}.between_cases", "two consecutive case numbers [n, n + 1]", cases)
+                cases = None
+            stable = [self.stable(f"{key}.{end}", c.get(end), kind) for end in ("from", "to")]
+            at = c.get("at", {})
+            value = None
+            if not isinstance(at, dict) or not all(_number(v) for v in at.values()):
+                self.bad(f"{key}.at", "an object of parameter values (numbers)", at)
+            elif parameter is not None and parameter in at:
+                value = float(at[parameter])
+            k = []
+            for name in ("k_Y", "k_R"):
+                v = c.get(name)
+                if v is not None and not (_number(v) and -1.0 <= v <= 1.0):
+                    self.bad(f"{key}.{name}", "a number from -1 to 1", v)
+                    v = None
+                k.append(None if v is None else float(v))
+            if cases is None or None in stable:
+                continue
+            if stable[0] != stable[1]:  # a change of stability, not of failure mode
+                out.append(SweepCrossing(cases[0], value, bool(stable[1]), *k))
+        return tuple(out)
+
+    def stable(self, key: str, name: Any, kind: str | None) -> bool | None:
+        known = _STABLE.get(kind or "", {})
+        if kind is None:
+            return None
+        if not isinstance(name, str) or name not in known:
+            self.bad(key, f"a {kind} identifier ({', '.join(known)})", name)
+            return None
+        return known[name]
+
+
+#: Whether each identifier a crossing may name is stable, by what crossings are of.
+_STABLE = {
+    "region": {info.identifier: info.stable for info in REGIONS.values()},
+    "stability": {
+        s.identifier: s in (Stability.GYROSCOPIC, Stability.DAMPING_ROBUST) for s in Stability
+    },
+}
 
 
 class _Rows:
     """What the rows hold so far: the drawn cases, the counts, the problems."""
 
-    def __init__(self, path: str) -> None:
+    def __init__(self, path: str, parameter: str | None = None) -> None:
         self.path = path
+        # The swept parameter's column, read to label the curve (never a drawn column).
+        self.parameter = None if parameter in (*NEEDED, "valid", "case") else parameter
+        self.case_no: array[int] = array("q")
+        self.values: array[float] = array("d")
         self.k_y: array[float] = array("d")
         self.k_r: array[float] = array("d")
         self.stable: array[int] = array("b")
@@ -167,6 +369,8 @@ class _Rows:
         k_r: float | None,
         stable: bool | None,
         valid: bool | None,
+        case: int | None = None,
+        value: float | None = None,
     ) -> None:
         """Check one case's parsed cells (None: empty or already reported) and keep it."""
         if stable:
@@ -181,6 +385,13 @@ class _Rows:
         self.k_y.append(k_y)
         self.k_r.append(k_r)
         self.stable.append(stable)
+        self.case_no.append(self.cases - 1 if case is None else case)
+        self.values.append(math.nan if value is None else value)
+
+    def columns(self, names: list[str]) -> list[str]:
+        """The columns read: the drawn ones, and the case number and swept parameter."""
+        extra = [n for n in ("case", self.parameter) if n is not None and n in names]
+        return [c for c in (*NEEDED, "valid", *extra) if c in names]
 
 
 def _ratio(rows: _Rows, where: str, value: float) -> float | None:
@@ -216,7 +427,7 @@ def _read_csv(path: str, rows: _Rows) -> None:
         missing = [c for c in NEEDED if c not in header]
         if missing:
             raise _refuse(path, f"no column {', '.join(missing)}; {_EXPECTED}")
-        index = {name: header.index(name) for name in (*NEEDED, "valid") if name in header}
+        index = {name: header.index(name) for name in rows.columns(header)}
         while True:
             try:
                 row = next(reader)
@@ -262,6 +473,13 @@ def _csv_row(rows: _Rows, line: int, row: list[str], index: dict[str, int]) -> N
                 parsed[name] = cell == "true"
             else:
                 rows.problem(where[name], f"expected true or false, got {quoted(cell, 40)}")
+        elif name == "case":
+            if cell.isascii() and cell.isdigit():
+                parsed[name] = int(cell)
+            else:
+                rows.problem(where[name], f"expected a case number, got {quoted(cell, 40)}")
+        elif name == rows.parameter:
+            parsed[name] = _value(rows, where[name], cell)
         elif cell:
             try:
                 value = float(cell)
@@ -269,9 +487,34 @@ def _csv_row(rows: _Rows, line: int, row: list[str], index: dict[str, int]) -> N
                 rows.problem(where[name], f"expected a number, got {quoted(cell, 40)}")
             else:
                 parsed[name] = _ratio(rows, where[name], value)
-    if any(parsed[n] is None and (n in ("stable", "valid") or row[index[n]]) for n in index):
+    if any(
+        parsed[n] is None and (n in ("stable", "valid", "case") or row[index[n]]) for n in index
+    ):
         return  # a bad cell, already reported
-    rows.add(where, parsed["k_Y"], parsed["k_R"], parsed["stable"], parsed.get("valid"))
+    rows.add(
+        where,
+        parsed["k_Y"],
+        parsed["k_R"],
+        parsed["stable"],
+        parsed.get("valid"),
+        parsed.get("case"),
+        parsed.get(rows.parameter or ""),
+    )
+
+
+def _value(rows: _Rows, where: str, cell: str) -> float | None:
+    # The swept parameter's value: any finite number (empty: the sweep did not write it).
+    if not cell:
+        return None
+    try:
+        value = float(cell)
+    except ValueError:
+        rows.problem(where, f"expected a number, got {quoted(cell, 40)}")
+        return None
+    if not math.isfinite(value):
+        rows.problem(where, f"expected a finite number, got {value!r}")
+        return None
+    return value
 
 
 class _Lines:
@@ -354,10 +597,12 @@ def _parquet_columns(path: str, pa: Any, parquet: Any, rows: _Rows) -> dict[str,
             f"{parquet.metadata.num_rows} rows; an overlay draws at most "
             f"{MAX_OVERLAY_ROWS} cases (sweep fewer, or sample the rows)",
         )
-    columns = [c for c in (*NEEDED, "valid") if c in names]
+    columns = rows.columns(names)
     for name in columns:
         kind = schema.field(name).type
         numeric = pa.types.is_floating(kind) or pa.types.is_integer(kind)
+        if name == "case":
+            numeric = pa.types.is_integer(kind)
         if not (pa.types.is_boolean(kind) if name in ("stable", "valid") else numeric):
             want = "booleans" if name in ("stable", "valid") else "numbers"
             rows.problem(f"column {name}", f"expected {want}, got {kind}")
@@ -377,6 +622,13 @@ def _parquet_row(rows: _Rows, n: int, cells: dict[str, Any]) -> None:
             if cell is None:
                 rows.problem(where[name], "expected true or false, got null")
                 bad = True
+        elif name == "case":
+            bad = bad or cell is None or cell < 0
+            if bad:
+                rows.problem(where[name], f"expected a case number, got {cell!r}")
+        elif name == rows.parameter:
+            parsed[name] = None if cell is None else _value(rows, where[name], repr(float(cell)))
+            bad = bad or (cell is not None and parsed[name] is None)
         elif cell is not None and not math.isnan(cell):  # null and NaN: not a body
             parsed[name] = _ratio(rows, where[name], float(cell))
             bad = bad or parsed[name] is None
@@ -384,4 +636,12 @@ def _parquet_row(rows: _Rows, n: int, cells: dict[str, Any]) -> None:
             parsed[name] = None
     if bad:
         return  # already reported
-    rows.add(where, parsed["k_Y"], parsed["k_R"], parsed["stable"], parsed.get("valid"))
+    rows.add(
+        where,
+        parsed["k_Y"],
+        parsed["k_R"],
+        parsed["stable"],
+        parsed.get("valid"),
+        parsed.get("case"),
+        parsed.get(rows.parameter or ""),
+    )

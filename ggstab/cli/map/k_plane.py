@@ -149,6 +149,10 @@ def _tracks(paths: list[str], problems: list[GgstabError]) -> list[Track]:
                 curve=o.one_dimensional,
                 cases=o.cases,
                 stable_cases=o.stable_cases,
+                parameter=o.parameter,
+                values=o.values,
+                case=o.case,
+                crossings=o.crossings,
             )
         )
     return tracks

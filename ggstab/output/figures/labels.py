@@ -72,6 +72,8 @@ def place_labels(
     labels: Sequence[Label],
     soft: NDArray[np.float64] | None = None,
     zorder: float = 6.0,
+    hard: NDArray[np.float64] | None = None,
+    hard_radius_pt: float = 2.5,
 ) -> list[Any]:
     """Annotate each point with its label where it collides least; return the annotations.
 
@@ -84,6 +86,10 @@ def place_labels(
     soft : ndarray, shape (n, 2), optional
         Data points better not covered (sweep cases).
     zorder : float, optional
+    hard : ndarray, shape (m, 2), optional
+        Data points of markers no label may cover (a curve's cases), each a disc of
+        ``hard_radius_pt`` points.
+    hard_radius_pt : float, optional
 
     Returns
     -------
@@ -103,6 +109,12 @@ def place_labels(
     boxes = [(x - r, y - r, x + r, y + r) for (x, y), r in zip(points, radii, strict=True)] + [
         _extent(t, renderer) for t in ax.texts
     ]
+    if hard is not None and len(hard):
+        h = hard_radius_pt * to_px
+        boxes += [
+            (x - h, y - h, x + h, y + h)
+            for x, y in ax.transData.transform(np.asarray(hard, dtype=np.float64))
+        ]
     if soft is not None and len(soft):
         step = -(-len(soft) // _MAX_SOFT)
         soft_px = ax.transData.transform(np.asarray(soft, dtype=np.float64)[::step])

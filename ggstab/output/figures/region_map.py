@@ -22,6 +22,7 @@ from matplotlib.patches import Patch
 from matplotlib.ticker import MaxNLocator
 from numpy.typing import NDArray
 
+from ggstab.config.overlay import SweepCrossing
 from ggstab.core.plane import Grid
 from ggstab.core.rigid.geometry import boundary_curves
 from ggstab.core.rigid.regions import REGIONS, Region
@@ -73,7 +74,12 @@ class Marker:
 
 @dataclass(frozen=True)
 class Track:
-    """A sweep's cases to overlay: a curve for a one-dimensional sweep, else a cloud."""
+    """A sweep's cases to overlay: a curve for a one-dimensional sweep, else a cloud.
+
+    A curve with ``parameter`` (the swept parameter's path) and ``values`` (its value
+    per case) has a few cases labelled with their value; ``case`` (the case numbers)
+    places the ``crossings`` between their bracketing cases.
+    """
 
     k_y: NDArray[np.float64]
     k_r: NDArray[np.float64]
@@ -82,6 +88,10 @@ class Track:
     curve: bool
     cases: int = 0
     stable_cases: int = 0
+    parameter: str | None = None
+    values: NDArray[np.float64] | None = None
+    case: NDArray[np.int64] | None = None
+    crossings: Sequence[SweepCrossing] = ()
 
 
 def _colour_cells(codes: NDArray[np.int8]) -> NDArray[np.uint8]:
@@ -171,8 +181,21 @@ def region_map(
     ax.yaxis.set_major_locator(MaxNLocator(nbins=8, steps=[1, 2, 2.5, 5, 10]))
     if not wheel:  # the named regions are the rigid body's
         _label_regions(ax, grid, drawn, _overlaid(markers, tracks))
-    track_handles = _draw_tracks(ax, tracks)
-    _draw_markers(ax, markers, tracks)
+    track_handles, track_labels, case_points = _draw_tracks(ax, tracks)
+    # Labels are placed after every marker is drawn, primary spacecraft first, then the
+    # sweeps' crossings and cases, away from each other, from all markers, from the
+    # region names and from the sweep cases (a curve's cases are never covered).
+    spacecraft = _draw_markers(ax, markers)
+    primary = [lab for lab in spacecraft if lab.fontsize >= _PRIMARY_FONT]
+    others = [lab for lab in spacecraft if lab.fontsize < _PRIMARY_FONT]
+    soft = (
+        np.column_stack(
+            [np.concatenate([t.k_y for t in tracks]), np.concatenate([t.k_r for t in tracks])]
+        )
+        if tracks
+        else None
+    )
+    place_labels(ax, [*primary, *track_labels, *others], soft, hard=case_points)
     ax.set_xlabel(r"$k_Y = (I_2 - I_3)\,/\,I_1$  (roll stiffness ratio)")
     ax.set_ylabel(r"$k_R = (I_2 - I_1)\,/\,I_3$  (yaw stiffness ratio)")
     # The title may hold $...$ math (on purpose), but no control character.
@@ -213,6 +236,12 @@ def region_map(
             )
         ]
     handles += track_handles
+    if any(t.crossings for t in tracks):
+        handles.append(
+            Line2D(
+                [], [], linestyle="none", label="sweep: stability crossing", **_CROSSING_MARKER
+            )
+        )
     if tracks:
         handles += [
             Line2D([], [], linestyle="none", label=label, **style)
@@ -373,8 +402,13 @@ def _in_view(ax: Any, x: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray
     return np.asarray((x0 <= x) & (x <= x1) & (y0 <= y) & (y <= y1), dtype=np.bool_)
 
 
-def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
+def _draw_tracks(
+    ax: Any, tracks: Sequence[Track]
+) -> tuple[list[Any], list[Label], NDArray[np.float64]]:
+    """Draw the sweeps; return their legend handles, labels and the curves' cases (k_Y, k_R)."""
     handles: list[Any] = []
+    labels: list[Label] = []
+    points = [np.empty((0, 2))]
     for index, t in enumerate(tracks):
         colour, marker = sweep_style(index)
         seen = _in_view(ax, t.k_y, t.k_r)
@@ -399,6 +433,9 @@ def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
                 clip_on=False,
                 rasterized=True,
             )
+            points.append(np.column_stack([t.k_y[seen], t.k_r[seen]]))
+            labels += _crossings(ax, t)
+            labels += _case_labels(ax, t, seen)
         else:
             size, alpha = _cloud_size(len(t.k_y))
             ax.scatter(
@@ -429,7 +466,173 @@ def _draw_tracks(ax: Any, tracks: Sequence[Track]) -> list[Any]:
                 label=label,
             )
         )
-    return handles
+    return handles, labels, np.concatenate(points).astype(np.float64)
+
+
+#: Cases labelled along a curve at most (the ends included), and their least spacing.
+CURVE_LABELS = 5
+CURVE_LABEL_GAP_PT = 36.0
+_CURVE_FONT = 7.0
+_PRIMARY_FONT = 8.0
+#: The case markers of a curve (s = 16 pt²) and their edge: a radius of 2.35 pt.
+_CASE_RADIUS_PT = 2.35
+_CROSSING_MARKER: dict[str, Any] = {
+    "marker": "*",
+    "markersize": 12,
+    "markerfacecolor": "#EE7733",
+    "markeredgecolor": "black",
+    "markeredgewidth": 0.7,
+}
+
+_UNITS = {"km", "m", "m2", "kg", "deg", "rad", "s", "min", "N", "Nm", "Nms", "Hz", "km_s"}
+_UNIT_TEXT = {"m2": "m²"}
+
+
+def parameter_name(path: str) -> tuple[str, str]:
+    """Return a parameter path's short name and unit, from its last key's unit suffix.
+
+    Examples
+    --------
+    >>> parameter_name("spacecraft.components.boom.length_m")
+    ('length', 'm')
+    >>> parameter_name("spacecraft.inertia_kg_m2[2]")
+    ('inertia[2]', 'kg m²')
+    >>> parameter_name("orbit.eccentricity")
+    ('eccentricity', '')
+    """
+    last = path.rsplit(".", 1)[-1]
+    index = ""
+    if last.endswith("]") and "[" in last:
+        last, index = last[: last.index("[")], last[last.index("[") :]
+    words = last.split("_")
+    units: list[str] = []
+    while len(words) > 1 and words[-1] in _UNITS:
+        units.insert(0, words.pop())
+    text = [_UNIT_TEXT.get(u, u) for u in units]
+    if len(text) > 1 and text[-1] in ("s", "min"):  # a rate: rad_s, deg_s
+        unit = " ".join(text[:-1]) + "/" + text[-1]
+    else:
+        unit = " ".join(text)
+    return " ".join(words) + index, unit
+
+
+def _value_text(path: str, value: float, with_name: bool = True) -> str:
+    name, unit = parameter_name(path)
+    text = f"{value:.3g}" + (f" {unit}" if unit else "")
+    return visible(f"{name} {text}" if with_name else text).replace("$", r"\$")
+
+
+def spread_cases(points_px: NDArray[np.float64], count: int, gap_px: float) -> list[int]:
+    """Return up to ``count`` indices along a curve, evenly spaced in arc length.
+
+    Parameters
+    ----------
+    points_px : ndarray, shape (n, 2)
+        The curve's points in display units, in case order.
+    count : int
+        Most indices returned; the two ends always come first.
+    gap_px : float
+        Least display distance between two chosen points: cases piled up where the
+        curve stalls (a boom long enough that k_Y barely moves) get one label.
+
+    Returns
+    -------
+    list of int
+        Sorted indices into ``points_px``.
+    """
+    n = len(points_px)
+    if n == 0:
+        return []
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points_px, axis=0).T))])
+    targets = np.linspace(0.0, arc[-1], max(count, 2))
+    near = [int(np.argmin(np.abs(arc - a))) for a in targets]
+    chosen: list[int] = []
+    for i in [near[0], near[-1], *near[1:-1]]:
+        if all(np.hypot(*(points_px[i] - points_px[j])) >= gap_px for j in chosen):
+            chosen.append(i)
+    return sorted(chosen[:count])
+
+
+def _case_labels(ax: Any, t: Track, seen: NDArray[np.bool_]) -> list[Label]:
+    # A few cases of a curve, named by the swept parameter's value.
+    if t.parameter is None or t.values is None:
+        return []
+    keep = np.flatnonzero(seen & np.isfinite(t.values))
+    if not len(keep):
+        return []
+    ax.apply_aspect()
+    px = ax.transData.transform(np.column_stack([t.k_y[keep], t.k_r[keep]]))
+    gap = CURVE_LABEL_GAP_PT * ax.figure.dpi / 72.0
+    return [
+        Label(
+            float(t.k_y[i]),
+            float(t.k_r[i]),
+            _value_text(t.parameter, float(t.values[i])),
+            fontsize=_CURVE_FONT,
+            radius_pt=_CASE_RADIUS_PT,
+        )
+        for i in keep[spread_cases(px, CURVE_LABELS, gap)]
+    ]
+
+
+def crossing_point(t: Track, crossing: SweepCrossing) -> tuple[float, float] | None:
+    """Return where a crossing is drawn: its own point, else on the curve between its cases.
+
+    Between the bracketing cases ``n`` and ``n + 1`` the point is interpolated linearly
+    in the swept parameter's value (the curve is drawn straight between cases), at the
+    middle if the value is unknown; None if either case is not drawn (not a body).
+    """
+    if crossing.k_y is not None and crossing.k_r is not None:
+        return crossing.k_y, crossing.k_r
+    if t.case is None:
+        return None
+    lo, hi = np.flatnonzero(t.case == crossing.case), np.flatnonzero(t.case == crossing.case + 1)
+    if not (len(lo) and len(hi)):
+        return None
+    a, b = int(lo[0]), int(hi[0])
+    f = 0.5
+    if t.values is not None and crossing.value is not None:
+        v0, v1 = float(t.values[a]), float(t.values[b])
+        if np.isfinite(v0) and np.isfinite(v1) and v1 != v0:
+            f = float(np.clip((crossing.value - v0) / (v1 - v0), 0.0, 1.0))
+    return (
+        float(t.k_y[a] + f * (t.k_y[b] - t.k_y[a])),
+        float(t.k_r[a] + f * (t.k_r[b] - t.k_r[a])),
+    )
+
+
+def _crossing_text(t: Track, crossing: SweepCrossing) -> str:
+    if t.parameter is None or crossing.value is None:
+        return "stable from here" if crossing.to_stable else "not stable from here"
+    # Which side is stable, in the parameter's own direction (a sweep may run downwards).
+    rising = True
+    if t.values is not None and t.case is not None:
+        lo = np.flatnonzero(t.case == crossing.case)
+        hi = np.flatnonzero(t.case == crossing.case + 1)
+        if len(lo) and len(hi):
+            rising = bool(t.values[hi[0]] >= t.values[lo[0]])
+    value = _value_text(t.parameter, crossing.value, with_name=False)
+    return f"stable from {value}" if crossing.to_stable == rising else f"stable up to {value}"
+
+
+def _crossings(ax: Any, t: Track) -> list[Label]:
+    # Each stability crossing the sweep located: a star on the curve, labelled.
+    labels = []
+    for c in t.crossings:
+        at = crossing_point(t, c)
+        if at is None or not _in_view(ax, np.array([at[0]]), np.array([at[1]]))[0]:
+            continue
+        ax.plot(*at, linestyle="none", zorder=5.2, clip_on=False, **_CROSSING_MARKER)
+        labels.append(
+            Label(
+                at[0],
+                at[1],
+                _crossing_text(t, c),
+                fontsize=_CURVE_FONT + 0.5,
+                radius_pt=_CROSSING_MARKER["markersize"] / 2,
+            )
+        )
+    return labels
 
 
 # Sweep cases: the legend's key to hollow (stable) and filled (not stable) cases.
@@ -456,9 +659,8 @@ _UNSTABLE_MARKER: dict[str, Any] = {
 }
 
 
-def _draw_markers(ax: Any, markers: Sequence[Marker], tracks: Sequence[Track] = ()) -> None:
-    # Labels are placed after every marker is drawn, primary ones first, away from
-    # each other, from all markers, from the region names and from the sweep cases.
+def _draw_markers(ax: Any, markers: Sequence[Marker]) -> list[Label]:
+    # Draw the spacecraft; return their labels (placed once every marker is drawn).
     labels: list[Label] = []
     # Spacecraft on one point with different verdicts (a body with and without its
     # damper) hide each other's marker: their labels then say the verdict, and a
@@ -487,16 +689,9 @@ def _draw_markers(ax: Any, markers: Sequence[Marker], tracks: Sequence[Track] = 
                 m.k_y,
                 m.k_r,
                 mathtext(m.label) + verdict,
-                fontsize=8 if m.primary else 6.5,
+                fontsize=_PRIMARY_FONT if m.primary else 6.5,
                 radius_pt=size / 2 + float(style["markeredgewidth"]) / 2,
             )
         )
     labels.sort(key=lambda lab: lab.fontsize, reverse=True)  # stable: primary first
-    soft = (
-        np.column_stack(
-            [np.concatenate([t.k_y for t in tracks]), np.concatenate([t.k_r for t in tracks])]
-        )
-        if tracks
-        else None
-    )
-    place_labels(ax, labels, soft)
+    return labels
