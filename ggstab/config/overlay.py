@@ -164,7 +164,7 @@ def _refuse(path: str, message: str) -> ConfigError:
 
 
 def _sidecar(path: str) -> _Meta:
-    """What the sweep's ``PATH.json`` summary says; defaults if there is none.
+    """Return what the sweep's ``PATH.json`` summary says; defaults if there is none.
 
     The sidecar is input like the rows: bounded in size, strict JSON (no NaN, no
     duplicate key), each key of the expected type, or every problem is reported.
@@ -285,7 +285,7 @@ class _Summary:
                 isinstance(cases, list)
                 and len(cases) == 2
                 and all(isinstance(n, int) and not isinstance(n, bool) for n in cases)
-                and 0 <= cases[0]
+                and cases[0] >= 0
                 and cases[1] == cases[0] + 1
             ):
                 self.bad(f"{key}.between_cases", "two consecutive case numbers [n, n + 1]", cases)
@@ -389,7 +389,7 @@ class _Rows:
         self.values.append(math.nan if value is None else value)
 
     def columns(self, names: list[str]) -> list[str]:
-        """The columns read: the drawn ones, and the case number and swept parameter."""
+        """Return the columns read: the drawn ones, the case number, the swept parameter."""
         extra = [n for n in ("case", self.parameter) if n is not None and n in names]
         return [c for c in (*NEEDED, "valid", *extra) if c in names]
 

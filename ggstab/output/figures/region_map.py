@@ -238,9 +238,7 @@ def region_map(
     handles += track_handles
     if any(t.crossings for t in tracks):
         handles.append(
-            Line2D(
-                [], [], linestyle="none", label="sweep: stability crossing", **_CROSSING_MARKER
-            )
+            Line2D([], [], linestyle="none", label="sweep: stability crossing", **_CROSSING_MARKER)
         )
     if tracks:
         handles += [
