@@ -215,6 +215,14 @@ def _no_constant(name: str) -> None:
     raise ValueError(f"{name} is not JSON")
 
 
+def _shown(value: Any) -> str:
+    # A string as quoted text, anything else as its JSON, cut short.
+    if isinstance(value, str):
+        return quoted(value, 40)
+    text = json.dumps(value, ensure_ascii=False)
+    return text if len(text) <= 40 else text[:40] + " …"
+
+
 def _number(value: Any) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool)
 
@@ -229,9 +237,7 @@ class _Summary:
 
     def bad(self, key: str, expected: str, value: Any) -> None:
         if len(self.issues) < MAX_KEPT_ISSUES:
-            self.issues.append(
-                ConfigIssue(key, f"expected {expected}, got {quoted(json.dumps(value), 40)}")
-            )
+            self.issues.append(ConfigIssue(key, f"expected {expected}, got {_shown(value)}"))
 
     def text(self, key: str, default: str | None = None) -> str | None:
         value = self.meta.get(key, default)

@@ -19,7 +19,7 @@ import pytest
 from helpers import cli, write
 
 import ggstab.config.overlay as overlay
-from ggstab.config.overlay import read_overlay
+from ggstab.config.overlay import SweepCrossing, read_overlay
 from ggstab.errors import MAX_LISTED_ISSUES, ConfigError
 from ggstab.exitcodes import ExitStatus
 
@@ -222,16 +222,118 @@ def test_endless_fifo_of_valid_rows_is_refused(
     assert not thread.is_alive()
 
 
-def test_sidecar_problems_only_lose_the_sidecar(rows_csv: Path, tmp_path: Path) -> None:
-    side = Path(f"{rows_csv}.json")
-    side.write_text(json.dumps({"name": "s", "mode": "grid", "parameters": 5}))
+SIDECAR = {
+    "name": "I3 study",
+    "mode": "zip",
+    "parameters": [{"path": "spacecraft.inertia_kg_m2[2]"}],
+    "crossings_of": "region",
+    "crossings": [
+        {
+            "between_cases": [3, 4],
+            "from": "lagrange",
+            "to": "unstable-pitch",
+            "at": {"spacecraft.inertia_kg_m2[2]": 95.0},
+        },
+        # A change of failure mode only: not a stability crossing, not drawn.
+        {
+            "between_cases": [0, 1],
+            "from": "unstable-pitch",
+            "to": "unstable-pitch-roll-yaw-divergent",
+            "at": {},
+        },
+    ],
+}
+
+
+def test_the_sidecar_gives_the_swept_values_and_the_stability_crossings(
+    rows_csv: Path,
+) -> None:
+    Path(f"{rows_csv}.json").write_text(json.dumps(SIDECAR))
     o = read_overlay(str(rows_csv))
-    assert (o.name, o.one_dimensional) == ("s", False)
-    side.write_text("[" * 100_000)  # RecursionError in json
-    assert read_overlay(str(rows_csv)).name == "rows"
-    side.unlink()
-    os.mkfifo(side)  # nobody writes it: not waited on
-    assert read_overlay(str(rows_csv)).name == "rows"
+    assert (o.name, o.one_dimensional, o.parameter) == (
+        "I3 study",
+        True,
+        "spacecraft.inertia_kg_m2[2]",
+    )
+    assert o.case is not None and o.values is not None
+    assert o.case.tolist() == [0, 1, 3, 4]  # case 2 (I3 = 500) is no body
+    assert o.values.tolist() == [20.0, 30.0, 40.0, 150.0]
+    assert o.crossings == (SweepCrossing(3, 95.0, to_stable=False),)
+
+
+def test_without_a_sidecar_the_rows_alone_are_drawn(rows_csv: Path) -> None:
+    o = read_overlay(str(rows_csv))
+    assert (o.name, o.one_dimensional, o.parameter, o.crossings) == ("rows", False, None, ())
+
+
+def sidecar_problems(rows_csv: Path, data: str | bytes) -> list[str]:
+    side = Path(f"{rows_csv}.json")
+    side.write_bytes(data if isinstance(data, bytes) else data.encode())
+    with pytest.raises(ConfigError) as info:
+        read_overlay(str(rows_csv))
+    assert info.value.source == str(side)
+    return [str(i) for i in info.value.issues]
+
+
+def test_a_hostile_sidecar_is_refused_naming_it(rows_csv: Path) -> None:
+    expected = "expected the JSON summary written by ggstab sweep --out"
+    assert sidecar_problems(rows_csv, '{"name": "a", "name": "b"}') == [
+        f'key "name" appears twice; {expected}'
+    ]
+    (bad,) = sidecar_problems(rows_csv, '{"cases": NaN}')
+    assert bad.startswith("not valid JSON (NaN is not JSON")
+    (bad,) = sidecar_problems(rows_csv, "{")
+    assert bad.startswith("not valid JSON (")
+    assert sidecar_problems(rows_csv, "[" * 100_000) == [f"nested too deeply; {expected}"]
+    assert sidecar_problems(rows_csv, b'{"name": "caf\xe9"}') == [
+        f"byte 13: not UTF-8 text; {expected}"
+    ]
+    assert sidecar_problems(rows_csv, "[]") == [f"expected a JSON object; {expected}"]
+    (huge,) = sidecar_problems(rows_csv, " " * (overlay.MAX_SIDECAR_BYTES + 1))
+    assert "sidecars are limited to" in huge
+    wrong = {
+        "name": 5,
+        "mode": "zip",
+        "parameters": [{"path": "spacecraft.inertia_kg_m2[2]"}],
+        "crossings": [
+            {"between_cases": [3, 5], "from": "lagrange", "to": "unstable-pitch", "at": {}},
+            {"between_cases": [3, 4], "from": "stable", "to": "unstable-pitch", "at": []},
+            {"between_cases": [3, 4], "from": "lagrange", "to": "unstable-pitch", "k_Y": 2},
+        ],
+    }
+    assert sidecar_problems(rows_csv, json.dumps(wrong)) == [
+        "name: expected a string, got 5",
+        "crossings[0].between_cases: expected two consecutive case numbers [n, n + 1], got [3, 5]",
+        "crossings[1].from: expected a region identifier (nonphysical, lagrange, debra-delp, "
+        "critical, unstable-pitch, unstable-roll-yaw-divergent, "
+        "unstable-pitch-roll-yaw-divergent, unstable-roll-yaw-oscillatory, "
+        'unstable-pitch-roll-yaw-oscillatory), got "stable"',
+        "crossings[1].at: expected an object of parameter values (numbers), got []",
+        "crossings[2].k_Y: expected a number from -1 to 1, got 2",
+    ]
+
+
+def test_a_hostile_sidecar_is_an_exit_2_error(
+    capsys: pytest.CaptureFixture[str], rows_csv: Path, tmp_path: Path
+) -> None:
+    Path(f"{rows_csv}.json").write_text('{"mode": "zip", "mode": "grid"}')
+    png = tmp_path / "m.png"
+    r = cli(capsys, "map", "-o", png, "-n", "20", "--overlay", rows_csv)
+    assert r.code == ExitStatus.USAGE
+    assert f"{rows_csv}.json" in r.err and "appears twice" in r.err
+    assert "Traceback" not in r.err
+    assert not png.exists()
+
+
+def test_a_sidecar_that_is_not_a_file_is_refused_not_waited_on(
+    rows_csv: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setattr("ggstab.config.read.FIFO_WRITER_WAIT_S", 0.2)
+    side = Path(f"{rows_csv}.json")
+    os.mkfifo(side)  # nobody writes it
+    with pytest.raises(ConfigError) as info:
+        read_overlay(str(rows_csv))
+    assert info.value.source == str(side)
 
 
 # --- Parquet ----------------------------------------------------------------------
