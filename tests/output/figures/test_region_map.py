@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
@@ -10,8 +11,19 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import PathCollection
 from matplotlib.figure import Figure
 
+from ggstab.config.overlay import SweepCrossing
 from ggstab.core.plane import Grid, rasterize
-from ggstab.output.figures.region_map import Marker, Track, region_map, sweep_style
+from ggstab.output.figures.region_map import (
+    CURVE_LABEL_GAP_PT,
+    CURVE_LABELS,
+    Marker,
+    Track,
+    crossing_point,
+    parameter_name,
+    region_map,
+    spread_cases,
+    sweep_style,
+)
 
 GRID = Grid.square(41)
 
@@ -205,3 +217,132 @@ def test_legend_text_wraps_names_shows_dollars_and_cuts_only_a_pathological_name
     assert legend_text("cost $5 sweep") == r"cost \$5 sweep"
     huge = legend_text("word " * 200)
     assert huge.count("\n") == LEGEND_LINES - 1 and huge.endswith("…")
+
+
+# --- A one-dimensional sweep's labelled cases and stability crossings ------------------
+
+LENGTH = "spacecraft.components.boom.length_m"
+#: A boom-length study as the shipped one draws it: k_Y rises with the length and piles
+#: up below 1, k_R stays put. k_Y(L) = 1 - 1.4 / (1 + 4 L²) crosses k_R = 0.385 (the
+#: Lagrange boundary k_Y = k_R) at L* = sqrt((1.4 / 0.615 - 1) / 4).
+BOOM_L = np.linspace(0.05, 3.0, 60)
+BOOM_KR = 0.385
+L_STAR = float(np.sqrt((1.4 / (1 - BOOM_KR) - 1) / 4))
+
+
+def _k_y(length: Any) -> Any:
+    return 1 - 1.4 / (1 + 4 * np.asarray(length) ** 2)
+
+
+def boom_track(crossing: SweepCrossing | None = None, reverse: bool = False) -> Track:
+    length = BOOM_L[::-1] if reverse else BOOM_L
+    k_y = _k_y(length)
+    k_r = np.full_like(k_y, BOOM_KR)
+    n = int(np.searchsorted(BOOM_L, L_STAR)) - 1  # BOOM_L[n] < L* < BOOM_L[n + 1]
+    if reverse:
+        n = len(BOOM_L) - 2 - n
+    default = SweepCrossing(n, L_STAR, to_stable=not reverse)
+    return Track(
+        k_y,
+        k_r,
+        k_y > k_r,
+        "boom length study",
+        curve=True,
+        parameter=LENGTH,
+        values=length,
+        case=np.arange(len(length)),
+        crossings=(crossing or default,),
+    )
+
+
+def _annotations(fig: Figure, prefix: str) -> list[Any]:
+    return [t for t in fig.axes[0].texts if t.get_text().startswith(prefix)]
+
+
+def _stars(fig: Figure) -> list[tuple[float, float]]:
+    return [
+        (float(line.get_xdata()[0]), float(line.get_ydata()[0]))
+        for line in fig.axes[0].lines
+        if line.get_marker() == "*"
+    ]
+
+
+def test_parameter_names_come_from_the_path_and_its_unit_suffix() -> None:
+    assert parameter_name(LENGTH) == ("length", "m")
+    assert parameter_name("spacecraft.components.boom.position_m[2]") == ("position[2]", "m")
+    assert parameter_name("spacecraft.inertia_kg_m2[0]") == ("inertia[0]", "kg m²")
+    assert parameter_name("spacecraft.wheel.rate_rad_s") == ("rate", "rad/s")
+    assert parameter_name("orbit.eccentricity") == ("eccentricity", "")
+
+
+def test_a_curve_names_a_few_well_spaced_cases_by_their_swept_value() -> None:
+    t = boom_track()
+    fig = region_map(GRID, rasterize(GRID), tracks=[t])
+    labels = _annotations(fig, "length ")
+    assert 4 <= len(labels) <= CURVE_LABELS
+    named = []
+    for a in labels:
+        (i,) = np.flatnonzero(t.k_y == a.xy[0])  # the case the label points at
+        assert a.get_text() == f"length {BOOM_L[i]:.3g} m"
+        named.append(i)
+    assert {0, len(BOOM_L) - 1} <= set(named)  # both ends
+    # Apart in display space: the cases piled up below k_Y = 1 get one label.
+    ax = fig.axes[0]
+    px = ax.transData.transform(np.column_stack([t.k_y[named], t.k_r[named]]))
+    gap = CURVE_LABEL_GAP_PT * fig.dpi / 72
+    for a, b in itertools.combinations(px, 2):
+        assert np.hypot(*(a - b)) >= gap
+    assert spread_cases(np.zeros((0, 2)), 5, 1.0) == []
+    assert spread_cases(np.zeros((7, 2)), 5, 1.0) == [0]  # all on one point: one label
+
+
+def test_the_crossing_is_starred_on_the_curve_between_its_bracketing_cases() -> None:
+    t = boom_track()
+    fig = region_map(GRID, rasterize(GRID), tracks=[t])
+    ((x, y),) = _stars(fig)
+    n = t.crossings[0].case
+    assert t.k_y[n] < x < t.k_y[n + 1] and y == BOOM_KR
+    # Linear in the length between the cases: the exact boundary is within one step.
+    assert abs(x - BOOM_KR) < t.k_y[n + 1] - t.k_y[n]
+    f = (L_STAR - BOOM_L[n]) / (BOOM_L[n + 1] - BOOM_L[n])
+    assert x == pytest.approx(t.k_y[n] + f * (t.k_y[n + 1] - t.k_y[n]))
+    (label,) = _annotations(fig, "stable ")
+    assert label.get_text() == f"stable from {L_STAR:.3g} m"
+    assert any(h.get_label() == "sweep: stability crossing" for h in fig.legends[0].legend_handles)
+
+
+def test_a_crossing_given_its_point_is_drawn_there_and_a_falling_sweep_says_up_to() -> None:
+    at = SweepCrossing(3, L_STAR, to_stable=True, k_y=0.41, k_r=0.38)
+    assert _stars(region_map(GRID, rasterize(GRID), tracks=[boom_track(at)])) == [(0.41, 0.38)]
+    fig = region_map(GRID, rasterize(GRID), tracks=[boom_track(reverse=True)])
+    (label,) = _annotations(fig, "stable ")
+    # Cases run from 3 m down: stable before the crossing, i.e. for lengths above L*.
+    assert label.get_text() == f"stable from {L_STAR:.3g} m"
+    # Stable after the crossing of a falling sweep: for the shorter lengths.
+    falling = SweepCrossing(boom_track(reverse=True).crossings[0].case, L_STAR, True)
+    fig = region_map(GRID, rasterize(GRID), tracks=[boom_track(falling, reverse=True)])
+    (label,) = _annotations(fig, "stable ")
+    assert label.get_text() == f"stable up to {L_STAR:.3g} m"
+
+
+def test_without_crossings_or_values_a_curve_is_drawn_plain() -> None:
+    t = boom_track()
+    bare = Track(t.k_y, t.k_r, t.stable, t.label, curve=True)
+    fig = region_map(GRID, rasterize(GRID), tracks=[bare])
+    assert _stars(fig) == [] and _annotations(fig, "length ") == []
+    # A crossing whose bracketing case is not drawn (no body) is not drawn either.
+    gap = Track(
+        t.k_y[1:], t.k_r[1:], t.stable[1:], t.label, True, 0, 0, LENGTH, t.values[1:],
+        np.arange(1, 60), (SweepCrossing(0, 0.07, True),),
+    )  # fmt: skip
+    assert crossing_point(gap, gap.crossings[0]) is None
+    assert _stars(region_map(GRID, rasterize(GRID), tracks=[gap])) == []
+
+
+def test_a_monte_carlo_cloud_gets_no_labels() -> None:
+    t = boom_track()
+    cloud = Track(
+        t.k_y, t.k_r, t.stable, t.label, False, 0, 0, LENGTH, t.values, t.case, t.crossings
+    )
+    fig = region_map(GRID, rasterize(GRID), tracks=[cloud])
+    assert _stars(fig) == [] and _annotations(fig, "length ") == []
