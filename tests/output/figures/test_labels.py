@@ -15,6 +15,8 @@ from ggstab.core.plane import Grid, rasterize
 from ggstab.output.figures.labels import Label, place_labels
 from ggstab.output.figures.region_map import Marker, Track, region_map
 
+from .test_region_map import boom_track
+
 GRID = Grid.square(41)
 
 #: The shipped configs' names and points, roughly: a cluster near Psiaki, three
@@ -165,3 +167,37 @@ def test_spacecraft_on_one_point_with_different_verdicts_say_which_is_which() ->
     crosses = [ln.get_zorder() for ln in lines if ln.get_marker() == "X"]
     circles = [ln.get_zorder() for ln in lines if ln.get_marker() == "o"]
     assert min(crosses) > max(circles)
+
+
+@pytest.mark.parametrize("markers", [[], SHIPPED], ids=["alone", "with-spacecraft"])
+def test_a_curves_value_and_crossing_labels_cover_no_label_marker_or_case(
+    markers: list[Marker],
+) -> None:
+    # The boom-length study over the shipped spacecraft (6U with boom sits on its curve).
+    track = boom_track()
+    fig = region_map(GRID, rasterize(GRID), markers=markers, tracks=[track])
+    renderer = _draw(fig)
+    ax = fig.axes[0]
+    ours = [
+        t
+        for t in ax.texts
+        if isinstance(t, Annotation) and t.get_text().startswith(("length ", "stable from "))
+    ]
+    assert len(ours) >= 5  # the crossing and at least four cases
+    boxes = _boxes(fig, renderer) + [a.get_bbox_patch().get_window_extent(renderer) for a in ours]
+    assert len(boxes) == len(markers) + len(ours)
+    for a, b in itertools.combinations(boxes, 2):
+        assert not a.overlaps(b), (a, b)
+    (cases,) = [c for c in ax.collections if len(c.get_offsets()) == len(track.k_y)]
+    discs = _marker_discs(fig) + [
+        (float(x), float(y), 2.35 * fig.dpi / 72)
+        for x, y in ax.transData.transform(cases.get_offsets())
+    ]
+    assert len(discs) == len(markers) + 1 + len(track.k_y)  # spacecraft, star, cases
+    for box in boxes:
+        for x, y, r in discs:
+            nx, ny = np.clip(x, box.x0, box.x1), np.clip(y, box.y0, box.y1)
+            assert np.hypot(nx - x, ny - y) >= r - 0.5
+        frame = ax.bbox
+        assert frame.x0 <= box.x0 and box.x1 <= frame.x1
+        assert frame.y0 <= box.y0 and box.y1 <= frame.y1
