@@ -497,15 +497,7 @@ def _csv_row(rows: _Rows, line: int, row: list[str], index: dict[str, int]) -> N
         parsed[n] is None and (n in ("stable", "valid", "case") or row[index[n]]) for n in index
     ):
         return  # a bad cell, already reported
-    rows.add(
-        where,
-        parsed["k_Y"],
-        parsed["k_R"],
-        parsed["stable"],
-        parsed.get("valid"),
-        parsed.get("case"),
-        parsed.get(rows.parameter or ""),
-    )
+    _add_parsed(rows, where, parsed)
 
 
 def _value(rows: _Rows, where: str, cell: str) -> float | None:
@@ -642,6 +634,11 @@ def _parquet_row(rows: _Rows, n: int, cells: dict[str, Any]) -> None:
             parsed[name] = None
     if bad:
         return  # already reported
+    _add_parsed(rows, where, parsed)
+
+
+def _add_parsed(rows: _Rows, where: dict[str, str], parsed: dict[str, Any]) -> None:
+    """Add one row whose cells parsed (the CSV and the Parquet reader share this)."""
     rows.add(
         where,
         parsed["k_Y"],
