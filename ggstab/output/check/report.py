@@ -208,9 +208,15 @@ def _conditions(a: Analysis) -> Table:
     return t
 
 
-def _root(r: complex) -> str:
-    if r.real < -1e-12:  # a damped mode: its pair is conjugate, not of opposite sign
-        return f"{r.real:.4f}±{abs(r.imag):.4f}i" if abs(r.imag) >= 1e-12 else f"{r.real:.6f}"
+def _root(r: complex, dissipative: bool = False) -> str:
+    """One mode's root in the modes table, with the pairing its system has.
+
+    Without dissipation the roots come as ±λ (and conjugates): ``±(a+bi)`` stands for
+    all four. With a damper a root's only partner is its conjugate, growing or decaying,
+    so ``a±bi``: a growing damped mode has no decaying mirror to imply.
+    """
+    if r.real < -1e-12 or (dissipative and abs(r.real) >= 1e-12):
+        return f"{r.real:+.4f}±{abs(r.imag):.4f}i" if abs(r.imag) >= 1e-12 else f"{r.real:+.6f}"
     if abs(r.real) < 1e-12:
         return f"±{r.imag:.6f}i"
     if abs(r.imag) < 1e-12:
@@ -241,10 +247,11 @@ def _modes(a: Analysis) -> Table:
     if system:
         t.add_column("rigid ω/Ω", justify="right", no_wrap=True, style="dim")
     rigid = a.rigid_modes or a.modes
+    dissipative = system and any(d.damping_N_m_s > 0.0 for d in a.case.spacecraft.dampers)
     for m, r in zip(a.modes, rigid, strict=True):
         row: list[str | Text] = [
             rich_text(m.name),
-            _root(m.root_over_omega),
+            _root(m.root_over_omega, dissipative),
             f"{m.frequency_over_omega:.6f}",
             f"{m.growth_rate_over_omega:.6f}",
         ]

@@ -154,3 +154,33 @@ def test_titles_name_the_wheel_only_when_there_is_one(
 def test_growth_is_written_at_three_figures_without_a_padded_exponent() -> None:
     text = " ".join(_report(_analysis("debra-delp-damped.toml")).split())
     assert "Largest growth rate Re λ/Ω = 0.00797 (8.27e-6 /s): an e-fold in 20 orbits." in text
+
+
+def _pair(cell: str) -> tuple[float, float]:
+    """Parse a modes-table root written as a conjugate pair, ``a±bi``."""
+    re, im = cell.rstrip("i").split("±")
+    return float(re), float(im)
+
+
+def test_a_growing_damped_mode_is_written_as_its_conjugate_pair() -> None:
+    # With a damper the roots have no ±λ symmetry: the growing roll–yaw mode's partners
+    # are its conjugate only, so the table must not write "±(a+bi)", which would also
+    # claim a decaying mirror. The listing of every root (with the ring's state) is the
+    # authority on which roots exist.
+    text = _report(_analysis("debra-delp-damped.toml"))
+    modes = {r[0]: r[1] for r in _table(text, "Characteristic roots λ and modes")}
+    everything = _table(text, "All roots λ with")
+    assert "(" not in modes["roll-yaw-1"]
+    re, im = _pair(modes["roll-yaw-1"])
+    assert re > 0.0
+    listed = [(float(r[1]), float(r[2])) for r in everything if r[0] == "roll-yaw-1"]
+    flat = [x for pair in sorted(listed) for x in pair]
+    assert flat == pytest.approx([re, -im, re, im], abs=6e-5)
+    assert not any(float(r[1]) == pytest.approx(-re, abs=6e-5) for r in everything)
+
+
+def test_an_undamped_oscillatory_instability_is_written_as_a_quartet() -> None:
+    # A conservative system's roots come as ±λ and conjugates: four roots ±(a+bi).
+    text = _report(_analysis("roll-yaw-oscillatory.toml"))
+    modes = {r[0]: r[1] for r in _table(text, "Characteristic roots λ and modes")}
+    assert modes["roll-yaw-1"].startswith("±(") or modes["roll-yaw-2"].startswith("±(")
