@@ -17,13 +17,12 @@ the old and new values and the change.
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from typing import Any
 
 from ggstab.config.messages import number, quoted
-from ggstab.config.read import read_bounded
+from ggstab.config.read import DuplicateJSONKey, parse_json, read_bounded
 from ggstab.errors import ConfigError, ConfigIssue
 
 #: Schema of ``check --format json`` (written by :mod:`ggstab.output.check.records`);
@@ -55,28 +54,6 @@ class Baseline:
 
 def _issue(path: str, key: str, message: str) -> ConfigError:
     return ConfigError(path, [ConfigIssue(key, message)])
-
-
-def _reject_constant(name: str) -> float:
-    raise ValueError(f"{name} is not JSON (ggstab never writes it)")
-
-
-class _DuplicateKey(ValueError):
-    """A JSON object with a key twice (json keeps the last silently)."""
-
-    def __init__(self, key: str) -> None:
-        super().__init__(key)
-        self.key = key
-
-
-def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    """``object_pairs_hook`` refusing duplicate keys: which value was meant is unknown."""
-    out: dict[str, Any] = {}
-    for key, value in pairs:
-        if key in out:
-            raise _DuplicateKey(key)
-        out[key] = value
-    return out
 
 
 def _kind(value: Any) -> str:
@@ -214,12 +191,8 @@ def read_baseline(path: str, schema: str) -> Baseline:
     """
     raw = read_bounded(path, MAX_BASELINE_BYTES, kind="baseline files", expected="a JSON file")
     try:
-        document = json.loads(
-            raw.decode("utf-8-sig"),
-            parse_constant=_reject_constant,
-            object_pairs_hook=_unique_keys,
-        )
-    except _DuplicateKey as exc:
+        document = parse_json(raw.decode("utf-8-sig"))
+    except DuplicateJSONKey as exc:
         raise _issue(
             path,
             exc.key,

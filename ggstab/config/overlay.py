@@ -22,7 +22,14 @@ from typing import IO, Any
 import numpy as np
 
 from ggstab.config.messages import quoted
-from ggstab.config.read import open_input, read_bounded, require_pyarrow, row_format
+from ggstab.config.read import (
+    DuplicateJSONKey,
+    open_input,
+    parse_json,
+    read_bounded,
+    require_pyarrow,
+    row_format,
+)
 from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import REGIONS
 from ggstab.errors import MAX_KEPT_ISSUES, ConfigError, ConfigIssue, UsageError
@@ -178,12 +185,10 @@ def _sidecar(path: str) -> _Meta:
         pass  # read_bounded names the problem
     data = read_bounded(side, MAX_SIDECAR_BYTES, "sidecars", "a sweep summary (JSON)")
     try:
-        meta = json.loads(
-            data.decode("utf-8"), object_pairs_hook=_unique, parse_constant=_no_constant
-        )
+        meta = parse_json(data.decode("utf-8"))
     except UnicodeDecodeError as exc:
         raise _refuse(side, f"byte {exc.start}: not UTF-8 text; {_SUMMARY}") from None
-    except _Duplicate as exc:
+    except DuplicateJSONKey as exc:
         raise _refuse(side, f"key {quoted(exc.key, 60)} appears twice; {_SUMMARY}") from None
     except ValueError as exc:
         raise _refuse(side, f"not valid JSON ({exc}); {_SUMMARY}") from None
@@ -193,26 +198,6 @@ def _sidecar(path: str) -> _Meta:
 
 
 _SUMMARY = "expected the JSON summary written by ggstab sweep --out"
-
-
-class _Duplicate(ValueError):
-    def __init__(self, key: str) -> None:
-        super().__init__(key)
-        self.key = key
-
-
-def _unique(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    # A key given twice would silently mean its last value: refuse it.
-    out: dict[str, Any] = {}
-    for key, value in pairs:
-        if key in out:
-            raise _Duplicate(key)
-        out[key] = value
-    return out
-
-
-def _no_constant(name: str) -> None:
-    raise ValueError(f"{name} is not JSON")
 
 
 def _shown(value: Any) -> str:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import ast
 import contextlib
 import io
+import json
 import os
 import re
 import select
@@ -220,6 +221,47 @@ def read_toml(source: str) -> dict[str, Any]:
             "TOML files must be UTF-8",
         ) from None
     return parse_toml(text, source)
+
+
+class DuplicateJSONKey(ValueError):
+    """A JSON object gives a key twice (``json`` would keep the last value silently)."""
+
+    def __init__(self, key: str) -> None:
+        super().__init__(key)
+        self.key = key
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    # object_pairs_hook: a key given twice would silently mean its last value.
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise DuplicateJSONKey(key)
+        out[key] = value
+    return out
+
+
+def _reject_constant(name: str) -> float:
+    raise ValueError(f"{name} is not JSON (ggstab never writes it)")
+
+
+def parse_json(text: str) -> Any:
+    """Parse strict JSON, the form ggstab writes: no NaN or Infinity, no key twice.
+
+    The input readers (baselines, sweep summaries beside overlaid rows) share this
+    and word its errors for their file.
+
+    Raises
+    ------
+    DuplicateJSONKey
+        For an object that gives one key twice.
+    ValueError
+        For text that is not JSON (``json.JSONDecodeError``), a NaN or Infinity, or a
+        number too long to convert.
+    RecursionError
+        For absurd nesting.
+    """
+    return json.loads(text, parse_constant=_reject_constant, object_pairs_hook=_unique_keys)
 
 
 def parse_toml(text: str, source: str) -> dict[str, Any]:
