@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
 from rich import box
 from rich.console import Console
 from rich.table import Table
@@ -208,14 +209,17 @@ def _conditions(a: Analysis) -> Table:
     return t
 
 
-def _root(r: complex, dissipative: bool = False) -> str:
-    """One mode's root in the modes table, with the pairing its system has.
+def _root(r: complex, roots: np.ndarray) -> str:
+    """One mode's root in the modes table, written only as pairs that are roots.
 
-    Without dissipation the roots come as ±λ (and conjugates): ``±(a+bi)`` stands for
-    all four. With a damper a root's only partner is its conjugate, growing or decaying,
-    so ``a±bi``: a growing damped mode has no decaying mirror to imply.
+    ``±x``, ``±xi`` and ``±(a+bi)`` say that −λ is a root too, which holds for a
+    conservative system (rigid, a wheel, a frictionless ring) but not for a mode a
+    damper acts on: there λ's only partner is its conjugate, ``a±bi``. Whether −λ is a
+    root is read from the system's own roots, so a mode no damper reaches (pitch with a
+    yaw ring) keeps its ± form.
     """
-    if r.real < -1e-12 or (dissipative and abs(r.real) >= 1e-12):
+    mirrored = bool(np.any(np.abs(np.asarray(roots) + r) <= 1e-9 * max(1.0, abs(r))))
+    if r.real < -1e-12 or (not mirrored and abs(r.real) >= 1e-12):
         return f"{r.real:+.4f}±{abs(r.imag):.4f}i" if abs(r.imag) >= 1e-12 else f"{r.real:+.6f}"
     if abs(r.real) < 1e-12:
         return f"±{r.imag:.6f}i"
@@ -247,11 +251,10 @@ def _modes(a: Analysis) -> Table:
     if system:
         t.add_column("rigid ω/Ω", justify="right", no_wrap=True, style="dim")
     rigid = a.rigid_modes or a.modes
-    dissipative = system and any(d.damping_N_m_s > 0.0 for d in a.case.spacecraft.dampers)
     for m, r in zip(a.modes, rigid, strict=True):
         row: list[str | Text] = [
             rich_text(m.name),
-            _root(m.root_over_omega, dissipative),
+            _root(m.root_over_omega, a.roots_over_omega),
             f"{m.frequency_over_omega:.6f}",
             f"{m.growth_rate_over_omega:.6f}",
         ]

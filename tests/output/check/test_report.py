@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+from pathlib import Path
 
 import pytest
 from helpers import CONFIGS
@@ -184,3 +185,29 @@ def test_an_undamped_oscillatory_instability_is_written_as_a_quartet() -> None:
     text = _report(_analysis("roll-yaw-oscillatory.toml"))
     modes = {r[0]: r[1] for r in _table(text, "Characteristic roots λ and modes")}
     assert modes["roll-yaw-1"].startswith("±(") or modes["roll-yaw-2"].startswith("±(")
+
+
+def test_a_mode_no_damper_reaches_keeps_its_mirror_root(tmp_path: Path) -> None:
+    # A yaw ring damps roll–yaw only: the divergent pitch pair is still ±λ, so it is
+    # written "±x", while the damped roll–yaw modes are conjugate pairs. Between c = 0
+    # (conservative: quartets) and c → 0⁺ every form written is a set of true roots.
+    for c in ("0.0", "1e-9"):
+        path = tmp_path / f"ring-{c}.toml"
+        path.write_text(
+            '[spacecraft]\nname = "r"\ninertia_kg_m2 = [100.0, 85.0, 140.0]\n'
+            "[orbit]\naltitude_km = 500\n"
+            '[[damper]]\nkind = "ring"\naxis = "b3"\ninertia_kg_m2 = 1.0\n'
+            f"damping_N_m_s = {c}\n"
+        )
+        a = analyze(load_case(str(path)))
+        modes = {r[0]: r[1] for r in _table(_report(a), "Characteristic roots λ and modes")}
+        assert modes["pitch"].startswith("±") and not modes["pitch"].startswith("±(")
+        roots = a.roots_over_omega
+        for name in ("roll-yaw-1", "roll-yaw-2"):
+            cell = modes[name]
+            if cell.startswith("±("):  # claims −λ: it must be a root
+                re, im = (float(x) for x in cell[2:-2].replace("-", "+-").split("+") if x)
+                assert min(abs(roots + complex(re, im))) < 1e-3, (c, name)
+            else:
+                re, im = _pair(cell)
+                assert min(abs(roots - complex(re, im))) < 1e-3, (c, name)
