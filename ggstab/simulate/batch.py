@@ -24,9 +24,10 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ggstab.core.gyrostat.verdict import Stability, gyrostat_stability
 from ggstab.core.motion.attitude import (
@@ -43,6 +44,14 @@ from ggstab.core.motion.equations import (
     relative_rates,
 )
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
+from ggstab.core.motion.pointing import (
+    HELD_TAU,
+    MotionClass,
+    classify_motion,
+    hemisphere_cosines,
+    nearest_equilibrium,
+    pointing_angles,
+)
 from ggstab.core.types import BoolArray, FloatArray
 from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status, integrate
 from ggstab.simulate.linear import envelope, excited_growth, linear_response
@@ -105,6 +114,33 @@ class BatchResult:
         The integrator stopped on its step budget (``max_steps``) before the motion
         left the limit: a resource limit, so neither bounded nor not bounded. A run
         that had already left the limit (or passed 90°) when it stopped is decided.
+    motion : ndarray of int8, shape (B,)
+        What the run did (:class:`~ggstab.core.motion.pointing.Motion` codes:
+        librating, yaw-free, flipped, tumbling, undecided), from
+        :func:`~ggstab.core.motion.pointing.classify_motion`: the verdict.
+        ``bounded`` and ``tumbling`` above are the linear-envelope diagnostic.
+    equilibrium : ndarray of int, shape (B,)
+        Index into :data:`~ggstab.core.motion.pointing.EQUILIBRIA` of the equilibrium
+        nearest the last attitude reached (the one a held run ends about).
+    start_equilibrium : ndarray of int, shape (B,)
+        The equilibrium nearest the start: the pointing angles are measured from it.
+    upright : ndarray of bool, shape (B,)
+        At the end, the yaw axis as flown points into the zenith hemisphere.
+    capture_tau : ndarray, shape (B,)
+        τ at which the run entered for good the hemisphere of the vertical axis it
+        ends about: 0 when librating or yaw-free, NaN when tumbling or undecided.
+    cone_rad : ndarray, shape (K, B)
+        Cone of the starting equilibrium's vertical axis from its direction, per sample
+        (:func:`~ggstab.core.motion.pointing.pointing_angles`; NaN after a stop).
+    vertical_rotation_rad : ndarray, shape (K, B)
+        Rotation about the vertical (the swing–twist twist, in (−π, π]) per sample.
+    max_cone_rad, rms_cone_rad, final_cone_rad, last_orbit_max_cone_rad : ndarray, shape (B,)
+        The cone's largest value and RMS over the samples reached, its value at the
+        last one, and its largest over the last orbit reached (τ within 2π of it).
+    max_normal_rad : ndarray, shape (B,)
+        Largest angle of the equilibrium's orbit-normal axis from the orbit normal.
+    max_rotation_rad : ndarray, shape (B,)
+        Largest |rotation about the vertical| (wrapped to ±π).
     linear_growth_over_omega : ndarray, shape (B,), or None
         With a wheel or rings: the largest Re λ over Ω of the linear system with them,
         over the subsystems (pitch, roll–yaw) the start excites
@@ -132,6 +168,19 @@ class BatchResult:
     n_steps: np.ndarray
     status: np.ndarray
     undecided: BoolArray
+    motion: NDArray[np.int8] = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
+    equilibrium: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+    start_equilibrium: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
+    upright: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
+    capture_tau: FloatArray = field(default_factory=lambda: np.zeros(0))
+    cone_rad: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
+    vertical_rotation_rad: FloatArray = field(default_factory=lambda: np.zeros((0, 0)))
+    max_cone_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
+    rms_cone_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
+    final_cone_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
+    last_orbit_max_cone_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
+    max_normal_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
+    max_rotation_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
     linear_growth_over_omega: FloatArray | None = None
     linear_growth_from_pitch: BoolArray | None = None
     linear_stable: BoolArray | None = None
@@ -247,6 +296,14 @@ def simulate_batch(
     rotation = np.empty((n_samples, n_cases))
     energy_low = np.full(n_cases, np.inf)
     energy_high = np.full(n_cases, -np.inf)
+    # Pointing is measured from the equilibrium nearest the start (an inverted start
+    # from the inverted one); o3 in body axes is kept per sample for the classes.
+    start = nearest_equilibrium(dcm_from_quaternion(states[0, :4]))
+    cone = np.empty((n_samples, n_cases))
+    twist = np.empty((n_samples, n_cases))
+    zenith = np.empty((n_samples, 3, n_cases))
+    max_normal = np.full(n_cases, -np.inf)
+    horizontal_low = np.full(n_cases, np.inf)
     # Samples in blocks: the rotation matrices of a whole run would take 72 bytes per
     # sample and case, and blocks stay in cache.
     with np.errstate(invalid="ignore"):
@@ -257,6 +314,13 @@ def simulate_batch(
             frame = model.orbit_rate(tau[k : k + SAMPLE_BLOCK])
             rates[k : k + SAMPLE_BLOCK] = np.moveaxis(relative_rates(y, c, frame), 0, 1)
             rotation[k : k + SAMPLE_BLOCK] = principal_angle(y[:4])
+            block_cone, normal, block_twist = pointing_angles(c, start)
+            cone[k : k + SAMPLE_BLOCK] = block_cone
+            twist[k : k + SAMPLE_BLOCK] = block_twist
+            zenith[k : k + SAMPLE_BLOCK] = np.moveaxis(c[:, 2], 0, 1)
+            max_normal = np.fmax(max_normal, np.max(normal, axis=0))
+            cosines = hemisphere_cosines(c, start)[:2]
+            horizontal_low = np.fmin(horizontal_low, np.min(cosines, axis=(0, 1)))
             energy = jacobi_integral(
                 model.inertia, y, c, wheel_momentum=model.wheel_momentum, dampers=model.dampers
             )
@@ -316,6 +380,9 @@ def simulate_batch(
             drift[np.any(model.dampers.damping > 0.0, axis=0)] = np.nan
         if eccentricity is not None:  # the orbit is not steady: no Jacobi integral
             drift[np.asarray(eccentricity) > 0.0] = np.nan
+    classes, pointing = _pointing(
+        tau, states, cone, twist, zenith, start, horizontal_low, success, budget
+    )
     return BatchResult(
         tau=tau,
         angles_rad=angles,
@@ -335,4 +402,53 @@ def simulate_batch(
         linear_growth_over_omega=growth,
         linear_stable=stable,
         linear_growth_from_pitch=from_pitch,
+        motion=classes.motion,
+        equilibrium=classes.equilibrium,
+        start_equilibrium=start,
+        upright=classes.upright,
+        capture_tau=classes.capture_tau,
+        cone_rad=cone,
+        vertical_rotation_rad=twist,
+        max_normal_rad=np.where(np.isfinite(max_normal), max_normal, np.nan),
+        **pointing,
     )
+
+
+def _pointing(
+    tau: FloatArray,
+    states: FloatArray,
+    cone: FloatArray,
+    twist: FloatArray,
+    zenith: FloatArray,
+    start: NDArray[np.intp],
+    horizontal_low: FloatArray,
+    success: BoolArray,
+    budget: BoolArray,
+) -> tuple[MotionClass, dict[str, FloatArray]]:
+    """Return the motion classes and the cone's summary over the samples reached."""
+    n_samples, n_cases = cone.shape
+    cases = np.arange(n_cases)
+    valid = np.isfinite(cone)
+    reached = np.any(valid, axis=0)
+    last = np.where(reached, n_samples - 1 - np.argmax(valid[::-1], axis=0), 0)
+    final_c = dcm_from_quaternion(states[last, :4, cases].T)
+    classes = classify_motion(tau, zenith, start, horizontal_low > 0.0, final_c, success, budget)
+    with np.errstate(invalid="ignore"):
+        count = np.maximum(np.sum(valid, axis=0), 1)
+        last_orbit = valid & (tau >= tau[last, cases] - HELD_TAU * (1.0 + 1e-12))
+        summary = {
+            "max_cone_rad": np.where(
+                reached, np.nanmax(np.where(valid, cone, -np.inf), axis=0), np.nan
+            ),
+            "rms_cone_rad": np.where(
+                reached, np.sqrt(np.sum(np.where(valid, cone, 0.0) ** 2, axis=0) / count), np.nan
+            ),
+            "final_cone_rad": np.where(reached, cone[last, cases], np.nan),
+            "last_orbit_max_cone_rad": np.where(
+                reached, np.max(np.where(last_orbit, cone, -np.inf), axis=0), np.nan
+            ),
+            "max_rotation_rad": np.where(
+                reached, np.max(np.where(valid, np.abs(twist), -np.inf), axis=0), np.nan
+            ),
+        }
+    return classes, summary
