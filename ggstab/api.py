@@ -135,14 +135,15 @@ def simulate(
     Returns
     -------
     Simulation
-        ``motion`` (``bounded``, ``growing``, ``tumbling`` or ``undecided``),
+        ``motion`` (``librating``, ``yaw-free``, ``flipped``, ``tumbling`` or
+        ``undecided``), ``equilibrium``, ``upright``, ``pointing`` (the cone),
         ``agrees_with_linear``, the trajectories and the measured frequencies.
 
     Raises
     ------
     UsageError
-        A setting out of range (a start 90° or more from the equilibrium, at rest, a
-        tolerance outside its range).
+        A setting out of range (an angle beyond ±180°, a start at rest, a tolerance
+        outside its range).
     SimulationError
         A case that cannot be simulated as asked (too many samples or integrator
         steps, rates without an orbit).
@@ -153,7 +154,7 @@ def simulate(
     --------
     >>> s = simulate("configs/psiaki.toml", orbits=2, samples_per_orbit=40)
     >>> s.motion, s.agrees_with_linear
-    ('bounded', True)
+    ('librating', True)
     """
     settings = _settings(orbits, angles_deg, rates_deg_s, samples_per_orbit, sample_s, rtol)
     from ggstab.simulate.run import plan
@@ -274,8 +275,6 @@ def _settings(
     angles, rates = tuple(angles_deg), tuple(rates_deg_s)
     if len(angles) != 3 or not all(math.isfinite(a) and abs(a) <= 180.0 for a in angles):
         issues.append(f"angles_deg: got {angles!r}, expected 3 finite angles within ±180°")
-    elif abs(angles[1]) >= 90.0:
-        issues.append(f"angles_deg: pitch {angles[1]!r}° is at or beyond ±90° (3-2-1 singular)")
     if len(rates) != 3 or not all(math.isfinite(r) for r in rates):
         issues.append(f"rates_deg_s: got {rates!r}, expected 3 finite rates")
     if not (math.isfinite(orbits) and orbits > 0.0):
@@ -300,11 +299,4 @@ def _settings(
         sample_s=sample_s,
         rtol=float(rtol),
     )
-    from ggstab.simulate.run import start_rotation_rad
-
-    rotation = math.degrees(start_rotation_rad(settings))
-    if rotation >= 90.0:
-        raise UsageError(
-            f"angles_deg: the start is {rotation:.4g}° from the equilibrium; give less than 90°"
-        )
     return settings

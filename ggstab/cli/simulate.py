@@ -172,7 +172,6 @@ def simulate_command(
         else _checked("--sample-s", sample_s, low=0.0, high=1e12, open_low=True),
         rtol=_checked("--rtol", rtol, low=1e-14, high=1e-3),
     )
-    _check_start(settings)
     if sample_s is not None and samples_per_orbit is not None:
         raise UsageError("give --sample-s or --samples-per-orbit, not both")
     if out is not None and out != "-":
@@ -261,29 +260,15 @@ def _checked(
 
 
 def _angles(angles_deg: tuple[float, float, float]) -> tuple[float, float, float]:
+    # Any attitude is a start: R1(roll) R2(pitch) R3(yaw) is a rotation for every angle
+    # (|pitch| = 90° too: the state is a quaternion); beyond 90° from upright the body
+    # starts nearer another equilibrium, which the run is measured from.
     yaw, pitch, roll = (_checked("--angles-deg", a, low=-180.0, high=180.0) for a in angles_deg)
-    if abs(pitch) >= 90.0:
-        raise UsageError(
-            f"--angles-deg: pitch {pitch!r}° is at or beyond ±90°, where 3-2-1 angles are "
-            "singular; give an attitude with |pitch| < 90°"
-        )
     return math.radians(yaw), math.radians(pitch), math.radians(roll)
 
 
 def _at_rest(settings: SimulationSettings) -> bool:
     return not any(settings.angles_rad) and not any(settings.rates_rad_s)
-
-
-def _check_start(settings: SimulationSettings) -> None:
-    from ggstab.simulate.run import start_rotation_rad
-
-    rotation = math.degrees(start_rotation_rad(settings))
-    if rotation >= 90.0:
-        raise UsageError(
-            f"--angles-deg: the start is {rotation:.4g}° from the equilibrium; give less "
-            "than 90° (nearer 180° is another equilibrium: the same attitude with two "
-            "axes flipped, which sign flips of the axes make this one)"
-        )
 
 
 def _plot_kind(path: str, n_files: int) -> str:

@@ -6,11 +6,18 @@ body axes sit at the principal-axis misalignment from them), in orbit-rate units
 τ = Ω t. The integrator steps every case on its own, so a case's result does not
 depend on the batch it ran in.
 
-Bounded or tumbling is judged against the linear envelope of the same start
-(:func:`ggstab.simulate.linear.envelope`): the motion is bounded when its rotation
-from the equilibrium never exceeds :data:`BOUND_FACTOR` times the envelope, nor
-:data:`TUMBLE_ANGLE_RAD`. A fixed multiple of the initial angle would misjudge a stable
-body whose own linear transient is several times its start (DeBra–Delp bodies).
+The verdict is what the motion did physically (:mod:`ggstab.core.motion.pointing`):
+``librating``, ``yaw-free``, ``flipped``, ``tumbling`` (or ``undecided`` on the step
+budget), measured from the gravity-gradient equilibrium nearest the start (an
+inverted start from the inverted equilibrium), with the cone of the vertical axis per
+sample and its summary (max, RMS, final, max over the last orbit).
+
+Beside it, the linear diagnostic: ``bounded`` when the rotation from the starting
+equilibrium never exceeds :data:`BOUND_FACTOR` times the linear envelope of the same
+start (:func:`ggstab.simulate.linear.envelope`), nor :data:`TUMBLE_ANGLE_RAD`. Linear
+theory is that of upright about the start's equilibrium where it is the same
+(:func:`~ggstab.core.motion.pointing.same_linear_theory`); elsewhere it predicts
+nothing (NaN envelope).
 
 A pitch wheel and ring dampers (issue 9) are optional per-case terms: the nonlinear
 model gains the rings' relative spins as states, and the linear prediction and its
@@ -46,11 +53,17 @@ from ggstab.core.motion.equations import (
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
 from ggstab.core.motion.pointing import (
     HELD_TAU,
+    UPRIGHT,
+    Motion,
     MotionClass,
     classify_motion,
+    equilibrium_matrix,
     hemisphere_cosines,
     nearest_equilibrium,
     pointing_angles,
+    principal_angle_from_dcm,
+    relative_attitude,
+    same_linear_theory,
 )
 from ggstab.core.types import BoolArray, FloatArray
 from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status, integrate
@@ -111,9 +124,14 @@ class BatchResult:
     status : ndarray of int, shape (B,)
         The integrator's :class:`~ggstab.numerics.dop853.Status` of each case.
     undecided : ndarray of bool, shape (B,)
-        The integrator stopped on its step budget (``max_steps``) before the motion
-        left the limit: a resource limit, so neither bounded nor not bounded. A run
-        that had already left the limit (or passed 90°) when it stopped is decided.
+        The integrator stopped on its step budget (``max_steps``) before the vertical
+        axis left its hemisphere (``motion`` is ``undecided``): a resource limit, no
+        verdict. A run that had already left it when it stopped is decided on the
+        samples it reached.
+    linear_predicts : ndarray of bool, shape (B,)
+        The start's equilibrium has upright's linear theory
+        (:func:`~ggstab.core.motion.pointing.same_linear_theory`): the prediction and
+        envelope are about it (NaN elsewhere; ``linear_rad`` is NaN unless it is upright).
     motion : ndarray of int8, shape (B,)
         What the run did (:class:`~ggstab.core.motion.pointing.Motion` codes:
         librating, yaw-free, flipped, tumbling, undecided), from
@@ -168,6 +186,7 @@ class BatchResult:
     n_steps: np.ndarray
     status: np.ndarray
     undecided: BoolArray
+    linear_predicts: BoolArray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     motion: NDArray[np.int8] = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
     equilibrium: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
     start_equilibrium: NDArray[np.intp] = field(default_factory=lambda: np.zeros(0, dtype=np.intp))
@@ -187,23 +206,32 @@ class BatchResult:
 
 
 def agrees_with_linear(
-    bounded: BoolArray, stable: BoolArray, critical: BoolArray, envelope_rad: FloatArray
+    held: BoolArray,
+    stable: BoolArray,
+    critical: BoolArray,
+    envelope_rad: FloatArray,
 ) -> tuple[BoolArray, BoolArray]:
     """Return whether each motion agrees with linear theory, and where that is defined.
 
-    A motion agrees when it is bounded exactly where linear theory says stable. Linear
-    theory makes no prediction where it is critical, nor where its own envelope of the
-    start (``envelope_rad``, shape (3, B)) reaches :data:`TUMBLE_ANGLE_RAD`: that motion
-    is not small. ``predicted`` is False there and ``agrees`` carries no meaning.
+    A diagnostic, never the verdict. A motion agrees when it is held about its starting
+    equilibrium (``held``: ``librating``, every axis within its hemisphere over the run)
+    exactly where linear theory says stable. A bounded nonlinear libration of a
+    linearly stable body therefore agrees, however far beyond the linear envelope its
+    amplitude-dependent frequencies take it. Linear theory makes no prediction where it
+    is critical (a yaw-neutral axisymmetric body among them), nor where its own
+    envelope of the start (``envelope_rad``, shape (3, B); NaN where the start's
+    equilibrium does not share upright's linear theory) reaches
+    :data:`TUMBLE_ANGLE_RAD`: that motion is not small. ``predicted`` is False there
+    and ``agrees`` carries no meaning.
 
     Returns
     -------
     agrees, predicted : ndarray of bool
     """
-    bounded, stable, critical = (np.asarray(x, dtype=bool) for x in (bounded, stable, critical))
+    held, stable, critical = (np.asarray(x, dtype=bool) for x in (held, stable, critical))
     with np.errstate(over="ignore", invalid="ignore"):
         small = np.sqrt(np.sum(np.square(envelope_rad), axis=0)) < TUMBLE_ANGLE_RAD
-    return bounded == stable, ~critical & small
+    return held == stable, ~critical & small
 
 
 def sample_times(spacing: FloatArray, n_samples: int) -> FloatArray:
@@ -313,7 +341,11 @@ def simulate_batch(
             angles[k : k + SAMPLE_BLOCK] = np.moveaxis(euler321_from_dcm(c), 0, 1)
             frame = model.orbit_rate(tau[k : k + SAMPLE_BLOCK])
             rates[k : k + SAMPLE_BLOCK] = np.moveaxis(relative_rates(y, c, frame), 0, 1)
-            rotation[k : k + SAMPLE_BLOCK] = principal_angle(y[:4])
+            rotation[k : k + SAMPLE_BLOCK] = np.where(
+                start == UPRIGHT,
+                principal_angle(y[:4]),
+                principal_angle_from_dcm(relative_attitude(c, start)),
+            )
             block_cone, normal, block_twist = pointing_angles(c, start)
             cone[k : k + SAMPLE_BLOCK] = block_cone
             twist[k : k + SAMPLE_BLOCK] = block_twist
@@ -328,11 +360,23 @@ def simulate_batch(
             energy_high = np.fmax(energy_high, energy.max(axis=0))
 
     # (yaw, pitch, roll, and their rates, then the rings at rest): the linear state of
-    # the same start (in an elliptic orbit, of its deviation from the forced libration).
+    # the same start (in an elliptic orbit, of its deviation from the forced libration),
+    # relative to the starting equilibrium where its linear theory is upright's.
     free_rates = np.array(rates_over_omega, dtype=np.float64)
     if forced_pitch_rate is not None:
         free_rates[1] = free_rates[1] - forced_pitch_rate
-    x0 = np.concatenate([angles_rad, euler321_rates(angles_rad, free_rates)])
+    rigid = not gyrostat and (eccentricity is None or not np.any(np.asarray(eccentricity) > 0))
+    same = same_linear_theory(start, np.full(n_cases, rigid))
+    start_angles = np.array(angles_rad, dtype=np.float64)
+    moved = start != UPRIGHT
+    if np.any(moved):
+        e = equilibrium_matrix(start)
+        relative = euler321_from_dcm(relative_attitude(dcm_from_quaternion(states[0, :4]), start))
+        start_angles[:, moved] = relative[:, moved]
+        free_rates[:, moved] = np.einsum("kjb,kb->jb", e, free_rates)[:, moved]
+    with np.errstate(divide="ignore", invalid="ignore"):  # |pitch| = 90°: no prediction
+        x0 = np.concatenate([start_angles, euler321_rates(start_angles, free_rates)])
+    x0[:, ~same] = 0.0
     growth = stable = from_pitch = None
     if gyrostat:
         wheel = np.zeros(n_cases) if model.wheel_momentum is None else model.wheel_momentum
@@ -351,6 +395,10 @@ def simulate_batch(
     with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows
         response = linear_response(a, x0, tau)
     env = envelope(a, x0, response, critical)
+    # No linear prediction about an equilibrium whose linear theory is not upright's,
+    # and no linear trajectory to set beside absolute angles away from upright.
+    env = np.where(same, env, np.nan)
+    response[:, :, moved | ~same] = np.nan
     if eccentricity is not None:
         elliptic = np.asarray(eccentricity) > 0.0
         response[:, :, elliptic] = np.nan
@@ -368,7 +416,6 @@ def simulate_batch(
         # samples after the stop are NaN; fmax skips them).
         reached = np.fmax.reduce(rotation, axis=0)
         budget = np.asarray(solution.status) == Status.MAX_STEPS
-        undecided = budget & (reached <= limit)
         max_abs = np.max(np.abs(angles), axis=0)
         # The largest change from the start is the larger distance to the run's extremes.
         energy_0 = jacobi_integral(
@@ -393,12 +440,13 @@ def simulate_batch(
         limit_rad=limit,
         bounded=bounded,
         tumbling=(~success & ~budget) | (reached > TUMBLE_ANGLE_RAD),
+        linear_predicts=same,
         success=success,
         max_abs_rad=max_abs,
         jacobi_relative_drift=drift,
         n_steps=np.asarray(solution.n_steps),
         status=np.asarray(solution.status),
-        undecided=undecided,
+        undecided=classes.motion == Motion.UNDECIDED,
         linear_growth_over_omega=growth,
         linear_stable=stable,
         linear_growth_from_pitch=from_pitch,

@@ -8,14 +8,15 @@ the start relative to the equilibrium (in an elliptic orbit, to the forced pitch
 libration), the wheel and the rings over Ω, and the elliptic terms.
 
 The start limits are one vectorized rule, :func:`start_defects`: a start that is not a
-libration problem (90° or more from the equilibrium, a rate, a wheel nutation or a ring
+problem simulate takes (non-finite angles, a rate, a wheel nutation or a ring
 relaxation above :data:`MAX_RATE_OVER_OMEGA`) is refused by ``simulate`` with a
-message built from its code, and left unsimulated by a sweep.
+message built from its code, and left unsimulated by a sweep. Any attitude is a start:
+up to 180° from upright (an inverted start librates about the inverted equilibrium),
+|pitch| = 90° included (the quaternion the state carries is not singular there).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from enum import IntEnum
 from typing import Any
@@ -29,17 +30,20 @@ from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import BoolArray, FloatArray
 
-#: Largest initial rate relative to the orbit frame (over Ω): about 6°/s in low orbit.
-#: Steps grow with the rate; far beyond, the motion is a spin, not a libration. The
-#: same bound holds for a wheel's nutation and a ring's relaxation.
-MAX_RATE_OVER_OMEGA = 100.0
+#: Largest initial rate relative to the orbit frame (over Ω): about 120°/s in low orbit,
+#: far beyond deployment tip-off rates (a few °/s, i.e. 30 to 100 Ω). The integrator's
+#: steps grow with the rate, and the step estimate (:mod:`ggstab.simulate.budget`)
+#: refuses a run that would take too many; this bound only keeps a spin of thousands
+#: of turns per orbit from being taken for an attitude problem. The same bound holds
+#: for a wheel's nutation and a ring's relaxation.
+MAX_RATE_OVER_OMEGA = 2000.0
 
 
 class StartDefect(IntEnum):
     """Why a start is not a libration problem simulate takes (0: it is)."""
 
     NONE = 0
-    #: 90° or more from the equilibrium, or |pitch| >= 90° (3-2-1 angles are singular).
+    #: The start angles are not finite numbers.
     ANGLE = 1
     #: The initial rate exceeds :data:`MAX_RATE_OVER_OMEGA` times Ω.
     RATE = 2
@@ -83,14 +87,11 @@ def start_defects(
     -------
     ndarray of int8, shape (B,)
     """
-    from ggstab.core.motion.attitude import principal_angle, quaternion_from_euler321
-
     angles = np.asarray(angles_rad, dtype=np.float64)
-    rotation = principal_angle(quaternion_from_euler321(*angles))
     n = angles.shape[-1]
     code = np.zeros(n, dtype=np.int8)
     with np.errstate(invalid="ignore", divide="ignore"):
-        angle_ok = (rotation < 0.5 * math.pi) & (np.abs(angles[1]) < 0.5 * math.pi)
+        angle_ok = np.all(np.isfinite(angles), axis=0)
         speed = np.sqrt(np.sum(np.square(rates_over_omega), axis=0))
         rate_ok = speed <= MAX_RATE_OVER_OMEGA
         h = np.asarray(wheel_over_omega, dtype=np.float64)

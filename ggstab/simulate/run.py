@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -23,6 +23,14 @@ from ggstab.assess.analysis import Analysis, analysis_row
 from ggstab.assess.cases import CaseBatch, assess
 from ggstab.core.gyrostat.verdict import ring_rate_over_omega, rings_fit
 from ggstab.core.motion.equations import RingDampers
+from ggstab.core.motion.pointing import (
+    AXIS_NAMES,
+    MOTION_NAMES,
+    UPRIGHT,
+    Motion,
+    equilibrium_name,
+    vertical_axis,
+)
 from ggstab.core.rigid.regions import Region
 from ggstab.core.types import FloatArray
 from ggstab.domain import Case, SimulationSettings
@@ -59,7 +67,34 @@ MIN_FIT_PER_ORBIT = 32
 
 
 #: The motion of a run the integrator stopped on its step budget, undecided.
-UNDECIDED = "undecided"
+UNDECIDED = MOTION_NAMES[Motion.UNDECIDED]
+#: Motions that fail a run (exit 1): the body left its starting equilibrium.
+FAILING_MOTIONS = (MOTION_NAMES[Motion.FLIPPED], MOTION_NAMES[Motion.TUMBLING])
+
+
+@dataclass(frozen=True)
+class Pointing:
+    """The pointing of a run's vertical axis, measured from its starting equilibrium (deg).
+
+    Attributes
+    ----------
+    max_cone_deg, rms_cone_deg, final_cone_deg, last_orbit_max_cone_deg : float
+        The cone of the body axis the starting equilibrium puts on the zenith, from
+        where it puts it (a boom's pointing error): largest, RMS, at the end, and
+        largest over the last orbit.
+    max_normal_deg : float
+        Largest angle of the axis on the orbit normal from the normal.
+    max_rotation_deg : float
+        Largest rotation about the vertical (wrapped to ±180°: 180 means it turned
+        half a turn or more).
+    """
+
+    max_cone_deg: float = math.nan
+    rms_cone_deg: float = math.nan
+    final_cone_deg: float = math.nan
+    last_orbit_max_cone_deg: float = math.nan
+    max_normal_deg: float = math.nan
+    max_rotation_deg: float = math.nan
 
 
 class SimulationError(GgstabError):
@@ -86,18 +121,24 @@ class Simulation:
     envelope_rad : ndarray, shape (3,)
         Linear envelope of each angle; ``limit_rad`` the largest rotation allowed.
     bounded : bool
-        The motion stayed within the limit over the run.
+        The linear diagnostic: the rotation from the starting equilibrium stayed within
+        the limit from the linear envelope over the run.
     motion : str
-        ``bounded``; ``growing`` (beyond the linear envelope, within 90°);
-        ``tumbling`` (beyond 90° from the equilibrium, or the integration failed); or
-        ``undecided``: the integrator stopped on its step budget before the motion
-        left the limit (a resource limit, not a verdict; ``bounded`` is then False and
-        :attr:`decided` False).
+        What the body did, one of :data:`~ggstab.core.motion.pointing.MOTION_NAMES`
+        (:func:`~ggstab.core.motion.pointing.classify_motion`): ``librating`` (every
+        axis stayed within 90° of where the starting equilibrium puts it),
+        ``yaw-free`` (the vertical axis did, but the body turned about it),
+        ``flipped`` (it left and was held about another equilibrium for at least the
+        last orbit), ``tumbling``, or ``undecided``: the integrator stopped on its
+        step budget before the vertical axis left its hemisphere (a resource limit,
+        not a verdict; :attr:`decided` False).
     integrated : bool
         The integrator reached the end of the run.
     agrees_with_linear : bool or None
-        Bounded exactly when linear theory says stable; None where linear theory is
-        critical and so makes no prediction.
+        A diagnostic (:func:`~ggstab.simulate.batch.agrees_with_linear`): librating
+        exactly when linear theory says stable; None where linear theory makes no
+        prediction (critical, a start beyond small angles, or about an equilibrium
+        whose linear theory is not upright's) and for an undecided run.
     max_abs_rad : ndarray, shape (3,)
         Largest |yaw|, |pitch|, |roll|.
     frequencies_over_omega : tuple
@@ -127,6 +168,20 @@ class Simulation:
         The integrator's step budget for this run.
     estimated_steps : float
         The steps it was expected to take (:mod:`ggstab.simulate.budget`).
+    equilibrium : str
+        The equilibrium it ends about (nearest the last attitude), named in the flown
+        axes (:func:`~ggstab.core.motion.pointing.equilibrium_name`).
+    start_equilibrium : str
+        The equilibrium nearest the start, which the pointing is measured from.
+    upright : bool
+        At the end the yaw axis as flown points into the zenith hemisphere.
+    capture_orbits : float or None
+        Orbits until it entered for good the hemisphere of the vertical axis it ends
+        about: 0 when librating or yaw-free, None when tumbling or undecided.
+    pointing : Pointing
+        The cone and the other pointing angles' summary.
+    cone_rad, vertical_rotation_rad : ndarray, shape (K,)
+        The cone and the rotation about the vertical at each sample.
     """
 
     analysis: Analysis
@@ -153,6 +208,13 @@ class Simulation:
     gyrostat_linear_stable: bool | None = None
     max_steps: int = 0
     estimated_steps: float = 0.0
+    equilibrium: str = "upright"
+    start_equilibrium: str = "upright"
+    upright: bool = True
+    capture_orbits: float | None = None
+    pointing: Pointing = field(default_factory=Pointing)
+    cone_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
+    vertical_rotation_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def case(self) -> Case:
@@ -230,8 +292,13 @@ class Simulation:
 
     @property
     def passed(self) -> bool:
-        """Bounded and not in disagreement with linear theory (the exit-code rule)."""
-        return self.bounded and self.agrees_with_linear is not False
+        """Held about its starting equilibrium: librating or yaw-free (the exit-code rule).
+
+        ``flipped`` and ``tumbling`` fail (exit 1); ``undecided`` is not a verdict (the
+        command reports it as a resource limit, exit 2). Agreement with linear theory
+        is a diagnostic and does not decide.
+        """
+        return self.motion in (MOTION_NAMES[Motion.LIBRATING], MOTION_NAMES[Motion.YAW_FREE])
 
 
 @dataclass(frozen=True)
@@ -505,8 +572,7 @@ def _refuse(case: Case, inputs: SimulationInputs, settings: SimulationSettings) 
         )
     if defect is StartDefect.ANGLE:
         raise SimulationError(
-            f"{case.source}: the start is {math.degrees(start_rotation_rad(settings)):.4g}° "
-            "from the equilibrium (or |pitch| >= 90°); give less than 90°"
+            f"{case.source}: the start angles {settings.angles_rad!r} (rad) are not finite"
         )
 
 
@@ -652,8 +718,9 @@ def _simulation(
         if batch.linear_growth_over_omega is not None
         else None
     )
+    motion = MOTION_NAMES[int(batch.motion[b])]
     agrees, predicted = agrees_with_linear(
-        np.array(bounded),
+        np.array(motion == MOTION_NAMES[Motion.LIBRATING]),
         np.array(stable),
         np.array(_critical(analysis)),
         batch.envelope_rad[:, b : b + 1],
@@ -663,7 +730,7 @@ def _simulation(
     elliptic = analysis.case.orbit is not None and analysis.case.orbit.eccentricity > 0.0
     frequencies = (
         _frequencies(analysis, tau, angles, rigid=not gyrostat)
-        if bounded and not elliptic
+        if motion == MOTION_NAMES[Motion.LIBRATING] and not elliptic
         else None
     )
     if gyrostat:
@@ -688,15 +755,7 @@ def _simulation(
         envelope_rad=batch.envelope_rad[:, b],
         limit_rad=float(batch.limit_rad[b]),
         bounded=bounded,
-        motion=(
-            "bounded"
-            if bounded
-            else UNDECIDED
-            if undecided
-            else "tumbling"
-            if batch.tumbling[b]
-            else "growing"
-        ),
+        motion=motion,
         integrated=integrated,
         agrees_with_linear=bool(agrees) if predicted and not undecided else None,
         max_abs_rad=batch.max_abs_rad[:, b],
@@ -710,8 +769,33 @@ def _simulation(
         gyrostat_linear_stable=stable if gyrostat else None,
         max_steps=plan.max_steps,
         estimated_steps=plan.estimated_steps,
+        equilibrium=equilibrium_name(int(batch.equilibrium[b])),
+        start_equilibrium=equilibrium_name(int(batch.start_equilibrium[b])),
+        upright=bool(batch.upright[b]),
+        capture_orbits=(
+            float(batch.capture_tau[b]) / (2.0 * math.pi)
+            if math.isfinite(float(batch.capture_tau[b]))
+            else None
+        ),
+        pointing=_pointing(batch, b),
+        cone_rad=batch.cone_rad[:, b],
+        vertical_rotation_rad=batch.vertical_rotation_rad[:, b],
     )
-    return replace(sim, explanation=_explain(sim))
+    return replace(sim, explanation=_explain(sim, int(batch.start_equilibrium[b])))
+
+
+def _pointing(batch: BatchResult, b: int) -> Pointing:
+    def deg(x: FloatArray) -> float:
+        return math.degrees(float(x[b]))
+
+    return Pointing(
+        max_cone_deg=deg(batch.max_cone_rad),
+        rms_cone_deg=deg(batch.rms_cone_rad),
+        final_cone_deg=deg(batch.final_cone_rad),
+        last_orbit_max_cone_deg=deg(batch.last_orbit_max_cone_rad),
+        max_normal_deg=deg(batch.max_normal_rad),
+        max_rotation_deg=deg(batch.max_rotation_rad),
+    )
 
 
 def _critical(analysis: Analysis) -> bool:
@@ -816,8 +900,8 @@ def _measured_rate(s: Simulation) -> str:
     )
 
 
-def _explain(s: Simulation) -> str:
-    return _explain_motion(s) + _measured_rate(s) + _forced(s)
+def _explain(s: Simulation, start: int = UPRIGHT) -> str:
+    return _explain_motion(s, start) + _measured_rate(s) + _forced(s)
 
 
 def _forced(s: Simulation) -> str:
@@ -838,89 +922,118 @@ def _forced(s: Simulation) -> str:
     )
 
 
-def _explain_motion(s: Simulation) -> str:
+def _turns(s: Simulation) -> str:
+    # The net turn about the vertical, from the unwrapped twist (the samples resolve it:
+    # the default sampling follows the start rate).
+    twist = s.vertical_rotation_rad[np.isfinite(s.vertical_rotation_rad)]
+    if twist.size < 2:
+        return ""
+    unwrapped = np.unwrap(twist)
+    net = abs(float(unwrapped[-1] - unwrapped[0])) / (2.0 * math.pi)
+    if net >= 1.0:
+        return f"{net:.3g} turns in {s.settings.orbits:g} orbits"
+    swing = math.degrees(float(np.max(unwrapped) - np.min(unwrapped)))
+    return f"it swung through {swing:.3g}° about it in {s.settings.orbits:g} orbits"
+
+
+def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
     orbits = s.settings.orbits
-    lin = s.analysis
-    label = _linear_label(s)
-    peak = math.degrees(float(np.nanmax(s.rotation_rad)))
+    p = s.pointing
+    axis, sign = (int(x) for x in vertical_axis(start))
+    held_axis = f"the {AXIS_NAMES[axis]} axis"
+    place = "local vertical" if sign > 0 else "nadir"
+    about = "" if start == UPRIGHT else f" about the {s.start_equilibrium} equilibrium"
     if not s.decided:
         return (
             f"Not decided (step budget): the integrator stopped after {s.n_steps} steps, "
             f"its budget for this run ({s.max_steps}, four times the {s.estimated_steps:.3g} "
-            f"expected), with the rotation from the equilibrium at most {peak:.3g}° so far "
-            f"(limit {math.degrees(s.limit_rad):.3g}°). That is a resource limit, not a "
-            "verdict: the motion is faster than its start suggests; simulate fewer orbits "
-            "or loosen --rtol to see it to the end."
+            f"expected), with {held_axis} within {p.max_cone_deg:.3g}° of the {place} so "
+            "far. That is a resource limit, not a verdict: the motion is faster than its "
+            "start suggests; simulate fewer orbits or loosen --rtol to see it to the end."
         )
-    if s.integrator_status is Status.MAX_STEPS:
-        where = "beyond 90°" if s.motion == "tumbling" else "beyond the limit"
-        return (
-            f"{s.motion.capitalize()}: the rotation from the equilibrium reached {peak:.3g}° "
-            f"({where}) before the integrator stopped on its step budget of "
-            f"{s.max_steps} steps."
-        )
-    if not s.integrated:
+    if not s.integrated and s.integrator_status is not Status.MAX_STEPS:
         why = (
             "the step size collapsed or the state became non-finite (the motion "
             "became too fast to follow at this tolerance)"
         )
-        return f"Tumbling: the integration stopped before the end of the run: {why}."
-    motion = (
-        f"Bounded over {orbits:g} orbits: the rotation from the equilibrium stayed at or "
-        f"below {math.degrees(float(np.max(s.rotation_rad))):.3g}° (limit "
-        f"{math.degrees(s.limit_rad):.3g}°, from the linear envelope)."
-        if s.bounded
-        else f"Tumbling: the rotation from the equilibrium reached "
-        f"{math.degrees(float(np.max(s.rotation_rad))):.3g}°: the body left this "
-        "equilibrium."
-        if s.motion == "tumbling"
-        else f"Growing: the rotation from the equilibrium reached "
-        f"{math.degrees(float(np.max(s.rotation_rad))):.3g}°, beyond the "
-        f"{math.degrees(s.limit_rad):.3g}° the linear envelope allows (but within 90°)."
-    )
-    if not s.bounded:
-        # Which angles ran away: a yaw drift about a near-symmetry axis reads differently
-        # from a flip in pitch.
-        names = ("yaw", "pitch", "roll")
-        away = [n for n, peak in zip(names, s.max_abs_rad, strict=True) if peak > s.limit_rad]
-        held = [n for n in names if n not in away]
-        if away and held:
-            peak = math.degrees(float(max(s.max_abs_rad[names.index(n)] for n in held)))
-            motion += (
-                f" It is {' and '.join(away)} that ran away; {' and '.join(held)} stayed "
-                f"within {peak:.3g}°."
-            )
-    if s.agrees_with_linear is None and not _critical(lin):
+        motion = f"Tumbling: the integration stopped before the end of the run: {why}."
+    elif s.motion == MOTION_NAMES[Motion.LIBRATING]:
+        motion = (
+            f"Librating{about} over {orbits:g} orbits: {held_axis} stayed within "
+            f"{p.max_cone_deg:.3g}° of the {place} (RMS {p.rms_cone_deg:.3g}°, at most "
+            f"{p.last_orbit_max_cone_deg:.3g}° over the last orbit), and the rotation about "
+            f"the vertical within {p.max_rotation_deg:.3g}°."
+        )
+    elif s.motion == MOTION_NAMES[Motion.YAW_FREE]:
+        motion = (
+            f"Yaw-free{about}: {held_axis} stayed within {p.max_cone_deg:.3g}° of the "
+            f"{place} (pointing held) but the body turned about it: {_turns(s)}."
+        )
+    elif s.motion == MOTION_NAMES[Motion.FLIPPED]:
+        side = (
+            "the yaw axis in the zenith hemisphere"
+            if s.upright
+            else "the yaw axis in the nadir hemisphere: upside down"
+        )
+        motion = (
+            f"Flipped: {held_axis} left the {place} hemisphere, and after "
+            f"{s.capture_orbits:.3g} orbits the body was held about the {s.equilibrium} "
+            f"equilibrium to the end ({side})."
+        )
+    else:
+        motion = (
+            f"Tumbling: {held_axis} left the {place} hemisphere (up to "
+            f"{p.max_cone_deg:.3g}° from it) and the body was not held about any "
+            "equilibrium over the last orbit."
+        )
+    if s.integrator_status is Status.MAX_STEPS:
+        motion += (
+            f" The integrator then stopped on its step budget of {s.max_steps} steps: "
+            "this is what it had done by then."
+        )
+    return motion + _linear_sentence(s)
+
+
+def _linear_sentence(s: Simulation) -> str:
+    lin = s.analysis
+    label = _linear_label(s)
+    if s.agrees_with_linear is None and _critical(lin):
         return (
-            f"{motion} Linear theory makes no prediction for this start: its own envelope "
-            f"reaches {math.degrees(float(np.linalg.norm(s.envelope_rad))):.3g}°, far "
-            "beyond small angles."
+            " Linear theory is critical (on a stability boundary): it makes no "
+            "prediction, and this run is the answer for this start only."
+        )
+    if s.agrees_with_linear is None and not np.all(np.isfinite(s.envelope_rad)):
+        return (
+            f" Linear theory about upright makes no prediction near the {s.start_equilibrium} "
+            "equilibrium this start is nearest (other axes on the orbit axes, or a wheel "
+            "reversed relative to the orbit rate)."
         )
     if s.agrees_with_linear is None:
         return (
-            f"{motion} Linear theory is critical (on a stability boundary): it makes no "
-            "prediction, and this run is the answer for this start only."
+            " Linear theory makes no prediction for this start: its own envelope "
+            f"reaches {math.degrees(float(np.linalg.norm(s.envelope_rad))):.3g}°, far "
+            "beyond small angles."
         )
     if s.agrees_with_linear:
-        return f"{motion} This agrees with linear theory ({label})."
-    if s.bounded:
+        return f" This agrees with linear theory ({label})."
+    if s.motion == MOTION_NAMES[Motion.LIBRATING]:
         growth = s.linear_growth_over_omega
         factor = math.exp(min(growth * float(s.tau[-1]), 700.0))
         if factor >= 10.0:
             return (
-                f"{motion} This DISAGREES with linear theory, which says unstable "
+                f" This DISAGREES with linear theory, which says unstable "
                 f"({label}) with growth ×{factor:.3g} over this run: the start "
                 "excites no unstable mode (an exact equilibrium, or a start along a "
                 "stable mode), so rounding alone would have to grow."
             )
         needed = math.log(10.0) / (2.0 * math.pi * growth) if growth > 0.0 else math.inf
         return (
-            f"{motion} This DISAGREES with linear theory, which says unstable "
+            f" This DISAGREES with linear theory, which says unstable "
             f"({label}) with growth e^({growth:.3g} Ω t): only ×{factor:.3g} "
             f"over this run. Simulate at least {needed:.3g} orbits to see it grow tenfold."
         )
     return (
-        f"{motion} This DISAGREES with linear theory, which says stable "
+        f" This DISAGREES with linear theory, which says stable "
         f"({label}): the start is outside the region where linear theory "
         "holds (try smaller initial angles and rates)."
     )

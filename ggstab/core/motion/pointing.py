@@ -118,9 +118,47 @@ UPRIGHT = 0
 PITCH_MIRROR = 2
 
 
-def _stack(index: ArrayLike) -> FloatArray:
-    # E of each case with the matrix axes first: shape (3, 3, *index.shape).
+def equilibrium_matrix(index: ArrayLike) -> FloatArray:
+    """Return ``E`` of each equilibrium index with the matrix axes first: (3, 3, ...)."""
     return np.moveaxis(EQUILIBRIA[np.asarray(index, dtype=np.intp)], (-2, -1), (0, 1))
+
+
+def same_linear_theory(index: ArrayLike, rigid: ArrayLike) -> BoolArray:
+    """Return whether linear theory about an equilibrium is the upright one's.
+
+    Rotating the body 180° about its pitch axis leaves o2 and r̂ r̂ᵀ in body axes
+    unchanged, so every term of the equations (gravity gradient, orbit rate, a wheel
+    along the pitch axis, rings fixed in the body) is the same: the 180° pitch mirror
+    is equivalent always. The roll and yaw mirrors reverse o2 in body axes: for a rigid
+    body the linearized equations are unchanged (PHYSICS.md: the mirrors are as stable
+    as upright), but a pitch wheel's momentum is then reversed relative to the orbit
+    rate, so with a wheel or rings only upright and the pitch mirror count.
+
+    Parameters
+    ----------
+    index : array_like of int
+        Equilibrium indices.
+    rigid : array_like of bool
+        The body has no wheel and no rings (and a circular orbit).
+    """
+    index = np.asarray(index, dtype=np.intp)
+    mirror = np.isin(index, MIRRORS)
+    upright_or_pitch = (index == UPRIGHT) | (index == PITCH_MIRROR)
+    return np.asarray(upright_or_pitch | (mirror & np.asarray(rigid, dtype=bool)), dtype=bool)
+
+
+def principal_angle_from_dcm(d: ArrayLike) -> FloatArray:
+    """Return the principal rotation angle (rad, [0, π]) of rotation matrices ``d``.
+
+    ``atan2(|vee(D − Dᵀ)| / 2, (tr D − 1) / 2)`` (Schaub and Junkins, eqs. 3.33–3.34:
+    sin Φ and cos Φ from the skew and symmetric parts), accurate at every angle.
+    """
+    d = np.asarray(d, dtype=np.float64)
+    sin = 0.5 * np.sqrt(
+        (d[1, 2] - d[2, 1]) ** 2 + (d[2, 0] - d[0, 2]) ** 2 + (d[0, 1] - d[1, 0]) ** 2
+    )
+    cos = 0.5 * (d[0, 0] + d[1, 1] + d[2, 2] - 1.0)
+    return np.asarray(np.arctan2(sin, cos))
 
 
 def relative_attitude(c: ArrayLike, equilibrium: ArrayLike = UPRIGHT) -> FloatArray:
@@ -140,7 +178,7 @@ def relative_attitude(c: ArrayLike, equilibrium: ArrayLike = UPRIGHT) -> FloatAr
         ``D[j, l] = Σ_k E[k, j] C[k, l]``: the identity at the equilibrium.
     """
     c = np.asarray(c, dtype=np.float64)
-    e = _stack(equilibrium)
+    e = equilibrium_matrix(equilibrium)
     return np.asarray(np.einsum("kj...,kl...->jl...", e, c))
 
 
