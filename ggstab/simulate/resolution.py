@@ -35,6 +35,10 @@ SAMPLES_PER_PERIOD = 20
 #: The default never samples fewer per orbit (the fixed default before modes chose it).
 FLOOR_SAMPLES_PER_ORBIT = 100
 
+#: The name of the "mode" a fast start rate sets: a tip-off spin of ω turns the body
+#: ω/Ω times per orbit radian, and the samples must follow it as they follow a mode.
+START_RATE = "start rate"
+
 _READABLE = {"pitch": "pitch", "roll-yaw-1": "roll–yaw", "roll-yaw-2": "roll–yaw", "ring": "ring"}
 
 
@@ -54,6 +58,8 @@ class FastestMode:
     @property
     def label(self) -> str:
         """The mode in words, e.g. "roll–yaw mode (the wheel's nutation) at 18.7 Ω"."""
+        if self.name == START_RATE:
+            return f"start's rotation at {self.frequency_over_omega:.3g} Ω"
         nutation = " (the wheel's nutation)" if self.wheel and self.name == "roll–yaw" else ""
         return f"{self.name} mode{nutation} at {self.frequency_over_omega:.3g} Ω"
 
@@ -91,6 +97,24 @@ def fastest_mode(
     k = int(np.argmax(np.where(finite, frequency, -np.inf)))
     name = _READABLE[MODE_NAMES[int(names[k])]]
     return FastestMode(name, float(frequency[k]), wheel=wheel_over_omega != 0.0)
+
+
+def fastest_motion(mode: FastestMode, start_rate_over_omega: float) -> FastestMode:
+    """Return the faster of a linear mode and the start's rotation rate (over Ω).
+
+    A body started with a tip-off rate far above its libration frequencies turns at
+    about that rate (the Jacobi integral keeps a fast spin's energy): its hemisphere
+    crossings, and the turns counted about the vertical, need the samples to follow
+    it. Slower start rates leave the linear mode in charge.
+
+    Examples
+    --------
+    >>> fastest_motion(FastestMode("pitch", 1.43), 110.0).label
+    "start's rotation at 110 Ω"
+    """
+    if start_rate_over_omega > mode.frequency_over_omega:
+        return FastestMode(START_RATE, float(start_rate_over_omega))
+    return mode
 
 
 def needed_samples_per_orbit(frequency_over_omega: float) -> int:

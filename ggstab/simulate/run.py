@@ -48,7 +48,12 @@ from ggstab.simulate.inputs import (
     simulation_inputs,
     start_defects,
 )
-from ggstab.simulate.resolution import default_samples_per_orbit, fastest_mode, sampling_warning
+from ggstab.simulate.resolution import (
+    default_samples_per_orbit,
+    fastest_mode,
+    fastest_motion,
+    sampling_warning,
+)
 
 #: Samples of one run times spacecraft simulated together, at most: about 280 bytes
 #: are kept per sample and spacecraft (states, angles, rates, linear prediction).
@@ -182,6 +187,9 @@ class Simulation:
         The cone and the other pointing angles' summary.
     cone_rad, vertical_rotation_rad : ndarray, shape (K,)
         The cone and the rotation about the vertical at each sample.
+    pointing_axis : str
+        The flown axis ("roll", "pitch", "yaw") the starting equilibrium puts on the
+        vertical: the one the cone measures.
     """
 
     analysis: Analysis
@@ -215,6 +223,8 @@ class Simulation:
     pointing: Pointing = field(default_factory=Pointing)
     cone_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
     vertical_rotation_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
+    pointing_axis: str = "yaw"
+    start_equilibrium_index: int = UPRIGHT
 
     @property
     def case(self) -> Case:
@@ -426,11 +436,13 @@ def _sampling(
     """Return the sample spacing (τ), count and a warning if the fastest mode is not resolved.
 
     Without ``samples_per_orbit`` and ``sample_s`` the fastest mode of the linear system
-    as simulated sets the samples per orbit (:mod:`ggstab.simulate.resolution`); numbers
-    the user gave are kept as given, and only warned about.
+    as simulated, or the start's rotation rate where it is faster (a tip-off spin),
+    sets the samples per orbit (:mod:`ggstab.simulate.resolution`); numbers the user
+    gave are kept as given, and only warned about.
     """
     wheel = 0.0 if inputs.wheel_over_omega is None else float(inputs.wheel_over_omega[0])
-    mode = fastest_mode(inputs.moments[0], wheel, inputs.dampers)
+    speed = float(np.sqrt(np.sum(np.square(inputs.rates_over_omega[:, 0]))))
+    mode = fastest_motion(fastest_mode(inputs.moments[0], wheel, inputs.dampers), speed)
     capped = False
     if settings.samples_per_orbit is None and settings.sample_s is None:
         auto = default_samples_per_orbit(mode, settings.orbits, MAX_SAMPLE_POINTS)
@@ -780,6 +792,8 @@ def _simulation(
         pointing=_pointing(batch, b),
         cone_rad=batch.cone_rad[:, b],
         vertical_rotation_rad=batch.vertical_rotation_rad[:, b],
+        pointing_axis=AXIS_NAMES[int(vertical_axis(int(batch.start_equilibrium[b]))[0])],
+        start_equilibrium_index=int(batch.start_equilibrium[b]),
     )
     return replace(sim, explanation=_explain(sim, int(batch.start_equilibrium[b])))
 
@@ -936,13 +950,23 @@ def _turns(s: Simulation) -> str:
     return f"it swung through {swing:.3g}° about it in {s.settings.orbits:g} orbits"
 
 
+def _the_equilibrium(name: str) -> str:
+    """Return an equilibrium's name as a phrase: "the inverted equilibrium (…)"."""
+    if name.startswith("inverted"):
+        return "the inverted equilibrium" + name.removeprefix("inverted")
+    if name.startswith(("upright", "yawed")):
+        head, _, rest = name.partition(" (")
+        return f"the {head} equilibrium" + (f" ({rest}" if rest else "")
+    return f"the equilibrium with the {name}"
+
+
 def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
     orbits = s.settings.orbits
     p = s.pointing
     axis, sign = (int(x) for x in vertical_axis(start))
     held_axis = f"the {AXIS_NAMES[axis]} axis"
     place = "local vertical" if sign > 0 else "nadir"
-    about = "" if start == UPRIGHT else f" about the {s.start_equilibrium} equilibrium"
+    about = "" if start == UPRIGHT else f" about {_the_equilibrium(s.start_equilibrium)}"
     if not s.decided:
         return (
             f"Not decided (step budget): the integrator stopped after {s.n_steps} steps, "
@@ -975,10 +999,10 @@ def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
             if s.upright
             else "the yaw axis in the nadir hemisphere: upside down"
         )
+        when = "from the start" if not s.capture_orbits else f"after {s.capture_orbits:.3g} orbits"
         motion = (
-            f"Flipped: {held_axis} left the {place} hemisphere, and after "
-            f"{s.capture_orbits:.3g} orbits the body was held about the {s.equilibrium} "
-            f"equilibrium to the end ({side})."
+            f"Flipped: {held_axis} left the {place} hemisphere, and {when} the body was "
+            f"held about {_the_equilibrium(s.equilibrium)} to the end ({side})."
         )
     else:
         motion = (
@@ -1004,9 +1028,9 @@ def _linear_sentence(s: Simulation) -> str:
         )
     if s.agrees_with_linear is None and not np.all(np.isfinite(s.envelope_rad)):
         return (
-            f" Linear theory about upright makes no prediction near the {s.start_equilibrium} "
-            "equilibrium this start is nearest (other axes on the orbit axes, or a wheel "
-            "reversed relative to the orbit rate)."
+            " Linear theory about upright makes no prediction near "
+            f"{_the_equilibrium(s.start_equilibrium)}, which this start is nearest "
+            "(other axes on the orbit axes, or a wheel reversed relative to the orbit rate)."
         )
     if s.agrees_with_linear is None:
         return (

@@ -306,8 +306,10 @@ class MotionClass:
     motion : ndarray of int8, shape (B,)
         :class:`Motion` codes.
     equilibrium : ndarray of int, shape (B,)
-        Index into :data:`EQUILIBRIA` of the equilibrium nearest the last attitude
-        reached (for a held run, the one it ends about).
+        Index into :data:`EQUILIBRIA` of the equilibrium it ends about: the start's
+        when it kept its vertical axis (librating, yaw-free, undecided), the nearest
+        with the held axis on the zenith when flipped, else the nearest the last
+        attitude reached.
     upright : ndarray of bool, shape (B,)
         At the last attitude reached, the yaw axis as flown (the one the attitude to
         fly puts on the zenith) points into the zenith hemisphere: ``C33 > 0``.
@@ -360,11 +362,14 @@ def classify_motion(
     Notes
     -----
     The vertical axis of the start is ``s0 b_i0`` (:func:`vertical_axis`); it holds
-    while ``s0 · zenith[i0] > 0``. A run that lost it is ``flipped`` when the axis
-    nearest the zenith at its last sample reached, ``s b_i``, had ``s · zenith[i] > 0``
-    at every sample of a final stretch spanning at least :data:`HELD_TAU` (one orbit):
-    the body is held about that axis. A run shorter than one orbit after it lost its
-    vertical axis is therefore ``tumbling``: it cannot show a hold.
+    while ``s0 · zenith[i0] > 0``. A run that lost it is ``flipped`` when some signed
+    body axis ``s b_i`` had ``s · zenith[i] > 0`` at every sample of a final stretch
+    spanning at least :data:`HELD_TAU` (one orbit): the body is held about that axis
+    (the one held longest; ties go to the one nearest the zenith at the end). Its
+    equilibrium is the nearest of the four that put that axis on the zenith, and the
+    capture time the start of that stretch. A run shorter than one orbit after it lost
+    its vertical axis is therefore ``tumbling``: it cannot show a hold. A run that kept
+    its vertical axis ends about its starting equilibrium.
     """
     tau = np.asarray(tau, dtype=np.float64)
     zenith = np.asarray(zenith, dtype=np.float64)
@@ -382,23 +387,28 @@ def classify_motion(
         held0 = sign0 * zenith[:, axis0, cases] > 0.0  # (K, B)
     vertical_held = np.all(held0 | ~valid, axis=0) & valid[0]
 
-    # The axis nearest the zenith at the last sample reached, and the stretch it held.
+    # Each signed body axis (+b1, +b2, +b3, −b1, −b2, −b3) and the final stretch over
+    # which it stayed in the zenith hemisphere, up to the last sample reached.
     reached = np.any(valid, axis=0)
     last = np.where(reached, n_samples - 1 - np.argmax(valid[::-1], axis=0), 0)
-    end = zenith[last, :, cases]  # (B, 3)
-    end = np.where(np.isfinite(end), end, 0.0)
-    axis = np.argmax(np.abs(end), axis=1)
-    sign = np.where(end[cases, axis] >= 0.0, 1.0, -1.0)
+    signed = np.concatenate([zenith, -zenith], axis=1)  # (K, 6, B)
     with np.errstate(invalid="ignore"):
-        held = (sign * zenith[:, axis, cases] > 0.0) & valid  # (K, B)
-    k = np.arange(n_samples)[:, None]
+        held = (signed > 0.0) & valid[:, None, :]
+    k = np.arange(n_samples)[:, None, None]
     # The first sample of the final held stretch: one after the last sample (at or
-    # before the last reached) that did not hold.
+    # before the last reached) that did not hold; past ``last`` if that one did not.
     broken = ~held & (k <= last)
     first = np.where(np.any(broken, axis=0), n_samples - np.argmax(broken[::-1], axis=0), 0)
-    first = np.minimum(first, last)
-    span = np.where(reached, tau[last, cases] - tau[first, cases], 0.0)
-    holds = reached & held[last, cases] & (span >= HELD_TAU * (1.0 - _SPAN_TOLERANCE))
+    inside = first <= last
+    span = np.where(
+        inside & reached, tau[last, cases] - tau[np.minimum(first, last), cases], -np.inf
+    )  # (6, B)
+    # The axis held longest (ties: the one nearest the zenith at the end).
+    end = np.where(np.isfinite(signed[last, :, cases]), signed[last, :, cases], -np.inf).T
+    longest = np.max(span, axis=0)
+    best = np.argmax(np.where(span >= longest, end, -np.inf), axis=0)
+    first_held = np.minimum(first[best, cases], last)
+    holds = reached & (longest >= HELD_TAU * (1.0 - _SPAN_TOLERANCE))
 
     failed = ~success & ~budget
     motion = np.full(n_cases, Motion.TUMBLING, dtype=np.int8)
@@ -412,11 +422,22 @@ def classify_motion(
     kept = (motion == Motion.LIBRATING) | (motion == Motion.YAW_FREE)
     capture[kept] = 0.0
     flipped = motion == Motion.FLIPPED
-    capture[flipped] = tau[first, cases][flipped]
+    capture[flipped] = tau[first_held, cases][flipped]
     final = np.where(np.isfinite(final_c), final_c, 0.0)
+    # The equilibrium it ends about: the start's while it kept its vertical axis;
+    # after a flip, the nearest of the four with the held axis on the zenith.
+    equilibrium = nearest_equilibrium(final)
+    equilibrium[vertical_held] = start[vertical_held]
+    if np.any(flipped):
+        axis, sign = vertical_axis(np.arange(len(EQUILIBRIA)))
+        code = axis + 3 * (sign < 0.0)  # the signed axis each equilibrium puts up
+        trace = np.einsum("ekj,kjb->eb", EQUILIBRIA, final)
+        trace = np.where(code[:, None] == best[None, :], trace, -np.inf)
+        top = np.max(trace, axis=0)
+        equilibrium[flipped] = np.argmax(trace >= top - _TIE, axis=0)[flipped]
     return MotionClass(
         motion=motion,
-        equilibrium=nearest_equilibrium(final),
+        equilibrium=equilibrium,
         upright=np.asarray(final[2, 2] > 0.0, dtype=bool),
         capture_tau=capture,
     )

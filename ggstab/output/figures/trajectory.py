@@ -1,9 +1,13 @@
 """The figure of ``ggstab simulate --plot``: each spacecraft's motion beside linear theory.
 
-One block per spacecraft: yaw, pitch and roll (degrees) against time in orbits, three
-panels sharing the time axis, the simulated (nonlinear) motion solid and the linear
-prediction from the same start dashed, under a title with both verdicts and the
-measured and predicted frequencies (or growth). Blocks fill a grid of at most
+One block per spacecraft: yaw, pitch and roll (degrees) against time in orbits, then
+the cone of the vertical axis from the vertical (a boom's pointing error, measured from
+the equilibrium the start is nearest), four panels sharing the time axis, the
+simulated (nonlinear) motion solid and the linear prediction from the same start
+dashed, under a title with the motion class, the linear verdict and the measured and
+predicted frequencies (or growth). The cone panel marks its largest value, the 90°
+horizon (beyond it the axis has left its hemisphere) and, after a flip, the capture.
+Blocks fill a grid of at most
 :data:`MAX_COLUMNS` columns and as few rows as that allows, balanced (5 spacecraft:
 3 + 2, 9: 3 × 3); every block keeps its size in inches whatever the count, so more
 spacecraft make a larger figure, never smaller text, up to :data:`MAX_SPACECRAFT`.
@@ -61,6 +65,9 @@ DPI = 150.0
 DEFAULT_TITLE = "Attitude motion: nonlinear simulation and linear theory from the same start"
 #: The default title when every run is in an elliptic orbit (no linear trajectory).
 ELLIPTIC_TITLE = "Attitude motion in an elliptic orbit: nonlinear simulation"
+#: The default title when no run has a linear trajectory beside it (starts near
+#: equilibria other than upright).
+NO_LINEAR_TITLE = "Attitude motion: nonlinear simulation"
 
 NONLINEAR_COLOUR = "#0072B2"  # Okabe–Ito blue and vermillion: apart for every reader
 LINEAR_COLOUR = "#D55E00"
@@ -75,7 +82,9 @@ MIN_HALF_RANGE_DEG = 1e-3
 _LEFT, _WIDTH, _RIGHT = 0.72, 3.6, 0.28
 _HEIGHT, _GAP, _BOTTOM = 0.95, 0.14, 0.48
 _BLOCK_W = _LEFT + _WIDTH + _RIGHT
-_PANELS_H = 3 * _HEIGHT + 2 * _GAP + _BOTTOM
+#: Panels per block: yaw, pitch, roll and the cone.
+_PANELS = 4
+_PANELS_H = _PANELS * _HEIGHT + (_PANELS - 1) * _GAP + _BOTTOM
 #: Room of a block's title lines (points): from the panel's left edge to the block's.
 _TITLE_ROOM = (_WIDTH + _RIGHT - 0.06) * 72.0
 #: Points below the first title line and above the last; line pitch over font size.
@@ -113,7 +122,7 @@ def trajectory_figure(
     Returns
     -------
     matplotlib.figure.Figure
-        With three axes per spacecraft (yaw, pitch, roll, top to bottom), in order.
+        With four axes per spacecraft (yaw, pitch, roll, cone, top to bottom), in order.
 
     Raises
     ------
@@ -147,7 +156,7 @@ def trajectory_figure(
         left = col * _BLOCK_W + _LEFT
         top = height - header.height - row * block_h - title_h
         axes: list[Axes] = []
-        for j in range(3):
+        for j in range(_PANELS):
             bottom = top - (j + 1) * _HEIGHT - j * _GAP
             rect = (left / width, bottom / height, _WIDTH / width, _HEIGHT / height)
             axes.append(fig.add_axes(rect, sharex=axes[0] if axes else None))
@@ -203,8 +212,9 @@ _LEGEND_LABELS = (
 def _header(simulations: Sequence[Simulation], title: str | None, width: float) -> _Header:
     room = (width - 2 * _MARGIN) * 72.0  # points
     if title is None:
-        elliptic = all(not np.any(np.isfinite(s.linear_rad)) for s in simulations)
-        title = ELLIPTIC_TITLE if elliptic else DEFAULT_TITLE
+        elliptic = all(s.eccentricity > 0.0 for s in simulations)
+        none = all(not np.any(np.isfinite(s.linear_rad)) for s in simulations)
+        title = ELLIPTIC_TITLE if elliptic else NO_LINEAR_TITLE if none else DEFAULT_TITLE
     else:
         title = visible(title)
     # A given title may hold $...$ math: wrapped() never breaks inside it.
@@ -307,19 +317,23 @@ def _draw_block(
     orbits = sim.orbits
     # Degrees of a diverging prediction overflow: infinities are handled as non-finite.
     with np.errstate(over="ignore", invalid="ignore"):
-        nonlinear = np.degrees(sim.angles_rad)
+        nonlinear = np.degrees(_libration_angles(sim))
         linear = np.degrees(sim.linear_rad)
+    about = "" if sim.start_equilibrium_index == 0 else "\nabout start"
     exit_orbit = _tumble_orbit(sim)
     clipped = False
     # An elliptic orbit has no linear trajectory (the motion is forced): none is drawn.
     has_linear = bool(np.any(np.isfinite(linear)))
-    for ax, (name, domain, wraps), y_n, y_l in zip(axes, ANGLES, nonlinear, linear, strict=True):
+    angle_axes, cone_ax = axes[:3], axes[3]
+    for ax, (name, domain, wraps), y_n, y_l in zip(
+        angle_axes, ANGLES, nonlinear, linear, strict=True
+    ):
         if wraps and _crosses_180(y_n):
             # A tumbling yaw or roll is drawn continuous (unwrapped), and labelled so:
             # wrapped, each turn was a stroke across the panel and a run a solid wall.
-            y_n, domain, name = _unwrapped(y_n), math.inf, f"{name} (°, unwrapped)"
+            y_n, domain, name = _unwrapped(y_n), math.inf, f"{name} (°, unwrapped){about}"
         else:
-            name = f"{name} (°)"
+            name = f"{name} (°){about}"
         lo, hi, off_scale = _limits(y_n, y_l if has_linear else y_n, domain)
         drawn = [_thin(orbits, y_n, columns)]
         ax.plot(*drawn[0], color=NONLINEAR_COLOUR, linewidth=1.0, zorder=2)
@@ -344,12 +358,88 @@ def _draw_block(
             text = _off_scale_text(y_l, float(orbits[leaves]))
             _note(ax, text, drawn, (float(orbits[-1]), lo, hi))
         _axis_style(ax, name, lo, hi, exit_orbit)
+    _draw_cone(cone_ax, sim, columns)
     for ax in axes[:-1]:
         ax.tick_params(labelbottom=False)
     axes[-1].set_xlim(0.0, float(orbits[-1]))
     axes[-1].set_xlabel("time (orbits)", fontsize=8.5)
     _draw_title(axes[0], title)
     return clipped, exit_orbit is not None
+
+
+def _libration_angles(sim: Simulation) -> FloatArray:
+    """Return the 3-2-1 angles (3, K) of the attitude relative to the start's equilibrium.
+
+    Upright's are the angles as simulated; about another equilibrium (an inverted
+    start) the angles relative to it are the libration, where the absolute ones sit
+    near ±180° and say nothing.
+    """
+    if sim.start_equilibrium_index == 0:
+        return np.asarray(sim.angles_rad)
+    from ggstab.core.motion.attitude import (
+        dcm_from_quaternion,
+        euler321_from_dcm,
+        quaternion_from_euler321,
+    )
+    from ggstab.core.motion.pointing import relative_attitude
+
+    c = dcm_from_quaternion(quaternion_from_euler321(*sim.angles_rad))
+    return np.asarray(euler321_from_dcm(relative_attitude(c, sim.start_equilibrium_index)))
+
+
+#: Colour of the cone line (Okabe–Ito bluish green) and of its marks.
+CONE_COLOUR = "#009E73"
+
+
+def _draw_cone(ax: Axes, sim: Simulation, columns: tuple[float, float]) -> None:
+    """Draw the cone of the vertical axis (°) over time, with its peak and the horizon.
+
+    The range is 0 to a little above the largest cone (at least 1°, at most 180°): a
+    held boom's few degrees fill the panel; the 90° horizon is drawn where it is in
+    range (an axis beyond it has left its hemisphere), and after a flip the capture.
+    """
+    from matplotlib.ticker import MaxNLocator, MultipleLocator
+
+    orbits = sim.orbits
+    cone = np.degrees(sim.cone_rad)
+    finite = cone[np.isfinite(cone)]
+    peak = float(np.max(finite)) if finite.size else 0.0
+    # Headroom above the peak for the note: it never hides the line.
+    hi = min(180.0, max(1.0, 1.4 * peak))
+    ax.plot(*_thin(orbits, cone, columns), color=CONE_COLOUR, linewidth=1.0, zorder=2)
+    if finite.size:
+        k = int(np.nanargmax(cone))
+        ax.plot([orbits[k]], [cone[k]], marker="v", color=CONE_COLOUR, markersize=4, zorder=4)
+        ax.axhline(peak, color=CONE_COLOUR, linewidth=0.6, linestyle=":", alpha=0.8, zorder=1)
+        ax.text(
+            0.99,
+            0.96,
+            f"max {peak:.3g}°, last orbit {sim.pointing.last_orbit_max_cone_deg:.3g}°",
+            transform=ax.transAxes,
+            ha="right",
+            va="top",
+            fontsize=7,
+            color="0.2",
+            zorder=5,
+            bbox={
+                "boxstyle": "round,pad=0.15",
+                "facecolor": "white",
+                "alpha": 0.8,
+                "linewidth": 0,
+            },
+        )
+    if hi >= 90.0:
+        ax.axhline(90.0, color="0.45", linewidth=0.7, linestyle="--", zorder=1)
+    if sim.motion == "flipped" and sim.capture_orbits is not None:
+        ax.axvline(sim.capture_orbits, color=CONE_COLOUR, linewidth=0.8, linestyle=":", zorder=1)
+    ax.set_ylim(0.0, hi)
+    if hi >= 150.0:
+        ax.yaxis.set_major_locator(MultipleLocator(45.0))
+    else:
+        ax.yaxis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
+    ax.set_ylabel(f"{sim.pointing_axis} axis\ncone (°)", fontsize=8.5)
+    ax.tick_params(labelsize=7.5)
+    ax.grid(True, color="0.88", linewidth=0.5)
 
 
 def _note(
@@ -402,6 +492,8 @@ def _axis_style(ax: Axes, name: str, lo: float, hi: float, exit_orbit: float | N
     if exit_orbit is not None:
         ax.axvline(exit_orbit, color="0.35", linewidth=0.8, linestyle=":", zorder=1)
     ax.set_ylim(lo, hi)
+    # No offset ("+1.79999e2" above the panel, over the title): a flat yaw at 180° is
+    # labelled 180.
     span = hi - lo
     if span >= 150:
         # Multiples of 45° and 90°, then of 180° · 2^n: a few ticks at any number of turns.
@@ -409,6 +501,9 @@ def _axis_style(ax: Axes, name: str, lo: float, hi: float, exit_orbit: float | N
         ax.yaxis.set_major_locator(MultipleLocator(base))
     else:
         ax.yaxis.set_major_locator(MaxNLocator(nbins=4, steps=[1, 2, 2.5, 5, 10]))
+    formatter = ax.yaxis.get_major_formatter()
+    if hasattr(formatter, "set_useOffset"):
+        formatter.set_useOffset(False)
     ax.set_ylabel(name, fontsize=8.5)
     ax.tick_params(labelsize=7.5)
     ax.grid(True, color="0.88", linewidth=0.5)
@@ -514,12 +609,19 @@ def title_lines(sim: Simulation) -> tuple[str, str, str, str, str]:
     """
     failed = _failed_orbit(sim)
     exit_orbit = _tumble_orbit(sim)
-    if failed is not None:
+    if failed is not None and sim.decided:
         motion = f"integration failed at orbit {failed:.3g} (tumbling)"
-    elif sim.bounded:
-        motion = "bounded"
+    elif sim.motion == "flipped":
+        motion = f"flipped to {sim.equilibrium}"
+        if sim.capture_orbits is not None:
+            motion += f" (captured at orbit {sim.capture_orbits:.3g})"
+    elif sim.motion == "undecided":
+        motion = "not decided (step budget)"
     else:
-        motion = sim.motion + (f" from orbit {exit_orbit:.3g}" if exit_orbit is not None else "")
+        motion = sim.motion
+    motion += f", max cone {_number(sim.pointing.max_cone_deg)}°"
+    if exit_orbit is not None:
+        motion += f", leaves the linear envelope at orbit {exit_orbit:.3g}"
     if sim.agrees_with_linear is None:
         agreement = "linear theory makes no prediction"
     elif sim.agrees_with_linear:

@@ -13,7 +13,7 @@ from ggstab.output.check.formats import to_json
 from ggstab.output.check.records import Record, analysis_record, num
 from ggstab.output.ci.junit import TestCase, junit_xml
 from ggstab.output.io.text import markdown
-from ggstab.simulate.run import Simulation
+from ggstab.simulate.run import FAILING_MOTIONS, Simulation
 
 #: Identifier of the ``simulate`` JSON document format; bump on breaking changes.
 SIMULATE_SCHEMA = "ggstab.simulate/1"
@@ -41,8 +41,18 @@ def simulation_record(s: Simulation) -> Record:
     Returns
     -------
     dict
-        ``source, name, error`` (None), ``bounded`` (None when the run stopped on its
-        step budget undecided: ``motion`` is then ``undecided``), ``agrees_with_linear, integrated,
+        ``source, name, error`` (None); ``motion`` (``librating``, ``yaw-free``,
+        ``flipped``, ``tumbling`` or ``undecided``: what the body did, the verdict),
+        ``equilibrium`` (the one it ends about, named in the flown axes),
+        ``start_equilibrium`` (the one the start is nearest, which the pointing is
+        measured from), ``upright`` (the yaw axis ends in the zenith hemisphere),
+        ``capture_orbits`` (orbits until it entered for good the hemisphere it ends in:
+        0 when librating or yaw-free, None when tumbling or undecided), ``pointing
+        {max_cone_deg, rms_cone_deg, max_normal_deg, max_rotation_deg, final_cone_deg,
+        last_orbit_max_cone_deg}`` (the cone of the vertical axis from the vertical,
+        the orbit-normal axis from the normal, the rotation about the vertical);
+        ``bounded`` (the linear diagnostic: within the limit from the linear envelope;
+        None when undecided), ``agrees_with_linear`` (a diagnostic), ``integrated,
         max_abs_deg {yaw, pitch, roll}, frequencies_over_omega {pitch, roll_yaw}``
         (None unless bounded), ``growth_over_omega`` (None when bounded, except for a
         body with a wheel or ring dampers, whose measured growth or decay rate it always
@@ -62,6 +72,18 @@ def simulation_record(s: Simulation) -> Record:
         "error": None,
         "bounded": s.bounded if s.decided else None,
         "motion": s.motion,
+        "equilibrium": s.equilibrium,
+        "start_equilibrium": s.start_equilibrium,
+        "upright": s.upright,
+        "capture_orbits": num(s.capture_orbits),
+        "pointing": {
+            "max_cone_deg": num(s.pointing.max_cone_deg),
+            "rms_cone_deg": num(s.pointing.rms_cone_deg),
+            "max_normal_deg": num(s.pointing.max_normal_deg),
+            "max_rotation_deg": num(s.pointing.max_rotation_deg),
+            "final_cone_deg": num(s.pointing.final_cone_deg),
+            "last_orbit_max_cone_deg": num(s.pointing.last_orbit_max_cone_deg),
+        },
         "agrees_with_linear": s.agrees_with_linear,
         "integrated": s.integrated,
         "explanation": s.explanation,
@@ -109,6 +131,11 @@ def simulation_error_record(
         "error_details": details or [],
         "bounded": None,
         "motion": None,
+        "equilibrium": None,
+        "start_equilibrium": None,
+        "upright": None,
+        "capture_orbits": None,
+        "pointing": None,
         "agrees_with_linear": None,
         "max_abs_deg": None,
         "frequencies_over_omega": None,
@@ -150,19 +177,21 @@ def _verdict(r: Record) -> str:
     if motion == "undecided":
         return "not decided (step budget)"
     agrees = r["agrees_with_linear"]
+    if motion == "flipped":
+        motion += f" to {r['equilibrium']}"
     return motion + ("" if agrees is None else ", agrees" if agrees else ", DISAGREES")
 
 
 def simulations_markdown(records: Sequence[Record]) -> str:
     """Return a Markdown table, one row per file (for CI job summaries)."""
     lines = [
-        "| source | name | linear | nonlinear | max yaw/pitch/roll (°) | "
+        "| source | name | linear | nonlinear | max cone (°) | max yaw/pitch/roll (°) | "
         "frequencies / Ω (pitch; roll–yaw) | growth / Ω | Jacobi drift |",
-        "|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in records:
         if r["error"] is not None:
-            row = [markdown(r["source"]), "", "", "error: " + markdown(r["error"])] + [""] * 4
+            row = [markdown(r["source"]), "", "", "error: " + markdown(r["error"])] + [""] * 5
         else:
             m, f = r["max_abs_deg"], r["frequencies_over_omega"]
             freq = (
@@ -175,6 +204,7 @@ def simulations_markdown(records: Sequence[Record]) -> str:
                 markdown(r["name"]),
                 markdown(_linear_cell(r["linear"])),
                 _verdict(r),
+                _cell(r["pointing"]["max_cone_deg"], 3),
                 " / ".join(_cell(m[a], 3) for a in _ANGLES),
                 freq,
                 _cell(r["growth_over_omega"]),
@@ -185,7 +215,10 @@ def simulations_markdown(records: Sequence[Record]) -> str:
 
 
 def simulations_junit(records: Sequence[Record]) -> str:
-    """Return JUnit XML: one test case per file; tumbling or a disagreement fails."""
+    """Return JUnit XML: one test case per file; flipped or tumbling fails.
+
+    A disagreement with linear theory is a diagnostic: said in the output, not failed.
+    """
     cases = []
     for r in records:
         name = r["source"] if r["name"] is None else f"{r['source']} ({r['name']})"
@@ -193,8 +226,8 @@ def simulations_junit(records: Sequence[Record]) -> str:
             cases.append(TestCase(name, "error", "ConfigError", r["error"], r["error"]))
         elif r["motion"] == "undecided":  # a resource limit: no verdict to fail on
             cases.append(TestCase(name, "error", "StepBudget", _verdict(r), r["explanation"]))
-        elif not r["bounded"] or r["agrees_with_linear"] is False:
-            kind = r["motion"].capitalize() if not r["bounded"] else "Disagreement"
+        elif r["motion"] in FAILING_MOTIONS:
+            kind = str(r["motion"]).capitalize()
             cases.append(TestCase(name, "failure", kind, _verdict(r), r["explanation"]))
         else:
             cases.append(TestCase(name, output=r["explanation"]))

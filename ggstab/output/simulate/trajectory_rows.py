@@ -11,8 +11,9 @@ from ggstab.simulate.run import Simulation
 
 #: Columns after the optional ``source``: SI time and orbits, the 3-2-1 angles of the
 #: flown principal axes relative to the orbit frame, the body rate relative to the
-#: orbit frame (body components), the rotation from the equilibrium, and the linear
-#: prediction of the same start.
+#: orbit frame (body components), the rotation from the starting equilibrium, the
+#: linear prediction of the same start, then the cone of the vertical axis from the
+#: vertical and the rotation about the vertical (both from the starting equilibrium).
 COLUMNS = (
     "t_s",
     "t_orbits",
@@ -26,6 +27,8 @@ COLUMNS = (
     "linear_yaw_deg",
     "linear_pitch_deg",
     "linear_roll_deg",
+    "cone_deg",
+    "vertical_rotation_deg",
 )
 
 
@@ -60,6 +63,8 @@ def trajectory_table(s: Simulation, *, source: bool, for_csv: bool) -> dict[str,
         *(rates if rates is not None else (unknown, unknown, unknown)),
         np.degrees(s.rotation_rad),
         *linear,
+        np.degrees(s.cone_rad),
+        np.degrees(s.vertical_rotation_rad),
     ]
     table: dict[str, np.ndarray] = {}
     if source:
