@@ -59,11 +59,11 @@ from ggstab.core.motion.pointing import (
     classify_motion,
     equilibrium_matrix,
     hemisphere_cosines,
-    nearest_equilibrium,
     pointing_angles,
     principal_angle_from_dcm,
     relative_attitude,
     same_linear_theory,
+    start_equilibrium,
 )
 from ggstab.core.types import BoolArray, FloatArray
 from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status, integrate
@@ -141,7 +141,8 @@ class BatchResult:
         Index into :data:`~ggstab.core.motion.pointing.EQUILIBRIA` of the equilibrium
         nearest the last attitude reached (the one a held run ends about).
     start_equilibrium : ndarray of int, shape (B,)
-        The equilibrium nearest the start: the pointing angles are measured from it.
+        The equilibrium the start is measured from: the nearest with the flown dynamics
+        (:func:`~ggstab.core.motion.pointing.start_equilibrium`).
     upright : ndarray of bool, shape (B,)
         At the end, the yaw axis as flown points into the zenith hemisphere.
     capture_tau : ndarray, shape (B,)
@@ -326,7 +327,8 @@ def simulate_batch(
     energy_high = np.full(n_cases, -np.inf)
     # Pointing is measured from the equilibrium nearest the start (an inverted start
     # from the inverted one); o3 in body axes is kept per sample for the classes.
-    start = nearest_equilibrium(dcm_from_quaternion(states[0, :4]))
+    rigid = not gyrostat and (eccentricity is None or not np.any(np.asarray(eccentricity) > 0))
+    start = start_equilibrium(dcm_from_quaternion(states[0, :4]), np.full(n_cases, rigid))
     cone = np.empty((n_samples, n_cases))
     twist = np.empty((n_samples, n_cases))
     zenith = np.empty((n_samples, 3, n_cases))
@@ -365,7 +367,6 @@ def simulate_batch(
     free_rates = np.array(rates_over_omega, dtype=np.float64)
     if forced_pitch_rate is not None:
         free_rates[1] = free_rates[1] - forced_pitch_rate
-    rigid = not gyrostat and (eccentricity is None or not np.any(np.asarray(eccentricity) > 0))
     same = same_linear_theory(start, np.full(n_cases, rigid))
     start_angles = np.array(angles_rad, dtype=np.float64)
     moved = start != UPRIGHT
@@ -488,8 +489,15 @@ def _pointing(
             "max_cone_rad": np.where(
                 reached, np.nanmax(np.where(valid, cone, -np.inf), axis=0), np.nan
             ),
+            # Summed along each case's own contiguous row: numpy sums a (K, B) array's
+            # axis 0 row by row but a single column pairwise, so the last digit of a
+            # case's RMS would depend on the batch it ran in (a sweep's chunk size).
             "rms_cone_rad": np.where(
-                reached, np.sqrt(np.sum(np.where(valid, cone, 0.0) ** 2, axis=0) / count), np.nan
+                reached,
+                np.sqrt(
+                    np.ascontiguousarray((np.where(valid, cone, 0.0) ** 2).T).sum(axis=1) / count
+                ),
+                np.nan,
             ),
             "final_cone_rad": np.where(reached, cone[last, cases], np.nan),
             "last_orbit_max_cone_rad": np.where(

@@ -994,11 +994,9 @@ def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
             f"{place} (pointing held) but the body turned about it: {_turns(s)}."
         )
     elif s.motion == MOTION_NAMES[Motion.FLIPPED]:
-        side = (
-            "the yaw axis in the zenith hemisphere"
-            if s.upright
-            else "the yaw axis in the nadir hemisphere: upside down"
-        )
+        side = "the yaw axis in the " + ("zenith" if s.upright else "nadir") + " hemisphere"
+        if s.equilibrium.startswith("inverted"):
+            side += ": upside down"
         when = "from the start" if not s.capture_orbits else f"after {s.capture_orbits:.3g} orbits"
         motion = (
             f"Flipped: {held_axis} left the {place} hemisphere, and {when} the body was "

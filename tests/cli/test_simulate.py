@@ -33,10 +33,10 @@ def pitchy(tmp_path: Path) -> Path:
     return write(tmp_path, "pitchy.toml", PITCH_UNSTABLE)
 
 
-def test_bounded_lagrange_body_exits_0(capsys: pytest.CaptureFixture[str], psiaki: Path) -> None:
+def test_librating_lagrange_body_exits_0(capsys: pytest.CaptureFixture[str], psiaki: Path) -> None:
     r = cli(capsys, "simulate", psiaki, *SHORT)
     assert r.code == ExitStatus.OK, r.err
-    assert "BOUNDED" in r.out
+    assert "LIBRATING" in r.out
     assert "agrees with linear theory" in r.out
 
 
@@ -117,7 +117,6 @@ def test_rates_without_orbit_are_a_clear_error(
     [
         (("--orbits", "0"), "--orbits"),
         (("--orbits", "nan"), "--orbits"),
-        (("--angles-deg", "0", "90", "0"), "pitch"),
         (("--angles-deg", "inf", "0", "0"), "--angles-deg"),
         (("--rtol", "1e-20"), "--rtol"),
         (("--sample-s", "-1"), "--sample-s"),
@@ -219,7 +218,7 @@ def test_markdown_escapes_user_text(capsys: pytest.CaptureFixture[str], tmp_path
     r = cli(capsys, "simulate", path, *SHORT, "-f", "markdown")
     assert r.code == ExitStatus.OK
     row = r.out.splitlines()[2]
-    assert row.count(" | ") == 7  # the name's | is escaped, not a column
+    assert row.count(" | ") == 8  # the name's | is escaped, not a column
     assert "<img>" not in row
 
 
@@ -274,9 +273,9 @@ def test_a_single_measured_roll_yaw_tone_goes_to_its_own_mode(
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
-        (("--angles-deg", "180", "0", "0"), "from the equilibrium"),
         (("--angles-deg", "0", "0", "0"), "nothing to simulate"),
-        (("--rates-deg-s", "10", "0", "0"), "times the orbit rate"),
+        # 200°/s is about 3500 Ω at Psiaki's Ω = 0.001 rad/s: a spin, not an attitude.
+        (("--rates-deg-s", "200", "0", "0"), "times the orbit rate"),
     ],
 )
 def test_starts_that_are_not_librations_are_refused(

@@ -132,22 +132,23 @@ def test_a_sweep_case_stopped_on_its_budget_has_empty_cells(
     assert [r["sim_agrees_with_linear"] for r in rows] == ["", ""]
 
 
-def test_a_tumble_found_before_the_budget_is_still_a_tumble(
+def test_a_departure_found_before_the_budget_is_still_decided(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
-    # A pitch-unstable body passes 90° within 3 orbits; a budget that stops it at 6
-    # orbits keeps that verdict.
+    # A pitch-unstable body passes 90° within 3 orbits and is held about the pitch
+    # axis's quarter turn (its smallest moment on the vertical); a budget that stops it
+    # at 6 orbits keeps a decided verdict: it had left upright.
     case = load_case(write(tmp_path, "pitchy.toml", PITCH_UNSTABLE))
     settings = SimulationSettings(orbits=12.0)
     (free,) = simulate([plan(case, settings)], settings)
-    assert free.motion == "tumbling" and free.integrated
+    assert free.motion == "flipped" and free.integrated and not free.passed
     first = int(np.argmax(free.rotation_rad > math.pi / 2))
     assert free.tau[first] < 2.0 * math.pi * 3.0
     p = plan(case, settings)
     p = replace(p, max_steps=free.n_steps // 2)
     (stopped,) = simulate([p], settings)
     assert stopped.integrator_status is Status.MAX_STEPS
-    assert stopped.motion == "tumbling" and stopped.decided
+    assert stopped.motion in ("flipped", "tumbling") and stopped.decided
 
 
 def test_each_case_stops_on_its_own_budget() -> None:

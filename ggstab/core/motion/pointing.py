@@ -147,6 +147,20 @@ def same_linear_theory(index: ArrayLike, rigid: ArrayLike) -> BoolArray:
     return np.asarray(upright_or_pitch | (mirror & np.asarray(rigid, dtype=bool)), dtype=bool)
 
 
+def start_equilibrium(c: ArrayLike, rigid: ArrayLike) -> NDArray[np.intp]:
+    """Return the equilibrium a run starting at ``c`` (shape (3, 3, B)) is measured from.
+
+    The nearest of those whose dynamics are the flown ones (:func:`same_linear_theory`:
+    upright and its mirrors for a rigid body, upright and the 180° pitch mirror with a
+    wheel or rings). The other 20 put other principal axes on the orbit axes: a body
+    started near one of them is far from any attitude it can librate about, and
+    measuring from it would call a 46° libration about upright a departure.
+    """
+    rigid = np.asarray(rigid, dtype=bool)
+    index = np.arange(len(EQUILIBRIA)).reshape((-1,) + (1,) * rigid.ndim)
+    return nearest_equilibrium(c, same_linear_theory(index, rigid))
+
+
 def principal_angle_from_dcm(d: ArrayLike) -> FloatArray:
     """Return the principal rotation angle (rad, [0, π]) of rotation matrices ``d``.
 
@@ -235,7 +249,7 @@ def hemisphere_cosines(c: ArrayLike, equilibrium: ArrayLike = UPRIGHT) -> FloatA
     return np.stack([d[0, 0], d[1, 1], d[2, 2]])
 
 
-def nearest_equilibrium(c: ArrayLike) -> NDArray[np.intp]:
+def nearest_equilibrium(c: ArrayLike, among: ArrayLike | None = None) -> NDArray[np.intp]:
     """Return the index of the equilibrium nearest each attitude in rotation angle.
 
     The rotation from ``E`` to ``C`` has angle ``arccos((tr(Eᵀ C) − 1) / 2)``
@@ -246,6 +260,11 @@ def nearest_equilibrium(c: ArrayLike) -> NDArray[np.intp]:
     Parameters
     ----------
     c : array_like, shape (3, 3, ...)
+    among : array_like of bool, shape (24, ...), optional
+        The equilibria to choose from (broadcast against the trailing axes of ``c``;
+        default all). A start is measured from the nearest with the flown dynamics
+        (:func:`same_linear_theory`), where a body started 46° from upright still
+        librates about upright, not about the quarter-turned equilibrium nearer it.
 
     Returns
     -------
@@ -253,6 +272,8 @@ def nearest_equilibrium(c: ArrayLike) -> NDArray[np.intp]:
     """
     c = np.asarray(c, dtype=np.float64)
     trace = np.einsum("ekj,kj...->e...", EQUILIBRIA, c)
+    if among is not None:
+        trace = np.where(np.asarray(among, dtype=bool), trace, -np.inf)
     best = np.max(trace, axis=0)
     return np.asarray(np.argmax(trace >= best - _TIE, axis=0), dtype=np.intp)
 
@@ -314,9 +335,10 @@ class MotionClass:
         At the last attitude reached, the yaw axis as flown (the one the attitude to
         fly puts on the zenith) points into the zenith hemisphere: ``C33 > 0``.
     capture_tau : ndarray, shape (B,)
-        τ at which the run entered for good the hemisphere of the vertical axis it ends
-        about: 0 when librating or yaw-free (it never left), NaN when tumbling or
-        undecided.
+        When flipped, τ at which the axis it ends held about, within its final held
+        stretch, first became the axis nearest the zenith (the body arrived in the cell
+        it stays in); 0 when librating or yaw-free (it never left), NaN when tumbling
+        or undecided.
     """
 
     motion: NDArray[np.int8]
@@ -344,7 +366,8 @@ def classify_motion(
         o3 in body components (column 3 of ``C``) at each sample; NaN after the
         integrator stopped.
     start : array_like of int, shape (B,)
-        The starting equilibrium (:func:`nearest_equilibrium` of the start).
+        The starting equilibrium: :func:`nearest_equilibrium` of the start among those
+        with the flown dynamics (:func:`start_equilibrium`).
     horizontal_held : array_like of bool, shape (B,)
         The starting equilibrium's along-track and normal axes stayed in their
         hemispheres at every sample (:func:`hemisphere_cosines` rows 0 and 1 positive).
@@ -422,7 +445,13 @@ def classify_motion(
     kept = (motion == Motion.LIBRATING) | (motion == Motion.YAW_FREE)
     capture[kept] = 0.0
     flipped = motion == Motion.FLIPPED
-    capture[flipped] = tau[first_held, cases][flipped]
+    # Captured when, within that held stretch, the held axis first became the one
+    # nearest the zenith: a hemisphere can hold from the start (the roll axis of a
+    # pitch-unstable body, tilted 1° down, is already in the nadir hemisphere).
+    nearest = np.argmax(np.where(valid[:, None, :], signed, -np.inf), axis=1)  # (K, B)
+    arrived = (nearest == best) & (k[:, 0] >= first_held) & (k[:, 0] <= last)
+    captured = np.where(np.any(arrived, axis=0), np.argmax(arrived, axis=0), first_held)
+    capture[flipped] = tau[captured, cases][flipped]
     final = np.where(np.isfinite(final_c), final_c, 0.0)
     # The equilibrium it ends about: the start's while it kept its vertical axis;
     # after a flip, the nearest of the four with the held axis on the zenith.

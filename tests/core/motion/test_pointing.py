@@ -220,8 +220,9 @@ class TestClassification:
         assert out.motion.tolist() == [Motion.FLIPPED]
         assert out.equilibrium.tolist() == [PITCH_MIRROR]
         assert out.upright.tolist() == [False]
-        # It entered the nadir hemisphere for good at pitch 90°, τ = π.
-        assert float(out.capture_tau[0]) == pytest.approx(math.pi, abs=self.tau[1])
+        # It entered the nadir hemisphere for good at pitch 90° (τ = π), and arrived
+        # in the inverted cell (the yaw axis nearest the nadir) at 135°, τ = 1.5π.
+        assert float(out.capture_tau[0]) == pytest.approx(1.5 * math.pi, abs=1.01 * self.tau[1])
 
     def test_a_hold_shorter_than_one_orbit_is_tumbling(self) -> None:
         # The same flip in a one-orbit run: held only half an orbit.
@@ -255,10 +256,12 @@ class TestClassification:
         args[1][top, :, 0] = (1.0, 0.0, 0.0)  # o3 = b1: the yaw axis on the horizon
         out = classify_motion(*args, np.array([True]), np.array([False]))
         # It left its hemisphere there; held upright for the 1.5 orbits after, it was
-        # recaptured: flipped, about upright, captured at the next sample.
+        # recaptured: flipped, about upright, captured when the yaw axis was again the
+        # one nearest the zenith (pitch back below 45°).
         assert out.motion.tolist() == [Motion.FLIPPED]
         assert out.equilibrium.tolist() == [UPRIGHT]
-        assert float(out.capture_tau[0]) == pytest.approx(self.tau[top + 1])
+        back = top + int(np.argmax(pitch[top:] < 0.25 * math.pi))
+        assert float(out.capture_tau[0]) == pytest.approx(self.tau[back])
 
     def test_at_rest_at_the_equilibrium(self) -> None:
         rs = [Rotation.identity() for _ in self.tau]
