@@ -54,7 +54,7 @@ def test_bad_input_raises_the_projects_errors() -> None:
     with pytest.raises(ConfigError, match="invalid TOML"):
         ggstab.load("[spacecraft\n")
     with pytest.raises(UsageError, match="angles_deg"):
-        ggstab.run_simulation(CONFIGS / "psiaki.toml", angles_deg=(0.0, 95.0, 0.0))
+        ggstab.run_simulation(CONFIGS / "psiaki.toml", angles_deg=(0.0, 195.0, 0.0))
     with pytest.raises(UsageError, match="nothing to simulate"):
         ggstab.run_simulation(CONFIGS / "psiaki.toml", angles_deg=(0.0, 0.0, 0.0))
     with pytest.raises(UsageError, match="rtol"):

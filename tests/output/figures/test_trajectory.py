@@ -72,17 +72,22 @@ def test_png_svg_and_pdf_files_are_valid(sims: list[Simulation]) -> None:
     assert pdf.startswith(b"%PDF-") and pdf.rstrip().endswith(b"%%EOF")
 
 
-def test_three_panels_per_spacecraft_in_a_balanced_grid(sims: list[Simulation]) -> None:
+def test_four_panels_per_spacecraft_in_a_balanced_grid(sims: list[Simulation]) -> None:
     fig = trajectory_figure(sims)
-    assert len(fig.axes) == 3 * len(sims)
-    assert [ax.get_ylabel() for ax in fig.axes[:3]] == ["yaw (°)", "pitch (°)", "roll (°)"]
+    assert len(fig.axes) == 4 * len(sims)
+    assert [ax.get_ylabel() for ax in fig.axes[:4]] == [
+        "yaw (°)",
+        "pitch (°)",
+        "roll (°)",
+        "yaw axis\ncone (°)",
+    ]
     # A block's panels share the time axis; only the bottom one labels it.
-    assert fig.axes[0].get_shared_x_axes().joined(fig.axes[0], fig.axes[2])
-    assert [ax.get_xlabel() for ax in fig.axes[:3]] == ["", "", "time (orbits)"]
-    assert len(trajectory_figure(sims[:1]).axes) == 3
+    assert fig.axes[0].get_shared_x_axes().joined(fig.axes[0], fig.axes[3])
+    assert [ax.get_xlabel() for ax in fig.axes[:4]] == ["", "", "", "time (orbits)"]
+    assert len(trajectory_figure(sims[:1]).axes) == 4
     # Nine spacecraft: 3 × 3 blocks of the same size as one alone.
     nine = trajectory_figure([sims[0]] * 9)
-    assert len(nine.axes) == 27
+    assert len(nine.axes) == 36
     one = trajectory_figure(sims[:1])
     assert nine.get_figwidth() == pytest.approx(3 * one.get_figwidth())
     assert grid_shape(9) == (3, 3) and grid_shape(MAX_SPACECRAFT) == (6, 4)
@@ -132,7 +137,7 @@ def _texts_inside(fig: Figure) -> list[str]:
     canvas.draw()  # type: ignore[no-untyped-call]
     renderer = canvas.get_renderer()  # type: ignore[no-untyped-call]
     width, height = fig.bbox.width, fig.bbox.height
-    cols = grid_shape(len(fig.axes) // 3)[1]
+    cols = grid_shape(len(fig.axes) // 4)[1]
     shown = []
     for text in fig.findobj(Text):
         if not text.get_visible() or not text.get_text():
@@ -141,7 +146,7 @@ def _texts_inside(fig: Figure) -> list[str]:
         assert box.x0 >= -0.5 and box.y0 >= -0.5, text.get_text()
         assert box.x1 <= width + 0.5 and box.y1 <= height + 0.5, text.get_text()
         shown.append(text.get_text())
-    for i, ax in enumerate(fig.axes[::3]):
+    for i, ax in enumerate(fig.axes[::4]):
         right = (i % cols + 1) * width / cols  # the block's right edge
         for t in ax.texts:  # the title lines and notes
             assert t.get_window_extent(renderer).x1 <= right + 0.5, t.get_text()
@@ -168,10 +173,13 @@ def test_every_text_lies_inside_the_figure_and_titles_are_whole(
 def test_titles_give_both_verdicts_and_the_numbers(sims: list[Simulation]) -> None:
     stable, _, tumbling = (title_lines(s) for s in sims)
     assert stable[2] == "linear theory: Lagrange (stable)"
-    assert stable[3] == "simulated: bounded; agrees with linear theory"
+    assert stable[3].startswith("simulated: librating, max cone ")
+    assert stable[3].endswith("°; agrees with linear theory")
     assert stable[4].startswith("ω/Ω measured (linear): pitch ")
     assert tumbling[2] == "linear theory: unstable: roll–yaw oscillatory"
-    assert tumbling[3].startswith("simulated: tumbling from orbit ")
+    # The roll–yaw oscillatory body leaves upright: it tumbles, or is held elsewhere.
+    assert tumbling[3].startswith(("simulated: tumbling, max cone ", "simulated: flipped to "))
+    assert ", leaves the linear envelope at orbit " in tumbling[3]
     assert tumbling[4].startswith("growth σ/Ω measured ") and "(linear 0.595)" in tumbling[4]
     # A frequency that could not be measured is a dash, not "nan".
     unmeasured = replace(sims[0], frequencies_over_omega=(math.nan, (math.nan, 0.9)))
@@ -236,6 +244,8 @@ def _spinning(sim: Simulation, k: int, orbits: float) -> tuple[Simulation, NDArr
         angles_rad=angles,
         linear_rad=np.exp(0.05 * tau) * 1e-3 * np.ones((3, 1)),
         rotation_rad=np.full(k, 3.0),
+        cone_rad=np.abs(pitch),
+        vertical_rotation_rad=yaw,
     )
     return long, angles
 
@@ -249,7 +259,7 @@ def test_a_tumbling_yaw_is_drawn_unwrapped_and_says_so(sims: list[Simulation]) -
     assert yaw[-1] - yaw[0] == pytest.approx(2160.0, abs=1.0)
     assert fig.axes[0].get_ylabel() == "yaw (°, unwrapped)"
     # Angles that never cross ±180° stay as they are, and say nothing.
-    assert [ax.get_ylabel() for ax in fig.axes[1:]] == ["pitch (°)", "roll (°)"]
+    assert [ax.get_ylabel() for ax in fig.axes[1:3]] == ["pitch (°)", "roll (°)"]
     assert trajectory_figure(sims[:1]).axes[0].get_ylabel() == "yaw (°)"
 
 
@@ -265,7 +275,7 @@ def test_long_runs_keep_two_points_a_pixel_column_and_their_extremes(
     FigureCanvasAgg(fig).draw()  # type: ignore[no-untyped-call]
     _, pitch, roll = np.degrees(angles)
     truth = (np.degrees(np.unwrap(angles[0])), pitch, roll)  # yaw is drawn unwrapped
-    for ax, row in zip(fig.axes, truth, strict=True):
+    for ax, row in zip(fig.axes[:3], truth, strict=True):
         for line in ax.lines[:2]:
             xy = np.column_stack([line.get_xdata(), line.get_ydata()]).astype(np.float64)
             # Pixel columns as the figure draws them: at most two points in each.
