@@ -327,8 +327,17 @@ def simulate_batch(
     energy_high = np.full(n_cases, -np.inf)
     # Pointing is measured from the equilibrium nearest the start (an inverted start
     # from the inverted one); o3 in body axes is kept per sample for the classes.
-    rigid = not gyrostat and (eccentricity is None or not np.any(np.asarray(eccentricity) > 0))
-    start = start_equilibrium(dcm_from_quaternion(states[0, :4]), np.full(n_cases, rigid))
+    # Without a wheel's momentum every mirror of upright has upright's dynamics exactly.
+    rigid = (
+        np.ones(n_cases, dtype=bool)
+        if model.wheel_momentum is None
+        else np.asarray(model.wheel_momentum) == 0.0
+    )
+    if eccentricity is not None:
+        # The forced libration's pitch rate is added to the start along b2, which the
+        # roll and yaw mirrors reverse: keep those starts to upright and the pitch mirror.
+        rigid = rigid & (np.asarray(eccentricity) == 0.0)
+    start = start_equilibrium(dcm_from_quaternion(states[0, :4]), rigid)
     cone = np.empty((n_samples, n_cases))
     twist = np.empty((n_samples, n_cases))
     zenith = np.empty((n_samples, 3, n_cases))
@@ -367,7 +376,7 @@ def simulate_batch(
     free_rates = np.array(rates_over_omega, dtype=np.float64)
     if forced_pitch_rate is not None:
         free_rates[1] = free_rates[1] - forced_pitch_rate
-    same = same_linear_theory(start, np.full(n_cases, rigid))
+    same = same_linear_theory(start, rigid)
     start_angles = np.array(angles_rad, dtype=np.float64)
     moved = start != UPRIGHT
     if np.any(moved):

@@ -17,7 +17,7 @@ axes (the identity and 180° about each principal axis: :data:`MIRRORS`) have id
 dynamics: an inverted start librates about the inverted equilibrium exactly as an
 upright one does (docs/theory.md; PHYSICS.md "Each gravity-gradient equilibrium has a
 mirror with two axes flipped"). A pitch wheel breaks this symmetry except for the 180°
-pitch mirror, which keeps the wheel along +o2.
+pitch mirror, which keeps the wheel along +o2 (:func:`same_linear_theory`).
 
 Pointing relative to an equilibrium ``E``
 ------------------------------------------
@@ -44,9 +44,10 @@ starting equilibrium puts it stays strictly positive (90° exactly is out):
   hemispheres over the whole run.
 * ``yaw-free``: the vertical axis stayed in its hemisphere, but the body turned about
   it beyond 90° (a spin or drift about the boom).
-* ``flipped``: the vertical axis left its hemisphere, and over a final stretch of at
-  least one orbit (:data:`HELD_TAU`, τ span 2π) one body axis stayed in the zenith
-  hemisphere: the body is held about another equilibrium (or was recaptured).
+* ``flipped``: the vertical axis left its hemisphere, and one body axis stayed in the
+  zenith hemisphere to the end, for at least one orbit (:data:`HELD_TAU`, τ span 2π)
+  after it became the axis nearest the zenith: the body is held about another
+  equilibrium (or was recaptured).
 * ``tumbling``: none of these, or the integration failed.
 * ``undecided``: the integrator stopped on its step budget before the vertical axis
   left its hemisphere: a resource limit, never a physical class.
@@ -124,22 +125,25 @@ def equilibrium_matrix(index: ArrayLike) -> FloatArray:
 
 
 def same_linear_theory(index: ArrayLike, rigid: ArrayLike) -> BoolArray:
-    """Return whether linear theory about an equilibrium is the upright one's.
+    """Return whether the dynamics about an equilibrium are upright's, exactly.
 
-    Rotating the body 180° about its pitch axis leaves o2 and r̂ r̂ᵀ in body axes
-    unchanged, so every term of the equations (gravity gradient, orbit rate, a wheel
-    along the pitch axis, rings fixed in the body) is the same: the 180° pitch mirror
-    is equivalent always. The roll and yaw mirrors reverse o2 in body axes: for a rigid
-    body the linearized equations are unchanged (PHYSICS.md: the mirrors are as stable
-    as upright), but a pitch wheel's momentum is then reversed relative to the orbit
-    rate, so with a wheel or rings only upright and the pitch mirror count.
+    About a mirror ``E`` (diagonal, two signs flipped) the frame ``Eᵀ``-turned from the
+    body is a body frame too, with the same diagonal inertia: the body's motion
+    relative to ``E`` obeys the very equations of its motion relative to upright
+    (gravity gradient, orbit rate, an elliptic orbit's forcing), and a ring damper on
+    a flipped axis only has its relative spin's sign flipped. A pitch wheel's
+    momentum ``h b2`` is reversed in that frame by the roll and yaw mirrors (not by the
+    pitch mirror, which keeps b2): with a wheel only upright and the 180° pitch mirror
+    share upright's dynamics. The other 20 equilibria put other principal moments on
+    the orbit axes: other dynamics (PHYSICS.md, "Each gravity-gradient equilibrium has
+    a mirror with two axes flipped").
 
     Parameters
     ----------
     index : array_like of int
         Equilibrium indices.
     rigid : array_like of bool
-        The body has no wheel and no rings (and a circular orbit).
+        The body has no pitch wheel (zero momentum); broadcast against ``index``.
     """
     index = np.asarray(index, dtype=np.intp)
     mirror = np.isin(index, MIRRORS)
@@ -151,10 +155,16 @@ def start_equilibrium(c: ArrayLike, rigid: ArrayLike) -> NDArray[np.intp]:
     """Return the equilibrium a run starting at ``c`` (shape (3, 3, B)) is measured from.
 
     The nearest of those whose dynamics are the flown ones (:func:`same_linear_theory`:
-    upright and its mirrors for a rigid body, upright and the 180° pitch mirror with a
-    wheel or rings). The other 20 put other principal axes on the orbit axes: a body
-    started near one of them is far from any attitude it can librate about, and
-    measuring from it would call a 46° libration about upright a departure.
+    upright and its mirrors, upright and the 180° pitch mirror with a pitch wheel). The
+    other 20 put other principal axes on the orbit axes: a body started near one of
+    them is far from any attitude it librates about as flown, and measuring from it
+    would call a 46° libration about upright a departure.
+
+    Parameters
+    ----------
+    c : array_like, shape (3, 3, B)
+    rigid : array_like of bool, shape (B,)
+        No pitch wheel.
     """
     rigid = np.asarray(rigid, dtype=bool)
     index = np.arange(len(EQUILIBRIA)).reshape((-1,) + (1,) * rigid.ndim)
@@ -386,11 +396,12 @@ def classify_motion(
     -----
     The vertical axis of the start is ``s0 b_i0`` (:func:`vertical_axis`); it holds
     while ``s0 · zenith[i0] > 0``. A run that lost it is ``flipped`` when some signed
-    body axis ``s b_i`` had ``s · zenith[i] > 0`` at every sample of a final stretch
-    spanning at least :data:`HELD_TAU` (one orbit): the body is held about that axis
-    (the one held longest; ties go to the one nearest the zenith at the end). Its
-    equilibrium is the nearest of the four that put that axis on the zenith, and the
-    capture time the start of that stretch. A run shorter than one orbit after it lost
+    body axis ``s b_i`` (the one held longest; ties go to the one nearest the zenith
+    at the end) had ``s · zenith[i] > 0`` at every sample of a final stretch, and
+    from the first sample of that stretch where it was the axis nearest the zenith
+    (its arrival, the capture time) to the end spans at least :data:`HELD_TAU` (one
+    orbit): the body is held about that axis. Its equilibrium is the nearest of the
+    four that put that axis on the zenith. A run shorter than one orbit after it lost
     its vertical axis is therefore ``tumbling``: it cannot show a hold. A run that kept
     its vertical axis ends about its starting equilibrium.
     """
@@ -431,7 +442,15 @@ def classify_motion(
     longest = np.max(span, axis=0)
     best = np.argmax(np.where(span >= longest, end, -np.inf), axis=0)
     first_held = np.minimum(first[best, cases], last)
-    holds = reached & (longest >= HELD_TAU * (1.0 - _SPAN_TOLERANCE))
+    # Arrived when, within that held stretch, the held axis first became the one
+    # nearest the zenith: a hemisphere can hold from the start (the roll axis of a
+    # pitch-unstable body, tilted 1° down, is already in the nadir hemisphere). The
+    # hold counts from the arrival.
+    nearest = np.argmax(np.where(valid[:, None, :], signed, -np.inf), axis=1)  # (K, B)
+    arrived = (nearest == best) & (k[:, 0] >= first_held) & (k[:, 0] <= last)
+    captured = np.where(np.any(arrived, axis=0), np.argmax(arrived, axis=0), last)
+    span = np.where(reached, tau[last, cases] - tau[captured, cases], 0.0)
+    holds = reached & (longest > -np.inf) & (span >= HELD_TAU * (1.0 - _SPAN_TOLERANCE))
 
     failed = ~success & ~budget
     motion = np.full(n_cases, Motion.TUMBLING, dtype=np.int8)
@@ -445,12 +464,6 @@ def classify_motion(
     kept = (motion == Motion.LIBRATING) | (motion == Motion.YAW_FREE)
     capture[kept] = 0.0
     flipped = motion == Motion.FLIPPED
-    # Captured when, within that held stretch, the held axis first became the one
-    # nearest the zenith: a hemisphere can hold from the start (the roll axis of a
-    # pitch-unstable body, tilted 1° down, is already in the nadir hemisphere).
-    nearest = np.argmax(np.where(valid[:, None, :], signed, -np.inf), axis=1)  # (K, B)
-    arrived = (nearest == best) & (k[:, 0] >= first_held) & (k[:, 0] <= last)
-    captured = np.where(np.any(arrived, axis=0), np.argmax(arrived, axis=0), first_held)
     capture[flipped] = tau[captured, cases][flipped]
     final = np.where(np.isfinite(final_c), final_c, 0.0)
     # The equilibrium it ends about: the start's while it kept its vertical axis;

@@ -245,23 +245,25 @@ class TestClassification:
     def test_cone_of_exactly_90_degrees_leaves_the_hemisphere(self) -> None:
         # Touching the horizon is not staying above it (a strict hemisphere): one
         # sample with the yaw axis exactly horizontal (b3 · o3 = 0, pitch 90°).
-        pitch = 0.5 * math.pi * np.sin(self.tau / 6.0) ** 2
-        top = int(np.argmax(pitch))
+        tau = np.linspace(0.0, 12.0 * math.pi, 601)  # six orbits
+        pitch = 0.5 * math.pi * np.sin(tau / 6.0) ** 2
+        top = int(np.argmin(np.abs(tau - 3.0 * math.pi)))
         pitch[top] = 0.5 * math.pi - 1e-6
+        pitch[np.abs(tau - 9.0 * math.pi) < 0.1] = 0.5 * math.pi - 1e-6
         rs = [Rotation.from_euler("y", p) for p in pitch]
-        below = _classify(rs, self.tau)
+        below = _classify(rs, tau)
         assert below.motion.tolist() == [Motion.LIBRATING]
-        args = list(_run(rs, self.tau))
+        args = list(_run(rs, tau))
         args[1] = args[1].copy()
         args[1][top, :, 0] = (1.0, 0.0, 0.0)  # o3 = b1: the yaw axis on the horizon
         out = classify_motion(*args, np.array([True]), np.array([False]))
-        # It left its hemisphere there; held upright for the 1.5 orbits after, it was
-        # recaptured: flipped, about upright, captured when the yaw axis was again the
-        # one nearest the zenith (pitch back below 45°).
+        # It left its hemisphere there; back in it, and the axis nearest the zenith
+        # again from pitch 45° (τ = 4.5π), with 3.75 orbits to go: recaptured upright.
         assert out.motion.tolist() == [Motion.FLIPPED]
         assert out.equilibrium.tolist() == [UPRIGHT]
         back = top + int(np.argmax(pitch[top:] < 0.25 * math.pi))
-        assert float(out.capture_tau[0]) == pytest.approx(self.tau[back])
+        assert float(out.capture_tau[0]) == pytest.approx(tau[back])
+        assert float(out.capture_tau[0]) == pytest.approx(4.5 * math.pi, abs=tau[1])
 
     def test_at_rest_at_the_equilibrium(self) -> None:
         rs = [Rotation.identity() for _ in self.tau]
