@@ -46,8 +46,8 @@ starting equilibrium puts it stays strictly positive (90° exactly is out):
   it beyond 90° (a spin or drift about the boom).
 * ``flipped``: the vertical axis left its hemisphere, and one body axis stayed in the
   zenith hemisphere to the end, for at least one orbit (:data:`HELD_TAU`, τ span 2π)
-  after it became the axis nearest the zenith: the body is held about another
-  equilibrium (or was recaptured).
+  and a quarter of the run (:data:`HELD_FRACTION`) after it became the axis nearest
+  the zenith: the body is held about another equilibrium (or was recaptured).
 * ``tumbling``: none of these, or the integration failed.
 * ``undecided``: the integrator stopped on its step budget before the vertical axis
   left its hemisphere: a resource limit, never a physical class.
@@ -83,6 +83,10 @@ MOTION_NAMES = ("librating", "yaw-free", "flipped", "tumbling", "undecided")
 #: orbit) to count as held: shorter, a slow tumble passing near an equilibrium would be
 #: taken for a capture.
 HELD_TAU = 2.0 * math.pi
+#: ... and at least this share of the run: a chaotic tumble can linger a few orbits with
+#: one axis up (a roll–yaw oscillatory body held one for 2.6 of 20 orbits), while a body
+#: captured without damping stays captured.
+HELD_FRACTION = 0.25
 #: Rounding allowed on the held span (a run of exactly one orbit is one orbit).
 _SPAN_TOLERANCE = 1e-9
 #: Traces within this of the largest are a tie (broken towards the first equilibrium).
@@ -400,7 +404,8 @@ def classify_motion(
     at the end) had ``s · zenith[i] > 0`` at every sample of a final stretch, and
     from the first sample of that stretch where it was the axis nearest the zenith
     (its arrival, the capture time) to the end spans at least :data:`HELD_TAU` (one
-    orbit): the body is held about that axis. Its equilibrium is the nearest of the
+    orbit) and :data:`HELD_FRACTION` of the run reached: the body is held about that
+    axis. Its equilibrium is the nearest of the
     four that put that axis on the zenith. A run shorter than one orbit after it lost
     its vertical axis is therefore ``tumbling``: it cannot show a hold. A run that kept
     its vertical axis ends about its starting equilibrium.
@@ -450,7 +455,9 @@ def classify_motion(
     arrived = (nearest == best) & (k[:, 0] >= first_held) & (k[:, 0] <= last)
     captured = np.where(np.any(arrived, axis=0), np.argmax(arrived, axis=0), last)
     span = np.where(reached, tau[last, cases] - tau[captured, cases], 0.0)
-    holds = reached & (longest > -np.inf) & (span >= HELD_TAU * (1.0 - _SPAN_TOLERANCE))
+    run = tau[last, cases] - tau[0, cases]
+    need = np.maximum(HELD_TAU, HELD_FRACTION * run) * (1.0 - _SPAN_TOLERANCE)
+    holds = reached & (longest > -np.inf) & (span >= need)
 
     failed = ~success & ~budget
     motion = np.full(n_cases, Motion.TUMBLING, dtype=np.int8)

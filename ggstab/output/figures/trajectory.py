@@ -411,13 +411,18 @@ def _draw_cone(ax: Axes, sim: Simulation, columns: tuple[float, float]) -> None:
         k = int(np.nanargmax(cone))
         ax.plot([orbits[k]], [cone[k]], marker="v", color=CONE_COLOUR, markersize=4, zorder=4)
         ax.axhline(peak, color=CONE_COLOUR, linewidth=0.6, linestyle=":", alpha=0.8, zorder=1)
+        # The note goes in the upper or lower right, whichever the line crosses less.
+        late = np.isfinite(cone) & (orbits > 0.4 * float(orbits[-1]))
+        top = np.count_nonzero(late & (cone > 0.8 * hi)) <= np.count_nonzero(
+            late & (cone < 0.2 * hi)
+        )
         ax.text(
             0.99,
-            0.96,
+            0.96 if top else 0.04,
             f"max {peak:.3g}°, last orbit {sim.pointing.last_orbit_max_cone_deg:.3g}°",
             transform=ax.transAxes,
             ha="right",
-            va="top",
+            va="top" if top else "bottom",
             fontsize=7,
             color="0.2",
             zorder=5,
