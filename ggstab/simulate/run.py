@@ -73,6 +73,8 @@ MIN_FIT_PER_ORBIT = 32
 
 #: The motion of a run the integrator stopped on its step budget, undecided.
 UNDECIDED = MOTION_NAMES[Motion.UNDECIDED]
+#: Motions that end about an equilibrium (named, with an upright flag).
+HELD_MOTIONS = tuple(MOTION_NAMES[m] for m in (Motion.LIBRATING, Motion.YAW_FREE, Motion.FLIPPED))
 #: Motions that fail a run (exit 1): the body left its starting equilibrium.
 FAILING_MOTIONS = (MOTION_NAMES[Motion.FLIPPED], MOTION_NAMES[Motion.TUMBLING])
 
@@ -173,13 +175,16 @@ class Simulation:
         The integrator's step budget for this run.
     estimated_steps : float
         The steps it was expected to take (:mod:`ggstab.simulate.budget`).
-    equilibrium : str
-        The equilibrium it ends about (nearest the last attitude), named in the flown
-        axes (:func:`~ggstab.core.motion.pointing.equilibrium_name`).
+    equilibrium : str or None
+        The equilibrium it ends about, named in the flown axes
+        (:func:`~ggstab.core.motion.pointing.equilibrium_name`): the start's when
+        librating or yaw-free, the one it was held about when flipped; None when
+        tumbling or undecided (it ends about none).
     start_equilibrium : str
         The equilibrium nearest the start, which the pointing is measured from.
-    upright : bool
-        At the end the yaw axis as flown points into the zenith hemisphere.
+    upright : bool or None
+        At the end the yaw axis as flown (the one the attitude to fly puts on the
+        zenith) points into the zenith hemisphere; None when tumbling or undecided.
     capture_orbits : float or None
         Orbits until it entered for good the hemisphere of the vertical axis it ends
         about: 0 when librating or yaw-free, None when tumbling or undecided.
@@ -216,9 +221,9 @@ class Simulation:
     gyrostat_linear_stable: bool | None = None
     max_steps: int = 0
     estimated_steps: float = 0.0
-    equilibrium: str = "upright"
+    equilibrium: str | None = "upright"
     start_equilibrium: str = "upright"
-    upright: bool = True
+    upright: bool | None = True
     capture_orbits: float | None = None
     pointing: Pointing = field(default_factory=Pointing)
     cone_rad: FloatArray = field(default_factory=lambda: np.zeros(0))
@@ -731,6 +736,7 @@ def _simulation(
         else None
     )
     motion = MOTION_NAMES[int(batch.motion[b])]
+    held = motion in HELD_MOTIONS
     agrees, predicted = agrees_with_linear(
         np.array(motion == MOTION_NAMES[Motion.LIBRATING]),
         np.array(stable),
@@ -781,9 +787,9 @@ def _simulation(
         gyrostat_linear_stable=stable if gyrostat else None,
         max_steps=plan.max_steps,
         estimated_steps=plan.estimated_steps,
-        equilibrium=equilibrium_name(int(batch.equilibrium[b])),
+        equilibrium=equilibrium_name(int(batch.equilibrium[b])) if held else None,
         start_equilibrium=equilibrium_name(int(batch.start_equilibrium[b])),
-        upright=bool(batch.upright[b]),
+        upright=bool(batch.upright[b]) if held else None,
         capture_orbits=(
             float(batch.capture_tau[b]) / (2.0 * math.pi)
             if math.isfinite(float(batch.capture_tau[b]))
@@ -993,7 +999,7 @@ def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
             f"Yaw-free{about}: {held_axis} stayed within {p.max_cone_deg:.3g}° of the "
             f"{place} (pointing held) but the body turned about it: {_turns(s)}."
         )
-    elif s.motion == MOTION_NAMES[Motion.FLIPPED]:
+    elif s.motion == MOTION_NAMES[Motion.FLIPPED] and s.equilibrium is not None:
         side = "the yaw axis in the " + ("zenith" if s.upright else "nadir") + " hemisphere"
         if s.equilibrium.startswith("inverted"):
             side += ": upside down"
@@ -1005,8 +1011,9 @@ def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
     else:
         motion = (
             f"Tumbling: {held_axis} left the {place} hemisphere (up to "
-            f"{p.max_cone_deg:.3g}° from it) and the body was not held about any "
-            "equilibrium over the last orbit."
+            f"{p.max_cone_deg:.3g}° from it), and no body axis then held the zenith "
+            "hemisphere to the end for a quarter of the run (an orbit at least): it was "
+            "not captured by any equilibrium."
         )
     if s.integrator_status is Status.MAX_STEPS:
         motion += (

@@ -43,9 +43,11 @@ def simulation_record(s: Simulation) -> Record:
     dict
         ``source, name, error`` (None); ``motion`` (``librating``, ``yaw-free``,
         ``flipped``, ``tumbling`` or ``undecided``: what the body did, the verdict),
-        ``equilibrium`` (the one it ends about, named in the flown axes),
+        ``equilibrium`` (the one it ends about, named in the flown axes; None when
+        tumbling or undecided),
         ``start_equilibrium`` (the one the start is nearest, which the pointing is
-        measured from), ``upright`` (the yaw axis ends in the zenith hemisphere),
+        measured from), ``upright`` (the yaw axis ends in the zenith hemisphere; None
+        when tumbling or undecided),
         ``capture_orbits`` (orbits until it entered for good the hemisphere it ends in:
         0 when librating or yaw-free, None when tumbling or undecided), ``pointing
         {max_cone_deg, rms_cone_deg, max_normal_deg, max_rotation_deg, final_cone_deg,

@@ -30,7 +30,7 @@ def _headline(s: Simulation) -> Text:
         text = Text("NOT DECIDED (STEP BUDGET)", style="bold yellow")
     else:
         text = Text(s.motion.upper(), style="bold green" if s.passed else "bold red")
-        if s.motion == "flipped" or s.start_equilibrium != "upright":
+        if s.equilibrium is not None and (s.motion == "flipped" or s.equilibrium != "upright"):
             text.append(f" ({s.equilibrium})", style="bold")
     text.append(f"  linear theory: {s.linear_label}", style="dim")
     if s.agrees_with_linear is False:
@@ -61,15 +61,16 @@ def _comparison(s: Simulation) -> Table:
     t.add_column("linear theory", justify="right")
     p = s.pointing
     t.add_row("motion", s.motion, "")
-    t.add_row("equilibrium at the end", s.equilibrium, f"start: {s.start_equilibrium}")
-    t.add_row("upright at the end", "yes" if s.upright else "no", "")
-    t.add_row("max cone (°)", _g(p.max_cone_deg, 4), "")
-    t.add_row("RMS / final cone (°)", f"{_g(p.rms_cone_deg, 4)} / {_g(p.final_cone_deg, 4)}", "")
-    t.add_row("max cone over the last orbit (°)", _g(p.last_orbit_max_cone_deg, 4), "")
-    t.add_row("max orbit-normal axis error (°)", _g(p.max_normal_deg, 4), "")
-    t.add_row("max rotation about the vertical (°)", _g(p.max_rotation_deg, 4), "")
+    if s.equilibrium is not None:
+        t.add_row("ends about", s.equilibrium, f"start: {s.start_equilibrium}")
+        t.add_row("upright at the end", "yes" if s.upright else "no", "")
     if s.capture_orbits is not None and s.motion == "flipped":
         t.add_row("captured after (orbits)", _g(s.capture_orbits, 4), "")
+    t.add_row(f"max cone, {s.pointing_axis} axis (°)", _g(p.max_cone_deg, 4), "")
+    t.add_row("RMS / final cone (°)", f"{_g(p.rms_cone_deg, 4)} / {_g(p.final_cone_deg, 4)}", "")
+    t.add_row("max cone, last orbit (°)", _g(p.last_orbit_max_cone_deg, 4), "")
+    t.add_row("max normal-axis error (°)", _g(p.max_normal_deg, 4), "")
+    t.add_row("max turn about vertical (°)", _g(p.max_rotation_deg, 4), "")
     for name, peak, env in zip(_ANGLES, s.max_abs_rad, s.envelope_rad, strict=True):
         t.add_row(
             f"max |{name}| (°)",
@@ -77,7 +78,7 @@ def _comparison(s: Simulation) -> Table:
             f"{_g(math.degrees(env), 4)} (envelope)",
         )
     t.add_row(
-        "max rotation from the start's equilibrium (°)",
+        "max rotation from start (°)",
         _g(math.degrees(float(s.rotation_rad.max())), 4),
         f"limit {_g(math.degrees(s.limit_rad), 4)}",
     )
