@@ -109,8 +109,8 @@ def simulate_command(
         typer.Option(
             "--junit",
             metavar="PATH",
-            help="Also write JUnit XML: one test case per file; a motion not bounded, or "
-            "disagreeing with linear theory, fails.",
+            help="Also write JUnit XML: one test case per file; a flipped or tumbling "
+            "motion fails.",
         ),
     ] = None,
     rtol: Annotated[
@@ -129,7 +129,7 @@ def simulate_command(
         typer.Option(
             "--exit-zero",
             metavar="",
-            help="Exit 0 even when a motion is not bounded (errors exit 2).",
+            help="Exit 0 even when a motion flipped or tumbled (errors exit 2).",
         ),
     ] = False,
     quiet: Annotated[
@@ -138,10 +138,11 @@ def simulate_command(
 ) -> Outcome:
     """Simulate the nonlinear attitude motion and compare it with linear theory.
 
-    Exit 0 if every motion stays bounded and agrees with linear theory, 1 if any
-    is not bounded or disagrees, 2 if a file could not be read or simulated, or a run
-    stopped on its integrator step budget undecided (the others
-    are still reported), 70 on an internal error.
+    Exit 0 if every motion is librating or yaw-free (held about its starting
+    equilibrium), 1 if any flipped or tumbled, 2 if a file could not be read or
+    simulated, or a run stopped on its integrator step budget undecided (the others
+    are still reported), 70 on an internal error. Agreement with linear theory is
+    reported, not judged.
     """
     from rich.console import Console
 

@@ -1,14 +1,16 @@
 """Simulate configured spacecraft and explain each motion against its linear verdict.
 
 :func:`simulate_cases` runs every case of a ``ggstab simulate`` invocation in vectorized
-batches, then measures each trajectory (libration frequencies, growth rate) and says
-whether the nonlinear motion agrees with linear theory.
+batches, then says what each body did (librating, yaw-free, flipped, tumbling:
+:mod:`ggstab.core.motion.pointing`) with its pointing (the cone of its vertical axis),
+measures each trajectory (libration frequencies, growth rate) and says whether the
+nonlinear motion agrees with linear theory (a diagnostic, never the verdict).
 
 A spacecraft with a pitch wheel or ring dampers (issue 9) is simulated with them: the
 rings' relative spins are extra states, and linear theory is that of the same wheel and
-rings. Such a body's growth or decay rate is measured whether or not the motion stays
-bounded (a damped body's libration decays: the rate is then negative), beside the
-largest Re λ of the modes its start excites.
+rings. Such a body's growth or decay rate is measured whatever the motion (a damped
+body's libration decays: the rate is then negative), beside the largest Re λ of the
+modes its start excites.
 """
 
 from __future__ import annotations
