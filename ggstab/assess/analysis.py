@@ -22,7 +22,10 @@ from ggstab.assess.cases import (
 )
 from ggstab.assess.eccentric import EccentricVerdict
 from ggstab.core.gyrostat.modes import MODE_NAMES
+from ggstab.core.gyrostat.settling import e_folding_orbits, optimal_damping, subsystem_decay
 from ggstab.core.gyrostat.verdict import Stability
+from ggstab.core.gyrostat.wheel import stable_intervals
+from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.linear import KreinModes, krein_modes
 from ggstab.core.rigid.orientation import PERMUTATIONS
 from ggstab.core.rigid.regions import (
@@ -34,6 +37,7 @@ from ggstab.core.rigid.regions import (
     region_info,
 )
 from ggstab.core.rigid.roots import MODES
+from ggstab.core.stiffness import STIFFNESS_AXES, torque_for_error
 from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, Case
 
@@ -50,6 +54,14 @@ DAMPING_ROBUST = Stability.DAMPING_ROBUST.identifier
 GYROSCOPIC = Stability.GYROSCOPIC.identifier
 UNSTABLE = Stability.UNSTABLE.identifier
 CRITICAL = Stability.CRITICAL.identifier
+#: Default amplitudes (degrees) of the settling time: from a 10° libration to 1°.
+SETTLE_FROM_DEG = 10.0
+SETTLE_TO_DEG = 1.0
+#: Range of the wheel momentum ratio H = h / (I2 Ω) searched for a wheel that makes a
+#: neutral body stiffness-stable (:func:`~ggstab.core.gyrostat.wheel.stable_intervals`).
+WHEEL_SEARCH = (-10.0, 10.0)
+#: Seconds per day.
+DAY_S = 86400.0
 
 
 @dataclass(frozen=True)
@@ -124,6 +136,93 @@ class Orientation:
 
 
 @dataclass(frozen=True)
+class ModeDecayTime:
+    """How fast one mode of a damped body decays.
+
+    Attributes
+    ----------
+    name : str
+        ``pitch``, ``roll-yaw-1`` (the lower-frequency roll–yaw mode), ``roll-yaw-2``,
+        or ``ring`` followed by the ring's name (its own spin mode).
+    decay_over_omega : float
+        ``−Re λ/Ω`` of the mode's slowest root (0: no damper reaches it).
+    """
+
+    name: str
+    decay_over_omega: float
+
+    @property
+    def e_folding_orbits(self) -> float:
+        """Orbits per e-fold of decay (inf when it does not decay)."""
+        return float(e_folding_orbits(self.decay_over_omega))
+
+
+@dataclass(frozen=True)
+class DampingOptimum:
+    """The damping of one ring that settles its subsystem fastest, beside the configured one.
+
+    Attributes
+    ----------
+    name : str
+        The damper's name.
+    configured_N_m_s, optimal_N_m_s : float
+        Its configured damping c and the best one c* (N m s).
+    configured_e_folding_orbits, optimal_e_folding_orbits : float
+        The slowest e-fold time (orbits) of the modes the ring acts on (pitch, or
+        roll–yaw and the rings there) with each.
+    interior : bool
+        Whether c* is inside the range searched (not at its edge).
+    """
+
+    name: str
+    configured_N_m_s: float
+    configured_e_folding_orbits: float
+    optimal_N_m_s: float
+    optimal_e_folding_orbits: float
+    interior: bool
+
+
+@dataclass(frozen=True)
+class Settling:
+    """How a body with ring dampers settles, in linear theory.
+
+    Attributes
+    ----------
+    modes : tuple of ModeDecayTime
+        Every mode that can settle (a frictionless ring's conserved spin is not one).
+    slowest : str
+        Name of the slowest mode.
+    start_deg, end_deg : float
+        The amplitudes of the settling time.
+    period_s : float
+        The orbit period.
+    optima : tuple of DampingOptimum
+        One per ring damper.
+    """
+
+    modes: tuple[ModeDecayTime, ...]
+    slowest: str
+    start_deg: float
+    end_deg: float
+    period_s: float
+    optima: tuple[DampingOptimum, ...]
+
+    @property
+    def slowest_e_folding_orbits(self) -> float:
+        """Orbits per e-fold of the slowest mode (inf: it never settles)."""
+        return min(m.e_folding_orbits for m in self.modes)
+
+    @property
+    def settle_orbits(self) -> float:
+        """Orbits to fall from ``start_deg`` to ``end_deg``: e-folds times ln(A0/A1)."""
+        return self.slowest_e_folding_orbits * math.log(self.start_deg / self.end_deg)
+
+    def days(self, orbits: float) -> float:
+        """Return ``orbits`` in days."""
+        return orbits * self.period_s / DAY_S
+
+
+@dataclass(frozen=True)
 class Analysis:
     """The linear stability analysis of one spacecraft as configured."""
 
@@ -160,6 +259,27 @@ class Analysis:
     #: The mode of each of ``damped_roots_over_omega``: pitch, roll-yaw-1, roll-yaw-2 or
     #: ring (:data:`~ggstab.core.gyrostat.modes.MODE_NAMES`); empty without them.
     damped_root_modes: tuple[str, ...] = ()
+    #: Gravity-gradient stiffness of (roll, pitch, yaw) about the equilibrium, N m/rad,
+    #: the wheel and free rings included (:mod:`ggstab.core.stiffness`); None without an
+    #: orbit (then :attr:`stiffness_over_omega2` alone).
+    stiffness_N_m_per_rad: tuple[float, float, float] | None = None
+    stiffness_over_omega2: tuple[float, float, float] = (math.nan, math.nan, math.nan)
+    #: Axes of zero stiffness (``roll``, ``pitch``, ``yaw``), where a rate error drifts.
+    neutral_axes: tuple[str, ...] = ()
+    #: With a neutral axis: the intervals of total pitch-wheel momentum (N m s; h/Ω in
+    #: kg m² without an orbit) that make the body stiffness-stable (None: unbounded).
+    stiffening_wheel: tuple[tuple[float, float | None], ...] = ()
+    #: With ring dampers and a stable verdict: the decay of every mode (None otherwise).
+    settling: Settling | None = None
+
+    @property
+    def torque_for_1deg_N_m(self) -> tuple[float, float, float] | None:
+        """Constant body torque about each axis (roll, pitch, yaw) that holds 1° of error."""
+        k = self.stiffness_N_m_per_rad
+        if k is None:
+            return None
+        t = torque_for_error(np.array(k))
+        return (float(t[0]), float(t[1]), float(t[2]))
 
     @property
     def augmented(self) -> bool:
@@ -230,22 +350,36 @@ class Analysis:
         return next((o for o in self.orientations if o.recommended), None)
 
 
-def analyze(case: Case) -> Analysis:
+def analyze(
+    case: Case, *, settle_from_deg: float = SETTLE_FROM_DEG, settle_to_deg: float = SETTLE_TO_DEG
+) -> Analysis:
     """Analyse a loaded config: row 0 of the batch of one, with the prose.
 
     Parameters
     ----------
     case : Case
         Validated spacecraft and optional orbit.
+    settle_from_deg, settle_to_deg : float, optional
+        Amplitudes of the settling time of a damped body (from > to > 0).
 
     Returns
     -------
     Analysis
     """
-    return analysis_row(case, assess(CaseBatch.from_case(case), orientations=True), 0)
+    batch = assess(CaseBatch.from_case(case), orientations=True)
+    return analysis_row(
+        case, batch, 0, settle_from_deg=settle_from_deg, settle_to_deg=settle_to_deg
+    )
 
 
-def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
+def analysis_row(
+    case: Case,
+    batch: Assessment,
+    i: int,
+    *,
+    settle_from_deg: float = SETTLE_FROM_DEG,
+    settle_to_deg: float = SETTLE_TO_DEG,
+) -> Analysis:
     """Return the :class:`Analysis` of row ``i`` of an assessment of ``case``'s batch.
 
     Parameters
@@ -255,7 +389,14 @@ def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
     batch : Assessment
         With ``orientations`` (:func:`~ggstab.assess.cases.assess`).
     i : int
+    settle_from_deg, settle_to_deg : float, optional
+        As for :func:`analyze`.
     """
+    if not (math.isfinite(settle_from_deg) and settle_from_deg > settle_to_deg > 0.0):
+        raise ValueError(
+            "settling needs from > to > 0 (degrees), got "
+            f"{settle_from_deg!r} and {settle_to_deg!r}"
+        )
     sc = case.spacecraft
     table = batch.orientations
     assert table is not None
@@ -321,11 +462,160 @@ def analysis_row(case: Case, batch: Assessment, i: int) -> Analysis:
             else ()
         ),
     )
+    analysis = _with_stiffness(analysis, batch, i)
+    analysis = replace(
+        analysis, settling=_settling(analysis, batch, i, settle_from_deg, settle_to_deg)
+    )
     if analysis.augmented:
         analysis = replace(analysis, explanation=_explain_damped(analysis))
     if eccentric is not None:
         analysis = replace(analysis, explanation=eccentric.explanation())
+    elif analysis.neutral_axes and _critical(analysis):
+        analysis = replace(
+            analysis, explanation=analysis.explanation + " " + _neutral_advice(analysis)
+        )
     return _with_cautions(analysis)
+
+
+def _critical(a: Analysis) -> bool:
+    """Whether the verdict is critical: the rigid body's region, or the gyrostat's class."""
+    return a.stability == CRITICAL if a.augmented else a.region.code == Region.CRITICAL
+
+
+def _with_stiffness(a: Analysis, batch: Assessment, i: int) -> Analysis:
+    """Add the stiffness per axis, the neutral axes and the wheel that would stiffen them."""
+    assert batch.stiffness_over_omega2 is not None
+    assert batch.neutral is not None
+    over = _triple(batch.stiffness_over_omega2[i])
+    si = batch.stiffness_N_m_per_rad
+    stiffness = None if si is None else _triple(si[i])
+    neutral = tuple(
+        axis for axis, on in zip(STIFFNESS_AXES, batch.neutral[i].tolist(), strict=True) if on
+    )
+    wheel: tuple[tuple[float, float | None], ...] = ()
+    sc = a.case.spacecraft
+    if neutral and "pitch" not in neutral and not sc.dampers and a.eccentric is None:
+        # The wheel analysis' own intervals (the map's): stiffness-stable ones only.
+        i2 = float(a.moments_kg_m2[1])
+        unit = i2 * (a.omega_rad_s if a.omega_rad_s is not None else 1.0)
+        wheel = tuple(
+            (iv.low * unit, None if iv.clipped_high else iv.high * unit)
+            for iv in stable_intervals(a.moments_kg_m2, WHEEL_SEARCH)
+            if iv.code == Region.LAGRANGE and not iv.clipped_low
+        )
+    return replace(
+        a,
+        stiffness_N_m_per_rad=stiffness,
+        stiffness_over_omega2=over,
+        neutral_axes=neutral,
+        stiffening_wheel=wheel,
+    )
+
+
+def _triple(v: FloatArray) -> tuple[float, float, float]:
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+#: What each neutral axis is, physically, and the moment condition that stiffens it.
+_NEUTRAL_WHAT = {
+    "yaw": ("Ω²(I2 − I1) + hΩ", "rotation about the local vertical", "I2 > I1"),
+    "roll": ("4Ω²(I2 − I3) + hΩ", "rotation about the along-track axis", "I2 > I3"),
+    "pitch": ("3Ω²(I1 − I3)", "rotation about the orbit normal", "I1 > I3"),
+}
+
+
+def _neutral_advice(a: Analysis) -> str:
+    """Say which axes are neutral, how stiff the others are, and what fixes it."""
+    sc = a.case.spacecraft
+    parts = []
+    for axis in a.neutral_axes:
+        formula, motion, _ = _NEUTRAL_WHAT[axis]
+        # STIFFNESS_AXES are (o1, o2, o3): the body axis flown there
+        body = BODY_AXES[sc.attitude[STIFFNESS_AXES.index(axis)]]
+        parts.append(
+            f"{axis.capitalize()} is neutral: its stiffness {formula} is zero, so {motion} "
+            f"({body}) is free and a rate error about it drifts."
+        )
+    stiff = [ax for ax in STIFFNESS_AXES if ax not in a.neutral_axes]
+    k = a.stiffness_N_m_per_rad
+    if stiff:
+        own, unit = (k, "N m/rad") if k is not None else (a.stiffness_over_omega2, "kg m² × Ω²")
+        each = ", ".join(f"{ax} {_g(own[STIFFNESS_AXES.index(ax)])}" for ax in stiff)
+        values = f" ({each} {unit})"
+        names = " and ".join(stiff)
+        verb = "is" if len(stiff) == 1 else "are"
+        held = all(own[STIFFNESS_AXES.index(ax)] > 0 for ax in stiff)
+        parts.append(f"{names.capitalize()} {verb} {'stiff' if held else 'not neutral'}{values}.")
+    fixes = []
+    unit = "N m s" if a.omega_rad_s is not None else "kg m² (h/Ω, no orbit given)"
+    for low, high in a.stiffening_wheel:
+        if low == 0.0 and high is None:
+            span = "any positive momentum h along +o2"
+        elif high is None:
+            span = f"a momentum h above {_g(low)} {unit} along +o2"
+        else:
+            span = f"a momentum h from {_g(low)} to {_g(high)} {unit} along +o2"
+        fixes.append(
+            f"a pitch wheel of {span} makes it stiffness-stable (K positive definite: the "
+            "wheel adds hΩ to the roll and yaw stiffness)"
+        )
+    conditions = " and ".join(_NEUTRAL_WHAT[ax][2] for ax in a.neutral_axes)
+    fixes.append(f"make {conditions} with the axes as flown")
+    tail = " (a wheel does not change pitch)" if "pitch" in a.neutral_axes else ""
+    parts.append("Fix: " + "; or ".join(fixes) + tail + ".")
+    return " ".join(parts)
+
+
+def _g(x: float) -> str:
+    """Three significant figures (0 as 0)."""
+    return "0" if x == 0.0 else f"{x:.3g}"
+
+
+def _settling(
+    a: Analysis, batch: Assessment, i: int, start_deg: float, end_deg: float
+) -> Settling | None:
+    """Return the settling of a stable body with ring dampers (None otherwise)."""
+    sc = a.case.spacecraft
+    orbit = a.case.orbit
+    decay = batch.decay
+    if not sc.dampers or orbit is None or decay is None or not a.stable or a.eccentric:
+        return None
+    if not any(d.damping_N_m_s > 0.0 for d in sc.dampers):
+        return None  # frictionless rings: nothing settles
+    omega = orbit.omega_rad_s
+    modes = [ModeDecayTime(name, float(decay.body[i, n])) for n, name in enumerate(MODES)]
+    damped = [d for d in sc.dampers if d.damping_N_m_s > 0.0]
+    ring_decay = [float(x) for x in decay.ring[i] if math.isfinite(float(x))]
+    for k, value in enumerate(ring_decay):
+        one = len(damped) == 1 and damped[0].name
+        label = f"ring {damped[0].name}" if one else f"ring spin {k + 1}"
+        modes.append(ModeDecayTime(label, value))
+    slowest = min(modes, key=lambda m: m.decay_over_omega).name
+    h, axes, inertia, damping = sc.gyrostat_over_omega(omega)
+    rings = RingDampers(np.array(axes), np.array(inertia), np.array(damping))
+    moments = np.asarray(a.moments_kg_m2, dtype=np.float64)
+    optima = []
+    for k, d in enumerate(sc.dampers):
+        best = optimal_damping(moments, h, rings, k)
+        configured = float(subsystem_decay(moments, h, rings, k, [damping[k]])[0])
+        optima.append(
+            DampingOptimum(
+                name=d.name or f"damper {k + 1}",
+                configured_N_m_s=d.damping_N_m_s,
+                configured_e_folding_orbits=float(e_folding_orbits(configured)),
+                optimal_N_m_s=best.damping_over_omega * omega,
+                optimal_e_folding_orbits=float(e_folding_orbits(best.decay_over_omega)),
+                interior=best.interior,
+            )
+        )
+    return Settling(
+        modes=tuple(modes),
+        slowest=slowest,
+        start_deg=start_deg,
+        end_deg=end_deg,
+        period_s=orbit.period_s,
+        optima=tuple(optima),
+    )
 
 
 #: Names of :data:`~ggstab.assess.cases.FAILURES` codes.

@@ -39,6 +39,7 @@ from ggstab.core.body.physical import is_rigid_body
 from ggstab.core.body.tensor import principal_axes
 from ggstab.core.gyrostat.margin import gyrostat_margin
 from ggstab.core.gyrostat.modes import RING_MODE, system_modes
+from ggstab.core.gyrostat.settling import ModeDecay, mode_decay
 from ggstab.core.gyrostat.verdict import (
     GROWTH_TOLERANCE,
     Stability,
@@ -48,13 +49,14 @@ from ggstab.core.gyrostat.verdict import (
 from ggstab.core.limits import eccentricity_valid, rigid_if_eccentric, rings_valid, wheel_valid
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.motion.linear import linear_system_from_moments
-from ggstab.core.rigid.classifier import classify, condition_signs
+from ggstab.core.rigid.classifier import CRITICAL_ATOL, classify, condition_signs
 from ggstab.core.rigid.conditions import conditions
 from ggstab.core.rigid.margin import stability_margin
 from ggstab.core.rigid.orientation import orientation_table, recommend
 from ggstab.core.rigid.ratios import k_pitch, k_ratios
 from ggstab.core.rigid.regions import Region, is_stable
 from ggstab.core.rigid.roots import mode_roots
+from ggstab.core.stiffness import gravity_gradient_stiffness, neutral_axes
 from ggstab.core.types import BoolArray, ComplexArray, FloatArray
 from ggstab.domain import Case
 
@@ -200,6 +202,17 @@ class Assessment:
         The Floquet verdict of the cases with e > 0 (rows of the others are NaN/False).
     orientations : Orientations or None
         All six assignments, when asked for.
+    stiffness_over_omega2 : ndarray, shape (N, 3)
+        Gravity-gradient stiffness of roll, pitch and yaw about the equilibrium over Ω²
+        (kg m²; :func:`~ggstab.core.stiffness.gravity_gradient_stiffness`, the wheel and
+        the free rings included); :attr:`stiffness_N_m_per_rad` in SI.
+    neutral : ndarray of bool, shape (N, 3)
+        Axes (roll, pitch, yaw) whose stiffness is zero within the critical tolerance
+        (:func:`~ggstab.core.stiffness.neutral_axes`).
+    decay : ModeDecay
+        Decay rate over Ω of each mode of the system as configured
+        (:func:`~ggstab.core.gyrostat.settling.mode_decay` of :attr:`system_roots`, or of
+        the rigid roots without them).
     """
 
     valid: BoolArray
@@ -230,6 +243,17 @@ class Assessment:
     omega_rad_s: FloatArray | None
     rigid_margin: FloatArray
     system_root_modes: np.ndarray | None = None
+    stiffness_over_omega2: FloatArray | None = None
+    neutral: BoolArray | None = None
+    decay: ModeDecay | None = None
+
+    @property
+    def stiffness_N_m_per_rad(self) -> FloatArray | None:
+        """Stiffness of roll, pitch and yaw (N m/rad), shape (N, 3); None without an orbit."""
+        k, omega = self.stiffness_over_omega2, self.omega_rad_s
+        if k is None or omega is None:
+            return None
+        return np.asarray(k * (omega * omega)[:, None], dtype=np.float64)
 
     @property
     def rigid_roots(self) -> ComplexArray:
@@ -346,6 +370,17 @@ def assess(batch: CaseBatch, *, orientations: bool = False, margins: bool = True
             root_modes[run] = names
             modes[run] = mode
             failure[run] = fail
+        # stiffness per axis, the wheel and the free rings included
+        free = np.zeros((n, 3))
+        for k, axis in enumerate(batch.flight_ring_axes):
+            free[:, axis] += np.where(c[k] == 0.0, j[k], 0.0)
+        stiff = gravity_gradient_stiffness(moments, 1.0, h, free)
+        stiffness = np.where(valid[:, None], stiff.stacked(), np.nan)
+        neutral = neutral_axes(stiff, moments, CRITICAL_ATOL) & valid[:, None]
+        if system_roots is None or root_modes is None:  # the rigid body's pairs
+            decay = mode_decay(_pairs(rigid_modes), np.array([0, 0, 1, 1, 2, 2]))
+        else:
+            decay = mode_decay(system_roots, root_modes)
         growth = np.asarray(snap_growth(growth), dtype=np.float64)
         failure[~(growth > 0.0)] = 0  # what grows is named only where the verdict grows
         robust = code == Stability.DAMPING_ROBUST
@@ -400,6 +435,9 @@ def assess(batch: CaseBatch, *, orientations: bool = False, margins: bool = True
         omega_rad_s=None if omega is None else np.where(valid, omega, np.nan),
         rigid_margin=rigid_margin,
         system_root_modes=root_modes,
+        stiffness_over_omega2=stiffness,
+        neutral=neutral,
+        decay=decay,
     )
 
 
