@@ -210,12 +210,22 @@ class Settling:
     @property
     def slowest_e_folding_orbits(self) -> float:
         """Orbits per e-fold of the slowest mode (inf: it never settles)."""
-        return min(m.e_folding_orbits for m in self.modes)
+        return max(m.e_folding_orbits for m in self.modes)
 
     @property
     def settle_orbits(self) -> float:
         """Orbits to fall from ``start_deg`` to ``end_deg``: e-folds times ln(A0/A1)."""
         return self.slowest_e_folding_orbits * math.log(self.start_deg / self.end_deg)
+
+    @property
+    def slowest_damped(self) -> ModeDecayTime | None:
+        """The slowest of the modes that decay (None when none does)."""
+        damped = [m for m in self.modes if not math.isinf(m.e_folding_orbits)]
+        return max(damped, key=lambda m: m.e_folding_orbits) if damped else None
+
+    def settle_orbits_of(self, mode: ModeDecayTime) -> float:
+        """Orbits for ``mode`` to fall from ``start_deg`` to ``end_deg``."""
+        return mode.e_folding_orbits * math.log(self.start_deg / self.end_deg)
 
     def days(self, orbits: float) -> float:
         """Return ``orbits`` in days."""
@@ -266,8 +276,8 @@ class Analysis:
     stiffness_over_omega2: tuple[float, float, float] = (math.nan, math.nan, math.nan)
     #: Axes of zero stiffness (``roll``, ``pitch``, ``yaw``), where a rate error drifts.
     neutral_axes: tuple[str, ...] = ()
-    #: With a neutral axis: the intervals of total pitch-wheel momentum (N m s; h/Ω in
-    #: kg m² without an orbit) that make the body stiffness-stable (None: unbounded).
+    #: With a neutral axis: the intervals of total pitch-wheel momentum over Ω, h/Ω in
+    #: kg m², that make the body stiffness-stable (an upper end None: unbounded).
     stiffening_wheel: tuple[tuple[float, float | None], ...] = ()
     #: With ring dampers and a stable verdict: the decay of every mode (None otherwise).
     settling: Settling | None = None
@@ -497,9 +507,8 @@ def _with_stiffness(a: Analysis, batch: Assessment, i: int) -> Analysis:
     if neutral and "pitch" not in neutral and not sc.dampers and a.eccentric is None:
         # The wheel analysis' own intervals (the map's): stiffness-stable ones only.
         i2 = float(a.moments_kg_m2[1])
-        unit = i2 * (a.omega_rad_s if a.omega_rad_s is not None else 1.0)
         wheel = tuple(
-            (iv.low * unit, None if iv.clipped_high else iv.high * unit)
+            (iv.low * i2, None if iv.clipped_high else iv.high * i2)
             for iv in stable_intervals(a.moments_kg_m2, WHEEL_SEARCH)
             if iv.code == Region.LAGRANGE and not iv.clipped_low
         )
@@ -547,8 +556,11 @@ def _neutral_advice(a: Analysis) -> str:
         held = all(own[STIFFNESS_AXES.index(ax)] > 0 for ax in stiff)
         parts.append(f"{names.capitalize()} {verb} {'stiff' if held else 'not neutral'}{values}.")
     fixes = []
-    unit = "N m s" if a.omega_rad_s is not None else "kg m² (h/Ω, no orbit given)"
-    for low, high in a.stiffening_wheel:
+    omega = a.omega_rad_s
+    unit = "N m s" if omega is not None else "kg m² of h/Ω (no orbit given)"
+    for low_over, high_over in a.stiffening_wheel:
+        scale = 1.0 if omega is None else omega
+        low, high = low_over * scale, None if high_over is None else high_over * scale
         if low == 0.0 and high is None:
             span = "any positive momentum h along +o2"
         elif high is None:
@@ -568,7 +580,8 @@ def _neutral_advice(a: Analysis) -> str:
 
 def _g(x: float) -> str:
     """Three significant figures (0 as 0)."""
-    return "0" if x == 0.0 else f"{x:.3g}"
+    text = "0" if x == 0.0 else f"{x:.3g}"
+    return text.replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
 
 
 def _settling(
@@ -663,6 +676,28 @@ def _explain_damped(a: Analysis) -> str:
             if a.growth_over_omega < 0.0
             else "dampers about the axes that move make it asymptotically stable."
         )
+        s = a.settling
+        if s is not None:
+            slowest = s.slowest_e_folding_orbits
+            damped = s.slowest_damped
+            if math.isinf(slowest):
+                tail = (
+                    f"but {s.slowest} is not damped (no damper reaches it at linear order), "
+                    "so it never settles"
+                )
+                if damped is not None:
+                    d = damped.e_folding_orbits
+                    tail += (
+                        f"; of the damped modes the slowest, {damped.name}, decays by e in "
+                        f"{_g(d)} orbits ({_g(s.days(d))} days)"
+                    )
+                tail += "."
+            else:
+                tail = (
+                    "the dampers make it asymptotically stable; its slowest mode, "
+                    f"{s.slowest}, decays by e in {_g(slowest)} orbits "
+                    f"({_g(s.days(slowest))} days)."
+                )
         return (
             f"Stable and damping-robust with {with_}: the stiffness K is positive definite "
             f"and pitch is stable, so dissipation cannot destabilize it; {tail}"

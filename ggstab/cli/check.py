@@ -114,6 +114,24 @@ def check(
             help="Exit 0 even when a spacecraft is unstable (errors still exit 2).",
         ),
     ] = False,
+    settle_from: Annotated[
+        float,
+        typer.Option(
+            "--settle-from",
+            metavar="DEG",
+            help="With ring dampers: the libration amplitude the settling time starts from "
+            "(degrees).",
+        ),
+    ] = 10.0,
+    settle_to: Annotated[
+        float,
+        typer.Option(
+            "--settle-to",
+            metavar="DEG",
+            help="With ring dampers: the amplitude the settling time ends at (degrees, "
+            "below --settle-from).",
+        ),
+    ] = 1.0,
     brief: Annotated[
         bool,
         typer.Option(
@@ -147,6 +165,7 @@ def check(
         output = None
     if max_margin_drop is not None and baseline is None:
         raise UsageError("--max-margin-drop compares with a baseline: give --baseline")
+    _check_settle(settle_from, settle_to)
     if brief and fmt is not CheckFormat.table:
         raise UsageError(f"--brief shortens the table report: not with --format {fmt.value}")
     guard_outputs(
@@ -168,7 +187,9 @@ def check(
     failed = False
     for path in files:
         try:
-            analysis = analyze(load_case(path))
+            analysis = analyze(
+                load_case(path), settle_from_deg=settle_from, settle_to_deg=settle_to
+            )
         except ConfigError as exc:
             failed = True
             err.print(rich_text(f"error: {exc}", "red", keep="\n"), soft_wrap=True)
@@ -201,6 +222,20 @@ def check(
     if not exit_zero and (any(not a.stable for a in analyses) or gate_failed(report.records)):
         return Outcome.FINDING
     return Outcome.DONE
+
+
+def _check_settle(start: float, end: float) -> None:
+    """Refuse settling amplitudes that are not finite, positive and decreasing."""
+    import math
+
+    for name, value in (("--settle-from", start), ("--settle-to", end)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise UsageError(f"{name} {value!r}: expected a positive number of degrees")
+    if not start > end:
+        raise UsageError(
+            f"--settle-from {start!r} must be larger than --settle-to {end!r}: the settling "
+            "time is how long the amplitude takes to fall from one to the other"
+        )
 
 
 def _step_summary(report: CheckReport, err: Console) -> None:

@@ -11,6 +11,7 @@ from typing import Any
 from ggstab.config.baseline import CHECK_SCHEMA
 from ggstab.config.messages import number, significant
 from ggstab.core.rigid.regions import Region
+from ggstab.core.stiffness import STIFFNESS_AXES
 from ggstab.domain import BODY_AXES, ORBIT_AXES
 from ggstab.output.check.records import Record, augmentation, signed
 from ggstab.output.ci.junit import TestCase, junit_xml
@@ -44,6 +45,22 @@ ECCENTRIC_COLUMNS = (
     "pitch_periodic_amplitude_deg",
     "pitch_periodic_stable",
     "roll_yaw_max_multiplier_abs",
+)
+
+#: CSV columns of the stiffness of each axis and the torque for 1°.
+STIFFNESS_COLUMNS = tuple(
+    f"{kind}_{axis}_{unit}"
+    for kind, unit in (("stiffness", "N_m_per_rad"), ("torque_for_1deg", "N_m"))
+    for axis in STIFFNESS_AXES
+)
+#: CSV columns of the settling of a body with ring dampers (keys of ``settling``).
+SETTLING_COLUMNS = (
+    "slowest_mode",
+    "slowest_e_folding_orbits",
+    "settle_from_deg",
+    "settle_to_deg",
+    "settle_orbits",
+    "settle_days",
 )
 
 #: CSV columns, one row per config file.
@@ -83,6 +100,13 @@ CSV_COLUMNS = (
     "recommended_orbit_normal",
     "recommended_radial",
     "recommended_region",
+    # Gravity-gradient stiffness about the equilibrium and the torque that holds 1° (with
+    # an orbit); the axes of zero stiffness, ;-separated.
+    *STIFFNESS_COLUMNS,
+    "neutral_axes",
+    # With ring dampers (stable): the slowest mode, its e-fold time and the settling
+    # time from settle_from_deg to settle_to_deg (empty: it never settles).
+    *SETTLING_COLUMNS,
     *ECCENTRIC_COLUMNS,
 )
 
@@ -157,6 +181,15 @@ def _csv_row(r: Record) -> dict[str, Any]:
         for axis in ORBIT_AXES:
             row[f"recommended_{axis}"] = best[axis]
         row["recommended_region"] = best["region"]
+    for key, unit in (("stiffness", "N_m_per_rad"), ("torque_for_1deg", "N_m")):
+        values = r.get(f"{key}_{unit}")
+        for axis in STIFFNESS_AXES:
+            row[f"{key}_{axis}_{unit}"] = None if values is None else values[axis]
+    row["neutral_axes"] = ";".join(r.get("neutral_axes") or ())
+    settling = r.get("settling")
+    if settling is not None:
+        for key in SETTLING_COLUMNS:
+            row[key] = settling[key]
     eccentric = r.get("eccentric")
     if eccentric is not None:
         for key in ECCENTRIC_COLUMNS:
@@ -238,6 +271,25 @@ def _eccentric_note(r: Record) -> str:
     return f" (circular); e = {number(v['eccentricity'])}: {pitch}, roll–yaw {roll_yaw}{growth}"
 
 
+def _settling_note(r: Record) -> str:
+    """``; yaw neutral`` or ``; settles 10° → 1° in 300 orbits (20.2 days)``; else ``""``."""
+    neutral = r.get("neutral_axes") or []
+    note = ""
+    if neutral and not r["stable"]:
+        note += "; " + " and ".join(neutral) + " neutral"
+    s = r.get("settling")
+    if s is not None:
+        amplitudes = f"{number(s['settle_from_deg'])}° → {number(s['settle_to_deg'])}°"
+        if s["settle_orbits"] is None:
+            note += f"; {s['slowest_mode']} never settles (undamped)"
+        else:
+            note += (
+                f"; settles {amplitudes} in {significant(s['settle_orbits'], 3)} orbits "
+                f"({significant(s['settle_days'], 3)} days)"
+            )
+    return note
+
+
 def _mass_cells(r: Record) -> str:
     """``8.7 | (0, 0, 0.07299)``: a mass model's mass and centre of mass; empty cells without."""
     mass = r.get("mass_kg")
@@ -280,6 +332,7 @@ def to_markdown(records: Sequence[Record]) -> str:
             stability = markdown(str(r["stability"]))
             what = augmentation(r["wheel"]["momentum_N_m_s"] != 0.0, len(r["dampers"]))
             region = f"{stability} with {what} (rigid: {region})"
+        region += markdown(_settling_note(r))
         lines.append(
             f"| {markdown(r['source'])} | {markdown(r['name'])} | {_status(r)} "
             f"| {region} "
@@ -312,6 +365,7 @@ def to_line(r: Record) -> str:
     else:
         detail = f" ({r['region_detail']})"
     margin = "" if r["margin"] is None else f", margin {signed(r['margin'])}"
+    margin += visible(_settling_note(r))
     b = r.get("baseline")
     worse = "; worse than the baseline" if b is not None and b["failures"] else ""
     return f"{source}: {status}{detail}{margin}{worse}"

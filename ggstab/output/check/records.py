@@ -14,6 +14,7 @@ from ggstab.assess.analysis import Analysis, Orientation
 from ggstab.config.baseline import CHECK_SCHEMA as CHECK_SCHEMA
 from ggstab.config.baseline import Record as Record
 from ggstab.core.gyrostat.modes import MODE_NAMES
+from ggstab.core.stiffness import STIFFNESS_AXES
 from ggstab.domain import BODY_AXES, ORBIT_AXES
 
 
@@ -147,6 +148,72 @@ def analysis_record(a: Analysis) -> Record:
         "recommended_orientation": None if best is None else _orientation(best),
         **_damped(a),
         **_eccentric(a),
+        **_stiffness(a),
+        "settling": _settling(a),
+    }
+
+
+def _axes(values: tuple[float, float, float] | None) -> Record | None:
+    if values is None:
+        return None
+    return {axis: num(v) for axis, v in zip(STIFFNESS_AXES, values, strict=True)}
+
+
+def _stiffness(a: Analysis) -> Record:
+    """Stiffness per axis, the torque for 1°, the neutral axes and the wheel that stiffens."""
+    omega = a.omega_rad_s
+    wheel = a.stiffening_wheel
+    return {
+        "stiffness_N_m_per_rad": _axes(a.stiffness_N_m_per_rad),
+        "stiffness_over_omega2_kg_m2": _axes(a.stiffness_over_omega2),
+        "torque_for_1deg_N_m": _axes(a.torque_for_1deg_N_m),
+        "neutral_axes": list(a.neutral_axes),
+        "stiffening_wheel_over_omega_kg_m2": [[num(lo), num(hi)] for lo, hi in wheel],
+        "stiffening_wheel_N_m_s": None
+        if omega is None
+        else [[num(lo * omega), None if hi is None else num(hi * omega)] for lo, hi in wheel],
+    }
+
+
+def _settling(a: Analysis) -> Record | None:
+    """Return the decay of every mode, the settling time and the best damping (or None)."""
+    s = a.settling
+    if s is None:
+        return None
+    damped = s.slowest_damped
+    fold = s.slowest_e_folding_orbits
+    return {
+        "modes": [
+            {
+                "name": m.name,
+                "decay_over_omega": num(m.decay_over_omega),
+                "e_folding_orbits": num(m.e_folding_orbits),
+                "e_folding_days": num(s.days(m.e_folding_orbits)),
+            }
+            for m in s.modes
+        ],
+        "slowest_mode": s.slowest,
+        "slowest_e_folding_orbits": num(fold),
+        "slowest_e_folding_days": num(s.days(fold)),
+        "settle_from_deg": num(s.start_deg),
+        "settle_to_deg": num(s.end_deg),
+        "settle_orbits": num(s.settle_orbits),
+        "settle_days": num(s.days(s.settle_orbits)),
+        "slowest_damped_mode": None if damped is None else damped.name,
+        "slowest_damped_settle_orbits": (
+            None if damped is None else num(s.settle_orbits_of(damped))
+        ),
+        "optimal_damping": [
+            {
+                "damper": d.name,
+                "damping_N_m_s": num(d.configured_N_m_s),
+                "e_folding_orbits": num(d.configured_e_folding_orbits),
+                "optimal_damping_N_m_s": num(d.optimal_N_m_s),
+                "optimal_e_folding_orbits": num(d.optimal_e_folding_orbits),
+                "interior": d.interior,
+            }
+            for d in s.optima
+        ],
     }
 
 

@@ -19,6 +19,7 @@ from ggstab.assess.analysis import CRITICAL, DAMPING_ROBUST, GYROSCOPIC, UNSTABL
 from ggstab.config.messages import number, significant
 from ggstab.core.gyrostat.modes import MODE_NAMES
 from ggstab.core.rigid.regions import Region
+from ggstab.core.stiffness import STIFFNESS_AXES
 from ggstab.core.types import FloatArray
 from ggstab.domain import BODY_AXES, ORBIT_AXES, ORBIT_AXIS_ROLE
 from ggstab.output.check.records import augmentation
@@ -351,6 +352,125 @@ def _krein_system(a: Analysis) -> str:
     return "with the wheel" if wheel else "rigid body"
 
 
+def _stiffness(a: Analysis) -> Table | None:
+    """Return the table of each axis's stiffness and the torque that holds 1° (None: no body)."""
+    if a.region.code == Region.NONPHYSICAL:
+        return None
+    sc = a.case.spacecraft
+    k = a.stiffness_N_m_per_rad
+    torque = a.torque_for_1deg_N_m
+    t = Table(
+        title="Gravity-gradient stiffness about the equilibrium",
+        caption=(
+            "A constant torque τ about one axis holds the static error τ/K about it (roll "
+            "and yaw decouple in statics). Neutral: zero stiffness, a rate error drifts."
+            if k is not None
+            else "Without an orbit: the stiffness over Ω² (K/Ω²); give an orbit for N m/rad."
+        ),
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("axis", no_wrap=True)
+    t.add_column("K (N m/rad)" if k is not None else "K/Ω² (kg m²)", justify="right", no_wrap=True)
+    if torque is not None:
+        t.add_column("torque for 1° (N m)", justify="right", no_wrap=True)
+    t.add_column("", no_wrap=True)
+    values = k if k is not None else a.stiffness_over_omega2
+    for n, axis in enumerate(STIFFNESS_AXES):
+        body = BODY_AXES[sc.attitude[n]]
+        neutral = axis in a.neutral_axes
+        note = (
+            rich_text("neutral", "yellow")
+            if neutral
+            else rich_text("unstable", "red")
+            if values[n] < 0.0
+            else Text("")
+        )
+        row: list[str | Text] = [
+            rich_text(f"{axis} ({ORBIT_AXES[n].replace('_', ' ')}, {body})"),
+            "0" if neutral else significant(values[n], 3),
+        ]
+        if torque is not None:
+            row.append("0" if neutral else significant(torque[n], 3))
+        row.append(note)
+        t.add_row(*row)
+    return t
+
+
+def _orbits(x: float) -> str:
+    """Write an e-fold or settling time in orbits, ``never`` when it does not decay."""
+    return "never" if math.isinf(x) else significant(x, 3)
+
+
+def _settling(a: Analysis) -> list[Table]:
+    """Return the tables of every mode's decay time and of the damping that settles fastest."""
+    s = a.settling
+    if s is None:
+        return []
+    days = s.days
+    settle = s.settle_orbits
+    amplitudes = f"from {significant(s.start_deg)}° to {significant(s.end_deg)}°"
+    damped = s.slowest_damped
+    if not math.isinf(settle):
+        end = f"{amplitudes} in {_orbits(settle)} orbits ({significant(days(settle), 3)} days)."
+    else:
+        end = "it is not damped (no damper reaches it at linear order) and never settles."
+        if damped is not None:
+            t_d = s.settle_orbits_of(damped)
+            end += (
+                f" Of the damped modes the slowest is {damped.name}: {amplitudes} in "
+                f"{_orbits(t_d)} orbits ({significant(days(t_d), 3)} days)."
+            )
+    t = Table(
+        title="Settling with the dampers (linear theory, small amplitude)",
+        caption=f"Slowest mode: {s.slowest}; {end}",
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("mode", no_wrap=True)
+    t.add_column("decay −Re λ/Ω", justify="right", no_wrap=True)
+    t.add_column("e-fold (orbits)", justify="right", no_wrap=True)
+    t.add_column("e-fold (days)", justify="right", no_wrap=True)
+    for m in s.modes:
+        fold = m.e_folding_orbits
+        t.add_row(
+            rich_text(m.name),
+            significant(m.decay_over_omega, 3),
+            _orbits(fold),
+            "never" if math.isinf(fold) else significant(days(fold), 3),
+            style="bold" if m.name == s.slowest else None,
+        )
+    o = Table(
+        title="Damping that settles fastest, per ring (the others as configured)",
+        caption=(
+            "Slowest e-fold (orbits) of the modes each ring acts on: roll–yaw for a ring on "
+            "the roll or yaw axis, pitch for one on the pitch axis."
+        ),
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    o.add_column("damper", no_wrap=True)
+    o.add_column("c (N m s)", justify="right", no_wrap=True)
+    o.add_column("e-fold", justify="right", no_wrap=True)
+    o.add_column("best c* (N m s)", justify="right", no_wrap=True)
+    o.add_column("e-fold at c*", justify="right", no_wrap=True)
+    for d in s.optima:
+        o.add_row(
+            rich_text(d.name),
+            significant(d.configured_N_m_s, 3),
+            _orbits(d.configured_e_folding_orbits),
+            significant(d.optimal_N_m_s, 3) + ("" if d.interior else " (edge)"),
+            _orbits(d.optimal_e_folding_orbits),
+        )
+    return [t, o]
+
+
 def _orientations(a: Analysis) -> Table:
     t = Table(
         title="All six axis assignments (o1 along-track, o2 orbit normal, o3 radial)",
@@ -453,6 +573,10 @@ def render(a: Analysis, console: Console) -> None:
         tables.append(eccentric)
     if a.augmented:
         tables.append(_damped_roots(a))
+    tables += _settling(a)
+    stiffness = _stiffness(a)
+    if stiffness is not None:
+        tables.insert(2, stiffness)
     krein = _krein(a)
     if krein is not None:
         tables.append(krein)
