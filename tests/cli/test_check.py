@@ -247,7 +247,7 @@ def test_unwritable_output_is_exit_2_without_traceback(
 def test_internal_error_is_70_and_traceback_is_opt_in(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    def boom(case: object) -> None:
+    def boom(case: object, **settle: float) -> None:
         raise RuntimeError("simulated bug")
 
     monkeypatch.setattr("ggstab.assess.analysis.analyze", boom)
@@ -296,7 +296,9 @@ def test_brief_prints_one_line_per_file_when_all_pass(
     assert r.out.splitlines() == [
         f"{a}: stable (lagrange), margin +0.1396",
         f"{boom}: stable (lagrange), margin +0.3739",
-        f"{wheel}: stable (damping-robust, with the wheel and the damper), margin +0.1292",
+        # a yaw ring does not reach pitch: the line says it never settles
+        f"{wheel}: stable (damping-robust, with the wheel and the damper), margin +0.1292"
+        "; pitch never settles (undamped)",
     ]
 
 
