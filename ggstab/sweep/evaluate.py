@@ -23,8 +23,10 @@ import numpy as np
 
 from ggstab.assess.cases import Assessment, CaseBatch, assess
 from ggstab.core.body.shapes import Component, body_properties
+from ggstab.core.gyrostat.settling import e_folding_orbits
 from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.roots import MODES
+from ggstab.core.stiffness import STIFFNESS_AXES
 from ggstab.core.types import FloatArray
 from ggstab.sweep.spec import SweepSpec
 
@@ -210,13 +212,18 @@ def evaluate(
         ``k_Y``, ``k_P``, ``region_code`` (the rigid body's, circular orbit),
         ``stable`` (the verdict ``check`` gives), ``margin``, the frequency (and, with
         an orbit, the period) of each mode of the spacecraft as configured,
-        ``max_growth_rate_over_omega`` (the rigid body's) and ``omega_rad_s`` when the
-        orbit is known. With a wheel or a damping (:func:`gyrostat`) or an eccentric
+        ``max_growth_rate_over_omega`` (the rigid body's) and, when the orbit is known,
+        ``omega_rad_s`` and the gravity-gradient stiffness of each axis about the
+        equilibrium, ``stiffness_roll_N_m_per_rad``, ``stiffness_pitch_N_m_per_rad``,
+        ``stiffness_yaw_N_m_per_rad`` (:mod:`ggstab.core.stiffness`, the wheel and free
+        rings included). With a wheel or a damping (:func:`gyrostat`) or an eccentric
         orbit (:func:`eccentric`) also ``growth_over_omega`` (the largest real part of
         all roots over Ω, the rings' included; the Floquet exponent when e > 0),
         ``damping_robust`` and ``stability_code``
-        (:class:`~ggstab.core.gyrostat.verdict.Stability`); with an eccentric orbit the
-        :data:`ECCENTRIC_COLUMNS` too.
+        (:class:`~ggstab.core.gyrostat.verdict.Stability`); with a wheel or a damping
+        ``slowest_decay_over_omega`` and ``slowest_e_folding_orbits``, the slowest mode's
+        decay (:mod:`ggstab.core.gyrostat.settling`; inf orbits where a mode does not
+        decay); with an eccentric orbit the :data:`ECCENTRIC_COLUMNS` too.
     """
     return evaluate_chunk(spec, values, margins=margins)[2]
 
@@ -259,10 +266,20 @@ def evaluate_chunk(
                 cols[name] = np.asarray(getattr(ecc, name))
         if ecc is not None:
             cols["eccentricity"] = np.where(valid, batch.eccentricity, np.nan)
+    if gyrostat(spec):
+        # The slowest mode's decay (−Re λ/Ω; 0 where a mode no damper reaches) and its
+        # e-fold time (inf: it never settles; NaN when invalid).
+        slowest = np.where(valid, a.decay.slowest if a.decay is not None else np.nan, np.nan)
+        cols["slowest_decay_over_omega"] = slowest
+        cols["slowest_e_folding_orbits"] = np.where(valid, e_folding_orbits(slowest), np.nan)
     if a.omega_rad_s is not None:
         cols["omega_rad_s"] = a.omega_rad_s
         for m, name in enumerate(MODES):
             f = frequency[:, m] * a.omega_rad_s
             with np.errstate(divide="ignore", invalid="ignore"):
                 cols[f"{name.replace('-', '_')}_period_s"] = np.where(f > 0, 2 * np.pi / f, np.nan)
+        stiffness = a.stiffness_N_m_per_rad
+        assert stiffness is not None
+        for n, axis in enumerate(STIFFNESS_AXES):
+            cols[f"stiffness_{axis}_N_m_per_rad"] = stiffness[:, n]
     return batch, a, cols

@@ -177,3 +177,37 @@ def test_settling_amplitudes_are_options(capsys, tmp_path) -> None:
 def test_bad_settling_amplitudes_exit_2(capsys, args, message) -> None:
     r = cli(capsys, "check", CONFIGS / "psiaki.toml", *args)
     assert r.code == ExitStatus.USAGE and message in r.err and r.out == ""
+
+
+def test_a_sweeps_linear_columns_are_checks_numbers(tmp_path) -> None:
+    """One rule: a sweep row's stiffness and slowest decay are check's, case for case."""
+    import numpy as np
+
+    from ggstab.core.gyrostat.settling import e_folding_orbits
+    from ggstab.sweep.evaluate import evaluate
+    from ggstab.sweep.load import load_spec
+
+    base = write(tmp_path, "slow.toml", _body([95.0, 110.0, 20.0], SLOW))
+    spec = load_spec(
+        write(
+            tmp_path,
+            "s.toml",
+            '[sweep]\nname = "s"\nbase = "slow.toml"\nmode = "grid"\n'
+            '[[sweep.parameters]]\npath = "damper.yaw-ring.damping_N_m_s"\n'
+            "values = [3e-8, 2e-3]\n",
+        )
+    )
+    cols = evaluate(spec, {"damper.yaw-ring.damping_N_m_s": np.array([3e-8, 2e-3])})
+    for n, c in enumerate((3e-8, 2e-3)):
+        text = base.read_text().replace(
+            "damping_N_m_s = 3e-8\n[[damper]]", f"damping_N_m_s = {c}\n[[damper]]"
+        )
+        a = _analysis(tmp_path, text)
+        k = a.stiffness_N_m_per_rad
+        assert k is not None and a.settling is not None
+        for axis, value in zip(("roll", "pitch", "yaw"), k, strict=True):
+            assert cols[f"stiffness_{axis}_N_m_per_rad"][n] == value
+        slowest = min(m.decay_over_omega for m in a.settling.modes)
+        assert cols["slowest_decay_over_omega"][n] == slowest
+        assert cols["slowest_e_folding_orbits"][n] == float(e_folding_orbits(slowest))
+        assert cols["slowest_e_folding_orbits"][n] == a.settling.slowest_e_folding_orbits

@@ -352,6 +352,11 @@ def _krein_system(a: Analysis) -> str:
     return "with the wheel" if wheel else "rigid body"
 
 
+#: Width of the stiffness and settling tables, so their captions read as lines (within
+#: an 80-column terminal).
+_WIDE = 78
+
+
 def _stiffness(a: Analysis) -> Table | None:
     """Return the table of each axis's stiffness and the torque that holds 1° (None: no body)."""
     if a.region.code == Region.NONPHYSICAL:
@@ -371,6 +376,7 @@ def _stiffness(a: Analysis) -> Table | None:
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
+        min_width=_WIDE,
     )
     t.add_column("axis", no_wrap=True)
     t.add_column("K (N m/rad)" if k is not None else "K/Ω² (kg m²)", justify="right", no_wrap=True)
@@ -384,7 +390,7 @@ def _stiffness(a: Analysis) -> Table | None:
         note = (
             rich_text("neutral", "yellow")
             if neutral
-            else rich_text("unstable", "red")
+            else rich_text("negative: diverges", "red")
             if values[n] < 0.0
             else Text("")
         )
@@ -392,8 +398,8 @@ def _stiffness(a: Analysis) -> Table | None:
             rich_text(f"{axis} ({ORBIT_AXES[n].replace('_', ' ')}, {body})"),
             "0" if neutral else significant(values[n], 3),
         ]
-        if torque is not None:
-            row.append("0" if neutral else significant(torque[n], 3))
+        if torque is not None:  # no static equilibrium holds about a negative stiffness
+            row.append("0" if neutral else "—" if torque[n] < 0.0 else significant(torque[n], 3))
         row.append(note)
         t.add_row(*row)
     return t
@@ -430,6 +436,7 @@ def _settling(a: Analysis) -> list[Table]:
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
+        min_width=_WIDE,
     )
     t.add_column("mode", no_wrap=True)
     t.add_column("decay −Re λ/Ω", justify="right", no_wrap=True)
@@ -454,6 +461,7 @@ def _settling(a: Analysis) -> list[Table]:
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
+        min_width=_WIDE,
     )
     o.add_column("damper", no_wrap=True)
     o.add_column("c (N m s)", justify="right", no_wrap=True)
