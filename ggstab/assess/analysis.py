@@ -22,7 +22,12 @@ from ggstab.assess.cases import (
 )
 from ggstab.assess.eccentric import EccentricVerdict
 from ggstab.core.gyrostat.modes import MODE_NAMES
-from ggstab.core.gyrostat.settling import e_folding_orbits, optimal_damping, subsystem_decay
+from ggstab.core.gyrostat.settling import (
+    e_folding_orbits,
+    optimal_damping,
+    ring_decay_by_subsystem,
+    subsystem_decay,
+)
 from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.gyrostat.wheel import stable_intervals
 from ggstab.core.motion.equations import RingDampers
@@ -597,16 +602,21 @@ def _settling(
         return None  # frictionless rings: nothing settles
     omega = orbit.omega_rad_s
     modes = [ModeDecayTime(name, float(decay.body[i, n])) for n, name in enumerate(MODES)]
-    damped = [d for d in sc.dampers if d.damping_N_m_s > 0.0]
-    ring_decay = [float(x) for x in decay.ring[i] if math.isfinite(float(x))]
-    for k, value in enumerate(ring_decay):
-        one = len(damped) == 1 and damped[0].name
-        label = f"ring {damped[0].name}" if one else f"ring spin {k + 1}"
-        modes.append(ModeDecayTime(label, value))
-    slowest = min(modes, key=lambda m: m.decay_over_omega).name
     h, axes, inertia, damping = sc.gyrostat_over_omega(omega)
     rings = RingDampers(np.array(axes), np.array(inertia), np.array(damping))
     moments = np.asarray(a.moments_kg_m2, dtype=np.float64)
+    # The rings' own spin modes, named by their ring where a subsystem has one damped ring
+    # (the decay rates are the assessment's ring roots, solved per subsystem).
+    for which, values in ring_decay_by_subsystem(moments, h, rings):
+        names = [sc.dampers[k].name or f"damper {k + 1}" for k in which]
+        for n, value in enumerate(values.tolist()):
+            label = (
+                f"ring {names[0]}"
+                if len(names) == 1
+                else f"ring spin {n + 1} of {', '.join(names)}"
+            )
+            modes.append(ModeDecayTime(label, value))
+    slowest = min(modes, key=lambda m: m.decay_over_omega).name
     optima = []
     for k, d in enumerate(sc.dampers):
         best = optimal_damping(moments, h, rings, k)

@@ -206,6 +206,43 @@ def subsystem_decay(
     return np.asarray(np.min(np.where(np.isnan(both), np.inf, both), axis=-1))
 
 
+def ring_decay_by_subsystem(
+    moments: ArrayLike, wheel_momentum: float, dampers: RingDampers
+) -> list[tuple[list[int], FloatArray]]:
+    """Return, per subsystem with a damped ring, its damped rings and their roots' decay.
+
+    The ring roots of :func:`~ggstab.core.gyrostat.modes.system_modes` are ordered by
+    real part, not by ring; solving each subsystem with its own rings alone (the other
+    decouples exactly at linear order, so the roots are the same) tells which rings a
+    ring root can belong to: a subsystem with one damped ring names its root.
+
+    Parameters
+    ----------
+    moments, wheel_momentum, dampers
+        One body, as for :func:`subsystem_decay`.
+
+    Returns
+    -------
+    list of (list of int, ndarray)
+        The indices of the damped rings of the pitch, then the roll–yaw subsystem (those
+        that have one), and the decay rates of that subsystem's damped ring roots,
+        slowest first.
+    """
+    axes = dampers.axis.tolist()
+    out: list[tuple[list[int], FloatArray]] = []
+    for pitch in (True, False):
+        mine = [k for k, a in enumerate(axes) if (a == 1) == pitch]
+        damped = [k for k in mine if float(dampers.damping[k, 0]) > 0.0]
+        if not damped:
+            continue
+        sub = _subsystem(dampers, mine[0])
+        s = system_modes(np.asarray(moments, dtype=np.float64), wheel_momentum, sub)
+        ring = mode_decay(s.roots, s.names).ring
+        ring = np.sort(ring[np.isfinite(ring)])
+        out.append((damped, np.asarray(ring, dtype=np.float64)))
+    return out
+
+
 class OptimalDamping(NamedTuple):
     """The damping of one ring that settles its subsystem fastest.
 

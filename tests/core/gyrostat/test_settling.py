@@ -184,3 +184,14 @@ def test_against_the_decay_of_a_nonlinear_damped_simulation(tmp_path) -> None:
     slope = np.polyfit(t[later], np.log(a[later]), 1)[0]
     assert -slope == pytest.approx(pitch.decay_over_omega, rel=2e-3)
     assert settling.slowest_e_folding_orbits >= pitch.e_folding_orbits
+
+
+def test_ring_roots_by_subsystem_are_the_whole_systems_ring_roots() -> None:
+    from ggstab.core.gyrostat.settling import ring_decay_by_subsystem
+
+    rings = RingDampers([2, 1, 0], [2.0, 2.0, 1.0], [1.5, 2.5, 0.0])  # the roll ring is free
+    whole = mode_decay(*system_modes(LAGRANGE, 0.0, rings)[:2]).ring
+    parts = ring_decay_by_subsystem(LAGRANGE, 0.0, rings)
+    assert [which for which, _ in parts] == [[1], [0]]  # pitch's ring, then the yaw ring
+    together = np.sort(np.concatenate([values for _, values in parts]))
+    np.testing.assert_allclose(together, np.sort(whole[np.isfinite(whole)]), rtol=1e-12)
