@@ -241,6 +241,10 @@ def _modes(a: Analysis) -> Table:
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
+        # With a wheel or rings the rigid frequency is a seventh column: one space
+        # between columns (the box's divider alone) keeps the table within 80 (wider,
+        # rich cut every number).
+        padding=0 if system else (0, 1),
     )
     t.add_column("mode", no_wrap=True)
     t.add_column("λ/Ω", justify="right", no_wrap=True)
@@ -263,13 +267,28 @@ def _modes(a: Analysis) -> Table:
             period = m.period_s(omega)
             fold = m.e_folding_time_s(omega)
             row += [
-                "—" if period is None else f"{period / 60:.2f} min",
-                "—" if fold is None else f"{fold / 60:.2f} min",
+                "—" if period is None else _duration(period),
+                "—" if fold is None else _duration(fold),
             ]
         if system:
             row.append(f"{r.frequency_over_omega:.6f}")
         t.add_row(*row)
     return t
+
+
+def _duration(seconds: float) -> str:
+    """Write a period or e-folding time in at most 10 characters: min, then h, then d.
+
+    Minutes keep two decimals (libration periods of low orbits); times of 1000 min or
+    more change unit rather than grow a column past what an 80-column table holds.
+    """
+    minutes = seconds / 60.0
+    if minutes < 1000.0:
+        return f"{minutes:.2f} min"
+    hours = minutes / 60.0
+    if hours < 1000.0:
+        return f"{hours:.1f} h"
+    return f"{hours / 24.0:.4g} d"
 
 
 def _damped_roots(a: Analysis) -> Table:
@@ -390,7 +409,9 @@ def _stiffness(a: Analysis) -> Table | None:
         note = (
             rich_text("neutral", "yellow")
             if neutral
-            else rich_text("negative: diverges", "red")
+            # "diverges" alone: the sign is in the K column, and a longer note would
+            # take the table beyond 80 columns.
+            else rich_text("diverges", "red")
             if values[n] < 0.0
             else Text("")
         )

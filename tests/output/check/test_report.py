@@ -211,3 +211,35 @@ def test_a_mode_no_damper_reaches_keeps_its_mirror_root(tmp_path: Path) -> None:
             else:
                 re, im = _pair(cell)
                 assert min(abs(roots - complex(re, im))) < 1e-3, (c, name)
+
+
+@pytest.mark.parametrize(
+    "config", ["debra-delp-wheel.toml", "debra-delp-damped.toml", "cubesat-boom.toml"]
+)
+def test_every_table_fits_80_columns_uncut(config: str) -> None:
+    # rich cuts a cell that does not fit with "…": at 80 columns a number must never be
+    # cut (the modes table of a damped body has seven columns). The title rule may
+    # shorten a long name and path: it is the first line, not a table.
+    from rich.console import Console
+
+    buffer = io.StringIO()
+    render(_analysis(config), Console(file=buffer, width=80, no_color=True, force_terminal=False))
+    cut = [line for line in buffer.getvalue().splitlines()[1:] if "…" in line]
+    assert cut == []
+
+
+@pytest.mark.parametrize(
+    ("seconds", "written"),
+    [
+        (60.0 * 56.123, "56.12 min"),
+        (60.0 * 484.14, "484.14 min"),
+        (3600.0 * 33.6, "33.6 h"),
+        (86400.0 * 84.02, "84.02 d"),
+        (86400.0 * 1.5e5, "1.5e+05 d"),
+    ],
+)
+def test_durations_change_unit_rather_than_widen(seconds: float, written: str) -> None:
+    from ggstab.output.check.report import _duration
+
+    assert _duration(seconds) == written
+    assert len(written) <= 10
