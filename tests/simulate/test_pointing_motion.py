@@ -348,3 +348,12 @@ def test_the_four_mirrors_of_a_rigid_body_move_alike(
     np.testing.assert_allclose(d, c[:, :, None].repeat(4, axis=2), atol=1e-12)
     assert len(set(r.motion.tolist())) == 1
     np.testing.assert_allclose(r.cone_rad, r.cone_rad[:, :1].repeat(4, axis=1), atol=1e-6)
+
+
+def test_a_start_at_90_degrees_of_pitch_is_simulated(tmp_path: Path) -> None:
+    # 3-2-1 angles are singular there, the quaternion is not: the start is the
+    # equilibrium with the roll axis on the vertical, exactly (at rest: it stays).
+    sim = _run(tmp_path, PSIAKI, (0.0, 90.0, 0.0), orbits=1.0)
+    assert sim.integrated and sim.decided
+    assert math.degrees(float(sim.cone_rad[0])) == pytest.approx(90.0, abs=1e-9)
+    assert math.isfinite(sim.jacobi_relative_drift) and sim.jacobi_relative_drift < 1e-8

@@ -33,6 +33,8 @@ from ggstab.core.motion.pointing import (
     hemisphere_cosines,
     nearest_equilibrium,
     pointing_angles,
+    same_linear_theory,
+    start_equilibrium,
     vertical_axis,
 )
 
@@ -159,6 +161,24 @@ class TestEquilibria:
         axis, sign = vertical_axis(nearest_equilibrium(c))
         assert (int(axis), float(sign)) == (0, -1.0) or (int(axis), float(sign)) == (0, 1.0)
         assert "roll axis" in equilibrium_name(int(nearest_equilibrium(c)))
+
+    def test_the_starts_share_upright_dynamics_only_about_its_mirrors(self) -> None:
+        index = np.arange(24)
+        assert np.flatnonzero(same_linear_theory(index, True)).tolist() == list(MIRRORS)
+        # A pitch wheel keeps only the 180° pitch mirror (the others reverse it).
+        assert np.flatnonzero(same_linear_theory(index, False)).tolist() == [0, PITCH_MIRROR]
+        # 46° of yaw is nearer the quarter turn than upright, but is measured from upright.
+        c = dcm(Rotation.from_euler("z", 46.0, degrees=True))[..., None]
+        assert nearest_equilibrium(c).tolist() != [UPRIGHT]
+        assert start_equilibrium(c, np.array([True])).tolist() == [UPRIGHT]
+        # 130° of pitch: from the inverted mirror (50° away), not the quarter turn (40°).
+        c = dcm(Rotation.from_euler("y", 130.0, degrees=True))[..., None]
+        assert start_equilibrium(c, np.array([True])).tolist() == [PITCH_MIRROR]
+        # 170° of yaw with a wheel: the yaw mirror is not a start; upright is nearer
+        # than the pitch mirror (180° away).
+        c = dcm(Rotation.from_euler("z", 170.0, degrees=True))[..., None]
+        assert start_equilibrium(c, np.array([False])).tolist() == [UPRIGHT]
+        assert start_equilibrium(c, np.array([True])).tolist() == [3]
 
     def test_names(self) -> None:
         assert equilibrium_name(UPRIGHT) == "upright"
