@@ -146,8 +146,10 @@ class BatchResult:
     upright : ndarray of bool, shape (B,)
         At the end, the yaw axis as flown points into the zenith hemisphere.
     capture_tau : ndarray, shape (B,)
-        τ at which the run entered for good the hemisphere of the vertical axis it
-        ends about: 0 when librating or yaw-free, NaN when tumbling or undecided.
+        When flipped, τ at which it arrived about the equilibrium it ends about (the
+        axis held to the end became the one nearest the zenith:
+        :class:`~ggstab.core.motion.pointing.MotionClass`); 0 when librating or
+        yaw-free, NaN when tumbling or undecided.
     cone_rad : ndarray, shape (K, B)
         Cone of the starting equilibrium's vertical axis from its direction, per sample
         (:func:`~ggstab.core.motion.pointing.pointing_angles`; NaN after a stop).

@@ -188,8 +188,9 @@ class Simulation:
         At the end the yaw axis as flown (the one the attitude to fly puts on the
         zenith) points into the zenith hemisphere; None when tumbling or undecided.
     capture_orbits : float or None
-        Orbits until it entered for good the hemisphere of the vertical axis it ends
-        about: 0 when librating or yaw-free, None when tumbling or undecided.
+        When flipped, orbits until it arrived about the equilibrium it ends about (the
+        axis it holds up to the end became the one nearest the zenith); 0 when
+        librating or yaw-free, None when tumbling or undecided.
     pointing : Pointing
         The cone and the other pointing angles' summary.
     cone_rad, vertical_rotation_rad : ndarray, shape (K,)

@@ -48,8 +48,9 @@ def simulation_record(s: Simulation) -> Record:
         ``start_equilibrium`` (the one the start is nearest, which the pointing is
         measured from), ``upright`` (the yaw axis ends in the zenith hemisphere; None
         when tumbling or undecided),
-        ``capture_orbits`` (orbits until it entered for good the hemisphere it ends in:
-        0 when librating or yaw-free, None when tumbling or undecided), ``pointing
+        ``capture_orbits`` (when flipped, orbits until it arrived about the equilibrium
+        it ends about; 0 when librating or yaw-free, None when tumbling or undecided),
+        ``pointing
         {max_cone_deg, rms_cone_deg, max_normal_deg, max_rotation_deg, final_cone_deg,
         last_orbit_max_cone_deg}`` (the cone of the vertical axis from the vertical,
         the orbit-normal axis from the normal, the rotation about the vertical);
