@@ -994,8 +994,8 @@ def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
         motion = (
             f"Librating{about} over {orbits:g} orbits: {held_axis} stayed within "
             f"{p.max_cone_deg:.3g}° of the {place} (RMS {p.rms_cone_deg:.3g}°, at most "
-            f"{p.last_orbit_max_cone_deg:.3g}° over the last orbit), and the rotation about "
-            f"the vertical within {p.max_rotation_deg:.3g}°."
+            f"{p.last_orbit_max_cone_deg:.3g}° over the last orbit), and the body turned at "
+            f"most {p.max_rotation_deg:.3g}° about the vertical."
         )
     elif s.motion == MOTION_NAMES[Motion.YAW_FREE]:
         motion = (
