@@ -340,6 +340,7 @@ def simulate_batch(
         # roll and yaw mirrors reverse: keep those starts to upright and the pitch mirror.
         rigid = rigid & (np.asarray(eccentricity) == 0.0)
     start = start_equilibrium(dcm_from_quaternion(states[0, :4]), rigid)
+    moved_start = bool(np.any(start != UPRIGHT))
     cone = np.empty((n_samples, n_cases))
     twist = np.empty((n_samples, n_cases))
     zenith = np.empty((n_samples, 3, n_cases))
@@ -354,10 +355,14 @@ def simulate_batch(
             angles[k : k + SAMPLE_BLOCK] = np.moveaxis(euler321_from_dcm(c), 0, 1)
             frame = model.orbit_rate(tau[k : k + SAMPLE_BLOCK])
             rates[k : k + SAMPLE_BLOCK] = np.moveaxis(relative_rates(y, c, frame), 0, 1)
-            rotation[k : k + SAMPLE_BLOCK] = np.where(
-                start == UPRIGHT,
-                principal_angle(y[:4]),
-                principal_angle_from_dcm(relative_attitude(c, start)),
+            rotation[k : k + SAMPLE_BLOCK] = (
+                np.where(
+                    start == UPRIGHT,
+                    principal_angle(y[:4]),
+                    principal_angle_from_dcm(relative_attitude(c, start)),
+                )
+                if moved_start
+                else principal_angle(y[:4])
             )
             block_cone, normal, block_twist = pointing_angles(c, start)
             cone[k : k + SAMPLE_BLOCK] = block_cone

@@ -57,8 +57,9 @@ from ggstab.simulate.resolution import (
     sampling_warning,
 )
 
-#: Samples of one run times spacecraft simulated together, at most: about 280 bytes
-#: are kept per sample and spacecraft (states, angles, rates, linear prediction).
+#: Samples of one run times spacecraft simulated together, at most: about 320 bytes
+#: are kept per sample and spacecraft (states, angles, rates, linear prediction, the
+#: cone, the turn about the vertical and the zenith in body axes).
 MAX_SAMPLE_POINTS = 2_000_000
 #: Growth is measured while the rotation stays below this (rad), where linear theory
 #: holds; the run's first samples up to there are fitted.
