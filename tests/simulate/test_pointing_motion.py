@@ -215,7 +215,7 @@ def test_an_axisymmetric_body_spun_about_the_vertical(
 ) -> None:
     # Ω = 0.001 rad/s. A spin s about the symmetry axis on the vertical is a gyroscope
     # the orbit frame must turn: the linear roll equation I1 φ'' + (I1 + I3 − I2) Ω ψ'
-    # + 4Ω² (I2 − I3) φ = 0 (PHYSICS.md) balances ψ' = s at the roll tilt
+    # + 4Ω² (I2 − I3) φ = 0 (docs/theory.md) balances ψ' = s at the roll tilt
     # φ* = −I3 s / (4 Ω (I2 − I3)) (I1 = I2), 1.9° at s = 0.2 Ω: held, the body
     # librating about that tilt, yaw free. At 8 Ω the tilt would be 76°, far beyond
     # the stiffness: the spin axis stays nearly fixed in inertial space while the

@@ -15,9 +15,10 @@ sec. 9.2): ``C`` is a signed permutation matrix of determinant +1, 24 attitudes
 terms are even in each axis' sign, so the four with the flown axes on their own orbit
 axes (the identity and 180° about each principal axis: :data:`MIRRORS`) have identical
 dynamics: an inverted start librates about the inverted equilibrium exactly as an
-upright one does (docs/theory.md; PHYSICS.md "Each gravity-gradient equilibrium has a
-mirror with two axes flipped"). A pitch wheel breaks this symmetry except for the 180°
-pitch mirror, which keeps the wheel along +o2 (:func:`same_linear_theory`).
+upright one does (the inertia tensor is unchanged by flipping two principal axes;
+Hughes, sec. 9.2, and docs/commands/simulate.md, "Starts and tip-off rates"). A pitch
+wheel breaks this symmetry except for the 180° pitch mirror, which keeps the wheel
+along +o2 (:func:`same_linear_theory`).
 
 Pointing relative to an equilibrium ``E``
 ------------------------------------------
@@ -139,8 +140,8 @@ def same_linear_theory(index: ArrayLike, rigid: ArrayLike) -> BoolArray:
     momentum ``h b2`` is reversed in that frame by the roll and yaw mirrors (not by the
     pitch mirror, which keeps b2): with a wheel only upright and the 180° pitch mirror
     share upright's dynamics. The other 20 equilibria put other principal moments on
-    the orbit axes: other dynamics (PHYSICS.md, "Each gravity-gradient equilibrium has
-    a mirror with two axes flipped").
+    the orbit axes: other dynamics (Hughes, *Spacecraft Attitude Dynamics*, sec. 9.2:
+    the stability of each of the 24 is that of its own moments on the orbit axes).
 
     Parameters
     ----------
