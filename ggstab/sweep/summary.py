@@ -17,12 +17,11 @@ import numpy as np
 
 from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import REGIONS, Region
+from ggstab.numerics.proportion import wilson_interval
 from ggstab.sweep.evaluate import eccentric, gyrostat
 from ggstab.sweep.simulation import ANGLE_COLUMNS
 from ggstab.sweep.spec import SweepSpec
 
-#: Two-sided 95 % normal quantile, for the Wilson score interval.
-Z95 = 1.959963984540054
 #: Bisection steps when locating a crossing (the interval shrinks by 2**-60).
 BISECTION_STEPS = 60
 #: Most region changes looked for between two consecutive cases.
@@ -30,42 +29,6 @@ MAX_SUB_CROSSINGS = 8
 #: A critical stretch narrower than this fraction of a step is the band of width
 #: ~atol around a boundary, not a region: it is folded into the crossing.
 CRITICAL_BAND_T = 1e-6
-
-
-def wilson_interval(stable: int, n: int, z: float = Z95) -> tuple[float, float]:
-    r"""Return the Wilson score interval of a binomial proportion.
-
-    .. math:: \frac{\hat p + z^2/2n \pm z\sqrt{\hat p(1-\hat p)/n + z^2/4n^2}}{1 + z^2/n}
-
-    (Wilson 1927; Agresti and Coull 1998.) Unlike the normal approximation it stays
-    inside [0, 1] and is sensible at 0 or n successes.
-
-    Parameters
-    ----------
-    stable, n : int
-        Successes and trials.
-    z : float, optional
-        Normal quantile (default 95 %).
-
-    Returns
-    -------
-    (float, float)
-
-    Examples
-    --------
-    >>> wilson_interval(0, 200)[0], wilson_interval(200, 200)[1]
-    (0.0, 1.0)
-    """
-    if n == 0:
-        return (0.0, 1.0)
-    p = stable / n
-    centre = p + z * z / (2 * n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    denom = 1 + z * z / n
-    # At 0 (or n) successes the bound is exactly 0 (or 1); the formula leaves rounding.
-    low = 0.0 if stable == 0 else max(0.0, (centre - half) / denom)
-    high = 1.0 if stable == n else min(1.0, (centre + half) / denom)
-    return (low, high)
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,6 @@ from ggstab.exitcodes import ExitStatus
 from ggstab.output.sweep.sweep_json import summary_record
 from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import run_sweep
-from ggstab.sweep.summary import wilson_interval
 
 # The critical band of 1e-9 in a condition moves a crossing by up to ~1e-8 in these
 # parameters (the condition's slope is ~0.1 per unit of the parameter).
@@ -188,16 +187,6 @@ def test_summary_statistics(tmp_path: Path) -> None:
     worst = rows[s["worst_case"]["case"]]
     assert float(worst["margin"]) == pytest.approx(min(margins), rel=1e-9)
     assert s["crossings"] == [] and s["stable_intervals"] == []
-
-
-def test_wilson_interval_edges() -> None:
-    assert wilson_interval(0, 0) == (0.0, 1.0)
-    lo, hi = wilson_interval(10, 10)
-    assert (
-        hi == pytest.approx(1.0) and 0.69 < lo < 0.73
-    )  # 10/10: about 0.72 (Agresti & Coull 1998)
-    lo, hi = wilson_interval(0, 10)
-    assert lo == 0.0 and 0.27 < hi < 0.31
 
 
 def test_grid_is_full_factorial_last_fastest(tmp_path: Path) -> None:

@@ -14,11 +14,12 @@ from typing import Any
 from ggstab.config.baseline import SWEEP_SCHEMA as SCHEMA
 from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.rigid.regions import region_info
+from ggstab.numerics.proportion import wilson_interval
 from ggstab.output.io.text import json_text
 from ggstab.sweep.provenance import Provenance
 from ggstab.sweep.simulation import ANGLE_COLUMNS
 from ggstab.sweep.spec import Distribution, Parameter, SweepSimulation
-from ggstab.sweep.summary import Summary, wilson_interval
+from ggstab.sweep.summary import Summary
 
 
 def _identifier(code: int) -> str:
