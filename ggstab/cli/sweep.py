@@ -82,7 +82,7 @@ def sweep_command(
             "--require-all-stable",
             metavar="",
             help="Require every case stable (overrides the spec's all_stable or "
-            "min_stable_fraction; its all_bounded still holds).",
+            "min_stable_fraction; its simulation gates still hold).",
         ),
     ] = False,
     min_stable_fraction: Annotated[
@@ -296,7 +296,7 @@ def _prepare(
     from ggstab.output.io.atomic import guard_outputs, is_stream
     from ggstab.output.io.rows import row_format
     from ggstab.sweep.run import chunk_cases, plan_chunks
-    from ggstab.sweep.spec import MAX_CASES, Requirement
+    from ggstab.sweep.spec import MAX_CASES
 
     spec = _load_spec(spec_path, junit, fmt)
     previous = None
@@ -320,10 +320,14 @@ def _prepare(
         ],
     )
     if require_all_stable or min_stable_fraction is not None:
-        # The flags replace the linear requirement; all_bounded is a gate of its own.
-        bounded = spec.requirement.all_bounded
+        # The flags replace the linear requirement; the simulation's gates are their own.
         spec = replace(
-            spec, requirement=Requirement(require_all_stable, min_stable_fraction, bounded)
+            spec,
+            requirement=replace(
+                spec.requirement,
+                all_stable=require_all_stable,
+                min_stable_fraction=min_stable_fraction,
+            ),
         )
     if spec.n_cases > MAX_CASES and not force:
         raise UsageError(

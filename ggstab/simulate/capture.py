@@ -1,29 +1,42 @@
-"""Capture analysis: the initial angles on an axis from which the motion stays bounded.
+"""Capture analysis: the initial angles on an axis from which the attitude is held.
 
 A deployment or separation leaves the spacecraft some angle from the equilibrium;
-how large may it be? Boundedness is not monotone in the initial angle: near a
-separatrix, or where a large libration's amplitude-dependent frequency meets a
-resonance, the motion can tumble from one angle and stay bounded from a larger one
-(Psiaki's body tumbles from about 15° of pitch and is bounded again from about 27°;
-docs/commands/simulate.md, Capture). So the search does not bisect one bracket:
+how large may it be? Each trial run ends in a motion class
+(:class:`~ggstab.core.motion.pointing.Motion`), and two sets of start angles are
+reported per axis:
+
+* **librating upright**: the run ends ``librating`` with the axis the attitude to fly
+  puts on the zenith still on the zenith side (``upright``): the attitude is held about
+  the upright equilibrium (or its 180° yaw mirror, which points the same way), the
+  outcome a deployment wants;
+* **held**: the run ends ``librating`` or ``yaw-free`` about the equilibrium it started
+  nearest, whichever that is: a start beyond 90° is nearer an inverted equilibrium,
+  which is as stable as the upright one, and librating about it counts as held but not
+  upright. Runs that end ``flipped`` or ``tumbling`` are neither.
+
+Neither set is monotone in the initial angle: near a separatrix, or where a large
+libration's amplitude-dependent frequency meets a resonance, the motion can tumble
+from one angle and be held from a larger one (Psiaki's body tumbles from about 15° of
+pitch and is held again from about 27°; docs/commands/simulate.md, Capture). So the
+search does not bisect one bracket:
 
 1. **Scan.** :data:`SCAN_POINTS` angles evenly over [0°, :data:`MAX_ANGLE_DEG`] are
    simulated as one vectorized batch (with the other angles and the rates as started).
-2. **Refine.** Every pair of neighbouring angles with different outcomes is a
-   transition; each round simulates :data:`POINTS_PER_ROUND` angles inside every
-   transition wider than :data:`RESOLUTION_DEG`, all in one batch, and the new
-   neighbours with different outcomes are the next round's transitions (so a
-   transition that splits into several is followed in each part).
+2. **Refine.** Every pair of neighbouring angles whose outcomes differ (librating
+   upright, held otherwise, neither, undecided) is a transition; each round simulates
+   :data:`POINTS_PER_ROUND` angles inside every transition wider than
+   :data:`RESOLUTION_DEG`, all in one batch, and the new neighbours that differ are the
+   next round's transitions (so a transition that splits into several is followed in
+   each part).
 
-The result is the bounded set as intervals of sampled angles, each end within
-:data:`RESOLUTION_DEG` of the sampled angle beyond it, and the first transition from
-0°, which is the capture angle simulate reports. Features of the bounded set
-narrower than the scan's spacing (0.9°) can be missed: a scan is a sample, not a proof.
+Each set is reported as intervals of sampled angles, each end within
+:data:`RESOLUTION_DEG` of the sampled angle beyond it, and with its first transition
+from 0° (the capture angle). Features narrower than the scan's spacing (1°) can be
+missed: a scan is a sample, not a proof.
 
 A run the integrator stopped on its step budget decides nothing (a resource limit,
-not physics): its angle is listed as undecided, and it breaks the bounded intervals
-and the first transition without counting as not bounded. From 90° on any axis the
-body is nearer another equilibrium than this one, so the search stops at 89°.
+not physics): its angle is listed as undecided, and it breaks the intervals and the
+first transitions without counting as not held.
 """
 
 from __future__ import annotations
@@ -34,61 +47,105 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ggstab.core.motion.pointing import MOTION_NAMES, Motion
 from ggstab.domain import SimulationSettings
 from ggstab.simulate.run import Plan, run_batch
 
 #: Axes a capture search can run on, in the order of the 3-2-1 angles.
 CAPTURE_AXES = ("yaw", "pitch", "roll")
-#: Upper end of the search (deg): a start 90° or more from the equilibrium is nearer
-#: another one.
-MAX_ANGLE_DEG = 89.0
+#: Upper end of the search (deg): a start of 180° is an inverted equilibrium itself.
+MAX_ANGLE_DEG = 180.0
 #: Transitions are refined until their bracket is at most this wide (deg).
 RESOLUTION_DEG = 0.1
-#: Angles of the first scan, evenly over [0°, MAX_ANGLE_DEG] (89/99 ≈ 0.9° apart: one
-#: refinement round of POINTS_PER_ROUND brings a transition to 0.0999°).
-SCAN_POINTS = 100
+#: Angles of the first scan, evenly over [0°, MAX_ANGLE_DEG] (1° apart: one refinement
+#: round of POINTS_PER_ROUND brings a transition to 1/9°, a second to 1/81°).
+SCAN_POINTS = 181
 #: Angles simulated inside each transition per refinement round.
 POINTS_PER_ROUND = 8
 
-#: Outcomes of one trial run.
-BOUNDED, NOT_BOUNDED, UNDECIDED = 1, 0, -1
+#: Outcome categories of one trial (what the refinement follows).
+LIBRATING_UPRIGHT, HELD, NOT_HELD, UNDECIDED = 2, 1, 0, -1
 
-#: Simulates trials: for each search, the angles (deg) to try; returns an outcome code
-#: (:data:`BOUNDED`, :data:`NOT_BOUNDED`, :data:`UNDECIDED`) per angle.
+#: Simulates trials: for each search, the angles (deg) to try; returns the outcome of
+#: each (:func:`outcome`: its motion class and whether it ended upright).
 Trials = Callable[[Sequence[np.ndarray]], list[np.ndarray]]
+
+
+def outcome(motion: np.ndarray, upright: np.ndarray) -> np.ndarray:
+    """Return trial outcomes: the :class:`Motion` code, plus 5 if the run ended upright.
+
+    Examples
+    --------
+    >>> outcome(np.array([Motion.LIBRATING, Motion.TUMBLING]), np.array([True, False]))
+    array([5, 3], dtype=int8)
+    """
+    motion = np.asarray(motion, dtype=np.int8)
+    return np.asarray(motion + len(Motion) * np.asarray(upright, dtype=np.int8), dtype=np.int8)
+
+
+def category(outcomes: np.ndarray) -> np.ndarray:
+    """Return the category of each outcome: librating upright, held, neither, undecided."""
+    motion = np.asarray(outcomes) % len(Motion)
+    upright = np.asarray(outcomes) >= len(Motion)
+    held = (motion == Motion.LIBRATING) | (motion == Motion.YAW_FREE)
+    return np.select(
+        [motion == Motion.UNDECIDED, (motion == Motion.LIBRATING) & upright, held],
+        [UNDECIDED, LIBRATING_UPRIGHT, HELD],
+        NOT_HELD,
+    ).astype(np.int8)
+
+
+@dataclass(frozen=True)
+class CaptureSet:
+    """The start angles of one capture search that end one way (a set of angles).
+
+    Attributes
+    ----------
+    up_to_deg : float or None
+        First transition from 0°: the largest sampled angle in the set with every
+        sampled angle below it in the set too (None if 0° is not in it).
+    beyond_deg : float or None
+        The sampled angle just above ``up_to_deg`` (or 0° when 0° is not in the set),
+        decided and not in the set (None if every angle up to :data:`MAX_ANGLE_DEG` is
+        in it, or if that run was undecided).
+    beyond_motion : str or None
+        That run's motion class (a :data:`~ggstab.core.motion.pointing.MOTION_NAMES`
+        value, with " (inverted)" when it ended about an equilibrium on the nadir side).
+    intervals_deg : tuple of (float, float)
+        The set: maximal runs of sampled angles in it, as (first, last) angle,
+        ascending. An end other than 0° or :data:`MAX_ANGLE_DEG` is within
+        :data:`RESOLUTION_DEG` of a sampled angle not in it (or undecided).
+    """
+
+    up_to_deg: float | None
+    beyond_deg: float | None
+    beyond_motion: str | None
+    intervals_deg: tuple[tuple[float, float], ...]
 
 
 @dataclass(frozen=True)
 class Capture:
-    """Result of one capture search.
+    """Result of one capture search: the starts ending librating upright, and held.
 
     Attributes
     ----------
     axis : str
         ``yaw``, ``pitch`` or ``roll``.
-    bounded_deg : float or None
-        First transition from 0°: the largest angle found bounded with every sampled
-        angle below it bounded too (None if 0° is not bounded).
-    unbounded_deg : float or None
-        The sampled angle just above ``bounded_deg``, found not bounded (None if every
-        angle up to :data:`MAX_ANGLE_DEG` stayed bounded, or if that run was
-        undecided).
+    librating : CaptureSet
+        Starts that end ``librating`` and upright.
+    held : CaptureSet
+        Starts that end ``librating`` or ``yaw-free`` about the equilibrium they
+        started nearest (upright or inverted).
     simulations : int
         Runs simulated.
-    bounded_intervals_deg : tuple of (float, float)
-        The bounded set: maximal runs of sampled angles that stayed bounded, as
-        (first, last) angle, ascending. An end other than 0° or
-        :data:`MAX_ANGLE_DEG` is within :data:`RESOLUTION_DEG` of a sampled angle
-        that is not bounded (or undecided).
     undecided_deg : tuple of float
         Angles whose runs stopped on the integrator's step budget (no verdict).
     """
 
     axis: str
-    bounded_deg: float | None
-    unbounded_deg: float | None
+    librating: CaptureSet
+    held: CaptureSet
     simulations: int
-    bounded_intervals_deg: tuple[tuple[float, float], ...] = ()
     undecided_deg: tuple[float, ...] = ()
 
 
@@ -98,7 +155,7 @@ def capture(
     axes: Sequence[str],
     progress: Callable[[float], None] | None = None,
 ) -> list[list[Capture]]:
-    """Search the bounded initial angles of each planned spacecraft on each axis.
+    """Search the initial angles that end held (and librating upright) on each axis.
 
     Parameters
     ----------
@@ -150,15 +207,20 @@ def search(
 
     Examples
     --------
-    A bounded set of two intervals, [0°, 20°] and [40°, 60°]:
+    Held on [0°, 20°] and [40°, 60°] (librating upright on the first, yaw-free on the
+    second), tumbling elsewhere:
 
     >>> import numpy as np
-    >>> inside = lambda a: ((a <= 20.0) | ((a >= 40.0) & (a <= 60.0))).astype(int)
-    >>> (c,) = search(1, lambda angles: [inside(a) for a in angles])
-    >>> c.bounded_deg <= 20.0 < c.unbounded_deg <= c.bounded_deg + RESOLUTION_DEG
+    >>> def trial(a):
+    ...     motion = np.select([a <= 20.0, (a >= 40.0) & (a <= 60.0)], [0, 1], 3)
+    ...     return outcome(motion, np.ones(a.shape, dtype=bool))
+    >>> (c,) = search(1, lambda angles: [trial(a) for a in angles])
+    >>> c.librating.up_to_deg <= 20.0 < c.librating.beyond_deg <= 20.0 + RESOLUTION_DEG
     True
-    >>> [(round(lo), round(hi)) for lo, hi in c.bounded_intervals_deg]
+    >>> [(round(lo), round(hi)) for lo, hi in c.held.intervals_deg]
     [(0, 20), (40, 60)]
+    >>> c.librating.beyond_motion, c.held.beyond_motion
+    ('tumbling', 'tumbling')
     """
     rounds = math.ceil(
         math.log(MAX_ANGLE_DEG / (SCAN_POINTS - 1) / RESOLUTION_DEG)
@@ -172,7 +234,8 @@ def search(
         # Every transition still wider than the resolution, in every search, at once.
         new: list[np.ndarray] = []
         for a, c in zip(angles, codes, strict=True):
-            edges = np.flatnonzero((c[1:] != c[:-1]) & (np.diff(a) > RESOLUTION_DEG))
+            kind = category(c)
+            edges = np.flatnonzero((kind[1:] != kind[:-1]) & (np.diff(a) > RESOLUTION_DEG))
             inner = [np.linspace(a[k], a[k + 1], POINTS_PER_ROUND + 2)[1:-1] for k in edges]
             new.append(np.concatenate(inner) if inner else np.empty(0))
         if not any(t.size for t in new):
@@ -187,31 +250,37 @@ def search(
 
 
 def _result(angles: np.ndarray, codes: np.ndarray) -> Capture:
-    bounded = codes == BOUNDED
-    # Maximal runs of bounded samples: starts where a run begins, ends where it stops.
-    padded = np.concatenate([[False], bounded, [False]])
+    kind = category(codes)
+    return Capture(
+        axis="",
+        librating=_set(angles, codes, kind == LIBRATING_UPRIGHT, kind),
+        held=_set(angles, codes, kind >= HELD, kind),
+        simulations=int(angles.size),
+        undecided_deg=tuple(float(a) for a in angles[kind == UNDECIDED]),
+    )
+
+
+def _set(angles: np.ndarray, codes: np.ndarray, inside: np.ndarray, kind: np.ndarray) -> CaptureSet:
+    # Maximal runs of samples in the set: starts where a run begins, ends where it stops.
+    padded = np.concatenate([[False], inside, [False]])
     starts = np.flatnonzero(padded[1:-1] & ~padded[:-2])
     ends = np.flatnonzero(padded[1:-1] & ~padded[2:])
     intervals = tuple(
         (float(angles[s]), float(angles[e])) for s, e in zip(starts, ends, strict=True)
     )
     first: float | None = None
-    beyond: float | None = None
-    if bounded[0]:
-        last = int(ends[0])
-        first = float(angles[last])
-        if last + 1 < angles.size and codes[last + 1] == NOT_BOUNDED:
-            beyond = float(angles[last + 1])
-    elif codes[0] == NOT_BOUNDED:
-        beyond = 0.0
-    return Capture(
-        axis="",
-        bounded_deg=first,
-        unbounded_deg=beyond,
-        simulations=int(angles.size),
-        bounded_intervals_deg=intervals,
-        undecided_deg=tuple(float(a) for a in angles[codes == UNDECIDED]),
-    )
+    after = 0  # the sample just past the first run (0 when 0° is not in the set)
+    if inside[0]:
+        first = float(angles[int(ends[0])])
+        after = int(ends[0]) + 1
+    beyond = motion = None
+    if after < angles.size and kind[after] != UNDECIDED:
+        beyond = float(angles[after])
+        code = int(codes[after])
+        motion = MOTION_NAMES[code % len(Motion)]
+        if code < len(Motion) and code != Motion.TUMBLING:  # ends about an equilibrium
+            motion += " (inverted)"
+    return CaptureSet(first, beyond, motion, intervals)
 
 
 def _outcomes(
@@ -230,8 +299,6 @@ def _outcomes(
     out = np.empty(len(runs), dtype=np.int8)
     for n_samples, members in by_samples.items():
         batch = run_batch([runs[k] for k in members], n_samples, rtol)
-        out[members] = np.where(
-            batch.undecided, UNDECIDED, np.where(batch.bounded, BOUNDED, NOT_BOUNDED)
-        )
+        out[members] = outcome(batch.motion, batch.upright)
     split = np.cumsum([len(t) for t in trials])[:-1]
     return list(np.split(out, split))

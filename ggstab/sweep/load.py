@@ -19,7 +19,8 @@
     samples_per_orbit = 100        # or sample_s
 
     [requirement]
-    min_stable_fraction = 0.95     # or all_stable = true; and/or all_bounded = true
+    min_stable_fraction = 0.95     # or all_stable = true; and/or all_bounded = true,
+    max_cone_deg = 20, min_upright_fraction = 0.99 (these need [simulation])
 """
 
 from __future__ import annotations
@@ -184,14 +185,37 @@ def load_spec(path: str | Path) -> SweepSpec:
             issues.append(
                 ConfigIssue("requirement", "give all_stable or min_stable_fraction, not both")
             )
-        if r.all_bounded and model.simulation is None:
+        gates = {
+            "all_bounded": bool(r.all_bounded),
+            "max_cone_deg": r.max_cone_deg is not None,
+            "min_upright_fraction": r.min_upright_fraction is not None,
+        }
+        if model.simulation is None:
+            issues += [
+                ConfigIssue(
+                    f"requirement.{key}",
+                    f"{key} = {_given(getattr(r, key))} needs a [simulation] table: "
+                    "without one no case is simulated",
+                )
+                for key, given in gates.items()
+                if given
+            ]
+        if r.allow_yaw_free is not None and not r.all_bounded:
             issues.append(
                 ConfigIssue(
-                    "requirement.all_bounded",
-                    "needs a [simulation] table: without one no case is simulated",
+                    "requirement.allow_yaw_free",
+                    f"allow_yaw_free = {_given(r.allow_yaw_free)} qualifies all_bounded, "
+                    "which is not set: add all_bounded = true (or remove allow_yaw_free)",
                 )
             )
-        requirement = Requirement(bool(r.all_stable), r.min_stable_fraction, bool(r.all_bounded))
+        requirement = Requirement(
+            bool(r.all_stable),
+            r.min_stable_fraction,
+            bool(r.all_bounded),
+            r.max_cone_deg,
+            r.min_upright_fraction,
+            r.allow_yaw_free is not False,
+        )
     if issues:
         raise ConfigError(source, issues)
     spec = SweepSpec(
@@ -311,6 +335,11 @@ def _step_issues(settings: SimulationSettings, omega: float | None) -> list[Conf
             "use fewer orbits or a looser rtol",
         )
     ]
+
+
+def _given(value: bool | float) -> str:
+    """Return a requirement's value as written in TOML (``true``, ``15``)."""
+    return ("true" if value else "false") if isinstance(value, bool) else number(value)
 
 
 def _triple(values: list[float]) -> tuple[float, float, float]:

@@ -109,7 +109,26 @@ class RequirementModel(_Strict):
         None, description="At least this fraction of the cases must be stable"
     )
     all_bounded: bool | None = Field(
-        None, description="Every simulated case must stay bounded (needs [simulation])"
+        None,
+        description="Every case must be simulated and hold its attitude: end librating "
+        "(or yaw-free, unless allow_yaw_free = false) about the equilibrium it started at "
+        "(needs [simulation])",
+    )
+    allow_yaw_free: bool | None = Field(
+        None,
+        description="With all_bounded: whether a yaw-free case (the vertical axis held, "
+        "the body turning about it) holds its attitude; default true",
+    )
+    max_cone_deg: Annotated[float, Field(ge=0.0, le=180.0, allow_inf_nan=False)] | None = Field(
+        None,
+        description="Every case must be simulated and its axis on the local vertical stay "
+        "within this cone of it over the whole run (needs [simulation])",
+    )
+    min_upright_fraction: Annotated[float, Field(ge=0.0, le=1.0)] | None = Field(
+        None,
+        description="At least this fraction of the cases must end upright: simulated, held "
+        "or settled about an equilibrium with the starting vertical axis on the zenith side "
+        "(Monte Carlo: the lower 95 % bound; needs [simulation])",
     )
 
 

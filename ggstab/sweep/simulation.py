@@ -26,19 +26,33 @@ import numpy as np
 
 from ggstab.assess.cases import Assessment, CaseBatch
 from ggstab.core.gyrostat.verdict import ring_rate_over_omega
+from ggstab.core.motion.pointing import MOTION_NAMES, Motion, equilibrium_name
 from ggstab.sweep.evaluate import evaluate_chunk, parameter_si
 from ggstab.sweep.spec import SweepSpec
 
 #: The angle columns, in the order of the batch's (yaw, pitch, roll).
 ANGLE_COLUMNS = ("sim_max_yaw_deg", "sim_max_pitch_deg", "sim_max_roll_deg")
+#: The pointing columns (degrees), each from the batch's field of the same name in rad.
+POINTING_COLUMNS = {
+    "sim_max_cone_deg": "max_cone_rad",
+    "sim_rms_cone_deg": "rms_cone_rad",
+    "sim_max_normal_deg": "max_normal_rad",
+    "sim_max_rotation_deg": "max_rotation_rad",
+}
 #: Every column a simulated sweep adds to its rows, in order.
 COLUMNS = (
-    "sim_bounded",
+    "sim_motion",
+    "sim_equilibrium",
+    "sim_upright",
+    *POINTING_COLUMNS,
+    "sim_capture_orbits",
     "sim_agrees_with_linear",
     *ANGLE_COLUMNS,
-    "sim_max_rotation_deg",
     "sim_jacobi_relative_drift",
 )
+#: The columns of text (motion class, equilibrium name) and of flags.
+TEXT_COLUMNS = ("sim_motion", "sim_equilibrium")
+FLAG_COLUMNS = ("sim_upright", "sim_agrees_with_linear")
 
 
 def simulate_chunk(
@@ -68,14 +82,22 @@ def simulate_chunk(
     Returns
     -------
     dict of ndarray
-        :data:`COLUMNS`. ``sim_bounded`` and ``sim_agrees_with_linear`` are masked
-        boolean arrays: masked (an empty cell) for a case that is not a body, and
-        ``sim_agrees_with_linear`` also where linear theory is critical and so makes
-        no prediction, and both where the integrator stopped on the case's step budget
-        (:mod:`ggstab.simulate.budget`) before the motion left its limit: a resource
-        limit, not a verdict. The angles (largest |yaw|, |pitch|, |roll| and rotation from
-        the equilibrium over the run, degrees) and the Jacobi drift are NaN where
-        not simulated (and NaN too where the integrator gave no trajectory).
+        :data:`COLUMNS`, with an empty cell (masked, or NaN for numbers) for a case
+        not simulated (not a body, or a start ``simulate`` refuses). ``sim_motion`` is
+        the motion class (:data:`~ggstab.core.motion.pointing.MOTION_NAMES`);
+        ``sim_equilibrium`` (its name) and ``sim_upright`` say what it ends about, and
+        are empty for a motion that ends about none (``tumbling``, ``undecided``: the
+        integrator stopped on its step budget, :mod:`ggstab.simulate.budget`, a
+        resource limit, not a verdict). The pointing columns are the largest (and RMS)
+        cone of the axis on the local vertical, the largest angle of the axis on the
+        orbit normal and the largest rotation about the vertical over the run, from
+        the starting equilibrium, degrees; ``sim_capture_orbits`` the orbits until it
+        was held for good about the equilibrium it ends about (0 when it never left,
+        NaN for ``tumbling`` and ``undecided``). ``sim_agrees_with_linear`` is a
+        diagnostic (the run stayed within twice the linear envelope exactly where
+        linear theory says stable), empty where linear theory is critical or the case
+        undecided. The Euler angles (largest |yaw|, |pitch|, |roll|) and the Jacobi
+        drift are NaN where not simulated or without a trajectory.
     """
     # Imported here: a sweep without [simulation] never loads the integrator.
     from ggstab.simulate.batch import agrees_with_linear, sample_times, simulate_batch
@@ -89,9 +111,10 @@ def simulate_chunk(
     valid = np.asarray(cols["valid"], dtype=bool)
     n = valid.size
     out: dict[str, np.ndarray] = {
-        "sim_bounded": _unknown(n),
-        "sim_agrees_with_linear": _unknown(n),
-        **{name: np.full(n, np.nan) for name in COLUMNS[2:]},
+        name: _unknown(n, "U" if name in TEXT_COLUMNS else bool)
+        if name in (*TEXT_COLUMNS, *FLAG_COLUMNS)
+        else np.full(n, np.nan)
+        for name in COLUMNS
     }
     run = np.flatnonzero(valid)
     angles = _start(spec, values, "angles", sim.settings.angles_rad, run)
@@ -125,25 +148,48 @@ def simulate_chunk(
         **inputs.batch_arguments(),
         max_steps=budget,
     )
-    bounded = np.asarray(result.bounded, dtype=bool)
-    # A case stopped on its step budget has no verdict: its cells stay empty.
-    decided = ~np.asarray(result.undecided, dtype=bool)
-    out["sim_bounded"][run[decided]] = bounded[decided]
+    motion = np.asarray(result.motion, dtype=np.intp)
+    decided = motion != Motion.UNDECIDED
+    ends = decided & (motion != Motion.TUMBLING)  # about an equilibrium
+    out["sim_motion"] = _text(out["sim_motion"], run, np.asarray(MOTION_NAMES)[motion])
+    names = np.asarray([equilibrium_name(int(k)) for k in result.equilibrium], dtype=str)
+    out["sim_equilibrium"] = _text(out["sim_equilibrium"], run[ends], names[ends])
+    out["sim_upright"][run[ends]] = np.asarray(result.upright, dtype=bool)[ends]
     agrees, predicted = agrees_with_linear(
-        bounded, inputs.linear_stable, inputs.critical, result.envelope_rad
+        np.asarray(result.bounded, dtype=bool),
+        inputs.linear_stable,
+        inputs.critical,
+        result.envelope_rad,
     )
     out["sim_agrees_with_linear"][run[predicted & decided]] = agrees[predicted & decided]
     with np.errstate(invalid="ignore"):
+        for name, field in POINTING_COLUMNS.items():
+            out[name][run] = np.degrees(getattr(result, field))
+        out["sim_capture_orbits"][run] = np.asarray(result.capture_tau) / (2.0 * np.pi)
         for k, name in enumerate(ANGLE_COLUMNS):
             out[name][run] = np.degrees(result.max_abs_rad[k])
-        out["sim_max_rotation_deg"][run] = np.degrees(np.max(result.rotation_rad, axis=0))
     out["sim_jacobi_relative_drift"][run] = result.jacobi_relative_drift
     return out
 
 
-def _unknown(n: int) -> np.ndarray:
-    """Return n booleans with no value yet (masked: empty cells until set)."""
-    return np.ma.MaskedArray(np.zeros(n, dtype=bool), mask=np.ones(n, dtype=bool))
+def _text(column: np.ndarray, at: np.ndarray, text: np.ndarray) -> np.ndarray:
+    """Return a masked text column with ``text`` set (unmasked) at rows ``at``.
+
+    Built anew: a masked array of strings keeps its first item size, so a longer
+    name written into it would be cut.
+    """
+    data = np.asarray(np.ma.getdata(column), dtype=str)
+    width = max(data.dtype.itemsize, np.asarray(text, dtype=str).dtype.itemsize) // 4
+    data = data.astype(f"<U{max(width, 1)}")
+    data[at] = text
+    mask = np.ma.getmaskarray(column).copy()
+    mask[at] = False
+    return np.ma.MaskedArray(data, mask=mask)
+
+
+def _unknown(n: int, dtype: type | str = bool) -> np.ndarray:
+    """Return n flags (or strings) with no value yet (masked: empty cells until set)."""
+    return np.ma.MaskedArray(np.zeros(n, dtype=dtype), mask=np.ones(n, dtype=bool))
 
 
 def _start(

@@ -145,20 +145,56 @@ class Parameter:
 
 @dataclass(frozen=True)
 class Requirement:
-    """All stable or a minimum stable fraction, and/or every case bounded when simulated.
+    """What a sweep must meet: a linear part and gates on the simulated motion.
 
-    The linear part (``all_stable``, ``min_stable_fraction``) and ``all_bounded`` are
-    independent gates: when both are set, both must hold.
+    The linear part (``all_stable``, ``min_stable_fraction``) and each simulation gate
+    (``all_bounded``, ``max_cone_deg``, ``min_upright_fraction``; they need a
+    ``[simulation]``) are independent: every one set must hold.
+
+    Attributes
+    ----------
+    all_stable : bool
+        Every case linearly stable.
+    min_stable_fraction : float or None
+        At least this fraction stable.
+    all_bounded : bool
+        Every case simulated and holding its attitude: its motion ``librating``, or
+        ``yaw-free`` when ``allow_yaw_free``.
+    max_cone_deg : float or None
+        Every case simulated with its largest cone angle (the axis on the local
+        vertical from the local vertical) at most this, in degrees.
+    min_upright_fraction : float or None
+        At least this fraction of the cases ending upright.
+    allow_yaw_free : bool
+        Whether ``yaw-free`` holds the attitude for ``all_bounded`` (default True: the
+        vertical axis, a boom's pointing, is held).
     """
 
     all_stable: bool = False
     min_stable_fraction: float | None = None
     all_bounded: bool = False
+    max_cone_deg: float | None = None
+    min_upright_fraction: float | None = None
+    allow_yaw_free: bool = True
+
+    @property
+    def linear(self) -> bool:
+        """Whether a linear requirement is set."""
+        return self.all_stable or self.min_stable_fraction is not None
+
+    @property
+    def simulated(self) -> bool:
+        """Whether a gate on the simulated motion is set."""
+        return (
+            self.all_bounded
+            or self.max_cone_deg is not None
+            or self.min_upright_fraction is not None
+        )
 
     @property
     def active(self) -> bool:
         """Whether anything is required."""
-        return self.all_stable or self.min_stable_fraction is not None or self.all_bounded
+        return self.linear or self.simulated
 
     def describe(self) -> str:
         """Return the requirement in words."""
@@ -168,7 +204,12 @@ class Requirement:
         elif self.min_stable_fraction is not None:
             parts.append(f"stable fraction >= {self.min_stable_fraction:g}")
         if self.all_bounded:
-            parts.append("every case bounded")
+            held = "librating or yaw-free" if self.allow_yaw_free else "librating"
+            parts.append(f"every case held ({held})")
+        if self.max_cone_deg is not None:
+            parts.append(f"cone <= {self.max_cone_deg:g}°")
+        if self.min_upright_fraction is not None:
+            parts.append(f"upright fraction >= {self.min_upright_fraction:g}")
         return " and ".join(parts) or "none set"
 
 

@@ -1,10 +1,14 @@
 """Streaming summary of a sweep: counts, stable fraction, worst case, crossings.
 
-Memory is bounded by the chunk: each chunk is folded into the counts, the worst
-case so far and, for one-dimensional sweeps, the list of boundary crossings
-(found between consecutive cases and then located by bisection on the parameter).
-A simulated sweep also counts bounded cases and disagreements with linear theory,
-and keeps the largest angles and the case that rotated furthest.
+Memory is bounded by the chunk (but for a simulated sweep's capture times): each
+chunk is folded into the counts, the worst case so far and, for one-dimensional
+sweeps, the list of boundary crossings (found between consecutive cases and then
+located by bisection on the parameter).
+A simulated sweep also counts the cases of each motion class, those ending upright
+and inverted, and disagreements with linear theory; keeps the largest angles, the case
+whose axis on the local vertical strayed furthest, and the capture times (one float
+per simulated case that captured: 8 bytes each, so a simulated sweep's summary grows
+with its simulated cases, which cost far more in integration than in memory).
 """
 
 from __future__ import annotations
@@ -16,10 +20,11 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from ggstab.core.gyrostat.verdict import Stability
+from ggstab.core.motion.pointing import MOTION_NAMES, Motion
 from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.numerics.proportion import wilson_interval
 from ggstab.sweep.evaluate import eccentric, gyrostat
-from ggstab.sweep.simulation import ANGLE_COLUMNS
+from ggstab.sweep.simulation import ANGLE_COLUMNS, POINTING_COLUMNS
 from ggstab.sweep.spec import SweepSpec
 
 #: Bisection steps when locating a crossing (the interval shrinks by 2**-60).
@@ -49,12 +54,12 @@ class WorstCase:
 
 @dataclass(frozen=True)
 class LargestMotion:
-    """The simulated case that rotated furthest from the equilibrium so far."""
+    """The simulated case whose axis on the local vertical strayed furthest so far."""
 
     case: int
     values: dict[str, float]
-    rotation_deg: float
-    bounded: bool
+    cone_deg: float
+    motion: str
 
 
 @dataclass(frozen=True)
@@ -115,15 +120,25 @@ class Summary:
     first_code: int | None = None
     _prev_code: int | None = None
     _worst_badness: float = -math.inf
-    #: Simulated sweeps: cases simulated, bounded, with a linear prediction (not
-    #: critical), and those that disagree with it.
+    #: Simulated sweeps: cases simulated, per motion class (indexed by
+    #: :class:`~ggstab.core.motion.pointing.Motion`), ending upright and inverted
+    #: (about an equilibrium, the starting vertical axis on the zenith or nadir side),
+    #: with a linear prediction (not critical), and those that disagree with it.
     simulated: int = 0
-    bounded: int = 0
+    motion_counts: np.ndarray = field(
+        default_factory=lambda: np.zeros(len(MOTION_NAMES), dtype=np.int64)
+    )
+    upright: int = 0
+    inverted: int = 0
     compared: int = 0
     disagreements: int = 0
-    #: Largest of each angle column (yaw, pitch, roll, rotation; degrees) so far.
+    #: Cases whose largest cone is within ``requirement.max_cone_deg`` (when set).
+    cone_within: int = 0
+    #: Largest of each angle column (degrees) so far.
     max_deg: dict[str, float] = field(default_factory=dict)
     largest: LargestMotion | None = None
+    #: Orbits to capture of each case that captured, per chunk in case order.
+    captures: list[np.ndarray] = field(default_factory=list)
 
     @property
     def gyrostat(self) -> bool:
@@ -209,15 +224,19 @@ class Summary:
         ):
             self._worst_badness, self.worst = later._worst_badness, later.worst
         self.simulated += later.simulated
-        self.bounded += later.bounded
+        self.motion_counts = self.motion_counts + later.motion_counts
+        self.upright += later.upright
+        self.inverted += later.inverted
         self.compared += later.compared
         self.disagreements += later.disagreements
+        self.cone_within += later.cone_within
         for name, deg in later.max_deg.items():
             self.max_deg[name] = max(self.max_deg.get(name, -math.inf), deg)
         if later.largest is not None and (
-            self.largest is None or later.largest.rotation_deg > self.largest.rotation_deg
+            self.largest is None or later.largest.cone_deg > self.largest.cone_deg
         ):
             self.largest = later.largest
+        self.captures += later.captures
         if later.first is None:  # not one-dimensional: no crossings to join
             return
         if self.first is None:
@@ -232,28 +251,40 @@ class Summary:
     def _add_simulated(
         self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
     ) -> None:
-        bounded = cols["sim_bounded"]
+        motion = cols["sim_motion"]
+        simulated = ~np.ma.getmaskarray(motion)
+        self.simulated += int(np.count_nonzero(simulated))
+        codes = np.searchsorted(_SORTED_NAMES, np.ma.getdata(motion)[simulated])
+        self.motion_counts += np.bincount(_NAME_CODES[codes], minlength=len(MOTION_NAMES))
+        upright = cols["sim_upright"]
+        self.upright += int(np.count_nonzero(np.ma.filled(upright, False)))
+        self.inverted += int(np.count_nonzero(~np.ma.filled(upright, True)))
         agrees = cols["sim_agrees_with_linear"]
-        self.simulated += int(np.count_nonzero(~np.ma.getmaskarray(bounded)))
-        self.bounded += int(np.count_nonzero(np.ma.filled(bounded, False)))
         self.compared += int(np.count_nonzero(~np.ma.getmaskarray(agrees)))
         self.disagreements += int(np.count_nonzero(~np.ma.filled(agrees, True)))
-        for name in (*ANGLE_COLUMNS, "sim_max_rotation_deg"):
+        for name in (*POINTING_COLUMNS, *ANGLE_COLUMNS):
             col = cols[name]
             finite = col[np.isfinite(col)]
             if finite.size:
                 self.max_deg[name] = max(self.max_deg.get(name, -math.inf), float(finite.max()))
-        rotation = cols["sim_max_rotation_deg"]
-        rotation = np.where(np.isfinite(rotation), rotation, -np.inf)
-        if rotation.size and np.isfinite(rotation).any():
-            i = int(np.argmax(rotation))  # the first of equals: chunking cannot change it
-            if self.largest is None or rotation[i] > self.largest.rotation_deg:
+        cone = cols["sim_max_cone_deg"]
+        decided = simulated & (np.ma.getdata(motion) != MOTION_NAMES[Motion.UNDECIDED])
+        limit = self.spec.requirement.max_cone_deg
+        if limit is not None:
+            with np.errstate(invalid="ignore"):
+                self.cone_within += int(np.count_nonzero(decided & (cone <= limit)))
+        cone = np.where(np.isfinite(cone), cone, -np.inf)
+        if cone.size and np.isfinite(cone).any():
+            i = int(np.argmax(cone))  # the first of equals: chunking cannot change it
+            if self.largest is None or cone[i] > self.largest.cone_deg:
                 self.largest = LargestMotion(
                     start + i,
                     {k: float(v[i]) for k, v in values.items()},
-                    float(rotation[i]),
-                    bool(bounded[i]),
+                    float(cone[i]),
+                    str(motion[i]),
                 )
+        capture = np.asarray(cols["sim_capture_orbits"], dtype=np.float64)
+        self.captures.append(capture[np.isfinite(capture)])
 
     def locate(
         self,
@@ -306,9 +337,16 @@ class Summary:
         return self.stable / self.n if self.n else 0.0
 
     @property
-    def bounded_fraction(self) -> float:
-        """Bounded cases over all cases (invalid ones, never simulated, count as not bounded)."""
-        return self.bounded / self.n if self.n else 0.0
+    def held(self) -> int:
+        """Cases that held their attitude: librating, and yaw-free unless not allowed."""
+        count = int(self.motion_counts[Motion.LIBRATING])
+        if self.spec.requirement.allow_yaw_free:
+            count += int(self.motion_counts[Motion.YAW_FREE])
+        return count
+
+    def capture_orbits(self) -> np.ndarray:
+        """Return the orbits to capture of every case that captured, in case order."""
+        return np.concatenate(self.captures) if self.captures else np.empty(0)
 
     def stable_intervals(self) -> list[StableInterval]:
         """Intervals of the abscissa over which a one-dimensional sweep is stable.
@@ -353,28 +391,64 @@ class Summary:
 
         ``min_stable_fraction`` is judged on the stable fraction for grid and zip
         sweeps, and on the lower end of its 95 % Wilson interval for Monte Carlo,
-        so a small sample cannot pass by luck. With ``all_bounded`` too, both must hold.
+        so a small sample cannot pass by luck; ``min_upright_fraction`` likewise. Every
+        part set (the linear one, ``all_bounded``, ``max_cone_deg``,
+        ``min_upright_fraction``) must hold.
         """
-        bounded = self.bounded_met()
         if self.spec.requirement.all_stable:
             linear: bool | None = self.stable == self.n  # counted exactly, not as a fraction
         else:
             _, value, threshold = self.judged()
             linear = None if value is None or threshold is None else value >= threshold
-        if bounded is None or linear is None:
-            return linear if bounded is None else bounded
-        return linear and bounded
+        parts = [linear, self.bounded_met(), self.cone_met(), self.upright_met()]
+        judged = [p for p in parts if p is not None]
+        return all(judged) if judged else None
 
     def bounded_met(self) -> bool | None:
-        """Whether every case was simulated and bounded (None unless ``all_bounded``)."""
+        """Whether every case was simulated and held (None unless ``all_bounded``).
+
+        Held: ``librating``, or ``yaw-free`` unless ``allow_yaw_free`` is false; a case
+        not simulated, flipped, tumbling or undecided fails.
+        """
         if not self.spec.requirement.all_bounded:
             return None
-        return self.bounded == self.n  # counted exactly: one tumbling case fails
+        return self.held == self.n  # counted exactly: one tumbling case fails
+
+    def cone_met(self) -> bool | None:
+        """Whether every case was simulated with its largest cone at most ``max_cone_deg``.
+
+        None unless ``max_cone_deg`` is set. Equal to the limit passes; a case not
+        simulated or undecided fails (its cone over the run is not known).
+        """
+        if self.spec.requirement.max_cone_deg is None:
+            return None
+        return self.cone_within == self.n
+
+    def upright_met(self) -> bool | None:
+        """Whether the upright fraction meets ``min_upright_fraction`` (None unless set)."""
+        _, value, threshold = self.upright_judged()
+        return None if value is None or threshold is None else value >= threshold
+
+    def upright_judged(self) -> tuple[str | None, float | None, float | None]:
+        """Return what ``min_upright_fraction`` is judged on, its value, and the threshold.
+
+        Cases ending upright over all cases (one not simulated counts as not upright);
+        for Monte Carlo, the lower end of its 95 % Wilson interval. ``(None, None,
+        None)`` without the requirement.
+        """
+        minimum = self.spec.requirement.min_upright_fraction
+        if minimum is None:
+            return None, None, None
+        if self.spec.mode == "monte-carlo":
+            lower = wilson_interval(self.upright, self.n)[0]
+            return "upright_fraction_ci95_lower", lower, minimum
+        return "upright_fraction", self.upright / self.n if self.n else 0.0, minimum
 
     def judged(self) -> tuple[str | None, float | None, float | None]:
         """Return what the linear requirement is judged on, its value, and the threshold.
 
-        ``(None, None, None)`` without one (``all_bounded`` is :meth:`bounded_met`).
+        ``(None, None, None)`` without one (the simulation's gates are
+        :meth:`bounded_met`, :meth:`cone_met` and :meth:`upright_met`).
         """
         r = self.spec.requirement
         if r.all_stable:
@@ -386,6 +460,10 @@ class Summary:
             return "stable_fraction_ci95_lower", lower, r.min_stable_fraction
         return "stable_fraction", self.stable_fraction, r.min_stable_fraction
 
+
+#: Motion names sorted, and the code of each (to count a text column without a loop).
+_SORTED_NAMES = np.sort(np.asarray(MOTION_NAMES))
+_NAME_CODES = np.asarray([MOTION_NAMES.index(str(n)) for n in _SORTED_NAMES], dtype=np.intp)
 
 #: The fields :meth:`Summary.merge` combines.
 _MERGED = frozenset(
@@ -404,11 +482,15 @@ _MERGED = frozenset(
         "first_code",
         "_prev_code",
         "simulated",
-        "bounded",
+        "motion_counts",
+        "upright",
+        "inverted",
         "compared",
         "disagreements",
+        "cone_within",
         "max_deg",
         "largest",
+        "captures",
     }
 )
 

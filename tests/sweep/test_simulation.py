@@ -166,8 +166,8 @@ rates_deg_s = [0.0, 0.5, 0.0]
     [
         (
             "[requirement]\nall_bounded = true\n",
-            "requirement.all_bounded: needs a [simulation] table: without one no case is "
-            "simulated",
+            "requirement.all_bounded: all_bounded = true needs a [simulation] table: without "
+            "one no case is simulated",
         ),
         (
             "[simulation]\norbits = 0.01\nsamples_per_orbit = 20\n",

@@ -305,6 +305,9 @@ _REQUIREMENT_KEYS = (
     ("requirement", "min_stable_fraction"),
     ("requirement", "all_stable"),
     ("requirement", "all_bounded"),
+    ("requirement", "max_cone_deg"),
+    ("requirement", "min_upright_fraction"),
+    ("requirement", "allow_yaw_free"),
     ("requirement",),
     ("sweep",),
 )
@@ -334,10 +337,12 @@ def sweep_annotations(record: Record, lines: KeyLines, *, workspace: str | None 
     req = record["requirement"]
     name = f"{record['name']} ({record['source']})"
     if req["met"] is False:
-        judged = req["judged_value"]
+        failed = next((g for g in req.get("gates", ()) if g["met"] is False), None)
+        judged = None if failed is None else failed["judged_value"]
         detail = (
-            f"{req['judged_on'].replace('_', ' ')} {judged:.4g}, required {req['threshold']:g}"
-            if judged is not None and req["threshold"] is not None
+            f"{failed['judged_on'].replace('_', ' ')} {judged:.4g}, required "
+            f"{failed['threshold']:g}"
+            if failed is not None and judged is not None
             else "see the log"
         )
         out.append(
@@ -345,7 +350,10 @@ def sweep_annotations(record: Record, lines: KeyLines, *, workspace: str | None 
                 "error",
                 f"{name}: requirement {req['description']} not met ({detail})",
                 file=file,
-                line=lines.first(_REQUIREMENT_KEYS),
+                line=lines.first(
+                    ((("requirement", failed["key"]),) if failed is not None else ())
+                    + _REQUIREMENT_KEYS
+                ),
                 title=f"{TITLE}: sweep requirement not met",
             )
         )

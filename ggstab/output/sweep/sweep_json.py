@@ -11,13 +11,16 @@ import json
 import math
 from typing import Any
 
+import numpy as np
+
 from ggstab.config.baseline import SWEEP_SCHEMA as SCHEMA
 from ggstab.core.gyrostat.verdict import Stability
+from ggstab.core.motion.pointing import MOTION_NAMES
 from ggstab.core.rigid.regions import region_info
 from ggstab.numerics.proportion import wilson_interval
 from ggstab.output.io.text import json_text
 from ggstab.sweep.provenance import Provenance
-from ggstab.sweep.simulation import ANGLE_COLUMNS
+from ggstab.sweep.simulation import ANGLE_COLUMNS, POINTING_COLUMNS
 from ggstab.sweep.spec import Distribution, Parameter, SweepSimulation
 from ggstab.sweep.summary import Summary
 
@@ -49,6 +52,53 @@ def _parameter(p: Parameter) -> dict[str, Any]:
     return entry
 
 
+def _gates(summary: Summary) -> list[dict[str, Any]]:
+    """Return each part of the requirement that is set, judged: what, value, threshold, met."""
+    r = summary.spec.requirement
+    gates: list[dict[str, Any]] = []
+    judged_on, value, threshold = summary.judged()
+    if judged_on is not None and value is not None and threshold is not None:
+        if r.all_stable:  # counted exactly, as the summary judges it
+            key, met = "all_stable", summary.stable == summary.n
+        else:
+            key, met = "min_stable_fraction", value >= threshold
+        gates.append(_gate(key, met, judged_on, value, threshold))
+    if r.all_bounded:
+        judged = "held_cases" if r.allow_yaw_free else "librating_cases"
+        gates.append(_gate("all_bounded", summary.bounded_met(), judged, summary.held, summary.n))
+    if r.max_cone_deg is not None:
+        gates.append(
+            _gate(
+                "max_cone_deg",
+                summary.cone_met(),
+                "max_cone_deg",
+                summary.max_deg.get("sim_max_cone_deg"),
+                r.max_cone_deg,
+                cases_within=summary.cone_within,
+                cases=summary.n,
+            )
+        )
+    judged_on, value, threshold = summary.upright_judged()
+    if judged_on is not None and threshold is not None:
+        gates.append(
+            _gate("min_upright_fraction", summary.upright_met(), judged_on, value, threshold)
+        )
+    return gates
+
+
+def _gate(
+    key: str, met: bool | None, judged_on: str, value: float | None, threshold: float, **more: Any
+) -> dict[str, Any]:
+    return {
+        "key": key,
+        "met": met,
+        "judged_on": judged_on,
+        "judged_value": value,
+        "threshold": threshold,
+        **more,
+    }
+
+
 def _requirement(summary: Summary) -> dict[str, Any]:
     judged_on, judged_value, threshold = summary.judged()
     return {
@@ -58,6 +108,10 @@ def _requirement(summary: Summary) -> dict[str, Any]:
         "judged_on": judged_on,
         "judged_value": judged_value,
         "bounded_met": summary.bounded_met(),
+        "cone_met": summary.cone_met(),
+        "upright_met": summary.upright_met(),
+        "allow_yaw_free": summary.spec.requirement.allow_yaw_free,
+        "gates": _gates(summary),
     }
 
 
@@ -74,32 +128,62 @@ def _settings(sim: SweepSimulation) -> dict[str, Any]:
     }
 
 
+def _share(count: int, n: int) -> dict[str, Any]:
+    """Return a count with its fraction of ``n`` cases and that fraction's 95 % interval."""
+    return {
+        "cases": count,
+        "fraction": count / n if n else 0.0,
+        "ci95": list(wilson_interval(count, n)),
+    }
+
+
+def _capture(summary: Summary) -> dict[str, Any]:
+    orbits = summary.capture_orbits()
+    if not orbits.size:
+        return {"captured_cases": 0, "median_orbits": None, "p90_orbits": None, "max_orbits": None}
+    median, p90 = np.percentile(orbits, [50.0, 90.0])
+    return {
+        "captured_cases": int(orbits.size),
+        "median_orbits": float(median),
+        "p90_orbits": float(p90),
+        "max_orbits": float(orbits.max()),
+    }
+
+
 def _simulation(summary: Summary) -> dict[str, Any] | None:
     sim = summary.spec.simulation
     if sim is None:
         return None
     largest = summary.largest
+    n = summary.n
     return {
         "settings": _settings(sim),
         "simulated_cases": summary.simulated,
         # Valid cases whose start is not a libration (as simulate refuses them).
         "not_simulated_cases": summary.valid - summary.simulated,
-        "bounded_cases": summary.bounded,
-        "bounded_fraction": summary.bounded_fraction,
+        "motion": {
+            name: _share(int(count), n)
+            for name, count in zip(MOTION_NAMES, summary.motion_counts, strict=True)
+        },
+        "upright": _share(summary.upright, n),
+        "inverted": _share(summary.inverted, n),
+        "held_cases": summary.held,
+        "capture": _capture(summary),
         "compared_cases": summary.compared,
         "disagreements": summary.disagreements,
         "max_angles_deg": {
             name.removeprefix("sim_max_").removesuffix("_deg"): summary.max_deg.get(name)
-            for name in (*ANGLE_COLUMNS, "sim_max_rotation_deg")
+            for name in (*POINTING_COLUMNS, *ANGLE_COLUMNS)
+            if name.startswith("sim_max_")
         },
-        "largest_rotation_case": (
+        "largest_cone_case": (
             None
             if largest is None
             else {
                 "case": largest.case,
                 "values": dict(largest.values),
-                "rotation_deg": largest.rotation_deg,
-                "bounded": largest.bounded,
+                "cone_deg": largest.cone_deg,
+                "motion": largest.motion,
             }
         ),
     }
@@ -150,8 +234,11 @@ def summary_record(summary: Summary, provenance: Provenance | None = None) -> di
         ``stability_counts`` (cases per damped verdict with a wheel or a damping, else
         None), ``crossings_of`` (``region``, or ``stability`` with a wheel or a damping: what
         the crossings' ``from`` and ``to`` and the intervals name), ``crossings``,
-        ``stable_intervals``, ``simulation`` (None without a
-        ``[simulation]`` table) and ``requirement``; no NaN or infinity.
+        ``stable_intervals``, ``simulation`` (None without a ``[simulation]`` table:
+        ``motion`` with each class's ``cases``, ``fraction`` of all cases and its
+        Wilson ``ci95``, the same for ``upright`` and ``inverted``, ``held_cases``,
+        ``capture`` with the median and 90th percentile of the orbits to capture) and
+        ``requirement`` (with ``gates``: each part set, judged); no NaN or infinity.
     """
     spec = summary.spec
     mc = spec.mode == "monte-carlo"

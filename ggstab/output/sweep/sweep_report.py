@@ -33,6 +33,19 @@ def _deg(x: float | None) -> str:
     return "—" if x is None else f"{x:.4g}°"
 
 
+def _share(share: dict[str, Any]) -> str:
+    """Return a count as "n (p %, 95 % interval a–b %)"."""
+    lo, hi = share["ci95"]
+    return (
+        f"{share['cases']} ({100 * share['fraction']:.2f} %, 95 % interval "
+        f"{100 * lo:.2f}–{100 * hi:.2f} %)"
+    )
+
+
+def _orbits(x: float) -> str:
+    return f"{x:.3g} orbit" + ("" if x == 1 else "s")
+
+
 def _simulation_lines(s: dict[str, Any]) -> list[str]:
     sim = s.get("simulation")
     if sim is None:
@@ -43,28 +56,66 @@ def _simulation_lines(s: dict[str, Any]) -> list[str]:
         if st["samples_per_orbit"] is not None
         else f"a sample every {_g(st['sample_s'])} s"
     )
-    share = 100 * sim["bounded_fraction"]
     orbits = f"{_g(st['orbits'])} orbit{'' if st['orbits'] == 1 else 's'}"
+    motion = sim["motion"]
+    classes = ", ".join(f"{name} {m['cases']}" for name, m in motion.items() if m["cases"])
     lines = [
-        f"simulated: {_plural(sim['simulated_cases'], 'case')} over {orbits} "
-        f"({every}); bounded: {sim['bounded_cases']} ({share:.2f} % of all cases); "
-        f"{sim['disagreements']} of {sim['compared_cases']} disagree with linear theory"
+        f"simulated: {_plural(sim['simulated_cases'], 'case')} over {orbits} ({every})"
+        + (f": {classes}" if classes else "")
+        + f"; {sim['disagreements']} of {sim['compared_cases']} disagree with linear theory"
     ]
     skipped = sim.get("not_simulated_cases")
     if skipped:
         lines.append(
-            f"not simulated: {_plural(skipped, 'valid case')} whose start is not a libration "
-            "(90° or more from the equilibrium, or a rate or wheel nutation above 100 Ω)"
+            f"not simulated: {_plural(skipped, 'valid case')} whose start simulate refuses "
+            "(a rate, wheel nutation or ring relaxation above its limit)"
         )
-    m, largest = sim["max_angles_deg"], sim["largest_rotation_case"]
-    if largest is not None:
-        verdict = "bounded" if largest["bounded"] else "tumbling"
+    if sim["simulated_cases"]:
         lines.append(
-            f"largest angles: yaw {_deg(m['yaw'])}, pitch {_deg(m['pitch'])}, roll "
-            f"{_deg(m['roll'])}; rotation {_deg(m['rotation'])} (case #{largest['case']}, "
-            f"{verdict})"
+            f"ending upright: {_share(sim['upright'])}; inverted: {_share(sim['inverted'])}"
+        )
+    cap = sim["capture"]
+    if cap["captured_cases"]:
+        lines.append(
+            f"time to capture: median {_orbits(cap['median_orbits'])}, 90th percentile "
+            f"{_orbits(cap['p90_orbits'])}, longest {_orbits(cap['max_orbits'])} (over "
+            f"{_plural(cap['captured_cases'], 'case')} held or settled)"
+        )
+    m, largest = sim["max_angles_deg"], sim["largest_cone_case"]
+    if largest is not None:
+        lines.append(
+            f"largest cone {_deg(m['cone'])} (case #{largest['case']}, {largest['motion']}); "
+            f"orbit-normal axis {_deg(m['normal'])}, rotation about the vertical "
+            f"{_deg(m['rotation'])}; yaw {_deg(m['yaw'])}, pitch {_deg(m['pitch'])}, roll "
+            f"{_deg(m['roll'])}"
         )
     return lines
+
+
+def _gate_line(s: dict[str, Any], gate: dict[str, Any]) -> str:
+    """Return one line saying how a part of the requirement was judged."""
+    key, value, threshold = gate["key"], gate["judged_value"], gate["threshold"]
+    if key == "all_bounded":
+        held = "librating or yaw-free" if s["requirement"]["allow_yaw_free"] else "librating"
+        return f"held ({held}): {value} of {_plural(threshold, 'case')}"
+    if key == "max_cone_deg":
+        beyond = gate["cases"] - gate["cases_within"]
+        return (
+            f"cone: {beyond} of {_plural(gate['cases'], 'case')} beyond {threshold:g}° or not "
+            f"simulated (largest {_deg(value)})"
+        )
+    if key == "min_upright_fraction":
+        lower = " (the lower 95 % bound)" if gate["judged_on"].endswith("ci95_lower") else ""
+        return f"upright fraction{lower} {100 * value:.2f} %, required {100 * threshold:g} %"
+    return _lines(s)[1]  # the linear part: the stable line
+
+
+def failure_line(s: dict[str, Any]) -> str | None:
+    """Return the line of the first part of the requirement not met (None if all are)."""
+    for gate in s["requirement"].get("gates", ()):
+        if gate["met"] is False:
+            return _gate_line(s, gate)
+    return None
 
 
 def _lines(s: dict[str, Any], esc: Callable[[object], str] = str) -> list[str]:
@@ -102,8 +153,17 @@ def _lines(s: dict[str, Any], esc: Callable[[object], str] = str) -> list[str]:
     judged = ""
     if req["judged_on"] == "stable_fraction_ci95_lower":
         judged = f", judged on the lower 95 % bound {100 * req['judged_value']:.2f} %"
+    for gate in req.get("gates", ()):
+        if gate["met"] is False and gate["key"] not in ("all_stable", "min_stable_fraction"):
+            lines.append(f"not met: {_gate_line(s, gate)}")
     lines.append(f"requirement ({esc(req['description'])}{judged}): {_verdict(s)}")
     return lines
+
+
+def _motion_rows(sim: dict[str, Any]) -> list[tuple[str, dict[str, Any]]]:
+    """Return the motion classes that occurred, then ending upright and inverted."""
+    rows = [(name, share) for name, share in sim["motion"].items() if share["cases"]]
+    return rows + [("ending upright", sim["upright"]), ("ending inverted", sim["inverted"])]
 
 
 def render_summary(s: dict[str, Any], console: Console) -> None:
@@ -136,6 +196,24 @@ def render_summary(s: dict[str, Any], console: Console) -> None:
             if count:
                 t.add_row(kind, str(count), f"{100 * count / s['cases']:.2f} %")
         console.print(t)
+    sim = s.get("simulation")
+    if sim is not None and sim["simulated_cases"]:
+        t = Table(
+            box=box.SIMPLE_HEAD, pad_edge=False, title="Simulated motion", title_justify="left"
+        )
+        t.add_column("motion")
+        t.add_column("cases", justify="right")
+        t.add_column("share", justify="right")
+        t.add_column("95 % interval", justify="right")
+        for name, share in _motion_rows(sim):
+            lo, hi = share["ci95"]
+            t.add_row(
+                name,
+                str(share["cases"]),
+                f"{100 * share['fraction']:.2f} %",
+                f"{100 * lo:.2f}–{100 * hi:.2f} %",
+            )
+        console.print(t)
     lines = _lines(s, visible)
     for line in lines[:-1]:
         console.print(Text(line))
@@ -153,6 +231,15 @@ def summary_markdown(s: dict[str, Any]) -> str:
     if s.get("stability_counts"):
         out += ["", "| damped verdict | cases |", "|---|---:|"]
         out += [f"| {k} | {n} |" for k, n in s["stability_counts"].items() if n]
+    sim = s.get("simulation")
+    if sim is not None and sim["simulated_cases"]:
+        out += ["", "| motion | cases | share | 95 % interval |", "|---|---:|---:|---:|"]
+        for name, share in _motion_rows(sim):
+            lo, hi = share["ci95"]
+            out.append(
+                f"| {name} | {share['cases']} | {100 * share['fraction']:.2f} % | "
+                f"{100 * lo:.2f}–{100 * hi:.2f} % |"
+            )
     out += [""] + [f"- {line}" for line in _lines(s, markdown)]
     if "baseline" in s:
         out += ["", "#### Since the baseline", ""]
@@ -166,12 +253,8 @@ def summary_junit(s: dict[str, Any]) -> str:
     req = s["requirement"]
     name = f"{s['source']}: requirement {req['description']}"
     if req["met"] is False:
-        # The message says what failed: the stable fraction, or (when only that gate
-        # failed) the simulation's bounded count.
-        linear_ok = req["judged_value"] is None or req["judged_value"] >= req["threshold"]
-        message = (
-            _simulation_lines(s)[0] if req["bounded_met"] is False and linear_ok else lines[1]
-        )
+        # The message says what failed: the first part of the requirement not met.
+        message = failure_line(s) or lines[1]
         case = TestCase(
             name, "failure", "requirement", message, "\n".join(lines), "\n".join(lines)
         )
