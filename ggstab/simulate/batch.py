@@ -440,8 +440,15 @@ def _pointing(
             "max_cone_rad": np.where(
                 reached, np.nanmax(np.where(valid, cone, -np.inf), axis=0), np.nan
             ),
+            # Summed along each case's own contiguous row: numpy sums a (K, B) array's
+            # axis 0 row by row but a single column pairwise, so the last digit of a
+            # case's RMS would depend on the batch it ran in (a sweep's chunk size).
             "rms_cone_rad": np.where(
-                reached, np.sqrt(np.sum(np.where(valid, cone, 0.0) ** 2, axis=0) / count), np.nan
+                reached,
+                np.sqrt(
+                    np.ascontiguousarray((np.where(valid, cone, 0.0) ** 2).T).sum(axis=1) / count
+                ),
+                np.nan,
             ),
             "final_cone_rad": np.where(reached, cone[last, cases], np.nan),
             "last_orbit_max_cone_rad": np.where(

@@ -260,7 +260,9 @@ def _result(angles: np.ndarray, codes: np.ndarray) -> Capture:
     )
 
 
-def _set(angles: np.ndarray, codes: np.ndarray, inside: np.ndarray, kind: np.ndarray) -> CaptureSet:
+def _set(
+    angles: np.ndarray, codes: np.ndarray, inside: np.ndarray, kind: np.ndarray
+) -> CaptureSet:
     # Maximal runs of samples in the set: starts where a run begins, ends where it stops.
     padded = np.concatenate([[False], inside, [False]])
     starts = np.flatnonzero(padded[1:-1] & ~padded[:-2])

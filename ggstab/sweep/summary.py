@@ -137,8 +137,8 @@ class Summary:
     #: Largest of each angle column (degrees) so far.
     max_deg: dict[str, float] = field(default_factory=dict)
     largest: LargestMotion | None = None
-    #: Orbits to capture of each case that captured, per chunk in case order.
-    captures: list[np.ndarray] = field(default_factory=list)
+    #: Orbits to capture of each case that captured, in case order.
+    captures: np.ndarray = field(default_factory=lambda: np.empty(0))
 
     @property
     def gyrostat(self) -> bool:
@@ -236,7 +236,7 @@ class Summary:
             self.largest is None or later.largest.cone_deg > self.largest.cone_deg
         ):
             self.largest = later.largest
-        self.captures += later.captures
+        self.captures = np.concatenate([self.captures, later.captures])
         if later.first is None:  # not one-dimensional: no crossings to join
             return
         if self.first is None:
@@ -284,7 +284,7 @@ class Summary:
                     str(motion[i]),
                 )
         capture = np.asarray(cols["sim_capture_orbits"], dtype=np.float64)
-        self.captures.append(capture[np.isfinite(capture)])
+        self.captures = np.concatenate([self.captures, capture[np.isfinite(capture)]])
 
     def locate(
         self,
@@ -343,10 +343,6 @@ class Summary:
         if self.spec.requirement.allow_yaw_free:
             count += int(self.motion_counts[Motion.YAW_FREE])
         return count
-
-    def capture_orbits(self) -> np.ndarray:
-        """Return the orbits to capture of every case that captured, in case order."""
-        return np.concatenate(self.captures) if self.captures else np.empty(0)
 
     def stable_intervals(self) -> list[StableInterval]:
         """Intervals of the abscissa over which a one-dimensional sweep is stable.

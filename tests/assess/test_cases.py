@@ -258,8 +258,8 @@ def test_check_sweep_and_simulate_give_one_verdict(tmp_path: Path, text: str) ->
     if a.eccentric is not None:
         assert _bits(sim.linear_growth_over_omega) == _bits(a.growth_over_omega)
     # The sweep simulated the case from the same inputs simulate built.
-    assert not np.ma.is_masked(cols["sim_bounded"][0])
-    assert bool(cols["sim_bounded"][0]) == sim.bounded
+    assert not np.ma.is_masked(cols["sim_motion"][0])
+    assert cols["sim_motion"][0] == sim.motion
     np.testing.assert_array_equal(cols["sim_max_pitch_deg"][0], np.degrees(sim.max_abs_rad[1]))
 
 

@@ -71,4 +71,4 @@ def test_simulate_refuses_a_ring_stiff_for_the_integrator(
     buffer = io.StringIO()
     run_sweep(load_spec(spec), sink=CsvRows(buffer))
     rows = list(csv.DictReader(io.StringIO(buffer.getvalue())))
-    assert [r["sim_bounded"] != "" for r in rows] == [True, False]
+    assert [r["sim_motion"] != "" for r in rows] == [True, False]

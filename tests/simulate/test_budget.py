@@ -128,7 +128,8 @@ def test_a_sweep_case_stopped_on_its_budget_has_empty_cells(
     with out.open(encoding="utf-8") as f:
         rows = list(csv.DictReader(f))
     assert [r["valid"] for r in rows] == ["true", "true"]
-    assert [r["sim_bounded"] for r in rows] == ["", ""]  # not "false"
+    assert [r["sim_motion"] for r in rows] == ["undecided", "undecided"]  # not "tumbling"
+    assert [r["sim_upright"] for r in rows] == ["", ""]
     assert [r["sim_agrees_with_linear"] for r in rows] == ["", ""]
 
 

@@ -137,7 +137,9 @@ def test_merged_chunk_summaries_are_the_serial_summary(tmp_path: Path, which: st
     if which == "rod":  # the chunk boundaries fall on, before and after the crossings
         assert len(whole.crossings) == 2
     if which == "sim":
-        assert whole.simulated == 12 and 0 < whole.bounded < 12
+        assert whole.simulated == 12 and 0 < whole.held < 12
+        # Librating, yaw-free and flipped runs capture; tumbling ones do not.
+        assert whole.captures.size == whole.motion_counts[:3].sum()
     for chunk in {"rod": (1, 3, 7), "mc": (7, 64, 299), "sim": (1, 5)}[which]:
         assert_same_summary(merged(spec, chunk), whole)
         assert_same_summary(added_serially(spec, chunk), whole)

@@ -277,18 +277,24 @@ values = [20.0, 70.0]
     _, rows = rows_of(spec_file(tmp_path, body))
     header = list(rows[0])
     assert header[-len(COLUMNS) :] == list(COLUMNS)
-    assert header.index("sim_bounded") > header.index("roll_yaw_2_period_s")
+    assert header.index("sim_motion") > header.index("roll_yaw_2_period_s")
     lagrange, pitchy = rows
     assert (lagrange["region"], lagrange["stable"]) == ("lagrange", "true")
-    assert lagrange["sim_bounded"] == "true" and lagrange["sim_agrees_with_linear"] == "true"
-    # From 1°, a Lagrange body's angles stay within a few times the start.
+    assert lagrange["sim_motion"] == "librating" and lagrange["sim_agrees_with_linear"] == "true"
+    assert (lagrange["sim_equilibrium"], lagrange["sim_upright"]) == ("upright", "true")
+    assert lagrange["sim_capture_orbits"] == "0"  # it never left
+    # From 1°, a Lagrange body's angles stay within a few times the start; the cone of
+    # the yaw axis is at least the 1.41° of the start (1° pitch and 1° roll).
     assert 1.0 <= float(lagrange["sim_max_pitch_deg"]) < 5.0
+    assert 1.41 <= float(lagrange["sim_max_cone_deg"]) < 10.0
+    assert float(lagrange["sim_rms_cone_deg"]) <= float(lagrange["sim_max_cone_deg"])
     assert float(lagrange["sim_max_rotation_deg"]) < 10.0
     assert float(lagrange["sim_jacobi_relative_drift"]) < 1e-6
     # Pitch diverges at e^(1.05 τ): over 2 orbits the body tumbles, as linear theory says.
     assert pitchy["region"] == "unstable-pitch" and pitchy["stable"] == "false"
-    assert pitchy["sim_bounded"] == "false" and pitchy["sim_agrees_with_linear"] == "true"
-    assert float(pitchy["sim_max_rotation_deg"]) > 90.0
+    assert pitchy["sim_motion"] in ("tumbling", "flipped")
+    assert pitchy["sim_agrees_with_linear"] == "true"
+    assert float(pitchy["sim_max_cone_deg"]) > 90.0
 
 
 def test_invalid_cases_are_empty_and_critical_ones_make_no_prediction(
@@ -297,17 +303,18 @@ def test_invalid_cases_are_empty_and_critical_ones_make_no_prediction(
     # I3 = 300 breaks the triangle inequality; I3 = 95 = I1 puts k_P = 0: critical.
     path = spec_file(tmp_path, grid("spacecraft.inertia_kg_m2[2]", "[20.0, 300.0, 95.0]"))
     _, (ok, invalid, critical) = rows_of(path)
-    assert ok["sim_bounded"] == "true"
+    assert ok["sim_motion"] == "librating"
     assert invalid["valid"] == "false"
     assert all(invalid[c] == "" for c in COLUMNS)
     assert critical["region"] == "critical"
-    assert critical["sim_bounded"] in ("true", "false") and critical["sim_max_pitch_deg"] != ""
+    assert critical["sim_motion"] != "" and critical["sim_max_pitch_deg"] != ""
     assert critical["sim_agrees_with_linear"] == ""
     pq = pytest.importorskip("pyarrow.parquet")
     out = tmp_path / "rows.parquet"
     assert cli(capsys, "sweep", path, "-o", out).code == ExitStatus.OK
     table = pq.read_table(out).to_pydict()
-    assert table["sim_bounded"] == [True, None, table["sim_bounded"][2]]
+    assert table["sim_motion"][:2] == ["librating", None]
+    assert table["sim_upright"][:2] == [True, None]
     assert table["sim_agrees_with_linear"][1:] == [None, None]
     assert math.isnan(table["sim_max_yaw_deg"][1])
 
@@ -319,13 +326,13 @@ def test_rows_do_not_depend_on_chunk_size(tmp_path: Path) -> None:
     rows = list(csv.DictReader(io.StringIO(texts[0])))
     valid = [r["valid"] == "true" for r in rows]
     assert any(valid) and not all(valid)  # both kinds are in the comparison
-    assert all((r["sim_bounded"] != "") == v for r, v in zip(rows, valid, strict=True))
+    assert all((r["sim_motion"] != "") == v for r, v in zip(rows, valid, strict=True))
 
 
 def test_a_base_without_orbit_simulates_from_rest(tmp_path: Path) -> None:
     path = spec_file(tmp_path, grid("simulation.angles_deg[1]", "[0.5, 1.0]"), base=PITCH_UNSTABLE)
     _, rows = rows_of(path)
-    assert [r["sim_bounded"] for r in rows] == ["false", "false"]
+    assert [r["sim_motion"] in ("tumbling", "flipped") for r in rows] == [True, True]
     assert "omega_rad_s" not in rows[0]
 
 
@@ -337,17 +344,24 @@ def test_summary_counts_and_largest_angles(tmp_path: Path) -> None:
     _, rows = rows_of(path)
     record = summary_record(run_sweep(load_spec(path)))
     sim = record["simulation"]
-    simulated = [r for r in rows if r["sim_bounded"]]
+    simulated = [r for r in rows if r["sim_motion"]]
     assert sim["simulated_cases"] == len(simulated) == record["valid_cases"]
-    assert sim["bounded_cases"] == sum(r["sim_bounded"] == "true" for r in rows)
-    assert sim["bounded_fraction"] == sim["bounded_cases"] / record["cases"]
+    for name, share in sim["motion"].items():
+        assert share["cases"] == sum(r["sim_motion"] == name for r in rows)
+        assert share["fraction"] == share["cases"] / record["cases"]
+    assert sim["upright"]["cases"] == sum(r["sim_upright"] == "true" for r in rows)
+    assert sim["inverted"]["cases"] == sum(r["sim_upright"] == "false" for r in rows)
     assert sim["compared_cases"] == sum(r["sim_agrees_with_linear"] != "" for r in rows)
     assert sim["disagreements"] == sum(r["sim_agrees_with_linear"] == "false" for r in rows)
-    for key in ("yaw", "pitch", "roll", "rotation"):
+    for key in ("cone", "normal", "yaw", "pitch", "roll", "rotation"):
         largest = max(float(r[f"sim_max_{key}_deg"]) for r in simulated)
         assert sim["max_angles_deg"][key] == largest
-    top = sim["largest_rotation_case"]
-    assert float(rows[top["case"]]["sim_max_rotation_deg"]) == top["rotation_deg"]
+    top = sim["largest_cone_case"]
+    assert float(rows[top["case"]]["sim_max_cone_deg"]) == top["cone_deg"]
+    assert rows[top["case"]]["sim_motion"] == top["motion"]
+    captures = [float(r["sim_capture_orbits"]) for r in simulated if r["sim_capture_orbits"]]
+    assert sim["capture"]["captured_cases"] == len(captures)
+    assert sim["capture"]["median_orbits"] == float(np.median(captures))
     assert top["values"]["simulation.angles_deg[1]"] == float(
         rows[top["case"]]["simulation.angles_deg[1]"]
     )
@@ -375,19 +389,23 @@ def test_all_bounded_gates_the_exit_code(
     tumbling = spec_file(tmp_path, grid("simulation.angles_deg[1]", "[1.0]", gate), PITCH_UNSTABLE)
     r = cli(capsys, "sweep", tumbling, "--junit", junit)
     assert r.code == ExitStatus.UNSTABLE
-    assert "simulated: 1 case over 2 orbits (20 samples per orbit); bounded: 0" in r.out
-    assert "requirement (every case bounded): NOT MET" in r.out
+    assert "simulated: 1 case over 2 orbits (20 samples per orbit): " in r.out
+    assert "requirement (every case held (librating or yaw-free)): NOT MET" in r.out
     failure = ET.parse(junit).getroot().find("testsuite/testcase/failure")
-    assert failure is not None and failure.get("message", "").startswith("simulated: 1 case")
+    assert failure is not None
+    assert failure.get("message") == "held (librating or yaw-free): 0 of 1 case"
     # The linear flags replace the linear requirement only: all_bounded still holds.
     r = cli(capsys, "sweep", tumbling, "--min-stable-fraction", "0", "-f", "json")
     req = json.loads(r.out)["requirement"]
     assert r.code == ExitStatus.UNSTABLE and req["bounded_met"] is False
-    assert req["description"] == "stable fraction >= 0 and every case bounded"
+    assert req["description"] == (
+        "stable fraction >= 0 and every case held (librating or yaw-free)"
+    )
     bounded = spec_file(tmp_path, grid("simulation.angles_deg[1]", "[1.0]", gate))
     r = cli(capsys, "sweep", bounded, "-f", "markdown")
-    assert r.code == ExitStatus.OK and "requirement (every case bounded): MET" in r.out
-    assert "- largest angles: yaw " in r.out
+    assert r.code == ExitStatus.OK
+    assert "requirement (every case held (librating or yaw-free)): MET" in r.out
+    assert "- largest cone " in r.out and "| librating | 1 | 100.00 % |" in r.out
 
 
 def test_a_chunk_too_large_for_memory_is_refused_before_running(
@@ -454,7 +472,7 @@ def test_starts_simulate_refuses_are_not_simulated_in_a_sweep(
         "values = [1.0, 0.0, 0.0, 6.0]\n" + SIM,
     )
     _, rows = rows_of(path)
-    simulated = [r["sim_bounded"] != "" for r in rows]
+    simulated = [r["sim_motion"] != "" for r in rows]
     assert simulated == [True, False, True, False]
     assert all(r["valid"] == "true" for r in rows)
     summary = json.loads(cli(capsys, "sweep", path, "-f", "json").out)["simulation"]

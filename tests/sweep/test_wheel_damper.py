@@ -185,13 +185,13 @@ def test_a_simulated_wheel_sweep_agrees_with_simulate_of_the_same_config(
             str(write(tmp_path, "one.toml", DAMPED + f"\n[wheel]\nmomentum_N_m_s = {h}\n"))
         )
         (alone,) = simulate_cases([case], settings)
-        assert (row["sim_bounded"] == "true") == alone.bounded
+        assert row["sim_motion"] == alone.motion
         assert row["sim_agrees_with_linear"] == "true"
-        assert float(row["sim_max_rotation_deg"]) == pytest.approx(
-            np.degrees(alone.rotation_rad.max()), rel=1e-6
+        assert float(row["sim_max_cone_deg"]) == pytest.approx(
+            alone.pointing.max_cone_deg, rel=1e-6
         )
     # The damped body tumbles without the wheel and stays small with it.
-    assert [r["sim_bounded"] for r in rows] == ["false", "true"]
+    assert [r["sim_motion"] == "librating" for r in rows] == [False, True]
 
 
 def test_cli_sweep_of_the_damper_exits_1_when_unstable_cases_fail_a_requirement(

@@ -138,7 +138,7 @@ def _share(count: int, n: int) -> dict[str, Any]:
 
 
 def _capture(summary: Summary) -> dict[str, Any]:
-    orbits = summary.capture_orbits()
+    orbits = summary.captures
     if not orbits.size:
         return {"captured_cases": 0, "median_orbits": None, "p90_orbits": None, "max_orbits": None}
     median, p90 = np.percentile(orbits, [50.0, 90.0])

@@ -163,7 +163,7 @@ def _lines(s: dict[str, Any], esc: Callable[[object], str] = str) -> list[str]:
 def _motion_rows(sim: dict[str, Any]) -> list[tuple[str, dict[str, Any]]]:
     """Return the motion classes that occurred, then ending upright and inverted."""
     rows = [(name, share) for name, share in sim["motion"].items() if share["cases"]]
-    return rows + [("ending upright", sim["upright"]), ("ending inverted", sim["inverted"])]
+    return [*rows, ("ending upright", sim["upright"]), ("ending inverted", sim["inverted"])]
 
 
 def render_summary(s: dict[str, Any], console: Console) -> None:
