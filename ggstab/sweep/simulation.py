@@ -8,10 +8,11 @@ principal moments, ratios and verdict of the chunk's assessment, the wheel, the 
 and, in an elliptic orbit, the start relative to the forced pitch libration. The
 integrator steps every case on its own, so a case's row does not depend on the
 chunk it ran in. Cases that are not bodies are not simulated: their cells are empty;
-nor are cases whose start is not a libration problem
-(:func:`~ggstab.simulate.inputs.start_defects`: 90° or more from the equilibrium, a
-rate, a wheel nutation or a ring relaxation above 100 Ω), which ``ggstab simulate``
-refuses.
+nor are cases whose start ``ggstab simulate`` refuses
+(:func:`~ggstab.simulate.inputs.start_defects`: a rate, a wheel nutation or a ring
+relaxation above :data:`~ggstab.simulate.inputs.MAX_RATE_OVER_OMEGA` times Ω). Any
+attitude is a start, up to 180° from upright: each case's motion is classified from
+the equilibrium nearest its start (:mod:`ggstab.core.motion.pointing`).
 
 A base with a pitch wheel or ring dampers simulates them too (each case's own, when
 swept), judged against the damped linear verdict of its row (``stable``); the rings
@@ -94,8 +95,9 @@ def simulate_chunk(
         the starting equilibrium, degrees; ``sim_capture_orbits`` the orbits until it
         was held for good about the equilibrium it ends about (0 when it never left,
         NaN for ``tumbling`` and ``undecided``). ``sim_agrees_with_linear`` is a
-        diagnostic (the run stayed within twice the linear envelope exactly where
-        linear theory says stable), empty where linear theory is critical or the case
+        diagnostic (the run is ``librating`` exactly where linear theory says stable),
+        empty where linear theory makes no prediction (critical, a start beyond small
+        angles, an equilibrium whose linear theory is not upright's) or the case is
         undecided. The Euler angles (largest |yaw|, |pitch|, |roll|) and the Jacobi
         drift are NaN where not simulated or without a trajectory.
     """
@@ -156,7 +158,7 @@ def simulate_chunk(
     out["sim_equilibrium"] = _text(out["sim_equilibrium"], run[ends], names[ends])
     out["sim_upright"][run[ends]] = np.asarray(result.upright, dtype=bool)[ends]
     agrees, predicted = agrees_with_linear(
-        np.asarray(result.bounded, dtype=bool),
+        motion == Motion.LIBRATING,
         inputs.linear_stable,
         inputs.critical,
         result.envelope_rad,

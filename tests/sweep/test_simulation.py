@@ -461,26 +461,27 @@ def test_shipped_monte_carlo_spec_loads() -> None:
 def test_starts_simulate_refuses_are_not_simulated_in_a_sweep(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    # Psiaki's orbit rate is 0.001 rad/s = 0.0573°/s: 6°/s is about 105 Ω, a spin.
-    # 95° of yaw is past the 90° simulate accepts; 89° and 1°/s are librations.
+    # Psiaki's orbit rate is 0.001 rad/s = 0.0573°/s: 120°/s is about 2094 Ω, beyond the
+    # 2000 Ω simulate accepts; any attitude is a start (179° of yaw is 1° from the
+    # yawed-180° mirror of upright, and librates about it, still upright).
     path = spec_file(
         tmp_path,
         '[sweep]\nbase = "base.toml"\nmode = "zip"\n'
         '[[sweep.parameters]]\npath = "simulation.angles_deg[0]"\n'
-        "values = [1.0, 95.0, 89.0, 1.0]\n"
+        "values = [1.0, 179.0, 90.0, 1.0]\n"
         '[[sweep.parameters]]\npath = "simulation.rates_deg_s[2]"\n'
-        "values = [1.0, 0.0, 0.0, 6.0]\n" + SIM,
+        "values = [1.0, 0.0, 0.0, 120.0]\n" + SIM,
     )
     _, rows = rows_of(path)
     simulated = [r["sim_motion"] != "" for r in rows]
-    assert simulated == [True, False, True, False]
+    assert simulated == [True, True, True, False]
     assert all(r["valid"] == "true" for r in rows)
+    assert rows[1]["sim_motion"] == "librating"
+    assert (rows[1]["sim_equilibrium"], rows[1]["sim_upright"]) == ("yawed 180°", "true")
     summary = json.loads(cli(capsys, "sweep", path, "-f", "json").out)["simulation"]
-    assert (summary["simulated_cases"], summary["not_simulated_cases"]) == (2, 2)
-    assert "not simulated: 2 valid cases" in cli(capsys, "sweep", path).out
-    # The same rule as simulate: it refuses the skipped starts.
+    assert (summary["simulated_cases"], summary["not_simulated_cases"]) == (3, 1)
+    assert "not simulated: 1 valid case" in cli(capsys, "sweep", path).out
+    # The same rule as simulate: it refuses the skipped start.
     base = tmp_path / "base.toml"
-    refused = cli(capsys, "simulate", base, "--angles-deg", "95", "0", "0")
-    assert refused.code == ExitStatus.USAGE
-    refused = cli(capsys, "simulate", base, "--rates-deg-s", "0", "0", "6")
+    refused = cli(capsys, "simulate", base, "--rates-deg-s", "0", "0", "120")
     assert refused.code == ExitStatus.USAGE

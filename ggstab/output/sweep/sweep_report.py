@@ -66,9 +66,11 @@ def _simulation_lines(s: dict[str, Any]) -> list[str]:
     ]
     skipped = sim.get("not_simulated_cases")
     if skipped:
+        from ggstab.simulate.inputs import MAX_RATE_OVER_OMEGA
+
         lines.append(
             f"not simulated: {_plural(skipped, 'valid case')} whose start simulate refuses "
-            "(a rate, wheel nutation or ring relaxation above its limit)"
+            f"(a rate, wheel nutation or ring relaxation above {MAX_RATE_OVER_OMEGA:g} Ω)"
         )
     if sim["simulated_cases"]:
         lines.append(
