@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 
     from ggstab.domain import SimulationSettings
     from ggstab.output.check.records import Record
-    from ggstab.simulate.capture import Capture
+    from ggstab.simulate.capture import Capture, CaptureSet
     from ggstab.simulate.run import Plan, Simulation
 
 #: Longest run accepted (orbits); the sample limit bounds memory separately.
@@ -121,7 +121,8 @@ def simulate_command(
         CaptureAxis | None,
         typer.Option(
             "--capture",
-            help="Also find the largest initial angle on this axis that stays bounded.",
+            help="Also find the initial angles on this axis (0 to 180°) that end librating "
+            "upright, and those that end held (librating or yaw-free, upright or inverted).",
         ),
     ] = None,
     exit_zero: Annotated[
@@ -324,11 +325,18 @@ def _run(
 def _capture_record(c: Capture) -> Record:
     from ggstab.output.check.records import num
 
+    def one(found: CaptureSet) -> Record:
+        return {
+            "up_to_deg": num(found.up_to_deg),
+            "beyond_deg": num(found.beyond_deg),
+            "beyond_motion": found.beyond_motion,
+            "intervals_deg": [[num(lo), num(hi)] for lo, hi in found.intervals_deg],
+        }
+
     return {
         "axis": c.axis,
-        "bounded_deg": num(c.bounded_deg),
-        "unbounded_deg": num(c.unbounded_deg),
-        "bounded_intervals_deg": [[num(lo), num(hi)] for lo, hi in c.bounded_intervals_deg],
+        "librating_upright": one(c.librating),
+        "held": one(c.held),
         "undecided_deg": [num(a) for a in c.undecided_deg],
         "simulations": c.simulations,
     }

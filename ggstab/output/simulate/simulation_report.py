@@ -15,7 +15,7 @@ from rich.table import Table
 from rich.text import Text
 
 from ggstab.output.io.text import rich_text, visible
-from ggstab.simulate.capture import MAX_ANGLE_DEG, Capture
+from ggstab.simulate.capture import MAX_ANGLE_DEG, Capture, CaptureSet
 from ggstab.simulate.run import Simulation
 
 _ANGLES = ("yaw", "pitch", "roll")
@@ -120,8 +120,10 @@ def render_simulation(s: Simulation, console: Console) -> None:
 def render_capture(captures: Sequence[Capture], console: Console) -> None:
     """Print the capture search results of one spacecraft.
 
-    The first transition from 0° (the capture angle), and the whole bounded set found,
-    since boundedness need not be monotone in the initial angle.
+    Per axis: the first transition from 0° of the starts that end librating upright
+    (the capture angle) and what the run just beyond it did, then the whole sets of
+    starts that end librating upright and that end held (librating or yaw-free, upright
+    or inverted), since neither need be monotone in the initial angle.
 
     Parameters
     ----------
@@ -129,23 +131,26 @@ def render_capture(captures: Sequence[Capture], console: Console) -> None:
     console : rich.console.Console
     """
     t = Table(
-        title="Capture: the largest initial angle that stays bounded "
+        title="Capture: the initial angles that end librating upright, and held "
         "(the other angles and the rates as started)",
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
     )
     t.add_column("axis")
-    t.add_column("bounded up to (°)", justify="right")
-    t.add_column("not bounded from (°)", justify="right")
-    t.add_column("bounded set (°)")
+    t.add_column("librating upright up to (°)", justify="right")
+    t.add_column("then")
+    t.add_column("librating upright (°)")
+    t.add_column("held (°)")
     t.add_column("runs", justify="right")
     for c in captures:
+        up_to = c.librating.up_to_deg
         t.add_row(
             c.axis,
-            "none (0° is not)" if c.bounded_deg is None else f"{c.bounded_deg:.4g}",
-            _first_end(c),
-            _intervals(c),
+            "none (0° is not)" if up_to is None else f"{up_to:.4g}",
+            _beyond(c.librating),
+            _intervals(c.librating),
+            _intervals(c.held),
             str(c.simulations),
         )
     console.print(t)
@@ -160,17 +165,17 @@ def render_capture(captures: Sequence[Capture], console: Console) -> None:
     console.print()
 
 
-def _first_end(c: Capture) -> str:
-    if c.unbounded_deg is not None:
-        return f"{c.unbounded_deg:.4g}"
-    if c.bounded_deg == MAX_ANGLE_DEG:
-        return f"above {MAX_ANGLE_DEG:g} (none found)"
+def _beyond(found: CaptureSet) -> str:
+    if found.beyond_deg is not None:
+        return f"{found.beyond_motion} from {found.beyond_deg:.4g}°"
+    if found.up_to_deg == MAX_ANGLE_DEG:
+        return f"(every angle up to {MAX_ANGLE_DEG:g}°)"
     return "not decided (step budget)"
 
 
-def _intervals(c: Capture) -> str:
-    if not c.bounded_intervals_deg:
+def _intervals(found: CaptureSet) -> str:
+    if not found.intervals_deg:
         return "none"
     return ", ".join(
-        f"{lo:.4g}" if lo == hi else f"{lo:.4g}–{hi:.4g}" for lo, hi in c.bounded_intervals_deg
+        f"{lo:.4g}" if lo == hi else f"{lo:.4g}–{hi:.4g}" for lo, hi in found.intervals_deg
     )
