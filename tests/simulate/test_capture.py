@@ -4,8 +4,8 @@ Neither the starts that end librating upright nor those that end held form an in
 in general, so a search that tries the ends of [0°, 180°] and bisects between them can
 report a wrong edge. The algorithm is checked against sets given exactly (several
 intervals, a narrow one, undecided runs, two sets at once), and on Psiaki's body against
-a separately written integrator (scipy's DOP853 on the direction cosines and Euler's
-equations) at angles each side of the reported edge.
+a separately written integrator (tests/attitude_oracle.py: scipy's DOP853 on the
+direction cosines and Euler's equations) at angles each side of the reported edge.
 """
 
 from __future__ import annotations
@@ -16,8 +16,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from attitude_oracle import cosines
 from helpers import PSIAKI, cli, write
-from scipy.integrate import solve_ivp
 
 from ggstab.core.motion.pointing import Motion
 from ggstab.simulate.capture import (
@@ -161,40 +161,9 @@ def test_nothing_in_a_set_from_zero() -> None:
 # --- against a separately written integrator -------------------------------------------
 
 
-def _rot(axis: int, a: float) -> np.ndarray:
-    c, s = np.cos(a), np.sin(a)
-    if axis == 1:
-        return np.array([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])
-    if axis == 2:
-        return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
-    return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _lowest_cosines(
-    moments: tuple[float, float, float], yaw: float, pitch: float, roll: float, orbits: float
-) -> np.ndarray:
-    """Smallest C11, C22, C33 over a run from rest in the orbit frame (100 samples/orbit).
-
-    Independent of ggstab: the nine direction cosines C = [BO] and ω_B/N integrated
-    with scipy's DOP853, in τ = Ω t: dC/dτ = −[ω_BO×] C, I dω/dτ = Iω × ω + 3 r̂ × I r̂,
-    r̂ = C[:, 2] (PHYSICS.md, Nonlinear model). Start C = R1(roll) R2(pitch) R3(yaw).
-    """
-    inertia = np.asarray(moments, dtype=np.float64)
-    c0 = _rot(1, np.radians(roll)) @ _rot(2, np.radians(pitch)) @ _rot(3, np.radians(yaw))
-
-    def rhs(_: float, y: np.ndarray) -> np.ndarray:
-        c, w = y[:9].reshape(3, 3), y[9:]
-        wx, wy, wz = w - c[:, 1]
-        skew = np.array([[0.0, -wz, wy], [wz, 0.0, -wx], [-wy, wx, 0.0]])
-        r = c[:, 2]
-        dw = (np.cross(inertia * w, w) + 3.0 * np.cross(r, inertia * r)) / inertia
-        return np.concatenate([(-skew @ c).ravel(), dw])
-
-    tau = np.linspace(0.0, orbits * 2.0 * np.pi, round(orbits * 100) + 1)
-    y0 = np.concatenate([c0.ravel(), c0[:, 1]])  # at rest relative to the orbit frame
-    sol = solve_ivp(rhs, (0.0, tau[-1]), y0, "DOP853", t_eval=tau, rtol=1e-11, atol=1e-12)
-    assert sol.success
-    c = sol.y[:9].reshape(3, 3, -1)
+def _lowest_cosines(roll: float) -> np.ndarray:
+    """Smallest C11, C22, C33 over 5 orbits (100 samples each) from 1° yaw and pitch."""
+    c = cosines((95.0, 110.0, 20.0), (1.0, 1.0, roll), orbits=5.0, samples_per_orbit=100)
     return np.array([c[0, 0].min(), c[1, 1].min(), c[2, 2].min()])
 
 
@@ -212,13 +181,12 @@ def test_psiaki_roll_capture_edge_against_an_independent_integrator(
     assert 10.0 < edge < 30.0 and 0.0 < beyond - edge <= RESOLUTION_DEG + 1e-9
     assert lib["intervals_deg"][0] == [0.0, edge] and lib["beyond_motion"] == "yaw-free"
     assert held["intervals_deg"][0][0] == 0.0 and held["up_to_deg"] > beyond
-    moments = (95.0, 110.0, 20.0)
     # Inside the edge every axis stays in its hemisphere (librating upright) ...
     for roll in (edge - 1.0, edge):
-        assert np.all(_lowest_cosines(moments, 1.0, 1.0, roll, 5.0) > 0.0), roll
+        assert np.all(_lowest_cosines(roll) > 0.0), roll
     # ... beyond it a horizontal axis leaves, while the yaw axis stays up (yaw-free).
     for roll in (beyond, beyond + 0.3):
-        low = _lowest_cosines(moments, 1.0, 1.0, roll, 5.0)
+        low = _lowest_cosines(roll)
         assert min(low[0], low[1]) <= 0.0 < low[2], roll
 
 
