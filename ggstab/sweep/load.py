@@ -139,9 +139,9 @@ def load_spec(path: str | Path) -> SweepSpec:
         base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
 
     simulation = None
+    sim_issues: list[ConfigIssue] = []
     if model.simulation is not None:
-        simulation, problems = _simulation(model.simulation, base)
-        issues += problems
+        simulation, sim_issues = _simulation(model.simulation, base)
     parameters = []
     for n, p in enumerate(table.parameters):
         key = f"sweep.parameters[{n}]"
@@ -163,6 +163,14 @@ def load_spec(path: str | Path) -> SweepSpec:
         issues += problems
         if param is not None:
             parameters.append(param)
+    if simulation is not None and model.simulation is not None:
+        # The default sampling follows the fastest start rate any case can have, as
+        # simulate's does (its paths were resolved against the first settings, whose
+        # start is the same).
+        faster = _rate_samples_per_orbit(model.simulation, base, parameters)
+        if faster is not None:
+            simulation, sim_issues = _simulation(model.simulation, base, faster)
+    issues += sim_issues
     paths = [p.path.text for p in parameters]
     for dup in sorted({t for t in paths if paths.count(t) > 1}):
         issues.append(ConfigIssue("sweep.parameters", f"path {dup} is given more than once"))
@@ -245,8 +253,61 @@ def load_spec(path: str | Path) -> SweepSpec:
     return spec
 
 
-def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, list[ConfigIssue]]:
-    """Return a spec's ``[simulation]`` in SI (degrees become radians here, once)."""
+#: Standard deviations of a normal distribution a start rate's sampling covers: all
+#: but 6e-5 of the draws (the few beyond get 15 or more samples a turn, not 20).
+RATE_SIGMAS = 4.0
+
+
+def _rate_samples_per_orbit(
+    table: SimulationModel, base: Case, parameters: list[Parameter]
+) -> int | None:
+    """Return the default samples per orbit for the fastest start rate, if above the floor.
+
+    As ``simulate`` samples a run (:func:`~ggstab.simulate.resolution.fastest_motion`):
+    a start turning at ω needs :data:`~ggstab.simulate.resolution.SAMPLES_PER_PERIOD`
+    samples per turn. Every case of a sweep has the same samples (a chunk is one
+    batch), so the rate is the largest any case can start with: a listed value, the
+    end of a range or of a uniform or truncated window, or a normal's mean plus
+    :data:`RATE_SIGMAS` standard deviations, per axis, combined as a vector. None when
+    the spec gives its sampling, the base has no orbit, or the floor suffices.
+    """
+    from ggstab.simulate.resolution import (
+        FLOOR_SAMPLES_PER_ORBIT,
+        START_RATE,
+        FastestMode,
+        default_samples_per_orbit,
+    )
+    from ggstab.simulate.run import MAX_SAMPLE_POINTS
+
+    if table.samples_per_orbit is not None or table.sample_s is not None or base.orbit is None:
+        return None
+    bound = [abs(r) for r in table.rates_deg_s]
+    for p in parameters:
+        if p.path.target[:2] != ("simulation", "rates"):
+            continue
+        i = int(p.path.target[2])
+        if p.values is not None:
+            bound[i] = max(abs(p.values.min()), abs(p.values.max()))
+        elif p.distribution is not None:
+            d = p.distribution
+            low, high = d.low, d.high
+            if d.kind != "uniform":
+                low = max(low, d.mean - RATE_SIGMAS * d.std)
+                high = min(high, d.mean + RATE_SIGMAS * d.std)
+            bound[i] = max(abs(low), abs(high))
+    rate = math.radians(math.hypot(*bound)) / base.orbit.omega_rad_s
+    mode = FastestMode(START_RATE, rate)
+    chosen = default_samples_per_orbit(mode, table.orbits, MAX_SAMPLE_POINTS).samples_per_orbit
+    return chosen if chosen > FLOOR_SAMPLES_PER_ORBIT else None
+
+
+def _simulation(
+    table: SimulationModel, base: Case, default_per_orbit: int = 100
+) -> tuple[SweepSimulation, list[ConfigIssue]]:
+    """Return a spec's ``[simulation]`` in SI (degrees become radians here, once).
+
+    ``default_per_orbit`` is the sampling when the spec gives none.
+    """
     # Imported here: a spec without [simulation] does not load the integrator.
     from ggstab.simulate.run import MAX_SAMPLE_POINTS, sample_grid
 
@@ -272,7 +333,7 @@ def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, li
         )
     per_orbit = table.samples_per_orbit
     if per_orbit is None and table.sample_s is None:
-        per_orbit = 100
+        per_orbit = default_per_orbit
     angles, rates = _triple(table.angles_deg), _triple(table.rates_deg_s)
     settings = SimulationSettings(
         orbits=table.orbits,

@@ -135,7 +135,8 @@ class RequirementModel(_Strict):
 class SimulationModel(_Strict):
     """``[simulation]``: every valid case is also simulated, from this start.
 
-    ``samples_per_orbit`` defaults to 100 when ``sample_s`` is not given (not both);
+    ``samples_per_orbit`` defaults to 100 when ``sample_s`` is not given (not both), or
+    to what the fastest start rate needs (:mod:`ggstab.sweep.load`);
     the number of samples per case is limited in :mod:`ggstab.sweep.load`, which
     imports the simulation only for a spec that has this table.
     """
@@ -150,7 +151,9 @@ class SimulationModel(_Strict):
         description="Initial body rate relative to the orbit frame, in body components",
     )
     samples_per_orbit: Annotated[int, Field(ge=1)] | None = Field(
-        None, description="Output samples per orbit; default 100 (not with sample_s)"
+        None,
+        description="Output samples per orbit (not with sample_s); default 100, or 20 a turn "
+        "of the fastest start rate a case can have when that is more",
     )
     sample_s: PositiveFinite | None = Field(
         None, description="Instead: the time between output samples"

@@ -29,6 +29,7 @@ from ggstab.sweep.load import load_spec
 from ggstab.sweep.run import DEFAULT_CHUNK, chunk_cases, run_sweep
 from ggstab.sweep.sampling import case_values
 from ggstab.sweep.simulation import COLUMNS
+from ggstab.sweep.spec import SweepSimulation
 
 SIM = """
 [simulation]
@@ -485,3 +486,32 @@ def test_starts_simulate_refuses_are_not_simulated_in_a_sweep(
     base = tmp_path / "base.toml"
     refused = cli(capsys, "simulate", base, "--rates-deg-s", "0", "0", "120")
     assert refused.code == ExitStatus.USAGE
+
+
+def test_the_default_sampling_follows_the_fastest_start_rate(tmp_path: Path) -> None:
+    # Psiaki's Ω is 0.001 rad/s. A yaw rate drawn with σ = 0.5°/s reaches 2°/s at 4σ
+    # (34.9 Ω): 20 samples a turn are 698.1 per orbit, so 699; a uniform roll rate
+    # from -1 to 0.5°/s adds 1°/s on another axis: |(1, 0, 2)| = 2.236°/s, 781 per orbit.
+    def spec(extra: str, sim: str = "[simulation]\norbits = 2\n") -> SweepSimulation:
+        body = (
+            '[sweep]\nbase = "base.toml"\nmode = "monte-carlo"\nsamples = 2\n'
+            '[[sweep.parameters]]\npath = "simulation.rates_deg_s[2]"\n'
+            'distribution = "normal"\nstd = 0.5\n' + extra + sim
+        )
+        loaded = load_spec(spec_file(tmp_path, body)).simulation
+        assert loaded is not None
+        return loaded
+
+    one = spec("")
+    assert one.settings.samples_per_orbit == math.ceil(20 * math.radians(2.0) / 1e-3) == 699
+    assert one.n_samples == 2 * 699 + 1
+    roll = '[[sweep.parameters]]\npath = "simulation.rates_deg_s[0]"\n'
+    roll += 'distribution = "uniform"\nlow = -1.0\nhigh = 0.5\n'
+    assert spec(roll).settings.samples_per_orbit == math.ceil(
+        20 * math.radians(math.hypot(1.0, 2.0)) / 1e-3
+    )
+    # Numbers the user gave are kept, and slow starts keep the floor of 100.
+    assert spec("", "[simulation]\norbits = 2\nsamples_per_orbit = 50\n").n_samples == 101
+    body = grid("simulation.rates_deg_s[2]", "[0.001, 0.002]", "[simulation]\norbits = 2\n")
+    loaded = load_spec(spec_file(tmp_path, body)).simulation
+    assert loaded is not None and loaded.settings.samples_per_orbit == 100
