@@ -227,12 +227,15 @@ def test_capture_search(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> N
     r = cli(capsys, "simulate", path, "--orbits", "3", "--capture", "pitch", "-f", "json")
     found = json.loads(r.out)["results"][0]["capture"]
     assert [c["axis"] for c in found] == ["pitch"]
-    c = found[0]
-    # A pitch libration from rest stays bounded below the separatrix at 90°; the search
-    # brackets its first transition to 0.1°.
-    assert 0.0 < c["bounded_deg"] <= 90.0
-    if c["unbounded_deg"] is not None:
-        assert 0.0 < c["unbounded_deg"] - c["bounded_deg"] <= 0.1 + 1e-9
+    lib, held = found[0]["librating_upright"], found[0]["held"]
+    # A pitch libration from rest stays held below the separatrix at 90°; the search
+    # brackets its first transition to 0.1°, and a start near 180° is held inverted.
+    assert 0.0 < lib["up_to_deg"] <= held["up_to_deg"] <= 90.0
+    assert 0.0 < lib["beyond_deg"] - lib["up_to_deg"] <= 0.1 + 1e-9
+    assert held["intervals_deg"][-1][1] == 180.0
+    # Librating upright is held: every interval of the first lies in one of the second.
+    for lo, hi in lib["intervals_deg"]:
+        assert any(a <= lo and hi <= b for a, b in held["intervals_deg"])
 
 
 SPHERE = """
@@ -295,8 +298,13 @@ def test_a_torque_free_sphere_has_no_frequencies_and_captures_everything(
     assert result["bounded"] is True and result["agrees_with_linear"] is None
     f = result["frequencies_over_omega"]
     assert f["pitch"] is None and f["roll_yaw"] == [None, None]
+    # No torque: every start stays where it is, so every start is held, and from 90° of
+    # pitch on it is held nearer the inverted equilibrium than upright.
     (c,) = result["capture"]
-    assert c["bounded_deg"] == 89.0 and c["unbounded_deg"] is None
+    assert c["held"]["intervals_deg"] == [[0.0, 180.0]] and c["held"]["beyond_deg"] is None
+    lib = c["librating_upright"]
+    assert 89.9 <= lib["up_to_deg"] <= 90.0 < lib["beyond_deg"] <= lib["up_to_deg"] + 0.1
+    assert lib["beyond_motion"] == "librating (inverted)"
 
 
 def test_a_wheel_far_beyond_the_orbit_rate_is_refused_not_chased(
