@@ -160,7 +160,7 @@ def render_capture(captures: Sequence[Capture], console: Console) -> None:
         up_to = c.librating.up_to_deg
         t.add_row(
             c.axis,
-            "none (0° is not)" if up_to is None else f"{up_to:.4g}",
+            "none (0° is not)" if up_to is None else _angle(up_to),
             _beyond(c.librating),
             _intervals(c.librating),
             _intervals(c.held),
@@ -180,15 +180,27 @@ def render_capture(captures: Sequence[Capture], console: Console) -> None:
 
 def _beyond(found: CaptureSet) -> str:
     if found.beyond_deg is not None:
-        return f"{found.beyond_motion} from {found.beyond_deg:.4g}°"
+        return f"{found.beyond_motion} from {_angle(found.beyond_deg)}°"
     if found.up_to_deg == MAX_ANGLE_DEG:
         return f"(every angle up to {MAX_ANGLE_DEG:g}°)"
     return "not decided (step budget)"
 
 
+#: Intervals of a capture set the table lists (the JSON has them all).
+SHOWN_INTERVALS = 10
+
+
+def _angle(x: float) -> str:
+    """Return an angle to 0.01° (the search resolves 0.1°), without trailing zeros."""
+    return f"{x:.2f}".rstrip("0").rstrip(".")
+
+
 def _intervals(found: CaptureSet) -> str:
     if not found.intervals_deg:
         return "none"
-    return ", ".join(
-        f"{lo:.4g}" if lo == hi else f"{lo:.4g}–{hi:.4g}" for lo, hi in found.intervals_deg
-    )
+    shown = [
+        _angle(lo) if lo == hi else f"{_angle(lo)}–{_angle(hi)}"
+        for lo, hi in found.intervals_deg[:SHOWN_INTERVALS]
+    ]
+    more = len(found.intervals_deg) - SHOWN_INTERVALS
+    return ", ".join(shown) + (f" and {more} more (JSON)" if more > 0 else "")
