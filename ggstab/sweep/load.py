@@ -140,6 +140,7 @@ def load_spec(path: str | Path) -> SweepSpec:
 
     simulation = None
     sim_issues: list[ConfigIssue] = []
+    sim_at = len(issues)  # the [simulation] table's issues come before the parameters'
     if model.simulation is not None:
         simulation, sim_issues = _simulation(model.simulation, base)
     parameters = []
@@ -170,7 +171,7 @@ def load_spec(path: str | Path) -> SweepSpec:
         faster = _rate_samples_per_orbit(model.simulation, base, parameters)
         if faster is not None:
             simulation, sim_issues = _simulation(model.simulation, base, faster)
-    issues += sim_issues
+    issues[sim_at:sim_at] = sim_issues
     paths = [p.path.text for p in parameters]
     for dup in sorted({t for t in paths if paths.count(t) > 1}):
         issues.append(ConfigIssue("sweep.parameters", f"path {dup} is given more than once"))
