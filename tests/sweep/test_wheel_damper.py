@@ -186,12 +186,16 @@ def test_a_simulated_wheel_sweep_agrees_with_simulate_of_the_same_config(
         )
         (alone,) = simulate_cases([case], settings)
         assert row["sim_motion"] == alone.motion
-        assert row["sim_agrees_with_linear"] == "true"
+        assert row["sim_agrees_with_linear"] == str(alone.agrees_with_linear).lower()
         assert float(row["sim_max_cone_deg"]) == pytest.approx(
             alone.pointing.max_cone_deg, rel=1e-6
         )
-    # The damped body tumbles without the wheel and stays small with it.
-    assert [r["sim_motion"] == "librating" for r in rows] == [False, True]
+    # Without the wheel the damped body diverges (linear theory: unstable): from 2° its
+    # cone grows past 20° in 30 orbits, not yet out of its hemispheres, so it still
+    # librates and disagrees with linear theory; with the wheel it stays within 3°.
+    off, on = (float(r["sim_max_cone_deg"]) for r in rows)
+    assert off > 20.0 > 3.0 > on
+    assert [r["sim_agrees_with_linear"] for r in rows] == ["false", "true"]
 
 
 def test_cli_sweep_of_the_damper_exits_1_when_unstable_cases_fail_a_requirement(
