@@ -210,3 +210,21 @@ def test_monte_carlo_shares_against_an_independent_classification(tmp_path: Path
         assert sim["motion"][name]["cases"] == k
         assert sim["motion"][name]["ci95"] == list(wilson_interval(k, 12))
     assert sim["upright"]["cases"] == upright
+
+
+def test_ci_outputs_name_the_gate_not_met(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    body = _zip(
+        "simulation.angles_deg[1]", "[1.0, 3.0]", "min_upright_fraction = 0.5\nmax_cone_deg = 2"
+    )
+    path = _spec(tmp_path, body)
+    r = cli(capsys, "sweep", path, "-f", "github")
+    assert r.code == ExitStatus.UNSTABLE
+    # The annotation points at the key of the gate that failed, with its numbers.
+    line = body.splitlines().index("max_cone_deg = 2") + 1
+    assert f"line={line}," in r.out and "(max cone deg 3.16" in r.out
+    junit = tmp_path / "j.xml"
+    cli(capsys, "sweep", path, "--junit", junit)
+    text = junit.read_text(encoding="utf-8")
+    assert 'message="cone: 1 of 2 cases beyond 2° or not simulated (largest 3.16' in text
