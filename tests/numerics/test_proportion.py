@@ -48,6 +48,6 @@ def test_interval_is_symmetric_in_successes_and_failures() -> None:
 
 
 @pytest.mark.parametrize(("k", "n"), [(-1, 5), (6, 5)])
-def test_a_count_outside_the_trials_is_refused(k: int, n: int) -> None:
+def test_a_count_outside_zero_to_n_is_refused(k: int, n: int) -> None:
     with pytest.raises(ValueError, match="successes"):
         wilson_interval(k, n)
