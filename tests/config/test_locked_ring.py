@@ -54,10 +54,11 @@ def test_a_sweep_marks_locked_rings_invalid(tmp_path: Path) -> None:
 def test_simulate_refuses_a_ring_stiff_for_the_integrator(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    # c/(J Ω) = 193: a verdict for check, but a stiff problem for an explicit integrator.
-    path = write(tmp_path, "stiff.toml", _with_damping(1.0))
+    # c/(J Ω) = 3850: a verdict for check, but a stiff problem for an explicit integrator
+    # (simulate takes up to 2000 Ω, the bound of its start rates too).
+    path = write(tmp_path, "stiff.toml", _with_damping(20.0))
     r = cli(capsys, "simulate", path, "--orbits", "1")
-    assert r.code == ExitStatus.USAGE and "'yaw-ring' relaxes at c/(J Ω) = 193" in r.err
+    assert r.code == ExitStatus.USAGE and "'yaw-ring' relaxes at c/(J Ω) = 3.85e+03" in r.err
     assert cli(capsys, "check", path).code in (ExitStatus.OK, ExitStatus.UNSTABLE)
     # A simulated sweep leaves such cases unsimulated instead of running them for minutes.
     write(tmp_path, "base.toml", DAMPED)
@@ -65,7 +66,7 @@ def test_simulate_refuses_a_ring_stiff_for_the_integrator(
         tmp_path,
         "s.toml",
         '[sweep]\nbase = "base.toml"\n[[sweep.parameters]]\n'
-        'path = "damper.yaw-ring.damping_N_m_s"\nvalues = [0.005, 1.0]\n'
+        'path = "damper.yaw-ring.damping_N_m_s"\nvalues = [0.005, 20.0]\n'
         "[simulation]\norbits = 1\n",
     )
     buffer = io.StringIO()
