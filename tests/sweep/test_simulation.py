@@ -363,6 +363,8 @@ def test_summary_counts_and_largest_angles(tmp_path: Path) -> None:
     captures = [float(r["sim_capture_orbits"]) for r in simulated if r["sim_capture_orbits"]]
     assert sim["capture"]["captured_cases"] == len(captures)
     assert sim["capture"]["median_orbits"] == float(np.median(captures))
+    assert sim["capture"]["p90_orbits"] == float(np.percentile(captures, 90.0))
+    assert sim["capture"]["max_orbits"] == max(captures)
     assert top["values"]["simulation.angles_deg[1]"] == float(
         rows[top["case"]]["simulation.angles_deg[1]"]
     )

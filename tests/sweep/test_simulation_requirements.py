@@ -228,3 +228,36 @@ def test_ci_outputs_name_the_gate_not_met(
     cli(capsys, "sweep", path, "--junit", junit)
     text = junit.read_text(encoding="utf-8")
     assert 'message="cone: 1 of 2 cases beyond 2° or not simulated (largest 3.16' in text
+
+
+@pytest.mark.slow
+def test_the_shipped_boom_deployment_summary_is_its_rows(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    from helpers import REPO
+
+    rows_path, summary_path = tmp_path / "rows.csv", tmp_path / "summary.json"
+    spec = REPO / "configs/sweeps/boom-deployment.toml"
+    r = cli(capsys, "sweep", spec, "-o", rows_path, "--summary", summary_path)
+    with rows_path.open(encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    record = json.loads(summary_path.read_text(encoding="utf-8"))
+    sim, n = record["simulation"], len(rows)
+    assert n == 200 and sim["simulated_cases"] == n  # every start is simulated
+    for name, share in sim["motion"].items():
+        k = sum(row["sim_motion"] == name for row in rows)
+        assert (share["cases"], share["ci95"]) == (k, list(wilson_interval(k, n)))
+    upright = sum(row["sim_upright"] == "true" for row in rows)
+    assert sim["upright"]["cases"] == upright
+    captured = [float(row["sim_capture_orbits"]) for row in rows if row["sim_capture_orbits"]]
+    cap = sim["capture"]
+    assert cap["captured_cases"] == len(captured) and max(captured) > 0.0  # some flipped
+    assert cap["median_orbits"] == float(np.median(captured))
+    assert cap["p90_orbits"] == float(np.percentile(captured, 90.0))
+    # The gates, from the rows: the upright fraction's lower bound, every cone.
+    req = record["requirement"]
+    lower = wilson_interval(upright, n)[0]
+    assert req["upright_met"] is (lower >= 0.9)
+    within = sum(float(row["sim_max_cone_deg"]) <= 60.0 for row in rows)
+    assert req["cone_met"] is (within == n)
+    assert r.code == (ExitStatus.OK if req["met"] else ExitStatus.UNSTABLE)
