@@ -19,7 +19,8 @@
     samples_per_orbit = 100        # or sample_s
 
     [requirement]
-    min_stable_fraction = 0.95     # or all_stable = true; and/or all_bounded = true
+    min_stable_fraction = 0.95     # or all_stable = true; and/or all_bounded = true,
+    max_cone_deg = 20, min_upright_fraction = 0.99 (these need [simulation])
 """
 
 from __future__ import annotations
@@ -138,9 +139,10 @@ def load_spec(path: str | Path) -> SweepSpec:
         base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
 
     simulation = None
+    sim_issues: list[ConfigIssue] = []
+    sim_at = len(issues)  # the [simulation] table's issues come before the parameters'
     if model.simulation is not None:
-        simulation, problems = _simulation(model.simulation, base)
-        issues += problems
+        simulation, sim_issues = _simulation(model.simulation, base)
     parameters = []
     for n, p in enumerate(table.parameters):
         key = f"sweep.parameters[{n}]"
@@ -162,6 +164,14 @@ def load_spec(path: str | Path) -> SweepSpec:
         issues += problems
         if param is not None:
             parameters.append(param)
+    if simulation is not None and model.simulation is not None:
+        # The default sampling follows the fastest start rate any case can have, as
+        # simulate's does (its paths were resolved against the first settings, whose
+        # start is the same).
+        faster = _rate_samples_per_orbit(model.simulation, base, parameters)
+        if faster is not None:
+            simulation, sim_issues = _simulation(model.simulation, base, faster)
+    issues[sim_at:sim_at] = sim_issues
     paths = [p.path.text for p in parameters]
     for dup in sorted({t for t in paths if paths.count(t) > 1}):
         issues.append(ConfigIssue("sweep.parameters", f"path {dup} is given more than once"))
@@ -184,14 +194,37 @@ def load_spec(path: str | Path) -> SweepSpec:
             issues.append(
                 ConfigIssue("requirement", "give all_stable or min_stable_fraction, not both")
             )
-        if r.all_bounded and model.simulation is None:
+        gates = {
+            "all_bounded": bool(r.all_bounded),
+            "max_cone_deg": r.max_cone_deg is not None,
+            "min_upright_fraction": r.min_upright_fraction is not None,
+        }
+        if model.simulation is None:
+            issues += [
+                ConfigIssue(
+                    f"requirement.{key}",
+                    f"{key} = {_given(getattr(r, key))} needs a [simulation] table: "
+                    "without one no case is simulated",
+                )
+                for key, given in gates.items()
+                if given
+            ]
+        if r.allow_yaw_free is not None and not r.all_bounded:
             issues.append(
                 ConfigIssue(
-                    "requirement.all_bounded",
-                    "needs a [simulation] table: without one no case is simulated",
+                    "requirement.allow_yaw_free",
+                    f"allow_yaw_free = {_given(r.allow_yaw_free)} qualifies all_bounded, "
+                    "which is not set: add all_bounded = true (or remove allow_yaw_free)",
                 )
             )
-        requirement = Requirement(bool(r.all_stable), r.min_stable_fraction, bool(r.all_bounded))
+        requirement = Requirement(
+            bool(r.all_stable),
+            r.min_stable_fraction,
+            bool(r.all_bounded),
+            r.max_cone_deg,
+            r.min_upright_fraction,
+            r.allow_yaw_free is not False,
+        )
     if issues:
         raise ConfigError(source, issues)
     spec = SweepSpec(
@@ -221,8 +254,61 @@ def load_spec(path: str | Path) -> SweepSpec:
     return spec
 
 
-def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, list[ConfigIssue]]:
-    """Return a spec's ``[simulation]`` in SI (degrees become radians here, once)."""
+#: Standard deviations of a normal distribution a start rate's sampling covers: all
+#: but 6e-5 of the draws (the few beyond get 15 or more samples a turn, not 20).
+RATE_SIGMAS = 4.0
+
+
+def _rate_samples_per_orbit(
+    table: SimulationModel, base: Case, parameters: list[Parameter]
+) -> int | None:
+    """Return the default samples per orbit for the fastest start rate, if above the floor.
+
+    As ``simulate`` samples a run (:func:`~ggstab.simulate.resolution.fastest_motion`):
+    a start turning at ω needs :data:`~ggstab.simulate.resolution.SAMPLES_PER_PERIOD`
+    samples per turn. Every case of a sweep has the same samples (a chunk is one
+    batch), so the rate is the largest any case can start with: a listed value, the
+    end of a range or of a uniform or truncated window, or a normal's mean plus
+    :data:`RATE_SIGMAS` standard deviations, per axis, combined as a vector. None when
+    the spec gives its sampling, the base has no orbit, or the floor suffices.
+    """
+    from ggstab.simulate.resolution import (
+        FLOOR_SAMPLES_PER_ORBIT,
+        START_RATE,
+        FastestMode,
+        default_samples_per_orbit,
+    )
+    from ggstab.simulate.run import MAX_SAMPLE_POINTS
+
+    if table.samples_per_orbit is not None or table.sample_s is not None or base.orbit is None:
+        return None
+    bound = [abs(r) for r in table.rates_deg_s]
+    for p in parameters:
+        if p.path.target[:2] != ("simulation", "rates"):
+            continue
+        i = int(p.path.target[2])
+        if p.values is not None:
+            bound[i] = max(abs(p.values.min()), abs(p.values.max()))
+        elif p.distribution is not None:
+            d = p.distribution
+            low, high = d.low, d.high
+            if d.kind != "uniform":
+                low = max(low, d.mean - RATE_SIGMAS * d.std)
+                high = min(high, d.mean + RATE_SIGMAS * d.std)
+            bound[i] = max(abs(low), abs(high))
+    rate = math.radians(math.hypot(*bound)) / base.orbit.omega_rad_s
+    mode = FastestMode(START_RATE, rate)
+    chosen = default_samples_per_orbit(mode, table.orbits, MAX_SAMPLE_POINTS).samples_per_orbit
+    return chosen if chosen > FLOOR_SAMPLES_PER_ORBIT else None
+
+
+def _simulation(
+    table: SimulationModel, base: Case, default_per_orbit: int = 100
+) -> tuple[SweepSimulation, list[ConfigIssue]]:
+    """Return a spec's ``[simulation]`` in SI (degrees become radians here, once).
+
+    ``default_per_orbit`` is the sampling when the spec gives none.
+    """
     # Imported here: a spec without [simulation] does not load the integrator.
     from ggstab.simulate.run import MAX_SAMPLE_POINTS, sample_grid
 
@@ -248,7 +334,7 @@ def _simulation(table: SimulationModel, base: Case) -> tuple[SweepSimulation, li
         )
     per_orbit = table.samples_per_orbit
     if per_orbit is None and table.sample_s is None:
-        per_orbit = 100
+        per_orbit = default_per_orbit
     angles, rates = _triple(table.angles_deg), _triple(table.rates_deg_s)
     settings = SimulationSettings(
         orbits=table.orbits,
@@ -311,6 +397,11 @@ def _step_issues(settings: SimulationSettings, omega: float | None) -> list[Conf
             "use fewer orbits or a looser rtol",
         )
     ]
+
+
+def _given(value: bool | float) -> str:
+    """Return a requirement's value as written in TOML (``true``, ``15``)."""
+    return ("true" if value else "false") if isinstance(value, bool) else number(value)
 
 
 def _triple(values: list[float]) -> tuple[float, float, float]:

@@ -109,14 +109,34 @@ class RequirementModel(_Strict):
         None, description="At least this fraction of the cases must be stable"
     )
     all_bounded: bool | None = Field(
-        None, description="Every simulated case must stay bounded (needs [simulation])"
+        None,
+        description="Every case must be simulated and hold its attitude: end librating "
+        "(or yaw-free, unless allow_yaw_free = false) about the equilibrium it started at "
+        "(needs [simulation])",
+    )
+    allow_yaw_free: bool | None = Field(
+        None,
+        description="With all_bounded: whether a yaw-free case (the vertical axis held, "
+        "the body turning about it) holds its attitude; default true",
+    )
+    max_cone_deg: Annotated[float, Field(ge=0.0, le=180.0, allow_inf_nan=False)] | None = Field(
+        None,
+        description="Every case must be simulated and its axis on the local vertical stay "
+        "within this cone of it over the whole run (needs [simulation])",
+    )
+    min_upright_fraction: Annotated[float, Field(ge=0.0, le=1.0)] | None = Field(
+        None,
+        description="At least this fraction of the cases must end upright: simulated, held "
+        "or settled about an equilibrium with the starting vertical axis on the zenith side "
+        "(Monte Carlo: the lower 95 % bound; needs [simulation])",
     )
 
 
 class SimulationModel(_Strict):
     """``[simulation]``: every valid case is also simulated, from this start.
 
-    ``samples_per_orbit`` defaults to 100 when ``sample_s`` is not given (not both);
+    ``samples_per_orbit`` defaults to 100 when ``sample_s`` is not given (not both), or
+    to what the fastest start rate needs (:mod:`ggstab.sweep.load`);
     the number of samples per case is limited in :mod:`ggstab.sweep.load`, which
     imports the simulation only for a spec that has this table.
     """
@@ -131,7 +151,9 @@ class SimulationModel(_Strict):
         description="Initial body rate relative to the orbit frame, in body components",
     )
     samples_per_orbit: Annotated[int, Field(ge=1)] | None = Field(
-        None, description="Output samples per orbit; default 100 (not with sample_s)"
+        None,
+        description="Output samples per orbit (not with sample_s); default 100, or 20 a turn "
+        "of the fastest start rate a case can have when that is more",
     )
     sample_s: PositiveFinite | None = Field(
         None, description="Instead: the time between output samples"
