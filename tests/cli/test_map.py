@@ -273,7 +273,7 @@ def test_an_address_space_limit_counts_as_memory(monkeypatch: pytest.MonkeyPatch
 def test_running_out_of_memory_anywhere_is_exit_2(
     capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    def starved(case: object) -> None:
+    def starved(case: object, **options: object) -> None:
         raise MemoryError
 
     monkeypatch.setattr("ggstab.assess.analysis.analyze", starved)
