@@ -456,9 +456,23 @@ def _system_margin(
     h: FloatArray,
     dampers: RingDampers | None,
 ) -> FloatArray:
-    """Return the k-plane margin at the same wheel ratio and dampers (the wheel map's set)."""
+    """Return the k-plane margin at the same wheel ratio and dampers (the wheel map's set).
+
+    With rings the margin is a ray march of about 75 ms a body, and a Monte Carlo of the
+    start alone repeats one body in every row: each distinct body (its ratios, wheel,
+    pitch moment and rings) is marched once, and its margin given to every row of it.
+    """
     i2 = moments[:, 1]
-    return np.asarray(gyrostat_margin(k_R, k_Y, h / i2, dampers, i2), dtype=np.float64)
+    if dampers is None or k_R.size < 2:
+        return np.asarray(gyrostat_margin(k_R, k_Y, h / i2, dampers, i2), dtype=np.float64)
+    rings = [
+        np.broadcast_to(x, (x.shape[0], k_R.size)) for x in (dampers.inertia, dampers.damping)
+    ]
+    key = np.column_stack([k_R, k_Y, h, i2, *(r.T for r in rings)])
+    _, first, inverse = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    distinct = RingDampers(dampers.axis, rings[0][:, first], rings[1][:, first])
+    margin = gyrostat_margin(k_R[first], k_Y[first], h[first] / i2[first], distinct, i2[first])
+    return np.asarray(margin, dtype=np.float64)[inverse.reshape(-1)]
 
 
 def _system_growth(

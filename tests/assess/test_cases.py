@@ -348,3 +348,37 @@ def test_check_outputs_give_the_damped_bodys_own_numbers(
         assert float(record[f"{stem}_frequency_over_omega"]) == m.frequency_over_omega
     # The roll–yaw mode the ring moves: the system's frequency is not the rigid one.
     assert a.modes[1].frequency_over_omega != a.rigid_modes[1].frequency_over_omega
+
+
+def test_a_body_repeated_in_a_batch_is_marched_once_with_the_same_margin(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A start-only Monte Carlo repeats one damped body: its margin is computed once."""
+    import ggstab.assess.cases as cases
+
+    rng = np.random.default_rng(20)
+    batch = _batch(rng, 4, np.zeros(4), True)
+    order = np.array([0, 1, 2, 3, 2, 0, 0, 3, 1, 2])
+    repeated = replace(
+        batch,
+        tensor_kg_m2=batch.tensor_kg_m2[order],
+        omega_rad_s=None if batch.omega_rad_s is None else batch.omega_rad_s[order],
+        eccentricity=None if batch.eccentricity is None else batch.eccentricity[order],
+        wheel_N_m_s=None if batch.wheel_N_m_s is None else batch.wheel_N_m_s[order],
+        ring_inertia_kg_m2=batch.ring_inertia_kg_m2[:, order],
+        ring_damping_N_m_s=batch.ring_damping_N_m_s[:, order],
+        valid=batch.valid[order],
+    )
+    marched: list[int] = []
+    march = cases.gyrostat_margin
+
+    def counting(k_R: np.ndarray, *args: object, **kwargs: object) -> np.ndarray:
+        marched.append(np.size(k_R))
+        return march(k_R, *args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(cases, "gyrostat_margin", counting)
+    once = assess(batch).margin
+    marched.clear()
+    again = assess(repeated).margin
+    assert sum(marched) == 4  # the four distinct bodies, not the ten rows
+    np.testing.assert_array_equal(again, once[order])
