@@ -955,9 +955,35 @@ def _turns(s: Simulation) -> str:
     unwrapped = np.unwrap(twist)
     net = abs(float(unwrapped[-1] - unwrapped[0])) / (2.0 * math.pi)
     if net >= 1.0:
-        return f"{net:.3g} turns in {s.settings.orbits:g} orbits"
-    swing = math.degrees(float(np.max(unwrapped) - np.min(unwrapped)))
-    return f"it swung through {swing:.3g}° about it in {s.settings.orbits:g} orbits"
+        turned = f"{net:.3g} turns in {s.settings.orbits:g} orbits (net)"
+    else:
+        swing = math.degrees(float(np.max(unwrapped) - np.min(unwrapped)))
+        turned = f"it swung through {swing:.3g}° about it in {s.settings.orbits:g} orbits"
+    return turned + _turning_stopped(s, unwrapped)
+
+
+def _turning_stopped(s: Simulation, unwrapped: FloatArray) -> str:
+    """Say when the turning about the vertical stopped, if it did well before the end.
+
+    The turning has stopped from the sample after the last one more than 90° from the
+    final heading: after it the body only swings about one heading (a spin the dampers
+    took out, or a drift the yaw stiffness caught). Said when that leaves at least a
+    quarter of the run and one orbit (as a flip's hold, :mod:`ggstab.core.motion.pointing`).
+    """
+    orbits = np.asarray(s.orbits)[np.isfinite(s.vertical_rotation_rad)]
+    away = np.flatnonzero(np.abs(unwrapped - unwrapped[-1]) > 0.5 * math.pi)
+    if away.size == 0 or orbits.size != unwrapped.size:
+        return ""
+    since = float(orbits[min(int(away[-1]) + 1, orbits.size - 1)])
+    span = float(orbits[-1]) - since
+    if span < max(1.0, 0.25 * float(orbits[-1])):
+        return ""
+    last = unwrapped[orbits >= orbits[-1] - 1.0]
+    swing = math.degrees(float(np.max(last) - np.min(last)))
+    return (
+        f"; the turning stopped after {since:.3g} orbits (over the last orbit it swung "
+        f"through {swing:.3g}° about one heading)"
+    )
 
 
 def _the_equilibrium(name: str) -> str:

@@ -357,3 +357,44 @@ def test_a_start_at_90_degrees_of_pitch_is_simulated(tmp_path: Path) -> None:
     assert sim.integrated and sim.decided
     assert math.degrees(float(sim.cone_rad[0])) == pytest.approx(90.0, abs=1e-9)
     assert math.isfinite(sim.jacobi_relative_drift) and sim.jacobi_relative_drift < 1e-8
+
+
+@pytest.mark.parametrize(("stops", "said"), [(2.0, True), (7.5, False)])
+def test_a_spin_the_dampers_took_out_is_said_to_stop(
+    tmp_path: Path, stops: float, said: bool
+) -> None:
+    # A twist that turns 3 times until `stops` orbits and then swings ±1° about one
+    # heading: the turning stopped, said only when at least a quarter of the run (and
+    # an orbit) is left after it.
+    from dataclasses import replace
+
+    from ggstab.simulate.run import _turns
+
+    sim = _run(tmp_path, PSIAKI, (1.0, 1.0, 1.0), orbits=1.0)
+    orbits = np.linspace(0.0, 8.0, 1601)
+    heading = 3.0 * 2.0 * math.pi
+    twist = np.where(
+        orbits < stops,
+        heading * orbits / stops,
+        heading + math.radians(1.0) * np.sin(2.0 * math.pi * 3.0 * orbits),
+    )
+    wrapped = np.angle(np.exp(1j * twist))
+    sim = replace(
+        sim,
+        tau=2.0 * math.pi * orbits,
+        vertical_rotation_rad=wrapped,
+        settings=replace(sim.settings, orbits=8.0),
+    )
+    text = _turns(sim)
+    assert text.startswith("3 turns in 8 orbits (net)")
+    if said:
+        # Stopped from when the twist came within 90° of its final heading for good.
+        import re
+
+        within = stops * (1.0 - 0.25 / 3.0)
+        found = re.search(r"the turning stopped after ([0-9.]+) orbits", text)
+        assert found is not None
+        assert float(found.group(1)) == pytest.approx(within, abs=0.01)
+        assert "swung through 2° about one heading" in text
+    else:
+        assert "stopped" not in text

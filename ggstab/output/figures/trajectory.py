@@ -164,8 +164,8 @@ def trajectory_figure(
         block_clipped, block_tumbling = _draw_block(axes, sim, titles[i], columns)
         clipped |= block_clipped
         tumbling |= block_tumbling
-    # Elliptic orbits have no linear trajectory: no legend entry when none is drawn.
-    linear = any(np.any(np.isfinite(sim.linear_rad)) for sim in simulations)
+    # No legend entry when no linear curve is drawn (:func:`_draws_linear`).
+    linear = any(_draws_linear(sim) for sim in simulations)
     _draw_header(fig, header, clipped=clipped, tumbling=tumbling, linear=linear)
     return fig
 
@@ -213,7 +213,7 @@ def _header(simulations: Sequence[Simulation], title: str | None, width: float) 
     room = (width - 2 * _MARGIN) * 72.0  # points
     if title is None:
         elliptic = all(s.eccentricity > 0.0 for s in simulations)
-        none = all(not np.any(np.isfinite(s.linear_rad)) for s in simulations)
+        none = not any(_draws_linear(s) for s in simulations)
         title = ELLIPTIC_TITLE if elliptic else NO_LINEAR_TITLE if none else DEFAULT_TITLE
     else:
         title = visible(title)
@@ -322,8 +322,7 @@ def _draw_block(
     about = "" if sim.start_equilibrium_index == 0 else "\nabout start"
     exit_orbit = _tumble_orbit(sim)
     clipped = False
-    # An elliptic orbit has no linear trajectory (the motion is forced): none is drawn.
-    has_linear = bool(np.any(np.isfinite(linear)))
+    has_linear = _draws_linear(sim)
     angle_axes, cone_ax = axes[:3], axes[3]
     for ax, (name, domain, wraps), y_n, y_l in zip(
         angle_axes, ANGLES, nonlinear, linear, strict=True
@@ -512,6 +511,18 @@ def _axis_style(ax: Axes, name: str, lo: float, hi: float, exit_orbit: float | N
     ax.set_ylabel(name, fontsize=8.5)
     ax.tick_params(labelsize=7.5)
     ax.grid(True, color="0.88", linewidth=0.5)
+
+
+def _draws_linear(sim: Simulation) -> bool:
+    """Return whether a run's linear trajectory is drawn beside it.
+
+    Not in an elliptic orbit (no linear trajectory: the motion is forced), nor where
+    the linear envelope of the start reaches 90°: linear theory makes no prediction
+    there (the report says so), and its curves hid the simulated ones.
+    """
+    with np.errstate(over="ignore", invalid="ignore"):
+        size = float(np.sqrt(np.sum(np.square(sim.envelope_rad))))
+    return bool(np.any(np.isfinite(sim.linear_rad))) and size < 0.5 * math.pi
 
 
 def _limits(nonlinear: FloatArray, linear: FloatArray, domain: float) -> tuple[float, float, bool]:

@@ -305,3 +305,19 @@ def test_vector_files_are_reproducible(sims: list[Simulation]) -> None:
     for fmt in ("svg", "pdf"):
         first = saved(trajectory_figure(tumbling), fmt)
         assert first == saved(trajectory_figure(tumbling), fmt), fmt
+
+
+def test_no_linear_curve_where_linear_theory_predicts_nothing(sims: list[Simulation]) -> None:
+    # A start whose linear envelope reaches 90° is outside linear theory: the report
+    # says it makes no prediction, and the figure draws only the simulated motion.
+    small = sims[0]
+    assert float(np.linalg.norm(small.envelope_rad)) < math.pi / 2
+    far = replace(small, envelope_rad=np.array([1.0, 1.0, 1.0]))
+    drawn = trajectory_figure([small])
+    alone = trajectory_figure([far])
+    dashed = [ln for ax in drawn.axes[:3] for ln in ax.lines if ln.get_linestyle() == "--"]
+    assert len(dashed) == 3
+    assert not [ln for ax in alone.axes for ln in ax.lines if ln.get_linestyle() == "--"]
+    texts = [t.get_text() for t in alone.legends[0].get_texts()]
+    assert not any(t.startswith("linear theory") for t in texts)
+    assert alone.texts[0].get_text() == trajectory.NO_LINEAR_TITLE
