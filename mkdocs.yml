@@ -75,6 +75,7 @@ nav:
   - Home: index.md
   - Tutorial: tutorial.md
   - Theory and conventions: theory.md
+  - Pointing, capture and settling: pointing.md
   - Commands:
       - check: commands/check.md
       - map: commands/map.md
