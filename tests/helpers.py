@@ -24,6 +24,16 @@ inertia_kg_m2 = [95.0, 110.0, 20.0]
 period_min = 104.71975511965977
 """
 
+# A 3U CubeSat with a 2 m boom and tip mass along b3: roll and pitch moments nearly
+# equal (yaw stiffness Ω²(I2 − I1) = 6e-9 N m/rad at 550 km), the yaw moment small.
+BOOM_3U = """
+[spacecraft]
+name = "3U, 2 m boom"
+inertia_kg_m2 = [0.900, 0.905, 0.012]
+[orbit]
+altitude_km = 550.0
+"""
+
 PITCH_UNSTABLE = """
 [spacecraft]
 name = "pitchy"

@@ -15,17 +15,9 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-from helpers import PITCH_UNSTABLE, PSIAKI, cli, write
+from helpers import BOOM_3U, PITCH_UNSTABLE, PSIAKI, cli, write
 
 from ggstab.exitcodes import ExitStatus
-
-BOOM = """
-[spacecraft]
-name = "3U, 2 m boom"
-inertia_kg_m2 = [0.900, 0.905, 0.012]
-[orbit]
-altitude_km = 550.0
-"""
 
 
 def test_json_pointing_is_the_csv_cone_summarized(
@@ -61,7 +53,7 @@ def test_json_pointing_is_the_csv_cone_summarized(
 def test_exit_code_and_junit_follow_the_motion_class(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    boom = write(tmp_path, "boom.toml", BOOM)
+    boom = write(tmp_path, "boom.toml", BOOM_3U)
     pitchy = write(tmp_path, "pitchy.toml", PITCH_UNSTABLE)
     junit = tmp_path / "j.xml"
     # The boom holds, the yaw spins: yaw-free passes (exit 0); linear theory is

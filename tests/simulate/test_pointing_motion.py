@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from helpers import PITCH_UNSTABLE, PSIAKI, write
+from helpers import BOOM_3U, PITCH_UNSTABLE, PSIAKI, write
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
@@ -32,16 +32,6 @@ from ggstab.domain import SimulationSettings
 from ggstab.simulate.batch import sample_times, simulate_batch
 from ggstab.simulate.budget import MAX_ESTIMATED_STEPS
 from ggstab.simulate.run import Simulation, plan, simulate
-
-# A 3U CubeSat with a 2 m boom and tip mass along b3: roll and pitch moments nearly
-# equal (yaw stiffness Ω²(I2 − I1) ~ 1e-11 N m/rad), the yaw moment small.
-BOOM_3U = """
-[spacecraft]
-name = "3U, 2 m boom"
-inertia_kg_m2 = [0.900, 0.905, 0.012]
-[orbit]
-altitude_km = 550.0
-"""
 
 AXISYMMETRIC = """
 [spacecraft]

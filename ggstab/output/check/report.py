@@ -376,6 +376,19 @@ def _krein_system(a: Analysis) -> str:
 _WIDE = 78
 
 
+def _wide_table(title: str, caption: str) -> Table:
+    """Return a captioned table of the report's full width (its numbers line up below)."""
+    return Table(
+        title=title,
+        caption=caption,
+        caption_justify="left",
+        title_justify="left",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+        min_width=_WIDE,
+    )
+
+
 def _stiffness(a: Analysis) -> Table | None:
     """Return the table of each axis's stiffness and the torque that holds 1° (None: no body)."""
     if a.region.code == Region.NONPHYSICAL:
@@ -383,19 +396,14 @@ def _stiffness(a: Analysis) -> Table | None:
     sc = a.case.spacecraft
     k = a.stiffness_N_m_per_rad
     torque = a.torque_for_1deg_N_m
-    t = Table(
-        title="Gravity-gradient stiffness about the equilibrium",
-        caption=(
+    t = _wide_table(
+        "Gravity-gradient stiffness about the equilibrium",
+        (
             "A constant torque τ about one axis holds the static error τ/K about it (roll "
             "and yaw decouple in statics). Neutral: zero stiffness, a rate error drifts."
             if k is not None
             else "Without an orbit: the stiffness over Ω² (K/Ω²); give an orbit for N m/rad."
         ),
-        caption_justify="left",
-        title_justify="left",
-        box=box.SIMPLE_HEAD,
-        pad_edge=False,
-        min_width=_WIDE,
     )
     t.add_column("axis", no_wrap=True)
     t.add_column("K (N m/rad)" if k is not None else "K/Ω² (kg m²)", justify="right", no_wrap=True)
@@ -450,14 +458,9 @@ def _settling(a: Analysis) -> list[Table]:
                 f" Of the damped modes the slowest is {damped.name}: {amplitudes} in "
                 f"{_orbits(t_d)} orbits ({significant(days(t_d), 3)} days)."
             )
-    t = Table(
-        title="Settling with the dampers (linear theory, small amplitude)",
-        caption=f"Slowest mode: {s.slowest}; {end}",
-        caption_justify="left",
-        title_justify="left",
-        box=box.SIMPLE_HEAD,
-        pad_edge=False,
-        min_width=_WIDE,
+    t = _wide_table(
+        "Settling with the dampers (linear theory, small amplitude)",
+        f"Slowest mode: {s.slowest}; {end}",
     )
     t.add_column("mode", no_wrap=True)
     t.add_column("decay −Re λ/Ω", justify="right", no_wrap=True)
@@ -472,17 +475,10 @@ def _settling(a: Analysis) -> list[Table]:
             "never" if math.isinf(fold) else significant(days(fold), 3),
             style="bold" if m.name == s.slowest else None,
         )
-    o = Table(
-        title="Damping that settles fastest, per ring (the others as configured)",
-        caption=(
-            "Slowest e-fold (orbits) of the modes each ring acts on: roll–yaw for a ring on "
-            "the roll or yaw axis, pitch for one on the pitch axis."
-        ),
-        caption_justify="left",
-        title_justify="left",
-        box=box.SIMPLE_HEAD,
-        pad_edge=False,
-        min_width=_WIDE,
+    o = _wide_table(
+        "Damping that settles fastest, per ring (the others as configured)",
+        "Slowest e-fold (orbits) of the modes each ring acts on: roll–yaw for a ring on "
+        "the roll or yaw axis, pitch for one on the pitch axis.",
     )
     o.add_column("damper", no_wrap=True)
     o.add_column("c (N m s)", justify="right", no_wrap=True)
