@@ -1053,6 +1053,35 @@ def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
     return motion + _linear_sentence(s)
 
 
+def _grew_but_held(s: Simulation, label: str, growth: float, measured: float) -> str:
+    """Word a run that grew at linear theory's order and is still librating at its end.
+
+    Either the growth stopped (the cone's peak came before the last quarter of the run:
+    at large amplitude the libration's frequency shifts out of the instability, as a
+    parametric band's does) or it is still growing and the run is too short to see
+    where it goes.
+    """
+    head = (
+        f" Linear theory says unstable ({label}), growth e^({growth:.3g} Ω t), and the "
+        f"motion did grow, at σ/Ω {measured:.3g} measured"
+    )
+    cone = s.cone_rad[np.isfinite(s.cone_rad)]
+    peak = int(np.argmax(cone)) if cone.size else 0
+    if cone.size and peak < 0.75 * cone.size:
+        return (
+            f"{head}, but it stayed librating: the {s.pointing_axis} axis reached "
+            f"{s.pointing.max_cone_deg:.3g}° by orbit {float(s.orbits[peak]):.3g} and no "
+            "more (at large amplitude the libration's frequency shifts out of the "
+            "instability). Linear theory's verdict is about small angles; this run is "
+            "the answer for this start."
+        )
+    fold = 1.0 / (2.0 * math.pi * measured)
+    return (
+        f"{head}, and it is still growing at the end of the run (an e-fold every "
+        f"{fold:.3g} orbits): simulate longer to see whether it leaves its equilibrium."
+    )
+
+
 def _linear_sentence(s: Simulation) -> str:
     lin = s.analysis
     label = _linear_label(s)
@@ -1078,6 +1107,9 @@ def _linear_sentence(s: Simulation) -> str:
     if s.motion == MOTION_NAMES[Motion.LIBRATING]:
         growth = s.linear_growth_over_omega
         factor = math.exp(min(growth * float(s.tau[-1]), 700.0))
+        measured = s.growth_over_omega
+        if measured is not None and growth > 0.0 and measured > 0.25 * growth:
+            return _grew_but_held(s, label, growth, measured)
         if factor >= 10.0:
             return (
                 f" This DISAGREES with linear theory, which says unstable "

@@ -46,8 +46,13 @@ def test_a_body_in_the_parametric_band_grows_as_floquet_says(
 ) -> None:
     # Circular-stable (Lagrange), but k_P = 1/12 at e = 0.02 is in the main band.
     code, r = _record(capsys, BAND, "--orbits", "120")
-    assert code == ExitStatus.UNSTABLE
-    assert r["motion"] == "growing" and r["agrees_with_linear"] is True
+    # It grows from the 1° start as Floquet says, then nonlinear detuning stops it at
+    # 20°: physically it librates (exit 0), which disagrees with linear theory's
+    # small-angle verdict and says why.
+    assert code == ExitStatus.OK
+    assert r["motion"] == "librating" and r["agrees_with_linear"] is False
+    assert 10.0 < r["pointing"]["max_cone_deg"] < 45.0
+    assert "the motion did grow" in r["explanation"] and "and no more" in r["explanation"]
     assert r["linear"]["region"] == "lagrange" and r["linear"]["stable"] is False
     # The Floquet exponent, and a measured rate of the same order (nonlinear detuning
     # slows the growth as the amplitude rises).

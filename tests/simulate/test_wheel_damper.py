@@ -90,9 +90,12 @@ def test_a_damped_debra_delp_body_grows_at_the_linear_rate() -> None:
     linear = _linear_growth(DEBRA_DELP, YAW_RING, 0.0)
     assert linear > 0.005
     (sim,) = simulate_cases([_case(DEBRA_DELP, YAW_RING)], _settings())
-    assert sim.integrated and not sim.bounded and sim.motion == "growing"
+    # Still within its hemispheres after the run (librating), but beyond the linear
+    # envelope's start and growing at the linear rate: the explanation says so.
+    assert sim.integrated and not sim.bounded and sim.motion == "librating"
     assert sim.gyrostat and sim.linear_stable is False
-    assert sim.agrees_with_linear is True
+    assert sim.agrees_with_linear is False
+    assert "still growing at the end of the run" in sim.explanation
     assert sim.linear_growth_over_omega == pytest.approx(linear, rel=1e-9)
     assert sim.growth_over_omega == pytest.approx(linear, rel=0.03)
     # It visibly grew: the last orbit's roll–yaw is several times the first's.

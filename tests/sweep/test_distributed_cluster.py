@@ -169,7 +169,9 @@ def test_cli_local_cluster_gives_the_serial_outputs(
     serial = cli(capsys, "sweep", spec, "-o", tmp_path / "serial.csv", "-f", "json")
     r = cli(capsys, "sweep", spec, "-o", tmp_path / "dask.csv", "-f", "json",
             "--scheduler", "local:2", "--chunk-size", "60")  # fmt: skip
-    assert r.code == serial.code == ExitStatus.UNSTABLE  # a tumbling case: not all bounded
+    # Its five "tumbling" cases were librations beyond twice the linear envelope: all
+    # cases hold their attitude now, and the requirement is met.
+    assert r.code == serial.code == ExitStatus.OK
     assert (tmp_path / "dask.csv").read_bytes() == (tmp_path / "serial.csv").read_bytes()
     assert r.err.startswith("Dask dashboard: http://127.0.0.1:")
     ran, want = json.loads(r.out), json.loads(serial.out)
