@@ -517,3 +517,19 @@ def test_the_default_sampling_follows_the_fastest_start_rate(tmp_path: Path) -> 
     body = grid("simulation.rates_deg_s[2]", "[0.001, 0.002]", "[simulation]\norbits = 2\n")
     loaded = load_spec(spec_file(tmp_path, body)).simulation
     assert loaded is not None and loaded.settings.samples_per_orbit == 100
+
+
+@pytest.mark.parametrize("start_only", [True, False])
+def test_a_start_only_monte_carlo_names_no_worst_case(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], start_only: bool
+) -> None:
+    # Drawing only the start leaves one body in every case: its linear verdict is
+    # reported as that, not as the "worst case" of case #0 with its start values.
+    body = MC if not start_only else MC.split('[[sweep.parameters]]\npath = "spacecraft')[0]
+    r = cli(capsys, "sweep", spec_file(tmp_path, body + SIM))
+    assert r.code == ExitStatus.OK  # no [requirement]: a sweep without one exits 0
+    if start_only:
+        assert "linear verdict (one body: only the simulated start varies): lagrange" in r.out
+        assert "worst case #" not in r.out
+    else:
+        assert "worst case #" in r.out and "linear verdict (one body" not in r.out

@@ -141,16 +141,18 @@ def _lines(s: dict[str, Any], esc: Callable[[object], str] = str) -> list[str]:
     w = s["worst_case"]
     if w is not None:
         vals = ", ".join(f"{esc(k)} = {_g(v)}" for k, v in w["values"].items())
+        which = f"worst case #{w['case']} ({vals})"
+        if w["values"] and all(k.startswith("simulation.") for k in w["values"]):
+            # Only the start is drawn: every case is one body, whose linear verdict is no
+            # worst case of anything (case #0 was named, with its start, for no reason).
+            which = "linear verdict (one body: only the simulated start varies)"
         if "stability" in w:  # with a wheel or a damping: the damped verdict
             e = w["growth_over_omega"]
             lines.append(
-                f"worst case #{w['case']} ({vals}): {w['stability']}, growth "
-                f"{e + 0.0:+.4g} Ω (rigid body: {w['region']})"
+                f"{which}: {w['stability']}, growth {e + 0.0:+.4g} Ω (rigid body: {w['region']})"
             )
         else:
-            lines.append(
-                f"worst case #{w['case']} ({vals}): {w['region']}, margin {w['margin'] + 0.0:+.4g}"
-            )
+            lines.append(f"{which}: {w['region']}, margin {w['margin'] + 0.0:+.4g}")
     req = s["requirement"]
     judged = ""
     if req["judged_on"] == "stable_fraction_ci95_lower":
