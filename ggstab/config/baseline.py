@@ -29,8 +29,12 @@ from ggstab.errors import ConfigError, ConfigIssue
 #: bump on breaking changes.
 CHECK_SCHEMA = "ggstab.check/1"
 #: Schema of ``sweep --format json`` (written by :mod:`ggstab.output.sweep.sweep_json`);
-#: bump on breaking changes.
-SWEEP_SCHEMA = "ggstab.sweep/1"
+#: bump on breaking changes. 2: the simulated motion is classified (librating,
+#: yaw-free, flipped, tumbling), and the 2×-envelope ``bounded_*`` keys are gone.
+SWEEP_SCHEMA = "ggstab.sweep/2"
+#: Earlier schemas a baseline may still be in: what a comparison reads of them (the
+#: linear counts, fraction, crossings and margins) did not change.
+COMPARABLE = {SWEEP_SCHEMA: ("ggstab.sweep/1",)}
 #: A JSON object of a ggstab document.
 Record = dict[str, Any]
 
@@ -40,7 +44,10 @@ MAX_BASELINE_BYTES = 64 << 20
 
 def _commands() -> dict[str, str]:
     """Return the command whose JSON output each schema is."""
-    return {CHECK_SCHEMA: "check", SWEEP_SCHEMA: "sweep"}
+    commands = {CHECK_SCHEMA: "check", SWEEP_SCHEMA: "sweep"}
+    for schema, earlier in COMPARABLE.items():
+        commands.update(dict.fromkeys(earlier, commands[schema]))
+    return commands
 
 
 @dataclass(frozen=True)
@@ -176,7 +183,8 @@ def read_baseline(path: str, schema: str) -> Baseline:
         The file, as given (read with the bounds of every input: a FIFO without a
         writer or a file over :data:`MAX_BASELINE_BYTES` is refused).
     schema : str
-        The schema the current run writes (``ggstab.check/1``, ``ggstab.sweep/1``).
+        The schema the current run writes (``ggstab.check/1``, ``ggstab.sweep/2``); a
+        document in one of its :data:`COMPARABLE` earlier schemas is read too.
 
     Returns
     -------
@@ -217,7 +225,7 @@ def read_baseline(path: str, schema: str) -> Baseline:
             f"of ggstab {command} ({schema})",
         )
     found = document["schema"]
-    if found != schema:
+    if found != schema and found not in COMPARABLE.get(schema, ()):
         other = commands.get(found)
         expected = (
             f"this ggstab compares with {schema}, the --format json output of ggstab {command}"

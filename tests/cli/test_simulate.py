@@ -51,7 +51,7 @@ def test_json_document(capsys: pytest.CaptureFixture[str], psiaki: Path, pitchy:
     r = cli(capsys, "simulate", psiaki, pitchy, "--orbits", "4", "-f", "json")
     assert r.code == ExitStatus.UNSTABLE
     doc = json.loads(r.out)
-    assert doc["schema"] == "ggstab.simulate/1"
+    assert doc["schema"] == "ggstab.simulate/2"
     good, bad = doc["results"]
     for key in (
         "source",

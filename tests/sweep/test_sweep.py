@@ -225,7 +225,7 @@ def test_sweep_cli_outputs_and_exit_codes(
     r = cli(capsys, "sweep", spec, "-o", out, "--junit", junit, "-f", "json")
     assert r.code == ExitStatus.OK  # 17 of 30 stable > 0.5
     summary = json.loads(r.out)
-    assert summary["schema"] == "ggstab.sweep/1" and summary["requirement"]["met"] is True
+    assert summary["schema"] == "ggstab.sweep/2" and summary["requirement"]["met"] is True
     assert json.loads((tmp_path / "rows.csv.json").read_text()) == summary
     rows = list(csv.DictReader(io.StringIO(out.read_text())))
     assert len(rows) == 30

@@ -23,7 +23,7 @@ def to_json(
 ) -> str:
     """Return one JSON document ``{"schema": "ggstab.check/1", "results": [...]}``.
 
-    ``schema`` names another command's document format (``ggstab.simulate/1``);
+    ``schema`` names another command's document format (``ggstab.simulate/2``);
     ``extra`` holds further top-level keys (``min_margin``, ``baseline``).
 
     NaN and infinity are never written (records hold None instead); a stray one

@@ -342,7 +342,7 @@ def compare_sweep(baseline: Baseline, record: Record, max_drop: float | None = N
     Parameters
     ----------
     baseline : Baseline
-        From :func:`read_baseline` (schema ``ggstab.sweep/1``).
+        From :func:`read_baseline` (schema ``ggstab.sweep/2``, or ``/1``).
     record : dict
         The current sweep's summary record.
     max_drop : float, optional

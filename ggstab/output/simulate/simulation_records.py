@@ -16,7 +16,9 @@ from ggstab.output.io.text import markdown
 from ggstab.simulate.run import FAILING_MOTIONS, Simulation
 
 #: Identifier of the ``simulate`` JSON document format; bump on breaking changes.
-SIMULATE_SCHEMA = "ggstab.simulate/1"
+#: 2: ``motion`` is what the body did (librating, yaw-free, flipped, tumbling,
+#: undecided), with ``pointing``, ``equilibrium``, ``upright`` and ``capture_orbits``.
+SIMULATE_SCHEMA = "ggstab.simulate/2"
 
 _ANGLES = ("yaw", "pitch", "roll")
 
@@ -151,7 +153,7 @@ def simulation_error_record(
 
 
 def simulations_json(records: Sequence[Record]) -> str:
-    """Return ``{"schema": "ggstab.simulate/1", "results": [...]}`` (no NaN, ever)."""
+    """Return ``{"schema": "ggstab.simulate/2", "results": [...]}`` (no NaN, ever)."""
     return to_json(records, SIMULATE_SCHEMA)
 
 

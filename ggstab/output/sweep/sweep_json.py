@@ -1,4 +1,4 @@
-"""The sweep summary as a JSON record (schema ``ggstab.sweep/1``).
+"""The sweep summary as a JSON record (schema ``ggstab.sweep/2``).
 
 Built here, in the output layer, from the statistics of :mod:`ggstab.sweep.summary`:
 the record is also what the table, Markdown and JUnit renderings read. Every float in
@@ -228,7 +228,7 @@ def summary_record(summary: Summary, provenance: Provenance | None = None) -> di
     Returns
     -------
     dict
-        Schema ``ggstab.sweep/1``: ``name``, ``source``, ``mode``, ``seed``,
+        Schema ``ggstab.sweep/2``: ``name``, ``source``, ``mode``, ``seed``,
         ``parameters``, ``cases``, ``valid_cases``, ``invalid_cases``, ``counts``,
         ``stable_cases``, ``stable_fraction``, ``stable_fraction_ci95``, ``worst_case``,
         ``stability_counts`` (cases per damped verdict with a wheel or a damping, else

@@ -561,3 +561,24 @@ def test_a_crossing_along_another_parameter_is_not_the_same_crossing(
     r = cli(capsys, "sweep", spec, "-q", "-f", "json", "--baseline", base)
     statuses = [c["status"] for c in json.loads(r.out)["baseline"]["crossings"]]
     assert statuses == ["new", "vanished"]
+
+
+def test_a_sweep_baseline_of_the_earlier_schema_is_still_compared(tmp_path: Path) -> None:
+    # ggstab.sweep/2 changed only the simulated motion's keys: a /1 baseline's linear
+    # counts, fraction, crossings and margins read the same, so it is not refused.
+    from ggstab.config.baseline import COMPARABLE, SWEEP_SCHEMA, read_baseline
+    from ggstab.errors import ConfigError
+
+    assert COMPARABLE[SWEEP_SCHEMA] == ("ggstab.sweep/1",)
+    current = tmp_path / "now.json"
+    current.write_text(f'{{"schema": "{SWEEP_SCHEMA}", "stable_fraction": 1}}', "utf-8")
+    earlier = tmp_path / "then.json"
+    earlier.write_text('{"schema": "ggstab.sweep/1", "stable_fraction": 1}', "utf-8")
+    then, now = (read_baseline(str(p), SWEEP_SCHEMA) for p in (earlier, current))
+    assert [{**r, "schema": None} for r in then.records] == [
+        {**r, "schema": None} for r in now.records
+    ]
+    older = tmp_path / "older.json"
+    older.write_text('{"schema": "ggstab.sweep/0", "stable_fraction": 1}', "utf-8")
+    with pytest.raises(ConfigError, match="another ggstab schema version"):
+        read_baseline(str(older), SWEEP_SCHEMA)
