@@ -61,7 +61,8 @@ def simulate_command(
             "--angles-deg",
             metavar="YAW PITCH ROLL",
             help="Initial 3-2-1 angles of the principal axes as flown relative to the orbit "
-            "frame (deg), less than 90° from the equilibrium in all.",
+            "frame (deg), each within ±180° (a start nearer a mirror equilibrium, e.g. "
+            "inverted, is measured from it).",
         ),
     ] = (1.0, 1.0, 1.0),
     rates_deg_s: Annotated[

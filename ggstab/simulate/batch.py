@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -56,6 +56,7 @@ from ggstab.core.motion.pointing import (
     UPRIGHT,
     Motion,
     MotionClass,
+    can_hold,
     classify_motion,
     equilibrium_matrix,
     hemisphere_cosines,
@@ -447,6 +448,7 @@ def simulate_batch(
     classes, pointing = _pointing(
         tau, states, cone, twist, zenith, start, horizontal_low, success, budget
     )
+    classes = _held_only_where_stable(classes, moments, model)
     return BatchResult(
         tau=tau,
         angles_rad=angles,
@@ -477,6 +479,31 @@ def simulate_batch(
         max_normal_rad=np.where(np.isfinite(max_normal), max_normal, np.nan),
         **pointing,
     )
+
+
+def _held_only_where_stable(
+    classes: MotionClass, moments: FloatArray, model: AttitudeModel
+) -> MotionClass:
+    """Call tumbling a "flip" to an equilibrium that cannot hold the body (it lingered)."""
+    n_cases = moments.shape[0]
+    damped = (
+        np.zeros(n_cases, dtype=bool)
+        if model.dampers is None
+        else np.any(model.dampers.damping > 0.0, axis=0)
+    )
+    wheel = (
+        np.zeros(n_cases, dtype=bool)
+        if model.wheel_momentum is None
+        else np.asarray(model.wheel_momentum) != 0.0
+    )
+    lingered = (classes.motion == Motion.FLIPPED) & ~can_hold(
+        classes.equilibrium, moments, damped, wheel
+    )
+    if not np.any(lingered):
+        return classes
+    motion = np.where(lingered, np.int8(Motion.TUMBLING), classes.motion).astype(np.int8)
+    capture = np.where(lingered, np.nan, classes.capture_tau)
+    return replace(classes, motion=motion, capture_tau=capture)
 
 
 def _pointing(

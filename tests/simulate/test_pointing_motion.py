@@ -388,3 +388,23 @@ def test_a_spin_the_dampers_took_out_is_said_to_stop(
         assert "swung through 2° about one heading" in text
     else:
         assert "stopped" not in text
+
+
+def test_a_slow_pass_near_an_unstable_equilibrium_is_not_a_capture(tmp_path: Path) -> None:
+    # The 6U boom started with its largest moment (pitch) on the vertical lingers near
+    # that saddle for orbits, then swings through upright towards the opposite one:
+    # near an unstable equilibrium nothing is held. At rtol 1e-10 (the default) the run
+    # ends lingering there (tumbling); at 1e-11 it ends about the roll mirror, which
+    # can hold it (flipped). It is never held about the saddle.
+    from helpers import CONFIGS
+
+    from ggstab.core.motion.pointing import MIRRORS, equilibrium_name
+
+    text = (CONFIGS / "cubesat-boom.toml").read_text(encoding="utf-8")
+    case = load_case(write(tmp_path, "boom.toml", text))
+    mirrors = {equilibrium_name(k) for k in MIRRORS}
+    for rtol, motion in ((1e-10, "tumbling"), (1e-11, "flipped")):
+        s = SimulationSettings(orbits=5.0, angles_rad=(math.pi / 2, 0.0, math.pi / 2), rtol=rtol)
+        (sim,) = simulate([plan(case, s)], s)
+        assert sim.motion == motion and not sim.passed
+        assert sim.motion == "tumbling" or sim.equilibrium in mirrors

@@ -48,7 +48,8 @@ starting equilibrium puts it stays strictly positive (90° exactly is out):
 * ``flipped``: the vertical axis left its hemisphere, and one body axis stayed in the
   zenith hemisphere to the end, for at least one orbit (:data:`HELD_TAU`, τ span 2π)
   and a quarter of the run (:data:`HELD_FRACTION`) after it became the axis nearest
-  the zenith: the body is held about another equilibrium (or was recaptured).
+  the zenith: the body is held about another equilibrium (or was recaptured), one
+  that can hold it (:func:`can_hold`: near an unstable one it only lingers, tumbling).
 * ``tumbling``: none of these, or the integration failed.
 * ``undecided``: the integrator stopped on its step budget before the vertical axis
   left its hemisphere: a resource limit, never a physical class.
@@ -331,6 +332,42 @@ def equilibrium_name(index: int) -> str:
             return f"inverted ({along})"
         return f"yawed {'90' if e[0, 1] > 0 else '−90'}° ({along})"
     return f"{AXIS_NAMES[up]} axis on the {'zenith' if e[up, 2] > 0 else 'nadir'}, {along}"
+
+
+def can_hold(
+    index: ArrayLike, moments: ArrayLike, damped: ArrayLike, wheel: ArrayLike
+) -> BoolArray:
+    """Return whether an equilibrium can hold a body: a flip may end about it.
+
+    An equilibrium puts the principal moments on the orbit axes in its own order; the
+    body stays near it only where that arrangement is linearly stable (Lagrange, or
+    DeBra–Delp without dissipation: Kelvin–Tait–Chetaev, docs/theory.md). Near any other
+    a body only lingers, as a slow pass through a saddle does. With a pitch wheel only
+    the equilibria that keep its axis on the orbit normal are equilibria at all.
+
+    Parameters
+    ----------
+    index : array_like of int, shape (B,)
+        Equilibria (:data:`EQUILIBRIA`).
+    moments : array_like, shape (B, 3)
+        Principal moments on (o1, o2, o3) as flown (b1, b2, b3).
+    damped : array_like of bool, shape (B,)
+        The body has a ring of non-zero damping.
+    wheel : array_like of bool, shape (B,)
+        The body has a pitch wheel of non-zero momentum.
+    """
+    from ggstab.core.rigid.classifier import classify
+    from ggstab.core.rigid.regions import Region, is_stable
+
+    e = EQUILIBRIA[np.asarray(index, dtype=np.intp)]  # (B, 3 body, 3 orbit)
+    moments = np.asarray(moments, dtype=np.float64)
+    on = np.argmax(np.abs(e), axis=1)  # the body axis on each orbit axis: (B, 3)
+    j = np.take_along_axis(moments, on, axis=1)
+    j1, j2, j3 = j[:, 0], j[:, 1], j[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        region = classify((j2 - j1) / j3, (j2 - j3) / j1, k_P=(j1 - j3) / j2)
+    stable = is_stable(region) & ~(np.asarray(damped, dtype=bool) & (region != Region.LAGRANGE))
+    return np.asarray(stable & (~np.asarray(wheel, dtype=bool) | (on[:, 1] == 1)), dtype=bool)
 
 
 @dataclass(frozen=True)

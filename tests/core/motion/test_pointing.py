@@ -28,6 +28,7 @@ from ggstab.core.motion.pointing import (
     PITCH_MIRROR,
     UPRIGHT,
     Motion,
+    can_hold,
     classify_motion,
     equilibrium_name,
     hemisphere_cosines,
@@ -336,3 +337,60 @@ class TestClassification:
             np.zeros(3, bool),
         )
         assert out.motion.tolist() == [Motion.LIBRATING, Motion.YAW_FREE, Motion.TUMBLING]
+
+
+def _arranged(moments: tuple[float, float, float]) -> int:
+    """Return the index of the equilibrium putting ``moments`` (b1, b2, b3) in order
+    (largest on the normal, smallest on the vertical): the Lagrange arrangement."""
+    m = np.asarray(moments)
+    order = np.argsort(m)  # smallest, middle, largest body axes
+    want = {order[0]: 2, order[2]: 1, order[1]: 0}  # body axis -> orbit axis
+    for k, e in enumerate(EQUILIBRIA):
+        if all(abs(e[b, o]) == 1.0 for b, o in want.items()):
+            return k
+    raise AssertionError("no such equilibrium")
+
+
+@pytest.mark.parametrize(
+    ("moments", "damped", "wheel", "upright", "lagrange"),
+    [
+        # Psiaki (Lagrange as flown): upright holds, and so does its Lagrange self.
+        ((95.0, 110.0, 20.0), False, False, True, True),
+        # A pitch-unstable body (I1 < I3): upright cannot hold it; a quarter turn can.
+        ((40.0, 82.0, 70.0), False, False, False, True),
+        # DeBra–Delp: stable upright only gyroscopically, which damping destroys.
+        ((150.0, 99.0, 102.0), False, False, True, True),
+        ((150.0, 99.0, 102.0), True, False, False, True),
+    ],
+)
+def test_an_equilibrium_holds_a_body_where_its_arrangement_is_stable(
+    moments: tuple[float, float, float], damped: bool, wheel: bool, upright: bool, lagrange: bool
+) -> None:
+    m = np.array([moments])
+    holds = [
+        bool(can_hold(np.array([k]), m, np.array([damped]), np.array([wheel]))[0])
+        for k in (UPRIGHT, _arranged(moments))
+    ]
+    assert holds == [upright, lagrange]
+    # The largest moment on the vertical is never held (pitch and roll–yaw diverge).
+    largest_up = [k for k, e in enumerate(EQUILIBRIA) if abs(e[int(np.argmax(moments)), 2]) == 1.0]
+    assert not np.any(
+        can_hold(
+            np.array(largest_up),
+            np.repeat(m, len(largest_up), 0),
+            np.full(len(largest_up), damped),
+            np.zeros(len(largest_up), bool),
+        )
+    )
+
+
+def test_with_a_wheel_only_equilibria_keeping_it_on_the_normal_hold() -> None:
+    # Psiaki's Lagrange arrangement with b2 off the normal is no equilibrium of a
+    # gyrostat (the wheel's momentum would turn): only upright and its mirrors count.
+    m = np.array([[95.0, 110.0, 20.0]])
+    every = np.arange(len(EQUILIBRIA))
+    held = can_hold(
+        every, np.repeat(m, every.size, 0), np.zeros(every.size, bool), np.ones(every.size, bool)
+    )
+    assert set(np.flatnonzero(held)) <= {k for k, e in enumerate(EQUILIBRIA) if abs(e[1, 1]) == 1}
+    assert held[UPRIGHT] and held[PITCH_MIRROR]
