@@ -87,9 +87,10 @@ def _simulation_lines(s: dict[str, Any]) -> list[str]:
     if largest is not None:
         lines.append(
             f"largest cone {_deg(m['cone'])} (case #{largest['case']}, {largest['motion']}); "
-            f"orbit-normal axis {_deg(m['normal'])}, rotation about the vertical "
-            f"{_deg(m['rotation'])}; yaw {_deg(m['yaw'])}, pitch {_deg(m['pitch'])}, roll "
-            f"{_deg(m['roll'])}"
+            # Each of the others is its own case's: the largest over all cases.
+            f"largest of any case: orbit-normal axis {_deg(m['normal'])}, rotation about "
+            f"the vertical {_deg(m['rotation'])}; yaw {_deg(m['yaw'])}, pitch "
+            f"{_deg(m['pitch'])}, roll {_deg(m['roll'])}"
         )
     return lines
 
