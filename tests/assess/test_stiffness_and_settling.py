@@ -211,3 +211,30 @@ def test_a_sweeps_linear_columns_are_checks_numbers(tmp_path) -> None:
         assert cols["slowest_decay_over_omega"][n] == slowest
         assert cols["slowest_e_folding_orbits"][n] == float(e_folding_orbits(slowest))
         assert cols["slowest_e_folding_orbits"][n] == a.settling.slowest_e_folding_orbits
+
+
+@pytest.mark.parametrize(
+    ("config", "note", "torque_shown"),
+    [("debra-delp.toml", "gyroscopic", True), ("shuttle.toml", "diverges", False)],
+)
+def test_a_negative_stiffness_is_gyroscopic_when_stable_and_diverges_when_not(
+    capsys, config: str, note: str, torque_shown: bool
+) -> None:
+    # DeBra–Delp roll and yaw have K < 0 yet the body is stable: the gyroscopic coupling
+    # holds the offset τ/K (of the torque's opposite sign), so the table gives the torque
+    # as JSON does. An unstable body's negative axis holds no offset at all.
+    r = cli(capsys, "check", CONFIGS / config)
+    record = json.loads(cli(capsys, "check", CONFIGS / config, "-f", "json").out)["results"][0]
+    k = record["stiffness_N_m_per_rad"]
+    negative = [axis for axis in ("roll", "pitch", "yaw") if k[axis] < 0.0]
+    assert negative
+    for axis in negative:
+        [line] = [ln for ln in r.out.splitlines() if ln.lstrip().startswith(f"{axis} (")]
+        assert line.rstrip().endswith(note)
+        torque = record["torque_for_1deg_N_m"][axis]
+        assert torque == pytest.approx(k[axis] * math.pi / 180.0)
+        cells = line.split()
+        if torque_shown:
+            assert float(cells[-2]) == pytest.approx(torque, rel=5e-3)
+        else:
+            assert cells[-2] == "—"

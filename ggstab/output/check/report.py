@@ -414,21 +414,29 @@ def _stiffness(a: Analysis) -> Table | None:
     for n, axis in enumerate(STIFFNESS_AXES):
         body = BODY_AXES[sc.attitude[n]]
         neutral = axis in a.neutral_axes
+        # A negative stiffness of a stable body (DeBra–Delp roll and yaw) is held by the
+        # gyroscopic coupling: a constant torque holds an offset of the opposite sign
+        # (τ/K; its linearization is the same stable system). Of an unstable body it
+        # diverges. One word each: a longer note takes the table beyond 80 columns.
+        negative = values[n] < 0.0
+        held = a.stable
         note = (
             rich_text("neutral", "yellow")
             if neutral
-            # "diverges" alone: the sign is in the K column, and a longer note would
-            # take the table beyond 80 columns.
+            else rich_text("gyroscopic", "yellow")
+            if negative and held
             else rich_text("diverges", "red")
-            if values[n] < 0.0
+            if negative
             else Text("")
         )
         row: list[str | Text] = [
             rich_text(f"{axis} ({ORBIT_AXES[n].replace('_', ' ')}, {body})"),
             "0" if neutral else significant(values[n], 3),
         ]
-        if torque is not None:  # no static equilibrium holds about a negative stiffness
-            row.append("0" if neutral else "—" if torque[n] < 0.0 else significant(torque[n], 3))
+        if torque is not None:  # no static offset holds about an axis that diverges
+            row.append(
+                "0" if neutral else "—" if negative and not held else significant(torque[n], 3)
+            )
         row.append(note)
         t.add_row(*row)
     return t
