@@ -73,7 +73,9 @@ def test_run_simulation_gives_simulates_verdict(capsys: pytest.CaptureFixture[st
     (record,) = json.loads(r.out)["results"]
     assert s.motion == record["motion"] and s.agrees_with_linear == record["agrees_with_linear"]
     assert s.n_steps == record["integrator_steps"]
-    assert np.degrees(float(s.rotation_rad.max())) == pytest.approx(record["max_rotation_deg"])
+    assert np.degrees(float(s.rotation_rad.max())) == pytest.approx(
+        record["max_rotation_from_start_deg"]
+    )
     assert ggstab.api.simulate is ggstab.run_simulation
 
 

@@ -93,7 +93,9 @@ def simulation_record(s: Simulation) -> Record:
         "integrated": s.integrated,
         "explanation": s.explanation,
         "max_abs_deg": {a: _deg(v) for a, v in zip(_ANGLES, s.max_abs_rad, strict=True)},
-        "max_rotation_deg": _deg(float(s.rotation_rad.max())),
+        # The principal rotation from the starting equilibrium (every axis), not the
+        # turn about the vertical that pointing.max_rotation_deg is: named apart.
+        "max_rotation_from_start_deg": _deg(float(s.rotation_rad.max())),
         "limit_deg": _deg(s.limit_rad),
         "linear_envelope_deg": {a: _deg(v) for a, v in zip(_ANGLES, s.envelope_rad, strict=True)},
         "frequencies_over_omega": _frequencies(s.frequencies_over_omega),
