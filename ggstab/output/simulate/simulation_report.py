@@ -45,7 +45,9 @@ def _run(s: Simulation) -> Text:
     omega = s.omega_rad_s
     span = f"{s.settings.orbits:g} orbits"
     if omega is not None:
-        span += f" ({s.settings.orbits * 2 * math.pi / omega / 3600:.3g} h)"
+        hours = s.settings.orbits * 2 * math.pi / omega / 3600
+        # Days past two of them: a settling run of 300 orbits is "19.9 days", not "478 h".
+        span += f" ({hours:.3g} h)" if hours < 48.0 else f" ({hours / 24:.3g} days)"
     return rich_text(
         f"Start: yaw {yaw:.4g}°, pitch {pitch:.4g}°, roll {roll:.4g}°; rates relative to the "
         f"orbit frame ({rates}) °/s. Run: {span}, {len(s.tau)} samples, "
