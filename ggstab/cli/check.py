@@ -225,12 +225,19 @@ def check(
 
 
 def _check_settle(start: float, end: float) -> None:
-    """Refuse settling amplitudes that are not finite, positive and decreasing."""
+    """Refuse settling amplitudes that are not in (0°, 90°) and decreasing.
+
+    The settling time is linear theory's (the slowest mode's e-folds): an amplitude of
+    90° or more is past the hemisphere of the equilibrium, no libration at all.
+    """
     import math
 
     for name, value in (("--settle-from", start), ("--settle-to", end)):
-        if not (math.isfinite(value) and value > 0.0):
-            raise UsageError(f"{name} {value!r}: expected a positive number of degrees")
+        if not (math.isfinite(value) and 0.0 < value < 90.0):
+            raise UsageError(
+                f"{name} {value!r}: expected a libration amplitude in degrees, more than 0 "
+                "and less than 90"
+            )
     if not start > end:
         raise UsageError(
             f"--settle-from {start!r} must be larger than --settle-to {end!r}: the settling "

@@ -169,9 +169,13 @@ def test_settling_amplitudes_are_options(capsys, tmp_path) -> None:
     ("args", "message"),
     [
         (("--settle-from", "1", "--settle-to", "10"), "must be larger than --settle-to"),
-        (("--settle-from", "nan"), "--settle-from nan: expected a positive number"),
-        (("--settle-to", "0"), "--settle-to 0.0: expected a positive number"),
-        (("--settle-from", "inf"), "--settle-from inf: expected a positive number"),
+        (("--settle-from", "nan"), "--settle-from nan: expected a libration amplitude"),
+        (("--settle-to", "0"), "--settle-to 0.0: expected a libration amplitude"),
+        (("--settle-from", "inf"), "--settle-from inf: expected a libration amplitude"),
+        # 90° is the hemisphere's edge: no libration amplitude (linear theory's settling
+        # time would count e-folds from where the body is not librating at all).
+        (("--settle-from", "90"), "in degrees, more than 0 and less than 90"),
+        (("--settle-from", "1000"), "--settle-from 1000.0: expected a libration amplitude"),
     ],
 )
 def test_bad_settling_amplitudes_exit_2(capsys, args, message) -> None:
