@@ -335,15 +335,8 @@ def _krein(a: Analysis) -> Table | None:
         return None
     title = f"Roll–yaw oscillatory modes ({_krein_system(a)}): energy (Krein) sign"
     caption = "A mode of negative energy grows under dissipation (a damper destabilizes it)."
-    t = Table(
-        title=title,
-        caption=caption,
-        caption_justify="left",
-        title_justify="left",
-        box=box.SIMPLE_HEAD,
-        pad_edge=False,
-        min_width=max(len(title), len(caption)),  # one line each where the console allows
-    )
+    # One line each for title and caption where the console allows.
+    t = _wide_table(title, caption, min_width=max(len(title), len(caption)))
     t.add_column("mode", no_wrap=True)
     t.add_column("ω/Ω", justify="right", no_wrap=True)
     t.add_column("energy", no_wrap=True)
@@ -376,8 +369,8 @@ def _krein_system(a: Analysis) -> str:
 _WIDE = 78
 
 
-def _wide_table(title: str, caption: str) -> Table:
-    """Return a captioned table of the report's full width (its numbers line up below)."""
+def _wide_table(title: str, caption: str, min_width: int = _WIDE) -> Table:
+    """Return a captioned table at least ``min_width`` wide (the report's full width)."""
     return Table(
         title=title,
         caption=caption,
@@ -385,7 +378,7 @@ def _wide_table(title: str, caption: str) -> Table:
         title_justify="left",
         box=box.SIMPLE_HEAD,
         pad_edge=False,
-        min_width=_WIDE,
+        min_width=min_width,
     )
 
 
