@@ -1041,9 +1041,10 @@ def _explain_motion(s: Simulation, start: int = UPRIGHT) -> str:
     else:
         motion = (
             f"Tumbling: {held_axis} left the {place} hemisphere (up to "
-            f"{p.max_cone_deg:.3g}° from it), and no body axis then held the zenith "
-            "hemisphere to the end for a quarter of the run (an orbit at least): it was "
-            "not captured by any equilibrium."
+            f"{p.max_cone_deg:.3g}° from it), and it was not captured by an equilibrium "
+            "that can hold it: no body axis then held the zenith hemisphere to the end for "
+            "a quarter of the run (an orbit at least), or only near an unstable "
+            "equilibrium, where a body lingers but is not held."
         )
     if s.integrator_status is Status.MAX_STEPS:
         motion += (
