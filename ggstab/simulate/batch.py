@@ -56,10 +56,10 @@ from ggstab.core.motion.pointing import (
     UPRIGHT,
     Motion,
     MotionClass,
-    can_hold,
     classify_motion,
     equilibrium_matrix,
     hemisphere_cosines,
+    holding_equilibrium,
     pointing_angles,
     principal_angle_from_dcm,
     relative_attitude,
@@ -445,10 +445,10 @@ def simulate_batch(
             drift[np.any(model.dampers.damping > 0.0, axis=0)] = np.nan
         if eccentricity is not None:  # the orbit is not steady: no Jacobi integral
             drift[np.asarray(eccentricity) > 0.0] = np.nan
-    classes, pointing = _pointing(
+    classes, pointing, final_c = _pointing(
         tau, states, cone, twist, zenith, start, horizontal_low, success, budget
     )
-    classes = _held_only_where_stable(classes, moments, model)
+    classes = _held_only_where_stable(classes, final_c, moments, model)
     return BatchResult(
         tau=tau,
         angles_rad=angles,
@@ -482,9 +482,14 @@ def simulate_batch(
 
 
 def _held_only_where_stable(
-    classes: MotionClass, moments: FloatArray, model: AttitudeModel
+    classes: MotionClass, final_c: FloatArray, moments: FloatArray, model: AttitudeModel
 ) -> MotionClass:
-    """Call tumbling a "flip" to an equilibrium that cannot hold the body (it lingered)."""
+    """Name a flip's equilibrium by its held axis, and call tumbling one none can hold.
+
+    The held vertical axis decides (:func:`~ggstab.core.motion.pointing.holding_equilibrium`):
+    a flip ends about the equilibrium with that axis up that can hold the body; where
+    none can, the body only lingered near an unstable one (tumbling).
+    """
     n_cases = moments.shape[0]
     damped = (
         np.zeros(n_cases, dtype=bool)
@@ -496,14 +501,15 @@ def _held_only_where_stable(
         if model.wheel_momentum is None
         else np.asarray(model.wheel_momentum) != 0.0
     )
-    lingered = (classes.motion == Motion.FLIPPED) & ~can_hold(
-        classes.equilibrium, moments, damped, wheel
-    )
-    if not np.any(lingered):
+    flipped = classes.motion == Motion.FLIPPED
+    if not np.any(flipped):
         return classes
+    held, holds = holding_equilibrium(classes.equilibrium, final_c, moments, damped, wheel)
+    lingered = flipped & ~holds
     motion = np.where(lingered, np.int8(Motion.TUMBLING), classes.motion).astype(np.int8)
     capture = np.where(lingered, np.nan, classes.capture_tau)
-    return replace(classes, motion=motion, capture_tau=capture)
+    equilibrium = np.where(flipped & holds, held, classes.equilibrium).astype(np.intp)
+    return replace(classes, motion=motion, capture_tau=capture, equilibrium=equilibrium)
 
 
 def _pointing(
@@ -516,7 +522,7 @@ def _pointing(
     horizontal_low: FloatArray,
     success: BoolArray,
     budget: BoolArray,
-) -> tuple[MotionClass, dict[str, FloatArray]]:
+) -> tuple[MotionClass, dict[str, FloatArray], FloatArray]:
     """Return the motion classes and the cone's summary over the samples reached."""
     n_samples, n_cases = cone.shape
     cases = np.arange(n_cases)
@@ -550,4 +556,4 @@ def _pointing(
                 reached, np.max(np.where(valid, np.abs(twist), -np.inf), axis=0), np.nan
             ),
         }
-    return classes, summary
+    return classes, summary, final_c

@@ -370,6 +370,53 @@ def can_hold(
     return np.asarray(stable & (~np.asarray(wheel, dtype=bool) | (on[:, 1] == 1)), dtype=bool)
 
 
+def holding_equilibrium(
+    index: ArrayLike,
+    final_c: ArrayLike,
+    moments: ArrayLike,
+    damped: ArrayLike,
+    wheel: ArrayLike,
+) -> tuple[NDArray[np.intp], BoolArray]:
+    """Return the equilibrium that holds a body about its held vertical axis, if any.
+
+    A flip is judged by the body axis that held the zenith hemisphere; the equilibrium
+    nearest the last sample may be an unstable one the large libration passes near (a
+    rigid body keeps its energy: it swings wide about the stable arrangement). Of the
+    four equilibria with the same axis on the zenith (the choice of the normal axis and
+    its sign), those that :func:`can_hold` the body are candidates; the nearest of them
+    to the last attitude is the one it is held about.
+
+    Parameters
+    ----------
+    index : array_like of int, shape (B,)
+        The equilibrium nearest the last sample (:class:`MotionClass`).
+    final_c : array_like, shape (3, 3, B)
+        ``[BO]`` at the last sample reached.
+    moments, damped, wheel : array_like
+        As :func:`can_hold`.
+
+    Returns
+    -------
+    index : ndarray of int, shape (B,)
+        The holding equilibrium (``index`` itself where none holds).
+    holds : ndarray of bool, shape (B,)
+        Some equilibrium with that vertical axis can hold the body.
+    """
+    index = np.asarray(index, dtype=np.intp)
+    final_c = np.asarray(final_c, dtype=np.float64)
+    vertical = EQUILIBRIA[index][:, :, 2]  # (B, 3): the body axis on the zenith, signed
+    best = index.copy()
+    best_trace = np.full(index.shape, -np.inf)
+    for k, e in enumerate(EQUILIBRIA):
+        same = np.all(e[:, 2][None, :] == vertical, axis=1)
+        ok = same & can_hold(np.full(index.shape, k), moments, damped, wheel)
+        trace = np.einsum("ij,ij...->...", e, final_c)
+        better = ok & (trace > best_trace)
+        best = np.where(better, k, best)
+        best_trace = np.where(better, trace, best_trace)
+    return np.asarray(best, dtype=np.intp), np.asarray(np.isfinite(best_trace), dtype=bool)
+
+
 @dataclass(frozen=True)
 class MotionClass:
     """What each of B runs did (:func:`classify_motion`).

@@ -32,6 +32,7 @@ from ggstab.core.motion.pointing import (
     classify_motion,
     equilibrium_name,
     hemisphere_cosines,
+    holding_equilibrium,
     nearest_equilibrium,
     pointing_angles,
     same_linear_theory,
@@ -394,3 +395,26 @@ def test_with_a_wheel_only_equilibria_keeping_it_on_the_normal_hold() -> None:
     )
     assert set(np.flatnonzero(held)) <= {k for k, e in enumerate(EQUILIBRIA) if abs(e[1, 1]) == 1}
     assert held[UPRIGHT] and held[PITCH_MIRROR]
+
+
+def test_a_flip_is_held_about_the_stable_arrangement_of_its_vertical_axis() -> None:
+    # A pitch-unstable body (40, 82, 70) with its roll axis (40) held on the nadir swings
+    # wide: its last sample is nearest the arrangement with the yaw axis (70) on the
+    # normal, which roll-yaw diverges; the one with the pitch axis (82) on the normal is
+    # Lagrange and holds it. With the largest moment up, no arrangement holds.
+    m = np.array([[40.0, 82.0, 70.0]])
+    no = np.zeros(1, dtype=bool)
+    unstable = next(
+        k
+        for k, e in enumerate(EQUILIBRIA)
+        if e[0, 2] == -1.0 and e[2, 1] == 1.0 and e[1, 0] == -1.0
+    )
+    assert not can_hold(np.array([unstable]), m, no, no)[0]
+    final = EQUILIBRIA[unstable][:, :, None]
+    held, holds = holding_equilibrium(np.array([unstable]), final, m, no, no)
+    assert holds[0] and held[0] != unstable
+    e = EQUILIBRIA[held[0]]
+    assert e[0, 2] == -1.0 and abs(e[1, 1]) == 1.0 and can_hold(held, m, no, no)[0]
+    up = next(k for k, e in enumerate(EQUILIBRIA) if e[1, 2] == 1.0)
+    _, holds = holding_equilibrium(np.array([up]), EQUILIBRIA[up][:, :, None], m, no, no)
+    assert not holds[0]
