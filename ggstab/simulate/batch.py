@@ -139,8 +139,10 @@ class BatchResult:
         :func:`~ggstab.core.motion.pointing.classify_motion`: the verdict.
         ``bounded`` and ``tumbling`` above are the linear-envelope diagnostic.
     equilibrium : ndarray of int, shape (B,)
-        Index into :data:`~ggstab.core.motion.pointing.EQUILIBRIA` of the equilibrium
-        nearest the last attitude reached (the one a held run ends about).
+        Index into :data:`~ggstab.core.motion.pointing.EQUILIBRIA` of the equilibrium a
+        held run ends about: for a flip the one with its held axis up that can hold the
+        body (:func:`~ggstab.core.motion.pointing.holding_equilibrium`), else the one
+        nearest the last attitude reached.
     start_equilibrium : ndarray of int, shape (B,)
         The equilibrium the start is measured from: the nearest with the flown dynamics
         (:func:`~ggstab.core.motion.pointing.start_equilibrium`).
