@@ -333,11 +333,17 @@ def simulate_batch(
     # Pointing is measured from the equilibrium nearest the start (an inverted start
     # from the inverted one); o3 in body axes is kept per sample for the classes.
     # Without a wheel's momentum every mirror of upright has upright's dynamics exactly.
-    rigid = (
-        np.ones(n_cases, dtype=bool)
+    wheel = (
+        np.zeros(n_cases, dtype=bool)
         if model.wheel_momentum is None
-        else np.asarray(model.wheel_momentum) == 0.0
+        else np.asarray(model.wheel_momentum) != 0.0
     )
+    damped = (
+        np.zeros(n_cases, dtype=bool)
+        if model.dampers is None
+        else np.any(model.dampers.damping > 0.0, axis=0)
+    )
+    rigid = ~wheel
     if eccentricity is not None:
         # The forced libration's pitch rate is added to the start along b2, which the
         # roll and yaw mirrors reverse: keep those starts to upright and the pitch mirror.
@@ -399,8 +405,8 @@ def simulate_batch(
     x0[:, ~same] = 0.0
     growth = stable = from_pitch = None
     if gyrostat:
-        wheel = np.zeros(n_cases) if model.wheel_momentum is None else model.wheel_momentum
-        a = linear_system_from_moments(moments, wheel, model.dampers)
+        h = np.zeros(n_cases) if model.wheel_momentum is None else model.wheel_momentum
+        a = linear_system_from_moments(moments, h, model.dampers)
         if n_rings:
             x0 = np.concatenate([x0, np.zeros((n_rings, n_cases))])
         axes = () if model.dampers is None else tuple(int(k) for k in model.dampers.axis)
@@ -408,7 +414,7 @@ def simulate_batch(
         if linear_stable is not None:
             stable = np.asarray(linear_stable, dtype=bool)
         else:
-            code = gyrostat_stability(moments, wheel, model.dampers)[1]
+            code = gyrostat_stability(moments, h, model.dampers)[1]
             stable = (code == Stability.GYROSCOPIC) | (code == Stability.DAMPING_ROBUST)
     else:
         a = linear_system(*ratios)
@@ -443,14 +449,13 @@ def simulate_batch(
         )
         drift = np.fmax(energy_high - energy_0, energy_0 - energy_low) / np.max(moments, axis=1)
         drift[~success] = np.nan
-        if model.dampers is not None:  # dissipated by the rings: no conservation to check
-            drift[np.any(model.dampers.damping > 0.0, axis=0)] = np.nan
+        drift[damped] = np.nan  # dissipated by the rings: no conservation to check
         if eccentricity is not None:  # the orbit is not steady: no Jacobi integral
             drift[np.asarray(eccentricity) > 0.0] = np.nan
     classes, pointing, final_c = _pointing(
         tau, states, cone, twist, zenith, start, horizontal_low, success, budget
     )
-    classes = _held_only_where_stable(classes, final_c, moments, model)
+    classes = _held_only_where_stable(classes, final_c, moments, damped, wheel)
     return BatchResult(
         tau=tau,
         angles_rad=angles,
@@ -484,7 +489,11 @@ def simulate_batch(
 
 
 def _held_only_where_stable(
-    classes: MotionClass, final_c: FloatArray, moments: FloatArray, model: AttitudeModel
+    classes: MotionClass,
+    final_c: FloatArray,
+    moments: FloatArray,
+    damped: BoolArray,
+    wheel: BoolArray,
 ) -> MotionClass:
     """Name a flip's equilibrium by its held axis, and call tumbling one none can hold.
 
@@ -492,17 +501,6 @@ def _held_only_where_stable(
     a flip ends about the equilibrium with that axis up that can hold the body; where
     none can, the body only lingered near an unstable one (tumbling).
     """
-    n_cases = moments.shape[0]
-    damped = (
-        np.zeros(n_cases, dtype=bool)
-        if model.dampers is None
-        else np.any(model.dampers.damping > 0.0, axis=0)
-    )
-    wheel = (
-        np.zeros(n_cases, dtype=bool)
-        if model.wheel_momentum is None
-        else np.asarray(model.wheel_momentum) != 0.0
-    )
     flipped = classes.motion == Motion.FLIPPED
     if not np.any(flipped):
         return classes
