@@ -144,6 +144,7 @@ def test_numerics_is_the_lowest_floor() -> None:
     graph = _import_graph()
     numerics = {m for m in graph if m.startswith("ggstab.numerics")}
     assert numerics >= {
+        "ggstab.numerics.compiled",
         "ggstab.numerics.dop853",
         "ggstab.numerics.dop853_tableau",
         "ggstab.numerics.rk4",

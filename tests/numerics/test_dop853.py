@@ -4,114 +4,30 @@ from __future__ import annotations
 
 import functools
 import itertools
-from collections.abc import Callable
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from odes import (
+    BLOWUP,
+    NAN_AFTER,
+    OSC,
+    VDP,
+    Chain,
+    Kepler,
+    Mixed,
+    Oscillators,
+    Power,
+    kepler_numpy,
+    oscillator_exact,
+)
 from scipy.integrate import solve_ivp
 from scipy.integrate._ivp import dop853_coefficients as dop853
 
 from ggstab.core.types import FloatArray
 from ggstab.numerics import dop853 as integrate_module
-from ggstab.numerics.dop853 import Solution, Status, System, integrate
-
-# --- Systems ---------------------------------------------------------------------------
-
-
-class Oscillators:
-    """x'' = -w^2 x, one frequency per case; state (x, x')."""
-
-    def __init__(self, omega: FloatArray) -> None:
-        self.omega = np.asarray(omega, dtype=np.float64)
-
-    def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-        return np.stack([y[1], -(self.omega * self.omega) * y[0]])
-
-    def subset(self, index: np.ndarray) -> Oscillators:
-        return Oscillators(self.omega[index])
-
-
-def oscillator_exact(omega: FloatArray, t: FloatArray) -> FloatArray:
-    """(K, 2, B) exact solution from x = 1, x' = 0 at t[0] (t shape (K,) or (K, B))."""
-    phase = omega * (t - t[0]) if t.ndim == 2 else np.outer(t - t[0], omega)
-    return np.stack([np.cos(phase), -omega * np.sin(phase)], axis=1)
-
-
-class Kepler:
-    """Planar two-body problem, mu = 1; state (x, y, vx, vy)."""
-
-    def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-        x, yy, vx, vy = y
-        r2 = x * x + yy * yy
-        r3 = r2 * np.sqrt(r2)
-        return np.stack([vx, vy, -x / r3, -yy / r3])
-
-    def subset(self, index: np.ndarray) -> Kepler:
-        return self
-
-
-class Chain:
-    """Five unit masses joined by springs of stiffness k (per case), ends fixed;
-    state (positions, velocities): n = 10, enough for numpy's pairwise sums to kick in.
-    """
-
-    def __init__(self, k: FloatArray) -> None:
-        self.k = np.asarray(k, dtype=np.float64)
-
-    def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-        x = y[:5]
-        left = np.concatenate([x[:1], x[1:] - x[:-1]])  # spring stretches, wall at 0
-        right = np.concatenate([x[1:] - x[:-1], -x[-1:]])
-        return np.concatenate([y[5:], self.k * (right - left)])
-
-    def subset(self, index: np.ndarray) -> Chain:
-        return Chain(self.k[index])
-
-
-OSC, VDP, BLOWUP, NAN_AFTER = 0, 1, 2, 3
-
-
-class Mixed:
-    """Cases of different kinds in one batch; state (x, v).
-
-    OSC: x'' = -p^2 x. VDP: forced van der Pol, x'' = p (1 - x^2) x' - x + t/(1 + t^2).
-    BLOWUP: x' = x^2 (infinite at t = t0 + 1/x0), v' = 0. NAN_AFTER: the oscillator with
-    p = 1, but the derivative is NaN for t > p.
-    """
-
-    def __init__(self, kind: np.ndarray, p: FloatArray) -> None:
-        self.kind = np.asarray(kind)
-        self.p = np.asarray(p, dtype=np.float64)
-
-    def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-        x, v = y
-        k, p = self.kind, self.p
-        dv = np.where(k == VDP, p * (1.0 - x * x) * v - x + t / (1.0 + t * t), -(p * p) * x)
-        dv = np.where(k == NAN_AFTER, np.where(t > p, np.nan, -x), dv)
-        dv = np.where(k == BLOWUP, 0.0, dv)
-        dx = np.where(k == BLOWUP, x * x, v)
-        return np.stack([dx, dv])
-
-    def subset(self, index: np.ndarray) -> Mixed:
-        return Mixed(self.kind[index], self.p[index])
-
-
-class Counting:
-    """Wraps a system; records the size of every subset asked for."""
-
-    def __init__(self, inner: System, sizes: list[int] | None = None) -> None:
-        self.inner = inner
-        self.sizes: list[int] = [] if sizes is None else sizes
-
-    def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-        return self.inner.rhs(t, y)
-
-    def subset(self, index: np.ndarray) -> Counting:
-        self.sizes.append(len(index))
-        return Counting(self.inner.subset(index), self.sizes)
-
+from ggstab.numerics.dop853 import Solution, Status, evaluate, integrate
 
 # A batch of very different cases: stiff-ish and mild van der Pol, fast and slow
 # oscillators. Integrated to t = 12 they take from ~30 to ~1000 steps.
@@ -211,7 +127,7 @@ def test_kepler_orbits_conserve_energy_and_match_scipy() -> None:
     y0 = kepler_start(e, np.array([0.0, 1.0, 2.5]))
     t = np.linspace(0.0, 3 * 2 * np.pi, 301)  # three orbits
     rtol = 1e-10
-    sol = integrate(Kepler(), y0, t, rtol=rtol, atol=1e-12)
+    sol = integrate(Kepler(3), y0, t, rtol=rtol, atol=1e-12)
     assert sol.success.all()
     x, yy, vx, vy = sol.y.transpose(1, 0, 2)
     energy = 0.5 * (vx * vx + vy * vy) - 1.0 / np.hypot(x, yy)
@@ -220,7 +136,7 @@ def test_kepler_orbits_conserve_energy_and_match_scipy() -> None:
     assert np.abs(momentum / np.sqrt(1.0 - e * e) - 1.0).max() < 100 * rtol
     for b in range(3):
         ref = solve_ivp(
-            lambda tt, z: Kepler().rhs(np.array([tt]), z[:, None])[:, 0],
+            kepler_numpy,
             (t[0], t[-1]),
             y0[:, b],
             method="DOP853",
@@ -233,13 +149,6 @@ def test_kepler_orbits_conserve_energy_and_match_scipy() -> None:
 
 def test_dense_output_is_exact_for_a_degree_7_solution() -> None:
     """y = t^7: DOP853's steps and its 7th-order continuous extension are exact."""
-
-    class Power:
-        def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-            return np.stack([7.0 * t**6])
-
-        def subset(self, index: np.ndarray) -> Power:
-            return self
 
     t = np.linspace(0.0, 2.0, 1001)
     sol = integrate(Power(), np.zeros((1, 1)), t, rtol=1e-6, atol=1e-6)
@@ -260,27 +169,16 @@ def test_samples_do_not_change_the_steps() -> None:
     assert np.all(np.abs(dense.y - exact) < 1e-7 * amplitude)
 
 
-def test_the_end_sample_is_the_last_steps_state() -> None:
-    """The end sample is y_new of the last step, which ends exactly at t_end.
-
-    (The extension at s = 1 is y + (y_new - y), which in floating point nearly always
-    rounds back to y_new, so this guards the end time more than the copy.)
-    """
-    calls: list[tuple[FloatArray, FloatArray]] = []
-
-    class Recording(Oscillators):
-        def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-            calls.append((t.copy(), y.copy()))
-            return super().rhs(t, y)
-
-    t = np.array([0.0, 3.3, 7.1])
-    for omega in (0.7, 1.9, 2.6):
-        calls.clear()
-        y0 = np.array([[1.0], [-omega]])
-        sol = integrate(Recording(np.array([omega])), y0, t, rtol=1e-7, atol=1e-7)
-        # The last evaluation at t_end is f(t_end, y_new) of the last step.
-        last = [y for tt, y in calls if tt[0] == t[-1]][-1]
-        assert np.array_equal(sol.y[-1], last)
+def test_the_kernel_over_a_batch_is_the_equations() -> None:
+    """``evaluate`` applies the compiled kernel case by case, each with its own row."""
+    omega = np.array([0.5, 2.0, 3.0])
+    y = np.array([[1.0, -2.0, 0.5], [0.25, 1.0, -3.0]])
+    assert np.array_equal(
+        evaluate(Oscillators(omega), np.zeros(3), y), np.stack([y[1], -(omega * omega) * y[0]])
+    )
+    z = kepler_start(np.array([0.1, 0.6]), np.array([0.3, 2.0]))
+    got = evaluate(Kepler(2), np.zeros(2), z)
+    assert np.allclose(got, np.stack([kepler_numpy(0.0, z[:, b]) for b in range(2)], axis=1))
 
 
 # --- Bit-identity whatever the batch ---------------------------------------------------
@@ -338,40 +236,20 @@ def test_any_chunking_gives_the_same_rows(order: list[int], cuts: set[int]) -> N
         assert_same_cases(short_reference(), chunk, result, np.arange(chunk.size))
 
 
-@pytest.mark.parametrize(
-    "knobs",
-    [
-        {"BY_ROW_ELEMENTS": 10**9},  # stage sums by column, dense stages for all cases
-        {"BY_ROW_ELEMENTS": 0},  # by row; dense stages only for the cases with samples
-        {"BY_ROW_ELEMENTS": 0, "COMPRESS_BELOW": 0.0},
-        {"BY_ROW_ELEMENTS": 100, "COMPRESS_BELOW": 0.0},  # subsets (n*c < 100) by column
-        {"COMPRESS_BELOW": 0.0},  # never compress: finished columns ride along
-        {"COMPRESS_BELOW": 1.0},  # compress on every finish
-    ],
-    ids=lambda knobs: ",".join(f"{k}={v}" for k, v in knobs.items()),
-)
-def test_tuning_knobs_do_not_change_results(
-    knobs: dict[str, float], monkeypatch: pytest.MonkeyPatch
+@pytest.mark.parametrize(("threads", "round_steps"), [(1, 4096), (2, 4096), (3, 7), (1, 1)])
+def test_threads_and_pauses_do_not_change_results(
+    threads: int, round_steps: int, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    """Each knob picks other arrays for the same operations, never other operations."""
+    """Cases shared among threads, and paused between rounds, compute the same bits."""
     kinds = np.tile(MIX_KIND, 12)
     p = np.tile(MIX_P, 12) * np.repeat(np.linspace(1.0, 1.3, 12), MIX_KIND.size)
     y0 = np.tile(MIX_Y0, 12)
-    t = np.linspace(0.0, 12.0, 5)  # sparse samples: few cases have one in a given step
-
-    def run() -> tuple[Solution, list[int]]:
-        system = Counting(Mixed(kinds, p))
-        return integrate(system, y0, t, **MIX_TOL), system.sizes
-
-    reference, _ = run()
-    for knob, value in knobs.items():
-        assert hasattr(integrate_module, knob)
-        monkeypatch.setattr(integrate_module, knob, value)
-    changed, subsets = run()
+    t = np.linspace(0.0, 12.0, 5)
+    reference = integrate(Mixed(kinds, p), y0, t, threads=1, **MIX_TOL)
+    monkeypatch.setattr(integrate_module, "ROUND_STEPS", round_steps)
+    changed = integrate(Mixed(kinds, p), y0, t, threads=threads, **MIX_TOL)
     everything = np.arange(kinds.size)
     assert_same_cases(reference, everything, changed, everything)
-    if knobs.get("BY_ROW_ELEMENTS") in (0, 100) and knobs.get("COMPRESS_BELOW") == 0.0:
-        assert subsets, "the dense stages were never computed for a subset only"
 
 
 # --- Failures --------------------------------------------------------------------------
@@ -501,20 +379,12 @@ def test_bad_input_is_refused(y0: FloatArray, t_eval: FloatArray, tol: dict[str,
         integrate(Oscillators(np.ones(3)), y0, t_eval, **kw)  # type: ignore[arg-type]
 
 
-def test_a_bad_rhs_is_refused() -> None:
-    class Wrong:
-        def __init__(self, result: Callable[[FloatArray], FloatArray]) -> None:
-            self.result = result
-
-        def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-            return self.result(y)
-
-        def subset(self, index: np.ndarray) -> Wrong:
-            return self
-
-    for result in (lambda y: y[:1], lambda y: y.astype(np.float32), lambda y: y):
-        with pytest.raises(ValueError, match="rhs"):
-            integrate(Wrong(result), np.ones((2, 3)), np.array([0.0, 1.0]), rtol=1e-6, atol=1e-6)
+def test_a_parameter_table_of_the_wrong_shape_is_refused() -> None:
+    for parameters in (np.ones((2, 1)), np.ones(3)):
+        system = Oscillators(np.ones(3))
+        system.parameters = parameters
+        with pytest.raises(ValueError, match="parameters"):
+            integrate(system, np.ones((2, 3)), np.array([0.0, 1.0]), rtol=1e-6, atol=1e-6)
 
 
 # --- Progress --------------------------------------------------------------------------
@@ -523,7 +393,8 @@ def test_a_bad_rhs_is_refused() -> None:
 def test_progress_is_a_non_decreasing_fraction_ending_at_one(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    monkeypatch.setattr(integrate_module, "PROGRESS_INTERVAL", 0.0)  # report every step
+    monkeypatch.setattr(integrate_module, "PROGRESS_INTERVAL", 0.0)  # report every round
+    monkeypatch.setattr(integrate_module, "ROUND_STEPS", 1)  # a round is one step
     seen: list[float] = []
     kind = np.append(MIX_KIND, BLOWUP)
     p = np.append(MIX_P, 0.0)

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from helpers import CONFIGS, PITCH_UNSTABLE, PSIAKI, cli, write
+from odes import Oscillators
 
 from ggstab.config.load import load_case
 from ggstab.domain import SimulationSettings
@@ -155,16 +156,6 @@ def test_a_departure_found_before_the_budget_is_still_decided(
 def test_each_case_stops_on_its_own_budget() -> None:
     # Two oscillators with budgets 10 and 10 000: the second's samples are those it
     # gives alone, so a case's result does not depend on its batch.
-    class Oscillators:
-        def __init__(self, w: np.ndarray) -> None:
-            self.w = w
-
-        def rhs(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
-            return np.stack([y[1], -(self.w * self.w) * y[0]])
-
-        def subset(self, index: np.ndarray) -> Oscillators:
-            return Oscillators(self.w[index])
-
     t = np.linspace(0.0, 50.0, 11)
     y0 = np.array([[1.0, 1.0], [0.0, 0.0]])
     both = integrate(

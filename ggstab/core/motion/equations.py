@@ -51,6 +51,7 @@ with ``ν̇/n = √(1 − e²) (a/r)²``; everything else is unchanged. At e = 0
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -69,6 +70,34 @@ def _symmetric_parts(t: FloatArray) -> tuple[FloatArray, ...]:
     return tuple(
         np.ascontiguousarray(t[i, j]) for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
     )
+
+
+def _parameter_rows(
+    parts: tuple[FloatArray, ...],
+    inverse_parts: tuple[FloatArray, ...],
+    wheel: FloatArray | None,
+    eccentricity: FloatArray | None,
+    dampers: RingDampers | None,
+    ring_rate: FloatArray | None,
+    n_cases: int,
+) -> FloatArray:
+    """Return the kernel's parameter rows (:mod:`ggstab.core.motion.kernel`), one per case."""
+    n_rings = 0 if dampers is None else dampers.n_rings
+    rows = np.zeros((n_cases, 14 + 4 * n_rings))
+    for i, part in enumerate((*parts, *inverse_parts)):
+        rows[:, i] = part
+    if wheel is not None:
+        rows[:, 12] = wheel
+    if eccentricity is not None:
+        rows[:, 13] = eccentricity
+    if dampers is not None and ring_rate is not None:
+        for k in range(n_rings):
+            base = 14 + 4 * k
+            rows[:, base] = dampers.axis[k]
+            rows[:, base + 1] = dampers.inertia[k]
+            rows[:, base + 2] = dampers.damping[k]
+            rows[:, base + 3] = ring_rate[k]
+    return rows
 
 
 @dataclass(frozen=True)
@@ -153,8 +182,8 @@ class AttitudeModel:
 
     Notes
     -----
-    Implements the ``System`` protocol of :mod:`ggstab.numerics.dop853`
-    (``rhs`` and ``subset``) without depending on it.
+    Implements the ``System`` protocol of :mod:`ggstab.numerics.dop853` (``kernel`` and
+    ``parameters``); the compiled equations are :mod:`ggstab.core.motion.kernel`.
     """
 
     inertia: FloatArray
@@ -164,6 +193,7 @@ class AttitudeModel:
     _parts: tuple[FloatArray, ...] = field(init=False, repr=False, compare=False)
     _inverse_parts: tuple[FloatArray, ...] = field(init=False, repr=False, compare=False)
     _ring_rate: FloatArray | None = field(init=False, repr=False, compare=False)
+    _parameter_rows: FloatArray = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         inertia = np.asarray(self.inertia, dtype=np.float64)
@@ -210,6 +240,13 @@ class AttitudeModel:
         object.__setattr__(self, "_parts", _symmetric_parts(inertia))
         object.__setattr__(self, "_inverse_parts", _symmetric_parts(inverse))
         object.__setattr__(self, "_ring_rate", ring_rate)
+        object.__setattr__(
+            self,
+            "_parameter_rows",
+            _parameter_rows(
+                self._parts, self._inverse_parts, wheel, eccentricity, dampers, ring_rate, n_cases
+            ),
+        )
 
     @classmethod
     def from_principal(
@@ -259,91 +296,34 @@ class AttitudeModel:
             return None
         return orbit_state(t, self.eccentricity)[2]
 
-    def rhs(self, t: FloatArray, y: FloatArray) -> FloatArray:
-        """Return dy/dτ for states ``y`` (shape (7, B)) at orbit-rate times ``t``.
+    @property
+    def parameters(self) -> FloatArray:
+        """Return each case's constants as a row, ``(B, 14 + 4 n)`` (laid out in ``kernel``)."""
+        return self._parameter_rows
 
-        Parameters
-        ----------
-        t : ndarray, shape (B,)
-            τ = Ω t (the mean anomaly in an elliptic orbit; unused by a circular one).
-        y : ndarray, shape (7 + n, B)
-            ``(q0, q1, q2, q3, ω1/Ω, ω2/Ω, ω3/Ω, ρ_1/Ω, ..., ρ_n/Ω)``.
+    @property
+    def kernel(self) -> Any:
+        """The compiled right-hand side of one case (:mod:`~ggstab.core.motion.kernel`).
 
-        Returns
-        -------
-        ndarray, shape (7 + n, B)
-            ``q' = ½ B(q) (ω − n̂)`` and ``ω' = I⁻¹ (I ω × ω + 3 r̂ × I r̂)``, with
-            n̂ = o2 and r̂ = o3 in body components (columns 2 and 3 of C_BO over |q|²).
-            With a wheel or rings, ``ω' = (I − Σ J a aᵀ)⁻¹ (H × ω + 3 r̂ × I r̂ + Σ c ρ a)``
-            and ``ρ' = −(c/J) ρ − a·ω'`` (module docstring); in an elliptic orbit
-            n̂ is scaled by ν̇/n and the torque by (a/r)³. Without them the
-            arithmetic is exactly that of the rigid body in a circular orbit.
+        Imported when first asked for: compiling is the simulation's business, and the
+        linear analysis that also builds models never pays numba's start-up.
         """
-        # Without a wheel or rings the added terms are skipped, not added as zeros: the
-        # rigid body's arithmetic (and so its results, bit for bit) is the same as before.
-        q0, q1, q2, q3, w1, w2, w3 = y[:STATE_SIZE]
-        a11, a22, a33, a12, a13, a23 = self._parts
-        b11, b22, b33, b12, b13, b23 = self._inverse_parts
-        inv_n = 1.0 / (q0 * q0 + q1 * q1 + q2 * q2 + q3 * q3)
-        n1 = 2.0 * (q1 * q2 + q0 * q3) * inv_n
-        n2 = (q0 * q0 - q1 * q1 + q2 * q2 - q3 * q3) * inv_n
-        n3 = 2.0 * (q2 * q3 - q0 * q1) * inv_n
-        r1 = 2.0 * (q1 * q3 - q0 * q2) * inv_n
-        r2 = 2.0 * (q2 * q3 + q0 * q1) * inv_n
-        r3 = (q0 * q0 - q1 * q1 - q2 * q2 + q3 * q3) * inv_n
-        # H = I ω + h b2 + Σ J ρ a; c ρ a collects the rings' viscous torques on the body.
-        h = [a11 * w1 + a12 * w2 + a13 * w3, a12 * w1 + a22 * w2 + a23 * w3]
-        h.append(a13 * w1 + a23 * w2 + a33 * w3)
-        if self.wheel_momentum is not None:
-            h[1] = h[1] + self.wheel_momentum
-        viscous: list[FloatArray | None] = [None, None, None]
-        dampers = self.dampers
-        if dampers is not None:
-            for k in range(dampers.n_rings):
-                i = int(dampers.axis[k])
-                rho = y[STATE_SIZE + k]
-                h[i] = h[i] + dampers.inertia[k] * rho
-                torque = dampers.damping[k] * rho
-                v = viscous[i]
-                viscous[i] = torque if v is None else v + torque
-        h1, h2, h3 = h
-        g1 = a11 * r1 + a12 * r2 + a13 * r3
-        g2 = a12 * r1 + a22 * r2 + a23 * r3
-        g3 = a13 * r1 + a23 * r2 + a33 * r3
-        gravity: FloatArray | float = 3.0
-        if self.eccentricity is not None:
-            _, a_over_r, rate = orbit_state(t, self.eccentricity)
-            gravity = 3.0 * a_over_r * a_over_r * a_over_r
-            n1, n2, n3 = rate * n1, rate * n2, rate * n3
-        m = [
-            h2 * w3 - h3 * w2 + gravity * (r2 * g3 - r3 * g2),
-            h3 * w1 - h1 * w3 + gravity * (r3 * g1 - r1 * g3),
-            h1 * w2 - h2 * w1 + gravity * (r1 * g2 - r2 * g1),
-        ]
-        for i in range(3):
-            v = viscous[i]
-            if v is not None:
-                m[i] = m[i] + v
-        m1, m2, m3 = m
-        p = w1 - n1
-        s = w2 - n2
-        r = w3 - n3
-        dw = [
-            b11 * m1 + b12 * m2 + b13 * m3,
-            b12 * m1 + b22 * m2 + b23 * m3,
-            b13 * m1 + b23 * m2 + b33 * m3,
-        ]
-        rows = [
-            -0.5 * (q1 * p + q2 * s + q3 * r),
-            0.5 * (q0 * p - q3 * s + q2 * r),
-            0.5 * (q3 * p + q0 * s - q1 * r),
-            0.5 * (q1 * s - q2 * p + q0 * r),
-            *dw,
-        ]
-        if dampers is not None and self._ring_rate is not None:
-            for k in range(dampers.n_rings):
-                rows.append(-self._ring_rate[k] * y[STATE_SIZE + k] - dw[int(dampers.axis[k])])
-        return np.stack(rows)
+        from ggstab.core.motion.kernel import attitude_rhs
+
+        return attitude_rhs
+
+    def rhs(self, t: ArrayLike, y: FloatArray) -> FloatArray:
+        """Return dy/dτ for states ``y`` (shape (7 + n, B)) at orbit-rate times ``t`` ``(B,)``.
+
+        ``q' = ½ B(q) (ω − n̂)`` and ``ω' = I⁻¹ (I ω × ω + 3 r̂ × I r̂)``, with n̂ = o2 and
+        r̂ = o3 in body components; with a wheel or rings
+        ``ω' = (I − Σ J a aᵀ)⁻¹ (H × ω + 3 r̂ × I r̂ + Σ c ρ a)`` and ``ρ' = −(c/J) ρ − a·ω'``
+        (module docstring); in an elliptic orbit n̂ is scaled by ν̇/n and the torque by
+        (a/r)³. The compiled kernel the integrator steps with, over the batch.
+        """
+        from ggstab.numerics.dop853 import evaluate
+
+        return evaluate(self, np.asarray(t, dtype=np.float64), y)
 
 
 def initial_state(
