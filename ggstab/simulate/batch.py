@@ -29,8 +29,10 @@ motion). Without a wheel and rings every number is what the rigid body gives.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -41,14 +43,12 @@ from ggstab.core.motion.attitude import (
     dcm_from_quaternion,
     euler321_from_dcm,
     euler321_rates,
-    principal_angle,
 )
 from ggstab.core.motion.equations import (
     AttitudeModel,
     RingDampers,
     initial_state,
     jacobi_integral,
-    relative_rates,
 )
 from ggstab.core.motion.linear import linear_system, linear_system_from_moments
 from ggstab.core.motion.pointing import (
@@ -58,15 +58,13 @@ from ggstab.core.motion.pointing import (
     MotionClass,
     classify_motion,
     equilibrium_matrix,
-    hemisphere_cosines,
     holding_equilibrium,
-    pointing_angles,
-    principal_angle_from_dcm,
     relative_attitude,
     same_linear_theory,
     start_equilibrium,
 )
 from ggstab.core.types import BoolArray, FloatArray
+from ggstab.numerics import compiled
 from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status, integrate
 from ggstab.simulate.linear import envelope, excited_growth, linear_response
 
@@ -77,8 +75,6 @@ BOUND_FACTOR = 2.0
 #: A rotation from the equilibrium beyond this is tumbling whatever the envelope: past
 #: 90° in pitch or yaw the body heads for another equilibrium.
 TUMBLE_ANGLE_RAD = math.pi / 2
-#: Samples post-processed at a time (angles, rates, the Jacobi integral).
-SAMPLE_BLOCK = 128
 #: The limit never falls below this (rad): a start at the equilibrium itself has a zero
 #: envelope, and rounding alone must not call it tumbling.
 LIMIT_FLOOR_RAD = 1e-9
@@ -324,12 +320,7 @@ def simulate_batch(
         model, y0, tau, rtol=rtol, atol=rtol, max_steps=max_steps, progress=progress
     )
     states = solution.y
-    n_samples, _, n_cases = states.shape
-    angles = np.empty((n_samples, 3, n_cases))
-    rates = np.empty((n_samples, 3, n_cases))
-    rotation = np.empty((n_samples, n_cases))
-    energy_low = np.full(n_cases, np.inf)
-    energy_high = np.full(n_cases, -np.inf)
+    n_cases = states.shape[2]
     # Pointing is measured from the equilibrium nearest the start (an inverted start
     # from the inverted one); o3 in body axes is kept per sample for the classes.
     # Without a wheel's momentum every mirror of upright has upright's dynamics exactly.
@@ -349,42 +340,11 @@ def simulate_batch(
         # roll and yaw mirrors reverse: keep those starts to upright and the pitch mirror.
         rigid = rigid & (np.asarray(eccentricity) == 0.0)
     start = start_equilibrium(dcm_from_quaternion(states[0, :4]), rigid)
-    moved_start = bool(np.any(start != UPRIGHT))
-    cone = np.empty((n_samples, n_cases))
-    twist = np.empty((n_samples, n_cases))
-    zenith = np.empty((n_samples, 3, n_cases))
-    max_normal = np.full(n_cases, -np.inf)
-    horizontal_low = np.full(n_cases, np.inf)
-    # Samples in blocks: the rotation matrices of a whole run would take 72 bytes per
-    # sample and case, and blocks stay in cache.
-    with np.errstate(invalid="ignore"):
-        for k in range(0, n_samples, SAMPLE_BLOCK):
-            y = np.moveaxis(states[k : k + SAMPLE_BLOCK], 1, 0)
-            c = dcm_from_quaternion(y[:4])
-            angles[k : k + SAMPLE_BLOCK] = np.moveaxis(euler321_from_dcm(c), 0, 1)
-            frame = model.orbit_rate(tau[k : k + SAMPLE_BLOCK])
-            rates[k : k + SAMPLE_BLOCK] = np.moveaxis(relative_rates(y, c, frame), 0, 1)
-            rotation[k : k + SAMPLE_BLOCK] = (
-                np.where(
-                    start == UPRIGHT,
-                    principal_angle(y[:4]),
-                    principal_angle_from_dcm(relative_attitude(c, start)),
-                )
-                if moved_start
-                else principal_angle(y[:4])
-            )
-            block_cone, normal, block_twist = pointing_angles(c, start)
-            cone[k : k + SAMPLE_BLOCK] = block_cone
-            twist[k : k + SAMPLE_BLOCK] = block_twist
-            zenith[k : k + SAMPLE_BLOCK] = np.moveaxis(c[:, 2], 0, 1)
-            max_normal = np.fmax(max_normal, np.max(normal, axis=0))
-            cosines = hemisphere_cosines(c, start)[:2]
-            horizontal_low = np.fmin(horizontal_low, np.min(cosines, axis=(0, 1)))
-            energy = jacobi_integral(
-                model.inertia, y, c, wheel_momentum=model.wheel_momentum, dampers=model.dampers
-            )
-            energy_low = np.fmin(energy_low, energy.min(axis=0))
-            energy_high = np.fmax(energy_high, energy.max(axis=0))
+    samples = _samples(model, states, tau, start)
+    angles, rates, rotation = samples.angles, samples.rates, samples.rotation
+    cone, twist, zenith = samples.cone, samples.twist, samples.zenith
+    max_normal, horizontal_low = samples.max_normal, samples.horizontal_low
+    energy_low, energy_high = samples.energy_low, samples.energy_high
 
     # (yaw, pitch, roll, and their rates, then the rings at rest): the linear state of
     # the same start (in an elliptic orbit, of its deviation from the forced libration),
@@ -436,13 +396,12 @@ def simulate_batch(
     limit = np.maximum(np.minimum(BOUND_FACTOR * size, TUMBLE_ANGLE_RAD), LIMIT_FLOOR_RAD)
     success = np.asarray(solution.success, dtype=bool)
     with np.errstate(invalid="ignore"):
-        peak = np.max(rotation, axis=0)
-        bounded = success & (peak <= limit)
+        bounded = success & (samples.peak <= limit)
         # Stopped on the budget: decided only if it had already left the limit (the
         # samples after the stop are NaN; fmax skips them).
-        reached = np.fmax.reduce(rotation, axis=0)
+        reached = samples.reached
         budget = np.asarray(solution.status) == Status.MAX_STEPS
-        max_abs = np.max(np.abs(angles), axis=0)
+        max_abs = samples.max_abs
         # The largest change from the start is the larger distance to the run's extremes.
         energy_0 = jacobi_integral(
             model.inertia, states[0], wheel_momentum=model.wheel_momentum, dampers=model.dampers
@@ -486,6 +445,114 @@ def simulate_batch(
         max_normal_rad=np.where(np.isfinite(max_normal), max_normal, np.nan),
         **pointing,
     )
+
+
+@dataclass(frozen=True)
+class _Samples:
+    """What :func:`_samples` reads off the samples of a batch (shapes as in BatchResult)."""
+
+    angles: FloatArray
+    rates: FloatArray
+    rotation: FloatArray
+    cone: FloatArray
+    twist: FloatArray
+    zenith: FloatArray
+    max_normal: FloatArray
+    horizontal_low: FloatArray
+    energy_low: FloatArray
+    energy_high: FloatArray
+    peak: FloatArray
+    reached: FloatArray
+    max_abs: FloatArray
+
+
+def _samples(
+    model: AttitudeModel, states: FloatArray, tau: FloatArray, start: NDArray[np.intp]
+) -> _Samples:
+    """Return the angles, rates, pointing and Jacobi extremes of every sample.
+
+    One compiled pass over each case's samples
+    (:func:`ggstab.core.motion.samples.sample_pass`, the numpy functions' arithmetic in
+    their order), the cases shared among threads.
+    """
+    from ggstab.core.motion.samples import SAMPLE_BLOCK, sample_pass
+
+    n_samples, _, n_cases = states.shape
+    states = np.ascontiguousarray(states)
+    has_frame = model.eccentricity is not None
+    frame = np.zeros((1, 1))
+    if has_frame:
+        # Block by block, as the orbit's Kepler solve was always called.
+        frame = np.empty((n_samples, n_cases))
+        for k in range(0, n_samples, SAMPLE_BLOCK):
+            rate = model.orbit_rate(tau[k : k + SAMPLE_BLOCK])
+            assert rate is not None
+            frame[k : k + SAMPLE_BLOCK] = rate
+    has_wheel = model.wheel_momentum is not None
+    wheel = np.zeros(1) if model.wheel_momentum is None else np.asarray(model.wheel_momentum)
+    if model.dampers is None:
+        ring_axis, ring_inertia = np.zeros(0, dtype=np.int64), np.zeros((0, n_cases))
+    else:
+        ring_axis = np.asarray(model.dampers.axis, dtype=np.int64)
+        ring_inertia = np.ascontiguousarray(model.dampers.inertia, dtype=np.float64)
+    equilibrium = np.ascontiguousarray(equilibrium_matrix(start), dtype=np.float64)
+    inertia = np.ascontiguousarray(model.inertia, dtype=np.float64)
+    upright = np.ascontiguousarray(start == UPRIGHT)
+    angles = np.empty((n_samples, 3, n_cases))
+    rates = np.empty((n_samples, 3, n_cases))
+    rotation = np.empty((n_samples, n_cases))
+    cone = np.empty((n_samples, n_cases))
+    twist = np.empty((n_samples, n_cases))
+    zenith = np.empty((n_samples, 3, n_cases))
+    extremes = np.empty((9, n_cases))
+
+    def work(b0: int, b1: int) -> None:
+        sample_pass(
+            b0, b1, states, frame, has_frame, equilibrium, upright, inertia, wheel, has_wheel,
+            ring_axis, ring_inertia, angles, rates, rotation, cone, twist, zenith, extremes,
+        )  # fmt: skip
+
+    _share(n_cases, work)
+    return _Samples(
+        angles=angles,
+        rates=rates,
+        rotation=rotation,
+        cone=cone,
+        twist=twist,
+        zenith=zenith,
+        max_normal=extremes[0],
+        horizontal_low=extremes[1],
+        energy_low=extremes[2],
+        energy_high=extremes[3],
+        peak=extremes[4],
+        reached=extremes[5],
+        max_abs=extremes[6:9],
+    )
+
+
+_pool: ThreadPoolExecutor | None = None
+_pool_size = 0
+
+
+def _share(n_cases: int, work: Callable[[int, int], None]) -> None:
+    """Run ``work(b0, b1)`` over ranges of the cases, in threads when there are several.
+
+    Each case is computed alone, so its numbers do not depend on the ranges.
+    """
+    global _pool, _pool_size
+    size = min(compiled.threads(), n_cases)
+    if size <= 1:
+        work(0, n_cases)
+        return
+    if _pool is None or _pool_size != size:
+        if _pool is not None:
+            _pool.shutdown(wait=False)
+        _pool = ThreadPoolExecutor(max_workers=size, thread_name_prefix="ggstab-samples")
+        _pool_size = size
+    bounds = np.linspace(0, n_cases, 4 * size + 1).astype(int)
+    futures = [_pool.submit(work, int(b0), int(b1)) for b0, b1 in itertools.pairwise(bounds)]
+    for future in futures:
+        future.result()
 
 
 def _held_only_where_stable(
