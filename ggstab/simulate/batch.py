@@ -29,10 +29,8 @@ motion). Without a wheel and rings every number is what the rigid body gives.
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -64,7 +62,6 @@ from ggstab.core.motion.pointing import (
     start_equilibrium,
 )
 from ggstab.core.types import BoolArray, FloatArray
-from ggstab.numerics import compiled
 from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status, integrate
 from ggstab.simulate.linear import envelope, excited_growth, linear_response
 
@@ -475,7 +472,7 @@ def _samples(
     (:func:`ggstab.core.motion.samples.sample_pass`, the numpy functions' arithmetic in
     their order), the cases shared among threads.
     """
-    from ggstab.core.motion.samples import SAMPLE_BLOCK, sample_pass
+    from ggstab.core.motion.samples import SAMPLE_BLOCK, sample_pass, share
 
     n_samples, _, n_cases = states.shape
     states = np.ascontiguousarray(states)
@@ -512,7 +509,7 @@ def _samples(
             ring_axis, ring_inertia, angles, rates, rotation, cone, twist, zenith, extremes,
         )  # fmt: skip
 
-    _share(n_cases, work)
+    share(n_cases, work)
     return _Samples(
         angles=angles,
         rates=rates,
@@ -528,31 +525,6 @@ def _samples(
         reached=extremes[5],
         max_abs=extremes[6:9],
     )
-
-
-_pool: ThreadPoolExecutor | None = None
-_pool_size = 0
-
-
-def _share(n_cases: int, work: Callable[[int, int], None]) -> None:
-    """Run ``work(b0, b1)`` over ranges of the cases, in threads when there are several.
-
-    Each case is computed alone, so its numbers do not depend on the ranges.
-    """
-    global _pool, _pool_size
-    size = min(compiled.threads(), n_cases)
-    if size <= 1:
-        work(0, n_cases)
-        return
-    if _pool is None or _pool_size != size:
-        if _pool is not None:
-            _pool.shutdown(wait=False)
-        _pool = ThreadPoolExecutor(max_workers=size, thread_name_prefix="ggstab-samples")
-        _pool_size = size
-    bounds = np.linspace(0, n_cases, 4 * size + 1).astype(int)
-    futures = [_pool.submit(work, int(b0), int(b1)) for b0, b1 in itertools.pairwise(bounds)]
-    for future in futures:
-        future.result()
 
 
 def _held_only_where_stable(
@@ -591,36 +563,25 @@ def _pointing(
     budget: BoolArray,
 ) -> tuple[MotionClass, dict[str, FloatArray], FloatArray]:
     """Return the motion classes and the cone's summary over the samples reached."""
+    from ggstab.core.motion.samples import cone_summary, share
+
     n_samples, n_cases = cone.shape
     cases = np.arange(n_cases)
-    valid = np.isfinite(cone)
-    reached = np.any(valid, axis=0)
-    last = np.where(reached, n_samples - 1 - np.argmax(valid[::-1], axis=0), 0)
+    tau = np.ascontiguousarray(np.broadcast_to(tau, (n_samples, n_cases)))
+    last = np.zeros(n_cases, dtype=np.int64)
+    values = np.empty((5, n_cases))
+
+    def work(b0: int, b1: int) -> None:
+        cone_summary(b0, b1, tau, cone, twist, HELD_TAU, last, values)
+
+    share(n_cases, work)
     final_c = dcm_from_quaternion(states[last, :4, cases].T)
     classes = classify_motion(tau, zenith, start, horizontal_low > 0.0, final_c, success, budget)
-    with np.errstate(invalid="ignore"):
-        count = np.maximum(np.sum(valid, axis=0), 1)
-        last_orbit = valid & (tau >= tau[last, cases] - HELD_TAU * (1.0 + 1e-12))
-        summary = {
-            "max_cone_rad": np.where(
-                reached, np.nanmax(np.where(valid, cone, -np.inf), axis=0), np.nan
-            ),
-            # Summed along each case's own contiguous row: numpy sums a (K, B) array's
-            # axis 0 row by row but a single column pairwise, so the last digit of a
-            # case's RMS would depend on the batch it ran in (a sweep's chunk size).
-            "rms_cone_rad": np.where(
-                reached,
-                np.sqrt(
-                    np.ascontiguousarray((np.where(valid, cone, 0.0) ** 2).T).sum(axis=1) / count
-                ),
-                np.nan,
-            ),
-            "final_cone_rad": np.where(reached, cone[last, cases], np.nan),
-            "last_orbit_max_cone_rad": np.where(
-                reached, np.max(np.where(last_orbit, cone, -np.inf), axis=0), np.nan
-            ),
-            "max_rotation_rad": np.where(
-                reached, np.max(np.where(valid, np.abs(twist), -np.inf), axis=0), np.nan
-            ),
-        }
-    return classes, summary, final_c
+    names = (
+        "max_cone_rad",
+        "rms_cone_rad",
+        "final_cone_rad",
+        "last_orbit_max_cone_rad",
+        "max_rotation_rad",
+    )
+    return classes, dict(zip(names, values, strict=True)), final_c

@@ -502,47 +502,28 @@ def classify_motion(
     final_c = np.asarray(final_c, dtype=np.float64)
     success = np.asarray(success, dtype=bool)
     budget = np.asarray(budget, dtype=bool)
+    from ggstab.core.motion.samples import classify_pass, share
+
     n_samples, _, n_cases = zenith.shape
     cases = np.arange(n_cases)
-
-    valid = np.all(np.isfinite(zenith), axis=1)  # (K, B)
+    tau = np.ascontiguousarray(np.broadcast_to(tau, (n_samples, n_cases)))
+    zenith = np.ascontiguousarray(zenith)
     axis0, sign0 = vertical_axis(start)
-    with np.errstate(invalid="ignore"):
-        held0 = sign0 * zenith[:, axis0, cases] > 0.0  # (K, B)
-    vertical_held = np.all(held0 | ~valid, axis=0) & valid[0]
+    axis0 = np.ascontiguousarray(axis0, dtype=np.int64)
+    sign0 = np.ascontiguousarray(sign0, dtype=np.float64)
+    index = np.zeros((3, n_cases), dtype=np.int64)
+    flags = np.zeros((3, n_cases), dtype=bool)
 
-    # Each signed body axis (+b1, +b2, +b3, −b1, −b2, −b3) and the final stretch over
-    # which it stayed in the zenith hemisphere, up to the last sample reached.
-    reached = np.any(valid, axis=0)
-    last = np.where(reached, n_samples - 1 - np.argmax(valid[::-1], axis=0), 0)
-    signed = np.concatenate([zenith, -zenith], axis=1)  # (K, 6, B)
-    with np.errstate(invalid="ignore"):
-        held = (signed > 0.0) & valid[:, None, :]
-    k = np.arange(n_samples)[:, None, None]
-    # The first sample of the final held stretch: one after the last sample (at or
-    # before the last reached) that did not hold; past ``last`` if that one did not.
-    broken = ~held & (k <= last)
-    first = np.where(np.any(broken, axis=0), n_samples - np.argmax(broken[::-1], axis=0), 0)
-    inside = first <= last
-    span = np.where(
-        inside & reached, tau[last, cases] - tau[np.minimum(first, last), cases], -np.inf
-    )  # (6, B)
-    # The axis held longest (ties: the one nearest the zenith at the end).
-    end = np.where(np.isfinite(signed[last, :, cases]), signed[last, :, cases], -np.inf).T
-    longest = np.max(span, axis=0)
-    best = np.argmax(np.where(span >= longest, end, -np.inf), axis=0)
-    first_held = np.minimum(first[best, cases], last)
-    # Arrived when, within that held stretch, the held axis first became the one
-    # nearest the zenith: a hemisphere can hold from the start (the roll axis of a
-    # pitch-unstable body, tilted 1° down, is already in the nadir hemisphere). The
-    # hold counts from the arrival.
-    nearest = np.argmax(np.where(valid[:, None, :], signed, -np.inf), axis=1)  # (K, B)
-    arrived = (nearest == best) & (k[:, 0] >= first_held) & (k[:, 0] <= last)
-    captured = np.where(np.any(arrived, axis=0), np.argmax(arrived, axis=0), last)
-    span = np.where(reached, tau[last, cases] - tau[captured, cases], 0.0)
-    run = tau[last, cases] - tau[0, cases]
-    need = np.maximum(HELD_TAU, HELD_FRACTION * run) * (1.0 - _SPAN_TOLERANCE)
-    holds = reached & (longest > -np.inf) & (span >= need)
+    def work(b0: int, b1: int) -> None:
+        # Per case, compiled: the rule of the Notes above, one case's samples at a time.
+        classify_pass(
+            b0, b1, tau, zenith, axis0, sign0, HELD_TAU, HELD_FRACTION, _SPAN_TOLERANCE,
+            index, flags,
+        )  # fmt: skip
+
+    share(n_cases, work)
+    best, captured = index[1], index[2]
+    vertical_held, holds = flags[0], flags[2]
 
     failed = ~success & ~budget
     motion = np.full(n_cases, Motion.TUMBLING, dtype=np.int8)

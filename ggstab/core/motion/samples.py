@@ -38,13 +38,16 @@ threads (the kernels release the GIL) and a case's numbers do not depend on its 
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
 from typing import Final
 
 import numpy as np
 
 from ggstab.core.types import BoolArray, FloatArray
-from ggstab.numerics.compiled import kernel
+from ggstab.numerics.compiled import kernel, threads
 
 #: Samples taken together for the run's extremes (the numpy code's block).
 SAMPLE_BLOCK: Final = 128
@@ -312,3 +315,279 @@ def _quadratic(
     out = out + v2 * t21 * v1
     out = out + v2 * t22 * v2
     return out
+
+
+@kernel
+def _valid(zenith: FloatArray, k: int, b: int) -> bool:
+    return (
+        math.isfinite(zenith[k, 0, b])
+        and math.isfinite(zenith[k, 1, b])
+        and math.isfinite(zenith[k, 2, b])
+    )
+
+
+@kernel
+def _signed(zenith: FloatArray, k: int, a: int, b: int) -> float:
+    # The signed body axes +b1, +b2, +b3, −b1, −b2, −b3 on the zenith.
+    return float(zenith[k, a, b]) if a < 3 else float(-zenith[k, a - 3, b])
+
+
+@kernel
+def classify_pass(
+    b0: int,
+    b1: int,
+    tau: FloatArray,
+    zenith: FloatArray,
+    axis0: np.ndarray,
+    sign0: FloatArray,
+    held_tau: float,
+    held_fraction: float,
+    span_tolerance: float,
+    index: np.ndarray,
+    flags: BoolArray,
+) -> None:
+    """Find what :func:`~ggstab.core.motion.pointing.classify_motion` needs of cases b0 to b1.
+
+    Parameters
+    ----------
+    tau : ndarray, shape (K, B)
+    zenith : ndarray, shape (K, 3, B)
+    axis0, sign0 : ndarray, shape (B,)
+        The start's vertical body axis and its sign.
+    held_tau, held_fraction, span_tolerance : float
+        The hold's least span (:data:`~ggstab.core.motion.pointing.HELD_TAU` …).
+    index : ndarray of int, shape (3, B)
+        Out: the last sample reached (0 if none), the signed axis held longest
+        (``best``), the sample of its arrival (``captured``).
+    flags : ndarray of bool, shape (3, B)
+        Out: the vertical axis held, some sample was reached, the hold is long enough.
+    """
+    n_samples = zenith.shape[0]
+    first = np.empty(6, dtype=np.int64)
+    span = np.empty(6)
+    for b in range(b0, b1):
+        last = -1
+        for k in range(n_samples - 1, -1, -1):
+            if _valid(zenith, k, b):
+                last = k
+                break
+        reached = last >= 0
+        if not reached:
+            last = 0
+        vertical = _valid(zenith, 0, b)
+        a0 = axis0[b]
+        s0 = sign0[b]
+        if vertical:
+            for k in range(n_samples):
+                if _valid(zenith, k, b) and not (s0 * zenith[k, a0, b] > 0.0):
+                    vertical = False
+                    break
+        # The first sample of each signed axis' final held stretch, up to ``last``.
+        for a in range(6):
+            first[a] = 0
+            for k in range(last, -1, -1):
+                if not (_valid(zenith, k, b) and _signed(zenith, k, a, b) > 0.0):
+                    first[a] = k + 1
+                    break
+        longest = -np.inf
+        for a in range(6):
+            if first[a] <= last and reached:
+                span[a] = tau[last, b] - tau[min(first[a], last), b]
+            else:
+                span[a] = -np.inf
+            if span[a] > longest:
+                longest = span[a]
+        # The axis held longest; ties to the one nearest the zenith at the end.
+        best = 0
+        best_end = -np.inf
+        for a in range(6):
+            end = _signed(zenith, last, a, b)
+            if not math.isfinite(end) or not span[a] >= longest:
+                end = -np.inf
+            if a == 0 or end > best_end:
+                best = a
+                best_end = end
+        first_held = min(first[best], last)
+        captured = last
+        for k in range(first_held, last + 1):
+            nearest = 0
+            if _valid(zenith, k, b):
+                top = _signed(zenith, k, 0, b)
+                for a in range(1, 6):
+                    value = _signed(zenith, k, a, b)
+                    if value > top:
+                        top = value
+                        nearest = a
+            if nearest == best:
+                captured = k
+                break
+        held = tau[last, b] - tau[captured, b] if reached else 0.0
+        run = tau[last, b] - tau[0, b]
+        need = max(held_tau, held_fraction * run) * (1.0 - span_tolerance)
+        index[0, b] = last
+        index[1, b] = best
+        index[2, b] = captured
+        flags[0, b] = vertical
+        flags[1, b] = reached
+        flags[2, b] = reached and longest > -np.inf and held >= need
+
+
+@kernel
+def _block_sum(a: FloatArray, lo: int, n: int) -> float:
+    # A leaf of numpy's pairwise summation: up to 128 terms, eight running sums.
+    if n < 8:
+        res = -0.0
+        for i in range(lo, lo + n):
+            res += a[i]
+        return res
+    r0 = a[lo]
+    r1 = a[lo + 1]
+    r2 = a[lo + 2]
+    r3 = a[lo + 3]
+    r4 = a[lo + 4]
+    r5 = a[lo + 5]
+    r6 = a[lo + 6]
+    r7 = a[lo + 7]
+    i = 8
+    while i < n - (n % 8):
+        r0 += a[lo + i]
+        r1 += a[lo + i + 1]
+        r2 += a[lo + i + 2]
+        r3 += a[lo + i + 3]
+        r4 += a[lo + i + 4]
+        r5 += a[lo + i + 5]
+        r6 += a[lo + i + 6]
+        r7 += a[lo + i + 7]
+        i += 8
+    res = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+    while i < n:
+        res += a[lo + i]
+        i += 1
+    return float(res)
+
+
+@kernel
+def _pairwise_sum(a: FloatArray, n: int) -> float:
+    """Return ``numpy.sum`` of the contiguous row ``a[:n]``, bit for bit.
+
+    numpy sums a contiguous row pairwise (numpy/_core/src/umath/loops_utils.h.src):
+    up to 128 terms in eight running sums, longer rows split in two at a multiple of
+    eight below the half and the halves' sums added. The recursion is run here on an
+    explicit stack (numba's cached machine code cannot call itself).
+    """
+    starts = np.empty(64, dtype=np.int64)
+    sizes = np.empty(64, dtype=np.int64)
+    stage = np.empty(64, dtype=np.int64)
+    left = np.empty(64)
+    top = 0
+    starts[0] = 0
+    sizes[0] = n
+    stage[0] = 0
+    while True:
+        m = sizes[top]
+        if m > 128:
+            half = m // 2 - (m // 2) % 8
+            stage[top] = 1
+            starts[top + 1] = starts[top]
+            sizes[top + 1] = half
+            stage[top + 1] = 0
+            top += 1
+            continue
+        value = _block_sum(a, starts[top], m)
+        top -= 1
+        while top >= 0:
+            if stage[top] == 1:  # the left half is done: the right one next
+                left[top] = value
+                stage[top] = 2
+                half = sizes[top] // 2 - (sizes[top] // 2) % 8
+                starts[top + 1] = starts[top] + half
+                sizes[top + 1] = sizes[top] - half
+                stage[top + 1] = 0
+                top += 1
+                break
+            value = left[top] + value
+            top -= 1
+        if top < 0:
+            return float(value)
+
+
+@kernel
+def cone_summary(
+    b0: int,
+    b1: int,
+    tau: FloatArray,
+    cone: FloatArray,
+    twist: FloatArray,
+    held_tau: float,
+    last: np.ndarray,
+    summary: FloatArray,
+) -> None:
+    """Summarize the cone of cases ``b0 <= b < b1`` over the samples reached (not NaN).
+
+    Out: ``last[b]`` the last sample reached (0 if none); ``summary[:, b]`` the largest
+    cone, its RMS (the squares summed as ``numpy.sum`` sums the case's own row), its
+    value at the last sample, its largest within ``held_tau`` (τ, with a relative
+    1e-12) of the last sample, and the largest |rotation about the vertical|; NaN
+    where no sample was reached.
+    """
+    n_samples = cone.shape[0]
+    squares = np.empty(n_samples)
+    for b in range(b0, b1):
+        end = -1
+        for k in range(n_samples - 1, -1, -1):
+            if math.isfinite(cone[k, b]):
+                end = k
+                break
+        if end < 0:
+            last[b] = 0
+            for row in range(5):
+                summary[row, b] = np.nan
+            continue
+        last[b] = end
+        since = tau[end, b] - held_tau * (1.0 + 1e-12)
+        largest = -np.inf
+        recent = -np.inf
+        turn = -np.inf
+        count = 0
+        for k in range(n_samples):
+            value = cone[k, b]
+            if math.isfinite(value):
+                count += 1
+                squares[k] = value * value
+                largest = max(largest, value)
+                if tau[k, b] >= since:
+                    recent = _block_max(value, recent)
+                turn = _block_max(abs(twist[k, b]), turn)
+            else:
+                squares[k] = 0.0
+        summary[0, b] = largest
+        summary[1, b] = math.sqrt(_pairwise_sum(squares, n_samples) / max(count, 1))
+        summary[2, b] = cone[end, b]
+        summary[3, b] = recent
+        summary[4, b] = turn
+
+
+_pool: ThreadPoolExecutor | None = None
+_pool_size = 0
+
+
+def share(n_cases: int, work: Callable[[int, int], None]) -> None:
+    """Run ``work(b0, b1)`` over ranges of the cases, in threads when there are several.
+
+    Each case is computed alone, so its numbers do not depend on the ranges
+    (:func:`ggstab.numerics.compiled.threads` of them).
+    """
+    global _pool, _pool_size
+    size = min(threads(), n_cases)
+    if size <= 1:
+        work(0, n_cases)
+        return
+    if _pool is None or _pool_size != size:
+        if _pool is not None:
+            _pool.shutdown(wait=False)
+        _pool = ThreadPoolExecutor(max_workers=size, thread_name_prefix="ggstab-samples")
+        _pool_size = size
+    bounds = np.linspace(0, n_cases, 4 * size + 1).astype(np.int64)
+    futures = [_pool.submit(work, int(b0), int(b1)) for b0, b1 in itertools.pairwise(bounds)]
+    for future in futures:
+        future.result()
