@@ -63,7 +63,7 @@ from ggstab.core.motion.pointing import (
 )
 from ggstab.core.types import BoolArray, FloatArray
 from ggstab.numerics.dop853 import DEFAULT_MAX_STEPS, Status, integrate
-from ggstab.simulate.linear import envelope, excited_growth, linear_response
+from ggstab.simulate.linear import envelope, excited_growth, linear_response, modal_envelope
 
 #: Bounded means staying within this multiple of the linear envelope: room for the
 #: amplitude-dependent frequency shifts and mode coupling of moderate angles, while a
@@ -254,6 +254,7 @@ def simulate_batch(
     forced_pitch_rate: FloatArray | None = None,
     linear_stable: BoolArray | None = None,
     max_steps: int | np.ndarray = DEFAULT_MAX_STEPS,
+    keep_samples: bool = True,
 ) -> BatchResult:
     """Simulate B spacecraft from the given starts and judge each against linear theory.
 
@@ -299,6 +300,12 @@ def simulate_batch(
         The integrator's step budget of each case
         (:func:`~ggstab.simulate.budget.step_budget`); a case stopped on it is
         ``undecided`` unless it had already left the limit.
+    keep_samples : bool
+        Return every sample's angles, rates, rotation, linear prediction, cone and
+        twist (``angles_rad``, ``rates_over_omega``, ``rotation_rad``, ``linear_rad``,
+        ``cone_rad``, ``vertical_rotation_rad``). Without, those arrays have no samples
+        (shape (0, ...)), and every verdict, extreme and summary is the same, bit for
+        bit, for less work: a sweep reads only those.
 
     Returns
     -------
@@ -337,7 +344,7 @@ def simulate_batch(
         # roll and yaw mirrors reverse: keep those starts to upright and the pitch mirror.
         rigid = rigid & (np.asarray(eccentricity) == 0.0)
     start = start_equilibrium(dcm_from_quaternion(states[0, :4]), rigid)
-    samples = _samples(model, states, tau, start)
+    samples = _samples(model, states, tau, start, full=keep_samples)
     angles, rates, rotation = samples.angles, samples.rates, samples.rotation
     cone, twist, zenith = samples.cone, samples.twist, samples.zenith
     max_normal, horizontal_low = samples.max_normal, samples.horizontal_low
@@ -375,9 +382,23 @@ def simulate_batch(
             stable = (code == Stability.GYROSCOPIC) | (code == Stability.DAMPING_ROBUST)
     else:
         a = linear_system(*ratios)
-    with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows
-        response = linear_response(a, x0, tau)
-    env = envelope(a, x0, response, critical)
+    if keep_samples:
+        with np.errstate(over="ignore", invalid="ignore"):  # a divergent prediction overflows
+            response = linear_response(a, x0, tau)
+        env = envelope(a, x0, response, critical)
+    else:
+        # Only a critical case's envelope is read off its linear trajectory; each case's
+        # trajectory and modes are its own, whatever else is in the batch.
+        env = np.empty((3, n_cases))
+        pick = np.flatnonzero(np.asarray(critical, dtype=bool))
+        rest = np.flatnonzero(~np.asarray(critical, dtype=bool))
+        if pick.size:
+            with np.errstate(over="ignore", invalid="ignore"):
+                response = linear_response(a[pick], x0[:, pick], tau[:, pick])
+            env[:, pick] = envelope(a[pick], x0[:, pick], response, np.ones(pick.size, bool))
+        if rest.size:
+            env[:, rest] = modal_envelope(a[rest], x0[:, rest])
+        response = np.empty((0, a.shape[-1], n_cases))
     # No linear prediction about an equilibrium whose linear theory is not upright's,
     # and no linear trajectory to set beside absolute angles away from upright.
     env = np.where(same, env, np.nan)
@@ -409,7 +430,7 @@ def simulate_batch(
         if eccentricity is not None:  # the orbit is not steady: no Jacobi integral
             drift[np.asarray(eccentricity) > 0.0] = np.nan
     classes, pointing, final_c = _pointing(
-        tau, states, cone, twist, zenith, start, horizontal_low, success, budget
+        tau, states, cone, samples.max_twist, zenith, start, horizontal_low, success, budget
     )
     classes = _held_only_where_stable(classes, final_c, moments, damped, wheel)
     return BatchResult(
@@ -437,7 +458,7 @@ def simulate_batch(
         start_equilibrium=start,
         upright=classes.upright,
         capture_tau=classes.capture_tau,
-        cone_rad=cone,
+        cone_rad=cone if keep_samples else cone[:0],
         vertical_rotation_rad=twist,
         max_normal_rad=np.where(np.isfinite(max_normal), max_normal, np.nan),
         **pointing,
@@ -461,16 +482,23 @@ class _Samples:
     peak: FloatArray
     reached: FloatArray
     max_abs: FloatArray
+    max_twist: FloatArray
 
 
 def _samples(
-    model: AttitudeModel, states: FloatArray, tau: FloatArray, start: NDArray[np.intp]
+    model: AttitudeModel,
+    states: FloatArray,
+    tau: FloatArray,
+    start: NDArray[np.intp],
+    full: bool = True,
 ) -> _Samples:
     """Return the angles, rates, pointing and Jacobi extremes of every sample.
 
     One compiled pass over each case's samples
     (:func:`ggstab.core.motion.samples.sample_pass`, the numpy functions' arithmetic in
-    their order), the cases shared among threads.
+    their order), the cases shared among threads. Without ``full`` only the cone and
+    the zenith are kept per sample (the angles, rates, rotation and twist arrays have
+    no samples), and the extremes are the same.
     """
     from ggstab.core.motion.samples import SAMPLE_BLOCK, sample_pass, share
 
@@ -495,18 +523,20 @@ def _samples(
     equilibrium = np.ascontiguousarray(equilibrium_matrix(start), dtype=np.float64)
     inertia = np.ascontiguousarray(model.inertia, dtype=np.float64)
     upright = np.ascontiguousarray(start == UPRIGHT)
-    angles = np.empty((n_samples, 3, n_cases))
-    rates = np.empty((n_samples, 3, n_cases))
-    rotation = np.empty((n_samples, n_cases))
+    kept = n_samples if full else 0
+    angles = np.empty((kept, 3, n_cases))
+    rates = np.empty((kept, 3, n_cases))
+    rotation = np.empty((kept, n_cases))
     cone = np.empty((n_samples, n_cases))
-    twist = np.empty((n_samples, n_cases))
+    twist = np.empty((kept, n_cases))
     zenith = np.empty((n_samples, 3, n_cases))
-    extremes = np.empty((9, n_cases))
+    extremes = np.empty((10, n_cases))
 
     def work(b0: int, b1: int) -> None:
         sample_pass(
-            b0, b1, states, frame, has_frame, equilibrium, upright, inertia, wheel, has_wheel,
-            ring_axis, ring_inertia, angles, rates, rotation, cone, twist, zenith, extremes,
+            b0, b1, full, states, frame, has_frame, equilibrium, upright, inertia, wheel,
+            has_wheel, ring_axis, ring_inertia, angles, rates, rotation, cone, twist, zenith,
+            extremes,
         )  # fmt: skip
 
     share(n_cases, work)
@@ -524,6 +554,7 @@ def _samples(
         peak=extremes[4],
         reached=extremes[5],
         max_abs=extremes[6:9],
+        max_twist=extremes[9],
     )
 
 
@@ -555,7 +586,7 @@ def _pointing(
     tau: FloatArray,
     states: FloatArray,
     cone: FloatArray,
-    twist: FloatArray,
+    max_twist: FloatArray,
     zenith: FloatArray,
     start: NDArray[np.intp],
     horizontal_low: FloatArray,
@@ -569,10 +600,10 @@ def _pointing(
     cases = np.arange(n_cases)
     tau = np.ascontiguousarray(np.broadcast_to(tau, (n_samples, n_cases)))
     last = np.zeros(n_cases, dtype=np.int64)
-    values = np.empty((5, n_cases))
+    values = np.empty((4, n_cases))
 
     def work(b0: int, b1: int) -> None:
-        cone_summary(b0, b1, tau, cone, twist, HELD_TAU, last, values)
+        cone_summary(b0, b1, tau, cone, HELD_TAU, last, values)
 
     share(n_cases, work)
     final_c = dcm_from_quaternion(states[last, :4, cases].T)
@@ -582,6 +613,8 @@ def _pointing(
         "rms_cone_rad",
         "final_cone_rad",
         "last_orbit_max_cone_rad",
-        "max_rotation_rad",
     )
-    return classes, dict(zip(names, values, strict=True)), final_c
+    summary = dict(zip(names, values, strict=True))
+    # The largest |rotation about the vertical| over the samples reached.
+    summary["max_rotation_rad"] = np.where(np.isfinite(values[0]), max_twist, np.nan)
+    return classes, summary, final_c

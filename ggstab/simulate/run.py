@@ -700,6 +700,7 @@ def run_batch(
         dampers=dampers,
         linear_stable=_linear_stable(plans) if wheel is not None or dampers is not None else None,
         max_steps=np.array([p.max_steps for p in plans], dtype=np.intp),
+        keep_samples=True,
         **_elliptic(plans),
     )
 

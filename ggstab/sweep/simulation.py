@@ -149,6 +149,7 @@ def simulate_chunk(
         progress=progress,
         **inputs.batch_arguments(),
         max_steps=budget,
+        keep_samples=False,  # the rows read the extremes and summaries only
     )
     motion = np.asarray(result.motion, dtype=np.intp)
     decided = motion != Motion.UNDECIDED

@@ -86,9 +86,37 @@ def _merge_min(running: float, block: float) -> float:
 
 
 @kernel
+def _turn_squared(y2: float, x: float) -> float:
+    """Return a cheap increasing function of ``|atan2(y, x)|`` on [0, π] from ``y²``.
+
+    ``sin²`` of the angle where ``x >= 0``, ``2 − sin²`` beyond a quarter turn: rounding
+    of a few 1e-16 relative, where a 1-ulp change of the angle moves it by at most
+    4e-16 relative (near 0 as near π). NaN at ``0/0``, and below :data:`_TINY`, where
+    ``y²`` loses digits to underflow: such a sample is always a candidate.
+    """
+    u = y2 / (x * x + y2)
+    if x >= 0.0:
+        return u if u >= _TINY else np.nan
+    return 2.0 - u
+
+
+@kernel
+def _turn(y: float, x: float) -> float:
+    return _turn_squared(y * y, x)
+
+
+#: Below this the squares in :func:`_turn_squared` may have lost digits to underflow.
+_TINY: Final = 1e-250
+#: A sample is a candidate for a run's largest angle while its :func:`_turn` is at least
+#: this fraction of the largest so far: a thousand times the rounding of both.
+_KEEP: Final = 1.0 - 1e-12
+
+
+@kernel
 def sample_pass(
     b0: int,
     b1: int,
+    full: bool,
     states: FloatArray,
     frame: FloatArray,
     has_frame: bool,
@@ -111,6 +139,12 @@ def sample_pass(
 
     Parameters
     ----------
+    full : bool
+        Write every sample's angles, rates, rotation and twist. Without, only the cone
+        and the zenith are written, and each extreme of an angle is that of the
+        samples whose cheap monotone function of it (:func:`_turn`; for the pitch,
+        ``|C13|``) came within rounding of the largest so far: the same extreme, with
+        a few ``atan2`` calls a run instead of one a sample.
     states : ndarray, shape (K, 7 + n, B)
         The integrator's samples (NaN after a stop).
     frame : ndarray, shape (K, B)
@@ -126,18 +160,21 @@ def sample_pass(
     ring_axis : ndarray of int, shape (n,); ring_inertia : ndarray, shape (n, B)
         The rings' axes and axial inertias (their spins are ``states[:, 7:]``).
     angles, rates : ndarray, shape (K, 3, B)
-        Out: 3-2-1 angles (yaw, pitch, roll); ω_B/O over Ω.
-    rotation, cone, twist : ndarray, shape (K, B)
-        Out: the principal rotation from the starting equilibrium; the cone and the
+        Out (if ``full``): 3-2-1 angles (yaw, pitch, roll); ω_B/O over Ω.
+    rotation, twist : ndarray, shape (K, B)
+        Out (if ``full``): the principal rotation from the starting equilibrium; the
         rotation about the vertical of :func:`~ggstab.core.motion.pointing.pointing_angles`.
+    cone : ndarray, shape (K, B)
+        Out: the cone of :func:`~ggstab.core.motion.pointing.pointing_angles`.
     zenith : ndarray, shape (K, 3, B)
         Out: column 3 of ``C`` (o3 in body components).
-    extremes : ndarray, shape (9, B)
+    extremes : ndarray, shape (10, B)
         Out, per case: the largest normal angle, the smallest horizontal cosine, the
         smallest and largest Jacobi integral (block semantics, module docstring; ±inf
         where no block was finite); the largest rotation (NaN if any sample is NaN), the
         largest rotation over the samples that are not NaN (NaN if none), the largest
-        |yaw|, |pitch|, |roll| (NaN if any is).
+        |yaw|, |pitch|, |roll| (NaN if any is), the largest |twist| over the samples
+        whose cone is not NaN (NaN if one of theirs is; −inf if none).
     """
     n_samples = states.shape[0]
     n_rings = ring_axis.shape[0]
@@ -146,6 +183,9 @@ def sample_pass(
     block_cosine = np.empty(width)
     block_low = np.empty(width)
     block_high = np.empty(width)
+    # The largest _turn so far of yaw, |pitch|, roll, rotation, twist (run) and the
+    # normal angle (block).
+    top = np.empty((6, width))
     for t0 in range(b0, b1, width):
         t1 = min(t0 + width, b1)
         for b in range(t0, t1):
@@ -158,12 +198,16 @@ def sample_pass(
             extremes[6, b] = -np.inf
             extremes[7, b] = -np.inf
             extremes[8, b] = -np.inf
+            extremes[9, b] = -np.inf
+            for row in range(5):
+                top[row, b - t0] = -np.inf
         for k0 in range(0, n_samples, SAMPLE_BLOCK):
             for i in range(t1 - t0):
                 block_normal[i] = -np.inf
                 block_cosine[i] = np.inf
                 block_low[i] = np.inf
                 block_high[i] = -np.inf
+                top[5, i] = -np.inf
             for k in range(k0, min(k0 + SAMPLE_BLOCK, n_samples)):
                 for b in range(t0, t1):
                     i = b - t0
@@ -188,28 +232,46 @@ def sample_pass(
                         s = -1.0
                     elif s > 1.0:
                         s = 1.0
-                    yaw = math.atan2(c01, c00)
-                    pitch = -math.asin(s)
-                    roll = math.atan2(c12, c22)
-                    angles[k, 0, b] = yaw
-                    angles[k, 1, b] = pitch
-                    angles[k, 2, b] = roll
-                    extremes[6, b] = _block_max(abs(yaw), extremes[6, b])
-                    extremes[7, b] = _block_max(abs(pitch), extremes[7, b])
-                    extremes[8, b] = _block_max(abs(roll), extremes[8, b])
+                    if full:
+                        yaw = math.atan2(c01, c00)
+                        pitch = -math.asin(s)
+                        roll = math.atan2(c12, c22)
+                        angles[k, 0, b] = yaw
+                        angles[k, 1, b] = pitch
+                        angles[k, 2, b] = roll
+                        extremes[6, b] = _block_max(abs(yaw), extremes[6, b])
+                        extremes[7, b] = _block_max(abs(pitch), extremes[7, b])
+                        extremes[8, b] = _block_max(abs(roll), extremes[8, b])
+                    else:
+                        p = _turn(c01, c00)
+                        if not p < top[0, i] * _KEEP:
+                            extremes[6, b] = _block_max(abs(math.atan2(c01, c00)), extremes[6, b])
+                            if p > top[0, i]:
+                                top[0, i] = p
+                        p = abs(s)
+                        if not p < top[1, i] * _KEEP:
+                            extremes[7, b] = _block_max(abs(-math.asin(s)), extremes[7, b])
+                            if p > top[1, i]:
+                                top[1, i] = p
+                        p = _turn(c12, c22)
+                        if not p < top[2, i] * _KEEP:
+                            extremes[8, b] = _block_max(abs(math.atan2(c12, c22)), extremes[8, b])
+                            if p > top[2, i]:
+                                top[2, i] = p
                     # relative_rates
                     w0 = states[k, 4, b]
                     w1 = states[k, 5, b]
                     w2 = states[k, 6, b]
-                    if has_frame:
-                        f = frame[k, b]
-                        rates[k, 0, b] = w0 - c01 * f
-                        rates[k, 1, b] = w1 - c11 * f
-                        rates[k, 2, b] = w2 - c21 * f
-                    else:
-                        rates[k, 0, b] = w0 - c01
-                        rates[k, 1, b] = w1 - c11
-                        rates[k, 2, b] = w2 - c21
+                    if full:
+                        if has_frame:
+                            f = frame[k, b]
+                            rates[k, 0, b] = w0 - c01 * f
+                            rates[k, 1, b] = w1 - c11 * f
+                            rates[k, 2, b] = w2 - c21 * f
+                        else:
+                            rates[k, 0, b] = w0 - c01
+                            rates[k, 1, b] = w1 - c11
+                            rates[k, 2, b] = w2 - c21
                     # relative_attitude: D[j, l] = sum_k E[k, j] C[k, l]
                     e00 = equilibrium[0, 0, b]
                     e01 = equilibrium[0, 1, b]
@@ -231,23 +293,44 @@ def sample_pass(
                     d22 = 0.0 + e02 * c02 + e12 * c12 + e22 * c22
                     # principal_angle (about upright) or principal_angle_from_dcm
                     if upright[b]:
-                        r = 2.0 * math.atan2(math.sqrt(q1 * q1 + q2 * q2 + q3 * q3), abs(q0))
+                        sin = math.sqrt(q1 * q1 + q2 * q2 + q3 * q3)
+                        cos = abs(q0)
                     else:
                         a = d12 - d21
                         bb = d20 - d02
                         cc = d01 - d10
                         sin = 0.5 * math.sqrt(a * a + bb * bb + cc * cc)
                         cos = 0.5 * (d00 + d11 + d22 - 1.0)
+                    p = _turn(sin, cos)
+                    if full or not p < top[3, i] * _KEEP:
                         r = math.atan2(sin, cos)
-                    rotation[k, b] = r
-                    extremes[4, b] = _block_max(r, extremes[4, b])
-                    if r == r and not (r <= extremes[5, b]):
-                        extremes[5, b] = r
+                        if upright[b]:
+                            r = 2.0 * r
+                        if full:
+                            rotation[k, b] = r
+                        extremes[4, b] = _block_max(r, extremes[4, b])
+                        if r == r and not (r <= extremes[5, b]):
+                            extremes[5, b] = r
+                        if p > top[3, i]:
+                            top[3, i] = p
                     # pointing_angles
-                    cone[k, b] = math.atan2(math.hypot(d02, d12), d22)
-                    normal = math.atan2(math.hypot(d01, d21), d11)
-                    twist[k, b] = math.atan2(d01 - d10, d00 + d11)
-                    block_normal[i] = _block_max(normal, block_normal[i])
+                    c = math.atan2(math.hypot(d02, d12), d22)
+                    cone[k, b] = c
+                    p = _turn(d01 - d10, d00 + d11)
+                    if full or (c == c and not p < top[4, i] * _KEEP):
+                        turn = math.atan2(d01 - d10, d00 + d11)
+                        if full:
+                            twist[k, b] = turn
+                        if c == c:
+                            extremes[9, b] = _block_max(abs(turn), extremes[9, b])
+                            if p > top[4, i]:
+                                top[4, i] = p
+                    p = _turn_squared(d01 * d01 + d21 * d21, d11)
+                    if full or not p < top[5, i] * _KEEP:
+                        normal = math.atan2(math.hypot(d01, d21), d11)
+                        block_normal[i] = _block_max(normal, block_normal[i])
+                        if p > top[5, i]:
+                            top[5, i] = p
                     block_cosine[i] = _block_min(d00, block_cosine[i])
                     block_cosine[i] = _block_min(d11, block_cosine[i])
                     zenith[k, 0, b] = c02
@@ -517,7 +600,6 @@ def cone_summary(
     b1: int,
     tau: FloatArray,
     cone: FloatArray,
-    twist: FloatArray,
     held_tau: float,
     last: np.ndarray,
     summary: FloatArray,
@@ -526,9 +608,8 @@ def cone_summary(
 
     Out: ``last[b]`` the last sample reached (0 if none); ``summary[:, b]`` the largest
     cone, its RMS (the squares summed as ``numpy.sum`` sums the case's own row), its
-    value at the last sample, its largest within ``held_tau`` (τ, with a relative
-    1e-12) of the last sample, and the largest |rotation about the vertical|; NaN
-    where no sample was reached.
+    value at the last sample and its largest within ``held_tau`` (τ, with a relative
+    1e-12) of the last sample; NaN where no sample was reached.
     """
     n_samples = cone.shape[0]
     squares = np.empty(n_samples)
@@ -540,14 +621,13 @@ def cone_summary(
                 break
         if end < 0:
             last[b] = 0
-            for row in range(5):
+            for row in range(4):
                 summary[row, b] = np.nan
             continue
         last[b] = end
         since = tau[end, b] - held_tau * (1.0 + 1e-12)
         largest = -np.inf
         recent = -np.inf
-        turn = -np.inf
         count = 0
         for k in range(n_samples):
             value = cone[k, b]
@@ -557,14 +637,12 @@ def cone_summary(
                 largest = max(largest, value)
                 if tau[k, b] >= since:
                     recent = _block_max(value, recent)
-                turn = _block_max(abs(twist[k, b]), turn)
             else:
                 squares[k] = 0.0
         summary[0, b] = largest
         summary[1, b] = math.sqrt(_pairwise_sum(squares, n_samples) / max(count, 1))
         summary[2, b] = cone[end, b]
         summary[3, b] = recent
-        summary[4, b] = turn
 
 
 _pool: ThreadPoolExecutor | None = None
