@@ -81,6 +81,11 @@ LIMIT_FLOOR_RAD = 1e-9
 class BatchResult:
     """Trajectories and verdicts of a batch of B spacecraft (K samples each).
 
+    From ``simulate_batch(..., keep_samples=False)`` the per-sample arrays
+    (``angles_rad``, ``rates_over_omega``, ``rotation_rad``, ``linear_rad``, ``cone_rad``,
+    ``vertical_rotation_rad``) have no samples (their first axis is empty); every other
+    field is the same.
+
     Attributes
     ----------
     tau : ndarray, shape (K, B)

@@ -28,6 +28,14 @@ x86-64 without AVX-512 (numpy's AVX-512 builds use their own ``arctan2`` and
 numpy functions, bit for bit, on random states and at the edges (the poles of the Euler
 angles, q0 near −1, non-unit quaternions, NaN samples after a stop).
 
+A sweep reads only a run's extremes and summaries (``sample_pass(full=False)``): the
+largest |yaw|, |pitch|, |roll|, rotation, twist and normal angle are then taken over
+the few samples where a cheap increasing function of the angle (:func:`_turn`, no
+``atan2``) is within :data:`_KEEP` of its largest so far. The sample with the largest
+computed angle always is one (its function is within rounding of the largest: 1-ulp
+``atan2`` and a few roundings of the function against the 1e-12 kept), so the extreme
+is the same bits, for about one ``atan2`` in thirty samples instead of five a sample.
+
 The extremes over a run keep the numpy code's block semantics: the samples are taken
 :data:`SAMPLE_BLOCK` at a time, a block's extreme is NaN when one of its samples is
 (``numpy.max``), and NaN blocks are skipped when they are merged (``numpy.fmax``).
