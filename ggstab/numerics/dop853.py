@@ -333,7 +333,7 @@ def _advance_template(
     paused and resumed computes exactly what it computes in one go.
     """
     n = y_all.shape[1]
-    n_samples = out.shape[0]
+    n_samples = out.shape[1]
     k = np.empty((16, n))
     acc = np.empty(n)
     ys = np.empty(n)
@@ -436,7 +436,7 @@ def _advance_template(
                                 v = (v + dense[1, c]) * s1
                                 v = (v + dense[0, c]) * s
                                 v = v + y[c]
-                            out[nxt, c, b] = v
+                            out[b, nxt, c] = v
                         nxt += 1
                         next_t = times[nxt] if nxt < n_samples else np.inf
                 for c in range(n):
@@ -620,8 +620,10 @@ def integrate(
     attempts = np.zeros(b, dtype=np.int64)
     rejected = np.zeros(b, dtype=np.int64)
     status = np.full(b, _RUNNING, dtype=np.int64)
-    out = np.full((k, n, b), np.nan)
-    out[0] = y0
+    # Each case's samples contiguous while it is integrated (one cache line per sample,
+    # not one per component), in the caller's layout (K, n, B) at the end.
+    out = np.full((b, k, n), np.nan)
+    out[:, 0, :] = y0.T
     every = np.arange(b, dtype=np.int64)
     start(every, y, f, t, h, span, status, params, float(rtol), float(atol))
 
@@ -660,7 +662,7 @@ def integrate(
     t_final = np.where(ok, tend, t)
     status_out = status.astype(np.intp)
     return Solution(
-        y=out,
+        y=np.ascontiguousarray(out.transpose(1, 2, 0)),
         success=ok,
         status=status_out,
         t_final=np.asarray(t_final, dtype=np.float64),

@@ -88,13 +88,17 @@ def _local_config() -> contextlib.AbstractContextManager[Any]:
 
     Dask's nannies start workers with ``MALLOC_TRIM_THRESHOLD_=65536``, which also
     fixes glibc's mmap threshold: every large temporary array of a chunk is then
-    mapped afresh, 20-40 % slower. Its sampling profiler (every 10 ms) is off too.
+    mapped afresh, 20-40 % slower. Its sampling profiler (every 10 ms) is off too, and
+    each worker's simulations run on one thread (``GGSTAB_THREADS=1``).
     """
     import dask.config
 
     return dask.config.set(
         {
             "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+            # One worker process per core is the parallelism: the compiled integrator
+            # must not also spread each worker's cases over every core.
+            "distributed.nanny.pre-spawn-environ.GGSTAB_THREADS": "1",
             "distributed.worker.profile.enabled": False,
         }
     )

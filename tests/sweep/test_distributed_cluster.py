@@ -58,6 +58,18 @@ def csv_rows(
     return buffer.getvalue(), record(summary)
 
 
+def _threads_on_worker() -> int:
+    from ggstab.numerics.compiled import threads
+
+    return threads()
+
+
+def test_each_local_worker_simulates_on_one_thread(cluster: DaskExecutor) -> None:
+    """The worker processes are the parallelism: each integrates its cases on one core."""
+    per_worker = cluster.client.run(_threads_on_worker)
+    assert sorted(per_worker.values()) == [1, 1]
+
+
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
 def test_shipped_specs_give_the_serial_rows_byte_for_byte(
     cluster: DaskExecutor, path: Path
