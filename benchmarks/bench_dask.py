@@ -1,11 +1,13 @@
 """Sweeps on a Dask cluster against the serial run.
 
 Runs 10^7 linear Monte Carlo cases (``configs/sweeps/mc-inertia-5pct.toml`` with more
-samples) and 10^4 simulations (``configs/sweeps/mc-deployment-error.toml``, 5 orbits
+samples) and 10^4 simulations (``configs/sweeps/mc-deployment-error.toml``, 20 orbits
 each) serially and on a ``distributed.LocalCluster`` of 2 single-threaded worker
 processes, each with its default chunking and without writing rows (the workers send
-back their chunks' summaries only). Prints the times, the speed-up, the cluster's
-start-up time and its overhead per task,
+back their chunks' summaries only). The serial simulations run on one thread
+(``GGSTAB_THREADS=1``), as each worker does, so that the speed-up is the cluster's; the
+serial run on every core's threads is printed beside it. Prints the times, the speed-up,
+the cluster's start-up time and its overhead per task,
 
     overhead per task = (workers * cluster time - serial time) / tasks,
 
@@ -27,6 +29,7 @@ import argparse
 import json
 import os
 import statistics
+import tempfile
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -46,10 +49,30 @@ from ggstab.sweep.spec import SweepSpec
 REPO = Path(__file__).resolve().parents[1]
 
 
-def timed(spec: SweepSpec, chunk: int, executor: object = None) -> tuple[float, str]:
-    t = time.perf_counter()
-    summary = run_sweep(spec, chunk, executor=executor)  # type: ignore[arg-type]
-    return time.perf_counter() - t, json.dumps(summary_record(summary))
+def _twenty_orbits() -> SweepSpec:
+    """``mc-deployment-error.toml`` simulated for 20 orbits instead of 5 (issue 21's run)."""
+    text = (REPO / "configs/sweeps/mc-deployment-error.toml").read_text(encoding="utf-8")
+    assert "\norbits = 5\n" in text
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "deployment-20-orbits.toml"
+        path.write_text(text.replace("\norbits = 5\n", "\norbits = 20\n"), encoding="utf-8")
+        return load_spec(path)
+
+
+def timed(
+    spec: SweepSpec, chunk: int, executor: object = None, threads: str = "1"
+) -> tuple[float, str]:
+    saved = os.environ.get("GGSTAB_THREADS")
+    os.environ["GGSTAB_THREADS"] = threads
+    try:
+        t = time.perf_counter()
+        summary = run_sweep(spec, chunk, executor=executor)  # type: ignore[arg-type]
+        return time.perf_counter() - t, json.dumps(summary_record(summary))
+    finally:
+        if saved is None:
+            del os.environ["GGSTAB_THREADS"]
+        else:
+            os.environ["GGSTAB_THREADS"] = saved
 
 
 def best_of(f: object, k: int = 3) -> float:
@@ -99,12 +122,20 @@ def compare(label: str, spec: SweepSpec, workers: int, executor: object) -> None
     ran, got = timed(spec, task_chunk, executor)
     assert got == want, "the cluster's summary differs from the serial one"
     overhead = (workers * ran - serial) / tasks
+    target = " (target >= 1.8x: " + ("meets)" if serial / ran >= 1.8 else "MISSES)")
     print(
-        f"{label}: serial {serial:7.2f} s ({serial_chunk} cases per chunk); "
+        f"{label}: serial {serial:7.2f} s ({serial_chunk} cases per chunk, one thread); "
         f"{workers} workers {ran:7.2f} s ({tasks} tasks of {task_chunk}); "
-        f"speed-up {serial / ran:4.2f}x; overhead {1e3 * overhead:+8.1f} ms per task "
-        f"({1e6 * overhead / task_chunk:+.3f} us per case)"
+        f"speed-up {serial / ran:4.2f}x{target if spec.simulation else ''}; overhead "
+        f"{1e3 * overhead:+8.1f} ms per task ({1e6 * overhead / task_chunk:+.3f} us per case)"
     )
+    if spec.simulation:
+        threaded, same = timed(spec, serial_chunk, threads=str(workers))
+        assert same == want, "the threaded serial summary differs"
+        print(
+            f"{label}: serial on {workers} threads {threaded:7.2f} s "
+            f"({serial / threaded:4.2f}x one thread; the cluster {threaded / ran:4.2f}x it)"
+        )
 
 
 def main() -> None:
@@ -114,7 +145,7 @@ def main() -> None:
     args = parser.parse_args()
     cases, sims = (10**6, 10**3) if args.small else (10**7, 10**4)
     linear = replace(load_spec(REPO / "configs/sweeps/mc-inertia-5pct.toml"), samples=cases)
-    simulated = replace(load_spec(REPO / "configs/sweeps/mc-deployment-error.toml"), samples=sims)
+    simulated = replace(_twenty_orbits(), samples=sims)
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     print(f"CPUs available: {len(os.sched_getaffinity(0))}; load average {load}")
     t = time.perf_counter()
@@ -131,7 +162,7 @@ def main() -> None:
         for label, spec in (("linear", linear), ("simulated", simulated)):
             task_overhead(label, spec, cluster_chunk(spec, executor.workers), executor)
         compare(f"{cases:.0e} Monte Carlo cases", linear, executor.workers, executor)
-        compare(f"{sims:.0e} simulations (5 orbits)", simulated, executor.workers, executor)
+        compare(f"{sims:.0e} simulations (20 orbits)", simulated, executor.workers, executor)
 
 
 if __name__ == "__main__":

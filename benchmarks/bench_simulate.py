@@ -1,25 +1,35 @@
-"""Nonlinear simulation: cost per simulated orbit, batch throughput, accuracy.
+"""Nonlinear simulation: whole commands against their references, cost per step, accuracy.
 
-Prints, on this machine:
+Prints, on this machine, each figure beside its reference (issue 21's targets):
 
-* one spacecraft (Psiaki's body, 1° on each angle, 20 orbits): seconds per simulated
-  orbit, integration alone and the whole ``simulate`` path, beside Basilisk's figure
-  (about 0.031 s per orbit, RK4 at a 2 s step, on a 2-core machine);
-* the same with scipy's ``solve_ivp(DOP853)``, one case, and on a stacked batch of 100
-  (one shared step and one RMS norm for all: why ggstab steps each case on its own);
-* batches of 1, 10² and 10⁴ spacecraft × 20 orbits: cost per spacecraft-orbit, and the
-  10⁴ batch's wall time through ``simulate_batch`` in sweep-sized chunks (target: a
-  minute on this 2-core machine);
+* one spacecraft (Psiaki's body, 1° on each angle), 100 orbits: the whole
+  ``ggstab simulate configs/psiaki.toml --orbits 100`` process against Basilisk's
+  integration alone of the same run (RK4 at a 2 s step: ``basilisk_reference.py``, run
+  with ``--basilisk-python PYTHON``, an interpreter that has ``pip install bsk``; without
+  one the reference is the figure recorded last), interleaved, best of 3 (target ≤ 0.3×);
+* ``ggstab simulate configs/*.toml``, the shipped examples, whole process (target ≤ 5 s);
+* a sweep of 10⁴ spacecraft × 20 orbits with ``[simulation]`` (50 samples per orbit:
+  ``configs/sweeps/mc-deployment-error.toml`` with more samples and orbits), whole process,
+  serially with the default threads and with one (target ≤ 10 s);
+* the compiled integrator's cost per step attempt on one thread, with samples and without,
+  and batches of 1, 10² and 10⁴ spacecraft × 20 orbits on one thread and on all cores;
 * accuracy at the default tolerance: measured frequencies at 0.1° against linear theory
   (target 1e-4 relative) and the Jacobi integral's drift over 100 orbits (target 1e-9).
 
-Run: ``python benchmarks/bench_simulate.py [--batch N]`` (the largest batch, default 10⁴).
+Every whole-command time includes the interpreter's start, the imports and numba's loading
+of the cached machine code (the first run after installing compiles it, ~10-20 s, once;
+this script runs each command once untimed first).
+
+Run: ``python benchmarks/bench_simulate.py [--basilisk-python PYTHON] [--batch N]``.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
+import tempfile
 
 import recording
 
@@ -35,119 +45,147 @@ import numpy as np
 from ggstab.config import load_case
 from ggstab.core.motion.equations import AttitudeModel, initial_state
 from ggstab.domain import SimulationSettings
+from ggstab.numerics.compiled import threads
 from ggstab.numerics.dop853 import integrate
-from ggstab.simulate.batch import sample_times, simulate_batch
-from ggstab.simulate.run import MAX_SAMPLE_POINTS, simulate_cases
+from ggstab.simulate.batch import sample_times
+from ggstab.simulate.run import simulate_cases
 
-CONFIGS = Path(__file__).resolve().parent.parent / "configs"
+ROOT = Path(__file__).resolve().parent.parent
+CONFIGS = ROOT / "configs"
+BASILISK_SCRIPT = Path(__file__).resolve().parent / "basilisk_reference.py"
 PSIAKI = np.array([95.0, 110.0, 20.0])
 RTOL = SimulationSettings().rtol
 ORBITS = 20
-SAMPLES = 100
-BASILISK_S_PER_ORBIT = 0.031
+SAMPLES = 50
+#: Basilisk's integration of the 100-orbit run, recorded here on 2026-12-24 (bsk 2.12.1):
+#: the reference when no Basilisk interpreter is given.
+BASILISK_RECORDED_S = 6.18
+
+
+def _ggstab(*args: str) -> list[str]:
+    return [sys.executable, "-m", "ggstab", *args]
+
+
+def _wall(command: list[str], **kw: object) -> float:
+    t = time.perf_counter()
+    subprocess.run(command, check=False, capture_output=True, cwd=ROOT, **kw)  # type: ignore[call-overload]
+    return time.perf_counter() - t
+
+
+def _basilisk(python: str | None, orbits: float) -> float | None:
+    if python is None:
+        return None
+    out = subprocess.run(
+        [python, str(BASILISK_SCRIPT), "--orbits", str(orbits), "--repeat", "1"],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def _verdict(value: float, target: float, below: bool = True) -> str:
+    met = value <= target if below else value >= target
+    return "meets" if met else "MISSES"
+
+
+def one_spacecraft(basilisk_python: str | None) -> None:
+    command = _ggstab("simulate", "configs/psiaki.toml", "--orbits", "100")
+    _wall(command)  # compile or load the cache once
+    ours: list[float] = []
+    theirs: list[float] = []
+    for _ in range(3):  # interleaved: other load on the machine falls on both
+        ours.append(_wall(command))
+        b = _basilisk(basilisk_python, 100.0)
+        if b is not None:
+            theirs.append(b)
+    reference = min(theirs) if theirs else BASILISK_RECORDED_S
+    source = "measured now" if theirs else "recorded, no --basilisk-python given"
+    ratio = min(ours) / reference
+    print(
+        f"one spacecraft, 100 orbits: ggstab simulate, whole process {min(ours):.2f} s; "
+        f"Basilisk's integration alone (RK4, 2 s step) {reference:.2f} s ({source}); "
+        f"ratio {ratio:.2f} (target <= 0.3: {_verdict(ratio, 0.3)})"
+    )
+
+
+def shipped_examples() -> None:
+    files = sorted(str(p.relative_to(ROOT)) for p in CONFIGS.glob("*.toml"))
+    command = _ggstab("simulate", *files)
+    _wall(command)
+    best = min(_wall(command) for _ in range(3))
+    print(
+        f"ggstab simulate configs/*.toml ({len(files)} files), whole process: {best:.2f} s "
+        f"(target <= 5 s: {_verdict(best, 5.0)})"
+    )
+
+
+def simulated_sweep(cases: int) -> None:
+    text = (CONFIGS / "sweeps" / "mc-deployment-error.toml").read_text(encoding="utf-8")
+    text = text.replace("samples = 300", f"samples = {cases}").replace(
+        "orbits = 5", f"orbits = {ORBITS}"
+    )
+    assert f"samples = {cases}" in text
+    assert f"orbits = {ORBITS}" in text
+    with tempfile.TemporaryDirectory() as folder:
+        spec = Path(folder) / "simulated.toml"
+        spec.write_text(text, encoding="utf-8")
+        command = _ggstab("sweep", str(spec))
+        _wall(command)
+        for label, env in (
+            (f"{threads()} threads (default)", None),
+            ("1 thread", {**os.environ, "GGSTAB_THREADS": "1"}),
+        ):
+            best = min(_wall(command, env=env) for _ in range(2))
+            target = 10.0 * cases / 10_000
+            print(
+                f"sweep of {cases} spacecraft x {ORBITS} orbits with [simulation] "
+                f"({SAMPLES} samples per orbit), whole process, {label}: {best:.2f} s"
+                + (f" (target <= {target:g} s: {_verdict(best, target)})" if env is None else "")
+            )
 
 
 def _bodies(n: int, seed: int = 1) -> np.ndarray:
     rng = np.random.default_rng(seed)
-    return PSIAKI * (1.0 + 0.02 * rng.standard_normal((n, 3)))
+    return np.asarray(PSIAKI * (1.0 + 0.02 * rng.standard_normal((n, 3))))
 
 
 def _start(n: int) -> np.ndarray:
     return initial_state(np.radians(np.ones((3, n))), np.zeros((3, n)))
 
 
-def _tau(n: int) -> np.ndarray:
-    return sample_times(np.full(n, 2 * math.pi / SAMPLES), ORBITS * SAMPLES + 1)
+def _tau(n: int, per_orbit: int = SAMPLES) -> np.ndarray:
+    return sample_times(np.full(n, 2 * math.pi / per_orbit), ORBITS * per_orbit + 1)
 
 
-def _best(f: object, repeat: int = 3) -> float:
-    best = math.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()  # type: ignore[operator]
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
-def one_spacecraft() -> None:
-    model = AttitudeModel.from_principal(PSIAKI[None, :])
-    y0, tau = _start(1), _tau(1)
-    t = _best(lambda: integrate(model, y0, tau, rtol=RTOL, atol=RTOL))
-    steps = int(integrate(model, y0, tau, rtol=RTOL, atol=RTOL).n_steps[0])
-    case = load_case(CONFIGS / "psiaki.toml")
-    whole = _best(lambda: simulate_cases([case], SimulationSettings()))
-    print(f"one spacecraft, {ORBITS} orbits, rtol {RTOL:g}: {steps / ORBITS:.1f} steps per orbit")
-    print(
-        f"  integration {t / ORBITS * 1e3:.1f} ms per orbit; whole simulate path "
-        f"(angles, linear prediction, measurements) {whole / ORBITS * 1e3:.1f} ms per orbit; "
-        f"Basilisk {BASILISK_S_PER_ORBIT * 1e3:.0f} ms per orbit "
-        f"({BASILISK_S_PER_ORBIT / t * ORBITS:.1f}x)"
-    )
-
-
-def against_scipy() -> None:
-    from scipy.integrate import solve_ivp
-
-    for n in (1, 100):
-        model = AttitudeModel.from_principal(_bodies(n))
-        y0, tau = _start(n), _tau(n)
-
-        def f(t: float, y: np.ndarray, n: int = n, model: AttitudeModel = model) -> np.ndarray:
-            return model.rhs(np.full(n, t), y.reshape(7, n)).ravel()
-
-        def stacked(f: object = f, y0: np.ndarray = y0, tau: np.ndarray = tau) -> object:
-            return solve_ivp(
-                f,  # type: ignore[arg-type]
-                (0.0, tau[-1, 0]),
-                y0.ravel(),
-                method="DOP853",
-                rtol=RTOL,
-                atol=RTOL,
-                t_eval=tau[:, 0],
-            )
-
-        t_scipy = _best(stacked, repeat=1)
-        steps = len(stacked().t)  # type: ignore[attr-defined]
-        t_ours = _best(lambda m=model, y=y0, s=tau: integrate(m, y, s, rtol=RTOL, atol=RTOL), 1)
+def step_cost() -> None:
+    n = 1000
+    model, y0 = AttitudeModel.from_principal(_bodies(n)), _start(n)
+    for per_orbit, label in ((SAMPLES, f"{SAMPLES} samples per orbit"), (1, "no samples")):
+        tau = _tau(n, per_orbit)
+        integrate(model, y0, tau, rtol=RTOL, atol=RTOL, threads=1)
+        best = math.inf
+        for _ in range(3):
+            t = time.process_time()
+            s = integrate(model, y0, tau, rtol=RTOL, atol=RTOL, threads=1)
+            best = min(best, time.process_time() - t)
+        attempts = int(s.n_steps.sum() + s.n_rejected.sum())
         print(
-            f"scipy solve_ivp(DOP853), {n} stacked: {t_scipy / (n * ORBITS) * 1e3:.3f} ms per "
-            f"spacecraft-orbit (one shared step, {steps} output points); ggstab "
-            f"{t_ours / (n * ORBITS) * 1e3:.3f} ms, each case its own step"
+            f"compiled DOP853, one thread, {label}: {1e6 * best / attempts:.2f} us CPU per "
+            f"step attempt ({attempts / (n * ORBITS):.1f} steps per orbit)"
         )
 
 
 def batches(largest: int) -> None:
     for n in (1, 100, largest):
-        model = AttitudeModel.from_principal(_bodies(n))
-        y0, tau = _start(n), _tau(n)
-        t = _best(lambda m=model, y=y0, s=tau: integrate(m, y, s, rtol=RTOL, atol=RTOL), 1)
-        print(
-            f"batch of {n:>6}: integration {t:7.2f} s, "
-            f"{t / (n * ORBITS) * 1e3:.4f} ms per spacecraft-orbit"
-        )
-    n = largest
-    bodies = _bodies(n)
-    i1, i2, i3 = bodies.T
-    chunk = MAX_SAMPLE_POINTS // (ORBITS * SAMPLES + 1)
-    t0 = time.perf_counter()
-    for start in range(0, n, chunk):
-        b = bodies[start : start + chunk]
-        m = len(b)
-        sl = slice(start, start + m)
-        simulate_batch(
-            b,
-            ((i2[sl] - i1[sl]) / i3[sl], (i2[sl] - i3[sl]) / i1[sl], (i1[sl] - i3[sl]) / i2[sl]),
-            np.zeros(m, dtype=bool),
-            np.radians(np.ones((3, m))),
-            np.zeros((3, m)),
-            _tau(m),
-            RTOL,
-        )
-    total = time.perf_counter() - t0
-    print(
-        f"{n} spacecraft x {ORBITS} orbits through simulate_batch in chunks of {chunk}: "
-        f"{total:.1f} s (target: within {60 * n / 10_000:g} s, 60 s per 10^4)"
-    )
+        model, y0, tau = AttitudeModel.from_principal(_bodies(n)), _start(n), _tau(n)
+        figures = []
+        for count in (1, threads()):
+            t = time.perf_counter()
+            integrate(model, y0, tau, rtol=RTOL, atol=RTOL, threads=count)
+            wall = time.perf_counter() - t
+            figures.append(f"{count} thread{'s' * (count > 1)} {wall:7.3f} s")
+        print(f"batch of {n:>6} x {ORBITS} orbits: integration " + ", ".join(figures))
 
 
 def accuracy() -> None:
@@ -172,11 +210,19 @@ def accuracy() -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--batch", type=int, default=10_000, help="the largest batch")
-    largest = parser.parse_args().batch
-    one_spacecraft()
-    against_scipy()
-    batches(largest)
+    parser.add_argument(
+        "--basilisk-python",
+        default=os.environ.get("BASILISK_PYTHON"),
+        help="a Python with Basilisk (pip install bsk) for the reference figure",
+    )
+    parser.add_argument("--batch", type=int, default=10_000, help="the largest batch and sweep")
+    args = parser.parse_args()
+    print(f"CPUs available: {threads()}; load average {os.getloadavg()[0]:.1f}")
+    one_spacecraft(args.basilisk_python)
+    shipped_examples()
+    simulated_sweep(args.batch)
+    step_cost()
+    batches(args.batch)
     accuracy()
 
 
