@@ -508,7 +508,6 @@ def _samples(
     from ggstab.core.motion.samples import SAMPLE_BLOCK, sample_pass, share
 
     n_samples, _, n_cases = states.shape
-    states = np.ascontiguousarray(states)
     has_frame = model.eccentricity is not None
     frame = np.zeros((1, 1))
     if has_frame:

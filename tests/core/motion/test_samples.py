@@ -327,6 +327,11 @@ def test_sample_pass_is_the_numpy_functions_bit_for_bit(kind, n_samples):
         twist = np.max(np.where(valid, np.abs(expected["twist"]), -np.inf), axis=0)
     assert_same_bits(full.max_twist, twist, "max_twist")
     assert_same_bits(summary.max_twist, twist, "max_twist (summary)")
+    if kind == "rigid" and n_samples == 300:  # states laid out case by case (a view)
+        per_case = np.ascontiguousarray(states.transpose(2, 0, 1)).transpose(1, 2, 0)
+        strided = batch._samples(model, per_case, tau, start, full=True)
+        for name, value in expected.items():
+            assert_same_bits(getattr(strided, name), value, f"{name} (strided)")
 
 
 def test_sample_pass_keeps_the_signed_zeros_of_einsum():
