@@ -53,16 +53,39 @@ _TIE = 1e-12
 BLOCK = 128
 
 
+def _numpy_calls_the_c_library() -> bool:
+    """Return whether numpy's float64 arctan2 and arcsin are the C library's here.
+
+    They are on x86-64 without AVX-512; numpy's AVX-512 builds have their own (the
+    compiled pass calls the C library's, as Python's math module does), which may differ
+    in the last bit: there the comparison allows 2 ulp. (numpy's hypot is the C
+    library's everywhere; Python's math.hypot is not, so it is not the reference.)
+    """
+    rng = np.random.default_rng(0)
+    y, x = rng.normal(size=(2, 2000))
+    s = np.clip(y, -1.0, 1.0)
+    return bool(
+        np.all(np.arctan2(y, x) == [math.atan2(a, b) for a, b in zip(y, x, strict=True)])
+        and np.all(np.arcsin(s) == [math.asin(a) for a in s])
+    )
+
+
+BIT_FOR_BIT = _numpy_calls_the_c_library()
+
+
 def _bits(x: np.ndarray) -> np.ndarray:
     x = np.ascontiguousarray(x)
-    return (
-        x.view(np.uint8) if x.dtype == bool else x.view(np.int64 if x.itemsize == 8 else np.int8)
-    )
+    if x.dtype == bool:
+        return x.view(np.uint8)
+    return x.view(np.int64 if x.itemsize == 8 else np.int8)
 
 
 def assert_same_bits(actual: np.ndarray, expected: np.ndarray, what: str) -> None:
     actual, expected = np.asarray(actual), np.asarray(expected)
     assert actual.shape == expected.shape, what
+    if not BIT_FOR_BIT and expected.dtype == np.float64:
+        np.testing.assert_array_max_ulp(actual, expected, maxulp=2)
+        return
     same = _bits(actual.astype(expected.dtype)) == _bits(expected)
     assert np.all(same), f"{what}: {np.count_nonzero(~same)} of {same.size} differ"
 
