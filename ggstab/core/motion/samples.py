@@ -674,6 +674,8 @@ def share(n_cases: int, work: Callable[[int, int], None]) -> None:
         _pool = ThreadPoolExecutor(max_workers=size, thread_name_prefix="ggstab-samples")
         _pool_size = size
     bounds = np.linspace(0, n_cases, 4 * size + 1).astype(np.int64)
-    futures = [_pool.submit(work, int(b0), int(b1)) for b0, b1 in itertools.pairwise(bounds)]
+    futures = [
+        _pool.submit(work, int(b0), int(b1)) for b0, b1 in itertools.pairwise(bounds) if b1 > b0
+    ]
     for future in futures:
         future.result()
