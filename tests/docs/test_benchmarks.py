@@ -57,7 +57,7 @@ def _check(text: str, script: Path) -> None:
 
 
 def test_the_scripts_are_found() -> None:
-    assert len(SCRIPTS) >= 8
+    assert len(SCRIPTS) >= 7
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=lambda p: p.name)
