@@ -1,22 +1,24 @@
 """Speed and memory of sweeps.
 
-Prints the time to evaluate 10^6 Monte Carlo cases (``--cases``) of a principal-inertia body, of a
-five-component mass model (bus, boom, tip mass, two solar panels) and of a body with
-a pitch wheel and a ring damper (the damped verdict: batched eigenvalues), then the
-time that writing rows adds (CSV through pyarrow's writer and through the numpy
-fallback, Parquet) and its ratio to the evaluation beside the 2x target, and the
-peak memory at two chunk sizes (it follows the chunk, not the case count).
+Prints the time of a whole sweep (load, sample, evaluate) of 10^6 Monte Carlo cases
+(``--cases``) of a principal-inertia body, of a five-component mass model (bus, boom,
+tip mass, two solar panels) and of a body with a pitch wheel and a ring damper (the
+damped verdict: batched eigenvalues), without rows; then the same sweep writing rows
+and its ratio to the sweep without, beside issue 21's target (<= 2x on the default
+install): CSV as the CLI writes it (pyarrow's writer, a dependency of the default
+install), CSV through the numpy fallback (for reference) and Parquet; and the peak
+memory at two chunk sizes (it follows the chunk, not the case count).
 Run: ``python benchmarks/bench_sweep.py``.
 """
 
 from __future__ import annotations
 
 import argparse
+import io
 import subprocess
 import sys
 import tempfile
 import time
-from importlib.util import find_spec
 from pathlib import Path
 
 import recording
@@ -131,12 +133,12 @@ high = 0.01
 
 
 def timed(spec_text: str, n: int, rows: str, chunk: int = 100_000) -> float:
-    """Seconds to run the sweep, writing rows: none, csv (pyarrow), csv-numpy, parquet."""
+    """Seconds to run the sweep, writing rows: none, csv (default), csv-numpy, parquet."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "spec.toml"
         path.write_text(spec_text.format(n=n))
-        spec = load_spec(path)
         t0 = time.perf_counter()
+        spec = load_spec(path)
         if rows == "parquet":
             with open(Path(tmp) / "rows.parquet", "wb") as handle:
                 sink = ParquetRows(handle)
@@ -147,7 +149,8 @@ def timed(spec_text: str, n: int, rows: str, chunk: int = 100_000) -> float:
         else:
             # A real file, opened as the CLI opens it (text over a binary buffer).
             with open(Path(tmp) / "rows.csv", "w", encoding="utf-8", newline="") as handle:
-                run_sweep(spec, chunk, CsvRows(handle, use_pyarrow=rows == "csv"))
+                sink = CsvRows(handle, use_pyarrow=None if rows == "csv" else False)
+                run_sweep(spec, chunk, sink)
         return time.perf_counter() - t0
 
 
@@ -169,7 +172,7 @@ def peak_rss_mb(spec_text: str, n: int, chunk: int) -> float:
         return int(out.stdout.strip()) / 1024
 
 
-#: The issue's target: writing the rows costs at most twice the evaluation.
+#: Issue 21's target: a sweep writing CSV rows takes at most twice the sweep without.
 TARGET_RATIO = 2.0
 
 
@@ -183,8 +186,12 @@ def main() -> None:
     args = parser.parse_args()
     n = args.cases
     n_damped = args.damped_cases or n
-    arrow = find_spec("pyarrow") is not None
-    print(f"{n:.0e} Monte Carlo cases (2-core machine); rows cost = time with rows - without")
+    default = "pyarrow writer" if CsvRows(io.StringIO()).arrow else "numpy fallback"
+    print(
+        f"{n:.0e} Monte Carlo cases (2-core machine), whole sweep in one process; "
+        "ratio = with rows / without"
+    )
+    print(f"  CSV rows as the CLI writes them on the default install: the {default}")
     for label, text, cases in (
         ("principal moments (3 parameters)", PRINCIPAL, n),
         ("5-component mass model (6 parameters)", MASS_MODEL, n),
@@ -195,17 +202,15 @@ def main() -> None:
         ),
     ):
         t = timed(text, cases, "none")
-        print(f"  {label}: {t:5.2f} s evaluated")
-        for rows, name in (
-            *((("csv", "CSV rows (pyarrow writer)"),) if arrow else ()),
-            ("csv-numpy", "CSV rows (numpy fallback)"),
-            *((("parquet", "Parquet rows"),) if arrow else ()),
+        print(f"  {label}:")
+        print(f"    without rows                 {t:6.2f} s")
+        for rows, name, target in (
+            ("csv", "CSV rows (default install)", f"(target <= {TARGET_RATIO:g}x)"),
+            ("csv-numpy", "CSV rows (numpy fallback)", "(for reference)"),
+            ("parquet", "Parquet rows", ""),
         ):
-            cost = timed(text, cases, rows) - t
-            print(
-                f"    {name:27s} {cost:6.2f} s to write, {cost / t:5.2f}x the evaluation "
-                f"(target <= {TARGET_RATIO:g}x)"
-            )
+            with_rows = timed(text, cases, rows)
+            print(f"    {name:28s} {with_rows:6.2f} s  {with_rows / t:5.2f}x {target}".rstrip())
     for chunk in (10_000, 100_000):
         print(
             f"  peak memory, mass model, chunk {chunk:>7,}: "

@@ -444,6 +444,18 @@ def test_pyarrow_and_fallback_write_the_same_bytes() -> None:
     assert rows_text(True) == rows_text(False)
 
 
+def test_pyarrow_rows_cut_across_threads_keep_their_order(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    pytest.importorskip("pyarrow")
+    import ggstab.output.io.rows as rows
+
+    monkeypatch.setattr(rows.os, "cpu_count", lambda: 3)
+    monkeypatch.setattr(rows, "_PART_ROWS", 2)  # 7 rows: three parts of 2, 2 and 3
+    assert len(rows._arrow_rows(rows._arrow_csv(), [np.arange(7)])) == 3
+    assert rows_text(True) == rows_text(False)
+
+
 @given(st.lists(st.floats(allow_nan=True, allow_infinity=True), min_size=1, max_size=20))
 def test_float_text_matches_pyarrow_and_reads_back(xs: list[float]) -> None:
     x = np.array(xs)

@@ -1,10 +1,13 @@
-"""Tables of rows (sweep cases, trajectory samples), streamed to CSV or (with pyarrow) Parquet."""
+"""Tables of rows (sweep cases, trajectory samples), streamed to CSV or Parquet."""
 
 from __future__ import annotations
 
 import contextlib
 import csv
 import functools
+import itertools
+import os
+from collections.abc import Callable
 from typing import IO, Any
 
 import numpy as np
@@ -21,22 +24,31 @@ _IDENTIFIERS = np.array([REGIONS[Region(c)].identifier for c in range(len(Region
 _STABILITY = np.array([Stability(c).identifier for c in range(len(Stability))])
 
 
+def _numpy_labels(identifiers: np.ndarray, codes: np.ndarray) -> Any:
+    return identifiers[codes.astype(np.intp)]
+
+
 def row_table(
-    start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
-) -> dict[str, np.ndarray]:
+    start: int,
+    values: dict[str, np.ndarray],
+    cols: dict[str, np.ndarray],
+    labels: Callable[[np.ndarray, np.ndarray], Any] = _numpy_labels,
+) -> dict[str, Any]:
     """Return a chunk of sweep rows as named columns, as every row format writes them.
 
     ``case`` (from ``start``), the parameter values, the evaluated columns, and beside
-    ``region_code`` and ``stability_code`` their identifiers.
+    ``region_code`` and ``stability_code`` their identifiers, ``labels(identifiers,
+    codes)`` (by default a numpy array of str; the pyarrow CSV writer takes them in
+    C++, without a numpy array of 10^5 fixed-width strings per chunk).
     """
     n = len(cols["region_code"])
-    table: dict[str, np.ndarray] = {"case": np.arange(start, start + n), **values}
+    table: dict[str, Any] = {"case": np.arange(start, start + n), **values}
     for name, col in cols.items():
         table[name] = col
         if name == "region_code":
-            table["region"] = _IDENTIFIERS[col.astype(np.intp)]
+            table["region"] = labels(_IDENTIFIERS, col)
         elif name == "stability_code":
-            table["stability"] = _STABILITY[col.astype(np.intp)]
+            table["stability"] = labels(_STABILITY, col)
     return table
 
 
@@ -50,8 +62,9 @@ class CsvRows:
     column is a masked array (no value: a case that was not simulated); region
     identifiers in quotes; the header quoted only where a name needs it.
 
-    With pyarrow installed its C++ CSV writer formats the cells (the fast path);
-    otherwise numpy and Python's shortest ``repr`` produce the same bytes.
+    pyarrow (a dependency) formats the cells in C++, a long chunk on every core
+    (the fast path); where a pyarrow build formats numbers otherwise (a probe checks
+    at first use) numpy and Python's shortest ``repr`` produce the same bytes.
 
     Parameters
     ----------
@@ -73,20 +86,23 @@ class CsvRows:
         self, start: int, values: dict[str, np.ndarray], cols: dict[str, np.ndarray]
     ) -> None:
         """Write one chunk of sweep cases (the header before the first)."""
-        self.write_table(row_table(start, values, cols))
+        self.write_table(
+            row_table(start, values, cols, _arrow_labels if self.arrow else _numpy_labels)
+        )
 
-    def write_table(self, table: dict[str, np.ndarray]) -> None:
+    def write_table(self, table: dict[str, Any]) -> None:
         """Write rows given as equal-length columns (the header before the first)."""
         if not self.header:
             csv.writer(self.handle, lineterminator="\n").writerow(map(csv_text, table))
             self.header = True
         if self.arrow is not None:
-            data = _arrow_rows(self.arrow, list(table.values()))
+            parts = _arrow_rows(self.arrow, list(table.values()))
             binary = getattr(self.handle, "buffer", None)
             if binary is None:
-                self.handle.write(bytes(data).decode("utf-8"))
-            else:  # a text file: hand the bytes to its binary layer, no decode/encode
-                self.handle.flush()
+                self.handle.write(b"".join(map(bytes, parts)).decode("utf-8"))
+                return
+            self.handle.flush()  # a text file: hand the bytes to its binary layer
+            for data in parts:
                 binary.write(data)
             return
         formatted = [_format_column(col) for col in table.values()]
@@ -203,18 +219,37 @@ def _arrow_csv() -> Any:
         _PROBE,
     ]
     expected = ["\n".join(_format_column(c)) + "\n" for c in probe]
-    if [bytes(_arrow_rows(pacsv, [c])).decode("utf-8") for c in probe] != expected:
+    written = [_arrow_rows(pacsv, [c]) for c in probe]
+    if [b"".join(map(bytes, parts)).decode("utf-8") for parts in written] != expected:
         return None
     return pacsv
 
 
-def _arrow_rows(pacsv: Any, columns: list[np.ndarray]) -> Any:
-    """Return the CSV lines of ``columns`` as a pyarrow Buffer (UTF-8 bytes)."""
+def _arrow_labels(identifiers: np.ndarray, codes: np.ndarray) -> Any:
+    import pyarrow as pa
+
+    return pa.array(identifiers.tolist()).take(pa.array(codes.astype(np.intp)))
+
+
+#: Rows per part when a chunk is formatted on several threads (pyarrow's writer
+#: releases the GIL; one part per core, none smaller than this).
+_PART_ROWS = 1 << 14
+
+
+def _arrow_rows(pacsv: Any, columns: list[Any]) -> list[Any]:
+    """Return the CSV lines of ``columns`` as pyarrow Buffers (UTF-8 bytes), in order.
+
+    A long chunk is cut into one run of rows per core, formatted side by side:
+    shortest round-trip floats cost ~100 ns each, the sweep's evaluation about as
+    much per case, so one thread would double a sweep's time.
+    """
     import pyarrow as pa
 
     arrays = []
     for c in columns:
-        if np.ma.isMaskedArray(c):  # missing values are nulls: empty cells
+        if isinstance(c, pa.Array):
+            arrays.append(c)
+        elif np.ma.isMaskedArray(c):  # missing values are nulls: empty cells
             arrays.append(pa.array(np.ma.getdata(c), mask=np.ma.getmaskarray(c)))
         elif c.dtype.kind == "f":
             nan = np.isnan(c)  # NaN is written as null: an empty cell
@@ -222,13 +257,27 @@ def _arrow_rows(pacsv: Any, columns: list[np.ndarray]) -> Any:
         else:
             arrays.append(pa.array(c))
     table = pa.Table.from_arrays(arrays, names=[f"c{i}" for i in range(len(arrays))])
-    sink = pa.BufferOutputStream()
-    pacsv.write_csv(table, sink, write_options=pacsv.WriteOptions(include_header=False))
-    return sink.getvalue()
+    options = pacsv.WriteOptions(include_header=False)
+
+    def lines(part: Any) -> Any:
+        sink = pa.BufferOutputStream()
+        pacsv.write_csv(part, sink, write_options=options)
+        return sink.getvalue()
+
+    n = table.num_rows
+    threads = min(os.cpu_count() or 1, n // _PART_ROWS)
+    if threads < 2:
+        return [lines(table)]
+    from concurrent.futures import ThreadPoolExecutor  # only for long chunks
+
+    bounds = [n * i // threads for i in range(threads + 1)]
+    parts = [table.slice(lo, hi - lo) for lo, hi in itertools.pairwise(bounds)]
+    with ThreadPoolExecutor(threads) as pool:
+        return list(pool.map(lines, parts))
 
 
 class ParquetRows:
-    """Write rows as Parquet (needs the optional pyarrow, ``pip install ggstab[parquet]``)."""
+    """Write rows as Parquet (through pyarrow)."""
 
     def __init__(self, handle: IO[bytes]) -> None:
         self.pa, self.pq = require_pyarrow()
