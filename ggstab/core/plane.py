@@ -15,7 +15,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ggstab.core.gyrostat.wheel import classify_wheel, wheel_conditions, wheel_max_real
-from ggstab.core.rigid.classifier import classify
+from ggstab.core.rigid.classifier import classify, classify_grid
 from ggstab.core.rigid.conditions import Conditions, conditions
 from ggstab.core.rigid.roots import mode_roots
 from ggstab.core.types import FloatArray
@@ -141,7 +141,7 @@ def rasterize(grid: Grid, wheel_ratio: float = 0.0) -> NDArray[np.int8]:
     """
     if wheel_ratio != 0.0:
         return classify_wheel(grid.k_r[:, None], grid.k_y[None, :], wheel_ratio)
-    return classify(grid.k_r[:, None], grid.k_y[None, :])
+    return classify_grid(grid.k_r, grid.k_y)
 
 
 def raster_rows(

@@ -231,7 +231,7 @@ def _classify_block(block: Block, atol: float) -> None:
         work += np.float32(1.0)
         work += prod  # b1
         np.less(work, 0.0, out=div)
-        work *= work
+        np.square(work, out=work)
         np.less(prod, 0.0, out=other)
         np.abs(prod, out=pitch)
         np.less_equal(pitch, atol + _B0_MARGIN, out=flag)
@@ -243,7 +243,8 @@ def _classify_block(block: Block, atol: float) -> None:
         div |= other  # roll-yaw divergent: also b0 < 0
         out += div.view(np.int8)
         out += div.view(np.int8)
-        np.left_shift(osc.view(np.int8), 2, out=small)
+        # x 4 by multiplication: numpy's int8 left_shift has no SIMD loop (12x slower).
+        np.multiply(osc.view(np.int8), np.int8(4), out=small)
         out += small
         # No flag: stable, 1 (Lagrange, k_R > 0) or 2 (DeBra–Delp) = 3 - (2 - [k_R < 0]).
         np.equal(out, 0, out=flag)
@@ -340,3 +341,147 @@ def _classify_tolerant(
     code[critical] = Region.CRITICAL
     code[~is_physical(kr, ky, atol)] = Region.NONPHYSICAL
     return code
+
+
+#: Cells below which :func:`classify_grid` classifies every cell (its set-up, a few
+#: dozen small array operations, costs about as much).
+_GRID_MIN = 1 << 16
+#: Relative allowance, in :func:`classify_grid`, for the float64 round-off of the
+#: definition's conditions and of the windows' edges (about 1e-15 of the magnitudes
+#: involved: a thousandfold margin).
+_SLACK = 1e-12
+
+
+def classify_grid(
+    k_r: ArrayLike, k_y: ArrayLike, *, atol: float = CRITICAL_ATOL
+) -> NDArray[np.int8]:
+    """Classify the grid ``k_r[:, None] × k_y[None, :]``: :func:`classify`'s codes, in runs.
+
+    Parameters
+    ----------
+    k_r : array_like, 1-d
+        k_R of the rows.
+    k_y : array_like, 1-d
+        k_Y of the columns, increasing (else every cell is classified).
+    atol : float, optional
+        Half-width of the critical band (see :data:`CRITICAL_ATOL`).
+
+    Returns
+    -------
+    ndarray of int8, shape ``(k_r.size, k_y.size)``
+        ``classify(k_r[:, None], k_y[None, :], atol=atol)``, cell for cell (tested).
+
+    Notes
+    -----
+    Along a row (``k_R`` fixed) each condition of :func:`classify` is a polynomial
+    in ``y = k_Y`` of degree at most two, with ``c = 3 + k_R``:
+
+    * ``p = y - k_R``, ``y`` itself (``b0``'s factor) and the square's edges
+      ``|y| = 1 + atol``;
+    * ``b1 = 1 + c y``;
+    * ``b1**2 - 4 b0 = q(y) = c**2 y**2 + (2 c - 16 k_R) y + 1``, with vertex
+      ``v = -B / (2 A)`` and least value ``q_min = 1 - B**2 / (4 A)``: ``|q| <= d``
+      holds only where ``(y - v)**2`` lies between ``(-d - q_min) / A`` and
+      ``(d - q_min) / A`` (two windows).
+
+    Each is within ``d`` (its critical band plus a bound on the definition's
+    float64 round-off, :data:`_SLACK` of its terms' magnitudes) of zero only on the
+    windows found so in closed form. Outside them every sign the definition takes
+    is fixed, so a run of cells between windows has one code: :func:`classify`'s at
+    its first cell (its last cell is classified too, and a run whose ends disagree
+    is classified cell by cell). The windows' cells, widened by a cell each side,
+    are classified cell by cell. A 4096² map costs a few passes of one byte per
+    cell instead of :func:`classify`'s thirty over every cell.
+    """
+    check_atol(atol)
+    kr = np.asarray(k_r, dtype=np.float64).reshape(-1)
+    ky = np.asarray(k_y, dtype=np.float64).reshape(-1)
+    n_r, n_y = kr.size, ky.size
+    with np.errstate(invalid="ignore", over="ignore"):
+        ordered = bool(np.all(ky[1:] > ky[:-1]))
+    if n_r * n_y < _GRID_MIN or not ordered:
+        return classify(kr[:, None], ky[None, :], atol=atol)
+    lo, hi = _windows(kr, float(max(abs(ky[0]), abs(ky[-1]))), atol)
+    # Cells of each window, widened by one cell each side; a nan edge (a nan k_R,
+    # or a degenerate polynomial) makes its row one window.
+    bad = np.isnan(lo).any(axis=1) | np.isnan(hi).any(axis=1)
+    first = np.clip(np.searchsorted(ky, lo, side="left") - 1, 0, n_y)
+    last = np.clip(np.searchsorted(ky, hi, side="right") + 1, 0, n_y)
+    last = np.maximum(last, first)
+    first[bad, 0], last[bad, 0] = 0, n_y
+    # Runs between consecutive window edges: each lies wholly inside or outside
+    # every window.
+    edges = np.sort(np.concatenate([first, last], axis=1), axis=1)
+    edges = np.concatenate(
+        [np.zeros((n_r, 1), np.intp), edges, np.full((n_r, 1), n_y, np.intp)], axis=1
+    )
+    start, length = edges[:, :-1], np.diff(edges, axis=1)
+    near = ((first[:, None, :] <= start[:, :, None]) & (start[:, :, None] < last[:, None, :])).any(
+        axis=2
+    ) & (length > 0)
+    rows = np.broadcast_to(np.arange(n_r)[:, None], start.shape)
+    clear = ~near & (length > 0)
+    ends = classify(
+        np.concatenate([kr[rows[clear]]] * 2),
+        np.concatenate([ky[start[clear]], ky[start[clear] + length[clear] - 1]]),
+        atol=atol,
+    )
+    head, tail = np.split(ends, 2)
+    near[clear] = head != tail
+    code = np.zeros(start.shape, dtype=np.int8)
+    code[clear] = head
+    runs = length[near]
+    if runs.sum() > n_r * n_y // 4:  # mostly near a boundary: no gain from runs
+        return classify(kr[:, None], ky[None, :], atol=atol)
+    out = np.repeat(code.reshape(-1), length.reshape(-1)).reshape(n_r, n_y)
+    # Every cell of the windows (and of any disagreeing run): by classify itself.
+    flat_start = rows[near] * n_y + start[near]
+    cells = np.repeat(flat_start - (np.cumsum(runs) - runs), runs) + np.arange(runs.sum())
+    r_of, y_of = np.divmod(cells, n_y)
+    out.reshape(-1)[cells] = classify(kr[r_of], ky[y_of], atol=atol)
+    return out
+
+
+def _windows(kr: FloatArray, y_max: float, atol: float) -> tuple[FloatArray, FloatArray]:
+    # The k_Y intervals [lo, hi] of each row (shape (n_r, 7)) where a condition may
+    # lie within its critical band plus round-off of zero; an empty window is
+    # [+inf, -inf]. See classify_grid's Notes.
+    r = kr[:, None]
+    a_r = np.abs(r)
+    limit = 1.0 + atol
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        c = 3.0 + r
+        b1_scale = 1.0 + 3.0 * y_max + a_r * y_max
+        d_p = atol + _SLACK * (y_max + a_r)
+        d_b1 = atol + _SLACK * b1_scale
+        d_q = atol + _SLACK * (b1_scale * b1_scale + 16.0 * a_r * y_max)
+        y0 = -1.0 / c
+        w_b1 = d_b1 / np.abs(c) + _SLACK * np.abs(y0)
+        big_a = c * c
+        big_b = 2.0 * c - 16.0 * r
+        v = -big_b / (2.0 * big_a)
+        ratio = big_b * big_b / (4.0 * big_a)
+        q_min = 1.0 - ratio
+        err = _SLACK * (1.0 + ratio) / big_a  # of (±d - q_min) / A
+        t_out = (d_q - q_min) / big_a + err
+        t_in = (-d_q - q_min) / big_a - err
+        s_out = np.sqrt(np.maximum(t_out, 0.0))
+        s_in = np.sqrt(np.maximum(t_in, 0.0))
+        pad = _SLACK * (np.abs(v) + s_out)
+        empty = t_out < 0.0  # q > d everywhere on the row
+        q_lo1 = np.where(empty, np.inf, v - s_out - pad)
+        q_hi1 = np.where(empty, -np.inf, v - s_in + pad)
+        q_lo2 = np.where(empty, np.inf, v + s_in - pad)
+        q_hi2 = np.where(empty, -np.inf, v + s_out + pad)
+        # c = 0 (k_R = -3, beyond the square): b1 and q lose a degree; the whole row.
+        q_lo1[big_a == 0.0] = np.nan
+        ones = np.ones_like(r)
+        lo = np.concatenate(
+            [r - d_p, -atol * ones, -limit * ones, limit * ones, y0 - w_b1, q_lo1, q_lo2],
+            axis=1,
+        )
+        hi = np.concatenate(
+            [r + d_p, atol * ones, -limit * ones, limit * ones, y0 + w_b1, q_hi1, q_hi2],
+            axis=1,
+        )
+    return lo, hi

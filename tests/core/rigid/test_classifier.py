@@ -7,8 +7,14 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+import ggstab.core.rigid.classifier as classifier
 from ggstab.core.gyrostat.wheel import _definition, classify_wheel
-from ggstab.core.rigid.classifier import CRITICAL_ATOL, _classify_tolerant, classify
+from ggstab.core.rigid.classifier import (
+    CRITICAL_ATOL,
+    _classify_tolerant,
+    classify,
+    classify_grid,
+)
 from ggstab.core.rigid.conditions import discriminant_curve_k_R
 from ggstab.core.rigid.geometry import DEBRA_DELP_DIAGONAL_VERTEX, DEBRA_DELP_EDGE_VERTEX
 from ggstab.core.rigid.regions import Region
@@ -161,3 +167,77 @@ def test_classify_accepts_any_shape_by_keyword() -> None:
     codes = classify(k_R=k_r, k_Y=0.5)
     assert codes.shape == (2, 3, 4) and codes.dtype == np.int8
     np.testing.assert_array_equal(codes.reshape(-1), classify(k_r.reshape(-1), 0.5))
+
+
+# --- classify_grid: runs between closed-form windows, cell for cell the definition ---
+
+#: Grids whose rows cross every boundary, touch the discriminant curve (its double
+#: roots at k_R = 0 and k_R = 1), lie beyond the square (k_R = -3, where b1 and the
+#: discriminant lose a degree), are far too wide for float32, or are zoomed to a few
+#: critical bands.
+GRID_CASES = [
+    ((-1.0, 1.0), (-1.0, 1.0), 257, 256),
+    ((-1.0, 1.0), (-1.0, 1.0), 1025, 1024),  # odd: a column at k_Y = 0 exactly
+    ((-1.5, 1.5), (-1.5, 1.5), 300, 301),
+    ((-6.0, 1.0), (-3.5, -2.5), 512, 513),
+    ((-1e6, 1e6), (-1e6, 1e6), 400, 300),
+    ((-1e-6, 1e-6), (-1e-6, 1e-6), 400, 400),
+    ((-1.0, 1.0), (-1e-7, 1e-7), 512, 256),
+    ((-1.0, 1.0), (1.0 - 1e-7, 1.0 + 1e-7), 512, 256),
+    ((0.99, 1.01), (0.99, 1.01), 400, 400),
+    ((-0.2, 0.02), (-1.0, 0.02), 700, 300),
+    ((-1.0 - 1e-8, -1.0 + 1e-8), (-1.0 - 1e-8, 1.0 + 1e-8), 600, 600),
+]
+
+
+@pytest.mark.parametrize(("k_y_range", "k_r_range", "n_y", "n_r"), GRID_CASES)
+def test_grid_equals_the_definition_cell_for_cell(
+    k_y_range: tuple[float, float], k_r_range: tuple[float, float], n_y: int, n_r: int
+) -> None:
+    k_y = np.linspace(*k_y_range, n_y)
+    k_r = np.linspace(*k_r_range, n_r)
+    codes = classify_grid(k_r, k_y)
+    np.testing.assert_array_equal(codes, reference(k_r[:, None], k_y[None, :]))
+    np.testing.assert_array_equal(codes, classify(k_r[:, None], k_y[None, :]))
+
+
+def test_grid_on_the_boundaries_themselves() -> None:
+    # Columns exactly on k_Y = 0, ±atol, the square's edges (widened by atol) and a
+    # hair beyond; rows on the same values, so the diagonal k_Y = k_R is hit exactly.
+    a = CRITICAL_ATOL
+    special = [0.0, a, -a, 2 * a, 1.0, -1.0, 1.0 + a, -1.0 - a, 1.0 + 2 * a, 0.5, 0.25]
+    k_y = np.unique(np.concatenate([np.linspace(-1.0, 1.0, 1001), special]))
+    k_r = np.concatenate([k_y[::7], special, discriminant_curve_k_R(k_y[k_y < -0.1][::40])])
+    codes = classify_grid(k_r, k_y)
+    np.testing.assert_array_equal(codes, reference(k_r[:, None], k_y[None, :]))
+    assert (codes == Region.CRITICAL).sum() > 1000  # the boundaries were on the grid
+
+
+@given(
+    st.floats(-1.3, 1.3),
+    st.floats(1e-6, 2.6),
+    st.floats(-1.3, 1.3),
+    st.floats(1e-6, 2.6),
+    st.integers(256, 700),
+    st.sampled_from([0.0, 1e-12, 1e-9, 1e-6, 1e-3]),
+)
+def test_grid_equals_the_definition_on_any_grid(
+    y0: float, y_span: float, r0: float, r_span: float, n: int, atol: float
+) -> None:
+    k_y = y0 + np.linspace(0.0, y_span, n)
+    k_r = r0 + np.linspace(0.0, r_span, 300)
+    np.testing.assert_array_equal(
+        classify_grid(k_r, k_y, atol=atol), reference(k_r[:, None], k_y[None, :], atol)
+    )
+
+
+def test_grid_of_unordered_or_nan_values_still_equals_the_definition(monkeypatch) -> None:
+    monkeypatch.setattr(classifier, "_GRID_MIN", 1)  # the runs even on a small grid
+    k_y = np.linspace(-1.0, 1.0, 64)
+    k_r = np.linspace(-1.0, 1.0, 48)
+    k_r[[3, 30]] = np.nan, -3.0
+    np.testing.assert_array_equal(classify_grid(k_r, k_y), reference(k_r[:, None], k_y))
+    shuffled = np.random.default_rng(5).permutation(k_y)
+    np.testing.assert_array_equal(
+        classify_grid(k_r, shuffled), reference(k_r[:, None], shuffled[None, :])
+    )
