@@ -241,12 +241,12 @@ def run_sweep(
     chunk_size = chunk_cases(spec, chunk_size)
     chunks = plan_chunks(spec, chunk_size, only)
     summary = Summary(spec)
-    for result in (executor or SerialExecutor()).results(spec, chunks, sink is not None, progress):
-        summary.merge(result.summary)
-        if sink is not None:
-            assert result.values is not None
-            assert result.cols is not None
-            sink.write(result.start, result.values, result.cols)
+    results = (executor or SerialExecutor()).results(spec, chunks, sink is not None, progress)
+    if sink is None:
+        for result in results:
+            summary.merge(result.summary)
+    else:
+        _write_behind(results, summary, sink)
 
     def value_at(i: int) -> dict[str, float]:
         return {k: float(v[0]) for k, v in case_values(spec, i, i + 1).items()}
@@ -258,6 +258,26 @@ def run_sweep(
 
     summary.locate(value_at, region_at)
     return summary
+
+
+def _write_behind(results: Iterator[ChunkResult], summary: Summary, sink: RowSink) -> None:
+    # Each chunk's rows are written on a thread while the next chunk is evaluated:
+    # formatting 10^5 rows (pyarrow's writer releases the GIL) takes about as long
+    # as evaluating them. One chunk at a time is in writing, in case order; an
+    # error (or Ctrl-C) waits for it, so the sink is never closed under a write.
+    from concurrent.futures import Future, ThreadPoolExecutor  # only with rows
+
+    pending: Future[None] | None = None
+    with ThreadPoolExecutor(1, thread_name_prefix="ggstab-rows") as writer:
+        for result in results:
+            summary.merge(result.summary)
+            assert result.values is not None
+            assert result.cols is not None
+            if pending is not None:
+                pending.result()
+            pending = writer.submit(sink.write, result.start, result.values, result.cols)
+        if pending is not None:
+            pending.result()
 
 
 class _Reported:

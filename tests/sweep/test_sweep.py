@@ -151,6 +151,34 @@ def test_rows_are_identical_for_any_chunk_size(tmp_path: Path) -> None:
     assert buffer.getvalue() != outputs[0]
 
 
+def test_rows_are_written_behind_the_evaluation_in_case_order(tmp_path: Path) -> None:
+    import threading
+
+    spec = load_spec(write(tmp_path, "mc.toml", MC_SPEC.format(samples=5_000, seed=7)))
+
+    class Recorder:
+        def __init__(self) -> None:
+            self.starts: list[int] = []
+            self.threads: set[str] = set()
+
+        def write(self, start: int, values: dict, cols: dict) -> None:
+            self.starts.append(start)
+            self.threads.add(threading.current_thread().name)
+
+    sink = Recorder()
+    run_sweep(spec, chunk_size=1000, sink=sink)
+    assert sink.starts == [0, 1000, 2000, 3000, 4000]  # all written before it returns
+    assert len(sink.threads) == 1 and threading.current_thread().name not in sink.threads
+
+    class Full:
+        def write(self, start: int, values: dict, cols: dict) -> None:
+            if start == 2000:
+                raise OSError("No space left on device")
+
+    with pytest.raises(OSError, match="No space left"):
+        run_sweep(spec, chunk_size=1000, sink=Full())
+
+
 def test_monte_carlo_draws_follow_their_distributions(tmp_path: Path) -> None:
     from ggstab.sweep.sampling import case_values
 
