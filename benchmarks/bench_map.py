@@ -3,8 +3,10 @@
 Prints:
 
 * classification of a 4096 x 4096 grid (materialized k_R and k_Y arrays) beside a
-  plain ``numpy.add`` of the same two arrays (the memory-bandwidth floor), and the
-  same grid from its row and column vectors (``rasterize``, what ``map`` does);
+  plain ``numpy.add`` of the same two arrays (the memory-bandwidth floor), measured
+  in alternating rounds, with its thread pool and without (what it costs when the
+  other core is busy), and the same grid from its row and column vectors
+  (``rasterize``, what ``map`` does: runs between closed-form windows);
 * the same with a pitch wheel: ``rasterize(grid, H)``, what
   ``map --wheel-momentum-ratio H`` does (target: the rigid map's ratio to the floor),
   for several H; and ``classify_wheel`` on the materialized arrays (the cell path,
@@ -18,6 +20,7 @@ Run: ``python benchmarks/bench_map.py``.
 
 from __future__ import annotations
 
+import math
 import subprocess
 import sys
 import tempfile
@@ -27,6 +30,7 @@ from pathlib import Path
 import numpy as np
 import recording
 
+import ggstab.core.rigid.classifier as classifier
 from ggstab import classify
 from ggstab.core.gyrostat.wheel import classify_wheel
 from ggstab.core.plane import Grid, rasterize
@@ -50,23 +54,43 @@ def wall(args: list[str], repeats: int = 3) -> float:
     return best(repeats, run)
 
 
+def one_thread(k_r: np.ndarray, k_y: np.ndarray) -> np.ndarray:
+    """``classify`` with its thread pool off (every block on this thread)."""
+    threaded = classifier._THREADED
+    classifier._THREADED = 1 << 62
+    try:
+        return classify(k_r, k_y)
+    finally:
+        classifier._THREADED = threaded
+
+
 def main() -> None:
     n = 4096
     grid = Grid.square(n)
     k_r = np.repeat(grid.k_r, n).reshape(n, n)
     k_y = np.tile(grid.k_y, n).reshape(n, n)
-    t_add = best(5, np.add, k_r, k_y)
-    t_classify = best(5, classify, k_r, k_y)
-    t_raster = best(5, rasterize, grid)
-    print(f"{n} x {n} grid ({n * n / 1e6:.1f} M cells)")
-    print(f"  numpy.add(k_R, k_Y)   floor     {t_add * 1e3:7.1f} ms")
+    # Side by side: the floor and the two classifications alternate, round after
+    # round, and each keeps its best, so a burst of load on the shared machine
+    # cannot favour one of them.
+    t_add = t_classify = t_single = t_raster = math.inf
+    for _ in range(7):
+        t_add = min(t_add, best(1, np.add, k_r, k_y))
+        t_classify = min(t_classify, best(1, classify, k_r, k_y))
+        t_single = min(t_single, best(1, one_thread, k_r, k_y))
+        t_raster = min(t_raster, best(1, rasterize, grid))
+    print(f"{n} x {n} grid ({n * n / 1e6:.1f} M cells), best of 7 alternating rounds")
+    print(f"  numpy.add(k_R, k_Y)   floor     {t_add * 1e3:7.1f} ms   (one thread)")
     print(
         f"  classify(k_R, k_Y)              {t_classify * 1e3:7.1f} ms   "
         f"{t_classify / t_add:4.2f} x floor (target <= 3)"
     )
     print(
+        f"  classify(k_R, k_Y), one thread  {t_single * 1e3:7.1f} ms   "
+        f"{t_single / t_add:4.2f} x floor (its cost when the other core is busy)"
+    )
+    print(
         f"  rasterize(grid) (row/col vecs)  {t_raster * 1e3:7.1f} ms   "
-        f"{t_raster / t_add:4.2f} x floor"
+        f"{t_raster / t_add:4.2f} x floor (target <= 2)"
     )
     for big_h in (0.5, 0.05, -1.5, 3.0):
         t_wheel_raster = best(5, rasterize, grid, big_h)

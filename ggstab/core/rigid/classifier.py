@@ -221,20 +221,23 @@ def _classify_block(block: Block, atol: float) -> None:
         # flags in `out`, starting with pitch.
         np.copyto(out, flag.view(np.int8))
         np.multiply(kr, ky, out=prod)
-        np.abs(pitch, out=pitch)
+        # Bands as squares, |x| <= m as x**2 <= m**2: np.square is a cheaper pass
+        # than np.abs (float32 rounding moves m by 3e-8 of itself, far inside the
+        # margins).
+        np.square(pitch, out=pitch)
         if kp:  # a given k_P may be nan: only a negated comparison catches it
-            np.greater(pitch, atol + _PITCH_MARGIN, out=near)
+            np.greater(pitch, _squared(atol + _PITCH_MARGIN), out=near)
             np.logical_not(near, out=near)
         else:  # k_Y − k_R is nan only where k_R or k_Y is, nonphysical below
-            np.less_equal(pitch, atol + _PITCH_MARGIN, out=near)
+            np.less_equal(pitch, _squared(atol + _PITCH_MARGIN), out=near)
         np.multiply(ky, np.float32(3.0), out=work)
         work += np.float32(1.0)
         work += prod  # b1
         np.less(work, 0.0, out=div)
         np.square(work, out=work)
         np.less(prod, 0.0, out=other)
-        np.abs(prod, out=pitch)
-        np.less_equal(pitch, atol + _B0_MARGIN, out=flag)
+        np.square(prod, out=pitch)
+        np.less_equal(pitch, _squared(atol + _B0_MARGIN), out=flag)
         near |= flag
         prod *= np.float32(16.0)  # 4 b0
         work -= prod  # disc = b1**2 - 4 b0
@@ -254,8 +257,8 @@ def _classify_block(block: Block, atol: float) -> None:
         out += 3
         out -= small
 
-        np.abs(work, out=work)
-        np.less_equal(work, atol + _DISC_MARGIN, out=flag)
+        np.square(work, out=work)
+        np.less_equal(work, _squared(atol + _DISC_MARGIN), out=flag)
         flag |= near
         if flag.any():
             near_kp = np.broadcast_to(kp[0], out.shape)[flag] if kp else None
@@ -269,6 +272,12 @@ def _classify_block(block: Block, atol: float) -> None:
         # (cheaply, in float32) before testing cells exactly, in float64.
         if not inside_square(kr, ky):
             out[~np.broadcast_to(is_physical(kr64, ky64, atol), out.shape)] = Region.NONPHYSICAL
+
+
+def _squared(band: float) -> np.float32:
+    # A band's float32 square, rounded up (inf for a band beyond float32: all near).
+    with np.errstate(over="ignore"):
+        return np.float32(np.nextafter(np.float32(band) * np.float32(band), np.float32(np.inf)))
 
 
 class ConditionSigns(NamedTuple):
