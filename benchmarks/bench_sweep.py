@@ -6,8 +6,10 @@ tip mass, two solar panels) and of a body with a pitch wheel and a ring damper (
 damped verdict: batched eigenvalues), without rows; then the same sweep writing rows
 and its ratio to the sweep without, beside issue 21's target (<= 2x on the default
 install): CSV as the CLI writes it (pyarrow's writer, a dependency of the default
-install), CSV through the numpy fallback (for reference) and Parquet; and the peak
-memory at two chunk sizes (it follows the chunk, not the case count).
+install; each chunk written while the next is evaluated), CSV through the numpy
+fallback (for reference) and Parquet, with the CPU times beside (the ratio on a
+machine with no free core: the floor); and the peak memory at two chunk sizes (it
+follows the chunk, not the case count).
 Run: ``python benchmarks/bench_sweep.py``.
 """
 
@@ -15,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import io
+import math
 import subprocess
 import sys
 import tempfile
@@ -132,12 +135,12 @@ high = 0.01
 """
 
 
-def timed(spec_text: str, n: int, rows: str, chunk: int = 100_000) -> float:
-    """Seconds to run the sweep, writing rows: none, csv (default), csv-numpy, parquet."""
+def timed(spec_text: str, n: int, rows: str, chunk: int = 100_000) -> tuple[float, float]:
+    """Wall and CPU seconds of the sweep, writing rows: none, csv (default), csv-numpy, parquet."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "spec.toml"
         path.write_text(spec_text.format(n=n))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         spec = load_spec(path)
         if rows == "parquet":
             with open(Path(tmp) / "rows.parquet", "wb") as handle:
@@ -151,7 +154,18 @@ def timed(spec_text: str, n: int, rows: str, chunk: int = 100_000) -> float:
             with open(Path(tmp) / "rows.csv", "w", encoding="utf-8", newline="") as handle:
                 sink = CsvRows(handle, use_pyarrow=None if rows == "csv" else False)
                 run_sweep(spec, chunk, sink)
-        return time.perf_counter() - t0
+        return time.perf_counter() - t0, time.process_time() - c0
+
+
+def side_by_side(spec_text: str, n: int, kinds: list[str], rounds: int) -> dict[str, tuple]:
+    """Best wall and CPU time of each kind of run, the kinds alternating round by round
+    (so a burst of load on the shared machine cannot favour one of them)."""
+    best = {kind: (math.inf, math.inf) for kind in kinds}
+    for _ in range(rounds):
+        for kind in kinds:
+            wall, cpu = timed(spec_text, n, kind)
+            best[kind] = (min(best[kind][0], wall), min(best[kind][1], cpu))
+    return best
 
 
 def peak_rss_mb(spec_text: str, n: int, chunk: int) -> float:
@@ -192,25 +206,33 @@ def main() -> None:
         "ratio = with rows / without"
     )
     print(f"  CSV rows as the CLI writes them on the default install: the {default}")
-    for label, text, cases in (
-        ("principal moments (3 parameters)", PRINCIPAL, n),
-        ("5-component mass model (6 parameters)", MASS_MODEL, n),
+    print("  best of 3 alternating rounds (1 for the damped body and the fallback);")
+    print("  CPU: process time, what the ratio becomes when no core is free (the floor)")
+    for label, text, cases, rounds in (
+        ("principal moments (3 parameters)", PRINCIPAL, n, 3),
+        ("5-component mass model (6 parameters)", MASS_MODEL, n, 3),
         (
             f"wheel and ring damper (damped verdict, 2 parameters; {n_damped:.0e} cases)",
             DAMPED,
             n_damped,
+            1,
         ),
     ):
-        t = timed(text, cases, "none")
+        best = side_by_side(text, cases, ["none", "csv", "parquet"], rounds)
+        best.update(side_by_side(text, cases, ["csv-numpy"], 1))
+        t, cpu = best["none"]
         print(f"  {label}:")
-        print(f"    without rows                 {t:6.2f} s")
+        print(f"    without rows                 {t:6.2f} s  (CPU {cpu:6.2f} s)")
         for rows, name, target in (
             ("csv", "CSV rows (default install)", f"(target <= {TARGET_RATIO:g}x)"),
             ("csv-numpy", "CSV rows (numpy fallback)", "(for reference)"),
             ("parquet", "Parquet rows", ""),
         ):
-            with_rows = timed(text, cases, rows)
-            print(f"    {name:28s} {with_rows:6.2f} s  {with_rows / t:5.2f}x {target}".rstrip())
+            wall, c = best[rows]
+            print(
+                f"    {name:28s} {wall:6.2f} s  {wall / t:5.2f}x  (CPU {c:6.2f} s "
+                f"{c / cpu:5.2f}x) {target}".rstrip()
+            )
     for chunk in (10_000, 100_000):
         print(
             f"  peak memory, mass model, chunk {chunk:>7,}: "
