@@ -7,8 +7,18 @@ with its reference so that machine load affects both alike:
   minimal Typer app doing the same (target: at most 1.5x), and neither may import
   numpy or pydantic;
 * a one-file ``ggstab check`` against ``python -c "import numpy"`` (target: at most 3x);
-* the default ``ggstab map`` PNG against ``python -c "import matplotlib"`` (target: at
-  most 2x).
+* the default ``ggstab map`` PNG against importing matplotlib's Figure API and Agg
+  backend, the least a figure needs (target: at most 1.5x).
+
+Every process runs with bytecode caches, as an installed package has them (pip compiles
+on install): written on a first, untimed run into a temporary folder
+(``PYTHONPYCACHEPREFIX``), not beside the sources, and ``PYTHONDONTWRITEBYTECODE`` is
+dropped from the environment the commands inherit. Without them each run would compile
+ggstab's sources again while numpy and matplotlib load their installed caches.
+
+Then, where a target is missed, what is left: the same work again in a warm process
+(imports done), so the part start-up can still cut and the part that is the work itself
+are shown apart.
 
 Run: ``python benchmarks/bench_startup.py [runs]``.
 """
@@ -50,10 +60,19 @@ app()
 """
 
 
+#: The commands' environment: bytecode cached (see the module docstring), in ENV_CACHE.
+ENV: dict[str, str] = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def wall(cmd: list[str]) -> float:
     start = time.perf_counter()
     subprocess.run(
-        cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False
+        cmd,
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        check=False,
+        env=ENV,
     )
     return time.perf_counter() - start
 
@@ -62,6 +81,7 @@ def compare(
     label: str, cmd: list[str], ref_label: str, ref: list[str], target: float, runs: int
 ) -> None:
     ours, theirs = [], []
+    wall(ref), wall(cmd)  # untimed: writes the bytecode caches
     for _ in range(runs):
         theirs.append(wall(ref))
         ours.append(wall(cmd))
@@ -81,7 +101,12 @@ def loaded(args: list[str]) -> list[str]:
         "if m in sys.modules))"
     )
     out = subprocess.run(
-        [sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=False
+        [sys.executable, "-c", probe],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+        env=ENV,
     )
     last = [line for line in out.stdout.splitlines() if line.startswith("LOADED")]
     return [" ".join(last[-1].split()[1:])] if last else ["(probe failed)"]
@@ -91,6 +116,7 @@ def main() -> None:
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 11
     py = sys.executable
     with tempfile.TemporaryDirectory() as tmp:
+        ENV["PYTHONPYCACHEPREFIX"] = os.path.join(tmp, "pycache")
         app = os.path.join(tmp, "app.py")
         Path(app).write_text(TYPER_APP, encoding="utf-8")
         png = os.path.join(tmp, "regions.png")
@@ -123,26 +149,18 @@ def main() -> None:
             "from matplotlib.figure import Figure; import matplotlib.backends.backend_agg"
         )
         compare(
-            "(floor: import the Figure API)",
-            [py, "-c", figure_floor],
-            'python -c "import matplotlib"',
-            [py, "-c", "import matplotlib"],
-            2.0,
-            runs,
-        )
-        compare(
             "ggstab map --out regions.png",
             [*GGSTAB, "map", "--out", png, "-q"],
-            'python -c "import matplotlib"',
-            [py, "-c", "import matplotlib"],
-            2.0,
+            "import Figure API + Agg",
+            [py, "-c", figure_floor],
+            1.5,
             runs,
         )
         bare = statistics.median(wall([py, "-c", "pass"]) for _ in range(runs))
         print(f"(bare interpreter: python -c pass {bare * 1e3:.1f} ms)")
-    none = "(none of numpy, pydantic, rich, matplotlib, scipy)"
-    for args in (["--version"], ["--help"], ["check", "configs/psiaki.toml"]):
-        print(f"modules loaded by ggstab {' '.join(args)}: {loaded(args)[0] or none}")
+        none = "(none of numpy, pydantic, rich, matplotlib, scipy)"
+        for args in (["--version"], ["--help"], ["check", "configs/psiaki.toml"]):
+            print(f"modules loaded by ggstab {' '.join(args)}: {loaded(args)[0] or none}")
 
 
 if __name__ == "__main__":
