@@ -29,11 +29,11 @@ def test_import_contracts_are_kept() -> None:
 HEAVY = ("numpy", "pydantic", "matplotlib", "scipy", "ggstab.config.load", "ggstab.sweep")
 
 
-def loaded_after(code: str) -> set[str]:
-    """Return which of :data:`HEAVY` a fresh interpreter has imported after ``code``."""
+def loaded_after(code: str, modules: tuple[str, ...] = HEAVY) -> set[str]:
+    """Return which of ``modules`` a fresh interpreter has imported after ``code``."""
     probe = (
         f"import sys\n{code}\n"
-        f"print('LOADED', *sorted(m for m in {HEAVY!r} if m in sys.modules), file=sys.stderr)"
+        f"print('LOADED', *sorted(m for m in {modules!r} if m in sys.modules), file=sys.stderr)"
     )
     done = subprocess.run(
         [sys.executable, "-c", probe],
@@ -53,10 +53,10 @@ RUN = "from ggstab.cli import run\n"
 def test_version_and_help_import_neither_numpy_nor_pydantic() -> None:
     for args in (["--version"], ["--help"]):
         assert loaded_after(RUN + f"run({args!r})") == set(), args
-    # A command's help: Typer itself coerces option defaults with pydantic, but no
-    # physics, validation model or plotting is imported.
-    for command in ("check", "map", "sweep"):
-        assert loaded_after(RUN + f"run([{command!r}, '--help'])") <= {"pydantic"}, command
+    # A command's help: its defaults pass Typer's coercion unchanged (ggstab.cli.coercion),
+    # so not even pydantic is imported for them.
+    for command in ("check", "map", "sweep", "simulate"):
+        assert loaded_after(RUN + f"run([{command!r}, '--help'])") == set(), command
 
 
 def test_one_file_check_does_not_load_matplotlib_or_scipy() -> None:
@@ -65,11 +65,27 @@ def test_one_file_check_does_not_load_matplotlib_or_scipy() -> None:
     assert loaded_after(RUN + "run(['check', 'configs/psiaki.toml', '-f', 'json'])") == expected
 
 
+def test_a_command_loads_neither_the_other_commands_nor_typers_pydantic_coercion() -> None:
+    """run() builds the app with the one command named; --help and --version none at all."""
+    others = ("ggstab.cli.check", "ggstab.cli.map", "ggstab.cli.sweep", "ggstab.cli.simulate")
+    modules = (*others, "typer._adapters")
+    check = RUN + "run(['check', 'configs/psiaki.toml'])"
+    assert loaded_after(check, modules) == {"ggstab.cli.check"}
+    out = "os.path.join(tempfile.mkdtemp(), 'm.png')"
+    default_map = RUN + f"import tempfile, os\nrun(['map', '-q', '-o', {out}])"
+    assert loaded_after(default_map, modules) == {"ggstab.cli.map"}
+    assert loaded_after(RUN + "run(['--version'])", modules) == set()
+    # A value typed on the command line still goes through Typer's coercion.
+    typed = RUN + "run(['check', 'configs/psiaki.toml', '--min-margin', '0.01'])"
+    assert loaded_after(typed, modules) == {"ggstab.cli.check", "typer._adapters"}
+
+
 def test_default_map_does_not_load_configs_sweeps_or_scipy() -> None:
     out = "os.path.join(tempfile.mkdtemp(), 'm.png')"
     code = RUN + f"import tempfile, os\nrun(['map', '-q', '-o', {out}])"
-    # pydantic comes with Typer's own option coercion.
-    assert loaded_after(code) == {"numpy", "matplotlib", "pydantic"}
+    # No pydantic: nothing is validated, and Typer's coercion is skipped for a file name
+    # and the defaults (ggstab.cli.coercion).
+    assert loaded_after(code) == {"numpy", "matplotlib"}
 
 
 def test_public_api_is_light() -> None:

@@ -6,25 +6,21 @@ where outcomes and exceptions become exit codes.
 
 from __future__ import annotations
 
+import importlib
 import os
 import signal
 import sys
 import traceback
 from collections.abc import Sequence
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
 from ggstab.errors import GgstabError
 from ggstab.exitcodes import OUTCOME_STATUS, ExitStatus, Outcome
 
-app = typer.Typer(
-    name="ggstab",
-    no_args_is_help=True,
-    pretty_exceptions_enable=False,
-    rich_markup_mode="rich",
-    context_settings={"help_option_names": ["-h", "--help"]},
-)
+if TYPE_CHECKING:
+    app: typer.Typer
 
 
 def _version(value: bool) -> None:
@@ -35,7 +31,6 @@ def _version(value: bool) -> None:
         raise typer.Exit()
 
 
-@app.callback()
 def _main(
     version: Annotated[
         bool,
@@ -63,19 +58,59 @@ def _main(
     """
 
 
-def _register() -> None:
-    from ggstab.cli.check import check
-    from ggstab.cli.map import map_command
-    from ggstab.cli.simulate import simulate_command
-    from ggstab.cli.sweep import sweep_command
-
-    app.command("check", no_args_is_help=True)(check)
-    app.command("map", no_args_is_help=True)(map_command)
-    app.command("sweep", no_args_is_help=True)(sweep_command)
-    app.command("simulate", no_args_is_help=True)(simulate_command)
+#: The commands, in the order --help lists them: name -> (module, function).
+COMMANDS = {
+    "check": ("ggstab.cli.check", "check"),
+    "map": ("ggstab.cli.map", "map_command"),
+    "sweep": ("ggstab.cli.sweep", "sweep_command"),
+    "simulate": ("ggstab.cli.simulate", "simulate_command"),
+}
 
 
-_register()
+def make_app(commands: Sequence[str] = tuple(COMMANDS)) -> typer.Typer:
+    """Return the ``ggstab`` Typer app with ``commands`` (default: all of them).
+
+    :func:`run` builds the app with the one command the arguments name, so a
+    ``check`` neither imports the other commands nor has Typer read their parameters
+    (``--help`` and an unknown command get them all).
+    """
+    from ggstab.cli.coercion import Command, Group
+
+    app = typer.Typer(
+        name="ggstab",
+        cls=Group,
+        no_args_is_help=True,
+        pretty_exceptions_enable=False,
+        rich_markup_mode="rich",
+        context_settings={"help_option_names": ["-h", "--help"]},
+    )
+    app.callback()(_main)
+    for name in commands:
+        module, function = COMMANDS[name]
+        command = getattr(importlib.import_module(module), function)
+        app.command(name, no_args_is_help=True, cls=Command)(command)
+    return app
+
+
+def _command_named(args: Sequence[str]) -> list[str]:
+    """Return the command ``args`` name (global options come first), or all of them.
+
+    No command for ``--version``, which prints and exits before one is looked up.
+    """
+    for arg in args:
+        if arg == "--version":
+            return []
+        if arg == "--" or not arg.startswith("-"):
+            return [arg] if arg in COMMANDS else list(COMMANDS)
+    return list(COMMANDS)
+
+
+def __getattr__(name: str) -> Any:
+    # ``app``: every command, built on first use (PEP 562), for Typer's tools and tests.
+    if name == "app":
+        value = globals()["app"] = make_app()
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def run(argv: Sequence[str] | None = None) -> int:
@@ -107,6 +142,7 @@ def run(argv: Sequence[str] | None = None) -> int:
     show_traceback = "--traceback" in args[:end]
     args = [a for a in args[:end] if a != "--traceback"] + args[end:]
     try:
+        app = make_app(_command_named(args))
         result = app(args=args, prog_name="ggstab", standalone_mode=False)
     except typer.Abort:
         _error("interrupted")

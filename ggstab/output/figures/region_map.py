@@ -12,7 +12,7 @@ from __future__ import annotations
 import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.colors import to_rgba_array
@@ -22,13 +22,15 @@ from matplotlib.patches import Patch
 from matplotlib.ticker import MaxNLocator
 from numpy.typing import NDArray
 
-from ggstab.config.overlay import SweepCrossing
 from ggstab.core.plane import Grid
 from ggstab.core.rigid.geometry import boundary_curves
 from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.output.figures.labels import Label, place_labels
 from ggstab.output.figures.saving import save as save  # the map command saves through here
 from ggstab.output.io.text import mathtext, visible
+
+if TYPE_CHECKING:  # the overlay reader (and its validation messages) only for --overlay
+    from ggstab.config.overlay import SweepCrossing
 
 #: Cells drawn per axis at most: a larger raster is thinned by taking every k-th
 #: cell centre (what nearest-neighbour resampling to the figure's pixels does
