@@ -247,6 +247,10 @@ def _check_settle(start: float, end: float) -> None:
 
 def _step_summary(report: CheckReport, err: Console) -> None:
     """Append the Markdown report to $GITHUB_STEP_SUMMARY when it is set."""
+    import os
+
+    if not os.environ.get("GITHUB_STEP_SUMMARY"):  # not on GitHub Actions: nothing to build
+        return
     from ggstab.errors import OutputError
     from ggstab.output.ci.github import append_step_summary
     from ggstab.output.io.text import rich_text

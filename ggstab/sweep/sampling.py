@@ -10,7 +10,6 @@ and its index, never on the chunk size or on which worker evaluates it.
 from __future__ import annotations
 
 import numpy as np
-from scipy.special import ndtr, ndtri
 
 from ggstab.sweep.spec import Distribution, SweepSpec
 
@@ -92,6 +91,10 @@ def draw(dist: Distribution, rng: np.random.Generator, size: int) -> np.ndarray:
         return rng.uniform(dist.low, dist.high, size)
     if dist.kind == "normal":
         return rng.normal(dist.mean, dist.std, size)
+    # Imported for truncnormal only: scipy.special takes longer to load than most sweeps
+    # take to run.
+    from scipy.special import ndtr, ndtri
+
     za, zb = (dist.low - dist.mean) / dist.std, (dist.high - dist.mean) / dist.std
     # ndtri(0) is -inf: with an infinite bound (ndtr = 0) a draw of exactly 0 would be an
     # infinite value; the smallest normal float keeps it at about 37.5 sigma instead.
@@ -105,6 +108,8 @@ def draw(dist: Distribution, rng: np.random.Generator, size: int) -> np.ndarray:
 
 def window_probability(dist: Distribution) -> float:
     """Return the normal probability of a truncnormal window (computed in the thin tail)."""
+    from scipy.special import ndtr
+
     za, zb = (dist.low - dist.mean) / dist.std, (dist.high - dist.mean) / dist.std
     if za > 0.0:
         return float(ndtr(-za) - ndtr(-zb))

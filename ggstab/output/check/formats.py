@@ -14,7 +14,6 @@ from ggstab.core.rigid.regions import Region
 from ggstab.core.stiffness import STIFFNESS_AXES
 from ggstab.domain import BODY_AXES, ORBIT_AXES
 from ggstab.output.check.records import Record, augmentation, signed
-from ggstab.output.ci.junit import TestCase, junit_xml
 from ggstab.output.io.text import csv_text, json_text, markdown, visible
 
 
@@ -398,6 +397,9 @@ def to_junit(records: Sequence[Record], suite: str = "ggstab.check") -> str:
     str
         XML document (UTF-8 declaration).
     """
+    # Imported for --junit only: the XML writer is no part of a plain report.
+    from ggstab.output.ci.junit import TestCase, junit_xml
+
     cases = []
     for r in records:
         name = r["source"] if r["name"] is None else f"{r['source']} ({r['name']})"
