@@ -11,14 +11,14 @@ with its reference so that machine load affects both alike:
   backend, the least a figure needs (target: at most 1.5x).
 
 Every process runs with bytecode caches, as an installed package has them (pip compiles
-on install): written on a first, untimed run into a temporary folder
-(``PYTHONPYCACHEPREFIX``), not beside the sources, and ``PYTHONDONTWRITEBYTECODE`` is
-dropped from the environment the commands inherit. Without them each run would compile
-ggstab's sources again while numpy and matplotlib load their installed caches.
+on install): written for every module by a first, untimed run into a temporary folder
+(``PYTHONPYCACHEPREFIX``), not beside the sources, with ``PYTHONDONTWRITEBYTECODE``
+dropped from the environment the commands inherit. Without caches each run compiled
+ggstab's sources again, while numpy and matplotlib read the caches of their install.
 
-Then, where a target is missed, what is left: the same work again in a warm process
-(imports done), so the part start-up can still cut and the part that is the work itself
-are shown apart.
+Then where the time of ``check`` and ``map`` goes, in one process: the reference's
+imports, ggstab's CLI, the command's first run, and the same run again warm (the work
+itself, which start-up cannot cut): what is left past a target, and why.
 
 Run: ``python benchmarks/bench_startup.py [runs]``.
 """
@@ -93,6 +93,48 @@ def compare(
     )
 
 
+PHASES = """
+import contextlib, io, sys, time
+t0 = time.perf_counter()
+exec(sys.argv[1])
+t1 = time.perf_counter()
+from ggstab.cli import run
+t2 = time.perf_counter()
+with contextlib.redirect_stdout(io.StringIO()):
+    run(sys.argv[2:])
+    t3 = time.perf_counter()
+    run(sys.argv[2:])
+t4 = time.perf_counter()
+print(t1 - t0, t2 - t1, t3 - t2, t4 - t3)
+"""
+
+
+def left(label: str, floor: str, args: list[str], runs: int) -> None:
+    """Print where a command's time goes past its reference, in one process.
+
+    The reference's imports, then ggstab's CLI (Typer, the command), then the command's
+    first run (the rest of its imports, first-use set-up such as fonts and matplotlib's
+    math parser, and the work), and the same run again, warm: the work itself, which
+    start-up cannot cut.
+    """
+    phases = []
+    for _ in range(runs):
+        done = subprocess.run(
+            [sys.executable, "-c", PHASES, floor, *args],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=False,
+            env=ENV,
+        )
+        phases.append([float(x) * 1e3 for x in done.stdout.split()])
+    ref, cli, first, warm = (statistics.median(p[i] for p in phases) for i in range(4))
+    print(
+        f"  {label}: reference's imports {ref:.0f} ms, + CLI {cli:.0f} ms, "
+        f"+ first run {first:.0f} ms (of which the work, run again warm: {warm:.0f} ms)"
+    )
+
+
 def loaded(args: list[str]) -> list[str]:
     probe = (
         "import sys\nfrom ggstab.cli import run\n"
@@ -156,6 +198,9 @@ def main() -> None:
             1.5,
             runs,
         )
+        print("where the time goes, in one process (median of 5; imports in this order):")
+        left("check", "import numpy", ["check", "configs/psiaki.toml"], 5)
+        left("map", figure_floor, ["map", "--out", png, "-q"], 5)
         bare = statistics.median(wall([py, "-c", "pass"]) for _ in range(runs))
         print(f"(bare interpreter: python -c pass {bare * 1e3:.1f} ms)")
         none = "(none of numpy, pydantic, rich, matplotlib, scipy)"

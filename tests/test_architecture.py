@@ -80,6 +80,23 @@ def test_a_command_loads_neither_the_other_commands_nor_typers_pydantic_coercion
     assert loaded_after(typed, modules) == {"ggstab.cli.check", "typer._adapters"}
 
 
+def test_a_plain_check_loads_no_ci_writers() -> None:
+    """The JUnit XML writer is for --junit, the GitHub glue for -f github or Actions."""
+    modules = ("ggstab.output.ci.junit", "ggstab.output.ci.github", "xml.etree.ElementTree")
+    code = RUN + "import os\nos.environ.pop('GITHUB_STEP_SUMMARY', None)\n"
+    assert loaded_after(code + "run(['check', 'configs/psiaki.toml'])", modules) == set()
+    junit = "os.path.join(tempfile.mkdtemp(), 'j.xml')"
+    with_junit = f"import tempfile\nrun(['check', 'configs/psiaki.toml', '--junit', {junit}])"
+    assert "ggstab.output.ci.junit" in loaded_after(code + with_junit, modules)
+
+
+def test_a_sweep_without_truncnormal_loads_no_scipy() -> None:
+    out = "os.path.join(tempfile.mkdtemp(), 'rows.csv')"
+    for spec in ("configs/sweeps/boom-length.toml", "configs/sweeps/mc-inertia-5pct.toml"):
+        code = RUN + f"import tempfile, os\nrun(['sweep', {spec!r}, '--out', {out}, '-q'])"
+        assert "scipy" not in loaded_after(code), spec
+
+
 def test_default_map_does_not_load_configs_sweeps_or_scipy() -> None:
     out = "os.path.join(tempfile.mkdtemp(), 'm.png')"
     code = RUN + f"import tempfile, os\nrun(['map', '-q', '-o', {out}])"

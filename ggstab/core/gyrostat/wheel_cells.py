@@ -41,7 +41,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
 from typing import NamedTuple
 
 import numpy as np
@@ -372,6 +371,10 @@ def classify_cells(k_r: FloatArray, k_y: FloatArray, sb: Stages) -> NDArray[np.i
     if out.size < _THREADED or (os.cpu_count() or 1) < 2:
         residues = [classify_block(block, sb) for block in blocks]
     else:
+        # Imported for a large map only: concurrent.futures loads logging, which a
+        # one-file check has no use for.
+        from concurrent.futures import ThreadPoolExecutor
+
         with ThreadPoolExecutor(min(os.cpu_count() or 1, 8)) as pool:
             residues = list(pool.map(lambda block: classify_block(block, sb), blocks))
     resolve(residues, sb)
