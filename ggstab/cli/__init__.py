@@ -93,16 +93,14 @@ def make_app(commands: Sequence[str] = tuple(COMMANDS)) -> typer.Typer:
 
 
 def _command_named(args: Sequence[str]) -> list[str]:
-    """Return the command ``args`` name (global options come first), or all of them.
+    """Return the command ``args`` start with, or all of them.
 
-    No command for ``--version``, which prints and exits before one is looked up.
+    All after a global option (``--help`` lists every command), none after
+    ``--version``, which prints and exits before a command is looked up.
     """
-    for arg in args:
-        if arg == "--version":
-            return []
-        if arg == "--" or not arg.startswith("-"):
-            return [arg] if arg in COMMANDS else list(COMMANDS)
-    return list(COMMANDS)
+    if not args or args[0] == "--version":
+        return [] if args else list(COMMANDS)
+    return [args[0]] if args[0] in COMMANDS else list(COMMANDS)
 
 
 def __getattr__(name: str) -> Any:

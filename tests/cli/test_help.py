@@ -84,3 +84,32 @@ def test_help_claims_no_limits_that_are_gone(rendered: dict[str, str]) -> None:
         assert "in circular orbits." not in lowered, command
     top = _flat(rendered[""])
     assert "circular and eccentric orbits, wheels, dampers" in top
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--help"],
+        ["--help", "map"],
+        ["-h", "check"],
+        ["check", "--help"],
+        ["simulate", "--orbits", "x", "configs/psiaki.toml"],
+        ["chek", "configs/psiaki.toml"],
+        ["--bogus", "check"],
+        ["--version", "check"],
+        [],
+    ],
+)
+def test_the_app_run_builds_says_what_the_whole_app_says(
+    args: list[str], capsys: pytest.CaptureFixture[str]
+) -> None:
+    """run() registers only the command named: help, usage errors and exit codes are alike."""
+    from ggstab import cli
+
+    built = cli.make_app
+    whole = cli.run(args), capsys.readouterr()
+    try:
+        cli.make_app = lambda commands=(): built()  # type: ignore[assignment,misc]
+        assert (cli.run(args), capsys.readouterr()) == whole
+    finally:
+        cli.make_app = built  # type: ignore[misc]
