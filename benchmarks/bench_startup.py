@@ -18,7 +18,8 @@ ggstab's sources again, while numpy and matplotlib read the caches of their inst
 
 Then where the time of ``check`` and ``map`` goes, in one process: the reference's
 imports, ggstab's CLI, the command's first run, and the same run again warm (the work
-itself, which start-up cannot cut): what is left past a target, and why.
+itself, which start-up cannot cut), and so the least ratio that cutting start-up alone
+could reach: what is left past a target, and why.
 
 Run: ``python benchmarks/bench_startup.py [runs]``.
 """
@@ -133,6 +134,9 @@ def left(label: str, floor: str, args: list[str], runs: int) -> None:
         f"  {label}: reference's imports {ref:.0f} ms, + CLI {cli:.0f} ms, "
         f"+ first run {first:.0f} ms (of which the work, run again warm: {warm:.0f} ms)"
     )
+    # With no start-up cost at all the command would still take the reference's
+    # imports and its work: the least ratio any start-up work can reach.
+    print(f"    least ratio with no start-up cost at all: {(ref + warm) / ref:.2f}")
 
 
 def loaded(args: list[str]) -> list[str]:
