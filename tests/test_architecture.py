@@ -26,7 +26,9 @@ def test_import_contracts_are_kept() -> None:
 
 
 # ggstab.config.load is the validation of configs; its small readers (config.read) are not heavy.
-HEAVY = ("numpy", "pydantic", "matplotlib", "scipy", "ggstab.config.load", "ggstab.sweep")
+HEAVY = (
+    "numpy", "pydantic", "matplotlib", "scipy", "numba", "ggstab.config.load", "ggstab.sweep",
+)  # fmt: skip
 
 
 def loaded_after(code: str, modules: tuple[str, ...] = HEAVY) -> set[str]:
@@ -95,6 +97,16 @@ def test_a_sweep_without_truncnormal_loads_no_scipy() -> None:
     for spec in ("configs/sweeps/boom-length.toml", "configs/sweeps/mc-inertia-5pct.toml"):
         code = RUN + f"import tempfile, os\nrun(['sweep', {spec!r}, '--out', {out}, '-q'])"
         assert "scipy" not in loaded_after(code), spec
+
+
+def test_only_simulations_load_numba() -> None:
+    """The compiled integrator is the simulation's: a linear sweep starts without numba."""
+    out = "os.path.join(tempfile.mkdtemp(), 'rows.csv')"
+    spec = "configs/sweeps/boom-length.toml"
+    linear = f"import tempfile, os\nrun(['sweep', {spec!r}, '--out', {out}, '-q'])"
+    assert "numba" not in loaded_after(RUN + linear)
+    simulated = "run(['simulate', 'configs/psiaki.toml', '--orbits', '1', '-f', 'json'])"
+    assert "numba" in loaded_after(RUN + simulated)
 
 
 def test_default_map_does_not_load_configs_sweeps_or_scipy() -> None:
