@@ -94,7 +94,7 @@ def simulate_command(
             "--out",
             "-o",
             metavar="PATH",
-            help="Trajectory rows: .csv, .parquet (needs pyarrow), or - for CSV on stdout.",
+            help="Trajectory rows: .csv, .parquet, or - for CSV on stdout.",
         ),
     ] = None,
     plot: Annotated[

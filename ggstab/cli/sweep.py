@@ -47,7 +47,7 @@ def sweep_command(
             "--out",
             "-o",
             metavar="PATH",
-            help="Per-case rows: .csv, .parquet (needs pyarrow), or - for CSV "
+            help="Per-case rows: .csv, .parquet, or - for CSV "
             "on stdout. A JSON summary is written beside a file.",
         ),
     ] = None,

@@ -481,12 +481,13 @@ def is_stream(path: str | Path) -> bool:
 
 
 def require_pyarrow() -> tuple[Any, Any]:
-    """Import pyarrow, or explain how to install it."""
+    """Import pyarrow (a dependency, but an install may lack it), or say how to install it."""
     try:
         import pyarrow as pa
         import pyarrow.parquet as pq
     except ImportError:
-        raise UsageError("Parquet output needs pyarrow: pip install 'ggstab[parquet]'") from None
+        message = "Parquet needs pyarrow, a dependency of ggstab: pip install pyarrow"
+        raise UsageError(message) from None
     return pa, pq
 
 
