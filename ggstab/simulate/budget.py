@@ -37,8 +37,8 @@ BUDGET_FACTOR = 4.0
 #: Every case may take at least this many steps (the start, a very short run).
 MIN_BUDGET = 1000
 #: Runs estimated to need more steps than this per case are refused before they start
-#: (about a millisecond a step: a quarter of an hour).
-MAX_ESTIMATED_STEPS = 1_000_000
+#: (the compiled integrator takes about 2 µs a step on one core: under a minute a case).
+MAX_ESTIMATED_STEPS = 20_000_000
 
 
 def step_estimate(

@@ -76,11 +76,14 @@ def test_a_run_beyond_the_limit_is_refused_before_it_starts(
     capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     path = write(tmp_path, "psiaki.toml", PSIAKI)
-    orbits = 50_000  # about 2.7e6 steps estimated
-    assert float(step_estimate(orbits, 1e-10)) > MAX_ESTIMATED_STEPS
-    r = cli(capsys, "simulate", path, "--orbits", str(orbits), "--samples-per-orbit", "2")
+    orbits = 100_000  # at rtol 1e-14: about 1.7e7 steps, and with a fast start far more
+    assert float(step_estimate(orbits, 1e-14)) < MAX_ESTIMATED_STEPS
+    r = cli(
+        capsys, "simulate", path, "--orbits", str(orbits), "--rtol", "1e-14",
+        "--rates-deg-s", "0.5", "0.5", "0.5", "--samples-per-orbit", "2",
+    )  # fmt: skip
     assert r.code == ExitStatus.USAGE
-    assert "2.67e+06 integrator steps" in r.err and f"{MAX_ESTIMATED_STEPS:,}" in r.err
+    assert "integrator steps" in r.err and f"{MAX_ESTIMATED_STEPS:,}" in r.err
     assert "psiaki.toml" in r.err and "Traceback" not in r.err
 
 

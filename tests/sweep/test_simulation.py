@@ -23,6 +23,7 @@ from ggstab.errors import ConfigError, UsageError
 from ggstab.exitcodes import ExitStatus
 from ggstab.output.io.rows import CsvRows
 from ggstab.output.sweep.sweep_json import summary_record
+from ggstab.simulate import budget
 from ggstab.simulate.run import MAX_SAMPLE_POINTS
 from ggstab.sweep.evaluate import parameter_si
 from ggstab.sweep.load import load_spec
@@ -181,12 +182,6 @@ rates_deg_s = [0.0, 0.5, 0.0]
             f"{MAX_SAMPLE_POINTS}: use fewer orbits or a longer sample interval",
         ),
         (
-            "[simulation]\norbits = 1e5\nsamples_per_orbit = 1\n",
-            "simulation.orbits: each case needs about 5.33e+06 integrator steps (100000 "
-            "orbits at about 53.3 steps per orbit, rtol 1e-10); the limit is 1,000,000 "
-            "steps per case: use fewer orbits or a looser rtol",
-        ),
-        (
             "[simulation]\nsamples_per_orbit = 10000000000\n",
             f"simulation.samples_per_orbit: expected a number <= {MAX_SAMPLE_POINTS}, got "
             "10000000000",
@@ -196,6 +191,23 @@ rates_deg_s = [0.0, 0.5, 0.0]
 def test_bad_simulation_settings(tmp_path: Path, extra: str, message: str) -> None:
     path = spec_file(tmp_path, grid("spacecraft.inertia_kg_m2[0]", "[95.0]", extra))
     assert issues_of(path) == [message]
+
+
+def test_a_run_beyond_the_step_limit_is_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # The limit (20,000,000 steps) is beyond the longest run the keys allow without an
+    # orbit (10^5 orbits at rtol 1e-14: 1.7e7 steps); a lower one shows the refusal.
+    monkeypatch.setattr(budget, "MAX_ESTIMATED_STEPS", 1_000_000)
+    path = spec_file(tmp_path, grid("spacecraft.inertia_kg_m2[0]", "[95.0]", SIM_LONG))
+    assert issues_of(path) == [
+        "simulation.orbits: each case needs about 5.33e+06 integrator steps (100000 "
+        "orbits at about 53.3 steps per orbit, rtol 1e-10); the limit is 1,000,000 "
+        "steps per case: use fewer orbits or a looser rtol"
+    ]
+
+
+SIM_LONG = "[simulation]\norbits = 1e5\nsamples_per_orbit = 1\n"
 
 
 def test_simulation_paths_need_the_table_and_sample_s_a_fixed_orbit(tmp_path: Path) -> None:
