@@ -7,8 +7,19 @@ with its reference so that machine load affects both alike:
   minimal Typer app doing the same (target: at most 1.5x), and neither may import
   numpy or pydantic;
 * a one-file ``ggstab check`` against ``python -c "import numpy"`` (target: at most 3x);
-* the default ``ggstab map`` PNG against ``python -c "import matplotlib"`` (target: at
-  most 2x).
+* the default ``ggstab map`` PNG against importing matplotlib's Figure API and Agg
+  backend, the least a figure needs (target: at most 1.5x).
+
+Every process runs with bytecode caches, as an installed package has them (pip compiles
+on install): written for every module by a first, untimed run into a temporary folder
+(``PYTHONPYCACHEPREFIX``), not beside the sources, with ``PYTHONDONTWRITEBYTECODE``
+dropped from the environment the commands inherit. Without caches each run compiled
+ggstab's sources again, while numpy and matplotlib read the caches of their install.
+
+Then where the time of ``check`` and ``map`` goes, in one process: the reference's
+imports, ggstab's CLI, the command's first run, and the same run again warm (the work
+itself, which start-up cannot cut), and so the least ratio that cutting start-up alone
+could reach: what is left past a target, and why.
 
 Run: ``python benchmarks/bench_startup.py [runs]``.
 """
@@ -50,10 +61,19 @@ app()
 """
 
 
+#: The commands' environment: bytecode cached (see the module docstring), in ENV_CACHE.
+ENV: dict[str, str] = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def wall(cmd: list[str]) -> float:
     start = time.perf_counter()
     subprocess.run(
-        cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=False
+        cmd,
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        check=False,
+        env=ENV,
     )
     return time.perf_counter() - start
 
@@ -62,6 +82,7 @@ def compare(
     label: str, cmd: list[str], ref_label: str, ref: list[str], target: float, runs: int
 ) -> None:
     ours, theirs = [], []
+    wall(ref), wall(cmd)  # untimed: writes the bytecode caches
     for _ in range(runs):
         theirs.append(wall(ref))
         ours.append(wall(cmd))
@@ -73,6 +94,51 @@ def compare(
     )
 
 
+PHASES = """
+import contextlib, io, sys, time
+t0 = time.perf_counter()
+exec(sys.argv[1])
+t1 = time.perf_counter()
+from ggstab.cli import run
+t2 = time.perf_counter()
+with contextlib.redirect_stdout(io.StringIO()):
+    run(sys.argv[2:])
+    t3 = time.perf_counter()
+    run(sys.argv[2:])
+t4 = time.perf_counter()
+print(t1 - t0, t2 - t1, t3 - t2, t4 - t3)
+"""
+
+
+def left(label: str, floor: str, args: list[str], runs: int) -> None:
+    """Print where a command's time goes past its reference, in one process.
+
+    The reference's imports, then ggstab's CLI (Typer, the command), then the command's
+    first run (the rest of its imports, first-use set-up such as fonts and matplotlib's
+    math parser, and the work), and the same run again, warm: the work itself, which
+    start-up cannot cut.
+    """
+    phases = []
+    for _ in range(runs):
+        done = subprocess.run(
+            [sys.executable, "-c", PHASES, floor, *args],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            check=False,
+            env=ENV,
+        )
+        phases.append([float(x) * 1e3 for x in done.stdout.split()])
+    ref, cli, first, warm = (statistics.median(p[i] for p in phases) for i in range(4))
+    print(
+        f"  {label}: reference's imports {ref:.0f} ms, + CLI {cli:.0f} ms, "
+        f"+ first run {first:.0f} ms (of which the work, run again warm: {warm:.0f} ms)"
+    )
+    # With no start-up cost at all the command would still take the reference's
+    # imports and its work: the least ratio any start-up work can reach.
+    print(f"    least ratio with no start-up cost at all: {(ref + warm) / ref:.2f}")
+
+
 def loaded(args: list[str]) -> list[str]:
     probe = (
         "import sys\nfrom ggstab.cli import run\n"
@@ -81,7 +147,12 @@ def loaded(args: list[str]) -> list[str]:
         "if m in sys.modules))"
     )
     out = subprocess.run(
-        [sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=False
+        [sys.executable, "-c", probe],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+        env=ENV,
     )
     last = [line for line in out.stdout.splitlines() if line.startswith("LOADED")]
     return [" ".join(last[-1].split()[1:])] if last else ["(probe failed)"]
@@ -91,6 +162,7 @@ def main() -> None:
     runs = int(sys.argv[1]) if len(sys.argv) > 1 else 11
     py = sys.executable
     with tempfile.TemporaryDirectory() as tmp:
+        ENV["PYTHONPYCACHEPREFIX"] = os.path.join(tmp, "pycache")
         app = os.path.join(tmp, "app.py")
         Path(app).write_text(TYPER_APP, encoding="utf-8")
         png = os.path.join(tmp, "regions.png")
@@ -123,26 +195,21 @@ def main() -> None:
             "from matplotlib.figure import Figure; import matplotlib.backends.backend_agg"
         )
         compare(
-            "(floor: import the Figure API)",
-            [py, "-c", figure_floor],
-            'python -c "import matplotlib"',
-            [py, "-c", "import matplotlib"],
-            2.0,
-            runs,
-        )
-        compare(
             "ggstab map --out regions.png",
             [*GGSTAB, "map", "--out", png, "-q"],
-            'python -c "import matplotlib"',
-            [py, "-c", "import matplotlib"],
-            2.0,
+            "import Figure API + Agg",
+            [py, "-c", figure_floor],
+            1.5,
             runs,
         )
+        print("where the time goes, in one process (median of 5; imports in this order):")
+        left("check", "import numpy", ["check", "configs/psiaki.toml"], 5)
+        left("map", figure_floor, ["map", "--out", png, "-q"], 5)
         bare = statistics.median(wall([py, "-c", "pass"]) for _ in range(runs))
         print(f"(bare interpreter: python -c pass {bare * 1e3:.1f} ms)")
-    none = "(none of numpy, pydantic, rich, matplotlib, scipy)"
-    for args in (["--version"], ["--help"], ["check", "configs/psiaki.toml"]):
-        print(f"modules loaded by ggstab {' '.join(args)}: {loaded(args)[0] or none}")
+        none = "(none of numpy, pydantic, rich, matplotlib, scipy)"
+        for args in (["--version"], ["--help"], ["check", "configs/psiaki.toml"]):
+            print(f"modules loaded by ggstab {' '.join(args)}: {loaded(args)[0] or none}")
 
 
 if __name__ == "__main__":
