@@ -43,6 +43,11 @@ NOISE_SINGULAR = 4.0
 MAX_PENCIL = 100
 #: Growth: at most this many Hankel rows (shifts) per channel.
 PENCIL_ROWS = 400
+#: Growth: the refinement gives up (the pencil's exponents stand) after this many
+#: residual evaluations per parameter (plus one). A refinement that converges on the
+#: shipped examples needs at most 12; one that does not is crawling along a flat
+#: valley of weak, noise-fitting terms and would not converge in 50 either.
+NFEV_PER_PARAMETER = 20
 
 
 def growth_rate(t: FloatArray, signals: FloatArray) -> float:
@@ -91,7 +96,9 @@ def growth_rate(t: FloatArray, signals: FloatArray) -> float:
        space), which bounds the cost. Exact for noiseless sums of exponentials.
     2. **Least squares**: the exponents are refined by variable projection (for
        given exponents the per-channel coefficients are linear), started from the
-       pencil's; the refinement is kept only if it lowers the residual.
+       pencil's; the refinement is kept only if it converges (within
+       :data:`NFEV_PER_PARAMETER` evaluations per parameter) and lowers the
+       residual.
     3. **Which terms count**: a term's envelope at the end of the window must be at
        least :data:`GROWTH_SHARE` of the largest term's there, and a term whose
        exponent is the sum of two or three stronger terms' exponents (within
@@ -221,13 +228,24 @@ def _refine_growth(
         out[pairs] += 1j * p[lam.size :]
         return out
 
+    # Levenberg–Marquardt asks for the Jacobian where it last evaluated the residual:
+    # the basis and its projection are kept for it (the same numbers, computed once).
+    last: dict[bytes, tuple[FloatArray, Projection]] = {}
+
+    def projected(p: FloatArray) -> tuple[FloatArray, Projection]:
+        key = p.tobytes()
+        if key not in last:
+            last.clear()
+            basis = _exp_basis(tc, unpack(p), pairs)
+            last[key] = (basis, project(basis, x))
+        return last[key]
+
     def fun(p: FloatArray) -> FloatArray:
-        return project(_exp_basis(tc, unpack(p), pairs), x).residual.ravel()
+        return projected(p)[1].residual.ravel()
 
     def jac(p: FloatArray) -> FloatArray:
         lm = unpack(p)
-        basis = _exp_basis(tc, lm, pairs)
-        fit = project(basis, x)
+        basis, fit = projected(p)
 
         def dcols(j: int) -> tuple[FloatArray, list[int]]:
             i = j if j < lam.size else int(pair_terms[j - lam.size])
@@ -251,7 +269,7 @@ def _refine_growth(
         xtol=LSQ_TOL,
         ftol=LSQ_TOL,
         gtol=LSQ_TOL,
-        max_nfev=50 * (x0.size + 1),
+        max_nfev=NFEV_PER_PARAMETER * (x0.size + 1),
     )
     if sol.status > 0 and np.all(np.isfinite(sol.x)):
         new = unpack(np.concatenate((sol.x[: lam.size], np.abs(sol.x[lam.size :]))))

@@ -19,16 +19,15 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import least_squares
+from scipy.linalg import qr
 
 from ggstab.numerics.arrays import BoolArray, FloatArray
 from ggstab.numerics.projection import (
     DEGENERATE_AMPLITUDE,
-    LSQ_TOL,
     Projection,
     project,
+    refine,
     samples,
-    vp_jacobian,
 )
 
 IntArray = NDArray[np.intp]
@@ -58,6 +57,11 @@ HANN_HALF_WIDTH = 2.0
 GUESS_WINDOW = 0.15
 #: A component seeded at a guess must end at least this many bins from the others.
 SEED_APART = 0.05
+#: The joint refinement has converged when its next step moves no frequency by more
+#: than this many bins (about 1e-12 of a libration's frequency over 20 orbits).
+STEP_TOL = 1e-10
+#: The joint refinement gives up (not converged) after this many evaluations.
+MAX_EVALUATIONS = 200
 
 
 @dataclass(frozen=True)
@@ -98,37 +102,37 @@ def _tone_basis(tc: FloatArray, freqs: FloatArray) -> FloatArray:
     return b
 
 
+def _tone_derivative(tc: FloatArray, b: FloatArray, coef: FloatArray) -> FloatArray:
+    """d/dw_j of a_j cos(w_j t) + b_j sin(w_j t): t (b_j cos - a_j sin), (K, m, n)."""
+    c = b[:, np.newaxis, 1::2]
+    s = b[:, np.newaxis, 2::2]
+    d: FloatArray = tc[:, np.newaxis, np.newaxis] * (c * coef[2::2].T - s * coef[1::2].T)
+    return d
+
+
 def _refine_tones(
     tc: FloatArray, x: FloatArray, freqs: FloatArray, bin_width: float
-) -> tuple[FloatArray, bool]:
-    """Jointly refine the frequencies by variable projection; return them and success."""
+) -> tuple[FloatArray, bool, bool]:
+    """Jointly refine the frequencies by variable projection.
 
-    def fun(w: FloatArray) -> FloatArray:
-        return project(_tone_basis(tc, w), x).residual.ravel()
-
-    def jac(w: FloatArray) -> FloatArray:
-        fit = project(_tone_basis(tc, w), x)
-
-        def dcols(j: int) -> tuple[FloatArray, list[int]]:
-            ph = w[j] * tc
-            d = np.column_stack((-tc * np.sin(ph), tc * np.cos(ph)))
-            return d, [1 + 2 * j, 2 + 2 * j]
-
-        return vp_jacobian(fit, dcols, w.size)
-
-    sol = least_squares(
-        fun,
+    Returns the frequencies, whether the refinement converged and whether it stopped
+    on a cancelling pair (an amplitude above :data:`DEGENERATE_AMPLITUDE` times the
+    signal: two frequencies closing on each other to model a decay or a drift of
+    amplitude, a valley with no minimum at any finite separation).
+    """
+    peak = DEGENERATE_AMPLITUDE * float(np.max(np.abs(x)))
+    end = refine(
+        lambda w: _tone_basis(tc, w),
+        lambda w, b, coef: _tone_derivative(tc, b, coef),
+        x,
         freqs,
-        jac=jac,
-        method="lm",
-        x_scale=np.full(freqs.size, bin_width),
-        xtol=LSQ_TOL,
-        ftol=LSQ_TOL,
-        gtol=LSQ_TOL,
-        max_nfev=200 * (freqs.size + 1),
+        np.full(freqs.size, bin_width),
+        xtol=STEP_TOL,
+        max_evaluations=MAX_EVALUATIONS,
+        degenerate=lambda coef: bool(np.max(_amplitudes(coef)) > peak),
     )
-    ok = bool(sol.status > 0 and np.all(np.isfinite(sol.x)))
-    return (np.abs(sol.x) if ok else freqs), ok
+    ok = end.converged and bool(np.all(np.isfinite(end.parameters)))
+    return (np.abs(end.parameters) if ok else freqs), ok, end.degenerate
 
 
 # ------------------------------------------------------------------- spectrum
@@ -175,6 +179,7 @@ class _Spectrum:
         """
         p = self.power(r)
         floor = self.noise_floor(p)
+        u = _orthonormal(basis)
         lo = int(HANN_HALF_WIDTH * self.bin_width / self.domega) + 1
         hi = p.size - 1
         inner = p[lo:hi]
@@ -189,14 +194,14 @@ class _Spectrum:
         w_hi = (HANN_HALF_WIDTH + 1.0) * self.bin_width
         if w_hi < self.nyquist:
             grid = np.linspace(w_lo, w_hi, 64)
-            gain = _scan(self.tc, basis, r, grid)
+            gain = _scan(self.tc, u, r, grid)
             j = int(np.argmax(gain))
             low_power = self._gain_to_power(float(gain[j]))
             if best is None or low_power > best[1]:
                 best = (float(grid[j]), low_power)
         if best is None or not best[1] > 0.0:
             return None
-        omega = self._polish(basis, r, best[0])
+        omega = self._polish(u, r, best[0])
         return _Peak(omega, best[1], best[1] > NOISE_PEAK_RATIO * floor)
 
     def _gain_to_power(self, gain: float) -> float:
@@ -212,12 +217,12 @@ class _Spectrum:
         delta = 0.5 * (a - c) / den if np.isfinite(den) and den < 0.0 else 0.0
         return (i + float(np.clip(delta, -0.5, 0.5))) * self.domega
 
-    def _polish(self, basis: FloatArray, r: FloatArray, omega: float) -> float:
+    def _polish(self, u: FloatArray, r: FloatArray, omega: float) -> float:
         grid = omega + self.bin_width * np.linspace(-1.0, 1.0, 41)
         grid = grid[(grid > 0.5 * MIN_CYCLES * self.bin_width) & (grid < self.nyquist)]
         if grid.size < 3:
             return omega
-        gain = _scan(self.tc, basis, r, grid)
+        gain = _scan(self.tc, u, r, grid)
         j = int(np.argmax(gain))
         if 0 < j < grid.size - 1:
             a, b, c = gain[j - 1 : j + 2]
@@ -227,23 +232,29 @@ class _Spectrum:
         return float(grid[j])
 
 
-def _scan(tc: FloatArray, basis: FloatArray, r: FloatArray, grid: FloatArray) -> FloatArray:
+def _scan(tc: FloatArray, u: FloatArray, r: FloatArray, grid: FloatArray) -> FloatArray:
     """Exact cut in the residual sum of squares from adding a sinusoid at each frequency.
 
-    ``r`` is the residual of the least-squares fit on ``basis``; each candidate pair
-    ``cos, sin`` is projected off the basis and the residual projected on the pair.
+    ``r`` is the residual of the least-squares fit on a basis whose range ``u``
+    spans orthonormally, and ``grid`` is uniform; each candidate pair ``cos, sin`` is
+    projected off the basis and the residual projected on the pair.
     """
-    u = np.linalg.svd(basis, full_matrices=False)[0]
-    phase = np.outer(tc, grid)
-    c = np.cos(phase)
-    s = np.sin(phase)
-    c -= u @ (u.T @ c)
-    s -= u @ (u.T @ s)
+    g = grid.size
+    # exp(i w_g t) for the uniform grid by repeated multiplication (phase errors of
+    # a few g ulps), cheaper than 2 G trigonometric columns.
+    steps = np.empty((g, tc.size), dtype=np.complex128)
+    steps[0] = np.exp(1j * grid[0] * tc)
+    if g > 1:
+        steps[1:] = np.exp(1j * (grid[1] - grid[0]) * tc)
+    e = np.cumprod(steps, axis=0)
+    cs = np.concatenate((e.real, e.imag)).T  # (K, 2G): the cosines, then the sines
+    cs -= u @ (u.T @ cs)
+    c, s = cs[:, :g], cs[:, g:]
     gcc = np.einsum("kg,kg->g", c, c)
     gss = np.einsum("kg,kg->g", s, s)
     gcs = np.einsum("kg,kg->g", c, s)
-    uc = c.T @ r  # (G, m)
-    us = s.T @ r
+    ucs = cs.T @ r  # (2G, m)
+    uc, us = ucs[:g], ucs[g:]
     det = gcc * gss - gcs**2
     num = (
         gss[:, np.newaxis] * uc**2
@@ -251,9 +262,15 @@ def _scan(tc: FloatArray, basis: FloatArray, r: FloatArray, grid: FloatArray) ->
         + gcc[:, np.newaxis] * us**2
     )
     good = det > 1e-12 * gcc * gss
-    gain = np.zeros(grid.size)
+    gain = np.zeros(g)
     gain[good] = np.sum(num[good], axis=1) / det[good]
     return gain
+
+
+def _orthonormal(basis: FloatArray) -> FloatArray:
+    """Return an orthonormal basis of the basis's range (Householder QR)."""
+    q: FloatArray = np.asarray(qr(basis, mode="economic", check_finite=False)[0], np.float64)
+    return q
 
 
 # ---------------------------------------------------------------------- tones
@@ -329,8 +346,15 @@ def tones(t: FloatArray, signals: FloatArray, n: int, *, guess: FloatArray | Non
     2. **Variable projection** (Golub and Pereyra, *SIAM J. Numer. Anal.* 10, 413,
        1973). For given frequencies the per-channel offset and cosine and sine
        amplitudes are a linear least-squares problem; its residual, a function of
-       the shared frequencies alone, is minimised by Levenberg–Marquardt
-       (:func:`scipy.optimize.least_squares`) with the exact Golub–Pereyra Jacobian.
+       the shared frequencies alone, is minimised by Levenberg–Marquardt with
+       Kaufman's Jacobian (:func:`ggstab.numerics.projection.refine`) until no
+       frequency would move by more than :data:`STEP_TOL` bins, within
+       :data:`MAX_EVALUATIONS` evaluations. A signal that is not a sum of steady
+       tones (a decaying, growing or beating libration) is fitted by a cancelling
+       pair: two frequencies closing on each other with amplitudes above
+       :data:`DEGENERATE_AMPLITUDE` times the signal, along a valley with no
+       minimum. The refinement stops there, and so does the extraction (once
+       ``n`` components are taken): the pair is reported as NaN.
        Noiseless, this converges to the true frequencies to rounding error;
        with white noise it is the maximum-likelihood estimate, whose error reaches
        the Cramér–Rao bound (Rife and Boorstyn, *IEEE Trans. Inf. Theory* 20, 591,
@@ -428,12 +452,18 @@ def _extract(spectrum: _Spectrum, x: FloatArray, n: int) -> tuple[FloatArray, bo
         if freqs.size >= n and (not peak.significant or peak.power < (NEGLIGIBLE**2) * largest):
             break
         largest = max(largest, peak.power)
-        refined, ok = _refine_tones(tc, x, np.append(freqs, peak.omega), spectrum.bin_width)
+        refined, ok, degenerate = _refine_tones(
+            tc, x, np.append(freqs, peak.omega), spectrum.bin_width
+        )
         if not ok:
             if freqs.size >= n:
                 break
             return freqs, False
         freqs = refined
+        if degenerate and freqs.size >= n:
+            # A cancelling pair: the signal is not a sum of steady tones (it decays,
+            # grows or beats), and more components would only widen the pair's valley.
+            break
     return freqs, freqs.size >= n
 
 
@@ -478,7 +508,7 @@ def _choose_by_guess(
 
 def _seed(spectrum: _Spectrum, x: FloatArray, freqs: FloatArray, g: float) -> FloatArray | None:
     """Refit with a component started at ``g``; None unless it ends resolved and apart."""
-    trial, ok = _refine_tones(spectrum.tc, x, np.append(freqs, g), spectrum.bin_width)
+    trial, ok, _ = _refine_tones(spectrum.tc, x, np.append(freqs, g), spectrum.bin_width)
     if not ok:
         return None
     fit = project(_tone_basis(spectrum.tc, trial), x)
