@@ -1,0 +1,137 @@
+"""Variable projection's Levenberg–Marquardt (:func:`ggstab.numerics.projection.refine`).
+
+Checked against signals with known frequencies, against a finite-difference gradient
+of the sum of squares (Kaufman's Jacobian keeps the gradient exact), and for its
+budget: a realistic many-component record converges in a bounded number of
+evaluations, and a decaying libration, which no sum of steady tones fits, is given
+up quickly (the old refinement crawled for over a thousand evaluations there).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import ggstab.numerics.tones as tones_module
+from ggstab.numerics.projection import Refinement, project, refine
+from ggstab.numerics.tones import _tone_basis, _tone_derivative, tones
+
+T20 = np.linspace(0.0, 40.0 * np.pi, 2001)  # 20 orbits, 100 samples per orbit
+TC = T20 - 0.5 * T20[-1]  # time on the record's middle, as tones() fits
+BIN = 2.0 * np.pi / (T20[-1] - T20[0])
+# Two roll–yaw modes with the harmonics and combination tones a nonlinear libration
+# shows, each channel its own amplitudes and phases: ten components.
+MODES = np.array([0.8636, 1.9506])
+FREQS = np.concatenate((MODES, [3 * MODES[0], 1.9506 - 0.8636, 1.9506 + 0.8636, 2 * 1.9506]))
+FREQS = np.concatenate((FREQS, [2 * 0.8636 + 1.9506, 2 * 1.9506 - 0.8636, 3.9, 0.31]))
+
+
+def _record(freqs: np.ndarray, seed: int = 3) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    amp = np.concatenate(([1.0, 0.6], 10.0 ** rng.uniform(-4.0, -2.0, freqs.size - 2)))
+    out = np.zeros((TC.size, 2))
+    for c in range(2):
+        phase = rng.uniform(0.0, 2.0 * np.pi, freqs.size)
+        gain = rng.uniform(0.3, 1.0, freqs.size)
+        out[:, c] = 0.02 + np.sum(gain * amp * np.cos(np.outer(TC, freqs) + phase), axis=1)
+    return out
+
+
+def _refine(x: np.ndarray, start: np.ndarray, **kw: object) -> Refinement:
+    return refine(
+        lambda w: _tone_basis(TC, w),
+        lambda w, b, coef: _tone_derivative(TC, b, coef),
+        x,
+        start,
+        np.full(start.size, BIN),
+        xtol=kw.pop("xtol", 1e-10),  # type: ignore[arg-type]
+        max_evaluations=kw.pop("max_evaluations", 200),  # type: ignore[arg-type]
+    )
+
+
+def test_ten_components_converge_to_the_truth_in_few_evaluations() -> None:
+    x = _record(FREQS)
+    start = FREQS + BIN * np.linspace(-0.2, 0.2, FREQS.size)  # a spectrum's accuracy
+    end = _refine(x, start)
+    assert end.converged and not end.degenerate
+    assert np.max(np.abs(end.parameters / FREQS - 1.0)) < 1e-10
+    assert end.evaluations <= 30
+
+
+def test_the_minimum_has_a_zero_gradient_by_finite_differences() -> None:
+    # Noise makes the residual non-zero, where Kaufman's Jacobian differs from the
+    # exact one: the gradient it uses must still be exact, so the minimum is.
+    x = _record(FREQS) + 1e-3 * np.random.default_rng(5).standard_normal((TC.size, 2))
+    end = _refine(x, FREQS)
+    assert end.converged
+
+    def ss(w: np.ndarray) -> float:
+        return float(np.sum(project(_tone_basis(TC, w), x).residual ** 2))
+
+    # Along each frequency, the exact sum of squares' own minimum (from a parabola
+    # through three points 1e-4 bin apart): the modes' is where the refinement
+    # ended, and no frequency's would lower the sum by more than the tolerance.
+    h = 1e-4 * BIN
+    base = ss(end.parameters)
+    for j in range(FREQS.size):
+        e = np.zeros(FREQS.size)
+        e[j] = h
+        up, down = ss(end.parameters + e), ss(end.parameters - e)
+        curvature = up - 2.0 * base + down
+        offset = 0.5 * (down - up) / curvature  # in units of h
+        if j < MODES.size:
+            assert abs(offset * h / BIN) < 1e-8, (j, offset * h / BIN)
+        assert 0.5 * curvature * offset**2 <= 1e-12 * base, j
+
+
+def test_an_exhausted_budget_is_not_converged() -> None:
+    x = _record(FREQS)
+    start = FREQS + 0.3 * BIN
+    end = _refine(x, start, max_evaluations=2)
+    assert not end.converged
+    assert end.evaluations == 2
+
+
+def test_a_rank_deficient_start_is_not_converged() -> None:
+    # Two equal frequencies: the basis has repeated columns, nothing to fit.
+    x = _record(FREQS)
+    end = _refine(x, np.array([0.8636, 0.8636]))
+    assert not end.converged
+    assert end.evaluations == 1
+
+
+def test_a_decaying_libration_is_given_up_quickly(monkeypatch: pytest.MonkeyPatch) -> None:
+    # A ring damper's libration: 0.7 Omega, decaying to a third over the record. A
+    # sum of steady tones fits it with a cancelling pair closing on 0.7 (a valley
+    # with no minimum); the measurement is NaN, and reached in few evaluations.
+    x = np.exp(-T20 / 110.0) * np.cos(0.7 * T20 + 0.4) + 0.01 * np.cos(2.1 * T20)
+    counts: list[int] = []
+
+    def counting(*args: object, **kw: object) -> Refinement:
+        end = refine(*args, **kw)  # type: ignore[arg-type]
+        counts.append(end.evaluations)
+        return end
+
+    monkeypatch.setattr(tones_module, "refine", counting)
+    got = tones(T20, x, 1)
+    assert np.isnan(got.frequencies[0])
+    assert sum(counts) <= 100, counts
+
+
+def test_a_steady_record_is_measured_in_bounded_evaluations(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    x = _record(FREQS).T
+    counts: list[int] = []
+
+    def counting(*args: object, **kw: object) -> Refinement:
+        end = refine(*args, **kw)  # type: ignore[arg-type]
+        counts.append(end.evaluations)
+        return end
+
+    monkeypatch.setattr(tones_module, "refine", counting)
+    got = tones(T20, x, 2, guess=MODES)
+    assert np.max(np.abs(got.frequencies / MODES - 1.0)) < 1e-9
+    # n + EXTRA_COMPONENTS refinements, each within a few Gauss–Newton steps.
+    assert max(counts) <= 30, counts
+    assert sum(counts) <= 150, counts
