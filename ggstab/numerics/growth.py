@@ -48,6 +48,12 @@ PENCIL_ROWS = 400
 #: shipped examples needs at most 12; one that does not is crawling along a flat
 #: valley of weak, noise-fitting terms and would not converge in 50 either.
 NFEV_PER_PARAMETER = 20
+#: Growth: the refinement has converged when a step lowers the sum of squares by less
+#: than this fraction (and expected to): rates are reported to five digits, and a
+#: tighter test keeps a fit that has reached its valley's floor crawling along it
+#: (the wheeled example's for 1100 more evaluations, its sum of squares falling by a
+#: few 1e-9 per step).
+GROWTH_FTOL = 1e-8
 
 
 def growth_rate(t: FloatArray, signals: FloatArray) -> float:
@@ -267,7 +273,7 @@ def _refine_growth(
         method="lm",
         x_scale=np.full(x0.size, 1.0 / span),
         xtol=LSQ_TOL,
-        ftol=LSQ_TOL,
+        ftol=GROWTH_FTOL,
         gtol=LSQ_TOL,
         max_nfev=NFEV_PER_PARAMETER * (x0.size + 1),
     )
