@@ -5,8 +5,9 @@ After the integration, ``simulate`` measures each spacecraft's libration frequen
 projection) and, for an unstable or damped one, its growth rate
 (:func:`ggstab.numerics.growth.growth_rate`: matrix pencil, then variable projection).
 This prints, for each file in ``configs/`` with the default ``simulate`` run (one
-process, as ``ggstab simulate configs/*.toml``): the fits made, their wall time, the
-whole run's, and the fits' total against the target of issue 21 (the whole
+process, as ``ggstab simulate configs/*.toml``): the fits made, their wall and CPU
+time (the CPU time is less disturbed by a shared machine's load), the whole run's,
+and the fits' total against the target of issue 21 (the whole
 ``simulate configs/*.toml`` within 5 s, so the fits well under 3 s). At commit
 d67a2f2 (scipy's MINPACK refinements) the fits took 53 s of the 57 s run: a damped or
 wheeled libration is no sum of steady tones, and the tone refinement crawled for up
@@ -40,41 +41,46 @@ TARGET_S = 2.0
 BEFORE_S = 53.0
 
 
-def _timed(f: Callable[..., Any], spent: list[float]) -> Callable[..., Any]:
+def _timed(f: Callable[..., Any], spent: list[tuple[float, float]]) -> Callable[..., Any]:
     def wrapper(*args: Any, **kwargs: Any) -> Any:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         try:
             return f(*args, **kwargs)
         finally:
-            spent.append(time.perf_counter() - t0)
+            spent.append((time.perf_counter() - t0, time.process_time() - c0))
 
     return wrapper
 
 
 def main() -> None:
-    tones_spent: list[float] = []
-    growth_spent: list[float] = []
+    tones_spent: list[tuple[float, float]] = []
+    growth_spent: list[tuple[float, float]] = []
     run.tones = _timed(run.tones, tones_spent)  # type: ignore[assignment]
     run.growth_rate = _timed(run.growth_rate, growth_spent)  # type: ignore[assignment]
     settings = SimulationSettings()
-    total_fits = total_run = 0.0
-    print(f"{'file':<28} {'tone fits':>10} {'growth fits':>12} {'fits (s)':>9} {'run (s)':>8}")
+    total_fits = total_cpu = total_run = 0.0
+    print(
+        f"{'file':<24} {'tone fits':>9} {'growth fits':>11} {'fits (s)':>9} "
+        f"{'fits CPU (s)':>12} {'run (s)':>8}"
+    )
     for path in sorted(CONFIGS.glob("*.toml")):
         tones_spent.clear()
         growth_spent.clear()
         t0 = time.perf_counter()
         run.simulate_cases([load_case(path)], settings)
         whole = time.perf_counter() - t0
-        fits = sum(tones_spent) + sum(growth_spent)
+        fits = sum(w for w, _ in tones_spent + growth_spent)
+        cpu = sum(c for _, c in tones_spent + growth_spent)
         total_fits += fits
+        total_cpu += cpu
         total_run += whole
         print(
-            f"{path.stem:<28} {len(tones_spent):>10} {len(growth_spent):>12} "
-            f"{fits:>9.2f} {whole:>8.2f}"
+            f"{path.stem:<24} {len(tones_spent):>9} {len(growth_spent):>11} "
+            f"{fits:>9.2f} {cpu:>12.2f} {whole:>8.2f}"
         )
     print(
-        f"all fits: {total_fits:.2f} s of {total_run:.1f} s simulated "
-        f"(target: within {TARGET_S:g} s; d67a2f2: {BEFORE_S:g} s)"
+        f"all fits: {total_fits:.2f} s ({total_cpu:.2f} s of CPU) of {total_run:.1f} s "
+        f"simulated (target: within {TARGET_S:g} s; d67a2f2: {BEFORE_S:g} s)"
     )
 
 

@@ -15,14 +15,13 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.optimize import least_squares
 
-from ggstab.numerics.arrays import BoolArray, ComplexArray, FloatArray
+from ggstab.numerics.arrays import BoolArray, ComplexArray, FloatArray, IntArray
 from ggstab.numerics.projection import (
     DEGENERATE_AMPLITUDE,
     LSQ_TOL,
     Projection,
     project,
     samples,
-    vp_jacobian,
 )
 
 #: Growth: a term counts only if its envelope at the end of the window is at least
@@ -48,12 +47,6 @@ PENCIL_ROWS = 400
 #: shipped examples needs at most 12; one that does not is crawling along a flat
 #: valley of weak, noise-fitting terms and would not converge in 50 either.
 NFEV_PER_PARAMETER = 20
-#: Growth: the refinement has converged when a step lowers the sum of squares by less
-#: than this fraction (and expected to): rates are reported to five digits, and a
-#: tighter test keeps a fit that has reached its valley's floor crawling along it
-#: (the wheeled example's for 1100 more evaluations, its sum of squares falling by a
-#: few 1e-9 per step).
-GROWTH_FTOL = 1e-8
 
 
 def growth_rate(t: FloatArray, signals: FloatArray) -> float:
@@ -249,21 +242,13 @@ def _refine_growth(
     def fun(p: FloatArray) -> FloatArray:
         return projected(p)[1].residual.ravel()
 
+    # Which columns make each term: summing a column block is a product with this.
+    selector = np.zeros((int(width.sum()), lam.size))
+    selector[np.arange(selector.shape[0]), np.repeat(np.arange(lam.size), width)] = 1.0
+
     def jac(p: FloatArray) -> FloatArray:
-        lm = unpack(p)
         basis, fit = projected(p)
-
-        def dcols(j: int) -> tuple[FloatArray, list[int]]:
-            i = j if j < lam.size else int(pair_terms[j - lam.size])
-            cols = list(range(first[i], first[i] + width[i]))
-            block = basis[:, cols]
-            if j < lam.size:  # d/d sigma: (t - ref) times the columns
-                ref = tc[-1] if lm[i].real > 0.0 else 0.0
-                return (tc - ref)[:, np.newaxis] * block, cols
-            # d/d omega of (e cos, e sin) is (-t e sin, t e cos)
-            return tc[:, np.newaxis] * np.column_stack((-block[:, 1], block[:, 0])), cols
-
-        return vp_jacobian(fit, dcols, p.size)
+        return _growth_jacobian(tc, basis, fit, p[: lam.size], first, pair_terms, selector)
 
     x0 = np.concatenate((lam.real, lam.imag[pairs]))
     sol = least_squares(
@@ -273,7 +258,7 @@ def _refine_growth(
         method="lm",
         x_scale=np.full(x0.size, 1.0 / span),
         xtol=LSQ_TOL,
-        ftol=GROWTH_FTOL,
+        ftol=LSQ_TOL,
         gtol=LSQ_TOL,
         max_nfev=NFEV_PER_PARAMETER * (x0.size + 1),
     )
@@ -286,6 +271,48 @@ def _refine_growth(
         if better and np.max(_envelopes(fit.coef, new, span)[0]) <= DEGENERATE_AMPLITUDE:
             return new, fit
     return lam, start
+
+
+def _growth_jacobian(
+    tc: FloatArray,
+    b: FloatArray,
+    fit: Projection,
+    sigma: FloatArray,
+    first: IntArray,
+    pair_terms: IntArray,
+    selector: FloatArray,
+) -> FloatArray:
+    """Golub–Pereyra Jacobian of the projected residual, all parameters at once.
+
+    For each parameter, ``-P_perp dB C - (B+)^T dB^T r`` (Golub and Pereyra 1973,
+    eq. 4.1; ``B+ = V S^-1 U^T`` from the projection's SVD), with the derivatives
+    of the basis written out: ``d/d sigma`` of a term's columns is ``(t - ref)`` times them
+    (``ref`` the end where they peak at 1), ``d/d omega`` of ``(e cos, e sin)`` is
+    ``t (-e sin, e cos)``. Parameters: the terms' sigmas, then the pairs' omegas.
+    """
+    k, m = fit.residual.shape
+    r = fit.residual
+    c0 = first[pair_terms]
+    ref = np.where(sigma > 0.0, tc[-1], 0.0)
+    # dB C, (K, m, n).
+    terms = (b[:, np.newaxis, :] * fit.coef.T) @ selector
+    d_sigma = (tc[:, np.newaxis] - ref)[:, np.newaxis, :] * terms
+    d_omega = tc[:, np.newaxis, np.newaxis] * (
+        b[:, np.newaxis, c0] * fit.coef[c0 + 1].T - b[:, np.newaxis, c0 + 1] * fit.coef[c0].T
+    )
+    dbc = np.concatenate((d_sigma, d_omega), axis=2).reshape(k, -1)
+    term1 = dbc - fit.u @ (fit.u.T @ dbc)
+    # V^T dB^T r for each parameter, (rank, m, n).
+    g_sigma = ((tc[:, np.newaxis] - selector @ ref) * b).T @ r  # (q, m)
+    w_sigma = np.einsum("rq,qm,qt->rmt", fit.vt, g_sigma, selector)
+    tr = tc[:, np.newaxis] * r
+    g_cos = -(b[:, c0 + 1].T @ tr)  # (P, m): the cosine columns' rows, (-t e sin)^T r
+    g_sin = b[:, c0].T @ tr  # the sine columns' rows, (t e cos)^T r
+    w_omega = fit.vt[:, np.newaxis, c0] * g_cos.T + fit.vt[:, np.newaxis, c0 + 1] * g_sin.T
+    w = np.concatenate((w_sigma, w_omega), axis=2) / fit.s[:, np.newaxis, np.newaxis]
+    term2 = fit.u @ w.reshape(w.shape[0], -1)
+    jac: FloatArray = -(term1 + term2).reshape(k * m, -1)
+    return jac
 
 
 def _largest_mode(lam: ComplexArray, end: FloatArray, span: float) -> float:

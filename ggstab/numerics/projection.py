@@ -72,28 +72,6 @@ def project(b: FloatArray, x: FloatArray) -> Projection:
     return Projection(u, s, vt, coef, x - u @ ux)
 
 
-def vp_jacobian(
-    fit: Projection, dcols: Callable[[int], tuple[FloatArray, list[int]]], n_par: int
-) -> FloatArray:
-    """Golub–Pereyra Jacobian of the projected residual ``(I - B B+) X``.
-
-    ``dcols(j)`` returns the derivative of the basis columns that depend on parameter
-    ``j`` (K, q) and their column indices. For each parameter the derivative of the
-    residual is ``-P_perp dB beta - (B+)^T dB^T r`` (Golub and Pereyra 1973, eq. 4.1).
-    """
-    k, m = fit.residual.shape
-    jac = np.empty((k * m, n_par))
-    for j in range(n_par):
-        d, cols = dcols(j)
-        db_beta = d @ fit.coef[cols]  # (K, m)
-        term1 = db_beta - fit.u @ (fit.u.T @ db_beta)
-        g = np.zeros((fit.coef.shape[0], m))
-        g[cols] = d.T @ fit.residual
-        term2 = fit.u @ ((fit.vt @ g) / fit.s[:, np.newaxis])
-        jac[:, j] = -(term1 + term2).ravel()
-    return jac
-
-
 @dataclass(frozen=True)
 class Refinement:
     """Where a variable-projection refinement (:func:`refine`) ended.

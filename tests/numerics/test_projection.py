@@ -135,3 +135,39 @@ def test_a_steady_record_is_measured_in_bounded_evaluations(
     # n + EXTRA_COMPONENTS refinements, each within a few Gauss–Newton steps.
     assert max(counts) <= 30, counts
     assert sum(counts) <= 150, counts
+
+
+def test_the_growth_jacobian_against_central_differences() -> None:
+    # Growing, decaying and oscillating terms on two channels, away from any fit's
+    # minimum (the Golub–Pereyra second term is then not negligible).
+    from ggstab.numerics.growth import _exp_basis, _growth_jacobian
+
+    tc = np.linspace(0.0, 12.0, 400)
+    lam = np.array([0.3 + 1.1j, -0.2 + 0.0j, 0.05 + 2.3j, 0.4 + 0.0j])
+    pairs = lam.imag > 0.0
+    width = np.where(pairs, 2, 1)
+    first = np.concatenate(([0], np.cumsum(width)[:-1])).astype(np.intp)
+    selector = np.zeros((int(width.sum()), lam.size))
+    selector[np.arange(selector.shape[0]), np.repeat(np.arange(lam.size), width)] = 1.0
+    rng = np.random.default_rng(7)
+    x = _exp_basis(tc, lam) @ rng.standard_normal((int(width.sum()), 2))
+    x += 0.05 * rng.standard_normal(x.shape)
+
+    def unpack(p: np.ndarray) -> np.ndarray:
+        out = p[: lam.size].astype(np.complex128)
+        out[pairs] += 1j * p[lam.size :]
+        return out
+
+    def residual(p: np.ndarray) -> np.ndarray:
+        return project(_exp_basis(tc, unpack(p), pairs), x).residual.ravel()
+
+    p0 = np.concatenate((lam.real, lam.imag[pairs])) * 1.03
+    basis = _exp_basis(tc, unpack(p0), pairs)
+    got = _growth_jacobian(
+        tc, basis, project(basis, x), p0[: lam.size], first, np.flatnonzero(pairs), selector
+    )
+    h = 1e-6
+    want = np.column_stack(
+        [(residual(p0 + h * e) - residual(p0 - h * e)) / (2.0 * h) for e in np.eye(p0.size)]
+    )
+    assert np.max(np.abs(got - want)) < 1e-6 * np.max(np.abs(want))

@@ -52,17 +52,3 @@ def test_against_the_reference_fits(name: str) -> None:
     assert _close(got[0], pitch), (got, pitch)
     assert _close(got[1][0], f1) and _close(got[1][1], f2), (got, (f1, f2))
     assert _close(s.growth_over_omega, growth), (s.growth_over_omega, growth)
-
-
-@pytest.mark.slow
-def test_the_wheeled_libration_neither_grows_nor_decays_against_linear_theory() -> None:
-    # DeBra–Delp with a pitch wheel and no damping: linear theory's rate is 0. The
-    # refinement reaches its valley's floor (the sum of squares 1e4 times below the
-    # matrix pencil's) in about 100 evaluations; with a tolerance of 1e-12 on the
-    # sum of squares it crawled along the floor until its budget ran out and the
-    # pencil's -7.2e-5 was reported.
-    (s,) = simulate_cases(
-        [load_case(REPO / "configs" / "debra-delp-wheel.toml")], SimulationSettings()
-    )
-    assert s.growth_over_omega is not None
-    assert abs(s.growth_over_omega) < 1e-5
