@@ -47,6 +47,14 @@ PENCIL_ROWS = 400
 #: shipped examples needs at most 12; one that does not is crawling along a flat
 #: valley of weak, noise-fitting terms and would not converge in 50 either.
 NFEV_PER_PARAMETER = 20
+#: Growth: the refinement also gives up when its lowest sum of squares has fallen by
+#: less than this fraction over the last :data:`STALL_WINDOW` evaluations per
+#: parameter (plus one), yet it has not converged: it crawls along the floor of a
+#: flat valley (the wheeled example's falls by 1e-6 per 50 evaluations there, from
+#: its 100th to its budget), where its end, if any, would be luck. A converging fit
+#: keeps falling by orders of magnitude until its last few steps.
+STALLED = 1e-3
+STALL_WINDOW = 4
 
 
 def growth_rate(t: FloatArray, signals: FloatArray) -> float:
@@ -239,8 +247,17 @@ def _refine_growth(
             last[key] = (basis, project(basis, x))
         return last[key]
 
+    # The lowest sum of squares after each evaluation, to tell a crawl (see STALLED).
+    lowest: list[float] = []
+    window = STALL_WINDOW * (lam.size + pair_terms.size + 1)
+
     def fun(p: FloatArray) -> FloatArray:
-        return projected(p)[1].residual.ravel()
+        r = projected(p)[1].residual
+        ss = float(np.sum(r**2))
+        lowest.append(min(ss, lowest[-1]) if lowest else ss)
+        if len(lowest) > window and lowest[-window - 1] - lowest[-1] <= STALLED * lowest[-1]:
+            raise _Stalled
+        return r.ravel()
 
     # Which columns make each term: summing a column block is a product with this.
     selector = np.zeros((int(width.sum()), lam.size))
@@ -251,17 +268,20 @@ def _refine_growth(
         return _growth_jacobian(tc, basis, fit, p[: lam.size], first, pair_terms, selector)
 
     x0 = np.concatenate((lam.real, lam.imag[pairs]))
-    sol = least_squares(
-        fun,
-        x0,
-        jac=jac,
-        method="lm",
-        x_scale=np.full(x0.size, 1.0 / span),
-        xtol=LSQ_TOL,
-        ftol=LSQ_TOL,
-        gtol=LSQ_TOL,
-        max_nfev=NFEV_PER_PARAMETER * (x0.size + 1),
-    )
+    try:
+        sol = least_squares(
+            fun,
+            x0,
+            jac=jac,
+            method="lm",
+            x_scale=np.full(x0.size, 1.0 / span),
+            xtol=LSQ_TOL,
+            ftol=LSQ_TOL,
+            gtol=LSQ_TOL,
+            max_nfev=NFEV_PER_PARAMETER * (x0.size + 1),
+        )
+    except _Stalled:
+        return lam, start
     if sol.status > 0 and np.all(np.isfinite(sol.x)):
         new = unpack(np.concatenate((sol.x[: lam.size], np.abs(sol.x[lam.size :]))))
         fit = project(_exp_basis(tc, new), x)
@@ -271,6 +291,10 @@ def _refine_growth(
         if better and np.max(_envelopes(fit.coef, new, span)[0]) <= DEGENERATE_AMPLITUDE:
             return new, fit
     return lam, start
+
+
+class _Stalled(Exception):
+    """The refinement crawls: its sum of squares has stopped falling (:data:`STALLED`)."""
 
 
 def _growth_jacobian(
