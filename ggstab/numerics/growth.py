@@ -47,14 +47,16 @@ PENCIL_ROWS = 400
 #: shipped examples needs at most 12; one that does not is crawling along a flat
 #: valley of weak, noise-fitting terms and would not converge in 50 either.
 NFEV_PER_PARAMETER = 20
-#: Growth: the refinement also gives up when its lowest sum of squares has fallen by
-#: less than this fraction over the last :data:`STALL_WINDOW` evaluations per
-#: parameter (plus one), yet it has not converged: it crawls along the floor of a
-#: flat valley (the wheeled example's falls by 1e-6 per 50 evaluations there, from
-#: its 100th to its budget), where its end, if any, would be luck. A converging fit
-#: keeps falling by orders of magnitude until its last few steps.
-STALLED = 1e-3
-STALL_WINDOW = 4
+#: Growth: the refinement also gives up (as when out of budget) when its lowest sum of
+#: squares has fallen by less than this fraction over the last :data:`STALL_WINDOW`
+#: evaluations per parameter (plus one; at least :data:`MIN_STALL_WINDOW`): it
+#: crawls along the floor of a flat valley. On the shipped examples a converging fit
+#: falls by at least 5% in any such window until it converges; the wheeled example's
+#: falls by 1e-6 per 50 evaluations from its 100th on, the 3U boom's by 3e-3 around
+#: its 350th, and both used to run to their budgets of 1200 and 1250 evaluations.
+STALLED = 1e-2
+STALL_WINDOW = 2
+MIN_STALL_WINDOW = 50
 
 
 def growth_rate(t: FloatArray, signals: FloatArray) -> float:
@@ -249,7 +251,7 @@ def _refine_growth(
 
     # The lowest sum of squares after each evaluation, to tell a crawl (see STALLED).
     lowest: list[float] = []
-    window = STALL_WINDOW * (lam.size + pair_terms.size + 1)
+    window = max(STALL_WINDOW * (lam.size + pair_terms.size + 1), MIN_STALL_WINDOW)
 
     def fun(p: FloatArray) -> FloatArray:
         r = projected(p)[1].residual
