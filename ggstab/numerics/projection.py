@@ -84,9 +84,9 @@ class Refinement:
         The step fell below the tolerance (or the sum of squares stopped falling):
         a minimum. False if the evaluations ran out first or the start was unusable.
     degenerate : bool
-        The refinement stopped because the caller's ``degenerate`` test held for the
-        coefficients at an accepted point (then ``converged`` is True: a verdict on
-        the model, reached).
+        The refinement stopped on a growing cancelling pair (the caller's
+        ``degeneracy`` above 1 and up since the previous accepted point; then
+        ``converged`` is True: a verdict on the model, reached).
     evaluations : int
         Evaluations of the projection (one QR of the basis each).
     """
@@ -128,7 +128,7 @@ def refine(
     *,
     xtol: float,
     max_evaluations: int,
-    degenerate: Callable[[FloatArray], bool] | None = None,
+    degeneracy: Callable[[FloatArray], float] | None = None,
 ) -> Refinement:
     """Minimise the projected residual ``(I - B B+) X`` over the basis's parameters.
 
@@ -157,8 +157,11 @@ def refine(
         Converged when the proposed step is at most this in every parameter's unit.
     max_evaluations : int
         Give up (not converged) after this many evaluations.
-    degenerate : callable, optional
-        ``degenerate(C)``: stop at the first accepted point whose coefficients pass.
+    degeneracy : callable, optional
+        ``degeneracy(C)`` of the coefficients: above 1 for a cancelling pair. The
+        refinement stops at an accepted point where it is above 1 and has grown since
+        the previous one: the pair is closing in, along a valley with no minimum (a
+        pair that is opening up again may be on its way out, and goes on).
 
     Returns
     -------
@@ -183,6 +186,7 @@ def refine(
     if point is None or n == 0:
         return Refinement(p, point is not None, False, evaluations)
     h, g = normal(p, b, point)
+    spread = degeneracy(point.coef) if degeneracy is not None else 0.0
     largest = float(np.max(np.diag(h)))
     # Nearly Gauss–Newton at first: the starts are close (the previous fit and a
     # spectral peak), and a larger damping would hold back a weak new component,
@@ -211,8 +215,10 @@ def refine(
                 LSQ_TOL * point.ss
             )
             p, point = trial_p, trial
-            if degenerate is not None and degenerate(point.coef):
-                return Refinement(p, True, True, evaluations)
+            if degeneracy is not None:
+                was, spread = spread, degeneracy(point.coef)
+                if spread > 1.0 and spread > was:
+                    return Refinement(p, True, True, evaluations)
             if flat:
                 return Refinement(p, True, False, evaluations)
             h, g = normal(p, trial_b, point)

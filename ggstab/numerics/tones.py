@@ -112,13 +112,14 @@ def _tone_derivative(tc: FloatArray, b: FloatArray, coef: FloatArray) -> FloatAr
 
 def _refine_tones(
     tc: FloatArray, x: FloatArray, freqs: FloatArray, bin_width: float
-) -> tuple[FloatArray, bool, bool]:
-    """Jointly refine the frequencies by variable projection.
+) -> tuple[FloatArray, bool]:
+    """Jointly refine the frequencies by variable projection; return them and success.
 
-    Returns the frequencies, whether the refinement converged and whether it stopped
-    on a cancelling pair (an amplitude above :data:`DEGENERATE_AMPLITUDE` times the
-    signal: two frequencies closing on each other to model a decay or a drift of
-    amplitude, a valley with no minimum at any finite separation).
+    A refinement stops, successfully, on a cancelling pair closing in: an amplitude
+    above :data:`DEGENERATE_AMPLITUDE` times the signal and growing, two frequencies
+    approaching each other to model a decay or a drift of amplitude, along a valley
+    with no minimum at any finite separation. The pair is reported as NaN, unless a
+    later component's refinement opens it up again.
     """
     peak = DEGENERATE_AMPLITUDE * float(np.max(np.abs(x)))
     end = refine(
@@ -129,10 +130,10 @@ def _refine_tones(
         np.full(freqs.size, bin_width),
         xtol=STEP_TOL,
         max_evaluations=MAX_EVALUATIONS,
-        degenerate=lambda coef: bool(np.max(_amplitudes(coef)) > peak),
+        degeneracy=lambda coef: float(np.max(_amplitudes(coef))) / peak,
     )
     ok = end.converged and bool(np.all(np.isfinite(end.parameters)))
-    return (np.abs(end.parameters) if ok else freqs), ok, end.degenerate
+    return (np.abs(end.parameters) if ok else freqs), ok
 
 
 # ------------------------------------------------------------------- spectrum
@@ -353,8 +354,9 @@ def tones(t: FloatArray, signals: FloatArray, n: int, *, guess: FloatArray | Non
        tones (a decaying, growing or beating libration) is fitted by a cancelling
        pair: two frequencies closing on each other with amplitudes above
        :data:`DEGENERATE_AMPLITUDE` times the signal, along a valley with no
-       minimum. The refinement stops there, and so does the extraction (once
-       ``n`` components are taken): the pair is reported as NaN.
+       minimum. The refinement stops when such a pair closes in (its amplitudes
+       growing), and the pair is reported as NaN unless a later component's
+       refinement opens it up again.
        Noiseless, this converges to the true frequencies to rounding error;
        with white noise it is the maximum-likelihood estimate, whose error reaches
        the Cramér–Rao bound (Rife and Boorstyn, *IEEE Trans. Inf. Theory* 20, 591,
@@ -452,18 +454,12 @@ def _extract(spectrum: _Spectrum, x: FloatArray, n: int) -> tuple[FloatArray, bo
         if freqs.size >= n and (not peak.significant or peak.power < (NEGLIGIBLE**2) * largest):
             break
         largest = max(largest, peak.power)
-        refined, ok, degenerate = _refine_tones(
-            tc, x, np.append(freqs, peak.omega), spectrum.bin_width
-        )
+        refined, ok = _refine_tones(tc, x, np.append(freqs, peak.omega), spectrum.bin_width)
         if not ok:
             if freqs.size >= n:
                 break
             return freqs, False
         freqs = refined
-        if degenerate and freqs.size >= n:
-            # A cancelling pair: the signal is not a sum of steady tones (it decays,
-            # grows or beats), and more components would only widen the pair's valley.
-            break
     return freqs, freqs.size >= n
 
 
@@ -508,7 +504,7 @@ def _choose_by_guess(
 
 def _seed(spectrum: _Spectrum, x: FloatArray, freqs: FloatArray, g: float) -> FloatArray | None:
     """Refit with a component started at ``g``; None unless it ends resolved and apart."""
-    trial, ok, _ = _refine_tones(spectrum.tc, x, np.append(freqs, g), spectrum.bin_width)
+    trial, ok = _refine_tones(spectrum.tc, x, np.append(freqs, g), spectrum.bin_width)
     if not ok:
         return None
     fit = project(_tone_basis(spectrum.tc, trial), x)
