@@ -26,14 +26,16 @@ def test_import_contracts_are_kept() -> None:
 
 
 # ggstab.config.load is the validation of configs; its small readers (config.read) are not heavy.
-HEAVY = ("numpy", "pydantic", "matplotlib", "scipy", "ggstab.config.load", "ggstab.sweep")
+HEAVY = (
+    "numpy", "pydantic", "matplotlib", "scipy", "numba", "ggstab.config.load", "ggstab.sweep",
+)  # fmt: skip
 
 
-def loaded_after(code: str) -> set[str]:
-    """Return which of :data:`HEAVY` a fresh interpreter has imported after ``code``."""
+def loaded_after(code: str, modules: tuple[str, ...] = HEAVY) -> set[str]:
+    """Return which of ``modules`` a fresh interpreter has imported after ``code``."""
     probe = (
         f"import sys\n{code}\n"
-        f"print('LOADED', *sorted(m for m in {HEAVY!r} if m in sys.modules), file=sys.stderr)"
+        f"print('LOADED', *sorted(m for m in {modules!r} if m in sys.modules), file=sys.stderr)"
     )
     done = subprocess.run(
         [sys.executable, "-c", probe],
@@ -53,10 +55,10 @@ RUN = "from ggstab.cli import run\n"
 def test_version_and_help_import_neither_numpy_nor_pydantic() -> None:
     for args in (["--version"], ["--help"]):
         assert loaded_after(RUN + f"run({args!r})") == set(), args
-    # A command's help: Typer itself coerces option defaults with pydantic, but no
-    # physics, validation model or plotting is imported.
-    for command in ("check", "map", "sweep"):
-        assert loaded_after(RUN + f"run([{command!r}, '--help'])") <= {"pydantic"}, command
+    # A command's help: its defaults pass Typer's coercion unchanged (ggstab.cli.coercion),
+    # so not even pydantic is imported for them.
+    for command in ("check", "map", "sweep", "simulate"):
+        assert loaded_after(RUN + f"run([{command!r}, '--help'])") == set(), command
 
 
 def test_one_file_check_does_not_load_matplotlib_or_scipy() -> None:
@@ -65,11 +67,54 @@ def test_one_file_check_does_not_load_matplotlib_or_scipy() -> None:
     assert loaded_after(RUN + "run(['check', 'configs/psiaki.toml', '-f', 'json'])") == expected
 
 
+def test_a_command_loads_neither_the_other_commands_nor_typers_pydantic_coercion() -> None:
+    """run() builds the app with the one command named; --help and --version none at all."""
+    others = ("ggstab.cli.check", "ggstab.cli.map", "ggstab.cli.sweep", "ggstab.cli.simulate")
+    modules = (*others, "typer._adapters")
+    check = RUN + "run(['check', 'configs/psiaki.toml'])"
+    assert loaded_after(check, modules) == {"ggstab.cli.check"}
+    out = "os.path.join(tempfile.mkdtemp(), 'm.png')"
+    default_map = RUN + f"import tempfile, os\nrun(['map', '-q', '-o', {out}])"
+    assert loaded_after(default_map, modules) == {"ggstab.cli.map"}
+    assert loaded_after(RUN + "run(['--version'])", modules) == set()
+    # A value typed on the command line still goes through Typer's coercion.
+    typed = RUN + "run(['check', 'configs/psiaki.toml', '--min-margin', '0.01'])"
+    assert loaded_after(typed, modules) == {"ggstab.cli.check", "typer._adapters"}
+
+
+def test_a_plain_check_loads_no_ci_writers() -> None:
+    """The JUnit XML writer is for --junit, the GitHub glue for -f github or Actions."""
+    modules = ("ggstab.output.ci.junit", "ggstab.output.ci.github", "xml.etree.ElementTree")
+    code = RUN + "import os\nos.environ.pop('GITHUB_STEP_SUMMARY', None)\n"
+    assert loaded_after(code + "run(['check', 'configs/psiaki.toml'])", modules) == set()
+    junit = "os.path.join(tempfile.mkdtemp(), 'j.xml')"
+    with_junit = f"import tempfile\nrun(['check', 'configs/psiaki.toml', '--junit', {junit}])"
+    assert "ggstab.output.ci.junit" in loaded_after(code + with_junit, modules)
+
+
+def test_a_sweep_without_truncnormal_loads_no_scipy() -> None:
+    out = "os.path.join(tempfile.mkdtemp(), 'rows.csv')"
+    for spec in ("configs/sweeps/boom-length.toml", "configs/sweeps/mc-inertia-5pct.toml"):
+        code = RUN + f"import tempfile, os\nrun(['sweep', {spec!r}, '--out', {out}, '-q'])"
+        assert "scipy" not in loaded_after(code), spec
+
+
+def test_only_simulations_load_numba() -> None:
+    """The compiled integrator is the simulation's: a linear sweep starts without numba."""
+    out = "os.path.join(tempfile.mkdtemp(), 'rows.csv')"
+    spec = "configs/sweeps/boom-length.toml"
+    linear = f"import tempfile, os\nrun(['sweep', {spec!r}, '--out', {out}, '-q'])"
+    assert "numba" not in loaded_after(RUN + linear)
+    simulated = "run(['simulate', 'configs/psiaki.toml', '--orbits', '1', '-f', 'json'])"
+    assert "numba" in loaded_after(RUN + simulated)
+
+
 def test_default_map_does_not_load_configs_sweeps_or_scipy() -> None:
     out = "os.path.join(tempfile.mkdtemp(), 'm.png')"
     code = RUN + f"import tempfile, os\nrun(['map', '-q', '-o', {out}])"
-    # pydantic comes with Typer's own option coercion.
-    assert loaded_after(code) == {"numpy", "matplotlib", "pydantic"}
+    # No pydantic: nothing is validated, and Typer's coercion is skipped for a file name
+    # and the defaults (ggstab.cli.coercion).
+    assert loaded_after(code) == {"numpy", "matplotlib"}
 
 
 def test_public_api_is_light() -> None:
@@ -144,6 +189,7 @@ def test_numerics_is_the_lowest_floor() -> None:
     graph = _import_graph()
     numerics = {m for m in graph if m.startswith("ggstab.numerics")}
     assert numerics >= {
+        "ggstab.numerics.compiled",
         "ggstab.numerics.dop853",
         "ggstab.numerics.dop853_tableau",
         "ggstab.numerics.rk4",
