@@ -15,14 +15,13 @@ import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 from scipy.optimize import least_squares
 
-from ggstab.numerics.arrays import BoolArray, ComplexArray, FloatArray
+from ggstab.numerics.arrays import BoolArray, ComplexArray, FloatArray, IntArray
 from ggstab.numerics.projection import (
     DEGENERATE_AMPLITUDE,
     LSQ_TOL,
     Projection,
     project,
     samples,
-    vp_jacobian,
 )
 
 #: Growth: a term counts only if its envelope at the end of the window is at least
@@ -43,6 +42,21 @@ NOISE_SINGULAR = 4.0
 MAX_PENCIL = 100
 #: Growth: at most this many Hankel rows (shifts) per channel.
 PENCIL_ROWS = 400
+#: Growth: the refinement gives up (the pencil's exponents stand) after this many
+#: residual evaluations per parameter (plus one). A refinement that converges on the
+#: shipped examples needs at most 12; one that does not is crawling along a flat
+#: valley of weak, noise-fitting terms and would not converge in 50 either.
+NFEV_PER_PARAMETER = 20
+#: Growth: the refinement also gives up (as when out of budget) when its lowest sum of
+#: squares has fallen by less than this fraction over the last :data:`STALL_WINDOW`
+#: evaluations per parameter (plus one; at least :data:`MIN_STALL_WINDOW`): it
+#: crawls along the floor of a flat valley. On the shipped examples a converging fit
+#: falls by at least 5% in any such window until it converges; the wheeled example's
+#: falls by 1e-6 per 50 evaluations from its 100th on, the 3U boom's by 3e-3 around
+#: its 350th, and both used to run to their budgets of 1200 and 1250 evaluations.
+STALLED = 1e-2
+STALL_WINDOW = 2
+MIN_STALL_WINDOW = 50
 
 
 def growth_rate(t: FloatArray, signals: FloatArray) -> float:
@@ -91,7 +105,9 @@ def growth_rate(t: FloatArray, signals: FloatArray) -> float:
        space), which bounds the cost. Exact for noiseless sums of exponentials.
     2. **Least squares**: the exponents are refined by variable projection (for
        given exponents the per-channel coefficients are linear), started from the
-       pencil's; the refinement is kept only if it lowers the residual.
+       pencil's; the refinement is kept only if it converges (within
+       :data:`NFEV_PER_PARAMETER` evaluations per parameter) and lowers the
+       residual.
     3. **Which terms count**: a term's envelope at the end of the window must be at
        least :data:`GROWTH_SHARE` of the largest term's there, and a term whose
        exponent is the sum of two or three stronger terms' exponents (within
@@ -221,38 +237,53 @@ def _refine_growth(
         out[pairs] += 1j * p[lam.size :]
         return out
 
+    # Levenberg–Marquardt asks for the Jacobian where it last evaluated the residual:
+    # the basis and its projection are kept for it (the same numbers, computed once).
+    last: dict[bytes, tuple[FloatArray, Projection]] = {}
+
+    def projected(p: FloatArray) -> tuple[FloatArray, Projection]:
+        key = p.tobytes()
+        if key not in last:
+            last.clear()
+            basis = _exp_basis(tc, unpack(p), pairs)
+            last[key] = (basis, project(basis, x))
+        return last[key]
+
+    # The lowest sum of squares after each evaluation, to tell a crawl (see STALLED).
+    lowest: list[float] = []
+    window = max(STALL_WINDOW * (lam.size + pair_terms.size + 1), MIN_STALL_WINDOW)
+
     def fun(p: FloatArray) -> FloatArray:
-        return project(_exp_basis(tc, unpack(p), pairs), x).residual.ravel()
+        r = projected(p)[1].residual
+        ss = float(np.sum(r**2))
+        lowest.append(min(ss, lowest[-1]) if lowest else ss)
+        if len(lowest) > window and lowest[-window - 1] - lowest[-1] <= STALLED * lowest[-1]:
+            raise _Stalled
+        return r.ravel()
+
+    # Which columns make each term: summing a column block is a product with this.
+    selector = np.zeros((int(width.sum()), lam.size))
+    selector[np.arange(selector.shape[0]), np.repeat(np.arange(lam.size), width)] = 1.0
 
     def jac(p: FloatArray) -> FloatArray:
-        lm = unpack(p)
-        basis = _exp_basis(tc, lm, pairs)
-        fit = project(basis, x)
-
-        def dcols(j: int) -> tuple[FloatArray, list[int]]:
-            i = j if j < lam.size else int(pair_terms[j - lam.size])
-            cols = list(range(first[i], first[i] + width[i]))
-            block = basis[:, cols]
-            if j < lam.size:  # d/d sigma: (t - ref) times the columns
-                ref = tc[-1] if lm[i].real > 0.0 else 0.0
-                return (tc - ref)[:, np.newaxis] * block, cols
-            # d/d omega of (e cos, e sin) is (-t e sin, t e cos)
-            return tc[:, np.newaxis] * np.column_stack((-block[:, 1], block[:, 0])), cols
-
-        return vp_jacobian(fit, dcols, p.size)
+        basis, fit = projected(p)
+        return _growth_jacobian(tc, basis, fit, p[: lam.size], first, pair_terms, selector)
 
     x0 = np.concatenate((lam.real, lam.imag[pairs]))
-    sol = least_squares(
-        fun,
-        x0,
-        jac=jac,
-        method="lm",
-        x_scale=np.full(x0.size, 1.0 / span),
-        xtol=LSQ_TOL,
-        ftol=LSQ_TOL,
-        gtol=LSQ_TOL,
-        max_nfev=50 * (x0.size + 1),
-    )
+    try:
+        sol = least_squares(
+            fun,
+            x0,
+            jac=jac,
+            method="lm",
+            x_scale=np.full(x0.size, 1.0 / span),
+            xtol=LSQ_TOL,
+            ftol=LSQ_TOL,
+            gtol=LSQ_TOL,
+            max_nfev=NFEV_PER_PARAMETER * (x0.size + 1),
+        )
+    except _Stalled:
+        return lam, start
     if sol.status > 0 and np.all(np.isfinite(sol.x)):
         new = unpack(np.concatenate((sol.x[: lam.size], np.abs(sol.x[lam.size :]))))
         fit = project(_exp_basis(tc, new), x)
@@ -262,6 +293,52 @@ def _refine_growth(
         if better and np.max(_envelopes(fit.coef, new, span)[0]) <= DEGENERATE_AMPLITUDE:
             return new, fit
     return lam, start
+
+
+class _Stalled(Exception):
+    """The refinement crawls: its sum of squares has stopped falling (:data:`STALLED`)."""
+
+
+def _growth_jacobian(
+    tc: FloatArray,
+    b: FloatArray,
+    fit: Projection,
+    sigma: FloatArray,
+    first: IntArray,
+    pair_terms: IntArray,
+    selector: FloatArray,
+) -> FloatArray:
+    """Golub–Pereyra Jacobian of the projected residual, all parameters at once.
+
+    For each parameter, ``-P_perp dB C - (B+)^T dB^T r`` (Golub and Pereyra 1973,
+    eq. 4.1; ``B+ = V S^-1 U^T`` from the projection's SVD), with the derivatives
+    of the basis written out: ``d/d sigma`` of a term's columns is ``(t - ref)`` times them
+    (``ref`` the end where they peak at 1), ``d/d omega`` of ``(e cos, e sin)`` is
+    ``t (-e sin, e cos)``. Parameters: the terms' sigmas, then the pairs' omegas.
+    """
+    k, m = fit.residual.shape
+    r = fit.residual
+    c0 = first[pair_terms]
+    ref = np.where(sigma > 0.0, tc[-1], 0.0)
+    # dB C, (K, m, n).
+    terms = (b[:, np.newaxis, :] * fit.coef.T) @ selector
+    d_sigma = (tc[:, np.newaxis] - ref)[:, np.newaxis, :] * terms
+    d_omega = tc[:, np.newaxis, np.newaxis] * (
+        b[:, np.newaxis, c0] * fit.coef[c0 + 1].T - b[:, np.newaxis, c0 + 1] * fit.coef[c0].T
+    )
+    dbc = np.concatenate((d_sigma, d_omega), axis=2).reshape(k, -1)
+    term1 = dbc - fit.u @ (fit.u.T @ dbc)
+    # V^T dB^T r for each parameter, (rank, m, n).
+    g_sigma = ((tc[:, np.newaxis] - selector @ ref) * b).T @ r  # (q, m)
+    w_sigma = np.einsum("rq,qm,qt->rmt", fit.vt, g_sigma, selector)
+    tr = tc[:, np.newaxis] * r
+    g_cos = -(b[:, c0 + 1].T @ tr)  # (P, m): the cosine columns' rows, (-t e sin)^T r
+    g_sin = b[:, c0].T @ tr  # the sine columns' rows, (t e cos)^T r
+    w_omega = fit.vt[:, np.newaxis, c0] * g_cos.T + fit.vt[:, np.newaxis, c0 + 1] * g_sin.T
+    w = np.concatenate((w_sigma, w_omega), axis=2) / fit.s[:, np.newaxis, np.newaxis]
+    term2 = fit.u @ w.reshape(w.shape[0], -1)
+    jac: FloatArray = -(term1 + term2).reshape(k * m, -1)
+    return jac
 
 
 def _largest_mode(lam: ComplexArray, end: FloatArray, span: float) -> float:
