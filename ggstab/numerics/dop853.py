@@ -112,7 +112,8 @@ class Solution:
     ----------
     y : FloatArray
         ``(K, n, B)`` state at each sample time; ``y[0]`` is ``y0`` exactly, and
-        samples after a case failed are NaN.
+        samples after a case failed are NaN. A view whose case axis is the slowest in
+        memory (``y[:, :, b]`` is contiguous).
     success : BoolArray
         ``(B,)`` the case reached ``t_eval[-1]``.
     status : IntArray
@@ -620,8 +621,9 @@ def integrate(
     attempts = np.zeros(b, dtype=np.int64)
     rejected = np.zeros(b, dtype=np.int64)
     status = np.full(b, _RUNNING, dtype=np.int64)
-    # Each case's samples contiguous while it is integrated (one cache line per sample,
-    # not one per component), in the caller's layout (K, n, B) at the end.
+    # Each case's samples contiguous (one cache line per sample, not one per component);
+    # Solution.y is the (K, n, B) view of it, not a copy (10^4 cases x 1001 samples
+    # would be half a gigabyte copied).
     out = np.full((b, k, n), np.nan)
     out[:, 0, :] = y0.T
     every = np.arange(b, dtype=np.int64)
@@ -662,7 +664,7 @@ def integrate(
     t_final = np.where(ok, tend, t)
     status_out = status.astype(np.intp)
     return Solution(
-        y=np.ascontiguousarray(out.transpose(1, 2, 0)),
+        y=out.transpose(1, 2, 0),  # a view: each case's samples stay contiguous
         success=ok,
         status=status_out,
         t_final=np.asarray(t_final, dtype=np.float64),
