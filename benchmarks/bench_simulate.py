@@ -72,6 +72,12 @@ def _wall(command: list[str], **kw: object) -> float:
     return time.perf_counter() - t
 
 
+def _seconds(f: object) -> float:
+    t = time.perf_counter()
+    f()  # type: ignore[operator]
+    return time.perf_counter() - t
+
+
 def _basilisk(python: str | None, orbits: float) -> float | None:
     if python is None:
         return None
@@ -91,21 +97,36 @@ def _verdict(value: float, target: float, below: bool = True) -> str:
 
 def one_spacecraft(basilisk_python: str | None) -> None:
     command = _ggstab("simulate", "configs/psiaki.toml", "--orbits", "100")
+    short = _ggstab("simulate", "configs/psiaki.toml", "--orbits", "1")
     _wall(command)  # compile or load the cache once
     ours: list[float] = []
+    fixed: list[float] = []
     theirs: list[float] = []
     for _ in range(3):  # interleaved: other load on the machine falls on both
         ours.append(_wall(command))
+        fixed.append(_wall(short))
         b = _basilisk(basilisk_python, 100.0)
         if b is not None:
             theirs.append(b)
     reference = min(theirs) if theirs else BASILISK_RECORDED_S
     source = "measured now" if theirs else "recorded, no --basilisk-python given"
     ratio = min(ours) / reference
+    model, y0 = AttitudeModel.from_principal(PSIAKI[None, :]), _start(1)
+    tau = sample_times(np.full(1, 2 * math.pi / 100), 100 * 100 + 1)
+    integrate(model, y0, tau, rtol=RTOL, atol=RTOL)
+    alone = min(
+        _seconds(lambda: integrate(model, y0, tau, rtol=RTOL, atol=RTOL)) for _ in range(5)
+    )
     print(
         f"one spacecraft, 100 orbits: ggstab simulate, whole process {min(ours):.2f} s; "
         f"Basilisk's integration alone (RK4, 2 s step) {reference:.2f} s ({source}); "
         f"ratio {ratio:.2f} (target <= 0.3: {_verdict(ratio, 0.3)})"
+    )
+    print(
+        f"  its floor: the same command for 1 orbit (start-up, imports, numba loading its "
+        f"cached code, the fits of a short record) {min(fixed):.2f} s, "
+        f"{min(fixed) / reference:.2f}x Basilisk's 100 orbits; ggstab's integration of the "
+        f"100 orbits alone {1e3 * alone:.1f} ms, {alone / reference:.4f}x"
     )
 
 

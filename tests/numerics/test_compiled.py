@@ -51,16 +51,50 @@ def test_the_cache_is_in_the_users_cache_folder_not_the_install(tmp_path: Path) 
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cache"]  # nor the working dir
 
 
-@pytest.mark.slow
+KERNEL = """
+from ggstab.numerics.compiled import kernel
+
+@kernel
+def twice(x):
+    return 2.0 * x
+
+assert twice(1.5) == 3.0
+"""
+
+
+def _compile_a_kernel(folder: Path, env: dict[str, str]) -> subprocess.CompletedProcess[str]:
+    """Compile (and cache, if it can) a small kernel in a module of its own, ``folder``."""
+    script = folder / "module_with_a_kernel.py"
+    script.write_text(KERNEL, encoding="utf-8")
+    return subprocess.run(
+        [sys.executable, "-W", "error", str(script)],
+        env={**env, "PYTHONPATH": str(REPO), "PYTHONDONTWRITEBYTECODE": "1"},
+        cwd=folder,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+
+
+def test_a_kernel_is_cached_in_the_cache_folder_only(tmp_path: Path) -> None:
+    code = tmp_path / "code"
+    code.mkdir()
+    run = _compile_a_kernel(code, _environment(XDG_CACHE_HOME=str(tmp_path / "cache")))
+    assert run.returncode == 0, run.stderr
+    assert any("twice" in p.name for p in _cache_files(tmp_path / "cache" / "ggstab" / "numba"))
+    assert _cache_files(code) == []  # not beside the module (numba's own default)
+
+
 def test_an_unwritable_cache_folder_compiles_without_caching(tmp_path: Path) -> None:
     blocker = tmp_path / "not-a-folder"
     blocker.write_text("a file where the cache folder would go\n")
-    before = set(_cache_files(PACKAGE))
-    run = _simulate(_environment(XDG_CACHE_HOME=str(blocker)), tmp_path)
-    assert run.returncode == 0, run.stderr
-    assert "Warning" not in run.stderr and "warning" not in run.stderr
-    assert set(_cache_files(PACKAGE)) == before
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["not-a-folder"]
+    code = tmp_path / "code"
+    code.mkdir()
+    run = _compile_a_kernel(code, _environment(XDG_CACHE_HOME=str(blocker)))
+    assert run.returncode == 0, run.stderr  # and no warning (-W error)
+    assert _cache_files(tmp_path) == []
+    assert sorted(p.name for p in code.iterdir()) == ["module_with_a_kernel.py"]
 
 
 def test_numba_cache_dir_is_honoured(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
