@@ -38,6 +38,8 @@ import recording
 
 # As the CLI does: ggstab's small linear-algebra problems gain nothing from BLAS threads.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+# This process simulates on one thread, as each worker does (timed() says otherwise once).
+os.environ["GGSTAB_THREADS"] = "1"
 
 from ggstab.output.sweep.sweep_json import summary_record
 from ggstab.sweep.chunks import run_chunk
