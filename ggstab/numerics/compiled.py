@@ -80,6 +80,25 @@ def _folder(extra_sources: tuple[str, ...]) -> str | None:
     return str(folder)
 
 
+def _locked(method: Callable[..., Any], lock: Path) -> Callable[..., Any]:
+    """Return ``method`` run under an exclusive lock on the file ``lock`` (POSIX ``flock``)."""
+    try:
+        import fcntl
+    except ImportError:  # not POSIX: as numba itself
+        return method
+
+    @functools.wraps(method)
+    def run(*args: Any, **kwargs: Any) -> Any:
+        with open(lock, "ab") as handle:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+            try:
+                return method(*args, **kwargs)
+            finally:
+                fcntl.flock(handle, fcntl.LOCK_UN)
+
+    return run
+
+
 def _compile(function: F, extra_sources: tuple[str, ...]) -> F:
     folder = _folder(extra_sources)
     options: dict[str, Any] = {"nogil": True, "error_model": "numpy"}
@@ -90,9 +109,21 @@ def _compile(function: F, extra_sources: tuple[str, ...]) -> F:
     saved = config.CACHE_DIR
     config.CACHE_DIR = folder
     try:
-        return numba.njit(cache=True, **options)(function)  # type: ignore[no-any-return]
+        dispatcher = numba.njit(cache=True, **options)(function)
     finally:
         config.CACHE_DIR = saved
+    # Numba's cache index of a function lists its compiled signatures, each with a data
+    # file numbered in the order saved; saving reads the index, adds an entry and writes
+    # it back. Two processes saving two signatures of one function at once (pytest's
+    # workers, two sweeps) can then leave an index naming the other's data file, and a
+    # later process loads the wrong machine code. Saving and loading under one lock per
+    # folder makes each read-modify-write whole.
+    cache_file = getattr(getattr(dispatcher, "_cache", None), "_cache_file", None)
+    if cache_file is not None:
+        lock = Path(folder) / ".lock"
+        for name in ("save", "load"):
+            setattr(cache_file, name, _locked(getattr(cache_file, name), lock))
+    return dispatcher  # type: ignore[no-any-return]
 
 
 def kernel(function: F) -> F:

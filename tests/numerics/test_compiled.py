@@ -127,3 +127,12 @@ def test_threads(monkeypatch: pytest.MonkeyPatch) -> None:
     for value in ("0", "-2", "many", ""):
         monkeypatch.setenv("GGSTAB_THREADS", value)
         assert compiled.threads() == cores
+
+
+def test_the_cache_is_saved_and_loaded_under_a_lock() -> None:
+    """Numba's save reads, extends and rewrites the index: whole, under one lock per folder."""
+    from ggstab.core.motion.kernel import attitude_rhs
+
+    cache_file = attitude_rhs._cache._cache_file
+    for name in ("save", "load"):
+        assert getattr(getattr(cache_file, name), "__wrapped__", None) is not None, name
