@@ -46,7 +46,7 @@ from collections.abc import Callable
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.gyrostat.verdict import Stability, gyrostat_stability
+from ggstab.core.gyrostat.verdict import Stability, gyrostat_codes
 from ggstab.core.gyrostat.wheel import classify_wheel
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.classifier import CRITICAL_ATOL
@@ -99,7 +99,7 @@ def _ring_classifier(h: FloatArray, i2: FloatArray, dampers: RingDampers) -> _Cl
         physical = is_physical(kr, ky, 0.0)
         safe = np.where(physical[..., None], moments, 1.0)
         rings = dampers.subset(idx) if per_case else dampers
-        _, code = gyrostat_stability(safe, h[idx] * i2[idx], rings, valid=physical)
+        code = gyrostat_codes(safe, h[idx] * i2[idx], rings, valid=physical)
         physical = code != Stability.NONPHYSICAL
         stable = (code == Stability.GYROSCOPIC) | (code == Stability.DAMPING_ROBUST)
         return stable, physical, code == Stability.CRITICAL

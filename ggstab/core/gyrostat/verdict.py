@@ -27,7 +27,7 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.gyrostat.modes import system_conditions, system_modes
+from ggstab.core.gyrostat.modes import SystemConditions, system_conditions, system_modes
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.types import FloatArray
@@ -212,14 +212,34 @@ def gyrostat_critical(
     """
     c = system_conditions(moments, wheel_momentum, dampers)
     g = gyrostat_growth(moments, wheel_momentum, dampers) if growth is None else growth
-    g = np.asarray(g, dtype=np.float64)
+    return _masks(c, np.asarray(g, dtype=np.float64), atol)
+
+
+def _signs(c: SystemConditions, atol: float) -> tuple[NDArray[np.int8], ...]:
+    """Signs (−1, 0, +1 beyond ``atol``) of k_P, A, C, A C, b1, Δ, locked A, locked C."""
 
     def sign(x: FloatArray) -> NDArray[np.int8]:
         with np.errstate(invalid="ignore"):
             return np.asarray((x > atol).astype(np.int8) - (x < -atol).astype(np.int8))
 
-    s_p, s_a, s_c = sign(c.pitch), sign(c.roll_stiffness), sign(c.yaw_stiffness)
-    s_b0, s_b1, s_d = s_a * s_c, sign(c.b1), sign(c.discriminant)
+    s_a, s_c = sign(c.roll_stiffness), sign(c.yaw_stiffness)
+    return (
+        sign(c.pitch),
+        s_a,
+        s_c,
+        np.asarray(s_a * s_c, dtype=np.int8),
+        sign(c.b1),
+        sign(c.discriminant),
+        sign(c.locked_roll_stiffness),
+        sign(c.locked_yaw_stiffness),
+    )
+
+
+def _masks(
+    c: SystemConditions, g: FloatArray, atol: float
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_], NDArray[np.bool_]]:
+    """:func:`gyrostat_critical`'s masks from the conditions and the growth."""
+    s_p, _, _, s_b0, s_b1, s_d, s_al, s_cl = _signs(c, atol)
     undamped = ~c.roll_yaw_damped
     ry_unstable = np.where(
         undamped,
@@ -231,13 +251,7 @@ def gyrostat_critical(
     # closed-form roots of a critical body carry ~√ε real parts, not a growth).
     unstable = (s_p < 0) | ry_unstable
     critical = ~unstable & ((s_p == 0) | ry_zero)
-    robust = (
-        ~unstable
-        & ~critical
-        & (s_p > 0)
-        & (sign(c.locked_roll_stiffness) > 0)
-        & (sign(c.locked_yaw_stiffness) > 0)
-    )
+    robust = ~unstable & ~critical & (s_p > 0) & (s_al > 0) & (s_cl > 0)
     bad = np.isnan(c.pitch)
     return np.asarray(unstable & ~bad), np.asarray(critical & ~bad), np.asarray(robust & ~bad)
 
@@ -276,3 +290,59 @@ def gyrostat_stability(
     code = stability_codes(decided, robust, valid, critical)
     # On the boundary a root is on the axis and none is right of it: exactly 0.
     return np.where(critical, 0.0, growth), code
+
+
+def gyrostat_codes(
+    moments: ArrayLike,
+    wheel_momentum: ArrayLike = 0.0,
+    dampers: RingDampers | None = None,
+    valid: ArrayLike = True,
+    *,
+    atol: float = CRITICAL_ATOL,
+) -> NDArray[np.int8]:
+    """Return :func:`gyrostat_stability`'s codes, finding roots only where they decide.
+
+    The roots (LAPACK's, the costly part) enter the verdict only through the growth of
+    a body with a damped ring on roll or yaw, and only where the closed forms have not
+    already made it unstable: ``k_P < −atol`` (pitch diverges) or ``A C < −atol`` (a
+    real positive root, ``det K < 0``). Those bodies are unstable whatever the roots,
+    so their roots are not computed; every other body's are, exactly as
+    :func:`gyrostat_stability` computes them (one matrix per body, so the same bits),
+    and the code is the same. This is what the damped margin
+    (:mod:`ggstab.core.gyrostat.margin`) classifies its candidate points with.
+
+    Examples
+    --------
+    >>> d = RingDampers([2], [5.0], [0.3])
+    >>> m = [[150.0, 99.0, 102.0], [95.0, 110.0, 20.0], [20.0, 110.0, 95.0]]
+    >>> gyrostat_codes(m, 0.0, d).tolist() == gyrostat_stability(m, 0.0, d)[1].tolist()
+    True
+    """
+    c = system_conditions(moments, wheel_momentum, dampers)
+    s_p, _, _, s_b0 = _signs(c, atol)[:4]
+    bad = np.isnan(c.pitch)
+    decided = (s_p < 0) | (c.roll_yaw_damped & (s_b0 < 0))
+    need = ~bad & ~decided & c.roll_yaw_damped
+    growth = np.where(bad, np.nan, 0.0)
+    if np.any(need):
+        m = np.asarray(moments, dtype=np.float64)
+        shape = growth.shape
+        mm = np.broadcast_to(m, (*shape, 3))[need]
+        hh = np.broadcast_to(np.asarray(wheel_momentum, dtype=np.float64), shape)[need]
+        rings = None
+        if dampers is not None:
+            ring_shape = (dampers.n_rings, *shape)
+            lead = (1,) * max(len(shape) - 1, 0)
+
+            def per_case(v: FloatArray) -> FloatArray:
+                # (n, B) -> (n, ...): B = 1 for every case, else the batch's last axis.
+                n = dampers.n_rings
+                v = v.reshape(n, *lead, v.shape[1]) if shape else v.reshape(n)
+                return np.broadcast_to(v, ring_shape)
+
+            j, d = per_case(dampers.inertia), per_case(dampers.damping)
+            rings = RingDampers(dampers.axis, j[:, need], d[:, need])
+        growth[need] = gyrostat_growth(mm, hh, rings)
+    unstable, critical, robust = _masks(c, growth, atol)
+    code = np.where(np.isnan(growth), np.nan, np.where(unstable, np.inf, 0.0))
+    return stability_codes(code, robust, valid, critical)
