@@ -488,3 +488,71 @@ def system_modes(
     )
     r = roots.reshape(*b.shape, 6 + n)
     return SystemModes(r, names, np.abs(r.imag), np.asarray(r.real, dtype=np.float64))
+
+
+def max_growth(
+    moments: ArrayLike, wheel_momentum: ArrayLike = 0.0, dampers: RingDampers | None = None
+) -> FloatArray:
+    """Return ``system_modes(...).max_growth``, the largest real part over Ω, more cheaply.
+
+    The same roots, computed the same way (the closed forms, and ``eigvals`` of the same
+    matrices where a ring is damped), but only their largest real part is kept: no
+    labels, no ordering. A root pair ``±r`` of a closed form contributes ``|Re r|``,
+    and a free ring its exact 0. Equal to :func:`system_modes`' (up to the sign of a
+    zero); NaN where the moments are not a body. What the damped margin's many
+    candidate points need (:func:`~ggstab.core.gyrostat.verdict.gyrostat_codes`).
+
+    Examples
+    --------
+    >>> d = RingDampers([2], [60.0], [0.0])
+    >>> round(float(max_growth([150.0, 99.0, 102.0], 0.0, d)), 4)
+    0.6545
+    """
+    b = _batch(moments, wheel_momentum, dampers)
+    n = b.axis.size
+    cond = _conditions(b)
+    j_all, j_free, _ = _totals(b)
+    red = b.moments - j_all.T  # (N, 3) the platform
+    ok = b.valid
+    growth = np.where(ok, -np.inf, np.nan)
+    if n:
+        # A free ring's root is exactly 0.
+        growth[ok & np.any(b.damping == 0.0, axis=0)] = 0.0
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        p_cf = ok & ~cond.pitch_damped
+        lam2 = (-3.0 * ((b.moments[:, 0] - b.moments[:, 2]) / red[:, 1])).astype(np.complex128)
+        growth[p_cf] = np.maximum(growth[p_cf], np.abs(_principal_root(lam2[p_cf]).real))
+        ry_cf = ok & ~cond.roll_yaw_damped
+        plus, minus = biquadratic_lambda_squared(
+            cond.b1[ry_cf], cond.b0[ry_cf], cond.discriminant[ry_cf]
+        )
+        growth[ry_cf] = np.maximum(
+            growth[ry_cf],
+            np.maximum(np.abs(_principal_root(plus).real), np.abs(_principal_root(minus).real)),
+        )
+    axes = b.axis.tolist()
+    for sub, axis_set in (("pitch", (1,)), ("roll-yaw", (0, 2))):
+        mine = [k for k in range(n) if axes[k] in axis_set]
+        if not mine:
+            continue
+        mask = b.damping[mine] > 0.0
+        run = ok & mask.any(axis=0)
+        if not np.any(run):
+            continue
+        patterns, inverse = np.unique(mask[:, run].T, axis=0, return_inverse=True)
+        cases_all = np.flatnonzero(run)
+        for p, pattern in enumerate(patterns):
+            cases = cases_all[inverse.reshape(-1) == p]
+            rings = [k for k, on in zip(mine, pattern.tolist(), strict=True) if on]
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                if sub == "pitch":
+                    a = _pitch_matrix(b, cases, rings, red[:, 1])
+                else:
+                    a = _roll_yaw_matrix(b, cases, rings, (red[:, 0], red[:, 2]), j_free)
+            finite = np.all(np.isfinite(a), axis=(-1, -2))
+            growth[cases[~finite]] = np.nan  # system_modes leaves their roots NaN
+            cases, a = cases[finite], a[finite]
+            if cases.size:
+                values = np.asarray(np.linalg.eigvals(a), dtype=np.complex128)
+                growth[cases] = np.maximum(growth[cases], values.real.max(axis=-1))
+    return np.asarray(growth.reshape(b.shape), dtype=np.float64)

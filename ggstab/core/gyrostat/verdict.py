@@ -27,7 +27,12 @@ from enum import IntEnum
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ggstab.core.gyrostat.modes import SystemConditions, system_conditions, system_modes
+from ggstab.core.gyrostat.modes import (
+    SystemConditions,
+    max_growth,
+    system_conditions,
+    system_modes,
+)
 from ggstab.core.motion.equations import RingDampers
 from ggstab.core.rigid.classifier import CRITICAL_ATOL
 from ggstab.core.types import FloatArray
@@ -307,7 +312,8 @@ def gyrostat_codes(
     already made it unstable: ``k_P < −atol`` (pitch diverges) or ``A C < −atol`` (a
     real positive root, ``det K < 0``). Those bodies are unstable whatever the roots,
     so their roots are not computed; every other body's are, exactly as
-    :func:`gyrostat_stability` computes them (one matrix per body, so the same bits),
+    :func:`gyrostat_stability` computes them (one matrix per body, so the same bits;
+    :func:`~ggstab.core.gyrostat.modes.max_growth` keeps only the largest real part),
     and the code is the same. This is what the damped margin
     (:mod:`ggstab.core.gyrostat.margin`) classifies its candidate points with.
 
@@ -342,7 +348,7 @@ def gyrostat_codes(
 
             j, d = per_case(dampers.inertia), per_case(dampers.damping)
             rings = RingDampers(dampers.axis, j[:, need], d[:, need])
-        growth[need] = gyrostat_growth(mm, hh, rings)
+        growth[need] = snap_growth(max_growth(mm, hh, rings))
     unstable, critical, robust = _masks(c, growth, atol)
     code = np.where(np.isnan(growth), np.nan, np.where(unstable, np.inf, 0.0))
     return stability_codes(code, robust, valid, critical)
