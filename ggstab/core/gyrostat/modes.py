@@ -45,6 +45,7 @@ static stiffness is ``K`` with the damped rings locked (at rest, c ρ = 0 forces
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
@@ -499,8 +500,7 @@ def max_growth(
     matrices where a ring is damped), but only their largest real part is kept: no
     labels, no ordering. A root pair ``±r`` of a closed form contributes ``|Re r|``,
     and a free ring its exact 0. Equal to :func:`system_modes`' (up to the sign of a
-    zero); NaN where the moments are not a body. What the damped margin's many
-    candidate points need (:func:`~ggstab.core.gyrostat.verdict.gyrostat_codes`).
+    zero); NaN where the moments are not a body.
 
     Examples
     --------
@@ -508,9 +508,27 @@ def max_growth(
     >>> round(float(max_growth([150.0, 99.0, 102.0], 0.0, d)), 4)
     0.6545
     """
+    return lazy_growth(moments, wheel_momentum, dampers)[0]
+
+
+def lazy_growth(
+    moments: ArrayLike,
+    wheel_momentum: ArrayLike = 0.0,
+    dampers: RingDampers | None = None,
+    needed: Callable[[SystemConditions], NDArray[np.bool_]] | None = None,
+) -> tuple[FloatArray, SystemConditions]:
+    """Return :func:`max_growth` where ``needed`` says so, and the conditions.
+
+    ``needed`` maps the conditions (:func:`system_conditions`') to the bodies whose
+    damped subsystems' roots are wanted (all by default); elsewhere the growth is that
+    of the closed-form roots alone (and NaN exactly where :func:`max_growth`'s is): the
+    verdict (:func:`~ggstab.core.gyrostat.verdict.gyrostat_codes`) skips the
+    ``eigvals`` of bodies that the closed forms already decide.
+    """
     b = _batch(moments, wheel_momentum, dampers)
     n = b.axis.size
     cond = _conditions(b)
+    need = b.valid if needed is None else b.valid & np.asarray(needed(cond))
     j_all, j_free, _ = _totals(b)
     red = b.moments - j_all.T  # (N, 3) the platform
     ok = b.valid
@@ -551,8 +569,10 @@ def max_growth(
                     a = _roll_yaw_matrix(b, cases, rings, (red[:, 0], red[:, 2]), j_free)
             finite = np.all(np.isfinite(a), axis=(-1, -2))
             growth[cases[~finite]] = np.nan  # system_modes leaves their roots NaN
-            cases, a = cases[finite], a[finite]
+            keep = finite & need[cases]
+            cases, a = cases[keep], a[keep]
             if cases.size:
                 values = np.asarray(np.linalg.eigvals(a), dtype=np.complex128)
                 growth[cases] = np.maximum(growth[cases], values.real.max(axis=-1))
-    return np.asarray(growth.reshape(b.shape), dtype=np.float64)
+    shaped = SystemConditions._make(np.asarray(x).reshape(b.shape) for x in cond)
+    return np.asarray(growth.reshape(b.shape), dtype=np.float64), shaped

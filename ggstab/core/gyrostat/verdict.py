@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ggstab.core.gyrostat.modes import (
     SystemConditions,
-    max_growth,
+    lazy_growth,
     system_conditions,
     system_modes,
 )
@@ -313,7 +313,7 @@ def gyrostat_codes(
     real positive root, ``det K < 0``). Those bodies are unstable whatever the roots,
     so their roots are not computed; every other body's are, exactly as
     :func:`gyrostat_stability` computes them (one matrix per body, so the same bits;
-    :func:`~ggstab.core.gyrostat.modes.max_growth` keeps only the largest real part),
+    :func:`~ggstab.core.gyrostat.modes.lazy_growth` keeps only the largest real part),
     and the code is the same. This is what the damped margin
     (:mod:`ggstab.core.gyrostat.margin`) classifies its candidate points with.
 
@@ -324,31 +324,13 @@ def gyrostat_codes(
     >>> gyrostat_codes(m, 0.0, d).tolist() == gyrostat_stability(m, 0.0, d)[1].tolist()
     True
     """
-    c = system_conditions(moments, wheel_momentum, dampers)
-    s_p, _, _, s_b0 = _signs(c, atol)[:4]
-    bad = np.isnan(c.pitch)
-    decided = (s_p < 0) | (c.roll_yaw_damped & (s_b0 < 0))
-    need = ~bad & ~decided & c.roll_yaw_damped
-    growth = np.where(bad, np.nan, 0.0)
-    if np.any(need):
-        m = np.asarray(moments, dtype=np.float64)
-        shape = growth.shape
-        mm = np.broadcast_to(m, (*shape, 3))[need]
-        hh = np.broadcast_to(np.asarray(wheel_momentum, dtype=np.float64), shape)[need]
-        rings = None
-        if dampers is not None:
-            ring_shape = (dampers.n_rings, *shape)
-            lead = (1,) * max(len(shape) - 1, 0)
 
-            def per_case(v: FloatArray) -> FloatArray:
-                # (n, B) -> (n, ...): B = 1 for every case, else the batch's last axis.
-                n = dampers.n_rings
-                v = v.reshape(n, *lead, v.shape[1]) if shape else v.reshape(n)
-                return np.broadcast_to(v, ring_shape)
+    def needed(c: SystemConditions) -> NDArray[np.bool_]:
+        s_p, _, _, s_b0 = _signs(c, atol)[:4]
+        return np.asarray(c.roll_yaw_damped & (s_p >= 0) & (s_b0 >= 0))
 
-            j, d = per_case(dampers.inertia), per_case(dampers.damping)
-            rings = RingDampers(dampers.axis, j[:, need], d[:, need])
-        growth[need] = snap_growth(max_growth(mm, hh, rings))
+    raw, c = lazy_growth(moments, wheel_momentum, dampers, needed)
+    growth = snap_growth(raw)
     unstable, critical, robust = _masks(c, growth, atol)
     code = np.where(np.isnan(growth), np.nan, np.where(unstable, np.inf, 0.0))
     return stability_codes(code, robust, valid, critical)
