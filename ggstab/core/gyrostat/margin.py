@@ -21,8 +21,10 @@ body). Signed as the rigid margin:
 
 Without rings a point is classified by :func:`~ggstab.core.gyrostat.wheel.classify_wheel`
 (the wheel map's own closed forms), with rings by
-:func:`~ggstab.core.gyrostat.verdict.gyrostat_stability` (closed forms where no damping
-acts, the roots where it does).
+:func:`~ggstab.core.gyrostat.verdict.gyrostat_codes` (the codes of
+:func:`~ggstab.core.gyrostat.verdict.gyrostat_stability`: closed forms where no damping
+acts, the roots where it does, and only where the closed forms have not already decided:
+the roots are most of the margin's cost).
 
 **Accuracy.** The nearest boundary point Q of a point P is seen from P along a
 segment that stays on P's side, so the distance is the smallest first crossing of
