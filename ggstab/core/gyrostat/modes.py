@@ -557,11 +557,15 @@ def lazy_growth(
         run = ok & mask.any(axis=0)
         if not np.any(run):
             continue
-        patterns, inverse = np.unique(mask[:, run].T, axis=0, return_inverse=True)
+        # Which of them are damped, as a number (bit r for ring r): one group per
+        # pattern, found by counting rather than sorting (the order of the groups does
+        # not change any case's roots).
         cases_all = np.flatnonzero(run)
-        for p, pattern in enumerate(patterns):
-            cases = cases_all[inverse.reshape(-1) == p]
-            rings = [k for k, on in zip(mine, pattern.tolist(), strict=True) if on]
+        bits = (mask[:, run].astype(np.int64) << np.arange(len(mine))[:, None]).sum(axis=0)
+        patterns = np.flatnonzero(np.bincount(bits)).tolist()
+        for pattern in patterns:
+            cases = cases_all if len(patterns) == 1 else cases_all[bits == pattern]
+            rings = [k for r, k in enumerate(mine) if pattern >> r & 1]
             with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
                 if sub == "pitch":
                     a = _pitch_matrix(b, cases, rings, red[:, 1])

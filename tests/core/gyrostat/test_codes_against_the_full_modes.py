@@ -100,3 +100,16 @@ def test_the_margin_is_the_straightforward_marchs_bits(monkeypatch: pytest.Monke
     slow = _straightforward(monkeypatch, kr, ky, h, d, 1.0)
     assert np.array_equal(fast, slow, equal_nan=True)
     assert np.any(fast > 0.0) and np.any(fast < 0.0)
+
+
+def test_max_growth_with_a_damping_pattern_per_case() -> None:
+    # Two rings on roll and yaw and one on pitch, each damped or free case by case:
+    # every pattern of damped rings is its own group of matrices.
+    moments, h = _bodies(4, 300)
+    rng = np.random.default_rng(4)
+    j = rng.uniform(1.0, 6.0, (3, 300))
+    c = rng.choice([0.0, 0.4, 2.5], (3, 300))
+    d = RingDampers([0, 2, 1], j, c)
+    full = system_modes(moments, h, d, labelled=False).max_growth
+    assert np.array_equal(max_growth(moments, h, d), full, equal_nan=True)
+    assert np.array_equal(gyrostat_codes(moments, h, d), gyrostat_stability(moments, h, d)[1])
