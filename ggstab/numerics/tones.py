@@ -159,6 +159,12 @@ class _Spectrum:
         self.nyquist = math.pi / dt
         # A unit-amplitude tone has peak |sum w x e^{-iwt}| = sum(w) / 2.
         self.unit_power = (self.window.sum() / 2.0) ** 2
+        # The low band's exact scan (see strongest): the same candidates for every
+        # residual, none if the band reaches the Nyquist frequency.
+        w_lo = MIN_CYCLES * self.bin_width
+        w_hi = (HANN_HALF_WIDTH + 1.0) * self.bin_width
+        self.low_grid = np.linspace(w_lo, w_hi, 64)
+        self.low_band = _candidates(tc, self.low_grid) if w_hi < self.nyquist else None
 
     def power(self, r: FloatArray) -> FloatArray:
         spec = np.fft.rfft(self.window[:, np.newaxis] * r, n=self.nfft, axis=0)
@@ -191,11 +197,9 @@ class _Spectrum:
             i = int(idx[np.argmax(p[idx])])
             best = (self._interpolate(p, i), float(p[i]))
         # Low band: exact scan (powers converted to the windowed spectrum's scale).
-        w_lo = MIN_CYCLES * self.bin_width
-        w_hi = (HANN_HALF_WIDTH + 1.0) * self.bin_width
-        if w_hi < self.nyquist:
-            grid = np.linspace(w_lo, w_hi, 64)
-            gain = _scan(self.tc, u, r, grid)
+        if self.low_band is not None:
+            grid = self.low_grid
+            gain = _scan(self.low_band, u, r)
             j = int(np.argmax(gain))
             low_power = self._gain_to_power(float(gain[j]))
             if best is None or low_power > best[1]:
@@ -223,7 +227,7 @@ class _Spectrum:
         grid = grid[(grid > 0.5 * MIN_CYCLES * self.bin_width) & (grid < self.nyquist)]
         if grid.size < 3:
             return omega
-        gain = _scan(self.tc, u, r, grid)
+        gain = _scan(_candidates(self.tc, grid), u, r)
         j = int(np.argmax(gain))
         if 0 < j < grid.size - 1:
             a, b, c = gain[j - 1 : j + 2]
@@ -233,28 +237,55 @@ class _Spectrum:
         return float(grid[j])
 
 
-def _scan(tc: FloatArray, u: FloatArray, r: FloatArray, grid: FloatArray) -> FloatArray:
+@dataclass(frozen=True)
+class _Candidates:
+    """The sinusoids a scan tries: one row per column, the cosines then the sines."""
+
+    rows: FloatArray  # (2G, K)
+    cc: FloatArray  # (G,) the cosines' squared norms
+    ss: FloatArray  # (G,) the sines'
+    cs: FloatArray  # (G,) their products
+
+
+def _candidates(tc: FloatArray, grid: FloatArray) -> _Candidates:
+    """``cos(w_g t)`` and ``sin(w_g t)`` on the uniform ``grid``, with their Gram terms."""
+    g = grid.size
+    # exp(i w_g t) for the uniform grid by repeated multiplication (phase errors of
+    # a few g ulps), cheaper than 2 G trigonometric columns; row by row in place (a
+    # cumulative product along the first axis of a complex array is several times
+    # slower).
+    e = np.empty((g, tc.size), dtype=np.complex128)
+    e[0] = np.exp(1j * grid[0] * tc)
+    if g > 1:
+        step = np.exp(1j * (grid[1] - grid[0]) * tc)
+        for i in range(1, g):
+            np.multiply(e[i - 1], step, out=e[i])
+    c, s = e.real, e.imag
+    return _Candidates(
+        np.concatenate((c, s)),
+        np.einsum("gk,gk->g", c, c),
+        np.einsum("gk,gk->g", s, s),
+        np.einsum("gk,gk->g", c, s),
+    )
+
+
+def _scan(cand: _Candidates, u: FloatArray, r: FloatArray) -> FloatArray:
     """Exact cut in the residual sum of squares from adding a sinusoid at each frequency.
 
     ``r`` is the residual of the least-squares fit on a basis whose range ``u``
-    spans orthonormally, and ``grid`` is uniform; each candidate pair ``cos, sin`` is
-    projected off the basis and the residual projected on the pair.
+    spans orthonormally; each candidate pair ``c, s`` (:func:`_candidates`) is
+    projected off the basis and the residual projected on the pair. As ``r`` is
+    orthogonal to ``u``, ``P_perp c . r = c . r`` and ``P_perp c . P_perp s =
+    c . s - (u^T c) . (u^T s)``: one product with ``u``, and the candidates' own
+    Gram terms reusable from scan to scan.
     """
-    g = grid.size
-    # exp(i w_g t) for the uniform grid by repeated multiplication (phase errors of
-    # a few g ulps), cheaper than 2 G trigonometric columns.
-    steps = np.empty((g, tc.size), dtype=np.complex128)
-    steps[0] = np.exp(1j * grid[0] * tc)
-    if g > 1:
-        steps[1:] = np.exp(1j * (grid[1] - grid[0]) * tc)
-    e = np.cumprod(steps, axis=0)
-    cs = np.concatenate((e.real, e.imag)).T  # (K, 2G): the cosines, then the sines
-    cs -= u @ (u.T @ cs)
-    c, s = cs[:, :g], cs[:, g:]
-    gcc = np.einsum("kg,kg->g", c, c)
-    gss = np.einsum("kg,kg->g", s, s)
-    gcs = np.einsum("kg,kg->g", c, s)
-    ucs = cs.T @ r  # (2G, m)
+    g = cand.cc.size
+    a = cand.rows @ u  # (2G, q): the candidates' components in range(u)
+    ac, as_ = a[:g], a[g:]
+    gcc = cand.cc - np.einsum("gq,gq->g", ac, ac)
+    gss = cand.ss - np.einsum("gq,gq->g", as_, as_)
+    gcs = cand.cs - np.einsum("gq,gq->g", ac, as_)
+    ucs = cand.rows @ r  # (2G, m)
     uc, us = ucs[:g], ucs[g:]
     det = gcc * gss - gcs**2
     num = (
@@ -262,7 +293,7 @@ def _scan(tc: FloatArray, u: FloatArray, r: FloatArray, grid: FloatArray) -> Flo
         - 2.0 * gcs[:, np.newaxis] * uc * us
         + gcc[:, np.newaxis] * us**2
     )
-    good = det > 1e-12 * gcc * gss
+    good = (det > 1e-12 * gcc * gss) & (gcc > 0.0) & (gss > 0.0)
     gain = np.zeros(g)
     gain[good] = np.sum(num[good], axis=1) / det[good]
     return gain
