@@ -185,17 +185,23 @@ def _exp_basis(tc: FloatArray, lam: ComplexArray, pairs: BoolArray | None = None
     A refinement passes its own, fixed, so that a trial omega crossing zero keeps the
     basis's layout.
     """
-    cols = []
-    span = tc[-1]
+    if lam.size == 0:
+        return np.empty((tc.size, 0))
     two = lam.imag > 0.0 if pairs is None else pairs
-    for lm, pair in zip(lam, two, strict=True):
-        ref = span if lm.real > 0.0 else 0.0
-        env = np.exp(lm.real * (tc - ref))
-        if pair:
-            cols += [env * np.cos(lm.imag * tc), env * np.sin(lm.imag * tc)]
-        else:
-            cols.append(env)
-    return np.column_stack(cols) if cols else np.empty((tc.size, 0))
+    ref = np.where(lam.real > 0.0, tc[-1], 0.0)
+    env = np.exp((tc[:, np.newaxis] - ref) * lam.real)  # (K, terms)
+    omega = lam.imag[two]
+    env2 = env[:, two]
+    # Every term's first column (its envelope, or envelope times cosine), then each
+    # pair's sine column right after its cosine.
+    first = env.copy()
+    first[:, two] = env2 * np.cos(tc[:, np.newaxis] * omega)
+    width = np.where(two, 2, 1)
+    at = np.concatenate(([0], np.cumsum(width)[:-1]))
+    out = np.empty((tc.size, int(width.sum())))
+    out[:, at] = first
+    out[:, at[two] + 1] = env2 * np.sin(tc[:, np.newaxis] * omega)
+    return out
 
 
 def _envelopes(coef: FloatArray, lam: ComplexArray, span: float) -> tuple[FloatArray, FloatArray]:
@@ -320,12 +326,16 @@ def _growth_jacobian(
     r = fit.residual
     c0 = first[pair_terms]
     ref = np.where(sigma > 0.0, tc[-1], 0.0)
-    # dB C, (K, m, n).
-    terms = (b[:, np.newaxis, :] * fit.coef.T) @ selector
+    # dB C, (K, m, n). Each term's columns summed (a product with ``selector``, but
+    # at most two nonzero entries a row: the same sums, without the product).
+    coef_t = np.ascontiguousarray(fit.coef.T)  # (m, q): broadcasting a strided one is slow
+    products = b[:, np.newaxis, :] * coef_t  # (K, m, q)
+    terms = products[:, :, first]
+    terms[:, :, pair_terms] += products[:, :, c0 + 1]
     d_sigma = (tc[:, np.newaxis] - ref)[:, np.newaxis, :] * terms
-    d_omega = tc[:, np.newaxis, np.newaxis] * (
-        b[:, np.newaxis, c0] * fit.coef[c0 + 1].T - b[:, np.newaxis, c0 + 1] * fit.coef[c0].T
-    )
+    b_cos = b[:, c0][:, np.newaxis, :]
+    b_sin = b[:, c0 + 1][:, np.newaxis, :]
+    d_omega = tc[:, np.newaxis, np.newaxis] * (b_cos * coef_t[:, c0 + 1] - b_sin * coef_t[:, c0])
     dbc = np.concatenate((d_sigma, d_omega), axis=2).reshape(k, -1)
     term1 = dbc - fit.u @ (fit.u.T @ dbc)
     # V^T dB^T r for each parameter, (rank, m, n).
