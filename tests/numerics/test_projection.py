@@ -171,3 +171,54 @@ def test_the_growth_jacobian_against_central_differences() -> None:
         [(residual(p0 + h * e) - residual(p0 - h * e)) / (2.0 * h) for e in np.eye(p0.size)]
     )
     assert np.max(np.abs(got - want)) < 1e-6 * np.max(np.abs(want))
+
+
+def test_the_scan_against_refitting_with_each_candidate() -> None:
+    # The scan's gain at each frequency is the fall in the residual sum of squares
+    # from adding that cosine and sine to the basis: refit directly and compare,
+    # on a grid that comes within 1e-3 bins of a fitted frequency (where the
+    # candidate lies nearly in the basis's range) and on one that misses them.
+    from ggstab.numerics.tones import _candidates, _orthonormal, _scan
+
+    x = _record(FREQS)
+    basis = _tone_basis(TC, FREQS[:4])
+    r = project(basis, x).residual
+    u = _orthonormal(basis)
+    for grid in (
+        FREQS[1] + BIN * (1e-3 + np.linspace(-1.0, 1.0, 41)),
+        np.linspace(0.75 * BIN, 3.0 * BIN, 64),
+    ):
+        got = _scan(_candidates(TC, grid), u, r)
+        want = np.array(
+            [
+                np.sum(r**2)
+                - np.sum(
+                    project(
+                        np.column_stack((basis, _tone_basis(TC, np.array([w]))[:, 1:])), x
+                    ).residual
+                    ** 2
+                )
+                for w in grid
+            ]
+        )
+        assert np.allclose(got, want, rtol=1e-7, atol=1e-9 * np.sum(r**2))
+
+
+def test_the_growth_basis_against_its_definition() -> None:
+    # Column by column: e^(sigma (t - ref)) for a real term, then e^(...) cos and
+    # sin (omega t) for a pair, ref the end where the envelope peaks; a fixed
+    # ``pairs`` layout keeps two columns for a pair whose omega is zero.
+    from ggstab.numerics.growth import _exp_basis
+
+    tc = np.linspace(0.0, 12.0, 300)
+    lam = np.array([0.3 + 1.1j, -0.2 + 0.0j, 0.05 + 0.0j, -0.4 + 2.3j])
+    pairs = np.array([True, False, True, True])
+    cols = []
+    for lm, pair in zip(lam, pairs, strict=True):
+        env = np.exp(lm.real * (tc - (tc[-1] if lm.real > 0.0 else 0.0)))
+        cols += [env * np.cos(lm.imag * tc), env * np.sin(lm.imag * tc)] if pair else [env]
+    assert np.array_equal(_exp_basis(tc, lam, pairs), np.column_stack(cols))
+    default = _exp_basis(tc, lam)
+    assert default.shape == (tc.size, 6)
+    assert np.array_equal(default[:, [0, 1, 2, 3]], np.column_stack(cols)[:, [0, 1, 2, 3]])
+    assert _exp_basis(tc, lam[:0]).shape == (tc.size, 0)
