@@ -185,23 +185,17 @@ def _exp_basis(tc: FloatArray, lam: ComplexArray, pairs: BoolArray | None = None
     A refinement passes its own, fixed, so that a trial omega crossing zero keeps the
     basis's layout.
     """
-    if lam.size == 0:
-        return np.empty((tc.size, 0))
+    cols = []
+    span = tc[-1]
     two = lam.imag > 0.0 if pairs is None else pairs
-    ref = np.where(lam.real > 0.0, tc[-1], 0.0)
-    env = np.exp((tc[:, np.newaxis] - ref) * lam.real)  # (K, terms)
-    omega = lam.imag[two]
-    env2 = env[:, two]
-    # Every term's first column (its envelope, or envelope times cosine), then each
-    # pair's sine column right after its cosine.
-    first = env.copy()
-    first[:, two] = env2 * np.cos(tc[:, np.newaxis] * omega)
-    width = np.where(two, 2, 1)
-    at = np.concatenate(([0], np.cumsum(width)[:-1]))
-    out = np.empty((tc.size, int(width.sum())))
-    out[:, at] = first
-    out[:, at[two] + 1] = env2 * np.sin(tc[:, np.newaxis] * omega)
-    return out
+    for lm, pair in zip(lam, two, strict=True):
+        ref = span if lm.real > 0.0 else 0.0
+        env = np.exp(lm.real * (tc - ref))
+        if pair:
+            cols += [env * np.cos(lm.imag * tc), env * np.sin(lm.imag * tc)]
+        else:
+            cols.append(env)
+    return np.column_stack(cols) if cols else np.empty((tc.size, 0))
 
 
 def _envelopes(coef: FloatArray, lam: ComplexArray, span: float) -> tuple[FloatArray, FloatArray]:
