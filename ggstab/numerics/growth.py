@@ -320,12 +320,16 @@ def _growth_jacobian(
     r = fit.residual
     c0 = first[pair_terms]
     ref = np.where(sigma > 0.0, tc[-1], 0.0)
-    # dB C, (K, m, n).
-    terms = (b[:, np.newaxis, :] * fit.coef.T) @ selector
+    # dB C, (K, m, n). Each term's columns summed (a product with ``selector``, but
+    # at most two nonzero entries a row: the same sums, without the product).
+    coef_t = np.ascontiguousarray(fit.coef.T)  # (m, q): broadcasting a strided one is slow
+    products = b[:, np.newaxis, :] * coef_t  # (K, m, q)
+    terms = products[:, :, first]
+    terms[:, :, pair_terms] += products[:, :, c0 + 1]
     d_sigma = (tc[:, np.newaxis] - ref)[:, np.newaxis, :] * terms
-    d_omega = tc[:, np.newaxis, np.newaxis] * (
-        b[:, np.newaxis, c0] * fit.coef[c0 + 1].T - b[:, np.newaxis, c0 + 1] * fit.coef[c0].T
-    )
+    b_cos = b[:, c0][:, np.newaxis, :]
+    b_sin = b[:, c0 + 1][:, np.newaxis, :]
+    d_omega = tc[:, np.newaxis, np.newaxis] * (b_cos * coef_t[:, c0 + 1] - b_sin * coef_t[:, c0])
     dbc = np.concatenate((d_sigma, d_omega), axis=2).reshape(k, -1)
     term1 = dbc - fit.u @ (fit.u.T @ dbc)
     # V^T dB^T r for each parameter, (rank, m, n).
