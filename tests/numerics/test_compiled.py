@@ -133,6 +133,8 @@ def test_the_cache_is_saved_and_loaded_under_a_lock() -> None:
     """Numba's save reads, extends and rewrites the index: whole, under one lock per folder."""
     from ggstab.core.motion.kernel import attitude_rhs
 
-    cache_file = attitude_rhs._cache._cache_file
+    cache_file = getattr(attitude_rhs._cache, "_cache_file", None)
+    if cache_file is None:
+        pytest.skip("no writable cache folder here: nothing is cached")
     for name in ("save", "load"):
         assert getattr(getattr(cache_file, name), "__wrapped__", None) is not None, name
