@@ -13,7 +13,6 @@ import math
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
-from scipy.optimize import least_squares
 
 from ggstab.numerics.arrays import BoolArray, ComplexArray, FloatArray, IntArray
 from ggstab.numerics.projection import (
@@ -224,6 +223,9 @@ def _refine_growth(
     columns peak at 1 at one end of the window (:func:`_exp_basis`), so no trial
     exponent overflows and no bounds are needed.
     """
+    # Imported here: a third of a second that a run with no growth to fit never pays.
+    from scipy.optimize import least_squares
+
     start = project(_exp_basis(tc, lam), x)
     if lam.size == 0:
         return lam, start
