@@ -60,7 +60,13 @@ def test_bad_input_raises_the_projects_errors() -> None:
     with pytest.raises(UsageError, match="rtol"):
         ggstab.run_simulation(CONFIGS / "psiaki.toml", rtol=1.0)
     with pytest.raises(SimulationError, match="integrator steps"):
-        ggstab.run_simulation(CONFIGS / "psiaki.toml", orbits=1e5, samples_per_orbit=1)
+        ggstab.run_simulation(
+            CONFIGS / "psiaki.toml",
+            orbits=1e5,
+            rates_deg_s=(0.5, 0.5, 0.5),
+            rtol=1e-14,
+            samples_per_orbit=2,
+        )
 
 
 def test_run_simulation_gives_simulates_verdict(capsys: pytest.CaptureFixture[str]) -> None:
