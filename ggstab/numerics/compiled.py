@@ -155,12 +155,26 @@ def specialize(template: F, name: str, **globals_: Any) -> F:
     return compiled
 
 
-def threads() -> int:
-    """Return how many threads compiled batches use: ``$GGSTAB_THREADS``, else the usable cores."""
-    explicit = os.environ.get("GGSTAB_THREADS", "").strip()
-    if explicit.isdigit() and int(explicit) > 0:
-        return int(explicit)
+#: ``$GGSTAB_THREADS`` is capped at this many threads per usable core (a typo of 100000
+#: must not start a thread per case).
+MAX_THREADS_PER_CORE = 4
+
+
+def _cores() -> int:
     try:
         return max(1, len(os.sched_getaffinity(0)))
     except AttributeError:  # not on Linux
         return max(1, os.cpu_count() or 1)
+
+
+def threads() -> int:
+    """Return how many threads compiled batches use: ``$GGSTAB_THREADS``, else the usable cores.
+
+    A value that is not a positive whole number of at most nine digits is ignored; one above
+    :data:`MAX_THREADS_PER_CORE` threads per usable core is capped there.
+    """
+    cores = _cores()
+    explicit = os.environ.get("GGSTAB_THREADS", "").strip()
+    if explicit.isascii() and explicit.isdigit() and len(explicit) <= 9 and int(explicit) > 0:
+        return min(int(explicit), MAX_THREADS_PER_CORE * cores)
+    return cores

@@ -124,7 +124,9 @@ def test_threads(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("GGSTAB_THREADS", "3")
     assert compiled.threads() == 3
     cores = len(os.sched_getaffinity(0))
-    for value in ("0", "-2", "many", ""):
+    monkeypatch.setenv("GGSTAB_THREADS", "100000")  # a typo: not a thread per case
+    assert compiled.threads() == compiled.MAX_THREADS_PER_CORE * cores
+    for value in ("0", "-2", "many", "", "9" * 5000, "²"):
         monkeypatch.setenv("GGSTAB_THREADS", value)
         assert compiled.threads() == cores
 
