@@ -45,7 +45,7 @@ static stiffness is ``K`` with the damped rings locked (at rest, c ρ = 0 forces
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import NamedTuple
 
 import numpy as np
@@ -374,6 +374,50 @@ def _coupling(b: _Batch, cases: NDArray[np.intp], rings: list[int], body: int) -
     return e
 
 
+class _Damped(NamedTuple):
+    """One damped subsystem of some cases: its state matrices, and which are finite."""
+
+    sub: str  # "pitch" or "roll-yaw"
+    body: int  # its body roots: 2 for pitch, 4 for roll-yaw
+    cases: NDArray[np.intp]
+    rings: list[int]  # its damped rings, one damping pattern for all of ``cases``
+    a: FloatArray  # (len(cases), m, m)
+    finite: NDArray[np.bool_]  # (len(cases),)
+
+
+def _damped_subsystems(
+    b: _Batch, ok: NDArray[np.bool_], red: FloatArray, j_free: FloatArray
+) -> Iterator[_Damped]:
+    """Yield the state matrices of each subsystem with a damped ring, one group per pattern.
+
+    Cases are grouped by which of the subsystem's rings are damped (bit r for ring r),
+    found by counting rather than sorting: the order of the groups changes no case's
+    matrix, and ``eigvals`` of a stack is that of each matrix alone.
+    """
+    n = b.axis.size
+    axes = b.axis.tolist()
+    for sub, axis_set, body in (("pitch", (1,), 2), ("roll-yaw", (0, 2), 4)):
+        mine = [k for k in range(n) if axes[k] in axis_set]
+        if not mine:
+            continue
+        mask = b.damping[mine] > 0.0  # (len(mine), N): which of them are damped
+        run = ok & mask.any(axis=0)
+        if not np.any(run):
+            continue
+        cases_all = np.flatnonzero(run)
+        bits = (mask[:, run].astype(np.int64) << np.arange(len(mine))[:, None]).sum(axis=0)
+        patterns = np.flatnonzero(np.bincount(bits)).tolist()
+        for pattern in patterns:
+            cases = cases_all if len(patterns) == 1 else cases_all[bits == pattern]
+            rings = [k for r, k in enumerate(mine) if pattern >> r & 1]
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                if sub == "pitch":
+                    a = _pitch_matrix(b, cases, rings, red[:, 1])
+                else:
+                    a = _roll_yaw_matrix(b, cases, rings, (red[:, 0], red[:, 2]), j_free)
+            yield _Damped(sub, body, cases, rings, a, np.all(np.isfinite(a), axis=(-1, -2)))
+
+
 def system_modes(
     moments: ArrayLike,
     wheel_momentum: ArrayLike = 0.0,
@@ -446,29 +490,9 @@ def system_modes(
         roots[ry_cf, 4:6] = _pair(minus)
     ring_roots = np.zeros((size, n), dtype=np.complex128)  # a free ring's root is 0
     ring_roots[~ok] = np.nan
-    axes = b.axis.tolist()
-    for sub, axis_set, body in (("pitch", (1,), 2), ("roll-yaw", (0, 2), 4)):
-        mine = [k for k in range(n) if axes[k] in axis_set]
-        if not mine:
-            continue
-        mask = b.damping[mine] > 0.0  # (len(mine), N): which of them are damped
-        run = ok & mask.any(axis=0)
-        if not np.any(run):
-            continue
-        patterns, inverse = np.unique(mask[:, run].T, axis=0, return_inverse=True)
-        cases_all = np.flatnonzero(run)
-        for p, pattern in enumerate(patterns):
-            cases = cases_all[inverse.reshape(-1) == p]
-            rings = [k for k, on in zip(mine, pattern.tolist(), strict=True) if on]
-            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-                if sub == "pitch":
-                    a = _pitch_matrix(b, cases, rings, red[:, 1])
-                else:
-                    a = _roll_yaw_matrix(b, cases, rings, (red[:, 0], red[:, 2]), j_free)
-            finite = np.all(np.isfinite(a), axis=(-1, -2))
-            cases, a = cases[finite], a[finite]
-            if not cases.size:
-                continue
+    for sub, body, cases, rings, a, finite in _damped_subsystems(b, ok, red, j_free):
+        cases, a = cases[finite], a[finite]
+        if cases.size:
             if labelled:
                 body_roots, own = _labelled(a, body, _coupling(b, cases, rings, body))
             else:
@@ -548,35 +572,13 @@ def lazy_growth(
             growth[ry_cf],
             np.maximum(np.abs(_principal_root(plus).real), np.abs(_principal_root(minus).real)),
         )
-    axes = b.axis.tolist()
-    for sub, axis_set in (("pitch", (1,)), ("roll-yaw", (0, 2))):
-        mine = [k for k in range(n) if axes[k] in axis_set]
-        if not mine:
-            continue
-        mask = b.damping[mine] > 0.0
-        run = ok & mask.any(axis=0)
-        if not np.any(run):
-            continue
-        # Which of them are damped, as a number (bit r for ring r): one group per
-        # pattern, found by counting rather than sorting (the order of the groups does
-        # not change any case's roots).
-        cases_all = np.flatnonzero(run)
-        bits = (mask[:, run].astype(np.int64) << np.arange(len(mine))[:, None]).sum(axis=0)
-        patterns = np.flatnonzero(np.bincount(bits)).tolist()
-        for pattern in patterns:
-            cases = cases_all if len(patterns) == 1 else cases_all[bits == pattern]
-            rings = [k for r, k in enumerate(mine) if pattern >> r & 1]
-            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-                if sub == "pitch":
-                    a = _pitch_matrix(b, cases, rings, red[:, 1])
-                else:
-                    a = _roll_yaw_matrix(b, cases, rings, (red[:, 0], red[:, 2]), j_free)
-            finite = np.all(np.isfinite(a), axis=(-1, -2))
-            growth[cases[~finite]] = np.nan  # system_modes leaves their roots NaN
-            keep = finite & need[cases]
-            cases, a = cases[keep], a[keep]
-            if cases.size:
-                values = np.asarray(np.linalg.eigvals(a), dtype=np.complex128)
-                growth[cases] = np.maximum(growth[cases], values.real.max(axis=-1))
+    for damped in _damped_subsystems(b, ok, red, j_free):
+        cases, a, finite = damped.cases, damped.a, damped.finite
+        growth[cases[~finite]] = np.nan  # system_modes leaves their roots NaN
+        keep = finite & need[cases]
+        cases, a = cases[keep], a[keep]
+        if cases.size:
+            values = np.asarray(np.linalg.eigvals(a), dtype=np.complex128)
+            growth[cases] = np.maximum(growth[cases], values.real.max(axis=-1))
     shaped = SystemConditions._make(np.asarray(x).reshape(b.shape) for x in cond)
     return np.asarray(growth.reshape(b.shape), dtype=np.float64), shaped
