@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ggstab.sweep.derived import with_derived
 from ggstab.sweep.spec import Distribution, SweepSpec
 
 #: Monte Carlo cases drawn per random stream.
@@ -18,6 +19,15 @@ RNG_BLOCK = 1 << 16
 
 
 def case_values(spec: SweepSpec, start: int, stop: int) -> dict[str, np.ndarray]:
+    """Return every number the cases ``start`` to ``stop - 1`` set: swept and derived.
+
+    :func:`parameter_values` with what the base's design variables derive from them
+    (:func:`~ggstab.sweep.derived.with_derived`).
+    """
+    return with_derived(spec, parameter_values(spec, start, stop))
+
+
+def parameter_values(spec: SweepSpec, start: int, stop: int) -> dict[str, np.ndarray]:
     """Return each parameter's values for cases ``start`` to ``stop - 1``.
 
     Parameters

@@ -40,6 +40,8 @@ class MassModel:
     center_of_mass_m : ndarray, shape (n, 3), or None
     swept : bool
         Whether a component's number varies (its surfaces move with it).
+    mass_kg : ndarray, shape (n,), or None
+        The total mass of each case (None without a mass model: moments alone have none).
     """
 
     tensor: FloatArray
@@ -47,6 +49,7 @@ class MassModel:
     parts: tuple[Component, ...] = ()
     center_of_mass_m: FloatArray | None = None
     swept: bool = False
+    mass_kg: FloatArray | None = None
 
 
 def mass_model(spec: SweepSpec, values: dict[str, np.ndarray], n: int) -> MassModel:
@@ -89,8 +92,8 @@ def mass_model(spec: SweepSpec, values: dict[str, np.ndarray], n: int) -> MassMo
         if fields["dims"].size:
             valid &= np.all(fields["dims"] > 0.0, axis=-1)
         parts.append(Component(comp.shape, **fields, name=comp.name, diameter_m=diameter))
-    _, com, tensor = body_properties(parts)
-    return MassModel(tensor, valid, tuple(parts), com, swept)
+    total, com, tensor = body_properties(parts)
+    return MassModel(tensor, valid, tuple(parts), com, swept, np.asarray(total, dtype=np.float64))
 
 
 def eccentric(spec: SweepSpec) -> bool:
