@@ -106,6 +106,8 @@ class DesignRequirement:
         ``[simulation]``).
     max_settling_days : float or None
         Settling time (measured with magnetic dampers; needs ``[simulation]``).
+    min_pitch_frequency_over_omega : float or None
+        The pitch libration frequency over Ω at least this (stiff enough in pitch).
     min_harmonic_gap : float or None
         Every libration frequency at least this far from each multiple of the orbit
         rate, in units of Ω (|f/Ω − n| for n = 1, 2, ...).
@@ -121,6 +123,7 @@ class DesignRequirement:
     max_pointing_error_deg: float | None = None
     min_upright_fraction: float | None = None
     max_settling_days: float | None = None
+    min_pitch_frequency_over_omega: float | None = None
     min_harmonic_gap: float | None = None
     flexible_modes_hz: tuple[float, ...] = ()
     min_flexible_ratio: float = 10.0
