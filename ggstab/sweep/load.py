@@ -120,7 +120,7 @@ def load_spec(path: str | Path) -> SweepSpec:
             ],
         )
     if table.base is not None:
-        base_path = _base_file(source, table.base)
+        base_path = base_file(source, table.base)
         base_data = read_toml(str(base_path))
         if "sweep" in base_data:
             raise ConfigError(
@@ -142,7 +142,7 @@ def load_spec(path: str | Path) -> SweepSpec:
     sim_issues: list[ConfigIssue] = []
     sim_at = len(issues)  # the [simulation] table's issues come before the parameters'
     if model.simulation is not None:
-        simulation, sim_issues = _simulation(model.simulation, base)
+        simulation, sim_issues = spec_simulation(model.simulation, base)
     parameters = []
     for n, p in enumerate(table.parameters):
         key = f"sweep.parameters[{n}]"
@@ -168,9 +168,9 @@ def load_spec(path: str | Path) -> SweepSpec:
         # The default sampling follows the fastest start rate any case can have, as
         # simulate's does (its paths were resolved against the first settings, whose
         # start is the same).
-        faster = _rate_samples_per_orbit(model.simulation, base, parameters)
+        faster = rate_samples_per_orbit(model.simulation, base, parameters)
         if faster is not None:
-            simulation, sim_issues = _simulation(model.simulation, base, faster)
+            simulation, sim_issues = spec_simulation(model.simulation, base, faster)
     issues[sim_at:sim_at] = sim_issues
     paths = [p.path.text for p in parameters]
     for dup in sorted({t for t in paths if paths.count(t) > 1}):
@@ -285,7 +285,7 @@ def load_spec(path: str | Path) -> SweepSpec:
 RATE_SIGMAS = 4.0
 
 
-def _rate_samples_per_orbit(
+def rate_samples_per_orbit(
     table: SimulationModel, base: Case, parameters: list[Parameter]
 ) -> int | None:
     """Return the default samples per orbit for the fastest start rate, if above the floor.
@@ -328,7 +328,7 @@ def _rate_samples_per_orbit(
     return chosen if chosen > FLOOR_SAMPLES_PER_ORBIT else None
 
 
-def _simulation(
+def spec_simulation(
     table: SimulationModel, base: Case, default_per_orbit: int = 100
 ) -> tuple[SweepSimulation, list[ConfigIssue]]:
     """Return a spec's ``[simulation]`` in SI (degrees become radians here, once).
@@ -468,12 +468,15 @@ def _prefixed(build: Any, prefix: str) -> Case:
         ) from None
 
 
-def _base_file(source: str, text: str) -> Path:
-    """Return the base config file a spec names, or explain why it cannot be one."""
+def base_file(source: str, text: str, key: str = "sweep.base") -> Path:
+    """Return the base config file a spec names, or explain why it cannot be one.
+
+    ``key`` names the spec's key in the messages (a design spec's ``problem.base``).
+    """
     base_path = Path(source).parent / text
 
     def issue(why: str) -> ConfigError:
-        return ConfigError(source, [ConfigIssue("sweep.base", f"{quoted(text, None)} {why}")])
+        return ConfigError(source, [ConfigIssue(key, f"{quoted(text, None)} {why}")])
 
     try:
         mode = base_path.stat().st_mode
@@ -487,7 +490,7 @@ def _base_file(source: str, text: str) -> Path:
     if not stat.S_ISREG(mode):
         raise issue(f"is not a regular file (looked for {base_path}); give the base config file")
     if itself:
-        raise issue("is this spec itself; give the spacecraft config the sweep varies")
+        raise issue("is this spec itself; give the spacecraft config it varies")
     return base_path
 
 
