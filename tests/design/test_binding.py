@@ -1,0 +1,71 @@
+"""No design meets the requirements: which requirement binds (exit 1's reason)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from design.bases import TIP_Z
+
+from ggstab.design.load import load_problem
+from ggstab.design.search import search
+
+
+def spec(requirement: str) -> str:
+    return f"""
+[problem]
+base = "base.toml"
+minimize = ["mass_kg"]
+sampler = "grid"
+samples = 12
+
+[[problem.variables]]
+path = "{TIP_Z}"
+low = 0.01
+high = 3.0
+
+[requirement]
+{requirement}
+"""
+
+
+def test_a_requirement_no_candidate_meets_binds(
+    bus_and_tip: Callable[..., Path], write: Callable[[str, str], Path]
+) -> None:
+    # Pitch librates below sqrt(3) Ω for every body (k_P < 1): 1.74 is out of reach.
+    bus_and_tip()
+    result = search(
+        load_problem(write("spec.toml", spec("min_pitch_frequency_over_omega = 1.74")))
+    )
+    assert not result.feasible and result.optimum is None and result.front == ()
+    assert result.binding == ("min_pitch_frequency_over_omega",)
+    assert not result.candidates["feasible"].any()
+    assert np.all(result.candidates["slack_min_pitch_frequency_over_omega"] < 0)
+    assert np.all(result.candidates["slack_stable"] >= 0)
+
+
+def test_requirements_met_apart_but_not_together_name_the_one_to_drop(
+    bus_and_tip: Callable[..., Path], write: Callable[[str, str], Path]
+) -> None:
+    # A long boom stiffens pitch but brings roll-yaw toward 2 Ω (the dumbbell's): the
+    # gap from the harmonics wants it short.
+    bus_and_tip()
+    both = "min_pitch_frequency_over_omega = 1.7\nmin_harmonic_gap = 0.08"
+    result = search(load_problem(write("spec.toml", spec(both))))
+    pitch = result.candidates["slack_min_pitch_frequency_over_omega"] >= 0
+    gap = result.candidates["slack_min_harmonic_gap"] >= 0
+    assert pitch.any() and gap.any() and not (pitch & gap).any()
+    assert not result.feasible
+    (binding,) = result.binding
+    assert binding in ("min_pitch_frequency_over_omega", "min_harmonic_gap")
+    # Removing it frees the most candidates: the other requirement's.
+    freed = gap if binding == "min_pitch_frequency_over_omega" else pitch
+    kept = pitch if binding == "min_pitch_frequency_over_omega" else gap
+    assert freed.sum() >= kept.sum()
+    alone = (
+        "min_harmonic_gap = 0.08"
+        if binding != "min_harmonic_gap"
+        else "min_pitch_frequency_over_omega = 1.7"
+    )
+    assert search(load_problem(write("spec.toml", spec(alone)))).feasible
