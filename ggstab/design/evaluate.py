@@ -285,8 +285,9 @@ def evaluate_candidates(
             slacks[ch.name] = np.full(n, np.nan)
     if need_sim:
         cheap = np.ones(n, dtype=bool)
-        for s in slacks.values():
-            cheap &= s >= 0.0
+        for ch in wanted:
+            if not ch.simulated:
+                cheap &= slacks[ch.name] >= 0.0
         simulated = cheap
         runs = _simulate(problem, x, errors, case, simulated, values_at, objectives, progress)
         for ch in sim_checks:

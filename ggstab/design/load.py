@@ -550,7 +550,7 @@ def _needs(
             )
         )
     f = r.min_upright_fraction
-    if f is not None and f > 0.0:
+    if f is not None and f > 0.0 and simulated:
         z = capture_z(r.confidence)
         # Every draw upright gives the largest lower bound there is, m / (m + z²).
         best = m / (m + z * z)

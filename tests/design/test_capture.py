@@ -1,0 +1,63 @@
+"""Capture judged on simulated starts: only candidates meeting the linear requirements fly."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from design.bases import TIP_Z
+
+from ggstab.design.load import load_problem
+from ggstab.design.search import search
+
+SPEC = f"""
+[problem]
+base = "base.toml"
+minimize = ["{TIP_Z}"]
+maximize = ["capture"]
+samples = 4
+uncertainty_samples = 4
+
+[[problem.variables]]
+path = "{TIP_Z}"
+low = 0.2
+high = 2.0
+
+[[problem.uncertainties]]
+path = "simulation.angles_deg[1]"
+error = "absolute"
+distribution = "uniform"
+low = -20.0
+high = 20.0
+
+[simulation]
+orbits = 2
+angles_deg = [0.0, 10.0, 5.0]
+
+[requirement]
+min_pitch_frequency_over_omega = 1.7
+min_upright_fraction = 0.3
+"""
+
+
+def test_capture_of_the_candidates_meeting_the_linear_requirements(
+    bus_and_tip: Callable[..., Path], write: Callable[[str, str], Path]
+) -> None:
+    bus_and_tip()
+    result = search(load_problem(write("spec.toml", SPEC)))
+    c = result.candidates
+    cheap = c["slack_min_pitch_frequency_over_omega"] >= 0
+    assert cheap.any() and not cheap.all()
+    # Four starts each, every one upright (a small libration): the lower end of the
+    # Wilson interval of 4 of 4 is 4 / (4 + z²) at z = 1.96 (95 %).
+    z = 1.959963984540054
+    assert np.allclose(c["value_min_upright_fraction"][cheap], 4 / (4 + z * z), rtol=1e-12)
+    assert np.all(c["capture"][cheap] == 1.0)
+    assert np.all(np.isnan(c["slack_min_upright_fraction"][~cheap]))
+    assert np.array_equal(c["feasible"], cheap)
+    assert result.simulated == 4 * int(cheap.sum())
+    assert result.evaluations == 16
+    assert f"{int(cheap.sum())} candidates meeting the linear requirements simulated" in (
+        result.method
+    )
