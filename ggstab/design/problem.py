@@ -142,7 +142,9 @@ class DesignProblem:
     spec : SweepSpec
         The evaluation vehicle: the base, and as its parameters every path the search
         sets (the variables', then the uncertainties' not already among them); its
-        ``simulation`` is the spec's ``[simulation]`` (None without).
+        ``simulation`` is the spec's ``[simulation]`` (None without). Not a sweep to
+        run: each parameter's values are the two extremes a case can have (the box
+        widened by the draws), which the simulation's sampling of a start rate covers.
     variables : tuple of Variable
     objectives : tuple of Objective
         One: a single optimum; several: a Pareto front.

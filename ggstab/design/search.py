@@ -36,6 +36,13 @@ from ggstab.design.load import candidate_count
 from ggstab.design.problem import DesignProblem
 from ggstab.design.result import ACTIVE_RTOL, Design, DesignResult, Slack
 
+#: How a single objective's sample is polished, in words (the report's method).
+POLISH = (
+    "polished by SLSQP (scipy.optimize.minimize) in the box, the continuous requirements "
+    "as constraints"
+)
+#: Objectives read from simulated motion: not differentiated, so not polished.
+SIMULATED_OBJECTIVES = ("capture", "settling_days")
 #: The polish's iterations at most (SLSQP's ``maxiter``).
 POLISH_ITERATIONS = 100
 #: Its objective's tolerance (SLSQP's ``ftol``), on the objective over its size.
@@ -224,6 +231,8 @@ def _polish(
     """Polish the best feasible sample with SLSQP; return the design, cases, runs, a note."""
     from scipy.optimize import minimize
 
+    if problem.objectives[0].name in SIMULATED_OBJECTIVES:
+        return sample, 0, 0, "kept, not polished: its objective is judged on simulated motion"
     lo = np.array([v.low for v in problem.variables])
     hi = np.array([v.high for v in problem.variables])
     span = hi - lo
@@ -276,16 +285,19 @@ def _polish(
         )
     u1 = np.clip(np.asarray(res.x, dtype=np.float64), 0.0, 1.0)
 
-    def ok(u: np.ndarray, simulate: bool) -> bool:
-        found = at(u, simulate)
-        return bool(found.feasible[0])
+    linear = [ch.name for ch in wanted if not ch.simulated]
 
-    if not ok(u1, False):
+    def ok(u: np.ndarray) -> bool:
+        """Whether the point meets every requirement judged without simulating."""
+        found = at(u)
+        return all(bool(found.slacks[k][0] >= 0.0) for k in linear)
+
+    if not ok(u1):
         # Walk back toward the sample: the last point of the segment meeting them all.
         good, bad = 0.0, 1.0
         for _ in range(BISECTION_STEPS):
             mid = 0.5 * (good + bad)
-            if ok(u0 + mid * (u1 - u0), False):
+            if ok(u0 + mid * (u1 - u0)):
                 good = mid
             else:
                 bad = mid
@@ -297,9 +309,9 @@ def _polish(
     v1 = float(final.objectives[name][0])
     better = bool(final.feasible[0]) and math.isfinite(v1) and sense * v1 < sense * f0
     if not better:
-        return sample, spent[0], spent[1], "the polish found nothing better: the best sample"
-    how = "polished, then walked back to meet every requirement" if walked else "polished"
-    return _design(problem, final, 0, wanted), spent[0], spent[1], how
+        return sample, spent[0], spent[1], f"kept: {POLISH} found nothing better"
+    how = f"{POLISH}, then walked back toward the sample to meet every requirement"
+    return _design(problem, final, 0, wanted), spent[0], spent[1], how if walked else POLISH
 
 
 def _method(problem: DesignProblem, ev: Evaluation, note: str) -> str:
@@ -329,8 +341,5 @@ def _method(problem: DesignProblem, ev: Evaluation, note: str) -> str:
             "(sweep-and-filter)"
         )
     elif note:
-        text += (
-            "; the best feasible sample polished by SLSQP (scipy.optimize.minimize) in the "
-            f"box with the continuous requirements as constraints: {note}"
-        )
+        text += f"; the best feasible sample {note}"
     return text

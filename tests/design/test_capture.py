@@ -6,7 +6,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from design.bases import TIP_Z
+from design.bases import TIP_Z, shortest_tip_height
 
 from ggstab.design.load import load_problem
 from ggstab.design.search import search
@@ -61,3 +61,21 @@ def test_capture_of_the_candidates_meeting_the_linear_requirements(
     assert f"{int(cheap.sum())} candidates meeting the linear requirements simulated" in (
         result.method
     )
+
+
+def test_a_polished_optimum_is_simulated_at_its_end(
+    bus_and_tip: Callable[..., Path], write: Callable[[str, str], Path]
+) -> None:
+    # One objective: the polish follows the linear requirement to its closed form, and
+    # the capture is checked there, by simulating the polished point's four starts.
+    bus_and_tip(tip_kg=0.5)
+    result = search(load_problem(write("spec.toml", SPEC.replace('maximize = ["capture"]', ""))))
+    assert result.optimum is not None
+    z = result.optimum.variables[TIP_Z]
+    assert np.isclose(z, shortest_tip_height(1.7, 0.5), rtol=1e-6)
+    assert result.optimum.active == ("min_pitch_frequency_over_omega",)
+    capture = next(s for s in result.optimum.slacks if s.name == "min_upright_fraction")
+    assert capture.met
+    sampled = 4 * int((result.candidates["slack_min_pitch_frequency_over_omega"] >= 0).sum())
+    assert result.simulated == sampled + 4
+    assert "polished by SLSQP" in result.method
