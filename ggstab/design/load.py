@@ -52,8 +52,9 @@ MAX_VARIABLES = 32
 MAX_EVALUATIONS = 10_000_000
 #: Most simulated runs (candidates times draws that could need one) without ``force``.
 MAX_SIMULATED = 20_000
-#: Most cases ever, even with ``force``: rows are numbered with 64-bit integers.
-MAX_ANY = 2**62
+#: Most candidates sampled, even with ``force``: every one is kept for the report (a row
+#: of the CSV, about 20 numbers), so the result stays within a few hundred MB.
+MAX_CANDIDATES = 1_000_000
 #: Standard deviations a normal draw's window is taken to span (for the sampling of a
 #: simulated start rate), as a sweep takes it.
 NORMAL_SIGMAS = 4.0
@@ -586,12 +587,12 @@ def _work(
     candidates = candidate_count(sampler, samples, d)
     cases = candidates * m
     how = "fewer samples" if sampler == "sobol" else f"fewer points per variable ({d} variables)"
-    if cases > MAX_ANY:
+    if candidates > MAX_CANDIDATES:
         return [
             ConfigIssue(
                 "problem.samples",
-                f"{candidates} candidates times {m} draws is {cases} cases, more than can be "
-                f"numbered ({MAX_ANY}); use {how}",
+                f"{candidates} candidates; a design keeps every candidate for its report, "
+                f"at most {MAX_CANDIDATES:,} (even with --force): use {how}",
             )
         ]
     issues = []

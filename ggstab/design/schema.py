@@ -46,6 +46,11 @@ Fraction = Annotated[float, Field(ge=0.0, le=1.0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 
 
+#: Most draws per candidate: the same draws serve every candidate, evaluated a
+#: candidate's draws at a time.
+MAX_DRAWS = 100_000
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(strict=True, extra="forbid", frozen=True)
 
@@ -108,7 +113,7 @@ class ProblemTable(_Strict):
     seed: Annotated[int, Field(ge=0)] = Field(
         0, description="Seeds the Sobol scrambling and the uncertainties' draws"
     )
-    uncertainty_samples: Annotated[int, Field(ge=1)] = Field(
+    uncertainty_samples: Annotated[int, Field(ge=1, le=MAX_DRAWS)] = Field(
         32,
         description="Draws per candidate with uncertainties (the same draws for every "
         "candidate); 1 without uncertainties",

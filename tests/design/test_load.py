@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from design.bases import BUS_AND_TIP, TIP_KG, TIP_Z
 
-from ggstab.design.load import MAX_EVALUATIONS, MAX_SIMULATED, load_problem
+from ggstab.design.load import MAX_CANDIDATES, MAX_EVALUATIONS, MAX_SIMULATED, load_problem
 from ggstab.errors import ConfigError
 
 VARIABLE = f"""
@@ -215,18 +215,24 @@ def test_the_work_is_bounded_before_anything_is_allocated(
     bus_and_tip: Callable[..., Path], write: Callable[[str, str], Path]
 ) -> None:
     bus_and_tip()
-    variables = "".join(
-        f'\n[[problem.variables]]\npath = "{TIP_Z}"\nlow = 0.2\nhigh = 2.0\n'.replace(TIP_Z, path)
-        for path in (TIP_Z, TIP_KG, "spacecraft.components.bus.mass_kg")
-    )
-    text = '[problem]\nbase = "base.toml"\nminimize = ["mass_kg"]\nsampler = "grid"\n'
-    spec = write("spec.toml", text + "samples = 1000\n" + variables)
+    draws = f"""
+[[problem.uncertainties]]
+path = "{TIP_KG}"
+distribution = "normal"
+std = 0.05
+"""
+    text = f'[problem]\nbase = "base.toml"\nminimize = ["mass_kg"]\n{VARIABLE}{draws}'
+    spec = write("spec.toml", text.replace("[problem]", "[problem]\nsamples = 1000000"))
     message = problems(spec)["problem.samples"]
-    assert "1000000000 candidates times 1 draws" in message
+    assert "1000000 candidates times 32 draws is 32000000 cases" in message
     assert f"the limit is {MAX_EVALUATIONS:,} without --force" in message
-    assert load_problem(spec, force=True).samples == 1000  # loaded, nothing evaluated
-    huge = write("huge.toml", text + "samples = 1000000000\n" + variables)
-    assert "more than can be numbered" in problems(huge, force=True)["problem.samples"]
+    assert load_problem(spec, force=True).samples == 1000000  # loaded, nothing evaluated
+    grid = text.replace("[problem]", '[problem]\nsampler = "grid"\nsamples = 1001')
+    variables = VARIABLE + VARIABLE.replace(TIP_Z, "spacecraft.components.bus.mass_kg")
+    huge = write("huge.toml", grid.replace(VARIABLE, variables))
+    message = problems(huge, force=True)["problem.samples"]
+    assert "1002001 candidates; a design keeps every candidate" in message
+    assert f"at most {MAX_CANDIDATES:,} (even with --force)" in message
 
 
 def test_simulated_runs_are_bounded(
