@@ -2,7 +2,7 @@
 
 The box is sampled with scrambled Sobol points (:class:`scipy.stats.qmc.Sobol`, seeded
 by the problem) or an even grid (both ends included, the last variable fastest), and
-every candidate is evaluated (:func:`~ggstab.design.evaluate.evaluate_candidates`).
+every candidate is evaluated (:func:`~ggstab.design.candidates.evaluate_candidates`).
 
 - Several objectives: the Pareto front is the exact non-dominated subset of the
   feasible sampled candidates (sweep-and-filter: exact for the samples, as fine as the
@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from ggstab.design.evaluate import Check, Evaluation, checks, draws, evaluate_candidates
+from ggstab.design.candidates import Check, Evaluation, checks, draws, evaluate_candidates
 from ggstab.design.load import candidate_count
 from ggstab.design.problem import DesignProblem
 from ggstab.design.result import ACTIVE_RTOL, Design, DesignResult, Slack

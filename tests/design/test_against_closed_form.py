@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from design.bases import TIP_Z, shortest_tip_height
 
-from ggstab.design.evaluate import evaluate_candidates
+from ggstab.design.candidates import evaluate_candidates
 from ggstab.design.load import load_problem
 from ggstab.design.result import ACTIVE_RTOL
 from ggstab.design.search import search

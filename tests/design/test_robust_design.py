@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from design.bases import TIP_Z, shortest_tip_height
 
-from ggstab.design.evaluate import draws
+from ggstab.design.candidates import draws
 from ggstab.design.load import load_problem
 from ggstab.design.search import search
 
