@@ -32,12 +32,10 @@ from ggstab.design.problem import DesignProblem
 from ggstab.numerics.proportion import wilson_interval
 from ggstab.sweep.derived import with_derived
 from ggstab.sweep.evaluate import evaluate_chunk
+from ggstab.sweep.run import BUDGET_CHUNK, DEFAULT_CHUNK
 from ggstab.sweep.sampling import draw
 from ggstab.sweep.variants import mass_model
 
-#: Linear cases per chunk (a pointing budget's chunk is smaller:
-#: :data:`~ggstab.sweep.run.BUDGET_CHUNK`), as a sweep's.
-LINEAR_CHUNK = 100_000
 #: The libration modes' frequency columns.
 FREQUENCY_COLUMNS = (
     "pitch_frequency_over_omega",
@@ -239,7 +237,9 @@ def evaluate_candidates(
     need_margin = problem.requirement.min_margin is not None or "margin" in names
     need_budget = problem.requirement.max_pointing_error_deg is not None or "pointing_deg" in names
     need_sim = simulate and spec.simulation is not None
-    linear = 1000 if spec.base.disturbances is not None else LINEAR_CHUNK
+    # A sweep's chunk sizes: memory grows with the cases of a chunk (a pointing budget's
+    # are about 0.3 MB each), never with the candidates.
+    linear = BUDGET_CHUNK if spec.base.disturbances is not None else DEFAULT_CHUNK
     per_chunk = max(1, linear // m)
     rows: dict[str, list[np.ndarray]] = {}
     for start in range(0, n, per_chunk):
