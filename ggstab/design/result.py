@@ -97,8 +97,12 @@ class DesignResult:
         sorted by the first objective (empty for one objective).
     candidates : dict of str to ndarray
         Every sampled candidate as columns (one row each): the variables by path text,
-        the objectives by name, ``slack_<requirement>`` per requirement, ``feasible``
-        and ``on_front``; what the CSV holds.
+        the objectives by name (an objective that is a variable's path is that
+        variable's column), ``value_<requirement>`` and ``slack_<requirement>`` per
+        requirement (``stable`` first), ``feasible`` and ``on_front``; what the CSV
+        holds. A value is NaN where it was not judged (a simulated requirement of a
+        candidate that failed a linear one) and ±inf where fewer draws than the
+        confidence needs had a number (an unstable case has no pointing).
     binding : tuple of str
         When no design is feasible: the requirements that bind (none of the sampled
         candidates meets them, or dropping them would make some feasible); else empty.
