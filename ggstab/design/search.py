@@ -66,7 +66,8 @@ def sample_box(problem: DesignProblem) -> np.ndarray:
         return np.stack([g.ravel() for g in mesh], axis=1)
     from scipy.stats import qmc
 
-    sobol = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(problem.seed))
+    # seed=, not rng= (scipy 1.15+): the oldest scipy the package accepts is 1.11.
+    sobol = qmc.Sobol(d, scramble=True, seed=np.random.default_rng(problem.seed))
     with warnings.catch_warnings():
         # A count that is not a power of 2 loses some balance, not correctness.
         warnings.filterwarnings("ignore", message=".*balance properties.*")
@@ -103,7 +104,9 @@ def search(
     note = ""
     if feasible.any():
         if len(problem.objectives) == 1:
-            best = int(np.flatnonzero(feasible)[np.argmin(objective[feasible, 0])])
+            # A feasible candidate without the objective's number is no optimum.
+            scores = np.where(np.isnan(objective[:, 0]), np.inf, objective[:, 0])
+            best = int(np.flatnonzero(feasible)[np.argmin(scores[feasible])])
             sample = _design(problem, ev, best, wanted)
             optimum, extra_cases, extra_runs, note = _polish(problem, ev, best, sample, errors)
             cases += extra_cases
