@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
+from ggstab.core.body.boom import Boom, expand
 from ggstab.core.body.shapes import Component
 from ggstab.core.disturbance.surfaces import Surfaces
 from ggstab.core.types import FloatArray
@@ -71,8 +72,10 @@ class Spacecraft:
     principal : bool
         The config gave principal moments (``inertia_kg_m2``): they are used as
         given, with no eigen-decomposition.
-    components : tuple of Component
-        The mass model, when the config gave one (empty otherwise).
+    components : tuple of Component or Boom
+        The mass model as the config gives it, when it gives one (empty otherwise): a
+        boom stays one item (its length moves its rod and tip); :attr:`parts` is the
+        list of core components it adds up to.
     mass_kg, center_of_mass_m : float and ndarray, or None
         Total mass and centre of mass in body axes, for a mass model.
     wheel_momentum_N_m_s : float
@@ -86,11 +89,16 @@ class Spacecraft:
     inertia_tensor_kg_m2: FloatArray
     attitude: tuple[int, int, int] = (0, 1, 2)
     principal: bool = True
-    components: tuple[Component, ...] = ()
+    components: tuple[Component | Boom, ...] = ()
     mass_kg: float | None = None
     center_of_mass_m: FloatArray | None = None
     wheel_momentum_N_m_s: float = 0.0
     dampers: tuple[RingDamper, ...] = ()
+
+    @property
+    def parts(self) -> tuple[Component, ...]:
+        """Return the mass model's core components, each boom as its rod and tip."""
+        return expand(self.components)
 
     @property
     def full_tensor(self) -> bool:

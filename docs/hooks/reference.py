@@ -31,6 +31,7 @@ from ggstab.sweep import schema as spec_schema
 #: Units by key suffix, longest first (``rates_deg_s`` is deg/s, not s).
 UNITS = (
     ("_kg_m2", "kg m²"),
+    ("_kg_m", "kg/m"),
     ("_km3_s2", "km³/s²"),
     ("_rev_per_day", "rev/day"),
     ("_N_m_s", "N m s"),
@@ -63,6 +64,8 @@ VALIDATORS: dict[Callable[..., Any], str] = {
     config_schema._integer_one: "the integer 1",
     config_schema._epoch: "an offset date-time, e.g. `2026-06-21T12:00:00Z`",
     config_schema._rod_axis: "a body axis (`b1` to `-b3`) or 3 finite numbers, not all 0",
+    config_schema._boom_direction: "a body axis (`b1`, `+b1` to `-b3`) or 3 finite numbers, "
+    "not all 0",
     spec_schema._rtol_range: _range(*spec_schema.RTOL_RANGE),
 }
 
@@ -279,31 +282,45 @@ def sections(root: type[BaseModel]) -> list[Section]:
                 walk(members[0], table)
                 continue
             discriminator = _discriminator(field.annotation)
+            # The kinds built on the first one's base share its keys (a component's
+            # mass, position, orientation); a kind apart (a boom) lists all its own.
+            alike = [m for m in members if issubclass(m, members[0].__mro__[1])]
             common = [
                 k
                 for k in members[0].model_fields
-                if k != discriminator and all(k in m.model_fields for m in members)
+                if k != discriminator and all(k in m.model_fields for m in alike)
             ]
-            walk_common(members[0], table, common, discriminator)
+            apart = [_tag(m, discriminator) for m in members if m not in alike]
+            walk_common(members[0], table, common, discriminator, apart)
             for m in members:
-                value = typing.get_args(m.model_fields[discriminator].annotation)[0]
-                own = [k for k in m.model_fields if k not in common]
-                walk(m, f'{table} with {discriminator} = "{value}"', own)
+                own = [k for k in m.model_fields if k not in common or m not in alike]
+                walk(m, f'{table} with {discriminator} = "{_tag(m, discriminator)}"', own)
                 out[-1] = Section(out[-1].heading, _first_line(m), out[-1].rows)
 
     def walk_common(
-        model: type[BaseModel], table: str, common: list[str], discriminator: str
+        model: type[BaseModel],
+        table: str,
+        common: list[str],
+        discriminator: str,
+        apart: list[str],
     ) -> None:
         walk(model, table, common)
+        but = "".join(f' but {discriminator} = "{a}"' for a in apart)
+        own = " (whose section lists all its keys)" if apart else ""
         out[-1] = Section(
             table,
-            f"Keys of every kind of table here; `{discriminator}` says which, and the "
-            "sections below give each kind's own keys.",
+            f"Keys of every kind of table here{but}{own}; `{discriminator}` says which, and "
+            "the sections below give each kind's own keys.",
             out[-1].rows,
         )
 
     walk(root, TOP)
     return out
+
+
+def _tag(model: type[BaseModel], discriminator: str) -> str:
+    """Return the value of a tagged table's ``discriminator`` (``box``, ``ring``)."""
+    return str(typing.get_args(model.model_fields[discriminator].annotation)[0])
 
 
 def _discriminator(annotation: Any) -> str:

@@ -329,7 +329,7 @@ def _surfaces(model: ConfigModel, spacecraft: Spacecraft) -> Surfaces:
     if spacecraft.components:
         parts.append(
             surfaces_from_components(
-                spacecraft.components,
+                spacecraft.parts,
                 com,
                 accommodation=accommodation,
                 specular=specular,

@@ -31,7 +31,7 @@ from ggstab.config.messages import issues_from_pydantic
 from ggstab.config.orbit import build_orbit, eccentric_rigid_issues
 from ggstab.config.read import read_toml
 from ggstab.config.schema import (
-    SHAPE_MODELS,
+    COMPONENT_MODELS,
     CommonComponent,
     ConfigModel,
     HysteresisDamperModel,
@@ -193,7 +193,7 @@ def _untagged_component_issues(data: dict[str, Any]) -> list[ConfigIssue]:
         return []
     issues: list[ConfigIssue] = []
     for n, part in enumerate(parts):
-        if not isinstance(part, dict) or part.get("shape") in SHAPE_MODELS:
+        if not isinstance(part, dict) or part.get("shape") in COMPONENT_MODELS:
             continue
         try:
             CommonComponent.model_validate(_known(part, CommonComponent))

@@ -12,12 +12,12 @@ from typing import Any
 
 from pydantic import BaseModel
 
-from ggstab.config.schema import DAMPER_MODELS, SHAPE_MODELS, ConfigModel
+from ggstab.config.schema import COMPONENT_MODELS, DAMPER_MODELS, ConfigModel
 from ggstab.errors import ConfigIssue
 
 #: The tagged tables: the tag's key and the table model of each tag, by the array's key.
 TAGGED: dict[str, tuple[str, dict[str, Any]]] = {
-    "components": ("shape", SHAPE_MODELS),
+    "components": ("shape", COMPONENT_MODELS),
     "damper": ("kind", DAMPER_MODELS),
 }
 
@@ -230,7 +230,10 @@ def issue_from_pydantic(
         near = difflib.get_close_matches(str(loc[-1]).casefold(), list(folded), n=1, cutoff=0.6)
         hint = [folded[near[0]]] if near else []
         msg = "unknown key"
-        if hint:
+        instead = getattr(parent, "INSTEAD", {}).get(str(loc[-1]))
+        if instead:  # a key of the other shapes: say what this one takes
+            msg = instead
+        elif hint:
             # A table for a table is named as it is written: [spacecraft].
             field = parent.model_fields[hint[0]] if parent else None
             table = isinstance(value, dict) and field and _find_model(field.annotation)
@@ -255,7 +258,7 @@ def issue_from_pydantic(
             f"expected one of {shapes}, got {quoted(tag)}"
             + (f" (did you mean '{hint[0]}'?)" if hint else ""),
         )
-    if kind == "rod_axis":
+    if kind in ("rod_axis", "boom_direction"):
         return ConfigIssue(key, f"{err['msg']}, got {_show(value)}")
     if kind == "missing":
         parent = _model_at(loc[:-1], root)
@@ -340,6 +343,7 @@ def _unit_of(loc: Sequence[int | str]) -> str:
                 ("_T", "T"),
                 ("_deg_s", "deg/s"),
                 ("_kg_m2", "kg m^2"),
+                ("_kg_m", "kg/m"),
                 ("_kg", "kg"),
                 ("_deg", "deg"),
                 ("_km3_s2", "km^3/s^2"),

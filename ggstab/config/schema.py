@@ -80,6 +80,53 @@ Positive3 = Annotated[list[PositiveFinite], Field(min_length=3, max_length=3)]
 Positive2 = Annotated[list[PositiveFinite], Field(min_length=2, max_length=2)]
 
 
+NonNegativeFinite = Annotated[
+    float,
+    Field(ge=0.0, le=SIGNED_MAX, allow_inf_nan=False),
+    AfterValidator(_not_tiny),
+]
+
+
+def _direction(value: object, names: tuple[str, ...], kind: str, expected: str) -> object:
+    # One message for either form (a union would report a failure for each member).
+    if isinstance(value, str):
+        if value in names:
+            return value
+    elif (
+        isinstance(value, list)
+        and len(value) == 3
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+    ):
+        numbers = [float(v) for v in value]
+        if not all(math.isfinite(v) and abs(v) <= SIGNED_MAX for v in numbers):
+            raise PydanticCustomError(
+                kind,
+                f"expected a direction of 3 finite numbers of magnitude at most {SIGNED_MAX:g}",
+            )
+        if any(v != 0.0 and abs(v) < SIGNED_MIN for v in numbers):
+            raise PydanticCustomError(
+                kind, f"expected components 0 or of magnitude at least {SIGNED_MIN:g}"
+            )
+        if not any(numbers):
+            raise PydanticCustomError(kind, "expected a direction (a non-zero vector)")
+        return numbers
+    raise PydanticCustomError(kind, expected)
+
+
+#: A boom's direction by name: a body axis, signed or not (``"b3"`` is ``"+b3"``).
+BOOM_DIRECTION_NAMES = tuple(f"{s}b{k}" for s in ("", "+", "-") for k in (1, 2, 3))
+
+
+def _boom_direction(value: object) -> object:
+    return _direction(
+        value,
+        BOOM_DIRECTION_NAMES,
+        "boom_direction",
+        'expected a body axis ("b3", "+b3", "-b3", any of b1, b2, b3) or a direction '
+        "[x, y, z] in body axes",
+    )
+
+
 class _Component(_Strict):
     """Keys every component has: a name, a mass, a centre and an orientation."""
 
@@ -156,19 +203,80 @@ class PlateComponent(_Component):
     size_m: Positive2 = Field(description="Edges along its local x, y")
 
 
-_ComponentUnion = PointComponent | BoxComponent | CylinderComponent | RodComponent | PlateComponent
+#: ``[[spacecraft.components]]`` keys a boom does not take, and what it takes instead.
+BOOM_INSTEAD = {
+    "mass_kg": "a boom takes no mass_kg: its mass is mass_per_length_kg_m × length_m, plus "
+    "tip_mass_kg",
+    "position_m": "a boom takes no position_m: it starts at root_m and reaches along "
+    "direction for length_m",
+    "orientation_deg": "a boom takes no orientation_deg: it points along direction",
+}
+
+
+class BoomComponent(_Strict):
+    """A deployable boom: a thin rod from ``root_m`` along ``direction``, and a tip mass.
+
+    Its rod (mass ``mass_per_length_kg_m × length_m``, centred at half its length) and its
+    tip (a point mass at its end) follow its length: a sweep of ``length_m`` moves both.
+    """
+
+    #: The keys of other shapes it refuses, each with what a boom takes instead.
+    INSTEAD: ClassVar[dict[str, str]] = BOOM_INSTEAD
+
+    name: Name | None = Field(
+        None,
+        description="The boom's name, unique in the spacecraft (sweep paths use it); "
+        "default component-N",
+    )
+    shape: Literal["boom"] = Field(
+        description="A deployable boom: a thin rod with a tip mass at its end"
+    )
+    root_m: Vector3 = Field(
+        [0.0, 0.0, 0.0], description="Where the boom starts (its root), body axes b1, b2, b3"
+    )
+    direction: Annotated[str | list[float], BeforeValidator(_boom_direction)] = Field(
+        description='Which way it points: a body axis ("b3", "+b3", "-b3", ...) or a vector '
+        "[x, y, z] in body axes (its length is ignored)"
+    )
+    length_m: PositiveFinite = Field(description="Deployed length, from the root to the tip")
+    mass_per_length_kg_m: PositiveFinite = Field(
+        description="The rod's mass per length (its mass is this times length_m)"
+    )
+    tip_mass_kg: NonNegativeFinite = Field(
+        0.0, description="A point mass at the boom's end; 0 is no tip mass"
+    )
+    diameter_m: PositiveFinite | None = Field(
+        None,
+        description="The rod's diameter, for the drag and sunlight it catches (as a rod's); "
+        "its inertia stays a thin rod's. Without it the boom has no surface",
+    )
+
+
+_ComponentUnion = (
+    PointComponent
+    | BoxComponent
+    | CylinderComponent
+    | RodComponent
+    | PlateComponent
+    | BoomComponent
+)
 Component = Annotated[_ComponentUnion, Field(discriminator="shape")]
 
 
-def _shape_name(model: type[_Component]) -> str:
+def _shape_name(model: type[BaseModel]) -> str:
     return str(typing.get_args(model.model_fields["shape"].annotation)[0])
 
 
 #: The keys every component has, checked alone when its shape is unknown.
 CommonComponent = _Component
 
-#: Component table model of each shape name (the names are the core's).
+#: Component table model of each core shape name (the names are the core's).
 SHAPE_MODELS: dict[str, type[_Component]] = {
+    _shape_name(m): m for m in typing.get_args(_ComponentUnion) if issubclass(m, _Component)
+}
+#: Every ``[[spacecraft.components]]`` table model by its ``shape``: the core's shapes
+#: and a boom (which is made of two of them).
+COMPONENT_MODELS: dict[str, type[_Strict]] = {
     _shape_name(m): m for m in typing.get_args(_ComponentUnion)
 }
 
@@ -322,13 +430,6 @@ class WheelModel(_Strict):
     )
 
 
-NonNegativeFinite = Annotated[
-    float,
-    Field(ge=0.0, le=SIGNED_MAX, allow_inf_nan=False),
-    AfterValidator(_not_tiny),
-]
-
-
 #: Every damper's ``name``: the same key, so one row of the reference.
 DAMPER_NAME = (
     "Shown in reports; unique among the [[damper]] tables (sweep paths use it); default damper-N"
@@ -355,29 +456,9 @@ ROD_AXIS_NAMES = ("b1", "b2", "b3", "-b1", "-b2", "-b3")
 
 
 def _rod_axis(value: object) -> object:
-    # One message for either form (a union would report a failure for each member).
-    if isinstance(value, str):
-        if value in ROD_AXIS_NAMES:
-            return value
-    elif (
-        isinstance(value, list)
-        and len(value) == 3
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-    ):
-        numbers = [float(v) for v in value]
-        if not all(math.isfinite(v) and abs(v) <= SIGNED_MAX for v in numbers):
-            raise PydanticCustomError(
-                "rod_axis",
-                f"expected a direction of 3 finite numbers of magnitude at most {SIGNED_MAX:g}",
-            )
-        if any(v != 0.0 and abs(v) < SIGNED_MIN for v in numbers):
-            raise PydanticCustomError(
-                "rod_axis", f"expected components 0 or of magnitude at least {SIGNED_MIN:g}"
-            )
-        if not any(numbers):
-            raise PydanticCustomError("rod_axis", "expected a direction (a non-zero vector)")
-        return numbers
-    raise PydanticCustomError(
+    return _direction(
+        value,
+        ROD_AXIS_NAMES,
         "rod_axis",
         "expected a body axis (b1, b2, b3, -b1, -b2 or -b3) or a direction [x, y, z] in body axes",
     )

@@ -13,11 +13,14 @@ import numpy as np
 
 from ggstab.config.messages import number
 from ggstab.config.schema import (
+    BOOM_DIRECTION_NAMES,
     MAX_RING_DAMPERS,
+    BoomComponent,
     ConfigModel,
     RingDamperModel,
     SpacecraftModel,
 )
+from ggstab.core.body.boom import Boom, expand, unit_direction
 from ggstab.core.body.physical import (
     MIN_MOMENT_RATIO,
     SYMMETRY_RTOL,
@@ -133,19 +136,43 @@ def component_name(index: int, name: str | None) -> str:
     return name if name is not None else f"component-{index + 1}"
 
 
-def components(sc: SpacecraftModel) -> tuple[Component, ...]:
-    """Convert validated component tables to core :class:`Component` objects (SI)."""
-    return tuple(
-        Component(
-            m.shape,
-            np.asarray(m.mass_kg, dtype=np.float64),
-            np.array(m.position_m, dtype=np.float64),
-            np.array(m.orientation_deg, dtype=np.float64),
-            np.array(m.dimensions(), dtype=np.float64),
-            component_name(n, m.name),
-            diameter_m=getattr(m, "diameter_m", None),
+def components(sc: SpacecraftModel) -> tuple[Component | Boom, ...]:
+    """Convert validated component tables to core components and booms (SI)."""
+    out: list[Component | Boom] = []
+    for n, m in enumerate(sc.components or []):
+        if isinstance(m, BoomComponent):
+            out.append(boom(m, component_name(n, m.name)))
+            continue
+        out.append(
+            Component(
+                m.shape,
+                np.asarray(m.mass_kg, dtype=np.float64),
+                np.array(m.position_m, dtype=np.float64),
+                np.array(m.orientation_deg, dtype=np.float64),
+                np.array(m.dimensions(), dtype=np.float64),
+                component_name(n, m.name),
+                diameter_m=getattr(m, "diameter_m", None),
+            )
         )
-        for n, m in enumerate(sc.components or [])
+    return tuple(out)
+
+
+def boom(m: BoomComponent, name: str) -> Boom:
+    """Return a validated boom table as a core :class:`Boom`, its direction a unit vector."""
+    if isinstance(m.direction, str):
+        assert m.direction in BOOM_DIRECTION_NAMES
+        direction = np.zeros(3)
+        direction[int(m.direction[-1]) - 1] = -1.0 if m.direction.startswith("-") else 1.0
+    else:
+        direction = unit_direction(np.array(m.direction, dtype=np.float64))
+    return Boom(
+        root_m=np.array(m.root_m, dtype=np.float64),
+        direction=direction,
+        length_m=np.asarray(m.length_m, dtype=np.float64),
+        mass_per_length_kg_m=np.asarray(m.mass_per_length_kg_m, dtype=np.float64),
+        tip_mass_kg=np.asarray(m.tip_mass_kg, dtype=np.float64),
+        name=name,
+        diameter_m=m.diameter_m,
     )
 
 
@@ -194,7 +221,7 @@ def _component_issues(sc: SpacecraftModel) -> list[ConfigIssue]:
         )
     if issues:
         return issues
-    _, _, tensor = body_properties(parts)
+    _, _, tensor = body_properties(expand(parts))
     return tensor_issues(tensor, "spacecraft.components", "the components' ")
 
 
@@ -226,7 +253,7 @@ def _body_tensor(sc: SpacecraftModel) -> FloatArray:
     if sc.inertia_kg_m2 is not None:
         return np.diag(np.array(sc.inertia_kg_m2, dtype=np.float64))
     if sc.components:
-        return np.asarray(body_properties(components(sc))[2], dtype=np.float64)
+        return np.asarray(body_properties(expand(components(sc)))[2], dtype=np.float64)
     t = np.array(sc.inertia_tensor_kg_m2, dtype=np.float64)
     return np.asarray((t + t.T) / 2.0)
 
@@ -361,7 +388,7 @@ def build_spacecraft(model: ConfigModel, default_name: str) -> Spacecraft:
     if sc.inertia_kg_m2 is not None:
         tensor = np.diag(np.array(sc.inertia_kg_m2, dtype=np.float64))
     elif parts:
-        total, center, tensor = body_properties(parts)
+        total, center, tensor = body_properties(expand(parts))
         mass, com = float(total), np.asarray(center, dtype=np.float64)
     else:
         t = np.array(sc.inertia_tensor_kg_m2, dtype=np.float64)

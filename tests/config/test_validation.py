@@ -414,14 +414,14 @@ lenght_m = 3.0
 mass_kg = 1
 """,
     ) == [
-        "spacecraft.components[0].shape: expected one of point, box, cylinder, rod, plate, "
+        "spacecraft.components[0].shape: expected one of point, box, cylinder, rod, plate, boom, "
         "got \"boxx\" (did you mean 'box'?)",
         "spacecraft.components[1].mass_kg: expected a number > 0 (kg), got -0.1",
         "spacecraft.components[1].length_m: required key is missing",
         "spacecraft.components[1].lenght_m: unknown key; did you mean 'length_m'? (allowed "
         "here: name, mass_kg, position_m, orientation_deg, shape, length_m, diameter_m)",
         "spacecraft.components[2].shape: required key is missing; expected one of point, box, "
-        "cylinder, rod, plate",
+        "cylinder, rod, plate, boom",
     ]
     assert issues_of(
         tmp_path,
@@ -464,7 +464,7 @@ def test_a_component_of_unknown_shape_still_gets_its_other_keys_checked(tmp_path
         'position_m = [0, "x", 0]\n'
     )
     assert issues_of(tmp_path, text) == [
-        "spacecraft.components[0].shape: expected one of point, box, cylinder, rod, plate, "
+        "spacecraft.components[0].shape: expected one of point, box, cylinder, rod, plate, boom, "
         "got \"blob\" (did you mean 'box'?)",
         "spacecraft.components[0].mass_kg: expected a number > 0 (kg), got -1",
         'spacecraft.components[0].position_m[1]: expected a number (m), got "x" (a string)',
