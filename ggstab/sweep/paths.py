@@ -4,7 +4,12 @@ Paths name a number of the base spacecraft config by its TOML key, components by
 or index: ``spacecraft.inertia_kg_m2[0]``, ``spacecraft.inertia_tensor_kg_m2[0][1]``
 (an off-diagonal entry sets both symmetric entries),
 ``spacecraft.components.boom.length_m``, ``spacecraft.components[2].position_m[2]``,
-``orbit.altitude_km``; the pitch wheel's ``wheel.momentum_N_m_s`` (with an orbit, even
+``orbit.altitude_km``; a boom's (``shape = "boom"``)
+``spacecraft.components.<name>.length_m`` (its rod and tip follow),
+``.mass_per_length_kg_m``, ``.tip_mass_kg``, ``.root_m[0]`` to ``.root_m[2]`` and
+``.direction[0]`` to ``.direction[2]`` (the unit vector the config resolved; each case's
+direction is normalized again, a zero vector is an invalid case); the pitch wheel's
+``wheel.momentum_N_m_s`` (with an orbit, even
 when the base has no ``[wheel]``: its momentum is then 0); a ring damper's
 ``damper.<name>.damping_N_m_s`` or ``damper[0].inertia_kg_m2`` (by name, or by index
 in the file's ``[[damper]]`` order, whatever their kind; unnamed dampers are
@@ -23,8 +28,8 @@ along it); with disturbances (the pointing budget), also the dipole
 (``magnetic.dipole_A_m2[2]``), solar activity (``environment.f107``, ``environment.f107a``,
 ``environment.ap``) and a constant density the base gives (``environment.density_kg_m3``),
 the simple forms' numbers (``aero.drag_coefficient``, ``aero.reference_area_m2``,
-``aero.center_of_pressure_m[0]``, ``srp.reflectivity_coefficient``, ...) and a rod's
-``diameter_m`` (its surface). Paths are resolved against
+``aero.center_of_pressure_m[0]``, ``srp.reflectivity_coefficient``, ...) and a rod's or
+a boom's ``diameter_m`` (its surface). Paths are resolved against
 the validated base (:class:`~ggstab.domain.Case`) and simulation, and each knows its
 factor to SI: sweep values stay in the key's unit (as the user wrote them) until a
 chunk is evaluated.
@@ -46,6 +51,7 @@ from ggstab.config.schema import KM, KM3, MAX_ROD_COUNT, ORBIT_SIZE_KEYS, SHAPE_
 from ggstab.config.schema import POSITIVE_RANGE as POSITIVE_RANGE
 from ggstab.config.schema import SIGNED_MAX as SIGNED_MAX
 from ggstab.config.spacecraft import damper_name
+from ggstab.core.body.boom import Boom
 from ggstab.domain import Case, EddyDamper, HysteresisRod, RingDamper
 
 
@@ -90,7 +96,9 @@ class NumericPath:
         Canonical dotted text (components by name).
     target : tuple
         What it sets: ``("moment", i)``, ``("tensor", i, j)``,
-        ``("component", index, attribute, k)``, ``("orbit", quantity)`` with
+        ``("component", index, attribute, k)`` (for a boom, attribute ``length_m``,
+        ``mass_per_length_kg_m``, ``tip_mass_kg``, ``root_m``, ``direction`` or
+        ``diameter_m``), ``("orbit", quantity)`` with
         quantity ``size``, ``mu`` or ``body_radius``, ``("wheel", "momentum")``,
         ``("damper", index, "inertia" | "damping")`` (index among the rings),
         ``("rod", index, quantity)`` (index among the rods; quantity ``volume``,
@@ -160,6 +168,9 @@ def sweepable(case: Case, simulation: SimulationStart | None = None) -> dict[str
                 )
     for n, comp in enumerate(sc.components):
         stem = f"spacecraft.components.{comp.name}"
+        if isinstance(comp, Boom):
+            _boom_paths(stem, n, comp, case.disturbances is not None, add)
+            continue
         add(f"{stem}.mass_kg", ("component", n, "mass_kg", 0), comp.mass_kg, True)
         for attr in ("position_m", "orientation_deg"):
             vec = getattr(comp, attr)
@@ -215,6 +226,43 @@ def sweepable(case: Case, simulation: SimulationStart | None = None) -> dict[str
             for i in range(3):
                 add(f"simulation.{key}[{i}]", ("simulation", start, i), vec[i], False, DEG)
     return out
+
+
+def _boom_paths(stem: str, n: int, boom: Boom, surfaces: bool, add: Any) -> None:
+    """Add a boom's numbers: its length, mass per length, tip mass, root and direction.
+
+    Each with the range a config accepts: a swept value outside it (L <= 0, λ <= 0, a
+    negative tip mass) is an invalid case; a grid value outside it is refused at load.
+    """
+    add(
+        f"{stem}.length_m",
+        ("component", n, "length_m", 0),
+        boom.length_m,
+        True,
+        bounds=POSITIVE_RANGE,
+    )
+    add(
+        f"{stem}.mass_per_length_kg_m",
+        ("component", n, "mass_per_length_kg_m", 0),
+        boom.mass_per_length_kg_m,
+        True,
+        bounds=POSITIVE_RANGE,
+    )
+    add(
+        f"{stem}.tip_mass_kg",
+        ("component", n, "tip_mass_kg", 0),
+        boom.tip_mass_kg,
+        False,
+        nonnegative=True,
+        bounds=(0.0, SIGNED_MAX),
+    )
+    for attr in ("root_m", "direction"):
+        vec = getattr(boom, attr)
+        for k in range(3):
+            add(f"{stem}.{attr}[{k}]", ("component", n, attr, k), vec[k], False)
+    if boom.diameter_m is not None and surfaces:
+        # The rod's outer surface: the drag and sunlight it catches (not its inertia).
+        add(f"{stem}.diameter_m", ("component", n, "diameter_m", 0), boom.diameter_m, True)
 
 
 def file_damper_name(position: int, d: RingDamper | HysteresisRod | EddyDamper) -> str:

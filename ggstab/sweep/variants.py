@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from ggstab.core.body.boom import Boom
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.magnetic.hysteresis import MAX_PEAK_PERMEABILITY, peak_permeability
 from ggstab.core.types import FloatArray
@@ -66,9 +67,15 @@ def mass_model(spec: SweepSpec, values: dict[str, np.ndarray], n: int) -> MassMo
                 if col is not None:
                     tensor[:, i, j] = tensor[:, j, i] = col
         return MassModel(tensor, valid)
-    parts = []
+    parts: list[Component] = []
     swept = False
     for index, comp in enumerate(sc.components):
+        if isinstance(comp, Boom):
+            boom, ok, moved = boom_variants(spec, values, n, index, comp)
+            valid &= ok
+            swept |= moved
+            parts.extend(boom.parts())
+            continue
         fields = {
             "mass_kg": np.full(n, comp.mass_kg, dtype=np.float64),
             "position_m": np.tile(comp.position_m, (n, 1)),
@@ -94,6 +101,65 @@ def mass_model(spec: SweepSpec, values: dict[str, np.ndarray], n: int) -> MassMo
         parts.append(Component(comp.shape, **fields, name=comp.name, diameter_m=diameter))
     total, com, tensor = body_properties(parts)
     return MassModel(tensor, valid, tuple(parts), com, swept, np.asarray(total, dtype=np.float64))
+
+
+def boom_variants(
+    spec: SweepSpec, values: dict[str, np.ndarray], n: int, index: int, boom: Boom
+) -> tuple[Boom, np.ndarray, bool]:
+    """Return a chunk's variants of the base's boom ``index`` (its swept numbers in SI).
+
+    Returns
+    -------
+    boom : Boom
+        Batch shape ``(n,)``; a case whose numbers make no boom (:meth:`Boom.valid`, or a
+        swept ``diameter_m`` <= 0) keeps the base's, so its parts stay finite.
+    valid : ndarray of bool, shape (n,)
+        Where the swept numbers make a boom.
+    swept : bool
+        Whether any of its numbers varies (its rod's surface moves with it).
+    """
+    swept = False
+
+    def column(attr: str, base: FloatArray | float, k: int = 0) -> FloatArray:
+        nonlocal swept
+        col = parameter_si(values, spec, ("component", index, attr, k))
+        swept |= col is not None
+        return np.full(n, float(base)) if col is None else col
+
+    def vector(attr: str) -> FloatArray:
+        base = getattr(boom, attr)
+        return np.stack([column(attr, base[k], k) for k in range(3)], axis=-1)
+
+    case = Boom(
+        root_m=vector("root_m"),
+        direction=vector("direction"),
+        length_m=column("length_m", boom.length_m),
+        mass_per_length_kg_m=column("mass_per_length_kg_m", boom.mass_per_length_kg_m),
+        tip_mass_kg=column("tip_mass_kg", boom.tip_mass_kg),
+        name=boom.name,
+    )
+    valid = case.valid()
+    diameter = boom.diameter_m
+    if boom.diameter_m is not None:
+        diameter = column("diameter_m", boom.diameter_m)
+        with np.errstate(invalid="ignore"):
+            valid &= diameter > 0.0
+        diameter = np.where(valid, diameter, boom.diameter_m)
+
+    def kept(x: FloatArray, base: FloatArray) -> FloatArray:
+        mask = valid if x.ndim == 1 else valid[:, None]
+        return np.asarray(np.where(mask, x, base), dtype=np.float64)
+
+    case = Boom(
+        root_m=kept(case.root_m, boom.root_m),
+        direction=kept(case.direction, boom.direction),
+        length_m=kept(case.length_m, boom.length_m),
+        mass_per_length_kg_m=kept(case.mass_per_length_kg_m, boom.mass_per_length_kg_m),
+        tip_mass_kg=kept(case.tip_mass_kg, boom.tip_mass_kg),
+        name=boom.name,
+        diameter_m=diameter,
+    )
+    return case, valid, swept
 
 
 def eccentric(spec: SweepSpec) -> bool:
