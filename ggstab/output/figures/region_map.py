@@ -501,6 +501,8 @@ def parameter_name(path: str) -> tuple[str, str]:
     ('inertia[2]', 'kg m²')
     >>> parameter_name("orbit.eccentricity")
     ('eccentricity', '')
+    >>> parameter_name("spacecraft.components.boom.mass_per_length_kg_m")
+    ('mass per length', 'kg/m')
     """
     last = path.rsplit(".", 1)[-1]
     index = ""
@@ -513,6 +515,8 @@ def parameter_name(path: str) -> tuple[str, str]:
     text = [_UNIT_TEXT.get(u, u) for u in units]
     if len(text) > 1 and text[-1] in ("s", "min"):  # a rate: rad_s, deg_s
         unit = " ".join(text[:-1]) + "/" + text[-1]
+    elif text == ["kg", "m"]:  # per length (a boom's kg_m); kg m² is kg_m2
+        unit = "kg/m"
     else:
         unit = " ".join(text)
     return " ".join(words) + index, unit
