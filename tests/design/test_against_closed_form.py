@@ -163,3 +163,33 @@ def test_shortest_boom_with_its_rod_and_tip_is_the_closed_form(
     assert result.optimum is not None
     assert math.isclose(result.optimum.variables[BOOM_L], expected, rel_tol=1e-6)
     assert result.optimum.active == ("min_pitch_frequency_over_omega",)
+
+
+def test_least_pitch_moment_for_a_stability_margin(write: Callable[[str, str], Path]) -> None:
+    # Moments alone: I1 = 100, I3 = 20 and the pitch moment I2 chosen. In the Lagrange
+    # triangle the margin is the distance to its nearer stability edge, the axis k_R = 0
+    # or the diagonal k_R = k_Y: min(k_R, (k_Y − k_R) / √2) (core/rigid/margin.py). Near
+    # I2 = 102, k_R = (I2 − I1) / I3 = 0.1 is the nearer, so a margin of 0.1 needs
+    # I2 >= I1 + 0.1 I3 = 102.
+    write("base.toml", "[spacecraft]\ninertia_kg_m2 = [100.0, 110.0, 20.0]\n")
+    text = """
+[problem]
+base = "base.toml"
+minimize = ["spacecraft.inertia_kg_m2[1]"]
+samples = 16
+
+[[problem.variables]]
+path = "spacecraft.inertia_kg_m2[1]"
+low = 100.5
+high = 115.0
+
+[requirement]
+min_margin = 0.1
+"""
+    result = search(load_problem(write("spec.toml", text)))
+    assert result.optimum is not None
+    i2 = result.optimum.variables["spacecraft.inertia_kg_m2[1]"]
+    assert math.isclose(i2, 102.0, rel_tol=1e-9)
+    k_r, k_y = (i2 - 100) / 20, (i2 - 20) / 100
+    assert (k_y - k_r) / math.sqrt(2) > 0.1
+    assert result.optimum.active == ("min_margin",)
