@@ -30,7 +30,14 @@ from ggstab.design.problem import (
     Uncertainty,
     Variable,
 )
-from ggstab.design.schema import DesignSpecModel, UncertaintyModel, VariableModel
+from ggstab.design.schema import (
+    MAX_OBJECTIVES,
+    MAX_UNCERTAINTIES,
+    MAX_VARIABLES,
+    DesignSpecModel,
+    UncertaintyModel,
+    VariableModel,
+)
 from ggstab.domain import Case
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.sweep.load import base_file, rate_samples_per_orbit, spec_simulation
@@ -44,9 +51,6 @@ from ggstab.sweep.spec import (
     ValueList,
 )
 
-#: Most design variables (a Sobol sequence has more dimensions; a box of more is not a
-#: design a sampled search answers).
-MAX_VARIABLES = 32
 #: Most cases the one assessment evaluates over the sampled candidates (candidates times
 #: draws) without ``force``: the sweep's limit (:data:`~ggstab.sweep.spec.MAX_CASES`).
 MAX_EVALUATIONS = 10_000_000
@@ -101,6 +105,10 @@ def load_problem(path: str | Path, *, force: bool = False) -> DesignProblem:
             source, issues_from_pydantic(exc.errors(include_url=False), DesignSpecModel)
         ) from None
     table = model.problem
+    # Counted before anything is resolved: each path costs a look-up in the base.
+    counts = _counts(model)
+    if counts:
+        raise ConfigError(source, counts)
     base = _base(source, model)
 
     issues: list[ConfigIssue] = []
@@ -108,15 +116,8 @@ def load_problem(path: str | Path, *, force: bool = False) -> DesignProblem:
     if model.simulation is not None:
         simulation, sim_issues = spec_simulation(model.simulation, base)
         issues += sim_issues
-    if len(table.variables) > MAX_VARIABLES:
-        issues.append(
-            ConfigIssue(
-                "problem.variables",
-                f"{len(table.variables)} variables; a design searches at most {MAX_VARIABLES}",
-            )
-        )
     variables = []
-    for n, v in enumerate(table.variables[:MAX_VARIABLES]):
+    for n, v in enumerate(table.variables):
         var, found = _variable(v, base, simulation, f"problem.variables[{n}]")
         issues += found
         if var is not None:
@@ -186,6 +187,23 @@ def load_problem(path: str | Path, *, force: bool = False) -> DesignProblem:
         uncertainty_samples=m,
         seed=table.seed,
     )
+
+
+def _counts(model: DesignSpecModel) -> list[ConfigIssue]:
+    """Refuse more variables, uncertainties, objectives or modes than a design takes."""
+    table, r = model.problem, model.requirement
+    limits = (
+        ("problem.variables", len(table.variables), MAX_VARIABLES, "variables"),
+        ("problem.uncertainties", len(table.uncertainties), MAX_UNCERTAINTIES, "uncertainties"),
+        ("problem.minimize", len(table.minimize), MAX_OBJECTIVES, "objectives to minimize"),
+        ("problem.maximize", len(table.maximize), MAX_OBJECTIVES, "objectives to maximize"),
+        ("requirement.flexible_modes_hz", len(r.flexible_modes_hz), MAX_UNCERTAINTIES, "modes"),
+    )
+    return [
+        ConfigIssue(key, f"{got} {what}; a design takes at most {most}")
+        for key, got, most, what in limits
+        if got > most
+    ]
 
 
 def candidate_count(sampler: str, samples: int, dimensions: int) -> int:

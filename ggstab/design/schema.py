@@ -49,6 +49,13 @@ Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 #: Most draws per candidate: the same draws serve every candidate, evaluated a
 #: candidate's draws at a time.
 MAX_DRAWS = 100_000
+#: Most design variables (a Sobol sequence has more dimensions; a box of more is not a
+#: design a sampled search answers). These limits are checked in ggstab.design.load.
+MAX_VARIABLES = 32
+#: Most objectives of each sense.
+MAX_OBJECTIVES = 8
+#: Most uncertainties, and most flexible modes.
+MAX_UNCERTAINTIES = 64
 
 
 class _Strict(BaseModel):

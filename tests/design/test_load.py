@@ -261,3 +261,15 @@ orbits = 2
     message = problems(spec)["problem.samples"]
     assert "up to 32768 simulated runs" in message
     assert f"{MAX_SIMULATED:,} without --force" in message
+
+
+def test_counts_are_limited_before_any_path_is_resolved(write: Callable[[str, str], Path]) -> None:
+    # No base file at all: the counts are refused first, each with its limit.
+    names = ", ".join(f'"x{k}"' for k in range(9))
+    spec = write(
+        "spec.toml",
+        f'[problem]\nbase = "missing.toml"\nminimize = [{names}]\n' + VARIABLE * 33,
+    )
+    found = problems(spec)
+    assert found["problem.minimize"] == "9 objectives to minimize; a design takes at most 8"
+    assert found["problem.variables"] == "33 variables; a design takes at most 32"
