@@ -142,7 +142,8 @@ def chunk_inputs(
         if p.path.bounds is not None:
             low, high = p.path.bounds
             column = np.asarray(values[p.path.text], dtype=np.float64)
-            above = column > low if p.path.positive else column >= low
+            # Closed, as a config's range is (1e-30 m is a length); positive: > 0 too.
+            above = (column >= low) & ((column > 0.0) if p.path.positive else True)
             valid &= above & (column <= high)
     batch = CaseBatch(
         tensor_kg_m2=model.tensor,

@@ -119,7 +119,7 @@ class NumericPath:
         Whether valid values must be >= 0 (a damping: 0 is a free ring).
     bounds : tuple of float, or None
         The closed range a config accepts, in the key's unit (solar indices, a
-        reflectivity coefficient, an inclination), its lower end open when ``positive``: a
+        reflectivity coefficient, an inclination), and > 0 as well when ``positive``: a
         swept value outside it makes the case invalid (a grid value outside it is refused
         when the spec is loaded).
     integer : bool

@@ -256,3 +256,16 @@ def test_the_shipped_boom_length_study_crosses_where_the_pitch_moments_meet(
     assert s["stable_intervals"][0]["from"] == pytest.approx(
         brentq(i1_minus_i3, 0.05, 3.0), abs=5e-8
     )
+
+
+def test_lengths_at_the_limits_a_config_accepts(tmp_path: Path) -> None:
+    # 1e-30 m is the shortest length a config takes: the boom is its tip on the root. Past
+    # 1e30 m a grid is refused at load, as the config would refuse the number.
+    cols = columns(spec_of(tmp_path, param(LENGTH, "values = [1e-30]")))
+    np.testing.assert_allclose(got_moments(cols), moments(np.array([1e-30])), rtol=1e-15)
+    assert cols["valid"].all()
+    with pytest.raises(ConfigError) as info:
+        load_spec(spec_of(tmp_path, param(LENGTH, "values = [1.0, 2e30]")))
+    assert [i.message for i in info.value.issues] == [
+        f"{LENGTH} must be from 1e-30 to 1e30, but the values reach 2e30"
+    ]
