@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from ggstab.core.body.boom import Boom, axis_orientation_deg, expand, unit_direction
 from ggstab.core.body.shapes import Component, body_properties, rotation_321
@@ -79,6 +81,37 @@ def test_against_a_separately_written_parallel_axis_sum_for_an_oblique_boom() ->
     assert got_total == pytest.approx(total, rel=1e-15)
     np.testing.assert_allclose(got_com, com, rtol=1e-13, atol=1e-16)
     np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-15)
+
+
+_coordinate = st.floats(-2.0, 2.0, allow_subnormal=False)
+_vector = st.tuples(_coordinate, _coordinate, _coordinate).filter(
+    lambda v: float(np.linalg.norm(v)) > 1e-3
+)
+
+
+@given(
+    root=st.tuples(_coordinate, _coordinate, _coordinate),
+    direction=_vector,
+    length=st.floats(1e-3, 10.0),
+    per=st.floats(1e-3, 5.0),
+    tip=st.floats(0.0, 5.0),
+)
+def test_against_the_parallel_axis_sum_about_the_root_for_any_boom(
+    root: tuple[float, float, float],
+    direction: tuple[float, float, float],
+    length: float,
+    per: float,
+    tip: float,
+) -> None:
+    # About its root a boom is (λ L³/3 + m_t L²)(E − d dᵀ), wherever the root and
+    # whichever way it points: the composite's tensor moved back to the root must be it.
+    d = np.asarray(direction) / np.linalg.norm(direction)
+    boom = _boom(length, root=root, direction=direction, per=per, tip=tip)
+    total, com, tensor = body_properties(boom.parts())
+    r = com - np.asarray(root)
+    about_root = tensor + total * (r @ r * E - np.outer(r, r))
+    want = (per * length**3 / 3 + tip * length**2) * (E - np.outer(d, d))
+    np.testing.assert_allclose(about_root, want, rtol=1e-9, atol=1e-11 * abs(want).max())
 
 
 def test_against_a_rod_of_many_point_masses() -> None:
