@@ -20,6 +20,7 @@ from ggstab.core.types import FloatArray
 
 if TYPE_CHECKING:  # the element set's reader is loaded only for a config that has one
     from ggstab.environment.tle import Tle
+    from ggstab.numerics.expression import Expression  # likewise, for a [design] table
 
 #: Orbit-axis names in frame order (o1, o2, o3) and the attitude angle about each.
 ORBIT_AXES = ("along_track", "orbit_normal", "radial")
@@ -414,12 +415,52 @@ class MagneticDampers:
 
 
 @dataclass(frozen=True)
+class Relation:
+    """One ``[design.set]`` entry: a number of the config and the expression it follows.
+
+    Attributes
+    ----------
+    target : str
+        The number's path as written (a sweep path, resolved by :mod:`ggstab.sweep`).
+    expression : Expression
+        Of the design variables, giving the number in its key's unit.
+    """
+
+    target: str
+    expression: Expression
+
+
+@dataclass(frozen=True)
+class DesignVariables:
+    """A config's ``[design]``: its variables' values and the relations derived from them.
+
+    The config as written is the design at these values (``check`` and ``simulate`` read
+    its numbers as written); a relation says how a number moves when a variable moves.
+
+    Attributes
+    ----------
+    variables : tuple of (str, float)
+        Each variable's name and value, in the file's order.
+    relations : tuple of Relation
+        In the file's order.
+    """
+
+    variables: tuple[tuple[str, float], ...]
+    relations: tuple[Relation, ...] = ()
+
+    @property
+    def values(self) -> dict[str, float]:
+        """Each variable's value by name."""
+        return dict(self.variables)
+
+
+@dataclass(frozen=True)
 class Case:
     """One loaded config: a spacecraft, optionally in a known orbit, and its disturbances.
 
     ``magnetic_dampers`` holds the hysteresis rods and eddy-current dampers (and the
     environment whose field drives them), None without; they need ``orbit`` to have
-    its geometry.
+    its geometry. ``design`` holds the ``[design]`` variables and relations, None without.
     """
 
     source: str
@@ -427,6 +468,7 @@ class Case:
     orbit: Orbit | None = None
     disturbances: Disturbances | None = None
     magnetic_dampers: MagneticDampers | None = None
+    design: DesignVariables | None = None
 
 
 @dataclass(frozen=True)

@@ -109,9 +109,17 @@ def case_from_dict(data: dict[str, Any], source: str, default_name: str = "space
     try:
         model = ConfigModel.model_validate(data)
     except ValidationError as exc:
-        issues = issues_from_pydantic(exc.errors(include_url=False))
+        errors = exc.errors(include_url=False)
+        design_issues = []
+        if "design" in data:
+            from ggstab.config.design import partial_issues, quoted_keys
+
+            errors = quoted_keys(list(errors))
+            design_issues = partial_issues(data["design"])
+        issues = issues_from_pydantic(errors)
         # Still run the physics checks of the tables that did validate.
         issues += _untagged_component_issues(data) + _partial_physics_issues(data)
+        issues += design_issues
         raise ConfigError(source, _dedupe(issues)) from None
     # A TLE's eccentricity enters the verdict of a rigid body only (config/orbit.py).
     rigid = not ring_dampers(model) and (model.wheel is None or model.wheel.momentum_N_m_s == 0.0)
@@ -122,6 +130,13 @@ def case_from_dict(data: dict[str, Any], source: str, default_name: str = "space
     issues += magnetic_damper_issues(model)
     if orbit is not None:
         issues += locked_ring_issues(model, orbit.omega_rad_s)
+    design = None
+    if model.design is not None:
+        # Imported here: a config without [design] never loads the expression language.
+        from ggstab.config.design import build_design
+
+        design, design_issues = build_design(model.design)
+        issues += design_issues
     if issues:
         raise ConfigError(source, issues)
     for warning in slenderness_warnings(model):
@@ -137,6 +152,7 @@ def case_from_dict(data: dict[str, Any], source: str, default_name: str = "space
         orbit=orbit,
         disturbances=build_disturbances(model, spacecraft),
         magnetic_dampers=build_magnetic_dampers(model, build_environment),
+        design=design,
     )
 
 

@@ -583,6 +583,33 @@ MAX_RING_DAMPERS = 16
 MAX_DAMPERS = 64
 
 
+#: Most ``[design.variables]`` a config may have, and most ``[design.set]`` relations.
+MAX_DESIGN_VARIABLES = 64
+MAX_DESIGN_RELATIONS = 256
+
+
+class DesignModel(_Strict):
+    """``[design]``: design variables and the numbers that follow them.
+
+    The config as written is the design at its variables' values: ``check`` and
+    ``simulate`` read the numbers as written; a sweep (or a design search) that moves a
+    variable (``design.<name>``) moves every number ``[design.set]`` derives from it.
+    Names and expressions are checked by :mod:`ggstab.config.design`.
+    """
+
+    variables: Annotated[dict[str, Finite], Field(max_length=MAX_DESIGN_VARIABLES)] = Field(
+        default_factory=dict,
+        description="Each design variable's name (an identifier) and its value in this design; "
+        f"at most {MAX_DESIGN_VARIABLES}",
+    )
+    set: Annotated[dict[str, str], Field(max_length=MAX_DESIGN_RELATIONS)] = Field(
+        default_factory=dict,
+        description="A number of this file by its sweep path (quoted) = an expression of the "
+        "variables (a string) giving its value in the key's unit; the number as written must "
+        f"equal it at the variables' values; at most {MAX_DESIGN_RELATIONS}",
+    )
+
+
 class ConfigModel(_Strict):
     """A whole spacecraft config file."""
 
@@ -610,6 +637,9 @@ class ConfigModel(_Strict):
     )
     environment: EnvironmentModel | None = Field(
         None, description="Solar activity and environment models for the disturbance torques"
+    )
+    design: DesignModel | None = Field(
+        None, description="Design variables and the numbers derived from them"
     )
 
 
