@@ -105,6 +105,14 @@ def test_a_check_without_magnetic_dampers_loads_none_of_their_damping() -> None:
         assert loaded_after(RUN + f"run(['check', '{config}'])", modules) == set()
 
 
+def test_a_config_without_design_loads_no_expression_language() -> None:
+    """The [design] table's checks and the expression language are for configs that have one."""
+    modules = ("ggstab.config.design", "ggstab.numerics.expression")
+    assert loaded_after(RUN + "run(['check', 'configs/psiaki.toml'])", modules) == set()
+    design = "configs/cubesat-3u-shortfall.toml"
+    assert loaded_after(RUN + f"run(['check', {design!r}])", modules) == set(modules)
+
+
 def test_a_plain_check_loads_no_ci_writers() -> None:
     """The JUnit XML writer is for --junit, the GitHub glue for -f github or Actions."""
     modules = ("ggstab.output.ci.junit", "ggstab.output.ci.github", "xml.etree.ElementTree")

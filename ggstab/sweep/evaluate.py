@@ -27,6 +27,7 @@ from ggstab.core.orbit import circular_orbit
 from ggstab.core.rigid.roots import MODES
 from ggstab.core.stiffness import STIFFNESS_AXES
 from ggstab.core.types import FloatArray
+from ggstab.sweep.derived import derived_valid
 from ggstab.sweep.spec import SweepSpec
 from ggstab.sweep.variants import MassModel as MassModel
 from ggstab.sweep.variants import eccentric as eccentric
@@ -92,7 +93,7 @@ def gyrostat(spec: SweepSpec) -> bool:
     A ring of zero damping is not the rigid body (it spins freely), as in ``check``.
     """
     sc = spec.base.spacecraft
-    swept = any(p.path.target[0] == "wheel" for p in spec.parameters)
+    swept = any(path.target[0] == "wheel" for path in spec.paths)
     return swept or bool(sc.dampers) or sc.wheel_momentum_N_m_s != 0.0
 
 
@@ -138,12 +139,16 @@ def chunk_inputs(
     if spec.base.magnetic_dampers is not None:
         # Rods' numbers a config accepts only together (B_r < B_s, a non-zero axis).
         valid &= magnetic_variants(spec, values, n).valid
-    for p in spec.parameters:
-        if p.path.bounds is not None:
-            low, high = p.path.bounds
-            column = np.asarray(values[p.path.text], dtype=np.float64)
-            above = column > low if p.path.positive else column >= low
+    for path in spec.paths:
+        if path.bounds is not None:
+            low, high = path.bounds
+            column = np.asarray(values[path.text], dtype=np.float64)
+            above = column > low if path.positive else column >= low
             valid &= above & (column <= high)
+    for d in spec.derived:
+        # A derived number the config would refuse (inf or NaN, or out of its key's
+        # sign or kind) makes an invalid case, as a swept one out of range does.
+        valid &= derived_valid(d.path, np.asarray(values[d.path.text], dtype=np.float64))
     batch = CaseBatch(
         tensor_kg_m2=model.tensor,
         principal=sc.principal,

@@ -38,6 +38,7 @@ from ggstab.config import case_from_dict, read_toml
 from ggstab.config.messages import issues_from_pydantic, number, quoted
 from ggstab.domain import Case, SimulationSettings
 from ggstab.errors import ConfigError, ConfigIssue
+from ggstab.sweep.derived import derived_paths
 from ggstab.sweep.paths import NumericPath, resolve
 from ggstab.sweep.schema import ParameterModel, SimulationModel, SpecModel, SweepTable
 from ggstab.sweep.spec import (
@@ -137,6 +138,8 @@ def load_spec(path: str | Path) -> SweepSpec:
         assert model.base is not None
         inline = model.base
         base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
+    # The base's relations are the base's: its own file (or base. keys) names them.
+    derived = derived_paths(base, "base." if table.base is None else "")
 
     simulation = None
     sim_issues: list[ConfigIssue] = []
@@ -160,6 +163,18 @@ def load_spec(path: str | Path) -> SweepSpec:
                 )
             )
             continue
+        setter = next((d for d in derived if d.path.target == numeric.target), None)
+        if setter is not None:
+            names = " or ".join(f"design.{v}" for v in sorted(setter.expression.names))
+            instead = f"vary the variable ({names})" if names else "it reads no variable"
+            issues.append(
+                ConfigIssue(
+                    f"{key}.path",
+                    f"{numeric.text} is set by [design.set] from "
+                    f"{quoted(setter.expression.text)}; {instead}",
+                )
+            )
+            continue
         param, problems = _parameter(p, numeric, table.mode, key)
         issues += problems
         if param is not None:
@@ -176,9 +191,10 @@ def load_spec(path: str | Path) -> SweepSpec:
     for dup in sorted({t for t in paths if paths.count(t) > 1}):
         issues.append(ConfigIssue("sweep.parameters", f"path {dup} is given more than once"))
     issues += _mode_issues(table, parameters)
-    issues += _rod_size_issues(parameters)
+    issues += _rod_size_issues([*parameters, *(Parameter(d.path) for d in derived)])
     if model.simulation is not None and model.simulation.sample_s is not None:
-        orbit = next((p.path.text for p in parameters if p.path.target[0] == "orbit"), None)
+        moved = [*(p.path for p in parameters), *(d.path for d in derived)]
+        orbit = next((p.text for p in moved if p.target[0] == "orbit"), None)
         if orbit is not None:
             issues.append(
                 ConfigIssue(
@@ -263,6 +279,7 @@ def load_spec(path: str | Path) -> SweepSpec:
         seed=table.seed if table.seed is not None else 0,
         requirement=requirement,
         simulation=simulation,
+        derived=derived,
     )
     # Counted from the spec (lazy ranges): no value array exists yet.
     if spec.n_cases > MAX_INDEX:

@@ -24,7 +24,9 @@ along it); with disturbances (the pointing budget), also the dipole
 ``environment.ap``) and a constant density the base gives (``environment.density_kg_m3``),
 the simple forms' numbers (``aero.drag_coefficient``, ``aero.reference_area_m2``,
 ``aero.center_of_pressure_m[0]``, ``srp.reflectivity_coefficient``, ...) and a rod's
-``diameter_m`` (its surface). Paths are resolved against
+``diameter_m`` (its surface); with a ``[design]`` table in the base, each design variable,
+``design.<name>`` (any real value: what ``[design.set]`` derives from it moves with it,
+:mod:`ggstab.sweep.derived`). Paths are resolved against
 the validated base (:class:`~ggstab.domain.Case`) and simulation, and each knows its
 factor to SI: sweep values stay in the key's unit (as the user wrote them) until a
 chunk is evaluated.
@@ -100,7 +102,7 @@ class NumericPath:
         with start ``angles`` (rad in SI) or ``rates`` (rad/s in SI, ω_B/O); for the
         pointing budget ``("geometry", element)`` (rad in SI), ``("dipole", k)``,
         ``("environment", name)`` and ``(table, "coefficient" | "area" | "center", k)``
-        with table ``aero`` or ``srp``.
+        with table ``aero`` or ``srp``; ``("design", name)`` for a design variable.
     base_value : float
         Its value in the base config, in the key's unit.
     positive : bool
@@ -209,6 +211,10 @@ def sweepable(case: Case, simulation: SimulationStart | None = None) -> dict[str
         if case.disturbances is None:
             _geometry_paths(case, add)  # the field along the orbit drives them
         _magnetic_paths(case, add)
+    if case.design is not None:
+        # A design variable moves what [design.set] derives from it (sweep.derived).
+        for name, value in case.design.variables:
+            add(f"design.{name}", ("design", name), value, False)
     if simulation is not None:
         for start, vec in (("angles", simulation.angles_deg), ("rates", simulation.rates_deg_s)):
             key = "angles_deg" if start == "angles" else "rates_deg_s"

@@ -202,7 +202,7 @@ def _form(
     rows: np.ndarray,
 ) -> FormArrays | None:
     """Return a simple form per case when one of its numbers is swept (else None)."""
-    if form is None or not any(p.path.target[0] == table for p in spec.parameters):
+    if form is None or not any(path.target[0] == table for path in spec.paths):
         return None
     m = rows.size
 

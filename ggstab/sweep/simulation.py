@@ -155,7 +155,7 @@ def simulate_chunk(
     gyrostat = (
         sc.wheel_momentum_N_m_s != 0.0
         or bool(sc.dampers)
-        or any(p.path.target[0] in ("wheel", "damper") for p in spec.parameters)
+        or any(path.target[0] in ("wheel", "damper") for path in spec.paths)
     )
     inputs = simulation_inputs(batch, assessment, run, angles, rates, gyrostat=gyrostat)
     # What simulate refuses is not simulated here either: its cells stay empty.

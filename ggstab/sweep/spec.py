@@ -8,11 +8,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ggstab.domain import Case, SimulationSettings
 from ggstab.sweep.paths import NumericPath
+
+if TYPE_CHECKING:  # compiled only for a base with a [design] table
+    from ggstab.numerics.expression import Expression
 
 #: Largest number of cases run without --force.
 MAX_CASES = 10_000_000
@@ -144,6 +148,22 @@ class Parameter:
 
 
 @dataclass(frozen=True)
+class Derived:
+    """A number the base's ``[design.set]`` derives from its design variables.
+
+    Attributes
+    ----------
+    path : NumericPath
+        The number it sets (resolved in the base).
+    expression : Expression
+        Of the design variables (``design.<name>``), in the path's key's unit.
+    """
+
+    path: NumericPath
+    expression: Expression
+
+
+@dataclass(frozen=True)
 class Requirement:
     """What a sweep must meet: a linear part and gates on the simulated motion.
 
@@ -268,6 +288,17 @@ class SweepSpec:
     seed: int
     requirement: Requirement
     simulation: SweepSimulation | None = None
+    derived: tuple[Derived, ...] = ()
+
+    @property
+    def paths(self) -> tuple[NumericPath, ...]:
+        """Every number a chunk's values set: the parameters', then the derived ones.
+
+        What every consumer of the values reads (a derived number moves the spacecraft as
+        a swept one does); a chunk's values hold each by its text
+        (:func:`~ggstab.sweep.sampling.case_values`).
+        """
+        return tuple(p.path for p in self.parameters) + tuple(d.path for d in self.derived)
 
     @property
     def n_cases(self) -> int:

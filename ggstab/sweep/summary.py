@@ -23,6 +23,7 @@ from ggstab.core.gyrostat.verdict import Stability
 from ggstab.core.motion.pointing import MOTION_NAMES, Motion
 from ggstab.core.rigid.regions import REGIONS, Region
 from ggstab.numerics.proportion import wilson_interval
+from ggstab.sweep.derived import derived_point
 from ggstab.sweep.evaluate import eccentric, gyrostat
 from ggstab.sweep.simulation import ANGLE_COLUMNS, POINTING_COLUMNS
 from ggstab.sweep.spec import SweepSpec
@@ -395,7 +396,8 @@ class Summary:
             def point(
                 t: float, a: dict[str, float] = a, b: dict[str, float] = b
             ) -> dict[str, float]:
-                return {k: _between(a[k], b[k], t) for k in a}
+                # Derived numbers follow the variables between the cases too.
+                return derived_point(self.spec, {k: _between(a[k], b[k], t) for k in a})
 
             start, code, found = 0.0, c.from_code, []
             for _ in range(MAX_SUB_CROSSINGS):

@@ -20,10 +20,10 @@ from ggstab.sweep.spec import SweepSpec
 def parameter_si(
     values: dict[str, np.ndarray], spec: SweepSpec, target: tuple[Any, ...]
 ) -> np.ndarray | None:
-    """Return a parameter's values in SI, or None when no parameter sets ``target``."""
-    for p in spec.parameters:
-        if p.path.target == target:
-            return np.asarray(values[p.path.text], dtype=np.float64) * p.path.to_si
+    """Return a swept or derived number's values in SI, or None when nothing sets ``target``."""
+    for path in spec.paths:
+        if path.target == target:
+            return np.asarray(values[path.text], dtype=np.float64) * path.to_si
     return None
 
 
@@ -76,11 +76,11 @@ def mass_model(spec: SweepSpec, values: dict[str, np.ndarray], n: int) -> MassMo
             "dims": np.tile(comp.dims, (n, 1)),
         }
         diameter = comp.diameter_m
-        for p in spec.parameters:
-            kind, *where = p.path.target
+        for path in spec.paths:
+            kind, *where = path.target
             if kind == "component" and where[0] == index:
                 swept = True
-                col = np.asarray(values[p.path.text], dtype=np.float64) * p.path.to_si
+                col = np.asarray(values[path.text], dtype=np.float64) * path.to_si
                 if where[1] == "mass_kg":
                     fields["mass_kg"] = col
                 elif where[1] == "diameter_m":
@@ -99,7 +99,7 @@ def mass_model(spec: SweepSpec, values: dict[str, np.ndarray], n: int) -> MassMo
 def eccentric(spec: SweepSpec) -> bool:
     """Whether an orbit of the sweep is eccentric (the base's, or a swept eccentricity)."""
     orbit = spec.base.orbit
-    swept = any(p.path.target == ("orbit", "eccentricity") for p in spec.parameters)
+    swept = any(path.target == ("orbit", "eccentricity") for path in spec.paths)
     return swept or (orbit is not None and orbit.eccentricity > 0.0)
 
 

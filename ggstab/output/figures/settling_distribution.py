@@ -223,7 +223,7 @@ class SettlingRows:
         assert sim is not None
         assert spec.base.orbit is not None
         settings = sim.settings
-        orbit_varies = any(p.path.target[0] == "orbit" for p in spec.parameters)
+        orbit_varies = any(path.target[0] == "orbit" for path in spec.paths)
         return SettlingCases(
             name=spec.name,
             settle_days=_joined(self.days),
