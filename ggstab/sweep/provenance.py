@@ -107,6 +107,12 @@ def _feed(h: Any, obj: Any) -> None:
         for item in obj:
             _feed(h, item)
         h.update(b")")
+    elif isinstance(obj, set | frozenset):
+        # Sorted: a set's order follows str hashing, which differs from run to run.
+        h.update(f"u{len(obj)}(".encode())
+        for item in sorted(obj, key=repr):
+            _feed(h, item)
+        h.update(b")")
     elif isinstance(obj, dict):
         h.update(f"d{len(obj)}(".encode())
         for key in sorted(obj, key=repr):

@@ -131,7 +131,7 @@ def test_unknown_top_level_table(tmp_path: Path) -> None:
     assert issues == [
         "orbitt: unknown key; did you mean [orbit]? "
         "(allowed here: schema_version, spacecraft, attitude, orbit, wheel, damper, aero, srp, "
-        "magnetic, surface, environment)"
+        "magnetic, surface, environment, design)"
     ]
     # Case-insensitive: a capital is a near miss too, named as the table is written.
     issues = issues_of(tmp_path, "[Spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n")
@@ -139,7 +139,7 @@ def test_unknown_top_level_table(tmp_path: Path) -> None:
         "spacecraft: required table is missing",
         "Spacecraft: unknown key; did you mean [spacecraft]? "
         "(allowed here: schema_version, spacecraft, attitude, orbit, wheel, damper, aero, srp, "
-        "magnetic, surface, environment)",
+        "magnetic, surface, environment, design)",
     ]
     issues = issues_of(
         tmp_path, "[spacecraft]\ninertia_kg_m2 = [2.0, 3.0, 4.0]\n[orbit]\nAltitude_km = 700.0\n"

@@ -8,7 +8,10 @@ solved by hand (tests/sweep/test_sweep.py) reached through a nonlinear relation.
 from __future__ import annotations
 
 import math
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -36,12 +39,12 @@ def _spec(tmp_path: Path, body: str, base: Path = SHORTFALL, name: str = "s.toml
 
 def test_the_shipped_monte_carlo_equals_the_hand_zipped_sweep(tmp_path: Path) -> None:
     spec = load_spec(REPO / "configs" / "sweeps" / "3u-boom-shortfall.toml")
-    n = 64
+    n = 500
     values, cols = compute(spec, 0, n)
     s = values["design.shortfall"]
     assert s.min() >= 0.0 and s.max() <= 0.3 and s.std() > 0.05  # the draws spread
     # The same cases by hand: the deployed length, the boom's mass and centre and the
-    # tip written out (cubesat-3u-boom.toml is the same spacecraft without [design]).
+    # tip written out, swept together on the same spacecraft without its [design].
     deployed = 2.0 * (1.0 - s)
     columns = {
         f"{BOOM}.length_m": deployed,
@@ -53,9 +56,9 @@ def test_the_shipped_monte_carlo_equals_the_hand_zipped_sweep(tmp_path: Path) ->
         f'[[sweep.parameters]]\npath = "{k}"\nvalues = [{", ".join(repr(float(x)) for x in v)}]\n'
         for k, v in columns.items()
     )
-    zipped = load_spec(
-        _spec(tmp_path, f'mode = "zip"\n{listed}', CONFIGS / "cubesat-3u-boom.toml", "zip.toml")
-    )
+    text = SHORTFALL.read_text()
+    plain = write(tmp_path, "plain.toml", text[: text.index("[design.variables]")])
+    zipped = load_spec(_spec(tmp_path, f'mode = "zip"\n{listed}', plain, "zip.toml"))
     _, hand = compute(zipped, 0, n)
     for key, column in columns.items():
         np.testing.assert_allclose(values[key], column, rtol=1e-15, atol=1e-15)
@@ -255,3 +258,37 @@ def test_an_inline_base_names_its_design_keys_under_base(tmp_path: Path) -> None
         'base.design.set."spacecraft.inertia_kg_m2[2]": spacecraft.inertia_kg_m2[2] is 20 as '
         'written, but "20 * x + 1" gives 21 at x = 1: write 21 there'
     )
+
+
+def test_the_json_summary_names_the_derived_numbers() -> None:
+    spec = load_spec(REPO / "configs" / "sweeps" / "3u-boom-length-tip.toml")
+    record = summary_record(run_sweep(spec))
+    assert [d["path"] for d in record["derived"]] == [p.text for p in spec.paths[2:]]
+    assert record["derived"][3] == {
+        "path": f"{TIP}.position_m[2]",
+        "base_value": 2.17,
+        "expression": "0.17 + length * (1 - shortfall)",
+    }
+    assert set(record["worst_case"]["values"]) == {p.text for p in spec.paths}
+
+
+def test_the_digest_of_a_spec_with_relations_is_the_same_in_every_process() -> None:
+    # An expression's variables are a set, whose order follows str hashing: the digest
+    # must not (provenance.spec_digest sorts them).
+    code = (
+        "from ggstab.sweep.load import load_spec\n"
+        "from ggstab.sweep.provenance import spec_digest\n"
+        "print(spec_digest(load_spec('configs/sweeps/3u-boom-shortfall.toml')))"
+    )
+    digests = {
+        subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=REPO,
+            env={**os.environ, "PYTHONHASHSEED": seed, "PYTHONPATH": str(REPO)},
+        ).stdout
+        for seed in ("1", "5")  # two orders of {"length", "shortfall"}
+    }
+    assert len(digests) == 1

@@ -301,7 +301,9 @@ def summary_record(summary: Summary, provenance: Provenance | None = None) -> di
     -------
     dict
         Schema ``ggstab.sweep/2``: ``name``, ``source``, ``mode``, ``seed``,
-        ``parameters``, ``cases``, ``valid_cases``, ``invalid_cases``, ``counts``,
+        ``parameters``, ``derived`` (each number the base's ``[design.set]`` derives: its
+        ``path``, ``base_value`` and ``expression``; empty without), ``cases``,
+        ``valid_cases``, ``invalid_cases``, ``counts``,
         ``stable_cases``, ``stable_fraction``, ``stable_fraction_ci95``, ``worst_case``,
         ``stability_counts`` (cases per damped verdict with a wheel or a damping, else
         None), ``crossings_of`` (``region``, or ``stability`` with a wheel or a damping: what
@@ -330,6 +332,10 @@ def summary_record(summary: Summary, provenance: Provenance | None = None) -> di
         "mode": spec.mode,
         "seed": spec.seed if mc else None,
         "parameters": [_parameter(p) for p in spec.parameters],
+        "derived": [
+            {"path": d.path.text, "base_value": d.path.base_value, "expression": d.expression.text}
+            for d in spec.derived
+        ],
         "cases": summary.n,
         "valid_cases": summary.valid,
         "invalid_cases": summary.n - summary.valid,
