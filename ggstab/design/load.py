@@ -40,9 +40,11 @@ from ggstab.design.schema import (
 )
 from ggstab.domain import Case
 from ggstab.errors import ConfigError, ConfigIssue
+from ggstab.sweep.derived import derived_paths
 from ggstab.sweep.load import base_file, rate_samples_per_orbit, spec_simulation
 from ggstab.sweep.paths import NumericPath, resolve
 from ggstab.sweep.spec import (
+    Derived,
     Distribution,
     Parameter,
     Requirement,
@@ -110,6 +112,8 @@ def load_problem(path: str | Path, *, force: bool = False) -> DesignProblem:
     if counts:
         raise ConfigError(source, counts)
     base = _base(source, model)
+    # The base's [design.set] relations, checked against the base (its own file's keys).
+    derived = derived_paths(base, "base." if model.problem.base is None else "")
 
     issues: list[ConfigIssue] = []
     simulation: SweepSimulation | None = None
@@ -118,13 +122,13 @@ def load_problem(path: str | Path, *, force: bool = False) -> DesignProblem:
         issues += sim_issues
     variables = []
     for n, v in enumerate(table.variables):
-        var, found = _variable(v, base, simulation, f"problem.variables[{n}]")
+        var, found = _variable(v, base, simulation, derived, f"problem.variables[{n}]")
         issues += found
         if var is not None:
             variables.append(var)
     uncertainties = []
     for n, u in enumerate(table.uncertainties):
-        unc, found = _uncertainty(u, base, simulation, f"problem.uncertainties[{n}]")
+        unc, found = _uncertainty(u, base, simulation, derived, f"problem.uncertainties[{n}]")
         issues += found
         if unc is not None:
             uncertainties.append(unc)
@@ -173,6 +177,7 @@ def load_problem(path: str | Path, *, force: bool = False) -> DesignProblem:
         seed=table.seed,
         requirement=Requirement(),
         simulation=simulation,
+        derived=derived,
     )
     return DesignProblem(
         source=source,
@@ -253,12 +258,29 @@ def _base(source: str, model: DesignSpecModel) -> Case:
 
 
 def _resolved(
-    text: str, base: Case, simulation: SweepSimulation | None, key: str
+    text: str,
+    base: Case,
+    simulation: SweepSimulation | None,
+    derived: tuple[Derived, ...],
+    key: str,
 ) -> tuple[NumericPath | None, list[ConfigIssue]]:
     try:
         numeric = resolve(base, text, simulation)
     except ValueError as exc:
         return None, [ConfigIssue(f"{key}.path", str(exc))]
+    setter = next((d for d in derived if d.path.target == numeric.target), None)
+    if setter is not None:
+        # Its value is the relation's of the variables: set anything else and the two
+        # would disagree (with_derived writes the relation's over it).
+        names = " or ".join(f"design.{v}" for v in sorted(setter.expression.names))
+        instead = f"use the variable ({names})" if names else "it reads no variable"
+        return None, [
+            ConfigIssue(
+                f"{key}.path",
+                f"{numeric.text} is set by [design.set] from "
+                f"{quoted(setter.expression.text)}; {instead}",
+            )
+        ]
     if numeric.integer:
         return None, [
             ConfigIssue(
@@ -279,9 +301,13 @@ def _resolved(
 
 
 def _variable(
-    v: VariableModel, base: Case, simulation: SweepSimulation | None, key: str
+    v: VariableModel,
+    base: Case,
+    simulation: SweepSimulation | None,
+    derived: tuple[Derived, ...],
+    key: str,
 ) -> tuple[Variable | None, list[ConfigIssue]]:
-    numeric, issues = _resolved(v.path, base, simulation, key)
+    numeric, issues = _resolved(v.path, base, simulation, derived, key)
     if numeric is None:
         return None, issues
     if not v.low < v.high:
@@ -322,9 +348,13 @@ def _variable(
 
 
 def _uncertainty(
-    u: UncertaintyModel, base: Case, simulation: SweepSimulation | None, key: str
+    u: UncertaintyModel,
+    base: Case,
+    simulation: SweepSimulation | None,
+    derived: tuple[Derived, ...],
+    key: str,
 ) -> tuple[Uncertainty | None, list[ConfigIssue]]:
-    numeric, issues = _resolved(u.path, base, simulation, key)
+    numeric, issues = _resolved(u.path, base, simulation, derived, key)
     kind = u.distribution
     takes = {
         "normal": ("mean", "std"),

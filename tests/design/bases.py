@@ -38,3 +38,43 @@ def shortest_tip_height(f: float, m_tip: float) -> float:
     b3 = M_BUS * (A**2 + B**2) / 12
     mu = M_BUS * m_tip / (M_BUS + m_tip)
     return math.sqrt((f * f * b2 - 3 * (b1 - b3)) / (mu * (3 - f * f)))
+
+
+BOOM_BASE = """
+[spacecraft]
+name = "bus and boom"
+
+[[spacecraft.components]]
+name = "bus"
+shape = "box"
+mass_kg = 4.0
+size_m = [0.12, 0.10, 0.34]
+
+[[spacecraft.components]]
+name = "boom"
+shape = "boom"
+root_m = [0.0, 0.0, 0.17]
+direction = "+b3"
+length_m = 1.0
+mass_per_length_kg_m = 0.08
+tip_mass_kg = 0.3
+
+[orbit]
+altitude_km = 550.0
+"""
+BOOM_L = "spacecraft.components.boom.length_m"
+
+
+def boom_moments(length: float, lam: float = 0.08, tip: float = 0.3) -> tuple[float, ...]:
+    """I1, I2, I3 of the bus, a thin rod of λL from the bus top and its tip, by hand."""
+    top = C / 2
+    masses = [M_BUS, lam * length, tip]
+    heights = [0.0, top + length / 2, top + length]
+    total = sum(masses)
+    zc = sum(m * z for m, z in zip(masses, heights, strict=True)) / total
+    spread = sum(m * (z - zc) ** 2 for m, z in zip(masses, heights, strict=True))
+    rod = lam * length**3 / 12  # about its own centre, across it
+    i1 = M_BUS * (B**2 + C**2) / 12 + rod + spread
+    i2 = M_BUS * (A**2 + C**2) / 12 + rod + spread
+    i3 = M_BUS * (A**2 + B**2) / 12
+    return i1, i2, i3

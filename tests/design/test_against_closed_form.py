@@ -23,7 +23,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from design.bases import M_BUS, TIP_Z, A, B, C, shortest_tip_height
+from design.bases import BOOM_BASE, BOOM_L, TIP_Z, boom_moments, shortest_tip_height
 
 from ggstab.design.candidates import evaluate_candidates
 from ggstab.design.load import load_problem
@@ -103,46 +103,6 @@ def test_equality_at_the_limit_is_met(
     (pitch,) = (s for s in result.optimum.slacks if s.name == "min_pitch_frequency_over_omega")
     assert pitch.met and pitch.active and 0.0 <= pitch.slack <= ACTIVE_RTOL * achieved
     assert math.isclose(result.optimum.variables[TIP_Z], grid[3], rel_tol=1e-9)
-
-
-BOOM_BASE = """
-[spacecraft]
-name = "bus and boom"
-
-[[spacecraft.components]]
-name = "bus"
-shape = "box"
-mass_kg = 4.0
-size_m = [0.12, 0.10, 0.34]
-
-[[spacecraft.components]]
-name = "boom"
-shape = "boom"
-root_m = [0.0, 0.0, 0.17]
-direction = "+b3"
-length_m = 1.0
-mass_per_length_kg_m = 0.08
-tip_mass_kg = 0.3
-
-[orbit]
-altitude_km = 550.0
-"""
-BOOM_L = "spacecraft.components.boom.length_m"
-
-
-def boom_moments(length: float, lam: float = 0.08, tip: float = 0.3) -> tuple[float, ...]:
-    """I1, I2, I3 of the bus, a thin rod of λL from the bus top and its tip, by hand."""
-    top = C / 2
-    masses = [M_BUS, lam * length, tip]
-    heights = [0.0, top + length / 2, top + length]
-    total = sum(masses)
-    zc = sum(m * z for m, z in zip(masses, heights, strict=True)) / total
-    spread = sum(m * (z - zc) ** 2 for m, z in zip(masses, heights, strict=True))
-    rod = lam * length**3 / 12  # about its own centre, across it
-    i1 = M_BUS * (B**2 + C**2) / 12 + rod + spread
-    i2 = M_BUS * (A**2 + C**2) / 12 + rod + spread
-    i3 = M_BUS * (A**2 + B**2) / 12
-    return i1, i2, i3
 
 
 def test_shortest_boom_with_its_rod_and_tip_is_the_closed_form(
