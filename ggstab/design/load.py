@@ -539,7 +539,7 @@ def _needs(
     if "pointing_deg" in names and base.disturbances is None:
         issues.append(
             ConfigIssue(
-                "problem",
+                _objective_key(model, "pointing_deg"),
                 "objective pointing_deg needs a pointing budget: the base names no disturbance "
                 "([aero], [srp], [magnetic] or [[surface]])",
             )
@@ -547,7 +547,7 @@ def _needs(
     if "mass_kg" in names and not base.spacecraft.components:
         issues.append(
             ConfigIssue(
-                "problem",
+                _objective_key(model, "mass_kg"),
                 "objective mass_kg needs a mass model: the base gives its moments of inertia "
                 "alone ([[spacecraft.components]] give the mass)",
             )
@@ -557,7 +557,11 @@ def _needs(
         wants.append(("requirement.min_upright_fraction", "min_upright_fraction"))
     if r.max_settling_days is not None:
         wants.append(("requirement.max_settling_days", "max_settling_days"))
-    wants += [("problem", f"objective {n}") for n in ("capture", "settling_days") if n in names]
+    wants += [
+        (_objective_key(model, n), f"objective {n}")
+        for n in ("capture", "settling_days")
+        if n in names
+    ]
     if not simulated:
         issues += [
             ConfigIssue(
@@ -578,7 +582,9 @@ def _needs(
     if settling and base.magnetic_dampers is None:
         issues.append(
             ConfigIssue(
-                "requirement.max_settling_days" if r.max_settling_days is not None else "problem",
+                "requirement.max_settling_days"
+                if r.max_settling_days is not None
+                else _objective_key(model, "settling_days"),
                 "settling is the measured settling of magnetic damping, but the base has no "
                 '[[damper]] kind = "hysteresis" or "eddy"',
             )
@@ -620,6 +626,15 @@ def _needs(
                 )
             )
     return issues
+
+
+def _objective_key(model: DesignSpecModel, name: str) -> str:
+    """Return the key an objective was given at (``problem.minimize[0]``)."""
+    for key in ("minimize", "maximize"):
+        names = getattr(model.problem, key)
+        if name in names:
+            return f"problem.{key}[{names.index(name)}]"
+    return "problem"
 
 
 def _work(

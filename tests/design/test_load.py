@@ -165,6 +165,11 @@ min_flexible_ratio = 5
     )
     found = problems(spec)
     assert 'kind = "hysteresis" or "eddy"' in found["requirement.max_settling_days"]
+    objective = write(
+        "objective.toml",
+        f'[problem]\nbase = "base.toml"\nmaximize = ["margin", "pointing_deg"]\n{VARIABLE}',
+    )
+    assert "needs a pointing budget" in problems(objective)["problem.maximize[1]"]
     assert "not given" in found["requirement.min_flexible_ratio"]
 
 
