@@ -243,3 +243,14 @@ def test_the_limits_themselves_are_accepted() -> None:
     assert float(parse(long).evaluate({"x": 3.0})) == 3.0
     chain = "-" * (MAX_DEPTH - 1) + "x"
     assert float(parse(chain).evaluate({"x": 1.0})) == (-1.0) ** (MAX_DEPTH - 1)
+
+
+def test_a_compiled_expression_travels_to_a_worker_unchanged() -> None:
+    # A distributed sweep pickles its spec, the base's relations included.
+    import pickle
+
+    e = parse("0.17 + length * (1 - shortfall) / max(1, sqrt(length))")
+    again = pickle.loads(pickle.dumps(e))
+    assert again == e
+    values = {"length": np.array([0.5, 2.0, 9.0]), "shortfall": 0.1}
+    np.testing.assert_array_equal(again.evaluate(values), e.evaluate(values))
