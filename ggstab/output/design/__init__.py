@@ -1,0 +1,1 @@
+"""Outputs of ggstab design: the JSON record, the report and the candidates' CSV."""
