@@ -58,7 +58,7 @@ def test_version_and_help_import_neither_numpy_nor_pydantic() -> None:
         assert loaded_after(RUN + f"run({args!r})") == set(), args
     # A command's help: its defaults pass Typer's coercion unchanged (ggstab.cli.coercion),
     # so not even pydantic is imported for them.
-    for command in ("check", "map", "sweep", "simulate"):
+    for command in ("check", "map", "sweep", "simulate", "design"):
         assert loaded_after(RUN + f"run([{command!r}, '--help'])") == set(), command
 
 

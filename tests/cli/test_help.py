@@ -19,7 +19,7 @@ import typer
 
 from ggstab.cli import app
 
-COMMANDS = ["", "check", "map", "sweep", "simulate"]
+COMMANDS = ["", "check", "map", "sweep", "simulate", "design"]
 
 # One worker renders the help once (five subprocesses) for the whole module.
 pytestmark = pytest.mark.xdist_group("help")

@@ -29,6 +29,7 @@ from typing import Any
 from ggstab.config.read import read_toml
 from ggstab.config.spacecraft import component_name, damper_name
 from ggstab.design.problem import DesignProblem
+from ggstab.errors import UsageError
 from ggstab.output.io.text import visible
 
 #: A key, or an index in brackets, of a path's remainder after a named table.
@@ -38,7 +39,7 @@ _TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_-]*)|\[(\d+)\]")
 Slot = tuple[Any, str | int]
 
 
-class Unwritable(Exception):
+class Unwritable(UsageError):
     """A path whose number the base does not write where the path names it."""
 
 
