@@ -23,7 +23,7 @@ name = "3U boom"
 name = "bus"
 shape = "box"
 mass_kg = 4.0
-size_m = [0.10, 0.10, 0.34]
+size_m = [0.12, 0.10, 0.34]
 [[spacecraft.components]]
 name = "boom"
 shape = "rod"

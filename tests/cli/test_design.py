@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 import json
 import tomllib
 from pathlib import Path
@@ -13,7 +14,10 @@ from design_results import BASE, LENGTH, TIP
 from helpers import cli, write
 
 from ggstab.config.load import load_case
+from ggstab.design.load import load_problem
 from ggstab.exitcodes import ExitStatus
+from ggstab.sweep.derived import with_derived
+from ggstab.sweep.variants import mass_model
 
 #: The lightest tip and boom that make the pitch libration at least 1.6 Ω (the bus
 #: alone is near 1.0: its I1 - I3 over I2 is small).
@@ -64,7 +68,7 @@ def test_json_and_every_file_are_written_together(
     record = json.loads(r.out)
     assert record["schema"] == "ggstab.design/1" and record["feasible"] is True
     assert json.loads(files["s.json"].read_text()) == record
-    rows = list(csv.DictReader(files["c.csv"].open(newline="")))
+    rows = list(csv.DictReader(io.StringIO(files["c.csv"].read_text())))
     assert len(rows) == record["candidates"]["sampled"]
     assert files["p.png"].read_bytes().startswith(b"\x89PNG")
     # The optimum's config carries its values and loads as check reads it.
@@ -73,10 +77,13 @@ def test_json_and_every_file_are_written_together(
     components = {c["name"]: c for c in written["spacecraft"]["components"]}
     assert components["tip"]["mass_kg"] == optimum[TIP]
     assert components["boom"]["length_m"] == optimum[LENGTH]
+    # Its tensor is the one the search evaluated for the optimum.
+    problem = load_problem(tmp_path / "design.toml")
+    values = with_derived(problem.spec, {k: np.array([v]) for k, v in optimum.items()})
+    evaluated = mass_model(problem.spec, values, 1).tensor[0]
     case = load_case(files["opt.toml"])
-    t = case.spacecraft.inertia_tensor_kg_m2
-    moments = np.sort(np.linalg.eigvalsh(t))
-    assert np.all(moments > 0)
+    np.testing.assert_allclose(case.spacecraft.inertia_tensor_kg_m2, evaluated, rtol=1e-12)
+    assert files["opt.toml"].read_text().startswith("# The optimum of the design")
 
 
 def test_no_feasible_design_exits_1_naming_the_binding_requirement(
@@ -97,7 +104,7 @@ def test_no_feasible_design_exits_1_naming_the_binding_requirement(
     ("option", "name", "needle"),
     [
         ("--csv", "design.toml", "is also an input file"),
-        ("--plot", "base.toml", "is also an input file"),
+        ("--write-config", "base.toml", "is also an input file"),
         ("--plot", "p.gif", ".png, .svg or .pdf"),
         ("--write-config", "-", "this output goes to a file"),
     ],

@@ -30,7 +30,9 @@ from ggstab.config.read import read_toml
 from ggstab.config.spacecraft import component_name, damper_name
 from ggstab.design.problem import DesignProblem
 from ggstab.errors import UsageError
+from ggstab.numerics.expression import Expression
 from ggstab.output.io.text import visible
+from ggstab.sweep.paths import resolve
 
 #: A key, or an index in brackets, of a path's remainder after a named table.
 _TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_-]*)|\[(\d+)\]")
@@ -191,11 +193,17 @@ def slots(data: dict[str, Any], text: str) -> list[Slot]:
     return found
 
 
-def _relations(problem: DesignProblem) -> Iterator[tuple[str, Any]]:
-    """Yield the base's ``[design.set]`` relations: target path text and compiled expression."""
-    design = getattr(problem.spec.base, "design", None)
-    for relation in getattr(design, "relations", ()):
-        yield relation.target, relation.expression
+def _relations(problem: DesignProblem) -> Iterator[tuple[str, Expression]]:
+    """Yield the base's ``[design.set]`` relations: canonical target text and expression."""
+    base = problem.spec.base
+    if base.design is None:
+        return
+    for relation in base.design.relations:
+        try:  # the target as the user wrote it, components by index or by name
+            target = resolve(base, relation.target).text
+        except ValueError:  # the loaders resolved it already; keep its text for the message
+            target = relation.target
+        yield target, relation.expression
 
 
 def unwritable(problem: DesignProblem, data: dict[str, Any]) -> list[str]:

@@ -187,3 +187,34 @@ def test_unwritable_names_every_variable_at_once(tmp_path: Path) -> None:
     found = unwritable(p, data)
     assert [f.split(":")[0] for f in found] == [TIP, LENGTH]
     assert unwritable(p, base_document(p)) == []
+
+
+DESIGNED = (
+    BASE
+    + """
+[design.variables]
+shortfall = 0.0
+[design.set]
+"spacecraft.components[2].mass_kg" = "0.2 * (1 + shortfall)"
+"""
+)
+
+
+def test_derived_numbers_follow_the_optimums_design_variables(tmp_path: Path) -> None:
+    from dataclasses import replace
+
+    from ggstab.design.problem import Variable
+    from ggstab.sweep.paths import NumericPath
+
+    p = problem(tmp_path, base=DESIGNED, paths=(LENGTH,), bounds=((0.1, 1.5),))
+    shortfall = NumericPath("design.shortfall", ("design", "shortfall"), 0.0, False)
+    p = replace(p, variables=(*p.variables, Variable(shortfall, -0.2, 0.0)))
+    data = base_document(p)
+    assert unwritable(p, data) == []
+    text = optimum_config_text(p, data, {LENGTH: 0.8, "design.shortfall": -0.125})
+    written = tomllib.loads(text)
+    assert written["design"]["variables"] == {"shortfall": -0.125}
+    assert written["design"]["set"] == tomllib.loads(DESIGNED)["design"]["set"]
+    tip = written["spacecraft"]["components"][2]
+    assert tip["name"] == "tip" and tip["mass_kg"] == 0.2 * (1 - 0.125)
+    assert load_case(_write(tmp_path, text)).design is not None
