@@ -16,13 +16,14 @@ The format (also in docs/development.md):
   ``$(``) or another program runs in ``bash``, with ``ggstab`` on the PATH.
 * ```` ```pycon ````: a doctest (``>>>`` and ``...`` prompts), ELLIPSIS and
   NORMALIZE_WHITESPACE on, fresh globals per block, in the same kind of folder.
-* ```` ```toml ````: a config or, with a ``[sweep]`` table, a sweep spec, loaded by
-  ggstab's loader: it must be valid. Comment lines at its top may say ``# fragment``
+* ```` ```toml ````: a config or, with a ``[sweep]`` table, a sweep spec (with a
+  ``[problem]`` table, a design spec), loaded by ggstab's loader: it must be valid. Comment lines at its top may say ``# fragment``
   (a partial table shown for explanation: not loaded), ``# invalid`` (must be refused
   by the loader) or ``# file: NAME`` (also written as NAME into the folder of every
   console and pycon block after it on the same page). It is loaded from NAME, or else
-  from ``configs/sweeps/example.toml`` for a spec (a relative ``base`` is found as from
-  a shipped spec: ``"../cubesat-boom.toml"``) and ``example.toml`` for a config.
+  from ``configs/sweeps/example.toml`` for a sweep spec and
+  ``configs/designs/example.toml`` for a design spec (a relative ``base`` is found as
+  from a shipped spec: ``"../cubesat-boom.toml"``) and ``example.toml`` for a config.
 * Other fences (``bash``, ``text``, ``yaml``, ...) are not run.
 
 Each example is a test with the id ``page:line`` (the line of its opening fence). The
@@ -60,6 +61,7 @@ RUN = {"console", "pycon", "toml"}
 #: Where a TOML block without ``# file:`` is written: a spec beside the shipped ones
 #: (so ``base = "../cubesat-boom.toml"`` is found), a config at the top.
 SPEC_FILE = "configs/sweeps/example.toml"
+DESIGN_FILE = "configs/designs/example.toml"
 CONFIG_FILE = "example.toml"
 
 
@@ -303,6 +305,7 @@ def run_pycon(block: Block, tmp: Path, monkeypatch: pytest.MonkeyPatch) -> None:
 def run_toml(block: Block, tmp: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Load a TOML block with ggstab's config or spec loader."""
     from ggstab.config.load import load_case
+    from ggstab.design.load import load_problem
     from ggstab.errors import GgstabError
     from ggstab.sweep.load import load_spec
 
@@ -312,13 +315,15 @@ def run_toml(block: Block, tmp: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     cwd = _folder(tmp, block)
     monkeypatch.chdir(cwd)  # messages name the file as the page would
     data = tomllib.loads(block.text)
-    spec = "sweep" in data
-    path = Path(marks.get("file", SPEC_FILE if spec else CONFIG_FILE))
+    kind = "sweep" if "sweep" in data else "problem" if "problem" in data else "config"
+    default = {"sweep": SPEC_FILE, "problem": DESIGN_FILE, "config": CONFIG_FILE}[kind]
+    path = Path(marks.get("file", default))
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(block.text, encoding="utf-8")
+    loader = {"sweep": load_spec, "problem": load_problem, "config": load_case}[kind]
     refused = None
     try:
-        (load_spec if spec else load_case)(path)
+        loader(path)
     except GgstabError as exc:
         refused = str(exc)
     if refused is not None and "invalid" not in marks:
