@@ -17,7 +17,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
-from ggstab.output.io.text import rich_text, visible
+from ggstab.output.io.text import rich_text, shortened, visible
 
 #: Designs of the front shown in the table (spread along it, both ends included).
 FRONT_ROWS = 10
@@ -33,6 +33,16 @@ def _plural(n: int, noun: str) -> str:
 
 def _labels(r: dict[str, Any]) -> dict[str, str]:
     return {o["name"]: o["label"] for o in r["problem"]["objectives"]}
+
+
+#: Widest header of a front's column: a path keeps its end (the component and the key).
+HEADER_CHARS = 24
+
+
+def _header(text: str) -> Text:
+    """Return a front column's header: a component's path without its common prefix."""
+    short = text.removeprefix("spacecraft.components.")
+    return rich_text(shortened(short, HEADER_CHARS, keep_end=True))
 
 
 def _spread(n: int, k: int) -> list[int]:
@@ -100,10 +110,10 @@ def _front_table(r: dict[str, Any]) -> Table:
     names = [o["name"] for o in r["problem"]["objectives"]]
     paths = [v["path"] for v in r["problem"]["variables"]]
     for name in names:
-        t.add_column(rich_text(labels[name]), justify="right")
+        t.add_column(_header(labels[name]), justify="right", no_wrap=True)
     for path in paths:
         if path not in names:
-            t.add_column(rich_text(path), justify="right")
+            t.add_column(_header(path), justify="right", no_wrap=True)
     t.add_column("active")
     for i in shown:
         d = front[i]
