@@ -17,9 +17,10 @@ The format (also in docs/development.md):
 * ```` ```pycon ````: a doctest (``>>>`` and ``...`` prompts), ELLIPSIS and
   NORMALIZE_WHITESPACE on, fresh globals per block, in the same kind of folder.
 * ```` ```toml ````: a config or, with a ``[sweep]`` table, a sweep spec (with a
-  ``[problem]`` table, a design spec), loaded by ggstab's loader: it must be valid. Comment lines at its top may say ``# fragment``
-  (a partial table shown for explanation: not loaded), ``# invalid`` (must be refused
-  by the loader) or ``# file: NAME`` (also written as NAME into the folder of every
+  ``[problem]`` table, a design spec), loaded by ggstab's loader: it must be valid.
+  Comment lines at its top may say ``# fragment`` (a partial table shown for
+  explanation: not loaded), ``# invalid`` (must be refused by the loader) or
+  ``# file: NAME`` (also written as NAME into the folder of every
   console and pycon block after it on the same page). It is loaded from NAME, or else
   from ``configs/sweeps/example.toml`` for a sweep spec and
   ``configs/designs/example.toml`` for a design spec (a relative ``base`` is found as

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import copy
 import math
+import os
 import re
 from collections.abc import Callable, Iterator
 from typing import Any
@@ -272,12 +273,30 @@ def optimum_document(
     return out
 
 
+#: A multi-line array of numbers as tomli_w writes it (one item a line, a trailing
+#: comma). Its strings never span lines (no multi-line strings are written), so a line
+#: break here is the document's own.
+_NUMBER_ARRAY = re.compile(r"\[\n((?:[ ]+[-+0-9.eE_infa]+,\n)+)[ ]*\]")
+
+
+def _inline_arrays(text: str) -> str:
+    """Return tomli_w's text with each array of numbers on one line, as a user writes it."""
+
+    def join(m: re.Match[str]) -> str:
+        items = [line.strip().rstrip(",") for line in m.group(1).splitlines()]
+        return "[" + ", ".join(items) + "]"
+
+    return _NUMBER_ARRAY.sub(join, text)
+
+
 def header(problem: DesignProblem, values: dict[str, float]) -> str:
     """Return the comment lines that open the optimum's config (user text made visible)."""
+    base = problem.spec.base.source
     lines = [
-        f"# The optimum of the design {visible(problem.name)!s} ({visible(problem.source)}),",
-        f"# written by ggstab design from its base {visible(problem.spec.base.source)}:",
-        "# the design variables' values below, every other number as the base wrote it.",
+        f'# The optimum of the design "{visible(problem.name)}" ({visible(problem.source)}),',
+        f"# written by ggstab design from its base {visible(os.path.normpath(base))}:",
+        "# the design variables' values below, every other number as the base wrote it",
+        "# (its comments are not carried over).",
     ]
     lines += [f"#   {visible(text)} = {value:.10g}" for text, value in values.items()]
     return "\n".join(lines) + "\n\n"
@@ -302,4 +321,5 @@ def optimum_config_text(
     """
     import tomli_w
 
-    return header(problem, values) + tomli_w.dumps(optimum_document(problem, data, values))
+    document = tomli_w.dumps(optimum_document(problem, data, values))
+    return header(problem, values) + _inline_arrays(document)

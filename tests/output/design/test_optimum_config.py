@@ -218,3 +218,23 @@ def test_derived_numbers_follow_the_optimums_design_variables(tmp_path: Path) ->
     tip = written["spacecraft"]["components"][2]
     assert tip["name"] == "tip" and tip["mass_kg"] == 0.2 * (1 - 0.125)
     assert load_case(_write(tmp_path, text)).design is not None
+
+
+def test_arrays_of_numbers_stay_on_one_line_and_everything_reads_back() -> None:
+    from ggstab.output.design.optimum_config import _inline_arrays
+
+    data = {
+        "spacecraft": {
+            "name": 'odd "[\n    1,\n]" name',
+            "inertia_tensor_kg_m2": [[3.0, -0.1, 0.0], [-0.1, 4.0, 1e-05], [0.0, 1e-05, 2.0]],
+            "axes": ["b1", "b2"],
+        },
+        "orbit": {"epoch": tomllib.loads("t = 2026-06-21T12:00:00Z")["t"], "inf": float("inf")},
+        "list": [float("-inf"), 1, -2],
+    }
+    import tomli_w
+
+    text = _inline_arrays(tomli_w.dumps(data))
+    assert tomllib.loads(text) == data
+    assert "[3.0, -0.1, 0.0]," in text and "list = [-inf, 1, -2]" in text
+    assert 'axes = [\n    "b1",' in text  # strings are left as tomli_w writes them
