@@ -17,6 +17,7 @@ from rich.console import Console
 from rich.table import Table
 from rich.text import Text
 
+from ggstab.design.result import ACTIVE_RTOL
 from ggstab.output.io.text import rich_text, shortened, visible
 
 #: Designs of the front shown in the table (spread along it, both ends included).
@@ -59,15 +60,28 @@ def _variables_table(r: dict[str, Any], design: dict[str, Any]) -> Table:
     t.add_column("low", justify="right")
     t.add_column("high", justify="right")
     t.add_column("base", justify="right")
+    t.add_column("")
     for v in r["problem"]["variables"]:
+        value = design["variables"].get(v["path"])
         t.add_row(
             rich_text(v["path"]),
-            _g(design["variables"].get(v["path"])),
+            _g(value),
             _g(v["low"]),
             _g(v["high"]),
             _g(v["base_value"]),
+            _bound(value, v["low"], v["high"]),
         )
     return t
+
+
+def _bound(value: float | None, low: float, high: float) -> str:
+    """Say when a value sits on its bound (within ACTIVE_RTOL of the box): widen it."""
+    if value is None:
+        return ""
+    near = ACTIVE_RTOL * (high - low)
+    if value <= low + near:
+        return "at low"
+    return "at high" if value >= high - near else ""
 
 
 def _objectives_table(r: dict[str, Any], design: dict[str, Any]) -> Table:

@@ -112,3 +112,16 @@ def test_the_csv_holds_every_candidate_as_read_back(tmp_path: Path) -> None:
     got = np.array([float(row[LENGTH]) for row in rows])
     np.testing.assert_array_equal(got, r.candidates[LENGTH])  # full precision
     assert [row["feasible"] == "true" for row in rows] == r.candidates["feasible"].tolist()
+
+
+def test_a_variable_on_its_bound_is_marked(tmp_path: Path) -> None:
+    r = result(tmp_path, ("mass_kg",))
+    assert r.optimum is not None
+    at_bounds = {TIP: 0.05 + 1e-9, LENGTH: 1.5}
+    r = replace(r, optimum=replace(r.optimum, variables=at_bounds))
+    shown = _report(design_result_record(r))
+    tip = next(line for line in shown.splitlines() if line.strip().startswith(TIP))
+    length = next(line for line in shown.splitlines() if line.strip().startswith(LENGTH))
+    assert tip.rstrip().endswith("at low") and length.rstrip().endswith("at high")
+    inside = replace(r, optimum=replace(r.optimum, variables={TIP: 0.2, LENGTH: 1.0}))
+    assert "at low" not in _report(design_result_record(inside))
