@@ -187,7 +187,7 @@ def render_design(r: dict[str, Any], console: Console) -> None:
         several = len(r["problem"]["objectives"]) > 1
         first = r["problem"]["objectives"][0]["label"]
         heading = f"Optimum: the front's best in {first}" if several else "Optimum"
-        console.print(rich_text(heading, "bold"), soft_wrap=True)
+        console.print(rich_text(heading, "bold"))
         console.print(_variables_table(r, optimum))
         console.print(_objectives_table(r, optimum))
         console.print(_slacks_table(optimum, "Requirements at the optimum"))
@@ -195,6 +195,6 @@ def render_design(r: dict[str, Any], console: Console) -> None:
         console.print(_front_table(r))
     lines = report_lines(r)
     for line in lines[:-1]:
-        console.print(Text(line), soft_wrap=True)
+        console.print(Text(line))
     style = "bold green" if r["feasible"] else "bold red"
-    console.print(Text(lines[-1], style=style), soft_wrap=True)
+    console.print(Text(lines[-1], style=style))
