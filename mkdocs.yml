@@ -78,11 +78,13 @@ nav:
   - Pointing, capture and settling: pointing.md
   - Disturbances and the pointing budget: disturbances.md
   - Magnetic damping: magnetic.md
+  - "Design: sizing a boom": design.md
   - Commands:
       - check: commands/check.md
       - map: commands/map.md
       - sweep: commands/sweep.md
       - simulate: commands/simulate.md
+      - design: commands/design.md
   - Eccentric orbits: eccentric.md
   - Config and sweep spec files: config.md
   - Use in CI: ci.md
