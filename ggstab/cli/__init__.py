@@ -66,7 +66,7 @@ COMMANDS = {
     "map": ("ggstab.cli.map", "map_command"),
     "sweep": ("ggstab.cli.sweep", "sweep_command"),
     "simulate": ("ggstab.cli.simulate", "simulate_command"),
-    "design": ("ggstab.cli.design", "design_command"),
+    "design": ("ggstab.cli.design_command", "design_command"),
 }
 
 

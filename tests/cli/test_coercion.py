@@ -60,7 +60,7 @@ def test_against_typers_coercion(command: str, param: Any) -> None:
 
 
 def test_every_command_is_covered() -> None:
-    assert {c for c, _ in PARAMS} == {"ggstab", "check", "map", "sweep", "simulate"}
+    assert {c for c, _ in PARAMS} == {"ggstab", "check", "map", "sweep", "simulate", "design"}
     # The shortcut's cases all occur: str, list[str], int, float, tuples and choices.
     kinds = {repr(p.type_descriptor.annotation) for _, p in PARAMS}
     assert {"<class 'str'>", "list[str]", "<class 'int'>", "<class 'float'>"} <= kinds
