@@ -2,7 +2,7 @@
 
 The box is sampled with scrambled Sobol points (:class:`scipy.stats.qmc.Sobol`, seeded
 by the problem) or an even grid (both ends included, the last variable fastest), and
-every candidate is evaluated (:func:`~ggstab.design.evaluate.evaluate_candidates`).
+every candidate is evaluated (:func:`~ggstab.design.candidates.evaluate_candidates`).
 
 - Several objectives: the Pareto front is the exact non-dominated subset of the
   feasible sampled candidates (sweep-and-filter: exact for the samples, as fine as the
@@ -31,11 +31,18 @@ from typing import Any
 
 import numpy as np
 
-from ggstab.design.evaluate import Check, Evaluation, checks, draws, evaluate_candidates
+from ggstab.design.candidates import Check, Evaluation, checks, draws, evaluate_candidates
 from ggstab.design.load import candidate_count
 from ggstab.design.problem import DesignProblem
 from ggstab.design.result import ACTIVE_RTOL, Design, DesignResult, Slack
 
+#: How a single objective's sample is polished, in words (the report's method).
+POLISH = (
+    "polished by SLSQP (scipy.optimize.minimize) in the box, the continuous requirements "
+    "as constraints"
+)
+#: Objectives read from simulated motion: not differentiated, so not polished.
+SIMULATED_OBJECTIVES = ("capture", "settling_days")
 #: The polish's iterations at most (SLSQP's ``maxiter``).
 POLISH_ITERATIONS = 100
 #: Its objective's tolerance (SLSQP's ``ftol``), on the objective over its size.
@@ -59,7 +66,8 @@ def sample_box(problem: DesignProblem) -> np.ndarray:
         return np.stack([g.ravel() for g in mesh], axis=1)
     from scipy.stats import qmc
 
-    sobol = qmc.Sobol(d, scramble=True, rng=np.random.default_rng(problem.seed))
+    # seed=, not rng= (scipy 1.15+): the oldest scipy the package accepts is 1.11.
+    sobol = qmc.Sobol(d, scramble=True, seed=np.random.default_rng(problem.seed))
     with warnings.catch_warnings():
         # A count that is not a power of 2 loses some balance, not correctness.
         warnings.filterwarnings("ignore", message=".*balance properties.*")
@@ -96,7 +104,9 @@ def search(
     note = ""
     if feasible.any():
         if len(problem.objectives) == 1:
-            best = int(np.flatnonzero(feasible)[np.argmin(objective[feasible, 0])])
+            # A feasible candidate without the objective's number is no optimum.
+            scores = np.where(np.isnan(objective[:, 0]), np.inf, objective[:, 0])
+            best = int(np.flatnonzero(feasible)[np.argmin(scores[feasible])])
             sample = _design(problem, ev, best, wanted)
             optimum, extra_cases, extra_runs, note = _polish(problem, ev, best, sample, errors)
             cases += extra_cases
@@ -224,6 +234,8 @@ def _polish(
     """Polish the best feasible sample with SLSQP; return the design, cases, runs, a note."""
     from scipy.optimize import minimize
 
+    if problem.objectives[0].name in SIMULATED_OBJECTIVES:
+        return sample, 0, 0, "kept, not polished: its objective is judged on simulated motion"
     lo = np.array([v.low for v in problem.variables])
     hi = np.array([v.high for v in problem.variables])
     span = hi - lo
@@ -276,16 +288,19 @@ def _polish(
         )
     u1 = np.clip(np.asarray(res.x, dtype=np.float64), 0.0, 1.0)
 
-    def ok(u: np.ndarray, simulate: bool) -> bool:
-        found = at(u, simulate)
-        return bool(found.feasible[0])
+    linear = [ch.name for ch in wanted if not ch.simulated]
 
-    if not ok(u1, False):
+    def ok(u: np.ndarray) -> bool:
+        """Whether the point meets every requirement judged without simulating."""
+        found = at(u)
+        return all(bool(found.slacks[k][0] >= 0.0) for k in linear)
+
+    if not ok(u1):
         # Walk back toward the sample: the last point of the segment meeting them all.
         good, bad = 0.0, 1.0
         for _ in range(BISECTION_STEPS):
             mid = 0.5 * (good + bad)
-            if ok(u0 + mid * (u1 - u0), False):
+            if ok(u0 + mid * (u1 - u0)):
                 good = mid
             else:
                 bad = mid
@@ -297,9 +312,9 @@ def _polish(
     v1 = float(final.objectives[name][0])
     better = bool(final.feasible[0]) and math.isfinite(v1) and sense * v1 < sense * f0
     if not better:
-        return sample, spent[0], spent[1], "the polish found nothing better: the best sample"
-    how = "polished, then walked back to meet every requirement" if walked else "polished"
-    return _design(problem, final, 0, wanted), spent[0], spent[1], how
+        return sample, spent[0], spent[1], f"kept: {POLISH} found nothing better"
+    how = f"{POLISH}, then walked back toward the sample to meet every requirement"
+    return _design(problem, final, 0, wanted), spent[0], spent[1], how if walked else POLISH
 
 
 def _method(problem: DesignProblem, ev: Evaluation, note: str) -> str:
@@ -329,8 +344,5 @@ def _method(problem: DesignProblem, ev: Evaluation, note: str) -> str:
             "(sweep-and-filter)"
         )
     elif note:
-        text += (
-            "; the best feasible sample polished by SLSQP (scipy.optimize.minimize) in the "
-            f"box with the continuous requirements as constraints: {note}"
-        )
+        text += f"; the best feasible sample {note}"
     return text
