@@ -143,7 +143,8 @@ def chunk_inputs(
         if path.bounds is not None:
             low, high = path.bounds
             column = np.asarray(values[path.text], dtype=np.float64)
-            above = column > low if path.positive else column >= low
+            # Closed, as a config's range is (1e-30 m is a length); positive: > 0 too.
+            above = (column >= low) & ((column > 0.0) if path.positive else True)
             valid &= above & (column <= high)
     for d in spec.derived:
         # A derived number the config would refuse (inf or NaN, or out of its key's
