@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from design_results import BASE, LENGTH, TIP
-from helpers import cli, write
+from helpers import REPO, cli, write
 
 from ggstab.config.load import load_case
 from ggstab.design.load import load_problem
@@ -147,3 +147,34 @@ def test_a_failure_while_writing_leaves_no_file(
     assert r.code == ExitStatus.INTERNAL
     assert not any(f.exists() for f in files)
     assert r.out == ""
+
+
+def test_write_config_is_refused_when_the_base_writes_a_variable_otherwise(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # The rods' axis is written "b1": a design of its components has no number to set.
+    rods = (REPO / "configs" / "cubesat-3u-rods.toml").as_posix()
+    text = f"""
+[problem]
+base = "{rods}"
+minimize = ["mass_kg"]
+sampler = "grid"
+samples = 2
+[[problem.variables]]
+path = "damper.rods-b1.axis[2]"
+low = 0.0
+high = 0.1
+[[problem.variables]]
+path = "damper.rods-b2.length_m"
+low = 0.05
+high = 0.1
+"""
+    path = write(tmp_path, "rods.toml", text)
+    config = tmp_path / "o.toml"
+    r = cli(capsys, "design", path, "--write-config", config, "--csv", tmp_path / "c.csv")
+    assert r.code == ExitStatus.USAGE, r.err
+    assert "damper.rods-b1.axis[2]: [[damper]] 'rods-b1' writes axis as 'b1'" in r.err
+    assert "rods-b2" not in r.err  # its length is written as a number: it can be set
+    assert not config.exists() and not (tmp_path / "c.csv").exists()
+    # Without --write-config the same design runs.
+    assert cli(capsys, "design", path, "-q").code in (ExitStatus.OK, ExitStatus.UNSTABLE)
