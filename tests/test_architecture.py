@@ -70,7 +70,13 @@ def test_one_file_check_does_not_load_matplotlib_or_scipy() -> None:
 
 def test_a_command_loads_neither_the_other_commands_nor_typers_pydantic_coercion() -> None:
     """run() builds the app with the one command named; --help and --version none at all."""
-    others = ("ggstab.cli.check", "ggstab.cli.map", "ggstab.cli.sweep", "ggstab.cli.simulate")
+    others = (
+        "ggstab.cli.check",
+        "ggstab.cli.map",
+        "ggstab.cli.sweep",
+        "ggstab.cli.simulate",
+        "ggstab.cli.design_command",
+    )
     modules = (*others, "typer._adapters")
     check = RUN + "run(['check', 'configs/psiaki.toml'])"
     assert loaded_after(check, modules) == {"ggstab.cli.check"}
@@ -81,6 +87,14 @@ def test_a_command_loads_neither_the_other_commands_nor_typers_pydantic_coercion
     # A value typed on the command line still goes through Typer's coercion.
     typed = RUN + "run(['check', 'configs/psiaki.toml', '--min-margin', '0.01'])"
     assert loaded_after(typed, modules) == {"ggstab.cli.check", "typer._adapters"}
+
+
+def test_check_and_help_load_no_design_engine() -> None:
+    """The design engine and its optimizer are for ggstab design alone."""
+    modules = ("ggstab.design.load", "ggstab.design.search", "scipy.optimize", "tomli_w")
+    assert loaded_after(RUN + "run(['check', 'configs/psiaki.toml'])", modules) == set()
+    assert loaded_after(RUN + "run(['--help'])", modules) == set()
+    assert loaded_after(RUN + "run(['design', '--help'])", modules) == set()
 
 
 def test_a_check_without_disturbances_loads_none_of_their_models() -> None:

@@ -110,7 +110,7 @@ def design_result_record(result: DesignResult) -> dict[str, Any]:
     Returns
     -------
     dict
-        ``schema``, ``name``, ``source`` and ``base`` (the files), ``feasible`` (exit 0
+        ``schema``, ``ggstab_version``, ``name``, ``source`` and ``base`` (the files), ``feasible`` (exit 0
         when true, else 1), ``method`` (in words), ``problem`` (the variables with their
         bounds, the objectives, the requirement as given, the uncertainties, the
         sampling), ``optimum`` (a design, or null: ``variables`` by path, ``objectives``
@@ -124,8 +124,11 @@ def design_result_record(result: DesignResult) -> dict[str, Any]:
     p = result.problem
     columns = result.candidates
     sampled = len(next(iter(columns.values()))) if columns else 0
+    from ggstab import __version__
+
     record = {
         "schema": SCHEMA,
+        "ggstab_version": __version__,
         "name": p.name,
         "source": p.source,
         "base": p.spec.base.source,
