@@ -112,14 +112,14 @@ def design_result_record(result: DesignResult) -> dict[str, Any]:
     dict
         ``schema``, ``ggstab_version``, ``name``, ``source`` and ``base`` (the files),
         ``feasible`` (exit 0 when true, else 1), ``method`` (in words), ``problem``
-        (the variables with their bounds, the objectives, the requirement as given, the uncertainties, the
-        sampling), ``optimum`` (a design, or null: ``variables`` by path, ``objectives``
-        by name, ``feasible``, ``active``, and ``slacks``, each with ``name``, ``limit``,
-        ``value``, ``slack``, ``unit``, ``met`` and ``active``), ``front`` (the designs
-        of the Pareto front, in the first objective's order), ``binding`` (the
-        requirements that bind when nothing is feasible), ``candidates`` (counts:
-        ``sampled``, ``feasible``, ``on_front``), ``evaluations`` and ``simulated``;
-        no NaN or infinity (null).
+        (the variables with their bounds, the objectives, the requirement as given,
+        the uncertainties, the sampling), ``optimum`` (a design, or null:
+        ``variables`` by path, ``objectives`` by name, ``feasible``, ``active``, and
+        ``slacks``, each with ``name``, ``limit``, ``value``, ``slack``, ``unit``,
+        ``met`` and ``active``), ``front`` (the designs of the Pareto front, in the
+        first objective's order), ``binding`` (the requirements that bind when nothing
+        is feasible), ``candidates`` (counts: ``sampled``, ``feasible``,
+        ``on_front``), ``evaluations`` and ``simulated``; no NaN or infinity (null).
     """
     p = result.problem
     columns = result.candidates
