@@ -8,7 +8,10 @@ solved by hand (tests/sweep/test_sweep.py) reached through a nonlinear relation.
 from __future__ import annotations
 
 import math
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -34,15 +37,62 @@ def _spec(tmp_path: Path, body: str, base: Path = SHORTFALL, name: str = "s.toml
     return write(tmp_path, name, f'[sweep]\nbase = "{base.as_posix()}"\n{body}')
 
 
+#: The same spacecraft with its boom placed by hand: a rod (0.05 kg/m, centred half-way up)
+#: and a point tip at its end, the numbers a zip of four paths must move together.
+ROD_AND_TIP = """
+[spacecraft]
+name = "3U with a 2 m boom, as a design"
+
+[[spacecraft.components]]
+name = "bus"
+shape = "box"
+mass_kg = 4.0
+size_m = [0.10, 0.10, 0.34]
+
+[[spacecraft.components]]
+name = "panel +x"
+shape = "plate"
+mass_kg = 0.15
+size_m = [0.30, 0.34]
+orientation_deg = [0.0, 0.0, 90.0]
+position_m = [0.20, 0.0, 0.0]
+
+[[spacecraft.components]]
+name = "panel -x"
+shape = "plate"
+mass_kg = 0.15
+size_m = [0.30, 0.34]
+orientation_deg = [0.0, 0.0, 90.0]
+position_m = [-0.20, 0.0, 0.0]
+
+[[spacecraft.components]]
+name = "boom"
+shape = "rod"
+mass_kg = 0.10                   # 0.05 kg/m over the deployed length
+length_m = 2.0
+position_m = [0.0, 0.0, 1.17]    # centre: bus top (0.17) + length / 2
+
+[[spacecraft.components]]
+name = "tip"
+shape = "point"
+mass_kg = 0.20
+position_m = [0.0, 0.0, 2.17]    # bus top + length
+
+[orbit]
+altitude_km = 550.0
+"""
+
+
 def test_the_shipped_monte_carlo_equals_the_hand_zipped_sweep(tmp_path: Path) -> None:
     spec = load_spec(REPO / "configs" / "sweeps" / "3u-boom-shortfall.toml")
-    n = 64
+    n = 500
     values, cols = compute(spec, 0, n)
     s = values["design.shortfall"]
     assert s.min() >= 0.0 and s.max() <= 0.3 and s.std() > 0.05  # the draws spread
-    # The same cases by hand: the deployed length, the boom's mass and centre and the
-    # tip written out (cubesat-3u-boom.toml is the same spacecraft without [design]).
     deployed = 2.0 * (1.0 - s)
+    np.testing.assert_allclose(values[f"{BOOM}.length_m"], deployed, rtol=1e-15)
+    # The same cases by hand: the rod's length, mass and centre and the tip written
+    # out and swept together (what a coupled study took before design variables).
     columns = {
         f"{BOOM}.length_m": deployed,
         f"{BOOM}.mass_kg": 0.05 * deployed,
@@ -53,49 +103,44 @@ def test_the_shipped_monte_carlo_equals_the_hand_zipped_sweep(tmp_path: Path) ->
         f'[[sweep.parameters]]\npath = "{k}"\nvalues = [{", ".join(repr(float(x)) for x in v)}]\n'
         for k, v in columns.items()
     )
-    zipped = load_spec(
-        _spec(tmp_path, f'mode = "zip"\n{listed}', CONFIGS / "cubesat-3u-boom.toml", "zip.toml")
-    )
+    plain = write(tmp_path, "rod-and-tip.toml", ROD_AND_TIP)
+    zipped = load_spec(_spec(tmp_path, f'mode = "zip"\n{listed}', plain, "zip.toml"))
     _, hand = compute(zipped, 0, n)
-    for key, column in columns.items():
-        np.testing.assert_allclose(values[key], column, rtol=1e-15, atol=1e-15)
     for name in VERDICT:
         np.testing.assert_allclose(cols[name], hand[name], rtol=1e-12, err_msg=name)
     assert cols["valid"].all() and cols["stable"].all()
-    # A shorter boom is less stiff: the pitch frequency falls with the shortfall.
+    # A shorter boom is less stiff: the roll inertia falls with the shortfall.
     order = np.argsort(s)
     assert np.all(np.diff(cols["I1_kg_m2"][order]) <= 0.0)
 
 
-def test_a_grid_of_length_and_tip_mass_moves_every_derived_number(tmp_path: Path) -> None:
-    spec = load_spec(REPO / "configs" / "sweeps" / "3u-boom-length-tip.toml")
-    values = case_values(spec, 0, spec.n_cases)
-    length, tip = values["design.length"], values[f"{TIP}.mass_kg"]
-    assert spec.n_cases == 48 and set(np.round(tip, 12)) == {0.05, 0.1, 0.2, 0.4}
-    np.testing.assert_array_equal(values[f"{BOOM}.length_m"], length * (1 - 0.0))
-    np.testing.assert_array_equal(values[f"{TIP}.position_m[2]"], 0.17 + length * (1 - 0.0))
-    np.testing.assert_array_equal(values[f"{BOOM}.mass_kg"], 0.05 * length * (1 - 0.0))
-    # The grid is length-major (the last parameter fastest): a longer boom and a heavier
-    # tip both raise the roll and pitch inertia.
-    _, cols = compute(spec, 0, spec.n_cases)
-    i1 = cols["I1_kg_m2"].reshape(12, 4)
-    assert np.all(np.diff(i1, axis=0) > 0.0) and np.all(np.diff(i1, axis=1) > 0.0)
+def test_a_grid_of_two_variables_moves_the_number_they_derive(tmp_path: Path) -> None:
+    spec = load_spec(
+        _spec(
+            tmp_path,
+            '[[sweep.parameters]]\npath = "design.length"\nvalues = [1.0, 2.0, 4.0]\n'
+            '[[sweep.parameters]]\npath = "design.shortfall"\nvalues = [0.0, 0.5, 0.75]\n',
+        )
+    )
+    values, cols = compute(spec, 0, spec.n_cases)
+    length, shortfall = values["design.length"], values["design.shortfall"]
+    np.testing.assert_array_equal(values[f"{BOOM}.length_m"], length * (1 - shortfall))
+    # Equal deployed lengths are the same spacecraft: (1, 0), (2, 0.5) and (4, 0.75).
+    same = np.flatnonzero(values[f"{BOOM}.length_m"] == 1.0)
+    assert same.tolist() == [0, 4, 8]
+    assert len(set(cols["I1_kg_m2"][same].tolist())) == 1
+    assert cols["I1_kg_m2"][1] != cols["I1_kg_m2"][0]  # 0.5 m is not 1 m
 
 
 def test_unswept_variables_derive_the_numbers_as_written(tmp_path: Path) -> None:
     spec = load_spec(
-        _spec(tmp_path, f'[[sweep.parameters]]\npath = "{TIP}.mass_kg"\nvalues = [0.1, 0.3]\n')
+        _spec(
+            tmp_path, f'[[sweep.parameters]]\npath = "{BOOM}.tip_mass_kg"\nvalues = [0.1, 0.3]\n'
+        )
     )
     values = case_values(spec, 0, 2)
     np.testing.assert_array_equal(values[f"{BOOM}.length_m"], [2.0, 2.0])
-    np.testing.assert_array_equal(values[f"{TIP}.position_m[2]"], [2.17, 2.17])
-    assert [p.text for p in spec.paths] == [
-        f"{TIP}.mass_kg",
-        f"{BOOM}.length_m",
-        f"{BOOM}.mass_kg",
-        f"{BOOM}.position_m[2]",
-        f"{TIP}.position_m[2]",
-    ]
+    assert [p.text for p in spec.paths] == [f"{BOOM}.tip_mass_kg", f"{BOOM}.length_m"]
 
 
 def test_a_design_variable_is_a_path_of_any_real_value() -> None:
@@ -195,8 +240,7 @@ def test_the_base_must_be_the_design_at_its_variables(tmp_path: Path) -> None:
         "written is the design at its variables' values), or change the variables or the "
         "expression"
     )
-    assert len(issues) == 4  # the mass, the centre and the tip too
-    assert "write 2.07 there" in issues[3]
+    assert len(issues) == 1
 
 
 def test_targets_must_be_numbers_a_sweep_may_vary_once(tmp_path: Path) -> None:
@@ -231,12 +275,11 @@ def test_targets_must_be_numbers_a_sweep_may_vary_once(tmp_path: Path) -> None:
 
 def test_a_swept_target_is_refused_naming_the_variables(tmp_path: Path) -> None:
     _, issues = _load_issues(
-        _spec(tmp_path, f'[[sweep.parameters]]\npath = "{TIP}.position_m[2]"\nvalues = [1, 2]\n')
+        _spec(tmp_path, f'[[sweep.parameters]]\npath = "{BOOM}.length_m"\nvalues = [1, 2]\n')
     )
     assert issues == [
-        f"sweep.parameters[0].path: {TIP}.position_m[2] is set by [design.set] from "
-        '"0.17 + length * (1 - shortfall)"; vary the variable (design.length or '
-        "design.shortfall)"
+        f"sweep.parameters[0].path: {BOOM}.length_m is set by [design.set] from "
+        '"length * (1 - shortfall)"; vary the variable (design.length or design.shortfall)'
     ]
 
 
@@ -255,3 +298,34 @@ def test_an_inline_base_names_its_design_keys_under_base(tmp_path: Path) -> None
         'base.design.set."spacecraft.inertia_kg_m2[2]": spacecraft.inertia_kg_m2[2] is 20 as '
         'written, but "20 * x + 1" gives 21 at x = 1: write 21 there'
     )
+
+
+def test_the_json_summary_names_the_derived_numbers() -> None:
+    spec = load_spec(REPO / "configs" / "sweeps" / "3u-boom-shortfall.toml")
+    record = summary_record(run_sweep(spec))
+    assert record["derived"] == [
+        {"path": f"{BOOM}.length_m", "base_value": 2.0, "expression": "length * (1 - shortfall)"}
+    ]
+    assert set(record["worst_case"]["values"]) == {"design.shortfall", f"{BOOM}.length_m"}
+
+
+def test_the_digest_of_a_spec_with_relations_is_the_same_in_every_process() -> None:
+    # An expression's variables are a set, whose order follows str hashing: the digest
+    # must not (provenance.spec_digest sorts them).
+    code = (
+        "from ggstab.sweep.load import load_spec\n"
+        "from ggstab.sweep.provenance import spec_digest\n"
+        "print(spec_digest(load_spec('configs/sweeps/3u-boom-shortfall.toml')))"
+    )
+    digests = {
+        subprocess.run(
+            [sys.executable, "-c", code],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=REPO,
+            env={**os.environ, "PYTHONHASHSEED": seed, "PYTHONPATH": str(REPO)},
+        ).stdout
+        for seed in ("1", "5")  # two orders of {"length", "shortfall"}
+    }
+    assert len(digests) == 1
