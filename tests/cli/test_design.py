@@ -178,3 +178,16 @@ high = 0.1
     assert not config.exists() and not (tmp_path / "c.csv").exists()
     # Without --write-config the same design runs.
     assert cli(capsys, "design", path, "-q").code in (ExitStatus.OK, ExitStatus.UNSTABLE)
+
+
+def test_progress_goes_to_a_terminals_stderr_unless_quiet(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("TTY_COMPATIBLE", "1")  # rich: stderr is a terminal
+    path = spec(tmp_path)
+    shown = cli(capsys, "design", path, "-f", "json")
+    assert shown.code == ExitStatus.OK
+    assert "evaluating candidates" in shown.err
+    json.loads(shown.out)  # stdout holds the report alone
+    quiet = cli(capsys, "design", path, "-f", "json", "-q")
+    assert "evaluating candidates" not in quiet.err
