@@ -191,3 +191,40 @@ def test_progress_goes_to_a_terminals_stderr_unless_quiet(
     json.loads(shown.out)  # stdout holds the report alone
     quiet = cli(capsys, "design", path, "-f", "json", "-q")
     assert "evaluating candidates" not in quiet.err
+
+
+def test_a_design_variable_is_written_with_what_it_derives(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    # The nominal length of configs/cubesat-3u-shortfall.toml derives the deployed one.
+    base = (REPO / "configs" / "cubesat-3u-shortfall.toml").as_posix()
+    text = f"""
+[problem]
+base = "{base}"
+minimize = ["design.length"]
+samples = 16
+[[problem.variables]]
+path = "design.length"
+low = 0.3
+high = 2.5
+[requirement]
+min_pitch_frequency_over_omega = 1.6
+"""
+    path = write(tmp_path, "nominal.toml", text)
+    config = tmp_path / "optimum.toml"
+    r = cli(capsys, "design", path, "-f", "json", "--write-config", config)
+    assert r.code == ExitStatus.OK, r.err
+    length = json.loads(r.out)["optimum"]["variables"]["design.length"]
+    written = tomllib.loads(config.read_text())
+    assert written["design"]["variables"] == {"length": length, "shortfall": 0.0}
+    boom = next(c for c in written["spacecraft"]["components"] if c["name"] == "boom")
+    assert boom["length_m"] == length * (1 - 0.0)  # recomputed from its relation
+    # The written file is a consistent base (its numbers equal their relations) with
+    # the tensor the search evaluated for the optimum.
+    problem = load_problem(path)
+    values = with_derived(problem.spec, {"design.length": np.array([length])})
+    evaluated = mass_model(problem.spec, values, 1).tensor[0]
+    case = load_case(config)
+    np.testing.assert_allclose(case.spacecraft.inertia_tensor_kg_m2, evaluated, rtol=1e-12)
+    again = write(tmp_path, "again.toml", text.replace(base, config.as_posix()))
+    assert load_problem(again).spec.base.design is not None
