@@ -132,7 +132,8 @@ def result(
             front_mask[i] = not dominated.any()
     candidates: dict[str, np.ndarray] = {TIP: tip, LENGTH: length}
     candidates |= {o.name: cols[o.name] for o in p.objectives}
-    candidates |= {"slack_stable": cols["margin"], "slack_min_margin": cols["margin"] - 0.5}
+    limit = 0.5 if feasible else 2.0
+    candidates |= {"slack_stable": cols["margin"], "slack_min_margin": cols["margin"] - limit}
     candidates |= {"feasible": ok, "on_front": front_mask}
 
     def design(i: int) -> Design:

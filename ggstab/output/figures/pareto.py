@@ -4,9 +4,10 @@
 of its objectives:
 
 - two: every sampled candidate in the plane of the objectives, the feasible ones solid
-  and the infeasible ones faint, the front as the boundary of what it attains (a step
-  line through its designs: the region beyond it in both objectives is dominated), and
-  the optimum (the front's best in the first objective) starred;
+  and the infeasible ones faint, coloured by the one requirement they miss (grey:
+  several), the front as the boundary of what it attains (a step line through its
+  designs: the region beyond it in both objectives is dominated), and the optimum (the
+  front's best in the first objective) starred;
 - more than two: the same for each pair of objectives, a lower-triangular matrix of
   panels (a projection of the front is no longer a step line, so its designs are
   marked, not joined);
@@ -70,14 +71,56 @@ def _title(result: DesignResult) -> str:
     return f"{name} — {what}"
 
 
-def _scatter(ax: Axes, x: np.ndarray, y: np.ndarray, ok: np.ndarray) -> None:
+#: Faint colours of the infeasible candidates by the one requirement they miss
+#: (Okabe–Ito sky blue, reddish purple, yellow, bluish green, blue), in the spec's order;
+#: grey for those that miss several (or one past the palette).
+MISS_COLOURS = ("#56B4E9", "#CC79A7", "#E0C000", "#009E73", "#0072B2")
+
+
+def misses(result: DesignResult) -> list[str | None]:
+    """Return, per candidate, the one requirement it misses, ``""`` for several, None if feasible.
+
+    A requirement is missed where its slack (``slack_<name>``) is negative; a slack not
+    judged (NaN: a simulated requirement of a candidate not simulated) is not a miss.
+    """
+    names = [k.removeprefix("slack_") for k in result.candidates if k.startswith("slack_")]
+    ok = _flags(result)
+    out: list[str | None] = []
+    with np.errstate(invalid="ignore"):
+        missed = {
+            n: np.asarray(result.candidates[f"slack_{n}"], dtype=np.float64) < 0.0 for n in names
+        }
+    for i in range(len(ok)):
+        if ok[i]:
+            out.append(None)
+            continue
+        which = [n for n in names if missed[n][i]]
+        out.append(which[0] if len(which) == 1 else "")
+    return out
+
+
+def _scatter(
+    ax: Axes, x: np.ndarray, y: np.ndarray, ok: np.ndarray, missed: list[str | None]
+) -> None:
     finite = np.isfinite(x) & np.isfinite(y)
-    bad = finite & ~ok
+    labels = np.array(["" if m is None else m for m in missed], dtype=object)
+    order = list(dict.fromkeys(m for m in missed if m))  # the requirements, as first seen
+    colours = {name: MISS_COLOURS[k] for k, name in enumerate(order) if k < len(MISS_COLOURS)}
+    for name in [*order, ""]:
+        group = finite & ~ok & (labels == name)
+        if name in order and name not in colours:
+            continue  # past the palette: drawn grey with the several
+        if name == "":
+            group = finite & ~ok & np.array([lab == "" or lab not in colours for lab in labels])
+        if not group.any():
+            continue
+        what = f"misses {mathtext(name)}" if name else "misses several"
+        ax.scatter(
+            x[group], y[group], s=10, color=colours.get(name, INFEASIBLE_COLOUR),
+            alpha=0.55 if name in colours else 0.35, lw=0,
+            label=f"{what} ({int(group.sum())})", zorder=2,
+        )  # fmt: skip
     good = finite & ok
-    ax.scatter(
-        x[bad], y[bad], s=10, color=INFEASIBLE_COLOUR, alpha=0.35, lw=0,
-        label=f"infeasible ({int(bad.sum())})", zorder=2,
-    )  # fmt: skip
     ax.scatter(
         x[good], y[good], s=14, color=FEASIBLE_COLOUR, alpha=0.8, lw=0,
         label=f"feasible ({int(good.sum())})", zorder=3,
@@ -95,7 +138,9 @@ def _pair(ax: Axes, result: DesignResult, i: int, j: int, *, step: bool, legend:
     """Draw objective ``i`` (x) against ``j`` (y)."""
     p = result.problem
     ox, oy = p.objectives[i], p.objectives[j]
-    _scatter(ax, _column(result, ox.name), _column(result, oy.name), _flags(result))
+    _scatter(
+        ax, _column(result, ox.name), _column(result, oy.name), _flags(result), misses(result)
+    )
     if result.front:
         fx = np.array([d.objectives[ox.name] for d in result.front])
         fy = np.array([d.objectives[oy.name] for d in result.front])
@@ -152,7 +197,7 @@ def _single(ax: Axes, result: DesignResult) -> None:
                 lo, hi, color=SHADE_COLOUR, alpha=0.12, lw=0, zorder=0,
                 label="feasible interval" if k == 0 else None,
             )  # fmt: skip
-    _scatter(ax, x, y, ok)
+    _scatter(ax, x, y, ok, misses(result))
     if result.optimum is not None:
         _optimum(ax, result.optimum.variables[v.path.text], result.optimum.objectives[o.name])
     ax.set_xlabel(mathtext(v.path.text))

@@ -13,7 +13,9 @@ from design_results import LENGTH, TIP, result
 from ggstab.output.figures.pareto import (
     FRONT_COLOUR,
     INFEASIBLE_COLOUR,
+    MISS_COLOURS,
     _feasible_runs,
+    misses,
     pareto_figure,
 )
 from ggstab.output.figures.saving import save
@@ -50,7 +52,7 @@ def test_two_objectives_draw_the_front_as_its_attained_step(tmp_path: Path) -> N
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     n_ok = int(ok.sum())
     assert labels == [
-        f"infeasible ({200 - n_ok})",
+        f"misses min_margin ({200 - n_ok})",
         f"feasible ({n_ok})",
         f"Pareto front ({len(r.front)})",
         "optimum",
@@ -75,7 +77,8 @@ def test_infeasible_candidates_are_faint(tmp_path: Path) -> None:
     (ax,) = fig.axes
     faint = ax.collections[0]
     assert len(faint.get_offsets()) == 64
-    assert tuple(faint.get_facecolor()[0][:3]) == to_rgba(INFEASIBLE_COLOUR)[:3]
+    assert tuple(faint.get_facecolor()[0][:3]) == to_rgba(MISS_COLOURS[0])[:3]
+    assert faint.get_alpha() < 0.6
     assert "binding: min_margin" in fig.get_suptitle()
 
 
@@ -149,3 +152,27 @@ def test_a_maximized_x_steps_before_moving_along_it(tmp_path: Path) -> None:
         attained = length[margin >= m]
         assert attained.size == 0 or ell >= attained.min()
     assert "higher is better" in ax.get_xlabel()
+
+
+def test_infeasible_candidates_are_grouped_by_the_requirement_they_miss(tmp_path: Path) -> None:
+    from matplotlib.colors import to_rgba
+
+    r = result(tmp_path)
+    n = len(r.candidates["feasible"])
+    ok = np.zeros(n, dtype=bool)
+    ok[0] = True
+    odd = np.arange(n) % 2 == 1
+    margin = np.full(n, -1.0)  # every infeasible one misses the margin,
+    stable = np.where(odd, 1.0, -1.0)  # the even ones stability too
+    margin[0] = stable[0] = 1.0
+    pointing = np.full(n, np.nan)  # not judged: never a miss
+    candidates = {**r.candidates, "feasible": ok, "slack_stable": stable}
+    candidates |= {"slack_min_margin": margin, "slack_max_pointing_error_deg": pointing}
+    r = replace(r, candidates=candidates)
+    assert misses(r)[:4] == [None, "min_margin", "", "min_margin"]
+    n_odd, n_even = int(odd.sum()), int((~odd).sum()) - 1
+    (ax,) = pareto_figure(r).axes
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend[:2] == [f"misses min_margin ({n_odd})", f"misses several ({n_even})"]
+    several = ax.collections[1]
+    assert tuple(several.get_facecolor()[0][:3]) == to_rgba(INFEASIBLE_COLOUR)[:3]
