@@ -71,10 +71,10 @@ def _title(result: DesignResult) -> str:
     return f"{name} — {what}"
 
 
-#: Faint colours of the infeasible candidates by the one requirement they miss
-#: (Okabe–Ito sky blue, reddish purple, yellow, bluish green, blue), in the spec's order;
-#: grey for those that miss several (or one past the palette).
-MISS_COLOURS = ("#56B4E9", "#CC79A7", "#E0C000", "#009E73", "#0072B2")
+#: Faint colours of the infeasible candidates by the one requirement they miss, in the
+#: order first seen (Okabe–Ito reddish purple, bluish green, yellow, and a brown: none a
+#: blue like the feasible ones'); grey for several (or one past the palette).
+MISS_COLOURS = ("#CC79A7", "#009E73", "#E0C000", "#8C564B")
 
 
 def misses(result: DesignResult) -> list[str | None]:
