@@ -25,7 +25,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ggstab.design.problem import OBJECTIVES
 from ggstab.design.result import DesignResult
+from ggstab.output.figures.region_map import parameter_name
 from ggstab.output.io.text import mathtext, shortened, visible
 
 if TYPE_CHECKING:
@@ -45,9 +47,26 @@ OPTIMUM_COLOUR = "#E69F00"
 SHADE_COLOUR = "#009E73"
 
 
+def path_label(path: str) -> str:
+    """Return a path as an axis says it: ``boom length (m)`` for ``...boom.length_m``.
+
+    The component (or damper, or design variable) it belongs to stays in the words: a
+    bare ``length`` would not say whose.
+    """
+    name, unit = parameter_name(path)
+    parts = path.split(".")
+    if len(parts) >= 4 and parts[:2] == ["spacecraft", "components"]:
+        name = f"{parts[2]} {name}"
+    elif len(parts) >= 3 and parts[0] == "damper":
+        name = f"{parts[1]} {name}"
+    return f"{name} ({unit})" if unit else name
+
+
 def _label(o: Objective) -> str:
     better = "lower is better" if o.sense == "min" else "higher is better"
-    return f"{mathtext(o.label)} ({better})"
+    # A named objective's label carries its unit; a variable's path is said in words.
+    label = o.label if o.name in OBJECTIVES else path_label(o.name)
+    return f"{mathtext(label)} ({better})"
 
 
 def _column(result: DesignResult, name: str) -> np.ndarray:
@@ -200,7 +219,7 @@ def _single(ax: Axes, result: DesignResult) -> None:
     _scatter(ax, x, y, ok, misses(result))
     if result.optimum is not None:
         _optimum(ax, result.optimum.variables[v.path.text], result.optimum.objectives[o.name])
-    ax.set_xlabel(mathtext(v.path.text))
+    ax.set_xlabel(mathtext(path_label(v.path.text)))
     ax.set_ylabel(_label(o))
     pad = 0.02 * (v.high - v.low)  # the bounds in view, a marker on one whole
     ax.set_xlim(v.low - pad, v.high + pad)

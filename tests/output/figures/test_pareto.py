@@ -17,6 +17,7 @@ from ggstab.output.figures.pareto import (
     _feasible_runs,
     misses,
     pareto_figure,
+    path_label,
 )
 from ggstab.output.figures.saving import save
 
@@ -99,7 +100,7 @@ def test_three_objectives_make_a_lower_triangle_of_pairs(tmp_path: Path) -> None
 def test_one_objective_is_drawn_against_the_first_variable(tmp_path: Path) -> None:
     r = result(tmp_path, ("mass_kg",))
     (ax,) = pareto_figure(r).axes
-    assert ax.get_xlabel() == TIP
+    assert ax.get_xlabel() == "tip mass (kg)"  # the path in words, whose mass it is kept
     low, high = ax.get_xlim()
     assert low < 0.05 and high > 0.5  # the bounds and a marker on them in view
 
@@ -176,3 +177,13 @@ def test_infeasible_candidates_are_grouped_by_the_requirement_they_miss(tmp_path
     assert legend[:2] == [f"misses min_margin ({n_odd})", f"misses several ({n_even})"]
     several = ax.collections[1]
     assert tuple(several.get_facecolor()[0][:3]) == to_rgba(INFEASIBLE_COLOUR)[:3]
+
+
+def test_a_path_is_labelled_in_words_with_its_owner_and_unit() -> None:
+    assert path_label("spacecraft.components.boom.length_m") == "boom length (m)"
+    assert path_label("spacecraft.components.boom.mass_per_length_kg_m") == (
+        "boom mass per length (kg/m)"
+    )
+    assert path_label("damper.rod-x.count") == "rod-x count"
+    assert path_label("design.shortfall") == "shortfall"
+    assert path_label("orbit.altitude_km") == "altitude (km)"
