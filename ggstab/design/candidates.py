@@ -121,7 +121,8 @@ class Evaluation:
     simulated : ndarray of bool, shape (n,)
         Which candidates were simulated.
     cases : int
-        Cases the assessment evaluated (n × m).
+        Cases the assessment evaluated: n × m, or n when the draws move the
+        simulation's start only (each candidate is assessed once).
     runs : int
         Of these, the ones simulated.
     """
@@ -240,15 +241,23 @@ def evaluate_candidates(
     # A sweep's chunk sizes: memory grows with the cases of a chunk (a pointing budget's
     # are about 0.3 MB each), never with the candidates.
     linear = BUDGET_CHUNK if spec.base.disturbances is not None else DEFAULT_CHUNK
-    per_chunk = max(1, linear // m)
+    # Draws of the simulation's start alone leave every linear number unchanged: each
+    # candidate is assessed once and its numbers stand for all its m draws.
+    starts_only = all(u.path.target[0] == "simulation" for u in problem.uncertainties)
+    per_linear = 1 if starts_only else m
+    per_chunk = max(1, linear // per_linear)
     rows: dict[str, list[np.ndarray]] = {}
     for start in range(0, n, per_chunk):
         part = x[start : start + per_chunk]
-        values = with_derived(spec, case_values(problem, part, errors))
+        if starts_only:
+            nominal = {v.path.text: part[:, k] for k, v in enumerate(problem.variables)}
+            values = with_derived(spec, nominal)
+        else:
+            values = with_derived(spec, case_values(problem, part, errors))
         _, _, cols = evaluate_chunk(spec, values, margins=need_margin, budget=need_budget)
-        found = _per_case(problem, values, cols, part.shape[0] * m, need_budget)
+        found = _per_case(problem, values, cols, part.shape[0] * per_linear, need_budget)
         for key, col in found.items():
-            rows.setdefault(key, []).append(col)
+            rows.setdefault(key, []).append(np.repeat(col, m // per_linear))
         if progress is not None:
             progress(min(1.0, (start + part.shape[0]) / max(n, 1)) * (0.5 if need_sim else 1.0))
     case = {k: np.concatenate(v) for k, v in rows.items()}
@@ -301,7 +310,7 @@ def evaluate_candidates(
         values={k: values_at[k] for k in order},
         slacks={k: slacks[k] for k in order},
         simulated=simulated,
-        cases=n * m,
+        cases=n * per_linear,
         runs=runs,
     )
 

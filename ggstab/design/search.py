@@ -336,6 +336,8 @@ def _method(problem: DesignProblem, ev: Evaluation, note: str) -> str:
             f", each at the same {m} draws of {k} uncertaint{'ies' if k > 1 else 'y'} "
             f"(requirements held on at least {c:g} of them)"
         )
+        if all(u.path.target[0] == "simulation" for u in problem.uncertainties):
+            text += ", which move the simulation's start only: each candidate assessed once"
     if problem.spec.simulation is not None:
         text += f"; {int(ev.simulated.sum())} candidates meeting the linear requirements simulated"
     if len(problem.objectives) > 1:

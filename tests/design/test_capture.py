@@ -57,10 +57,37 @@ def test_capture_of_the_candidates_meeting_the_linear_requirements(
     assert np.all(np.isnan(c["slack_min_upright_fraction"][~cheap]))
     assert np.array_equal(c["feasible"], cheap)
     assert result.simulated == 4 * int(cheap.sum())
-    assert result.evaluations == 16
+    assert result.evaluations == 4  # the draws move the start only: assessed once each
     assert f"{int(cheap.sum())} candidates meeting the linear requirements simulated" in (
         result.method
     )
+
+
+def test_draws_of_the_start_alone_assess_each_candidate_once(
+    bus_and_tip: Callable[..., Path], write: Callable[[str, str], Path]
+) -> None:
+    # An error of 1e-300 relative leaves the tip mass as it is (1 + 1e-300 rounds to 1)
+    # but is not a start: it makes every draw be assessed. The linear numbers, and the
+    # starts simulated (the extra stream is drawn after the start's), are the same.
+    bus_and_tip()
+    once = search(load_problem(write("once.toml", SPEC)))
+    extra = SPEC.replace(
+        "[simulation]",
+        """[[problem.uncertainties]]
+path = "spacecraft.components.tip.mass_kg"
+error = "relative"
+distribution = "uniform"
+low = -1e-300
+high = 1e-300
+
+[simulation]""",
+    )
+    every = search(load_problem(write("every.toml", extra)))
+    assert (once.evaluations, every.evaluations) == (4, 16)
+    assert once.simulated == every.simulated
+    assert set(once.candidates) == set(every.candidates)
+    for name, column in once.candidates.items():
+        np.testing.assert_array_equal(column, every.candidates[name], err_msg=name)
 
 
 def test_a_polished_optimum_is_simulated_at_its_end(

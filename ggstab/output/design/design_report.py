@@ -160,7 +160,8 @@ def report_lines(r: dict[str, Any]) -> list[str]:
         )
     draws = r["problem"]["uncertainty_samples"]
     effort = f"{_plural(r['evaluations'], 'case')} evaluated"
-    if draws > 1:
+    if draws > 1 and r["evaluations"] >= c["sampled"] * draws:
+        # (Fewer: the draws move the simulation's start only, assessed once a candidate.)
         effort += f" ({draws} draws per candidate)"
     if r["simulated"]:
         effort += f", {r['simulated']} simulated"
