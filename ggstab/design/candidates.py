@@ -120,6 +120,10 @@ class Evaluation:
         simulated (it failed a linear one).
     simulated : ndarray of bool, shape (n,)
         Which candidates were simulated.
+    valid : ndarray of bool, shape (n,)
+        Which candidates are bodies on every draw (no number a config refuses, as a
+        length <= 0 or beyond its range; a sweep's invalid case): an invalid one is no
+        design, whatever its requirements' values say.
     cases : int
         Cases the assessment evaluated: n × m, or n when the draws move the
         simulation's start only (each candidate is assessed once).
@@ -132,6 +136,7 @@ class Evaluation:
     values: dict[str, np.ndarray]
     slacks: dict[str, np.ndarray]
     simulated: np.ndarray
+    valid: np.ndarray
     cases: int
     runs: int
 
@@ -254,8 +259,11 @@ def evaluate_candidates(
             values = with_derived(spec, nominal)
         else:
             values = with_derived(spec, case_values(problem, part, errors))
-        _, _, cols = evaluate_chunk(spec, values, margins=need_margin, budget=need_budget)
-        found = _per_case(problem, values, cols, part.shape[0] * per_linear, need_budget)
+        # A box beyond what a config accepts (a derived length of 1e308) overflows in
+        # the mass model: such a case is invalid, said as such, not a warning.
+        with np.errstate(over="ignore", invalid="ignore"):
+            _, _, cols = evaluate_chunk(spec, values, margins=need_margin, budget=need_budget)
+            found = _per_case(problem, values, cols, part.shape[0] * per_linear, need_budget)
         for key, col in found.items():
             rows.setdefault(key, []).append(np.repeat(col, m // per_linear))
         if progress is not None:
@@ -310,6 +318,7 @@ def evaluate_candidates(
         values={k: values_at[k] for k in order},
         slacks={k: slacks[k] for k in order},
         simulated=simulated,
+        valid=np.asarray(case["valid"].reshape(n, m).all(axis=1), dtype=bool),
         cases=n * per_linear,
         runs=runs,
     )

@@ -36,6 +36,9 @@ from ggstab.design.load import candidate_count
 from ggstab.design.problem import DesignProblem
 from ggstab.design.result import ACTIVE_RTOL, Design, DesignResult, Slack
 
+#: The binding "requirement" when no sampled candidate is a body (every one has a
+#: number a config refuses): the box must be narrowed.
+INVALID = "valid"
 #: How a single objective's sample is polished, in words (the report's method).
 POLISH = (
     "polished by SLSQP (scipy.optimize.minimize) in the box, the continuous requirements "
@@ -119,6 +122,9 @@ def search(
             front = tuple(_design(problem, ev, int(i), wanted) for i in keep)
             optimum = front[0]
     binding = () if feasible.any() else binding_requirements(ev)
+    if not ev.valid.any():
+        # No candidate is a body at all: the box, not a requirement, is what binds.
+        binding = (INVALID,)
     candidates: dict[str, np.ndarray] = {
         v.path.text: x[:, k] for k, v in enumerate(problem.variables)
     }
@@ -127,6 +133,7 @@ def search(
     for name, s in ev.slacks.items():
         candidates[f"value_{name}"] = ev.values[name]
         candidates[f"slack_{name}"] = s
+    candidates["valid"] = ev.valid
     candidates["feasible"] = feasible
     candidates["on_front"] = on_front
     return DesignResult(

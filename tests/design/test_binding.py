@@ -6,10 +6,10 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from design.bases import TIP_Z
+from design.bases import BUS_AND_TIP, TIP_KG, TIP_Z
 
 from ggstab.design.load import load_problem
-from ggstab.design.search import search
+from ggstab.design.search import INVALID, search
 
 
 def spec(requirement: str) -> str:
@@ -69,3 +69,50 @@ def test_requirements_met_apart_but_not_together_name_the_one_to_drop(
         else "min_pitch_frequency_over_omega = 1.7"
     )
     assert search(load_problem(write("spec.toml", spec(alone)))).feasible
+
+
+def _tip_mass_design(write: Callable[[str, str], Path], low: float, high: float) -> Path:
+    """A spec whose variable derives the tip mass: its box is not a config's range."""
+    write(
+        "base.toml",
+        BUS_AND_TIP.format(tip_kg=0.5, tip_m=1.0)
+        + '\n[design.variables]\nm = 0.5\n\n[design.set]\n"'
+        + TIP_KG
+        + '" = "m"\n',
+    )
+    return write(
+        "spec.toml",
+        f"""
+[problem]
+base = "base.toml"
+minimize = ["mass_kg"]
+sampler = "grid"
+samples = 5
+
+[[problem.variables]]
+path = "design.m"
+low = {low}
+high = {high}
+""",
+    )
+
+
+def test_a_candidate_that_is_no_body_is_invalid_not_unstable(
+    write: Callable[[str, str], Path],
+) -> None:
+    # Tip masses -1, -0.5, 0, 0.5, 1: a component's mass is > 0, so the first three are
+    # no body at all (a config refuses them), whatever their requirements' values say.
+    result = search(load_problem(_tip_mass_design(write, -1.0, 1.0)))
+    valid = result.candidates["valid"]
+    assert valid.tolist() == [False, False, False, True, True]
+    assert not result.candidates["feasible"][~valid].any()
+    assert result.feasible and result.optimum is not None
+    # The lightest body: the polish walks the tip mass from the sample 0.5 toward 0,
+    # the bus alone being Lagrange; never into the invalid side.
+    assert 0.0 < result.optimum.variables["design.m"] <= 0.5
+
+
+def test_a_box_with_no_body_binds_itself(write: Callable[[str, str], Path]) -> None:
+    result = search(load_problem(_tip_mass_design(write, -2.0, -1.0)))
+    assert not result.candidates["valid"].any()
+    assert not result.feasible and result.binding == (INVALID,)

@@ -118,7 +118,8 @@ def design_result_record(result: DesignResult) -> dict[str, Any]:
         ``slacks``, each with ``name``, ``limit``, ``value``, ``slack``, ``unit``,
         ``met`` and ``active``), ``front`` (the designs of the Pareto front, in the
         first objective's order), ``binding`` (the requirements that bind when nothing
-        is feasible), ``candidates`` (counts: ``sampled``, ``feasible``,
+        is feasible; ``valid`` when no candidate is a body), ``candidates`` (counts:
+        ``sampled``, ``invalid`` (not bodies: a number a config refuses), ``feasible``,
         ``on_front``), ``evaluations`` and ``simulated``; no NaN or infinity (null).
     """
     p = result.problem
@@ -140,6 +141,11 @@ def design_result_record(result: DesignResult) -> dict[str, Any]:
         "binding": list(result.binding),
         "candidates": {
             "sampled": sampled,
+            "invalid": (
+                None
+                if "valid" not in columns
+                else sampled - int(np.count_nonzero(columns["valid"]))
+            ),
             "feasible": _count(columns.get("feasible")),
             "on_front": _count(columns.get("on_front")),
         },

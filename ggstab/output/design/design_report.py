@@ -144,6 +144,11 @@ def verdict_line(r: dict[str, Any]) -> str:
         sits = f"; active: {', '.join(active)}" if active else "; no requirement is active"
         return f"FEASIBLE: the optimum meets every requirement{sits}"
     binding = r["binding"]
+    if binding == ["valid"]:
+        return (
+            "NOT FEASIBLE: no candidate is a body (each has a number a config refuses, "
+            "as a length <= 0 or beyond its range): narrow the variables' box"
+        )
     names = ", ".join(binding) if binding else "none named"
     return f"NOT FEASIBLE: no design meets every requirement; binding: {names}"
 
@@ -152,6 +157,8 @@ def report_lines(r: dict[str, Any]) -> list[str]:
     """Return the report's closing lines (method, effort, verdict), user text made visible."""
     c = r["candidates"]
     counts = [_plural(c["sampled"], "candidate") + " sampled"]
+    if c.get("invalid"):
+        counts.append(f"{c['invalid']} invalid (a number a config refuses: no body)")
     if c["feasible"] is not None:
         counts.append(f"{c['feasible']} feasible")
     if r["front"]:

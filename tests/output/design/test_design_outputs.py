@@ -40,6 +40,7 @@ def test_the_record_holds_the_optimum_with_every_slack(tmp_path: Path) -> None:
     assert len(record["front"]) == len(r.front) == int(r.candidates["on_front"].sum())
     assert record["candidates"] == {
         "sampled": 64,
+        "invalid": None,  # a hand-made result: no validity column, so no count
         "feasible": int(r.candidates["feasible"].sum()),
         "on_front": len(r.front),
     }
