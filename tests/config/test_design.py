@@ -145,3 +145,39 @@ def test_the_limits_are_counted_before_anything_is_compiled(tmp_path: Path) -> N
 def test_a_variable_is_a_finite_number(tmp_path: Path, value: str) -> None:
     issues = issues_of(tmp_path, BOOM + f"[design.variables]\nshortfall = {value}\n")
     assert len(issues) == 1 and issues[0].startswith("design.variables.shortfall: "), issues
+
+
+def test_relations_are_read_by_the_documented_grammar(tmp_path: Path) -> None:
+    # A flat sum as long as a designer writes it is one level, not 40 (docs/config.md).
+    forty = " + ".join(["length / 40"] * 40)
+    case = load_case(
+        write(
+            tmp_path,
+            "c.toml",
+            BOOM + f'[design.variables]\nlength = 1.0\n[design.set]\n"x" = "{forty}"\n',
+        )
+    )
+    assert case.design is not None
+    value = case.design.relations[0].expression.evaluate({"length": 2.0})
+    np.testing.assert_allclose(value, 2.0, rtol=1e-15)
+    # Python's spellings outside the grammar are refused, each where it is.
+    issues = issues_of(
+        tmp_path,
+        BOOM
+        + """
+[design.variables]
+length = 1.0
+[design.set]
+"a" = "0x10 * length"
+"b" = "1_000 * length"
+"c" = "length  # m"
+""",
+    )
+    assert issues == [
+        'design.set.a: "0x10 * length": a hexadecimal number 0x10 at column 1: write it in '
+        "decimal, 16",
+        'design.set.b: "1_000 * length": a number with underscores 1_000 at column 1: write it '
+        "without them, 1000",
+        'design.set.c: "length  # m": a comment (#) at column 9: an expression has none; a TOML '
+        "comment may follow the string",
+    ]

@@ -180,13 +180,15 @@ def test_names_are_the_variables_read() -> None:
         ("f'{x}'", "a string"),
         ("b'x'", "bytes"),
         ("True", "a boolean"),
-        ("1j", "a complex number"),
+        ("1j", "a complex number 1j at column 1"),
         ("x if y else 1", "a conditional"),
         ("x < y", "a comparison"),
         ("x and y", "and/or"),
         ("not x", "the operator not"),
         ("~x", "the operator ~"),
-        ("x // 2", "the operator //"),
+        ("x // 2", "the operator // at column 3"),
+        ("(x) //  (2)", "the operator // at column 5"),
+        ("x" + "//x" * 40, "the operator // at column 2"),  # its own name, not its depth
         ("x % 2", "the operator %"),
         ("x @ y", "the operator @"),
         ("x ^ 2", "the operator ^"),
@@ -208,6 +210,7 @@ def test_names_are_the_variables_read() -> None:
         ("import os", "not an expression"),
         ("", "empty"),
         ("1" * 400, "too large for a float"),
+        ("1e999", "too large for a float"),  # Python reads it as inf: not what was written
         ("...", "Ellipsis"),
     ],
 )
@@ -223,10 +226,10 @@ def test_refused_with_what_was_found(text: str, found: str) -> None:
         "-" * (MAX_TEXT - 1) + "1",  # unary chain: parses, then too deep
         "(" * 40 + "1" + ")" * 40,  # brackets: refused before parsing
         "[" * 10**5,  # a huge text is refused by its length before any parsing
-        "1" + "+1" * 499,  # a long left-leaning chain
-        "2**" * 300 + "2",  # a long right-leaning chain
         "sqrt(" * 33 + "1" + ")" * 33,
         "-(" * MAX_DEPTH + "1" + ")" * MAX_DEPTH,
+        "2**-" * 249 + "2",  # a sign in each exponent: a level each
+        "x*(" * MAX_DEPTH + "x" + ")" * MAX_DEPTH,  # each bracketed sum a level
     ],
 )
 def test_deep_or_huge_input_is_refused_without_recursion_error(text: str) -> None:
@@ -254,3 +257,215 @@ def test_a_compiled_expression_travels_to_a_worker_unchanged() -> None:
     assert again == e
     values = {"length": np.array([0.5, 2.0, 9.0]), "shortfall": 0.1}
     np.testing.assert_array_equal(again.evaluate(values), e.evaluate(values))
+
+
+# A chain of one operation, as a reader sees it: one level however long.
+
+#: The operators of each level of the grammar that chains (``**`` chains to the right).
+LEVELS = (("+", "-"), ("*", "/"), ("**",))
+
+
+@st.composite
+def flat_chains(draw: st.DrawFn) -> str:
+    """A chain of one level of more than MAX_DEPTH operands, up to the text limit."""
+    ops = draw(st.sampled_from(LEVELS))
+    # Bases of ** near 1, so that a long tower stays finite and Python does not overflow.
+    number = st.floats(min_value=0.5, max_value=1.5) if ops == ("**",) else finite
+    operand = st.one_of(number.map(repr), st.sampled_from(VARIABLES))
+    rest = draw(
+        st.lists(
+            st.tuples(st.sampled_from(ops), operand), min_size=MAX_DEPTH, max_size=MAX_TEXT // 6
+        )
+    )
+    text = draw(operand)
+    for op, a in rest:
+        if len(text) + len(op) + len(a) + 2 > MAX_TEXT:
+            break
+        text += f" {op} {a}"
+    return text
+
+
+@settings(max_examples=150, deadline=None)
+@given(flat_chains(), finite, st.floats(min_value=0.5, max_value=1.5))
+def test_a_flat_chain_of_any_length_is_one_level_valued_as_python(
+    text: str, x: float, y: float
+) -> None:
+    ours = float(parse(text).evaluate({"x": x, "y": y}))
+    expected = _python(text, {"x": x, "y": y})
+    if expected is None:
+        return
+    if math.isnan(expected):
+        assert math.isnan(ours), text
+    else:
+        assert ours == expected, (text, ours, expected)
+
+
+def test_the_flat_sums_and_products_a_designer_writes() -> None:
+    sum_of_lengths = "+".join(["length"] * 40)
+    assert len(sum_of_lengths) == 279
+    assert float(parse(sum_of_lengths).evaluate({"length": 0.25})) == 10.0
+    assert float(parse("*".join(["2"] * 40)).evaluate({})) == 2.0**40
+    ones = "1" + "+1" * 499  # the longest such sum the text limit allows
+    assert float(parse(ones).evaluate({})) == 500.0
+    assert float(parse("2**" * 300 + "2").evaluate({})) == math.inf  # a tower: 2**(2**...)
+    # A sum of products of powers: three levels, however many terms.
+    terms = " + ".join(["x*y**2*x - y/x"] * 50)
+    assert float(parse(terms).evaluate({"x": 2.0, "y": 3.0})) == 50 * (36.0 - 1.5)
+
+
+def test_a_chain_keeps_pythons_order_of_evaluation() -> None:
+    # Left to right for + - * /, right to left for **: regrouping would change these.
+    assert float(parse("1e308 + 1e308 - 1e308").evaluate({})) == math.inf
+    assert float(parse("1e308 - 1e308 + 1e308").evaluate({})) == 1e308
+    assert float(parse("1e308 * 10 / 10").evaluate({})) == math.inf
+    assert float(parse("1 - 2 + 3 - 4").evaluate({})) == -2.0
+    assert float(parse("(2**3)**2").evaluate({})) == 64.0
+    assert float(parse("2**3**2").evaluate({})) == 512.0
+    assert float(parse("2**-1**2").evaluate({})) == 0.5  # 2**(-(1**2))
+
+
+def test_nesting_is_counted_by_levels_at_the_limit() -> None:
+    # Each sign, call and change of operation is a level; the leaf is one too.
+    chain = "x + x * y - x"  # a sum of a product: two levels, and the leaves
+    at_limit = "-" * (MAX_DEPTH - 3) + f"({chain})"
+    assert float(parse(at_limit).evaluate({"x": 1.0, "y": 2.0})) == (-1.0) ** (MAX_DEPTH - 3) * 2
+    with pytest.raises(ExpressionError, match=f"nested more than {MAX_DEPTH} levels deep"):
+        parse("-" + at_limit)
+    # A bracketed operand of the same operation off the chain is a level of its own ...
+    inner = "-" * (MAX_DEPTH - 3) + "(x - (x + x))"
+    assert float(parse(inner).evaluate({"x": 1.0})) == (-1.0) ** (MAX_DEPTH - 3) * -1
+    with pytest.raises(ExpressionError, match="levels deep"):
+        parse("-" + inner)
+    # ... but brackets around the chain's own start change nothing (Python's tree is one).
+    assert parse("-" * (MAX_DEPTH - 2) + "((x + x) + x)").names == {"x"}
+    calls = "sqrt(" * (MAX_DEPTH - 1) + "x" + ")" * (MAX_DEPTH - 1)
+    assert float(parse(calls).evaluate({"x": 1.0})) == 1.0
+    with pytest.raises(ExpressionError, match="levels deep"):
+        parse("-" + calls)
+
+
+#: Pieces of text the language's structure is made of, to build any nesting from.
+PIECES = [
+    "x",
+    "1",
+    "2.5",
+    " ",
+    "+",
+    "-",
+    "*",
+    "/",
+    "**",
+    "(",
+    ")",
+    ",",
+    "sqrt(",
+    "max(",
+    "-(",
+    "2**-",
+    "x**",
+    "x*(",
+    "x+(",
+    "min(x,",
+    "x+x+x",
+    "2*2*2",
+]
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.sampled_from(PIECES), min_size=1, max_size=MAX_TEXT))
+def test_any_text_within_the_limits_is_compiled_or_refused_and_evaluates(
+    pieces: list[str],
+) -> None:
+    # Compiling and evaluating recurse at most MAX_DEPTH deep whatever the text: no
+    # RecursionError, no exception but the refusal.
+    text = "".join(pieces)[:MAX_TEXT]
+    try:
+        expression = parse(text)
+    except ExpressionError:
+        return
+    np.asarray(expression.evaluate(dict.fromkeys(expression.names, 1.5)))
+
+
+# Numbers: decimal only, as the grammar writes them.
+
+#: The grammar's number, bounded so that it stays a finite float.
+DECIMAL = (
+    r"\A(?:(?:[0-9]{1,12}\.[0-9]{0,12}|\.[0-9]{1,12})(?:[eE][+-]?[0-9]{1,2})?"
+    r"|[0-9]{1,12}[eE][+-]?[0-9]{1,2}|[1-9][0-9]{0,12}|0)\Z"
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.from_regex(DECIMAL))
+def test_every_decimal_form_of_the_grammar_is_its_value(token: str) -> None:
+    assert float(parse(token).evaluate({})) == float(token)
+    assert float(parse(f"x*{token}").evaluate({"x": 1.0})) == float(token)
+
+
+@pytest.mark.parametrize("token", ["1e5", ".5", "5.", "1E+6", "2e-3", "0", "0.0", "1.e5", "007.5"])
+def test_the_documented_decimal_forms_are_accepted(token: str) -> None:
+    assert float(parse(token).evaluate({})) == float(token)
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.integers(min_value=0, max_value=2**64), st.sampled_from([hex, oct, bin]))
+def test_a_prefixed_integer_is_refused_with_its_decimal_value(n: int, spell: object) -> None:
+    token = spell(n)  # type: ignore[operator]
+    with pytest.raises(ExpressionError) as info:
+        parse(f"x + {token}")
+    assert str(info.value).endswith(f"number {token} at column 5: write it in decimal, {n}")
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.from_regex(r"\A[1-9](?:_?[0-9]){0,6}_[0-9](?:_?[0-9]){0,6}\Z"))
+def test_underscores_in_a_number_are_refused(token: str) -> None:
+    with pytest.raises(ExpressionError) as info:
+        parse(token)
+    plain = token.replace("_", "")
+    assert str(info.value) == (
+        f"a number with underscores {token} at column 1: write it without them, {plain}"
+    )
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("0x10", "a hexadecimal number 0x10 at column 1: write it in decimal, 16"),
+        ("2 * 0O17", "an octal number 0O17 at column 5: write it in decimal, 15"),
+        ("0b101", "a binary number 0b101 at column 1: write it in decimal, 5"),
+        ("0x", "a hexadecimal number 0x at column 1: write numbers in decimal"),
+        ("1_000", "a number with underscores 1_000 at column 1: write it without them, 1000"),
+        ("1.5_0", "a number with underscores 1.5_0 at column 1: write it without them, 1.50"),
+        ("2.5J", "a complex number 2.5J at column 1: only real numbers are allowed"),
+        ("007", "a whole number with a leading zero 007 at column 1: write 7"),
+        ("00", "a whole number with a leading zero 00 at column 1: write 0"),
+        ("x + 1  # note", "a comment (#) at column 8: an expression has none"),
+        ("1 + \\\n 2", "a backslash at column 5 is not allowed"),
+        ("(1\n+ 2)", "a line break at column 3: write the expression on one line"),
+        ("max(1, 2,)", "a comma before ) at column 9: give an argument after every comma"),
+        ("max(1, 2, \t)", "a comma before ) at column 9"),
+        ("\uff4cength", "the character '\uff4c' (U+FF4C) at column 1 is not allowed"),
+        ("x\u00a0+ 1", "(U+00A0) at column 2 is not allowed"),
+        ("x \u00d7 2", "the character '\u00d7' (U+00D7) at column 3"),
+        ("x\f+ 1", "a control character (U+000C) at column 2 is not allowed"),
+        # Columns are the text's as written, leading spaces included.
+        ("  x.real", "attribute access (a.b) at column 3"),
+        ("  0x10", "a hexadecimal number 0x10 at column 3"),
+        ("\t x // 2", "the operator // at column 5"),
+    ],
+)
+def test_syntax_python_reads_but_the_grammar_has_not_is_refused_where_it_is(
+    text: str, message: str
+) -> None:
+    with pytest.raises(ExpressionError) as info:
+        parse(text)
+    assert message in str(info.value), str(info.value)
+
+
+def test_python_warns_of_nothing_on_the_way(recwarn: pytest.WarningsRecorder) -> None:
+    # Python's parser warns of an invalid escape in a string (stderr, for a user).
+    with pytest.raises(ExpressionError, match="a string"):
+        parse(r"'\d'")
+    with pytest.raises(ExpressionError, match="a conditional"):
+        parse("1if x else 2")
+    assert not recwarn.list

@@ -249,7 +249,7 @@ def test_targets_must_be_numbers_a_sweep_may_vary_once(tmp_path: Path) -> None:
         '"design.length" = "2"\n'
         '"orbit.inclination_deg" = "97"\n'
         '"spacecraft.components.boom.lenght_m" = "2"\n'
-        '"spacecraft.components.bus.mass_kg" = "4 + 0 * 1e400 * shortfall"\n'
+        '"spacecraft.components.bus.mass_kg" = "4 + 0 * exp(1000) * shortfall"\n'
     )
     base = write(tmp_path, "base.toml", text)
     _, issues = _load_issues(
@@ -264,8 +264,8 @@ def test_targets_must_be_numbers_a_sweep_may_vary_once(tmp_path: Path) -> None:
         "pointing budget, but the base names no disturbance ([aero], [srp], [magnetic] or "
         "[[surface]]): nothing would use it ([design.set] sets numbers of this file)",
         issues[3],
-        'design.set."spacecraft.components.bus.mass_kg": "4 + 0 * 1e400 * shortfall" is nan at '
-        "length = 2, shortfall = 0: no number",
+        'design.set."spacecraft.components.bus.mass_kg": "4 + 0 * exp(1000) * shortfall" is nan '
+        "at length = 2, shortfall = 0: no number",
     ]
     assert issues[3].startswith(
         'design.set."spacecraft.components.boom.lenght_m": unknown path '
