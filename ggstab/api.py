@@ -72,8 +72,15 @@ def load(source: str | os.PathLike[str]) -> Case:
     if isinstance(source, str) and ("\n" in source or source.lstrip().startswith("[")):
         from ggstab.config.read import parse_toml
 
-        return case_from_dict(parse_toml(source, "<string>"), "<string>")
-    return load_case(os.fspath(source))
+        case = case_from_dict(parse_toml(source, "<string>"), "<string>")
+    else:
+        case = load_case(os.fspath(source))
+    if case.design is not None:
+        # Its relations must give the numbers as written, as check and sweep require.
+        from ggstab.sweep.derived import consistent
+
+        consistent(case)
+    return case
 
 
 def analyze(case: CaseLike, *, aero: bool = False) -> Analysis:

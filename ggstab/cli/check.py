@@ -160,6 +160,7 @@ def check(
     from rich.console import Console
 
     from ggstab.assess.analysis import analyze
+    from ggstab.cli.options import consistent
     from ggstab.config import load_case
     from ggstab.errors import ConfigError
     from ggstab.output.check.formats import to_junit
@@ -197,7 +198,10 @@ def check(
     for path in files:
         try:
             analysis = analyze(
-                load_case(path), settle_from_deg=settle_from, settle_to_deg=settle_to, aero=aero
+                consistent(load_case(path)),
+                settle_from_deg=settle_from,
+                settle_to_deg=settle_to,
+                aero=aero,
             )
         except ConfigError as exc:
             failed = True

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import typer
 
 from ggstab.errors import UsageError
+
+if TYPE_CHECKING:
+    from ggstab.domain import Case
 
 
 def on_command_line(ctx: typer.Context) -> set[str]:
@@ -32,3 +37,16 @@ def refuse_unused(options: dict[str, bool], why: str) -> None:
     if used:
         verb = "does" if len(used) == 1 else "do"
         raise UsageError(f"{', '.join(used)}: {verb} nothing here; {why}")
+
+
+def consistent(case: Case) -> Case:
+    """Return a loaded config once its ``[design]`` holds as written (check, simulate).
+
+    :func:`ggstab.sweep.derived.consistent`, imported only for a config with a
+    ``[design]`` table (the sweep's paths resolve its targets).
+    """
+    if case.design is None:
+        return case
+    from ggstab.sweep.derived import consistent as checked
+
+    return checked(case)

@@ -185,7 +185,7 @@ def simulate_command(
     """
     from rich.console import Console
 
-    from ggstab.cli.options import on_command_line, refuse_unused
+    from ggstab.cli.options import consistent, on_command_line, refuse_unused
     from ggstab.config import load_case
     from ggstab.domain import SimulationSettings
     from ggstab.errors import ConfigError
@@ -246,7 +246,7 @@ def simulate_command(
     failed = False
     for path in files:
         try:
-            plans.append(plan(load_case(path), settings, disturbances=disturbances))
+            plans.append(plan(consistent(load_case(path)), settings, disturbances=disturbances))
             records.append(None)
             if plans[-1].sampling_warning is not None:  # kept as given: said, not changed
                 warning = rich_text(f"warning: {plans[-1].sampling_warning}", "yellow")

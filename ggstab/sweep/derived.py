@@ -167,3 +167,20 @@ def derived_paths(base: Case, prefix: str = "") -> tuple[Derived, ...]:
     if issues:
         raise ConfigError(base.source, issues)
     return tuple(out)
+
+
+def consistent(case: Case) -> Case:
+    """Return a loaded config once its ``[design.set]`` holds for its numbers as written.
+
+    ``check`` and ``simulate`` read a config's numbers as written; a relation that does
+    not give them (or names no number a sweep could move) is refused there too, as the
+    sweep and design loaders refuse it (:func:`derived_paths`), so no command reads a
+    design its own ``[design]`` contradicts.
+
+    Raises
+    ------
+    ConfigError
+        For the config's file, every problem at once.
+    """
+    derived_paths(case)
+    return case
