@@ -128,8 +128,25 @@ def load_problem(path: str | Path, *, force: bool = False) -> DesignProblem:
             variables.append(var)
     uncertainties = []
     for n, u in enumerate(table.uncertainties):
-        unc, found = _uncertainty(u, base, simulation, derived, f"problem.uncertainties[{n}]")
+        key = f"problem.uncertainties[{n}]"
+        unc, found = _uncertainty(u, base, simulation, derived, key)
         issues += found
+        varied = {v.path.text for v in variables}
+        if (
+            unc is not None
+            and unc.relative
+            and unc.path.text not in varied
+            and unc.path.base_value == 0.0
+        ):
+            # nominal * (1 + draw) of a nominal 0 is 0 on every draw: no error at all.
+            issues.append(
+                ConfigIssue(
+                    f"{key}.error",
+                    f"a relative error of {unc.path.text}, which is 0 in the base, is 0 on "
+                    'every draw (value = nominal * (1 + draw)); give error = "absolute"',
+                )
+            )
+            continue
         if unc is not None:
             uncertainties.append(unc)
     issues += _duplicates("problem.variables", [v.path.text for v in variables])

@@ -278,3 +278,26 @@ def test_counts_are_limited_before_any_path_is_resolved(write: Callable[[str, st
     found = problems(spec)
     assert found["problem.minimize"] == "9 objectives to minimize; a design takes at most 8"
     assert found["problem.variables"] == "33 variables; a design takes at most 32"
+
+
+def test_a_relative_error_of_a_zero_is_refused(
+    bus_and_tip: Callable[..., Path], write: Callable[[str, str], Path]
+) -> None:
+    # The tip's x position is 0: 0 * (1 + draw) is 0 on every draw, no error at all.
+    bus_and_tip()
+    uncertain = (
+        '\n[[problem.uncertainties]]\npath = "spacecraft.components.tip.position_m[0]"\n'
+        'distribution = "normal"\nstd = 0.1\n'
+    )
+    spec = write(
+        "spec.toml",
+        f'[problem]\nbase = "base.toml"\nminimize = ["mass_kg"]\n{VARIABLE}{uncertain}',
+    )
+    found = problems(spec)["problem.uncertainties[0].error"]
+    assert "which is 0 in the base, is 0 on every draw" in found
+    assert 'give error = "absolute"' in found
+    absolute = spec.read_text(encoding="utf-8").replace(
+        "std = 0.1", 'std = 0.1\nerror = "absolute"'
+    )
+    spec.write_text(absolute, encoding="utf-8")
+    assert load_problem(spec).uncertainties[0].relative is False
