@@ -39,6 +39,8 @@ if TYPE_CHECKING:
 DPI = 150.0
 #: Longest name in a title before it is shortened with "…".
 TITLE_CHARS = 60
+#: Longest title (name and counts) on one line of the 8-inch figure at 11 pt bold.
+TITLE_LINE = 72
 #: Okabe–Ito blue (feasible), grey (infeasible), vermillion (front), and the optimum's.
 FEASIBLE_COLOUR = "#0072B2"
 INFEASIBLE_COLOUR = "0.6"
@@ -62,8 +64,12 @@ def path_label(path: str) -> str:
     return f"{name} ({unit})" if unit else name
 
 
-def _label(o: Objective) -> str:
-    better = "lower is better" if o.sense == "min" else "higher is better"
+def _label(o: Objective, *, short: bool = False) -> str:
+    # A panel of the matrix is narrow: "(min)" says there what "(lower is better)" says.
+    if short:
+        better = "min" if o.sense == "min" else "max"
+    else:
+        better = "lower is better" if o.sense == "min" else "higher is better"
     # A named objective's label carries its unit; a variable's path is said in words.
     label = o.label if o.name in OBJECTIVES else path_label(o.name)
     return f"{mathtext(label)} ({better})"
@@ -87,7 +93,8 @@ def _title(result: DesignResult) -> str:
         what += f", {len(result.front)} on the front"
     if not result.feasible and result.binding:
         what += f"; binding: {mathtext(', '.join(result.binding))}"
-    return f"{name} — {what}"
+    # A long title takes two lines rather than running off the figure's edge.
+    return f"{name} — {what}" if len(name) + len(what) <= TITLE_LINE else f"{name}\n{what}"
 
 
 #: Faint colours of the infeasible candidates by the one requirement they miss, in the
@@ -177,8 +184,8 @@ def _pair(ax: Axes, result: DesignResult, i: int, j: int, *, step: bool, legend:
         )  # fmt: skip
     if result.optimum is not None:
         _optimum(ax, result.optimum.objectives[ox.name], result.optimum.objectives[oy.name])
-    ax.set_xlabel(_label(ox))
-    ax.set_ylabel(_label(oy))
+    ax.set_xlabel(_label(ox, short=not step))
+    ax.set_ylabel(_label(oy, short=not step))
     ax.grid(True, lw=0.4, alpha=0.5)
     if legend:
         ax.legend(loc="best", fontsize=8, framealpha=0.9)
@@ -211,7 +218,13 @@ def _single(ax: Axes, result: DesignResult) -> None:
     ok = _flags(result)
     if len(p.variables) == 1:
         finite = np.isfinite(x)
-        for k, (lo, hi) in enumerate(_feasible_runs(x[finite], ok[finite])):
+        xs, oks = x[finite], ok[finite]
+        if result.optimum is not None:
+            # The polished optimum is feasible too, often past the last feasible sample
+            # (on the requirement's edge): the shading reaches it.
+            xs = np.append(xs, result.optimum.variables[v.path.text])
+            oks = np.append(oks, True)
+        for k, (lo, hi) in enumerate(_feasible_runs(xs, oks)):
             ax.axvspan(
                 lo, hi, color=SHADE_COLOUR, alpha=0.12, lw=0, zorder=0,
                 label="feasible interval" if k == 0 else None,
@@ -260,8 +273,11 @@ def pareto_figure(result: DesignResult, *, dpi: float = DPI) -> Figure:
         for r in range(k - 1):
             for c in range(k - 1):
                 if c > r:
-                    axes[r][c].set_visible(False)
+                    axes[r][c].axis("off")  # the empty triangle: the legend's place
                     continue
-                _pair(axes[r][c], result, c, r + 1, step=False, legend=(r, c) == (0, 0))
+                _pair(axes[r][c], result, c, r + 1, step=False, legend=False)
+        # The legend in the empty corner, where it covers no candidate.
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        axes[0][k - 2].legend(handles, labels, loc="upper right", fontsize=9, framealpha=0.9)
     fig.suptitle(_title(result), x=0.01, ha="left", fontsize=11, fontweight="bold")
     return fig

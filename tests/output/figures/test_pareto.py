@@ -110,13 +110,30 @@ def test_with_one_variable_the_feasible_intervals_are_shaded(tmp_path: Path) -> 
     p = replace(r.problem, variables=r.problem.variables[:1])
     x = np.array([0.1, 0.2, 0.3, 0.4, 0.45])
     ok = np.array([True, True, False, True, True])
-    r = replace(
-        r, problem=p, candidates={TIP: x, "mass_kg": 4 + x, "feasible": ok, "on_front": ~ok}
-    )
+    columns = {TIP: x, "mass_kg": 4 + x, "feasible": ok, "on_front": ~ok}
+    r = replace(r, problem=p, candidates=columns, optimum=None)
     (ax,) = pareto_figure(r).axes
     spans = [patch.get_x() for patch in ax.patches]
     widths = [patch.get_width() for patch in ax.patches]
     assert spans == pytest.approx([0.1, 0.4]) and widths == pytest.approx([0.1, 0.05])
+
+
+def test_the_shading_reaches_a_polished_optimum_beyond_the_feasible_samples(
+    tmp_path: Path,
+) -> None:
+    # The polish walks from the sample 0.4 to the requirement's edge at 0.33, between the
+    # infeasible 0.3 and the feasible 0.4: the feasible interval starts there, not at 0.4.
+    r = result(tmp_path, ("mass_kg",))
+    assert r.optimum is not None
+    p = replace(r.problem, variables=r.problem.variables[:1])
+    x = np.array([0.1, 0.2, 0.3, 0.4, 0.45])
+    ok = np.array([False, False, False, True, True])
+    columns = {TIP: x, "mass_kg": 4 + x, "feasible": ok, "on_front": ~ok}
+    optimum = replace(r.optimum, variables={TIP: 0.33}, objectives={"mass_kg": 4.33})
+    r = replace(r, problem=p, candidates=columns, optimum=optimum)
+    (ax,) = pareto_figure(r).axes
+    (span,) = ax.patches
+    assert (span.get_x(), span.get_width()) == pytest.approx((0.33, 0.12))
 
 
 @pytest.mark.parametrize(
