@@ -86,15 +86,19 @@ def test_infeasible_candidates_are_faint(tmp_path: Path) -> None:
 def test_three_objectives_make_a_lower_triangle_of_pairs(tmp_path: Path) -> None:
     r = result(tmp_path, ("mass_kg", LENGTH, "margin"))
     fig = pareto_figure(r)
-    shown = [ax for ax in fig.axes if ax.get_visible()]
+    shown = [ax for ax in fig.axes if ax.axison]
+    (corner,) = [ax for ax in fig.axes if not ax.axison]
     assert len(fig.axes) == 4 and len(shown) == 3
+    # The legend sits in the empty corner, over no candidate.
+    assert corner.get_legend() is not None
+    assert all(ax.get_legend() is None for ax in shown)
     pairs = {(ax.get_xlabel().split(" (")[0], ax.get_ylabel().split(" (")[0]) for ax in shown}
     assert pairs == {
         ("total mass", "boom length"),
         ("total mass", "margin"),
         ("boom length", "margin"),
     }
-    assert "higher is better" in shown[1].get_ylabel()
+    assert shown[1].get_ylabel().endswith("(max)")  # a narrow panel: (max), not a phrase
 
 
 def test_one_objective_is_drawn_against_the_first_variable(tmp_path: Path) -> None:
