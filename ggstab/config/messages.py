@@ -299,6 +299,10 @@ def issue_from_pydantic(
         return ConfigIssue(
             key, f"expected a number > {_bound(ctx.get('gt', 0))}{unit}, got {_show(value)}"
         )
+    if kind == "less_than":
+        return ConfigIssue(
+            key, f"expected a number < {_bound(ctx.get('lt', 0))}{unit}, got {_show(value)}"
+        )
     if kind == "too_long" and loc == ("damper",):
         return ConfigIssue(
             key,

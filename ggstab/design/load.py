@@ -325,15 +325,17 @@ def _variable(
     key: str,
 ) -> tuple[Variable | None, list[ConfigIssue]]:
     numeric, issues = _resolved(v.path, base, simulation, derived, key)
-    if numeric is None:
-        return None, issues
     if not v.low < v.high:
+        # Said beside an unknown path: the box is wrong whatever the path.
         return None, [
+            *issues,
             ConfigIssue(
                 key,
                 f"expected low < high, got low = {number(v.low)} and high = {number(v.high)}",
-            )
+            ),
         ]
+    if numeric is None:
+        return None, issues
     if not math.isfinite(v.high - v.low):
         return None, [
             ConfigIssue(

@@ -80,8 +80,8 @@ minimize = ["weight"]
 
 [[problem.variables]]
 path = "spacecraft.components.tip.mass"
-low = 0.1
-high = 1.0
+low = 1.0
+high = 0.1
 
 [[problem.variables]]
 path = "spacecraft.components.tip.position_m[2]"
@@ -102,6 +102,7 @@ min_upright_fraction = 0.5
     found = problems(spec)
     assert 'unknown path "spacecraft.components.tip.mass"' in found["problem.variables[0].path"]
     assert "did you mean" in found["problem.variables[0].path"]
+    assert "expected low < high" in found["problem.variables[0]"]  # beside the path's
     assert "expected low < high" in found["problem.variables[1]"]
     assert "normal does not take low" in found["problem.uncertainties[0].low"]
     assert 'unknown objective "weight"' in found["problem.minimize[0]"]
@@ -125,10 +126,13 @@ sampler = "random"
 [requirement]
 min_margin = 0.1
 max_cone_deg = 5
+confidence = 1.5
 """,
     )
     found = problems(spec)
     assert {"problem.samples", "problem.sampler", "requirement.max_cone_deg"} <= set(found)
+    # In the tool's words, not the validation library's ("Input should be less than 1").
+    assert found["requirement.confidence"] == "expected a number < 1, got 1.5"
 
 
 def test_not_a_design_spec(bus_and_tip: Callable[..., Path]) -> None:
