@@ -83,6 +83,17 @@ def load_case(path: str | Path) -> Case:
                 )
             ],
         )
+    if "problem" in data and "spacecraft" not in data:
+        raise ConfigError(
+            source,
+            [
+                ConfigIssue(
+                    "",
+                    "this is a design spec, not a spacecraft config: run it with ggstab "
+                    "design (a config has a [spacecraft] table)",
+                )
+            ],
+        )
     return case_from_dict(data, source, default_name=Path(source).stem)
 
 

@@ -86,6 +86,17 @@ def load_spec(path: str | Path) -> SweepSpec:
     """
     source = str(path)
     data = read_toml(source)
+    if "problem" in data and "sweep" not in data:
+        raise ConfigError(
+            source,
+            [
+                ConfigIssue(
+                    "",
+                    "this is a design spec, not a sweep spec: run it with ggstab design "
+                    "(a sweep spec has a [sweep] table)",
+                )
+            ],
+        )
     if "spacecraft" in data and "sweep" not in data:
         raise ConfigError(
             source,

@@ -513,6 +513,15 @@ def test_a_sweep_spec_given_to_check_says_what_it_is(
     assert "this is a sweep spec, not a spacecraft config: run it with ggstab sweep" in r.err
 
 
+@pytest.mark.parametrize("command", ["check", "simulate", "sweep"])
+def test_a_design_spec_given_to_another_command_says_what_it_is(
+    capsys: pytest.CaptureFixture[str], command: str
+) -> None:
+    r = cli(capsys, command, CONFIGS / "designs" / "3u-boom.toml")
+    assert r.code == ExitStatus.USAGE
+    assert "this is a design spec, not a" in r.err and "run it with ggstab design" in r.err
+
+
 def test_non_utf8_is_located_by_line_and_column(tmp_path: Path) -> None:
     from ggstab.errors import ConfigError
 
