@@ -289,12 +289,19 @@ def _inline_arrays(text: str) -> str:
     return _NUMBER_ARRAY.sub(join, text)
 
 
+def _where(problem: DesignProblem, base: str) -> str:
+    """Return where the base is: its file, or the spec's inline ``[base]``."""
+    if os.path.normpath(base) == os.path.normpath(problem.source):
+        return "table [base] of the spec"
+    return visible(os.path.normpath(base))
+
+
 def header(problem: DesignProblem, values: dict[str, float]) -> str:
     """Return the comment lines that open the optimum's config (user text made visible)."""
     base = problem.spec.base.source
     lines = [
         f'# The optimum of the design "{visible(problem.name)}" ({visible(problem.source)}),',
-        f"# written by ggstab design from its base {visible(os.path.normpath(base))}:",
+        f"# written by ggstab design from its base {_where(problem, base)}:",
         "# the design variables' values below, every other number as the base wrote it",
         "# (its comments are not carried over).",
     ]

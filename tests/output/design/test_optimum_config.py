@@ -13,6 +13,7 @@ from design_results import BASE, LENGTH, TIP, problem
 from ggstab.config.load import load_case
 from ggstab.output.design.optimum_config import (
     base_document,
+    header,
     optimum_config_text,
     slots,
     unwritable,
@@ -85,8 +86,10 @@ def test_an_inline_base_is_read_from_the_spec(tmp_path: Path) -> None:
     from ggstab.config.load import case_from_dict
 
     base = case_from_dict(tomllib.loads(BASE), str(inline))
-    p = replace(p, spec=replace(p.spec, base=base))
+    p = replace(p, spec=replace(p.spec, base=base), source=str(inline))
     assert base_document(p) == tomllib.loads(BASE)
+    # The header names the spec's [base] table, not the spec as if it were a config.
+    assert "from its base table [base] of the spec:" in header(p, {})
 
 
 @pytest.mark.parametrize(
