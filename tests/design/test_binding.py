@@ -6,10 +6,12 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
+import pytest
 from design.bases import BUS_AND_TIP, TIP_KG, TIP_Z
 
 from ggstab.design.load import load_problem
 from ggstab.design.search import INVALID, search
+from ggstab.output.design.design_json import closest_record
 
 
 def spec(requirement: str) -> str:
@@ -43,6 +45,13 @@ def test_a_requirement_no_candidate_meets_binds(
     assert not result.candidates["feasible"].any()
     assert np.all(result.candidates["slack_min_pitch_frequency_over_omega"] < 0)
     assert np.all(result.candidates["slack_stable"] >= 0)
+    # How near it came, and where: the stiffest pitch is the highest tip (k_P grows
+    # with it), the grid's top, 3 m, short of 1.74 Ω.
+    closest = {c["name"]: c for c in closest_record(result)}
+    best = closest["min_pitch_frequency_over_omega"]["best"]
+    assert best["variables"] == {TIP_Z: 3.0}
+    assert best["value"] == np.max(result.candidates["value_min_pitch_frequency_over_omega"])
+    assert best["value"] < 1.74 and best["slack"] == pytest.approx(best["value"] - 1.74)
 
 
 def test_requirements_met_apart_but_not_together_name_the_one_to_drop(

@@ -50,6 +50,43 @@ def slack_record(s: Slack) -> dict[str, Any]:
     }
 
 
+def closest_record(result: DesignResult) -> list[dict[str, Any]]:
+    """Return, when nothing is feasible, how near each requirement the candidates came.
+
+    Per requirement: the largest slack any sampled candidate reached (judged alone, the
+    others aside), the value there, the limit, and that candidate's variables: what to
+    change, and by how much, to make the requirement reachable.
+    """
+    from ggstab.design.candidates import checks
+
+    columns = result.candidates
+    paths = [v.path.text for v in result.problem.variables]
+    out = []
+    for ch in checks(result.problem):
+        slack, value = columns.get(f"slack_{ch.name}"), columns.get(f"value_{ch.name}")
+        if slack is None or value is None:
+            continue
+        slack = np.asarray(slack, dtype=np.float64)
+        finite = np.isfinite(slack)
+        if not finite.any():
+            out.append({"name": ch.name, "limit": ch.limit, "unit": ch.unit, "best": None})
+            continue
+        i = int(np.flatnonzero(finite)[np.argmax(slack[finite])])
+        out.append(
+            {
+                "name": ch.name,
+                "limit": ch.limit,
+                "unit": ch.unit,
+                "best": {
+                    "value": float(value[i]),
+                    "slack": float(slack[i]),
+                    "variables": {p: float(columns[p][i]) for p in paths},
+                },
+            }
+        )
+    return out
+
+
 def design_record(d: Design) -> dict[str, Any]:
     """Return one design: its variables, objectives, slacks, feasibility and active set."""
     return {
@@ -118,7 +155,8 @@ def design_result_record(result: DesignResult) -> dict[str, Any]:
         ``slacks``, each with ``name``, ``limit``, ``value``, ``slack``, ``unit``,
         ``met`` and ``active``), ``front`` (the designs of the Pareto front, in the
         first objective's order), ``binding`` (the requirements that bind when nothing
-        is feasible; ``valid`` when no candidate is a body), ``candidates`` (counts:
+        is feasible; ``valid`` when no candidate is a body), ``closest`` (nothing
+        feasible: :func:`closest_record`; else empty), ``candidates`` (counts:
         ``sampled``, ``invalid`` (not bodies: a number a config refuses), ``feasible``,
         ``on_front``), ``evaluations`` and ``simulated``; no NaN or infinity (null).
     """
@@ -139,6 +177,7 @@ def design_result_record(result: DesignResult) -> dict[str, Any]:
         "optimum": None if result.optimum is None else design_record(result.optimum),
         "front": [design_record(d) for d in result.front],
         "binding": list(result.binding),
+        "closest": [] if result.feasible else closest_record(result),
         "candidates": {
             "sampled": sampled,
             "invalid": (

@@ -110,6 +110,32 @@ def _slacks_table(design: dict[str, Any], title: str) -> Table:
     return t
 
 
+def _closest_table(r: dict[str, Any]) -> Table:
+    """Nothing feasible: each requirement's best over the candidates, and where."""
+    t = Table(
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+        title="Closest: each requirement's best among the candidates, alone",
+        title_justify="left",
+    )
+    t.add_column("requirement", no_wrap=True)
+    t.add_column("best", justify="right")
+    t.add_column("limit", justify="right")
+    t.add_column("slack", justify="right")
+    t.add_column("unit")
+    t.add_column("at")
+    for c in r["closest"]:
+        best = c["best"]
+        if best is None:
+            t.add_row(c["name"], "—", _g(c["limit"]), "—", c["unit"], "no candidate judged")
+            continue
+        at = Text(", ").join(
+            Text.assemble(_header(p), f" = {_g(v)}") for p, v in best["variables"].items()
+        )
+        t.add_row(c["name"], _g(best["value"]), _g(c["limit"]), _g(best["slack"]), c["unit"], at)
+    return t
+
+
 def _front_table(r: dict[str, Any]) -> Table:
     front = r["front"]
     shown = _spread(len(front), FRONT_ROWS)
@@ -201,6 +227,8 @@ def render_design(r: dict[str, Any], console: Console) -> None:
         console.print(_slacks_table(optimum, "Requirements at the optimum"))
     if r["front"]:
         console.print(_front_table(r))
+    if r.get("closest"):
+        console.print(_closest_table(r))
     lines = report_lines(r)
     for line in lines[:-1]:
         console.print(Text(line))
