@@ -80,8 +80,8 @@ minimize = ["weight"]
 
 [[problem.variables]]
 path = "spacecraft.components.tip.mass"
-low = 0.1
-high = 1.0
+low = 1.0
+high = 0.1
 
 [[problem.variables]]
 path = "spacecraft.components.tip.position_m[2]"
@@ -102,6 +102,7 @@ min_upright_fraction = 0.5
     found = problems(spec)
     assert 'unknown path "spacecraft.components.tip.mass"' in found["problem.variables[0].path"]
     assert "did you mean" in found["problem.variables[0].path"]
+    assert "expected low < high" in found["problem.variables[0]"]  # beside the path's
     assert "expected low < high" in found["problem.variables[1]"]
     assert "normal does not take low" in found["problem.uncertainties[0].low"]
     assert 'unknown objective "weight"' in found["problem.minimize[0]"]
@@ -125,10 +126,13 @@ sampler = "random"
 [requirement]
 min_margin = 0.1
 max_cone_deg = 5
+confidence = 1.5
 """,
     )
     found = problems(spec)
     assert {"problem.samples", "problem.sampler", "requirement.max_cone_deg"} <= set(found)
+    # In the tool's words, not the validation library's ("Input should be less than 1").
+    assert found["requirement.confidence"] == "expected a number < 1, got 1.5"
 
 
 def test_not_a_design_spec(bus_and_tip: Callable[..., Path]) -> None:
@@ -278,3 +282,26 @@ def test_counts_are_limited_before_any_path_is_resolved(write: Callable[[str, st
     found = problems(spec)
     assert found["problem.minimize"] == "9 objectives to minimize; a design takes at most 8"
     assert found["problem.variables"] == "33 variables; a design takes at most 32"
+
+
+def test_a_relative_error_of_a_zero_is_refused(
+    bus_and_tip: Callable[..., Path], write: Callable[[str, str], Path]
+) -> None:
+    # The tip's x position is 0: 0 * (1 + draw) is 0 on every draw, no error at all.
+    bus_and_tip()
+    uncertain = (
+        '\n[[problem.uncertainties]]\npath = "spacecraft.components.tip.position_m[0]"\n'
+        'distribution = "normal"\nstd = 0.1\n'
+    )
+    spec = write(
+        "spec.toml",
+        f'[problem]\nbase = "base.toml"\nminimize = ["mass_kg"]\n{VARIABLE}{uncertain}',
+    )
+    found = problems(spec)["problem.uncertainties[0].error"]
+    assert "which is 0 in the base, is 0 on every draw" in found
+    assert 'give error = "absolute"' in found
+    absolute = spec.read_text(encoding="utf-8").replace(
+        "std = 0.1", 'std = 0.1\nerror = "absolute"'
+    )
+    spec.write_text(absolute, encoding="utf-8")
+    assert load_problem(spec).uncertainties[0].relative is False

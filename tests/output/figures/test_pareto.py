@@ -86,15 +86,19 @@ def test_infeasible_candidates_are_faint(tmp_path: Path) -> None:
 def test_three_objectives_make_a_lower_triangle_of_pairs(tmp_path: Path) -> None:
     r = result(tmp_path, ("mass_kg", LENGTH, "margin"))
     fig = pareto_figure(r)
-    shown = [ax for ax in fig.axes if ax.get_visible()]
+    shown = [ax for ax in fig.axes if ax.axison]
+    (corner,) = [ax for ax in fig.axes if not ax.axison]
     assert len(fig.axes) == 4 and len(shown) == 3
+    # The legend sits in the empty corner, over no candidate.
+    assert corner.get_legend() is not None
+    assert all(ax.get_legend() is None for ax in shown)
     pairs = {(ax.get_xlabel().split(" (")[0], ax.get_ylabel().split(" (")[0]) for ax in shown}
     assert pairs == {
         ("total mass", "boom length"),
         ("total mass", "margin"),
         ("boom length", "margin"),
     }
-    assert "higher is better" in shown[1].get_ylabel()
+    assert shown[1].get_ylabel().endswith("(max)")  # a narrow panel: (max), not a phrase
 
 
 def test_one_objective_is_drawn_against_the_first_variable(tmp_path: Path) -> None:
@@ -110,13 +114,30 @@ def test_with_one_variable_the_feasible_intervals_are_shaded(tmp_path: Path) -> 
     p = replace(r.problem, variables=r.problem.variables[:1])
     x = np.array([0.1, 0.2, 0.3, 0.4, 0.45])
     ok = np.array([True, True, False, True, True])
-    r = replace(
-        r, problem=p, candidates={TIP: x, "mass_kg": 4 + x, "feasible": ok, "on_front": ~ok}
-    )
+    columns = {TIP: x, "mass_kg": 4 + x, "feasible": ok, "on_front": ~ok}
+    r = replace(r, problem=p, candidates=columns, optimum=None)
     (ax,) = pareto_figure(r).axes
     spans = [patch.get_x() for patch in ax.patches]
     widths = [patch.get_width() for patch in ax.patches]
     assert spans == pytest.approx([0.1, 0.4]) and widths == pytest.approx([0.1, 0.05])
+
+
+def test_the_shading_reaches_a_polished_optimum_beyond_the_feasible_samples(
+    tmp_path: Path,
+) -> None:
+    # The polish walks from the sample 0.4 to the requirement's edge at 0.33, between the
+    # infeasible 0.3 and the feasible 0.4: the feasible interval starts there, not at 0.4.
+    r = result(tmp_path, ("mass_kg",))
+    assert r.optimum is not None
+    p = replace(r.problem, variables=r.problem.variables[:1])
+    x = np.array([0.1, 0.2, 0.3, 0.4, 0.45])
+    ok = np.array([False, False, False, True, True])
+    columns = {TIP: x, "mass_kg": 4 + x, "feasible": ok, "on_front": ~ok}
+    optimum = replace(r.optimum, variables={TIP: 0.33}, objectives={"mass_kg": 4.33})
+    r = replace(r, problem=p, candidates=columns, optimum=optimum)
+    (ax,) = pareto_figure(r).axes
+    (span,) = ax.patches
+    assert (span.get_x(), span.get_width()) == pytest.approx((0.33, 0.12))
 
 
 @pytest.mark.parametrize(
