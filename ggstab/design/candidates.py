@@ -81,6 +81,8 @@ def checks(problem: DesignProblem) -> tuple[Check, ...]:
         out.append(
             Check("max_pointing_error_deg", "max", r.max_pointing_error_deg, "deg", True, False)
         )
+    if r.stable_with_drag:
+        out.append(Check("stable_with_drag", "min", r.confidence, "", False, False))
     if r.min_upright_fraction is not None:
         out.append(Check("min_upright_fraction", "min", r.min_upright_fraction, "", False, True))
     if r.max_settling_days is not None:
@@ -241,7 +243,12 @@ def evaluate_candidates(
     wanted = checks(problem)
     names = {o.name for o in problem.objectives}
     need_margin = problem.requirement.min_margin is not None or "margin" in names
-    need_budget = problem.requirement.max_pointing_error_deg is not None or "pointing_deg" in names
+    need_aero = problem.requirement.stable_with_drag
+    need_budget = (
+        problem.requirement.max_pointing_error_deg is not None
+        or "pointing_deg" in names
+        or need_aero
+    )
     need_sim = simulate and spec.simulation is not None
     # A sweep's chunk sizes: memory grows with the cases of a chunk (a pointing budget's
     # are about 0.3 MB each), never with the candidates.
@@ -262,7 +269,9 @@ def evaluate_candidates(
         # A box beyond what a config accepts (a derived length of 1e308) overflows in
         # the mass model: such a case is invalid, said as such, not a warning.
         with np.errstate(over="ignore", invalid="ignore"):
-            _, _, cols = evaluate_chunk(spec, values, margins=need_margin, budget=need_budget)
+            _, _, cols = evaluate_chunk(
+                spec, values, margins=need_margin, budget=need_budget, aero=need_aero
+            )
             found = _per_case(problem, values, cols, part.shape[0] * per_linear, need_budget)
         for key, col in found.items():
             rows.setdefault(key, []).append(np.repeat(col, m // per_linear))
@@ -273,8 +282,9 @@ def evaluate_candidates(
     for ch in wanted:
         if ch.simulated:
             continue
-        if ch.name == "stable":
-            values_at[ch.name] = case["stable"].reshape(n, m).mean(axis=1)
+        if ch.name in ("stable", "stable_with_drag"):
+            # The share of the draws stable (with drag's stiffness): met at c.
+            values_at[ch.name] = case[ch.name].reshape(n, m).mean(axis=1)
         else:
             values_at[ch.name] = at_confidence(case[ch.name], ch.sense, c, m)
     slacks = {ch.name: _slack(ch, values_at[ch.name]) for ch in wanted if not ch.simulated}
@@ -358,6 +368,11 @@ def _per_case(
 
         # No budget (not stable, invalid) is no value: it fails.
         out["max_pointing_error_deg"] = np.asarray(cols[WORST_COLUMN], dtype=np.float64)
+    if r.stable_with_drag:
+        from ggstab.sweep.pointing_columns import AERO_COLUMNS
+
+        # Stable with drag's stiffness too (check --aero); no budget is not stable.
+        out["stable_with_drag"] = out["stable"] & np.asarray(cols[AERO_COLUMNS[0]], dtype=bool)
     if any(o.name == "mass_kg" for o in problem.objectives):
         mass = mass_model(problem.spec, values, rows).mass_kg
         assert mass is not None  # load requires a mass model for this objective

@@ -506,6 +506,7 @@ def _requirement(model: DesignSpecModel) -> DesignRequirement:
     return DesignRequirement(
         min_margin=r.min_margin,
         max_pointing_error_deg=r.max_pointing_error_deg,
+        stable_with_drag=bool(r.stable_with_drag),
         min_upright_fraction=r.min_upright_fraction,
         max_settling_days=r.max_settling_days,
         min_pitch_frequency_over_omega=r.min_pitch_frequency_over_omega,
@@ -553,6 +554,14 @@ def _needs(
                 f"max_pointing_error_deg = {number(r.max_pointing_error_deg)} needs a pointing "
                 "budget: the base names no disturbance ([aero], [srp], [magnetic] or "
                 "[[surface]])",
+            )
+        )
+    if r.stable_with_drag and (base.disturbances is None or not base.disturbances.has_aero):
+        issues.append(
+            ConfigIssue(
+                "requirement.stable_with_drag",
+                "stable_with_drag = true needs drag: the base names no [aero] table or "
+                "[[surface]] drag meets",
             )
         )
     if "pointing_deg" in names and base.disturbances is None:

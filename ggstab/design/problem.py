@@ -101,6 +101,9 @@ class DesignRequirement:
         design must be stable in any case.
     max_pointing_error_deg : float or None
         The pointing budget's worst axis (needs disturbances in the base).
+    stable_with_drag : bool
+        Stable also with drag's stiffness, as ``check --aero`` judges it (needs drag):
+        on at least :attr:`confidence` of the draws, as ``stable``.
     min_upright_fraction : float or None
         Capture: the fraction of the simulated starts that end upright (needs
         ``[simulation]``).
@@ -121,6 +124,7 @@ class DesignRequirement:
 
     min_margin: float | None = None
     max_pointing_error_deg: float | None = None
+    stable_with_drag: bool = False
     min_upright_fraction: float | None = None
     max_settling_days: float | None = None
     min_pitch_frequency_over_omega: float | None = None

@@ -148,6 +148,11 @@ class DesignRequirementModel(_Strict):
         description="The pointing budget's worst axis at most this, in degrees (needs "
         "disturbances in the base)",
     )
+    stable_with_drag: bool | None = Field(
+        None,
+        description="Stable also with drag's stiffness about the equilibrium, as check "
+        "--aero judges it (needs drag in the base: [aero] or [[surface]])",
+    )
     min_upright_fraction: Fraction | None = Field(
         None,
         description="Capture: the lower bound (at confidence) of the fraction of the "

@@ -238,9 +238,12 @@ def evaluate_chunk(
     margins: bool = True,
     budget: bool = True,
     magnetic: bool = True,
+    aero: bool = False,
 ) -> tuple[CaseBatch, Assessment, dict[str, np.ndarray]]:
     """Return a chunk's batch, its assessment and :func:`evaluate`'s columns of it.
 
+    ``aero=True`` adds the verdict with drag's stiffness to the budget's columns
+    (:data:`~ggstab.sweep.pointing_columns.AERO_COLUMNS`, as ``check --aero``).
     ``magnetic=False`` leaves out the magnetic dampers' verdict and columns
     (:mod:`ggstab.sweep.magnetic_columns`, about 0.16 s a case it can change): for a
     caller that reads the batch and the assessment alone.
@@ -308,5 +311,5 @@ def evaluate_chunk(
         # Imported here: a sweep without disturbances never loads their models.
         from ggstab.sweep.pointing_columns import budget_columns
 
-        cols.update(budget_columns(spec, values, batch, model, radius, a))
+        cols.update(budget_columns(spec, values, batch, model, radius, a, aero=aero))
     return batch, a, cols

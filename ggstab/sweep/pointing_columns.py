@@ -47,6 +47,10 @@ _TOTAL_FIELD = {
 WORST_COLUMN = "pointing_worst_case_deg"
 
 
+#: The verdict with drag's stiffness (``budget_columns(..., aero=True)``).
+AERO_COLUMNS = ("aero_stable", "aero_growth_over_omega")
+
+
 def has_budget(spec: SweepSpec) -> bool:
     """Whether the sweep's rows carry the pointing budget (the base names disturbances)."""
     base = spec.base
@@ -77,6 +81,8 @@ def budget_columns(
     model: MassModel,
     radius_m: FloatArray,
     assessment: Assessment,
+    *,
+    aero: bool = False,
 ) -> dict[str, np.ndarray]:
     """Return the budget's columns of a chunk (:func:`budget_column_names`).
 
@@ -91,9 +97,16 @@ def budget_columns(
         Each case's orbit radius (the semi-major axis when eccentric).
     assessment : Assessment
         The chunk's verdict, the one its other columns come from.
+    aero : bool, optional
+        Also the verdict with drag's stiffness, as ``check --aero`` gives it
+        (:func:`~ggstab.assess.pointing_budget.aero_verdict`): :data:`AERO_COLUMNS`,
+        ``aero_stable`` (False where there is no budget) and ``aero_growth_over_omega``.
     """
     n = batch.n
     cols = {name: np.full(n, np.nan) for name in budget_column_names(spec)}
+    if aero:
+        cols[AERO_COLUMNS[0]] = np.zeros(n, dtype=bool)
+        cols[AERO_COLUMNS[1]] = np.full(n, np.nan)
     rows = np.flatnonzero(batch.valid)
     if rows.size == 0:
         return cols
@@ -109,8 +122,22 @@ def budget_columns(
         batch.flight_ring_axes,
         batch.ring_inertia_kg_m2[:, rows],
         batch.ring_damping_N_m_s[:, rows],
-        drag_stiffness=False,
+        drag_stiffness=aero,
     )
+    if aero:
+        from ggstab.assess.pointing_budget import aero_verdict
+
+        verdict = aero_verdict(
+            budget,
+            one,
+            batch.flight_ring_axes,
+            batch.ring_inertia_kg_m2[:, rows],
+            batch.ring_damping_N_m_s[:, rows],
+            margins=False,
+        )
+        if verdict is not None:  # None: no drag, nothing to add
+            cols[AERO_COLUMNS[0]][rows] = verdict.stable
+            cols[AERO_COLUMNS[1]][rows] = verdict.growth_over_omega
     for kind in TOTALS:
         rad = getattr(budget, _TOTAL_FIELD[kind])
         for k, axis in enumerate(STIFFNESS_AXES):
