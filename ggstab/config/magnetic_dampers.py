@@ -13,18 +13,16 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-import numpy as np
-
 from ggstab.config.messages import number, quoted
 from ggstab.config.schema import (
     ConfigModel,
     EddyDamperModel,
     HysteresisDamperModel,
 )
+from ggstab.config.spacecraft import body_axis_vector
 from ggstab.core.magnetic.hysteresis import MAX_PEAK_PERMEABILITY, peak_permeability
 from ggstab.core.magnetic.materials import MATERIALS, find_material
 from ggstab.domain import (
-    BODY_AXES,
     EddyDamper,
     Environment,
     HysteresisRod,
@@ -219,17 +217,6 @@ def slenderness_warnings(model: ConfigModel) -> list[ConfigIssue]:
     return warnings
 
 
-def _axis(axis: str | list[float]) -> np.ndarray:
-    if isinstance(axis, str):
-        unit = np.zeros(3)
-        unit[BODY_AXES.index(axis.lstrip("-"))] = -1.0 if axis.startswith("-") else 1.0
-        return unit
-    v = np.array(axis, dtype=np.float64)
-    # Scaled first, so a direction of components near 1e30 has a finite norm.
-    v = v / np.abs(v).max()
-    return np.asarray(v / np.linalg.norm(v), dtype=np.float64)
-
-
 def _rod(rod: HysteresisDamperModel, index: int | None = None) -> HysteresisRod:
     if rod.volume_m3 is not None:
         volume = float(rod.volume_m3)
@@ -250,7 +237,7 @@ def _rod(rod: HysteresisDamperModel, index: int | None = None) -> HysteresisRod:
         assert rod.saturation_T is not None
         hc, br, bs = rod.coercivity_A_m, rod.remanence_T, rod.saturation_T
     return HysteresisRod(
-        axis=_axis(rod.axis),
+        axis=body_axis_vector(rod.axis),
         volume_m3=volume,
         coercivity_A_m=float(hc),
         remanence_T=float(br),

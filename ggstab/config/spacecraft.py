@@ -157,14 +157,25 @@ def components(sc: SpacecraftModel) -> tuple[Component | Boom, ...]:
     return tuple(out)
 
 
+def body_axis_vector(axis: str | Sequence[float]) -> FloatArray:
+    """Return a validated axis as a unit vector in body axes.
+
+    A body axis by name (``b3``, ``+b3``, ``-b3``), or any non-zero vector, normalized by
+    the core's :func:`~ggstab.core.body.boom.unit_direction` (a boom's direction, a
+    hysteresis rod's axis).
+    """
+    if isinstance(axis, str):
+        unit = np.zeros(3)
+        unit[BODY_AXES.index(axis.lstrip("+-"))] = -1.0 if axis.startswith("-") else 1.0
+        return unit
+    return unit_direction(np.array(axis, dtype=np.float64))
+
+
 def boom(m: BoomComponent, name: str) -> Boom:
     """Return a validated boom table as a core :class:`Boom`, its direction a unit vector."""
     if isinstance(m.direction, str):
         assert m.direction in BOOM_DIRECTION_NAMES
-        direction = np.zeros(3)
-        direction[int(m.direction[-1]) - 1] = -1.0 if m.direction.startswith("-") else 1.0
-    else:
-        direction = unit_direction(np.array(m.direction, dtype=np.float64))
+    direction = body_axis_vector(m.direction)
     return Boom(
         root_m=np.array(m.root_m, dtype=np.float64),
         direction=direction,

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from ggstab.core.body.boom import Boom
+from ggstab.core.body.boom import Boom, unit_direction
 from ggstab.core.body.shapes import Component, body_properties
 from ggstab.core.magnetic.hysteresis import MAX_PEAK_PERMEABILITY, peak_permeability
 from ggstab.core.types import FloatArray
@@ -219,13 +219,9 @@ def magnetic_variants(spec: SweepSpec, values: dict[str, np.ndarray], n: int) ->
     for k, rod in enumerate(rods):
         for i in range(3):
             axis[k, :, i] = column(("rod", k, "axis", i), float(rod.axis[i]))
-        with np.errstate(invalid="ignore", over="ignore"):
-            # Scaled first, as the config does, so components near 1e30 have a norm.
-            scale = np.max(np.abs(axis[k]), axis=-1, keepdims=True)
-            unit = axis[k] / scale
-            unit = unit / np.linalg.norm(unit, axis=-1, keepdims=True)
-        zero = ~(scale[:, 0] > 0.0) | ~np.all(np.isfinite(unit), axis=-1)
-        unit[zero] = np.nan
+        # Normalized as the config normalizes it (NaN where zero: an invalid case).
+        unit = unit_direction(axis[k])
+        zero = ~np.all(np.isfinite(unit), axis=-1)
         axis[k] = unit
         valid &= ~zero
         volume[k] = column(("rod", k, "volume"), rod.volume_m3)
