@@ -1,7 +1,7 @@
 """Load a design spec (TOML), reporting every problem at once.
 
 The format is :mod:`ggstab.design.schema`'s. The base is loaded as a sweep's is
-(:func:`~ggstab.sweep.load.base_file`, :func:`~ggstab.config.case_from_dict`), the
+(:func:`~ggstab.sweep.load.spec_base`, the same function), the
 ``[simulation]`` table too (:func:`~ggstab.sweep.load.spec_simulation`), and every path
 is a sweep path resolved against the base (:func:`~ggstab.sweep.paths.resolve`). A spec
 that needs what its base lacks is refused (pointing without disturbances, capture or
@@ -15,12 +15,11 @@ from __future__ import annotations
 import math
 from pathlib import Path
 from statistics import NormalDist
-from typing import Any
 
 import numpy as np
 from pydantic import ValidationError
 
-from ggstab.config import case_from_dict, read_toml
+from ggstab.config import read_toml
 from ggstab.config.messages import issues_from_pydantic, number, quoted
 from ggstab.design.problem import (
     OBJECTIVES,
@@ -41,7 +40,7 @@ from ggstab.design.schema import (
 from ggstab.domain import Case
 from ggstab.errors import ConfigError, ConfigIssue
 from ggstab.sweep.derived import derived_paths
-from ggstab.sweep.load import base_file, rate_samples_per_orbit, spec_simulation
+from ggstab.sweep.load import rate_samples_per_orbit, spec_base, spec_simulation
 from ggstab.sweep.paths import NumericPath, resolve
 from ggstab.sweep.spec import (
     Derived,
@@ -111,7 +110,7 @@ def load_problem(path: str | Path, *, force: bool = False) -> DesignProblem:
     counts = _counts(model)
     if counts:
         raise ConfigError(source, counts)
-    base = _base(source, model)
+    base = spec_base(source, "problem.base", model.problem.base, model.base)
     # The base's [design.set] relations, checked against the base (its own file's keys).
     derived = derived_paths(base, "base." if model.problem.base is None else "")
 
@@ -231,47 +230,6 @@ def _counts(model: DesignSpecModel) -> list[ConfigIssue]:
 def candidate_count(sampler: str, samples: int, dimensions: int) -> int:
     """Return the candidates a search samples: ``samples``, or ``samples ** d`` on a grid."""
     return samples if sampler == "sobol" else samples**dimensions
-
-
-def _base(source: str, model: DesignSpecModel) -> Case:
-    """Return the base case, from its file or inline (``[base]``)."""
-    text = model.problem.base
-    if (text is None) == (model.base is None):
-        raise ConfigError(
-            source,
-            [
-                ConfigIssue(
-                    "problem.base",
-                    'give the base spacecraft either as problem.base = "config.toml" or as an '
-                    "inline [base] table (not both)",
-                )
-            ],
-        )
-    if text is not None:
-        base_path = base_file(source, text, "problem.base")
-        base_data = read_toml(str(base_path))
-        if "sweep" in base_data or "problem" in base_data:
-            kind = "a sweep spec" if "sweep" in base_data else "a design spec"
-            raise ConfigError(
-                source,
-                [
-                    ConfigIssue(
-                        "problem.base",
-                        f"{quoted(text, None)} is {kind}, not a spacecraft config",
-                    )
-                ],
-            )
-        return case_from_dict(base_data, str(base_path), base_path.stem)
-    inline: dict[str, Any] = model.base or {}
-    try:
-        return case_from_dict(inline, source, default_name="base")
-    except ConfigError as exc:
-        # The inline tables' keys, as the spec spells them.
-        raise ConfigError(
-            exc.source,
-            [ConfigIssue(f"base.{i.key}" if i.key else "base", i.message) for i in exc.issues],
-            omitted=exc.omitted,
-        ) from None
 
 
 def _resolved(

@@ -118,37 +118,7 @@ def load_spec(path: str | Path) -> SweepSpec:
         ) from None
     table = model.sweep
     issues: list[ConfigIssue] = []
-    if (table.base is None) == (model.base is None):
-        raise ConfigError(
-            source,
-            [
-                ConfigIssue(
-                    "sweep.base",
-                    (
-                        'give the base spacecraft either as sweep.base = "config.toml" or as an '
-                        "inline [base] table (not both)"
-                    ),
-                )
-            ],
-        )
-    if table.base is not None:
-        base_path = base_file(source, table.base)
-        base_data = read_toml(str(base_path))
-        if "sweep" in base_data:
-            raise ConfigError(
-                source,
-                [
-                    ConfigIssue(
-                        "sweep.base",
-                        f"{quoted(table.base, None)} is a sweep spec, not a spacecraft config",
-                    )
-                ],
-            )
-        base = case_from_dict(base_data, str(base_path), base_path.stem)
-    else:
-        assert model.base is not None
-        inline = model.base
-        base = _prefixed(lambda: case_from_dict(inline, source, default_name="base"), "base.")
+    base = spec_base(source, "sweep.base", table.base, model.base)
     # The base's relations are the base's: its own file (or base. keys) names them.
     derived = derived_paths(base, "base." if table.base is None else "")
 
@@ -483,6 +453,51 @@ def _triple(values: list[float]) -> tuple[float, float, float]:
 
 def _listed(values: list[float]) -> str:
     return "[" + ", ".join(f"{number(v)}" for v in values) + "]"
+
+
+def spec_base(source: str, key: str, text: str | None, inline: dict[str, Any] | None) -> Case:
+    """Return a spec's base spacecraft: the config file it names, or its inline ``[base]``.
+
+    Parameters
+    ----------
+    source : str
+        The spec, whose messages these are.
+    key : str
+        The key naming the base file (``sweep.base``, ``problem.base``).
+    text : str or None
+        That key's value: a config relative to the spec.
+    inline : dict or None
+        The spec's ``[base]`` tables instead (their keys reported under ``base.``).
+
+    Raises
+    ------
+    ConfigError
+        Neither or both given, a file that is not a config (a directory, a spec), or
+        the base's own problems (under its file, or under ``base.`` inline).
+    """
+    if (text is None) == (inline is None):
+        raise ConfigError(
+            source,
+            [
+                ConfigIssue(
+                    key,
+                    f'give the base spacecraft either as {key} = "config.toml" or as an '
+                    "inline [base] table (not both)",
+                )
+            ],
+        )
+    if text is None:
+        assert inline is not None
+        tables = inline
+        return _prefixed(lambda: case_from_dict(tables, source, default_name="base"), "base.")
+    base_path = base_file(source, text, key)
+    base_data = read_toml(str(base_path))
+    if "sweep" in base_data or "problem" in base_data:
+        kind = "a sweep spec" if "sweep" in base_data else "a design spec"
+        raise ConfigError(
+            source, [ConfigIssue(key, f"{quoted(text, None)} is {kind}, not a spacecraft config")]
+        )
+    return case_from_dict(base_data, str(base_path), base_path.stem)
 
 
 def _prefixed(build: Any, prefix: str) -> Case:

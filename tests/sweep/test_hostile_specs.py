@@ -496,12 +496,14 @@ def test_base_that_cannot_be_a_config(capsys: pytest.CaptureFixture[str], tmp_pa
     (tmp_path / "adir").mkdir()
     os.mkfifo(tmp_path / "afifo")
     write(tmp_path, "other.toml", "[sweep]\nbase = 'spec.toml'\n")
+    write(tmp_path, "design.toml", "[problem]\nbase = 'spec.toml'\n")
     cases = {
         "adir": f'"adir" is a directory (looked for {tmp_path / "adir"}); give the base config',
         "afifo": f'"afifo" is not a regular file (looked for {tmp_path / "afifo"})',
         "spec.toml": '"spec.toml" is this spec itself; give the spacecraft config',
         "./spec.toml": '"./spec.toml" is this spec itself',
         "other.toml": '"other.toml" is a sweep spec, not a spacecraft config',
+        "design.toml": '"design.toml" is a design spec, not a spacecraft config',
         "a\u0000b.toml": '"a\\u0000b.toml" is not a file',
         "\u001b[31mred.toml": '"\\u001b[31mred.toml" is not a file',
     }
